@@ -1,0 +1,208 @@
+//! How a step is taken: velocity Verlet (fixed step, DEM standard, order 2) and the
+//! Dormand–Prince 5(4) Runge–Kutta pair (adaptive, order 5). Both are written as a step map
+//! y1 = Φ(y0, τ) for any step τ, which is what event location solves on.
+
+use crate::dynamics::{Eval, Forces};
+use crate::real::Real;
+use crate::scene::Scene;
+use crate::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
+use serde::{Deserialize, Serialize};
+
+/// An integration method and its accuracy setting.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case")]
+pub enum Method {
+    /// Velocity Verlet with a fixed step `dt` [s] (restarted at each located event).
+    Verlet {
+        /// Time step [s].
+        dt: f64,
+    },
+    /// Dormand–Prince 5(4) with error control at tolerance `tol` (relative to the scene's
+    /// characteristic length, speed, force and energy).
+    Dopri5 {
+        /// Local error tolerance [-].
+        tol: f64,
+    },
+}
+
+impl Method {
+    /// Name as used on the command line: `verlet` or `dopri5`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Verlet { .. } => "verlet",
+            Method::Dopri5 { .. } => "dopri5",
+        }
+    }
+
+    /// The step or tolerance.
+    pub fn setting(&self) -> f64 {
+        match *self {
+            Method::Verlet { dt } => dt,
+            Method::Dopri5 { tol } => tol,
+        }
+    }
+
+    /// Force evaluations per step.
+    pub fn stages(&self) -> u64 {
+        match self {
+            Method::Verlet { .. } => 1,
+            Method::Dopri5 { .. } => 6,
+        }
+    }
+}
+
+/// One step result.
+pub struct Stepped<T> {
+    /// The state after the step.
+    pub y: Vector<T>,
+    /// Forces and rates at the new state.
+    pub eval: Eval<T>,
+    /// Local error estimate per component (zero for Verlet).
+    pub err: [f64; N],
+}
+
+/// One step of size `tau` from `y0` (whose evaluation is `e0`) in `mode`.
+#[inline]
+pub fn step<T: Real>(
+    method: &Method,
+    scene: &Scene<T>,
+    mode: &Mode<T>,
+    y0: &Vector<T>,
+    e0: &Eval<T>,
+    tau: T,
+) -> Stepped<T> {
+    match method {
+        Method::Verlet { .. } => verlet(scene, mode, y0, &e0.forces, tau),
+        Method::Dopri5 { .. } => dopri5(scene, mode, y0, &e0.rate, tau),
+    }
+}
+
+/// Velocity Verlet: positions with the old acceleration, forces at the new positions, velocities
+/// with the mean acceleration. The tangential spring integrates dF_T = −k_T dδ with the mean
+/// stiffness over the position increment dδ; the work integrals use the trapezoidal rule.
+pub fn verlet<T: Real>(
+    scene: &Scene<T>,
+    mode: &Mode<T>,
+    y0: &Vector<T>,
+    f0: &Forces<T>,
+    tau: T,
+) -> Stepped<T> {
+    let p = &scene.params;
+    let half = tau * tau * 0.5;
+    let mut y = *y0;
+    y[H] = y0[H] + y0[VN] * tau - f0.f_n / p.m_eff * half;
+    let mut dd = T::zero();
+    if scene.tangential() {
+        y[X] = y0[X] + y0[VX] * tau + f0.f_t / p.m_eff * half;
+        y[TH] = y0[TH] + y0[OM] * tau - f0.f_t * p.lever / p.inertia * half;
+        dd = (y[X] - y0[X]) - (y[TH] - y0[TH]) * p.lever;
+        if mode.stick == Some(Stick::Stick) {
+            let k1 = crate::contact::tangential_stiffness(p.g_eff, p.r_eff, y[H]);
+            y[FT] = y0[FT] - (f0.k_t + k1) * 0.5 * dd;
+        }
+    }
+    let f1 = scene.forces(mode, &y);
+    let dt_half = tau * 0.5;
+    y[VN] = y0[VN] - (f0.f_n + f1.f_n) / p.m_eff * dt_half;
+    y[WN] = y0[WN] - (f0.f_n + f1.f_n) * 0.5 * (y[H] - y0[H]);
+    if scene.tangential() {
+        y[VX] = y0[VX] + (f0.f_t + f1.f_t) / p.m_eff * dt_half;
+        y[OM] = y0[OM] - (f0.f_t + f1.f_t) * p.lever / p.inertia * dt_half;
+        y[WT] = y0[WT] + (f0.f_t + f1.f_t) * 0.5 * dd;
+        let k_mean = (f0.k_t + f1.k_t) * 0.5;
+        match mode.stick {
+            Some(Stick::Stick) => y[DEL] = y0[DEL] + dd,
+            Some(Stick::Slip(_)) if k_mean.re() > 0.0 => {
+                y[DEL] = y0[DEL] - (f1.f_t - f0.f_t) / k_mean
+            }
+            _ => {}
+        }
+    }
+    Stepped {
+        eval: Eval {
+            forces: f1,
+            rate: scene.rate(mode, &y, &f1),
+        },
+        y,
+        err: [0.0; N],
+    }
+}
+
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const B1: f64 = 35.0 / 384.0;
+const B3: f64 = 500.0 / 1113.0;
+const B4: f64 = 125.0 / 192.0;
+const B5: f64 = -2187.0 / 6784.0;
+const B6: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+
+/// Dormand–Prince 5(4) step (first same as last: `k1` is the rate at `y0`). Stage times are
+/// implicit: the equations are autonomous.
+pub fn dopri5<T: Real>(
+    scene: &Scene<T>,
+    mode: &Mode<T>,
+    y0: &Vector<T>,
+    k1: &Vector<T>,
+    tau: T,
+) -> Stepped<T> {
+    let n = scene.dim();
+    let stage = |coef: &[(f64, &Vector<T>)]| {
+        let mut y = *y0;
+        for i in 0..n {
+            let mut s = T::zero();
+            for (a, k) in coef {
+                s += k[i] * *a;
+            }
+            y[i] = y0[i] + s * tau;
+        }
+        y
+    };
+    let k2 = scene.eval(mode, &stage(&[(A21, k1)])).rate;
+    let k3 = scene.eval(mode, &stage(&[(A31, k1), (A32, &k2)])).rate;
+    let k4 = scene
+        .eval(mode, &stage(&[(A41, k1), (A42, &k2), (A43, &k3)]))
+        .rate;
+    let k5 = scene
+        .eval(mode, &stage(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]))
+        .rate;
+    let k6 = scene
+        .eval(
+            mode,
+            &stage(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+        )
+        .rate;
+    let y = stage(&[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
+    let eval = scene.eval(mode, &y);
+    let k7 = &eval.rate;
+    let mut err = [0.0; N];
+    let t = tau.re();
+    for i in 0..n {
+        err[i] = t
+            * (E1 * k1[i].re()
+                + E3 * k3[i].re()
+                + E4 * k4[i].re()
+                + E5 * k5[i].re()
+                + E6 * k6[i].re()
+                + E7 * k7[i].re());
+    }
+    Stepped { y, eval, err }
+}
