@@ -27,6 +27,9 @@ pub struct Forces<T> {
     pub f_crit_slope: T,
     /// Tangential stiffness k_T [N/m].
     pub k_t: T,
+    /// (dF_T,crit/dh) / k_T [-]: finite as h → 0, where both vanish like sqrt(h); 0 where the
+    /// limit or the stiffness is 0.
+    pub slip_ratio: T,
 }
 
 impl<T: Real> Forces<T> {
@@ -40,6 +43,7 @@ impl<T: Real> Forces<T> {
             f_crit: f(self.f_crit),
             f_crit_slope: f(self.f_crit_slope),
             k_t: f(self.k_t),
+            slip_ratio: f(self.slip_ratio),
         }
     }
 }
@@ -69,6 +73,7 @@ impl<T: Real> Scene<T> {
             f_crit: zero,
             f_crit_slope: zero,
             k_t: zero,
+            slip_ratio: zero,
         };
         let Some(stick) = mode.stick else {
             return f;
@@ -95,6 +100,9 @@ impl<T: Real> Scene<T> {
             f.f_crit_slope = p.mu * eff.slope;
         }
         f.k_t = tangential_stiffness(p.g_eff, p.r_eff, h);
+        if f.f_crit_slope.re() != 0.0 && f.k_t.re() > 0.0 {
+            f.slip_ratio = f.f_crit_slope / f.k_t;
+        }
         f.f_t = match stick {
             Stick::Stick => y[FT],
             Stick::Slip(s) => f.f_crit * s,
@@ -135,9 +143,7 @@ impl<T: Real> Scene<T> {
                 r[FT] = -f.k_t * v_c;
                 r[DEL] = v_c;
             }
-            Some(Stick::Slip(s)) if f.k_t.re() > 0.0 => {
-                r[DEL] = -f.f_crit_slope * y[VN] * s / f.k_t;
-            }
+            Some(Stick::Slip(s)) => r[DEL] = -f.slip_ratio * y[VN] * s,
             _ => {}
         }
         r[WT] = f.f_t * v_c;

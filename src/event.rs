@@ -76,9 +76,13 @@ impl EventKind {
         }
     }
 
-    /// Whether `g` is already on the far side of the event (for simultaneous events).
+    /// Whether `g` is strictly on the far side of the event (for simultaneous events).
     pub fn passed(self, g0: f64, g: f64) -> bool {
-        self.crosses(g0, g)
+        match self.direction() {
+            Direction::Falling => g0 > 0.0 && g < 0.0,
+            Direction::Rising => g0 < 0.0 && g > 0.0,
+            Direction::Either => g0 * g < 0.0,
+        }
     }
 }
 
@@ -157,16 +161,16 @@ pub fn value<T: Real>(
         },
         EventKind::StickToSlip => f.f_crit - abs_re(f.f_t),
         EventKind::SlipToStick => match mode.stick {
-            // Slip holds while the stick trial would grow |F_T| faster than the limit grows.
-            Some(Stick::Slip(s)) => {
-                -f.k_t * scene.contact_velocity(y) * s - f.f_crit_slope * y[VN]
-            }
+            // Slip holds while the stick trial k_T |v_c| would grow |F_T| faster than the limit
+            // grows; divided by k_T so that it stays finite as h → 0 (both vanish like sqrt(h)).
+            Some(Stick::Slip(s)) => -scene.contact_velocity(y) * s - f.slip_ratio * y[VN],
             _ => T::zero(),
         },
         EventKind::FrictionVanishes | EventKind::FrictionRestored => f.f_eff,
+        // d|F_T|/dt divided by a positive factor (k_T while sticking, dF_crit/dh while slipping).
         EventKind::TangentialPeak => match mode.stick {
-            Some(Stick::Stick) => -f.k_t * scene.contact_velocity(y) * sign_re(f.f_t),
-            Some(Stick::Slip(_)) => f.f_crit_slope * y[VN],
+            Some(Stick::Stick) => -scene.contact_velocity(y) * sign_re(f.f_t),
+            Some(Stick::Slip(_)) if f.f_crit_slope.re() > 0.0 => y[VN],
             _ => T::zero(),
         },
         EventKind::TangentialZero => f.f_t,

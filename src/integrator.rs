@@ -373,7 +373,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
         // Lift the root to T: a few fixed-point steps τ ← τ − g(τ)/g'(τ) carry the derivative
         // parts of the event time (implicit function theorem on the step map).
         let mut tau_t: T = c(tau);
-        let mut ev: Stepped<T>;
+        let ev: Stepped<T>;
         if is_f64 {
             ev = step(&opts.method, scene, &mode, &y, &e, tau_t);
             effort.force_evaluations += stages;
@@ -381,22 +381,19 @@ pub fn integrate<T: Real, O: Observer<T>>(
             let d = 1e-6 * dt;
             let slope = (g_at(kind, tau + d, &mut effort) - g_at(kind, tau - d, &mut effort))
                 / (2.0 * d);
-            loop {
-                ev = step(&opts.method, scene, &mode, &y, &e, tau_t);
-                effort.force_evaluations += stages;
-                let g = event::value(kind, scene, &mode, &ev.y, &ev.eval.forces);
-                if slope == 0.0 || !slope.is_finite() {
-                    break;
-                }
-                // Stop once the correction no longer changes the real part.
-                let corr = g / slope;
-                tau_t -= corr;
-                if corr.re().abs() <= 1e-15 * tau.abs().max(1e-300) {
-                    ev = step(&opts.method, scene, &mode, &y, &e, tau_t);
+            if slope != 0.0 && slope.is_finite() {
+                for _ in 0..2 {
+                    let s = step(&opts.method, scene, &mode, &y, &e, tau_t);
                     effort.force_evaluations += stages;
-                    break;
+                    let g = event::value(kind, scene, &mode, &s.y, &s.eval.forces);
+                    tau_t -= g / slope;
+                    // Keep the real part on the located side of the root; only the derivative
+                    // parts are corrected.
+                    tau_t -= c::<T>(tau_t.re() - tau);
                 }
             }
+            ev = step(&opts.method, scene, &mode, &y, &e, tau_t);
+            effort.force_evaluations += stages;
         }
         t += tau_t;
         effort.steps += 1;
@@ -474,7 +471,9 @@ fn error_norm(err: &[f64; N], _y: &Vector<impl Real>, s: &Scales, tol: f64, dim:
 }
 
 /// Root of g on (0, dt] by the Illinois variant of regula falsi, given g(0) = g0, g(dt) = g1 of
-/// opposite signs (or g1 = 0). Returns the root.
+/// opposite signs (or g1 = 0). Returns the end of the final bracket on the far side of the
+/// root (g there is zero or past it), so the located state has crossed the event and the
+/// event is not found again by the next step.
 fn locate(
     mut g: impl FnMut(f64, &mut Effort) -> f64,
     dt: f64,
@@ -487,7 +486,6 @@ fn locate(
     }
     let (mut a, mut fa, mut b, mut fb) = (0.0, g0, dt, g1);
     let mut side = 0;
-    let mut best = (dt, g1.abs());
     for _ in 0..100 {
         let x = if fb != fa {
             (a * fb - b * fa) / (fb - fa)
@@ -496,9 +494,6 @@ fn locate(
         };
         let x = if x <= a || x >= b { 0.5 * (a + b) } else { x };
         let fx = g(x, effort);
-        if fx.abs() < best.1 {
-            best = (x, fx.abs());
-        }
         if fx == 0.0 {
             return x;
         }
@@ -521,7 +516,7 @@ fn locate(
             break;
         }
     }
-    best.0
+    b
 }
 
 /// Puts the event variable exactly on its value (h = 0, ḣ = 0, h = h_U, h = −a_F0): it holds

@@ -19,3 +19,5 @@ pub(crate) mod testutil;
 
 pub use error::{Error, Result};
 pub use real::Real;
+pub mod summary;
+pub mod simulate;
