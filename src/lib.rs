@@ -21,3 +21,7 @@ pub use error::{Error, Result};
 pub use real::Real;
 pub mod summary;
 pub mod simulate;
+pub mod scenario;
+pub mod critical;
+pub mod trace;
+pub mod report;

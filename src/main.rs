@@ -1,1 +1,342 @@
-fn main(){}
+//! `adhfit`: command-line front end. Parses arguments, calls the library, writes output.
+
+use adhfit::critical::critical_velocity;
+use adhfit::integrator::{Options, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION};
+use adhfit::method::Method;
+use adhfit::model::Model;
+use adhfit::scenario::Scenario;
+use adhfit::scene::Start;
+use adhfit::simulate::simulate;
+use adhfit::summary::Summary;
+use adhfit::trace::TraceWriter;
+use anyhow::{bail, Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+
+
+/// Simulate and calibrate the adhesive–dissipative contact model of microparticles.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate an impact: characteristic points, rebound, energy.
+    Simulate(SimulateArgs),
+    /// Find the critical sticking velocity by bisection on simulated impacts.
+    CriticalVelocity(CriticalArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModelArg {
+    And,
+    Ad1,
+    Ad2,
+    All,
+}
+
+impl ModelArg {
+    fn models(self) -> Vec<Model> {
+        match self {
+            ModelArg::And => vec![Model::AND],
+            ModelArg::Ad1 => vec![Model::AD1],
+            ModelArg::Ad2 => vec![Model::AD2],
+            ModelArg::All => Model::PRESETS.to_vec(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum MethodArg {
+    Verlet,
+    Dopri5,
+}
+
+#[derive(Args)]
+struct Integration {
+    /// Integration method (default: the scenario's, else dopri5).
+    #[arg(long, value_enum)]
+    method: Option<MethodArg>,
+    /// Verlet time step [s] (default 1/4000 of the Hertz contact time).
+    #[arg(long, conflicts_with = "tol")]
+    dt: Option<f64>,
+    /// Dormand–Prince tolerance (default 1e-9).
+    #[arg(long)]
+    tol: Option<f64>,
+}
+
+#[derive(Args)]
+struct Velocities {
+    /// Normal impact velocity [m/s] (overrides the scenario).
+    #[arg(long, allow_negative_numbers = true)]
+    vn: Option<f64>,
+    /// Tangential impact velocity [m/s].
+    #[arg(long, allow_negative_numbers = true)]
+    vt: Option<f64>,
+    /// Initial angular velocity [rad/s].
+    #[arg(long, allow_negative_numbers = true)]
+    omega: Option<f64>,
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Contact model: the paper's AnD, AD1, AD2, or all three.
+    #[arg(long, value_enum, default_value = "all")]
+    model: ModelArg,
+    /// Write the summary as JSON (an array with --model all).
+    #[arg(long)]
+    summary: Option<PathBuf>,
+    /// Write the time history as CSV.
+    #[arg(long)]
+    trace: Option<PathBuf>,
+    #[command(flatten)]
+    integration: Integration,
+    #[command(flatten)]
+    velocities: Velocities,
+}
+
+#[derive(Args)]
+struct CriticalArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// Contact model.
+    #[arg(long, value_enum, default_value = "ad2")]
+    model: ModelArg,
+    /// Relative width of the final bisection bracket.
+    #[arg(long, default_value_t = 1e-9)]
+    rel_tol: f64,
+    #[command(flatten)]
+    integration: Integration,
+    #[command(flatten)]
+    velocities: Velocities,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let run = match cli.command {
+        Command::Simulate(a) => run_simulate(a),
+        Command::CriticalVelocity(a) => run_critical(a),
+    };
+    match run {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Scenario, start and options after the command-line overrides.
+fn setup(
+    path: &Path,
+    integ: &Integration,
+    vel: &Velocities,
+) -> Result<(Scenario, Start<f64>, Options)> {
+    let sc = Scenario::load(path)?;
+    let mut start = sc.start();
+    if let Some(v) = vel.vn {
+        start.v_n = v;
+    }
+    if let Some(v) = vel.vt {
+        start.v_t = v;
+    }
+    if let Some(v) = vel.omega {
+        start.omega = v;
+    }
+    let scene = sc.scene(Model::AD2)?;
+    scene
+        .validate_start(&start)
+        .with_context(|| format!("{}", path.display()))?;
+    let mut opts = sc.options(&scene)?;
+    let method = match integ.method {
+        Some(MethodArg::Verlet) => Method::Verlet {
+            dt: match integ.dt.or(sc.integration.time_step_s) {
+                Some(dt) => dt,
+                None => DEFAULT_VERLET_FRACTION * scene.contact_time_scale(&start)?,
+            },
+        },
+        Some(MethodArg::Dopri5) => Method::Dopri5 {
+            tol: integ
+                .tol
+                .or(sc.integration.tolerance)
+                .unwrap_or(DEFAULT_TOLERANCE),
+        },
+        None => match opts.method {
+            Method::Verlet { dt } => Method::Verlet {
+                dt: integ.dt.unwrap_or(dt),
+            },
+            Method::Dopri5 { tol } => {
+                if integ.dt.is_some() {
+                    bail!("--dt needs --method verlet (the scenario's method is dopri5)");
+                }
+                Method::Dopri5 {
+                    tol: integ.tol.unwrap_or(tol),
+                }
+            }
+        },
+    };
+    if matches!(method, Method::Verlet { .. }) && integ.tol.is_some() {
+        bail!("--tol applies to dopri5, not to verlet (use --dt)");
+    }
+    opts.method = method;
+    Ok((sc, start, opts))
+}
+
+fn run_simulate(a: SimulateArgs) -> Result<ExitCode> {
+    let (sc, start, opts) = setup(&a.scenario, &a.integration, &a.velocities)?;
+    for out in [&a.summary, &a.trace].into_iter().flatten() {
+        refuse_input(out, &a.scenario)?;
+    }
+    let trace = match &a.trace {
+        Some(p) => Some((TempFile::create(p)?, p)),
+        None => None,
+    };
+    let mut writer = match &trace {
+        Some((f, _)) => Some(TraceWriter::new(std::io::BufWriter::new(
+            f.file().try_clone()?,
+        ))),
+        None => None,
+    };
+    let mut summaries: Vec<Summary> = Vec::new();
+    for model in a.model.models() {
+        let scene = sc.scene(model)?;
+        let (s, _) = match writer.as_mut() {
+            Some(w) => {
+                w.set_model(&model.to_string());
+                simulate(&scene, &start, &opts, w)
+            }
+            None => simulate(&scene, &start, &opts, &mut ()),
+        }
+        .with_context(|| format!("model {model}"))?;
+        summaries.push(s);
+    }
+    if let Some(w) = writer {
+        w.finish().context("writing the trace")?;
+    }
+    if let Some((f, p)) = trace {
+        f.commit().with_context(|| format!("writing {}", p.display()))?;
+    }
+    if let Some(p) = &a.summary {
+        let json = if summaries.len() == 1 {
+            serde_json::to_string_pretty(&summaries[0])?
+        } else {
+            serde_json::to_string_pretty(&summaries)?
+        };
+        write_atomic(p, json.as_bytes())?;
+    }
+    let title = if sc.name.is_empty() {
+        a.scenario.display().to_string()
+    } else {
+        sc.name.clone()
+    };
+    print!(
+        "{}",
+        adhfit::report::simulation_table(&title, &opts, &start, &summaries, &sc)
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_critical(a: CriticalArgs) -> Result<ExitCode> {
+    let (sc, start, opts) = setup(&a.scenario, &a.integration, &a.velocities)?;
+    if !(a.rel_tol > 0.0 && a.rel_tol < 0.1) {
+        bail!("--rel-tol must be in (0, 0.1) (got {})", a.rel_tol);
+    }
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "{:<6} {:>16} {:>16} {:>12} {:>12}",
+        "model", "v_cr sim [m/s]", "sqrt(2W/m)", "rel. diff", "impacts"
+    )?;
+    for model in a.model.models() {
+        let scene = sc.scene(model)?;
+        let c = critical_velocity(&scene, &start, &opts, a.rel_tol)
+            .with_context(|| format!("model {model}"))?;
+        let diff = if c.closed_form > 0.0 {
+            format!("{:.2e}", (c.simulated - c.closed_form) / c.closed_form)
+        } else {
+            "-".into()
+        };
+        writeln!(
+            out,
+            "{:<6} {:>16.9} {:>16.9} {:>12} {:>12}",
+            model.to_string(),
+            c.simulated,
+            c.closed_form,
+            diff,
+            c.simulations
+        )?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn refuse_input(out: &Path, input: &Path) -> Result<()> {
+    if let (Ok(a), Ok(b)) = (out.canonicalize(), input.canonicalize()) {
+        if a == b {
+            bail!("refusing to overwrite the input {}", input.display());
+        }
+    }
+    Ok(())
+}
+
+/// A file written next to its destination and renamed into place only on success, so that a
+/// failed run leaves no partial output.
+struct TempFile {
+    tmp: PathBuf,
+    dest: PathBuf,
+    file: Option<std::fs::File>,
+}
+
+impl TempFile {
+    fn create(dest: &Path) -> Result<Self> {
+        let name = dest
+            .file_name()
+            .with_context(|| format!("{}: not a file name", dest.display()))?;
+        let tmp = dest.with_file_name(format!(
+            ".{}.{}.tmp",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        let file = std::fs::File::create(&tmp)
+            .with_context(|| format!("cannot create {}", dest.display()))?;
+        Ok(TempFile {
+            tmp,
+            dest: dest.to_path_buf(),
+            file: Some(file),
+        })
+    }
+
+    fn file(&self) -> &std::fs::File {
+        self.file.as_ref().expect("open until commit")
+    }
+
+    fn commit(mut self) -> Result<()> {
+        if let Some(f) = self.file.take() {
+            f.sync_all()?;
+        }
+        std::fs::rename(&self.tmp, &self.dest)?;
+        Ok(())
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if self.file.is_some() || self.tmp.exists() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+fn write_atomic(dest: &Path, bytes: &[u8]) -> Result<()> {
+    let t = TempFile::create(dest)?;
+    (&*t.file()).write_all(bytes)?;
+    t.commit()
+        .with_context(|| format!("writing {}", dest.display()))
+}
