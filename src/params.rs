@@ -95,9 +95,10 @@ impl Params<f64> {
     }
 }
 
-/// The Hertz contact-time factor: t_c = HERTZ_TIME_FACTOR · h_max / v
-/// (= 2 ∫₀¹ dx / sqrt(1 − x^{5/2}) = 2.9432...).
-pub const HERTZ_TIME_FACTOR: f64 = 2.943_259_295_4;
+/// The Hertz contact-time factor: t_c = HERTZ_TIME_FACTOR · h_max / v, with
+/// HERTZ_TIME_FACTOR = 2 ∫₀¹ dx / sqrt(1 − x^{5/2}) = (4/5) B(2/5, 1/2)
+/// = (4/5) Γ(2/5) Γ(1/2) / Γ(9/10) = 2.94327518... (MODEL.md §6 rounds it to 2.9432).
+pub const HERTZ_TIME_FACTOR: f64 = 2.943_275_184_324_705;
 
 /// Rejects a value that is not finite and > 0.
 pub fn positive(field: &str, x: f64) -> Result<()> {

@@ -126,7 +126,7 @@ mod tests {
     #[test]
     fn hertz_matches_paper_form() {
         // Identical materials: (4/3) E* = (2/3) E / (1 − ν²).
-        let (e, nu, r, h) = (75e9, 0.17, 0.6e-6, 1.3e-9);
+        let (e, nu, r, h): (f64, f64, f64, f64) = (75e9, 0.17, 0.6e-6, 1.3e-9);
         let e_star: f64 = crate::params::effective_modulus(e, nu, e, nu);
         let paper = 2.0 / 3.0 * e / (1.0 - nu * nu) * r.sqrt() * h.powf(1.5);
         assert_relative_eq!(hertz(e_star, r, h), paper, max_relative = 1e-14);

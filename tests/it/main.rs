@@ -1,1 +1,9 @@
+//! Integration tests (one binary, topic modules).
 
+mod cli;
+mod closed_forms;
+mod common;
+mod convergence;
+mod gradient;
+mod reference;
+mod sequence;

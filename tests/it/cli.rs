@@ -1,0 +1,123 @@
+//! The command line: README command, summary JSON keys, bad input.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+fn adhfit() -> Command {
+    Command::cargo_bin("adhfit").unwrap()
+}
+
+const SCENARIO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/scenarios/paper_silica.toml");
+
+#[test]
+fn readme_command_prints_the_table() {
+    adhfit()
+        .args(["simulate", SCENARIO, "--model", "all"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("AnD").and(predicate::str::contains("AD2")))
+        .stdout(predicate::str::contains("0.61016"));
+}
+
+#[test]
+fn summary_json_has_the_contract_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.json");
+    let trace = dir.path().join("t.csv");
+    adhfit()
+        .args(["simulate", SCENARIO, "--model", "all", "--summary"])
+        .arg(&out)
+        .arg("--trace")
+        .arg(&trace)
+        .assert()
+        .success();
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let arr = v.as_array().unwrap();
+    assert_eq!(arr.len(), 3);
+    let names: Vec<&str> = arr.iter().map(|o| o["model"].as_str().unwrap()).collect();
+    assert_eq!(names, ["AnD", "AD1", "AD2"]);
+    for o in arr {
+        for k in ["model", "status", "points", "transitions", "rebound", "energy", "effort"] {
+            assert!(o.get(k).is_some(), "missing {k}");
+        }
+        for k in ["L", "U", "B", "F", "C", "G", "A", "D"] {
+            assert!(o["points"].get(k).is_some(), "missing point {k}");
+        }
+        for k in ["initial", "final", "adhesion_hysteresis", "friction", "balance_error"] {
+            assert!(o["energy"][k].is_f64(), "energy.{k}");
+        }
+        for k in ["v_n", "v_t", "omega", "e_n"] {
+            assert!(o["rebound"][k].is_f64(), "rebound.{k}");
+        }
+        for k in ["steps", "force_evaluations", "wall_time_s"] {
+            assert!(o["effort"].get(k).is_some(), "effort.{k}");
+        }
+        assert!(o["points"]["A"]["delta_t"].is_f64());
+        assert!(o["transitions"][0]["to"].is_string());
+    }
+    assert!(arr[0]["points"]["G"].is_null() && arr[2]["points"]["G"]["h"].is_f64());
+    let csv = std::fs::read_to_string(&trace).unwrap();
+    assert!(csv.starts_with("model,t_s,h_m,f_n_N,f_t_N,delta_m,delta_el_m,x_m,z_m,v_x_m_s,v_z_m_s,omega_rad_s,branch,stick,event"));
+    // Single model: one object.
+    adhfit()
+        .args(["simulate", SCENARIO, "--model", "ad1", "--summary"])
+        .arg(&out)
+        .assert()
+        .success();
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["model"], "AD1");
+    assert_eq!(v["status"], "rebound");
+}
+
+#[test]
+fn malformed_scenario_names_the_field_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(SCENARIO).unwrap();
+    let cases = [
+        ("poisson_ratio = 0.17\n\n[target]", "poisson_ratio = 0.7\n\n[target]", "particle.poisson_ratio"),
+        ("adhesion_force_n = 5e-9", "adhesion_force_n = -5e-9", "contact.adhesion_force_n"),
+        ("hysteresis_energy_j = 0.5e-15", "hysteresis_energy_j = 0.5e-15\nhysteresis_factor = 2.0", "hysteresis"),
+        ("radius_m = 0.6e-6", "radius_m = \"big\"", "radius_m"),
+        ("friction_coefficient = 0.3", "friction_coeficient = 0.3", "friction_coeficient"),
+        ("normal_velocity_m_s = 1.0", "normal_velocity_m_s = nan", "normal_velocity_m_s"),
+    ];
+    for (from, to, field) in cases {
+        assert!(good.contains(from), "{from}");
+        let bad = dir.path().join("bad.toml");
+        std::fs::write(&bad, good.replacen(from, to, 1)).unwrap();
+        let out = dir.path().join("out.json");
+        let trace = dir.path().join("out.csv");
+        adhfit()
+            .arg("simulate")
+            .arg(&bad)
+            .arg("--summary")
+            .arg(&out)
+            .arg("--trace")
+            .arg(&trace)
+            .assert()
+            .failure()
+            .code(2)
+            .stderr(predicate::str::contains(field).and(predicate::str::contains("bad.toml")));
+        assert!(!out.exists() && !trace.exists(), "{field}: output written");
+        let leftovers = std::fs::read_dir(dir.path()).unwrap().count();
+        assert_eq!(leftovers, 1, "{field}: temporary files left");
+    }
+}
+
+#[test]
+fn too_large_step_is_refused() {
+    adhfit()
+        .args(["simulate", SCENARIO, "--method", "verlet", "--dt", "1e-9"])
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("tenth of the Hertz contact time"));
+}
+
+#[test]
+fn critical_velocity_matches_closed_form() {
+    adhfit()
+        .args(["critical-velocity", SCENARIO, "--model", "ad1"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("0.7086288"));
+}

@@ -1,0 +1,72 @@
+//! Fixtures: the reference case and parameter sets around it.
+
+use adhfit::integrator::Options;
+use adhfit::method::Method;
+use adhfit::model::Model;
+use adhfit::params::{effective_modulus, Params};
+use adhfit::scene::{Geometry, Scene, Start};
+use adhfit::simulate::simulate;
+use adhfit::summary::Summary;
+
+/// Parameters of a silica-like sphere of radius `r` [m], modulus `e` [Pa] on the same material.
+pub fn params(r: f64, e: f64) -> Params<f64> {
+    let m = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * 2201.0;
+    Params {
+        r_eff: r,
+        m_eff: m,
+        inertia: 0.4 * m * r * r,
+        lever: r,
+        e_star: effective_modulus(e, 0.17, e, 0.17),
+        g_eff: 5.838e9 * e / 75e9,
+        mu: 0.3,
+        a_f0: 0.336e-9,
+        f_l: 5e-9 * r / 0.6e-6,
+        w: 0.5e-15 * (r / 0.6e-6).powi(2),
+    }
+}
+
+/// The reference case of MODEL.md §6.
+pub fn reference() -> Params<f64> {
+    params(0.6e-6, 75e9)
+}
+
+/// An oblique scene.
+pub fn oblique(p: Params<f64>, model: Model) -> Scene<f64> {
+    Scene {
+        params: p,
+        model,
+        geometry: Geometry::ObliquePlane,
+        z0: p.lever,
+    }
+}
+
+/// A start at the range edge.
+pub fn start(p: &Params<f64>, v_n: f64, v_t: f64) -> Start<f64> {
+    Start {
+        gap: p.a_f0,
+        v_n,
+        v_t,
+        omega: 0.0,
+    }
+}
+
+/// Dormand–Prince options at `tol`.
+pub fn dopri(tol: f64) -> Options {
+    Options::new(Method::Dopri5 { tol })
+}
+
+/// Simulates and returns the summary.
+pub fn run(scene: &Scene<f64>, s: &Start<f64>, opts: &Options) -> Summary {
+    simulate(scene, s, opts, &mut ()).expect("simulation").0
+}
+
+/// The parameter sets of the closed-form tests: reference, smaller and larger particles, softer
+/// material, with their impact velocities (v_N0, v_T0).
+pub fn parameter_sets() -> Vec<(&'static str, Params<f64>, f64, f64)> {
+    vec![
+        ("reference", reference(), 1.0, 1.0),
+        ("small R = 0.1 um", params(0.1e-6, 75e9), 3.0, 1.0),
+        ("large R = 10 um", params(10e-6, 75e9), 0.5, 0.3),
+        ("soft E = 1 GPa", params(0.6e-6, 1e9), 2.0, 2.5),
+    ]
+}
