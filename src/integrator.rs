@@ -297,7 +297,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
         effort.force_evaluations += stages;
         let mut grow = 1.0;
         if let Method::Dopri5 { tol } = opts.method {
-            let err = error_norm(&trial.err, &trial.y, &scales, tol, scene.dim());
+            let err = error_norm(&trial.err, &scales, tol, scene.dim());
             if !err.is_finite() || err > 1.0 {
                 effort.rejected += 1;
                 dt *= if err.is_finite() {
@@ -379,8 +379,8 @@ pub fn integrate<T: Real, O: Observer<T>>(
             effort.force_evaluations += stages;
         } else {
             let d = 1e-6 * dt;
-            let slope = (g_at(kind, tau + d, &mut effort) - g_at(kind, tau - d, &mut effort))
-                / (2.0 * d);
+            let slope =
+                (g_at(kind, tau + d, &mut effort) - g_at(kind, tau - d, &mut effort)) / (2.0 * d);
             if slope != 0.0 && slope.is_finite() {
                 for _ in 0..2 {
                     let s = step(&opts.method, scene, &mode, &y, &e, tau_t);
@@ -462,12 +462,11 @@ pub fn integrate<T: Real, O: Observer<T>>(
 }
 
 /// Weighted max norm of the local error estimate.
-fn error_norm(err: &[f64; N], _y: &Vector<impl Real>, s: &Scales, tol: f64, dim: usize) -> f64 {
-    let mut m: f64 = 0.0;
-    for i in 0..dim {
-        m = m.max(err[i].abs() / (tol * s.component[i]));
-    }
-    m
+fn error_norm(err: &[f64; N], s: &Scales, tol: f64, dim: usize) -> f64 {
+    err[..dim]
+        .iter()
+        .zip(&s.component[..dim])
+        .fold(0.0, |m, (e, sc)| m.max(e.abs() / (tol * sc)))
 }
 
 /// Root of g on (0, dt] by the Illinois variant of regula falsi, given g(0) = g0, g(dt) = g1 of
@@ -487,12 +486,13 @@ fn locate(
     let (mut a, mut fa, mut b, mut fb) = (0.0, g0, dt, g1);
     let mut side = 0;
     for _ in 0..100 {
-        let x = if fb != fa {
-            (a * fb - b * fa) / (fb - fa)
+        // Regula falsi; bisection where the secant leaves the bracket (or is undefined).
+        let x = (a * fb - b * fa) / (fb - fa);
+        let x = if x.is_finite() && x > a && x < b {
+            x
         } else {
             0.5 * (a + b)
         };
-        let x = if x <= a || x >= b { 0.5 * (a + b) } else { x };
         let fx = g(x, effort);
         if fx == 0.0 {
             return x;
@@ -631,10 +631,7 @@ fn decide_stick<T: Real>(scene: &Scene<T>, mode: &Mode<T>, y: &Vector<T>) -> Sti
         return Stick::Stick;
     }
     let (trial, limit) = if yr[H] <= 0.0 {
-        (
-            8.0 * p.g_eff * v_c.abs(),
-            2.0 * p.mu * p.e_star * yr[VN],
-        )
+        (8.0 * p.g_eff * v_c.abs(), 2.0 * p.mu * p.e_star * yr[VN])
     } else {
         (f.k_t * v_c.abs(), p.mu * f.f_eff_slope * yr[VN])
     };

@@ -19,9 +19,9 @@ pub(crate) mod testutil;
 
 pub use error::{Error, Result};
 pub use real::Real;
-pub mod summary;
-pub mod simulate;
-pub mod scenario;
 pub mod critical;
-pub mod trace;
 pub mod report;
+pub mod scenario;
+pub mod simulate;
+pub mod summary;
+pub mod trace;

@@ -15,8 +15,6 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-
-
 /// Simulate and calibrate the adhesive–dissipative contact model of microparticles.
 #[derive(Parser)]
 #[command(version, about)]
@@ -222,7 +220,8 @@ fn run_simulate(a: SimulateArgs) -> Result<ExitCode> {
         w.finish().context("writing the trace")?;
     }
     if let Some((f, p)) = trace {
-        f.commit().with_context(|| format!("writing {}", p.display()))?;
+        f.commit()
+            .with_context(|| format!("writing {}", p.display()))?;
     }
     if let Some(p) = &a.summary {
         let json = if summaries.len() == 1 {
@@ -336,7 +335,7 @@ impl Drop for TempFile {
 
 fn write_atomic(dest: &Path, bytes: &[u8]) -> Result<()> {
     let t = TempFile::create(dest)?;
-    (&*t.file()).write_all(bytes)?;
+    t.file().write_all(bytes)?;
     t.commit()
         .with_context(|| format!("writing {}", dest.display()))
 }

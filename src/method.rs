@@ -182,7 +182,10 @@ pub fn dopri5<T: Real>(
         .eval(mode, &stage(&[(A41, k1), (A42, &k2), (A43, &k3)]))
         .rate;
     let k5 = scene
-        .eval(mode, &stage(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]))
+        .eval(
+            mode,
+            &stage(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+        )
         .rate;
     let k6 = scene
         .eval(

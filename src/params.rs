@@ -105,7 +105,10 @@ pub fn positive(field: &str, x: f64) -> Result<()> {
     if x.is_finite() && x > 0.0 {
         Ok(())
     } else {
-        Err(Error::param(field, format!("must be finite and > 0 (got {x})")))
+        Err(Error::param(
+            field,
+            format!("must be finite and > 0 (got {x})"),
+        ))
     }
 }
 
@@ -114,7 +117,10 @@ pub fn non_negative(field: &str, x: f64) -> Result<()> {
     if x.is_finite() && x >= 0.0 {
         Ok(())
     } else {
-        Err(Error::param(field, format!("must be finite and ≥ 0 (got {x})")))
+        Err(Error::param(
+            field,
+            format!("must be finite and ≥ 0 (got {x})"),
+        ))
     }
 }
 

@@ -1,7 +1,7 @@
 //! The scalar type every law and the integrator are generic over.
 
-pub use num_dual::DualStruct;
 use num_dual::DualNum;
+pub use num_dual::DualStruct;
 
 /// A real scalar: `f64`, or a num-dual dual number over `f64` (`Dual64`, `DualSVec64<N>`, ...).
 ///

@@ -50,7 +50,9 @@ pub fn simulation_table(
     row("  h_U [nm]", &|r| r.points.U.map(|p| g(p.h * 1e9)));
     row("  F_U [uN]", &|r| r.points.U.map(|p| g(p.f_n * 1e6)));
     if f_l > 0.0 {
-        row("  F_U / F_L", &|r| r.points.U.map(|p| format!("{:.2}", p.f_n / f_l)));
+        row("  F_U / F_L", &|r| {
+            r.points.U.map(|p| format!("{:.2}", p.f_n / f_l))
+        });
     }
     row("B max |F_T| t [ns]", &|r| r.points.B.map(|p| ns(p.t)));
     row("  F_T,B [uN]", &|r| r.points.B.map(|p| g(p.f_t * 1e6)));
@@ -59,11 +61,17 @@ pub fn simulation_table(
     row("G limit = 0 t [ns]", &|r| r.points.G.map(|p| ns(p.t)));
     row("  h_G [nm]", &|r| r.points.G.map(|p| g(p.h * 1e9)));
     row("A contact end t [ns]", &|r| r.points.A.map(|p| ns(p.t)));
-    row("  pull-off F_A [uN]", &|r| r.points.A.map(|p| g(-p.f_n * 1e6)));
+    row("  pull-off F_A [uN]", &|r| {
+        r.points.A.map(|p| g(-p.f_n * 1e6))
+    });
     if f_l > 0.0 {
-        row("  F_A / F_L", &|r| r.points.A.map(|p| format!("{:.2}", -p.f_n / f_l)));
+        row("  F_A / F_L", &|r| {
+            r.points.A.map(|p| format!("{:.2}", -p.f_n / f_l))
+        });
     }
-    row("  delta_A [nm]", &|r| r.points.A.map(|p| g(p.delta_t * 1e9)));
+    row("  delta_A [nm]", &|r| {
+        r.points.A.map(|p| g(p.delta_t * 1e9))
+    });
     row("D interaction end t [ns]", &|r| r.points.D.map(|p| ns(p.t)));
     row("transitions", &|r| {
         Some(
@@ -75,13 +83,21 @@ pub fn simulation_table(
         )
     });
     row("e_N", &|r| r.rebound.map(|b| format!("{:.6}", b.e_n)));
-    row("v_n out [m/s]", &|r| r.rebound.map(|b| format!("{:.6}", b.v_n)));
-    row("v_t out [m/s]", &|r| r.rebound.map(|b| format!("{:.6}", b.v_t)));
-    row("omega out [rad/s]", &|r| r.rebound.map(|b| format!("{:.5e}", b.omega)));
+    row("v_n out [m/s]", &|r| {
+        r.rebound.map(|b| format!("{:.6}", b.v_n))
+    });
+    row("v_t out [m/s]", &|r| {
+        r.rebound.map(|b| format!("{:.6}", b.v_t))
+    });
+    row("omega out [rad/s]", &|r| {
+        r.rebound.map(|b| format!("{:.5e}", b.omega))
+    });
     row("hysteresis loss [fJ]", &|r| {
         Some(format!("{:.6}", r.energy.adhesion_hysteresis * 1e15))
     });
-    row("friction loss [fJ]", &|r| Some(format!("{:.6}", r.energy.friction * 1e15)));
+    row("friction loss [fJ]", &|r| {
+        Some(format!("{:.6}", r.energy.friction * 1e15))
+    });
     row("balance error / initial", &|r| {
         Some(format!(
             "{:.1e}",
@@ -89,6 +105,8 @@ pub fn simulation_table(
         ))
     });
     row("steps", &|r| Some(r.effort.steps.to_string()));
-    row("force evaluations", &|r| Some(r.effort.force_evaluations.to_string()));
+    row("force evaluations", &|r| {
+        Some(r.effort.force_evaluations.to_string())
+    });
     s
 }

@@ -316,9 +316,7 @@ impl Scenario {
             "verlet" => Method::Verlet {
                 dt: match g.time_step_s {
                     Some(dt) => dt,
-                    None => {
-                        DEFAULT_VERLET_FRACTION * scene.contact_time_scale(&self.start())?
-                    }
+                    None => DEFAULT_VERLET_FRACTION * scene.contact_time_scale(&self.start())?,
                 },
             },
             o => {

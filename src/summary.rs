@@ -191,11 +191,7 @@ impl<T: Real> Observer<T> for SummaryRecorder {
                     });
                 }
             }
-            EventKind::MaxOverlap => {
-                if self.points.U.is_none() {
-                    self.points.U = Some(hf);
-                }
-            }
+            EventKind::MaxOverlap if self.points.U.is_none() => self.points.U = Some(hf),
             EventKind::ContactEnd => {
                 self.points.A = Some(PointA {
                     t,
@@ -213,10 +209,8 @@ impl<T: Real> Observer<T> for SummaryRecorder {
                 });
             }
             EventKind::SlipToStick => self.transitions.push(Transition { t, to: "stick" }),
-            EventKind::FrictionVanishes => {
-                if self.points.G.is_none() {
-                    self.points.G = Some(PointG { t, h: hf.h });
-                }
+            EventKind::FrictionVanishes if self.points.G.is_none() => {
+                self.points.G = Some(PointG { t, h: hf.h })
             }
             EventKind::FrictionRestored => {
                 if let Some(st) = next.stick {

@@ -59,12 +59,15 @@ mod tests {
             app,
             max_relative = 1e-10
         );
-        let out = simpson(|h| normal_force(&p, &Branch::Detachment { f_d0 }, h), -p.a_f0, 0.0)
-            + simpson(
-                |h| normal_force(&p, &Branch::Unloading { h_u, f_d0 }, h),
-                0.0,
-                0.7e-9,
-            );
+        let out = simpson(
+            |h| normal_force(&p, &Branch::Detachment { f_d0 }, h),
+            -p.a_f0,
+            0.0,
+        ) + simpson(
+            |h| normal_force(&p, &Branch::Unloading { h_u, f_d0 }, h),
+            0.0,
+            0.7e-9,
+        );
         assert_relative_eq!(
             outgoing_potential(&p, h_u, f_d0, 0.7e-9),
             out,

@@ -130,8 +130,8 @@ mod tests {
         let e_star: f64 = crate::params::effective_modulus(e, nu, e, nu);
         let paper = 2.0 / 3.0 * e / (1.0 - nu * nu) * r.sqrt() * h.powf(1.5);
         assert_relative_eq!(hertz(e_star, r, h), paper, max_relative = 1e-14);
-        assert_eq!(hertz(e_star, r, -1e-10), 0.0);
-        assert_eq!(hertz(e_star, r, 0.0), 0.0);
+        approx::assert_abs_diff_eq!(hertz(e_star, r, -1e-10), 0.0);
+        approx::assert_abs_diff_eq!(hertz(e_star, r, 0.0), 0.0);
     }
 
     #[test]

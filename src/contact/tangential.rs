@@ -57,11 +57,7 @@ pub struct ReturnMap<T> {
 #[inline]
 pub fn return_map<T: Real>(f_t: T, k_t: T, d_delta: T, f_crit: T) -> ReturnMap<T> {
     let trial = f_t - k_t * d_delta;
-    let limit = if f_crit.re() > 0.0 {
-        f_crit
-    } else {
-        c(0.0)
-    };
+    let limit = if f_crit.re() > 0.0 { f_crit } else { c(0.0) };
     if abs_re(trial).re() > limit.re() {
         ReturnMap {
             force: limit * sign_re(trial),
@@ -84,7 +80,7 @@ mod tests {
     fn stiffness_closed_form() {
         let k: f64 = tangential_stiffness(5.838e9, 0.6e-6, 1e-9);
         assert_relative_eq!(k, 8.0 * 5.838e9 * (0.6e-6f64 * 1e-9).sqrt());
-        assert_eq!(tangential_stiffness(5.838e9, 0.6e-6, -1e-9), 0.0);
+        approx::assert_abs_diff_eq!(tangential_stiffness(5.838e9, 0.6e-6, -1e-9), 0.0);
     }
 
     #[test]
@@ -98,7 +94,7 @@ mod tests {
         // A zero or negative limit slides freely.
         let free = return_map(1.0, 10.0, 0.0, -1.0);
         assert!(free.slipped);
-        assert_eq!(free.force, 0.0);
+        approx::assert_abs_diff_eq!(free.force, 0.0);
     }
 
     #[test]
@@ -111,7 +107,7 @@ mod tests {
             force: 1.0,
             slope: -0.5,
         };
-        assert_eq!(friction_limit(FrictionLimit::Hertz, fh, fd, 0.5).force, 3.0);
+        assert_relative_eq!(friction_limit(FrictionLimit::Hertz, fh, fd, 0.5).force, 3.0);
         let e = friction_limit(FrictionLimit::HertzMinusDissipation, fh, fd, 0.5);
         assert_eq!((e.force, e.slope), (2.0, 1.5));
         let e = friction_limit(FrictionLimit::HertzPlusAdhesion, fh, fd, 0.5);

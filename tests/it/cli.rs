@@ -7,7 +7,10 @@ fn adhfit() -> Command {
     Command::cargo_bin("adhfit").unwrap()
 }
 
-const SCENARIO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/scenarios/paper_silica.toml");
+const SCENARIO: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/data/scenarios/paper_silica.toml"
+);
 
 #[test]
 fn readme_command_prints_the_table() {
@@ -31,19 +34,34 @@ fn summary_json_has_the_contract_keys() {
         .arg(&trace)
         .assert()
         .success();
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let arr = v.as_array().unwrap();
     assert_eq!(arr.len(), 3);
     let names: Vec<&str> = arr.iter().map(|o| o["model"].as_str().unwrap()).collect();
     assert_eq!(names, ["AnD", "AD1", "AD2"]);
     for o in arr {
-        for k in ["model", "status", "points", "transitions", "rebound", "energy", "effort"] {
+        for k in [
+            "model",
+            "status",
+            "points",
+            "transitions",
+            "rebound",
+            "energy",
+            "effort",
+        ] {
             assert!(o.get(k).is_some(), "missing {k}");
         }
         for k in ["L", "U", "B", "F", "C", "G", "A", "D"] {
             assert!(o["points"].get(k).is_some(), "missing point {k}");
         }
-        for k in ["initial", "final", "adhesion_hysteresis", "friction", "balance_error"] {
+        for k in [
+            "initial",
+            "final",
+            "adhesion_hysteresis",
+            "friction",
+            "balance_error",
+        ] {
             assert!(o["energy"][k].is_f64(), "energy.{k}");
         }
         for k in ["v_n", "v_t", "omega", "e_n"] {
@@ -64,7 +82,8 @@ fn summary_json_has_the_contract_keys() {
         .arg(&out)
         .assert()
         .success();
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(v["model"], "AD1");
     assert_eq!(v["status"], "rebound");
 }
@@ -74,12 +93,32 @@ fn malformed_scenario_names_the_field_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let good = std::fs::read_to_string(SCENARIO).unwrap();
     let cases = [
-        ("poisson_ratio = 0.17\n\n[target]", "poisson_ratio = 0.7\n\n[target]", "particle.poisson_ratio"),
-        ("adhesion_force_n = 5e-9", "adhesion_force_n = -5e-9", "contact.adhesion_force_n"),
-        ("hysteresis_energy_j = 0.5e-15", "hysteresis_energy_j = 0.5e-15\nhysteresis_factor = 2.0", "hysteresis"),
+        (
+            "poisson_ratio = 0.17\n\n[target]",
+            "poisson_ratio = 0.7\n\n[target]",
+            "particle.poisson_ratio",
+        ),
+        (
+            "adhesion_force_n = 5e-9",
+            "adhesion_force_n = -5e-9",
+            "contact.adhesion_force_n",
+        ),
+        (
+            "hysteresis_energy_j = 0.5e-15",
+            "hysteresis_energy_j = 0.5e-15\nhysteresis_factor = 2.0",
+            "hysteresis",
+        ),
         ("radius_m = 0.6e-6", "radius_m = \"big\"", "radius_m"),
-        ("friction_coefficient = 0.3", "friction_coeficient = 0.3", "friction_coeficient"),
-        ("normal_velocity_m_s = 1.0", "normal_velocity_m_s = nan", "normal_velocity_m_s"),
+        (
+            "friction_coefficient = 0.3",
+            "friction_coeficient = 0.3",
+            "friction_coeficient",
+        ),
+        (
+            "normal_velocity_m_s = 1.0",
+            "normal_velocity_m_s = nan",
+            "normal_velocity_m_s",
+        ),
     ];
     for (from, to, field) in cases {
         assert!(good.contains(from), "{from}");

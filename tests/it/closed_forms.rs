@@ -85,7 +85,11 @@ fn critical_velocity_equals_closed_form() {
         let scene = oblique(p, Model::AD2);
         let c = critical_velocity(&scene, &start(&p, 1.0, vt), &dopri(1e-10), 1e-9).unwrap();
         assert_relative_eq!(c.simulated, c.closed_form, max_relative = 1e-6);
-        assert_relative_eq!(c.closed_form, (2.0 * p.w / p.m_eff).sqrt(), max_relative = 1e-14);
+        assert_relative_eq!(
+            c.closed_form,
+            (2.0 * p.w / p.m_eff).sqrt(),
+            max_relative = 1e-14
+        );
         let _ = name;
     }
 }

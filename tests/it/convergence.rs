@@ -57,6 +57,9 @@ fn dopri5_shows_fifth_order() {
     let (ea, eb) = (error(&a, &reference), error(&b, &reference));
     let (na, nb) = (a.effort.steps as f64, b.effort.steps as f64);
     let order = (ea / eb).ln() / (nb / na).ln();
-    assert!((4.0..6.5).contains(&order), "order {order}: {ea:e} {eb:e} {na} {nb}");
+    assert!(
+        (4.0..6.5).contains(&order),
+        "order {order}: {ea:e} {eb:e} {na} {nb}"
+    );
     assert!(eb < 1e-6, "default tolerance reaches 1e-6: {eb:e}");
 }

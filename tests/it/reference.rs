@@ -49,7 +49,10 @@ fn and_contact_end_and_restitution() {
 
 #[test]
 fn shipped_scenario_is_the_reference_case() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/scenarios/paper_silica.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/scenarios/paper_silica.toml"
+    );
     let sc = adhfit::scenario::Scenario::load(std::path::Path::new(path)).unwrap();
     let scene = sc.scene(Model::AD2).unwrap();
     let p = reference();
