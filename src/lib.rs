@@ -1,8 +1,60 @@
-//! adhfit: simulate and calibrate the adhesive–dissipative contact model.
+//! # adhfit
+//!
+//! Simulation (and, built on the same code, calibration) of the adhesive–dissipative contact
+//! model of microparticles: DMT adhesion, Hertz elasticity, adhesion hysteresis and Mindlin-type
+//! stick/slip friction, as specified in MODEL.md (Jasevičius et al. 2014, equation numbers are
+//! the paper's).
+//!
+//! ## Model and conventions
+//! - Overlap `h = R − z` (> 0 in contact); the normal force `F_N` is positive when repulsive.
+//! - Normal laws ([`contact::normal`]): Hertz (eq. 4), approach attraction (eq. 1), loading
+//!   (eq. 3), AD unloading with the hysteresis force (eqs. 7–8), detachment (eq. 9).
+//! - Tangential laws ([`contact::tangential`]): stiffness `k_T = 8 G_eff sqrt(R h)` (eq. 13),
+//!   incremental stick, Coulomb limit `µ F_eff` with `F_eff` per [`model::FrictionLimit`]
+//!   (eqs. 16–18). `F_T` acts on the particle along +x; the contact point moves at
+//!   `v_c = ẋ − ωR`; the torque is `−R F_T`.
+//! - Units are SI everywhere in the API.
+//!
+//! Every law and the [integrator](integrator::integrate) are generic over [`Real`]: `f64` or a
+//! `num-dual` dual number. Branches are taken on real parts, and events are located on the
+//! step map with their times lifted to the dual type, so dual parts are exact derivatives of the
+//! computed solution.
+//!
+//! ## Simulate
+//! ```
+//! use adhfit::{integrator::Options, model::Model, scenario::Scenario, simulate::simulate};
+//!
+//! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
+//! let scene = sc.scene(Model::AD1)?;
+//! let (summary, _) = simulate(&scene, &sc.start(), &Options::default(), &mut ())?;
+//! let u = summary.points.U.unwrap();
+//! assert!((u.h - 1.3165e-9).abs() < 1e-12); // maximum overlap [m]
+//! # Ok::<(), adhfit::Error>(())
+//! ```
+//!
+//! ## Gradient
+//! ```
+//! use adhfit::{integrator::{integrate, Options}, model::Model, scenario::Scenario};
+//! use adhfit::scene::{lift_start, Scene};
+//! use num_dual::Dual64;
+//!
+//! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
+//! let s = sc.scene(Model::AD2)?;
+//! let mut params = s.params.map(Dual64::from);
+//! params.w = Dual64::new(s.params.w, 1.0); // d/dW
+//! let scene = Scene { params, model: s.model, geometry: s.geometry, z0: s.z0 };
+//! let out = integrate(&scene, &lift_start(&sc.start()), &Options::default(), &mut ())?;
+//! let v = -out.y[adhfit::state::VN]; // rebound normal velocity
+//! // v = sqrt(v0² − 2W/m), so dv/dW = −1/(m v):
+//! let exact = -1.0 / (s.params.m_eff * v.re);
+//! assert!(((v.eps - exact) / exact).abs() < 1e-6);
+//! # Ok::<(), adhfit::Error>(())
+//! ```
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
 pub mod contact;
+pub mod critical;
 pub mod dynamics;
 pub mod error;
 pub mod event;
@@ -11,17 +63,20 @@ pub mod method;
 pub mod model;
 pub mod params;
 pub mod real;
+pub mod report;
+pub mod scenario;
 pub mod scene;
+pub mod simulate;
 pub mod state;
+pub mod summary;
+pub mod trace;
 
 #[cfg(test)]
 pub(crate) mod testutil;
 
 pub use error::{Error, Result};
 pub use real::Real;
-pub mod critical;
-pub mod report;
-pub mod scenario;
-pub mod simulate;
-pub mod summary;
-pub mod trace;
+
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
