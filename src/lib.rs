@@ -52,6 +52,8 @@
 //! ```
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
+// Units are written in brackets ([N], [m]); they are not links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod contact;
 pub mod critical;

@@ -37,6 +37,7 @@ fn verlet_is_second_order() {
                 error(&s, &reference)
             })
             .collect();
+        eprintln!("{model}: verlet errors {errs:?}");
         for w in errs.windows(2) {
             let ratio = w[0] / w[1];
             assert!((3.0..5.5).contains(&ratio), "{model}: {errs:?}");
@@ -57,6 +58,7 @@ fn dopri5_shows_fifth_order() {
     let (ea, eb) = (error(&a, &reference), error(&b, &reference));
     let (na, nb) = (a.effort.steps as f64, b.effort.steps as f64);
     let order = (ea / eb).ln() / (nb / na).ln();
+    eprintln!("dopri5: errors {ea:e} {eb:e}, steps {na} {nb}, order {order:.2}");
     assert!(
         (4.0..6.5).contains(&order),
         "order {order}: {ea:e} {eb:e} {na} {nb}"

@@ -6,4 +6,5 @@ mod common;
 mod convergence;
 mod gradient;
 mod reference;
+mod scenes;
 mod sequence;
