@@ -67,6 +67,16 @@ impl EventKind {
         !matches!(self, EventKind::TangentialPeak | EventKind::TangentialZero)
     }
 
+    /// Order among events at the same instant: law changes before marks, and the vanishing
+    /// limit before a stick → slip at zero force (an unloaded spring does not slip).
+    pub fn priority(self) -> u8 {
+        match self {
+            EventKind::FrictionVanishes => 0,
+            k if k.structural() => 1,
+            _ => 2,
+        }
+    }
+
     /// Whether a sign change from `g0` to `g1` triggers the event.
     pub fn crosses(self, g0: f64, g1: f64) -> bool {
         match self.direction() {
@@ -128,6 +138,9 @@ pub fn active<T: Real>(scene: &Scene<T>, mode: &Mode<T>) -> EventSet {
             set.push(EventKind::StickToSlip);
             set.push(EventKind::TangentialPeak);
             set.push(EventKind::TangentialZero);
+            if can_vanish {
+                set.push(EventKind::FrictionVanishes);
+            }
         }
         Some(Stick::Slip(_)) => {
             set.push(EventKind::SlipToStick);

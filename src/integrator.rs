@@ -411,9 +411,13 @@ pub fn integrate<T: Real, O: Observer<T>>(
             }
         }
         // Structural events first in the watched order; marks after.
-        kinds[..n_kinds].sort_by_key(|k| !k.structural());
+        kinds[..n_kinds].sort_by_key(|k| k.priority());
         let mut flow = Flow::Continue;
         for &k in &kinds[..n_kinds] {
+            // An earlier event of the batch may have changed the mode and retired this one.
+            if !event::active(scene, &mode).as_slice().contains(&k) {
+                continue;
+            }
             effort.events += 1;
             snap(k, scene, &mode, &mut y);
             let before = scene.forces(&mode, &y);
