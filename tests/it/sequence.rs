@@ -47,3 +47,17 @@ fn ad_contact_lasts_longer_and_only_ad2_reaches_g() {
     let f_d = adhfit::contact::dissipation_force(f_d0, u.h, g.h);
     approx::assert_relative_eq!(f_h, f_d, max_relative = 1e-7);
 }
+
+#[test]
+fn head_on_impact_has_no_tangential_motion() {
+    let p = reference();
+    for model in Model::PRESETS {
+        let s = run(&oblique(p, model), &start(&p, 1.0, 0.0), &dopri(1e-9));
+        let seq: Vec<&str> = s.transitions.iter().map(|t| t.to).collect();
+        assert_eq!(seq, ["stick"], "{model}");
+        let r = s.rebound.unwrap();
+        approx::assert_abs_diff_eq!(r.v_t, 0.0);
+        approx::assert_abs_diff_eq!(r.omega, 0.0);
+        approx::assert_abs_diff_eq!(s.energy.friction, 0.0);
+    }
+}
