@@ -69,6 +69,26 @@ impl<T: Real> Params<T> {
 }
 
 impl Params<f64> {
+    /// The reference case of MODEL.md §6: silica sphere, R = 0.6 µm, ρ = 2201 kg/m³ on a silica
+    /// plane (E = 75 GPa, ν = 0.17), µ = 0.3, a_F0 = 0.336 nm, F_L = 5 nN, W = 0.5 fJ,
+    /// G_eff = 5.838 GPa, I = (2/5) m R².
+    pub fn reference_case() -> Self {
+        let r: f64 = 0.6e-6;
+        let m = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * 2201.0;
+        Params {
+            r_eff: r,
+            m_eff: m,
+            inertia: 0.4 * m * r * r,
+            lever: r,
+            e_star: effective_modulus(75e9, 0.17, 75e9, 0.17),
+            g_eff: 5.838e9,
+            mu: 0.3,
+            a_f0: 0.336e-9,
+            f_l: 5e-9,
+            w: 0.5e-15,
+        }
+    }
+
     /// Checks the physical ranges (MODEL.md §2); `field` names use the scenario's spelling.
     pub fn validate(&self) -> Result<()> {
         positive("r_eff", self.r_eff)?;

@@ -8,26 +8,28 @@ use adhfit::scene::{Geometry, Scene, Start};
 use adhfit::simulate::simulate;
 use adhfit::summary::Summary;
 
-/// Parameters of a silica-like sphere of radius `r` [m], modulus `e` [Pa] on the same material.
+/// The reference case scaled to a silica-like sphere of radius `r` [m] and modulus `e` [Pa] on
+/// the same material (F_L ∝ R as in DMT, W ∝ R², G_eff ∝ E).
 pub fn params(r: f64, e: f64) -> Params<f64> {
-    let m = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * 2201.0;
+    let p = Params::reference_case();
+    let k = r / p.r_eff;
+    let m = p.m_eff * k.powi(3);
     Params {
         r_eff: r,
         m_eff: m,
         inertia: 0.4 * m * r * r,
         lever: r,
         e_star: effective_modulus(e, 0.17, e, 0.17),
-        g_eff: 5.838e9 * e / 75e9,
-        mu: 0.3,
-        a_f0: 0.336e-9,
-        f_l: 5e-9 * r / 0.6e-6,
-        w: 0.5e-15 * (r / 0.6e-6).powi(2),
+        g_eff: p.g_eff * e / 75e9,
+        f_l: p.f_l * k,
+        w: p.w * k * k,
+        ..p
     }
 }
 
 /// The reference case of MODEL.md §6.
 pub fn reference() -> Params<f64> {
-    params(0.6e-6, 75e9)
+    Params::reference_case()
 }
 
 /// An oblique scene.
