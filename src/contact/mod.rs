@@ -1,5 +1,6 @@
 //! The contact laws of MODEL.md §3–4: small pure functions, generic over [`Real`](crate::Real).
 
+pub mod curve;
 pub mod energy;
 pub mod normal;
 pub mod tangential;
