@@ -5,6 +5,7 @@ mod closed_forms;
 mod common;
 mod convergence;
 mod gradient;
+mod hard;
 mod laws;
 mod reference;
 mod scenes;
