@@ -67,18 +67,13 @@ impl EventKind {
         !matches!(self, EventKind::TangentialPeak | EventKind::TangentialZero)
     }
 
-    /// Order among events at the same instant: law changes before marks, and the vanishing
-    /// limit before a stick → slip at zero force (an unloaded spring does not slip).
-    pub fn priority(self) -> u8 {
-        match self {
-            EventKind::FrictionVanishes => 0,
-            k if k.structural() => 1,
-            _ => 2,
-        }
-    }
-
     /// Whether a sign change from `g0` to `g1` triggers the event.
     pub fn crosses(self, g0: f64, g1: f64) -> bool {
+        if self == EventKind::StickToSlip {
+            // |F_T| must exceed the limit: a spring at zero force does not slip when the limit
+            // reaches zero (head-on impact; contact end; AD2's G at zero force).
+            return g0 > 0.0 && g1 < 0.0;
+        }
         match self.direction() {
             Direction::Falling => g0 > 0.0 && g1 <= 0.0,
             Direction::Rising => g0 < 0.0 && g1 >= 0.0,

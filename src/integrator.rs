@@ -4,7 +4,7 @@
 //! it, so that results converge at the method's order and derivatives taken with dual numbers are
 //! those of the true piecewise-smooth solution (event times carry dual parts too).
 
-use crate::contact::{approach_potential, dissipation_amplitude, outgoing_potential, Branch};
+use crate::contact::{dissipation_amplitude, outgoing_potential, Branch};
 use crate::dynamics::{Eval, Forces};
 use crate::error::{Error, Result};
 use crate::event::{self, EventKind};
@@ -283,6 +283,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
         &mode,
     );
     let stages = opts.method.stages();
+    let mut watch = Watch::new(scene, &mode, &y, &e.forces);
     loop {
         if effort.steps >= opts.max_steps || t.re() > scales.max_time {
             return Err(Error::Simulation(format!(
@@ -321,13 +322,14 @@ pub fn integrate<T: Real, O: Observer<T>>(
                 t.re()
             )));
         }
-        // Event detection on the real parts.
-        let set = event::active(scene, &mode);
+        // Event detection on the real parts (g at the step start is cached in `watch`).
         let mut crossings: [(EventKind, f64, f64); 8] = [(EventKind::Start, 0.0, 0.0); 8];
         let mut n_cross = 0;
-        for &k in set.as_slice() {
-            let g0 = event::value(k, scene, &mode, &y, &e.forces).re();
+        let mut g_new = [0.0; 8];
+        for (i, &k) in watch.set.as_slice().iter().enumerate() {
+            let g0 = watch.g[i];
             let g1 = event::value(k, scene, &mode, &trial.y, &trial.eval.forces).re();
+            g_new[i] = g1;
             if k.crosses(g0, g1) {
                 crossings[n_cross] = (k, g0, g1);
                 n_cross += 1;
@@ -337,6 +339,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
             t += c::<T>(dt);
             y = trial.y;
             e = trial.eval;
+            watch.g = g_new;
             effort.steps += 1;
             obs.sample(&Sample {
                 t,
@@ -411,7 +414,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
             }
         }
         // Structural events first in the watched order; marks after.
-        kinds[..n_kinds].sort_by_key(|k| k.priority());
+        kinds[..n_kinds].sort_by_key(|k| !k.structural());
         let mut flow = Flow::Continue;
         for &k in &kinds[..n_kinds] {
             // An earlier event of the batch may have changed the mode and retired this one.
@@ -420,13 +423,14 @@ pub fn integrate<T: Real, O: Observer<T>>(
             }
             effort.events += 1;
             snap(k, scene, &mode, &mut y);
+            let y_before = y;
             let before = scene.forces(&mode, &y);
             effort.force_evaluations += 1;
             let mut next = mode;
             let f = transition(k, scene, &mut next, &mut y, &before, opts);
             let sample = Sample {
                 t,
-                y: &y,
+                y: &y_before,
                 mode: &mode,
                 forces: &before,
                 scene,
@@ -443,13 +447,12 @@ pub fn integrate<T: Real, O: Observer<T>>(
         }
         e = scene.eval(&mode, &y);
         effort.force_evaluations += 1;
+        watch = Watch::new(scene, &mode, &y, &e.forces);
         if let Flow::Finish(status) = flow {
+            // The stuck verdict is taken at a maximum overlap, on the unloading branch.
             let potential = match (status, mode.branch) {
                 (Status::Stuck, Branch::Unloading { h_u, f_d0 }) => {
                     outgoing_potential(p, h_u, f_d0, y[H])
-                }
-                (Status::Stuck, Branch::Detachment { f_d0 }) => {
-                    approach_potential(p.f_l + f_d0, p.a_f0, y[H])
                 }
                 _ => T::zero(),
             };
@@ -462,6 +465,23 @@ pub fn integrate<T: Real, O: Observer<T>>(
                 effort,
             });
         }
+    }
+}
+
+/// The events watched in the current mode and their function values at the current state.
+struct Watch {
+    set: event::EventSet,
+    g: [f64; 8],
+}
+
+impl Watch {
+    fn new<T: Real>(scene: &Scene<T>, mode: &Mode<T>, y: &Vector<T>, f: &Forces<T>) -> Self {
+        let set = event::active(scene, mode);
+        let mut g = [0.0; 8];
+        for (gi, &k) in g.iter_mut().zip(set.as_slice()) {
+            *gi = event::value(k, scene, mode, y, f).re();
+        }
+        Watch { set, g }
     }
 }
 
@@ -588,13 +608,8 @@ fn transition<T: Real>(
             y[FT] = T::zero();
         }
         EventKind::RangeExit => return Flow::Finish(Status::Rebound),
-        EventKind::StickToSlip => {
-            let mut s = sign_re(f.f_t);
-            if s == 0.0 {
-                s = -sign_re(scene.contact_velocity(y));
-            }
-            mode.stick = Some(Stick::Slip(if s == 0.0 { 1.0 } else { s }));
-        }
+        // |F_T| > F_T,crit ≥ 0 strictly past this event, so F_T has a sign.
+        EventKind::StickToSlip => mode.stick = Some(Stick::Slip(sign_re(f.f_t))),
         EventKind::SlipToStick => {
             y[FT] = f.f_t;
             mode.stick = Some(Stick::Stick);
