@@ -1,8 +1,7 @@
 //! `adhfit`: command-line front end. Parses arguments, calls the library, writes output.
 
 use adhfit::critical::critical_velocity;
-use adhfit::integrator::{Options, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION};
-use adhfit::method::Method;
+use adhfit::integrator::Options;
 use adhfit::model::Model;
 use adhfit::scenario::Scenario;
 use adhfit::scene::Start;
@@ -127,65 +126,49 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(2)
+            // 1: the simulation itself failed; 2: usage, input or a refused setting.
+            match e.downcast_ref::<adhfit::Error>() {
+                Some(adhfit::Error::Simulation(_)) => ExitCode::from(1),
+                _ => ExitCode::from(2),
+            }
         }
     }
 }
 
-/// Scenario, start and options after the command-line overrides.
+/// Scenario, start and options after the command-line overrides, which are written into the
+/// scenario so that the library applies its own defaults and checks once.
 fn setup(
     path: &Path,
     integ: &Integration,
     vel: &Velocities,
 ) -> Result<(Scenario, Start<f64>, Options)> {
-    let sc = Scenario::load(path)?;
-    let mut start = sc.start();
-    if let Some(v) = vel.vn {
-        start.v_n = v;
+    let mut sc = Scenario::load(path)?;
+    let imp = &mut sc.impact;
+    imp.normal_velocity_m_s = vel.vn.unwrap_or(imp.normal_velocity_m_s);
+    imp.tangential_velocity_m_s = vel.vt.unwrap_or(imp.tangential_velocity_m_s);
+    imp.angular_velocity_rad_s = vel.omega.unwrap_or(imp.angular_velocity_rad_s);
+    let g = &mut sc.integration;
+    match integ.method {
+        // Choosing a method on the command line drops the other method's setting of the file.
+        Some(MethodArg::Verlet) => {
+            g.method = Some("verlet".into());
+            g.tolerance = None;
+        }
+        Some(MethodArg::Dopri5) => {
+            g.method = Some("dopri5".into());
+            g.time_step_s = None;
+        }
+        None => {}
     }
-    if let Some(v) = vel.vt {
-        start.v_t = v;
-    }
-    if let Some(v) = vel.omega {
-        start.omega = v;
-    }
-    let scene = sc.scene(Model::AD2)?;
-    scene
-        .validate_start(&start)
-        .with_context(|| format!("{}", path.display()))?;
-    let mut opts = sc.options(&scene)?;
-    let method = match integ.method {
-        Some(MethodArg::Verlet) => Method::Verlet {
-            dt: match integ.dt.or(sc.integration.time_step_s) {
-                Some(dt) => dt,
-                None => DEFAULT_VERLET_FRACTION * scene.contact_time_scale(&start)?,
-            },
-        },
-        Some(MethodArg::Dopri5) => Method::Dopri5 {
-            tol: integ
-                .tol
-                .or(sc.integration.tolerance)
-                .unwrap_or(DEFAULT_TOLERANCE),
-        },
-        None => match opts.method {
-            Method::Verlet { dt } => Method::Verlet {
-                dt: integ.dt.unwrap_or(dt),
-            },
-            Method::Dopri5 { tol } => {
-                if integ.dt.is_some() {
-                    bail!("--dt needs --method verlet (the scenario's method is dopri5)");
-                }
-                Method::Dopri5 {
-                    tol: integ.tol.unwrap_or(tol),
-                }
-            }
-        },
-    };
-    if matches!(method, Method::Verlet { .. }) && integ.tol.is_some() {
-        bail!("--tol applies to dopri5, not to verlet (use --dt)");
-    }
-    opts.method = method;
-    Ok((sc, start, opts))
+    g.time_step_s = integ.dt.or(g.time_step_s);
+    g.tolerance = integ.tol.or(g.tolerance);
+    let scene = sc
+        .scene(Model::AD2)
+        .with_context(|| format!("{} with the command-line values", path.display()))?;
+    let opts = sc
+        .options(&scene)
+        .context("--dt sets integration.time_step_s, --tol sets integration.tolerance")?;
+    Ok((sc.clone(), sc.start(), opts))
 }
 
 fn run_simulate(a: SimulateArgs) -> Result<ExitCode> {

@@ -310,9 +310,23 @@ impl Scenario {
     pub fn options(&self, scene: &Scene<f64>) -> Result<Options> {
         let g = &self.integration;
         let method = match g.method.as_deref().unwrap_or("dopri5") {
-            "dopri5" => Method::Dopri5 {
-                tol: g.tolerance.unwrap_or(DEFAULT_TOLERANCE),
-            },
+            "dopri5" => {
+                if g.time_step_s.is_some() {
+                    return Err(Error::param(
+                        "integration.time_step_s",
+                        "applies to method \"verlet\"; dopri5 takes integration.tolerance",
+                    ));
+                }
+                Method::Dopri5 {
+                    tol: g.tolerance.unwrap_or(DEFAULT_TOLERANCE),
+                }
+            }
+            "verlet" if g.tolerance.is_some() => {
+                return Err(Error::param(
+                    "integration.tolerance",
+                    "applies to method \"dopri5\"; verlet takes integration.time_step_s",
+                ))
+            }
             "verlet" => Method::Verlet {
                 dt: match g.time_step_s {
                     Some(dt) => dt,

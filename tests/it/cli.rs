@@ -160,3 +160,42 @@ fn critical_velocity_matches_closed_form() {
         .success()
         .stdout(predicate::str::contains("0.7086288"));
 }
+
+#[test]
+fn failed_simulation_exits_1_and_setting_conflicts_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(SCENARIO).unwrap();
+    let short = dir.path().join("short.toml");
+    std::fs::write(
+        &short,
+        good.replace("tolerance = 1e-9", "tolerance = 1e-9\nmax_time_s = 1e-9"),
+    )
+    .unwrap();
+    let out = dir.path().join("s.json");
+    adhfit()
+        .arg("simulate")
+        .arg(&short)
+        .arg("--summary")
+        .arg(&out)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("did not end"));
+    assert!(!out.exists());
+    adhfit()
+        .args(["simulate", SCENARIO, "--dt", "1e-12"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("time_step_s"));
+}
+
+#[test]
+fn velocity_overrides_reach_the_simulation() {
+    // Below the critical velocity 0.7086 m/s the AD particle sticks.
+    adhfit()
+        .args([
+            "simulate", SCENARIO, "--model", "ad1", "--method", "verlet", "--vn", "0.5",
+        ])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("stuck"));
+}
