@@ -128,7 +128,7 @@ impl<T: Real> Scene<T> {
         let zero = T::zero();
         let mut r = [zero; N];
         r[H] = y[VN];
-        r[crate::state::VN] = -f.f_n / p.m_eff;
+        r[VN] = -f.f_n / p.m_eff;
         r[WN] = -f.f_n * y[VN];
         if !self.tangential() {
             return r;

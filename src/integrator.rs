@@ -144,6 +144,16 @@ pub trait Observer<T: Real> {
 
 impl<T: Real> Observer<T> for () {}
 
+/// An observer lent out.
+impl<T: Real, O: Observer<T>> Observer<T> for &mut O {
+    fn sample(&mut self, s: &Sample<'_, T>) {
+        (**self).sample(s)
+    }
+    fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, next: &Mode<T>) {
+        (**self).event(kind, s, next)
+    }
+}
+
 /// Two observers at once.
 impl<T: Real, A: Observer<T>, B: Observer<T>> Observer<T> for (A, B) {
     fn sample(&mut self, s: &Sample<'_, T>) {

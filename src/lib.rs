@@ -73,9 +73,6 @@ pub mod state;
 pub mod summary;
 pub mod trace;
 
-#[cfg(test)]
-pub(crate) mod testutil;
-
 pub use error::{Error, Result};
 pub use real::Real;
 

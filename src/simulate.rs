@@ -19,20 +19,6 @@ pub fn simulate<O: Observer<f64>>(
     let out = integrate(scene, start, opts, &mut both)?;
     let wall = clock.elapsed().as_secs_f64();
     let y0 = scene.initial_state(start);
-    let summary = both.0.finish(scene, start, &y0, &out, out.effort, wall);
+    let summary = both.0.finish(scene, start, &y0, &out, wall);
     Ok((summary, out))
-}
-
-impl<T: crate::Real, O: Observer<T>> Observer<T> for &mut O {
-    fn sample(&mut self, s: &crate::integrator::Sample<'_, T>) {
-        (**self).sample(s)
-    }
-    fn event(
-        &mut self,
-        kind: crate::event::EventKind,
-        s: &crate::integrator::Sample<'_, T>,
-        next: &crate::state::Mode<T>,
-    ) {
-        (**self).event(kind, s, next)
-    }
 }

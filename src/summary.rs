@@ -3,7 +3,7 @@
 
 use crate::contact::approach_potential;
 use crate::event::EventKind;
-use crate::integrator::{Effort, Observer, Outcome, Sample, Status};
+use crate::integrator::{Observer, Outcome, Sample, Status};
 use crate::real::{abs_re, Real};
 use crate::scene::{Scene, Start};
 use crate::state::{Mode, Stick, Vector, H, OM, VN, VX, WN, WT};
@@ -248,7 +248,6 @@ impl SummaryRecorder {
         start: &Start<T>,
         y0: &Vector<T>,
         out: &Outcome<T>,
-        effort: Effort,
         wall_time_s: f64,
     ) -> Summary {
         let p = scene.params.re();
@@ -296,8 +295,8 @@ impl SummaryRecorder {
                 balance_error: initial - final_ - adhesion_hysteresis - friction,
             },
             effort: EffortReport {
-                steps: effort.steps,
-                force_evaluations: effort.force_evaluations,
+                steps: out.effort.steps,
+                force_evaluations: out.effort.force_evaluations,
                 wall_time_s,
             },
         }

@@ -49,7 +49,7 @@ pub fn path_force<T: Real>(p: &Params<T>, model: NormalModel, h: &[T]) -> Vec<T>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::reference_params;
+    use crate::params::Params;
     use approx::assert_relative_eq;
 
     /// Approach from beyond the range to h_max and back out, `n` points each way.
@@ -62,7 +62,7 @@ mod tests {
 
     #[test]
     fn loop_work_is_w_for_ad_and_zero_for_and() {
-        let p = reference_params();
+        let p = Params::reference_case();
         for h_max in [0.2e-9, 1.3e-9, 5e-9] {
             let h = path(p.a_f0, h_max, 200_000);
             for (model, expect) in [(NormalModel::AD, p.w), (NormalModel::AnD, 0.0)] {
@@ -84,7 +84,7 @@ mod tests {
     #[test]
     fn pull_off_falls_with_maximum_load() {
         // MODEL.md §7: F_A = F_L + 2W/(a_F0 + h_U).
-        let p = reference_params();
+        let p = Params::reference_case();
         for h_max in [0.5e-9, 1.3165e-9, 4e-9] {
             let h = path(p.a_f0, h_max, 20_000);
             let f = path_force(&p, NormalModel::AD, &h);

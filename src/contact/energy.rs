@@ -35,7 +35,7 @@ pub fn outgoing_potential<T: Real>(p: &Params<T>, h_u: T, f_d0: T, h: T) -> T {
 mod tests {
     use super::*;
     use crate::contact::normal::{dissipation_amplitude, normal_force, Branch};
-    use crate::testutil::reference_params;
+    use crate::params::Params;
     use approx::assert_relative_eq;
 
     fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
@@ -50,7 +50,7 @@ mod tests {
 
     #[test]
     fn potentials_are_integrals_of_the_force() {
-        let p = reference_params();
+        let p = Params::reference_case();
         let h_u = 1.3e-9;
         let f_d0 = dissipation_amplitude(p.w, p.a_f0, h_u);
         let app = simpson(|h| normal_force(&p, &Branch::Approach, h), -p.a_f0, -0.1e-9);
@@ -78,7 +78,7 @@ mod tests {
     #[test]
     fn loop_dissipates_w_for_any_h_u() {
         // In: approach + loading to h_U; out: the outgoing potential. Difference = W (eq. 6–7).
-        let p = reference_params();
+        let p = Params::reference_case();
         for h_u in [1e-12, 1e-10, 1.3e-9, 20e-9] {
             let f_d0 = dissipation_amplitude(p.w, p.a_f0, h_u);
             let k = p.hertz_k();

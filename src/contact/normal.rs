@@ -120,7 +120,7 @@ pub fn normal_force<T: Real>(p: &Params<T>, b: &Branch<T>, h: T) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::reference_params;
+    use crate::params::Params;
     use approx::assert_relative_eq;
 
     #[test]
@@ -136,7 +136,7 @@ mod tests {
 
     #[test]
     fn force_is_continuous_on_every_path() {
-        let p = reference_params();
+        let p = Params::reference_case();
         let h_u = 1.3e-9;
         let f_d0 = dissipation_amplitude(p.w, p.a_f0, h_u);
         let un = Branch::Unloading { h_u, f_d0 };
@@ -164,7 +164,7 @@ mod tests {
     #[test]
     fn reference_pull_off_force() {
         // MODEL.md §6: h_U = 1.3165 nm gives F_A = F_L + F_d0 = 0.61016 µN.
-        let p = reference_params();
+        let p = Params::reference_case();
         let f_d0 = dissipation_amplitude(p.w, p.a_f0, 1.3165e-9);
         assert_relative_eq!(p.f_l + f_d0, 0.61016e-6, max_relative = 1e-4);
     }

@@ -66,11 +66,14 @@ fn hertz_only_overlap_and_contact_time() {
             let s = run(&scene, &start(&p, vn, 0.0), &dopri(1e-10));
             let k = 4.0 / 3.0 * p.e_star * p.r_eff.sqrt();
             let h_max = (5.0 * p.m_eff * vn * vn / (4.0 * k)).powf(0.4);
-            assert_relative_eq!(s.points.U.unwrap().h, h_max, max_relative = 1e-6);
             let t_c = s.points.A.unwrap().t - s.points.L.unwrap().t;
-            assert_relative_eq!(t_c, HERTZ_TIME_FACTOR * h_max / vn, max_relative = 1e-6);
-            assert_relative_eq!(s.rebound.unwrap().e_n, 1.0, max_relative = 1e-8);
-            let _ = name;
+            let rel = |a: f64, b: f64| ((a - b) / b).abs();
+            assert!(rel(s.points.U.unwrap().h, h_max) <= 1e-6, "{name}: h_max");
+            assert!(
+                rel(t_c, HERTZ_TIME_FACTOR * h_max / vn) <= 1e-6,
+                "{name}: t_c"
+            );
+            assert!(rel(s.rebound.unwrap().e_n, 1.0) <= 1e-8, "{name}: e_N");
         }
     }
     // MODEL.md §6 figures for the reference case: 1.31255 nm and 3.8631 ns.

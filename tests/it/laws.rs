@@ -32,20 +32,15 @@ fn params() -> impl Strategy<Value = Params<f64>> {
         0.1e-9..50e-9f64,
         0.0..500.0f64,
     )
-        .prop_map(|(r, e, a, f_l, k_h)| {
-            let m = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * 2200.0;
-            Params {
-                r_eff: r,
-                m_eff: m,
-                inertia: 0.4 * m * r * r,
-                lever: r,
-                e_star: e,
-                g_eff: 0.15 * e,
-                mu: 0.3,
-                a_f0: a,
-                f_l,
-                w: k_h * a * f_l,
-            }
+        .prop_map(|(r, e, a, f_l, k_h)| Params {
+            r_eff: r,
+            lever: r,
+            e_star: e,
+            g_eff: 0.15 * e,
+            a_f0: a,
+            f_l,
+            w: k_h * a * f_l,
+            ..Params::reference_case()
         })
 }
 
@@ -75,25 +70,30 @@ proptest! {
     fn branch_force_gradients(p in params(), hu in 0.1..5.0f64, s in 0.01..0.99f64) {
         let h_u = hu * 1e-9;
         let h = s * h_u;
-        // Derivative w.r.t. each of W, F_L, a_F0, E* of the unloading and detachment forces,
-        // with F_d0 recomputed from W (eq. 7) inside the function.
+        // Derivatives w.r.t. each of W, F_L, a_F0, E* of the unloading force, the detachment
+        // force and the outgoing potential, with F_d0 recomputed from W (eq. 7) inside.
         for k in 0..4 {
-            let f = |x: Dual64| {
-                let mut q = p.map(Dual64::from);
-                match k {
-                    0 => q.w = x,
-                    1 => q.f_l = x,
-                    2 => q.a_f0 = x,
-                    _ => q.e_star = x,
-                }
-                let hu = Dual64::from(h_u);
-                let f_d0 = dissipation_amplitude(q.w, q.a_f0, hu);
-                normal_force(&q, &Branch::Unloading { h_u: hu, f_d0 }, Dual64::from(h))
-                    + normal_force(&q, &Branch::Detachment { f_d0 }, Dual64::from(-s * p.a_f0))
-                    + outgoing_potential(&q, hu, f_d0, Dual64::from(h)) / hu
-            };
             let x0 = [p.w, p.f_l, p.a_f0, p.e_star][k];
-            if x0 > 0.0 {
+            if x0 <= 0.0 {
+                continue;
+            }
+            for law in 0..3 {
+                let f = |x: Dual64| {
+                    let mut q = p.map(Dual64::from);
+                    match k {
+                        0 => q.w = x,
+                        1 => q.f_l = x,
+                        2 => q.a_f0 = x,
+                        _ => q.e_star = x,
+                    }
+                    let hu = Dual64::from(h_u);
+                    let f_d0 = dissipation_amplitude(q.w, q.a_f0, hu);
+                    match law {
+                        0 => normal_force(&q, &Branch::Unloading { h_u: hu, f_d0 }, Dual64::from(h)),
+                        1 => normal_force(&q, &Branch::Detachment { f_d0 }, Dual64::from(-s * p.a_f0)),
+                        _ => outgoing_potential(&q, hu, f_d0, Dual64::from(h)),
+                    }
+                };
                 check(f, x0)?;
             }
         }
