@@ -265,6 +265,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
             scales.contact_time * 1e-3
         }
     };
+    // With plain f64 there are no derivative parts to lift at events: skip that work.
     let is_f64 = TypeId::of::<T>() == TypeId::of::<f64>();
     let mut effort = Effort::default();
     let mut y = scene.initial_state(start);
