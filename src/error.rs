@@ -36,6 +36,9 @@ pub enum Error {
     /// The simulation did not finish (time or event budget exhausted, non-finite state).
     #[error("simulation failed: {0}")]
     Simulation(String),
+    /// The optimiser could not run (every evaluation failed, or an internal error).
+    #[error("fit failed: {0}")]
+    Fit(String),
 }
 
 /// Result with the crate's [`Error`].

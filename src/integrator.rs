@@ -140,6 +140,12 @@ pub trait Observer<T: Real> {
     fn sample(&mut self, _s: &Sample<'_, T>) {}
     /// An event happened at `s` (state at the event, mode before it); `next` is the mode after.
     fn event(&mut self, _kind: EventKind, _s: &Sample<'_, T>, _next: &Mode<T>) {}
+    /// The next time [s] at which the observer wants a sample, if any: the integrator shortens
+    /// the step that would pass it so that a step ends there (its real part) and hands that
+    /// point to [`Observer::sample`]. Observers that want samples at fixed data times use this.
+    fn next_output(&self) -> Option<f64> {
+        None
+    }
 }
 
 impl<T: Real> Observer<T> for () {}
@@ -152,6 +158,9 @@ impl<T: Real, O: Observer<T>> Observer<T> for &mut O {
     fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, next: &Mode<T>) {
         (**self).event(kind, s, next)
     }
+    fn next_output(&self) -> Option<f64> {
+        (**self).next_output()
+    }
 }
 
 /// Two observers at once.
@@ -163,6 +172,12 @@ impl<T: Real, A: Observer<T>, B: Observer<T>> Observer<T> for (A, B) {
     fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, next: &Mode<T>) {
         self.0.event(kind, s, next);
         self.1.event(kind, s, next);
+    }
+    fn next_output(&self) -> Option<f64> {
+        match (self.0.next_output(), self.1.next_output()) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
     }
 }
 
@@ -305,13 +320,23 @@ pub fn integrate<T: Real, O: Observer<T>>(
                 y[H].re()
             )));
         }
-        let trial = step(&opts.method, scene, &mode, &y, &e, c(dt));
+        // A step ends on the next output time an observer asked for (the step size itself is
+        // kept for the steps after it).
+        let (mut dt_try, mut clipped) = (dt, false);
+        if let Some(to) = obs.next_output() {
+            let room = to - t.re();
+            if room > 0.0 && room < dt {
+                (dt_try, clipped) = (room, true);
+            }
+        }
+        let trial = step(&opts.method, scene, &mode, &y, &e, c(dt_try));
         effort.force_evaluations += stages;
         let mut grow = 1.0;
         if let Method::Dopri5 { tol } = opts.method {
             let err = error_norm(&trial.err, &scales, tol, scene.dim());
             if !err.is_finite() || err > 1.0 {
                 effort.rejected += 1;
+                dt = dt_try;
                 dt *= if err.is_finite() {
                     (0.9 * err.powf(-0.2)).clamp(0.2, 0.9)
                 } else {
@@ -347,7 +372,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
             }
         }
         if n_cross == 0 {
-            t += c::<T>(dt);
+            t += c::<T>(dt_try);
             y = trial.y;
             e = trial.eval;
             watch.g = g_new;
@@ -359,7 +384,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
                 forces: &e.forces,
                 scene,
             });
-            if matches!(opts.method, Method::Dopri5 { .. }) {
+            if matches!(opts.method, Method::Dopri5 { .. }) && !clipped {
                 dt = (dt * grow).min(dt_max);
             }
             continue;
@@ -378,7 +403,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
         };
         let mut first = (crossings[0].0, f64::INFINITY);
         for &(k, g0, g1) in &crossings[..n_cross] {
-            let tau = locate(|x, ef| g_at(k, x, ef), dt, g0, g1, &mut effort);
+            let tau = locate(|x, ef| g_at(k, x, ef), dt_try, g0, g1, &mut effort);
             if tau < first.1 {
                 first = (k, tau);
             }
@@ -392,7 +417,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
             ev = step(&opts.method, scene, &mode, &y, &e, tau_t);
             effort.force_evaluations += stages;
         } else {
-            let d = 1e-6 * dt;
+            let d = 1e-6 * dt_try;
             let slope =
                 (g_at(kind, tau + d, &mut effort) - g_at(kind, tau - d, &mut effort)) / (2.0 * d);
             if slope != 0.0 && slope.is_finite() {

@@ -60,6 +60,8 @@ pub mod critical;
 pub mod dynamics;
 pub mod error;
 pub mod event;
+pub mod fit;
+pub mod force_curve;
 pub mod integrator;
 pub mod method;
 pub mod model;
@@ -71,6 +73,7 @@ pub mod scene;
 pub mod simulate;
 pub mod state;
 pub mod summary;
+pub mod synth;
 pub mod trace;
 
 pub use error::{Error, Result};

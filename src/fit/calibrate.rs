@@ -1,0 +1,382 @@
+//! One call from an [`Objective`] to a [`FitReport`]: initial guesses, (multi-start)
+//! Levenberg–Marquardt through argmin with exact dual-number Jacobians, covariance and report.
+
+use std::time::Instant;
+
+use argmin::core::observers::{Observe, ObserverMode};
+use argmin::core::{
+    Executor, IterState, Jacobian, OptimizationResult, Operator, State, TerminationReason, KV,
+};
+use num_dual::Dual64;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use crate::error::{Error, Result};
+use crate::fit::experiment::Kind;
+use crate::fit::guess::guess;
+use crate::fit::levenberg::{is_converged, LevenbergMarquardt};
+use crate::fit::objective::Objective;
+use crate::fit::quantity::{Free, Quantity};
+use crate::fit::report::{analyse, experiment_fits, warnings, Effort, Estimate, FitReport, Nuisance};
+
+/// How to run a fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitOptions {
+    /// Iteration limit per start (default 200).
+    pub max_iterations: u64,
+    /// Number of starts (default 1): the first from the data-derived guess, the others from
+    /// it with every free parameter multiplied by a random factor (log-normal, σ = ln 3).
+    pub starts: usize,
+    /// Seed of the multi-start perturbations.
+    pub seed: u64,
+    /// Starting values [SI] that override the guess.
+    pub initial: Vec<(Quantity, f64)>,
+    /// Print each iteration (cost, damping) to stderr through an argmin observer.
+    pub verbose: bool,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            max_iterations: 200,
+            starts: 1,
+            seed: 1,
+            initial: Vec::new(),
+            verbose: false,
+        }
+    }
+}
+
+/// The objective as argmin sees it; with `cauchy = Some(c)` the residuals are mapped to
+/// `c sign(r) sqrt(ln(1 + (r/c)²))`, so that least squares on them minimises the Cauchy loss
+/// Σ c² ln(1 + (r/c)²)/2 (as scipy's `least_squares(loss="cauchy")` does, without the
+/// second-order correction).
+struct Problem<'a> {
+    obj: &'a Objective,
+    cauchy: Option<f64>,
+}
+
+/// The Cauchy map of a residual and its derivative.
+fn cauchy(r: f64, c: f64) -> (f64, f64) {
+    let z = r / c;
+    if z.abs() < 1e-6 {
+        return (r, 1.0);
+    }
+    let l = (z * z).ln_1p().sqrt();
+    (c * z.signum() * l, z.abs() / ((1.0 + z * z) * l))
+}
+
+impl Operator for Problem<'_> {
+    type Param = Vec<f64>;
+    type Output = Vec<f64>;
+    fn apply(&self, u: &Vec<f64>) -> std::result::Result<Vec<f64>, argmin::core::Error> {
+        let mut r = self.obj.residuals(u)?;
+        if let Some(c) = self.cauchy {
+            r.iter_mut().for_each(|x| *x = cauchy(*x, c).0);
+        }
+        Ok(r)
+    }
+}
+
+impl Jacobian for Problem<'_> {
+    type Param = Vec<f64>;
+    type Jacobian = Vec<Vec<f64>>;
+    fn jacobian(&self, u: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
+        let (r, mut jac) = self.obj.jacobian(u)?;
+        if let Some(c) = self.cauchy {
+            for (x, row) in r.iter().zip(&mut jac) {
+                let d = cauchy(*x, c).1;
+                row.iter_mut().for_each(|v| *v *= d);
+            }
+        }
+        Ok(jac)
+    }
+}
+
+type LmState = IterState<Vec<f64>, Vec<f64>, Vec<Vec<f64>>, (), Vec<f64>, f64>;
+
+/// Prints the progress of each iteration to stderr.
+struct Progress;
+
+impl Observe<LmState> for Progress {
+    fn observe_iter(&mut self, s: &LmState, kv: &KV) -> std::result::Result<(), argmin::core::Error> {
+        let lambda = kv
+            .get("lambda")
+            .and_then(|v| v.get_float())
+            .map_or(String::new(), |l| format!(" λ {l:.2e}"));
+        eprintln!("iter {:>4}  cost {:.6e}{lambda}", s.get_iter(), s.get_cost());
+        Ok(())
+    }
+}
+
+/// The coordinates of the initial guess (bounds respected).
+pub fn initial_coordinates(obj: &Objective, opts: &FitOptions) -> Vec<f64> {
+    let g = guess(obj);
+    let mut u: Vec<f64> = obj
+        .set
+        .free
+        .iter()
+        .map(|f: &Free| {
+            let given = opts.initial.iter().find(|(q, _)| *q == f.quantity);
+            let mut x = given.map_or_else(|| obj.set.value_of(&g.params, f.quantity), |g| g.1);
+            if !(x.is_finite() && x > 0.0) {
+                x = obj.set.value_of(&obj.set.base, f.quantity);
+            }
+            f.coordinate(x)
+        })
+        .collect();
+    for (k, n) in g.nuisance.iter().enumerate() {
+        let s = obj.nuisance_scales(k);
+        u.extend(n.iter().zip(s).map(|(v, s)| v / s));
+    }
+    u
+}
+
+/// Scale [σ] of the Cauchy loss of the first pass.
+const ROBUST_SCALE: f64 = 3.0;
+
+type Run<'a> = OptimizationResult<Problem<'a>, LevenbergMarquardt, LmState>;
+
+/// One Levenberg–Marquardt run from `u`.
+fn run<'a>(
+    obj: &'a Objective,
+    cauchy: Option<f64>,
+    u: Vec<f64>,
+    opts: &FitOptions,
+) -> std::result::Result<Run<'a>, argmin::core::Error> {
+    let mut ex = Executor::new(Problem { obj, cauchy }, LevenbergMarquardt::new())
+        .configure(|s| s.param(u).max_iters(opts.max_iterations));
+    if opts.verbose {
+        ex = ex.add_observer(Progress, ObserverMode::Always);
+    }
+    ex.run()
+}
+
+/// Adds a run's iterations and evaluation counts.
+fn count(res: &Run<'_>, iters: &mut u64, n_cost: &mut u64, n_jac: &mut u64) {
+    let counts = &res.problem().counts;
+    *n_cost += counts.get("operator_count").copied().unwrap_or(0);
+    *n_jac += counts.get("jacobian_count").copied().unwrap_or(0);
+    *iters += res.state().get_iter();
+}
+
+/// Fits `obj`: runs Levenberg–Marquardt from the guess (and more starts if asked), keeps the
+/// lowest cost, and reports values, errors, correlations, warnings and effort.
+pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
+    let clock = Instant::now();
+    let u0 = initial_coordinates(obj, opts);
+    let np = obj.set.len();
+    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    let spread = Normal::new(0.0, 3f64.ln()).map_err(|e| Error::Fit(e.to_string()))?;
+    let mut best: Option<(f64, Vec<f64>, String, bool)> = None;
+    let (mut iters, mut n_cost, mut n_jac) = (0, 0, 0);
+    let mut last_error = None;
+    for start in 0..opts.starts.max(1) {
+        let mut u = u0.clone();
+        if start > 0 {
+            for x in u.iter_mut().take(np) {
+                *x += spread.sample(&mut rng);
+            }
+        }
+        // Force curves make the cost jump where a point crosses the range edge (the cut-off
+        // of MODEL.md §3; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares
+        // then stalls against such a wall far from the optimum, so a first pass uses the
+        // Cauchy loss (bounded jumps), and the least-squares pass starts where it ends.
+        if obj.experiments.iter().any(|e| matches!(e.kind, Kind::ForceCurve(_))) {
+            match run(obj, Some(ROBUST_SCALE), u.clone(), opts) {
+                Ok(res) => {
+                    count(&res, &mut iters, &mut n_cost, &mut n_jac);
+                    if let Some(p) = res.state().get_best_param() {
+                        u = p.clone();
+                    }
+                }
+                Err(e) => last_error = Some(e.to_string()),
+            }
+        }
+        let res = match run(obj, None, u, opts) {
+            Ok(res) => res,
+            Err(e) => {
+                last_error = Some(e.to_string());
+                continue;
+            }
+        };
+        count(&res, &mut iters, &mut n_cost, &mut n_jac);
+        let st = res.state();
+        let reason = st.get_termination_reason();
+        let converged = reason.is_some_and(is_converged);
+        let text = reason.map_or("stopped".to_string(), |r| match r {
+            TerminationReason::MaxItersReached => {
+                format!("iteration limit {} reached", opts.max_iterations)
+            }
+            r => r.text().to_string(),
+        });
+        let Some(p) = st.get_best_param().or(st.get_param()) else {
+            continue;
+        };
+        let cost = st.get_best_cost();
+        if cost.is_finite() && best.as_ref().is_none_or(|b| cost < b.0) {
+            best = Some((cost, p.clone(), text, converged));
+        }
+    }
+    let Some((_, u, reason, converged)) = best else {
+        return Err(Error::Fit(format!(
+            "no start gave a finite cost{}",
+            last_error.map_or(String::new(), |e| format!(": {e}"))
+        )));
+    };
+    let (r, jac) = obj.jacobian(&u)?;
+    n_jac += 1;
+    let a = analyse(&r, &jac);
+    let pred = obj.predictions(&u)?;
+    let se = |i: usize, scale: f64| {
+        let v = a.cov[(i, i)];
+        (v.is_finite() && v >= 0.0).then(|| scale * v.sqrt())
+    };
+    let p_fit = obj.params(&u);
+    let p_init = obj.params(&u0);
+    let parameters: Vec<(String, Estimate)> = obj
+        .set
+        .free
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let q = f.quantity;
+            (
+                q.name().to_string(),
+                Estimate {
+                    value: obj.set.value_of(&p_fit, q),
+                    std_error: se(i, f.slope(u[i])),
+                    initial: obj.set.value_of(&p_init, q),
+                    unit: q.unit(),
+                },
+            )
+        })
+        .collect();
+    let derived = derived(obj, &u, &u0, &a.cov);
+    let mut nuisance = Vec::new();
+    for (k, e) in obj.experiments.iter().enumerate() {
+        let (col, n) = obj.nuisance_columns(k);
+        if n == 0 {
+            continue;
+        }
+        let v = obj.nuisance_values(k, &u);
+        let s = obj.nuisance_scales(k);
+        nuisance.push((
+            e.name.clone(),
+            Nuisance {
+                contact_offset: v[0],
+                force_offset: v[1],
+                baseline_slope: v.get(2).copied(),
+                std_errors: (0..n).map(|j| se(col + j, s[j])).collect(),
+                noise: obj.curve_sigma[k].unwrap_or(f64::NAN),
+            },
+        ));
+    }
+    let correlation = (0..np)
+        .map(|i| {
+            (0..np)
+                .map(|j| {
+                    let c = a.cov[(i, j)] / (a.cov[(i, i)] * a.cov[(j, j)]).sqrt();
+                    if c.is_finite() {
+                        c
+                    } else if i == j {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let cost = 0.5 * r.iter().map(|x| x * x).sum::<f64>();
+    let mut report = FitReport {
+        converged,
+        reason,
+        free: obj.set.free.iter().map(|f| f.quantity.name().to_string()).collect(),
+        parameters,
+        derived,
+        nuisance,
+        correlation,
+        condition_number: a.condition,
+        warnings: Vec::new(),
+        experiments: experiment_fits(obj, &pred),
+        effort: Effort {
+            iterations: iters,
+            cost_evaluations: n_cost,
+            gradient_evaluations: n_jac,
+            wall_time_s: 0.0,
+            starts: opts.starts.max(1),
+        },
+        model: obj.model().to_string(),
+        cost,
+        residual_variance: a.s2,
+        dof: obj.rows() as i64 - obj.cols() as i64,
+    };
+    report.warnings = warnings(obj, &a, &report);
+    report.effort.wall_time_s = clock.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+/// k_H when W is free (or k_H fixed but a_F0/F_L free), W when k_H is free, with errors by the
+/// delta method on the coordinates' covariance.
+fn derived(
+    obj: &Objective,
+    u: &[f64],
+    u0: &[f64],
+    cov: &nalgebra::DMatrix<f64>,
+) -> Vec<(String, Estimate)> {
+    let set = &obj.set;
+    let targets: Vec<Quantity> = if set.is_free(Quantity::KH) {
+        vec![Quantity::W]
+    } else if set.is_free(Quantity::W)
+        || set.is_free(Quantity::AF0)
+        || set.is_free(Quantity::FL)
+    {
+        vec![Quantity::KH, Quantity::W]
+            .into_iter()
+            .filter(|q| !set.is_free(*q))
+            .collect()
+    } else {
+        vec![]
+    };
+    let np = set.len();
+    targets
+        .into_iter()
+        .map(|q| {
+            let f = |v: &[f64]| set.value_of(&obj.params(v), q);
+            let value = f(u);
+            // Exact gradient in the coordinates (dual numbers through the same maps).
+            let grad: Vec<f64> = (0..np)
+                .map(|i| {
+                    let x: Vec<Dual64> = set
+                        .free
+                        .iter()
+                        .enumerate()
+                        .map(|(j, fr)| fr.value(Dual64::new(u[j], if i == j { 1.0 } else { 0.0 })))
+                        .collect();
+                    let p = set.params(&x);
+                    match q {
+                        Quantity::W => p.w.eps,
+                        _ => (p.w / (p.a_f0 * p.f_l)).eps,
+                    }
+                })
+                .collect();
+            let mut var = 0.0;
+            for i in 0..np {
+                for j in 0..np {
+                    var += grad[i] * cov[(i, j)] * grad[j];
+                }
+            }
+            (
+                q.name().to_string(),
+                Estimate {
+                    value,
+                    std_error: (var.is_finite() && var >= 0.0).then(|| var.sqrt()),
+                    initial: f(u0),
+                    unit: q.unit(),
+                },
+            )
+        })
+        .collect()
+}

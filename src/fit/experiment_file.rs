@@ -1,0 +1,356 @@
+//! The experiment file (TOML): which data files and targets a fit matches, with weights,
+//! uncertainties, free parameters and bounds. Paths are relative to the file.
+//!
+//! ```toml
+//! scenario = "../scenarios/paper_silica.toml"
+//! model = "AD2"
+//! free = ["a_F0", "F_L", "k_H", "E_star"]
+//! bounds = { a_F0 = [1e-11, 1e-8] }
+//!
+//! [[curve]]
+//! file = "../curves/silica_load_1uN.csv"
+//! noise_n = 2e-9            # optional; estimated from the data otherwise
+//!
+//! [critical_velocity]
+//! value_m_s = 0.7086
+//! sigma_m_s = 0.01
+//!
+//! [[impact]]
+//! normal_velocity_m_s = 1.0
+//! tangential_velocity_m_s = 1.0
+//! restitution = [0.7056, 0.001]          # value, σ
+//! rebound_tangential_velocity_m_s = [0.73, 0.01]
+//!
+//! [[history]]
+//! file = "history.csv"                   # columns t_<unit>, f_n_<unit> and/or f_t_<unit>
+//! normal_velocity_m_s = 1.0
+//! sigma_f_n_n = 1e-8
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+use crate::fit::experiment::{CurveTarget, Experiment, History, Kind, Measured, Observable};
+use crate::fit::quantity::{Bounds, Quantity};
+use crate::force_curve::{ForceCurve, ReadOptions};
+use crate::scene::Start;
+
+/// The file as written.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentFile {
+    /// Scenario file with the fixed parameters (relative to this file).
+    pub scenario: Option<PathBuf>,
+    /// Model preset: AnD, AD1 or AD2.
+    pub model: Option<String>,
+    /// Free parameters.
+    pub free: Option<Vec<String>>,
+    /// Bounds [lo, hi] in SI per free parameter.
+    #[serde(default)]
+    pub bounds: BTreeMap<String, [f64; 2]>,
+    /// Optimiser settings.
+    pub fit: Option<FitSection>,
+    /// Force curves.
+    #[serde(default)]
+    pub curve: Vec<CurveEntry>,
+    /// A critical sticking velocity.
+    pub critical_velocity: Option<CriticalEntry>,
+    /// Impact observables.
+    #[serde(default)]
+    pub impact: Vec<ImpactEntry>,
+    /// Force histories.
+    #[serde(default)]
+    pub history: Vec<HistoryEntry>,
+}
+
+/// `[fit]`.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitSection {
+    /// Number of starts.
+    pub starts: Option<usize>,
+    /// Iteration limit per start.
+    pub max_iterations: Option<u64>,
+}
+
+/// `[[curve]]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurveEntry {
+    /// Data file (CSV/TSV with unit headers, or afmformats text).
+    pub file: PathBuf,
+    /// Force noise σ [N]; estimated when absent.
+    pub noise_n: Option<f64>,
+    /// Weight (default 1).
+    pub weight: Option<f64>,
+    /// Fit a baseline slope.
+    #[serde(default)]
+    pub baseline_slope: bool,
+    /// Cantilever spring constant [N/m] for raw AFM columns.
+    pub spring_constant_n_m: Option<f64>,
+}
+
+/// `[critical_velocity]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriticalEntry {
+    /// Measured v_cr [m/s].
+    pub value_m_s: f64,
+    /// Its σ [m/s].
+    pub sigma_m_s: f64,
+    /// Weight (default 1).
+    pub weight: Option<f64>,
+}
+
+/// `[[impact]]`: the initial condition and the observed rebound, each `[value, σ]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImpactEntry {
+    /// Name in reports.
+    pub name: Option<String>,
+    /// v_N0 [m/s].
+    pub normal_velocity_m_s: f64,
+    /// v_T0 [m/s].
+    #[serde(default)]
+    pub tangential_velocity_m_s: f64,
+    /// ω0 [rad/s].
+    #[serde(default)]
+    pub angular_velocity_rad_s: f64,
+    /// e_N.
+    pub restitution: Option<[f64; 2]>,
+    /// Rebound tangential velocity [m/s].
+    pub rebound_tangential_velocity_m_s: Option<[f64; 2]>,
+    /// Rebound spin [rad/s].
+    pub rebound_angular_velocity_rad_s: Option<[f64; 2]>,
+    /// Contact duration [s].
+    pub contact_duration_s: Option<[f64; 2]>,
+    /// Weight (default 1).
+    pub weight: Option<f64>,
+}
+
+/// `[[history]]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HistoryEntry {
+    /// CSV with `t_<s|ms|us|ns>` and `f_n_<N|nN|uN|pN>` and/or `f_t_<...>` columns.
+    pub file: PathBuf,
+    /// v_N0 [m/s].
+    pub normal_velocity_m_s: f64,
+    /// v_T0 [m/s].
+    #[serde(default)]
+    pub tangential_velocity_m_s: f64,
+    /// ω0 [rad/s].
+    #[serde(default)]
+    pub angular_velocity_rad_s: f64,
+    /// σ of F_N [N].
+    pub sigma_f_n_n: Option<f64>,
+    /// σ of F_T [N].
+    pub sigma_f_t_n: Option<f64>,
+    /// Weight (default 1).
+    pub weight: Option<f64>,
+}
+
+impl ExperimentFile {
+    /// Reads the file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        toml::from_str(&text).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })
+    }
+
+    /// Bounds by quantity.
+    pub fn bounds(&self, path: &Path) -> Result<Vec<(Quantity, Bounds)>> {
+        self.bounds
+            .iter()
+            .map(|(k, [lo, hi])| {
+                let q: Quantity = k.parse().map_err(|e: Error| Error::Parse {
+                    path: path.to_path_buf(),
+                    message: format!("bounds: {e}"),
+                })?;
+                Ok((q, Bounds { lo: *lo, hi: *hi }))
+            })
+            .collect()
+    }
+
+    /// The experiments, with data files read relative to `dir`; `gap` is the start gap [m]
+    /// of impacts (the scenario's).
+    pub fn experiments(&self, path: &Path, gap: f64) -> Result<Vec<Experiment>> {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let at = |what: &str, m: String| Error::Parse {
+            path: path.to_path_buf(),
+            message: format!("{what}: {m}"),
+        };
+        let mut out = Vec::new();
+        for c in &self.curve {
+            let opts = ReadOptions {
+                spring_constant: c.spring_constant_n_m,
+            };
+            let curve = ForceCurve::read_with(&dir.join(&c.file), &opts)?;
+            out.push(Experiment {
+                name: curve.name.clone(),
+                weight: c.weight.unwrap_or(1.0),
+                kind: Kind::ForceCurve(CurveTarget {
+                    curve,
+                    sigma: c.noise_n,
+                    baseline_slope: c.baseline_slope,
+                }),
+            });
+        }
+        if let Some(v) = &self.critical_velocity {
+            let m = Measured::new("critical_velocity", v.value_m_s, v.sigma_m_s)
+                .map_err(|e| at("critical_velocity", e.to_string()))?;
+            let mut e = Experiment::critical_velocity(m);
+            e.weight = v.weight.unwrap_or(1.0);
+            out.push(e);
+        }
+        for (i, m) in self.impact.iter().enumerate() {
+            let name = m.name.clone().unwrap_or(format!("impact {}", i + 1));
+            let mut targets = Vec::new();
+            for (obs, v) in [
+                (Observable::Restitution, m.restitution),
+                (Observable::TangentialVelocity, m.rebound_tangential_velocity_m_s),
+                (Observable::Spin, m.rebound_angular_velocity_rad_s),
+                (Observable::ContactDuration, m.contact_duration_s),
+            ] {
+                if let Some([value, sigma]) = v {
+                    let what = format!("impact[{i}].{}", obs.name());
+                    let meas = Measured::new(&what, value, sigma).map_err(|e| at(&what, e.to_string()))?;
+                    targets.push((obs, meas));
+                }
+            }
+            out.push(Experiment {
+                name,
+                weight: m.weight.unwrap_or(1.0),
+                kind: Kind::Impact {
+                    start: Start {
+                        gap,
+                        v_n: m.normal_velocity_m_s,
+                        v_t: m.tangential_velocity_m_s,
+                        omega: m.angular_velocity_rad_s,
+                    },
+                    targets,
+                },
+            });
+        }
+        for h in &self.history {
+            let file = dir.join(&h.file);
+            let (t, f_n, f_t) = read_history(&file)?;
+            let pair = |v: Option<Vec<f64>>, s: Option<f64>, col: &str| match (v, s) {
+                (Some(v), Some(s)) => Ok(Some((v, s))),
+                (None, _) => Ok(None),
+                (Some(_), None) => Err(at(
+                    "history",
+                    format!("{} has a {col} column: give its sigma_{col}_n", file.display()),
+                )),
+            };
+            out.push(Experiment {
+                name: h.file.display().to_string(),
+                weight: h.weight.unwrap_or(1.0),
+                kind: Kind::History(History {
+                    start: Start {
+                        gap,
+                        v_n: h.normal_velocity_m_s,
+                        v_t: h.tangential_velocity_m_s,
+                        omega: h.angular_velocity_rad_s,
+                    },
+                    t,
+                    f_n: pair(f_n, h.sigma_f_n_n, "f_n")?,
+                    f_t: pair(f_t, h.sigma_f_t_n, "f_t")?,
+                }),
+            });
+        }
+        Ok(out)
+    }
+}
+
+type Columns = (Vec<f64>, Option<Vec<f64>>, Option<Vec<f64>>);
+
+/// Reads a history CSV: `t_<unit>` and `f_n_<unit>` and/or `f_t_<unit>`; `#` comments.
+pub fn read_history(path: &Path) -> Result<Columns> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let err = |m: String| Error::Parse {
+        path: path.to_path_buf(),
+        message: m,
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (_, header) = lines.next().ok_or_else(|| err("no header line".into()))?;
+    let delim = if header.contains('\t') { '\t' } else { ',' };
+    let names: Vec<String> = header.split(delim).map(|s| s.trim().to_string()).collect();
+    let unit = |name: &str, prefix: &str, units: &[(&str, f64)]| -> Result<Option<f64>> {
+        let Some(u) = name.strip_prefix(prefix) else {
+            return Ok(None);
+        };
+        units
+            .iter()
+            .find(|(n, _)| *n == u)
+            .map(|(_, s)| Some(*s))
+            .ok_or_else(|| err(format!("column \"{name}\": unknown unit \"{u}\"")))
+    };
+    const TIME: [(&str, f64); 4] = [("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)];
+    const FORCE: [(&str, f64); 4] = [("N", 1.0), ("mN", 1e-3), ("uN", 1e-6), ("nN", 1e-9)];
+    let mut cols: [Option<(usize, f64)>; 3] = [None; 3];
+    for (j, n) in names.iter().enumerate() {
+        for (k, (prefix, units)) in [("t_", &TIME[..]), ("f_n_", &FORCE), ("f_t_", &FORCE)]
+            .into_iter()
+            .enumerate()
+        {
+            if let Some(s) = unit(n, prefix, units)? {
+                cols[k] = Some((j, s));
+            }
+        }
+    }
+    let Some((jt, st)) = cols[0] else {
+        return Err(err(format!("no time column t_<s|ms|us|ns> (found {})", names.join(", "))));
+    };
+    if cols[1].is_none() && cols[2].is_none() {
+        return Err(err("no f_n_<unit> or f_t_<unit> column".into()));
+    }
+    let (mut t, mut f_n, mut f_t) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, line) in lines {
+        let fields: Vec<&str> = line.split(delim).map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(err(format!(
+                "line {}: {} fields, the header has {}",
+                i + 1,
+                fields.len(),
+                names.len()
+            )));
+        }
+        let num = |j: usize, s: f64| -> Result<f64> {
+            match fields[j].parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v * s),
+                _ => Err(err(format!(
+                    "line {}, column \"{}\": \"{}\" is not a finite number",
+                    i + 1,
+                    names[j],
+                    fields[j]
+                ))),
+            }
+        };
+        t.push(num(jt, st)?);
+        if let Some((j, s)) = cols[1] {
+            f_n.push(num(j, s)?);
+        }
+        if let Some((j, s)) = cols[2] {
+            f_t.push(num(j, s)?);
+        }
+    }
+    if t.is_empty() {
+        return Err(err("no data rows".into()));
+    }
+    Ok((t, cols[1].map(|_| f_n), cols[2].map(|_| f_t)))
+}

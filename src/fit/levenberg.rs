@@ -1,0 +1,475 @@
+//! Levenberg–Marquardt for nonlinear least squares as an argmin [`Solver`].
+//!
+//! Minimises `½‖r(x)‖²` for residuals `r: Vec<f64>` (length m) and a Jacobian of m rows of n
+//! entries (row i = ∂r_i/∂x). An iteration evaluates the residuals once (the trial point) and,
+//! if the step is accepted, the Jacobian once. The solver stops with
+//! [`TerminationReason::SolverExit`] and one of these texts (argmin's `max_iters`, target cost,
+//! timeout, … stop the rest):
+//! - `"converged: zero residual"`: cost ≤ 1e-300;
+//! - `"converged: residuals orthogonal to the Jacobian columns (gtol)"`:
+//!   `max_i |(Jᵀr)_i| / (‖J_:,i‖ ‖r‖) ≤ gtol` (zero columns skipped);
+//! - `"converged: relative cost reduction below ftol"`: after an accepted step, the actual and
+//!   the predicted reductions of the cost, relative to the cost, are both ≤ ftol;
+//! - `"converged: relative step below xtol"`: `‖D^{1/2} δ‖ ≤ xtol (‖D^{1/2} x‖ + xtol)` for an
+//!   accepted step or a rejected one with finite residuals;
+//! - `"stopped: no step reduces the cost (damping 1e16)"`: λ exceeded 1e16 without an accepted
+//!   step.
+//!
+//! [`is_converged`] tells the converged reasons (texts starting with `"converged"`) from others.
+
+use argmin::core::{
+    ArgminError, Error, IterState, Jacobian, Operator, Problem, Solver, TerminationReason,
+    TerminationStatus, KV,
+};
+use argmin::{argmin_error, kv};
+
+/// The iteration state of [`LevenbergMarquardt`]: parameters, gradient `Jᵀr`, Jacobian, no
+/// Hessian, residuals and cost `½‖r‖²`.
+pub type LmState = IterState<Vec<f64>, Vec<f64>, Vec<Vec<f64>>, (), Vec<f64>, f64>;
+
+const LAMBDA0: f64 = 1e-3; // initial damping, relative to D
+const RHO_ACCEPT: f64 = 1e-3; // accept a step with a larger gain ratio
+const LAMBDA_MAX: f64 = 1e16; // give up beyond this damping
+const LAMBDA_MIN: f64 = 1e-20; // keeps `λ *= ν` able to grow again
+const DIAG_FLOOR: f64 = 1e-300; // D of columns that have been zero so far
+const PIVOT_RTOL: f64 = 1e-14; // smaller Cholesky pivots (relative) mean "not positive definite"
+const MAX_EVAL_FAILURES: u32 = 20; // failed trial evaluations in a row before the error is returned
+const NO_STEP: &str = "stopped: no step reduces the cost (damping 1e16)";
+
+type Step = Result<(LmState, Option<KV>), Error>;
+
+/// Whether `reason` (e.g. from `state.get_termination_reason()`) means convergence: argmin's
+/// `SolverConverged` or an exit text of [`LevenbergMarquardt`] starting with `"converged"`.
+/// `MaxItersReached`, `TargetCostReached`, the damping exit, timeouts etc. do not.
+pub fn is_converged(reason: &TerminationReason) -> bool {
+    match reason {
+        TerminationReason::SolverConverged => true,
+        TerminationReason::SolverExit(text) => text.starts_with("converged"),
+        _ => false,
+    }
+}
+
+/// Levenberg–Marquardt for min ½‖r(x)‖², as an argmin solver.
+///
+/// The step solves `(JᵀJ + λ D) δ = −Jᵀr` by Cholesky, `D` being the running maximum of
+/// `diag(JᵀJ)` (Moré's scaling); if that fails, λ grows. Steps with gain ratio ρ > 1e-3 are
+/// accepted; the damping follows Nielsen (accepted: `λ *= max(1/3, 1 − (2ρ − 1)³)`, `ν = 2`;
+/// rejected: `λ *= ν`, `ν *= 2`), starting at λ = 1e-3. A trial point whose residuals are an
+/// `Err` or not finite is a rejected step that cannot trigger the damping exit; the 20th such
+/// failure in a row is returned as the error. Jacobian errors (and non-finite or misshapen
+/// Jacobians) are returned. The termination texts are listed in the module docs.
+///
+/// The final state holds the last accepted point (`param`, equal to `best_param`) with its cost
+/// `½‖r‖²`, residuals, Jacobian and gradient `Jᵀr`. Each iteration logs `lambda` (after the
+/// update for a rejection, before it for an acceptance), `rho` and `accepted`.
+#[derive(Clone, Debug)]
+pub struct LevenbergMarquardt {
+    gtol: f64,
+    xtol: f64,
+    ftol: f64,
+    lambda: f64,
+    nu: f64,
+    diag: Vec<f64>,
+    jtj: Vec<Vec<f64>>,
+    failures: u32,
+    exit: Option<&'static str>,
+}
+
+impl LevenbergMarquardt {
+    /// A solver with the default tolerances `gtol = 1e-10`, `xtol = 1e-10`, `ftol = 1e-12`.
+    pub fn new() -> Self {
+        LevenbergMarquardt {
+            gtol: 1e-10,
+            xtol: 1e-10,
+            ftol: 1e-12,
+            lambda: LAMBDA0,
+            nu: 2.0,
+            diag: Vec::new(),
+            jtj: Vec::new(),
+            failures: 0,
+            exit: None,
+        }
+    }
+
+    /// Set the gradient (cosine) tolerance; negative or NaN means 0.
+    #[must_use]
+    pub fn with_gtol(mut self, gtol: f64) -> Self {
+        self.gtol = gtol.max(0.0);
+        self
+    }
+
+    /// Set the relative step tolerance; negative or NaN means 0.
+    #[must_use]
+    pub fn with_xtol(mut self, xtol: f64) -> Self {
+        self.xtol = xtol.max(0.0);
+        self
+    }
+
+    /// Set the relative cost-reduction tolerance; negative or NaN means 0.
+    #[must_use]
+    pub fn with_ftol(mut self, ftol: f64) -> Self {
+        self.ftol = ftol.max(0.0);
+        self
+    }
+
+    /// `λ *= ν`, `ν *= 2`; beyond `LAMBDA_MAX` sets the damping exit unless `failed_eval`.
+    /// Returns whether to stop.
+    fn increase_damping(&mut self, failed_eval: bool) -> bool {
+        self.lambda *= self.nu;
+        self.nu *= 2.0;
+        if self.lambda > LAMBDA_MAX && !failed_eval {
+            self.exit = Some(NO_STEP);
+        }
+        self.exit.is_some()
+    }
+
+    /// Store `JᵀJ`, update `D` and set the zero-residual / gtol exits; returns `Jᵀr`.
+    fn absorb(&mut self, jac: &[Vec<f64>], r: &[f64], n: usize) -> Result<Vec<f64>, Error> {
+        if jac.len() != r.len() || jac.iter().any(|row| row.len() != n) {
+            return Err(violated(format!("Jacobian is not {} x {n}", r.len())));
+        }
+        if jac.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(violated("Jacobian is not finite".into()));
+        }
+        let (mut jtj, mut g) = (vec![vec![0.0; n]; n], vec![0.0; n]);
+        for (row, ri) in jac.iter().zip(r) {
+            for ((gi, ai), &ji) in g.iter_mut().zip(&mut jtj).zip(row) {
+                *gi += ji * ri;
+                ai.iter_mut().zip(row).for_each(|(a, jj)| *a += ji * jj);
+            }
+        }
+        self.diag.resize(n, 0.0);
+        for (i, d) in self.diag.iter_mut().enumerate() {
+            *d = d.max(jtj[i][i]).max(DIAG_FLOOR);
+        }
+        let rnorm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let cosine = (0..n)
+            .filter(|&i| jtj[i][i] > 0.0)
+            .map(|i| g[i].abs() / (jtj[i][i].sqrt() * rnorm))
+            .fold(0.0, f64::max);
+        if 0.5 * rnorm * rnorm <= 1e-300 {
+            self.exit = Some("converged: zero residual");
+        } else if cosine <= self.gtol {
+            self.exit = Some("converged: residuals orthogonal to the Jacobian columns (gtol)");
+        }
+        self.jtj = jtj;
+        Ok(g)
+    }
+}
+
+impl Default for LevenbergMarquardt {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+fn violated(text: String) -> Error {
+    let text = format!("LevenbergMarquardt: {text}");
+    ArgminError::ConditionViolated { text }.into()
+}
+
+/// ½‖r‖², or `None` if that is not finite.
+fn half_sq(r: &[f64]) -> Option<f64> {
+    Some(0.5 * r.iter().map(|v| v * v).sum::<f64>()).filter(|c| c.is_finite())
+}
+
+/// Solve `A x = b` for symmetric positive definite `A` by Cholesky (`A` is overwritten by L).
+/// `None` if a pivot is not clearly positive or the solution is not finite.
+fn cholesky_solve(mut a: Vec<Vec<f64>>, b: &[f64]) -> Option<Vec<f64>> {
+    let n = b.len();
+    for j in 0..n {
+        let d = a[j][j] - (0..j).map(|k| a[j][k] * a[j][k]).sum::<f64>();
+        if d.is_nan() || d <= PIVOT_RTOL * a[j][j] {
+            return None;
+        }
+        a[j][j] = d.sqrt();
+        for i in j + 1..n {
+            a[i][j] = (a[i][j] - (0..j).map(|k| a[i][k] * a[j][k]).sum::<f64>()) / a[j][j];
+        }
+    }
+    let mut x = b.to_vec();
+    for i in 0..n {
+        x[i] = (x[i] - (0..i).map(|k| a[i][k] * x[k]).sum::<f64>()) / a[i][i];
+    }
+    for i in (0..n).rev() {
+        x[i] = (x[i] - (i + 1..n).map(|k| a[k][i] * x[k]).sum::<f64>()) / a[i][i];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+impl<O> Solver<O, LmState> for LevenbergMarquardt
+where
+    O: Operator<Param = Vec<f64>, Output = Vec<f64>>
+        + Jacobian<Param = Vec<f64>, Jacobian = Vec<Vec<f64>>>,
+{
+    fn name(&self) -> &str {
+        "Levenberg-Marquardt"
+    }
+
+    fn init(&mut self, problem: &mut Problem<O>, mut state: LmState) -> Step {
+        let Some(x) = state.take_param() else {
+            let text = "`LevenbergMarquardt` requires an initial parameter vector (`param`)";
+            return Err(argmin_error!(NotInitialized, text));
+        };
+        let r = problem.apply(&x)?;
+        let cost = half_sq(&r).ok_or_else(|| violated("initial residuals not finite".into()))?;
+        let jac = problem.jacobian(&x)?;
+        (self.lambda, self.nu, self.failures, self.exit) = (LAMBDA0, 2.0, 0, None);
+        self.diag.clear();
+        let g = self.absorb(&jac, &r, x.len())?;
+        let state = state.param(x).residuals(r).jacobian(jac).gradient(g);
+        Ok((state.cost(cost), None))
+    }
+
+    fn next_iter(&mut self, problem: &mut Problem<O>, state: LmState) -> Step {
+        let (Some(x), Some(g), Some(r)) = (&state.param, &state.grad, &state.residuals) else {
+            return Err(argmin_error!(PotentialBug, "LevenbergMarquardt: no state"));
+        };
+        let (n, m, cost) = (x.len(), r.len(), state.cost);
+        let log = |s: &Self, rho: f64, accepted: bool| {
+            Some(kv!("lambda" => s.lambda; "rho" => rho; "accepted" => accepted;))
+        };
+        let rhs: Vec<f64> = g.iter().map(|v| -v).collect();
+        let delta = loop {
+            let mut a = self.jtj.clone();
+            for (i, row) in a.iter_mut().enumerate() {
+                row[i] += self.lambda * self.diag[i];
+            }
+            if let Some(delta) = cholesky_solve(a, &rhs) {
+                break delta;
+            }
+            if self.increase_damping(false) {
+                return Ok((state, log(self, f64::NAN, false)));
+            }
+        };
+        let dnorm = |v: &[f64]| {
+            v.iter()
+                .zip(&self.diag)
+                .map(|(v, d)| d * v * v)
+                .sum::<f64>()
+        };
+        let small_step = dnorm(&delta).sqrt() <= self.xtol * (dnorm(x).sqrt() + self.xtol);
+        // Steps made tiny by a damping beyond the limit (after failed evaluations) are no sign of
+        // convergence.
+        let xtol_exit = match self.lambda > LAMBDA_MAX {
+            true => NO_STEP,
+            false => "converged: relative step below xtol",
+        };
+        // Predicted reduction ½ δᵀ(λ D δ − g) of the linear model (a sum of non-negative terms).
+        let gd: f64 = delta.iter().zip(g).map(|(s, g)| s * g).sum();
+        let pred = 0.5 * (self.lambda * dnorm(&delta) - gd);
+        let x_new: Vec<f64> = x.iter().zip(&delta).map(|(x, s)| x + s).collect();
+        let trial = problem.apply(&x_new).and_then(|r| match half_sq(&r) {
+            _ if r.len() != m => Err(violated(format!("{} residuals, not {m}", r.len()))),
+            Some(c) => Ok((r, c)),
+            None => Err(violated(
+                "residuals not finite at 20 trials in a row".into(),
+            )),
+        });
+        let (r_new, cost_new) = match trial {
+            Ok(t) => t,
+            Err(e) => {
+                self.failures += 1;
+                if self.failures >= MAX_EVAL_FAILURES {
+                    return Err(e);
+                }
+                self.increase_damping(true);
+                return Ok((state, log(self, f64::NAN, false)));
+            }
+        };
+        self.failures = 0;
+        let actual = cost - cost_new;
+        let rho = if pred > 0.0 { actual / pred } else { -1.0 };
+        if rho <= RHO_ACCEPT {
+            if small_step {
+                self.exit = Some(xtol_exit);
+            } else {
+                self.increase_damping(false);
+            }
+            return Ok((state, log(self, rho, false)));
+        }
+        let jac = problem.jacobian(&x_new)?;
+        let g_new = self.absorb(&jac, &r_new, n)?;
+        let kv = log(self, rho, true);
+        let factor = (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
+        (self.lambda, self.nu) = ((self.lambda * factor).max(LAMBDA_MIN), 2.0);
+        if self.exit.is_none() && actual <= self.ftol * cost && pred <= self.ftol * cost {
+            self.exit = Some("converged: relative cost reduction below ftol");
+        } else if self.exit.is_none() && small_step {
+            self.exit = Some(xtol_exit);
+        }
+        let state = state.param(x_new).residuals(r_new).jacobian(jac);
+        Ok((state.gradient(g_new).cost(cost_new), kv))
+    }
+
+    fn terminate(&mut self, _state: &LmState) -> TerminationStatus {
+        match self.exit {
+            Some(text) => TerminationStatus::Terminated(TerminationReason::SolverExit(text.into())),
+            None => TerminationStatus::NotTerminated,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use argmin::core::{Executor, State};
+    use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+
+    type Res<'a> = Box<dyn Fn(&[f64]) -> Result<Vec<f64>, Error> + 'a>;
+    type Jac<'a> = Box<dyn Fn(&[f64]) -> Vec<Vec<f64>> + 'a>;
+    /// Residuals and Jacobian from closures.
+    struct Ls<'a>(Res<'a>, Jac<'a>);
+
+    impl Operator for Ls<'_> {
+        type Param = Vec<f64>;
+        type Output = Vec<f64>;
+        fn apply(&self, x: &Vec<f64>) -> Result<Vec<f64>, Error> {
+            (self.0)(x)
+        }
+    }
+
+    impl Jacobian for Ls<'_> {
+        type Param = Vec<f64>;
+        type Jacobian = Vec<Vec<f64>>;
+        fn jacobian(&self, x: &Vec<f64>) -> Result<Vec<Vec<f64>>, Error> {
+            Ok((self.1)(x))
+        }
+    }
+
+    /// Run from `x0` with `max_iters(200)`; returns the final state and whether it converged.
+    fn run<'a>(
+        r: impl Fn(&[f64]) -> Result<Vec<f64>, Error> + 'a,
+        j: impl Fn(&[f64]) -> Vec<Vec<f64>> + 'a,
+        x0: &[f64],
+    ) -> Result<(LmState, bool), Error> {
+        let res = Executor::new(Ls(Box::new(r), Box::new(j)), LevenbergMarquardt::new())
+            .configure(|s| s.param(x0.to_vec()).max_iters(200))
+            .run()?;
+        let converged = res.state.get_termination_reason().is_some_and(is_converged);
+        Ok((res.state, converged))
+    }
+
+    #[test]
+    fn rosenbrock() {
+        let r = |x: &[f64]| Ok(vec![10.0 * (x[1] - x[0] * x[0]), 1.0 - x[0]]);
+        let j = |x: &[f64]| vec![vec![-20.0 * x[0], 10.0], vec![-1.0, 0.0]];
+        let (s, converged) = run(r, j, &[-1.2, 1.0]).unwrap();
+        let x = s.get_best_param().unwrap();
+        assert!((x[0] - 1.0).abs() < 1e-8 && (x[1] - 1.0).abs() < 1e-8);
+        assert!(s.iter < 100 && converged);
+    }
+
+    /// Fit `a exp(-b t) + c` (t = 0, 0.1, …, 3.9) to (2.5, 1.3, 0.7) plus `noise` · pseudo-noise
+    /// from a start 2.6–2.9 times off; returns the fit and the true parameters.
+    fn decay_fit(noise: f64) -> ((LmState, bool), [f64; 3]) {
+        let f = |t: f64, p: &[f64]| p[0] * (-p[1] * t).exp() + p[2];
+        let t: Vec<f64> = (0..40).map(|i| 0.1 * f64::from(i)).collect();
+        let truth = [2.5, 1.3, 0.7];
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&t| f(t, &truth) + noise * (17.0 * t).sin())
+            .collect();
+        let r = |p: &[f64]| Ok(t.iter().zip(&y).map(|(&t, y)| f(t, p) - y).collect());
+        let j = |p: &[f64]| {
+            let e = |t: f64| (-p[1] * t).exp();
+            t.iter()
+                .map(|&t| vec![e(t), -p[0] * t * e(t), 1.0])
+                .collect()
+        };
+        (run(r, j, &[7.0, 0.5, 2.0]).unwrap(), truth)
+    }
+
+    #[test]
+    fn exponential_decay_noise_free() {
+        let ((s, converged), truth) = decay_fit(0.0);
+        for (x, t) in s.get_best_param().unwrap().iter().zip(truth) {
+            assert_relative_eq!(*x, t, max_relative = 1e-8);
+        }
+        assert!(converged);
+    }
+
+    #[test]
+    fn noisy_minimum_and_linear_least_squares() {
+        let ((s, converged), _) = decay_fit(0.05);
+        let (g, jac, r) = (s.grad.unwrap(), s.jacobian.unwrap(), s.residuals.unwrap());
+        let rnorm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        for (i, gi) in g.iter().enumerate() {
+            let jtr: f64 = jac.iter().zip(&r).map(|(row, ri)| row[i] * ri).sum();
+            let cnorm = jac.iter().map(|row| row[i] * row[i]).sum::<f64>().sqrt();
+            assert_relative_eq!(*gi, jtr, max_relative = 1e-12); // the state's gradient is Jᵀr
+            assert!(gi.abs() <= 1e-10 * cnorm * rnorm || converged);
+        }
+        assert!(s.cost > 1e-3 && converged);
+        // A straight line: LM must reproduce the linear least-squares solution.
+        let t: Vec<f64> = (0..25).map(|i| 0.4 * f64::from(i)).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|t| 1.5 - 0.8 * t + 0.05 * (17.0 * t).sin())
+            .collect();
+        let (tm, ym) = (t.iter().sum::<f64>() / 25.0, y.iter().sum::<f64>() / 25.0);
+        let sxy: f64 = t.iter().zip(&y).map(|(t, y)| (t - tm) * (y - ym)).sum();
+        let slope = sxy / t.iter().map(|t| (t - tm) * (t - tm)).sum::<f64>();
+        let r = |p: &[f64]| Ok(t.iter().zip(&y).map(|(t, y)| p[0] + p[1] * t - y).collect());
+        let j = |_: &[f64]| t.iter().map(|&t| vec![1.0, t]).collect();
+        let (s, converged) = run(r, j, &[0.0, 0.0]).unwrap();
+        let x = s.get_best_param().unwrap();
+        assert_relative_eq!(x[0], ym - slope * tm, max_relative = 1e-10);
+        assert_relative_eq!(x[1], slope, max_relative = 1e-10);
+        assert!(converged);
+    }
+
+    #[test]
+    fn residual_errors_are_rejected_steps() {
+        let errors = AtomicUsize::new(0);
+        let r = |x: &[f64]| match x[0] < 0.0 {
+            true => Err(violated(format!(
+                "x1 < 0, {}",
+                errors.fetch_add(1, Relaxed)
+            ))),
+            false => Ok(vec![(x[0] / 0.1).ln(), x[1] - 2.0 * x[0]]),
+        };
+        let j = |x: &[f64]| vec![vec![1.0 / x[0], 0.0], vec![-2.0, 1.0]];
+        // The Gauss-Newton step from x1 = 1 lands at x1 = -1.3; the optimum is (0.1, 0.2).
+        let (s, converged) = run(r, j, &[1.0, 0.0]).unwrap();
+        let x = s.get_best_param().unwrap();
+        assert_relative_eq!(x[0], 0.1, max_relative = 1e-8);
+        assert_relative_eq!(x[1], 0.2, max_relative = 1e-8);
+        assert!(converged && errors.load(Relaxed) > 0);
+    }
+
+    #[test]
+    fn rank_deficient_jacobian() {
+        let t: Vec<f64> = (1..=10).map(f64::from).collect();
+        let r = |x: &[f64]| Ok(t.iter().map(|t| (x[0] + x[1] - 3.0) * t - 0.1).collect());
+        let j = |_: &[f64]| t.iter().map(|&t| vec![t, t]).collect();
+        let (s, _) = run(r, j, &[0.0, 5.0]).unwrap();
+        let x = s.get_best_param().unwrap();
+        assert!(s.cost.is_finite() && x.iter().all(|v| v.is_finite()));
+        assert_relative_eq!(x[0] + x[1], 3.0 + 5.5 / 385.0, max_relative = 1e-10);
+    }
+
+    #[test]
+    fn persistent_failures_damping_exit_and_cholesky() {
+        let calls = AtomicUsize::new(0);
+        let r = |x: &[f64]| match calls.fetch_add(1, Relaxed) {
+            0 => Ok(vec![x[0] - 1.0]),
+            _ => Err(violated("simulation failed".into())),
+        };
+        let err = run(r, |_: &[f64]| vec![vec![1.0]], &[0.0]).unwrap_err();
+        assert!(err.to_string().contains("simulation failed"));
+        assert_eq!(calls.load(Relaxed), 1 + MAX_EVAL_FAILURES as usize);
+        // A Jacobian of the wrong sign: every step goes uphill.
+        let r = |x: &[f64]| Ok(vec![x[0] - 1.0]);
+        let (s, converged) = run(r, |_: &[f64]| vec![vec![-1.0]], &[0.0]).unwrap();
+        assert_eq!(s.get_termination_reason().unwrap().text(), NO_STEP);
+        assert!(!converged && s.get_param() == Some(&vec![0.0]));
+        let x = cholesky_solve(vec![vec![4.0, 2.0], vec![2.0, 3.0]], &[2.0, 1.0]).unwrap();
+        assert!((x[0] - 0.5).abs() < 1e-15 && x[1].abs() < 1e-15);
+        assert!(cholesky_solve(vec![vec![1.0, 1.0], vec![1.0, 1.0]], &[1.0, 1.0]).is_none());
+        let p = Ls(Box::new(|x| Ok(x.to_vec())), Box::new(|_| vec![vec![1.0]]));
+        let res = Executor::new(p, LevenbergMarquardt::default()).run();
+        assert!(res.is_err()); // no initial parameter
+    }
+}

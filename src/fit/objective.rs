@@ -1,0 +1,484 @@
+//! The joint weighted least-squares objective: residuals of every experiment, and their exact
+//! Jacobian from the same generic code run with dual numbers.
+//!
+//! Coordinates `u`: first the free physical parameters (see [`Free::value`]: logarithms, squashed
+//! into bounds), then per force curve its nuisance parameters, scaled by the curve's length and
+//! force ranges: contact offset c = L u [m] (model overlap h − c), force offset f₀ = F u [N] and
+//! optionally a baseline slope s = (F/L) u [N/m] (model force F(h − c) + f₀ + s h).
+//! Residual i of an experiment of weight w: `sqrt(w) (model_i − data_i) / σ_i`.
+
+use nalgebra::{Const, U1};
+use num_dual::{Derivative, DualSVec64};
+
+use crate::contact::curve::path_force;
+use crate::error::{Error, Result};
+use crate::event::EventKind;
+use crate::fit::experiment::{Experiment, History, Kind, Observable};
+use crate::fit::quantity::{Free, ParameterSet};
+use crate::integrator::{integrate, Observer, Options, Sample, Status};
+use crate::model::Model;
+use crate::params::Params;
+use crate::real::{c, Real};
+use crate::scenario::Scenario;
+use crate::scene::{lift_start, Scene, Start};
+use crate::state::{Mode, Vector, OM, VN, VX};
+
+/// Layout of one experiment in the residual vector and the coordinates.
+#[derive(Clone, Debug)]
+struct Block {
+    /// First residual row.
+    row: usize,
+    /// First nuisance coordinate.
+    col: usize,
+    /// Measured values, in model order.
+    data: Vec<f64>,
+    /// sqrt(w)/σ per value.
+    scale: Vec<f64>,
+    /// Length scale L [m] and force scale F [N] of the nuisance coordinates.
+    length: f64,
+    force: f64,
+}
+
+/// The objective of a fit.
+#[derive(Clone, Debug)]
+pub struct Objective {
+    /// Free and fixed parameters.
+    pub set: ParameterSet,
+    /// The scene the parameters are used in (model, geometry; its parameters are the fixed base).
+    pub scene: Scene<f64>,
+    /// Integration options for impact experiments.
+    pub options: Options,
+    /// The experiments.
+    pub experiments: Vec<Experiment>,
+    /// Force noise σ [N] used for each force curve (given or estimated); `None` for the others.
+    pub curve_sigma: Vec<Option<f64>>,
+    blocks: Vec<Block>,
+    rows: usize,
+    cols: usize,
+}
+
+impl Objective {
+    /// Builds the objective; estimates the noise of curves that do not give it.
+    pub fn new(
+        set: ParameterSet,
+        scene: Scene<f64>,
+        options: Options,
+        experiments: Vec<Experiment>,
+    ) -> Result<Self> {
+        if experiments.is_empty() {
+            return Err(Error::Setting(
+                "nothing to fit: give force curves, --vcrit or an --experiment file".into(),
+            ));
+        }
+        let mut blocks = Vec::with_capacity(experiments.len());
+        let mut curve_sigma = Vec::with_capacity(experiments.len());
+        let (mut row, mut col) = (0, set.len());
+        for e in &experiments {
+            e.validate()?;
+            let w = e.weight.sqrt();
+            let (data, scale, length, force, sigma) = match &e.kind {
+                Kind::ForceCurve(t) => {
+                    let f = &t.curve.force;
+                    let s = t.sigma.unwrap_or_else(|| noise_estimate(f));
+                    let range = |v: &[f64]| {
+                        let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| {
+                            (a.min(x), b.max(x))
+                        });
+                        (hi - lo).max(f64::MIN_POSITIVE)
+                    };
+                    let (l, fr) = (range(&t.curve.h), range(f));
+                    (f.clone(), vec![w / s; f.len()], l, fr, Some(s))
+                }
+                Kind::CriticalVelocity(m) => (vec![m.value], vec![w / m.sigma], 1.0, 1.0, None),
+                Kind::Impact { targets, .. } => (
+                    targets.iter().map(|(_, m)| m.value).collect(),
+                    targets.iter().map(|(_, m)| w / m.sigma).collect(),
+                    1.0,
+                    1.0,
+                    None,
+                ),
+                Kind::History(h) => {
+                    let (mut d, mut s) = (Vec::new(), Vec::new());
+                    for (v, sigma) in [&h.f_n, &h.f_t].into_iter().flatten() {
+                        d.extend_from_slice(v);
+                        s.extend(std::iter::repeat_n(w / sigma, v.len()));
+                    }
+                    (d, s, 1.0, 1.0, None)
+                }
+            };
+            let n = data.len();
+            blocks.push(Block {
+                row,
+                col,
+                data,
+                scale,
+                length,
+                force,
+            });
+            curve_sigma.push(sigma);
+            row += n;
+            col += e.nuisance();
+        }
+        Ok(Objective {
+            set,
+            scene,
+            options,
+            experiments,
+            curve_sigma,
+            blocks,
+            rows: row,
+            cols: col,
+        })
+    }
+
+    /// The objective of freeing `free` on top of `scenario` (fixed values, geometry and
+    /// integration settings) under `model`.
+    pub fn from_scenario(
+        scenario: &Scenario,
+        model: Model,
+        free: Vec<Free>,
+        experiments: Vec<Experiment>,
+    ) -> Result<Self> {
+        let scene = scenario.scene(model)?;
+        let options = scenario.options(&scene)?;
+        let set = ParameterSet::new(scenario, scene.params, free)?;
+        Objective::new(set, scene, options, experiments)
+    }
+
+    /// Number of residuals.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Number of coordinates (free physical parameters plus nuisance).
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// First nuisance coordinate of experiment `k` and how many it has.
+    pub fn nuisance_columns(&self, k: usize) -> (usize, usize) {
+        (self.blocks[k].col, self.experiments[k].nuisance())
+    }
+
+    /// Nuisance values [SI] of experiment `k` at coordinates `u`: contact offset [m], force
+    /// offset [N], baseline slope [N/m] (as many as it has).
+    pub fn nuisance_values(&self, k: usize, u: &[f64]) -> Vec<f64> {
+        let b = &self.blocks[k];
+        let scales = self.nuisance_scales(k);
+        (0..self.experiments[k].nuisance())
+            .map(|i| u[b.col + i] * scales[i])
+            .collect()
+    }
+
+    /// Scale [SI per coordinate unit] of each nuisance coordinate of experiment `k`.
+    pub fn nuisance_scales(&self, k: usize) -> [f64; 3] {
+        let b = &self.blocks[k];
+        [b.length, b.force, b.force / b.length]
+    }
+
+    /// The measured values of experiment `k` (model order) and their weights sqrt(w)/σ.
+    pub fn data(&self, k: usize) -> (&[f64], &[f64]) {
+        (&self.blocks[k].data, &self.blocks[k].scale)
+    }
+
+    /// Physical parameters [SI] at coordinates `u`.
+    pub fn params(&self, u: &[f64]) -> Params<f64> {
+        let x: Vec<f64> = self
+            .set
+            .free
+            .iter()
+            .zip(u)
+            .map(|(f, &v)| f.value(v))
+            .collect();
+        self.set.params(&x)
+    }
+
+    /// Model predictions of every experiment at `u`, in data units.
+    pub fn predictions(&self, u: &[f64]) -> Result<Vec<Vec<f64>>> {
+        let p = self.params(u);
+        let mut out = Vec::with_capacity(self.experiments.len());
+        for k in 0..self.experiments.len() {
+            let nuis = self.nuisance_values(k, u);
+            let mut v = Vec::new();
+            self.predict(k, &p, &nuis, &mut v)?;
+            out.push(v);
+        }
+        Ok(out)
+    }
+
+    /// The residual vector at `u` (f64 model).
+    pub fn residuals(&self, u: &[f64]) -> Result<Vec<f64>> {
+        let pred = self.predictions(u)?;
+        let mut r = Vec::with_capacity(self.rows);
+        for (b, m) in self.blocks.iter().zip(&pred) {
+            r.extend(m.iter().zip(&b.data).zip(&b.scale).map(|((m, d), s)| (m - d) * s));
+        }
+        Ok(r)
+    }
+
+    /// Residuals and their exact Jacobian (rows = residuals) at `u`, by forward-mode dual
+    /// numbers through the same laws and integrator (one pass per experiment, as many
+    /// derivative directions as the experiment depends on).
+    pub fn jacobian(&self, u: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+        let mut r = vec![0.0; self.rows];
+        let mut jac = vec![vec![0.0; self.cols]; self.rows];
+        for k in 0..self.experiments.len() {
+            let n = self.set.len() + self.experiments[k].nuisance();
+            macro_rules! go {
+                ($($n:literal)*) => {
+                    match n {
+                        $($n => self.block::<$n>(k, u, &mut r, &mut jac),)*
+                        _ => Err(Error::Setting(format!("{n} derivative directions: at most 12"))),
+                    }
+                };
+            }
+            go!(1 2 3 4 5 6 7 8 9 10 11 12)?;
+        }
+        Ok((r, jac))
+    }
+
+    /// Central finite-difference Jacobian with relative step `step` in `u` (for tests only;
+    /// the fit uses [`Objective::jacobian`]).
+    pub fn jacobian_fd(&self, u: &[f64], step: f64) -> Result<Vec<Vec<f64>>> {
+        let mut jac = vec![vec![0.0; self.cols]; self.rows];
+        for j in 0..self.cols {
+            let d = step * u[j].abs().max(1.0);
+            let (mut a, mut b) = (u.to_vec(), u.to_vec());
+            a[j] += d;
+            b[j] -= d;
+            let (ra, rb) = (self.residuals(&a)?, self.residuals(&b)?);
+            for i in 0..self.rows {
+                jac[i][j] = (ra[i] - rb[i]) / (2.0 * d);
+            }
+        }
+        Ok(jac)
+    }
+
+    fn block<const N: usize>(
+        &self,
+        k: usize,
+        u: &[f64],
+        r: &mut [f64],
+        jac: &mut [Vec<f64>],
+    ) -> Result<()> {
+        type D<const N: usize> = DualSVec64<N>;
+        let seed = |i: usize, v: f64| D::<N>::new(v, Derivative::derivative_generic(Const, U1, i));
+        let np = self.set.len();
+        let x: Vec<D<N>> = self
+            .set
+            .free
+            .iter()
+            .enumerate()
+            .map(|(i, f): (usize, &Free)| f.value(seed(i, u[i])))
+            .collect();
+        let p = self.set.params(&x);
+        let b = &self.blocks[k];
+        let (col, nn) = self.nuisance_columns(k);
+        let scales = self.nuisance_scales(k);
+        let nuis: Vec<D<N>> = (0..nn)
+            .map(|i| seed(np + i, u[col + i]) * scales[i])
+            .collect();
+        let mut pred = Vec::with_capacity(b.data.len());
+        self.predict(k, &p, &nuis, &mut pred)?;
+        for (i, m) in pred.iter().enumerate() {
+            let row = b.row + i;
+            r[row] = (m.re - b.data[i]) * b.scale[i];
+            let eps = m.eps.unwrap_generic(Const::<N>, U1);
+            for j in 0..np {
+                jac[row][j] = eps[j] * b.scale[i];
+            }
+            for j in 0..nn {
+                jac[row][col + j] = eps[np + j] * b.scale[i];
+            }
+        }
+        Ok(())
+    }
+
+    /// Predictions of experiment `k` in data units, generic over the scalar.
+    fn predict<T: Real>(
+        &self,
+        k: usize,
+        p: &Params<T>,
+        nuis: &[T],
+        out: &mut Vec<T>,
+    ) -> Result<()> {
+        match &self.experiments[k].kind {
+            Kind::ForceCurve(t) => {
+                let (off, f0) = (nuis[0], nuis[1]);
+                let slope = nuis.get(2).copied();
+                let h: Vec<T> = t.curve.h.iter().map(|&h| c::<T>(h) - off).collect();
+                let f = path_force(p, self.scene.model.normal, &h);
+                out.extend(t.curve.h.iter().zip(f).map(|(&hd, f)| match slope {
+                    Some(s) => f + f0 + s * hd,
+                    None => f + f0,
+                }));
+            }
+            Kind::CriticalVelocity(_) => out.push(p.critical_velocity()),
+            Kind::Impact { start, targets } => {
+                let scene = self.scene_with(p);
+                let mut obs = ContactTimes {
+                    first: None,
+                    last: None,
+                };
+                let st = self.lifted_start(start, p);
+                let o = integrate(&scene, &st, &self.options, &mut obs)?;
+                for (obs_kind, _) in targets {
+                    out.push(match obs_kind {
+                        Observable::Restitution => match o.status {
+                            Status::Stuck => T::zero(),
+                            Status::Rebound => -o.y[VN] / st.v_n,
+                        },
+                        Observable::TangentialVelocity => o.y[VX],
+                        Observable::Spin => o.y[OM],
+                        Observable::ContactDuration => match (obs.first, obs.last, o.status) {
+                            (Some(a), Some(b), Status::Rebound) => b - a,
+                            _ => {
+                                return Err(Error::Simulation(format!(
+                                    "experiment \"{}\": the model particle does not rebound, \
+                                     so it has no contact duration",
+                                    self.experiments[k].name
+                                )))
+                            }
+                        },
+                    });
+                }
+            }
+            Kind::History(h) => {
+                let scene = self.scene_with(p);
+                let mut obs = Samples::new(h);
+                let st = self.lifted_start(&h.start, p);
+                let o = integrate(&scene, &st, &self.options, &mut obs)?;
+                if obs.next < h.t.len() && o.status == Status::Stuck {
+                    return Err(Error::Simulation(format!(
+                        "experiment \"{}\": samples after t = {:e} s lie beyond the stuck \
+                         verdict",
+                        self.experiments[k].name,
+                        o.t.re()
+                    )));
+                }
+                // After the interaction ends the particle flies free: no force.
+                obs.f_n.resize(h.t.len(), T::zero());
+                obs.f_t.resize(h.t.len(), T::zero());
+                if h.f_n.is_some() {
+                    out.extend_from_slice(&obs.f_n);
+                }
+                if h.f_t.is_some() {
+                    out.extend_from_slice(&obs.f_t);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn scene_with<T: Real>(&self, p: &Params<T>) -> Scene<T> {
+        Scene {
+            params: *p,
+            model: self.scene.model,
+            geometry: self.scene.geometry,
+            z0: c(self.scene.z0),
+        }
+    }
+
+    /// The start, lifted; a start at the range edge follows a free a_F0.
+    fn lifted_start<T: Real>(&self, s: &Start<f64>, p: &Params<T>) -> Start<T> {
+        let mut st = lift_start::<T>(s);
+        if (s.gap - self.scene.params.a_f0).abs() <= 1e-12 * s.gap {
+            st.gap = p.a_f0;
+        }
+        st
+    }
+
+    /// The model (normal law and friction limit) of the fit.
+    pub fn model(&self) -> Model {
+        self.scene.model
+    }
+}
+
+/// Robust force-noise estimate σ [N] from second differences: for white noise of variance σ²,
+/// `F[i+1] − 2F[i] + F[i−1]` has variance 6σ²; the median absolute deviation ignores the few
+/// kinks and the smooth trend. Floored at 1e-12 of the largest |F| (noise-free data).
+pub fn noise_estimate(f: &[f64]) -> f64 {
+    let mut d2: Vec<f64> = f
+        .windows(3)
+        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
+        .collect();
+    let peak = f.iter().fold(0.0f64, |a, &x| a.max(x.abs()));
+    let floor = (1e-12 * peak).max(f64::MIN_POSITIVE);
+    if d2.is_empty() {
+        return floor;
+    }
+    let mid = d2.len() / 2;
+    let (_, med, _) = d2.select_nth_unstable_by(mid, f64::total_cmp);
+    (1.4826 * *med / 6f64.sqrt()).max(floor)
+}
+
+/// Records the first contact start and the last contact end of a run.
+struct ContactTimes<T> {
+    first: Option<T>,
+    last: Option<T>,
+}
+
+impl<T: Real> Observer<T> for ContactTimes<T> {
+    fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, _next: &Mode<T>) {
+        match kind {
+            EventKind::ContactStart if self.first.is_none() => self.first = Some(s.t),
+            EventKind::ContactEnd => self.last = Some(s.t),
+            _ => {}
+        }
+    }
+}
+
+/// Forces at fixed sample times. The integrator ends a step at each (real part of the) time;
+/// because the time itself carries derivative parts after located events, the state is moved
+/// back to the fixed time to first order, y(t_k) = y(t) − ẏ (t − t_k), exact for the
+/// derivative parts since the real part of t − t_k is zero.
+struct Samples<'a, T> {
+    t: &'a [f64],
+    next: usize,
+    f_n: Vec<T>,
+    f_t: Vec<T>,
+}
+
+impl<'a, T: Real> Samples<'a, T> {
+    fn new(h: &'a History) -> Self {
+        Samples {
+            t: &h.t,
+            next: 0,
+            f_n: Vec::with_capacity(h.t.len()),
+            f_t: Vec::with_capacity(h.t.len()),
+        }
+    }
+}
+
+impl<T: Real> Observer<T> for Samples<'_, T> {
+    fn sample(&mut self, s: &Sample<'_, T>) {
+        while let Some(&tk) = self.t.get(self.next) {
+            let tr = s.t.re();
+            if tr < tk * (1.0 - 1e-12) {
+                break;
+            }
+            let eps = s.t - tk;
+            let rate = s.scene.eval(s.mode, s.y).rate;
+            let y: Vector<T> = std::array::from_fn(|i| s.y[i] - rate[i] * eps);
+            let f = s.scene.forces(s.mode, &y);
+            self.f_n.push(f.f_n);
+            self.f_t.push(f.f_t);
+            self.next += 1;
+        }
+    }
+
+    fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, _next: &Mode<T>) {
+        // Samples before the start of the contact run (free flight to the range edge).
+        if kind == EventKind::Start {
+            while self.t.get(self.next).is_some_and(|&tk| tk < s.t.re()) {
+                self.f_n.push(T::zero());
+                self.f_t.push(T::zero());
+                self.next += 1;
+            }
+        }
+    }
+
+    fn next_output(&self) -> Option<f64> {
+        self.t.get(self.next).copied()
+    }
+}

@@ -1,0 +1,383 @@
+//! The contact parameters a fit can free, how they enter [`Params`], and the coordinates the
+//! optimiser works in (logarithms of the positive quantities, squashed into optional bounds).
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::params::Params;
+use crate::real::{c, Real};
+use crate::scenario::Scenario;
+
+/// A physical parameter that can be fitted (MODEL.md §2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Quantity {
+    /// Adhesion distance a_F0 [m].
+    #[serde(rename = "a_F0")]
+    AF0,
+    /// Adhesion force F_L [N].
+    #[serde(rename = "F_L")]
+    FL,
+    /// Hysteresis factor k_H [-] (W = k_H a_F0 F_L follows).
+    #[serde(rename = "k_H")]
+    KH,
+    /// Hysteresis energy W [J] (k_H follows).
+    #[serde(rename = "W")]
+    W,
+    /// Effective modulus E* [Pa].
+    #[serde(rename = "E_star")]
+    EStar,
+    /// Young's modulus E [Pa] with the Poisson ratios fixed: of both bodies when the scenario
+    /// gives them the same material, else of the target (the sample).
+    #[serde(rename = "E")]
+    E,
+    /// Effective shear modulus G_eff [Pa] of the tangential spring.
+    #[serde(rename = "G_eff")]
+    GEff,
+    /// Friction coefficient µ [-].
+    #[serde(rename = "mu")]
+    Mu,
+}
+
+impl Quantity {
+    /// Every quantity, in the canonical order of reports.
+    pub const ALL: [Quantity; 8] = [
+        Quantity::AF0,
+        Quantity::FL,
+        Quantity::KH,
+        Quantity::W,
+        Quantity::EStar,
+        Quantity::E,
+        Quantity::GEff,
+        Quantity::Mu,
+    ];
+
+    /// The name used on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::AF0 => "a_F0",
+            Quantity::FL => "F_L",
+            Quantity::KH => "k_H",
+            Quantity::W => "W",
+            Quantity::EStar => "E_star",
+            Quantity::E => "E",
+            Quantity::GEff => "G_eff",
+            Quantity::Mu => "mu",
+        }
+    }
+
+    /// SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Quantity::AF0 => "m",
+            Quantity::FL => "N",
+            Quantity::KH | Quantity::Mu => "-",
+            Quantity::W => "J",
+            Quantity::EStar | Quantity::E | Quantity::GEff => "Pa",
+        }
+    }
+
+    /// Whether the quantity changes the normal force law (and so a force curve).
+    pub fn is_normal(self) -> bool {
+        !matches!(self, Quantity::GEff | Quantity::Mu)
+    }
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Quantity {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        let key: String = s
+            .trim()
+            .chars()
+            .filter(|c| *c != '_')
+            .collect::<String>()
+            .to_lowercase();
+        Ok(match key.as_str() {
+            "af0" | "a" => Quantity::AF0,
+            "fl" => Quantity::FL,
+            "kh" => Quantity::KH,
+            "w" => Quantity::W,
+            "estar" | "e*" => Quantity::EStar,
+            "e" => Quantity::E,
+            "geff" | "g" => Quantity::GEff,
+            "mu" | "µ" => Quantity::Mu,
+            _ => {
+                return Err(Error::Setting(format!(
+                    "unknown parameter \"{s}\" (choose from a_F0, F_L, k_H, W, E_star, E, \
+                     G_eff, mu)"
+                )))
+            }
+        })
+    }
+}
+
+/// Optional bounds [lo, hi] on a free parameter, in its SI unit (both > 0).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Bounds {
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+}
+
+/// How one free parameter maps from the optimiser's coordinate u to its value x:
+/// `x = exp(u)` without bounds, `x = exp(ln lo + (ln hi − ln lo) σ(u))` with bounds
+/// (σ the logistic function), so every value the optimiser tries is valid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Free {
+    /// The quantity.
+    pub quantity: Quantity,
+    /// Optional bounds.
+    pub bounds: Option<Bounds>,
+}
+
+impl Free {
+    /// Value x from the coordinate u, generic so derivative parts pass through.
+    pub fn value<T: Real>(&self, u: T) -> T {
+        match self.bounds {
+            None => u.exp(),
+            Some(b) => {
+                let (l0, l1) = (b.lo.ln(), b.hi.ln());
+                let s = (-u).exp() + 1.0;
+                (s.recip() * (l1 - l0) + l0).exp()
+            }
+        }
+    }
+
+    /// The coordinate u of the value x (x strictly inside the bounds, clamped otherwise).
+    pub fn coordinate(&self, x: f64) -> f64 {
+        match self.bounds {
+            None => x.ln(),
+            Some(b) => {
+                let (l0, l1) = (b.lo.ln(), b.hi.ln());
+                let s = ((x.ln() - l0) / (l1 - l0)).clamp(1e-12, 1.0 - 1e-12);
+                (s / (1.0 - s)).ln()
+            }
+        }
+    }
+
+    /// dx/du at u.
+    pub fn slope(&self, u: f64) -> f64 {
+        match self.bounds {
+            None => u.exp(),
+            Some(b) => {
+                let (l0, l1) = (b.lo.ln(), b.hi.ln());
+                let s = 1.0 / (1.0 + (-u).exp());
+                self.value(u) * (l1 - l0) * s * (1.0 - s)
+            }
+        }
+    }
+}
+
+/// What the scenario holds fixed about the hysteresis when neither W nor k_H is free.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Hysteresis {
+    /// W [J] is given.
+    Energy,
+    /// k_H [-] is given (W follows a_F0 and F_L).
+    Factor(f64),
+}
+
+/// The materials behind E*, for a free Young's modulus.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Materials {
+    e1: f64,
+    nu1: f64,
+    nu2: f64,
+    same: bool,
+    fixed_e_star: bool,
+}
+
+/// The parameters of a fit: the free ones (in order) and the fixed rest from a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParameterSet {
+    /// Fixed values of everything (from the scenario), SI.
+    pub base: Params<f64>,
+    /// The free parameters, in the order of the optimiser's coordinates.
+    pub free: Vec<Free>,
+    hysteresis: Hysteresis,
+    materials: Materials,
+}
+
+impl ParameterSet {
+    /// Free `free` (with optional bounds) on top of the scenario's values. Rejects duplicates,
+    /// W together with k_H, E together with E_star, and a free E where the scenario fixes E*.
+    pub fn new(scenario: &Scenario, base: Params<f64>, free: Vec<Free>) -> Result<Self> {
+        if free.is_empty() {
+            return Err(Error::Setting("no free parameters: name some with --free".into()));
+        }
+        for (i, f) in free.iter().enumerate() {
+            if free[..i].iter().any(|g| g.quantity == f.quantity) {
+                return Err(Error::Setting(format!("{} is named twice", f.quantity)));
+            }
+            if let Some(b) = f.bounds {
+                if !(b.lo > 0.0 && b.hi > b.lo && b.hi.is_finite()) {
+                    return Err(Error::Setting(format!(
+                        "bounds of {}: need 0 < lo < hi < ∞ (got {} .. {})",
+                        f.quantity, b.lo, b.hi
+                    )));
+                }
+            }
+        }
+        let has = |q| free.iter().any(|f: &Free| f.quantity == q);
+        if has(Quantity::W) && has(Quantity::KH) {
+            return Err(Error::Setting(
+                "free either W or k_H, not both (W = k_H a_F0 F_L)".into(),
+            ));
+        }
+        if has(Quantity::E) && has(Quantity::EStar) {
+            return Err(Error::Setting(
+                "free either E or E_star, not both".into(),
+            ));
+        }
+        let (p, t, k) = (&scenario.particle, &scenario.target, &scenario.contact);
+        let materials = Materials {
+            e1: p.youngs_modulus_pa,
+            nu1: p.poisson_ratio,
+            nu2: t.poisson_ratio,
+            same: p.youngs_modulus_pa.to_bits() == t.youngs_modulus_pa.to_bits()
+                && p.poisson_ratio.to_bits() == t.poisson_ratio.to_bits(),
+            fixed_e_star: k.effective_modulus_pa.is_some(),
+        };
+        if has(Quantity::E) && materials.fixed_e_star {
+            return Err(Error::Setting(
+                "E is free but the scenario sets contact.effective_modulus_pa: free E_star \
+                 instead, or remove it from the scenario"
+                    .into(),
+            ));
+        }
+        let hysteresis = match k.hysteresis_factor {
+            Some(kh) => Hysteresis::Factor(kh),
+            None => Hysteresis::Energy,
+        };
+        Ok(ParameterSet {
+            base,
+            free,
+            hysteresis,
+            materials,
+        })
+    }
+
+    /// Number of free parameters.
+    pub fn len(&self) -> usize {
+        self.free.len()
+    }
+
+    /// Whether nothing is free (never true for a constructed set).
+    pub fn is_empty(&self) -> bool {
+        self.free.is_empty()
+    }
+
+    /// The current value [SI] of `q` in `p` (k_H from W; E from E* by the material rule).
+    pub fn value_of(&self, p: &Params<f64>, q: Quantity) -> f64 {
+        match q {
+            Quantity::AF0 => p.a_f0,
+            Quantity::FL => p.f_l,
+            Quantity::KH => p.k_h().unwrap_or(0.0),
+            Quantity::W => p.w,
+            Quantity::EStar => p.e_star,
+            Quantity::E => {
+                let m = &self.materials;
+                if m.same {
+                    2.0 * p.e_star * (1.0 - m.nu1 * m.nu1)
+                } else {
+                    (1.0 - m.nu2 * m.nu2) / (1.0 / p.e_star - (1.0 - m.nu1 * m.nu1) / m.e1)
+                }
+            }
+            Quantity::GEff => p.g_eff,
+            Quantity::Mu => p.mu,
+        }
+    }
+
+    /// The parameters with the free ones set to the values `x` (SI, in the order of `free`).
+    pub fn params<T: Real>(&self, x: &[T]) -> Params<T> {
+        let mut p = self.base.map(c::<T>);
+        let mut k_h = None;
+        for (f, &v) in self.free.iter().zip(x) {
+            match f.quantity {
+                Quantity::AF0 => p.a_f0 = v,
+                Quantity::FL => p.f_l = v,
+                Quantity::KH => k_h = Some(v),
+                Quantity::W => p.w = v,
+                Quantity::EStar => p.e_star = v,
+                Quantity::E => {
+                    let m = &self.materials;
+                    p.e_star = if m.same {
+                        v / (2.0 * (1.0 - m.nu1 * m.nu1))
+                    } else {
+                        (v.recip() * (1.0 - m.nu2 * m.nu2) + (1.0 - m.nu1 * m.nu1) / m.e1)
+                            .recip()
+                    };
+                }
+                Quantity::GEff => p.g_eff = v,
+                Quantity::Mu => p.mu = v,
+            }
+        }
+        let w_free = self.free.iter().any(|f| f.quantity == Quantity::W);
+        match (k_h, self.hysteresis) {
+            (Some(k), _) => p.w = k * p.a_f0 * p.f_l,
+            (None, Hysteresis::Factor(k)) if !w_free => p.w = p.a_f0 * p.f_l * k,
+            _ => {}
+        }
+        p
+    }
+
+    /// The values [SI] of the free parameters in `p`.
+    pub fn values(&self, p: &Params<f64>) -> Vec<f64> {
+        self.free.iter().map(|f| self.value_of(p, f.quantity)).collect()
+    }
+
+    /// Whether `q` is free.
+    pub fn is_free(&self, q: Quantity) -> bool {
+        self.free.iter().any(|f| f.quantity == q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn transforms_round_trip_and_slope_is_the_derivative() {
+        for bounds in [None, Some(Bounds { lo: 1e-10, hi: 1e-8 })] {
+            let f = Free {
+                quantity: Quantity::AF0,
+                bounds,
+            };
+            let x = 3.3e-10;
+            let u = f.coordinate(x);
+            assert_relative_eq!(f.value(u), x, max_relative = 1e-12);
+            let d = 1e-6;
+            let fd = (f.value(u + d) - f.value(u - d)) / (2.0 * d);
+            assert_relative_eq!(f.slope(u), fd, max_relative = 1e-8);
+            let dual = f.value(num_dual::Dual64::new(u, 1.0));
+            assert_relative_eq!(dual.eps, f.slope(u), max_relative = 1e-12);
+        }
+    }
+
+    #[test]
+    fn names_parse_in_several_spellings() {
+        for (s, q) in [
+            ("a_F0", Quantity::AF0),
+            ("aF0", Quantity::AF0),
+            ("F_L", Quantity::FL),
+            ("kH", Quantity::KH),
+            ("E_star", Quantity::EStar),
+            ("E", Quantity::E),
+            ("Geff", Quantity::GEff),
+            ("mu", Quantity::Mu),
+        ] {
+            assert_eq!(s.parse::<Quantity>().unwrap(), q);
+        }
+        assert!("nope".parse::<Quantity>().is_err());
+    }
+}
