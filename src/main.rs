@@ -14,6 +14,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod cli;
+
+use cli::output::{refuse_input, write_atomic, TempFile};
+
 /// Simulate and calibrate the adhesive–dissipative contact model of microparticles.
 #[derive(Parser)]
 #[command(version, about)]
@@ -28,6 +32,10 @@ enum Command {
     Simulate(SimulateArgs),
     /// Find the critical sticking velocity by bisection on simulated impacts.
     CriticalVelocity(CriticalArgs),
+    /// Fit free contact parameters to force curves, a critical velocity, impact data.
+    Fit(Box<cli::fit::FitArgs>),
+    /// Write a synthetic approach/retract force curve from a scenario's parameters.
+    Synth(cli::fit::SynthArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -121,14 +129,24 @@ fn main() -> ExitCode {
     let run = match cli.command {
         Command::Simulate(a) => run_simulate(a),
         Command::CriticalVelocity(a) => run_critical(a),
+        Command::Fit(a) => cli::fit::run_fit(*a),
+        Command::Synth(a) => cli::fit::run_synth(a),
     };
     match run {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // The context chain, without causes whose text a message already includes.
+            let mut msg = e.to_string();
+            for cause in e.chain().skip(1) {
+                let c = cause.to_string();
+                if !msg.contains(&c) {
+                    msg = format!("{msg}: {c}");
+                }
+            }
+            eprintln!("error: {msg}");
             // 1: the simulation itself failed; 2: usage, input or a refused setting.
             match e.downcast_ref::<adhfit::Error>() {
-                Some(adhfit::Error::Simulation(_)) => ExitCode::from(1),
+                Some(adhfit::Error::Simulation(_) | adhfit::Error::Fit(_)) => ExitCode::from(1),
                 _ => ExitCode::from(2),
             }
         }
@@ -259,66 +277,3 @@ fn run_critical(a: CriticalArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn refuse_input(out: &Path, input: &Path) -> Result<()> {
-    if let (Ok(a), Ok(b)) = (out.canonicalize(), input.canonicalize()) {
-        if a == b {
-            bail!("refusing to overwrite the input {}", input.display());
-        }
-    }
-    Ok(())
-}
-
-/// A file written next to its destination and renamed into place only on success, so that a
-/// failed run leaves no partial output.
-struct TempFile {
-    tmp: PathBuf,
-    dest: PathBuf,
-    file: Option<std::fs::File>,
-}
-
-impl TempFile {
-    fn create(dest: &Path) -> Result<Self> {
-        let name = dest
-            .file_name()
-            .with_context(|| format!("{}: not a file name", dest.display()))?;
-        let tmp = dest.with_file_name(format!(
-            ".{}.{}.tmp",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let file = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", dest.display()))?;
-        Ok(TempFile {
-            tmp,
-            dest: dest.to_path_buf(),
-            file: Some(file),
-        })
-    }
-
-    fn file(&self) -> &std::fs::File {
-        self.file.as_ref().expect("open until commit")
-    }
-
-    fn commit(mut self) -> Result<()> {
-        if let Some(f) = self.file.take() {
-            f.sync_all()?;
-        }
-        std::fs::rename(&self.tmp, &self.dest)?;
-        Ok(())
-    }
-}
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        if self.file.is_some() || self.tmp.exists() {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
-    }
-}
-
-fn write_atomic(dest: &Path, bytes: &[u8]) -> Result<()> {
-    let t = TempFile::create(dest)?;
-    t.file().write_all(bytes)?;
-    t.commit()
-        .with_context(|| format!("writing {}", dest.display()))
-}

@@ -312,6 +312,7 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
         cost,
         residual_variance: a.s2,
         dof: obj.rows() as i64 - obj.cols() as i64,
+        solution: u.clone(),
     };
     report.warnings = warnings(obj, &a, &report);
     report.effort.wall_time_s = clock.elapsed().as_secs_f64();

@@ -3,6 +3,7 @@
 
 pub mod experiment;
 pub mod objective;
+pub mod points;
 pub mod quantity;
 pub mod calibrate;
 pub mod experiment_file;

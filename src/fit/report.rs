@@ -111,6 +111,9 @@ pub struct FitReport {
     pub residual_variance: Option<f64>,
     /// Degrees of freedom n − p.
     pub dof: i64,
+    /// Optimiser coordinates of the solution (see [`Objective`]); not serialised.
+    #[serde(skip)]
+    pub solution: Vec<f64>,
 }
 
 fn ordered<S: Serializer, V: Serialize>(v: &[(String, V)], s: S) -> Result<S::Ok, S::Error> {

@@ -1,0 +1,4 @@
+//! Command implementations of the binary (argument types live in `main.rs`).
+
+pub mod fit;
+pub mod output;

@@ -1,0 +1,54 @@
+//! The `--curves` CSV: data, model and residual at every point of every experiment.
+
+use std::io::Write;
+
+use crate::error::{Error, Result};
+use crate::fit::experiment::Kind;
+use crate::fit::objective::Objective;
+use crate::fit::report::FitReport;
+
+/// Header of the points CSV.
+pub const HEADER: &str = "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit";
+
+/// Writes one row per residual at the fitted solution: `x` is the data overlap [m] of curves,
+/// the sample time [s] of histories, else empty; `overlap_m` the model overlap h − c of curves;
+/// `data`, `model` and `residual` (model − data) in `unit`.
+pub fn write_points(obj: &Objective, report: &FitReport, mut w: impl Write) -> Result<()> {
+    let io = |e: std::io::Error| Error::Io {
+        path: "<points csv>".into(),
+        source: e,
+    };
+    let pred = obj.predictions(&report.solution)?;
+    writeln!(w, "{HEADER}").map_err(io)?;
+    for (k, e) in obj.experiments.iter().enumerate() {
+        let (data, _) = obj.data(k);
+        let name = e.name.replace(',', ";");
+        let kind = e.kind_name();
+        for (i, (d, m)) in data.iter().zip(&pred[k]).enumerate() {
+            let (segment, x, x_unit, overlap, unit) = match &e.kind {
+                Kind::ForceCurve(t) => {
+                    let c = obj.nuisance_values(k, &report.solution)[0];
+                    let h = t.curve.h[i];
+                    let seg = if i < t.curve.retract_start { "approach" } else { "retract" };
+                    (seg.to_string(), format!("{h:e}"), "m", format!("{:e}", h - c), "N")
+                }
+                Kind::History(hs) => {
+                    let n = hs.t.len();
+                    let which = if hs.f_n.is_some() && i < n { "f_n" } else { "f_t" };
+                    (which.into(), format!("{:e}", hs.t[i % n]), "s", String::new(), "N")
+                }
+                Kind::CriticalVelocity(_) => (String::new(), String::new(), "", String::new(), "m/s"),
+                Kind::Impact { targets, .. } => {
+                    (targets[i].0.name().into(), String::new(), "", String::new(), "")
+                }
+            };
+            writeln!(
+                w,
+                "{name},{kind},{i},{segment},{x},{x_unit},{overlap},{d:e},{m:e},{:e},{unit}",
+                m - d
+            )
+            .map_err(io)?;
+        }
+    }
+    Ok(())
+}
