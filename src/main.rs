@@ -276,4 +276,3 @@ fn run_critical(a: CriticalArgs) -> Result<ExitCode> {
     }
     Ok(ExitCode::SUCCESS)
 }
-

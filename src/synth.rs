@@ -66,11 +66,17 @@ pub fn synthesize(
     if opts.points < crate::force_curve::MIN_POINTS {
         return Err(Error::param(
             "points",
-            format!("need at least {} per segment", crate::force_curve::MIN_POINTS),
+            format!(
+                "need at least {} per segment",
+                crate::force_curve::MIN_POINTS
+            ),
         ));
     }
     if !(opts.noise.is_finite() && opts.noise >= 0.0) {
-        return Err(Error::param("noise", format!("must be ≥ 0 N (got {})", opts.noise)));
+        return Err(Error::param(
+            "noise",
+            format!("must be ≥ 0 N (got {})", opts.noise),
+        ));
     }
     p.validate()?;
     let h_u = overlap_at_load(p, opts.max_load);
@@ -120,7 +126,9 @@ mod tests {
         // Pull-off F_A = F_L + 2W/(a_F0 + h_U) (eq. 7, MODEL.md §7), reached at h = 0.
         let h_u = overlap_at_load(&p, 1.9e-6);
         let f_a = p.f_l + 2.0 * p.w / (p.a_f0 + h_u);
-        let f_min = c.force[c.retract_start..].iter().fold(f64::MAX, |a, &x| a.min(x));
+        let f_min = c.force[c.retract_start..]
+            .iter()
+            .fold(f64::MAX, |a, &x| a.min(x));
         assert_relative_eq!(-f_min, f_a, max_relative = 1e-3);
     }
 

@@ -42,6 +42,9 @@ pub struct FitArgs {
     /// Also fit a baseline slope for the curves given on the command line.
     #[arg(long)]
     pub baseline_slope: bool,
+    /// Also fit a separate baseline offset of the retract segments (cantilever drag).
+    #[arg(long)]
+    pub retract_offset: bool,
     /// Cantilever spring constant [N/m] for raw AFM heights (default: from the metadata).
     #[arg(long)]
     pub spring_constant: Option<f64>,
@@ -94,8 +97,7 @@ fn number(s: &str, what: &str) -> Result<f64> {
 }
 
 fn model(name: &str) -> Result<Model> {
-    Model::preset(name)
-        .with_context(|| format!("unknown model \"{name}\" (use and, ad1 or ad2)"))
+    Model::preset(name).with_context(|| format!("unknown model \"{name}\" (use and, ad1 or ad2)"))
 }
 
 /// Builds the objective from the command line and the experiment file.
@@ -132,7 +134,13 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
             .split_once(':')
             .with_context(|| format!("--bounds {q}: \"{v}\" is not LO:HI"))?;
         bounds.retain(|(b, _)| *b != q);
-        bounds.push((q, Bounds { lo: number(lo, "--bounds")?, hi: number(hi, "--bounds")? }));
+        bounds.push((
+            q,
+            Bounds {
+                lo: number(lo, "--bounds")?,
+                hi: number(hi, "--bounds")?,
+            },
+        ));
     }
     let free: Vec<Free> = names
         .iter()
@@ -152,6 +160,7 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
         if let Kind::ForceCurve(t) = &mut e.kind {
             t.sigma = a.noise;
             t.baseline_slope = a.baseline_slope;
+            t.retract_offset = a.retract_offset;
         }
         experiments.push(e);
     }
@@ -166,11 +175,16 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
                 (x, 0.01 * x)
             }
         };
-        experiments.push(Experiment::critical_velocity(Measured::new("--vcrit", value, sigma)?));
+        experiments.push(Experiment::critical_velocity(Measured::new(
+            "--vcrit", value, sigma,
+        )?));
     }
     let obj = Objective::from_scenario(&sc, model, free, experiments)
         .with_context(|| format!("scenario {}", scenario_path.display()))?;
-    let section = file.as_ref().and_then(|(f, _)| f.fit.clone()).unwrap_or_default();
+    let section = file
+        .as_ref()
+        .and_then(|(f, _)| f.fit.clone())
+        .unwrap_or_default();
     let defaults = FitOptions::default();
     let opts = FitOptions {
         max_iterations: a
@@ -211,7 +225,8 @@ pub fn run_fit(a: FitArgs) -> Result<ExitCode> {
         write_points(&obj, &report, &mut w)?;
         std::io::Write::flush(&mut w)?;
         drop(w);
-        t.commit().with_context(|| format!("writing {}", p.display()))?;
+        t.commit()
+            .with_context(|| format!("writing {}", p.display()))?;
     }
     if let Some(p) = &a.output {
         write_atomic(p, json.as_bytes())?;
@@ -279,7 +294,12 @@ pub fn run_synth(a: SynthArgs) -> Result<ExitCode> {
     let curve = synthesize(&name, &p, m.normal, &opts)?;
     let mut buf = Vec::new();
     use std::io::Write;
-    writeln!(buf, "# adhfit synth {}: scenario {}, model {m}", env!("CARGO_PKG_VERSION"), a.scenario.display())?;
+    writeln!(
+        buf,
+        "# adhfit synth {}: scenario {}, model {m}",
+        env!("CARGO_PKG_VERSION"),
+        a.scenario.display()
+    )?;
     writeln!(
         buf,
         "# R_eff = {:e} m, E_star = {:e} Pa, a_F0 = {:e} m, F_L = {:e} N, W = {:e} J, k_H = {}",

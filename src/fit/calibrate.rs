@@ -5,28 +5,30 @@ use std::time::Instant;
 
 use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{
-    Executor, IterState, Jacobian, OptimizationResult, Operator, State, TerminationReason, KV,
+    Executor, IterState, Jacobian, Operator, OptimizationResult, State, TerminationReason, KV,
 };
 use num_dual::Dual64;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
 
 use crate::error::{Error, Result};
-use crate::fit::experiment::Kind;
+use crate::fit::experiment::{Kind, NuisanceKind};
 use crate::fit::guess::guess;
 use crate::fit::levenberg::{is_converged, LevenbergMarquardt};
 use crate::fit::objective::Objective;
 use crate::fit::quantity::{Free, Quantity};
-use crate::fit::report::{analyse, experiment_fits, warnings, Effort, Estimate, FitReport, Nuisance};
+use crate::fit::report::{
+    analyse, experiment_fits, warnings, Effort, Estimate, FitReport, Nuisance,
+};
 
 /// How to run a fit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FitOptions {
     /// Iteration limit per start (default 200).
     pub max_iterations: u64,
-    /// Number of starts (default 1): the first from the data-derived guess, the others from
-    /// it with every free parameter multiplied by a random factor (log-normal, σ = ln 3).
+    /// Number of starts (default 1): the first from the data-derived guess; the others are
+    /// the lowest-cost points of a scrambled Halton scan of [`SCAN_PER_START`] points per start
+    /// over the box within a factor 3 of the guess in every free parameter.
     pub starts: usize,
     /// Seed of the multi-start perturbations.
     pub seed: u64,
@@ -100,12 +102,20 @@ type LmState = IterState<Vec<f64>, Vec<f64>, Vec<Vec<f64>>, (), Vec<f64>, f64>;
 struct Progress;
 
 impl Observe<LmState> for Progress {
-    fn observe_iter(&mut self, s: &LmState, kv: &KV) -> std::result::Result<(), argmin::core::Error> {
+    fn observe_iter(
+        &mut self,
+        s: &LmState,
+        kv: &KV,
+    ) -> std::result::Result<(), argmin::core::Error> {
         let lambda = kv
             .get("lambda")
             .and_then(|v| v.get_float())
             .map_or(String::new(), |l| format!(" λ {l:.2e}"));
-        eprintln!("iter {:>4}  cost {:.6e}{lambda}", s.get_iter(), s.get_cost());
+        eprintln!(
+            "iter {:>4}  cost {:.6e}{lambda}",
+            s.get_iter(),
+            s.get_cost()
+        );
         Ok(())
     }
 }
@@ -161,29 +171,76 @@ fn count(res: &Run<'_>, iters: &mut u64, n_cost: &mut u64, n_jac: &mut u64) {
     *iters += res.state().get_iter();
 }
 
+/// Points of the multi-start scan per requested start.
+pub const SCAN_PER_START: usize = 64;
+
+/// Radical inverse of `i` in base `b` (the Halton sequence).
+fn radical_inverse(mut i: u64, b: u64) -> f64 {
+    let (mut f, mut r) = (1.0, 0.0);
+    while i > 0 {
+        f /= b as f64;
+        r += f * (i % b) as f64;
+        i /= b;
+    }
+    r
+}
+
+/// Starting points: `u0`, then the best of a scan of the factor-3 box around it (physical
+/// coordinates only; nuisance parameters keep their data-derived values). Also returns the
+/// number of cost evaluations the scan took.
+fn multistart(obj: &Objective, u0: &[f64], opts: &FitOptions) -> Result<(Vec<Vec<f64>>, u64)> {
+    let n = opts.starts.max(1);
+    if n == 1 {
+        return Ok((vec![u0.to_vec()], 0));
+    }
+    const PRIMES: [u64; 12] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
+    let np = obj.set.len();
+    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    // Cranley–Patterson rotation of the Halton points by a seeded random shift.
+    let shift: Vec<f64> = (0..np).map(|_| rng.random::<f64>()).collect();
+    let width = 3f64.ln();
+    let mut scored: Vec<(f64, Vec<f64>)> = Vec::new();
+    let mut evals = 0;
+    for i in 1..=(SCAN_PER_START * n) as u64 {
+        let mut u = u0.to_vec();
+        for j in 0..np {
+            let q = (radical_inverse(i, PRIMES[j % PRIMES.len()]) + shift[j]).fract();
+            u[j] += width * (2.0 * q - 1.0);
+        }
+        evals += 1;
+        if let Ok(r) = obj.residuals(&u) {
+            let c: f64 = r.iter().map(|x| x * x).sum();
+            if c.is_finite() {
+                scored.push((c, u));
+            }
+        }
+    }
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out = vec![u0.to_vec()];
+    out.extend(scored.into_iter().take(n - 1).map(|s| s.1));
+    Ok((out, evals))
+}
+
 /// Fits `obj`: runs Levenberg–Marquardt from the guess (and more starts if asked), keeps the
 /// lowest cost, and reports values, errors, correlations, warnings and effort.
 pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
     let clock = Instant::now();
     let u0 = initial_coordinates(obj, opts);
     let np = obj.set.len();
-    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
-    let spread = Normal::new(0.0, 3f64.ln()).map_err(|e| Error::Fit(e.to_string()))?;
+    let starts = multistart(obj, &u0, opts)?;
     let mut best: Option<(f64, Vec<f64>, String, bool)> = None;
-    let (mut iters, mut n_cost, mut n_jac) = (0, 0, 0);
+    let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
     let mut last_error = None;
-    for start in 0..opts.starts.max(1) {
-        let mut u = u0.clone();
-        if start > 0 {
-            for x in u.iter_mut().take(np) {
-                *x += spread.sample(&mut rng);
-            }
-        }
+    for mut u in starts.0 {
         // Force curves make the cost jump where a point crosses the range edge (the cut-off
         // of MODEL.md §3; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares
         // then stalls against such a wall far from the optimum, so a first pass uses the
         // Cauchy loss (bounded jumps), and the least-squares pass starts where it ends.
-        if obj.experiments.iter().any(|e| matches!(e.kind, Kind::ForceCurve(_))) {
+        if obj
+            .experiments
+            .iter()
+            .any(|e| matches!(e.kind, Kind::ForceCurve(_)))
+        {
             match run(obj, Some(ROBUST_SCALE), u.clone(), opts) {
                 Ok(res) => {
                     count(&res, &mut iters, &mut n_cost, &mut n_jac);
@@ -227,7 +284,11 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
     };
     let (r, jac) = obj.jacobian(&u)?;
     n_jac += 1;
-    let a = analyse(&r, &jac);
+    let sigma_known =
+        obj.experiments.iter().zip(&obj.curve_sigma).all(|(e, s)| {
+            !matches!(&e.kind, Kind::ForceCurve(t) if t.sigma.is_none()) || s.is_none()
+        });
+    let a = analyse(&r, &jac, sigma_known);
     let pred = obj.predictions(&u)?;
     let se = |i: usize, scale: f64| {
         let v = a.cov[(i, i)];
@@ -260,14 +321,20 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
         if n == 0 {
             continue;
         }
+        let Kind::ForceCurve(t) = &e.kind else {
+            continue;
+        };
         let v = obj.nuisance_values(k, &u);
         let s = obj.nuisance_scales(k);
+        let kinds = t.nuisance();
+        let value = |want: NuisanceKind| kinds.iter().position(|&x| x == want).map(|i| v[i]);
         nuisance.push((
             e.name.clone(),
             Nuisance {
                 contact_offset: v[0],
                 force_offset: v[1],
-                baseline_slope: v.get(2).copied(),
+                baseline_slope: value(NuisanceKind::BaselineSlope),
+                retract_offset: value(NuisanceKind::RetractOffset),
                 std_errors: (0..n).map(|j| se(col + j, s[j])).collect(),
                 noise: obj.curve_sigma[k].unwrap_or(f64::NAN),
             },
@@ -293,7 +360,12 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
     let mut report = FitReport {
         converged,
         reason,
-        free: obj.set.free.iter().map(|f| f.quantity.name().to_string()).collect(),
+        free: obj
+            .set
+            .free
+            .iter()
+            .map(|f| f.quantity.name().to_string())
+            .collect(),
         parameters,
         derived,
         nuisance,
@@ -330,10 +402,7 @@ fn derived(
     let set = &obj.set;
     let targets: Vec<Quantity> = if set.is_free(Quantity::KH) {
         vec![Quantity::W]
-    } else if set.is_free(Quantity::W)
-        || set.is_free(Quantity::AF0)
-        || set.is_free(Quantity::FL)
-    {
+    } else if set.is_free(Quantity::W) || set.is_free(Quantity::AF0) || set.is_free(Quantity::FL) {
         vec![Quantity::KH, Quantity::W]
             .into_iter()
             .filter(|q| !set.is_free(*q))

@@ -46,7 +46,9 @@ impl Measured {
     /// A value ± σ, checked (finite value, σ > 0).
     pub fn new(what: &str, value: f64, sigma: f64) -> Result<Self> {
         if !value.is_finite() {
-            return Err(Error::Setting(format!("{what}: value {value} is not finite")));
+            return Err(Error::Setting(format!(
+                "{what}: value {value} is not finite"
+            )));
         }
         if !(sigma.is_finite() && sigma > 0.0) {
             return Err(Error::Setting(format!(
@@ -66,6 +68,36 @@ pub struct CurveTarget {
     pub sigma: Option<f64>,
     /// Fit a baseline slope [N/m] as well as the offset.
     pub baseline_slope: bool,
+    /// Fit a separate force offset [N] of the retract segment (hydrodynamic drag on the
+    /// cantilever shifts the baseline by opposite amounts when approaching and retracting).
+    pub retract_offset: bool,
+}
+
+/// A nuisance parameter of a force curve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NuisanceKind {
+    /// Contact point in data coordinates [m]: the model overlap is h_data − c.
+    ContactOffset,
+    /// Force baseline f₀ [N] added to the model.
+    ForceOffset,
+    /// Baseline slope s [N/m]: s · h_data added to the model.
+    BaselineSlope,
+    /// Extra offset [N] of the retract segment.
+    RetractOffset,
+}
+
+impl CurveTarget {
+    /// The nuisance parameters, in coordinate order.
+    pub fn nuisance(&self) -> Vec<NuisanceKind> {
+        let mut v = vec![NuisanceKind::ContactOffset, NuisanceKind::ForceOffset];
+        if self.baseline_slope {
+            v.push(NuisanceKind::BaselineSlope);
+        }
+        if self.retract_offset {
+            v.push(NuisanceKind::RetractOffset);
+        }
+        v
+    }
 }
 
 /// A sampled time history of one impact.
@@ -120,6 +152,7 @@ impl Experiment {
                 curve,
                 sigma: None,
                 baseline_slope: false,
+                retract_offset: false,
             }),
         }
     }
@@ -158,7 +191,7 @@ impl Experiment {
     /// Number of nuisance parameters (curves: contact offset, force offset, maybe a slope).
     pub fn nuisance(&self) -> usize {
         match &self.kind {
-            Kind::ForceCurve(c) => 2 + usize::from(c.baseline_slope),
+            Kind::ForceCurve(c) => c.nuisance().len(),
             _ => 0,
         }
     }
@@ -197,7 +230,11 @@ impl Experiment {
                 for (what, s) in [("f_n", &h.f_n), ("f_t", &h.f_t)] {
                     if let Some((v, sigma)) = s {
                         if v.len() != h.t.len() {
-                            return bad(format!("{what} has {} samples for {} times", v.len(), h.t.len()));
+                            return bad(format!(
+                                "{what} has {} samples for {} times",
+                                v.len(),
+                                h.t.len()
+                            ));
                         }
                         if !(sigma.is_finite() && *sigma > 0.0) {
                             return bad(format!("{what}: σ must be > 0 (got {sigma})"));

@@ -89,6 +89,9 @@ pub struct CurveEntry {
     /// Fit a baseline slope.
     #[serde(default)]
     pub baseline_slope: bool,
+    /// Fit a separate retract offset (cantilever drag).
+    #[serde(default)]
+    pub retract_offset: bool,
     /// Cantilever spring constant [N/m] for raw AFM columns.
     pub spring_constant_n_m: Option<f64>,
 }
@@ -201,6 +204,7 @@ impl ExperimentFile {
                     curve,
                     sigma: c.noise_n,
                     baseline_slope: c.baseline_slope,
+                    retract_offset: c.retract_offset,
                 }),
             });
         }
@@ -216,13 +220,17 @@ impl ExperimentFile {
             let mut targets = Vec::new();
             for (obs, v) in [
                 (Observable::Restitution, m.restitution),
-                (Observable::TangentialVelocity, m.rebound_tangential_velocity_m_s),
+                (
+                    Observable::TangentialVelocity,
+                    m.rebound_tangential_velocity_m_s,
+                ),
                 (Observable::Spin, m.rebound_angular_velocity_rad_s),
                 (Observable::ContactDuration, m.contact_duration_s),
             ] {
                 if let Some([value, sigma]) = v {
                     let what = format!("impact[{i}].{}", obs.name());
-                    let meas = Measured::new(&what, value, sigma).map_err(|e| at(&what, e.to_string()))?;
+                    let meas =
+                        Measured::new(&what, value, sigma).map_err(|e| at(&what, e.to_string()))?;
                     targets.push((obs, meas));
                 }
             }
@@ -248,7 +256,10 @@ impl ExperimentFile {
                 (None, _) => Ok(None),
                 (Some(_), None) => Err(at(
                     "history",
-                    format!("{} has a {col} column: give its sigma_{col}_n", file.display()),
+                    format!(
+                        "{} has a {col} column: give its sigma_{col}_n",
+                        file.display()
+                    ),
                 )),
             };
             out.push(Experiment {
@@ -314,7 +325,10 @@ pub fn read_history(path: &Path) -> Result<Columns> {
         }
     }
     let Some((jt, st)) = cols[0] else {
-        return Err(err(format!("no time column t_<s|ms|us|ns> (found {})", names.join(", "))));
+        return Err(err(format!(
+            "no time column t_<s|ms|us|ns> (found {})",
+            names.join(", ")
+        )));
     };
     if cols[1].is_none() && cols[2].is_none() {
         return Err(err("no f_n_<unit> or f_t_<unit> column".into()));

@@ -2,7 +2,7 @@
 //! the jump-in (contact point and F_L), the loading slope (E*), the pull-off (W), the attraction
 //! range (a_F0) and the critical velocity (W). MODEL.md §3, §7.
 
-use crate::fit::experiment::Kind;
+use crate::fit::experiment::{Kind, NuisanceKind};
 use crate::fit::objective::Objective;
 use crate::force_curve::ForceCurve;
 use crate::params::Params;
@@ -36,14 +36,17 @@ fn median(v: &mut [f64]) -> f64 {
 
 /// Reads the features of `curve` with force noise `sigma` [N].
 pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
-    let (ha, fa) = (&curve.h[..curve.retract_start], &curve.force[..curve.retract_start]);
+    let (ha, fa) = (
+        &curve.h[..curve.retract_start],
+        &curve.force[..curve.retract_start],
+    );
     let fr = &curve.force[curve.retract_start..];
     let far = (ha.len() / 5).max(1);
     let baseline = median(&mut fa[..far].to_vec());
-    let (i_min, f_min) = fa
-        .iter()
-        .enumerate()
-        .fold((0, f64::MAX), |b, (i, &f)| if f < b.1 { (i, f) } else { b });
+    let (i_min, f_min) =
+        fa.iter()
+            .enumerate()
+            .fold((0, f64::MAX), |b, (i, &f)| if f < b.1 { (i, f) } else { b });
     let depth = baseline - f_min;
     let (contact, f_l) = if depth > 5.0 * sigma {
         (ha[i_min], Some(depth))
@@ -116,15 +119,25 @@ pub fn guess(obj: &Objective) -> Guess {
             e.push(0.75 * load / (r.sqrt() * ft.h_u * ft.h_u.sqrt()));
         }
         // Pull-off: F_A = F_L + 2W/(a_F0 + h_U) (eq. 7).
-        if ft.f_a > fl && fl > 0.0 {
+        if ft.f_a > fl {
             let a_now = ft.a_f0.unwrap_or(p.a_f0);
             w.push(0.5 * (ft.f_a - fl) * (a_now + ft.h_u));
         }
-        let mut n = vec![ft.contact, ft.baseline];
-        if t.baseline_slope {
-            n.push(0.0);
-        }
-        nuisance.push(n);
+        let far_retract = {
+            let fr = &t.curve.force[t.curve.retract_start..];
+            median(&mut fr[fr.len() - (fr.len() / 5).max(1)..].to_vec())
+        };
+        nuisance.push(
+            t.nuisance()
+                .iter()
+                .map(|n| match n {
+                    NuisanceKind::ContactOffset => ft.contact,
+                    NuisanceKind::ForceOffset => ft.baseline,
+                    NuisanceKind::BaselineSlope => 0.0,
+                    NuisanceKind::RetractOffset => far_retract - ft.baseline,
+                })
+                .collect(),
+        );
     }
     if !f_l.is_empty() {
         p.f_l = median(&mut f_l);

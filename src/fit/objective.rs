@@ -13,7 +13,7 @@ use num_dual::{Derivative, DualSVec64};
 use crate::contact::curve::path_force;
 use crate::error::{Error, Result};
 use crate::event::EventKind;
-use crate::fit::experiment::{Experiment, History, Kind, Observable};
+use crate::fit::experiment::{Experiment, History, Kind, NuisanceKind, Observable};
 use crate::fit::quantity::{Free, ParameterSet};
 use crate::integrator::{integrate, Observer, Options, Sample, Status};
 use crate::model::Model;
@@ -81,9 +81,9 @@ impl Objective {
                     let f = &t.curve.force;
                     let s = t.sigma.unwrap_or_else(|| noise_estimate(f));
                     let range = |v: &[f64]| {
-                        let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| {
-                            (a.min(x), b.max(x))
-                        });
+                        let (lo, hi) = v
+                            .iter()
+                            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
                         (hi - lo).max(f64::MIN_POSITIVE)
                     };
                     let (l, fr) = (range(&t.curve.h), range(f));
@@ -160,20 +160,32 @@ impl Objective {
         (self.blocks[k].col, self.experiments[k].nuisance())
     }
 
-    /// Nuisance values [SI] of experiment `k` at coordinates `u`: contact offset [m], force
-    /// offset [N], baseline slope [N/m] (as many as it has).
+    /// Nuisance values [SI] of experiment `k` at coordinates `u`, in the order of
+    /// [`CurveTarget::nuisance`](crate::fit::experiment::CurveTarget::nuisance).
     pub fn nuisance_values(&self, k: usize, u: &[f64]) -> Vec<f64> {
         let b = &self.blocks[k];
         let scales = self.nuisance_scales(k);
-        (0..self.experiments[k].nuisance())
-            .map(|i| u[b.col + i] * scales[i])
+        scales
+            .iter()
+            .enumerate()
+            .map(|(i, s)| u[b.col + i] * s)
             .collect()
     }
 
     /// Scale [SI per coordinate unit] of each nuisance coordinate of experiment `k`.
-    pub fn nuisance_scales(&self, k: usize) -> [f64; 3] {
+    pub fn nuisance_scales(&self, k: usize) -> Vec<f64> {
         let b = &self.blocks[k];
-        [b.length, b.force, b.force / b.length]
+        let Kind::ForceCurve(t) = &self.experiments[k].kind else {
+            return vec![];
+        };
+        t.nuisance()
+            .iter()
+            .map(|n| match n {
+                NuisanceKind::ContactOffset => b.length,
+                NuisanceKind::ForceOffset | NuisanceKind::RetractOffset => b.force,
+                NuisanceKind::BaselineSlope => b.force / b.length,
+            })
+            .collect()
     }
 
     /// The measured values of experiment `k` (model order) and their weights sqrt(w)/σ.
@@ -211,7 +223,12 @@ impl Objective {
         let pred = self.predictions(u)?;
         let mut r = Vec::with_capacity(self.rows);
         for (b, m) in self.blocks.iter().zip(&pred) {
-            r.extend(m.iter().zip(&b.data).zip(&b.scale).map(|((m, d), s)| (m - d) * s));
+            r.extend(
+                m.iter()
+                    .zip(&b.data)
+                    .zip(&b.scale)
+                    .map(|((m, d), s)| (m - d) * s),
+            );
         }
         Ok(r)
     }
@@ -237,12 +254,13 @@ impl Objective {
         Ok((r, jac))
     }
 
-    /// Central finite-difference Jacobian with relative step `step` in `u` (for tests only;
-    /// the fit uses [`Objective::jacobian`]).
+    /// Central finite-difference Jacobian with step `step` in every coordinate (logarithms and
+    /// scaled nuisance values, so the step is relative). For tests only; the fit uses
+    /// [`Objective::jacobian`].
     pub fn jacobian_fd(&self, u: &[f64], step: f64) -> Result<Vec<Vec<f64>>> {
         let mut jac = vec![vec![0.0; self.cols]; self.rows];
         for j in 0..self.cols {
-            let d = step * u[j].abs().max(1.0);
+            let d = step;
             let (mut a, mut b) = (u.to_vec(), u.to_vec());
             a[j] += d;
             b[j] -= d;
@@ -304,13 +322,28 @@ impl Objective {
     ) -> Result<()> {
         match &self.experiments[k].kind {
             Kind::ForceCurve(t) => {
-                let (off, f0) = (nuis[0], nuis[1]);
-                let slope = nuis.get(2).copied();
+                let (mut off, mut f0) = (T::zero(), T::zero());
+                let (mut slope, mut ret) = (None, None);
+                for (kind, &v) in t.nuisance().iter().zip(nuis) {
+                    match kind {
+                        NuisanceKind::ContactOffset => off = v,
+                        NuisanceKind::ForceOffset => f0 = v,
+                        NuisanceKind::BaselineSlope => slope = Some(v),
+                        NuisanceKind::RetractOffset => ret = Some(v),
+                    }
+                }
                 let h: Vec<T> = t.curve.h.iter().map(|&h| c::<T>(h) - off).collect();
                 let f = path_force(p, self.scene.model.normal, &h);
-                out.extend(t.curve.h.iter().zip(f).map(|(&hd, f)| match slope {
-                    Some(s) => f + f0 + s * hd,
-                    None => f + f0,
+                let n_app = t.curve.retract_start;
+                out.extend(t.curve.h.iter().zip(f).enumerate().map(|(i, (&hd, f))| {
+                    let mut v = f + f0;
+                    if let Some(s) = slope {
+                        v += s * hd;
+                    }
+                    match ret {
+                        Some(r) if i >= n_app => v + r,
+                        _ => v,
+                    }
                 }));
             }
             Kind::CriticalVelocity(_) => out.push(p.critical_velocity()),

@@ -8,7 +8,8 @@ use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
 
 /// Header of the points CSV.
-pub const HEADER: &str = "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit";
+pub const HEADER: &str =
+    "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit";
 
 /// Writes one row per residual at the fitted solution: `x` is the data overlap [m] of curves,
 /// the sample time [s] of histories, else empty; `overlap_m` the model overlap h − c of curves;
@@ -29,18 +30,44 @@ pub fn write_points(obj: &Objective, report: &FitReport, mut w: impl Write) -> R
                 Kind::ForceCurve(t) => {
                     let c = obj.nuisance_values(k, &report.solution)[0];
                     let h = t.curve.h[i];
-                    let seg = if i < t.curve.retract_start { "approach" } else { "retract" };
-                    (seg.to_string(), format!("{h:e}"), "m", format!("{:e}", h - c), "N")
+                    let seg = if i < t.curve.retract_start {
+                        "approach"
+                    } else {
+                        "retract"
+                    };
+                    (
+                        seg.to_string(),
+                        format!("{h:e}"),
+                        "m",
+                        format!("{:e}", h - c),
+                        "N",
+                    )
                 }
                 Kind::History(hs) => {
                     let n = hs.t.len();
-                    let which = if hs.f_n.is_some() && i < n { "f_n" } else { "f_t" };
-                    (which.into(), format!("{:e}", hs.t[i % n]), "s", String::new(), "N")
+                    let which = if hs.f_n.is_some() && i < n {
+                        "f_n"
+                    } else {
+                        "f_t"
+                    };
+                    (
+                        which.into(),
+                        format!("{:e}", hs.t[i % n]),
+                        "s",
+                        String::new(),
+                        "N",
+                    )
                 }
-                Kind::CriticalVelocity(_) => (String::new(), String::new(), "", String::new(), "m/s"),
-                Kind::Impact { targets, .. } => {
-                    (targets[i].0.name().into(), String::new(), "", String::new(), "")
+                Kind::CriticalVelocity(_) => {
+                    (String::new(), String::new(), "", String::new(), "m/s")
                 }
+                Kind::Impact { targets, .. } => (
+                    targets[i].0.name().into(),
+                    String::new(),
+                    "",
+                    String::new(),
+                    "",
+                ),
             };
             writeln!(
                 w,

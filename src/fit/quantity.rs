@@ -212,7 +212,9 @@ impl ParameterSet {
     /// W together with k_H, E together with E_star, and a free E where the scenario fixes E*.
     pub fn new(scenario: &Scenario, base: Params<f64>, free: Vec<Free>) -> Result<Self> {
         if free.is_empty() {
-            return Err(Error::Setting("no free parameters: name some with --free".into()));
+            return Err(Error::Setting(
+                "no free parameters: name some with --free".into(),
+            ));
         }
         for (i, f) in free.iter().enumerate() {
             if free[..i].iter().any(|g| g.quantity == f.quantity) {
@@ -234,9 +236,7 @@ impl ParameterSet {
             ));
         }
         if has(Quantity::E) && has(Quantity::EStar) {
-            return Err(Error::Setting(
-                "free either E or E_star, not both".into(),
-            ));
+            return Err(Error::Setting("free either E or E_star, not both".into()));
         }
         let (p, t, k) = (&scenario.particle, &scenario.target, &scenario.contact);
         let materials = Materials {
@@ -313,8 +313,7 @@ impl ParameterSet {
                     p.e_star = if m.same {
                         v / (2.0 * (1.0 - m.nu1 * m.nu1))
                     } else {
-                        (v.recip() * (1.0 - m.nu2 * m.nu2) + (1.0 - m.nu1 * m.nu1) / m.e1)
-                            .recip()
+                        (v.recip() * (1.0 - m.nu2 * m.nu2) + (1.0 - m.nu1 * m.nu1) / m.e1).recip()
                     };
                 }
                 Quantity::GEff => p.g_eff = v,
@@ -332,7 +331,10 @@ impl ParameterSet {
 
     /// The values [SI] of the free parameters in `p`.
     pub fn values(&self, p: &Params<f64>) -> Vec<f64> {
-        self.free.iter().map(|f| self.value_of(p, f.quantity)).collect()
+        self.free
+            .iter()
+            .map(|f| self.value_of(p, f.quantity))
+            .collect()
     }
 
     /// Whether `q` is free.
@@ -348,7 +350,13 @@ mod tests {
 
     #[test]
     fn transforms_round_trip_and_slope_is_the_derivative() {
-        for bounds in [None, Some(Bounds { lo: 1e-10, hi: 1e-8 })] {
+        for bounds in [
+            None,
+            Some(Bounds {
+                lo: 1e-10,
+                hi: 1e-8,
+            }),
+        ] {
             let f = Free {
                 quantity: Quantity::AF0,
                 bounds,

@@ -35,6 +35,9 @@ pub struct Nuisance {
     /// Baseline slope [N/m] (model force + slope · h_data), where fitted.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub baseline_slope: Option<f64>,
+    /// Extra force offset [N] of the retract segment, where fitted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub retract_offset: Option<f64>,
     /// Standard errors of the above, in the same order.
     pub std_errors: Vec<Option<f64>>,
     /// Force noise σ [N] used to weigh the curve (given, or estimated from the data).
@@ -130,7 +133,7 @@ pub(crate) struct Analysis {
     pub cov: DMatrix<f64>,
     /// Condition number of the unit-column Jacobian.
     pub condition: f64,
-    /// Null directions (unit-column coordinates) of a rank-deficient Jacobian.
+    /// Null directions (in the coordinates u, unit length) of a rank-deficient Jacobian.
     pub null: Vec<Vec<f64>>,
     /// Column norms of J.
     pub norms: Vec<f64>,
@@ -140,7 +143,9 @@ pub(crate) struct Analysis {
 
 /// Covariance s² (JᵀJ)⁻¹ through the eigen decomposition of the unit-column normal matrix
 /// (pseudo-inverse: directions with eigenvalue below 1e-12 of the largest are undetermined).
-pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>]) -> Analysis {
+/// With no degrees of freedom left, `sigma_known` (every uncertainty given by the user) lets
+/// s² = 1 stand in for the residual variance.
+pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysis {
     let (m, n) = (jac.len(), jac.first().map_or(0, |j| j.len()));
     let norms: Vec<f64> = (0..n)
         .map(|j| jac.iter().map(|row| row[j] * row[j]).sum::<f64>().sqrt())
@@ -161,14 +166,28 @@ pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>]) -> Analysis {
         f64::INFINITY
     };
     let ss: f64 = r.iter().map(|x| x * x).sum();
-    let s2 = (m > n).then(|| ss / (m - n) as f64);
+    let s2 = if m > n {
+        Some(ss / (m - n) as f64)
+    } else {
+        sigma_known.then_some(1.0)
+    };
     let mut inv = DMatrix::zeros(n, n);
     let mut null: Vec<Vec<f64>> = Vec::new();
     for (l, v) in eig.eigenvalues.iter().zip(eig.eigenvectors.column_iter()) {
         if *l > cut {
             inv += v * v.transpose() / *l;
         } else {
-            null.push(v.iter().copied().collect());
+            // Back to the coordinates u (relative changes of the physical parameters): a
+            // direction that moves one parameter a lot and another barely leaves the latter
+            // determined.
+            let mut vu: Vec<f64> = v
+                .iter()
+                .zip(&norms)
+                .map(|(c, n)| c / n.max(1e-300))
+                .collect();
+            let len = vu.iter().map(|x| x * x).sum::<f64>().sqrt();
+            vu.iter_mut().for_each(|x| *x /= len);
+            null.push(vu);
         }
     }
     let s2v = s2.unwrap_or(f64::NAN);
@@ -209,7 +228,13 @@ pub(crate) fn experiment_fits(obj: &Objective, pred: &[Vec<f64>]) -> Vec<Experim
                 .iter()
                 .zip(data)
                 .zip(scale)
-                .map(|((m, d), s)| if impact && w > 0.0 { (m - d) * s / w } else { m - d })
+                .map(|((m, d), s)| {
+                    if impact && w > 0.0 {
+                        (m - d) * s / w
+                    } else {
+                        m - d
+                    }
+                })
                 .collect();
             let n = res.len().max(1) as f64;
             let ss_res: f64 = res.iter().map(|x| x * x).sum();
@@ -236,11 +261,7 @@ pub(crate) fn experiment_fits(obj: &Objective, pred: &[Vec<f64>]) -> Vec<Experim
 
 /// Identifiability warnings: structural (what the kinds of data can carry, MODEL.md §5, §7)
 /// and numerical (undetermined directions, strong correlations, large errors, misfit).
-pub(crate) fn warnings(
-    obj: &Objective,
-    a: &Analysis,
-    report: &FitReport,
-) -> Vec<String> {
+pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec<String> {
     let mut w = Vec::new();
     let tangential = obj
         .experiments
@@ -268,7 +289,12 @@ pub(crate) fn warnings(
             .set
             .free
             .iter()
-            .filter(|f| matches!(f.quantity, Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W))
+            .filter(|f| {
+                matches!(
+                    f.quantity,
+                    Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W
+                )
+            })
             .map(|f| f.quantity.name())
             .collect();
         if hyst.len() > 1 {
@@ -293,7 +319,9 @@ pub(crate) fn warnings(
     }
     for (i, name) in names.iter().enumerate() {
         if a.norms[i] == 0.0 && !structural[i] {
-            w.push(format!("{name}: no experiment depends on it; it is not determined"));
+            w.push(format!(
+                "{name}: no experiment depends on it; it is not determined"
+            ));
         }
     }
     for v in &a.null {
@@ -303,11 +331,16 @@ pub(crate) fn warnings(
             .filter(|(i, c)| c.abs() > 0.1 && *i < names.len() && !structural[*i])
             .map(|(i, _)| names[i])
             .collect();
-        if involved.len() > 1 {
-            w.push(format!(
+        match involved.len() {
+            0 => {}
+            1 => w.push(format!(
+                "{}: the data do not determine it (a null direction of the Jacobian)",
+                involved[0]
+            )),
+            _ => w.push(format!(
                 "the data determine only combinations of {}: the Jacobian is rank-deficient",
                 involved.join(", ")
-            ));
+            )),
         }
     }
     for i in 0..names.len() {
@@ -338,6 +371,24 @@ pub(crate) fn warnings(
             }
         }
     }
+    for (f, (name, e)) in obj.set.free.iter().zip(&report.parameters) {
+        match f.bounds {
+            Some(b) if e.value <= b.lo * (1.0 + 1e-4) || e.value >= b.hi * (1.0 - 1e-4) => {
+                w.push(format!(
+                    "{name} = {:.4e} {} is at its bound ({:e} .. {:e}): the data push it \
+                     further, so the fit is conditional on the bound",
+                    e.value, e.unit, b.lo, b.hi
+                ))
+            }
+            None if !e.value.is_normal() || !(1e-8..=1e8).contains(&(e.value / e.initial)) => w
+                .push(format!(
+                    "{name} ran away from its start ({:.4e} → {:.4e} {}): the data do not bound \
+                     it; fix it, give --bounds, or add data that constrain it",
+                    e.initial, e.value, e.unit
+                )),
+            _ => {}
+        }
+    }
     if a.condition > 1e8 && a.condition.is_finite() {
         w.push(format!(
             "the problem is ill-conditioned (condition number {:.2e}): standard errors are \
@@ -359,7 +410,7 @@ pub(crate) fn warnings(
             }
         }
     }
-    if report.dof <= 0 {
+    if report.residual_variance.is_none() {
         w.push(format!(
             "{} residuals for {} unknowns: no standard errors",
             obj.rows(),
@@ -369,6 +420,8 @@ pub(crate) fn warnings(
     if !report.converged {
         w.push(format!("the optimiser did not converge: {}", report.reason));
     }
+    let mut seen = std::collections::HashSet::new();
+    w.retain(|x| seen.insert(x.clone()));
     w
 }
 
@@ -387,7 +440,11 @@ impl FitReport {
             s,
             "fit ({}): {} — {}",
             self.model,
-            if self.converged { "converged" } else { "NOT converged" },
+            if self.converged {
+                "converged"
+            } else {
+                "NOT converged"
+            },
             self.reason
         );
         let _ = writeln!(
@@ -396,9 +453,9 @@ impl FitReport {
             "param", "value", "std error", "rel", "initial"
         );
         for (name, e) in self.parameters.iter().chain(&self.derived) {
-            let rel = e
-                .std_error
-                .map_or("-".to_string(), |x| format!("{:.2}%", 100.0 * x / e.value.abs()));
+            let rel = e.std_error.map_or("-".to_string(), |x| {
+                format!("{:.2}%", 100.0 * x / e.value.abs())
+            });
             let _ = writeln!(
                 s,
                 "{name:<8} {:>13.6e} {:>13} {rel:>8} {:>13.6e}  {}",
@@ -415,11 +472,17 @@ impl FitReport {
                 n.contact_offset,
                 n.force_offset,
                 n.baseline_slope
-                    .map_or(String::new(), |b| format!(", slope {b:.4e} N/m")),
+                    .map_or(String::new(), |b| format!(", slope {b:.4e} N/m"))
+                    + &n.retract_offset
+                        .map_or(String::new(), |r| format!(", retract offset {r:.4e} N")),
                 n.noise
             );
         }
-        let _ = writeln!(s, "{:<40} {:>6} {:>12} {:>10}", "experiment", "points", "rms", "R²");
+        let _ = writeln!(
+            s,
+            "{:<40} {:>6} {:>12} {:>10}",
+            "experiment", "points", "rms", "R²"
+        );
         for e in &self.experiments {
             let _ = writeln!(
                 s,

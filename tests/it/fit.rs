@@ -1,0 +1,349 @@
+//! Twin experiments (data synthesised from known parameters, fitted from a perturbed start),
+//! identifiability warnings, the shipped real curve, and the optimiser choice.
+
+use adhfit::fit::experiment_file::ExperimentFile;
+use adhfit::fit::{
+    fit, Experiment, FitOptions, FitReport, Kind, Measured, Objective, Observable, Quantity,
+};
+use adhfit::integrator::integrate;
+use adhfit::model::Model;
+use adhfit::scene::{lift_start, Start};
+use adhfit::state::{OM, VN, VX};
+
+use crate::objective::{curve, free, scenario};
+
+fn value(r: &FitReport, name: &str) -> (f64, f64) {
+    let e = &r.parameters.iter().find(|(n, _)| n == name).unwrap().1;
+    (e.value, e.std_error.expect("standard error"))
+}
+
+/// Starting values a factor 2 off the truth, alternating up and down.
+fn off(p: &adhfit::params::Params<f64>, qs: &[Quantity], obj: &Objective) -> Vec<(Quantity, f64)> {
+    qs.iter()
+        .enumerate()
+        .map(|(i, &q)| {
+            (
+                q,
+                obj.set.value_of(p, q) * if i % 2 == 0 { 2.0 } else { 0.5 },
+            )
+        })
+        .collect()
+}
+
+const NORMAL: [Quantity; 4] = [Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::EStar];
+
+#[test]
+fn three_noisy_curves_recover_the_parameters_within_three_standard_errors() {
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let noise = 2e-9;
+    let ex = [0.5e-6, 1e-6, 2e-6]
+        .iter()
+        .enumerate()
+        .map(|(i, &l)| {
+            let mut e = curve(&p, l, noise, 10 + i as u64);
+            // Estimated noise, constant baseline: the plain user setting.
+            if let Kind::ForceCurve(t) = &mut e.kind {
+                t.sigma = None;
+                t.baseline_slope = false;
+                t.retract_offset = false;
+            }
+            e
+        })
+        .collect();
+    let obj = Objective::from_scenario(&sc, Model::AD2, free(&NORMAL), ex).unwrap();
+    let opts = FitOptions {
+        initial: off(&p, &NORMAL, &obj),
+        ..FitOptions::default()
+    };
+    let r = fit(&obj, &opts).unwrap();
+    assert!(r.converged, "{}", r.reason);
+    for q in NORMAL {
+        let truth = obj.set.value_of(&p, q);
+        let (v, se) = value(&r, q.name());
+        assert!(
+            (v - truth).abs() <= 3.0 * se,
+            "{q}: {v:e} ± {se:e}, truth {truth:e}"
+        );
+        assert!(se < 0.1 * truth, "{q}: standard error {se:e} too large");
+    }
+    assert!(
+        r.warnings.is_empty(),
+        "well-posed fit warned: {:?}",
+        r.warnings
+    );
+    for e in &r.experiments {
+        // Residuals at the noise level, R² near 1.
+        assert!(
+            (e.rms / noise - 1.0).abs() < 0.15,
+            "{}: rms {:e}",
+            e.name,
+            e.rms
+        );
+        assert!(e.r2.unwrap() > 0.999);
+    }
+}
+
+#[test]
+fn noise_free_curves_recover_the_parameters_to_1e_6() {
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let ex = vec![curve(&p, 0.5e-6, 0.0, 1), curve(&p, 2e-6, 0.0, 2)];
+    let obj = Objective::from_scenario(&sc, Model::AD2, free(&NORMAL), ex).unwrap();
+    let opts = FitOptions {
+        initial: off(&p, &NORMAL, &obj),
+        ..FitOptions::default()
+    };
+    let r = fit(&obj, &opts).unwrap();
+    assert!(r.converged, "{}", r.reason);
+    for q in NORMAL {
+        let truth = obj.set.value_of(&p, q);
+        let (v, _) = value(&r, q.name());
+        assert!(
+            ((v - truth) / truth).abs() < 1e-6,
+            "{q}: {v:e} vs {truth:e}"
+        );
+    }
+    // The nuisance parameters too (synthesised with offset 0.7 nm, 2 nN, no slope/drag).
+    for (_, n) in &r.nuisance {
+        assert!((n.contact_offset - 0.7e-9).abs() < 1e-6 * 0.7e-9);
+        assert!((n.force_offset - 2e-9).abs() < 1e-6 * 2e-9);
+    }
+}
+
+#[test]
+fn critical_velocity_plus_one_curve() {
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let v_cr = p.critical_velocity();
+    let mut ex = vec![curve(&p, 1e-6, 2e-9, 5)];
+    ex.push(Experiment::critical_velocity(
+        Measured::new("v_cr", v_cr, 1e-3 * v_cr).unwrap(),
+    ));
+    let qs = [Quantity::AF0, Quantity::FL, Quantity::W, Quantity::EStar];
+    let obj = Objective::from_scenario(&sc, Model::AD2, free(&qs), ex).unwrap();
+    let opts = FitOptions {
+        initial: off(&p, &qs, &obj),
+        ..FitOptions::default()
+    };
+    let r = fit(&obj, &opts).unwrap();
+    assert!(r.converged, "{}", r.reason);
+    for q in qs {
+        let truth = obj.set.value_of(&p, q);
+        let (v, se) = value(&r, q.name());
+        assert!(
+            (v - truth).abs() <= 3.0 * se,
+            "{q}: {v:e} ± {se:e}, truth {truth:e}"
+        );
+    }
+    // W carries the 0.1 % velocity error as 0.2 %: v_cr = sqrt(2W/m).
+    let (_, se_w) = value(&r, "W");
+    assert!(se_w < 2.5e-3 * p.w, "{se_w:e}");
+}
+
+/// Observables of oblique impacts at the scenario's truth.
+fn impact_experiments(sc: &adhfit::scenario::Scenario, sigma: f64) -> Vec<Experiment> {
+    let scene = sc.scene(Model::AD2).unwrap();
+    let opts = sc.options(&scene).unwrap();
+    [(1.0, 0.3), (1.0, 1.0), (0.8, 2.0)]
+        .iter()
+        .map(|&(v_n, v_t)| {
+            let start = Start {
+                v_n,
+                v_t,
+                ..sc.start()
+            };
+            let o = integrate(&scene, &lift_start::<f64>(&start), &opts, &mut ()).unwrap();
+            let m = |v: f64, scale: f64| Measured::new("x", v, sigma * scale).unwrap();
+            Experiment {
+                name: format!("impact {v_n}/{v_t}"),
+                weight: 1.0,
+                kind: Kind::Impact {
+                    start,
+                    targets: vec![
+                        (Observable::Restitution, m(-o.y[VN] / v_n, 1.0)),
+                        (Observable::TangentialVelocity, m(o.y[VX], v_t)),
+                        (Observable::Spin, m(o.y[OM], v_t / scene.params.lever)),
+                    ],
+                },
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn oblique_impacts_recover_shear_modulus_and_friction() {
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let qs = [Quantity::GEff, Quantity::Mu];
+    let obj = Objective::from_scenario(&sc, Model::AD2, free(&qs), impact_experiments(&sc, 1e-4))
+        .unwrap();
+    // v_T and ω after the rebound oscillate with G_eff (the phase of the tangential spring
+    // at separation), so the cost has several minima: a multi-start scan finds the right one.
+    let opts = FitOptions {
+        initial: vec![(Quantity::GEff, 2.0 * p.g_eff), (Quantity::Mu, 0.5 * p.mu)],
+        starts: 4,
+        ..FitOptions::default()
+    };
+    let r = fit(&obj, &opts).unwrap();
+    assert!(r.converged, "{}", r.reason);
+    let (g, _) = value(&r, "G_eff");
+    let (mu, _) = value(&r, "mu");
+    // Noise-free observables: exact recovery up to the integration tolerance.
+    assert!(((g - p.g_eff) / p.g_eff).abs() < 1e-5, "G_eff {g:e}");
+    assert!(((mu - p.mu) / p.mu).abs() < 1e-5, "mu {mu}");
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+}
+
+#[test]
+fn warnings_fire_where_the_data_cannot_identify() {
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    // A critical velocity alone fixes only W = k_H a_F0 F_L.
+    let v = Experiment::critical_velocity(Measured::new("v", 0.7, 0.01).unwrap());
+    let obj = Objective::from_scenario(
+        &sc,
+        Model::AD2,
+        free(&[Quantity::AF0, Quantity::FL, Quantity::KH]),
+        vec![v.clone()],
+    )
+    .unwrap();
+    let r = fit(&obj, &FitOptions::default()).unwrap();
+    assert!(
+        r.warnings.iter().any(|w| w.contains("fixes only W")),
+        "{:?}",
+        r.warnings
+    );
+    // ... and is quiet with W alone free.
+    let obj = Objective::from_scenario(&sc, Model::AD2, free(&[Quantity::W]), vec![v]).unwrap();
+    let r = fit(&obj, &FitOptions::default()).unwrap();
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    assert!((value(&r, "W").0 - 0.5 * p.m_eff * 0.49).abs() < 1e-9 * p.w);
+    // Normal force curves carry no G_eff or µ.
+    let obj = Objective::from_scenario(
+        &sc,
+        Model::AD2,
+        free(&[Quantity::FL, Quantity::GEff, Quantity::Mu]),
+        vec![curve(&p, 1e-6, 2e-9, 9)],
+    )
+    .unwrap();
+    let r = fit(&obj, &FitOptions::default()).unwrap();
+    for q in ["G_eff", "mu"] {
+        assert!(
+            r.warnings
+                .iter()
+                .any(|w| w.starts_with(q) && w.contains("no information")),
+            "{q}: {:?}",
+            r.warnings
+        );
+    }
+    assert!(r
+        .parameters
+        .iter()
+        .any(|(n, e)| n == "G_eff" && e.std_error.is_none()));
+}
+
+#[test]
+fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
+    let path = std::path::Path::new("data/experiments/afm_real.toml");
+    let f = ExperimentFile::load(path).unwrap();
+    let sc =
+        adhfit::scenario::Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref()).unwrap();
+    let ex = f.experiments(path, sc.start().gap).unwrap();
+    let bounds = f.bounds(path).unwrap();
+    let free = f
+        .free
+        .unwrap()
+        .iter()
+        .map(|n| {
+            let quantity: Quantity = n.parse().unwrap();
+            adhfit::fit::Free {
+                quantity,
+                bounds: bounds.iter().find(|b| b.0 == quantity).map(|b| b.1),
+            }
+        })
+        .collect();
+    let obj = Objective::from_scenario(&sc, Model::AD2, free, ex).unwrap();
+    let r = fit(&obj, &FitOptions::default()).unwrap();
+    assert!(r.converged, "{}", r.reason);
+    let e = &r.experiments[0];
+    assert_eq!(e.points, 8400);
+    let r2 = e.r2.unwrap();
+    assert!(r2 > 0.8 && r2 < 0.99, "R² {r2}");
+    // A soft sample is not a DMT-Hertz contact: the report must say so, and that the curve
+    // (no jump-in) does not determine F_L.
+    assert!(
+        r.warnings.iter().any(|w| w.contains("systematic misfit")),
+        "{:?}",
+        r.warnings
+    );
+    assert!(
+        r.warnings.iter().any(|w| w.starts_with("F_L")),
+        "{:?}",
+        r.warnings
+    );
+    let (e_star, se) = value(&r, "E_star");
+    assert!(
+        e_star > 50.0 && e_star < 5e3 && se < 0.1 * e_star,
+        "E* {e_star} ± {se}"
+    );
+}
+
+/// Levenberg–Marquardt against argmin's L-BFGS (More–Thuente line search) on the cost
+/// ½‖r‖² with the same exact gradient Jᵀr, from the same start: LM reaches a lower cost
+/// with fewer derivative evaluations, which is why the fit uses it.
+#[test]
+fn levenberg_marquardt_beats_lbfgs_on_the_curve_problem() {
+    use argmin::core::{CostFunction, Executor, Gradient};
+    use argmin::solver::linesearch::MoreThuenteLineSearch;
+    use argmin::solver::quasinewton::LBFGS;
+    struct Cost<'a>(&'a Objective);
+    impl CostFunction for Cost<'_> {
+        type Param = Vec<f64>;
+        type Output = f64;
+        fn cost(&self, u: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+            Ok(0.5 * self.0.residuals(u)?.iter().map(|x| x * x).sum::<f64>())
+        }
+    }
+    impl Gradient for Cost<'_> {
+        type Param = Vec<f64>;
+        type Gradient = Vec<f64>;
+        fn gradient(&self, u: &Vec<f64>) -> Result<Vec<f64>, argmin::core::Error> {
+            let (r, j) = self.0.jacobian(u)?;
+            Ok((0..u.len())
+                .map(|c| r.iter().zip(&j).map(|(r, row)| r * row[c]).sum())
+                .collect())
+        }
+    }
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let ex = vec![curve(&p, 0.5e-6, 2e-9, 1), curve(&p, 2e-6, 2e-9, 2)];
+    let obj = Objective::from_scenario(&sc, Model::AD2, free(&NORMAL), ex).unwrap();
+    let opts = FitOptions {
+        initial: off(&p, &NORMAL, &obj),
+        ..FitOptions::default()
+    };
+    let lm = fit(&obj, &opts).unwrap();
+    let u0 = adhfit::fit::calibrate::initial_coordinates(&obj, &opts);
+    let solver = LBFGS::new(MoreThuenteLineSearch::new(), 7);
+    let res = Executor::new(Cost(&obj), solver)
+        .configure(|s| s.param(u0).max_iters(lm.effort.gradient_evaluations * 3))
+        .run()
+        .unwrap();
+    let lbfgs_cost = res.state().get_best_cost();
+    let lbfgs_grads = res
+        .problem()
+        .counts
+        .get("gradient_count")
+        .copied()
+        .unwrap_or(0);
+    eprintln!(
+        "LM: cost {:.6e} with {} Jacobians; L-BFGS: cost {lbfgs_cost:.6e} with {lbfgs_grads} gradients",
+        lm.cost, lm.effort.gradient_evaluations
+    );
+    assert!(
+        lm.cost <= lbfgs_cost * (1.0 + 1e-9),
+        "LM {} vs L-BFGS {lbfgs_cost}",
+        lm.cost
+    );
+}
