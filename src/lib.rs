@@ -1,6 +1,6 @@
 //! # adhfit
 //!
-//! Simulation (and, built on the same code, calibration) of the adhesive–dissipative contact
+//! Simulation and, built on the same code, calibration of the adhesive–dissipative contact
 //! model of microparticles: DMT adhesion, Hertz elasticity, adhesion hysteresis and Mindlin-type
 //! stick/slip friction, as specified in MODEL.md (Jasevičius et al. 2014, equation numbers are
 //! the paper's).
@@ -48,6 +48,23 @@
 //! // v = sqrt(v0² − 2W/m), so dv/dW = −1/(m v):
 //! let exact = -1.0 / (s.params.m_eff * v.re);
 //! assert!(((v.eps - exact) / exact).abs() < 1e-6);
+//! # Ok::<(), adhfit::Error>(())
+//! ```
+//!
+//! ## Fit
+//! ```
+//! use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
+//! use adhfit::{force_curve::ForceCurve, model::Model, scenario::Scenario};
+//!
+//! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
+//! let curve = ForceCurve::read("data/curves/silica_2uN.csv".as_ref())?;
+//! let free = vec![Free { quantity: Quantity::EStar, bounds: None }];
+//! let obj = Objective::from_scenario(&sc, Model::AD2, free, vec![Experiment::force_curve(curve)])?;
+//! let report = fit(&obj, &FitOptions::default())?;
+//! let (name, e_star) = &report.parameters[0];
+//! assert_eq!(name, "E_star");
+//! // The curve was made with E* = 38.616 GPa (data/curves/README.md).
+//! assert!((e_star.value - 38.616e9).abs() < 3.0 * e_star.std_error.unwrap());
 //! # Ok::<(), adhfit::Error>(())
 //! ```
 #![warn(missing_docs)]

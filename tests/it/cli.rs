@@ -199,3 +199,188 @@ fn velocity_overrides_reach_the_simulation() {
         .success()
         .stdout(predicate::str::contains("stuck"));
 }
+
+fn data(p: &str) -> String {
+    format!("{}/{p}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn readme_fit_command_recovers_the_shipped_twin() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fit.json");
+    let points = dir.path().join("points.csv");
+    adhfit()
+        .args(["fit"])
+        .args(["0.5", "1", "2"].map(|l| data(&format!("data/curves/silica_{l}uN.csv"))))
+        .args([
+            "--scenario",
+            SCENARIO,
+            "--free",
+            "a_F0,F_L,k_H,E_star",
+            "--output",
+        ])
+        .arg(&out)
+        .arg("--curves")
+        .arg(&points)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("converged").and(predicate::str::contains("E_star")));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    for k in [
+        "converged",
+        "reason",
+        "free",
+        "parameters",
+        "nuisance",
+        "correlation",
+        "condition_number",
+        "warnings",
+        "experiments",
+        "effort",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(v["converged"], true);
+    assert_eq!(
+        v["free"],
+        serde_json::json!(["a_F0", "F_L", "k_H", "E_star"])
+    );
+    for name in ["a_F0", "F_L", "k_H", "E_star"] {
+        for k in ["value", "std_error", "initial"] {
+            assert!(v["parameters"][name][k].is_f64(), "parameters.{name}.{k}");
+        }
+    }
+    // The files were made with a_F0 = 0.336 nm, E* = 38.616 GPa (data/curves/README.md).
+    let a = v["parameters"]["a_F0"]["value"].as_f64().unwrap();
+    let se = v["parameters"]["a_F0"]["std_error"].as_f64().unwrap();
+    assert!((a - 0.336e-9).abs() < 3.0 * se, "a_F0 {a:e} ± {se:e}");
+    let n = v["nuisance"].as_object().unwrap();
+    assert_eq!(n.len(), 3);
+    for (_, c) in n {
+        assert!(c["contact_offset"].is_f64() && c["force_offset"].is_f64());
+    }
+    let c = v["correlation"].as_array().unwrap();
+    assert_eq!(c.len(), 4);
+    for e in v["experiments"].as_array().unwrap() {
+        assert_eq!(e["kind"], "force_curve");
+        assert_eq!(e["points"], 2000);
+        assert!(e["rms"].is_f64() && e["r2"].is_f64() && e["name"].is_string());
+    }
+    for k in [
+        "iterations",
+        "cost_evaluations",
+        "gradient_evaluations",
+        "wall_time_s",
+    ] {
+        assert!(v["effort"][k].is_number(), "effort.{k}");
+    }
+    let csv = std::fs::read_to_string(&points).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit"
+    );
+    assert_eq!(lines.count(), 6000);
+}
+
+#[test]
+fn experiment_file_and_vcrit_flag() {
+    adhfit()
+        .args(["fit", "--experiment"])
+        .arg(data("data/experiments/silica_three_loads.toml"))
+        .args(["--vcrit", "0.7086:0.001", "--json"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("\"critical_velocity\""));
+}
+
+#[test]
+fn bad_curve_files_name_file_line_and_column_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("bad_unit.csv", "furlong"),
+        ("bad_number.csv", "line 6"),
+        ("bad_nan.csv", "line 8"),
+        ("bad_few.csv", "at least 5"),
+        ("bad_missing.csv", "force"),
+    ];
+    for (file, what) in cases {
+        let out = dir.path().join("fit.json");
+        let points = dir.path().join("points.csv");
+        adhfit()
+            .arg("fit")
+            .arg(data(&format!("tests/data/{file}")))
+            .args(["--scenario", SCENARIO, "--free", "F_L", "--output"])
+            .arg(&out)
+            .arg("--curves")
+            .arg(&points)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(file).and(predicate::str::contains(what)));
+        assert!(!out.exists() && !points.exists(), "{file}: output written");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            0,
+            "{file}: leftovers"
+        );
+    }
+    // Unknown parameter names and a missing scenario are usage errors too.
+    adhfit()
+        .arg("fit")
+        .arg(data("tests/data/good_small.csv"))
+        .args(["--scenario", SCENARIO, "--free", "nonsense"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("unknown parameter"));
+}
+
+#[test]
+fn synth_then_fit_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let curve = dir.path().join("c.csv");
+    adhfit()
+        .args([
+            "synth",
+            "--scenario",
+            SCENARIO,
+            "--max-load",
+            "1e-6",
+            "--noise",
+            "1e-9",
+        ])
+        .args([
+            "--seed",
+            "3",
+            "--points",
+            "500",
+            "--contact-offset=-2e-9",
+            "-o",
+        ])
+        .arg(&curve)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&curve).unwrap();
+    assert!(text.starts_with("# adhfit synth"));
+    assert!(text.contains("noise sigma 1e-9 N"));
+    adhfit()
+        .args(["fit"])
+        .arg(&curve)
+        .args(["--scenario", SCENARIO, "--free", "F_L,W,E_star", "--json"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("\"converged\": true"));
+    // synth never overwrites its input.
+    adhfit()
+        .args([
+            "synth",
+            "--scenario",
+            SCENARIO,
+            "--max-load",
+            "1e-6",
+            "-o",
+            SCENARIO,
+        ])
+        .assert()
+        .code(2);
+}
