@@ -155,7 +155,15 @@ fn run<'a>(
     u: Vec<f64>,
     opts: &FitOptions,
 ) -> std::result::Result<Run<'a>, argmin::core::Error> {
-    let mut ex = Executor::new(Problem { obj, cauchy }, LevenbergMarquardt::new())
+    // The robust pass only has to reach the basin: loose tolerances; least squares polishes.
+    let lm = match cauchy {
+        Some(_) => LevenbergMarquardt::new()
+            .with_ftol(1e-6)
+            .with_xtol(1e-6)
+            .with_gtol(1e-6),
+        None => LevenbergMarquardt::new(),
+    };
+    let mut ex = Executor::new(Problem { obj, cauchy }, lm)
         .configure(|s| s.param(u).max_iters(opts.max_iterations));
     if opts.verbose {
         ex = ex.add_observer(Progress, ObserverMode::Always);

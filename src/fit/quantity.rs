@@ -146,8 +146,15 @@ impl Free {
             None => u.exp(),
             Some(b) => {
                 let (l0, l1) = (b.lo.ln(), b.hi.ln());
-                let s = (-u).exp() + 1.0;
-                (s.recip() * (l1 - l0) + l0).exp()
+                // The logistic function, written so that neither branch overflows (exp of a
+                // large argument would turn the derivative parts into inf/inf).
+                let s = if u.re() >= 0.0 {
+                    ((-u).exp() + 1.0).recip()
+                } else {
+                    let e = u.exp();
+                    e / (e + 1.0)
+                };
+                (s * (l1 - l0) + l0).exp()
             }
         }
     }
@@ -170,8 +177,9 @@ impl Free {
             None => u.exp(),
             Some(b) => {
                 let (l0, l1) = (b.lo.ln(), b.hi.ln());
-                let s = 1.0 / (1.0 + (-u).exp());
-                self.value(u) * (l1 - l0) * s * (1.0 - s)
+                // σ(1 − σ) = e^{−|u|} / (1 + e^{−|u|})², finite for any u.
+                let e = (-u.abs()).exp();
+                self.value(u) * (l1 - l0) * e / ((1.0 + e) * (1.0 + e))
             }
         }
     }
@@ -369,6 +377,21 @@ mod tests {
             assert_relative_eq!(f.slope(u), fd, max_relative = 1e-8);
             let dual = f.value(num_dual::Dual64::new(u, 1.0));
             assert_relative_eq!(dual.eps, f.slope(u), max_relative = 1e-12);
+        }
+        // Far outside the bulk of the bounds the map saturates without inf or NaN.
+        let f = Free {
+            quantity: Quantity::FL,
+            bounds: Some(Bounds {
+                lo: 1e-12,
+                hi: 1e-9,
+            }),
+        };
+        for u in [-800.0, -50.0, 50.0, 800.0] {
+            let d = f.value(num_dual::Dual64::new(u, 1.0));
+            assert!(
+                d.re.is_finite() && d.eps.is_finite() && f.slope(u).is_finite(),
+                "{u}"
+            );
         }
     }
 

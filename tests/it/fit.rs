@@ -347,3 +347,63 @@ fn levenberg_marquardt_beats_lbfgs_on_the_curve_problem() {
         lm.cost
     );
 }
+
+#[test]
+fn force_history_recovers_hysteresis_shear_modulus_and_friction() {
+    use adhfit::fit::experiment::History;
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let qs = [Quantity::W, Quantity::GEff, Quantity::Mu];
+    // F_N and F_T sampled every 0.1 ns over the contact (t_L ≈ 0.34 ns, t_A ≈ 4.33 ns).
+    let t: Vec<f64> = (1..=48).map(|i| i as f64 * 0.1e-9).collect();
+    let n = t.len();
+    let history = |f_n: Vec<f64>, f_t: Vec<f64>| Experiment {
+        name: "history".into(),
+        weight: 1.0,
+        kind: Kind::History(History {
+            start: sc.start(),
+            t: t.clone(),
+            f_n: Some((f_n, 1e-9)),
+            f_t: Some((f_t, 1e-9)),
+        }),
+    };
+    // Synthesise the samples with the model at the truth, then fit them.
+    let probe = Objective::from_scenario(
+        &sc,
+        Model::AD2,
+        free(&qs),
+        vec![history(vec![0.0; n], vec![0.0; n])],
+    )
+    .unwrap();
+    let truth: Vec<f64> = probe
+        .set
+        .free
+        .iter()
+        .map(|f| f.coordinate(probe.set.value_of(&p, f.quantity)))
+        .collect();
+    let pred = probe.predictions(&truth).unwrap().remove(0);
+    let (f_n, f_t) = pred.split_at(n);
+    assert!(f_n.iter().any(|&f| f > 1e-6) && f_t.iter().any(|&f| f.abs() > 1e-7));
+    let obj = Objective::from_scenario(
+        &sc,
+        Model::AD2,
+        free(&qs),
+        vec![history(f_n.to_vec(), f_t.to_vec())],
+    )
+    .unwrap();
+    let opts = FitOptions {
+        initial: qs
+            .iter()
+            .map(|&q| (q, 1.5 * obj.set.value_of(&p, q)))
+            .collect(),
+        starts: 4,
+        ..FitOptions::default()
+    };
+    let r = fit(&obj, &opts).unwrap();
+    assert!(r.converged, "{}", r.reason);
+    for q in qs {
+        let t = obj.set.value_of(&p, q);
+        let (v, _) = value(&r, q.name());
+        assert!(((v - t) / t).abs() < 1e-6, "{q}: {v:e} vs {t:e}");
+    }
+}
