@@ -147,14 +147,7 @@ pub struct Integration {
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let s: Scenario = toml::from_str(&text).map_err(|e| Error::Parse {
-            path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
+        let s: Scenario = read_toml(path)?;
         s.scene(Model::AD2).map_err(|e| match e {
             Error::InvalidParameter { field, reason } => Error::Parse {
                 path: path.to_path_buf(),
@@ -344,6 +337,18 @@ impl Scenario {
         o.max_time = g.max_time_s;
         Ok(o)
     }
+}
+
+/// Reads a TOML file into `T`; errors name the file (and the parser's line and column).
+pub(crate) fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    toml::from_str(&text).map_err(|e| Error::Parse {
+        path: path.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })
 }
 
 fn mass(who: &str, r: f64, rho: Option<f64>, m: Option<f64>) -> Result<f64> {

@@ -159,14 +159,7 @@ pub struct HistoryEntry {
 impl ExperimentFile {
     /// Reads the file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        toml::from_str(&text).map_err(|e| Error::Parse {
-            path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
-        })
+        crate::scenario::read_toml(path)
     }
 
     /// Bounds by quantity.

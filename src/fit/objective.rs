@@ -193,6 +193,15 @@ impl Objective {
         (&self.blocks[k].data, &self.blocks[k].scale)
     }
 
+    /// The coordinates of the free parameters' values in `p` (the physical part of `u`).
+    pub fn coordinates(&self, p: &Params<f64>) -> Vec<f64> {
+        self.set
+            .free
+            .iter()
+            .map(|f| f.coordinate(self.set.value_of(p, f.quantity)))
+            .collect()
+    }
+
     /// Physical parameters [SI] at coordinates `u`.
     pub fn params(&self, u: &[f64]) -> Params<f64> {
         let x: Vec<f64> = self

@@ -30,6 +30,23 @@ fn off(p: &adhfit::params::Params<f64>, qs: &[Quantity], obj: &Objective) -> Vec
         .collect()
 }
 
+/// Every fitted parameter lies within 3 of its reported standard errors of the truth `p`.
+fn within_three_standard_errors(
+    r: &FitReport,
+    obj: &Objective,
+    p: &adhfit::params::Params<f64>,
+    qs: &[Quantity],
+) {
+    for &q in qs {
+        let truth = obj.set.value_of(p, q);
+        let (v, se) = value(r, q.name());
+        assert!(
+            (v - truth).abs() <= 3.0 * se,
+            "{q}: {v:e} ± {se:e}, truth {truth:e}"
+        );
+    }
+}
+
 const NORMAL: [Quantity; 4] = [Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::EStar];
 
 #[test]
@@ -58,14 +75,13 @@ fn three_noisy_curves_recover_the_parameters_within_three_standard_errors() {
     };
     let r = fit(&obj, &opts).unwrap();
     assert!(r.converged, "{}", r.reason);
+    within_three_standard_errors(&r, &obj, &p, &NORMAL);
     for q in NORMAL {
-        let truth = obj.set.value_of(&p, q);
-        let (v, se) = value(&r, q.name());
+        let (_, se) = value(&r, q.name());
         assert!(
-            (v - truth).abs() <= 3.0 * se,
-            "{q}: {v:e} ± {se:e}, truth {truth:e}"
+            se < 0.1 * obj.set.value_of(&p, q),
+            "{q}: standard error {se:e} too large"
         );
-        assert!(se < 0.1 * truth, "{q}: standard error {se:e} too large");
     }
     assert!(
         r.warnings.is_empty(),
@@ -128,14 +144,7 @@ fn critical_velocity_plus_one_curve() {
     };
     let r = fit(&obj, &opts).unwrap();
     assert!(r.converged, "{}", r.reason);
-    for q in qs {
-        let truth = obj.set.value_of(&p, q);
-        let (v, se) = value(&r, q.name());
-        assert!(
-            (v - truth).abs() <= 3.0 * se,
-            "{q}: {v:e} ± {se:e}, truth {truth:e}"
-        );
-    }
+    within_three_standard_errors(&r, &obj, &p, &qs);
     // W carries the 0.1 % velocity error as 0.2 %: v_cr = sqrt(2W/m).
     let (_, se_w) = value(&r, "W");
     assert!(se_w < 2.5e-3 * p.w, "{se_w:e}");
@@ -375,12 +384,7 @@ fn force_history_recovers_hysteresis_shear_modulus_and_friction() {
         vec![history(vec![0.0; n], vec![0.0; n])],
     )
     .unwrap();
-    let truth: Vec<f64> = probe
-        .set
-        .free
-        .iter()
-        .map(|f| f.coordinate(probe.set.value_of(&p, f.quantity)))
-        .collect();
+    let truth = probe.coordinates(&p);
     let pred = probe.predictions(&truth).unwrap().remove(0);
     let (f_n, f_t) = pred.split_at(n);
     assert!(f_n.iter().any(|&f| f > 1e-6) && f_t.iter().any(|&f| f.abs() > 1e-7));

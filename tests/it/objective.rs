@@ -133,12 +133,7 @@ fn critical_velocity_and_impact_jacobians_equal_finite_differences() {
     let mut obj = obj;
     // Finite differences of an adaptive integration are only as good as its tolerance.
     obj.options = Options::new(Method::Dopri5 { tol: 1e-12 });
-    let u: Vec<f64> = obj
-        .set
-        .free
-        .iter()
-        .map(|f| f.coordinate(obj.set.value_of(&s.params, f.quantity)))
-        .collect();
+    let u = obj.coordinates(&s.params);
     let w = worst(&obj, &u, 1e-4);
     assert!(w < 1e-6, "worst relative difference {w:e}");
 }
@@ -170,12 +165,7 @@ fn history_jacobian_equals_finite_differences() {
     let p = sc.scene(Model::AD2).unwrap().params;
     let mut obj = obj;
     obj.options = Options::new(Method::Dopri5 { tol: 1e-12 });
-    let u: Vec<f64> = obj
-        .set
-        .free
-        .iter()
-        .map(|f| f.coordinate(obj.set.value_of(&p, f.quantity)))
-        .collect();
+    let u = obj.coordinates(&p);
     let w = worst(&obj, &u, 1e-4);
     assert!(w < 1e-6, "worst relative difference {w:e}");
 }
