@@ -309,6 +309,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
         &mode,
     );
     let stages = opts.method.stages();
+    let (mut err_old, mut rejected_last) = (1e-4f64, false);
     let mut watch = Watch::new(scene, &mode, &y, &e.forces);
     loop {
         if effort.steps >= opts.max_steps || t.re() > scales.max_time {
@@ -336,6 +337,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
             let err = error_norm(&trial.err, &scales, tol, scene.dim());
             if !err.is_finite() || err > 1.0 {
                 effort.rejected += 1;
+                rejected_last = true;
                 dt = dt_try;
                 dt *= if err.is_finite() {
                     (0.9 * err.powf(-0.2)).clamp(0.2, 0.9)
@@ -350,7 +352,15 @@ pub fn integrate<T: Real, O: Observer<T>>(
                 }
                 continue;
             }
-            grow = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+            // PI step control as in Hairer's DOPRI5 (β = 0.04), and no growth right after a
+            // rejection.
+            let fac = err.max(1e-10).powf(0.17) / err_old.powf(0.04) / 0.9;
+            grow = (1.0 / fac).clamp(0.2, 10.0);
+            if rejected_last {
+                grow = grow.min(1.0);
+            }
+            err_old = err.max(1e-4);
+            rejected_last = false;
         }
         if !trial.y[..scene.dim()].iter().all(|v| v.re().is_finite()) {
             return Err(Error::Simulation(format!(
@@ -401,9 +411,17 @@ pub fn integrate<T: Real, O: Observer<T>>(
             let s = step(&opts.method, &sre, &mode_re, &y_re, &e_re, tau);
             event::value(k, &sre, &mode_re, &s.y, &s.eval.forces)
         };
+        // The root is wanted to a small fraction of the method's own error: an event time
+        // off by δτ moves the state by about δτ/dt of one step's change, so δτ ≤ 1e-3 tol dt
+        // keeps that far below the local error (and saves half the iterations of a root to
+        // machine precision).
+        let xtol = match opts.method {
+            Method::Dopri5 { tol } => 1e-3 * tol * dt_try,
+            Method::Verlet { .. } => 0.0,
+        };
         let mut first = (crossings[0].0, f64::INFINITY);
         for &(k, g0, g1) in &crossings[..n_cross] {
-            let tau = locate(|x, ef| g_at(k, x, ef), dt_try, g0, g1, &mut effort);
+            let tau = locate(|x, ef| g_at(k, x, ef), dt_try, g0, g1, xtol, &mut effort);
             if tau < first.1 {
                 first = (k, tau);
             }
@@ -522,11 +540,17 @@ impl Watch {
 }
 
 /// Weighted max norm of the local error estimate.
+/// The elastic displacement δ_el is a diagnostic integral that feeds nothing back, and its
+/// rate in slip, −(dF_crit/dh) ḣ / k_T, grows like 1/sqrt(h) near h = 0 where the limit has a
+/// hysteresis term: under error control it forced steps of 1e-14 s at every contact start
+/// and end. It is integrated along the steps the dynamics choose, outside the error norm.
 fn error_norm(err: &[f64; N], s: &Scales, tol: f64, dim: usize) -> f64 {
     err[..dim]
         .iter()
         .zip(&s.component[..dim])
-        .fold(0.0, |m, (e, sc)| m.max(e.abs() / (tol * sc)))
+        .enumerate()
+        .filter(|(i, _)| *i != DEL)
+        .fold(0.0, |m, (_, (e, sc))| m.max(e.abs() / (tol * sc)))
 }
 
 /// Root of g on (0, dt] by the Illinois variant of regula falsi, given g(0) = g0, g(dt) = g1 of
@@ -538,6 +562,7 @@ fn locate(
     dt: f64,
     g0: f64,
     g1: f64,
+    xtol: f64,
     effort: &mut Effort,
 ) -> f64 {
     if g1 == 0.0 {
@@ -572,7 +597,7 @@ fn locate(
             }
             side = 1;
         }
-        if b - a <= 4.0 * f64::EPSILON * b {
+        if b - a <= (4.0 * f64::EPSILON * b).max(xtol) {
             break;
         }
     }

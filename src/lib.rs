@@ -92,6 +92,7 @@ pub mod state;
 pub mod summary;
 pub mod synth;
 pub mod trace;
+pub mod workprecision;
 
 pub use error::{Error, Result};
 pub use real::Real;

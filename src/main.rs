@@ -36,6 +36,8 @@ enum Command {
     Fit(Box<cli::fit::FitArgs>),
     /// Write a synthetic approach/retract force curve from a scenario's parameters.
     Synth(cli::fit::SynthArgs),
+    /// Work–precision report: error against cost for every method and setting, targets.
+    Bench(cli::bench::BenchArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -131,6 +133,7 @@ fn main() -> ExitCode {
         Command::CriticalVelocity(a) => run_critical(a),
         Command::Fit(a) => cli::fit::run_fit(*a),
         Command::Synth(a) => cli::fit::run_synth(a),
+        Command::Bench(a) => cli::bench::run_bench(a),
     };
     match run {
         Ok(code) => code,

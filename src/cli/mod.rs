@@ -1,4 +1,5 @@
 //! Command implementations of the binary (argument types live in `main.rs`).
 
+pub mod bench;
 pub mod fit;
 pub mod output;

@@ -417,7 +417,7 @@ impl Objective {
             params: *p,
             model: self.scene.model,
             geometry: self.scene.geometry,
-            z0: c(self.scene.z0),
+            z0: self.scene.z0,
         }
     }
 

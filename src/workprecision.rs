@@ -1,0 +1,256 @@
+//! Work–precision measurements: for each integration method and a ladder of steps or
+//! tolerances, the error of the reference impact against a tight reference solution versus its
+//! cost (median wall time over repeated runs, force evaluations), plus the cost of gradients,
+//! of quasi-static curve evaluation and of fits. The conventions of ODE work–precision
+//! benchmarks: error against a tight reference, medians of repeated runs, failures listed.
+
+use std::time::Instant;
+
+use nalgebra::{Const, U1};
+use num_dual::{Derivative, DualSVec64};
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::event::EventKind;
+use crate::integrator::{integrate, Observer, Options, Sample};
+use crate::method::Method;
+use crate::model::Model;
+use crate::params::Params;
+use crate::real::Real;
+use crate::scene::{lift_start, Scene, Start};
+use crate::state::{Mode, OM, VN, VX};
+
+/// The observed quantities of one impact.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Observed {
+    /// Rebound normal velocity [m/s] (0 when stuck).
+    pub v_n: f64,
+    /// Rebound tangential velocity [m/s].
+    pub v_t: f64,
+    /// Rebound spin [rad/s].
+    pub omega: f64,
+    /// Contact start t_L [s].
+    pub t_l: f64,
+    /// Maximum overlap time t_U [s].
+    pub t_u: f64,
+    /// Contact end t_A [s].
+    pub t_a: f64,
+}
+
+impl Observed {
+    fn values(&self) -> [f64; 6] {
+        [self.v_n, self.v_t, self.omega, self.t_l, self.t_u, self.t_a]
+    }
+
+    /// Largest relative difference to `reference` over all quantities (a quantity whose
+    /// reference is zero is compared on the scale of the largest velocity).
+    pub fn error(&self, reference: &Observed) -> f64 {
+        let (a, b) = (self.values(), reference.values());
+        let v_scale = b[0].abs().max(b[1].abs()).max(f64::MIN_POSITIVE);
+        let om_scale = b[2].abs().max(f64::MIN_POSITIVE);
+        let mut e: f64 = 0.0;
+        for i in 0..6 {
+            let scale = if b[i] != 0.0 {
+                b[i].abs()
+            } else if i == 2 {
+                om_scale
+            } else {
+                v_scale
+            };
+            e = e.max((a[i] - b[i]).abs() / scale);
+        }
+        e
+    }
+}
+
+/// Event times of a run.
+#[derive(Default)]
+struct Times {
+    t_l: Option<f64>,
+    t_u: Option<f64>,
+    t_a: Option<f64>,
+}
+
+impl<T: Real> Observer<T> for Times {
+    fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, _next: &Mode<T>) {
+        let t = s.t.re();
+        match kind {
+            EventKind::ContactStart if self.t_l.is_none() => self.t_l = Some(t),
+            EventKind::MaxOverlap if self.t_u.is_none() => self.t_u = Some(t),
+            EventKind::ContactEnd => self.t_a = Some(t),
+            _ => {}
+        }
+    }
+}
+
+/// Runs one impact and reads its observables; also returns the force evaluations.
+pub fn observe(scene: &Scene<f64>, start: &Start<f64>, opts: &Options) -> Result<(Observed, u64)> {
+    let mut times = Times::default();
+    let o = integrate(scene, start, opts, &mut times)?;
+    Ok((
+        Observed {
+            v_n: -o.y[VN],
+            v_t: o.y[VX],
+            omega: o.y[OM],
+            t_l: times.t_l.unwrap_or(0.0),
+            t_u: times.t_u.unwrap_or(0.0),
+            t_a: times.t_a.unwrap_or(0.0),
+        },
+        o.effort.force_evaluations,
+    ))
+}
+
+/// Median wall time [s] of `f`, repeated until `budget` seconds have passed and at least 5
+/// runs (at most 100 000).
+pub fn median_time<R>(budget: f64, mut f: impl FnMut() -> R) -> f64 {
+    let mut times = Vec::new();
+    let start = Instant::now();
+    while times.len() < 5 || (start.elapsed().as_secs_f64() < budget && times.len() < 100_000) {
+        let t = Instant::now();
+        std::hint::black_box(f());
+        times.push(t.elapsed().as_secs_f64());
+    }
+    let mid = times.len() / 2;
+    *times.select_nth_unstable_by(mid, f64::total_cmp).1
+}
+
+/// One point of the work–precision ladder.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ImpactPoint {
+    /// Model name.
+    pub model: String,
+    /// `verlet` or `dopri5`.
+    pub method: &'static str,
+    /// Step [s] (Verlet) or tolerance [-] (dopri5).
+    pub setting: f64,
+    /// Largest relative error of the rebound velocities and characteristic times.
+    pub error: f64,
+    /// Median wall time per impact [s].
+    pub time_per_impact_s: f64,
+    /// Force evaluations per impact.
+    pub force_evaluations: u64,
+}
+
+/// A setting that failed (listed, not dropped).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Failure {
+    /// Model name.
+    pub model: String,
+    /// Method.
+    pub method: &'static str,
+    /// Setting.
+    pub setting: f64,
+    /// The error message.
+    pub error: String,
+}
+
+/// The settings of a ladder: tolerances for dopri5, fractions of the Hertz contact time for
+/// Verlet.
+pub fn ladder(quick: bool) -> Vec<Method> {
+    let tols: &[f64] = if quick {
+        &[1e-3, 1e-6, 1e-9]
+    } else {
+        &[1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
+    };
+    let fracs: &[f64] = if quick {
+        &[100.0, 800.0, 6400.0]
+    } else {
+        &[50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0, 6400.0, 12800.0]
+    };
+    tols.iter()
+        .map(|&tol| Method::Dopri5 { tol })
+        .chain(fracs.iter().map(|&f| Method::Verlet { dt: 1.0 / f }))
+        .collect()
+}
+
+/// Measures the ladder for `model` on the scene and start; Verlet settings in the ladder are
+/// fractions of the contact time and are scaled here. Returns the points and the failures.
+pub fn impact_ladder(
+    scene: &Scene<f64>,
+    start: &Start<f64>,
+    methods: &[Method],
+    budget: f64,
+) -> Result<(Vec<ImpactPoint>, Vec<Failure>)> {
+    let t_c = scene.contact_time_scale(start)?;
+    let reference = observe(scene, start, &Options::new(Method::Dopri5 { tol: 1e-13 }))?.0;
+    let (mut points, mut failures) = (Vec::new(), Vec::new());
+    for m in methods {
+        let (method, setting) = match *m {
+            Method::Dopri5 { tol } => (Method::Dopri5 { tol }, tol),
+            Method::Verlet { dt } => (Method::Verlet { dt: dt * t_c }, dt * t_c),
+        };
+        let opts = Options::new(method);
+        match observe(scene, start, &opts) {
+            Ok((obs, evals)) => {
+                let time = median_time(budget, || integrate(scene, start, &opts, &mut ()));
+                points.push(ImpactPoint {
+                    model: scene.model.to_string(),
+                    method: method.name(),
+                    setting,
+                    error: obs.error(&reference),
+                    time_per_impact_s: time,
+                    force_evaluations: evals,
+                });
+            }
+            Err(e) => failures.push(Failure {
+                model: scene.model.to_string(),
+                method: method.name(),
+                setting,
+                error: e.to_string(),
+            }),
+        }
+    }
+    Ok((points, failures))
+}
+
+/// The cheapest point (by time) with error ≤ `accuracy`.
+pub fn cheapest<'a>(points: &'a [ImpactPoint], model: &str, accuracy: f64) -> Option<&'a ImpactPoint> {
+    points
+        .iter()
+        .filter(|p| p.model == model && p.error <= accuracy)
+        .min_by(|a, b| a.time_per_impact_s.total_cmp(&b.time_per_impact_s))
+}
+
+/// Median time [s] of the rebound Jacobian with respect to the first `N` of (W, F_L, E*,
+/// G_eff, µ, a_F0) by `DualSVec64<N>`.
+pub fn jacobian_time<const N: usize>(
+    scene: &Scene<f64>,
+    start: &Start<f64>,
+    opts: &Options,
+    budget: f64,
+) -> f64 {
+    type D<const N: usize> = DualSVec64<N>;
+    let p = scene.params;
+    let seed = |i: usize, x: f64| {
+        if i < N {
+            D::<N>::new(x, Derivative::derivative_generic(Const::<N>, U1, i))
+        } else {
+            D::<N>::from(x)
+        }
+    };
+    let q = Params {
+        w: seed(0, p.w),
+        f_l: seed(1, p.f_l),
+        e_star: seed(2, p.e_star),
+        g_eff: seed(3, p.g_eff),
+        mu: seed(4, p.mu),
+        a_f0: seed(5, p.a_f0),
+        ..p.map(D::<N>::from)
+    };
+    let s = Scene {
+        params: q,
+        model: scene.model,
+        geometry: scene.geometry,
+        z0: scene.z0,
+    };
+    let mut st = lift_start::<D<N>>(start);
+    if (start.gap - p.a_f0).abs() <= 1e-12 * start.gap {
+        st.gap = q.a_f0;
+    }
+    median_time(budget, || integrate(&s, &st, opts, &mut ()))
+}
+
+/// The three presets on the reference scene.
+pub fn models() -> [Model; 3] {
+    Model::PRESETS
+}
