@@ -155,7 +155,9 @@ pub fn ladder(quick: bool) -> Vec<Method> {
     let fracs: &[f64] = if quick {
         &[100.0, 800.0, 6400.0]
     } else {
-        &[50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0, 6400.0, 12800.0]
+        &[
+            50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0, 6400.0, 12800.0,
+        ]
     };
     tols.iter()
         .map(|&tol| Method::Dopri5 { tol })
@@ -204,7 +206,11 @@ pub fn impact_ladder(
 }
 
 /// The cheapest point (by time) with error ≤ `accuracy`.
-pub fn cheapest<'a>(points: &'a [ImpactPoint], model: &str, accuracy: f64) -> Option<&'a ImpactPoint> {
+pub fn cheapest<'a>(
+    points: &'a [ImpactPoint],
+    model: &str,
+    accuracy: f64,
+) -> Option<&'a ImpactPoint> {
     points
         .iter()
         .filter(|p| p.model == model && p.error <= accuracy)

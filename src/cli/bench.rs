@@ -189,7 +189,11 @@ pub fn run_bench(a: BenchArgs) -> Result<ExitCode> {
     eprintln!("batch of {n_batch}: {ok} converged in {batch_s:.2} s");
     let report = Report {
         machine: machine(),
-        profile: if cfg!(debug_assertions) { "debug" } else { "release" },
+        profile: if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        },
         version: env!("CARGO_PKG_VERSION"),
         quick: a.quick,
         impact,
@@ -210,7 +214,10 @@ pub fn run_bench(a: BenchArgs) -> Result<ExitCode> {
     std::fs::create_dir_all(&a.output)
         .with_context(|| format!("creating {}", a.output.display()))?;
     let out = |name: &str| a.output.join(name);
-    write_atomic(&out("bench.json"), serde_json::to_string_pretty(&report)?.as_bytes())?;
+    write_atomic(
+        &out("bench.json"),
+        serde_json::to_string_pretty(&report)?.as_bytes(),
+    )?;
     write_atomic(&out("bench.csv"), csv(&report).as_bytes())?;
     let md = markdown(&report, ok);
     write_atomic(&out("bench.md"), md.as_bytes())?;
@@ -268,7 +275,10 @@ fn markdown(r: &Report, batch_ok: usize) -> String {
         r.machine,
         if r.quick { " (--quick)" } else { "" }
     );
-    let _ = writeln!(s, "| model | method | setting | error | time | force evaluations |");
+    let _ = writeln!(
+        s,
+        "| model | method | setting | error | time | force evaluations |"
+    );
     let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- |");
     for p in &r.impact {
         let setting = match p.method {
@@ -286,7 +296,11 @@ fn markdown(r: &Report, batch_ok: usize) -> String {
         );
     }
     for f in &r.failures {
-        let _ = writeln!(s, "\nfailed: {} {} {:e}: {}", f.model, f.method, f.setting, f.error);
+        let _ = writeln!(
+            s,
+            "\nfailed: {} {} {:e}: {}",
+            f.model, f.method, f.setting, f.error
+        );
     }
     let _ = writeln!(s, "\n## Cheapest setting per accuracy\n");
     let _ = writeln!(s, "| model | accuracy | method | setting | time |");
@@ -313,20 +327,50 @@ fn markdown(r: &Report, batch_ok: usize) -> String {
     let _ = writeln!(s, "\n## Targets\n");
     let _ = writeln!(s, "| quantity | measured | target | status |");
     let _ = writeln!(s, "| --- | --- | --- | --- |");
-    target(&mut s, "AD2 impact, all quantities within 1e-6", t.impact_1e_6, 20e-6, us);
+    target(
+        &mut s,
+        "AD2 impact, all quantities within 1e-6",
+        t.impact_1e_6,
+        20e-6,
+        us,
+    );
     target(&mut s, "AD2 impact within 1e-4", t.impact_1e_4, 20e-6, us);
     let ratio = |x: f64| format!("{x:.2}×");
-    target(&mut s, "Jacobian, 6 parameters / f64 impact", Some(t.jacobian6_over_f64), 4.0, ratio);
+    target(
+        &mut s,
+        "Jacobian, 6 parameters / f64 impact",
+        Some(t.jacobian6_over_f64),
+        4.0,
+        ratio,
+    );
     let _ = writeln!(
         s,
         "| Jacobian, 1 and 4 parameters / f64 impact | {:.2}×, {:.2}× | | |",
         t.jacobian1_over_f64, t.jacobian4_over_f64
     );
-    target(&mut s, "quasi-static force, 2000-point curve", Some(t.curve_eval_2000_s), 2000e-6, us);
+    target(
+        &mut s,
+        "quasi-static force, 2000-point curve",
+        Some(t.curve_eval_2000_s),
+        2000e-6,
+        us,
+    );
     let ms = |x: f64| format!("{:.2} ms", x * 1e3);
-    target(&mut s, "fit 4 + 2 parameters, 2000 points", Some(t.fit_2000_s), 2e-3, ms);
+    target(
+        &mut s,
+        "fit 4 + 2 parameters, 2000 points",
+        Some(t.fit_2000_s),
+        2e-3,
+        ms,
+    );
     let sec = |x: f64| format!("{x:.2} s");
-    target(&mut s, "1024 such fits on 2 threads", t.batch_1024_2threads_s, 2.0, sec);
+    target(
+        &mut s,
+        "1024 such fits on 2 threads",
+        t.batch_1024_2threads_s,
+        2.0,
+        sec,
+    );
     let _ = writeln!(
         s,
         "\nBatch measured: {} curves in {:.2} s on 2 threads, {batch_ok} converged.",
@@ -352,7 +396,10 @@ fn plot(r: &Report, path: &Path) -> Result<()> {
             (tmin, tmax, emin, emax) = (1e-6, 1e-3, 1e-12, 1.0);
         }
         let mut chart = ChartBuilder::on(&root)
-            .caption("reference impact: error vs time per impact", ("sans-serif", 22))
+            .caption(
+                "reference impact: error vs time per impact",
+                ("sans-serif", 22),
+            )
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(70)
@@ -383,7 +430,11 @@ fn plot(r: &Report, path: &Path) -> Result<()> {
                     .draw_series(LineSeries::new(series.clone(), c.stroke_width(2)))?
                     .label(format!("{model} {method}"))
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
-                chart.draw_series(series.iter().map(|&(x, y)| Circle::new((x, y), 3, c.filled())))?;
+                chart.draw_series(
+                    series
+                        .iter()
+                        .map(|&(x, y)| Circle::new((x, y), 3, c.filled())),
+                )?;
             }
         }
         chart

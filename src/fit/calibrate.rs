@@ -152,16 +152,20 @@ type Run<'a> = OptimizationResult<Problem<'a>, LevenbergMarquardt, LmState>;
 fn run<'a>(
     obj: &'a Objective,
     cauchy: Option<f64>,
+    robust_done: bool,
     u: Vec<f64>,
     opts: &FitOptions,
 ) -> std::result::Result<Run<'a>, argmin::core::Error> {
     // The robust pass only has to reach the basin: loose tolerances; least squares polishes.
+    // A relative cost change of ftol = 1e-10 leaves the parameters within about
+    // sqrt(2 ftol cost) ≈ 1e-3 standard errors of the optimum for n ≈ 10⁴ points.
     let lm = match cauchy {
         Some(_) => LevenbergMarquardt::new()
-            .with_ftol(1e-6)
+            .with_ftol(1e-4)
             .with_xtol(1e-6)
-            .with_gtol(1e-6),
-        None => LevenbergMarquardt::new(),
+            .with_gtol(1e-4),
+        None if robust_done => LevenbergMarquardt::new().with_ftol(1e-10).with_lambda(1e-7),
+        None => LevenbergMarquardt::new().with_ftol(1e-10),
     };
     let mut ex = Executor::new(Problem { obj, cauchy }, lm)
         .configure(|s| s.param(u).max_iters(opts.max_iterations));
@@ -244,22 +248,24 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
         // of MODEL.md §3; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares
         // then stalls against such a wall far from the optimum, so a first pass uses the
         // Cauchy loss (bounded jumps), and the least-squares pass starts where it ends.
+        let mut robust = false;
         if obj
             .experiments
             .iter()
             .any(|e| matches!(e.kind, Kind::ForceCurve(_)))
         {
-            match run(obj, Some(ROBUST_SCALE), u.clone(), opts) {
+            match run(obj, Some(ROBUST_SCALE), false, u.clone(), opts) {
                 Ok(res) => {
                     count(&res, &mut iters, &mut n_cost, &mut n_jac);
                     if let Some(p) = res.state().get_best_param() {
                         u = p.clone();
+                        robust = true;
                     }
                 }
                 Err(e) => last_error = Some(e.to_string()),
             }
         }
-        let res = match run(obj, None, u, opts) {
+        let res = match run(obj, None, robust, u, opts) {
             Ok(res) => res,
             Err(e) => {
                 last_error = Some(e.to_string());

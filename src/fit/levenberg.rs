@@ -68,6 +68,7 @@ pub struct LevenbergMarquardt {
     xtol: f64,
     ftol: f64,
     lambda: f64,
+    lambda0: f64,
     nu: f64,
     diag: Vec<f64>,
     jtj: Vec<Vec<f64>>,
@@ -83,6 +84,7 @@ impl LevenbergMarquardt {
             xtol: 1e-10,
             ftol: 1e-12,
             lambda: LAMBDA0,
+            lambda0: LAMBDA0,
             nu: 2.0,
             diag: Vec::new(),
             jtj: Vec::new(),
@@ -102,6 +104,19 @@ impl LevenbergMarquardt {
     #[must_use]
     pub fn with_xtol(mut self, xtol: f64) -> Self {
         self.xtol = xtol.max(0.0);
+        self
+    }
+
+    /// Set the initial damping λ₀ (relative to diag JᵀJ; default 1e-3). A start already near
+    /// the optimum (e.g. after a robust pass) converges in fewer iterations from a small λ₀;
+    /// a poor one costs a few rejected steps to raise it. Clamped to [1e-20, 1e16].
+    #[must_use]
+    pub fn with_lambda(mut self, lambda0: f64) -> Self {
+        self.lambda0 = if lambda0.is_finite() {
+            lambda0.clamp(LAMBDA_MIN, LAMBDA_MAX)
+        } else {
+            LAMBDA0
+        };
         self
     }
 
@@ -214,7 +229,7 @@ where
         let r = problem.apply(&x)?;
         let cost = half_sq(&r).ok_or_else(|| violated("initial residuals not finite".into()))?;
         let jac = problem.jacobian(&x)?;
-        (self.lambda, self.nu, self.failures, self.exit) = (LAMBDA0, 2.0, 0, None);
+        (self.lambda, self.nu, self.failures, self.exit) = (self.lambda0, 2.0, 0, None);
         self.diag.clear();
         let g = self.absorb(&jac, &r, x.len())?;
         let state = state.param(x).residuals(r).jacobian(jac).gradient(g);
