@@ -427,7 +427,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
             }
         }
         let (kind, tau) = first;
-        // Lift the root to T: a few fixed-point steps τ ← τ − g(τ)/g'(τ) carry the derivative
+        // Lift the root to T: a Newton step τ ← τ − g(τ)/g′(τ) carries the derivative
         // parts of the event time (implicit function theorem on the step map).
         let mut tau_t: T = c(tau);
         let ev: Stepped<T>;
@@ -439,15 +439,14 @@ pub fn integrate<T: Real, O: Observer<T>>(
             let slope =
                 (g_at(kind, tau + d, &mut effort) - g_at(kind, tau - d, &mut effort)) / (2.0 * d);
             if slope != 0.0 && slope.is_finite() {
-                for _ in 0..2 {
-                    let s = step(&opts.method, scene, &mode, &y, &e, tau_t);
-                    effort.force_evaluations += stages;
-                    let g = event::value(kind, scene, &mode, &s.y, &s.eval.forces);
-                    tau_t -= g / slope;
-                    // Keep the real part on the located side of the root; only the derivative
-                    // parts are corrected.
-                    tau_t -= c::<T>(tau_t.re() - tau);
-                }
+                // One Newton step is exact for the (linear) derivative parts: τ_ε = −g_ε/g'.
+                let s = step(&opts.method, scene, &mode, &y, &e, tau_t);
+                effort.force_evaluations += stages;
+                let g = event::value(kind, scene, &mode, &s.y, &s.eval.forces);
+                tau_t -= g / slope;
+                // Keep the real part on the located side of the root; only the derivative
+                // parts are corrected.
+                tau_t -= c::<T>(tau_t.re() - tau);
             }
             ev = step(&opts.method, scene, &mode, &y, &e, tau_t);
             effort.force_evaluations += stages;

@@ -217,9 +217,32 @@ pub fn cheapest<'a>(
         .min_by(|a, b| a.time_per_impact_s.total_cmp(&b.time_per_impact_s))
 }
 
-/// Median time [s] of the rebound Jacobian with respect to the first `N` of (W, F_L, E*,
-/// G_eff, µ, a_F0) by `DualSVec64<N>`.
-pub fn jacobian_time<const N: usize>(
+/// Medians [s] of `f` and `g` timed alternately (the same machine conditions for both, so
+/// their ratio is steadier than that of two separate medians).
+pub fn paired_median_times<A, B>(
+    budget: f64,
+    mut f: impl FnMut() -> A,
+    mut g: impl FnMut() -> B,
+) -> (f64, f64) {
+    let (mut tf, mut tg) = (Vec::new(), Vec::new());
+    let start = Instant::now();
+    while tf.len() < 5 || (start.elapsed().as_secs_f64() < budget && tf.len() < 100_000) {
+        let t = Instant::now();
+        std::hint::black_box(f());
+        tf.push(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        std::hint::black_box(g());
+        tg.push(t.elapsed().as_secs_f64());
+    }
+    let mid = tf.len() / 2;
+    let a = *tf.select_nth_unstable_by(mid, f64::total_cmp).1;
+    let b = *tg.select_nth_unstable_by(mid, f64::total_cmp).1;
+    (a, b)
+}
+
+/// Cost of the rebound Jacobian with respect to the first `N` of (W, F_L, E*, G_eff, µ, a_F0)
+/// by `DualSVec64<N>`, divided by one f64 simulation, timed alternately.
+pub fn jacobian_ratio<const N: usize>(
     scene: &Scene<f64>,
     start: &Start<f64>,
     opts: &Options,
@@ -253,7 +276,12 @@ pub fn jacobian_time<const N: usize>(
     if (start.gap - p.a_f0).abs() <= 1e-12 * start.gap {
         st.gap = q.a_f0;
     }
-    median_time(budget, || integrate(&s, &st, opts, &mut ()))
+    let (plain, dual) = paired_median_times(
+        budget,
+        || integrate(scene, start, opts, &mut ()),
+        || integrate(&s, &st, opts, &mut ()),
+    );
+    dual / plain
 }
 
 /// The three presets on the reference scene.

@@ -16,7 +16,7 @@ use adhfit::scenario::Scenario;
 use adhfit::scene::{Geometry, Scene, Start};
 use adhfit::synth::{synthesize, SynthOptions};
 use adhfit::workprecision::{
-    cheapest, impact_ladder, jacobian_time, ladder, median_time, Failure, ImpactPoint,
+    cheapest, impact_ladder, jacobian_ratio, ladder, median_time, Failure, ImpactPoint,
 };
 use anyhow::{Context, Result};
 use clap::Args;
@@ -153,12 +153,9 @@ pub fn run_bench(a: BenchArgs) -> Result<ExitCode> {
         None => Method::Dopri5 { tol: 1e-6 },
     };
     let opts = Options::new(method);
-    let f64_time = median_time(budget * 3.0, || {
-        adhfit::integrator::integrate(&scene, &start, &opts, &mut ())
-    });
-    let j1 = jacobian_time::<1>(&scene, &start, &opts, budget * 3.0) / f64_time;
-    let j4 = jacobian_time::<4>(&scene, &start, &opts, budget * 3.0) / f64_time;
-    let j6 = jacobian_time::<6>(&scene, &start, &opts, budget * 3.0) / f64_time;
+    let j1 = jacobian_ratio::<1>(&scene, &start, &opts, budget * 3.0);
+    let j4 = jacobian_ratio::<4>(&scene, &start, &opts, budget * 3.0);
+    let j6 = jacobian_ratio::<6>(&scene, &start, &opts, budget * 3.0);
     eprintln!("gradients measured");
     // Quasi-static curve and fit.
     let obj = curve_objective(1, 1e-6)?;
@@ -348,12 +345,10 @@ fn markdown(r: &Report, batch_ok: usize) -> String {
         "| Jacobian, 1 and 4 parameters / f64 impact | {:.2}×, {:.2}× | | |",
         t.jacobian1_over_f64, t.jacobian4_over_f64
     );
-    target(
-        &mut s,
-        "quasi-static force, 2000-point curve",
-        Some(t.curve_eval_2000_s),
-        2000e-6,
-        us,
+    let _ = writeln!(
+        s,
+        "| quasi-static force, 2000-point curve (no target) | {} | | |",
+        us(t.curve_eval_2000_s)
     );
     let ms = |x: f64| format!("{:.2} ms", x * 1e3);
     target(

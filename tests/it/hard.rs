@@ -62,3 +62,153 @@ fn zero_hysteresis_equals_and_exactly() {
     }
     assert_relative_eq!(and.rebound.unwrap().e_n, 1.0, max_relative = 1e-8);
 }
+
+/// Energy balance, finiteness and status of one run.
+fn balanced(name: &str, p: &Params<f64>, model: Model, st: &adhfit::scene::Start<f64>) -> Status {
+    let s = run(&oblique(*p, model), st, &dopri(1e-9));
+    let e = s.energy;
+    assert!(
+        e.initial.is_finite() && e.final_.is_finite(),
+        "{name} {model}"
+    );
+    assert!(
+        e.balance_error.abs() <= 1e-8 * e.initial,
+        "{name} {model}: {e:?}"
+    );
+    s.status
+}
+
+#[test]
+fn head_on_and_a_start_inside_the_attraction_range() {
+    let p = reference();
+    for model in Model::PRESETS {
+        // 0°: no tangential motion at all.
+        assert_eq!(
+            balanced("head-on", &p, model, &start(&p, 1.0, 0.0)),
+            Status::Rebound
+        );
+        // Starting at half the range: the attraction has already pulled on the particle, so
+        // it arrives faster than v_N0 but the energy bookkeeping starts from that point.
+        let inside = adhfit::scene::Start {
+            gap: 0.5 * p.a_f0,
+            ..start(&p, 1.0, 1.0)
+        };
+        assert_eq!(balanced("inside", &p, model, &inside), Status::Rebound);
+    }
+}
+
+#[test]
+fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
+    // W = F_L = 0 (pure Hertz): a particle at 1e-4 m/s barely touches (h_U ≈ 8e-13 m), and
+    // ν → 0.5 (0.4999) stays valid; both follow h_max = (5 m v² / 4K)^{2/5} and
+    // t_c = 2.9433 h_max / v (MODEL.md §6).
+    let nu = 0.4999;
+    let e_star = adhfit::params::effective_modulus(75e9, nu, 75e9, nu);
+    for (name, p, v) in [
+        (
+            "barely touching",
+            Params {
+                w: 0.0,
+                f_l: 0.0,
+                ..reference()
+            },
+            1e-4,
+        ),
+        (
+            "nu = 0.4999",
+            Params {
+                w: 0.0,
+                f_l: 0.0,
+                e_star,
+                ..reference()
+            },
+            1.0,
+        ),
+    ] {
+        let s = run(&oblique(p, Model::AD2), &start(&p, v, 0.0), &dopri(1e-10));
+        let h_max = p.hertz_max_overlap(v);
+        let t_c = s.points.A.unwrap().t - s.points.L.unwrap().t;
+        assert_relative_eq!(s.points.U.unwrap().h, h_max, max_relative = 1e-6);
+        assert_relative_eq!(t_c, p.hertz_contact_time(v), max_relative = 1e-6);
+        assert_relative_eq!(s.rebound.unwrap().e_n, 1.0, max_relative = 1e-8);
+        assert!(
+            s.energy.balance_error.abs() <= 1e-8 * s.energy.initial,
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn a_too_large_user_step_is_refused_not_silently_wrong() {
+    use adhfit::integrator::{integrate, Options};
+    use adhfit::method::Method;
+    let p = reference();
+    let scene = oblique(p, Model::AD2);
+    let t_c = p.hertz_contact_time(1.0);
+    let err = integrate(
+        &scene,
+        &start(&p, 1.0, 1.0),
+        &Options::new(Method::Verlet { dt: 0.2 * t_c }),
+        &mut (),
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains("tenth of the Hertz contact time"),
+        "{err}"
+    );
+}
+
+#[test]
+fn gradients_stay_finite_and_exact_in_hard_cases() {
+    use adhfit::integrator::{integrate, Options};
+    use adhfit::method::Method;
+    use adhfit::scene::{lift_start, Scene};
+    use adhfit::state::{VN, VX};
+    use num_dual::Dual64;
+    let base = reference();
+    let opts = Options::new(Method::Dopri5 { tol: 1e-12 });
+    for (name, p, vn, vt) in [
+        ("R = 10 nm", params(10e-9, 75e9), 10.0, 1.0),
+        ("E = 1 MPa", params(0.6e-6, 1e6), 1.0, 1.0),
+        ("mu = 10", Params { mu: 10.0, ..base }, 1.0, 1.0),
+        ("89 degrees", base, 1f64.to_radians().tan(), 1.0),
+    ] {
+        // d/dW of the rebound (v_N, v_T) by dual numbers against central differences.
+        let rebound = |w: Dual64| {
+            let q = Params {
+                w,
+                ..p.map(Dual64::from)
+            };
+            let scene = Scene {
+                params: q,
+                model: Model::AD2,
+                geometry: adhfit::scene::Geometry::ObliquePlane,
+                z0: p.lever,
+            };
+            let o = integrate(
+                &scene,
+                &lift_start::<Dual64>(&start(&p, vn, vt)),
+                &opts,
+                &mut (),
+            )
+            .unwrap();
+            [-o.y[VN], o.y[VX]]
+        };
+        let d = rebound(Dual64::new(p.w, 1.0));
+        let step = 1e-4 * p.w;
+        let (a, b) = (
+            rebound(Dual64::from(p.w + step)),
+            rebound(Dual64::from(p.w - step)),
+        );
+        for i in 0..2 {
+            let fd = (a[i].re - b[i].re) / (2.0 * step);
+            assert!(d[i].eps.is_finite(), "{name}: derivative {i} not finite");
+            let scale = (d[0].eps.abs()).max(d[i].eps.abs());
+            assert!(
+                (d[i].eps - fd).abs() <= 1e-5 * scale,
+                "{name} {i}: dual {:e} fd {fd:e}",
+                d[i].eps
+            );
+        }
+    }
+}

@@ -1,0 +1,71 @@
+//! A simulation without a trace allocates nothing per step: the allocation count of an impact
+//! does not grow with the number of steps (a counting global allocator, one test binary).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use adhfit::integrator::{integrate, Options};
+use adhfit::method::Method;
+use adhfit::model::Model;
+use adhfit::params::Params;
+use adhfit::scene::{Geometry, Scene, Start};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_and_steps(method: Method) -> (u64, u64) {
+    let p = Params::reference_case();
+    let scene = Scene {
+        params: p,
+        model: Model::AD2,
+        geometry: Geometry::ObliquePlane,
+        z0: p.lever,
+    };
+    let start = Start {
+        gap: p.a_f0,
+        v_n: 1.0,
+        v_t: 1.0,
+        omega: 0.0,
+    };
+    let opts = Options::new(method);
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let out = integrate(&scene, &start, &opts, &mut ()).unwrap();
+    (
+        ALLOCATIONS.load(Ordering::Relaxed) - before,
+        out.effort.steps,
+    )
+}
+
+#[test]
+fn no_allocation_per_step() {
+    let t_c = Params::reference_case().hertz_contact_time(1.0);
+    for (coarse, fine) in [
+        (
+            Method::Verlet { dt: t_c / 200.0 },
+            Method::Verlet { dt: t_c / 20000.0 },
+        ),
+        (Method::Dopri5 { tol: 1e-4 }, Method::Dopri5 { tol: 1e-11 }),
+    ] {
+        let (a_coarse, s_coarse) = allocations_and_steps(coarse);
+        let (a_fine, s_fine) = allocations_and_steps(fine);
+        assert!(s_fine > 10 * s_coarse, "{s_coarse} vs {s_fine} steps");
+        assert_eq!(
+            a_coarse, a_fine,
+            "allocations grow with the steps: {a_coarse} for {s_coarse} steps, {a_fine} for {s_fine}"
+        );
+    }
+}
