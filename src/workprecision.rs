@@ -205,7 +205,7 @@ pub fn impact_ladder(
     Ok((points, failures))
 }
 
-/// The cheapest point (by time) with error ≤ `accuracy`.
+/// The cheapest point (shortest median time) with error ≤ `accuracy`.
 pub fn cheapest<'a>(
     points: &'a [ImpactPoint],
     model: &str,
