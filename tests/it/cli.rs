@@ -384,3 +384,46 @@ fn synth_then_fit_round_trip() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn bench_quick_writes_the_report_with_the_contract_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("report");
+    adhfit()
+        .args(["bench", "--quick", "--output"])
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("Cheapest setting per accuracy"));
+    for f in ["bench.csv", "bench.md", "bench.svg", "bench.json"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("bench.json")).unwrap()).unwrap();
+    for k in ["machine", "profile", "version", "impact", "targets"] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    let impact = v["impact"].as_array().unwrap();
+    // Three models × (3 tolerances + 3 steps) in the quick ladder, none failed.
+    assert_eq!(impact.len(), 18);
+    for p in impact {
+        for k in ["model", "method", "setting", "error", "time_per_impact_s", "force_evaluations"] {
+            assert!(p.get(k).is_some(), "impact.{k}");
+        }
+        assert!(p["error"].as_f64().unwrap() < 1e-2);
+    }
+    for k in [
+        "impact_1e-6_time_s",
+        "impact_1e-4_time_s",
+        "jacobian6_over_f64",
+        "curve_eval_2000_s",
+        "fit_2000_s",
+        "batch_1024_2threads_s",
+    ] {
+        assert!(v["targets"].get(k).is_some(), "targets.{k}");
+    }
+    // The quick run measures a smaller batch and does not pass it off as the 1024 figure.
+    assert!(v["targets"]["batch_1024_2threads_s"].is_null());
+    let svg = std::fs::read_to_string(out.join("bench.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("AD2 dopri5"));
+}
