@@ -644,7 +644,12 @@ mod tests {
         let c = ForceCurve::read(Path::new(EXAMPLE)).unwrap();
         let k = 0.02230065831827453;
         assert_eq!((c.h.len(), c.lines[0]), (8400, 35));
-        assert_relative_eq!(c.spring_constant.unwrap(), k, max_relative = 1e-16);
+        assert_relative_eq!(
+            c.spring_constant.unwrap(),
+            k,
+            max_relative = 1e-16,
+            epsilon = 0.0
+        );
         let text = std::fs::read_to_string(EXAMPLE).unwrap();
         let rows: Vec<Vec<f64>> = (text.lines().filter(|l| !l.starts_with('#')))
             .map(|l| l.split('\t').map(|x| x.parse().unwrap()).collect())
@@ -656,7 +661,12 @@ mod tests {
         assert!((5.5e-9..6.5e-9).contains(&above), "{fmax} {above}");
         let (a, _) = c.approach();
         assert!(a[a.len() - 1] > a[0]);
-        assert_relative_eq!(c.h[0], -(rows[0][1] + rows[0][0] / k), max_relative = 1e-15);
+        assert_relative_eq!(
+            c.h[0],
+            -(rows[0][1] + rows[0][0] / k),
+            max_relative = 1e-15,
+            epsilon = 0.0
+        );
     }
 
     #[test]
@@ -702,7 +712,7 @@ mod tests {
             .iter()
             .zip(&c.h)
             .chain(back.force.iter().zip(&c.force));
-        pairs.for_each(|(a, b)| assert_relative_eq!(a, b, max_relative = 1e-14));
+        pairs.for_each(|(a, b)| assert_relative_eq!(a, b, max_relative = 1e-14, epsilon = 0.0));
     }
 
     #[test]

@@ -29,6 +29,12 @@ pub struct Options {
     /// Stop as soon as the outcome is decided (at the first maximum overlap the energy tells
     /// whether the particle will escape), e.g. for critical-velocity bisection.
     pub stop_at_verdict: bool,
+    /// After a stuck verdict, follow the particle as it bounces in the attraction well (each
+    /// new contact dissipates W again) until it can no longer leave the contact: at a maximum
+    /// overlap from which the unloading curve does not reach h = 0, the normal motion is an
+    /// undamped oscillation on that curve for good, and the run ends `Stuck` there. Off by
+    /// default: the run ends at the first stuck verdict.
+    pub follow_stuck: bool,
 }
 
 impl Options {
@@ -39,6 +45,7 @@ impl Options {
             max_time: None,
             max_steps: 50_000_000,
             stop_at_verdict: false,
+            follow_stuck: false,
         }
     }
 }
@@ -650,8 +657,13 @@ fn transition<T: Real>(
             mode.branch = Branch::Unloading { h_u, f_d0 };
             // Normal motion is autonomous: at rest at h_U, the particle leaves the range iff the
             // outgoing potential there is positive.
-            if outgoing_potential(p, h_u, f_d0, h_u).re() <= 0.0 {
-                return Flow::Finish(Status::Stuck);
+            let u_top = outgoing_potential(p, h_u, f_d0, h_u).re();
+            if u_top <= 0.0 {
+                // Trapped in contact: the unloading curve from rest at h_U does not reach h = 0.
+                let trapped = u_top < outgoing_potential(p, h_u, f_d0, T::zero()).re();
+                if !opts.follow_stuck || opts.stop_at_verdict || trapped {
+                    return Flow::Finish(Status::Stuck);
+                }
             }
             if opts.stop_at_verdict {
                 return Flow::Finish(Status::Rebound);

@@ -76,6 +76,10 @@ struct Integration {
     /// Dormand–Prince tolerance (default 1e-9).
     #[arg(long)]
     tol: Option<f64>,
+    /// After a stuck verdict, follow the bounces in the well until the particle cannot
+    /// leave the contact (default: stop at the verdict).
+    #[arg(long)]
+    follow_stuck: bool,
 }
 
 #[derive(Args)]
@@ -186,9 +190,10 @@ fn setup(
     let scene = sc
         .scene(Model::AD2)
         .with_context(|| format!("{} with the command-line values", path.display()))?;
-    let opts = sc
+    let mut opts = sc
         .options(&scene)
         .context("--dt sets integration.time_step_s, --tol sets integration.tolerance")?;
+    opts.follow_stuck = integ.follow_stuck;
     Ok((sc.clone(), sc.start(), opts))
 }
 

@@ -168,12 +168,14 @@ mod tests {
         assert_relative_eq!(
             effective_modulus(75e9, 0.17, 75e9, 0.17),
             38.616e9,
-            max_relative = 1e-4
+            max_relative = 1e-4,
+            epsilon = 0.0
         );
         assert_relative_eq!(
             mindlin_shear_modulus(75e9, 0.17, 75e9, 0.17),
             8.757e9,
-            max_relative = 1e-3
+            max_relative = 1e-3,
+            epsilon = 0.0
         );
     }
 
@@ -187,6 +189,11 @@ mod tests {
             let x: f64 = 1.0 - u * u;
             s += 2.0 * u / (1.0 - x.powf(2.5)).sqrt();
         }
-        assert_relative_eq!(2.0 * s / n as f64, HERTZ_TIME_FACTOR, max_relative = 1e-6);
+        assert_relative_eq!(
+            2.0 * s / n as f64,
+            HERTZ_TIME_FACTOR,
+            max_relative = 1e-6,
+            epsilon = 0.0
+        );
     }
 }

@@ -122,14 +122,14 @@ mod tests {
         };
         let c = synthesize("t", &p, NormalModel::AD, &opts).unwrap();
         let f_max = c.force.iter().fold(f64::MIN, |a, &x| a.max(x));
-        assert_relative_eq!(f_max, 1.9e-6, max_relative = 1e-12);
+        assert_relative_eq!(f_max, 1.9e-6, max_relative = 1e-12, epsilon = 0.0);
         // Pull-off F_A = F_L + 2W/(a_F0 + h_U) (eq. 7, MODEL.md §7), reached at h = 0.
         let h_u = overlap_at_load(&p, 1.9e-6);
         let f_a = p.f_l + 2.0 * p.w / (p.a_f0 + h_u);
         let f_min = c.force[c.retract_start..]
             .iter()
             .fold(f64::MAX, |a, &x| a.min(x));
-        assert_relative_eq!(-f_min, f_a, max_relative = 1e-3);
+        assert_relative_eq!(-f_min, f_a, max_relative = 1e-3, epsilon = 0.0);
     }
 
     #[test]
@@ -153,6 +153,6 @@ mod tests {
             .sum::<f64>()
             / n;
         // 2000 samples: the sample σ is within ~5 % of the true σ with high probability.
-        assert_relative_eq!(var.sqrt(), 1e-9, max_relative = 0.08);
+        assert_relative_eq!(var.sqrt(), 1e-9, max_relative = 0.08, epsilon = 0.0);
     }
 }

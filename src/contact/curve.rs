@@ -92,7 +92,8 @@ mod tests {
             assert_relative_eq!(
                 -min,
                 p.f_l + 2.0 * p.w / (p.a_f0 + h_max),
-                max_relative = 1e-3
+                max_relative = 1e-3,
+                epsilon = 0.0
             );
         }
     }

@@ -57,7 +57,8 @@ mod tests {
         assert_relative_eq!(
             approach_potential(p.f_l, p.a_f0, -0.1e-9),
             app,
-            max_relative = 1e-10
+            max_relative = 1e-10,
+            epsilon = 0.0
         );
         let out = simpson(
             |h| normal_force(&p, &Branch::Detachment { f_d0 }, h),
@@ -71,7 +72,8 @@ mod tests {
         assert_relative_eq!(
             outgoing_potential(&p, h_u, f_d0, 0.7e-9),
             out,
-            max_relative = 1e-9
+            max_relative = 1e-9,
+            epsilon = 0.0
         );
     }
 
@@ -84,7 +86,7 @@ mod tests {
             let k = p.hertz_k();
             let u_in = -p.f_l * p.a_f0 * 0.5 + 0.4 * k * h_u.powf(2.5) - p.f_l * h_u;
             let u_out = outgoing_potential(&p, h_u, f_d0, h_u);
-            assert_relative_eq!(u_in - u_out, p.w, max_relative = 1e-9);
+            assert_relative_eq!(u_in - u_out, p.w, max_relative = 1e-9, epsilon = 0.0);
         }
     }
 }

@@ -129,7 +129,12 @@ mod tests {
         let (e, nu, r, h): (f64, f64, f64, f64) = (75e9, 0.17, 0.6e-6, 1.3e-9);
         let e_star: f64 = crate::params::effective_modulus(e, nu, e, nu);
         let paper = 2.0 / 3.0 * e / (1.0 - nu * nu) * r.sqrt() * h.powf(1.5);
-        assert_relative_eq!(hertz(e_star, r, h), paper, max_relative = 1e-14);
+        assert_relative_eq!(
+            hertz(e_star, r, h),
+            paper,
+            max_relative = 1e-14,
+            epsilon = 0.0
+        );
         approx::assert_abs_diff_eq!(hertz(e_star, r, -1e-10), 0.0);
         approx::assert_abs_diff_eq!(hertz(e_star, r, 0.0), 0.0);
     }
@@ -148,7 +153,8 @@ mod tests {
         assert_relative_eq!(
             normal_force(&p, &Branch::Loading, h_u),
             normal_force(&p, &un, h_u),
-            max_relative = 1e-15
+            max_relative = 1e-15,
+            epsilon = 0.0
         );
         // Unloading meets detachment at h = 0: −(F_L + F_d0).
         assert_relative_eq!(normal_force(&p, &un, 0.0), -(p.f_l + f_d0));
@@ -157,7 +163,8 @@ mod tests {
         assert_relative_eq!(
             normal_force(&p, &Branch::Approach, -p.a_f0),
             -p.f_l / 4.0,
-            max_relative = 1e-15
+            max_relative = 1e-15,
+            epsilon = 0.0
         );
     }
 
@@ -166,7 +173,7 @@ mod tests {
         // MODEL.md §6: h_U = 1.3165 nm gives F_A = F_L + F_d0 = 0.61016 µN.
         let p = Params::reference_case();
         let f_d0 = dissipation_amplitude(p.w, p.a_f0, 1.3165e-9);
-        assert_relative_eq!(p.f_l + f_d0, 0.61016e-6, max_relative = 1e-4);
+        assert_relative_eq!(p.f_l + f_d0, 0.61016e-6, max_relative = 1e-4, epsilon = 0.0);
     }
 
     #[test]
@@ -174,10 +181,15 @@ mod tests {
         let (f, a, h) = (5e-9, 0.336e-9, -0.1e-9);
         let d = 1e-15;
         let fd = (attraction(f, a, h + d) - attraction(f, a, h - d)) / (2.0 * d);
-        assert_relative_eq!(attraction_slope(f, a, h), fd, max_relative = 1e-7);
+        assert_relative_eq!(
+            attraction_slope(f, a, h),
+            fd,
+            max_relative = 1e-7,
+            epsilon = 0.0
+        );
         let (e, r, h) = (38e9, 0.6e-6, 1e-9);
         let d = 1e-14;
         let fd = (hertz(e, r, h + d) - hertz(e, r, h - d)) / (2.0 * d);
-        assert_relative_eq!(hertz_slope(e, r, h), fd, max_relative = 1e-7);
+        assert_relative_eq!(hertz_slope(e, r, h), fd, max_relative = 1e-7, epsilon = 0.0);
     }
 }

@@ -400,7 +400,7 @@ mod tests {
     fn exponential_decay_noise_free() {
         let ((s, converged), truth) = decay_fit(0.0);
         for (x, t) in s.get_best_param().unwrap().iter().zip(truth) {
-            assert_relative_eq!(*x, t, max_relative = 1e-8);
+            assert_relative_eq!(*x, t, max_relative = 1e-8, epsilon = 0.0);
         }
         assert!(converged);
     }
@@ -413,7 +413,7 @@ mod tests {
         for (i, gi) in g.iter().enumerate() {
             let jtr: f64 = jac.iter().zip(&r).map(|(row, ri)| row[i] * ri).sum();
             let cnorm = jac.iter().map(|row| row[i] * row[i]).sum::<f64>().sqrt();
-            assert_relative_eq!(*gi, jtr, max_relative = 1e-12); // the state's gradient is Jᵀr
+            assert_relative_eq!(*gi, jtr, max_relative = 1e-12, epsilon = 0.0); // the state's gradient is Jᵀr
             assert!(gi.abs() <= 1e-10 * cnorm * rnorm || converged);
         }
         assert!(s.cost > 1e-3 && converged);
@@ -430,8 +430,8 @@ mod tests {
         let j = |_: &[f64]| t.iter().map(|&t| vec![1.0, t]).collect();
         let (s, converged) = run(r, j, &[0.0, 0.0]).unwrap();
         let x = s.get_best_param().unwrap();
-        assert_relative_eq!(x[0], ym - slope * tm, max_relative = 1e-10);
-        assert_relative_eq!(x[1], slope, max_relative = 1e-10);
+        assert_relative_eq!(x[0], ym - slope * tm, max_relative = 1e-10, epsilon = 0.0);
+        assert_relative_eq!(x[1], slope, max_relative = 1e-10, epsilon = 0.0);
         assert!(converged);
     }
 
@@ -449,8 +449,8 @@ mod tests {
         // The Gauss-Newton step from x1 = 1 lands at x1 = -1.3; the optimum is (0.1, 0.2).
         let (s, converged) = run(r, j, &[1.0, 0.0]).unwrap();
         let x = s.get_best_param().unwrap();
-        assert_relative_eq!(x[0], 0.1, max_relative = 1e-8);
-        assert_relative_eq!(x[1], 0.2, max_relative = 1e-8);
+        assert_relative_eq!(x[0], 0.1, max_relative = 1e-8, epsilon = 0.0);
+        assert_relative_eq!(x[1], 0.2, max_relative = 1e-8, epsilon = 0.0);
         assert!(converged && errors.load(Relaxed) > 0);
     }
 
@@ -462,7 +462,12 @@ mod tests {
         let (s, _) = run(r, j, &[0.0, 5.0]).unwrap();
         let x = s.get_best_param().unwrap();
         assert!(s.cost.is_finite() && x.iter().all(|v| v.is_finite()));
-        assert_relative_eq!(x[0] + x[1], 3.0 + 5.5 / 385.0, max_relative = 1e-10);
+        assert_relative_eq!(
+            x[0] + x[1],
+            3.0 + 5.5 / 385.0,
+            max_relative = 1e-10,
+            epsilon = 0.0
+        );
     }
 
     #[test]

@@ -371,12 +371,12 @@ mod tests {
             };
             let x = 3.3e-10;
             let u = f.coordinate(x);
-            assert_relative_eq!(f.value(u), x, max_relative = 1e-12);
+            assert_relative_eq!(f.value(u), x, max_relative = 1e-12, epsilon = 0.0);
             let d = 1e-6;
             let fd = (f.value(u + d) - f.value(u - d)) / (2.0 * d);
-            assert_relative_eq!(f.slope(u), fd, max_relative = 1e-8);
+            assert_relative_eq!(f.slope(u), fd, max_relative = 1e-8, epsilon = 0.0);
             let dual = f.value(num_dual::Dual64::new(u, 1.0));
-            assert_relative_eq!(dual.eps, f.slope(u), max_relative = 1e-12);
+            assert_relative_eq!(dual.eps, f.slope(u), max_relative = 1e-12, epsilon = 0.0);
         }
         // Far outside the bulk of the bounds the map saturates without inf or NaN.
         let f = Free {

@@ -407,7 +407,14 @@ fn bench_quick_writes_the_report_with_the_contract_keys() {
     // Three models × (3 tolerances + 3 steps) in the quick ladder, none failed.
     assert_eq!(impact.len(), 18);
     for p in impact {
-        for k in ["model", "method", "setting", "error", "time_per_impact_s", "force_evaluations"] {
+        for k in [
+            "model",
+            "method",
+            "setting",
+            "error",
+            "time_per_impact_s",
+            "force_evaluations",
+        ] {
             assert!(p.get(k).is_some(), "impact.{k}");
         }
         assert!(p["error"].as_f64().unwrap() < 1e-2);

@@ -17,11 +17,11 @@ fn and_without_friction_conserves_energy() {
         p.mu = 0.0;
         let s = run(&oblique(p, Model::AND), &start(&p, vn, vt), &dopri(1e-11));
         let e = s.energy;
-        assert_relative_eq!(e.final_, e.initial, max_relative = 1e-8);
+        assert_relative_eq!(e.final_, e.initial, max_relative = 1e-8, epsilon = 0.0);
         assert!(e.friction.abs() <= 1e-12 * e.initial, "{name}");
         let r = s.rebound.unwrap();
-        assert_relative_eq!(r.e_n, 1.0, max_relative = 1e-8);
-        assert_relative_eq!(r.v_t, vt, max_relative = 1e-12);
+        assert_relative_eq!(r.e_n, 1.0, max_relative = 1e-8, epsilon = 0.0);
+        assert_relative_eq!(r.v_t, vt, max_relative = 1e-12, epsilon = 0.0);
     }
 }
 
@@ -32,13 +32,19 @@ fn ad_dissipates_exactly_w_in_the_normal_direction() {
             let s = run(&oblique(p, model), &start(&p, vn, vt), &dopri(1e-11));
             let r = s.rebound.unwrap_or_else(|| panic!("{name}: stuck"));
             let lost = 0.5 * p.m_eff * (vn * vn - r.v_n * r.v_n);
-            assert_relative_eq!(lost, p.w, max_relative = 1e-8);
-            assert_relative_eq!(s.energy.adhesion_hysteresis, p.w, max_relative = 1e-8);
+            assert_relative_eq!(lost, p.w, max_relative = 1e-8, epsilon = 0.0);
+            assert_relative_eq!(
+                s.energy.adhesion_hysteresis,
+                p.w,
+                max_relative = 1e-8,
+                epsilon = 0.0
+            );
             let v_cr = p.critical_velocity();
             assert_relative_eq!(
                 r.e_n,
                 (1.0 - v_cr * v_cr / (vn * vn)).sqrt(),
-                max_relative = 1e-8
+                max_relative = 1e-8,
+                epsilon = 0.0
             );
             // Energy balance: the integrated works match the kinetic energy change.
             assert!(
@@ -78,8 +84,18 @@ fn hertz_only_overlap_and_contact_time() {
     }
     // MODEL.md §6 figures for the reference case: 1.31255 nm and 3.8631 ns.
     let p = reference();
-    assert_relative_eq!(p.hertz_max_overlap(1.0), 1.31255e-9, max_relative = 1e-5);
-    assert_relative_eq!(p.hertz_contact_time(1.0), 3.8631e-9, max_relative = 1e-4);
+    assert_relative_eq!(
+        p.hertz_max_overlap(1.0),
+        1.31255e-9,
+        max_relative = 1e-5,
+        epsilon = 0.0
+    );
+    assert_relative_eq!(
+        p.hertz_contact_time(1.0),
+        3.8631e-9,
+        max_relative = 1e-4,
+        epsilon = 0.0
+    );
 }
 
 #[test]
@@ -87,11 +103,17 @@ fn critical_velocity_equals_closed_form() {
     for (name, p, _, vt) in parameter_sets() {
         let scene = oblique(p, Model::AD2);
         let c = critical_velocity(&scene, &start(&p, 1.0, vt), &dopri(1e-10), 1e-9).unwrap();
-        assert_relative_eq!(c.simulated, c.closed_form, max_relative = 1e-6);
+        assert_relative_eq!(
+            c.simulated,
+            c.closed_form,
+            max_relative = 1e-6,
+            epsilon = 0.0
+        );
         assert_relative_eq!(
             c.closed_form,
             (2.0 * p.w / p.m_eff).sqrt(),
-            max_relative = 1e-14
+            max_relative = 1e-14,
+            epsilon = 0.0
         );
         let _ = name;
     }

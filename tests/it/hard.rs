@@ -60,7 +60,12 @@ fn zero_hysteresis_equals_and_exactly() {
         assert_eq!(ad.points, and.points);
         assert_eq!(ad.rebound, and.rebound);
     }
-    assert_relative_eq!(and.rebound.unwrap().e_n, 1.0, max_relative = 1e-8);
+    assert_relative_eq!(
+        and.rebound.unwrap().e_n,
+        1.0,
+        max_relative = 1e-8,
+        epsilon = 0.0
+    );
 }
 
 /// Energy balance, finiteness and status of one run.
@@ -128,9 +133,24 @@ fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
         let s = run(&oblique(p, Model::AD2), &start(&p, v, 0.0), &dopri(1e-10));
         let h_max = p.hertz_max_overlap(v);
         let t_c = s.points.A.unwrap().t - s.points.L.unwrap().t;
-        assert_relative_eq!(s.points.U.unwrap().h, h_max, max_relative = 1e-6);
-        assert_relative_eq!(t_c, p.hertz_contact_time(v), max_relative = 1e-6);
-        assert_relative_eq!(s.rebound.unwrap().e_n, 1.0, max_relative = 1e-8);
+        assert_relative_eq!(
+            s.points.U.unwrap().h,
+            h_max,
+            max_relative = 1e-6,
+            epsilon = 0.0
+        );
+        assert_relative_eq!(
+            t_c,
+            p.hertz_contact_time(v),
+            max_relative = 1e-6,
+            epsilon = 0.0
+        );
+        assert_relative_eq!(
+            s.rebound.unwrap().e_n,
+            1.0,
+            max_relative = 1e-8,
+            epsilon = 0.0
+        );
         assert!(
             s.energy.balance_error.abs() <= 1e-8 * s.energy.initial,
             "{name}"
@@ -210,5 +230,41 @@ fn gradients_stay_finite_and_exact_in_hard_cases() {
                 d[i].eps
             );
         }
+    }
+}
+
+#[test]
+fn a_stuck_particle_bounces_in_the_well_until_it_cannot_leave_the_contact() {
+    use adhfit::integrator::integrate;
+    let p = reference();
+    let v_cr = p.critical_velocity();
+    for model in [Model::AD1, Model::AD2] {
+        let scene = oblique(p, model);
+        let mut opts = dopri(1e-9);
+        opts.follow_stuck = true;
+        // Just below v_cr: after the first cycle the particle still reaches the detachment zone
+        // (whose depth is about (F_L + F_d0) a_F0 / 2 ≈ 0.2 W here), turns back and touches
+        // again; the second cycle's W traps it in the contact.
+        let st = start(&p, 0.97 * v_cr, 0.3);
+        let out = integrate(&scene, &st, &opts, &mut ()).unwrap();
+        assert_eq!(out.status, Status::Stuck, "{model}");
+        // It bounced: several contact cycles, each dissipating W, before it was trapped.
+        assert!(
+            out.mode.contacts > 1,
+            "{model}: {} contacts",
+            out.mode.contacts
+        );
+        let s = run(&scene, &st, &opts);
+        let e = s.energy;
+        assert!(e.balance_error.abs() <= 1e-8 * e.initial, "{model}: {e:?}");
+        // Hysteresis: W for the second cycle (booked in full once its unloading begins) plus
+        // the first cycle's loop up to where the particle turned back inside the detachment
+        // zone, so strictly between 1 and 2 W (the first verdict alone books exactly W).
+        let ratio = e.adhesion_hysteresis / p.w;
+        assert!(ratio > 1.01 && ratio < 2.0, "{model}: {ratio}");
+        // Without following, the run ends at the first verdict, with one contact.
+        let first = integrate(&scene, &st, &dopri(1e-9), &mut ()).unwrap();
+        assert_eq!(first.mode.contacts, 1);
+        assert!(first.t < out.t);
     }
 }

@@ -30,12 +30,14 @@ fn normal_scene_matches_the_normal_part_of_the_oblique_one() {
         assert_relative_eq!(
             n.rebound.unwrap().e_n,
             ob.rebound.unwrap().e_n,
-            max_relative = 1e-8
+            max_relative = 1e-8,
+            epsilon = 0.0
         );
         assert_relative_eq!(
             n.points.A.unwrap().t,
             ob.points.A.unwrap().t,
-            max_relative = 1e-8
+            max_relative = 1e-8,
+            epsilon = 0.0
         );
         assert!(n.transitions.is_empty() && n.points.B.is_none());
         assert!(n.effort.force_evaluations < ob.effort.force_evaluations);
@@ -51,19 +53,26 @@ fn two_spheres_use_reduced_radius_and_mass() {
     let s = sc.scene(Model::AD1).unwrap();
     assert_eq!(s.geometry, Geometry::NormalSpheres);
     let (r1, r2) = (0.6e-6, 1.8e-6);
-    assert_relative_eq!(s.params.r_eff, r1 * r2 / (r1 + r2), max_relative = 1e-14);
+    assert_relative_eq!(
+        s.params.r_eff,
+        r1 * r2 / (r1 + r2),
+        max_relative = 1e-14,
+        epsilon = 0.0
+    );
     let m = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r * r * r * 2201.0;
     assert_relative_eq!(
         s.params.m_eff,
         m(r1) * m(r2) / (m(r1) + m(r2)),
-        max_relative = 1e-14
+        max_relative = 1e-14,
+        epsilon = 0.0
     );
     let out = run(&s, &sc.start(), &dopri(1e-10));
     let v_cr = s.params.critical_velocity();
     assert_relative_eq!(
         out.rebound.unwrap().e_n,
         (1.0 - v_cr * v_cr).sqrt(),
-        max_relative = 1e-8
+        max_relative = 1e-8,
+        epsilon = 0.0
     );
     // An oblique two-sphere scene is not offered.
     sc.impact.scene = Some("oblique".into());
@@ -88,12 +97,14 @@ fn wide_start_gap_adds_free_flight() {
     assert_relative_eq!(
         far.points.L.unwrap().t,
         edge.points.L.unwrap().t + flight,
-        max_relative = 1e-9
+        max_relative = 1e-9,
+        epsilon = 0.0
     );
     assert_relative_eq!(
         far.rebound.unwrap().v_t,
         edge.rebound.unwrap().v_t,
-        max_relative = 1e-8
+        max_relative = 1e-8,
+        epsilon = 0.0
     );
 }
 
@@ -108,13 +119,19 @@ fn start_inside_the_range_counts_the_approach_potential() {
     let s = run(&scene, &st, &dopri(1e-11));
     let u0 = adhfit::contact::approach_potential(p.f_l, p.a_f0, -0.5 * p.a_f0);
     assert!(u0 < 0.0);
-    assert_relative_eq!(s.energy.initial, 0.5 * p.m_eff + u0, max_relative = 1e-14);
+    assert_relative_eq!(
+        s.energy.initial,
+        0.5 * p.m_eff + u0,
+        max_relative = 1e-14,
+        epsilon = 0.0
+    );
     // It leaves with the energy it had at the start less W.
     let v = s.rebound.unwrap().v_n;
     assert_relative_eq!(
         0.5 * p.m_eff * v * v,
         s.energy.initial - p.w,
-        max_relative = 1e-8
+        max_relative = 1e-8,
+        epsilon = 0.0
     );
     // At rest inside the range without hysteresis: bound, reported stuck in finite time.
     let rest = Start {
@@ -142,12 +159,13 @@ fn default_settings_reach_1e_6_on_the_reference_case() {
         let s = run(&scene, &st, &opts);
         let (a, b) = (s.rebound.unwrap(), tight.rebound.unwrap());
         for (x, y) in [(a.v_n, b.v_n), (a.v_t, b.v_t), (a.omega, b.omega)] {
-            assert_relative_eq!(x, y, max_relative = 1e-6);
+            assert_relative_eq!(x, y, max_relative = 1e-6, epsilon = 0.0);
         }
         assert_relative_eq!(
             s.points.A.unwrap().t,
             tight.points.A.unwrap().t,
-            max_relative = 1e-6
+            max_relative = 1e-6,
+            epsilon = 0.0
         );
     }
 }

@@ -45,7 +45,7 @@ fn ad_contact_lasts_longer_and_only_ad2_reaches_g() {
     let f_d0 = adhfit::contact::dissipation_amplitude(p.w, p.a_f0, u.h);
     let f_h = adhfit::contact::hertz(p.e_star, p.r_eff, g.h);
     let f_d = adhfit::contact::dissipation_force(f_d0, u.h, g.h);
-    approx::assert_relative_eq!(f_h, f_d, max_relative = 1e-7);
+    approx::assert_relative_eq!(f_h, f_d, max_relative = 1e-7, epsilon = 0.0);
 }
 
 #[test]
