@@ -83,6 +83,7 @@ pub mod integrator;
 pub mod method;
 pub mod model;
 pub mod params;
+pub mod plot;
 pub mod real;
 pub mod report;
 pub mod scenario;

@@ -418,7 +418,9 @@ fn plot(r: &Report, path: &Path) -> Result<()> {
                     .filter(|p| p.model == model.to_string() && p.method == method)
                     .map(|p| (p.time_per_impact_s, p.error))
                     .collect();
-                series.sort_by(|a, b| a.0.total_cmp(&b.0));
+                // In ladder order (step or tolerance), so timing noise shows as scatter along
+                // the curve rather than as zig-zags.
+                series.sort_by(|a, b| b.1.total_cmp(&a.1));
                 let c = colors[k % colors.len()];
                 k += 1;
                 chart

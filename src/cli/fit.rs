@@ -69,6 +69,9 @@ pub struct FitArgs {
     /// Write data, model and residual per point as CSV.
     #[arg(long = "curves", value_name = "FILE")]
     pub curves_out: Option<PathBuf>,
+    /// Draw the force curves (data, model, residuals, pull-off) as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
     /// Print the JSON report on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -211,7 +214,7 @@ pub fn run_fit(a: FitArgs) -> Result<ExitCode> {
         .chain(&a.experiment)
         .chain(&a.scenario)
         .collect();
-    for out in [&a.output, &a.curves_out].into_iter().flatten() {
+    for out in [&a.output, &a.curves_out, &a.plot].into_iter().flatten() {
         for i in &inputs {
             refuse_input(out, i)?;
         }
@@ -227,6 +230,9 @@ pub fn run_fit(a: FitArgs) -> Result<ExitCode> {
         drop(w);
         t.commit()
             .with_context(|| format!("writing {}", p.display()))?;
+    }
+    if let Some(p) = &a.plot {
+        adhfit::plot::fit_curves(&obj, &report, p)?;
     }
     if let Some(p) = &a.output {
         write_atomic(p, json.as_bytes())?;

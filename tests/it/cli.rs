@@ -434,3 +434,31 @@ fn bench_quick_writes_the_report_with_the_contract_keys() {
     let svg = std::fs::read_to_string(out.join("bench.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("AD2 dopri5"));
 }
+
+#[test]
+fn fit_plot_draws_every_curve_with_its_pull_off() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("fit.svg");
+    adhfit()
+        .arg("fit")
+        .args(["0.5", "2"].map(|l| data(&format!("data/curves/silica_{l}uN.csv"))))
+        .args(["--scenario", SCENARIO, "--free", "F_L,W,E_star", "--plot"])
+        .arg(&svg)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg"));
+    for what in [
+        "silica_0.5uN.csv",
+        "silica_2uN.csv",
+        "pull-off",
+        "residual [nN]",
+    ] {
+        assert!(text.contains(what), "{what}");
+    }
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "temporary file left"
+    );
+}
