@@ -16,7 +16,7 @@ use clap::Args;
 use crate::cli::output::{refuse_input, write_atomic, TempFile};
 
 /// Arguments of `adhfit fit`.
-#[derive(Args)]
+#[derive(Args, Clone)]
 pub struct FitArgs {
     /// Force-curve files (CSV/TSV with unit headers, or afmformats text).
     #[arg(value_name = "CURVE")]
@@ -72,6 +72,19 @@ pub struct FitArgs {
     /// Draw the force curves (data, model, residuals, pull-off) as SVG.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Fit every curve (file, or each .csv/.tsv/.tab/.txt of a directory) on its own, in
+    /// parallel, instead of one joint fit; exit 1 if any fails or does not converge.
+    #[arg(long)]
+    pub batch: bool,
+    /// Threads for --batch (default: all cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// With --batch: a CSV with a row per curve (file, status, values, errors, RMS, R², warnings).
+    #[arg(long, value_name = "FILE.csv")]
+    pub summary: Option<PathBuf>,
+    /// No progress bar and no table (outputs are still written).
+    #[arg(long)]
+    pub quiet: bool,
     /// Print the JSON report on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -208,6 +221,9 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
 /// `adhfit fit`: exit 0 when converged, 1 when the optimiser did not converge (the report is
 /// still written), 2 on bad input.
 pub fn run_fit(a: FitArgs) -> Result<ExitCode> {
+    if a.batch {
+        return crate::cli::batch::run_batch(&a);
+    }
     let inputs: Vec<&PathBuf> = a
         .inputs
         .iter()
@@ -239,7 +255,7 @@ pub fn run_fit(a: FitArgs) -> Result<ExitCode> {
     }
     if a.json {
         println!("{json}");
-    } else {
+    } else if !a.quiet {
         print!("{}", report.table());
     }
     Ok(if report.converged {

@@ -143,6 +143,78 @@ pub fn initial_coordinates(obj: &Objective, opts: &FitOptions) -> Vec<f64> {
     u
 }
 
+/// Starting points that move the range edge (a_F0 if free, else the contact offset) just
+/// across the curve point with the largest residual, when that residual exceeds 10 σ and the
+/// point sits at the edge (its neighbour on the far side is out of range in the model).
+fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
+    let Ok(r) = obj.residuals(u) else {
+        return vec![];
+    };
+    let p = obj.params(u);
+    let i_a = obj
+        .set
+        .free
+        .iter()
+        .position(|f| f.quantity == Quantity::AF0);
+    let mut out = Vec::new();
+    let mut row = 0;
+    for (k, e) in obj.experiments.iter().enumerate() {
+        let n = e.points();
+        let Kind::ForceCurve(t) = &e.kind else {
+            row += n;
+            continue;
+        };
+        let rk = &r[row..row + n];
+        row += n;
+        let Some((i, ri)) = rk
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        else {
+            continue;
+        };
+        if ri.abs() < 10.0 {
+            continue;
+        }
+        let (col, _) = obj.nuisance_columns(k);
+        let c = obj.nuisance_values(k, u)[0];
+        let h = t.curve.h[i] - c;
+        // Put the edge halfway between the point and its neighbour on the far side, so that
+        // the point changes side with a margin the next least-squares steps can use.
+        let hs: Vec<f64> = [i.checked_sub(1), (i + 1 < n).then_some(i + 1)]
+            .into_iter()
+            .flatten()
+            .map(|j| t.curve.h[j] - c)
+            .collect();
+        let other = if h <= -p.a_f0 {
+            hs.iter().copied().fold(f64::INFINITY, f64::min)
+        } else {
+            hs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        };
+        if !other.is_finite() {
+            continue;
+        }
+        let target_edge = -(h + other) / 2.0;
+        if target_edge <= 0.0 {
+            continue;
+        }
+        match i_a {
+            Some(j) => {
+                let mut v = u.to_vec();
+                v[j] = obj.set.free[j].coordinate(target_edge);
+                out.push(v);
+            }
+            None => {
+                let mut v = u.to_vec();
+                let scale = obj.nuisance_scales(k)[0];
+                v[col] = (t.curve.h[i] + target_edge) / scale;
+                out.push(v);
+            }
+        }
+    }
+    out
+}
+
 /// Scale [σ] of the Cauchy loss of the first pass.
 const ROBUST_SCALE: f64 = 3.0;
 
@@ -288,6 +360,33 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
         let cost = st.get_best_cost();
         if cost.is_finite() && best.as_ref().is_none_or(|b| cost < b.0) {
             best = Some((cost, p.clone(), text, converged));
+        }
+    }
+    // The cut-off at h = −a_F0 can leave a point on the wrong side of it, where its residual
+    // is (F_L + F_d0)/4, dozens of σ, and no gradient says so: try the moves that put such a
+    // point across the edge and keep what lowers the cost.
+    for _ in 0..3 {
+        let Some(b) = best.as_mut() else { break };
+        let mut improved = false;
+        for cand in edge_moves(obj, &b.1) {
+            let Ok(res) = run(obj, None, true, cand, opts) else {
+                continue;
+            };
+            count(&res, &mut iters, &mut n_cost, &mut n_jac);
+            let st = res.state();
+            let cost = st.get_best_cost();
+            if cost.is_finite() && cost < b.0 * (1.0 - 1e-9) {
+                if let Some(p) = st.get_best_param() {
+                    let r = st.get_termination_reason();
+                    b.3 = r.is_some_and(is_converged);
+                    b.2 = r.map_or("stopped".into(), |r| r.text().to_string());
+                    (b.0, b.1) = (cost, p.clone());
+                    improved = true;
+                }
+            }
+        }
+        if !improved {
+            break;
         }
     }
     let Some((_, u, reason, converged)) = best else {

@@ -462,3 +462,38 @@ fn fit_plot_draws_every_curve_with_its_pull_off() {
         "temporary file left"
     );
 }
+
+#[test]
+fn batch_fits_each_curve_reports_failures_and_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let curves = dir.path().join("curves");
+    std::fs::create_dir(&curves).unwrap();
+    for f in ["silica_0.5uN.csv", "silica_2uN.csv"] {
+        std::fs::copy(data(&format!("data/curves/{f}")), curves.join(f)).unwrap();
+    }
+    std::fs::copy(data("tests/data/bad_nan.csv"), curves.join("bad_nan.csv")).unwrap();
+    let summary = dir.path().join("summary.csv");
+    let json = dir.path().join("batch.json");
+    adhfit()
+        .args(["fit", "--batch", "--jobs", "2", "--scenario", SCENARIO])
+        .args(["--free", "a_F0,F_L,k_H,E_star", "--summary"])
+        .arg(&summary)
+        .arg("--output")
+        .arg(&json)
+        .arg(&curves)
+        .assert()
+        .code(1)
+        .stdout(predicate::str::contains("3 curves, 2 converged, 1 not"))
+        // Piped: no progress bar on stderr.
+        .stderr(predicate::str::is_empty());
+    let csv = std::fs::read_to_string(&summary).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 4);
+    assert!(lines[0].starts_with("file,status,a_F0,a_F0_std_error,F_L"));
+    assert!(lines[1].contains("bad_nan.csv,failed") && lines[1].contains("line 8"));
+    assert!(lines[2].contains(",converged,") && lines[3].contains(",converged,"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 3);
+    assert_eq!(v[1]["report"]["converged"], true);
+}
