@@ -93,6 +93,18 @@ impl<T: Real> Scene<T> {
 }
 
 impl Scene<f64> {
+    /// The reference oblique impact of MODEL.md §6 under `model` (with
+    /// [`Start::reference_case`]).
+    pub fn reference_case(model: Model) -> Self {
+        let p = Params::reference_case();
+        Scene {
+            params: p,
+            model,
+            geometry: Geometry::ObliquePlane,
+            z0: p.lever,
+        }
+    }
+
     /// Speed at which the particle reaches h = 0 from the start: sqrt(v_N0² + 2ΔU/m), with ΔU
     /// the work of the approach attraction from the start to h = 0 (F_L a_F0/2 from the edge).
     pub fn arrival_speed(&self, s: &Start<f64>) -> f64 {
@@ -150,5 +162,18 @@ pub fn lift_start<T: Real>(s: &Start<f64>) -> Start<T> {
         v_n: c(s.v_n),
         v_t: c(s.v_t),
         omega: c(s.omega),
+    }
+}
+
+impl Start<f64> {
+    /// The reference start of MODEL.md §6: at the range edge h = −a_F0, v_N0 = v_T0 = 1 m/s,
+    /// no spin.
+    pub fn reference_case() -> Self {
+        Start {
+            gap: Params::reference_case().a_f0,
+            v_n: 1.0,
+            v_t: 1.0,
+            omega: 0.0,
+        }
     }
 }

@@ -8,7 +8,7 @@ use adhfit::integrator::{integrate, Options};
 use adhfit::method::Method;
 use adhfit::model::Model;
 use adhfit::params::Params;
-use adhfit::scene::{Geometry, Scene, Start};
+use adhfit::scene::{Scene, Start};
 
 struct Counting;
 
@@ -28,19 +28,7 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_and_steps(method: Method) -> (u64, u64) {
-    let p = Params::reference_case();
-    let scene = Scene {
-        params: p,
-        model: Model::AD2,
-        geometry: Geometry::ObliquePlane,
-        z0: p.lever,
-    };
-    let start = Start {
-        gap: p.a_f0,
-        v_n: 1.0,
-        v_t: 1.0,
-        omega: 0.0,
-    };
+    let (scene, start) = (Scene::reference_case(Model::AD2), Start::reference_case());
     let opts = Options::new(method);
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     let out = integrate(&scene, &start, &opts, &mut ()).unwrap();

@@ -11,9 +11,8 @@ use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
 use adhfit::integrator::Options;
 use adhfit::method::Method;
 use adhfit::model::Model;
-use adhfit::params::Params;
 use adhfit::scenario::Scenario;
-use adhfit::scene::{Geometry, Scene, Start};
+use adhfit::scene::{Scene, Start};
 use adhfit::synth::{synthesize, SynthOptions};
 use adhfit::workprecision::{
     cheapest, impact_ladder, jacobian_ratio, ladder, median_time, Failure, ImpactPoint,
@@ -80,20 +79,7 @@ fn machine() -> String {
 
 /// The reference oblique impact of MODEL.md §6.
 fn reference(model: Model) -> (Scene<f64>, Start<f64>) {
-    let p = Params::reference_case();
-    let scene = Scene {
-        params: p,
-        model,
-        geometry: Geometry::ObliquePlane,
-        z0: p.lever,
-    };
-    let start = Start {
-        gap: p.a_f0,
-        v_n: 1.0,
-        v_t: 1.0,
-        omega: 0.0,
-    };
-    (scene, start)
+    (Scene::reference_case(model), Start::reference_case())
 }
 
 /// A 2000-point curve objective with 4 + 2 free parameters.
