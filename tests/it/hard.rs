@@ -22,16 +22,7 @@ fn extreme_parameters_keep_the_energy_balance() {
     ];
     for (name, p, vn, vt) in cases {
         for model in Model::PRESETS {
-            let s = run(&oblique(p, model), &start(&p, vn, vt), &dopri(1e-9));
-            let e = s.energy;
-            assert!(
-                e.initial.is_finite() && e.final_.is_finite(),
-                "{name} {model}"
-            );
-            assert!(
-                e.balance_error.abs() <= 1e-8 * e.initial,
-                "{name} {model}: {e:?}"
-            );
+            let status = balanced(name, &p, model, &start(&p, vn, vt));
             let v_cr = if model == Model::AND {
                 0.0
             } else {
@@ -42,7 +33,7 @@ fn extreme_parameters_keep_the_energy_balance() {
             } else {
                 Status::Stuck
             };
-            assert_eq!(s.status, expect, "{name} {model}");
+            assert_eq!(status, expect, "{name} {model}");
         }
     }
 }
