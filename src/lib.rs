@@ -92,6 +92,7 @@ pub mod simulate;
 pub mod state;
 pub mod summary;
 pub mod synth;
+pub mod times;
 pub mod trace;
 pub mod workprecision;
 

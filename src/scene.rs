@@ -165,6 +165,16 @@ pub fn lift_start<T: Real>(s: &Start<f64>) -> Start<T> {
     }
 }
 
+/// [`lift_start`], except that a start at the range edge (gap = `base_a_f0`, the default of a
+/// scenario) stays at the edge when a_F0 carries derivative parts: its gap becomes `a_f0`.
+pub fn lift_start_at_edge<T: Real>(s: &Start<f64>, base_a_f0: f64, a_f0: T) -> Start<T> {
+    let mut st = lift_start::<T>(s);
+    if (s.gap - base_a_f0).abs() <= 1e-12 * s.gap {
+        st.gap = a_f0;
+    }
+    st
+}
+
 impl Start<f64> {
     /// The reference start of MODEL.md §6: at the range edge h = −a_F0, v_N0 = v_T0 = 1 m/s,
     /// no spin.

@@ -11,14 +11,13 @@ use num_dual::{Derivative, DualSVec64};
 use serde::Serialize;
 
 use crate::error::Result;
-use crate::event::EventKind;
-use crate::integrator::{integrate, Observer, Options, Sample};
+use crate::integrator::{integrate, Options};
 use crate::method::Method;
 use crate::model::Model;
 use crate::params::Params;
-use crate::real::Real;
-use crate::scene::{lift_start, Scene, Start};
-use crate::state::{Mode, OM, VN, VX};
+use crate::scene::{lift_start_at_edge, Scene, Start};
+use crate::state::{OM, VN, VX};
+use crate::times::EventTimes;
 
 /// The observed quantities of one impact.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -63,38 +62,18 @@ impl Observed {
     }
 }
 
-/// Event times of a run.
-#[derive(Default)]
-struct Times {
-    t_l: Option<f64>,
-    t_u: Option<f64>,
-    t_a: Option<f64>,
-}
-
-impl<T: Real> Observer<T> for Times {
-    fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, _next: &Mode<T>) {
-        let t = s.t.re();
-        match kind {
-            EventKind::ContactStart if self.t_l.is_none() => self.t_l = Some(t),
-            EventKind::MaxOverlap if self.t_u.is_none() => self.t_u = Some(t),
-            EventKind::ContactEnd => self.t_a = Some(t),
-            _ => {}
-        }
-    }
-}
-
 /// Runs one impact and reads its observables; also returns the force evaluations.
 pub fn observe(scene: &Scene<f64>, start: &Start<f64>, opts: &Options) -> Result<(Observed, u64)> {
-    let mut times = Times::default();
+    let mut times = EventTimes::default();
     let o = integrate(scene, start, opts, &mut times)?;
     Ok((
         Observed {
             v_n: -o.y[VN],
             v_t: o.y[VX],
             omega: o.y[OM],
-            t_l: times.t_l.unwrap_or(0.0),
-            t_u: times.t_u.unwrap_or(0.0),
-            t_a: times.t_a.unwrap_or(0.0),
+            t_l: times.contact_start.unwrap_or(0.0),
+            t_u: times.max_overlap.unwrap_or(0.0),
+            t_a: times.contact_end.unwrap_or(0.0),
         },
         o.effort.force_evaluations,
     ))
@@ -272,10 +251,7 @@ pub fn jacobian_ratio<const N: usize>(
         geometry: scene.geometry,
         z0: scene.z0,
     };
-    let mut st = lift_start::<D<N>>(start);
-    if (start.gap - p.a_f0).abs() <= 1e-12 * start.gap {
-        st.gap = q.a_f0;
-    }
+    let st = lift_start_at_edge(start, p.a_f0, q.a_f0);
     let (plain, dual) = paired_median_times(
         budget,
         || integrate(scene, start, opts, &mut ()),

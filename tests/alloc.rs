@@ -2,7 +2,7 @@
 //! does not grow with the number of steps (a counting global allocator, one test binary).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::cell::Cell;
 
 use adhfit::integrator::{integrate, Options};
 use adhfit::method::Method;
@@ -12,11 +12,18 @@ use adhfit::scene::{Scene, Start};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+thread_local! {
+    // Per thread: the test harness allocates on its own threads while a test runs.
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -30,12 +37,9 @@ static GLOBAL: Counting = Counting;
 fn allocations_and_steps(method: Method) -> (u64, u64) {
     let (scene, start) = (Scene::reference_case(Model::AD2), Start::reference_case());
     let opts = Options::new(method);
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     let out = integrate(&scene, &start, &opts, &mut ()).unwrap();
-    (
-        ALLOCATIONS.load(Ordering::Relaxed) - before,
-        out.effort.steps,
-    )
+    (allocations() - before, out.effort.steps)
 }
 
 #[test]

@@ -20,8 +20,9 @@ use crate::model::Model;
 use crate::params::Params;
 use crate::real::{c, Real};
 use crate::scenario::Scenario;
-use crate::scene::{lift_start, Scene, Start};
+use crate::scene::{lift_start_at_edge, Scene, Start};
 use crate::state::{Mode, Vector, OM, VN, VX};
+use crate::times::EventTimes;
 
 /// Layout of one experiment in the residual vector and the coordinates.
 #[derive(Clone, Debug)]
@@ -358,10 +359,7 @@ impl Objective {
             Kind::CriticalVelocity(_) => out.push(p.critical_velocity()),
             Kind::Impact { start, targets } => {
                 let scene = self.scene_with(p);
-                let mut obs = ContactTimes {
-                    first: None,
-                    last: None,
-                };
+                let mut obs = EventTimes::default();
                 let st = self.lifted_start(start, p);
                 let o = integrate(&scene, &st, &self.options, &mut obs)?;
                 for (obs_kind, _) in targets {
@@ -372,16 +370,18 @@ impl Objective {
                         },
                         Observable::TangentialVelocity => o.y[VX],
                         Observable::Spin => o.y[OM],
-                        Observable::ContactDuration => match (obs.first, obs.last, o.status) {
-                            (Some(a), Some(b), Status::Rebound) => b - a,
-                            _ => {
-                                return Err(Error::Simulation(format!(
-                                    "experiment \"{}\": the model particle does not rebound, \
+                        Observable::ContactDuration => {
+                            match (obs.contact_start, obs.contact_end, o.status) {
+                                (Some(a), Some(b), Status::Rebound) => b - a,
+                                _ => {
+                                    return Err(Error::Simulation(format!(
+                                        "experiment \"{}\": the model particle does not rebound, \
                                      so it has no contact duration",
-                                    self.experiments[k].name
-                                )))
+                                        self.experiments[k].name
+                                    )))
+                                }
                             }
-                        },
+                        }
                     });
                 }
             }
@@ -423,11 +423,7 @@ impl Objective {
 
     /// The start, lifted; a start at the range edge follows a free a_F0.
     fn lifted_start<T: Real>(&self, s: &Start<f64>, p: &Params<T>) -> Start<T> {
-        let mut st = lift_start::<T>(s);
-        if (s.gap - self.scene.params.a_f0).abs() <= 1e-12 * s.gap {
-            st.gap = p.a_f0;
-        }
-        st
+        lift_start_at_edge(s, self.scene.params.a_f0, p.a_f0)
     }
 
     /// The model (normal law and friction limit) of the fit.
@@ -452,22 +448,6 @@ pub fn noise_estimate(f: &[f64]) -> f64 {
     let mid = d2.len() / 2;
     let (_, med, _) = d2.select_nth_unstable_by(mid, f64::total_cmp);
     (1.4826 * *med / 6f64.sqrt()).max(floor)
-}
-
-/// Records the first contact start and the last contact end of a run.
-struct ContactTimes<T> {
-    first: Option<T>,
-    last: Option<T>,
-}
-
-impl<T: Real> Observer<T> for ContactTimes<T> {
-    fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, _next: &Mode<T>) {
-        match kind {
-            EventKind::ContactStart if self.first.is_none() => self.first = Some(s.t),
-            EventKind::ContactEnd => self.last = Some(s.t),
-            _ => {}
-        }
-    }
 }
 
 /// Forces at fixed sample times. The integrator ends a step at each (real part of the) time;

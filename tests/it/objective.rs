@@ -59,6 +59,9 @@ fn worst(obj: &Objective, u: &[f64], step: f64) -> f64 {
             continue;
         }
         for i in 0..obj.rows() {
+            if !smooth(obj, u, i) {
+                continue;
+            }
             let d = (jd[i][j] - jf[i][j]).abs() / scale;
             if d > 1e-6 {
                 eprintln!("row {i} col {j}: dual {:e} fd {:e}", jd[i][j], jf[i][j]);
@@ -67,6 +70,31 @@ fn worst(obj: &Objective, u: &[f64], step: f64) -> f64 {
         }
     }
     worst
+}
+
+/// Whether residual `i` is a smooth function of the coordinates within reach of the finite
+/// differences: curve points farther than 1e-3 of the curve's range from the kinks of the
+/// law (h = 0, where F_H ∝ h^{3/2}, and the cut-off h = −a_F0). Closer, the central
+/// difference's own error (∝ (step/h)² near h^{3/2}) exceeds the 1e-6 being tested.
+fn smooth(obj: &Objective, u: &[f64], i: usize) -> bool {
+    let p = obj.params(u);
+    let mut row = 0;
+    for (k, e) in obj.experiments.iter().enumerate() {
+        let n = e.points();
+        if i < row + n {
+            let Kind::ForceCurve(t) = &e.kind else {
+                return true;
+            };
+            let h = &t.curve.h;
+            let span = h.iter().fold(f64::MIN, |a, &x| a.max(x))
+                - h.iter().fold(f64::MAX, |a, &x| a.min(x));
+            let x = h[i - row] - obj.nuisance_values(k, u)[0];
+            let m = 1e-3 * span;
+            return x.abs() > m && (x + p.a_f0).abs() > m;
+        }
+        row += n;
+    }
+    true
 }
 
 fn start_coordinates(obj: &Objective) -> Vec<f64> {
