@@ -298,29 +298,50 @@ fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
     );
 }
 
-/// Levenberg–Marquardt against argmin's L-BFGS (More–Thuente line search) on the cost
-/// ½‖r‖² with the same exact gradient Jᵀr, from the same start: LM reaches a lower cost
-/// with fewer derivative evaluations, which is why the fit uses it.
+/// Levenberg–Marquardt against argmin's L-BFGS (More–Thuente line search) on the same cost
+/// ½‖r‖² with the same exact gradient Jᵀr, from the same start. To give L-BFGS a fair chance
+/// it works in coordinates scaled by the Jacobian's column norms at the start (LM's own
+/// scaling) on the cost divided by its start value: plain coordinates make its first line
+/// search overflow. LM reaches a cost L-BFGS does not reach with 3× its derivative budget,
+/// which is why the fit uses it.
 #[test]
 fn levenberg_marquardt_beats_lbfgs_on_the_curve_problem() {
-    use argmin::core::{CostFunction, Executor, Gradient};
+    use argmin::core::{CostFunction, Executor, Gradient, State};
     use argmin::solver::linesearch::MoreThuenteLineSearch;
     use argmin::solver::quasinewton::LBFGS;
-    struct Cost<'a>(&'a Objective);
-    impl CostFunction for Cost<'_> {
-        type Param = Vec<f64>;
-        type Output = f64;
-        fn cost(&self, u: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-            Ok(0.5 * self.0.residuals(u)?.iter().map(|x| x * x).sum::<f64>())
+    struct Scaled<'a> {
+        obj: &'a Objective,
+        u0: Vec<f64>,
+        d: Vec<f64>,
+        c0: f64,
+    }
+    impl Scaled<'_> {
+        fn u(&self, v: &[f64]) -> Vec<f64> {
+            self.u0
+                .iter()
+                .zip(v)
+                .zip(&self.d)
+                .map(|((u, v), d)| u + v / d)
+                .collect()
         }
     }
-    impl Gradient for Cost<'_> {
+    impl CostFunction for Scaled<'_> {
+        type Param = Vec<f64>;
+        type Output = f64;
+        fn cost(&self, v: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+            let r = self.obj.residuals(&self.u(v))?;
+            Ok(0.5 * r.iter().map(|x| x * x).sum::<f64>() / self.c0)
+        }
+    }
+    impl Gradient for Scaled<'_> {
         type Param = Vec<f64>;
         type Gradient = Vec<f64>;
-        fn gradient(&self, u: &Vec<f64>) -> Result<Vec<f64>, argmin::core::Error> {
-            let (r, j) = self.0.jacobian(u)?;
-            Ok((0..u.len())
-                .map(|c| r.iter().zip(&j).map(|(r, row)| r * row[c]).sum())
+        fn gradient(&self, v: &Vec<f64>) -> Result<Vec<f64>, argmin::core::Error> {
+            let (r, j) = self.obj.jacobian(&self.u(v))?;
+            Ok((0..v.len())
+                .map(|c| {
+                    r.iter().zip(&j).map(|(r, row)| r * row[c]).sum::<f64>() / self.d[c] / self.c0
+                })
                 .collect())
         }
     }
@@ -334,24 +355,50 @@ fn levenberg_marquardt_beats_lbfgs_on_the_curve_problem() {
     };
     let lm = fit(&obj, &opts).unwrap();
     let u0 = adhfit::fit::calibrate::initial_coordinates(&obj, &opts);
-    let solver = LBFGS::new(MoreThuenteLineSearch::new(), 7);
-    let res = Executor::new(Cost(&obj), solver)
-        .configure(|s| s.param(u0).max_iters(lm.effort.gradient_evaluations * 3))
+    let (r0, j0) = obj.jacobian(&u0).unwrap();
+    let d: Vec<f64> = (0..u0.len())
+        .map(|c| {
+            j0.iter()
+                .map(|row| row[c] * row[c])
+                .sum::<f64>()
+                .sqrt()
+                .max(1e-300)
+        })
+        .collect();
+    let c0 = 0.5 * r0.iter().map(|x| x * x).sum::<f64>();
+    let problem = Scaled {
+        obj: &obj,
+        u0: u0.clone(),
+        d,
+        c0,
+    };
+    let budget = lm.effort.gradient_evaluations * 3;
+    let res = Executor::new(problem, LBFGS::new(MoreThuenteLineSearch::new(), 7))
+        .configure(|s| s.param(vec![0.0; u0.len()]).max_iters(budget))
         .run()
         .unwrap();
-    let lbfgs_cost = res.state().get_best_cost();
-    let lbfgs_grads = res
+    let lbfgs_cost = res.state().get_best_cost() * c0;
+    let grads = res
         .problem()
         .counts
         .get("gradient_count")
         .copied()
         .unwrap_or(0);
     eprintln!(
-        "LM: cost {:.6e} with {} Jacobians; L-BFGS: cost {lbfgs_cost:.6e} with {lbfgs_grads} gradients",
-        lm.cost, lm.effort.gradient_evaluations
+        "LM: cost {:.6e} with {} Jacobians; L-BFGS: cost {lbfgs_cost:.6e} after {} iterations, \
+         {grads} gradients ({:?})",
+        lm.cost,
+        lm.effort.gradient_evaluations,
+        res.state().get_iter(),
+        res.state().get_termination_reason()
+    );
+    // L-BFGS must have made progress for the comparison to mean anything.
+    assert!(
+        lbfgs_cost < 0.5 * c0,
+        "L-BFGS made no progress: {lbfgs_cost:e} from {c0:e}"
     );
     assert!(
-        lm.cost <= lbfgs_cost * (1.0 + 1e-9),
+        lm.cost < lbfgs_cost,
         "LM {} vs L-BFGS {lbfgs_cost}",
         lm.cost
     );
