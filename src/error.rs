@@ -30,8 +30,9 @@ pub enum Error {
         /// The parser's message (with line and column where known).
         message: String,
     },
-    /// The integration options cannot give a trustworthy answer for this scene.
-    #[error("integration setting refused: {0}")]
+    /// A setting or a combination of inputs is refused (integration options that cannot give
+    /// a trustworthy answer, a fit with nothing to fit, a fitting range that keeps no points).
+    #[error("{0}")]
     Setting(String),
     /// The simulation did not finish (time or event budget exhausted, non-finite state).
     #[error("simulation failed: {0}")]

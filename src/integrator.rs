@@ -267,11 +267,13 @@ pub fn integrate<T: Real, O: Observer<T>>(
     let mut dt = match opts.method {
         Method::Verlet { dt } => {
             if !(dt.is_finite() && dt > 0.0) {
-                return Err(Error::Setting(format!("time step must be > 0 (got {dt})")));
+                return Err(Error::Setting(format!(
+                    "integration: time step must be > 0 (got {dt})"
+                )));
             }
             if dt > dt_max {
                 return Err(Error::Setting(format!(
-                    "time step {dt:e} s is more than a tenth of the Hertz contact time \
+                    "integration: time step {dt:e} s is more than a tenth of the Hertz contact time \
                      {:e} s; use at most {:e} s",
                     scales.contact_time, dt_max
                 )));
@@ -281,7 +283,7 @@ pub fn integrate<T: Real, O: Observer<T>>(
         Method::Dopri5 { tol } => {
             if !(tol > 0.0 && tol < 0.1) {
                 return Err(Error::Setting(format!(
-                    "tolerance must be in (0, 0.1) (got {tol})"
+                    "integration: tolerance must be in (0, 0.1) (got {tol})"
                 )));
             }
             scales.contact_time * 1e-3

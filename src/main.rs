@@ -16,7 +16,7 @@ use std::process::ExitCode;
 
 mod cli;
 
-use cli::output::{refuse_input, write_atomic, TempFile};
+use cli::output::{check_outputs, write_atomic, TempFile};
 
 /// Simulate and calibrate the adhesive–dissipative contact model of microparticles.
 #[derive(Parser)]
@@ -24,6 +24,9 @@ use cli::output::{refuse_input, write_atomic, TempFile};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Replace output files that exist already (inputs are never overwritten).
+    #[arg(long, global = true)]
+    force: bool,
 }
 
 #[derive(Subcommand)]
@@ -133,11 +136,11 @@ struct CriticalArgs {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let run = match cli.command {
-        Command::Simulate(a) => run_simulate(a),
+        Command::Simulate(a) => run_simulate(a, cli.force),
         Command::CriticalVelocity(a) => run_critical(a),
-        Command::Fit(a) => cli::fit::run_fit(*a),
-        Command::Synth(a) => cli::fit::run_synth(a),
-        Command::Bench(a) => cli::bench::run_bench(a),
+        Command::Fit(a) => cli::fit::run_fit(*a, cli.force),
+        Command::Synth(a) => cli::fit::run_synth(a, cli.force),
+        Command::Bench(a) => cli::bench::run_bench(a, cli.force),
     };
     match run {
         Ok(code) => code,
@@ -197,11 +200,14 @@ fn setup(
     Ok((sc.clone(), sc.start(), opts))
 }
 
-fn run_simulate(a: SimulateArgs) -> Result<ExitCode> {
+fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
     let (sc, start, opts) = setup(&a.scenario, &a.integration, &a.velocities)?;
-    for out in [&a.summary, &a.trace].into_iter().flatten() {
-        refuse_input(out, &a.scenario)?;
-    }
+    let outputs: Vec<&Path> = [&a.summary, &a.trace]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    check_outputs(&outputs, &[&a.scenario], force)?;
     let trace = match &a.trace {
         Some(p) => Some((TempFile::create(p)?, p)),
         None => None,

@@ -27,7 +27,7 @@ fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
 /// Draws the force curves of `obj` at the fitted solution of `report` into `path` (SVG),
 /// written to a temporary file and renamed, so a failure leaves nothing.
 pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()> {
-    let pred = obj.predictions(&report.solution)?;
+    let pred = obj.model_values(&report.solution)?;
     let curves: Vec<usize> = (0..obj.experiments.len())
         .filter(|&k| matches!(obj.experiments[k].kind, Kind::ForceCurve(_)))
         .collect();
@@ -52,6 +52,11 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
             let data: Vec<f64> = t.curve.force.iter().map(|f| f * 1e9).collect();
             let model: Vec<f64> = pred[k].iter().map(|f| f * 1e9).collect();
             let res: Vec<f64> = model.iter().zip(&data).map(|(m, d)| m - d).collect();
+            let mut in_fit = vec![false; x.len()];
+            for &i in obj.selected(k) {
+                in_fit[i] = true;
+            }
+            let excluded = in_fit.iter().any(|f| !f);
             let (top, bottom) = row.split_vertically(row.dim_in_pixel().1 * 7 / 10);
             let (x0, x1) = range(x.iter().copied());
             let (y0, y1) = range(data.iter().chain(&model).copied());
@@ -74,6 +79,7 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
             ] {
                 ch.draw_series(
                     seg.clone()
+                        .filter(|&i| in_fit[i])
                         .map(|i| Circle::new((x[i], data[i]), 1, color.mix(0.35).filled())),
                 )
                 .map_err(&e)?
@@ -86,6 +92,17 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
                 .map_err(&e)?
                 .label(format!("model, {label}"))
                 .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], color));
+            }
+            let grey = RGBColor(150, 150, 150);
+            if excluded {
+                ch.draw_series(
+                    (0..x.len())
+                        .filter(|&i| !in_fit[i])
+                        .map(|i| Circle::new((x[i], data[i]), 1, grey.mix(0.5).filled())),
+                )
+                .map_err(&e)?
+                .label("data outside the fitting range")
+                .legend(move |(a, b)| Circle::new((a + 10, b), 3, grey.filled()));
             }
             // The model's pull-off: the most attractive force on the retract.
             if let Some(i) = (n_app..x.len()).min_by(|&a, &b| model[a].total_cmp(&model[b])) {
@@ -113,7 +130,11 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
                 .draw()
                 .map_err(&e)?;
             rc.draw_series((0..x.len()).map(|i| {
-                let color = if i < n_app { blue } else { red };
+                let color = match (in_fit[i], i < n_app) {
+                    (false, _) => grey,
+                    (true, true) => blue,
+                    (true, false) => red,
+                };
                 Circle::new((x[i], res[i]), 1, color.mix(0.5).filled())
             }))
             .map_err(&e)?;

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::cli::fit::{objective, FitArgs};
-use crate::cli::output::{refuse_input, write_atomic};
+use crate::cli::output::{check_outputs, write_atomic};
 
 /// One curve of a batch.
 #[derive(Serialize)]
@@ -121,7 +121,7 @@ fn summary_csv(rows: &[Row], free: &[String]) -> String {
 }
 
 /// Runs the batch: exit 0 when every curve converged, 1 when any did not or failed.
-pub fn run_batch(a: &FitArgs) -> Result<ExitCode> {
+pub fn run_batch(a: &FitArgs, force: bool) -> Result<ExitCode> {
     if a.experiment.is_some() || a.vcrit.is_some() {
         bail!("--batch fits each curve on its own: --experiment and --vcrit belong to a joint fit");
     }
@@ -132,11 +132,17 @@ pub fn run_batch(a: &FitArgs) -> Result<ExitCode> {
     if files.is_empty() {
         bail!("--batch: give curve files or a directory");
     }
-    for out in [&a.output, &a.summary].into_iter().flatten() {
-        for f in &files {
-            refuse_input(out, f)?;
-        }
-    }
+    let outputs: Vec<&Path> = [&a.output, &a.summary]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    let inputs: Vec<&Path> = files
+        .iter()
+        .map(PathBuf::as_path)
+        .chain(a.scenario.as_deref())
+        .collect();
+    check_outputs(&outputs, &inputs, force)?;
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));

@@ -22,7 +22,7 @@ use clap::Args;
 use plotters::prelude::*;
 use serde::Serialize;
 
-use crate::cli::output::write_atomic;
+use crate::cli::output::{check_outputs, write_atomic};
 
 /// Arguments of `adhfit bench`.
 #[derive(Args)]
@@ -116,8 +116,17 @@ fn reference_scenario() -> Result<Scenario> {
 }
 
 /// `adhfit bench`.
-pub fn run_bench(a: BenchArgs) -> Result<ExitCode> {
+pub fn run_bench(a: BenchArgs, force: bool) -> Result<ExitCode> {
     let clock = Instant::now();
+    // Checked before the minutes of measuring, not after.
+    if a.output.is_dir() {
+        let files: Vec<PathBuf> = ["bench.json", "bench.csv", "bench.md", "bench.svg"]
+            .iter()
+            .map(|n| a.output.join(n))
+            .collect();
+        let files: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+        check_outputs(&files, &[], force)?;
+    }
     let budget = if a.quick { 0.02 } else { 0.3 };
     let methods = ladder(a.quick);
     let (mut impact, mut failures) = (Vec::new(), Vec::new());

@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use adhfit::fit::experiment::FitRange;
 use adhfit::fit::experiment_file::ExperimentFile;
 use adhfit::fit::points::write_points;
 use adhfit::fit::{fit, Bounds, Experiment, FitOptions, Free, Kind, Measured, Objective, Quantity};
@@ -13,7 +14,7 @@ use adhfit::synth::{synthesize, SynthOptions};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
-use crate::cli::output::{refuse_input, write_atomic, TempFile};
+use crate::cli::output::{check_outputs, write_atomic, TempFile};
 
 /// Arguments of `adhfit fit`.
 #[derive(Args, Clone)]
@@ -45,6 +46,16 @@ pub struct FitArgs {
     /// Also fit a separate baseline offset of the retract segments (cantilever drag).
     #[arg(long)]
     pub retract_offset: bool,
+    /// Fit only points up to this indentation [m] past the estimated contact point (the
+    /// whole curve is still simulated).
+    #[arg(long, value_name = "M")]
+    pub max_indentation: Option<f64>,
+    /// Fit only points with LO ≤ F − baseline ≤ HI [N] (e.g. -1e-6:2e-7; inf allowed).
+    #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
+    pub force_window: Option<String>,
+    /// Segments to fit: approach, retract or both.
+    #[arg(long, default_value = "both")]
+    pub segment: String,
     /// Cantilever spring constant [N/m] for raw AFM heights (default: from the metadata).
     #[arg(long)]
     pub spring_constant: Option<f64>,
@@ -170,6 +181,28 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
     let read = ReadOptions {
         spring_constant: a.spring_constant,
     };
+    let range = FitRange {
+        max_indentation: a.max_indentation,
+        force_window: match &a.force_window {
+            Some(w) => {
+                let (lo, hi) = w
+                    .split_once(':')
+                    .with_context(|| format!("--force-window: \"{w}\" is not LO:HI [N]"))?;
+                let bound = |s: &str| -> Result<f64> {
+                    match s.trim().parse::<f64>() {
+                        Ok(v) if !v.is_nan() => Ok(v),
+                        _ => bail!("--force-window: \"{s}\" is not a number [N]"),
+                    }
+                };
+                Some((bound(lo)?, bound(hi)?))
+            }
+            None => None,
+        },
+        segments: a.segment.parse().context("--segment")?,
+    };
+    range
+        .validate()
+        .context("--max-indentation/--force-window")?;
     for p in &a.inputs {
         let curve = ForceCurve::read_with(p, &read)?;
         let mut e = Experiment::force_curve(curve);
@@ -177,6 +210,7 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
             t.sigma = a.noise;
             t.baseline_slope = a.baseline_slope;
             t.retract_offset = a.retract_offset;
+            t.range = range;
         }
         experiments.push(e);
     }
@@ -220,22 +254,32 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
 
 /// `adhfit fit`: exit 0 when converged, 1 when the optimiser did not converge (the report is
 /// still written), 2 on bad input.
-pub fn run_fit(a: FitArgs) -> Result<ExitCode> {
+pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     if a.batch {
-        return crate::cli::batch::run_batch(&a);
+        return crate::cli::batch::run_batch(&a, force);
     }
-    let inputs: Vec<&PathBuf> = a
+    let (obj, opts) = objective(&a)?;
+    // Every file read, including those an experiment file lists (curves carry their path).
+    let mut inputs: Vec<PathBuf> = a
         .inputs
         .iter()
         .chain(&a.experiment)
         .chain(&a.scenario)
+        .cloned()
         .collect();
-    for out in [&a.output, &a.curves_out, &a.plot].into_iter().flatten() {
-        for i in &inputs {
-            refuse_input(out, i)?;
-        }
-    }
-    let (obj, opts) = objective(&a)?;
+    inputs.extend(
+        obj.experiments
+            .iter()
+            .filter(|e| matches!(e.kind, Kind::ForceCurve(_)))
+            .map(|e| PathBuf::from(&e.name)),
+    );
+    let outputs: Vec<&Path> = [&a.output, &a.curves_out, &a.plot]
+        .into_iter()
+        .flatten()
+        .map(PathBuf::as_path)
+        .collect();
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    check_outputs(&outputs, &inputs, force)?;
     let report = fit(&obj, &opts)?;
     let json = serde_json::to_string_pretty(&report)?;
     if let Some(p) = &a.curves_out {
@@ -298,8 +342,8 @@ pub struct SynthArgs {
 }
 
 /// `adhfit synth`: writes the curve with `#` lines recording what made it.
-pub fn run_synth(a: SynthArgs) -> Result<ExitCode> {
-    refuse_input(&a.output, &a.scenario)?;
+pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
+    check_outputs(&[&a.output], &[&a.scenario], force)?;
     let sc = Scenario::load(&a.scenario)?;
     let m = model(&a.model)?;
     let p = sc.scene(m)?.params;

@@ -1,4 +1,6 @@
-//! Outputs that never lose data: atomic writes (temporary file + rename), never over an input.
+//! Outputs that never lose data: checked before any work (never over an input, never over an
+//! existing file unless `--force`, never twice), then written atomically (temporary file +
+//! rename), so a failed or interrupted run leaves what was there before.
 
 use anyhow::{bail, Context, Result};
 use std::io::Write;
@@ -12,6 +14,46 @@ pub fn refuse_input(out: &Path, input: &Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Checks the outputs of a run before it starts: none is one of the `inputs` (refused even
+/// with `force`), none is named twice, each one's directory exists, and none exists already
+/// unless `force`.
+pub fn check_outputs(outputs: &[&Path], inputs: &[&Path], force: bool) -> Result<()> {
+    for (i, out) in outputs.iter().enumerate() {
+        for input in inputs {
+            refuse_input(out, input)?;
+        }
+        if outputs[..i].iter().any(|o| same(o, out)) {
+            bail!("{} is given as two outputs", out.display());
+        }
+        let dir = match out.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if !dir.is_dir() {
+            bail!(
+                "cannot write {}: the directory {} does not exist",
+                out.display(),
+                dir.display()
+            );
+        }
+        if out.is_dir() {
+            bail!("cannot write {}: it is a directory", out.display());
+        }
+        if !force && out.exists() {
+            bail!(
+                "{} exists: refusing to overwrite it (give --force to replace it, or another name)",
+                out.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Whether two paths name the same file (the same text, or the same existing file).
+fn same(a: &Path, b: &Path) -> bool {
+    a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
 /// A file written next to its destination and renamed into place only on success, so that a

@@ -157,18 +157,16 @@ fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
         .iter()
         .position(|f| f.quantity == Quantity::AF0);
     let mut out = Vec::new();
-    let mut row = 0;
     for (k, e) in obj.experiments.iter().enumerate() {
-        let n = e.points();
         let Kind::ForceCurve(t) = &e.kind else {
-            row += n;
             continue;
         };
-        let rk = &r[row..row + n];
-        row += n;
+        let n = t.curve.h.len();
+        let rk = &r[obj.rows_of(k)];
         let Some((i, ri)) = rk
             .iter()
-            .enumerate()
+            .zip(obj.selected(k))
+            .map(|(r, &i)| (i, r))
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
         else {
             continue;

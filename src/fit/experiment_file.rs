@@ -10,6 +10,9 @@
 //! [[curve]]
 //! file = "../curves/silica_load_1uN.csv"
 //! noise_n = 2e-9            # optional; estimated from the data otherwise
+//! max_indentation_m = 5e-9  # optional fitting range, from the estimated contact point
+//! force_window_n = [-1e-6, 2e-7]   # optional, relative to the estimated baseline
+//! segment = "both"          # or "approach", "retract"
 //!
 //! [critical_velocity]
 //! value_m_s = 0.7086
@@ -33,7 +36,9 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
-use crate::fit::experiment::{CurveTarget, Experiment, History, Kind, Measured, Observable};
+use crate::fit::experiment::{
+    CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable, Segments,
+};
 use crate::fit::quantity::{Bounds, Quantity};
 use crate::force_curve::{ForceCurve, ReadOptions};
 use crate::scene::Start;
@@ -94,6 +99,12 @@ pub struct CurveEntry {
     pub retract_offset: bool,
     /// Cantilever spring constant [N/m] for raw AFM columns.
     pub spring_constant_n_m: Option<f64>,
+    /// Fit only points up to this indentation past the estimated contact point [m].
+    pub max_indentation_m: Option<f64>,
+    /// Fit only points with force in [lo, hi] relative to the estimated baseline [N].
+    pub force_window_n: Option<[f64; 2]>,
+    /// Segments to fit: "approach", "retract" or "both" (default).
+    pub segment: Option<String>,
 }
 
 /// `[critical_velocity]`.
@@ -190,6 +201,23 @@ impl ExperimentFile {
                 spring_constant: c.spring_constant_n_m,
             };
             let curve = ForceCurve::read_with(&dir.join(&c.file), &opts)?;
+            let segments = match &c.segment {
+                Some(s) => s.parse().map_err(|e: Error| {
+                    at(
+                        &format!("curve {}: segment", c.file.display()),
+                        e.to_string(),
+                    )
+                })?,
+                None => Segments::Both,
+            };
+            let range = FitRange {
+                max_indentation: c.max_indentation_m,
+                force_window: c.force_window_n.map(|[lo, hi]| (lo, hi)),
+                segments,
+            };
+            range
+                .validate()
+                .map_err(|e| at(&format!("curve {}", c.file.display()), e.to_string()))?;
             out.push(Experiment {
                 name: curve.name.clone(),
                 weight: c.weight.unwrap_or(1.0),
@@ -198,6 +226,7 @@ impl ExperimentFile {
                     sigma: c.noise_n,
                     baseline_slope: c.baseline_slope,
                     retract_offset: c.retract_offset,
+                    range,
                 }),
             });
         }

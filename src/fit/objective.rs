@@ -14,7 +14,9 @@ use crate::contact::curve::path_force;
 use crate::error::{Error, Result};
 use crate::event::EventKind;
 use crate::fit::experiment::{Experiment, History, Kind, NuisanceKind, Observable};
+use crate::fit::guess::features;
 use crate::fit::quantity::{Free, ParameterSet};
+use crate::force_curve::MIN_POINTS;
 use crate::integrator::{integrate, Observer, Options, Sample, Status};
 use crate::model::Model;
 use crate::params::Params;
@@ -31,7 +33,9 @@ struct Block {
     row: usize,
     /// First nuisance coordinate.
     col: usize,
-    /// Measured values, in model order.
+    /// Which of the experiment's predicted values enter the fit (a curve's fitting range).
+    index: Vec<usize>,
+    /// Measured values of those, in model order.
     data: Vec<f64>,
     /// sqrt(w)/σ per value.
     scale: Vec<f64>,
@@ -107,10 +111,33 @@ impl Objective {
                     (d, s, 1.0, 1.0, None)
                 }
             };
-            let n = data.len();
+            let index = match &e.kind {
+                Kind::ForceCurve(t) if !t.range.is_all() => {
+                    let ft = features(&t.curve, sigma.unwrap_or(0.0));
+                    let index = t.range.select(&t.curve, ft.contact, ft.baseline);
+                    if index.len() < MIN_POINTS {
+                        return Err(Error::Setting(format!(
+                            "experiment \"{}\": the fitting range keeps {} of its {} points \
+                             (at least {MIN_POINTS} needed; the estimated contact point is at \
+                             {:e} m and the baseline at {:e} N): widen the maximum \
+                             indentation, the force window or the segments",
+                            e.name,
+                            index.len(),
+                            data.len(),
+                            ft.contact,
+                            ft.baseline
+                        )));
+                    }
+                    index
+                }
+                _ => (0..data.len()).collect(),
+            };
+            let (data, scale) = index.iter().map(|&i| (data[i], scale[i])).unzip();
+            let n = index.len();
             blocks.push(Block {
                 row,
                 col,
+                index,
                 data,
                 scale,
                 length,
@@ -189,9 +216,22 @@ impl Objective {
             .collect()
     }
 
-    /// The measured values of experiment `k` (model order) and their weights sqrt(w)/σ.
+    /// The measured values of experiment `k` that enter the fit (model order) and their
+    /// weights sqrt(w)/σ.
     pub fn data(&self, k: usize) -> (&[f64], &[f64]) {
         (&self.blocks[k].data, &self.blocks[k].scale)
+    }
+
+    /// Which of experiment `k`'s predicted values enter the fit: indices into
+    /// [`Objective::model_values`] (for a curve, its points inside the fitting range).
+    pub fn selected(&self, k: usize) -> &[usize] {
+        &self.blocks[k].index
+    }
+
+    /// The rows of experiment `k` in the residual vector.
+    pub fn rows_of(&self, k: usize) -> std::ops::Range<usize> {
+        let b = &self.blocks[k];
+        b.row..b.row + b.index.len()
     }
 
     /// The coordinates of the free parameters' values in `p` (the physical part of `u`).
@@ -215,8 +255,20 @@ impl Objective {
         self.set.params(&x)
     }
 
-    /// Model predictions of every experiment at `u`, in data units.
+    /// Model predictions at `u` of every experiment's values that enter the fit (those of
+    /// [`Objective::data`]), in data units.
     pub fn predictions(&self, u: &[f64]) -> Result<Vec<Vec<f64>>> {
+        let all = self.model_values(u)?;
+        Ok(all
+            .into_iter()
+            .zip(&self.blocks)
+            .map(|(v, b)| b.index.iter().map(|&i| v[i]).collect())
+            .collect())
+    }
+
+    /// Model values at `u` of every experiment, in data units: for a curve one per data point,
+    /// inside its fitting range or not.
+    pub fn model_values(&self, u: &[f64]) -> Result<Vec<Vec<f64>>> {
         let p = self.params(u);
         let mut out = Vec::with_capacity(self.experiments.len());
         for k in 0..self.experiments.len() {
@@ -308,7 +360,7 @@ impl Objective {
             .collect();
         let mut pred = Vec::with_capacity(b.data.len());
         self.predict(k, &p, &nuis, &mut pred)?;
-        for (i, m) in pred.iter().enumerate() {
+        for (i, m) in b.index.iter().map(|&j| &pred[j]).enumerate() {
             let row = b.row + i;
             r[row] = (m.re - b.data[i]) * b.scale[i];
             let eps = m.eps.unwrap_generic(Const::<N>, U1);

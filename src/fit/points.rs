@@ -9,20 +9,28 @@ use crate::fit::report::FitReport;
 
 /// Header of the points CSV.
 pub const HEADER: &str =
-    "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit";
+    "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit,in_fit";
 
-/// Writes one row per residual at the fitted solution: `x` is the data overlap [m] of curves,
-/// the sample time [s] of histories, else empty; `overlap_m` the model overlap h − c of curves;
-/// `data`, `model` and `residual` (model − data) in `unit`.
+/// Writes one row per data point at the fitted solution: `x` is the data overlap [m] of
+/// curves, the sample time [s] of histories, else empty; `overlap_m` the model overlap h − c of
+/// curves; `data`, `model` and `residual` (model − data) in `unit`; `in_fit` 1 for the points
+/// that entered the fit, 0 for curve points outside its fitting range.
 pub fn write_points(obj: &Objective, report: &FitReport, mut w: impl Write) -> Result<()> {
     let io = |e: std::io::Error| Error::Io {
         path: "<points csv>".into(),
         source: e,
     };
-    let pred = obj.predictions(&report.solution)?;
+    let pred = obj.model_values(&report.solution)?;
     writeln!(w, "{HEADER}").map_err(io)?;
     for (k, e) in obj.experiments.iter().enumerate() {
-        let (data, _) = obj.data(k);
+        let data = match &e.kind {
+            Kind::ForceCurve(t) => &t.curve.force[..],
+            _ => obj.data(k).0,
+        };
+        let mut in_fit = vec![false; data.len()];
+        for &i in obj.selected(k) {
+            in_fit[i] = true;
+        }
         let name = e.name.replace(',', ";");
         let kind = e.kind_name();
         for (i, (d, m)) in data.iter().zip(&pred[k]).enumerate() {
@@ -71,8 +79,9 @@ pub fn write_points(obj: &Objective, report: &FitReport, mut w: impl Write) -> R
             };
             writeln!(
                 w,
-                "{name},{kind},{i},{segment},{x},{x_unit},{overlap},{d:e},{m:e},{:e},{unit}",
-                m - d
+                "{name},{kind},{i},{segment},{x},{x_unit},{overlap},{d:e},{m:e},{:e},{unit},{}",
+                m - d,
+                u8::from(in_fit[i])
             )
             .map_err(io)?;
         }

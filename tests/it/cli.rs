@@ -76,9 +76,26 @@ fn summary_json_has_the_contract_keys() {
     assert!(arr[0]["points"]["G"].is_null() && arr[2]["points"]["G"]["h"].is_f64());
     let csv = std::fs::read_to_string(&trace).unwrap();
     assert!(csv.starts_with("model,t_s,h_m,f_n_N,f_t_N,delta_m,delta_el_m,x_m,z_m,v_x_m_s,v_z_m_s,omega_rad_s,branch,stick,event"));
-    // Single model: one object.
+    // An existing output is kept unless --force; then replaced. Single model: one object.
+    let before = std::fs::read(&out).unwrap();
     adhfit()
         .args(["simulate", SCENARIO, "--model", "ad1", "--summary"])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "exists: refusing to overwrite it (give --force",
+        ));
+    assert_eq!(std::fs::read(&out).unwrap(), before);
+    adhfit()
+        .args([
+            "simulate",
+            SCENARIO,
+            "--model",
+            "ad1",
+            "--force",
+            "--summary",
+        ])
         .arg(&out)
         .assert()
         .success();
@@ -279,7 +296,7 @@ fn readme_fit_command_recovers_the_shipped_twin() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit"
+        "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit,in_fit"
     );
     assert_eq!(lines.count(), 6000);
 }
@@ -496,4 +513,99 @@ fn batch_fits_each_curve_reports_failures_and_goes_on() {
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v.as_array().unwrap().len(), 3);
     assert_eq!(v[1]["report"]["converged"], true);
+}
+
+#[test]
+fn outputs_are_checked_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let curve = data("data/curves/silica_1uN.csv");
+    let before = std::fs::read(&curve).unwrap();
+    let fit = || {
+        let mut c = adhfit();
+        c.args(["fit", &curve, "--scenario", SCENARIO, "--free", "a_F0"]);
+        c
+    };
+    // A curve named by an experiment file is an input too, even with --force.
+    let exp = data("data/experiments/silica_three_loads.toml");
+    let listed = data("data/curves/silica_0.5uN.csv");
+    adhfit()
+        .args(["fit", "--experiment", &exp, "--force", "--curves", &listed])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("refusing to overwrite the input"));
+    fit()
+        .args(["--force", "--output", &curve])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("refusing to overwrite the input"));
+    assert_eq!(std::fs::read(&curve).unwrap(), before);
+    let missing = dir.path().join("no/such/dir/fit.json");
+    fit()
+        .arg("--output")
+        .arg(&missing)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("does not exist"));
+    let same = dir.path().join("x.json");
+    fit()
+        .arg("--output")
+        .arg(&same)
+        .arg("--curves")
+        .arg(&same)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("given as two outputs"));
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
+}
+
+#[test]
+fn fitting_range_flags_reach_the_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let points = dir.path().join("points.csv");
+    let curve = data("data/curves/silica_1uN.csv");
+    adhfit()
+        .args([
+            "fit",
+            &curve,
+            "--scenario",
+            SCENARIO,
+            "--free",
+            "a_F0,F_L,k_H,E_star",
+        ])
+        .args([
+            "--segment",
+            "approach",
+            "--max-indentation",
+            "0.4e-9",
+            "--quiet",
+        ])
+        .arg("--curves")
+        .arg(&points)
+        .assert()
+        .success();
+    let csv = std::fs::read_to_string(&points).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 2000);
+    let kept: Vec<&Vec<&str>> = rows.iter().filter(|r| r[11] == "1").collect();
+    assert!(!kept.is_empty() && kept.len() < 1000);
+    assert!(kept.iter().all(|r| r[3] == "approach"));
+    for (flags, msg) in [
+        (vec!["--force-window", "5:1"], "LO < HI"),
+        (vec!["--force-window", "x"], "is not LO:HI"),
+        (
+            vec!["--segment", "sideways"],
+            "use approach, retract or both",
+        ),
+    ] {
+        adhfit()
+            .args(["fit", &curve, "--scenario", SCENARIO, "--free", "a_F0"])
+            .args(flags)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(msg));
+    }
 }

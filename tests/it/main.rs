@@ -9,6 +9,7 @@ mod gradient;
 mod hard;
 mod laws;
 mod objective;
+mod range;
 mod reference;
 mod scenes;
 mod sequence;

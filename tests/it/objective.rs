@@ -43,6 +43,7 @@ pub fn curve(p: &adhfit::params::Params<f64>, load: f64, noise: f64, seed: u64) 
             sigma: Some(noise.max(1e-9)),
             baseline_slope: true,
             retract_offset: true,
+            range: Default::default(),
         }),
     }
 }
@@ -78,21 +79,19 @@ fn worst(obj: &Objective, u: &[f64], step: f64) -> f64 {
 /// difference's own error (∝ (step/h)² near h^{3/2}) exceeds the 1e-6 being tested.
 fn smooth(obj: &Objective, u: &[f64], i: usize) -> bool {
     let p = obj.params(u);
-    let mut row = 0;
     for (k, e) in obj.experiments.iter().enumerate() {
-        let n = e.points();
-        if i < row + n {
+        let rows = obj.rows_of(k);
+        if rows.contains(&i) {
             let Kind::ForceCurve(t) = &e.kind else {
                 return true;
             };
             let h = &t.curve.h;
             let span = h.iter().fold(f64::MIN, |a, &x| a.max(x))
                 - h.iter().fold(f64::MAX, |a, &x| a.min(x));
-            let x = h[i - row] - obj.nuisance_values(k, u)[0];
+            let x = h[obj.selected(k)[i - rows.start]] - obj.nuisance_values(k, u)[0];
             let m = 1e-3 * span;
             return x.abs() > m && (x + p.a_f0).abs() > m;
         }
-        row += n;
     }
     true
 }
