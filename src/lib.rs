@@ -85,6 +85,7 @@ pub mod model;
 pub mod params;
 pub mod plot;
 pub mod real;
+pub mod record;
 pub mod report;
 pub mod scenario;
 pub mod scene;

@@ -2,9 +2,12 @@
 
 use adhfit::critical::critical_velocity;
 use adhfit::integrator::Options;
+use adhfit::method::Method;
 use adhfit::model::Model;
+use adhfit::plot::{impact_figure_files, impact_figures, FIGURES};
+use adhfit::record::{Recorder, Recording};
 use adhfit::scenario::Scenario;
-use adhfit::scene::Start;
+use adhfit::scene::{Scene, Start};
 use adhfit::simulate::simulate;
 use adhfit::summary::Summary;
 use adhfit::trace::TraceWriter;
@@ -111,6 +114,13 @@ struct SimulateArgs {
     /// Write the time history as CSV.
     #[arg(long)]
     trace: Option<PathBuf>,
+    /// Draw the paper-style figures (F_N(t), h(t), F_N(h), F_T(t), δ(t), F_T(δ), F_T vs F_N
+    /// with the Coulomb cone) into one SVG, every model overlaid.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
+    /// Write the same figures as separate SVG files into DIR (created if missing).
+    #[arg(long, value_name = "DIR")]
+    plot_dir: Option<PathBuf>,
     #[command(flatten)]
     integration: Integration,
     #[command(flatten)]
@@ -202,9 +212,20 @@ fn setup(
 
 fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
     let (sc, start, opts) = setup(&a.scenario, &a.integration, &a.velocities)?;
-    let outputs: Vec<&Path> = [&a.summary, &a.trace]
+    let figure_files: Vec<PathBuf> = match &a.plot_dir {
+        Some(d) => {
+            if d.exists() && !d.is_dir() {
+                bail!("--plot-dir {}: not a directory", d.display());
+            }
+            std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+            FIGURES.iter().map(|f| d.join(f.file)).collect()
+        }
+        None => vec![],
+    };
+    let outputs: Vec<&Path> = [&a.summary, &a.trace, &a.plot]
         .into_iter()
         .flatten()
+        .chain(&figure_files)
         .map(PathBuf::as_path)
         .collect();
     check_outputs(&outputs, &[&a.scenario], force)?;
@@ -219,8 +240,12 @@ fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
         None => None,
     };
     let mut summaries: Vec<Summary> = Vec::new();
+    let mut recordings: Vec<Recording> = Vec::new();
     for model in a.model.models() {
         let scene = sc.scene(model)?;
+        if a.plot.is_some() || a.plot_dir.is_some() {
+            recordings.push(record(&scene, &start, &opts, &model.to_string())?);
+        }
         let (s, _) = match writer.as_mut() {
             Some(w) => {
                 w.set_model(&model.to_string());
@@ -251,11 +276,35 @@ fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
     } else {
         sc.name.clone()
     };
+    if let Some(p) = &a.plot {
+        impact_figures(&recordings, &title, p)?;
+    }
+    if let Some(d) = &a.plot_dir {
+        impact_figure_files(&recordings, d)?;
+    }
     print!(
         "{}",
         adhfit::report::simulation_table(&title, &opts, &start, &summaries, &sc)
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The history of one impact for the figures: a separate run, so that the samples it asks for
+/// (every 1/500 of the Hertz contact time inside the attraction range, with dopri5) do not
+/// change the summary's or the trace's steps.
+fn record(
+    scene: &Scene<f64>,
+    start: &Start<f64>,
+    opts: &Options,
+    model: &str,
+) -> Result<Recording> {
+    let spacing = match opts.method {
+        Method::Dopri5 { .. } => scene.contact_time_scale(start)? / 500.0,
+        Method::Verlet { .. } => 0.0,
+    };
+    let mut rec = Recorder::new(model, spacing, scene.params.a_f0);
+    simulate(scene, start, opts, &mut rec).with_context(|| format!("model {model} (figures)"))?;
+    Ok(rec.run)
 }
 
 fn run_critical(a: CriticalArgs) -> Result<ExitCode> {

@@ -609,3 +609,43 @@ fn fitting_range_flags_reach_the_fit() {
             .stderr(predicate::str::contains(msg));
     }
 }
+
+#[test]
+fn simulate_plot_draws_the_seven_figures_for_every_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = dir.path().join("impact.svg");
+    let figs = dir.path().join("figs");
+    adhfit()
+        .args(["simulate", SCENARIO, "--model", "all", "--plot"])
+        .arg(&one)
+        .arg("--plot-dir")
+        .arg(&figs)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&one).unwrap();
+    assert!(text.starts_with("<svg"));
+    for fig in adhfit::plot::FIGURES {
+        assert!(
+            text.contains(fig.title.replace('&', "&amp;").as_str()),
+            "{}",
+            fig.title
+        );
+        let f = std::fs::read_to_string(figs.join(fig.file)).unwrap();
+        assert!(f.starts_with("<svg") && f.contains("AD2") && f.contains("AnD"));
+    }
+    for label in [
+        "time t − t_start [ns]",
+        "overlap h [nm]",
+        "normal force F_N [µN]",
+    ] {
+        assert!(text.contains(label), "{label}");
+    }
+    // No temporary files left; a second run refuses to overwrite without --force.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+    adhfit()
+        .args(["simulate", SCENARIO, "--plot-dir"])
+        .arg(&figs)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("give --force"));
+}

@@ -4,6 +4,7 @@ mod cli;
 mod closed_forms;
 mod common;
 mod convergence;
+mod figures;
 mod fit;
 mod gradient;
 mod hard;

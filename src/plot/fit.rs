@@ -10,19 +10,7 @@ use crate::error::{Error, Result};
 use crate::fit::experiment::Kind;
 use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
-
-fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
-    move |e| Error::Parse {
-        path: path.to_path_buf(),
-        message: format!("drawing the plot: {e}"),
-    }
-}
-
-fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = v.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
-    let pad = 0.05 * (hi - lo).max(1e-30);
-    (lo - pad, hi + pad)
-}
+use crate::plot::{err, range, Staged};
 
 /// Draws the force curves of `obj` at the fitted solution of `report` into `path` (SVG),
 /// written to a temporary file and renamed, so a failure leaves nothing.
@@ -36,7 +24,8 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
             "--plot: the fit has no force curves to draw".into(),
         ));
     }
-    let tmp = path.with_extension("svg.tmp");
+    let staged = Staged::new(path);
+    let tmp = staged.tmp.clone();
     let e = err(path);
     {
         let root = SVGBackend::new(&tmp, (900, 520 * curves.len() as u32)).into_drawing_area();
@@ -141,8 +130,5 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
         }
         root.present().map_err(&e)?;
     }
-    std::fs::rename(&tmp, path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    staged.commit()
 }

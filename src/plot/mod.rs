@@ -1,0 +1,71 @@
+//! SVG figures (plotters): a fit's force curves ([`fit_curves`]) and the paper-style figures
+//! of simulated impacts ([`impact_figures`], [`impact_figure_files`]). Every file is drawn to a
+//! temporary name and renamed on success, so a failure leaves nothing behind.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+
+mod fit;
+mod impact;
+
+pub use fit::fit_curves;
+pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
+
+/// The error of drawing into `path`.
+pub(crate) fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
+    move |e| Error::Parse {
+        path: path.to_path_buf(),
+        message: format!("drawing the plot: {e}"),
+    }
+}
+
+/// Axis range of the values, padded by 5 % (and never empty).
+pub(crate) fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite())
+        .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
+    if lo > hi {
+        return (-1.0, 1.0);
+    }
+    let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(lo.abs())).max(1e-30);
+    (lo - pad, hi + pad)
+}
+
+/// An SVG drawn under a temporary name next to its destination; removed unless committed.
+pub(crate) struct Staged {
+    pub(crate) tmp: PathBuf,
+    dest: PathBuf,
+    done: bool,
+}
+
+impl Staged {
+    pub(crate) fn new(dest: &Path) -> Self {
+        let name = dest
+            .file_name()
+            .map_or("plot".into(), |n| n.to_string_lossy());
+        let tmp = dest.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        Staged {
+            tmp,
+            dest: dest.to_path_buf(),
+            done: false,
+        }
+    }
+
+    pub(crate) fn commit(mut self) -> Result<()> {
+        std::fs::rename(&self.tmp, &self.dest).map_err(|source| Error::Io {
+            path: self.dest.clone(),
+            source,
+        })?;
+        self.done = true;
+        Ok(())
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if !self.done {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
