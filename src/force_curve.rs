@@ -112,8 +112,12 @@ impl ForceCurve {
     /// METADATA` line; force [N], heights [m]; tip position = height + force / spring constant,
     /// h = −tip position) or a plain CSV/TSV (comma, tab or semicolon) whose header names a
     /// distance column `h_<u>`, `separation_<u>`, `distance_<u>`, `z_<u>` or `tip_<u>` (u = m,
-    /// nm, um, pm), a force column `force_<u>` or `f_<u>` (u = N, nN, uN, pN) and optionally
-    /// `segment`. Without a segment column the retract starts after the maximum overlap.
+    /// mm, um, nm, pm; `z` and `tip` are the tip position), or a raw cantilever height
+    /// `height_<u>` or `piezo_<u>` (tip = height + force / `opts.spring_constant`, which is then
+    /// required), a force column `force_<u>` or `f_<u>` (u = N, mN, uN, nN, pN) and optionally
+    /// `segment`. Names and units are case-insensitive. The approach direction is read from
+    /// the data (the tip moves into the sample on the approach). Without a segment column the
+    /// retract starts after the maximum overlap.
     ///
     /// # Errors
     /// [`Error::Io`] if the file cannot be read; [`Error::Parse`] (naming line and column) if it
@@ -199,10 +203,12 @@ fn min_max(v: &[f64]) -> (f64, f64) {
     v.iter().fold(init, |(lo, hi), &x| (lo.min(x), hi.max(x)))
 }
 
-/// SI divisor of a unit (lower case): an SI prefix (none, n, u/µ, p) and `base` (m or n).
-fn si_divisor(unit: &str, base: &str) -> Option<f64> {
+/// SI divisor of a unit (lower case): an SI prefix (none, m, n, u/µ, p) and `base` (m, n or
+/// s): the number of units in one SI unit.
+pub(crate) fn si_divisor(unit: &str, base: &str) -> Option<f64> {
     match unit.strip_suffix(base)? {
         "" => Some(1.0),
+        "m" => Some(1e3),
         "n" => Some(1e9),
         "u" | "µ" | "μ" => Some(1e6),
         "p" => Some(1e12),
@@ -236,7 +242,7 @@ fn parse(text: &str, opts: &ReadOptions) -> Msg<ForceCurve> {
         afm_layout(pre, opts)?
     } else {
         let i = first.ok_or("no header line: the file is empty or has only comments")?;
-        csv_layout(lines.get(i).copied().unwrap_or(""), i + 1)?
+        csv_layout(lines.get(i).copied().unwrap_or(""), i + 1, opts)?
     };
     let overlap = lay.dist.kind == Kind::Overlap;
     let sign = if overlap { 1.0 } else { -1.0 };
@@ -342,7 +348,7 @@ fn single(mut v: Vec<Col>, what: &str, line: usize) -> Msg<Option<Col>> {
     Ok(v.pop())
 }
 
-fn csv_layout(header: &str, line: usize) -> Msg<Layout> {
+fn csv_layout(header: &str, line: usize, opts: &ReadOptions) -> Msg<Layout> {
     let count = |d: &char| header.matches(*d).count();
     let delim = [',', ';', '\t'].into_iter().max_by_key(count);
     let delim = delim.unwrap_or(',');
@@ -350,7 +356,7 @@ fn csv_layout(header: &str, line: usize) -> Msg<Layout> {
         .iter()
         .map(|s| s.to_string())
         .collect();
-    let (mut dist, mut force, mut segment) = (vec![], vec![], vec![]);
+    let (mut dist, mut force, mut segment, mut raw) = (vec![], vec![], vec![], vec![]);
     for (idx, name) in names.iter().enumerate() {
         let (prefix, unit) = name.rsplit_once('_').unwrap_or((name, ""));
         let u = unit.to_lowercase();
@@ -363,26 +369,43 @@ fn csv_layout(header: &str, line: usize) -> Msg<Layout> {
         };
         let len = |kind| match si_divisor(&u, "m") {
             Some(per_si) => Ok(col(idx, name, per_si, kind)),
-            None => Err(bad("length", "m, nm, um, pm")),
+            None => Err(bad("length", "m, mm, um, nm, pm")),
         };
         match prefix.to_lowercase().as_str() {
             "h" => dist.push(len(Kind::Overlap)?),
             "separation" | "distance" => dist.push(len(Kind::Separation)?),
             "z" | "tip" => dist.push(len(Kind::Tip)?),
+            "height" | "piezo" => {
+                raw.push(name.clone());
+                dist.push(len(Kind::Tip)?)
+            }
             "force" | "f" => {
-                let per_si = si_divisor(&u, "n").ok_or_else(|| bad("force", "N, nN, uN, pN"))?;
+                let per_si =
+                    si_divisor(&u, "n").ok_or_else(|| bad("force", "N, mN, uN, nN, pN"))?;
                 force.push(col(idx, name, per_si, Kind::Overlap));
             }
             "segment" if unit.is_empty() => segment.push(col(idx, name, 1.0, Kind::Overlap)),
             _ => {}
         }
     }
-    let what =
-        "distance column (h_<unit>, separation_<unit>, distance_<unit>, z_<unit> or tip_<unit>)";
+    let what = "distance column (h_<unit>, separation_<unit>, distance_<unit>, z_<unit>, \
+                tip_<unit>, or a raw height_<unit> or piezo_<unit> with the spring constant)";
     let dist = single(dist, "distance", line)?.ok_or_else(|| missing(line, what, &names))?;
     let what = "force column (force_<unit> or f_<unit>)";
     let force = single(force, "force", line)?.ok_or_else(|| missing(line, what, &names))?;
     let segment = single(segment, "segment", line)?;
+    // A raw cantilever base height: the tip is the height plus the deflection F/k.
+    let deflection_k = match raw.first() {
+        Some(name) => Some(opts.spring_constant.ok_or_else(|| {
+            format!(
+                "line {line}, column \"{name}\": a raw height needs the cantilever spring \
+                 constant for the tip position = height + force / k (give --spring-constant, or \
+                 spring_constant_n_m in the experiment file; or name the column tip_<unit> if it \
+                 is the tip position already)"
+            )
+        })?),
+        None => None,
+    };
     Ok(Layout {
         names,
         line,
@@ -390,7 +413,7 @@ fn csv_layout(header: &str, line: usize) -> Msg<Layout> {
         dist,
         force,
         segment,
-        deflection_k: None,
+        deflection_k,
     })
 }
 
@@ -604,6 +627,45 @@ mod tests {
     }
 
     #[test]
+    fn raw_heights_get_the_deflection_with_the_spring_constant() {
+        // The base moves 10 nm down and back up; the force rises to 20 nN; k = 4 N/m, so the
+        // cantilever bends up by F/k = 5 nm at the turning point and the tip travels only
+        // 5 nm: tip = height + F/k, h = −tip.
+        let rows: String = (0..11)
+            .map(|i| {
+                let z = if i < 6 { 10 - 2 * i } else { 2 * (i - 5) };
+                let f = if i < 6 { 4 * i } else { 4 * (10 - i) };
+                format!("{};{}\n", f64::from(z) * 1e-3, f64::from(f) * 1e-3)
+            })
+            .collect();
+        let text = format!("Height_um;Force_uN\n{rows}");
+        let k4 = ReadOptions {
+            spring_constant: Some(4.0),
+        };
+        let c = read_str(&text, &k4).unwrap();
+        assert_eq!(c.retract_start, 6);
+        for (i, &h) in c.h.iter().enumerate() {
+            let i = i as i32;
+            let (z, f) = if i < 6 {
+                (10 - 2 * i, 4 * i)
+            } else {
+                (2 * (i - 5), 4 * (10 - i))
+            };
+            let tip = f64::from(z) * 1e-9 + f64::from(f) * 1e-9 / 4.0;
+            assert_relative_eq!(h, -tip, max_relative = 1e-12);
+        }
+        assert_eq!(c.spring_constant, Some(4.0));
+        // mN forces and mm lengths scale like the others.
+        let c = read_ok("h_mm,f_mN\n0,0\n1,1\n2,2\n3,3\n4,4\n5,5\n4,4\n3,3\n2,2\n1,1\n0,0\n");
+        assert_relative_eq!(c.h[5], 5e-3);
+        assert_relative_eq!(c.force[5], 5e-3);
+        fails! {
+            text.clone() => "line 1, column \"Height_um\": a raw height needs the cantilever \
+                spring constant|give --spring-constant";
+        }
+    }
+
+    #[test]
     fn errors_name_file_line_and_column() {
         let (g, few) = (good().join("\n"), [&good()[..2], &good()[5..]].concat());
         let flat: String = (0..12).map(|i| format!("1,{i},{}\n", i / 6)).collect();
@@ -612,7 +674,7 @@ mod tests {
             .concat();
         fails! {
             g.replace("h_nm", "h_furlong") => "line 1, column \"h_furlong\": unknown length unit \
-                \"furlong\" (use m, nm, um, pm)";
+                \"furlong\" (use m, mm, um, nm, pm)";
             g.replace("force_nN", "force_kg") => "line 1, column \"force_kg\": unknown force unit";
             g.replace("force_nN", "Force") => "line 1, column \"Force\": no unit";
             g.replace("h_nm", "time_s") => "line 1: no distance column|\"time_s\", \"force_nN\"";

@@ -82,10 +82,6 @@ struct Integration {
     /// Dormand–Prince tolerance (default 1e-9).
     #[arg(long)]
     tol: Option<f64>,
-    /// After a stuck verdict, follow the bounces in the well until the particle cannot
-    /// leave the contact (default: stop at the verdict).
-    #[arg(long)]
-    follow_stuck: bool,
 }
 
 #[derive(Args)]
@@ -121,6 +117,10 @@ struct SimulateArgs {
     /// Write the same figures as separate SVG files into DIR (created if missing).
     #[arg(long, value_name = "DIR")]
     plot_dir: Option<PathBuf>,
+    /// After a stuck verdict, follow the bounces in the well until the particle cannot
+    /// leave the contact (default: stop at the verdict).
+    #[arg(long)]
+    follow_stuck: bool,
     #[command(flatten)]
     integration: Integration,
     #[command(flatten)]
@@ -203,15 +203,15 @@ fn setup(
     let scene = sc
         .scene(Model::AD2)
         .with_context(|| format!("{} with the command-line values", path.display()))?;
-    let mut opts = sc
+    let opts = sc
         .options(&scene)
         .context("--dt sets integration.time_step_s, --tol sets integration.tolerance")?;
-    opts.follow_stuck = integ.follow_stuck;
     Ok((sc.clone(), sc.start(), opts))
 }
 
 fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
-    let (sc, start, opts) = setup(&a.scenario, &a.integration, &a.velocities)?;
+    let (sc, start, mut opts) = setup(&a.scenario, &a.integration, &a.velocities)?;
+    opts.follow_stuck = a.follow_stuck;
     let figure_files: Vec<PathBuf> = match &a.plot_dir {
         Some(d) => {
             if d.exists() && !d.is_dir() {

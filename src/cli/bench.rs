@@ -27,8 +27,8 @@ use crate::cli::output::{check_outputs, write_atomic};
 /// Arguments of `adhfit bench`.
 #[derive(Args)]
 pub struct BenchArgs {
-    /// A short ladder and short timing budgets (about a minute less); the batch target is
-    /// measured on 64 curves and not reported as the 1024-curve figure.
+    /// A short ladder and short timing budgets (for a smoke test; the figures are rougher);
+    /// the batch target is measured on 64 curves and not reported as the 1024-curve figure.
     #[arg(long)]
     pub quick: bool,
     /// Directory for bench.csv, bench.md, bench.svg and bench.json.

@@ -6,7 +6,9 @@ use std::process::ExitCode;
 use adhfit::fit::experiment::FitRange;
 use adhfit::fit::experiment_file::ExperimentFile;
 use adhfit::fit::points::write_points;
-use adhfit::fit::{fit, Bounds, Experiment, FitOptions, Free, Kind, Measured, Objective, Quantity};
+use adhfit::fit::{
+    fit, Bounds, Experiment, FitOptions, Free, Kind, Measured, Objective, ParameterSet, Quantity,
+};
 use adhfit::force_curve::{ForceCurve, ReadOptions};
 use adhfit::model::Model;
 use adhfit::scenario::Scenario;
@@ -65,10 +67,11 @@ pub struct FitArgs {
     /// Bounds NAME=LO:HI[,...] [SI].
     #[arg(long, value_delimiter = ',')]
     pub bounds: Vec<String>,
-    /// Number of starts (the guess plus random log-normal perturbations).
+    /// Number of starts: the data-derived guess plus the best points of a scrambled Halton
+    /// scan of the box within a factor 3 of it.
     #[arg(long)]
     pub starts: Option<usize>,
-    /// Seed of the multi-start perturbations.
+    /// Seed of the random shift of the Halton scan (--starts).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Iteration limit per start.
@@ -127,8 +130,30 @@ fn model(name: &str) -> Result<Model> {
     Model::preset(name).with_context(|| format!("unknown model \"{name}\" (use and, ad1 or ad2)"))
 }
 
-/// Builds the objective from the command line and the experiment file.
-pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
+/// What a fit is set up with before any curve is read: the experiment file, the scenario,
+/// the model, the free parameters and the fitting range.
+struct Setup {
+    file: Option<(ExperimentFile, PathBuf)>,
+    scenario_path: PathBuf,
+    sc: Scenario,
+    model: Model,
+    free: Vec<Free>,
+    range: FitRange,
+}
+
+/// Reads and checks everything but the curves, so that a batch refuses a bad setting once
+/// (exit 2) instead of failing every curve.
+fn setup(a: &FitArgs) -> Result<Setup> {
+    if !a.batch {
+        for (given, flag) in [
+            (a.summary.is_some(), "--summary"),
+            (a.jobs.is_some(), "--jobs"),
+        ] {
+            if given {
+                bail!("{flag} belongs to --batch (one fit per curve); add --batch or drop it");
+            }
+        }
+    }
     let file = match &a.experiment {
         Some(p) => Some((ExperimentFile::load(p)?, p.clone())),
         None => None,
@@ -177,10 +202,6 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
             Ok(Free { quantity, bounds })
         })
         .collect::<Result<_>>()?;
-    let mut experiments = Vec::new();
-    let read = ReadOptions {
-        spring_constant: a.spring_constant,
-    };
     let range = FitRange {
         max_indentation: a.max_indentation,
         force_window: match &a.force_window {
@@ -203,6 +224,36 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
     range
         .validate()
         .context("--max-indentation/--force-window")?;
+    // The combination of free parameters against the scenario (W and k_H, E and E*, ...).
+    let base = sc
+        .scene(model)
+        .with_context(|| format!("scenario {}", scenario_path.display()))?
+        .params;
+    ParameterSet::new(&sc, base, free.clone())?;
+    Ok(Setup {
+        file,
+        scenario_path,
+        sc,
+        model,
+        free,
+        range,
+    })
+}
+
+/// Builds the objective from the command line and the experiment file.
+pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
+    let Setup {
+        file,
+        scenario_path,
+        sc,
+        model,
+        free,
+        range,
+    } = setup(a)?;
+    let mut experiments = Vec::new();
+    let read = ReadOptions {
+        spring_constant: a.spring_constant,
+    };
     for p in &a.inputs {
         let curve = ForceCurve::read_with(p, &read)?;
         let mut e = Experiment::force_curve(curve);
@@ -256,6 +307,7 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
 /// still written), 2 on bad input.
 pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     if a.batch {
+        setup(&a)?;
         return crate::cli::batch::run_batch(&a, force);
     }
     let (obj, opts) = objective(&a)?;

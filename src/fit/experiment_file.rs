@@ -8,7 +8,7 @@
 //! bounds = { a_F0 = [1e-11, 1e-8] }
 //!
 //! [[curve]]
-//! file = "../curves/silica_load_1uN.csv"
+//! file = "../curves/silica_1uN.csv"
 //! noise_n = 2e-9            # optional; estimated from the data otherwise
 //! max_indentation_m = 5e-9  # optional fitting range, from the estimated contact point
 //! force_window_n = [-1e-6, 2e-7]   # optional, relative to the estimated baseline
@@ -40,7 +40,7 @@ use crate::fit::experiment::{
     CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable, Segments,
 };
 use crate::fit::quantity::{Bounds, Quantity};
-use crate::force_curve::{ForceCurve, ReadOptions};
+use crate::force_curve::{si_divisor, ForceCurve, ReadOptions};
 use crate::scene::Start;
 
 /// The file as written.
@@ -306,7 +306,8 @@ impl ExperimentFile {
 
 type Columns = (Vec<f64>, Option<Vec<f64>>, Option<Vec<f64>>);
 
-/// Reads a history CSV: `t_<unit>` and `f_n_<unit>` and/or `f_t_<unit>`; `#` comments.
+/// Reads a history CSV: `t_<unit>` (s, ms, us, ns, ps) and `f_n_<unit>` and/or `f_t_<unit>`
+/// (N, mN, uN, nN, pN), comma- or tab-separated; `#` comments.
 pub fn read_history(path: &Path) -> Result<Columns> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
@@ -320,35 +321,40 @@ pub fn read_history(path: &Path) -> Result<Columns> {
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines.next().ok_or_else(|| err("no header line".into()))?;
+    let (header_line, header) = lines
+        .next()
+        .ok_or_else(|| err("no header line: the file is empty or has only comments".into()))?;
     let delim = if header.contains('\t') { '\t' } else { ',' };
     let names: Vec<String> = header.split(delim).map(|s| s.trim().to_string()).collect();
-    let unit = |name: &str, prefix: &str, units: &[(&str, f64)]| -> Result<Option<f64>> {
-        let Some(u) = name.strip_prefix(prefix) else {
+    // SI value per unit, with the curve reader's prefixes (case-insensitive).
+    let unit = |name: &str, prefix: &str, base: &str, list: &str| -> Result<Option<f64>> {
+        let lower = name.to_lowercase();
+        let Some(u) = lower.strip_prefix(prefix) else {
             return Ok(None);
         };
-        units
-            .iter()
-            .find(|(n, _)| *n == u)
-            .map(|(_, s)| Some(*s))
-            .ok_or_else(|| err(format!("column \"{name}\": unknown unit \"{u}\"")))
+        si_divisor(u, base).map(|d| Some(1.0 / d)).ok_or_else(|| {
+            err(format!(
+                "header line {}, column \"{name}\": unknown unit \"{u}\" (use {list})",
+                header_line + 1
+            ))
+        })
     };
-    const TIME: [(&str, f64); 4] = [("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)];
-    const FORCE: [(&str, f64); 4] = [("N", 1.0), ("mN", 1e-3), ("uN", 1e-6), ("nN", 1e-9)];
+    const TIME: (&str, &str) = ("s", "s, ms, us, ns, ps");
+    const FORCE: (&str, &str) = ("n", "N, mN, uN, nN, pN");
     let mut cols: [Option<(usize, f64)>; 3] = [None; 3];
     for (j, n) in names.iter().enumerate() {
-        for (k, (prefix, units)) in [("t_", &TIME[..]), ("f_n_", &FORCE), ("f_t_", &FORCE)]
+        for (k, (prefix, (base, list))) in [("t_", TIME), ("f_n_", FORCE), ("f_t_", FORCE)]
             .into_iter()
             .enumerate()
         {
-            if let Some(s) = unit(n, prefix, units)? {
+            if let Some(s) = unit(n, prefix, base, list)? {
                 cols[k] = Some((j, s));
             }
         }
     }
     let Some((jt, st)) = cols[0] else {
         return Err(err(format!(
-            "no time column t_<s|ms|us|ns> (found {})",
+            "no time column t_<s|ms|us|ns|ps> (found {})",
             names.join(", ")
         )));
     };

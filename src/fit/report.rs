@@ -98,7 +98,8 @@ pub struct FitReport {
     /// Correlation matrix of the free parameters (order of `free`).
     pub correlation: Vec<Vec<f64>>,
     /// Condition number of the Jacobian with unit-norm columns (free and nuisance); its square
-    /// is that of JᵀJ. Large values (> 1e6) mean some combination is barely determined.
+    /// is that of JᵀJ. Above about 1e6 some combination of the coordinates is poorly
+    /// determined; above 1e8 the report warns that the standard errors are unreliable.
     pub condition_number: f64,
     /// Identifiability and quality warnings; empty on a well-posed, good fit.
     pub warnings: Vec<String>,

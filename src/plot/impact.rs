@@ -112,27 +112,28 @@ pub const FIGURES: [Figure; 7] = [
 
 /// Scale factor and SI prefix that bring `max_abs` into [1, 1000).
 fn prefix(max_abs: f64) -> (f64, &'static str) {
-    const P: [(f64, &str); 9] = [
-        (1e-18, "a"),
-        (1e-15, "f"),
-        (1e-12, "p"),
-        (1e-9, "n"),
-        (1e-6, "µ"),
-        (1e-3, "m"),
-        (1.0, ""),
-        (1e3, "k"),
-        (1e6, "M"),
+    // (smallest value of the prefix's range, factor that converts SI to it, prefix)
+    const P: [(f64, f64, &str); 9] = [
+        (1e-18, 1e18, "a"),
+        (1e-15, 1e15, "f"),
+        (1e-12, 1e12, "p"),
+        (1e-9, 1e9, "n"),
+        (1e-6, 1e6, "µ"),
+        (1e-3, 1e3, "m"),
+        (1.0, 1.0, ""),
+        (1e3, 1e-3, "k"),
+        (1e6, 1e-6, "M"),
     ];
     if !(max_abs.is_finite() && max_abs > 0.0) {
         return (1.0, "");
     }
-    let (f, p) = P
+    let (_, f, p) = P
         .iter()
         .rev()
-        .find(|(f, _)| max_abs >= *f)
+        .find(|(lo, _, _)| max_abs >= *lo)
         .copied()
         .unwrap_or(P[0]);
-    (1.0 / f, p)
+    (f, p)
 }
 
 /// Indices of the interaction: from the step before the particle enters the attraction

@@ -649,3 +649,27 @@ fn simulate_plot_draws_the_seven_figures_for_every_model() {
         .code(2)
         .stderr(predicate::str::contains("give --force"));
 }
+
+#[test]
+fn a_bad_setting_stops_a_batch_before_any_curve() {
+    let dir = data("data/curves");
+    for (flags, msg) in [
+        (
+            vec!["--batch", "--free", "a_F0,lambda"],
+            "unknown parameter \"lambda\"",
+        ),
+        (vec!["--batch", "--free", "W,k_H"], "free either W or k_H"),
+        (
+            vec!["--free", "a_F0", "--jobs", "2"],
+            "--jobs belongs to --batch",
+        ),
+    ] {
+        adhfit()
+            .args(["fit", &dir, "--scenario", SCENARIO])
+            .args(flags)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(msg))
+            .stdout(predicate::str::is_empty());
+    }
+}
