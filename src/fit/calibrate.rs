@@ -14,7 +14,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{Kind, NuisanceKind};
 use crate::fit::guess::guess;
-use crate::fit::levenberg::{is_converged, LevenbergMarquardt};
+use crate::fit::levenberg::{is_converged, LevenbergMarquardt, Walls};
 use crate::fit::objective::Objective;
 use crate::fit::quantity::{Free, Quantity};
 use crate::fit::report::{
@@ -59,6 +59,55 @@ struct Problem<'a> {
     cauchy: Option<f64>,
 }
 
+/// The robust pass works in the coordinates of the contact offsets c = e + a_F0 instead of the
+/// range edges e: it has to move the edges across many points from a poor start, and with c
+/// as the coordinate a change of a_F0 does that without moving the contact point.
+/// `v` from `u`: each curve's edge coordinate plus a_F0 / L.
+fn to_contact(obj: &Objective, u: &[f64]) -> Vec<f64> {
+    shift_edges(obj, u, 1.0)
+}
+
+/// `u` from the contact coordinates `v` (the inverse of [`to_contact`]).
+fn from_contact(obj: &Objective, v: &[f64]) -> Vec<f64> {
+    shift_edges(obj, v, -1.0)
+}
+
+fn shift_edges(obj: &Objective, x: &[f64], sign: f64) -> Vec<f64> {
+    let a = obj.params(x).a_f0;
+    let mut out = x.to_vec();
+    for k in 0..obj.experiments.len() {
+        let (col, n) = obj.nuisance_columns(k);
+        if n > 0 {
+            out[col] += sign * a / obj.nuisance_scales(k)[0];
+        }
+    }
+    out
+}
+
+/// The Jacobian with respect to the contact coordinates from that with respect to `u`:
+/// ∂r/∂v_a = ∂r/∂u_a − Σ_k ∂r/∂e_k (da/du_a)/L_k for the a_F0 coordinate; others unchanged.
+fn jacobian_in_contact(obj: &Objective, u: &[f64], jac: &mut [Vec<f64>]) {
+    let Some(ia) = obj
+        .set
+        .free
+        .iter()
+        .position(|f| f.quantity == Quantity::AF0)
+    else {
+        return;
+    };
+    let da = obj.set.free[ia].slope(u[ia]);
+    let cols: Vec<(usize, f64)> = (0..obj.experiments.len())
+        .filter_map(|k| {
+            let (col, n) = obj.nuisance_columns(k);
+            (n > 0).then(|| (col, da / obj.nuisance_scales(k)[0]))
+        })
+        .collect();
+    for row in jac.iter_mut() {
+        let extra: f64 = cols.iter().map(|&(c, f)| row[c] * f).sum();
+        row[ia] -= extra;
+    }
+}
+
 /// The Cauchy map of a residual and its derivative.
 fn cauchy(r: f64, c: f64) -> (f64, f64) {
     let z = r / c;
@@ -72,8 +121,9 @@ fn cauchy(r: f64, c: f64) -> (f64, f64) {
 impl Operator for Problem<'_> {
     type Param = Vec<f64>;
     type Output = Vec<f64>;
-    fn apply(&self, u: &Vec<f64>) -> std::result::Result<Vec<f64>, argmin::core::Error> {
-        let mut r = self.obj.residuals(u)?;
+    fn apply(&self, v: &Vec<f64>) -> std::result::Result<Vec<f64>, argmin::core::Error> {
+        let u = self.coordinates(v);
+        let mut r = self.obj.residuals(&u)?;
         if let Some(c) = self.cauchy {
             r.iter_mut().for_each(|x| *x = cauchy(*x, c).0);
         }
@@ -81,11 +131,36 @@ impl Operator for Problem<'_> {
     }
 }
 
+impl Problem<'_> {
+    /// The objective's coordinates of the solver's `v` (contact coordinates in the robust pass).
+    fn coordinates(&self, v: &[f64]) -> Vec<f64> {
+        match self.cauchy {
+            Some(_) => from_contact(self.obj, v),
+            None => v.to_vec(),
+        }
+    }
+}
+
+/// The range edges of the curves: a least-squares step rejected for moving a retract point
+/// across the cut-off (the model force jumps there) is retried with the edges kept between
+/// the points they lie between (`Objective::edge_box`); otherwise the rejections drive the
+/// damping up until the steps along the smooth directions are too small to go on. The Cauchy
+/// pass has bounded jumps and needs no walls.
+impl Walls for Problem<'_> {
+    fn walls(&self, u: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+        self.cauchy.is_none().then(|| self.obj.edge_box(u))
+    }
+}
+
 impl Jacobian for Problem<'_> {
     type Param = Vec<f64>;
     type Jacobian = Vec<Vec<f64>>;
-    fn jacobian(&self, u: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
-        let (r, mut jac) = self.obj.jacobian(u)?;
+    fn jacobian(&self, v: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
+        let u = self.coordinates(v);
+        let (r, mut jac) = self.obj.jacobian(&u)?;
+        if self.cauchy.is_some() {
+            jacobian_in_contact(self.obj, &u, &mut jac);
+        }
         if let Some(c) = self.cauchy {
             for (x, row) in r.iter().zip(&mut jac) {
                 let d = cauchy(*x, c).1;
@@ -120,8 +195,18 @@ impl Observe<LmState> for Progress {
     }
 }
 
-/// The coordinates of the initial guess (bounds respected).
+/// The coordinates of the initial guess (bounds respected). Each curve's range edge is put
+/// where its retract shows the cut-off, when it does; see [`start_coordinates`].
 pub fn initial_coordinates(obj: &Objective, opts: &FitOptions) -> Vec<f64> {
+    start_coordinates(obj, opts, true)
+}
+
+/// The coordinates of the guess, with the curves' range edges taken from the data
+/// (`data_edge`, where the retract shows the jump-off) or from the contact point and the
+/// starting a_F0. The two agree when the starting a_F0 matches the data; when it does not
+/// (a user's start), the first keeps the edge and moves the contact point, the second the
+/// opposite, and the fit tries both.
+fn start_coordinates(obj: &Objective, opts: &FitOptions, data_edge: bool) -> Vec<f64> {
     let g = guess(obj);
     let mut u: Vec<f64> = obj
         .set
@@ -136,9 +221,13 @@ pub fn initial_coordinates(obj: &Objective, opts: &FitOptions) -> Vec<f64> {
             f.coordinate(x)
         })
         .collect();
+    let a_f0 = obj.params(&u).a_f0;
     for (k, n) in g.nuisance.iter().enumerate() {
-        let s = obj.nuisance_scales(k);
-        u.extend(n.iter().zip(s).map(|(v, s)| v / s));
+        let mut n = n.clone();
+        if let (Some(c), Some(e), true) = (n.first_mut(), g.edges[k], data_edge) {
+            *c = e + a_f0;
+        }
+        u.extend(obj.nuisance_coordinates(k, &n, a_f0));
     }
     u
 }
@@ -192,22 +281,17 @@ fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
         if !other.is_finite() {
             continue;
         }
-        let target_edge = -(h + other) / 2.0;
-        if target_edge <= 0.0 {
-            continue;
-        }
-        match i_a {
-            Some(j) => {
-                let mut v = u.to_vec();
-                v[j] = obj.set.free[j].coordinate(target_edge);
-                out.push(v);
-            }
-            None => {
-                let mut v = u.to_vec();
-                let scale = obj.nuisance_scales(k)[0];
-                v[col] = (t.curve.h[i] + target_edge) / scale;
-                out.push(v);
-            }
+        // The edge's new data position e = c + m (m the model midpoint): the edge coordinate
+        // moves, with a_F0 kept (the contact point moves) or, when a_F0 is free, with
+        // a_F0 = −m (the contact point stays).
+        let mid = (h + other) / 2.0;
+        let scale = obj.nuisance_scales(k)[0];
+        let mut v = u.to_vec();
+        v[col] = (c + mid) / scale;
+        out.push(v.clone());
+        if let (Some(j), true) = (i_a, mid < 0.0) {
+            v[j] = obj.set.free[j].coordinate(-mid);
+            out.push(v);
         }
     }
     out
@@ -236,6 +320,10 @@ fn run<'a>(
             .with_gtol(1e-4),
         None if robust_done => LevenbergMarquardt::new().with_ftol(1e-10).with_lambda(1e-7),
         None => LevenbergMarquardt::new().with_ftol(1e-10),
+    };
+    let u = match cauchy {
+        Some(_) => to_contact(obj, &u),
+        None => u,
     };
     let mut ex = Executor::new(Problem { obj, cauchy }, lm)
         .configure(|s| s.param(u).max_iters(opts.max_iterations));
@@ -309,7 +397,15 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
     let clock = Instant::now();
     let u0 = initial_coordinates(obj, opts);
     let np = obj.set.len();
-    let starts = multistart(obj, &u0, opts)?;
+    let mut starts = multistart(obj, &u0, opts)?;
+    let by_contact = start_coordinates(obj, opts, false);
+    if by_contact
+        .iter()
+        .zip(&u0)
+        .any(|(a, b)| (a - b).abs() > 1e-9 * (1.0 + b.abs()))
+    {
+        starts.0.insert(1, by_contact);
+    }
     let mut best: Option<(f64, Vec<f64>, String, bool)> = None;
     let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
     let mut last_error = None;
@@ -328,7 +424,7 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
                 Ok(res) => {
                     count(&res, &mut iters, &mut n_cost, &mut n_jac);
                     if let Some(p) = res.state().get_best_param() {
-                        u = p.clone();
+                        u = from_contact(obj, p);
                         robust = true;
                     }
                 }
@@ -426,6 +522,11 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
         })
         .collect();
     let derived = derived(obj, &u, &u0, &a.cov);
+    let i_a = obj
+        .set
+        .free
+        .iter()
+        .position(|f| f.quantity == Quantity::AF0);
     let mut nuisance = Vec::new();
     for (k, e) in obj.experiments.iter().enumerate() {
         let (col, n) = obj.nuisance_columns(k);
@@ -446,7 +547,19 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
                 force_offset: v[1],
                 baseline_slope: value(NuisanceKind::BaselineSlope),
                 retract_offset: value(NuisanceKind::RetractOffset),
-                std_errors: (0..n).map(|j| se(col + j, s[j])).collect(),
+                std_errors: (0..n)
+                    .map(|j| match (j, i_a) {
+                        // c = e + a_F0: var c = var e + var a + 2 cov(e, a).
+                        (0, Some(ia)) => {
+                            let g = obj.set.free[ia].slope(u[ia]);
+                            let v = s[0] * s[0] * a.cov[(col, col)]
+                                + g * g * a.cov[(ia, ia)]
+                                + 2.0 * s[0] * g * a.cov[(col, ia)];
+                            (v.is_finite() && v >= 0.0).then(|| v.sqrt())
+                        }
+                        _ => se(col + j, s[j]),
+                    })
+                    .collect(),
                 noise: obj.curve_sigma[k].unwrap_or(f64::NAN),
             },
         ));
@@ -560,4 +673,68 @@ fn derived(
             )
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fit::experiment::Experiment;
+    use crate::fit::quantity::Free;
+    use crate::scenario::Scenario;
+    use crate::synth::{synthesize, SynthOptions};
+
+    /// The robust pass's contact coordinates: the round trip is the identity and the
+    /// transformed Jacobian equals central differences of the residuals in those coordinates.
+    #[test]
+    fn contact_coordinates_and_their_jacobian() {
+        let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref()).unwrap();
+        let p = sc.scene(crate::model::Model::AD2).unwrap().params;
+        let opts = SynthOptions {
+            max_load: 1e-6,
+            points: 200,
+            contact_offset: 0.5e-9,
+            ..SynthOptions::default()
+        };
+        let c = synthesize("c", &p, crate::model::Model::AD2.normal, &opts).unwrap();
+        let free = [Quantity::AF0, Quantity::FL, Quantity::EStar]
+            .map(|quantity| Free {
+                quantity,
+                bounds: None,
+            })
+            .to_vec();
+        let obj = Objective::from_scenario(
+            &sc,
+            crate::model::Model::AD2,
+            free,
+            vec![Experiment::force_curve(c)],
+        )
+        .unwrap();
+        let u = initial_coordinates(&obj, &FitOptions::default());
+        let v = to_contact(&obj, &u);
+        for (a, b) in from_contact(&obj, &v).iter().zip(&u) {
+            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0));
+        }
+        let (_, mut jac) = obj.jacobian(&u).unwrap();
+        jacobian_in_contact(&obj, &u, &mut jac);
+        let h = 1e-6;
+        for j in 0..v.len() {
+            let (mut a, mut b) = (v.clone(), v.clone());
+            a[j] += h;
+            b[j] -= h;
+            let ra = obj.residuals(&from_contact(&obj, &a)).unwrap();
+            let rb = obj.residuals(&from_contact(&obj, &b)).unwrap();
+            let scale = jac.iter().map(|r| r[j].abs()).fold(0.0, f64::max);
+            // Rows whose point is near a kink of the law are skipped by the largest-error
+            // measure: compare the median error, which the smooth majority sets.
+            let mut err: Vec<f64> = (0..ra.len())
+                .map(|i| ((ra[i] - rb[i]) / (2.0 * h) - jac[i][j]).abs() / scale)
+                .collect();
+            err.sort_by(f64::total_cmp);
+            assert!(
+                err[err.len() / 2] < 1e-6,
+                "column {j}: median error {}",
+                err[err.len() / 2]
+            );
+        }
+    }
 }

@@ -24,6 +24,9 @@ pub struct CurveFeatures {
     pub f_a: f64,
     /// Attraction range a_F0 [m], where the approach shows points inside the range.
     pub a_f0: Option<f64>,
+    /// Data position [m] of the retract's cut-off at h = −a_F0 (midway across the largest
+    /// upward force step after the pull-off), where that step stands out of the noise.
+    pub edge: Option<f64>,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -71,7 +74,23 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
             .map(|(&h, _)| contact - h)
             .filter(|&a| a > 0.0)
     });
+    // The jump-off: on the retract after its minimum the force returns to the baseline with
+    // a jump of (F_L + F_d0)/4 where the points leave the range (MODEL.md §3, eq. 9).
+    let rs = curve.retract_start;
+    let i_pull = fr
+        .iter()
+        .enumerate()
+        .fold((0, f64::MAX), |b, (i, &f)| if f < b.1 { (i, f) } else { b })
+        .0;
+    let edge = fr[i_pull..]
+        .windows(2)
+        .enumerate()
+        .map(|(i, w)| (i_pull + i, w[1] - w[0]))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .filter(|&(_, step)| step > 10.0 * sigma && step > 0.05 * (baseline - f_ret_min))
+        .map(|(i, _)| 0.5 * (curve.h[rs + i] + curve.h[rs + i + 1]));
     CurveFeatures {
+        edge,
         baseline,
         contact,
         f_l,
@@ -90,6 +109,8 @@ pub struct Guess {
     pub params: Params<f64>,
     /// Per experiment: contact offset [m], force offset [N], slope [N/m] (curves only).
     pub nuisance: Vec<Vec<f64>>,
+    /// Per experiment: the data position of the retract's range edge [m], where visible.
+    pub edges: Vec<Option<f64>>,
 }
 
 /// Guesses every parameter the data carry a feature of; keeps the scenario's values for the
@@ -98,20 +119,29 @@ pub fn guess(obj: &Objective) -> Guess {
     let mut p = obj.set.base;
     let (mut f_l, mut a, mut w, mut e) = (vec![], vec![], vec![], vec![]);
     let mut nuisance = Vec::with_capacity(obj.experiments.len());
+    let mut edges = Vec::with_capacity(obj.experiments.len());
     let r = p.r_eff;
     for (k, ex) in obj.experiments.iter().enumerate() {
         let Kind::ForceCurve(t) = &ex.kind else {
             nuisance.push(vec![]);
+            edges.push(None);
             continue;
         };
         let sigma = obj.curve_sigma[k].unwrap_or(0.0);
         let ft = features(&t.curve, sigma);
+        edges.push(ft.edge);
         let fl = ft.f_l.unwrap_or(0.0);
         if let Some(v) = ft.f_l {
             f_l.push(v);
         }
-        if let Some(v) = ft.a_f0 {
-            a.push(v);
+        // The attraction range: contact point minus the retract's jump-off position where
+        // both show, else the approach's onset of attraction.
+        match (
+            ft.edge.map(|e| ft.contact - e).filter(|&v| v > 0.0),
+            ft.a_f0,
+        ) {
+            (Some(v), _) | (None, Some(v)) => a.push(v),
+            (None, None) => {}
         }
         // Loading: F_U + F_L = (4/3) E* sqrt(R) h_U^{3/2} (eqs. 3–4).
         let load = ft.f_u + fl;
@@ -160,5 +190,6 @@ pub fn guess(obj: &Objective) -> Guess {
     Guess {
         params: p,
         nuisance,
+        edges,
     }
 }

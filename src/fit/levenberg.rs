@@ -49,6 +49,18 @@ pub fn is_converged(reason: &TerminationReason) -> bool {
     }
 }
 
+/// A problem whose cost jumps across known walls (e.g. where a data point crosses a model's
+/// cut-off). When a step is rejected and it left [`Walls::walls`]'s box around the current
+/// point, the solver retries at the same damping with the step kept inside: coordinates at a
+/// face whose descent direction points out are held, the others solve the damped system and
+/// the step is clipped to the box. Steps across a wall that lower the cost stay possible.
+pub trait Walls {
+    /// A box `(lo, hi)` around `x` (entries may be infinite) whose faces are walls, or `None`.
+    fn walls(&self, _x: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+        None
+    }
+}
+
 /// Levenberg–Marquardt for min ½‖r(x)‖², as an argmin solver.
 ///
 /// The step solves `(JᵀJ + λ D) δ = −Jᵀr` by Cholesky, `D` being the running maximum of
@@ -127,6 +139,25 @@ impl LevenbergMarquardt {
         self
     }
 
+    /// The damped step `(JᵀJ + λD) δ = −g` with the `held` coordinates fixed at 0; `None` if
+    /// the matrix is not positive definite.
+    fn solve(&self, g: &[f64], held: &[bool]) -> Option<Vec<f64>> {
+        let n = g.len();
+        let mut a = self.jtj.clone();
+        for (i, row) in a.iter_mut().enumerate() {
+            row[i] += self.lambda * self.diag[i];
+        }
+        for i in (0..n).filter(|&i| held[i]) {
+            for row in a.iter_mut() {
+                row[i] = 0.0;
+            }
+            a[i].fill(0.0);
+            a[i][i] = 1.0;
+        }
+        let rhs: Vec<f64> = (0..n).map(|i| if held[i] { 0.0 } else { -g[i] }).collect();
+        cholesky_solve(a, &rhs)
+    }
+
     /// `λ *= ν`, `ν *= 2`; beyond `LAMBDA_MAX` sets the damping exit unless `failed_eval`.
     /// Returns whether to stop.
     fn increase_damping(&mut self, failed_eval: bool) -> bool {
@@ -178,6 +209,21 @@ impl Default for LevenbergMarquardt {
     }
 }
 
+/// The residuals and cost at a trial point, or why they are unusable.
+fn trial<O: Operator<Param = Vec<f64>, Output = Vec<f64>>>(
+    problem: &mut Problem<O>,
+    x: &Vec<f64>,
+    m: usize,
+) -> Result<(Vec<f64>, f64), Error> {
+    problem.apply(x).and_then(|r| match half_sq(&r) {
+        _ if r.len() != m => Err(violated(format!("{} residuals, not {m}", r.len()))),
+        Some(c) => Ok((r, c)),
+        None => Err(violated(
+            "residuals not finite at 20 trials in a row".into(),
+        )),
+    })
+}
+
 fn violated(text: String) -> Error {
     let text = format!("LevenbergMarquardt: {text}");
     ArgminError::ConditionViolated { text }.into()
@@ -215,7 +261,8 @@ fn cholesky_solve(mut a: Vec<Vec<f64>>, b: &[f64]) -> Option<Vec<f64>> {
 impl<O> Solver<O, LmState> for LevenbergMarquardt
 where
     O: Operator<Param = Vec<f64>, Output = Vec<f64>>
-        + Jacobian<Param = Vec<f64>, Jacobian = Vec<Vec<f64>>>,
+        + Jacobian<Param = Vec<f64>, Jacobian = Vec<Vec<f64>>>
+        + Walls,
 {
     fn name(&self) -> &str {
         "Levenberg-Marquardt"
@@ -244,13 +291,9 @@ where
         let log = |s: &Self, rho: f64, accepted: bool| {
             Some(kv!("lambda" => s.lambda; "rho" => rho; "accepted" => accepted;))
         };
-        let rhs: Vec<f64> = g.iter().map(|v| -v).collect();
+        let free = vec![false; n];
         let delta = loop {
-            let mut a = self.jtj.clone();
-            for (i, row) in a.iter_mut().enumerate() {
-                row[i] += self.lambda * self.diag[i];
-            }
-            if let Some(delta) = cholesky_solve(a, &rhs) {
+            if let Some(delta) = self.solve(g, &free) {
                 break delta;
             }
             if self.increase_damping(false) {
@@ -273,15 +316,8 @@ where
         // Predicted reduction ½ δᵀ(λ D δ − g) of the linear model (a sum of non-negative terms).
         let gd: f64 = delta.iter().zip(g).map(|(s, g)| s * g).sum();
         let pred = 0.5 * (self.lambda * dnorm(&delta) - gd);
-        let x_new: Vec<f64> = x.iter().zip(&delta).map(|(x, s)| x + s).collect();
-        let trial = problem.apply(&x_new).and_then(|r| match half_sq(&r) {
-            _ if r.len() != m => Err(violated(format!("{} residuals, not {m}", r.len()))),
-            Some(c) => Ok((r, c)),
-            None => Err(violated(
-                "residuals not finite at 20 trials in a row".into(),
-            )),
-        });
-        let (r_new, cost_new) = match trial {
+        let mut x_new: Vec<f64> = x.iter().zip(&delta).map(|(x, s)| x + s).collect();
+        let (mut r_new, mut cost_new) = match trial(problem, &x_new, m) {
             Ok(t) => t,
             Err(e) => {
                 self.failures += 1;
@@ -293,8 +329,41 @@ where
             }
         };
         self.failures = 0;
-        let actual = cost - cost_new;
-        let rho = if pred > 0.0 { actual / pred } else { -1.0 };
+        let (mut actual, mut pred) = (cost - cost_new, pred);
+        let mut rho = if pred > 0.0 { actual / pred } else { -1.0 };
+        if rho <= RHO_ACCEPT {
+            // A rejected step that crossed a wall: retry it inside the walls.
+            let walls = problem.problem("walls", |o| Ok(o.walls(x)))?;
+            if let Some((lo, hi)) = walls.filter(|(lo, hi)| {
+                x_new
+                    .iter()
+                    .zip(lo.iter().zip(hi))
+                    .any(|(v, (l, h))| v < l || v > h)
+            }) {
+                let held: Vec<bool> = (0..n)
+                    .map(|i| (x[i] <= lo[i] && g[i] > 0.0) || (x[i] >= hi[i] && g[i] < 0.0))
+                    .collect();
+                if let Some(mut d) = self.solve(g, &held) {
+                    for i in 0..n {
+                        d[i] = (x[i] + d[i]).clamp(lo[i], hi[i]) - x[i];
+                    }
+                    // Reduction −gᵀδ − ½ δᵀJᵀJδ of the linear model for the clipped step.
+                    let gd: f64 = d.iter().zip(g).map(|(s, g)| s * g).sum();
+                    let q: f64 = (0..n)
+                        .map(|i| d[i] * (0..n).map(|j| self.jtj[i][j] * d[j]).sum::<f64>())
+                        .sum();
+                    let pc = -gd - 0.5 * q;
+                    let xc: Vec<f64> = x.iter().zip(&d).map(|(x, s)| x + s).collect();
+                    if let (Ok((rc, cc)), true) = (trial(problem, &xc, m), pc > 0.0) {
+                        let rc_rho = (cost - cc) / pc;
+                        if rc_rho > RHO_ACCEPT {
+                            (x_new, r_new, cost_new) = (xc, rc, cc);
+                            (actual, pred, rho) = (cost - cost_new, pc, rc_rho);
+                        }
+                    }
+                }
+            }
+        }
         if rho <= RHO_ACCEPT {
             if small_step {
                 self.exit = Some(xtol_exit);
@@ -345,6 +414,8 @@ mod tests {
         }
     }
 
+    impl Walls for Ls<'_> {}
+
     impl Jacobian for Ls<'_> {
         type Param = Vec<f64>;
         type Jacobian = Vec<Vec<f64>>;
@@ -364,6 +435,55 @@ mod tests {
             .run()?;
         let converged = res.state.get_termination_reason().is_some_and(is_converged);
         Ok((res.state, converged))
+    }
+
+    /// A smooth valley whose minimum (2, 5) lies beyond a wall at x = 1, where a third
+    /// residual jumps from 0 to 30 (cost +450): the minimum on the near side is at x = 1,
+    /// y = 5 + 1/18.5 (minimising (x − 2 + (y − 5)/2)² + 9 (y − 5)² at x = 1).
+    struct Wall;
+
+    impl Operator for Wall {
+        type Param = Vec<f64>;
+        type Output = Vec<f64>;
+        fn apply(&self, x: &Vec<f64>) -> Result<Vec<f64>, Error> {
+            let jump = if x[0] > 1.0 { 30.0 } else { 0.0 };
+            Ok(vec![
+                x[0] - 2.0 + 0.5 * (x[1] - 5.0),
+                3.0 * (x[1] - 5.0),
+                jump,
+            ])
+        }
+    }
+
+    impl Jacobian for Wall {
+        type Param = Vec<f64>;
+        type Jacobian = Vec<Vec<f64>>;
+        fn jacobian(&self, _x: &Vec<f64>) -> Result<Vec<Vec<f64>>, Error> {
+            Ok(vec![vec![1.0, 0.5], vec![0.0, 3.0], vec![0.0, 0.0]])
+        }
+    }
+
+    impl Walls for Wall {
+        fn walls(&self, x: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+            (x[0] <= 1.0).then(|| {
+                let inf = f64::INFINITY;
+                (vec![-inf, -inf], vec![1.0, inf])
+            })
+        }
+    }
+
+    #[test]
+    fn a_step_rejected_at_a_wall_is_retried_inside_it() {
+        let res = Executor::new(Wall, LevenbergMarquardt::new())
+            .configure(|s| s.param(vec![0.0, 0.0]).max_iters(100))
+            .run()
+            .unwrap();
+        let s = res.state;
+        let x = s.get_best_param().unwrap();
+        assert!(s.get_termination_reason().is_some_and(is_converged));
+        assert_relative_eq!(x[0], 1.0, epsilon = 0.0, max_relative = 1e-9);
+        assert_relative_eq!(x[1], 5.0 + 1.0 / 18.5, epsilon = 0.0, max_relative = 1e-9);
+        assert!(s.iter < 20, "{} iterations", s.iter);
     }
 
     #[test]

@@ -3,8 +3,14 @@
 //!
 //! Coordinates `u`: first the free physical parameters (see [`Free::value`]: logarithms, squashed
 //! into bounds), then per force curve its nuisance parameters, scaled by the curve's length and
-//! force ranges: contact offset c = L u [m] (model overlap h − c), force offset f₀ = F u [N] and
-//! optionally a baseline slope s = (F/L) u [N/m] (model force F(h − c) + f₀ + s h).
+//! force ranges: the data position of the range edge e = L u [m], from which the contact offset
+//! is c = e + a_F0 (model overlap h − c), force offset f₀ = F u [N] and optionally a baseline
+//! slope s = (F/L) u [N/m] (model force F(h − c) + f₀ + s h).
+//!
+//! The edge, not the contact point, is the coordinate because the retract's cut-off at
+//! h = −a_F0 pins it between two data points (moving it past one costs that point dozens of
+//! σ): with c as the coordinate, a step along a smooth valley that also changes a_F0 moves the
+//! edge, hits that wall and is rejected, and the optimiser stalls short of the minimum.
 //! Residual i of an experiment of weight w: `sqrt(w) (model_i − data_i) / σ_i`.
 
 use nalgebra::{Const, U1};
@@ -189,14 +195,77 @@ impl Objective {
     }
 
     /// Nuisance values [SI] of experiment `k` at coordinates `u`, in the order of
-    /// [`CurveTarget::nuisance`](crate::fit::experiment::CurveTarget::nuisance).
+    /// [`CurveTarget::nuisance`](crate::fit::experiment::CurveTarget::nuisance): the contact
+    /// offset c = e + a_F0 first (see the module documentation).
     pub fn nuisance_values(&self, k: usize, u: &[f64]) -> Vec<f64> {
+        let mut v = self.scaled_nuisance(k, u);
+        if let Some(c) = v.first_mut() {
+            *c += self.params(u).a_f0;
+        }
+        v
+    }
+
+    /// The nuisance coordinates of experiment `k` times their scales: the range edge e [m]
+    /// first, then as [`Objective::nuisance_values`].
+    fn scaled_nuisance(&self, k: usize, u: &[f64]) -> Vec<f64> {
         let b = &self.blocks[k];
         let scales = self.nuisance_scales(k);
         scales
             .iter()
             .enumerate()
             .map(|(i, s)| u[b.col + i] * s)
+            .collect()
+    }
+
+    /// A box around `u` that keeps every curve's range edge e between the same two retract
+    /// points (no point changes side of the cut-off at h = −a_F0, where the model force jumps);
+    /// all other coordinates unbounded. Used to keep least-squares steps on one smooth piece
+    /// of the cost; moving an edge past a point is a separate, explicit move.
+    pub fn edge_box(&self, u: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (mut lo, mut hi) = (
+            vec![f64::NEG_INFINITY; u.len()],
+            vec![f64::INFINITY; u.len()],
+        );
+        for (k, ex) in self.experiments.iter().enumerate() {
+            let Kind::ForceCurve(t) = &ex.kind else {
+                continue;
+            };
+            let (col, _) = self.nuisance_columns(k);
+            let scale = self.blocks[k].length;
+            let e = u[col] * scale;
+            // In range: h_data > e.
+            let retract = &t.curve.h[t.curve.retract_start..];
+            let below = retract
+                .iter()
+                .copied()
+                .filter(|&h| h <= e)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let above = retract
+                .iter()
+                .copied()
+                .filter(|&h| h > e)
+                .fold(f64::INFINITY, f64::min);
+            lo[col] = below / scale;
+            hi[col] = if above.is_finite() {
+                // Short of the point itself, which would leave the range at e = h.
+                (above - 1e-9 * (above - below.max(e - 1.0))) / scale
+            } else {
+                f64::INFINITY
+            };
+            hi[col] = hi[col].max(u[col]);
+        }
+        (lo, hi)
+    }
+
+    /// The nuisance coordinates of experiment `k` for the values `v` [SI] (contact offset
+    /// first) at physical parameters with adhesion distance `a_f0` [m]: the inverse of
+    /// [`Objective::nuisance_values`].
+    pub fn nuisance_coordinates(&self, k: usize, v: &[f64], a_f0: f64) -> Vec<f64> {
+        self.nuisance_scales(k)
+            .iter()
+            .zip(v)
+            .enumerate()
+            .map(|(i, (s, x))| if i == 0 { (x - a_f0) / s } else { x / s })
             .collect()
     }
 
@@ -272,7 +341,7 @@ impl Objective {
         let p = self.params(u);
         let mut out = Vec::with_capacity(self.experiments.len());
         for k in 0..self.experiments.len() {
-            let nuis = self.nuisance_values(k, u);
+            let nuis = self.scaled_nuisance(k, u);
             let mut v = Vec::new();
             self.predict(k, &p, &nuis, &mut v)?;
             out.push(v);
@@ -374,7 +443,8 @@ impl Objective {
         Ok(())
     }
 
-    /// Predictions of experiment `k` in data units, generic over the scalar.
+    /// Predictions of experiment `k` in data units, generic over the scalar; `nuis` are the
+    /// scaled nuisance coordinates (the range edge first).
     fn predict<T: Real>(
         &self,
         k: usize,
@@ -388,7 +458,8 @@ impl Objective {
                 let (mut slope, mut ret) = (None, None);
                 for (kind, &v) in t.nuisance().iter().zip(nuis) {
                     match kind {
-                        NuisanceKind::ContactOffset => off = v,
+                        // The coordinate is the range edge e; c = e + a_F0.
+                        NuisanceKind::ContactOffset => off = v + p.a_f0,
                         NuisanceKind::ForceOffset => f0 = v,
                         NuisanceKind::BaselineSlope => slope = Some(v),
                         NuisanceKind::RetractOffset => ret = Some(v),

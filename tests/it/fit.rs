@@ -458,3 +458,49 @@ fn force_history_recovers_hysteresis_shear_modulus_and_friction() {
         assert!(((v - t) / t).abs() < 1e-6, "{q}: {v:e} vs {t:e}");
     }
 }
+
+/// A single shipped curve: the fit from the data-derived start and the fit from the true
+/// parameters end at the same least-squares minimum (same cost, same values). The valley
+/// along F_L·k_H = const with the range edge pinned between two retract points once stopped
+/// the optimiser 2 cost units short (F_L 2σ off), on rejected steps across the cut-off.
+#[test]
+fn a_single_curve_fit_reaches_the_minimum_from_the_guess_and_from_the_truth() {
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let c = adhfit::force_curve::ForceCurve::read("data/curves/silica_1uN.csv".as_ref()).unwrap();
+    let obj = Objective::from_scenario(
+        &sc,
+        Model::AD2,
+        free(&NORMAL),
+        vec![Experiment::force_curve(c)],
+    )
+    .unwrap();
+    let from_guess = fit(&obj, &FitOptions::default()).unwrap();
+    let truth: Vec<(Quantity, f64)> = NORMAL
+        .iter()
+        .map(|&q| (q, obj.set.value_of(&p, q)))
+        .collect();
+    let from_truth = fit(
+        &obj,
+        &FitOptions {
+            initial: truth,
+            ..FitOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(from_guess.converged && from_truth.converged);
+    let cost = |r: &FitReport| {
+        let res = obj.residuals(&r.solution).unwrap();
+        0.5 * res.iter().map(|x| x * x).sum::<f64>()
+    };
+    let (a, b) = (cost(&from_guess), cost(&from_truth));
+    assert!((a - b).abs() < 1e-6 * b, "costs {a} and {b}");
+    for q in NORMAL {
+        let (va, se) = value(&from_guess, q.name());
+        let (vb, _) = value(&from_truth, q.name());
+        assert!(
+            (va - vb).abs() < 0.01 * se,
+            "{q}: {va:e} vs {vb:e} (σ {se:e})"
+        );
+    }
+}
