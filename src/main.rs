@@ -121,6 +121,9 @@ struct SimulateArgs {
     /// leave the contact (default: stop at the verdict).
     #[arg(long)]
     follow_stuck: bool,
+    /// Print the summary JSON (as --summary writes it) on stdout instead of the table.
+    #[arg(long)]
+    json: bool,
     #[command(flatten)]
     integration: Integration,
     #[command(flatten)]
@@ -137,6 +140,10 @@ struct CriticalArgs {
     /// Relative width of the final bisection bracket.
     #[arg(long, default_value_t = 1e-9)]
     rel_tol: f64,
+    /// Print a JSON array of {model, simulated_m_s, closed_form_m_s, simulations} instead of
+    /// the table.
+    #[arg(long)]
+    json: bool,
     #[command(flatten)]
     integration: Integration,
     #[command(flatten)]
@@ -263,12 +270,12 @@ fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
         f.commit()
             .with_context(|| format!("writing {}", p.display()))?;
     }
+    let json = if summaries.len() == 1 {
+        serde_json::to_string_pretty(&summaries[0])?
+    } else {
+        serde_json::to_string_pretty(&summaries)?
+    };
     if let Some(p) = &a.summary {
-        let json = if summaries.len() == 1 {
-            serde_json::to_string_pretty(&summaries[0])?
-        } else {
-            serde_json::to_string_pretty(&summaries)?
-        };
         write_atomic(p, json.as_bytes())?;
     }
     let title = if sc.name.is_empty() {
@@ -282,10 +289,14 @@ fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
     if let Some(d) = &a.plot_dir {
         impact_figure_files(&recordings, d)?;
     }
-    print!(
-        "{}",
-        adhfit::report::simulation_table(&title, &opts, &start, &summaries, &sc)
-    );
+    if a.json {
+        println!("{json}");
+    } else {
+        print!(
+            "{}",
+            adhfit::report::simulation_table(&title, &opts, &start, &summaries, &sc)
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -312,16 +323,35 @@ fn run_critical(a: CriticalArgs) -> Result<ExitCode> {
     if !(a.rel_tol > 0.0 && a.rel_tol < 0.1) {
         bail!("--rel-tol must be in (0, 0.1) (got {})", a.rel_tol);
     }
+    let mut rows = Vec::new();
+    for model in a.model.models() {
+        let scene = sc.scene(model)?;
+        let c = critical_velocity(&scene, &start, &opts, a.rel_tol)
+            .with_context(|| format!("model {model}"))?;
+        rows.push((model, c));
+    }
     let mut out = std::io::stdout().lock();
+    if a.json {
+        let v: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|(m, c)| {
+                serde_json::json!({
+                    "model": m.to_string(),
+                    "simulated_m_s": c.simulated,
+                    "closed_form_m_s": c.closed_form,
+                    "simulations": c.simulations,
+                })
+            })
+            .collect();
+        writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     writeln!(
         out,
         "{:<6} {:>16} {:>16} {:>12} {:>12}",
         "model", "v_cr sim [m/s]", "sqrt(2W/m)", "rel. diff", "impacts"
     )?;
-    for model in a.model.models() {
-        let scene = sc.scene(model)?;
-        let c = critical_velocity(&scene, &start, &opts, a.rel_tol)
-            .with_context(|| format!("model {model}"))?;
+    for (model, c) in &rows {
         let diff = if c.closed_form > 0.0 {
             format!("{:.2e}", (c.simulated - c.closed_form) / c.closed_form)
         } else {

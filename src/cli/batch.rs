@@ -181,7 +181,9 @@ pub fn run_batch(a: &FitArgs, force: bool) -> Result<ExitCode> {
         write_atomic(p, summary_csv(&rows, &free).as_bytes())?;
     }
     let bad = rows.iter().filter(|r| r.status != "converged").count();
-    if !a.quiet {
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else if !a.quiet {
         for r in &rows {
             match (&r.report, &r.error) {
                 (Some(rep), _) => {

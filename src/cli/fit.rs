@@ -21,7 +21,8 @@ use crate::cli::output::{check_outputs, write_atomic, TempFile};
 /// Arguments of `adhfit fit`.
 #[derive(Args, Clone)]
 pub struct FitArgs {
-    /// Force-curve files (CSV/TSV with unit headers, or afmformats text).
+    /// Force-curve files (CSV/TSV with unit headers, or afmformats text), or directories of
+    /// them (every .csv/.tsv/.tab/.txt): one joint fit, or one fit each with --batch.
     #[arg(value_name = "CURVE")]
     pub inputs: Vec<PathBuf>,
     /// Scenario with the fixed parameters (default: the experiment file's).
@@ -254,7 +255,8 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
     let read = ReadOptions {
         spring_constant: a.spring_constant,
     };
-    for p in &a.inputs {
+    // A directory stands for its curve files: a joint fit over all of them.
+    for p in &crate::cli::batch::expand(&a.inputs)? {
         let curve = ForceCurve::read_with(p, &read)?;
         let mut e = Experiment::force_curve(curve);
         if let Kind::ForceCurve(t) = &mut e.kind {

@@ -673,3 +673,62 @@ fn a_bad_setting_stops_a_batch_before_any_curve() {
             .stdout(predicate::str::is_empty());
     }
 }
+
+#[test]
+fn json_on_stdout_for_every_command_and_a_directory_as_a_joint_fit() {
+    let out = adhfit()
+        .args(["simulate", SCENARIO, "--model", "ad1", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["model"], "AD1");
+    let out = adhfit()
+        .args(["critical-velocity", SCENARIO, "--model", "all", "--json"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let ad2 = &v[2];
+    assert_eq!(ad2["model"], "AD2");
+    // Bisection on simulated impacts against sqrt(2W/m_eff) (MODEL.md eq. 5).
+    let (s, c) = (
+        ad2["simulated_m_s"].as_f64().unwrap(),
+        ad2["closed_form_m_s"].as_f64().unwrap(),
+    );
+    assert!((s - c).abs() < 1e-6 * c, "{s} vs {c}");
+    // A directory without --batch: one joint fit over its curves.
+    let dir = data("data/curves");
+    let out = adhfit()
+        .args([
+            "fit",
+            &dir,
+            "--scenario",
+            SCENARIO,
+            "--free",
+            "a_F0,F_L,k_H,E_star",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["experiments"].as_array().unwrap().len(), 3);
+    let out = adhfit()
+        .args([
+            "fit",
+            "--batch",
+            &dir,
+            "--scenario",
+            SCENARIO,
+            "--free",
+            "F_L,E_star",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    assert!(rows.iter().all(|r| r["status"] == "converged"));
+}
