@@ -504,6 +504,14 @@ fn check(h: &[f64], f: &[f64], rs: usize, lines: &[usize], hint: [&str; 2]) -> C
             return Err((field, format!("{}: {field} = {x} is not finite", at(i))));
         }
     }
+    let (lo, hi) = min_max(h);
+    if hi <= lo && h.len() > 1 {
+        let (moves, span) = (hint[1], format!(" ({} to {})", at(0), at(h.len() - 1)));
+        let msg = format!(
+            "the curve{span} does not move: h is constant{moves}; is this the distance column?"
+        );
+        return Err(("h", msg));
+    }
     let (approach, retract) = split(h, rs);
     let n0 = approach.len();
     for (seg, s, start) in [("approach", approach, 0), ("retract", retract, n0)] {
@@ -669,6 +677,9 @@ mod tests {
     fn errors_name_file_line_and_column() {
         let (g, few) = (good().join("\n"), [&good()[..2], &good()[5..]].concat());
         let flat: String = (0..12).map(|i| format!("1,{i},{}\n", i / 6)).collect();
+        let half: String = (0..12)
+            .map(|i| format!("{},{i},{}\n", (i - 5).max(1), i / 6))
+            .collect();
         let late: String = [1, 2, 3, 4, 5, 6, 7, 8, 7, 6]
             .map(|h| format!("{h},0\n"))
             .concat();
@@ -692,7 +703,9 @@ mod tests {
             "" => "empty";
             "# only a comment\n\n" => "empty";
             few.join("\n") => "approach has 3 points (line 2 to line 4)|column \"segment\"";
-            format!("h_nm,force_nN,segment\n{flat}") => "the approach (line 2 to line 7) does \
+            format!("h_nm,force_nN,segment\n{flat}") => "the curve (line 2 to line 13) does \
+                not move: h is constant (column \"h_nm\"); is this the distance column?";
+            format!("h_nm,force_nN,segment\n{half}") => "the approach (line 2 to line 7) does \
                 not move: h is constant (column \"h_nm\")";
             format!("h_nm,force_nN\n{late}") => "retract has 2 points (line 10 to line 11)|no \
                 segment column|\"h_nm\" on line 9";
@@ -794,6 +807,12 @@ mod tests {
             (h.clone(), h.clone(), 11, "retract has 0 points, at least 5"),
             (
                 vec![1.0; 10],
+                h.clone(),
+                5,
+                "h: the curve (point 0 to point 9) does not move",
+            ),
+            (
+                [1.0, 1.0, 1.0, 1.0, 1.0, 5.0, 4.0, 3.0, 2.0, 1.0].to_vec(),
                 h.clone(),
                 5,
                 "h: the approach (point 0 to point 4) does not move",
