@@ -371,7 +371,7 @@ impl Objective {
         let mut r = vec![0.0; self.rows];
         let mut jac = vec![vec![0.0; self.cols]; self.rows];
         for k in 0..self.experiments.len() {
-            let n = self.set.len() + self.experiments[k].nuisance();
+            let n = self.set.len() + self.dual_nuisance(k);
             macro_rules! go {
                 ($($n:literal)*) => {
                     match n {
@@ -423,24 +423,56 @@ impl Objective {
         let p = self.set.params(&x);
         let b = &self.blocks[k];
         let (col, nn) = self.nuisance_columns(k);
+        let nd = self.dual_nuisance(k);
         let scales = self.nuisance_scales(k);
         let nuis: Vec<D<N>> = (0..nn)
-            .map(|i| seed(np + i, u[col + i]) * scales[i])
+            .map(|i| match i < nd {
+                true => seed(np + i, u[col + i]) * scales[i],
+                false => D::<N>::from(u[col + i] * scales[i]),
+            })
             .collect();
         let mut pred = Vec::with_capacity(b.data.len());
         self.predict(k, &p, &nuis, &mut pred)?;
-        for (i, m) in b.index.iter().map(|&j| &pred[j]).enumerate() {
+        // The linear nuisance terms of a curve, f₀ + s h + r [retract], have constant columns.
+        let linear: Vec<(usize, NuisanceKind)> = match &self.experiments[k].kind {
+            Kind::ForceCurve(t) => t.nuisance().into_iter().enumerate().skip(nd).collect(),
+            _ => vec![],
+        };
+        for (i, (&idx, m)) in b.index.iter().map(|j| (j, &pred[*j])).enumerate() {
             let row = b.row + i;
             r[row] = (m.re - b.data[i]) * b.scale[i];
             let eps = m.eps.unwrap_generic(Const::<N>, U1);
             for j in 0..np {
                 jac[row][j] = eps[j] * b.scale[i];
             }
-            for j in 0..nn {
+            for j in 0..nd {
                 jac[row][col + j] = eps[np + j] * b.scale[i];
+            }
+            if let Kind::ForceCurve(t) = &self.experiments[k].kind {
+                for &(j, kind) in &linear {
+                    let d = match kind {
+                        NuisanceKind::ForceOffset => 1.0,
+                        NuisanceKind::BaselineSlope => t.curve.h[idx],
+                        NuisanceKind::RetractOffset => {
+                            f64::from(u8::from(idx >= t.curve.retract_start))
+                        }
+                        NuisanceKind::ContactOffset => 0.0,
+                    };
+                    jac[row][col + j] = d * scales[j] * b.scale[i];
+                }
             }
         }
         Ok(())
+    }
+
+    /// How many of experiment `k`'s nuisance coordinates need dual directions: a curve's
+    /// contact offset (the model depends on it nonlinearly); its force offset, slope and
+    /// retract offset enter linearly and get their columns in closed form.
+    fn dual_nuisance(&self, k: usize) -> usize {
+        match &self.experiments[k].kind {
+            Kind::ForceCurve(_) => 1,
+            _ => 0,
+        }
     }
 
     /// Predictions of experiment `k` in data units, generic over the scalar; `nuis` are the
