@@ -18,6 +18,10 @@ pub struct ReadOptions {
     /// Cantilever spring constant [N/m]; overrides the file's metadata. afmformats heights need
     /// it for the deflection correction (tip position = height + force / spring constant).
     pub spring_constant: Option<f64>,
+    /// Keep every `stride`-th data row (0 and 1 keep all). The file is read line by line and
+    /// every row is still checked, so a curve too large for memory at full resolution can be
+    /// read decimated.
+    pub stride: usize,
 }
 
 /// One measured (or synthetic) force–distance curve in SI units, in the model's convention.
@@ -128,15 +132,17 @@ impl ForceCurve {
             let reason = format!("must be a positive number [N/m], got {k}");
             return Err(Error::param("spring_constant", reason));
         }
-        let bytes = std::fs::read(path).map_err(io_error(path))?;
-        let text = std::str::from_utf8(&bytes).map_err(|e| {
-            let nl = bytes.iter().take(e.valid_up_to()).filter(|&&b| b == b'\n');
-            format!("line {}: not UTF-8 text", 1 + nl.count())
-        });
-        let curve = text.and_then(|text| parse(text, opts));
-        let mut curve = curve.map_err(|message| Error::Parse {
-            path: path.to_path_buf(),
-            message,
+        let file = std::fs::File::open(path).map_err(io_error(path))?;
+        let curve = parse(std::io::BufReader::new(file), opts);
+        let mut curve = curve.map_err(|e| match e {
+            Failure::Io(source) => Error::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+            Failure::Msg(message) => Error::Parse {
+                path: path.to_path_buf(),
+                message,
+            },
         })?;
         curve.name = path.display().to_string();
         Ok(curve)
@@ -232,24 +238,107 @@ fn missing(line: usize, what: &str, names: &[String]) -> String {
     format!("line {line}: no {what}; columns found: {found}")
 }
 
-fn parse(text: &str, opts: &ReadOptions) -> Msg<ForceCurve> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let lines: Vec<&str> = text.lines().collect();
-    let data = |l: &&str| !l.trim().is_empty() && comment(l).is_none();
-    let first = lines.iter().position(data);
-    let pre = lines.get(..first.unwrap_or(lines.len())).unwrap_or(&[]);
-    let lay = if pre.iter().any(|l| comment(l) == Some("BEGIN METADATA")) {
-        afm_layout(pre, opts)?
-    } else {
-        let i = first.ok_or("no header line: the file is empty or has only comments")?;
-        csv_layout(lines.get(i).copied().unwrap_or(""), i + 1, opts)?
+/// Why reading failed: the file itself, or its content (message with line and column).
+enum Failure {
+    Io(std::io::Error),
+    Msg(String),
+}
+
+impl From<String> for Failure {
+    fn from(m: String) -> Self {
+        Failure::Msg(m)
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(m: &str) -> Self {
+        Failure::Msg(m.to_string())
+    }
+}
+
+/// The lines of a reader one at a time, numbered from 1, without line ends; a line that is
+/// not UTF-8 is an error naming it.
+struct Lines<R> {
+    reader: R,
+    buf: Vec<u8>,
+    number: usize,
+}
+
+impl<R: std::io::BufRead> Lines<R> {
+    fn next_line(&mut self) -> Option<std::result::Result<(usize, String), Failure>> {
+        self.buf.clear();
+        match self.reader.read_until(b'\n', &mut self.buf) {
+            Err(e) => Some(Err(Failure::Io(e))),
+            Ok(0) => None,
+            Ok(_) => {
+                self.number += 1;
+                let mut b = &self.buf[..];
+                if self.number == 1 {
+                    b = b.strip_prefix("\u{feff}".as_bytes()).unwrap_or(b);
+                }
+                b = b.strip_suffix(b"\n").unwrap_or(b);
+                b = b.strip_suffix(b"\r").unwrap_or(b);
+                Some(match std::str::from_utf8(b) {
+                    Ok(t) => Ok((self.number, t.to_string())),
+                    Err(_) => Err(format!("line {}: not UTF-8 text", self.number).into()),
+                })
+            }
+        }
+    }
+}
+
+fn parse(
+    reader: impl std::io::BufRead,
+    opts: &ReadOptions,
+) -> std::result::Result<ForceCurve, Failure> {
+    let data = |l: &str| !l.trim().is_empty() && comment(l).is_none();
+    let mut lines = Lines {
+        reader,
+        buf: Vec::new(),
+        number: 0,
     };
+    // The lines before the first data line (comments, metadata), and that line.
+    let mut pre: Vec<String> = Vec::new();
+    let mut first: Option<(usize, String)> = None;
+    while let Some(l) = lines.next_line() {
+        let (n, l) = l?;
+        if data(&l) {
+            first = Some((n, l));
+            break;
+        }
+        pre.push(l);
+    }
+    let pre_refs: Vec<&str> = pre.iter().map(String::as_str).collect();
+    let afm = pre_refs
+        .iter()
+        .any(|l| comment(l) == Some("BEGIN METADATA"));
+    let lay = if afm {
+        afm_layout(&pre_refs, opts)?
+    } else {
+        let (n, header) = first
+            .as_ref()
+            .ok_or("no header line: the file is empty or has only comments")?;
+        csv_layout(header, *n, opts)?
+    };
+    // afmformats: the first data line is a row; CSV: it is the header.
+    let mut pending = if afm { first } else { None };
     let overlap = lay.dist.kind == Kind::Overlap;
     let sign = if overlap { 1.0 } else { -1.0 };
     let (mut h, mut force, mut at, mut retract_from) = (vec![], vec![], vec![], None);
-    let rows = lines.iter().enumerate().skip(lay.line);
-    for (i, line) in rows.filter(|(_, l)| data(l)) {
-        let (ln, fs, ncols) = (i + 1, fields(line, lay.delim), lay.names.len());
+    let stride = opts.stride.max(1);
+    let mut row = 0usize;
+    loop {
+        let (ln, line) = match pending.take() {
+            Some(l) => l,
+            None => match lines.next_line() {
+                Some(l) => l?,
+                None => break,
+            },
+        };
+        if !data(&line) {
+            continue;
+        }
+        let (fs, ncols) = (fields(&line, lay.delim), lay.names.len());
         let field = |c: &Col| fs.get(c.idx).copied().unwrap_or("");
         if fs.len() != ncols {
             let (n, hl) = (fs.len(), lay.line);
@@ -257,7 +346,7 @@ fn parse(text: &str, opts: &ReadOptions) -> Msg<ForceCurve> {
                 format!("column \"{c}\" is missing")
             });
             let msg = format!("{n} fields, but the header on line {hl} has {ncols} columns");
-            return Err(format!("line {ln}: {msg} ({which})"));
+            return Err(format!("line {ln}: {msg} ({which})").into());
         }
         let d = number(field(&lay.dist), ln, &lay.dist)?;
         let f = number(field(&lay.force), ln, &lay.force)?;
@@ -268,18 +357,23 @@ fn parse(text: &str, opts: &ReadOptions) -> Msg<ForceCurve> {
                     return Err(format!(
                         "line {ln}, column \"{name}\": approach after the retract began on line \
                          {rl} ({h})"
-                    ));
+                    )
+                    .into());
                 }
                 (true, None) => retract_from = Some((h.len(), ln)),
                 _ => {}
             }
+        }
+        row += 1;
+        if (row - 1) % stride != 0 {
+            continue;
         }
         h.push(sign * (d + lay.deflection_k.map_or(0.0, |k| f / k)));
         force.push(f);
         at.push(ln);
     }
     if h.is_empty() {
-        return Err(format!("line {}: no data rows after the header", lay.line));
+        return Err(format!("line {}: no data rows after the header", lay.line).into());
     }
     // Tip positions: h = −tip unless that makes the approach move out of the sample.
     let seg_rs = (lay.segment.as_ref()).map(|_| retract_from.map_or(h.len(), |r| r.0));
@@ -304,7 +398,7 @@ fn parse(text: &str, opts: &ReadOptions) -> Msg<ForceCurve> {
         ),
     };
     let moves_hint = format!(" (column \"{dist}\")");
-    check(&h, &force, rs, &at, [&split_hint, &moves_hint]).map_err(|(_, m)| m)?;
+    check(&h, &force, rs, &at, [&split_hint, &moves_hint]).map_err(|(_, m)| Failure::Msg(m))?;
     let spring_constant = lay.deflection_k.or(opts.spring_constant);
     Ok(ForceCurve {
         name: String::new(),
@@ -603,6 +697,7 @@ mod tests {
             .collect();
         let opts = ReadOptions {
             spring_constant: Some(0.1),
+            ..ReadOptions::default()
         };
         let c = read_str(&format!("time_s\tSeparation_µm\tforce_pN\n{rows}"), &opts).unwrap();
         assert_eq!((c.retract_start, c.spring_constant), (6, Some(0.1)));
@@ -649,6 +744,7 @@ mod tests {
         let text = format!("Height_um;Force_uN\n{rows}");
         let k4 = ReadOptions {
             spring_constant: Some(4.0),
+            ..ReadOptions::default()
         };
         let c = read_str(&text, &k4).unwrap();
         assert_eq!(c.retract_start, 6);
@@ -765,6 +861,7 @@ mod tests {
         }
         let opts = |k| ReadOptions {
             spring_constant: Some(k),
+            ..ReadOptions::default()
         };
         let c = read_str(&s, &opts(0.02)).unwrap();
         assert_eq!((c.retract_start, c.spring_constant), (6, Some(0.02)));

@@ -59,6 +59,10 @@ pub struct FitArgs {
     /// Segments to fit: approach, retract or both.
     #[arg(long, default_value = "both")]
     pub segment: String,
+    /// Keep every N-th data row of each curve file given here, read line by line (for curves
+    /// too long to fit at full resolution; every row is still checked).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub stride: usize,
     /// Cantilever spring constant [N/m] for raw AFM heights (default: from the metadata).
     #[arg(long)]
     pub spring_constant: Option<f64>,
@@ -254,6 +258,7 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
     let mut experiments = Vec::new();
     let read = ReadOptions {
         spring_constant: a.spring_constant,
+        stride: a.stride,
     };
     // A directory stands for its curve files: a joint fit over all of them.
     for p in &crate::cli::batch::expand(&a.inputs)? {

@@ -99,6 +99,8 @@ pub struct CurveEntry {
     pub retract_offset: bool,
     /// Cantilever spring constant [N/m] for raw AFM columns.
     pub spring_constant_n_m: Option<f64>,
+    /// Keep every n-th data row of the file (default 1: all).
+    pub stride: Option<usize>,
     /// Fit only points up to this indentation past the estimated contact point [m].
     pub max_indentation_m: Option<f64>,
     /// Fit only points with force in [lo, hi] relative to the estimated baseline [N].
@@ -199,6 +201,7 @@ impl ExperimentFile {
         for c in &self.curve {
             let opts = ReadOptions {
                 spring_constant: c.spring_constant_n_m,
+                stride: c.stride.unwrap_or(1),
             };
             let curve = ForceCurve::read_with(&dir.join(&c.file), &opts)?;
             let segments = match &c.segment {

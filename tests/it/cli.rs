@@ -732,3 +732,20 @@ fn json_on_stdout_for_every_command_and_a_directory_as_a_joint_fit() {
     assert_eq!(rows.len(), 3);
     assert!(rows.iter().all(|r| r["status"] == "converged"));
 }
+
+#[test]
+fn stride_decimates_the_curves_read() {
+    let out = adhfit()
+        .args([
+            "fit",
+            &data("data/curves/silica_2uN.csv"),
+            "--scenario",
+            SCENARIO,
+        ])
+        .args(["--free", "F_L,W,E_star", "--stride", "2", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["experiments"][0]["points"], 1000);
+}
