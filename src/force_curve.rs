@@ -365,7 +365,7 @@ fn parse(
             }
         }
         row += 1;
-        if (row - 1) % stride != 0 {
+        if !(row - 1).is_multiple_of(stride) {
             continue;
         }
         h.push(sign * (d + lay.deflection_k.map_or(0.0, |k| f / k)));
