@@ -232,8 +232,9 @@ fn start_coordinates(obj: &Objective, opts: &FitOptions, data_edge: bool) -> Vec
     u
 }
 
-/// Starting points that move the range edge (a_F0 if free, else the contact offset) just
-/// across the curve point with the largest residual, when that residual exceeds 10 σ and the
+/// Starting points that move a curve's range edge just across its point with the largest
+/// residual (the edge coordinate, with the contact point following, and when a_F0 is free
+/// also a_F0 instead, with the contact point kept), when that residual exceeds 10 σ and the
 /// point sits at the edge (its neighbour on the far side is out of range in the model).
 fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
     let Ok(r) = obj.residuals(u) else {
@@ -408,6 +409,7 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
     }
     let mut best: Option<(f64, Vec<f64>, String, bool)> = None;
     let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
+    let n_starts = starts.0.len();
     let mut last_error = None;
     for mut u in starts.0 {
         // Force curves make the cost jump where a point crosses the range edge (the cut-off
@@ -602,7 +604,7 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
             cost_evaluations: n_cost,
             gradient_evaluations: n_jac,
             wall_time_s: 0.0,
-            starts: opts.starts.max(1),
+            starts: n_starts,
         },
         model: obj.model().to_string(),
         cost,
