@@ -87,12 +87,7 @@ fn shift_edges(obj: &Objective, x: &[f64], sign: f64) -> Vec<f64> {
 /// The Jacobian with respect to the contact coordinates from that with respect to `u`:
 /// ∂r/∂v_a = ∂r/∂u_a − Σ_k ∂r/∂e_k (da/du_a)/L_k for the a_F0 coordinate; others unchanged.
 fn jacobian_in_contact(obj: &Objective, u: &[f64], jac: &mut [Vec<f64>]) {
-    let Some(ia) = obj
-        .set
-        .free
-        .iter()
-        .position(|f| f.quantity == Quantity::AF0)
-    else {
+    let Some(ia) = obj.set.position(Quantity::AF0) else {
         return;
     };
     let da = obj.set.free[ia].slope(u[ia]);
@@ -241,11 +236,7 @@ fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
         return vec![];
     };
     let p = obj.params(u);
-    let i_a = obj
-        .set
-        .free
-        .iter()
-        .position(|f| f.quantity == Quantity::AF0);
+    let i_a = obj.set.position(Quantity::AF0);
     let mut out = Vec::new();
     for (k, e) in obj.experiments.iter().enumerate() {
         let Kind::ForceCurve(t) = &e.kind else {
@@ -524,11 +515,7 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
         })
         .collect();
     let derived = derived(obj, &u, &u0, &a.cov);
-    let i_a = obj
-        .set
-        .free
-        .iter()
-        .position(|f| f.quantity == Quantity::AF0);
+    let i_a = obj.set.position(Quantity::AF0);
     let mut nuisance = Vec::new();
     for (k, e) in obj.experiments.iter().enumerate() {
         let (col, n) = obj.nuisance_columns(k);

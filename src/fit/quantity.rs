@@ -284,6 +284,11 @@ impl ParameterSet {
         self.free.is_empty()
     }
 
+    /// The coordinate index of `q` if it is free.
+    pub fn position(&self, q: Quantity) -> Option<usize> {
+        self.free.iter().position(|f| f.quantity == q)
+    }
+
     /// The current value [SI] of `q` in `p` (k_H from W; E from E* by the material rule).
     pub fn value_of(&self, p: &Params<f64>, q: Quantity) -> f64 {
         match q {
