@@ -9,7 +9,7 @@ use adhfit::integrator::Options;
 use adhfit::model::Model;
 use adhfit::params::{effective_modulus, mindlin_shear_modulus, Params};
 use adhfit::plot::impact_figures;
-use adhfit::record::Recorder;
+use adhfit::record::record;
 use adhfit::scene::{Geometry, Scene, Start};
 use adhfit::simulate::simulate;
 
@@ -90,13 +90,7 @@ fn main() -> Result<(), adhfit::Error> {
             "{model}: hysteresis"
         );
         // The same run again, recorded for the figures.
-        let mut rec = Recorder::new(
-            &model.to_string(),
-            scene.contact_time_scale(&start)? / 500.0,
-            params.a_f0,
-        );
-        simulate(&scene, &start, &opts, &mut rec)?;
-        runs.push(rec.run);
+        runs.push(record(&scene, &start, &opts, &model.to_string())?);
     }
     let svg = std::env::temp_dir().join("adhfit_simulate_scene.svg");
     impact_figures(&runs, "silica sphere on silica, 45°, 1 m/s", &svg)?;

@@ -90,6 +90,7 @@ pub mod report;
 pub mod scenario;
 pub mod scene;
 pub mod simulate;
+pub mod staged;
 pub mod state;
 pub mod summary;
 pub mod synth;

@@ -2,12 +2,11 @@
 
 use adhfit::critical::critical_velocity;
 use adhfit::integrator::Options;
-use adhfit::method::Method;
 use adhfit::model::Model;
 use adhfit::plot::{impact_figure_files, impact_figures, FIGURES};
-use adhfit::record::{Recorder, Recording};
+use adhfit::record::{record, Recording};
 use adhfit::scenario::Scenario;
-use adhfit::scene::{Scene, Start};
+use adhfit::scene::Start;
 use adhfit::simulate::simulate;
 use adhfit::summary::Summary;
 use adhfit::trace::TraceWriter;
@@ -251,7 +250,11 @@ fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
     for model in a.model.models() {
         let scene = sc.scene(model)?;
         if a.plot.is_some() || a.plot_dir.is_some() {
-            recordings.push(record(&scene, &start, &opts, &model.to_string())?);
+            let name = model.to_string();
+            recordings.push(
+                record(&scene, &start, &opts, &name)
+                    .with_context(|| format!("model {model} (figures)"))?,
+            );
         }
         let (s, _) = match writer.as_mut() {
             Some(w) => {
@@ -298,24 +301,6 @@ fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// The history of one impact for the figures: a separate run, so that the samples it asks for
-/// (every 1/500 of the Hertz contact time inside the attraction range, with dopri5) do not
-/// change the summary's or the trace's steps.
-fn record(
-    scene: &Scene<f64>,
-    start: &Start<f64>,
-    opts: &Options,
-    model: &str,
-) -> Result<Recording> {
-    let spacing = match opts.method {
-        Method::Dopri5 { .. } => scene.contact_time_scale(start)? / 500.0,
-        Method::Verlet { .. } => 0.0,
-    };
-    let mut rec = Recorder::new(model, spacing, scene.params.a_f0);
-    simulate(scene, start, opts, &mut rec).with_context(|| format!("model {model} (figures)"))?;
-    Ok(rec.run)
 }
 
 fn run_critical(a: CriticalArgs) -> Result<ExitCode> {

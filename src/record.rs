@@ -3,9 +3,13 @@
 //! evenly spaced times while the particle is inside the attraction range (so curves are smooth
 //! whatever step the error control takes).
 
+use crate::error::Result;
 use crate::event::EventKind;
-use crate::integrator::{Observer, Sample};
+use crate::integrator::{Observer, Options, Sample};
+use crate::method::Method;
 use crate::real::Real;
+use crate::scene::{Scene, Start};
+use crate::simulate::simulate;
 use crate::state::{Mode, H};
 
 /// One impact's history, SI units.
@@ -57,6 +61,15 @@ impl Recorder {
         }
     }
 
+    /// The sample spacing [s] for figures of an impact of `scene` from `start`: 1/500 of the
+    /// Hertz contact time with dopri5; 0 (none) with Verlet.
+    pub fn spacing(scene: &Scene<f64>, start: &Start<f64>, opts: &Options) -> Result<f64> {
+        Ok(match opts.method {
+            Method::Dopri5 { .. } => scene.contact_time_scale(start)? / 500.0,
+            Method::Verlet { .. } => 0.0,
+        })
+    }
+
     fn push<T: Real>(&mut self, s: &Sample<'_, T>) {
         let t = s.t.re();
         let r = &mut self.run;
@@ -93,4 +106,19 @@ impl<T: Real> Observer<T> for Recorder {
     fn next_output(&self) -> Option<f64> {
         self.next.is_finite().then_some(self.next)
     }
+}
+
+/// Simulates one impact of `model` (its name in the figures) and records it. A run of its
+/// own: the sample times it asks for change the steps, so a summary or a trace must come from
+/// a plain run.
+pub fn record(
+    scene: &Scene<f64>,
+    start: &Start<f64>,
+    opts: &Options,
+    model: &str,
+) -> Result<Recording> {
+    let spacing = Recorder::spacing(scene, start, opts)?;
+    let mut rec = Recorder::new(model, spacing, scene.params.a_f0);
+    simulate(scene, start, opts, &mut rec)?;
+    Ok(rec.run)
 }

@@ -44,7 +44,7 @@ fn peak_during<T>(f: impl FnOnce() -> T) -> (T, usize) {
 fn a_decimated_read_of_a_large_file_takes_memory_for_the_kept_rows_only() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("long.csv");
-    let n = 600_000; // per segment: 1.2 M rows, about 30 MB of text
+    let n = 600_000; // per segment: 1.2 M rows, 32 MB of text
     {
         let mut w = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
         writeln!(w, "# a long synthetic curve\nh_nm,force_nN,segment").unwrap();
@@ -66,7 +66,7 @@ fn a_decimated_read_of_a_large_file_takes_memory_for_the_kept_rows_only() {
     assert_eq!(curve.retract_start, 600);
     assert_eq!(curve.lines[1], 3 + 1000);
     assert!((curve.force[1] - 3.0 * curve.h[1]).abs() < 1e-15);
-    // Far below the file: a whole-file read would hold at least its 30 MB.
+    // Far below the file: a whole-file read would hold at least its 32 MB.
     assert!(peak < 1_000_000, "peak {peak} bytes for a {size}-byte file");
 }
 

@@ -4,7 +4,9 @@
 
 use anyhow::{bail, Context, Result};
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+use adhfit::staged::Staged;
 
 /// Refuses to write `out` over the input file `input`.
 pub fn refuse_input(out: &Path, input: &Path) -> Result<()> {
@@ -56,51 +58,30 @@ fn same(a: &Path, b: &Path) -> bool {
     a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
-/// A file written next to its destination and renamed into place only on success, so that a
-/// failed run leaves no partial output.
+/// An open file written under a temporary name next to its destination and renamed into
+/// place only on success ([`Staged`]), so that a failed run leaves no partial output.
 pub struct TempFile {
-    tmp: PathBuf,
-    dest: PathBuf,
-    file: Option<std::fs::File>,
+    staged: Staged,
+    file: std::fs::File,
 }
 
 impl TempFile {
     pub fn create(dest: &Path) -> Result<Self> {
-        let name = dest
-            .file_name()
-            .with_context(|| format!("{}: not a file name", dest.display()))?;
-        let tmp = dest.with_file_name(format!(
-            ".{}.{}.tmp",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let file = std::fs::File::create(&tmp)
+        let staged = Staged::new(dest);
+        let file = std::fs::File::create(&staged.tmp)
             .with_context(|| format!("cannot create {}", dest.display()))?;
-        Ok(TempFile {
-            tmp,
-            dest: dest.to_path_buf(),
-            file: Some(file),
-        })
+        Ok(TempFile { staged, file })
     }
 
     pub fn file(&self) -> &std::fs::File {
-        self.file.as_ref().expect("open until commit")
+        &self.file
     }
 
-    pub fn commit(mut self) -> Result<()> {
-        if let Some(f) = self.file.take() {
-            f.sync_all()?;
-        }
-        std::fs::rename(&self.tmp, &self.dest)?;
-        Ok(())
-    }
-}
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        if self.file.is_some() || self.tmp.exists() {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
+    /// Syncs the file and renames it into place (callers name the destination in errors).
+    pub fn commit(self) -> Result<()> {
+        self.file.sync_all()?;
+        drop(self.file);
+        Ok(self.staged.commit()?)
     }
 }
 

@@ -268,18 +268,6 @@ impl Experiment {
         }
     }
 
-    /// Number of values it predicts (every point of a curve, whatever its fitting range).
-    pub fn points(&self) -> usize {
-        match &self.kind {
-            Kind::ForceCurve(c) => c.curve.h.len(),
-            Kind::CriticalVelocity(_) => 1,
-            Kind::Impact { targets, .. } => targets.len(),
-            Kind::History(h) => {
-                h.t.len() * (usize::from(h.f_n.is_some()) + usize::from(h.f_t.is_some()))
-            }
-        }
-    }
-
     /// Number of nuisance parameters (curves: contact offset, force offset, maybe a slope).
     pub fn nuisance(&self) -> usize {
         match &self.kind {

@@ -434,9 +434,12 @@ impl Objective {
         let mut pred = Vec::with_capacity(b.data.len());
         self.predict(k, &p, &nuis, &mut pred)?;
         // The linear nuisance terms of a curve, f₀ + s h + r [retract], have constant columns.
-        let linear: Vec<(usize, NuisanceKind)> = match &self.experiments[k].kind {
-            Kind::ForceCurve(t) => t.nuisance().into_iter().enumerate().skip(nd).collect(),
-            _ => vec![],
+        let (linear, curve) = match &self.experiments[k].kind {
+            Kind::ForceCurve(t) => (
+                t.nuisance().into_iter().enumerate().skip(nd).collect(),
+                Some(&t.curve),
+            ),
+            _ => (Vec::new(), None),
         };
         for (i, (&idx, m)) in b.index.iter().map(|j| (j, &pred[*j])).enumerate() {
             let row = b.row + i;
@@ -448,14 +451,12 @@ impl Objective {
             for j in 0..nd {
                 jac[row][col + j] = eps[np + j] * b.scale[i];
             }
-            if let Kind::ForceCurve(t) = &self.experiments[k].kind {
+            if let Some(c) = curve {
                 for &(j, kind) in &linear {
                     let d = match kind {
                         NuisanceKind::ForceOffset => 1.0,
-                        NuisanceKind::BaselineSlope => t.curve.h[idx],
-                        NuisanceKind::RetractOffset => {
-                            f64::from(u8::from(idx >= t.curve.retract_start))
-                        }
+                        NuisanceKind::BaselineSlope => c.h[idx],
+                        NuisanceKind::RetractOffset => f64::from(u8::from(idx >= c.retract_start)),
                         NuisanceKind::ContactOffset => 0.0,
                     };
                     jac[row][col + j] = d * scales[j] * b.scale[i];

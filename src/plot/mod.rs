@@ -2,9 +2,9 @@
 //! of simulated impacts ([`impact_figures`], [`impact_figure_files`]). Every file is drawn to a
 //! temporary name and renamed on success, so a failure leaves nothing behind.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use crate::error::{Error, Result};
+use crate::error::Error;
 
 mod fit;
 mod impact;
@@ -30,42 +30,4 @@ pub(crate) fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
     }
     let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(lo.abs())).max(1e-30);
     (lo - pad, hi + pad)
-}
-
-/// An SVG drawn under a temporary name next to its destination; removed unless committed.
-pub(crate) struct Staged {
-    pub(crate) tmp: PathBuf,
-    dest: PathBuf,
-    done: bool,
-}
-
-impl Staged {
-    pub(crate) fn new(dest: &Path) -> Self {
-        let name = dest
-            .file_name()
-            .map_or("plot".into(), |n| n.to_string_lossy());
-        let tmp = dest.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-        Staged {
-            tmp,
-            dest: dest.to_path_buf(),
-            done: false,
-        }
-    }
-
-    pub(crate) fn commit(mut self) -> Result<()> {
-        std::fs::rename(&self.tmp, &self.dest).map_err(|source| Error::Io {
-            path: self.dest.clone(),
-            source,
-        })?;
-        self.done = true;
-        Ok(())
-    }
-}
-
-impl Drop for Staged {
-    fn drop(&mut self) {
-        if !self.done {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
-    }
 }

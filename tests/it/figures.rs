@@ -16,7 +16,8 @@ fn the_recording_is_evenly_dense_in_range_and_matches_the_summary() {
     for model in Model::PRESETS {
         let scene = sc.scene(model).unwrap();
         let (plain, _) = simulate(&scene, &start, &opts, &mut ()).unwrap();
-        let spacing = scene.contact_time_scale(&start).unwrap() / 500.0;
+        let spacing = Recorder::spacing(&scene, &start, &opts).unwrap();
+        assert!(spacing > 0.0);
         let mut rec = Recorder::new(&model.to_string(), spacing, scene.params.a_f0);
         let (s, _) = simulate(&scene, &start, &opts, &mut rec).unwrap();
         let r = rec.run;

@@ -238,15 +238,16 @@ proptest! {
     ) {
         let dir = tempfile::tempdir().unwrap();
         let p = write(dir.path(), "scenario.toml", &apply(seed("scenario.toml"), &edits));
-        if let Ok(sc) = Scenario::load(&p) {
+        match Scenario::load(&p) {
             // A scenario that loads gives a valid scene and options for every model.
-            for m in Model::PRESETS {
-                let scene = sc.scene(m);
-                prop_assert!(scene.is_ok(), "{:?}", scene.err());
-                let _ = sc.options(&scene.unwrap());
+            Ok(sc) => {
+                for m in Model::PRESETS {
+                    let scene = sc.scene(m);
+                    prop_assert!(scene.is_ok(), "{:?}", scene.err());
+                    let _ = sc.options(&scene.unwrap());
+                }
             }
-        } else if let Err(e) = Scenario::load(&p) {
-            check_error(&e, &p);
+            Err(e) => check_error(&e, &p),
         }
         let p = write(dir.path(), "history.csv", &apply(seed("history.csv"), &edits));
         match read_history(&p) {
