@@ -2,17 +2,17 @@
 //! impact, and the dual-number Jacobian of the rebound w.r.t. six parameters.
 //! Run with `cargo bench`.
 
-use adhfit::integrator::{integrate, Options};
-use adhfit::method::Method;
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
-use adhfit::scene::{lift_start, Geometry, Scene};
+use adhfit::contact::model::Model;
+use adhfit::impact::integrator::{integrate, Options};
+use adhfit::impact::method::Method;
+use adhfit::impact::scene::{lift_start, Geometry, Scene};
+use adhfit::io::scenario::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 use std::hint::black_box;
 
-fn reference() -> (Scene<f64>, adhfit::scene::Start<f64>) {
+fn reference() -> (Scene<f64>, adhfit::impact::scene::Start<f64>) {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/data/scenarios/paper_silica.toml"

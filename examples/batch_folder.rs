@@ -7,10 +7,10 @@
 
 use std::path::{Path, PathBuf};
 
+use adhfit::afm::curve::ForceCurve;
+use adhfit::contact::model::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, FitReport, Free, Objective, Quantity};
-use adhfit::force_curve::ForceCurve;
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
+use adhfit::io::scenario::Scenario;
 use rayon::prelude::*;
 
 fn fit_one(sc: &Scenario, path: &Path) -> Result<FitReport, adhfit::Error> {

@@ -3,10 +3,10 @@
 //!
 //! `cargo run --release --example fit_curves`
 
+use adhfit::afm::curve::ForceCurve;
+use adhfit::contact::model::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-use adhfit::force_curve::ForceCurve;
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
+use adhfit::io::scenario::Scenario;
 
 fn main() -> Result<(), adhfit::Error> {
     let scenario = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;

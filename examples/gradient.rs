@@ -3,11 +3,11 @@
 //!
 //! `cargo run --release --example gradient`
 
-use adhfit::integrator::{integrate, Options};
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
-use adhfit::scene::{lift_start, Scene};
-use adhfit::state::VN;
+use adhfit::contact::model::Model;
+use adhfit::impact::integrator::{integrate, Options};
+use adhfit::impact::scene::{lift_start, Scene};
+use adhfit::impact::state::VN;
+use adhfit::io::scenario::Scenario;
 use num_dual::{Dual64, DualStruct};
 
 fn main() -> Result<(), adhfit::Error> {

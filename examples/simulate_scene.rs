@@ -5,13 +5,13 @@
 //!
 //! `cargo run --release --example simulate_scene`
 
-use adhfit::integrator::Options;
-use adhfit::model::Model;
-use adhfit::params::{effective_modulus, mindlin_shear_modulus, Params};
+use adhfit::contact::model::Model;
+use adhfit::contact::params::{effective_modulus, mindlin_shear_modulus, Params};
+use adhfit::impact::integrator::Options;
+use adhfit::impact::record::record;
+use adhfit::impact::scene::{Geometry, Scene, Start};
+use adhfit::impact::simulate::simulate;
 use adhfit::plot::impact_figures;
-use adhfit::record::record;
-use adhfit::scene::{Geometry, Scene, Start};
-use adhfit::simulate::simulate;
 
 fn main() -> Result<(), adhfit::Error> {
     // Silica on silica (MODEL.md §6): E = 75 GPa, ν = 0.17, ρ = 2201 kg/m³.

@@ -22,7 +22,7 @@
 //!
 //! ## Simulate
 //! ```
-//! use adhfit::{integrator::Options, model::Model, scenario::Scenario, simulate::simulate};
+//! use adhfit::{contact::Model, impact::integrator::Options, impact::simulate::simulate, io::scenario::Scenario};
 //!
 //! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
 //! let scene = sc.scene(Model::AD1)?;
@@ -34,8 +34,8 @@
 //!
 //! ## Gradient
 //! ```
-//! use adhfit::{integrator::{integrate, Options}, model::Model, scenario::Scenario};
-//! use adhfit::scene::{lift_start, Scene};
+//! use adhfit::{contact::Model, impact::integrator::{integrate, Options}, io::scenario::Scenario};
+//! use adhfit::impact::scene::{lift_start, Scene};
 //! use num_dual::Dual64;
 //!
 //! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
@@ -44,7 +44,7 @@
 //! params.w = Dual64::new(s.params.w, 1.0); // d/dW
 //! let scene = Scene { params, model: s.model, geometry: s.geometry, z0: s.z0 };
 //! let out = integrate(&scene, &lift_start(&sc.start()), &Options::default(), &mut ())?;
-//! let v = -out.y[adhfit::state::VN]; // rebound normal velocity
+//! let v = -out.y[adhfit::impact::state::VN]; // rebound normal velocity
 //! // v = sqrt(v0² − 2W/m), so dv/dW = −1/(m v):
 //! let exact = -1.0 / (s.params.m_eff * v.re);
 //! assert!(((v.eps - exact) / exact).abs() < 1e-6);
@@ -54,7 +54,7 @@
 //! ## Fit
 //! ```
 //! use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-//! use adhfit::{force_curve::ForceCurve, model::Model, scenario::Scenario};
+//! use adhfit::{afm::ForceCurve, contact::Model, io::scenario::Scenario};
 //!
 //! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
 //! let curve = ForceCurve::read("data/curves/silica_2uN.csv".as_ref())?;
@@ -72,31 +72,16 @@
 // Units are written in brackets ([N], [m]); they are not links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
+pub mod afm;
+pub mod bench;
 pub mod contact;
-pub mod critical;
-pub mod dynamics;
 pub mod error;
-pub mod event;
 pub mod fit;
-pub mod force_curve;
-pub mod integrator;
-pub mod method;
-pub mod model;
-pub mod params;
+pub mod impact;
+pub mod io;
 pub mod plot;
 pub mod real;
-pub mod record;
-pub mod report;
-pub mod scenario;
-pub mod scene;
-pub mod simulate;
-pub mod staged;
-pub mod state;
-pub mod summary;
-pub mod synth;
-pub mod times;
-pub mod trace;
-pub mod workprecision;
+pub mod table;
 
 pub use error::{Error, Result};
 pub use real::Real;

@@ -1,15 +1,15 @@
 //! `adhfit`: command-line front end. Parses arguments, calls the library, writes output.
 
-use adhfit::critical::critical_velocity;
-use adhfit::integrator::Options;
-use adhfit::model::Model;
+use adhfit::contact::model::Model;
+use adhfit::impact::critical::critical_velocity;
+use adhfit::impact::integrator::Options;
+use adhfit::impact::record::{record, Recording};
+use adhfit::impact::scene::Start;
+use adhfit::impact::simulate::simulate;
+use adhfit::impact::summary::Summary;
+use adhfit::impact::trace::TraceWriter;
+use adhfit::io::scenario::Scenario;
 use adhfit::plot::{impact_figure_files, impact_figures, FIGURES};
-use adhfit::record::{record, Recording};
-use adhfit::scenario::Scenario;
-use adhfit::scene::Start;
-use adhfit::simulate::simulate;
-use adhfit::summary::Summary;
-use adhfit::trace::TraceWriter;
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::io::Write;
@@ -297,7 +297,7 @@ fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
     } else {
         print!(
             "{}",
-            adhfit::report::simulation_table(&title, &opts, &start, &summaries, &sc)
+            adhfit::table::simulation_table(&title, &opts, &start, &summaries, &sc)
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -4,11 +4,11 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use adhfit::integrator::{integrate, Options};
-use adhfit::method::Method;
-use adhfit::model::Model;
-use adhfit::params::Params;
-use adhfit::scene::{Scene, Start};
+use adhfit::contact::model::Model;
+use adhfit::contact::params::Params;
+use adhfit::impact::integrator::{integrate, Options};
+use adhfit::impact::method::Method;
+use adhfit::impact::scene::{Scene, Start};
 
 struct Counting;
 

@@ -5,7 +5,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::io::Write;
 
-use adhfit::force_curve::{ForceCurve, ReadOptions};
+use adhfit::afm::curve::{ForceCurve, ReadOptions};
 
 struct Peak;
 

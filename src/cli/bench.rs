@@ -6,17 +6,17 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use adhfit::contact::curve::path_force;
-use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-use adhfit::integrator::Options;
-use adhfit::method::Method;
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
-use adhfit::scene::{Scene, Start};
-use adhfit::synth::{synthesize, SynthOptions};
-use adhfit::workprecision::{
+use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::bench::workprecision::{
     cheapest, impact_ladder, jacobian_ratio, ladder, median_time, Failure, ImpactPoint,
 };
+use adhfit::contact::model::Model;
+use adhfit::contact::path::path_force;
+use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
+use adhfit::impact::integrator::Options;
+use adhfit::impact::method::Method;
+use adhfit::impact::scene::{Scene, Start};
+use adhfit::io::scenario::Scenario;
 use anyhow::{Context, Result};
 use clap::Args;
 use plotters::prelude::*;
@@ -154,7 +154,7 @@ pub fn run_bench(a: BenchArgs, force: bool) -> Result<ExitCode> {
     eprintln!("gradients measured");
     // Quasi-static curve and fit.
     let obj = curve_objective(1, 1e-6)?;
-    let u = adhfit::fit::calibrate::initial_coordinates(&obj, &FitOptions::default());
+    let u = adhfit::fit::strategy::initial_coordinates(&obj, &FitOptions::default());
     let params = obj.params(&u);
     let h = match &obj.experiments[0].kind {
         adhfit::fit::Kind::ForceCurve(t) => t.curve.h.clone(),

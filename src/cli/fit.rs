@@ -3,16 +3,16 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use adhfit::afm::curve::{ForceCurve, ReadOptions};
+use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::contact::model::Model;
 use adhfit::fit::experiment::FitRange;
-use adhfit::fit::experiment_file::ExperimentFile;
 use adhfit::fit::points::write_points;
 use adhfit::fit::{
     fit, Bounds, Experiment, FitOptions, Free, Kind, Measured, Objective, ParameterSet, Quantity,
 };
-use adhfit::force_curve::{ForceCurve, ReadOptions};
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
-use adhfit::synth::{synthesize, SynthOptions};
+use adhfit::io::experiment::ExperimentFile;
+use adhfit::io::scenario::Scenario;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 

@@ -6,7 +6,7 @@ use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::Path;
 
-use adhfit::staged::Staged;
+use adhfit::io::staged::Staged;
 
 /// Refuses to write `out` over the input file `input`.
 pub fn refuse_input(out: &Path, input: &Path) -> Result<()> {

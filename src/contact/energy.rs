@@ -3,7 +3,7 @@
 //! sphere from h to the range edge h = −a_F0 along the named path (U = ∫_{−a_F0}^{h} F_N dh):
 //! a particle at rest at h reaches the edge with kinetic energy U(h) if U(h) > 0.
 
-use crate::params::Params;
+use crate::contact::params::Params;
 use crate::real::{c, Real};
 
 /// Potential of the attraction `F a²/(a+|h|)²` for −a_F0 ≤ h ≤ 0 with F = F_L (approach) or
@@ -35,7 +35,7 @@ pub fn outgoing_potential<T: Real>(p: &Params<T>, h_u: T, f_d0: T, h: T) -> T {
 mod tests {
     use super::*;
     use crate::contact::normal::{dissipation_amplitude, normal_force, Branch};
-    use crate::params::Params;
+    use crate::contact::params::Params;
     use approx::assert_relative_eq;
 
     fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {

@@ -1,6 +1,6 @@
 //! Normal force laws (MODEL.md §3, eqs. 1–9). Sign: positive = repulsive, h = overlap.
 
-use crate::params::Params;
+use crate::contact::params::Params;
 use crate::real::{c, Real};
 
 /// Hertz force F_H = (4/3) E* sqrt(R_eff) h^{3/2} [N] for h > 0, else 0 (eq. 4).
@@ -120,14 +120,14 @@ pub fn normal_force<T: Real>(p: &Params<T>, b: &Branch<T>, h: T) -> T {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Params;
+    use crate::contact::params::Params;
     use approx::assert_relative_eq;
 
     #[test]
     fn hertz_matches_paper_form() {
         // Identical materials: (4/3) E* = (2/3) E / (1 − ν²).
         let (e, nu, r, h): (f64, f64, f64, f64) = (75e9, 0.17, 0.6e-6, 1.3e-9);
-        let e_star: f64 = crate::params::effective_modulus(e, nu, e, nu);
+        let e_star: f64 = crate::contact::params::effective_modulus(e, nu, e, nu);
         let paper = 2.0 / 3.0 * e / (1.0 - nu * nu) * r.sqrt() * h.powf(1.5);
         assert_relative_eq!(
             hertz(e_star, r, h),

@@ -1,6 +1,6 @@
 //! Tangential (Mindlin-type stick/slip) laws (MODEL.md §4, eqs. 10–18).
 
-use crate::model::FrictionLimit;
+use crate::contact::model::FrictionLimit;
 use crate::real::{abs_re, c, sign_re, Real};
 
 /// Tangential stiffness k_T = 8 G_eff sqrt(R_eff h) [N/m] for h > 0, else 0 (eq. 13).

@@ -3,9 +3,9 @@
 
 use serde::Serialize;
 
+use crate::afm::curve::ForceCurve;
 use crate::error::{Error, Result};
-use crate::force_curve::ForceCurve;
-use crate::scene::Start;
+use crate::impact::scene::Start;
 
 /// An observable of one impact at its end (rebound), MODEL.md §5.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

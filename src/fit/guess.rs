@@ -2,10 +2,10 @@
 //! the jump-in (contact point and F_L), the loading slope (E*), the pull-off (W), the attraction
 //! range (a_F0) and the critical velocity (W). MODEL.md §3, §7.
 
+use crate::afm::curve::ForceCurve;
+use crate::contact::params::Params;
 use crate::fit::experiment::{Kind, NuisanceKind};
 use crate::fit::objective::Objective;
-use crate::force_curve::ForceCurve;
-use crate::params::Params;
 
 /// Features read off one force curve, in SI units and data coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]

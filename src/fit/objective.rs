@@ -16,21 +16,21 @@
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 
-use crate::contact::curve::path_force;
+use crate::afm::curve::MIN_POINTS;
+use crate::contact::model::Model;
+use crate::contact::params::Params;
+use crate::contact::path::path_force;
 use crate::error::{Error, Result};
-use crate::event::EventKind;
 use crate::fit::experiment::{Experiment, History, Kind, NuisanceKind, Observable};
 use crate::fit::guess::features;
 use crate::fit::quantity::{Free, ParameterSet};
-use crate::force_curve::MIN_POINTS;
-use crate::integrator::{integrate, Observer, Options, Sample, Status};
-use crate::model::Model;
-use crate::params::Params;
+use crate::impact::event::EventKind;
+use crate::impact::integrator::{integrate, Observer, Options, Sample, Status};
+use crate::impact::scene::{lift_start_at_edge, Scene, Start};
+use crate::impact::state::{Mode, Vector, OM, VN, VX};
+use crate::impact::times::EventTimes;
+use crate::io::scenario::Scenario;
 use crate::real::{c, Real};
-use crate::scenario::Scenario;
-use crate::scene::{lift_start_at_edge, Scene, Start};
-use crate::state::{Mode, Vector, OM, VN, VX};
-use crate::times::EventTimes;
 
 /// Layout of one experiment in the residual vector and the coordinates.
 #[derive(Clone, Debug)]

@@ -6,10 +6,10 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::params::Params;
 use crate::error::{Error, Result};
-use crate::params::Params;
+use crate::io::scenario::Scenario;
 use crate::real::{c, Real};
-use crate::scenario::Scenario;
 
 /// A physical parameter that can be fitted (MODEL.md §2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]

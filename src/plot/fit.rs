@@ -10,8 +10,8 @@ use crate::error::{Error, Result};
 use crate::fit::experiment::Kind;
 use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
+use crate::io::staged::Staged;
 use crate::plot::{err, range};
-use crate::staged::Staged;
 
 /// Draws the force curves of `obj` at the fitted solution of `report` into `path` (SVG),
 /// written to a temporary file and renamed, so a failure leaves nothing.

@@ -8,9 +8,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
+use crate::impact::record::Recording;
+use crate::io::staged::Staged;
 use crate::plot::{err, range};
-use crate::record::Recording;
-use crate::staged::Staged;
 
 /// A quantity on an axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

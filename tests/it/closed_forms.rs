@@ -2,13 +2,13 @@
 //! three other parameter sets.
 
 use crate::common::*;
-use adhfit::critical::critical_velocity;
-use adhfit::event::EventKind;
-use adhfit::integrator::{integrate, Observer, Sample};
-use adhfit::model::Model;
-use adhfit::params::HERTZ_TIME_FACTOR;
-use adhfit::scene::{Geometry, Scene, Start};
-use adhfit::state::{Mode, OM, VX};
+use adhfit::contact::model::Model;
+use adhfit::contact::params::HERTZ_TIME_FACTOR;
+use adhfit::impact::critical::critical_velocity;
+use adhfit::impact::event::EventKind;
+use adhfit::impact::integrator::{integrate, Observer, Sample};
+use adhfit::impact::scene::{Geometry, Scene, Start};
+use adhfit::impact::state::{Mode, OM, VX};
 use approx::assert_relative_eq;
 
 #[test]
@@ -127,9 +127,9 @@ fn sticking_is_decided_on_both_sides_of_the_threshold() {
         let scene = oblique(p, model);
         let below = run(&scene, &start(&p, 0.99 * v_cr, 0.5), &dopri(1e-9));
         let above = run(&scene, &start(&p, 1.01 * v_cr, 0.5), &dopri(1e-9));
-        assert_eq!(below.status, adhfit::integrator::Status::Stuck);
+        assert_eq!(below.status, adhfit::impact::integrator::Status::Stuck);
         assert!(below.rebound.is_none() && below.points.A.is_none());
-        assert_eq!(above.status, adhfit::integrator::Status::Rebound);
+        assert_eq!(above.status, adhfit::impact::integrator::Status::Rebound);
     }
 }
 
@@ -141,7 +141,7 @@ struct AngularMomentum {
 }
 
 impl AngularMomentum {
-    fn check(&mut self, y: &adhfit::state::Vector<f64>) {
+    fn check(&mut self, y: &adhfit::impact::state::Vector<f64>) {
         let p = &self.scene.params;
         let l = p.inertia * y[OM] + p.m_eff * p.lever * y[VX];
         let l0 = *self.l0.get_or_insert(l);
@@ -181,7 +181,9 @@ fn angular_momentum_about_the_contact_point_is_conserved() {
     }
 }
 
-fn verlet_for(scene: &Scene<f64>, st: &Start<f64>) -> adhfit::integrator::Options {
+fn verlet_for(scene: &Scene<f64>, st: &Start<f64>) -> adhfit::impact::integrator::Options {
     let t_c = scene.contact_time_scale(st).unwrap();
-    adhfit::integrator::Options::new(adhfit::method::Method::Verlet { dt: t_c / 500.0 })
+    adhfit::impact::integrator::Options::new(adhfit::impact::method::Method::Verlet {
+        dt: t_c / 500.0,
+    })
 }

@@ -1,12 +1,12 @@
 //! Fixtures: the reference case and parameter sets around it.
 
-use adhfit::integrator::Options;
-use adhfit::method::Method;
-use adhfit::model::Model;
-use adhfit::params::{effective_modulus, Params};
-use adhfit::scene::{Geometry, Scene, Start};
-use adhfit::simulate::simulate;
-use adhfit::summary::Summary;
+use adhfit::contact::model::Model;
+use adhfit::contact::params::{effective_modulus, Params};
+use adhfit::impact::integrator::Options;
+use adhfit::impact::method::Method;
+use adhfit::impact::scene::{Geometry, Scene, Start};
+use adhfit::impact::simulate::simulate;
+use adhfit::impact::summary::Summary;
 
 /// The reference case scaled to a silica-like sphere of radius `r` [m] and modulus `e` [Pa] on
 /// the same material (F_L ∝ R as in DMT, W ∝ R², G_eff ∝ E).

@@ -1,10 +1,10 @@
 //! Convergence orders once events are located: Verlet 2, Dormand–Prince 5.
 
 use crate::common::*;
-use adhfit::integrator::Options;
-use adhfit::method::Method;
-use adhfit::model::Model;
-use adhfit::summary::Summary;
+use adhfit::contact::model::Model;
+use adhfit::impact::integrator::Options;
+use adhfit::impact::method::Method;
+use adhfit::impact::summary::Summary;
 
 /// Largest relative error of the rebound and characteristic-time figures against `r`.
 fn error(s: &Summary, r: &Summary) -> f64 {

@@ -1,10 +1,10 @@
 //! The history recorded for the figures: dense and faithful to the run it draws.
 
-use adhfit::integrator::Options;
-use adhfit::model::Model;
-use adhfit::record::Recorder;
-use adhfit::scene::Start;
-use adhfit::simulate::simulate;
+use adhfit::contact::model::Model;
+use adhfit::impact::integrator::Options;
+use adhfit::impact::record::Recorder;
+use adhfit::impact::scene::Start;
+use adhfit::impact::simulate::simulate;
 
 use crate::objective::scenario;
 

@@ -1,14 +1,14 @@
 //! Twin experiments (data synthesised from known parameters, fitted from a perturbed start),
 //! identifiability warnings, the shipped real curve, and the optimiser choice.
 
-use adhfit::fit::experiment_file::ExperimentFile;
+use adhfit::contact::model::Model;
 use adhfit::fit::{
     fit, Experiment, FitOptions, FitReport, Kind, Measured, Objective, Observable, Quantity,
 };
-use adhfit::integrator::integrate;
-use adhfit::model::Model;
-use adhfit::scene::{lift_start, Start};
-use adhfit::state::{OM, VN, VX};
+use adhfit::impact::integrator::integrate;
+use adhfit::impact::scene::{lift_start, Start};
+use adhfit::impact::state::{OM, VN, VX};
+use adhfit::io::experiment::ExperimentFile;
 
 use crate::objective::{curve, free, scenario};
 
@@ -18,7 +18,11 @@ fn value(r: &FitReport, name: &str) -> (f64, f64) {
 }
 
 /// Starting values a factor 2 off the truth, alternating up and down.
-fn off(p: &adhfit::params::Params<f64>, qs: &[Quantity], obj: &Objective) -> Vec<(Quantity, f64)> {
+fn off(
+    p: &adhfit::contact::params::Params<f64>,
+    qs: &[Quantity],
+    obj: &Objective,
+) -> Vec<(Quantity, f64)> {
     qs.iter()
         .enumerate()
         .map(|(i, &q)| {
@@ -34,7 +38,7 @@ fn off(p: &adhfit::params::Params<f64>, qs: &[Quantity], obj: &Objective) -> Vec
 fn within_three_standard_errors(
     r: &FitReport,
     obj: &Objective,
-    p: &adhfit::params::Params<f64>,
+    p: &adhfit::contact::params::Params<f64>,
     qs: &[Quantity],
 ) {
     for &q in qs {
@@ -151,7 +155,7 @@ fn critical_velocity_plus_one_curve() {
 }
 
 /// Observables of oblique impacts at the scenario's truth.
-fn impact_experiments(sc: &adhfit::scenario::Scenario, sigma: f64) -> Vec<Experiment> {
+fn impact_experiments(sc: &adhfit::io::scenario::Scenario, sigma: f64) -> Vec<Experiment> {
     let scene = sc.scene(Model::AD2).unwrap();
     let opts = sc.options(&scene).unwrap();
     [(1.0, 0.3), (1.0, 1.0), (0.8, 2.0)]
@@ -256,8 +260,8 @@ fn warnings_fire_where_the_data_cannot_identify() {
 fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
     let path = std::path::Path::new("data/experiments/afm_real.toml");
     let f = ExperimentFile::load(path).unwrap();
-    let sc =
-        adhfit::scenario::Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref()).unwrap();
+    let sc = adhfit::io::scenario::Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref())
+        .unwrap();
     let ex = f.experiments(path, sc.start().gap).unwrap();
     let bounds = f.bounds(path).unwrap();
     let free = f
@@ -354,7 +358,7 @@ fn levenberg_marquardt_beats_lbfgs_on_the_curve_problem() {
         ..FitOptions::default()
     };
     let lm = fit(&obj, &opts).unwrap();
-    let u0 = adhfit::fit::calibrate::initial_coordinates(&obj, &opts);
+    let u0 = adhfit::fit::strategy::initial_coordinates(&obj, &opts);
     let (r0, j0) = obj.jacobian(&u0).unwrap();
     let d: Vec<f64> = (0..u0.len())
         .map(|c| {
@@ -467,7 +471,7 @@ fn force_history_recovers_hysteresis_shear_modulus_and_friction() {
 fn a_single_curve_fit_reaches_the_minimum_from_the_guess_and_from_the_truth() {
     let sc = scenario();
     let p = sc.scene(Model::AD2).unwrap().params;
-    let c = adhfit::force_curve::ForceCurve::read("data/curves/silica_1uN.csv".as_ref()).unwrap();
+    let c = adhfit::afm::curve::ForceCurve::read("data/curves/silica_1uN.csv".as_ref()).unwrap();
     let obj = Objective::from_scenario(
         &sc,
         Model::AD2,

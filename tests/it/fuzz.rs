@@ -7,11 +7,11 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::fit::experiment_file::{read_history, ExperimentFile};
+use adhfit::afm::curve::{ForceCurve, MIN_POINTS};
+use adhfit::contact::model::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, Objective, Quantity};
-use adhfit::force_curve::{ForceCurve, MIN_POINTS};
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
+use adhfit::io::experiment::{read_history, ExperimentFile};
+use adhfit::io::scenario::Scenario;
 use proptest::prelude::*;
 
 use crate::objective::{free, scenario};

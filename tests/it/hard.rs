@@ -2,9 +2,9 @@
 //! status and an energy balance error ≤ 1e-8 of the initial energy.
 
 use crate::common::*;
-use adhfit::integrator::Status;
-use adhfit::model::Model;
-use adhfit::params::Params;
+use adhfit::contact::model::Model;
+use adhfit::contact::params::Params;
+use adhfit::impact::integrator::Status;
 use approx::assert_relative_eq;
 
 #[test]
@@ -60,7 +60,12 @@ fn zero_hysteresis_equals_and_exactly() {
 }
 
 /// Energy balance, finiteness and status of one run.
-fn balanced(name: &str, p: &Params<f64>, model: Model, st: &adhfit::scene::Start<f64>) -> Status {
+fn balanced(
+    name: &str,
+    p: &Params<f64>,
+    model: Model,
+    st: &adhfit::impact::scene::Start<f64>,
+) -> Status {
     let s = run(&oblique(*p, model), st, &dopri(1e-9));
     let e = s.energy;
     assert!(
@@ -85,7 +90,7 @@ fn head_on_and_a_start_inside_the_attraction_range() {
         );
         // Starting at half the range: the attraction has already pulled on the particle, so
         // it arrives faster than v_N0 but the energy bookkeeping starts from that point.
-        let inside = adhfit::scene::Start {
+        let inside = adhfit::impact::scene::Start {
             gap: 0.5 * p.a_f0,
             ..start(&p, 1.0, 1.0)
         };
@@ -99,7 +104,7 @@ fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
     // ν → 0.5 (0.4999) stays valid; both follow h_max = (5 m v² / 4K)^{2/5} and
     // t_c = 2.9433 h_max / v (MODEL.md §6).
     let nu = 0.4999;
-    let e_star = adhfit::params::effective_modulus(75e9, nu, 75e9, nu);
+    let e_star = adhfit::contact::params::effective_modulus(75e9, nu, 75e9, nu);
     for (name, p, v) in [
         (
             "barely touching",
@@ -151,8 +156,8 @@ fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
 
 #[test]
 fn a_too_large_user_step_is_refused_not_silently_wrong() {
-    use adhfit::integrator::{integrate, Options};
-    use adhfit::method::Method;
+    use adhfit::impact::integrator::{integrate, Options};
+    use adhfit::impact::method::Method;
     let p = reference();
     let scene = oblique(p, Model::AD2);
     let t_c = p.hertz_contact_time(1.0);
@@ -171,10 +176,10 @@ fn a_too_large_user_step_is_refused_not_silently_wrong() {
 
 #[test]
 fn gradients_stay_finite_and_exact_in_hard_cases() {
-    use adhfit::integrator::{integrate, Options};
-    use adhfit::method::Method;
-    use adhfit::scene::{lift_start, Scene};
-    use adhfit::state::{VN, VX};
+    use adhfit::impact::integrator::{integrate, Options};
+    use adhfit::impact::method::Method;
+    use adhfit::impact::scene::{lift_start, Scene};
+    use adhfit::impact::state::{VN, VX};
     use num_dual::Dual64;
     let base = reference();
     let opts = Options::new(Method::Dopri5 { tol: 1e-12 });
@@ -193,7 +198,7 @@ fn gradients_stay_finite_and_exact_in_hard_cases() {
             let scene = Scene {
                 params: q,
                 model: Model::AD2,
-                geometry: adhfit::scene::Geometry::ObliquePlane,
+                geometry: adhfit::impact::scene::Geometry::ObliquePlane,
                 z0: p.lever,
             };
             let o = integrate(
@@ -226,7 +231,7 @@ fn gradients_stay_finite_and_exact_in_hard_cases() {
 
 #[test]
 fn a_stuck_particle_bounces_in_the_well_until_it_cannot_leave_the_contact() {
-    use adhfit::integrator::integrate;
+    use adhfit::impact::integrator::integrate;
     let p = reference();
     let v_cr = p.critical_velocity();
     for model in [Model::AD1, Model::AD2] {

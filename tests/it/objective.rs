@@ -1,13 +1,13 @@
 //! The objective's dual-number Jacobian against central finite differences, for every kind of
 //! experiment, and over random valid parameters (proptest).
 
+use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::contact::model::Model;
 use adhfit::fit::experiment::{CurveTarget, History};
 use adhfit::fit::{Experiment, Free, Kind, Measured, Objective, Observable, Quantity};
-use adhfit::integrator::Options;
-use adhfit::method::Method;
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
-use adhfit::synth::{synthesize, SynthOptions};
+use adhfit::impact::integrator::Options;
+use adhfit::impact::method::Method;
+use adhfit::io::scenario::Scenario;
 use proptest::prelude::*;
 
 pub fn scenario() -> Scenario {
@@ -24,7 +24,12 @@ pub fn free(qs: &[Quantity]) -> Vec<Free> {
 }
 
 /// A synthetic curve experiment of the scenario's parameters (or `p`) at `load`.
-pub fn curve(p: &adhfit::params::Params<f64>, load: f64, noise: f64, seed: u64) -> Experiment {
+pub fn curve(
+    p: &adhfit::contact::params::Params<f64>,
+    load: f64,
+    noise: f64,
+    seed: u64,
+) -> Experiment {
     let opts = SynthOptions {
         max_load: load,
         noise,
@@ -97,7 +102,7 @@ fn smooth(obj: &Objective, u: &[f64], i: usize) -> bool {
 }
 
 fn start_coordinates(obj: &Objective) -> Vec<f64> {
-    adhfit::fit::calibrate::initial_coordinates(obj, &Default::default())
+    adhfit::fit::strategy::initial_coordinates(obj, &Default::default())
 }
 
 #[test]

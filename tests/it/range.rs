@@ -1,10 +1,10 @@
 //! Fitting ranges: points outside a curve's range leave the fit untouched, while the whole
 //! path is still simulated (so the retract branch keeps the maximum overlap reached).
 
+use adhfit::contact::model::Model;
 use adhfit::fit::experiment::{FitRange, Segments};
 use adhfit::fit::guess::features;
 use adhfit::fit::{fit, Experiment, FitOptions, Kind, Objective, Quantity};
-use adhfit::model::Model;
 
 use crate::objective::{curve, free, scenario};
 

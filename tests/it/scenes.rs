@@ -1,11 +1,11 @@
 //! The scenes: normal-only, two spheres, starts away from the range edge, default settings.
 
 use crate::common::*;
-use adhfit::integrator::{Options, Status};
-use adhfit::method::Method;
-use adhfit::model::Model;
-use adhfit::scenario::Scenario;
-use adhfit::scene::{Geometry, Scene, Start};
+use adhfit::contact::model::Model;
+use adhfit::impact::integrator::{Options, Status};
+use adhfit::impact::method::Method;
+use adhfit::impact::scene::{Geometry, Scene, Start};
+use adhfit::io::scenario::Scenario;
 use approx::assert_relative_eq;
 
 fn scenario() -> Scenario {
@@ -153,7 +153,7 @@ fn default_settings_reach_1e_6_on_the_reference_case() {
     for opts in [
         Options::default(),
         Options::new(Method::Verlet {
-            dt: adhfit::integrator::DEFAULT_VERLET_FRACTION * t_c,
+            dt: adhfit::impact::integrator::DEFAULT_VERLET_FRACTION * t_c,
         }),
     ] {
         let s = run(&scene, &st, &opts);

@@ -5,11 +5,11 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use crate::contact::curve::path_force;
+use crate::afm::curve::ForceCurve;
+use crate::contact::model::NormalModel;
+use crate::contact::params::Params;
+use crate::contact::path::path_force;
 use crate::error::{Error, Result};
-use crate::force_curve::ForceCurve;
-use crate::model::NormalModel;
-use crate::params::Params;
 
 /// What to synthesise.
 #[derive(Clone, Debug, PartialEq)]
@@ -63,12 +63,12 @@ pub fn synthesize(
             format!("must be > 0 N (got {})", opts.max_load),
         ));
     }
-    if opts.points < crate::force_curve::MIN_POINTS {
+    if opts.points < crate::afm::curve::MIN_POINTS {
         return Err(Error::param(
             "points",
             format!(
                 "need at least {} per segment",
-                crate::force_curve::MIN_POINTS
+                crate::afm::curve::MIN_POINTS
             ),
         ));
     }

@@ -2,9 +2,9 @@
 //! curve needs no time integration, only the branch law of §3 evaluated with the history of the
 //! path (the maximum overlap h_U reached so far, whether contact has happened).
 
+use crate::contact::model::NormalModel;
 use crate::contact::normal::{dissipation_amplitude, normal_force, Branch};
-use crate::model::NormalModel;
-use crate::params::Params;
+use crate::contact::params::Params;
 use crate::real::Real;
 
 /// Force F_N [N] at each overlap of the path `h` [m], in path order. Outside the range
@@ -49,7 +49,7 @@ pub fn path_force<T: Real>(p: &Params<T>, model: NormalModel, h: &[T]) -> Vec<T>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Params;
+    use crate::contact::params::Params;
     use approx::assert_relative_eq;
 
     /// Approach from beyond the range to h_max and back out, `n` points each way.

@@ -1,12 +1,14 @@
 //! Scenario files (TOML): materials, contact parameters, impact and integration settings, all SI
 //! with the unit in the field name. Validated on load; errors name the field and the reason.
 
+use crate::contact::model::Model;
+use crate::contact::params::{
+    effective_modulus, mindlin_shear_modulus, non_negative, positive, Params,
+};
 use crate::error::{Error, Result};
-use crate::integrator::{Options, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION};
-use crate::method::Method;
-use crate::model::Model;
-use crate::params::{effective_modulus, mindlin_shear_modulus, non_negative, positive, Params};
-use crate::scene::{Geometry, Scene, Start};
+use crate::impact::integrator::{Options, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION};
+use crate::impact::method::Method;
+use crate::impact::scene::{Geometry, Scene, Start};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -5,9 +5,9 @@ use crate::contact::{
     dissipation_force, friction_limit, hertz, hertz_slope, normal_force, tangential_stiffness,
     Branch, Effective,
 };
+use crate::impact::scene::Scene;
+use crate::impact::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
 use crate::real::Real;
-use crate::scene::Scene;
-use crate::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
 
 /// Forces and tangential quantities at one state. They depend on the positions only (h, x, θ,
 /// F_T), never on velocities, as velocity Verlet requires.

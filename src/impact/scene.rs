@@ -1,10 +1,10 @@
 //! What is simulated: the contact parameters, the model and which degrees of freedom exist.
 
+use crate::contact::model::Model;
+use crate::contact::params::Params;
 use crate::error::{Error, Result};
-use crate::model::Model;
-use crate::params::Params;
+use crate::impact::state::{Vector, H, N, N_NORMAL, OM, VN, VX};
 use crate::real::{c, Real};
-use crate::state::{Vector, H, N, N_NORMAL, OM, VN, VX};
 
 /// The geometry of a scene (MODEL.md §1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,15 +4,15 @@
 //! it, so that results converge at the method's order and derivatives taken with dual numbers are
 //! those of the true piecewise-smooth solution (event times carry dual parts too).
 
+use crate::contact::model::NormalModel;
 use crate::contact::{dissipation_amplitude, outgoing_potential, Branch};
-use crate::dynamics::{Eval, Forces};
 use crate::error::{Error, Result};
-use crate::event::{self, EventKind};
-use crate::method::{step, Method, Stepped};
-use crate::model::NormalModel;
+use crate::impact::dynamics::{Eval, Forces};
+use crate::impact::event::{self, EventKind};
+use crate::impact::method::{step, Method, Stepped};
+use crate::impact::scene::{Scene, Start};
+use crate::impact::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
 use crate::real::{c, sign_re, Real};
-use crate::scene::{Scene, Start};
-use crate::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
 use serde::Serialize;
 use std::any::TypeId;
 

@@ -1,9 +1,9 @@
 //! The time history of an impact, streamed as CSV rows to any writer (never held in memory).
 
-use crate::event::EventKind;
-use crate::integrator::{Observer, Sample};
+use crate::impact::event::EventKind;
+use crate::impact::integrator::{Observer, Sample};
+use crate::impact::state::{Mode, OM, VN, VX, X};
 use crate::real::Real;
-use crate::state::{Mode, OM, VN, VX, X};
 use std::io::Write;
 
 /// CSV header of a trace; SI units in the names.
@@ -69,13 +69,13 @@ impl<W: Write> TraceWriter<W> {
         let rec = [
             self.model.clone(),
             num(s.t.re()),
-            num(y[crate::state::H].re()),
+            num(y[crate::impact::state::H].re()),
             num(s.forces.f_n.re()),
             num(s.forces.f_t.re()),
             num(s.delta().re()),
             num(s.delta_el().re()),
             num(y[X].re()),
-            num(s.scene.z0 - y[crate::state::H].re()),
+            num(s.scene.z0 - y[crate::impact::state::H].re()),
             num(y[VX].re()),
             num(-y[VN].re()),
             num(y[OM].re()),

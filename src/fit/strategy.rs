@@ -667,24 +667,24 @@ fn derived(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::afm::synth::{synthesize, SynthOptions};
     use crate::fit::experiment::Experiment;
     use crate::fit::quantity::Free;
-    use crate::scenario::Scenario;
-    use crate::synth::{synthesize, SynthOptions};
+    use crate::io::scenario::Scenario;
 
     /// The robust pass's contact coordinates: the round trip is the identity and the
     /// transformed Jacobian equals central differences of the residuals in those coordinates.
     #[test]
     fn contact_coordinates_and_their_jacobian() {
         let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref()).unwrap();
-        let p = sc.scene(crate::model::Model::AD2).unwrap().params;
+        let p = sc.scene(crate::contact::model::Model::AD2).unwrap().params;
         let opts = SynthOptions {
             max_load: 1e-6,
             points: 200,
             contact_offset: 0.5e-9,
             ..SynthOptions::default()
         };
-        let c = synthesize("c", &p, crate::model::Model::AD2.normal, &opts).unwrap();
+        let c = synthesize("c", &p, crate::contact::model::Model::AD2.normal, &opts).unwrap();
         let free = [Quantity::AF0, Quantity::FL, Quantity::EStar]
             .map(|quantity| Free {
                 quantity,
@@ -693,7 +693,7 @@ mod tests {
             .to_vec();
         let obj = Objective::from_scenario(
             &sc,
-            crate::model::Model::AD2,
+            crate::contact::model::Model::AD2,
             free,
             vec![Experiment::force_curve(c)],
         )

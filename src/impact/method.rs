@@ -2,10 +2,10 @@
 //! Dormand–Prince 5(4) Runge–Kutta pair (adaptive, order 5). Both are written as a step map
 //! y1 = Φ(y0, τ) for any step τ, which is what event location solves on.
 
-use crate::dynamics::{Eval, Forces};
+use crate::impact::dynamics::{Eval, Forces};
+use crate::impact::scene::Scene;
+use crate::impact::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
 use crate::real::Real;
-use crate::scene::Scene;
-use crate::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
 use serde::{Deserialize, Serialize};
 
 /// An integration method and its accuracy setting.

@@ -1,9 +1,9 @@
 //! Readable tables of results for the terminal.
 
-use crate::integrator::{Options, Status};
-use crate::scenario::Scenario;
-use crate::scene::Start;
-use crate::summary::Summary;
+use crate::impact::integrator::{Options, Status};
+use crate::impact::scene::Start;
+use crate::impact::summary::Summary;
+use crate::io::scenario::Scenario;
 use std::fmt::Write;
 
 /// A table of the characteristic points and rebound figures, one column per summary, in

@@ -10,14 +10,14 @@ use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 use serde::Serialize;
 
+use crate::contact::model::Model;
+use crate::contact::params::Params;
 use crate::error::Result;
-use crate::integrator::{integrate, Options};
-use crate::method::Method;
-use crate::model::Model;
-use crate::params::Params;
-use crate::scene::{lift_start_at_edge, Scene, Start};
-use crate::state::{OM, VN, VX};
-use crate::times::EventTimes;
+use crate::impact::integrator::{integrate, Options};
+use crate::impact::method::Method;
+use crate::impact::scene::{lift_start_at_edge, Scene, Start};
+use crate::impact::state::{OM, VN, VX};
+use crate::impact::times::EventTimes;
 
 /// The observed quantities of one impact.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -2,11 +2,11 @@
 //! and effort (the `--summary` JSON of `adhfit simulate`). SI units throughout.
 
 use crate::contact::approach_potential;
-use crate::event::EventKind;
-use crate::integrator::{Observer, Outcome, Sample, Status};
+use crate::impact::event::EventKind;
+use crate::impact::integrator::{Observer, Outcome, Sample, Status};
+use crate::impact::scene::{Scene, Start};
+use crate::impact::state::{Mode, Stick, Vector, H, OM, VN, VX, WN, WT};
 use crate::real::{abs_re, Real};
-use crate::scene::{Scene, Start};
-use crate::state::{Mode, Stick, Vector, H, OM, VN, VX, WN, WT};
 use serde::Serialize;
 
 /// A point with time, overlap and normal force (L, U).

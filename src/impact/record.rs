@@ -4,13 +4,13 @@
 //! whatever step the error control takes).
 
 use crate::error::Result;
-use crate::event::EventKind;
-use crate::integrator::{Observer, Options, Sample};
-use crate::method::Method;
+use crate::impact::event::EventKind;
+use crate::impact::integrator::{Observer, Options, Sample};
+use crate::impact::method::Method;
+use crate::impact::scene::{Scene, Start};
+use crate::impact::simulate::simulate;
+use crate::impact::state::{Mode, H};
 use crate::real::Real;
-use crate::scene::{Scene, Start};
-use crate::simulate::simulate;
-use crate::state::{Mode, H};
 
 /// One impact's history, SI units.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -35,13 +35,13 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::afm::curve::{si_divisor, ForceCurve, ReadOptions};
 use crate::error::{Error, Result};
 use crate::fit::experiment::{
     CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable, Segments,
 };
 use crate::fit::quantity::{Bounds, Quantity};
-use crate::force_curve::{si_divisor, ForceCurve, ReadOptions};
-use crate::scene::Start;
+use crate::impact::scene::Start;
 
 /// The file as written.
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -172,7 +172,7 @@ pub struct HistoryEntry {
 impl ExperimentFile {
     /// Reads the file.
     pub fn load(path: &Path) -> Result<Self> {
-        crate::scenario::read_toml(path)
+        crate::io::scenario::read_toml(path)
     }
 
     /// Bounds by quantity.

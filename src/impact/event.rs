@@ -1,12 +1,12 @@
 //! Events: the points where the law changes or a characteristic point is reached. The
 //! integrator locates each one as a root of an event function g(y) of the state.
 
+use crate::contact::model::FrictionLimit;
 use crate::contact::Branch;
-use crate::dynamics::Forces;
-use crate::model::FrictionLimit;
+use crate::impact::dynamics::Forces;
+use crate::impact::scene::Scene;
+use crate::impact::state::{Mode, Stick, Vector, H, VN};
 use crate::real::{abs_re, sign_re, Real};
-use crate::scene::Scene;
-use crate::state::{Mode, Stick, Vector, H, VN};
 
 /// What happened.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

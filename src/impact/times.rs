@@ -2,10 +2,10 @@
 //! dual numbers the event times keep their derivative parts (they are located and lifted by the
 //! integrator).
 
-use crate::event::EventKind;
-use crate::integrator::{Observer, Sample};
+use crate::impact::event::EventKind;
+use crate::impact::integrator::{Observer, Sample};
+use crate::impact::state::Mode;
 use crate::real::Real;
-use crate::state::Mode;
 
 /// First contact start t_L, first maximum overlap t_U and last contact end t_A [s].
 #[derive(Clone, Copy, Debug, PartialEq)]

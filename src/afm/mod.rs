@@ -1,0 +1,6 @@
+//! AFM data: the force-curve type and its invariants, and synthetic curves.
+
+pub mod curve;
+pub mod synth;
+
+pub use curve::ForceCurve;

@@ -1,0 +1,3 @@
+//! Work–precision measurements behind `adhfit bench`.
+
+pub mod workprecision;
