@@ -172,7 +172,7 @@ fn main() -> ExitCode {
             eprintln!("error: {msg}");
             // 1: the simulation itself failed; 2: usage, input or a refused setting.
             match e.downcast_ref::<adhfit::Error>() {
-                Some(adhfit::Error::Simulation(_) | adhfit::Error::Fit(_)) => ExitCode::from(1),
+                Some(e) if e.is_computation() => ExitCode::from(1),
                 _ => ExitCode::from(2),
             }
         }

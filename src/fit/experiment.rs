@@ -46,14 +46,16 @@ impl Measured {
     /// A value ± σ, checked (finite value, σ > 0).
     pub fn new(what: &str, value: f64, sigma: f64) -> Result<Self> {
         if !value.is_finite() {
-            return Err(Error::Setting(format!(
-                "{what}: value {value} is not finite"
-            )));
+            return Err(Error::setting(
+                "",
+                format!("{what}: value {value} is not finite"),
+            ));
         }
         if !(sigma.is_finite() && sigma > 0.0) {
-            return Err(Error::Setting(format!(
-                "{what}: uncertainty must be > 0 (got {sigma})"
-            )));
+            return Err(Error::setting(
+                "",
+                format!("{what}: uncertainty must be > 0 (got {sigma})"),
+            ));
         }
         Ok(Measured { value, sigma })
     }
@@ -94,9 +96,10 @@ impl std::str::FromStr for Segments {
             "both" | "all" => Ok(Segments::Both),
             "approach" | "extend" => Ok(Segments::Approach),
             "retract" => Ok(Segments::Retract),
-            _ => Err(Error::Setting(format!(
-                "segment \"{s}\": use approach, retract or both"
-            ))),
+            _ => Err(Error::setting(
+                "",
+                format!("segment \"{s}\": use approach, retract or both"),
+            )),
         }
     }
 }
@@ -127,16 +130,20 @@ impl FitRange {
     pub fn validate(&self) -> Result<()> {
         if let Some(m) = self.max_indentation {
             if !m.is_finite() {
-                return Err(Error::Setting(format!(
-                    "maximum indentation must be a finite length in m (got {m})"
-                )));
+                return Err(Error::setting(
+                    "",
+                    format!("maximum indentation must be a finite length in m (got {m})"),
+                ));
             }
         }
         if let Some((lo, hi)) = self.force_window {
             if lo.is_nan() || hi.is_nan() || lo >= hi {
-                return Err(Error::Setting(format!(
+                return Err(Error::setting(
+                    "",
+                    format!(
                     "force window [{lo:e}, {hi:e}] N: give LO < HI (use -inf or inf for one side)"
-                )));
+                ),
+                ));
             }
         }
         Ok(())
@@ -278,7 +285,7 @@ impl Experiment {
 
     /// Checks the data are usable (weights, uncertainties, increasing times, lengths).
     pub fn validate(&self) -> Result<()> {
-        let bad = |m: String| Err(Error::Setting(format!("experiment \"{}\": {m}", self.name)));
+        let bad = |m: String| Err(Error::experiment(&self.name, m));
         if !(self.weight.is_finite() && self.weight >= 0.0) {
             return bad(format!("weight must be ≥ 0 (got {})", self.weight));
         }

@@ -20,7 +20,7 @@ use crate::afm::curve::MIN_POINTS;
 use crate::contact::model::Model;
 use crate::contact::params::Params;
 use crate::contact::path::path_force;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, SimulationFailure};
 use crate::fit::experiment::{Experiment, History, Kind, NuisanceKind, Observable};
 use crate::fit::guess::features;
 use crate::fit::quantity::{Free, ParameterSet};
@@ -77,8 +77,9 @@ impl Objective {
         experiments: Vec<Experiment>,
     ) -> Result<Self> {
         if experiments.is_empty() {
-            return Err(Error::Setting(
-                "nothing to fit: give force curves, --vcrit or an --experiment file".into(),
+            return Err(Error::setting(
+                "",
+                "nothing to fit: give force curves, --vcrit or an --experiment file",
             ));
         }
         let mut blocks = Vec::with_capacity(experiments.len());
@@ -122,17 +123,20 @@ impl Objective {
                     let ft = features(&t.curve, sigma.unwrap_or(0.0));
                     let index = t.range.select(&t.curve, ft.contact, ft.baseline);
                     if index.len() < MIN_POINTS {
-                        return Err(Error::Setting(format!(
-                            "experiment \"{}\": the fitting range keeps {} of its {} points \
+                        return Err(Error::setting(
+                            "",
+                            format!(
+                                "experiment \"{}\": the fitting range keeps {} of its {} points \
                              (at least {MIN_POINTS} needed; the estimated contact point is at \
                              {:e} m and the baseline at {:e} N): widen the maximum \
                              indentation, the force window or the segments",
-                            e.name,
-                            index.len(),
-                            data.len(),
-                            ft.contact,
-                            ft.baseline
-                        )));
+                                e.name,
+                                index.len(),
+                                data.len(),
+                                ft.contact,
+                                ft.baseline
+                            ),
+                        ));
                     }
                     index
                 }
@@ -376,7 +380,7 @@ impl Objective {
                 ($($n:literal)*) => {
                     match n {
                         $($n => self.block::<$n>(k, u, &mut r, &mut jac),)*
-                        _ => Err(Error::Setting(format!("{n} derivative directions: at most 12"))),
+                        _ => Err(Error::setting("", format!("{n} derivative directions: at most 12"))),
                     }
                 };
             }
@@ -530,11 +534,12 @@ impl Objective {
                             match (obs.contact_start, obs.contact_end, o.status) {
                                 (Some(a), Some(b), Status::Rebound) => b - a,
                                 _ => {
-                                    return Err(Error::Simulation(format!(
-                                        "experiment \"{}\": the model particle does not rebound, \
-                                     so it has no contact duration",
-                                        self.experiments[k].name
-                                    )))
+                                    return Err(Error::Simulation(SimulationFailure::Experiment {
+                                        name: self.experiments[k].name.clone(),
+                                        reason: "the model particle does not rebound, so it has \
+                                                 no contact duration"
+                                            .into(),
+                                    }))
                                 }
                             }
                         }
@@ -547,12 +552,13 @@ impl Objective {
                 let st = self.lifted_start(&h.start, p);
                 let o = integrate(&scene, &st, &self.options, &mut obs)?;
                 if obs.next < h.t.len() && o.status == Status::Stuck {
-                    return Err(Error::Simulation(format!(
-                        "experiment \"{}\": samples after t = {:e} s lie beyond the stuck \
-                         verdict",
-                        self.experiments[k].name,
-                        o.t.re()
-                    )));
+                    return Err(Error::Simulation(SimulationFailure::Experiment {
+                        name: self.experiments[k].name.clone(),
+                        reason: format!(
+                            "samples after t = {:e} s lie beyond the stuck verdict",
+                            o.t.re()
+                        ),
+                    }));
                 }
                 // After the interaction ends the particle flies free: no force.
                 obs.f_n.resize(h.t.len(), T::zero());

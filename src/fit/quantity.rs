@@ -110,10 +110,13 @@ impl FromStr for Quantity {
             "geff" | "g" => Quantity::GEff,
             "mu" | "µ" => Quantity::Mu,
             _ => {
-                return Err(Error::Setting(format!(
-                    "unknown parameter \"{s}\" (choose from a_F0, F_L, k_H, W, E_star, E, \
+                return Err(Error::setting(
+                    "",
+                    format!(
+                        "unknown parameter \"{s}\" (choose from a_F0, F_L, k_H, W, E_star, E, \
                      G_eff, mu)"
-                )))
+                    ),
+                ))
             }
         })
     }
@@ -220,31 +223,36 @@ impl ParameterSet {
     /// W together with k_H, E together with E_star, and a free E where the scenario fixes E*.
     pub fn new(scenario: &Scenario, base: Params<f64>, free: Vec<Free>) -> Result<Self> {
         if free.is_empty() {
-            return Err(Error::Setting(
-                "no free parameters: name some with --free".into(),
+            return Err(Error::setting(
+                "",
+                "no free parameters: name some with --free",
             ));
         }
         for (i, f) in free.iter().enumerate() {
             if free[..i].iter().any(|g| g.quantity == f.quantity) {
-                return Err(Error::Setting(format!("{} is named twice", f.quantity)));
+                return Err(Error::setting("", format!("{} is named twice", f.quantity)));
             }
             if let Some(b) = f.bounds {
                 if !(b.lo > 0.0 && b.hi > b.lo && b.hi.is_finite()) {
-                    return Err(Error::Setting(format!(
-                        "bounds of {}: need 0 < lo < hi < ∞ (got {} .. {})",
-                        f.quantity, b.lo, b.hi
-                    )));
+                    return Err(Error::setting(
+                        "",
+                        format!(
+                            "bounds of {}: need 0 < lo < hi < ∞ (got {} .. {})",
+                            f.quantity, b.lo, b.hi
+                        ),
+                    ));
                 }
             }
         }
         let has = |q| free.iter().any(|f: &Free| f.quantity == q);
         if has(Quantity::W) && has(Quantity::KH) {
-            return Err(Error::Setting(
-                "free either W or k_H, not both (W = k_H a_F0 F_L)".into(),
+            return Err(Error::setting(
+                "",
+                "free either W or k_H, not both (W = k_H a_F0 F_L)",
             ));
         }
         if has(Quantity::E) && has(Quantity::EStar) {
-            return Err(Error::Setting("free either E or E_star, not both".into()));
+            return Err(Error::setting("", "free either E or E_star, not both"));
         }
         let (p, t, k) = (&scenario.particle, &scenario.target, &scenario.contact);
         let materials = Materials {
@@ -256,10 +264,10 @@ impl ParameterSet {
             fixed_e_star: k.effective_modulus_pa.is_some(),
         };
         if has(Quantity::E) && materials.fixed_e_star {
-            return Err(Error::Setting(
+            return Err(Error::setting(
+                "",
                 "E is free but the scenario sets contact.effective_modulus_pa: free E_star \
-                 instead, or remove it from the scenario"
-                    .into(),
+                 instead, or remove it from the scenario",
             ));
         }
         let hysteresis = match k.hysteresis_factor {

@@ -1,6 +1,6 @@
 //! The critical sticking velocity by bisection on simulated impacts (MODEL.md §2, eq. 5).
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, SimulationFailure};
 use crate::impact::integrator::{integrate, Options, Status};
 use crate::impact::scene::{Scene, Start};
 use serde::Serialize;
@@ -50,9 +50,9 @@ pub fn critical_velocity(
         // Without hysteresis the normal motion is conservative: every impact from the range
         // edge rebounds. Confirm with one slow impact instead of bisecting into round-off.
         if stuck(1e-3 * scale)? {
-            return Err(Error::Simulation(
+            return Err(Error::Simulation(SimulationFailure::Search(
                 "a non-dissipative impact was found stuck: the tolerance is too loose".into(),
-            ));
+            )));
         }
         return Ok(Critical {
             simulated: 0.0,
@@ -66,9 +66,9 @@ pub fn critical_velocity(
         hi *= 2.0;
         tries += 1;
         if tries > 60 {
-            return Err(Error::Simulation(
+            return Err(Error::Simulation(SimulationFailure::Search(
                 "no rebounding impact velocity found up to 2^60 times the scale".into(),
-            ));
+            )));
         }
     }
     let mut lo = 0.0;

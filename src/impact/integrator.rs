@@ -6,7 +6,7 @@
 
 use crate::contact::model::NormalModel;
 use crate::contact::{dissipation_amplitude, outgoing_potential, Branch};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, SimulationFailure};
 use crate::impact::dynamics::{Eval, Forces};
 use crate::impact::event::{self, EventKind};
 use crate::impact::method::{step, Method, Stepped};
@@ -267,12 +267,13 @@ pub fn integrate<T: Real, O: Observer<T>>(
     let mut dt = match opts.method {
         Method::Verlet { dt } => {
             if !(dt.is_finite() && dt > 0.0) {
-                return Err(Error::Setting(format!(
-                    "integration: time step must be > 0 (got {dt})"
-                )));
+                return Err(Error::setting(
+                    "",
+                    format!("integration: time step must be > 0 (got {dt})"),
+                ));
             }
             if dt > dt_max {
-                return Err(Error::Setting(format!(
+                return Err(Error::setting("", format!(
                     "integration: time step {dt:e} s is more than a tenth of the Hertz contact time \
                      {:e} s; use at most {:e} s",
                     scales.contact_time, dt_max
@@ -282,9 +283,10 @@ pub fn integrate<T: Real, O: Observer<T>>(
         }
         Method::Dopri5 { tol } => {
             if !(tol > 0.0 && tol < 0.1) {
-                return Err(Error::Setting(format!(
-                    "integration: tolerance must be in (0, 0.1) (got {tol})"
-                )));
+                return Err(Error::setting(
+                    "",
+                    format!("integration: tolerance must be in (0, 0.1) (got {tol})"),
+                ));
             }
             scales.contact_time * 1e-3
         }
@@ -322,13 +324,12 @@ pub fn integrate<T: Real, O: Observer<T>>(
     let mut watch = Watch::new(scene, &mode, &y, &e.forces);
     loop {
         if effort.steps >= opts.max_steps || t.re() > scales.max_time {
-            return Err(Error::Simulation(format!(
-                "the interaction did not end within {:e} s and {} steps (at t = {:e} s, h = {:e} m)",
-                scales.max_time,
-                effort.steps,
-                t.re(),
-                y[H].re()
-            )));
+            return Err(Error::Simulation(SimulationFailure::Budget {
+                max_time: scales.max_time,
+                steps: effort.steps,
+                t: t.re(),
+                h: y[H].re(),
+            }));
         }
         // A step ends on the next output time an observer asked for (the step size itself is
         // kept for the steps after it).
@@ -354,10 +355,9 @@ pub fn integrate<T: Real, O: Observer<T>>(
                     0.2
                 };
                 if dt < 1e-14 * scales.contact_time {
-                    return Err(Error::Simulation(format!(
-                        "step size underflow at t = {:e} s",
-                        t.re()
-                    )));
+                    return Err(Error::Simulation(SimulationFailure::StepUnderflow {
+                        t: t.re(),
+                    }));
                 }
                 continue;
             }
@@ -372,10 +372,9 @@ pub fn integrate<T: Real, O: Observer<T>>(
             rejected_last = false;
         }
         if !trial.y[..scene.dim()].iter().all(|v| v.re().is_finite()) {
-            return Err(Error::Simulation(format!(
-                "non-finite state at t = {:e} s",
-                t.re()
-            )));
+            return Err(Error::Simulation(SimulationFailure::NonFinite {
+                t: t.re(),
+            }));
         }
         // Event detection on the real parts (g at the step start is cached in `watch`).
         let mut crossings: [(EventKind, f64, f64); 8] = [(EventKind::Start, 0.0, 0.0); 8];

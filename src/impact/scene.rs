@@ -120,9 +120,9 @@ impl Scene<f64> {
     pub fn contact_time_scale(&self, s: &Start<f64>) -> Result<f64> {
         let v = self.arrival_speed(s);
         if !(v > 0.0 && v.is_finite()) {
-            return Err(Error::Setting(
+            return Err(Error::setting("", 
                 "the particle never reaches the plane (no normal velocity toward it and no attraction)"
-                    .into(),
+                    ,
             ));
         }
         Ok(self.params.hertz_contact_time(v))

@@ -21,8 +21,9 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
         .filter(|&k| matches!(obj.experiments[k].kind, Kind::ForceCurve(_)))
         .collect();
     if curves.is_empty() {
-        return Err(Error::Setting(
-            "--plot: the fit has no force curves to draw".into(),
+        return Err(Error::setting(
+            "",
+            "--plot: the fit has no force curves to draw",
         ));
     }
     let staged = Staged::new(path);

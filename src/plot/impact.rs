@@ -190,8 +190,9 @@ fn colour(r: &Recording, k: usize) -> RGBColor {
 
 fn check(runs: &[Recording]) -> Result<()> {
     if runs.iter().all(|r| r.t.len() < 2) {
-        return Err(Error::Setting(
-            "--plot: the simulation recorded fewer than two samples".into(),
+        return Err(Error::setting(
+            "",
+            "--plot: the simulation recorded fewer than two samples",
         ));
     }
     Ok(())
