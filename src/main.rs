@@ -18,6 +18,7 @@ use std::process::ExitCode;
 
 mod cli;
 
+use cli::args::ModelsArg;
 use cli::output::{check_outputs, write_atomic, TempFile};
 
 /// Simulate and calibrate the adhesive–dissipative contact model of microparticles.
@@ -43,25 +44,6 @@ enum Command {
     Synth(cli::fit::SynthArgs),
     /// Work–precision report: error against cost for every method and setting, targets.
     Bench(cli::bench::BenchArgs),
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum ModelArg {
-    And,
-    Ad1,
-    Ad2,
-    All,
-}
-
-impl ModelArg {
-    fn models(self) -> Vec<Model> {
-        match self {
-            ModelArg::And => vec![Model::AND],
-            ModelArg::Ad1 => vec![Model::AD1],
-            ModelArg::Ad2 => vec![Model::AD2],
-            ModelArg::All => Model::PRESETS.to_vec(),
-        }
-    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -102,7 +84,7 @@ struct SimulateArgs {
     scenario: PathBuf,
     /// Contact model: the paper's AnD, AD1, AD2, or all three.
     #[arg(long, value_enum, default_value = "all")]
-    model: ModelArg,
+    model: ModelsArg,
     /// Write the summary as JSON (an array with --model all).
     #[arg(long)]
     summary: Option<PathBuf>,
@@ -135,7 +117,7 @@ struct CriticalArgs {
     scenario: PathBuf,
     /// Contact model.
     #[arg(long, value_enum, default_value = "ad2")]
-    model: ModelArg,
+    model: ModelsArg,
     /// Relative width of the final bisection bracket.
     #[arg(long, default_value_t = 1e-9)]
     rel_tol: f64,
