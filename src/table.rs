@@ -1,8 +1,8 @@
 //! Readable tables of results for the terminal.
 
-use crate::impact::integrator::{Options, Status};
 use crate::impact::scene::Start;
 use crate::impact::summary::Summary;
+use crate::impact::{Options, Status};
 use crate::io::scenario::Scenario;
 use std::fmt::Write;
 

@@ -13,11 +13,11 @@ use serde::Serialize;
 use crate::contact::model::Model;
 use crate::contact::params::Params;
 use crate::error::Result;
-use crate::impact::integrator::{integrate, Options};
 use crate::impact::method::Method;
 use crate::impact::scene::{lift_start_at_edge, Scene, Start};
 use crate::impact::state::{OM, VN, VX};
 use crate::impact::times::EventTimes;
+use crate::impact::{integrate, Options};
 
 /// The observed quantities of one impact.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

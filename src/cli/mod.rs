@@ -1,7 +1,11 @@
-//! Command implementations of the binary (argument types live in `main.rs`).
+//! Command implementations of the binary: one file per command with its argument struct and
+//! runner (`fit.rs` also holds `synth`), plus the shared argument groups and output helpers.
 
 pub mod args;
 pub mod batch;
 pub mod bench;
+pub mod critical;
 pub mod fit;
+pub mod integration;
 pub mod output;
+pub mod simulate;

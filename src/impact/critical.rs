@@ -1,8 +1,8 @@
 //! The critical sticking velocity by bisection on simulated impacts (MODEL.md §2, eq. 5).
 
 use crate::error::{Error, Result, SimulationFailure};
-use crate::impact::integrator::{integrate, Options, Status};
 use crate::impact::scene::{Scene, Start};
+use crate::impact::{integrate, Options, Status};
 use serde::Serialize;
 
 /// Result of a critical-velocity search.

@@ -5,11 +5,11 @@
 
 use crate::error::Result;
 use crate::impact::event::EventKind;
-use crate::impact::integrator::{Observer, Options, Sample};
 use crate::impact::method::Method;
 use crate::impact::scene::{Scene, Start};
 use crate::impact::simulate::simulate;
 use crate::impact::state::{Mode, H};
+use crate::impact::{Observer, Options, Sample};
 use crate::real::Real;
 
 /// One impact's history, SI units.

@@ -1,9 +1,9 @@
 //! Plain simulation: one impact with `f64`, summarised.
 
 use crate::error::Result;
-use crate::impact::integrator::{integrate, Observer, Options, Outcome};
 use crate::impact::scene::{Scene, Start};
 use crate::impact::summary::{Summary, SummaryRecorder};
+use crate::impact::{integrate, Observer, Options, Outcome};
 use std::time::Instant;
 
 /// Simulates one impact and summarises it; `obs` also sees the motion (e.g. a trace writer;

@@ -3,9 +3,9 @@
 
 use crate::contact::approach_potential;
 use crate::impact::event::EventKind;
-use crate::impact::integrator::{Observer, Outcome, Sample, Status};
 use crate::impact::scene::{Scene, Start};
 use crate::impact::state::{Mode, Stick, Vector, H, OM, VN, VX, WN, WT};
+use crate::impact::{Observer, Outcome, Sample, Status};
 use crate::real::{abs_re, Real};
 use serde::Serialize;
 
@@ -127,9 +127,9 @@ pub struct Energy {
     pub balance_error: f64,
 }
 
-/// Effort of the run.
+/// The work of the run: steps, force evaluations and wall time (JSON key `effort`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct EffortReport {
+pub struct WorkReport {
     /// Accepted steps.
     pub steps: u64,
     /// Force evaluations (including event location).
@@ -154,7 +154,7 @@ pub struct Summary {
     /// Energy bookkeeping.
     pub energy: Energy,
     /// Effort.
-    pub effort: EffortReport,
+    pub effort: WorkReport,
 }
 
 /// Observer that collects what a [`Summary`] needs from the events and steps.
@@ -294,7 +294,7 @@ impl SummaryRecorder {
                 friction,
                 balance_error: initial - final_ - adhesion_hysteresis - friction,
             },
-            effort: EffortReport {
+            effort: WorkReport {
                 steps: out.effort.steps,
                 force_evaluations: out.effort.force_evaluations,
                 wall_time_s,

@@ -3,8 +3,8 @@
 //! integrator).
 
 use crate::impact::event::EventKind;
-use crate::impact::integrator::{Observer, Sample};
 use crate::impact::state::Mode;
+use crate::impact::{Observer, Sample};
 use crate::real::Real;
 
 /// First contact start t_L, first maximum overlap t_U and last contact end t_A [s].

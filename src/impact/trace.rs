@@ -1,8 +1,8 @@
 //! The time history of an impact, streamed as CSV rows to any writer (never held in memory).
 
 use crate::impact::event::EventKind;
-use crate::impact::integrator::{Observer, Sample};
 use crate::impact::state::{Mode, OM, VN, VX, X};
+use crate::impact::{Observer, Sample};
 use crate::real::Real;
 use std::io::Write;
 
