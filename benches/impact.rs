@@ -3,9 +3,9 @@
 //! Run with `cargo bench`.
 
 use adhfit::contact::model::Model;
-use adhfit::impact::integrator::{integrate, Options};
 use adhfit::impact::method::Method;
 use adhfit::impact::scene::{lift_start, Geometry, Scene};
+use adhfit::impact::{integrate, Options};
 use adhfit::io::scenario::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, U1};

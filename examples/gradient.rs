@@ -4,9 +4,9 @@
 //! `cargo run --release --example gradient`
 
 use adhfit::contact::model::Model;
-use adhfit::impact::integrator::{integrate, Options};
 use adhfit::impact::scene::{lift_start, Scene};
 use adhfit::impact::state::VN;
+use adhfit::impact::{integrate, Options};
 use adhfit::io::scenario::Scenario;
 use num_dual::{Dual64, DualStruct};
 

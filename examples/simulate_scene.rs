@@ -7,10 +7,10 @@
 
 use adhfit::contact::model::Model;
 use adhfit::contact::params::{effective_modulus, mindlin_shear_modulus, Params};
-use adhfit::impact::integrator::Options;
 use adhfit::impact::record::record;
 use adhfit::impact::scene::{Geometry, Scene, Start};
 use adhfit::impact::simulate::simulate;
+use adhfit::impact::Options;
 use adhfit::plot::impact_figures;
 
 fn main() -> Result<(), adhfit::Error> {

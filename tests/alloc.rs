@@ -6,9 +6,9 @@ use std::cell::Cell;
 
 use adhfit::contact::model::Model;
 use adhfit::contact::params::Params;
-use adhfit::impact::integrator::{integrate, Options};
 use adhfit::impact::method::Method;
 use adhfit::impact::scene::{Scene, Start};
+use adhfit::impact::{integrate, Options};
 
 struct Counting;
 

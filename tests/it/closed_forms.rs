@@ -6,9 +6,9 @@ use adhfit::contact::model::Model;
 use adhfit::contact::params::HERTZ_TIME_FACTOR;
 use adhfit::impact::critical::critical_velocity;
 use adhfit::impact::event::EventKind;
-use adhfit::impact::integrator::{integrate, Observer, Sample};
 use adhfit::impact::scene::{Geometry, Scene, Start};
 use adhfit::impact::state::{Mode, OM, VX};
+use adhfit::impact::{integrate, Observer, Sample};
 use approx::assert_relative_eq;
 
 #[test]
@@ -127,9 +127,9 @@ fn sticking_is_decided_on_both_sides_of_the_threshold() {
         let scene = oblique(p, model);
         let below = run(&scene, &start(&p, 0.99 * v_cr, 0.5), &dopri(1e-9));
         let above = run(&scene, &start(&p, 1.01 * v_cr, 0.5), &dopri(1e-9));
-        assert_eq!(below.status, adhfit::impact::integrator::Status::Stuck);
+        assert_eq!(below.status, adhfit::impact::Status::Stuck);
         assert!(below.rebound.is_none() && below.points.A.is_none());
-        assert_eq!(above.status, adhfit::impact::integrator::Status::Rebound);
+        assert_eq!(above.status, adhfit::impact::Status::Rebound);
     }
 }
 
@@ -181,9 +181,7 @@ fn angular_momentum_about_the_contact_point_is_conserved() {
     }
 }
 
-fn verlet_for(scene: &Scene<f64>, st: &Start<f64>) -> adhfit::impact::integrator::Options {
+fn verlet_for(scene: &Scene<f64>, st: &Start<f64>) -> adhfit::impact::Options {
     let t_c = scene.contact_time_scale(st).unwrap();
-    adhfit::impact::integrator::Options::new(adhfit::impact::method::Method::Verlet {
-        dt: t_c / 500.0,
-    })
+    adhfit::impact::Options::new(adhfit::impact::method::Method::Verlet { dt: t_c / 500.0 })
 }

@@ -2,9 +2,9 @@
 
 use crate::common::*;
 use adhfit::contact::model::Model;
-use adhfit::impact::integrator::Options;
 use adhfit::impact::method::Method;
 use adhfit::impact::summary::Summary;
+use adhfit::impact::Options;
 
 /// Largest relative error of the rebound and characteristic-time figures against `r`.
 fn error(s: &Summary, r: &Summary) -> f64 {

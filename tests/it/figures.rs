@@ -1,10 +1,10 @@
 //! The history recorded for the figures: dense and faithful to the run it draws.
 
 use adhfit::contact::model::Model;
-use adhfit::impact::integrator::Options;
 use adhfit::impact::record::Recorder;
 use adhfit::impact::scene::Start;
 use adhfit::impact::simulate::simulate;
+use adhfit::impact::Options;
 
 use crate::objective::scenario;
 

@@ -4,10 +4,10 @@
 use crate::common::*;
 use adhfit::contact::model::Model;
 use adhfit::contact::params::Params;
-use adhfit::impact::integrator::{integrate, Options};
 use adhfit::impact::method::Method;
 use adhfit::impact::scene::{lift_start, Scene};
 use adhfit::impact::state::{OM, VN, VX};
+use adhfit::impact::{integrate, Options};
 use approx::assert_relative_eq;
 use num_dual::{Dual64, DualStruct};
 

@@ -4,7 +4,7 @@
 use crate::common::*;
 use adhfit::contact::model::Model;
 use adhfit::contact::params::Params;
-use adhfit::impact::integrator::Status;
+use adhfit::impact::Status;
 use approx::assert_relative_eq;
 
 #[test]
@@ -156,8 +156,8 @@ fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
 
 #[test]
 fn a_too_large_user_step_is_refused_not_silently_wrong() {
-    use adhfit::impact::integrator::{integrate, Options};
     use adhfit::impact::method::Method;
+    use adhfit::impact::{integrate, Options};
     let p = reference();
     let scene = oblique(p, Model::AD2);
     let t_c = p.hertz_contact_time(1.0);
@@ -176,10 +176,10 @@ fn a_too_large_user_step_is_refused_not_silently_wrong() {
 
 #[test]
 fn gradients_stay_finite_and_exact_in_hard_cases() {
-    use adhfit::impact::integrator::{integrate, Options};
     use adhfit::impact::method::Method;
     use adhfit::impact::scene::{lift_start, Scene};
     use adhfit::impact::state::{VN, VX};
+    use adhfit::impact::{integrate, Options};
     use num_dual::Dual64;
     let base = reference();
     let opts = Options::new(Method::Dopri5 { tol: 1e-12 });
@@ -231,7 +231,7 @@ fn gradients_stay_finite_and_exact_in_hard_cases() {
 
 #[test]
 fn a_stuck_particle_bounces_in_the_well_until_it_cannot_leave_the_contact() {
-    use adhfit::impact::integrator::integrate;
+    use adhfit::impact::integrate;
     let p = reference();
     let v_cr = p.critical_velocity();
     for model in [Model::AD1, Model::AD2] {

@@ -2,9 +2,9 @@
 
 use crate::common::*;
 use adhfit::contact::model::Model;
-use adhfit::impact::integrator::{Options, Status};
 use adhfit::impact::method::Method;
 use adhfit::impact::scene::{Geometry, Scene, Start};
+use adhfit::impact::{Options, Status};
 use adhfit::io::scenario::Scenario;
 use approx::assert_relative_eq;
 
@@ -153,7 +153,7 @@ fn default_settings_reach_1e_6_on_the_reference_case() {
     for opts in [
         Options::default(),
         Options::new(Method::Verlet {
-            dt: adhfit::impact::integrator::DEFAULT_VERLET_FRACTION * t_c,
+            dt: adhfit::impact::DEFAULT_VERLET_FRACTION * t_c,
         }),
     ] {
         let s = run(&scene, &st, &opts);
