@@ -116,12 +116,29 @@ mod tests {
     #[test]
     fn closed_form_roots_on_the_far_side() {
         // cos τ = 0 at π/2 (falling); τ² − 2 = 0 at √2 (rising); e^τ − 3 at ln 3.
-        let cases: [(fn(f64) -> f64, f64, f64); 3] = [
-            (f64::cos, 3.0, std::f64::consts::FRAC_PI_2),
-            (|x| x * x - 2.0, 2.0, std::f64::consts::SQRT_2),
-            (|x| x.exp() - 3.0, 2.0, 3f64.ln()),
+        struct Case {
+            g: fn(f64) -> f64,
+            dt: f64,
+            root: f64,
+        }
+        let cases = [
+            Case {
+                g: f64::cos,
+                dt: 3.0,
+                root: std::f64::consts::FRAC_PI_2,
+            },
+            Case {
+                g: |x| x * x - 2.0,
+                dt: 2.0,
+                root: std::f64::consts::SQRT_2,
+            },
+            Case {
+                g: |x| x.exp() - 3.0,
+                dt: 2.0,
+                root: 3f64.ln(),
+            },
         ];
-        for (g, dt, root) in cases {
+        for Case { g, dt, root } in cases {
             let (g0, g1) = (g(0.0), g(dt));
             let r = locate(g, dt, g0, g1, 0.0);
             assert_relative_eq!(r.tau, root, max_relative = 1e-14);
