@@ -7,9 +7,9 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::afm::curve::ForceCurve;
 use adhfit::contact::model::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, FitReport, Free, Objective, Quantity};
+use adhfit::io::read_curve;
 use adhfit::io::scenario::Scenario;
 use rayon::prelude::*;
 
@@ -20,7 +20,7 @@ fn fit_one(sc: &Scenario, path: &Path) -> Result<FitReport, adhfit::Error> {
             bounds: None,
         })
         .to_vec();
-    let curve = ForceCurve::read(path)?;
+    let curve = read_curve(path)?;
     let obj = Objective::from_scenario(sc, Model::AD2, free, vec![Experiment::force_curve(curve)])?;
     fit(&obj, &FitOptions::default())
 }

@@ -3,9 +3,9 @@
 //!
 //! `cargo run --release --example fit_curves`
 
-use adhfit::afm::curve::ForceCurve;
 use adhfit::contact::model::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
+use adhfit::io::read_curve;
 use adhfit::io::scenario::Scenario;
 
 fn main() -> Result<(), adhfit::Error> {
@@ -13,7 +13,7 @@ fn main() -> Result<(), adhfit::Error> {
     let mut experiments = Vec::new();
     for load in ["0.5", "1", "2"] {
         let path = format!("data/curves/silica_{load}uN.csv");
-        experiments.push(Experiment::force_curve(ForceCurve::read(path.as_ref())?));
+        experiments.push(Experiment::force_curve(read_curve(path.as_ref())?));
     }
     let free = [Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::EStar]
         .map(|quantity| Free {

@@ -54,10 +54,10 @@
 //! ## Fit
 //! ```
 //! use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-//! use adhfit::{afm::ForceCurve, contact::Model, io::scenario::Scenario};
+//! use adhfit::{contact::Model, io::read_curve, io::scenario::Scenario};
 //!
 //! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
-//! let curve = ForceCurve::read("data/curves/silica_2uN.csv".as_ref())?;
+//! let curve = read_curve("data/curves/silica_2uN.csv".as_ref())?;
 //! let free = vec![Free { quantity: Quantity::EStar, bounds: None }];
 //! let obj = Objective::from_scenario(&sc, Model::AD2, free, vec![Experiment::force_curve(curve)])?;
 //! let report = fit(&obj, &FitOptions::default())?;

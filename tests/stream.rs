@@ -5,7 +5,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::io::Write;
 
-use adhfit::afm::curve::{ForceCurve, ReadOptions};
+use adhfit::io::{read_curve_with, ReadOptions};
 
 struct Peak;
 
@@ -60,7 +60,7 @@ fn a_decimated_read_of_a_large_file_takes_memory_for_the_kept_rows_only() {
         stride: 1000,
         ..ReadOptions::default()
     };
-    let (curve, peak) = peak_during(|| ForceCurve::read_with(&path, &opts).unwrap());
+    let (curve, peak) = peak_during(|| read_curve_with(&path, &opts).unwrap());
     // Every 1000th row: 1200 points, the retract starting at the first kept retract row.
     assert_eq!(curve.h.len(), 1200);
     assert_eq!(curve.retract_start, 600);
@@ -91,6 +91,6 @@ fn every_row_is_checked_even_when_not_kept() {
         stride: 4,
         ..ReadOptions::default()
     };
-    let e = ForceCurve::read_with(&path, &opts).unwrap_err().to_string();
+    let e = read_curve_with(&path, &opts).unwrap_err().to_string();
     assert!(e.contains("line 9") && e.contains("force_nN"), "{e}");
 }

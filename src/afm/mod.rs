@@ -1,4 +1,5 @@
-//! AFM data: the force-curve type and its invariants, and synthetic curves.
+//! AFM data: the force-curve type and its invariants, and synthetic curves. Reading and
+//! writing curve files is in [`crate::io`].
 
 pub mod curve;
 pub mod synth;

@@ -32,13 +32,7 @@ pub fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
             let mut files: Vec<PathBuf> = std::fs::read_dir(p)
                 .with_context(|| format!("reading the directory {}", p.display()))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| {
-                    f.is_file()
-                        && f.extension().is_some_and(|x| {
-                            ["csv", "tsv", "tab", "txt"]
-                                .contains(&x.to_string_lossy().to_lowercase().as_str())
-                        })
-                })
+                .filter(|f| f.is_file() && adhfit::io::registry::is_curve_file(f))
                 .collect();
             files.sort();
             if files.is_empty() {

@@ -3,7 +3,6 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::afm::curve::{ForceCurve, ReadOptions};
 use adhfit::afm::synth::{synthesize, SynthOptions};
 use adhfit::contact::model::Model;
 use adhfit::fit::experiment::FitRange;
@@ -13,6 +12,7 @@ use adhfit::fit::{
 };
 use adhfit::io::experiment::ExperimentFile;
 use adhfit::io::scenario::Scenario;
+use adhfit::io::{read_curve_with, write_csv, ReadOptions};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
@@ -262,7 +262,7 @@ pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
     };
     // A directory stands for its curve files: a joint fit over all of them.
     for p in &crate::cli::batch::expand(&a.inputs)? {
-        let curve = ForceCurve::read_with(p, &read)?;
+        let curve = read_curve_with(p, &read)?;
         let mut e = Experiment::force_curve(curve);
         if let Kind::ForceCurve(t) = &mut e.kind {
             t.sigma = a.noise;
@@ -440,7 +440,7 @@ pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
         "# max load {:e} N, {} points per segment, noise sigma {:e} N, seed {}, contact offset {:e} m, force offset {:e} N",
         a.max_load, a.points, a.noise, a.seed, a.contact_offset, a.force_offset
     )?;
-    curve.write_csv(&mut buf)?;
+    write_csv(&curve, &mut buf)?;
     write_atomic(&a.output, &buf)?;
     println!("wrote {} ({} points)", a.output.display(), curve.h.len());
     Ok(ExitCode::SUCCESS)

@@ -35,13 +35,14 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::afm::curve::{si_divisor, ForceCurve, ReadOptions};
 use crate::error::{Error, Result};
 use crate::fit::experiment::{
     CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable, Segments,
 };
 use crate::fit::quantity::{Bounds, Quantity};
 use crate::impact::scene::Start;
+use crate::io::history::{read_history, ForceHistory};
+use crate::io::registry::{read_curve_with, ReadOptions};
 
 /// The file as written.
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -203,7 +204,7 @@ impl ExperimentFile {
                 spring_constant: c.spring_constant_n_m,
                 stride: c.stride.unwrap_or(1),
             };
-            let curve = ForceCurve::read_with(&dir.join(&c.file), &opts)?;
+            let curve = read_curve_with(&dir.join(&c.file), &opts)?;
             let segments = match &c.segment {
                 Some(s) => s.parse().map_err(|e: Error| {
                     at(
@@ -275,7 +276,7 @@ impl ExperimentFile {
         }
         for h in &self.history {
             let file = dir.join(&h.file);
-            let (t, f_n, f_t) = read_history(&file)?;
+            let ForceHistory { t, f_n, f_t } = read_history(&file)?;
             let pair = |v: Option<Vec<f64>>, s: Option<f64>, col: &str| match (v, s) {
                 (Some(v), Some(s)) => Ok(Some((v, s))),
                 (None, _) => Ok(None),
@@ -305,97 +306,4 @@ impl ExperimentFile {
         }
         Ok(out)
     }
-}
-
-type Columns = (Vec<f64>, Option<Vec<f64>>, Option<Vec<f64>>);
-
-/// Reads a history CSV: `t_<unit>` (s, ms, us, ns, ps) and `f_n_<unit>` and/or `f_t_<unit>`
-/// (N, mN, uN, nN, pN), comma- or tab-separated; `#` comments.
-pub fn read_history(path: &Path) -> Result<Columns> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let err = |m: String| Error::Parse {
-        path: path.to_path_buf(),
-        message: m,
-    };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (header_line, header) = lines
-        .next()
-        .ok_or_else(|| err("no header line: the file is empty or has only comments".into()))?;
-    let delim = if header.contains('\t') { '\t' } else { ',' };
-    let names: Vec<String> = header.split(delim).map(|s| s.trim().to_string()).collect();
-    // SI value per unit, with the curve reader's prefixes (case-insensitive).
-    let unit = |name: &str, prefix: &str, base: &str, list: &str| -> Result<Option<f64>> {
-        let lower = name.to_lowercase();
-        let Some(u) = lower.strip_prefix(prefix) else {
-            return Ok(None);
-        };
-        si_divisor(u, base).map(|d| Some(1.0 / d)).ok_or_else(|| {
-            err(format!(
-                "header line {}, column \"{name}\": unknown unit \"{u}\" (use {list})",
-                header_line + 1
-            ))
-        })
-    };
-    const TIME: (&str, &str) = ("s", "s, ms, us, ns, ps");
-    const FORCE: (&str, &str) = ("n", "N, mN, uN, nN, pN");
-    let mut cols: [Option<(usize, f64)>; 3] = [None; 3];
-    for (j, n) in names.iter().enumerate() {
-        for (k, (prefix, (base, list))) in [("t_", TIME), ("f_n_", FORCE), ("f_t_", FORCE)]
-            .into_iter()
-            .enumerate()
-        {
-            if let Some(s) = unit(n, prefix, base, list)? {
-                cols[k] = Some((j, s));
-            }
-        }
-    }
-    let Some((jt, st)) = cols[0] else {
-        return Err(err(format!(
-            "no time column t_<s|ms|us|ns|ps> (found {})",
-            names.join(", ")
-        )));
-    };
-    if cols[1].is_none() && cols[2].is_none() {
-        return Err(err("no f_n_<unit> or f_t_<unit> column".into()));
-    }
-    let (mut t, mut f_n, mut f_t) = (Vec::new(), Vec::new(), Vec::new());
-    for (i, line) in lines {
-        let fields: Vec<&str> = line.split(delim).map(str::trim).collect();
-        if fields.len() != names.len() {
-            return Err(err(format!(
-                "line {}: {} fields, the header has {}",
-                i + 1,
-                fields.len(),
-                names.len()
-            )));
-        }
-        let num = |j: usize, s: f64| -> Result<f64> {
-            match fields[j].parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v * s),
-                _ => Err(err(format!(
-                    "line {}, column \"{}\": \"{}\" is not a finite number",
-                    i + 1,
-                    names[j],
-                    fields[j]
-                ))),
-            }
-        };
-        t.push(num(jt, st)?);
-        if let Some((j, s)) = cols[1] {
-            f_n.push(num(j, s)?);
-        }
-        if let Some((j, s)) = cols[2] {
-            f_t.push(num(j, s)?);
-        }
-    }
-    if t.is_empty() {
-        return Err(err("no data rows".into()));
-    }
-    Ok((t, cols[1].map(|_| f_n), cols[2].map(|_| f_t)))
 }

@@ -1,5 +1,21 @@
-//! Files: scenario and experiment TOML, and staged (atomic) outputs.
+//! Files: the curve-format registry with one reader per format (CSV/TSV, afmformats), the
+//! unit-suffix table and numbered-line reading they share, force histories, scenario and
+//! experiment TOML, staged (atomic) outputs and the curve CSV writer. Readers depend on the
+//! curve type in [`crate::afm`], never the reverse.
 
+pub mod afmformats;
+mod columns;
+pub mod csv;
+pub mod csv_out;
 pub mod experiment;
+pub mod history;
+mod lines;
+pub mod registry;
 pub mod scenario;
 pub mod staged;
+#[cfg(test)]
+mod test_support;
+pub mod units;
+
+pub use csv_out::write_csv;
+pub use registry::{read_curve, read_curve_with, read_curves, ReadOptions};

@@ -471,7 +471,7 @@ fn force_history_recovers_hysteresis_shear_modulus_and_friction() {
 fn a_single_curve_fit_reaches_the_minimum_from_the_guess_and_from_the_truth() {
     let sc = scenario();
     let p = sc.scene(Model::AD2).unwrap().params;
-    let c = adhfit::afm::curve::ForceCurve::read("data/curves/silica_1uN.csv".as_ref()).unwrap();
+    let c = adhfit::io::read_curve("data/curves/silica_1uN.csv".as_ref()).unwrap();
     let obj = Objective::from_scenario(
         &sc,
         Model::AD2,

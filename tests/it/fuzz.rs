@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use adhfit::afm::curve::{ForceCurve, MIN_POINTS};
 use adhfit::contact::model::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, Objective, Quantity};
-use adhfit::io::experiment::{read_history, ExperimentFile};
+use adhfit::io::experiment::ExperimentFile;
+use adhfit::io::history::{read_history, ForceHistory};
 use adhfit::io::scenario::Scenario;
 use proptest::prelude::*;
 
@@ -169,7 +170,7 @@ fn through_the_fit(c: ForceCurve) {
 
 fn read_curve(dir: &Path, name: &str, bytes: &[u8], deep: bool) {
     let p = write(dir, name, bytes);
-    match ForceCurve::read(&p) {
+    match adhfit::io::read_curve(&p) {
         Ok(c) => {
             check_curve(&c, &p);
             if deep {
@@ -197,7 +198,7 @@ const CURVES: [&str; 4] = [
 #[test]
 fn the_corpus_reads() {
     for name in CURVES {
-        let c = ForceCurve::read(&Path::new(CORPUS).join(name)).expect(name);
+        let c = adhfit::io::read_curve(&Path::new(CORPUS).join(name)).expect(name);
         check_curve(&c, Path::new(name));
     }
     read_history(&Path::new(CORPUS).join("history.csv")).unwrap();
@@ -251,7 +252,7 @@ proptest! {
         }
         let p = write(dir.path(), "history.csv", &apply(seed("history.csv"), &edits));
         match read_history(&p) {
-            Ok((t, f_n, f_t)) => {
+            Ok(ForceHistory { t, f_n, f_t }) => {
                 for v in [Some(&t), f_n.as_ref(), f_t.as_ref()].into_iter().flatten() {
                     prop_assert!(v.len() == t.len() && v.iter().all(|x| x.is_finite()));
                 }

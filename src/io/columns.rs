@@ -1,0 +1,193 @@
+//! Column tables, the shape shared by the text curve formats (CSV/TSV and the afmformats
+//! export): a header names the columns, each later data line holds one point. A format's
+//! reader finds the [`Layout`] (which columns are distance, force and segment, in which units),
+//! and [`read_rows`] reads the rows into a checked [`ForceCurve`], streaming, with the stride.
+
+use crate::afm::curve::{check, min_max, ForceCurve, Naming};
+use crate::io::lines::{fields, Failure, Line, Lines};
+use crate::io::registry::ReadOptions;
+
+/// How a distance column maps to the overlap h.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Distance {
+    /// `h_<u>`: h = value.
+    Overlap,
+    /// `separation_<u>`, `distance_<u>`: h = −value.
+    Separation,
+    /// `z_<u>`, `tip_<u>`, afmformats heights: h = ±value, the sign making the approach move in.
+    Tip,
+}
+
+/// A column used: its index in the row, its name as written, and the number of its units in
+/// one SI unit (SI value = field / `per_si`).
+pub(crate) struct Col {
+    /// 0-based index in the row.
+    pub idx: usize,
+    /// The header's name.
+    pub name: String,
+    /// Units per SI unit.
+    pub per_si: f64,
+}
+
+impl Col {
+    /// Column `idx` named `name` in units with `per_si` units per SI unit.
+    pub(crate) fn new(idx: usize, name: &str, per_si: f64) -> Self {
+        let name = name.to_string();
+        Col { idx, name, per_si }
+    }
+}
+
+/// The header: all column names, its 1-based line, the delimiter and the columns used.
+pub(crate) struct Layout {
+    /// Every column name, in order.
+    pub names: Vec<String>,
+    /// The header's 1-based line.
+    pub line: usize,
+    /// The field delimiter.
+    pub delim: char,
+    /// The distance column.
+    pub dist: Col,
+    /// How the distance maps to h.
+    pub distance: Distance,
+    /// The force column.
+    pub force: Col,
+    /// The approach/retract label column, if any.
+    pub segment: Option<Col>,
+    /// Spring constant [N/m] of the deflection correction `height + force / k`, if it applies.
+    pub deflection_k: Option<f64>,
+}
+
+/// The message for a header without a column `what`, listing the columns found.
+pub(crate) fn missing(line: usize, what: &str, names: &[String]) -> String {
+    let found: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+    let found = found.join(", ");
+    format!("line {line}: no {what}; columns found: {found}")
+}
+
+/// Reads the data rows after the header into a curve: `pending` is a data line already read
+/// (afmformats: the first row; CSV: none, the first data line was the header). Every row is
+/// checked, every `opts.stride`-th is kept. Tip positions are oriented so that the approach
+/// moves into the sample; without a segment column the retract starts after the maximum
+/// overlap. The curve has no name yet.
+pub(crate) fn read_rows(
+    lay: &Layout,
+    mut pending: Option<Line>,
+    lines: &mut Lines<'_>,
+    opts: &ReadOptions,
+) -> Result<ForceCurve, Failure> {
+    let sign = if lay.distance == Distance::Overlap {
+        1.0
+    } else {
+        -1.0
+    };
+    let (mut h, mut force, mut at, mut retract_from) = (vec![], vec![], vec![], None);
+    let stride = opts.stride.max(1);
+    let mut row = 0usize;
+    loop {
+        let Line { number: ln, text } = match pending.take() {
+            Some(l) => l,
+            None => match lines.next_data() {
+                Some(l) => l?,
+                None => break,
+            },
+        };
+        let (fs, ncols) = (fields(&text, lay.delim), lay.names.len());
+        let field = |c: &Col| fs.get(c.idx).copied().unwrap_or("");
+        if fs.len() != ncols {
+            let (n, hl) = (fs.len(), lay.line);
+            let which = (lay.names.get(n)).map_or("more fields than columns".into(), |c| {
+                format!("column \"{c}\" is missing")
+            });
+            let msg = format!("{n} fields, but the header on line {hl} has {ncols} columns");
+            return Err(format!("line {ln}: {msg} ({which})").into());
+        }
+        let d = number(field(&lay.dist), ln, &lay.dist)?;
+        let f = number(field(&lay.force), ln, &lay.force)?;
+        if let Some(c) = &lay.segment {
+            match (is_retract(field(c), ln, c)?, retract_from) {
+                (false, Some((_, rl))) => {
+                    let (name, h) = (&c.name, "all approach rows must come before the retract");
+                    return Err(format!(
+                        "line {ln}, column \"{name}\": approach after the retract began on line \
+                         {rl} ({h})"
+                    )
+                    .into());
+                }
+                (true, None) => retract_from = Some((h.len(), ln)),
+                _ => {}
+            }
+        }
+        row += 1;
+        if !(row - 1).is_multiple_of(stride) {
+            continue;
+        }
+        h.push(sign * (d + lay.deflection_k.map_or(0.0, |k| f / k)));
+        force.push(f);
+        at.push(ln);
+    }
+    if h.is_empty() {
+        return Err(format!("line {}: no data rows after the header", lay.line).into());
+    }
+    // Tip positions: h = −tip unless that makes the approach move out of the sample.
+    let seg_rs = (lay.segment.as_ref()).map(|_| retract_from.map_or(h.len(), |r| r.0));
+    let ((lo, hi), h0) = (min_max(&h), h.first().copied().unwrap_or(0.0));
+    let outwards = match seg_rs {
+        Some(n) => h.get(n.wrapping_sub(1)).is_some_and(|&last| last < h0),
+        None => hi - h0 < h0 - lo,
+    };
+    if lay.distance == Distance::Tip && outwards {
+        h.iter_mut().for_each(|x| *x = -*x);
+    }
+    let max = h.iter().enumerate().rev().max_by(|a, b| a.1.total_cmp(b.1));
+    let imax = max.map_or(0, |m| m.0);
+    let rs = seg_rs.unwrap_or(imax + 1);
+    let dist = &lay.dist.name;
+    let few = match &lay.segment {
+        Some(c) => format!(" (split by column \"{}\")", c.name),
+        None => format!(
+            " (no segment column: the retract starts after the maximum overlap, column \
+             \"{dist}\" on line {})",
+            at.get(imax).unwrap_or(&0)
+        ),
+    };
+    let constant = format!(" (column \"{dist}\")");
+    let naming = Naming {
+        lines: &at,
+        few: &few,
+        constant: &constant,
+    };
+    check(&h, &force, rs, &naming).map_err(|b| Failure::Msg(b.message))?;
+    let spring_constant = lay.deflection_k.or(opts.spring_constant);
+    Ok(ForceCurve {
+        name: String::new(),
+        h,
+        force,
+        retract_start: rs,
+        spring_constant,
+        lines: at,
+    })
+}
+
+/// The SI value of field `s` of column `c` on line `ln`.
+fn number(s: &str, ln: usize, c: &Col) -> Result<f64, String> {
+    let why = match s.parse::<f64>() {
+        Ok(v) if v.is_finite() => return Ok(v / c.per_si),
+        Ok(_) => "is not finite (NaN and infinite values are not allowed)",
+        Err(_) if s.contains(',') => "is not a number (use '.' as the decimal separator)",
+        Err(_) => "is not a number",
+    };
+    Err(format!("line {ln}, column \"{}\": \"{s}\" {why}", c.name))
+}
+
+/// Whether segment label `s` (column `c`, line `ln`) marks the retract.
+fn is_retract(s: &str, ln: usize, c: &Col) -> Result<bool, String> {
+    match s.to_lowercase().as_str() {
+        "approach" | "0" | "a" | "extend" | "trace" => Ok(false),
+        "retract" | "1" | "r" | "retrace" => Ok(true),
+        _ => Err(format!(
+            "line {ln}, column \"{}\": unknown segment label \"{s}\" (use approach/retract, 0/1, \
+             a/r, extend/retract or trace/retrace)",
+            c.name
+        )),
+    }
+}

@@ -1,0 +1,271 @@
+//! Plain CSV/TSV curves with unit-suffixed headers: the delimiter (comma, tab or semicolon) is
+//! the header's most frequent; the header names a distance column `h_<u>`, `separation_<u>`,
+//! `distance_<u>`, `z_<u>` or `tip_<u>` (u = m, mm, um, nm, pm; `z` and `tip` are the tip
+//! position), or a raw cantilever height `height_<u>` or `piezo_<u>` (tip = height + force /
+//! spring constant, which must then be given), a force column `force_<u>` or `f_<u>` (u = N,
+//! mN, uN, nN, pN) and optionally `segment`. Names and units are case-insensitive. This is the
+//! generic text table: it reads any text that no more specific format claims.
+
+use crate::afm::curve::ForceCurve;
+use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
+use crate::io::lines::{fields, Failure, Head, Lines};
+use crate::io::registry::{Format, ReadOptions, Sniff};
+use crate::io::units::Dimension;
+
+/// The format's registry entry.
+pub(crate) const FORMAT: Format = Format {
+    extensions: &["csv", "tsv", "txt"],
+    sniff: |_| Sniff::Possible,
+    read,
+};
+
+/// Reads the curve: the first data line is the header.
+fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failure> {
+    let header = head
+        .first
+        .ok_or("no header line: the file is empty or has only comments")?;
+    let lay = layout(&header.text, header.number, opts)?;
+    Ok(vec![read_rows(&lay, None, lines, opts)?])
+}
+
+/// At most one column of a kind; `name` gives a column's name for the message.
+fn single<T>(
+    mut v: Vec<T>,
+    name: fn(&T) -> &str,
+    what: &str,
+    line: usize,
+) -> Result<Option<T>, String> {
+    if let [a, b, ..] = v.as_slice() {
+        let (a, b) = (name(a), name(b));
+        let msg = format!("two {what} columns, \"{a}\" and \"{b}\" (keep one)");
+        return Err(format!("line {line}: {msg}"));
+    }
+    Ok(v.pop())
+}
+
+/// A distance column and how it maps to h.
+struct DistanceCol {
+    col: Col,
+    distance: Distance,
+}
+
+/// The layout of header line `line`.
+fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, String> {
+    let count = |d: &char| header.matches(*d).count();
+    let delim = [',', ';', '\t'].into_iter().max_by_key(count);
+    let delim = delim.unwrap_or(',');
+    let names: Vec<String> = fields(header, delim)
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let (mut dist, mut force, mut segment, mut raw) = (vec![], vec![], vec![], vec![]);
+    for (idx, name) in names.iter().enumerate() {
+        let (prefix, unit) = name.rsplit_once('_').unwrap_or((name, ""));
+        let u = unit.to_lowercase();
+        let bad = |what, list| {
+            let at = format!("line {line}, column \"{name}\"");
+            match unit {
+                "" => format!("{at}: no unit (name it {prefix}_<unit>, unit one of {list})"),
+                _ => format!("{at}: unknown {what} unit \"{unit}\" (use {list})"),
+            }
+        };
+        let len = |distance| match Dimension::Length.per_si(&u) {
+            Some(per_si) => Ok(DistanceCol {
+                col: Col::new(idx, name, per_si),
+                distance,
+            }),
+            None => Err(bad("length", Dimension::Length.units())),
+        };
+        match prefix.to_lowercase().as_str() {
+            "h" => dist.push(len(Distance::Overlap)?),
+            "separation" | "distance" => dist.push(len(Distance::Separation)?),
+            "z" | "tip" => dist.push(len(Distance::Tip)?),
+            "height" | "piezo" => {
+                raw.push(name.clone());
+                dist.push(len(Distance::Tip)?)
+            }
+            "force" | "f" => {
+                let per_si = (Dimension::Force.per_si(&u))
+                    .ok_or_else(|| bad("force", Dimension::Force.units()))?;
+                force.push(Col::new(idx, name, per_si));
+            }
+            "segment" if unit.is_empty() => segment.push(Col::new(idx, name, 1.0)),
+            _ => {}
+        }
+    }
+    let what = "distance column (h_<unit>, separation_<unit>, distance_<unit>, z_<unit>, \
+                tip_<unit>, or a raw height_<unit> or piezo_<unit> with the spring constant)";
+    let dist = single(dist, |d| &d.col.name, "distance", line)?;
+    let DistanceCol {
+        col: dist,
+        distance,
+    } = dist.ok_or_else(|| missing(line, what, &names))?;
+    let what = "force column (force_<unit> or f_<unit>)";
+    let force =
+        single(force, |c| &c.name, "force", line)?.ok_or_else(|| missing(line, what, &names))?;
+    let segment = single(segment, |c| &c.name, "segment", line)?;
+    // A raw cantilever base height: the tip is the height plus the deflection F/k.
+    let deflection_k = match raw.first() {
+        Some(name) => Some(opts.spring_constant.ok_or_else(|| {
+            format!(
+                "line {line}, column \"{name}\": a raw height needs the cantilever spring \
+                 constant for the tip position = height + force / k (give --spring-constant, or \
+                 spring_constant_n_m in the experiment file; or name the column tip_<unit> if it \
+                 is the tip position already)"
+            )
+        })?),
+        None => None,
+    };
+    Ok(Layout {
+        names,
+        line,
+        delim,
+        dist,
+        distance,
+        force,
+        segment,
+        deflection_k,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Error;
+    use crate::io::registry::read_curve;
+    use crate::io::test_support::{edit, fails, good, read_ok, read_str};
+    use approx::assert_relative_eq;
+    use std::path::Path;
+
+    #[test]
+    fn plain_csv_tsv_and_semicolon() {
+        let c = read_ok(&good().join("\n"));
+        assert_eq!(
+            (c.h.len(), c.retract_start, c.lines[0], c.lines[11]),
+            (12, 6, 2, 13)
+        );
+        assert_relative_eq!(c.h[0], -5e-9);
+        assert_relative_eq!(c.force[6], 2.3e-9);
+        assert_eq!((c.approach().0.len(), c.retract().1.len()), (6, 6));
+        assert!(c.name.ends_with("curve.csv") && c.spring_constant.is_none());
+        // Tab, separation in µm, force in pN, no segment column: split at the maximum overlap.
+        let seps = [5.0, 4.0, 3.0, 2.0, 1.0, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let rows: String = seps
+            .iter()
+            .map(|x| format!("7\t{x}\t{}\n", 10.0 * (6.0 - x)))
+            .collect();
+        let opts = ReadOptions {
+            spring_constant: Some(0.1),
+            ..ReadOptions::default()
+        };
+        let c = read_str(&format!("time_s\tSeparation_µm\tforce_pN\n{rows}"), &opts).unwrap();
+        assert_eq!((c.retract_start, c.spring_constant), (6, Some(0.1)));
+        assert_relative_eq!(c.h[5], -0.5e-6);
+        assert_relative_eq!(c.force[0], 10e-12);
+        // Semicolons, comments and blank lines before the header and between rows.
+        // Units um and uN.
+        let body = good().join("\n").replace(',', ";").replace("_n", "_u");
+        let body = body.replacen("\n-3;", "\n# mid\n\n-3;", 1);
+        let c = read_ok(&format!("# exported\n  # by hand\n\n{body}\n\n"));
+        assert_eq!((c.h.len(), c.lines[0], c.lines[1]), (12, 5, 8));
+        assert_relative_eq!(c.h[1], -3e-6);
+    }
+
+    #[test]
+    fn tip_columns_are_oriented_towards_contact() {
+        for sign in [1, -1] {
+            let z = |i: i32| sign * if i < 6 { i } else { 10 - i };
+            let with: String = (0..11).map(|i| format!("{},1,{}\n", z(i), i / 6)).collect();
+            let without: String = (0..11).map(|i| format!("{}\t1\n", z(i))).collect();
+            for text in [
+                format!("z_nm,f_nN,segment\n{with}"),
+                format!("tip_nm\tN\n{without}"),
+            ] {
+                let c = read_ok(&text.replace("\tN", "\tforce_nN"));
+                assert_eq!(c.retract_start, 6);
+                assert_relative_eq!(c.h[5], 5e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn raw_heights_get_the_deflection_with_the_spring_constant() {
+        // The base moves 10 nm down and back up; the force rises to 20 nN; k = 4 N/m, so the
+        // cantilever bends up by F/k = 5 nm at the turning point and the tip travels only
+        // 5 nm: tip = height + F/k, h = −tip.
+        let rows: String = (0..11)
+            .map(|i| {
+                let z = if i < 6 { 10 - 2 * i } else { 2 * (i - 5) };
+                let f = if i < 6 { 4 * i } else { 4 * (10 - i) };
+                format!("{};{}\n", f64::from(z) * 1e-3, f64::from(f) * 1e-3)
+            })
+            .collect();
+        let text = format!("Height_um;Force_uN\n{rows}");
+        let k4 = ReadOptions {
+            spring_constant: Some(4.0),
+            ..ReadOptions::default()
+        };
+        let c = read_str(&text, &k4).unwrap();
+        assert_eq!(c.retract_start, 6);
+        for (i, &h) in c.h.iter().enumerate() {
+            let i = i as i32;
+            let (z, f) = if i < 6 {
+                (10 - 2 * i, 4 * i)
+            } else {
+                (2 * (i - 5), 4 * (10 - i))
+            };
+            let tip = f64::from(z) * 1e-9 + f64::from(f) * 1e-9 / 4.0;
+            assert_relative_eq!(h, -tip, max_relative = 1e-12);
+        }
+        assert_eq!(c.spring_constant, Some(4.0));
+        // mN forces and mm lengths scale like the others.
+        let c = read_ok("h_mm,f_mN\n0,0\n1,1\n2,2\n3,3\n4,4\n5,5\n4,4\n3,3\n2,2\n1,1\n0,0\n");
+        assert_relative_eq!(c.h[5], 5e-3);
+        assert_relative_eq!(c.force[5], 5e-3);
+        fails! {
+            text.clone() => "line 1, column \"Height_um\": a raw height needs the cantilever \
+                spring constant|give --spring-constant";
+        }
+    }
+
+    #[test]
+    fn errors_name_file_line_and_column() {
+        let (g, few) = (good().join("\n"), [&good()[..2], &good()[5..]].concat());
+        let flat: String = (0..12).map(|i| format!("1,{i},{}\n", i / 6)).collect();
+        let half: String = (0..12)
+            .map(|i| format!("{},{i},{}\n", (i - 5).max(1), i / 6))
+            .collect();
+        let late: String = [1, 2, 3, 4, 5, 6, 7, 8, 7, 6]
+            .map(|h| format!("{h},0\n"))
+            .concat();
+        fails! {
+            g.replace("h_nm", "h_furlong") => "line 1, column \"h_furlong\": unknown length unit \
+                \"furlong\" (use m, mm, um, nm, pm)";
+            g.replace("force_nN", "force_kg") => "line 1, column \"force_kg\": unknown force unit";
+            g.replace("force_nN", "Force") => "line 1, column \"Force\": no unit";
+            g.replace("h_nm", "time_s") => "line 1: no distance column|\"time_s\", \"force_nN\"";
+            g.replace("force_nN", "time_s") => "line 1: no force column|\"h_nm\", \"time_s\"";
+            g.replace("segment", "segment,z_m") => "line 1: two distance|\"h_nm\" and \"z_m\"";
+            edit(4, "-1,abc,approach") => "line 4, column \"force_nN\": \"abc\" is not a number";
+            edit(3, "NaN,1,approach") => "line 3, column \"h_nm\": \"NaN\" is not finite";
+            edit(9, "1,-inf,retract") => "line 9, column \"force_nN\": \"-inf\" is not finite";
+            edit(5, "1,2") => "line 5: 2 fields, but the header on line 1|\"segment\" is missing";
+            edit(5, "1,2,a,7") => "line 5: 4 fields|more fields than columns";
+            edit(6, "3,1,sideways") => "line 6, column \"segment\": unknown segment label";
+            edit(10, "1,0,approach") => "line 10, column \"segment\"|began on line 8";
+            "h_nm;force_nN\n1,5;2\n" => "line 2, column \"h_nm\"|decimal separator";
+            "h_nm,force_nN\n# nothing\n\n" => "line 1: no data rows";
+            "" => "empty";
+            "# only a comment\n\n" => "empty";
+            few.join("\n") => "approach has 3 points (line 2 to line 4)|column \"segment\"";
+            format!("h_nm,force_nN,segment\n{flat}") => "the curve (line 2 to line 13) does \
+                not move: h is constant (column \"h_nm\"); is this the distance column?";
+            format!("h_nm,force_nN,segment\n{half}") => "the approach (line 2 to line 7) does \
+                not move: h is constant (column \"h_nm\")";
+            format!("h_nm,force_nN\n{late}") => "retract has 2 points (line 10 to line 11)|no \
+                segment column|\"h_nm\" on line 9";
+        }
+        let e = read_curve(Path::new("/nonexistent/curve.csv")).unwrap_err();
+        assert!(matches!(e, Error::Io { .. }) && e.to_string().contains("curve.csv"));
+    }
+}

@@ -1,0 +1,191 @@
+//! The curve-format registry: every format a curve file can be in, and the choice among them.
+//! A format is picked by content first, then by extension: a format that recognises the
+//! content for certain (afmformats: its metadata block) wins over one that can merely read it
+//! (the generic CSV/TSV table), and among equals the one the file's extension belongs to,
+//! then the registry's order. A new format is one file with a [`Format`] entry and one line
+//! in [`FORMATS`].
+
+use std::path::Path;
+
+use crate::afm::curve::ForceCurve;
+use crate::error::{Error, Result};
+use crate::io::lines::{Failure, Head, Lines};
+use crate::io::{afmformats, csv};
+
+/// Options for reading curve files.
+#[derive(Debug, Clone, Default)]
+pub struct ReadOptions {
+    /// Cantilever spring constant [N/m]; overrides the file's metadata. afmformats heights need
+    /// it for the deflection correction (tip position = height + force / spring constant).
+    pub spring_constant: Option<f64>,
+    /// Keep every `stride`-th data row (0 and 1 keep all). The file is read line by line and
+    /// every row is still checked, so a curve too large for memory at full resolution can be
+    /// read decimated.
+    pub stride: usize,
+}
+
+/// How well a format recognises a file's first lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum Sniff {
+    /// The content is this format's for certain (a marker only it writes).
+    Sure,
+    /// The format can try to read it.
+    Possible,
+    /// Not this format.
+    No,
+}
+
+/// A curve file format: the extensions it is saved under (lower case, no dot), how it
+/// recognises its content, and its reader (which gets the first lines and the rest).
+pub(crate) struct Format {
+    /// Extensions of the format's files.
+    pub extensions: &'static [&'static str],
+    /// Whether the first lines are this format's.
+    pub sniff: fn(&Head) -> Sniff,
+    /// Reads the curves of a file after its first lines.
+    pub read:
+        fn(Head, &mut Lines<'_>, &ReadOptions) -> std::result::Result<Vec<ForceCurve>, Failure>,
+}
+
+/// Every curve format, most specific first.
+const FORMATS: [Format; 2] = [afmformats::FORMAT, csv::FORMAT];
+
+/// The extensions of curve files, lower case without the dot (what `fit --batch DIR` picks
+/// up): `csv`, `tsv`, `tab` and `txt`.
+pub const CURVE_EXTENSIONS: [&str; 4] = ["csv", "tsv", "tab", "txt"];
+
+/// Whether `path`'s extension (any case) is one of [`CURVE_EXTENSIONS`].
+pub fn is_curve_file(path: &Path) -> bool {
+    extension(path).is_some_and(|x| CURVE_EXTENSIONS.contains(&x.as_str()))
+}
+
+fn extension(path: &Path) -> Option<String> {
+    Some(path.extension()?.to_string_lossy().to_lowercase())
+}
+
+/// Whether a spring constant [N/m] is usable: positive and finite.
+pub(crate) fn positive(k: f64) -> bool {
+    k.is_finite() && k > 0.0
+}
+
+/// The format for a file named `path` whose first lines are `head`.
+fn choose(path: &Path, head: &Head) -> Option<&'static Format> {
+    let ext = extension(path);
+    let claims = |f: &Format| ext.as_deref().is_some_and(|x| f.extensions.contains(&x));
+    let rank = |f: &'static Format| match (f.sniff)(head) {
+        Sniff::No => None,
+        s => Some(((s, !claims(f)), f)),
+    };
+    let ranked = FORMATS.iter().filter_map(rank);
+    ranked.min_by_key(|(r, _)| *r).map(|(_, f)| f)
+}
+
+/// Reads every curve of a file (today each format holds one; a force map holds many), named
+/// by the path as given (with `#1`, `#2`, … if there are several). The format is chosen by
+/// content, then extension: the afmformats text export (a `# BEGIN METADATA` line; see
+/// [`afmformats`]) or a plain CSV/TSV with unit-suffixed headers (see [`csv`]). The approach
+/// direction is read from the data (the tip moves into the sample on the approach); without
+/// a segment column the retract starts after the maximum overlap.
+///
+/// # Errors
+/// [`Error::Io`] if the file cannot be read; [`Error::Parse`] (naming line and column) if it
+/// is malformed or a curve fails the checks of [`ForceCurve::new`];
+/// [`Error::InvalidParameter`] if `opts.spring_constant` is not positive and finite.
+pub fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
+    if let Some(k) = opts.spring_constant.filter(|&k| !positive(k)) {
+        let reason = format!("must be a positive number [N/m], got {k}");
+        return Err(Error::param("spring_constant", reason));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
+    let mut lines = Lines::new(std::io::BufReader::new(file));
+    let head = Head::read(&mut lines).map_err(|e| e.at(path))?;
+    let format = choose(path, &head).ok_or_else(|| {
+        Failure::from("not a curve file: no known format reads its content").at(path)
+    })?;
+    let mut curves = (format.read)(head, &mut lines, opts).map_err(|e| e.at(path))?;
+    let (name, many) = (path.display().to_string(), curves.len() > 1);
+    for (i, c) in curves.iter_mut().enumerate() {
+        c.name = if many {
+            format!("{name}#{}", i + 1)
+        } else {
+            name.clone()
+        };
+    }
+    Ok(curves)
+}
+
+/// Reads a file that holds one curve, with default [`ReadOptions`]; see [`read_curve_with`].
+///
+/// # Errors
+/// As [`read_curve_with`].
+pub fn read_curve(path: &Path) -> Result<ForceCurve> {
+    read_curve_with(path, &ReadOptions::default())
+}
+
+/// Reads a file that holds one curve; see [`read_curves`] for the formats.
+///
+/// # Errors
+/// As [`read_curves`], and [`Error::Parse`] if the file holds no curve or several.
+pub fn read_curve_with(path: &Path, opts: &ReadOptions) -> Result<ForceCurve> {
+    let mut curves = read_curves(path, opts)?;
+    match curves.len() {
+        1 => Ok(curves.remove(0)),
+        n => Err(Failure::from(format!("holds {n} curves, not one (read them as a map)")).at(path)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::lines::Line;
+
+    fn head(pre: &[&str], first: &str) -> Head {
+        let pre: Vec<String> = pre.iter().map(|s| s.to_string()).collect();
+        let number = pre.len() + 1;
+        let text = first.to_string();
+        Head {
+            pre,
+            first: Some(Line { number, text }),
+        }
+    }
+
+    fn is(f: Option<&Format>, want: &Format) -> bool {
+        f.is_some_and(|f| f.extensions == want.extensions)
+    }
+
+    #[test]
+    fn content_first_then_extension() {
+        let meta = head(&["# BEGIN METADATA", "# {}", "# END METADATA"], "1\t2\t0");
+        let table = head(&["# exported"], "h_nm\tforce_nN");
+        // The metadata block decides, whatever the extension.
+        for name in ["a.tab", "a.csv", "a.txt", "a", "a.dat"] {
+            assert!(
+                is(choose(Path::new(name), &meta), &afmformats::FORMAT),
+                "{name}"
+            );
+            assert!(is(choose(Path::new(name), &table), &csv::FORMAT), "{name}");
+        }
+        assert!(is_curve_file(Path::new("x/A.TSV")) && !is_curve_file(Path::new("a.toml")));
+        // The curve extensions are those of the formats.
+        for f in &FORMATS {
+            assert!(f.extensions.iter().all(|x| CURVE_EXTENSIONS.contains(x)));
+        }
+        for x in CURVE_EXTENSIONS {
+            assert!(FORMATS.iter().any(|f| f.extensions.contains(&x)), "{x}");
+        }
+    }
+
+    #[test]
+    fn the_name_is_the_path_as_given() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.csv");
+        let rows: String = [0, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0]
+            .map(|h| format!("{h},{h}\n"))
+            .concat();
+        std::fs::write(&p, format!("h_nm,force_nN\n{rows}")).unwrap();
+        let c = read_curves(&p, &ReadOptions::default()).unwrap();
+        assert_eq!(c.len(), 1);
+        assert_eq!(c[0].name, p.display().to_string());
+        assert_eq!(read_curve(&p).unwrap(), c[0]);
+    }
+}
