@@ -8,7 +8,7 @@ use adhfit::impact::scene::Start;
 use adhfit::impact::simulate::simulate;
 use adhfit::impact::summary::Summary;
 use adhfit::impact::trace::TraceWriter;
-use adhfit::io::scenario::Scenario;
+use adhfit::io::scenario::{IntegrationMethod, Scenario};
 use adhfit::plot::{impact_figure_files, impact_figures, FIGURES};
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -177,11 +177,11 @@ fn setup(
     match integ.method {
         // Choosing a method on the command line drops the other method's setting of the file.
         Some(MethodArg::Verlet) => {
-            g.method = Some("verlet".into());
+            g.method = Some(IntegrationMethod::Verlet);
             g.tolerance = None;
         }
         Some(MethodArg::Dopri5) => {
-            g.method = Some("dopri5".into());
+            g.method = Some(IntegrationMethod::Dopri5);
             g.time_step_s = None;
         }
         None => {}

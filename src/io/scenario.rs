@@ -1,5 +1,7 @@
 //! Scenario files (TOML): materials, contact parameters, impact and integration settings, all SI
 //! with the unit in the field name. Validated on load; errors name the field and the reason.
+//! Closed choices (`target.kind`, `impact.scene`, `integration.method`) are enums: an unknown
+//! value is refused by the TOML reader, naming the file, line and column.
 
 use crate::contact::model::Model;
 use crate::contact::params::{
@@ -59,8 +61,8 @@ pub struct Body {
 #[serde(deny_unknown_fields)]
 pub struct Target {
     /// `plane` (default) or `sphere`.
-    #[serde(default = "default_kind")]
-    pub kind: String,
+    #[serde(default)]
+    pub kind: TargetKind,
     /// Young's modulus [Pa].
     pub youngs_modulus_pa: f64,
     /// Poisson ratio [-].
@@ -73,8 +75,15 @@ pub struct Target {
     pub mass_kg: Option<f64>,
 }
 
-fn default_kind() -> String {
-    "plane".into()
+/// What the particle hits (`target.kind`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TargetKind {
+    /// An elastic half-space.
+    #[default]
+    Plane,
+    /// A second sphere (normal impacts only).
+    Sphere,
 }
 
 /// Contact parameters (MODEL.md §2).
@@ -113,7 +122,17 @@ pub struct Impact {
     /// Start gap [m]; default a_F0 (the range edge).
     pub start_gap_m: Option<f64>,
     /// `oblique` (default for a plane) or `normal`.
-    pub scene: Option<String>,
+    pub scene: Option<ImpactScene>,
+}
+
+/// Which motion an impact on a plane simulates (`impact.scene`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ImpactScene {
+    /// Normal and tangential motion with rotation (planes only).
+    Oblique,
+    /// Normal motion only.
+    Normal,
 }
 
 fn one() -> f64 {
@@ -137,13 +156,24 @@ impl Default for Impact {
 #[serde(deny_unknown_fields)]
 pub struct Integration {
     /// `dopri5` (default) or `verlet`.
-    pub method: Option<String>,
+    pub method: Option<IntegrationMethod>,
     /// Verlet time step [s]; default 1/4000 of the Hertz contact time.
     pub time_step_s: Option<f64>,
     /// Dormand–Prince tolerance [-]; default 1e-9.
     pub tolerance: Option<f64>,
     /// Simulated time limit [s].
     pub max_time_s: Option<f64>,
+}
+
+/// The integration method (`integration.method`); its accuracy setting is
+/// `integration.tolerance` (Dormand–Prince) or `integration.time_step_s` (Verlet).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegrationMethod {
+    /// Adaptive Dormand–Prince 5(4) (the default).
+    Dopri5,
+    /// Velocity Verlet with a fixed step.
+    Verlet,
 }
 
 impl Scenario {
@@ -177,25 +207,19 @@ impl Scenario {
             }
             None => 0.4 * m1 * b.radius_m * b.radius_m,
         };
-        let (geometry, r_eff, m_eff, z0) = match tg.kind.as_str() {
-            "plane" => {
-                let g = match self.impact.scene.as_deref() {
-                    None | Some("oblique") => Geometry::ObliquePlane,
-                    Some("normal") => Geometry::NormalPlane,
-                    Some(o) => {
-                        return Err(Error::param(
-                            "impact.scene",
-                            format!("must be \"oblique\" or \"normal\" (got \"{o}\")"),
-                        ))
-                    }
+        let (geometry, r_eff, m_eff, z0) = match tg.kind {
+            TargetKind::Plane => {
+                let g = match self.impact.scene {
+                    None | Some(ImpactScene::Oblique) => Geometry::ObliquePlane,
+                    Some(ImpactScene::Normal) => Geometry::NormalPlane,
                 };
                 (g, b.radius_m, m1, b.radius_m)
             }
-            "sphere" => {
-                if let Some(o) = self.impact.scene.as_deref().filter(|&s| s != "normal") {
+            TargetKind::Sphere => {
+                if self.impact.scene == Some(ImpactScene::Oblique) {
                     return Err(Error::param(
                         "impact.scene",
-                        format!("two spheres support only \"normal\" (got \"{o}\")"),
+                        "two spheres support only \"normal\" (got \"oblique\")",
                     ));
                 }
                 let r2 = tg.radius_m.ok_or_else(|| {
@@ -209,12 +233,6 @@ impl Scenario {
                     m1 * m2 / (m1 + m2),
                     b.radius_m + r2,
                 )
-            }
-            o => {
-                return Err(Error::param(
-                    "target.kind",
-                    format!("must be \"plane\" or \"sphere\" (got \"{o}\")"),
-                ))
             }
         };
         let c = &self.contact;
@@ -304,8 +322,8 @@ impl Scenario {
     /// [`DEFAULT_VERLET_FRACTION`] of the Hertz contact time of `scene`).
     pub fn options(&self, scene: &Scene<f64>) -> Result<Options> {
         let g = &self.integration;
-        let method = match g.method.as_deref().unwrap_or("dopri5") {
-            "dopri5" => {
+        let method = match g.method.unwrap_or(IntegrationMethod::Dopri5) {
+            IntegrationMethod::Dopri5 => {
                 if g.time_step_s.is_some() {
                     return Err(Error::param(
                         "integration.time_step_s",
@@ -316,24 +334,18 @@ impl Scenario {
                     tol: g.tolerance.unwrap_or(DEFAULT_TOLERANCE),
                 }
             }
-            "verlet" if g.tolerance.is_some() => {
+            IntegrationMethod::Verlet if g.tolerance.is_some() => {
                 return Err(Error::param(
                     "integration.tolerance",
                     "applies to method \"dopri5\"; verlet takes integration.time_step_s",
                 ))
             }
-            "verlet" => Method::Verlet {
+            IntegrationMethod::Verlet => Method::Verlet {
                 dt: match g.time_step_s {
                     Some(dt) => dt,
                     None => DEFAULT_VERLET_FRACTION * scene.contact_time_scale(&self.start())?,
                 },
             },
-            o => {
-                return Err(Error::param(
-                    "integration.method",
-                    format!("must be \"dopri5\" or \"verlet\" (got \"{o}\")"),
-                ))
-            }
         };
         let mut o = Options::new(method);
         o.max_time = g.max_time_s;

@@ -5,7 +5,7 @@ use adhfit::contact::model::Model;
 use adhfit::impact::integrator::{Options, Status};
 use adhfit::impact::method::Method;
 use adhfit::impact::scene::{Geometry, Scene, Start};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::scenario::{ImpactScene, Scenario, TargetKind};
 use approx::assert_relative_eq;
 
 fn scenario() -> Scenario {
@@ -47,7 +47,7 @@ fn normal_scene_matches_the_normal_part_of_the_oblique_one() {
 #[test]
 fn two_spheres_use_reduced_radius_and_mass() {
     let mut sc = scenario();
-    sc.target.kind = "sphere".into();
+    sc.target.kind = TargetKind::Sphere;
     sc.target.radius_m = Some(1.8e-6);
     sc.target.density_kg_m3 = Some(2201.0);
     let s = sc.scene(Model::AD1).unwrap();
@@ -75,7 +75,7 @@ fn two_spheres_use_reduced_radius_and_mass() {
         epsilon = 0.0
     );
     // An oblique two-sphere scene is not offered.
-    sc.impact.scene = Some("oblique".into());
+    sc.impact.scene = Some(ImpactScene::Oblique);
     assert!(sc.scene(Model::AD1).is_err());
 }
 
