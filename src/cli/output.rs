@@ -1,6 +1,10 @@
 //! Outputs that never lose data: checked before any work (never over an input, never over an
 //! existing file unless `--force`, never twice), then written atomically (temporary file +
 //! rename), so a failed or interrupted run leaves what was there before.
+//!
+//! The staging itself is the library's one mechanism, [`adhfit::io::staged::Staged`] (the
+//! figures use it too); this file adds only the command line's rules (`--force`, inputs) and
+//! an open file over it, with the CLI's error contexts.
 
 use anyhow::{bail, Context, Result};
 use std::io::Write;
@@ -66,6 +70,7 @@ pub struct TempFile {
 }
 
 impl TempFile {
+    /// Creates the temporary file of `dest` (nothing is at `dest` until [`TempFile::commit`]).
     pub fn create(dest: &Path) -> Result<Self> {
         let staged = Staged::new(dest);
         let file = std::fs::File::create(&staged.tmp)
@@ -73,6 +78,7 @@ impl TempFile {
         Ok(TempFile { staged, file })
     }
 
+    /// The open temporary file.
     pub fn file(&self) -> &std::fs::File {
         &self.file
     }
@@ -85,6 +91,7 @@ impl TempFile {
     }
 }
 
+/// Writes `bytes` to `dest` through a [`TempFile`].
 pub fn write_atomic(dest: &Path, bytes: &[u8]) -> Result<()> {
     let t = TempFile::create(dest)?;
     t.file().write_all(bytes)?;
