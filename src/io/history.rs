@@ -1,7 +1,9 @@
 //! Force-history files: a measured F_N(t) and/or F_T(t) of one impact, as CSV or TSV with the
 //! columns `t_<unit>` (s, ms, us, ns, ps) and `f_n_<unit>` and/or `f_t_<unit>` (N, mN, uN,
 //! nN, pN); `#` comments and blank lines are skipped. Read with the shared line reader and
-//! unit table; messages name the file, line and column.
+//! unit table; messages name the file, line and column. The accepted input is exactly what it
+//! was before the shared reader: no `;` separator, no quoted fields, and a byte-order mark
+//! stays part of the first column's name.
 
 use std::path::Path;
 
@@ -49,7 +51,7 @@ pub fn read_history(path: &Path) -> Result<ForceHistory> {
         path: path.to_path_buf(),
         message: m,
     };
-    let mut lines = Lines::new(text.as_bytes());
+    let mut lines = Lines::keeping_bom(text.as_bytes());
     let mut next = || lines.next_data().map(|l| l.map_err(|f| f.at(path)));
     let header = next()
         .ok_or_else(|| err("no header line: the file is empty or has only comments".into()))??;
