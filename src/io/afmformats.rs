@@ -7,8 +7,8 @@
 
 use crate::afm::curve::ForceCurve;
 use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
+use crate::io::format::{positive, Format, ReadOptions, Sniff};
 use crate::io::lines::{comment, Failure, Head, Lines};
-use crate::io::registry::{positive, Format, ReadOptions, Sniff};
 
 /// The comment line that opens the metadata.
 const BEGIN: &str = "BEGIN METADATA";

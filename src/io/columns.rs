@@ -4,8 +4,8 @@
 //! and [`read_rows`] reads the rows into a checked [`ForceCurve`], streaming, with the stride.
 
 use crate::afm::curve::{check, min_max, ForceCurve, Naming};
+use crate::io::format::ReadOptions;
 use crate::io::lines::{fields, Failure, Line, Lines};
-use crate::io::registry::ReadOptions;
 
 /// How a distance column maps to the overlap h.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -8,8 +8,8 @@
 
 use crate::afm::curve::ForceCurve;
 use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
+use crate::io::format::{Format, ReadOptions, Sniff};
 use crate::io::lines::{fields, Failure, Head, Lines};
-use crate::io::registry::{Format, ReadOptions, Sniff};
 use crate::io::units::Dimension;
 
 /// The format's registry entry.

@@ -41,8 +41,9 @@ use crate::fit::experiment::{
 };
 use crate::fit::quantity::{Bounds, Quantity};
 use crate::impact::scene::Start;
+use crate::io::format::ReadOptions;
 use crate::io::history::{read_history, ForceHistory};
-use crate::io::registry::{read_curve_with, ReadOptions};
+use crate::io::registry::read_curve_with;
 
 /// The file as written.
 #[derive(Clone, Debug, Default, Deserialize)]

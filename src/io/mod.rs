@@ -8,6 +8,7 @@ mod columns;
 pub mod csv;
 pub mod csv_out;
 pub mod experiment;
+pub mod format;
 pub mod history;
 mod lines;
 pub mod registry;
@@ -18,4 +19,5 @@ mod test_support;
 pub mod units;
 
 pub use csv_out::write_csv;
-pub use registry::{read_curve, read_curve_with, read_curves, ReadOptions};
+pub use format::ReadOptions;
+pub use registry::{read_curve, read_curve_with, read_curves};

@@ -2,50 +2,16 @@
 //! A format is picked by content first, then by extension: a format that recognises the
 //! content for certain (afmformats: its metadata block) wins over one that can merely read it
 //! (the generic CSV/TSV table), and among equals the one the file's extension belongs to,
-//! then the registry's order. A new format is one file with a [`Format`] entry and one line
-//! in [`FORMATS`].
+//! then the registry's order. A new format is one file with a
+//! `Format` entry (see [`crate::io::format`]) and one line in `FORMATS`.
 
 use std::path::Path;
 
 use crate::afm::curve::ForceCurve;
 use crate::error::{Error, Result};
+use crate::io::format::{positive, Format, ReadOptions, Sniff};
 use crate::io::lines::{Failure, Head, Lines};
 use crate::io::{afmformats, csv};
-
-/// Options for reading curve files.
-#[derive(Debug, Clone, Default)]
-pub struct ReadOptions {
-    /// Cantilever spring constant [N/m]; overrides the file's metadata. afmformats heights need
-    /// it for the deflection correction (tip position = height + force / spring constant).
-    pub spring_constant: Option<f64>,
-    /// Keep every `stride`-th data row (0 and 1 keep all). The file is read line by line and
-    /// every row is still checked, so a curve too large for memory at full resolution can be
-    /// read decimated.
-    pub stride: usize,
-}
-
-/// How well a format recognises a file's first lines.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub(crate) enum Sniff {
-    /// The content is this format's for certain (a marker only it writes).
-    Sure,
-    /// The format can try to read it.
-    Possible,
-    /// Not this format.
-    No,
-}
-
-/// A curve file format: the extensions it is saved under (lower case, no dot), how it
-/// recognises its content, and its reader (which gets the first lines and the rest).
-pub(crate) struct Format {
-    /// Extensions of the format's files.
-    pub extensions: &'static [&'static str],
-    /// Whether the first lines are this format's.
-    pub sniff: fn(&Head) -> Sniff,
-    /// Reads the curves of a file after its first lines.
-    pub read:
-        fn(Head, &mut Lines<'_>, &ReadOptions) -> std::result::Result<Vec<ForceCurve>, Failure>,
-}
 
 /// Every curve format, most specific first.
 const FORMATS: [Format; 2] = [afmformats::FORMAT, csv::FORMAT];
@@ -61,11 +27,6 @@ pub fn is_curve_file(path: &Path) -> bool {
 
 fn extension(path: &Path) -> Option<String> {
     Some(path.extension()?.to_string_lossy().to_lowercase())
-}
-
-/// Whether a spring constant [N/m] is usable: positive and finite.
-pub(crate) fn positive(k: f64) -> bool {
-    k.is_finite() && k > 0.0
 }
 
 /// The format for a file named `path` whose first lines are `head`.

@@ -3,7 +3,8 @@
 
 use crate::afm::curve::ForceCurve;
 use crate::error::Result;
-use crate::io::registry::{read_curve_with, ReadOptions};
+use crate::io::format::ReadOptions;
+use crate::io::registry::read_curve_with;
 
 /// Header, six approach rows (h −5 … 5 nm), six retract rows (5 … −5 nm); comma-separated.
 pub(crate) fn good() -> Vec<String> {
@@ -41,7 +42,7 @@ macro_rules! fails {
     ($($text:expr => $want:expr;)*) => {$({
         let e = $crate::io::test_support::read_str(
             &$text,
-            &$crate::io::registry::ReadOptions::default(),
+            &$crate::io::format::ReadOptions::default(),
         )
         .unwrap_err();
         let msg = e.to_string();

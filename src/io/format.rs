@@ -1,0 +1,47 @@
+//! What a curve file format is to the registry: the extensions it is saved under, how it
+//! recognises a file's first lines (`Sniff`), and its reader; and the options every reader
+//! takes ([`ReadOptions`]). Formats and the registry both depend on this file, so neither
+//! depends on the other's internals.
+
+use crate::afm::curve::ForceCurve;
+use crate::io::lines::{Failure, Head, Lines};
+
+/// Options for reading curve files.
+#[derive(Debug, Clone, Default)]
+pub struct ReadOptions {
+    /// Cantilever spring constant [N/m]; overrides the file's metadata. afmformats heights need
+    /// it for the deflection correction (tip position = height + force / spring constant).
+    pub spring_constant: Option<f64>,
+    /// Keep every `stride`-th data row (0 and 1 keep all). The file is read line by line and
+    /// every row is still checked, so a curve too large for memory at full resolution can be
+    /// read decimated.
+    pub stride: usize,
+}
+
+/// How well a format recognises a file's first lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum Sniff {
+    /// The content is this format's for certain (a marker only it writes).
+    Sure,
+    /// The format can try to read it.
+    Possible,
+    /// Not this format.
+    No,
+}
+
+/// A curve file format: the extensions it is saved under (lower case, no dot), how it
+/// recognises its content, and its reader (which gets the first lines and the rest).
+pub(crate) struct Format {
+    /// Extensions of the format's files.
+    pub extensions: &'static [&'static str],
+    /// Whether the first lines are this format's.
+    pub sniff: fn(&Head) -> Sniff,
+    /// Reads the curves of a file after its first lines.
+    pub read:
+        fn(Head, &mut Lines<'_>, &ReadOptions) -> std::result::Result<Vec<ForceCurve>, Failure>,
+}
+
+/// Whether a spring constant [N/m] is usable: positive and finite.
+pub(crate) fn positive(k: f64) -> bool {
+    k.is_finite() && k > 0.0
+}
