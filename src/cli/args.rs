@@ -4,13 +4,12 @@ use adhfit::contact::Model;
 use clap::ValueEnum;
 
 /// One contact-model preset (`fit`, `synth`).
+#[allow(missing_docs)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ModelArg {
-    /// Adhesive, non-dissipative.
+    // Variants without doc comments: clap would print them in `--help` as value descriptions.
     And,
-    /// Adhesive-dissipative, Coulomb limit on the Hertz force.
     Ad1,
-    /// Adhesive-dissipative, Coulomb limit on Hertz minus the hysteresis force.
     Ad2,
 }
 
@@ -25,15 +24,13 @@ impl From<ModelArg> for Model {
 }
 
 /// One preset or all of them (`simulate`, `critical-velocity`).
+#[allow(missing_docs)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ModelsArg {
-    /// Adhesive, non-dissipative.
+    // Variants without doc comments: clap would print them in `--help` as value descriptions.
     And,
-    /// Adhesive-dissipative, Coulomb limit on the Hertz force.
     Ad1,
-    /// Adhesive-dissipative, Coulomb limit on Hertz minus the hysteresis force.
     Ad2,
-    /// The three presets in the paper's order.
     All,
 }
 

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use adhfit::contact::Model;
 use adhfit::impact::{Options, Start};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::scenario::{IntegrationMethod, Scenario};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 
@@ -19,12 +19,11 @@ pub enum MethodArg {
     Dopri5,
 }
 
-impl MethodArg {
-    /// The method's name in a scenario's `integration.method`.
-    fn scenario_name(self) -> &'static str {
-        match self {
-            MethodArg::Verlet => "verlet",
-            MethodArg::Dopri5 => "dopri5",
+impl From<MethodArg> for IntegrationMethod {
+    fn from(m: MethodArg) -> IntegrationMethod {
+        match m {
+            MethodArg::Verlet => IntegrationMethod::Verlet,
+            MethodArg::Dopri5 => IntegrationMethod::Dopri5,
         }
     }
 }
@@ -78,7 +77,7 @@ pub fn setup(path: &Path, integ: &Integration, vel: &Velocities) -> Result<Setup
     let g = &mut sc.integration;
     if let Some(m) = integ.method {
         // Choosing a method on the command line drops the other method's setting of the file.
-        g.method = Some(m.scenario_name().into());
+        g.method = Some(m.into());
         match m {
             MethodArg::Verlet => g.tolerance = None,
             MethodArg::Dopri5 => g.time_step_s = None,
