@@ -17,12 +17,12 @@ use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 
 use crate::afm::curve::MIN_POINTS;
+use crate::afm::features::{features, noise_estimate};
 use crate::contact::model::Model;
 use crate::contact::params::Params;
 use crate::contact::path::path_force;
 use crate::error::{Error, Result, SimulationFailure};
 use crate::fit::experiment::{Experiment, History, Kind, NuisanceKind, Observable};
-use crate::fit::guess::features;
 use crate::fit::quantity::{Free, ParameterSet};
 use crate::impact::event::EventKind;
 use crate::impact::integrator::{integrate, Observer, Options, Sample, Status};
@@ -592,24 +592,6 @@ impl Objective {
     pub fn model(&self) -> Model {
         self.scene.model
     }
-}
-
-/// Robust force-noise estimate σ [N] from second differences: for white noise of variance σ²,
-/// `F[i+1] − 2F[i] + F[i−1]` has variance 6σ²; the median absolute deviation ignores the few
-/// kinks and the smooth trend. Floored at 1e-12 of the largest |F| (noise-free data).
-pub fn noise_estimate(f: &[f64]) -> f64 {
-    let mut d2: Vec<f64> = f
-        .windows(3)
-        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
-        .collect();
-    let peak = f.iter().fold(0.0f64, |a, &x| a.max(x.abs()));
-    let floor = (1e-12 * peak).max(f64::MIN_POSITIVE);
-    if d2.is_empty() {
-        return floor;
-    }
-    let mid = d2.len() / 2;
-    let (_, med, _) = d2.select_nth_unstable_by(mid, f64::total_cmp);
-    (1.4826 * *med / 6f64.sqrt()).max(floor)
 }
 
 /// Forces at fixed sample times. The integrator ends a step at each (real part of the) time;

@@ -1,0 +1,124 @@
+//! Data features of one force curve, read off the data alone (no model, no fit): the force
+//! baseline, the contact point (jump-in minimum or onset of repulsion), the jump-in depth F_L,
+//! the maximum overlap and force, the pull-off depth, the attraction range, the retract's
+//! jump-off (the range edge), and a robust noise estimate. MODEL.md §3, §7. The fit's initial
+//! guess (`fit::guess`) and its fitting ranges (`fit::experiment`) are built on these.
+
+use crate::afm::curve::ForceCurve;
+
+/// Features read off one force curve, in SI units and data coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurveFeatures {
+    /// Force baseline [N] (median of the far part of the approach).
+    pub baseline: f64,
+    /// Contact point in data coordinates [m] (the jump-in minimum, or the onset of repulsion).
+    pub contact: f64,
+    /// Jump-in force F_L [N] (depth of the approach minimum below the baseline).
+    pub f_l: Option<f64>,
+    /// Maximum overlap h_U [m] past the contact point.
+    pub h_u: f64,
+    /// Maximum force above the baseline [N].
+    pub f_u: f64,
+    /// Pull-off force F_A [N] (depth of the retract minimum below the baseline).
+    pub f_a: f64,
+    /// Attraction range a_F0 [m], where the approach shows points inside the range.
+    pub a_f0: Option<f64>,
+    /// Data position [m] of the retract's cut-off at h = −a_F0 (midway across the largest
+    /// upward force step after the pull-off), where that step stands out of the noise.
+    pub edge: Option<f64>,
+    /// Force baseline [N] of the retract (median of its far part, the last fifth).
+    pub retract_baseline: f64,
+}
+
+/// The median of `v` (reordered in place); 0 for an empty slice.
+pub fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mid = v.len() / 2;
+    *v.select_nth_unstable_by(mid, f64::total_cmp).1
+}
+
+/// Reads the features of `curve` with force noise `sigma` [N].
+pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
+    let (ha, fa) = (
+        &curve.h[..curve.retract_start],
+        &curve.force[..curve.retract_start],
+    );
+    let fr = &curve.force[curve.retract_start..];
+    let far = (ha.len() / 5).max(1);
+    let baseline = median(&mut fa[..far].to_vec());
+    let (i_min, f_min) =
+        fa.iter()
+            .enumerate()
+            .fold((0, f64::MAX), |b, (i, &f)| if f < b.1 { (i, f) } else { b });
+    let depth = baseline - f_min;
+    let (contact, f_l) = if depth > 5.0 * sigma {
+        (ha[i_min], Some(depth))
+    } else {
+        // No visible jump-in: the contact is where the force leaves the baseline for good.
+        let onset = fa
+            .iter()
+            .rposition(|&f| f < baseline + 5.0 * sigma)
+            .unwrap_or(0);
+        (ha[onset], None)
+    };
+    let h_max = curve.h.iter().fold(f64::MIN, |a, &h| a.max(h));
+    let f_max = curve.force.iter().fold(f64::MIN, |a, &f| a.max(f));
+    let f_ret_min = fr.iter().fold(f64::MAX, |a, &f| a.min(f));
+    // The range edge: the farthest approach point before contact already below F_L/8.
+    let a_f0 = f_l.and_then(|fl| {
+        let thr = baseline - (fl / 8.0).max(3.0 * sigma);
+        ha[..i_min]
+            .iter()
+            .zip(&fa[..i_min])
+            .find(|(_, &f)| f < thr)
+            .map(|(&h, _)| contact - h)
+            .filter(|&a| a > 0.0)
+    });
+    // The jump-off: on the retract after its minimum the force returns to the baseline with
+    // a jump of (F_L + F_d0)/4 where the points leave the range (MODEL.md §3, eq. 9).
+    let rs = curve.retract_start;
+    let i_pull = fr
+        .iter()
+        .enumerate()
+        .fold((0, f64::MAX), |b, (i, &f)| if f < b.1 { (i, f) } else { b })
+        .0;
+    let edge = fr[i_pull..]
+        .windows(2)
+        .enumerate()
+        .map(|(i, w)| (i_pull + i, w[1] - w[0]))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .filter(|&(_, step)| step > 10.0 * sigma && step > 0.05 * (baseline - f_ret_min))
+        .map(|(i, _)| 0.5 * (curve.h[rs + i] + curve.h[rs + i + 1]));
+    let retract_baseline = median(&mut fr[fr.len() - (fr.len() / 5).max(1)..].to_vec());
+    CurveFeatures {
+        edge,
+        retract_baseline,
+        baseline,
+        contact,
+        f_l,
+        h_u: (h_max - contact).max(f64::MIN_POSITIVE),
+        f_u: f_max - baseline,
+        f_a: baseline - f_ret_min,
+        a_f0,
+    }
+}
+
+/// Robust force-noise estimate σ [N] from second differences: for white noise of variance σ²,
+/// `F[i+1] − 2F[i] + F[i−1]` has variance 6σ²; the median absolute deviation ignores the few
+/// kinks and the smooth trend. Floored at 1e-12 of the largest |F| (noise-free data).
+pub fn noise_estimate(f: &[f64]) -> f64 {
+    let mut d2: Vec<f64> = f
+        .windows(3)
+        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
+        .collect();
+    let peak = f.iter().fold(0.0f64, |a, &x| a.max(x.abs()));
+    let floor = (1e-12 * peak).max(f64::MIN_POSITIVE);
+    if d2.is_empty() {
+        return floor;
+    }
+    let mid = d2.len() / 2;
+    let (_, med, _) = d2.select_nth_unstable_by(mid, f64::total_cmp);
+    (1.4826 * *med / 6f64.sqrt()).max(floor)
+}
