@@ -15,7 +15,9 @@
 //! - `"stopped: no step reduces the cost (damping 1e16)"`: λ exceeded 1e16 without an accepted
 //!   step.
 //!
-//! [`is_converged`] tells the converged reasons (texts starting with `"converged"`) from others.
+//! The solver records why it stopped as an [`Exit`] value ([`LevenbergMarquardt::exit`]); the
+//! text above is that value's [`Exit::text`], which argmin carries. [`Exit::is_converged`] tells
+//! the converged reasons from the others.
 
 use argmin::core::{
     ArgminError, Error, IterState, Jacobian, Operator, Problem, Solver, TerminationReason,
@@ -36,15 +38,64 @@ const PIVOT_RTOL: f64 = 1e-14; // smaller Cholesky pivots (relative) mean "not p
 const MAX_EVAL_FAILURES: u32 = 20; // failed trial evaluations in a row before the error is returned
 const NO_STEP: &str = "stopped: no step reduces the cost (damping 1e16)";
 
+/// Why [`LevenbergMarquardt`] stopped, as the solver sets it; [`Exit::text`] is what argmin's
+/// [`TerminationReason::SolverExit`] carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exit {
+    /// Cost ≤ 1e-300.
+    ZeroResidual,
+    /// The residuals are orthogonal to the Jacobian columns within gtol.
+    Orthogonal,
+    /// The actual and predicted relative cost reductions are below ftol.
+    SmallReduction,
+    /// The relative step is below xtol.
+    SmallStep,
+    /// The damping exceeded 1e16 without an accepted step.
+    NoStep,
+}
+
+impl Exit {
+    /// Every exit, for looking one up by its text.
+    pub const ALL: [Exit; 5] = [
+        Exit::ZeroResidual,
+        Exit::Orthogonal,
+        Exit::SmallReduction,
+        Exit::SmallStep,
+        Exit::NoStep,
+    ];
+
+    /// The termination text (module docs).
+    pub fn text(self) -> &'static str {
+        match self {
+            Exit::ZeroResidual => "converged: zero residual",
+            Exit::Orthogonal => "converged: residuals orthogonal to the Jacobian columns (gtol)",
+            Exit::SmallReduction => "converged: relative cost reduction below ftol",
+            Exit::SmallStep => "converged: relative step below xtol",
+            Exit::NoStep => NO_STEP,
+        }
+    }
+
+    /// Whether this exit is a convergence test met.
+    pub fn is_converged(self) -> bool {
+        match self {
+            Exit::ZeroResidual | Exit::Orthogonal | Exit::SmallReduction | Exit::SmallStep => true,
+            Exit::NoStep => false,
+        }
+    }
+}
+
 type Step = Result<(LmState, Option<KV>), Error>;
 
 /// Whether `reason` (e.g. from `state.get_termination_reason()`) means convergence: argmin's
-/// `SolverConverged` or an exit text of [`LevenbergMarquardt`] starting with `"converged"`.
-/// `MaxItersReached`, `TargetCostReached`, the damping exit, timeouts etc. do not.
+/// `SolverConverged` or the text of a converged [`Exit`]. `MaxItersReached`,
+/// `TargetCostReached`, the damping exit, timeouts etc. do not. Where the solver is at hand,
+/// [`LevenbergMarquardt::exit`] gives the value itself.
 pub fn is_converged(reason: &TerminationReason) -> bool {
     match reason {
         TerminationReason::SolverConverged => true,
-        TerminationReason::SolverExit(text) => text.starts_with("converged"),
+        TerminationReason::SolverExit(text) => Exit::ALL
+            .iter()
+            .any(|e| e.is_converged() && e.text() == text),
         _ => false,
     }
 }
@@ -85,7 +136,7 @@ pub struct LevenbergMarquardt {
     diag: Vec<f64>,
     jtj: Vec<Vec<f64>>,
     failures: u32,
-    exit: Option<&'static str>,
+    exit: Option<Exit>,
 }
 
 impl LevenbergMarquardt {
@@ -164,7 +215,7 @@ impl LevenbergMarquardt {
         self.lambda *= self.nu;
         self.nu *= 2.0;
         if self.lambda > LAMBDA_MAX && !failed_eval {
-            self.exit = Some(NO_STEP);
+            self.exit = Some(Exit::NoStep);
         }
         self.exit.is_some()
     }
@@ -194,12 +245,20 @@ impl LevenbergMarquardt {
             .map(|i| g[i].abs() / (jtj[i][i].sqrt() * rnorm))
             .fold(0.0, f64::max);
         if 0.5 * rnorm * rnorm <= 1e-300 {
-            self.exit = Some("converged: zero residual");
+            self.exit = Some(Exit::ZeroResidual);
         } else if cosine <= self.gtol {
-            self.exit = Some("converged: residuals orthogonal to the Jacobian columns (gtol)");
+            self.exit = Some(Exit::Orthogonal);
         }
         self.jtj = jtj;
         Ok(g)
+    }
+}
+
+impl LevenbergMarquardt {
+    /// Why the last run stopped, where the solver itself stopped it (`None` when argmin did:
+    /// iteration limit, target cost, timeout).
+    pub fn exit(&self) -> Option<Exit> {
+        self.exit
     }
 }
 
@@ -310,8 +369,8 @@ where
         // Steps made tiny by a damping beyond the limit (after failed evaluations) are no sign of
         // convergence.
         let xtol_exit = match self.lambda > LAMBDA_MAX {
-            true => NO_STEP,
-            false => "converged: relative step below xtol",
+            true => Exit::NoStep,
+            false => Exit::SmallStep,
         };
         // Predicted reduction ½ δᵀ(λ D δ − g) of the linear model (a sum of non-negative terms).
         let gd: f64 = delta.iter().zip(g).map(|(s, g)| s * g).sum();
@@ -378,7 +437,7 @@ where
         let factor = (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
         (self.lambda, self.nu) = ((self.lambda * factor).max(LAMBDA_MIN), 2.0);
         if self.exit.is_none() && actual <= self.ftol * cost && pred <= self.ftol * cost {
-            self.exit = Some("converged: relative cost reduction below ftol");
+            self.exit = Some(Exit::SmallReduction);
         } else if self.exit.is_none() && small_step {
             self.exit = Some(xtol_exit);
         }
@@ -388,7 +447,9 @@ where
 
     fn terminate(&mut self, _state: &LmState) -> TerminationStatus {
         match self.exit {
-            Some(text) => TerminationStatus::Terminated(TerminationReason::SolverExit(text.into())),
+            Some(exit) => {
+                TerminationStatus::Terminated(TerminationReason::SolverExit(exit.text().into()))
+            }
             None => TerminationStatus::NotTerminated,
         }
     }

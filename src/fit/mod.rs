@@ -1,7 +1,10 @@
-//! Calibration: free parameters, experiments, the least-squares objective with exact dual-number
-//! Jacobians, the Levenberg–Marquardt solver on argmin, initial guesses, the fitting strategy
-//! and the report.
+//! Calibration: free parameters, experiments (one file per kind), the least-squares objective
+//! with exact dual-number Jacobians, the Levenberg–Marquardt solver on argmin, initial guesses,
+//! the fitting strategy, the report with its covariance and warnings, and the plan that turns
+//! files and settings into a fit.
 
+pub mod assemble;
+pub mod covariance;
 pub mod experiment;
 pub mod guess;
 pub mod levenberg;
@@ -10,6 +13,7 @@ pub mod points;
 pub mod quantity;
 pub mod report;
 pub mod strategy;
+pub mod warnings;
 
 pub use experiment::{Experiment, Kind, Measured, Observable};
 pub use objective::Objective;

@@ -16,21 +16,15 @@
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 
-use crate::afm::curve::MIN_POINTS;
-use crate::afm::features::{features, noise_estimate};
 use crate::contact::model::Model;
 use crate::contact::params::Params;
-use crate::contact::path::path_force;
-use crate::error::{Error, Result, SimulationFailure};
-use crate::fit::experiment::{Experiment, History, Kind, NuisanceKind, Observable};
+use crate::error::{Error, Result};
+use crate::fit::experiment::{dispatch, Context, Experiment, Values};
 use crate::fit::quantity::{Free, ParameterSet};
-use crate::impact::event::EventKind;
-use crate::impact::integrator::{integrate, Observer, Options, Sample, Status};
-use crate::impact::scene::{lift_start_at_edge, Scene, Start};
-use crate::impact::state::{Mode, Vector, OM, VN, VX};
-use crate::impact::times::EventTimes;
+use crate::impact::integrator::Options;
+use crate::impact::scene::Scene;
 use crate::io::scenario::Scenario;
-use crate::real::{c, Real};
+use crate::real::Real;
 
 /// Layout of one experiment in the residual vector and the coordinates.
 #[derive(Clone, Debug)]
@@ -45,9 +39,11 @@ struct Block {
     data: Vec<f64>,
     /// sqrt(w)/σ per value.
     scale: Vec<f64>,
-    /// Length scale L [m] and force scale F [N] of the nuisance coordinates.
-    length: f64,
-    force: f64,
+    /// Every measured value, in model order (inside the fitting range or not).
+    measured: Vec<f64>,
+    /// Scale [SI per coordinate unit] of each nuisance coordinate (a curve's L [m], F [N],
+    /// F/L [N/m]).
+    nuisance_scales: Vec<f64>,
 }
 
 /// The objective of a fit.
@@ -88,61 +84,14 @@ impl Objective {
         for e in &experiments {
             e.validate()?;
             let w = e.weight.sqrt();
-            let (data, scale, length, force, sigma) = match &e.kind {
-                Kind::ForceCurve(t) => {
-                    let f = &t.curve.force;
-                    let s = t.sigma.unwrap_or_else(|| noise_estimate(f));
-                    let range = |v: &[f64]| {
-                        let (lo, hi) = v
-                            .iter()
-                            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
-                        (hi - lo).max(f64::MIN_POSITIVE)
-                    };
-                    let (l, fr) = (range(&t.curve.h), range(f));
-                    (f.clone(), vec![w / s; f.len()], l, fr, Some(s))
-                }
-                Kind::CriticalVelocity(m) => (vec![m.value], vec![w / m.sigma], 1.0, 1.0, None),
-                Kind::Impact { targets, .. } => (
-                    targets.iter().map(|(_, m)| m.value).collect(),
-                    targets.iter().map(|(_, m)| w / m.sigma).collect(),
-                    1.0,
-                    1.0,
-                    None,
-                ),
-                Kind::History(h) => {
-                    let (mut d, mut s) = (Vec::new(), Vec::new());
-                    for (v, sigma) in [&h.f_n, &h.f_t].into_iter().flatten() {
-                        d.extend_from_slice(v);
-                        s.extend(std::iter::repeat_n(w / sigma, v.len()));
-                    }
-                    (d, s, 1.0, 1.0, None)
-                }
-            };
-            let index = match &e.kind {
-                Kind::ForceCurve(t) if !t.range.is_all() => {
-                    let ft = features(&t.curve, sigma.unwrap_or(0.0));
-                    let index = t.range.select(&t.curve, ft.contact, ft.baseline);
-                    if index.len() < MIN_POINTS {
-                        return Err(Error::setting(
-                            "",
-                            format!(
-                                "experiment \"{}\": the fitting range keeps {} of its {} points \
-                             (at least {MIN_POINTS} needed; the estimated contact point is at \
-                             {:e} m and the baseline at {:e} N): widen the maximum \
-                             indentation, the force window or the segments",
-                                e.name,
-                                index.len(),
-                                data.len(),
-                                ft.contact,
-                                ft.baseline
-                            ),
-                        ));
-                    }
-                    index
-                }
-                _ => (0..data.len()).collect(),
-            };
-            let (data, scale) = index.iter().map(|&i| (data[i], scale[i])).unzip();
+            let Values {
+                data: measured,
+                scale,
+                nuisance_scales,
+                noise: sigma,
+            } = dispatch!(&e.kind, m => m.values(w));
+            let index = dispatch!(&e.kind, m => m.selected(&e.name, sigma, measured.len()))?;
+            let (data, scale) = index.iter().map(|&i| (measured[i], scale[i])).unzip();
             let n = index.len();
             blocks.push(Block {
                 row,
@@ -150,8 +99,8 @@ impl Objective {
                 index,
                 data,
                 scale,
-                length,
-                force,
+                measured,
+                nuisance_scales,
             });
             curve_sigma.push(sigma);
             row += n;
@@ -213,8 +162,7 @@ impl Objective {
     /// first, then as [`Objective::nuisance_values`].
     fn scaled_nuisance(&self, k: usize, u: &[f64]) -> Vec<f64> {
         let b = &self.blocks[k];
-        let scales = self.nuisance_scales(k);
-        scales
+        b.nuisance_scales
             .iter()
             .enumerate()
             .map(|(i, s)| u[b.col + i] * s)
@@ -231,32 +179,13 @@ impl Objective {
             vec![f64::INFINITY; u.len()],
         );
         for (k, ex) in self.experiments.iter().enumerate() {
-            let Kind::ForceCurve(t) = &ex.kind else {
+            let b = &self.blocks[k];
+            let Some(&scale) = b.nuisance_scales.first() else {
                 continue;
             };
-            let (col, _) = self.nuisance_columns(k);
-            let scale = self.blocks[k].length;
-            let e = u[col] * scale;
-            // In range: h_data > e.
-            let retract = &t.curve.h[t.curve.retract_start..];
-            let below = retract
-                .iter()
-                .copied()
-                .filter(|&h| h <= e)
-                .fold(f64::NEG_INFINITY, f64::max);
-            let above = retract
-                .iter()
-                .copied()
-                .filter(|&h| h > e)
-                .fold(f64::INFINITY, f64::min);
-            lo[col] = below / scale;
-            hi[col] = if above.is_finite() {
-                // Short of the point itself, which would leave the range at e = h.
-                (above - 1e-9 * (above - below.max(e - 1.0))) / scale
-            } else {
-                f64::INFINITY
-            };
-            hi[col] = hi[col].max(u[col]);
+            if let Some((l, h)) = dispatch!(&ex.kind, m => m.walls(u[b.col], scale)) {
+                (lo[b.col], hi[b.col]) = (l, h);
+            }
         }
         (lo, hi)
     }
@@ -275,24 +204,19 @@ impl Objective {
 
     /// Scale [SI per coordinate unit] of each nuisance coordinate of experiment `k`.
     pub fn nuisance_scales(&self, k: usize) -> Vec<f64> {
-        let b = &self.blocks[k];
-        let Kind::ForceCurve(t) = &self.experiments[k].kind else {
-            return vec![];
-        };
-        t.nuisance()
-            .iter()
-            .map(|n| match n {
-                NuisanceKind::ContactOffset => b.length,
-                NuisanceKind::ForceOffset | NuisanceKind::RetractOffset => b.force,
-                NuisanceKind::BaselineSlope => b.force / b.length,
-            })
-            .collect()
+        self.blocks[k].nuisance_scales.clone()
     }
 
     /// The measured values of experiment `k` that enter the fit (model order) and their
     /// weights sqrt(w)/σ.
     pub fn data(&self, k: usize) -> (&[f64], &[f64]) {
         (&self.blocks[k].data, &self.blocks[k].scale)
+    }
+
+    /// Every measured value of experiment `k` in model order, inside its fitting range or not
+    /// (the values of [`Objective::model_values`]).
+    pub fn measured(&self, k: usize) -> &[f64] {
+        &self.blocks[k].measured
     }
 
     /// Which of experiment `k`'s predicted values enter the fit: indices into
@@ -428,7 +352,7 @@ impl Objective {
         let b = &self.blocks[k];
         let (col, nn) = self.nuisance_columns(k);
         let nd = self.dual_nuisance(k);
-        let scales = self.nuisance_scales(k);
+        let scales = &b.nuisance_scales;
         let nuis: Vec<D<N>> = (0..nn)
             .map(|i| match i < nd {
                 true => seed(np + i, u[col + i]) * scales[i],
@@ -437,15 +361,10 @@ impl Objective {
             .collect();
         let mut pred = Vec::with_capacity(b.data.len());
         self.predict(k, &p, &nuis, &mut pred)?;
-        // The linear nuisance terms of a curve, f₀ + s h + r [retract], have constant columns.
-        let (linear, curve) = match &self.experiments[k].kind {
-            Kind::ForceCurve(t) => (
-                t.nuisance().into_iter().enumerate().skip(nd).collect(),
-                Some(&t.curve),
-            ),
-            _ => (Vec::new(), None),
-        };
-        for (i, (&idx, m)) in b.index.iter().map(|j| (j, &pred[*j])).enumerate() {
+        // Nuisances that enter linearly (a curve's f₀ + s h + r [retract]) have their columns
+        // in closed form.
+        let linear = dispatch!(&self.experiments[k].kind, m => m.linear_columns(&b.index));
+        for (i, m) in b.index.iter().map(|j| &pred[*j]).enumerate() {
             let row = b.row + i;
             r[row] = (m.re - b.data[i]) * b.scale[i];
             let eps = m.eps.unwrap_generic(Const::<N>, U1);
@@ -455,29 +374,18 @@ impl Objective {
             for j in 0..nd {
                 jac[row][col + j] = eps[np + j] * b.scale[i];
             }
-            if let Some(c) = curve {
-                for &(j, kind) in &linear {
-                    let d = match kind {
-                        NuisanceKind::ForceOffset => 1.0,
-                        NuisanceKind::BaselineSlope => c.h[idx],
-                        NuisanceKind::RetractOffset => f64::from(u8::from(idx >= c.retract_start)),
-                        NuisanceKind::ContactOffset => 0.0,
-                    };
-                    jac[row][col + j] = d * scales[j] * b.scale[i];
-                }
+            for l in &linear {
+                let j = l.nuisance;
+                jac[row][col + j] = l.derivative[i] * scales[j] * b.scale[i];
             }
         }
         Ok(())
     }
 
-    /// How many of experiment `k`'s nuisance coordinates need dual directions: a curve's
-    /// contact offset (the model depends on it nonlinearly); its force offset, slope and
-    /// retract offset enter linearly and get their columns in closed form.
+    /// How many of experiment `k`'s nuisance coordinates need dual directions (the rest enter
+    /// linearly and get their columns in closed form).
     fn dual_nuisance(&self, k: usize) -> usize {
-        match &self.experiments[k].kind {
-            Kind::ForceCurve(_) => 1,
-            _ => 0,
-        }
+        dispatch!(&self.experiments[k].kind, m => m.dual_nuisance())
     }
 
     /// Predictions of experiment `k` in data units, generic over the scalar; `nuis` are the
@@ -489,162 +397,17 @@ impl Objective {
         nuis: &[T],
         out: &mut Vec<T>,
     ) -> Result<()> {
-        match &self.experiments[k].kind {
-            Kind::ForceCurve(t) => {
-                let (mut off, mut f0) = (T::zero(), T::zero());
-                let (mut slope, mut ret) = (None, None);
-                for (kind, &v) in t.nuisance().iter().zip(nuis) {
-                    match kind {
-                        // The coordinate is the range edge e; c = e + a_F0.
-                        NuisanceKind::ContactOffset => off = v + p.a_f0,
-                        NuisanceKind::ForceOffset => f0 = v,
-                        NuisanceKind::BaselineSlope => slope = Some(v),
-                        NuisanceKind::RetractOffset => ret = Some(v),
-                    }
-                }
-                let h: Vec<T> = t.curve.h.iter().map(|&h| c::<T>(h) - off).collect();
-                let f = path_force(p, self.scene.model.normal, &h);
-                let n_app = t.curve.retract_start;
-                out.extend(t.curve.h.iter().zip(f).enumerate().map(|(i, (&hd, f))| {
-                    let mut v = f + f0;
-                    if let Some(s) = slope {
-                        v += s * hd;
-                    }
-                    match ret {
-                        Some(r) if i >= n_app => v + r,
-                        _ => v,
-                    }
-                }));
-            }
-            Kind::CriticalVelocity(_) => out.push(p.critical_velocity()),
-            Kind::Impact { start, targets } => {
-                let scene = self.scene_with(p);
-                let mut obs = EventTimes::default();
-                let st = self.lifted_start(start, p);
-                let o = integrate(&scene, &st, &self.options, &mut obs)?;
-                for (obs_kind, _) in targets {
-                    out.push(match obs_kind {
-                        Observable::Restitution => match o.status {
-                            Status::Stuck => T::zero(),
-                            Status::Rebound => -o.y[VN] / st.v_n,
-                        },
-                        Observable::TangentialVelocity => o.y[VX],
-                        Observable::Spin => o.y[OM],
-                        Observable::ContactDuration => {
-                            match (obs.contact_start, obs.contact_end, o.status) {
-                                (Some(a), Some(b), Status::Rebound) => b - a,
-                                _ => {
-                                    return Err(Error::Simulation(SimulationFailure::Experiment {
-                                        name: self.experiments[k].name.clone(),
-                                        reason: "the model particle does not rebound, so it has \
-                                                 no contact duration"
-                                            .into(),
-                                    }))
-                                }
-                            }
-                        }
-                    });
-                }
-            }
-            Kind::History(h) => {
-                let scene = self.scene_with(p);
-                let mut obs = Samples::new(h);
-                let st = self.lifted_start(&h.start, p);
-                let o = integrate(&scene, &st, &self.options, &mut obs)?;
-                if obs.next < h.t.len() && o.status == Status::Stuck {
-                    return Err(Error::Simulation(SimulationFailure::Experiment {
-                        name: self.experiments[k].name.clone(),
-                        reason: format!(
-                            "samples after t = {:e} s lie beyond the stuck verdict",
-                            o.t.re()
-                        ),
-                    }));
-                }
-                // After the interaction ends the particle flies free: no force.
-                obs.f_n.resize(h.t.len(), T::zero());
-                obs.f_t.resize(h.t.len(), T::zero());
-                if h.f_n.is_some() {
-                    out.extend_from_slice(&obs.f_n);
-                }
-                if h.f_t.is_some() {
-                    out.extend_from_slice(&obs.f_t);
-                }
-            }
-        }
-        Ok(())
-    }
-
-    fn scene_with<T: Real>(&self, p: &Params<T>) -> Scene<T> {
-        Scene {
-            params: *p,
-            model: self.scene.model,
-            geometry: self.scene.geometry,
-            z0: self.scene.z0,
-        }
-    }
-
-    /// The start, lifted; a start at the range edge follows a free a_F0.
-    fn lifted_start<T: Real>(&self, s: &Start<f64>, p: &Params<T>) -> Start<T> {
-        lift_start_at_edge(s, self.scene.params.a_f0, p.a_f0)
+        let e = &self.experiments[k];
+        let ctx = Context {
+            scene: &self.scene,
+            options: &self.options,
+            name: &e.name,
+        };
+        dispatch!(&e.kind, m => m.predict(&ctx, p, nuis, out))
     }
 
     /// The model (normal law and friction limit) of the fit.
     pub fn model(&self) -> Model {
         self.scene.model
-    }
-}
-
-/// Forces at fixed sample times. The integrator ends a step at each (real part of the) time;
-/// because the time itself carries derivative parts after located events, the state is moved
-/// back to the fixed time to first order, y(t_k) = y(t) − ẏ (t − t_k), exact for the
-/// derivative parts since the real part of t − t_k is zero.
-struct Samples<'a, T> {
-    t: &'a [f64],
-    next: usize,
-    f_n: Vec<T>,
-    f_t: Vec<T>,
-}
-
-impl<'a, T: Real> Samples<'a, T> {
-    fn new(h: &'a History) -> Self {
-        Samples {
-            t: &h.t,
-            next: 0,
-            f_n: Vec::with_capacity(h.t.len()),
-            f_t: Vec::with_capacity(h.t.len()),
-        }
-    }
-}
-
-impl<T: Real> Observer<T> for Samples<'_, T> {
-    fn sample(&mut self, s: &Sample<'_, T>) {
-        while let Some(&tk) = self.t.get(self.next) {
-            let tr = s.t.re();
-            if tr < tk * (1.0 - 1e-12) {
-                break;
-            }
-            let eps = s.t - tk;
-            let rate = s.scene.eval(s.mode, s.y).rate;
-            let y: Vector<T> = std::array::from_fn(|i| s.y[i] - rate[i] * eps);
-            let f = s.scene.forces(s.mode, &y);
-            self.f_n.push(f.f_n);
-            self.f_t.push(f.f_t);
-            self.next += 1;
-        }
-    }
-
-    fn event(&mut self, kind: EventKind, s: &Sample<'_, T>, _next: &Mode<T>) {
-        // Samples before the start of the contact run (free flight to the range edge).
-        if kind == EventKind::Start {
-            while self.t.get(self.next).is_some_and(|&tk| tk < s.t.re()) {
-                self.f_n.push(T::zero());
-                self.f_t.push(T::zero());
-                self.next += 1;
-            }
-        }
-    }
-
-    fn next_output(&self) -> Option<f64> {
-        self.t.get(self.next).copied()
     }
 }

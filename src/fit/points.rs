@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use crate::error::{Error, Result};
-use crate::fit::experiment::Kind;
+use crate::fit::experiment::{dispatch, PointColumns};
 use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
 
@@ -23,60 +23,22 @@ pub fn write_points(obj: &Objective, report: &FitReport, mut w: impl Write) -> R
     let pred = obj.model_values(&report.solution)?;
     writeln!(w, "{HEADER}").map_err(io)?;
     for (k, e) in obj.experiments.iter().enumerate() {
-        let data = match &e.kind {
-            Kind::ForceCurve(t) => &t.curve.force[..],
-            _ => obj.data(k).0,
-        };
+        let data = obj.measured(k);
         let mut in_fit = vec![false; data.len()];
         for &i in obj.selected(k) {
             in_fit[i] = true;
         }
         let name = e.name.replace(',', ";");
         let kind = e.kind_name();
+        let nuisance = obj.nuisance_values(k, &report.solution);
         for (i, (d, m)) in data.iter().zip(&pred[k]).enumerate() {
-            let (segment, x, x_unit, overlap, unit) = match &e.kind {
-                Kind::ForceCurve(t) => {
-                    let c = obj.nuisance_values(k, &report.solution)[0];
-                    let h = t.curve.h[i];
-                    let seg = if i < t.curve.retract_start {
-                        "approach"
-                    } else {
-                        "retract"
-                    };
-                    (
-                        seg.to_string(),
-                        format!("{h:e}"),
-                        "m",
-                        format!("{:e}", h - c),
-                        "N",
-                    )
-                }
-                Kind::History(hs) => {
-                    let n = hs.t.len();
-                    let which = if hs.f_n.is_some() && i < n {
-                        "f_n"
-                    } else {
-                        "f_t"
-                    };
-                    (
-                        which.into(),
-                        format!("{:e}", hs.t[i % n]),
-                        "s",
-                        String::new(),
-                        "N",
-                    )
-                }
-                Kind::CriticalVelocity(_) => {
-                    (String::new(), String::new(), "", String::new(), "m/s")
-                }
-                Kind::Impact { targets, .. } => (
-                    targets[i].0.name().into(),
-                    String::new(),
-                    "",
-                    String::new(),
-                    "",
-                ),
-            };
+            let PointColumns {
+                segment,
+                x,
+                x_unit,
+                overlap,
+                unit,
+            } = dispatch!(&e.kind, meas => meas.columns(i, &nuisance));
             writeln!(
                 w,
                 "{name},{kind},{i},{segment},{x},{x_unit},{overlap},{d:e},{m:e},{:e},{unit},{}",

@@ -1,5 +1,7 @@
-//! One call from an [`Objective`] to a [`FitReport`]: initial guesses, (multi-start)
-//! Levenberg–Marquardt through argmin with exact dual-number Jacobians, covariance and report.
+//! The fitting strategy, from an [`Objective`] to its best [`Candidate`]: initial guesses,
+//! (multi-start) Levenberg–Marquardt through argmin with exact dual-number Jacobians, a robust
+//! (Cauchy) first pass where the data have walls, and edge moves; [`fit`] then hands the
+//! candidate to `fit::assemble` for the report.
 
 use std::time::Instant;
 
@@ -7,19 +9,17 @@ use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{
     Executor, IterState, Jacobian, Operator, OptimizationResult, State, TerminationReason, KV,
 };
-use num_dual::Dual64;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{Error, Result};
-use crate::fit::experiment::{Kind, NuisanceKind};
+use crate::fit::assemble::assemble;
+use crate::fit::experiment::dispatch;
 use crate::fit::guess::guess;
-use crate::fit::levenberg::{is_converged, LevenbergMarquardt, Walls};
+use crate::fit::levenberg::{Exit, LevenbergMarquardt, Walls};
 use crate::fit::objective::Objective;
 use crate::fit::quantity::{Free, Quantity};
-use crate::fit::report::{
-    analyse, experiment_fits, warnings, Effort, Estimate, FitReport, Nuisance,
-};
+use crate::fit::report::{FitReport, FitWork};
 
 /// How to run a fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -228,9 +228,9 @@ fn start_coordinates(obj: &Objective, opts: &FitOptions, data_edge: bool) -> Vec
 }
 
 /// Starting points that move a curve's range edge just across its point with the largest
-/// residual (the edge coordinate, with the contact point following, and when a_F0 is free
-/// also a_F0 instead, with the contact point kept), when that residual exceeds 10 σ and the
-/// point sits at the edge (its neighbour on the far side is out of range in the model).
+/// residual (see [`Measurement::edge_move`](crate::fit::experiment::Measurement::edge_move)):
+/// the edge coordinate, with the contact point following, and when a_F0 is free also a_F0
+/// instead, with the contact point kept.
 fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
     let Ok(r) = obj.residuals(u) else {
         return vec![];
@@ -239,44 +239,18 @@ fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
     let i_a = obj.set.position(Quantity::AF0);
     let mut out = Vec::new();
     for (k, e) in obj.experiments.iter().enumerate() {
-        let Kind::ForceCurve(t) = &e.kind else {
-            continue;
-        };
-        let n = t.curve.h.len();
-        let rk = &r[obj.rows_of(k)];
-        let Some((i, ri)) = rk
-            .iter()
-            .zip(obj.selected(k))
-            .map(|(r, &i)| (i, r))
-            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-        else {
-            continue;
-        };
-        if ri.abs() < 10.0 {
+        let (col, n) = obj.nuisance_columns(k);
+        if n == 0 {
             continue;
         }
-        let (col, _) = obj.nuisance_columns(k);
         let c = obj.nuisance_values(k, u)[0];
-        let h = t.curve.h[i] - c;
-        // Put the edge halfway between the point and its neighbour on the far side, so that
-        // the point changes side with a margin the next least-squares steps can use.
-        let hs: Vec<f64> = [i.checked_sub(1), (i + 1 < n).then_some(i + 1)]
-            .into_iter()
-            .flatten()
-            .map(|j| t.curve.h[j] - c)
-            .collect();
-        let other = if h <= -p.a_f0 {
-            hs.iter().copied().fold(f64::INFINITY, f64::min)
-        } else {
-            hs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-        };
-        if !other.is_finite() {
+        let rk = &r[obj.rows_of(k)];
+        let Some(mid) = dispatch!(&e.kind, m => m.edge_move(rk, obj.selected(k), c, p.a_f0)) else {
             continue;
-        }
+        };
         // The edge's new data position e = c + m (m the model midpoint): the edge coordinate
         // moves, with a_F0 kept (the contact point moves) or, when a_F0 is free, with
         // a_F0 = −m (the contact point stays).
-        let mid = (h + other) / 2.0;
         let scale = obj.nuisance_scales(k)[0];
         let mut v = u.to_vec();
         v[col] = (c + mid) / scale;
@@ -383,12 +357,59 @@ fn multistart(obj: &Objective, u0: &[f64], opts: &FitOptions) -> Result<(Vec<Vec
     Ok((out, evals))
 }
 
-/// Fits `obj`: runs Levenberg–Marquardt from the guess (and more starts if asked), keeps the
-/// lowest cost, and reports values, errors, correlations, warnings and effort.
-pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
-    let clock = Instant::now();
+/// The best point a run (or a series of runs) reached.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidate {
+    /// Cost ½ Σ r² of the solver's residuals (the least-squares pass: plain residuals).
+    pub cost: f64,
+    /// Coordinates of the point.
+    pub u: Vec<f64>,
+    /// Why the run that reached it stopped.
+    pub reason: String,
+    /// Whether that run met a convergence test.
+    pub converged: bool,
+}
+
+/// What the search found, and the work it took.
+#[derive(Clone, Debug)]
+pub struct Search {
+    /// The lowest-cost point.
+    pub best: Candidate,
+    /// The coordinates of the initial guess.
+    pub u0: Vec<f64>,
+    /// Iterations, evaluations and starts so far (wall time not yet set).
+    pub work: FitWork,
+}
+
+/// The candidate of a finished run, where it reached a finite cost. `limit`: the iteration
+/// limit, named in the reason when it stopped the run (the starts' runs; the edge moves report
+/// argmin's text).
+fn candidate(res: &Run<'_>, limit: Option<u64>) -> Option<Candidate> {
+    let st = res.state();
+    let reason = st.get_termination_reason();
+    let converged = res.solver().exit().is_some_and(Exit::is_converged);
+    let reason = reason.map_or("stopped".to_string(), |r| match (r, limit) {
+        (TerminationReason::MaxItersReached, Some(n)) => format!("iteration limit {n} reached"),
+        (r, _) => r.text().to_string(),
+    });
+    let u = match limit {
+        Some(_) => st.get_best_param().or(st.get_param()),
+        None => st.get_best_param(),
+    }?;
+    let cost = st.get_best_cost();
+    cost.is_finite().then(|| Candidate {
+        cost,
+        u: u.clone(),
+        reason,
+        converged,
+    })
+}
+
+/// Searches the minimum of `obj`: from the guess (and more starts if asked) a robust pass when
+/// the data have walls (force curves), then least squares; the lowest cost is kept and
+/// improved by edge moves.
+pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     let u0 = initial_coordinates(obj, opts);
-    let np = obj.set.len();
     let mut starts = multistart(obj, &u0, opts)?;
     let by_contact = start_coordinates(obj, opts, false);
     if by_contact
@@ -398,21 +419,21 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
     {
         starts.0.insert(1, by_contact);
     }
-    let mut best: Option<(f64, Vec<f64>, String, bool)> = None;
+    let mut best: Option<Candidate> = None;
     let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
     let n_starts = starts.0.len();
     let mut last_error = None;
+    // Force curves make the cost jump where a point crosses the range edge (the cut-off of
+    // MODEL.md §3; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares then
+    // stalls against such a wall far from the optimum, so a first pass uses the Cauchy loss
+    // (bounded jumps), and the least-squares pass starts where it ends.
+    let walled = obj
+        .experiments
+        .iter()
+        .any(|e| dispatch!(&e.kind, m => m.has_walls()));
     for mut u in starts.0 {
-        // Force curves make the cost jump where a point crosses the range edge (the cut-off
-        // of MODEL.md §3; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares
-        // then stalls against such a wall far from the optimum, so a first pass uses the
-        // Cauchy loss (bounded jumps), and the least-squares pass starts where it ends.
         let mut robust = false;
-        if obj
-            .experiments
-            .iter()
-            .any(|e| matches!(e.kind, Kind::ForceCurve(_)))
-        {
+        if walled {
             match run(obj, Some(ROBUST_SCALE), false, u.clone(), opts) {
                 Ok(res) => {
                     count(&res, &mut iters, &mut n_cost, &mut n_jac);
@@ -432,21 +453,10 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
             }
         };
         count(&res, &mut iters, &mut n_cost, &mut n_jac);
-        let st = res.state();
-        let reason = st.get_termination_reason();
-        let converged = reason.is_some_and(is_converged);
-        let text = reason.map_or("stopped".to_string(), |r| match r {
-            TerminationReason::MaxItersReached => {
-                format!("iteration limit {} reached", opts.max_iterations)
+        if let Some(c) = candidate(&res, Some(opts.max_iterations)) {
+            if best.as_ref().is_none_or(|b| c.cost < b.cost) {
+                best = Some(c);
             }
-            r => r.text().to_string(),
-        });
-        let Some(p) = st.get_best_param().or(st.get_param()) else {
-            continue;
-        };
-        let cost = st.get_best_cost();
-        if cost.is_finite() && best.as_ref().is_none_or(|b| cost < b.0) {
-            best = Some((cost, p.clone(), text, converged));
         }
     }
     // The cut-off at h = −a_F0 can leave a point on the wrong side of it, where its residual
@@ -455,19 +465,14 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
     for _ in 0..3 {
         let Some(b) = best.as_mut() else { break };
         let mut improved = false;
-        for cand in edge_moves(obj, &b.1) {
+        for cand in edge_moves(obj, &b.u) {
             let Ok(res) = run(obj, None, true, cand, opts) else {
                 continue;
             };
             count(&res, &mut iters, &mut n_cost, &mut n_jac);
-            let st = res.state();
-            let cost = st.get_best_cost();
-            if cost.is_finite() && cost < b.0 * (1.0 - 1e-9) {
-                if let Some(p) = st.get_best_param() {
-                    let r = st.get_termination_reason();
-                    b.3 = r.is_some_and(is_converged);
-                    b.2 = r.map_or("stopped".into(), |r| r.text().to_string());
-                    (b.0, b.1) = (cost, p.clone());
+            if let Some(c) = candidate(&res, None) {
+                if c.cost < b.cost * (1.0 - 1e-9) {
+                    *b = c;
                     improved = true;
                 }
             }
@@ -476,192 +481,33 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
             break;
         }
     }
-    let Some((_, u, reason, converged)) = best else {
+    let Some(best) = best else {
         return Err(Error::Fit(format!(
             "no start gave a finite cost{}",
             last_error.map_or(String::new(), |e| format!(": {e}"))
         )));
     };
-    let (r, jac) = obj.jacobian(&u)?;
-    n_jac += 1;
-    let sigma_known =
-        obj.experiments.iter().zip(&obj.curve_sigma).all(|(e, s)| {
-            !matches!(&e.kind, Kind::ForceCurve(t) if t.sigma.is_none()) || s.is_none()
-        });
-    let a = analyse(&r, &jac, sigma_known);
-    let pred = obj.predictions(&u)?;
-    let se = |i: usize, scale: f64| {
-        let v = a.cov[(i, i)];
-        (v.is_finite() && v >= 0.0).then(|| scale * v.sqrt())
-    };
-    let p_fit = obj.params(&u);
-    let p_init = obj.params(&u0);
-    let parameters: Vec<(String, Estimate)> = obj
-        .set
-        .free
-        .iter()
-        .enumerate()
-        .map(|(i, f)| {
-            let q = f.quantity;
-            (
-                q.name().to_string(),
-                Estimate {
-                    value: obj.set.value_of(&p_fit, q),
-                    std_error: se(i, f.slope(u[i])),
-                    initial: obj.set.value_of(&p_init, q),
-                    unit: q.unit(),
-                },
-            )
-        })
-        .collect();
-    let derived = derived(obj, &u, &u0, &a.cov);
-    let i_a = obj.set.position(Quantity::AF0);
-    let mut nuisance = Vec::new();
-    for (k, e) in obj.experiments.iter().enumerate() {
-        let (col, n) = obj.nuisance_columns(k);
-        if n == 0 {
-            continue;
-        }
-        let Kind::ForceCurve(t) = &e.kind else {
-            continue;
-        };
-        let v = obj.nuisance_values(k, &u);
-        let s = obj.nuisance_scales(k);
-        let kinds = t.nuisance();
-        let value = |want: NuisanceKind| kinds.iter().position(|&x| x == want).map(|i| v[i]);
-        nuisance.push((
-            e.name.clone(),
-            Nuisance {
-                contact_offset: v[0],
-                force_offset: v[1],
-                baseline_slope: value(NuisanceKind::BaselineSlope),
-                retract_offset: value(NuisanceKind::RetractOffset),
-                std_errors: (0..n)
-                    .map(|j| match (j, i_a) {
-                        // c = e + a_F0: var c = var e + var a + 2 cov(e, a).
-                        (0, Some(ia)) => {
-                            let g = obj.set.free[ia].slope(u[ia]);
-                            let v = s[0] * s[0] * a.cov[(col, col)]
-                                + g * g * a.cov[(ia, ia)]
-                                + 2.0 * s[0] * g * a.cov[(col, ia)];
-                            (v.is_finite() && v >= 0.0).then(|| v.sqrt())
-                        }
-                        _ => se(col + j, s[j]),
-                    })
-                    .collect(),
-                noise: obj.curve_sigma[k].unwrap_or(f64::NAN),
-            },
-        ));
-    }
-    let correlation = (0..np)
-        .map(|i| {
-            (0..np)
-                .map(|j| {
-                    let c = a.cov[(i, j)] / (a.cov[(i, i)] * a.cov[(j, j)]).sqrt();
-                    if c.is_finite() {
-                        c
-                    } else if i == j {
-                        1.0
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        })
-        .collect();
-    let cost = 0.5 * r.iter().map(|x| x * x).sum::<f64>();
-    let mut report = FitReport {
-        converged,
-        reason,
-        free: obj
-            .set
-            .free
-            .iter()
-            .map(|f| f.quantity.name().to_string())
-            .collect(),
-        parameters,
-        derived,
-        nuisance,
-        correlation,
-        condition_number: a.condition,
-        warnings: Vec::new(),
-        experiments: experiment_fits(obj, &pred),
-        effort: Effort {
+    Ok(Search {
+        best,
+        u0,
+        work: FitWork {
             iterations: iters,
             cost_evaluations: n_cost,
             gradient_evaluations: n_jac,
             wall_time_s: 0.0,
             starts: n_starts,
         },
-        model: obj.model().to_string(),
-        cost,
-        residual_variance: a.s2,
-        dof: obj.rows() as i64 - obj.cols() as i64,
-        solution: u.clone(),
-    };
-    report.warnings = warnings(obj, &a, &report);
-    report.effort.wall_time_s = clock.elapsed().as_secs_f64();
-    Ok(report)
+    })
 }
 
-/// k_H when W is free (or k_H fixed but a_F0/F_L free), W when k_H is free, with errors by the
-/// delta method on the coordinates' covariance.
-fn derived(
-    obj: &Objective,
-    u: &[f64],
-    u0: &[f64],
-    cov: &nalgebra::DMatrix<f64>,
-) -> Vec<(String, Estimate)> {
-    let set = &obj.set;
-    let targets: Vec<Quantity> = if set.is_free(Quantity::KH) {
-        vec![Quantity::W]
-    } else if set.is_free(Quantity::W) || set.is_free(Quantity::AF0) || set.is_free(Quantity::FL) {
-        vec![Quantity::KH, Quantity::W]
-            .into_iter()
-            .filter(|q| !set.is_free(*q))
-            .collect()
-    } else {
-        vec![]
-    };
-    let np = set.len();
-    targets
-        .into_iter()
-        .map(|q| {
-            let f = |v: &[f64]| set.value_of(&obj.params(v), q);
-            let value = f(u);
-            // Exact gradient in the coordinates (dual numbers through the same maps).
-            let grad: Vec<f64> = (0..np)
-                .map(|i| {
-                    let x: Vec<Dual64> = set
-                        .free
-                        .iter()
-                        .enumerate()
-                        .map(|(j, fr)| fr.value(Dual64::new(u[j], if i == j { 1.0 } else { 0.0 })))
-                        .collect();
-                    let p = set.params(&x);
-                    match q {
-                        Quantity::W => p.w.eps,
-                        _ => (p.w / (p.a_f0 * p.f_l)).eps,
-                    }
-                })
-                .collect();
-            let mut var = 0.0;
-            for i in 0..np {
-                for j in 0..np {
-                    var += grad[i] * cov[(i, j)] * grad[j];
-                }
-            }
-            (
-                q.name().to_string(),
-                Estimate {
-                    value,
-                    std_error: (var.is_finite() && var >= 0.0).then(|| var.sqrt()),
-                    initial: f(u0),
-                    unit: q.unit(),
-                },
-            )
-        })
-        .collect()
+/// Fits `obj`: runs Levenberg–Marquardt from the guess (and more starts if asked), keeps the
+/// lowest cost, and reports values, errors, correlations, warnings and the work it took.
+pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
+    let clock = Instant::now();
+    let found = search(obj, opts)?;
+    let mut report = assemble(obj, found)?;
+    report.effort.wall_time_s = clock.elapsed().as_secs_f64();
+    Ok(report)
 }
 
 #[cfg(test)]

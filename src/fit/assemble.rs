@@ -1,0 +1,229 @@
+//! A fit's report from the best candidate of the search: covariance at the solution, values
+//! with standard errors (the delta method for derived quantities and contact offsets),
+//! nuisances, correlations, per-experiment residuals and warnings.
+
+use num_dual::Dual64;
+
+use crate::error::Result;
+use crate::fit::covariance::analyse;
+use crate::fit::experiment::dispatch;
+use crate::fit::objective::Objective;
+use crate::fit::quantity::Quantity;
+use crate::fit::report::{Estimate, ExperimentFit, FitReport};
+use crate::fit::strategy::{Candidate, Search};
+use crate::fit::warnings::warnings;
+
+/// The report of `found`, the search's result for `obj` (wall time left at 0).
+pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
+    let Candidate {
+        u,
+        reason,
+        converged,
+        ..
+    } = found.best;
+    let u0 = found.u0;
+    let np = obj.set.len();
+    let (r, jac) = obj.jacobian(&u)?;
+    let mut work = found.work;
+    work.gradient_evaluations += 1;
+    let sigma_known = !obj
+        .experiments
+        .iter()
+        .any(|e| dispatch!(&e.kind, m => m.noise_estimated()));
+    let a = analyse(&r, &jac, sigma_known);
+    let pred = obj.predictions(&u)?;
+    let se = |i: usize, scale: f64| {
+        let v = a.cov[(i, i)];
+        (v.is_finite() && v >= 0.0).then(|| scale * v.sqrt())
+    };
+    let p_fit = obj.params(&u);
+    let p_init = obj.params(&u0);
+    let parameters: Vec<(String, Estimate)> = obj
+        .set
+        .free
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let q = f.quantity;
+            (
+                q.name().to_string(),
+                Estimate {
+                    value: obj.set.value_of(&p_fit, q),
+                    std_error: se(i, f.slope(u[i])),
+                    initial: obj.set.value_of(&p_init, q),
+                    unit: q.unit(),
+                },
+            )
+        })
+        .collect();
+    let derived = derived(obj, &u, &u0, &a.cov);
+    let i_a = obj.set.position(Quantity::AF0);
+    let mut nuisance = Vec::new();
+    for (k, e) in obj.experiments.iter().enumerate() {
+        let (col, n) = obj.nuisance_columns(k);
+        if n == 0 {
+            continue;
+        }
+        let v = obj.nuisance_values(k, &u);
+        let s = obj.nuisance_scales(k);
+        let std_errors = (0..n)
+            .map(|j| match (j, i_a) {
+                // c = e + a_F0: var c = var e + var a + 2 cov(e, a).
+                (0, Some(ia)) => {
+                    let g = obj.set.free[ia].slope(u[ia]);
+                    let v = s[0] * s[0] * a.cov[(col, col)]
+                        + g * g * a.cov[(ia, ia)]
+                        + 2.0 * s[0] * g * a.cov[(col, ia)];
+                    (v.is_finite() && v >= 0.0).then(|| v.sqrt())
+                }
+                _ => se(col + j, s[j]),
+            })
+            .collect();
+        let noise = obj.curve_sigma[k].unwrap_or(f64::NAN);
+        if let Some(n) = dispatch!(&e.kind, m => m.nuisance_report(&v, std_errors, noise)) {
+            nuisance.push((e.name.clone(), n));
+        }
+    }
+    let correlation = (0..np)
+        .map(|i| {
+            (0..np)
+                .map(|j| {
+                    let c = a.cov[(i, j)] / (a.cov[(i, i)] * a.cov[(j, j)]).sqrt();
+                    if c.is_finite() {
+                        c
+                    } else if i == j {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let cost = 0.5 * r.iter().map(|x| x * x).sum::<f64>();
+    let mut report = FitReport {
+        converged,
+        reason,
+        free: obj
+            .set
+            .free
+            .iter()
+            .map(|f| f.quantity.name().to_string())
+            .collect(),
+        parameters,
+        derived,
+        nuisance,
+        correlation,
+        condition_number: a.condition,
+        warnings: Vec::new(),
+        experiments: experiment_fits(obj, &pred),
+        effort: work,
+        model: obj.model().to_string(),
+        cost,
+        residual_variance: a.s2,
+        dof: obj.rows() as i64 - obj.cols() as i64,
+        solution: u.clone(),
+    };
+    report.warnings = warnings(obj, &a, &report);
+    Ok(report)
+}
+
+/// k_H when W is free (or k_H fixed but a_F0/F_L free), W when k_H is free, with errors by the
+/// delta method on the coordinates' covariance.
+fn derived(
+    obj: &Objective,
+    u: &[f64],
+    u0: &[f64],
+    cov: &nalgebra::DMatrix<f64>,
+) -> Vec<(String, Estimate)> {
+    let set = &obj.set;
+    let targets: Vec<Quantity> = if set.is_free(Quantity::KH) {
+        vec![Quantity::W]
+    } else if set.is_free(Quantity::W) || set.is_free(Quantity::AF0) || set.is_free(Quantity::FL) {
+        vec![Quantity::KH, Quantity::W]
+            .into_iter()
+            .filter(|q| !set.is_free(*q))
+            .collect()
+    } else {
+        vec![]
+    };
+    let np = set.len();
+    targets
+        .into_iter()
+        .map(|q| {
+            let f = |v: &[f64]| set.value_of(&obj.params(v), q);
+            let value = f(u);
+            // Exact gradient in the coordinates (dual numbers through the same maps).
+            let grad: Vec<f64> = (0..np)
+                .map(|i| {
+                    let x: Vec<Dual64> = set
+                        .free
+                        .iter()
+                        .enumerate()
+                        .map(|(j, fr)| fr.value(Dual64::new(u[j], if i == j { 1.0 } else { 0.0 })))
+                        .collect();
+                    let p = set.params(&x);
+                    match q {
+                        Quantity::W => p.w.eps,
+                        _ => (p.w / (p.a_f0 * p.f_l)).eps,
+                    }
+                })
+                .collect();
+            let mut var = 0.0;
+            for i in 0..np {
+                for j in 0..np {
+                    var += grad[i] * cov[(i, j)] * grad[j];
+                }
+            }
+            (
+                q.name().to_string(),
+                Estimate {
+                    value,
+                    std_error: (var.is_finite() && var >= 0.0).then(|| var.sqrt()),
+                    initial: f(u0),
+                    unit: q.unit(),
+                },
+            )
+        })
+        .collect()
+}
+
+/// Per-experiment RMS and R² of model − data.
+pub(crate) fn experiment_fits(obj: &Objective, pred: &[Vec<f64>]) -> Vec<ExperimentFit> {
+    obj.experiments
+        .iter()
+        .enumerate()
+        .map(|(k, e)| {
+            let (data, scale) = obj.data(k);
+            let impact = dispatch!(&e.kind, m => m.residuals_in_sigma());
+            let w = e.weight.sqrt();
+            let res: Vec<f64> = pred[k]
+                .iter()
+                .zip(data)
+                .zip(scale)
+                .map(|((m, d), s)| {
+                    if impact && w > 0.0 {
+                        (m - d) * s / w
+                    } else {
+                        m - d
+                    }
+                })
+                .collect();
+            let n = res.len().max(1) as f64;
+            let ss_res: f64 = res.iter().map(|x| x * x).sum();
+            let r2 = (data.len() >= 2 && !impact).then(|| {
+                let mean = data.iter().sum::<f64>() / data.len() as f64;
+                let ss_tot: f64 = data.iter().map(|d| (d - mean) * (d - mean)).sum();
+                1.0 - ss_res / ss_tot
+            });
+            ExperimentFit {
+                name: e.name.clone(),
+                kind: e.kind_name(),
+                points: data.len(),
+                rms: (ss_res / n).sqrt(),
+                rms_unit: dispatch!(&e.kind, m => m.rms_unit()),
+                r2: r2.filter(|x| x.is_finite()),
+            }
+        })
+        .collect()
+}

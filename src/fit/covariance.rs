@@ -1,0 +1,93 @@
+//! Covariance and identifiability of the coordinates at a fit's solution: s² (JᵀJ)⁻¹ by the
+//! eigen decomposition of the unit-column normal matrix, its condition number and null
+//! directions.
+
+use nalgebra::{DMatrix, SymmetricEigen};
+
+/// Covariance and identifiability of the coordinates at the solution.
+pub(crate) struct Analysis {
+    /// Covariance of the coordinates u (scaled by s²); rows of undetermined ones are NaN.
+    pub cov: DMatrix<f64>,
+    /// Condition number of the unit-column Jacobian.
+    pub condition: f64,
+    /// Null directions (in the coordinates u, unit length) of a rank-deficient Jacobian.
+    pub null: Vec<Vec<f64>>,
+    /// Column norms of J.
+    pub norms: Vec<f64>,
+    /// s², when n > p.
+    pub s2: Option<f64>,
+}
+
+/// Covariance s² (JᵀJ)⁻¹ through the eigen decomposition of the unit-column normal matrix
+/// (pseudo-inverse: directions with eigenvalue below 1e-12 of the largest are undetermined).
+/// With no degrees of freedom left, `sigma_known` (every uncertainty given by the user) lets
+/// s² = 1 stand in for the residual variance.
+pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysis {
+    let (m, n) = (jac.len(), jac.first().map_or(0, |j| j.len()));
+    let norms: Vec<f64> = (0..n)
+        .map(|j| jac.iter().map(|row| row[j] * row[j]).sum::<f64>().sqrt())
+        .collect();
+    let a = DMatrix::from_fn(n, n, |i, k| {
+        if norms[i] == 0.0 || norms[k] == 0.0 {
+            return 0.0;
+        }
+        jac.iter().map(|row| row[i] * row[k]).sum::<f64>() / (norms[i] * norms[k])
+    });
+    let eig = SymmetricEigen::new(a);
+    let lmax = eig.eigenvalues.iter().fold(0.0f64, |x, &l| x.max(l));
+    let lmin = eig.eigenvalues.iter().fold(f64::MAX, |x, &l| x.min(l));
+    let cut = 1e-12 * lmax;
+    let condition = if lmin > cut {
+        (lmax / lmin).sqrt()
+    } else {
+        f64::INFINITY
+    };
+    let ss: f64 = r.iter().map(|x| x * x).sum();
+    let s2 = if m > n {
+        Some(ss / (m - n) as f64)
+    } else {
+        sigma_known.then_some(1.0)
+    };
+    let mut inv = DMatrix::zeros(n, n);
+    let mut null: Vec<Vec<f64>> = Vec::new();
+    for (l, v) in eig.eigenvalues.iter().zip(eig.eigenvectors.column_iter()) {
+        if *l > cut {
+            inv += v * v.transpose() / *l;
+        } else {
+            // Back to the coordinates u (relative changes of the physical parameters): a
+            // direction that moves one parameter a lot and another barely leaves the latter
+            // determined.
+            let mut vu: Vec<f64> = v
+                .iter()
+                .zip(&norms)
+                .map(|(c, n)| c / n.max(1e-300))
+                .collect();
+            let len = vu.iter().map(|x| x * x).sum::<f64>().sqrt();
+            vu.iter_mut().for_each(|x| *x /= len);
+            null.push(vu);
+        }
+    }
+    let s2v = s2.unwrap_or(f64::NAN);
+    let mut cov = DMatrix::from_fn(n, n, |i, k| {
+        if norms[i] == 0.0 || norms[k] == 0.0 {
+            f64::NAN
+        } else {
+            s2v * inv[(i, k)] / (norms[i] * norms[k])
+        }
+    });
+    for v in &null {
+        for (i, &c) in v.iter().enumerate() {
+            if c.abs() > 0.1 {
+                cov.row_mut(i).fill(f64::NAN);
+                cov.column_mut(i).fill(f64::NAN);
+            }
+        }
+    }
+    Analysis {
+        cov,
+        condition,
+        null,
+        norms,
+        s2,
+    }
+}

@@ -1,0 +1,338 @@
+//! A force curve as an experiment: the curve with its noise and nuisance options
+//! ([`CurveTarget`]), the part of it that enters the fit ([`FitRange`], [`Segments`]), its
+//! nuisance parameters ([`NuisanceKind`]) and its [`Measurement`]: the quasi-static prediction
+//! F_N(h − c) + f₀ + s h (+ r on the retract), MODEL.md §7, the cut-off walls of its range
+//! edge, its guess clues and output columns.
+
+use crate::afm::curve::{ForceCurve, MIN_POINTS};
+use crate::afm::features::{features, noise_estimate};
+use crate::contact::params::Params;
+use crate::contact::path::path_force;
+use crate::error::{Error, Result};
+use crate::fit::experiment::measurement::{
+    Clues, Context, LinearColumn, Measurement, PointColumns, Values,
+};
+use crate::fit::experiment::range::FitRange;
+use crate::fit::report::Nuisance;
+use crate::real::{c, Real};
+
+/// A force curve to fit, with its noise and nuisance options.
+#[derive(Clone, Debug)]
+pub struct CurveTarget {
+    /// The data (overlap in data coordinates, force).
+    pub curve: ForceCurve,
+    /// Force noise σ [N]; `None`: estimated from the data (second differences, robust).
+    pub sigma: Option<f64>,
+    /// Fit a baseline slope [N/m] as well as the offset.
+    pub baseline_slope: bool,
+    /// Fit a separate force offset [N] of the retract segment (hydrodynamic drag on the
+    /// cantilever shifts the baseline by opposite amounts when approaching and retracting).
+    pub retract_offset: bool,
+    /// Which points enter the fit (default: all).
+    pub range: FitRange,
+}
+
+/// A nuisance parameter of a force curve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NuisanceKind {
+    /// Contact point in data coordinates [m]: the model overlap is h_data − c.
+    ContactOffset,
+    /// Force baseline f₀ [N] added to the model.
+    ForceOffset,
+    /// Baseline slope s [N/m]: s · h_data added to the model.
+    BaselineSlope,
+    /// Extra offset [N] of the retract segment.
+    RetractOffset,
+}
+
+impl CurveTarget {
+    /// The nuisance parameters, in coordinate order.
+    pub fn nuisance(&self) -> Vec<NuisanceKind> {
+        let mut v = vec![NuisanceKind::ContactOffset, NuisanceKind::ForceOffset];
+        if self.baseline_slope {
+            v.push(NuisanceKind::BaselineSlope);
+        }
+        if self.retract_offset {
+            v.push(NuisanceKind::RetractOffset);
+        }
+        v
+    }
+}
+
+impl Measurement for CurveTarget {
+    fn kind_name(&self) -> &'static str {
+        "force_curve"
+    }
+
+    fn check(&self) -> std::result::Result<(), String> {
+        if let Some(s) = self.sigma {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(format!("force noise must be > 0 N (got {s})"));
+            }
+        }
+        self.range.validate().map_err(|e| e.to_string())
+    }
+
+    fn values(&self, w: f64) -> Values {
+        let f = &self.curve.force;
+        let s = self.sigma.unwrap_or_else(|| noise_estimate(f));
+        let range = |v: &[f64]| {
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+            (hi - lo).max(f64::MIN_POSITIVE)
+        };
+        let (length, force) = (range(&self.curve.h), range(f));
+        Values {
+            data: f.clone(),
+            scale: vec![w / s; f.len()],
+            nuisance_scales: self
+                .nuisance()
+                .iter()
+                .map(|n| match n {
+                    NuisanceKind::ContactOffset => length,
+                    NuisanceKind::ForceOffset | NuisanceKind::RetractOffset => force,
+                    NuisanceKind::BaselineSlope => force / length,
+                })
+                .collect(),
+            noise: Some(s),
+        }
+    }
+
+    fn selected(&self, name: &str, noise: Option<f64>, n: usize) -> Result<Vec<usize>> {
+        if self.range.is_all() {
+            return Ok((0..n).collect());
+        }
+        let ft = features(&self.curve, noise.unwrap_or(0.0));
+        let index = self.range.select(&self.curve, ft.contact, ft.baseline);
+        if index.len() < MIN_POINTS {
+            return Err(Error::experiment(
+                name,
+                format!(
+                    "the fitting range keeps {} of its {n} points (at least {MIN_POINTS} \
+                     needed; the estimated contact point is at {:e} m and the baseline at {:e} \
+                     N): widen the maximum indentation, the force window or the segments",
+                    index.len(),
+                    ft.contact,
+                    ft.baseline
+                ),
+            ));
+        }
+        Ok(index)
+    }
+
+    fn nuisance_count(&self) -> usize {
+        self.nuisance().len()
+    }
+
+    /// The contact offset: the model depends on it nonlinearly; the force offset, slope and
+    /// retract offset enter linearly and get their columns in closed form.
+    fn dual_nuisance(&self) -> usize {
+        1
+    }
+
+    fn linear_columns(&self, index: &[usize]) -> Vec<LinearColumn> {
+        let c = &self.curve;
+        self.nuisance()
+            .into_iter()
+            .enumerate()
+            .skip(self.dual_nuisance())
+            .map(|(j, kind)| LinearColumn {
+                nuisance: j,
+                derivative: index
+                    .iter()
+                    .map(|&idx| match kind {
+                        NuisanceKind::ForceOffset => 1.0,
+                        NuisanceKind::BaselineSlope => c.h[idx],
+                        NuisanceKind::RetractOffset => f64::from(u8::from(idx >= c.retract_start)),
+                        NuisanceKind::ContactOffset => 0.0,
+                    })
+                    .collect(),
+            })
+            .collect()
+    }
+
+    fn predict<T: Real>(
+        &self,
+        ctx: &Context<'_>,
+        p: &Params<T>,
+        nuis: &[T],
+        out: &mut Vec<T>,
+    ) -> Result<()> {
+        let (mut off, mut f0) = (T::zero(), T::zero());
+        let (mut slope, mut ret) = (None, None);
+        for (kind, &v) in self.nuisance().iter().zip(nuis) {
+            match kind {
+                // The coordinate is the range edge e; c = e + a_F0.
+                NuisanceKind::ContactOffset => off = v + p.a_f0,
+                NuisanceKind::ForceOffset => f0 = v,
+                NuisanceKind::BaselineSlope => slope = Some(v),
+                NuisanceKind::RetractOffset => ret = Some(v),
+            }
+        }
+        let h: Vec<T> = self.curve.h.iter().map(|&h| c::<T>(h) - off).collect();
+        let f = path_force(p, ctx.scene.model.normal, &h);
+        let n_app = self.curve.retract_start;
+        out.extend(self.curve.h.iter().zip(f).enumerate().map(|(i, (&hd, f))| {
+            let mut v = f + f0;
+            if let Some(s) = slope {
+                v += s * hd;
+            }
+            match ret {
+                Some(r) if i >= n_app => v + r,
+                _ => v,
+            }
+        }));
+        Ok(())
+    }
+
+    fn has_walls(&self) -> bool {
+        true
+    }
+
+    /// Keeps the range edge e between the same two retract points (no point changes side of
+    /// the cut-off at h = −a_F0, where the model force jumps).
+    fn walls(&self, u: f64, scale: f64) -> Option<(f64, f64)> {
+        let e = u * scale;
+        // In range: h_data > e.
+        let retract = &self.curve.h[self.curve.retract_start..];
+        let below = retract
+            .iter()
+            .copied()
+            .filter(|&h| h <= e)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let above = retract
+            .iter()
+            .copied()
+            .filter(|&h| h > e)
+            .fold(f64::INFINITY, f64::min);
+        let lo = below / scale;
+        let hi = if above.is_finite() {
+            // Short of the point itself, which would leave the range at e = h.
+            (above - 1e-9 * (above - below.max(e - 1.0))) / scale
+        } else {
+            f64::INFINITY
+        };
+        Some((lo, hi.max(u)))
+    }
+
+    /// The point with the largest residual, when it exceeds 10 σ and sits at the edge (its
+    /// neighbour on the far side is out of range in the model): the edge goes halfway between
+    /// the point and that neighbour, so that the point changes side with a margin the next
+    /// least-squares steps can use.
+    fn edge_move(
+        &self,
+        residuals: &[f64],
+        selected: &[usize],
+        contact: f64,
+        a_f0: f64,
+    ) -> Option<f64> {
+        let t = self;
+        let n = t.curve.h.len();
+        let (i, ri) = residuals
+            .iter()
+            .zip(selected)
+            .map(|(r, &i)| (i, r))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+        if ri.abs() < 10.0 {
+            return None;
+        }
+        let c = contact;
+        let h = t.curve.h[i] - c;
+        let hs: Vec<f64> = [i.checked_sub(1), (i + 1 < n).then_some(i + 1)]
+            .into_iter()
+            .flatten()
+            .map(|j| t.curve.h[j] - c)
+            .collect();
+        let other = if h <= -a_f0 {
+            hs.iter().copied().fold(f64::INFINITY, f64::min)
+        } else {
+            hs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        };
+        other.is_finite().then(|| (h + other) / 2.0)
+    }
+
+    fn clues(&self, noise: f64, base: &Params<f64>) -> Clues {
+        let ft = features(&self.curve, noise);
+        let fl = ft.f_l.unwrap_or(0.0);
+        let r = base.r_eff;
+        // The attraction range: contact point minus the retract's jump-off position where
+        // both show, else the approach's onset of attraction.
+        let a_f0 = match (
+            ft.edge.map(|e| ft.contact - e).filter(|&v| v > 0.0),
+            ft.a_f0,
+        ) {
+            (Some(v), _) | (None, Some(v)) => Some(v),
+            (None, None) => None,
+        };
+        // Loading: F_U + F_L = (4/3) E* sqrt(R) h_U^{3/2} (eqs. 3–4).
+        let load = ft.f_u + fl;
+        let e_star = (load > 0.0).then(|| 0.75 * load / (r.sqrt() * ft.h_u * ft.h_u.sqrt()));
+        // Pull-off: F_A = F_L + 2W/(a_F0 + h_U) (eq. 7).
+        let w = (ft.f_a > fl).then(|| {
+            let a_now = ft.a_f0.unwrap_or(base.a_f0);
+            0.5 * (ft.f_a - fl) * (a_now + ft.h_u)
+        });
+        Clues {
+            f_l: ft.f_l,
+            a_f0,
+            e_star,
+            w,
+            w_exact: None,
+            nuisance: self
+                .nuisance()
+                .iter()
+                .map(|n| match n {
+                    NuisanceKind::ContactOffset => ft.contact,
+                    NuisanceKind::ForceOffset => ft.baseline,
+                    NuisanceKind::BaselineSlope => 0.0,
+                    NuisanceKind::RetractOffset => ft.retract_baseline - ft.baseline,
+                })
+                .collect(),
+            edge: ft.edge,
+        }
+    }
+
+    fn columns(&self, i: usize, nuisance: &[f64]) -> PointColumns {
+        let c = nuisance[0];
+        let h = self.curve.h[i];
+        let seg = if i < self.curve.retract_start {
+            "approach"
+        } else {
+            "retract"
+        };
+        PointColumns {
+            segment: seg.to_string(),
+            x: format!("{h:e}"),
+            x_unit: "m",
+            overlap: format!("{:e}", h - c),
+            unit: "N",
+        }
+    }
+
+    fn rms_unit(&self) -> &'static str {
+        "N"
+    }
+
+    fn noise_estimated(&self) -> bool {
+        self.sigma.is_none()
+    }
+
+    fn nuisance_report(
+        &self,
+        values: &[f64],
+        std_errors: Vec<Option<f64>>,
+        noise: f64,
+    ) -> Option<Nuisance> {
+        let kinds = self.nuisance();
+        let value = |want: NuisanceKind| kinds.iter().position(|&x| x == want).map(|i| values[i]);
+        Some(Nuisance {
+            contact_offset: values[0],
+            force_offset: values[1],
+            baseline_slope: value(NuisanceKind::BaselineSlope),
+            retract_offset: value(NuisanceKind::RetractOffset),
+            std_errors,
+            noise,
+        })
+    }
+}

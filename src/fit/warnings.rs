@@ -1,0 +1,175 @@
+//! Identifiability and quality warnings of a fit: structural (what the kinds of data can carry,
+//! MODEL.md §5, §7) and numerical (undetermined directions, strong correlations, large errors,
+//! bounds, runaways, ill-conditioning, misfit, no convergence).
+
+use crate::fit::covariance::Analysis;
+use crate::fit::experiment::dispatch;
+use crate::fit::objective::Objective;
+use crate::fit::quantity::Quantity;
+use crate::fit::report::FitReport;
+
+/// Identifiability warnings: structural (what the kinds of data can carry, MODEL.md §5, §7)
+/// and numerical (undetermined directions, strong correlations, large errors, misfit).
+pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec<String> {
+    let mut w = Vec::new();
+    let tangential = obj
+        .experiments
+        .iter()
+        .any(|e| dispatch!(&e.kind, m => m.tangential()));
+    let shaped = obj
+        .experiments
+        .iter()
+        .any(|e| !dispatch!(&e.kind, m => m.only_work_of_adhesion()));
+    let names: Vec<&str> = report.free.iter().map(String::as_str).collect();
+    let mut structural = vec![false; names.len()];
+    for (i, f) in obj.set.free.iter().enumerate() {
+        if !f.quantity.is_normal() && !tangential {
+            structural[i] = true;
+            w.push(format!(
+                "{q}: normal force curves and critical velocities carry no information on {q} \
+                 (it needs tangential data: oblique rebounds or F_T histories); it stays at its \
+                 start value",
+                q = f.quantity
+            ));
+        }
+    }
+    if !shaped {
+        let hyst: Vec<&str> = obj
+            .set
+            .free
+            .iter()
+            .filter(|f| {
+                matches!(
+                    f.quantity,
+                    Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W
+                )
+            })
+            .map(|f| f.quantity.name())
+            .collect();
+        if hyst.len() > 1 {
+            w.push(format!(
+                "a critical velocity alone fixes only W = k_H a_F0 F_L (eq. 5): {} are not \
+                 separately determined; add force curves or fix all but one",
+                hyst.join(", ")
+            ));
+            for (i, f) in obj.set.free.iter().enumerate() {
+                structural[i] |= hyst.contains(&f.quantity.name());
+            }
+        }
+        for (i, f) in obj.set.free.iter().enumerate() {
+            if matches!(f.quantity, Quantity::EStar | Quantity::E) {
+                structural[i] = true;
+                w.push(format!(
+                    "{}: a critical velocity does not depend on the elastic modulus",
+                    f.quantity
+                ));
+            }
+        }
+    }
+    for (i, name) in names.iter().enumerate() {
+        if a.norms[i] == 0.0 && !structural[i] {
+            w.push(format!(
+                "{name}: no experiment depends on it; it is not determined"
+            ));
+        }
+    }
+    for v in &a.null {
+        let involved: Vec<&str> = v
+            .iter()
+            .enumerate()
+            .filter(|(i, c)| c.abs() > 0.1 && *i < names.len() && !structural[*i])
+            .map(|(i, _)| names[i])
+            .collect();
+        match involved.len() {
+            0 => {}
+            1 => w.push(format!(
+                "{}: the data do not determine it (a null direction of the Jacobian)",
+                involved[0]
+            )),
+            _ => w.push(format!(
+                "the data determine only combinations of {}: the Jacobian is rank-deficient",
+                involved.join(", ")
+            )),
+        }
+    }
+    for i in 0..names.len() {
+        for j in 0..i {
+            let r = report.correlation[i][j];
+            // A strong correlation only matters when it leaves one of the pair loose (k_H and
+            // F_L are always anticorrelated when W = k_H a_F0 F_L is what the data pin down).
+            let loose = |k: usize| {
+                let e = &report.parameters[k].1;
+                e.std_error.is_none_or(|s| s > 0.05 * e.value.abs())
+            };
+            if r.abs() > 0.995 && (loose(i) || loose(j)) && !structural[i] && !structural[j] {
+                w.push(format!(
+                    "{} and {} are strongly correlated (ρ = {r:.4}): the data determine mainly \
+                     a combination of them",
+                    names[j], names[i]
+                ));
+            }
+        }
+    }
+    for (i, (name, e)) in report.parameters.iter().enumerate() {
+        if let Some(se) = e.std_error {
+            if se > 0.5 * e.value.abs() && !structural[i] {
+                w.push(format!(
+                    "{name} is poorly determined: its standard error is {:.0} % of its value",
+                    100.0 * se / e.value.abs()
+                ));
+            }
+        }
+    }
+    for (f, (name, e)) in obj.set.free.iter().zip(&report.parameters) {
+        match f.bounds {
+            Some(b) if e.value <= b.lo * (1.0 + 1e-4) || e.value >= b.hi * (1.0 - 1e-4) => {
+                w.push(format!(
+                    "{name} = {:.4e} {} is at its bound ({:e} .. {:e}): the data push it \
+                     further, so the fit is conditional on the bound",
+                    e.value, e.unit, b.lo, b.hi
+                ))
+            }
+            None if !e.value.is_normal() || !(1e-8..=1e8).contains(&(e.value / e.initial)) => w
+                .push(format!(
+                    "{name} ran away from its start ({:.4e} → {:.4e} {}): the data do not bound \
+                     it; fix it, give --bounds, or add data that constrain it",
+                    e.initial, e.value, e.unit
+                )),
+            _ => {}
+        }
+    }
+    if a.condition > 1e8 && a.condition.is_finite() {
+        w.push(format!(
+            "the problem is ill-conditioned (condition number {:.2e}): standard errors are \
+             unreliable",
+            a.condition
+        ));
+    }
+    for (k, e) in report.experiments.iter().enumerate() {
+        if let Some(sigma) = obj.curve_sigma[k] {
+            if e.rms > 3.0 * sigma {
+                w.push(format!(
+                    "{}: residual RMS {:.3e} N is {:.1}× the noise estimate {:.3e} N: the model \
+                     does not describe this curve within its noise (systematic misfit)",
+                    e.name,
+                    e.rms,
+                    e.rms / sigma,
+                    sigma
+                ));
+            }
+        }
+    }
+    if report.residual_variance.is_none() {
+        w.push(format!(
+            "{} residuals for {} unknowns: no standard errors",
+            obj.rows(),
+            obj.cols()
+        ));
+    }
+    if !report.converged {
+        w.push(format!("the optimiser did not converge: {}", report.reason));
+    }
+    let mut seen = std::collections::HashSet::new();
+    w.retain(|x| seen.insert(x.clone()));
+    w
+}
