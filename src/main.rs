@@ -41,7 +41,7 @@ enum Command {
     /// Fit free contact parameters to force curves, a critical velocity, impact data.
     Fit(Box<cli::fit::FitArgs>),
     /// Write a synthetic approach/retract force curve from a scenario's parameters.
-    Synth(cli::fit::SynthArgs),
+    Synth(cli::synth::SynthArgs),
     /// Work–precision report: error against cost for every method and setting, targets.
     Bench(cli::bench::BenchArgs),
 }
@@ -137,7 +137,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => run_simulate(a, cli.force),
         Command::CriticalVelocity(a) => run_critical(a),
         Command::Fit(a) => cli::fit::run_fit(*a, cli.force),
-        Command::Synth(a) => cli::fit::run_synth(a, cli.force),
+        Command::Synth(a) => cli::synth::run_synth(a, cli.force),
         Command::Bench(a) => cli::bench::run_bench(a, cli.force),
     };
     match run {

@@ -4,13 +4,13 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::{fit, FitReport};
+use adhfit::fit::{fit, FitReport, Prepared};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::cli::fit::{objective, FitArgs};
+use crate::cli::fit::FitArgs;
 use crate::cli::output::{check_outputs, write_atomic};
 
 /// One curve of a batch.
@@ -52,10 +52,13 @@ pub fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
     Ok(out)
 }
 
-fn one(a: &FitArgs, file: &Path) -> Row {
-    let mut b = a.clone();
-    b.inputs = vec![file.to_path_buf()];
-    let run = objective(&b).and_then(|(obj, opts)| Ok(fit(&obj, &opts)?));
+/// Fits the one curve `file` with the batch's plan.
+fn one(plan: &Prepared<'_>, file: &Path) -> Row {
+    // As anyhow errors, so that `{e:#}` prints the causes (an I/O error's) as before.
+    let run: Result<FitReport> = plan
+        .objective(&[file.to_path_buf()])
+        .and_then(|(obj, opts)| fit(&obj, &opts))
+        .map_err(anyhow::Error::from);
     let file = file.display().to_string();
     match run {
         Ok(r) => Row {
@@ -120,8 +123,9 @@ fn summary_csv(rows: &[Row], free: &[String]) -> String {
     s
 }
 
-/// Runs the batch: exit 0 when every curve converged, 1 when any did not or failed.
-pub fn run_batch(a: &FitArgs, force: bool) -> Result<ExitCode> {
+/// Runs the batch of `plan` (already prepared, so a bad setting is refused once): exit 0 when
+/// every curve converged, 1 when any did not or failed.
+pub fn run_batch(a: &FitArgs, plan: &Prepared<'_>, force: bool) -> Result<ExitCode> {
     if a.experiment.is_some() || a.vcrit.is_some() {
         bail!("--batch fits each curve on its own: --experiment and --vcrit belong to a joint fit");
     }
@@ -163,7 +167,7 @@ pub fn run_batch(a: &FitArgs, force: bool) -> Result<ExitCode> {
         files
             .par_iter()
             .map(|f| {
-                let r = one(a, f);
+                let r = one(plan, f);
                 bar.inc(1);
                 r
             })

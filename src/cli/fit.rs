@@ -1,21 +1,19 @@
-//! `adhfit fit` and `adhfit synth`.
+//! `adhfit fit`: its arguments, parsed into the library's [`FitPlan`], and the runner that
+//! fits, writes the outputs and chooses the exit code (`--batch` is in `cli::batch`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::afm::curve::{ForceCurve, ReadOptions};
-use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::afm::curve::ReadOptions;
 use adhfit::contact::model::Model;
-use adhfit::fit::experiment::FitRange;
+use adhfit::fit::experiment::{FitRange, Segments};
+use adhfit::fit::plan::CurveOptions;
 use adhfit::fit::points::write_points;
-use adhfit::fit::{
-    fit, Bounds, Experiment, FitOptions, Free, Kind, Measured, Objective, ParameterSet, Quantity,
-};
-use adhfit::io::experiment::ExperimentFile;
-use adhfit::io::scenario::Scenario;
+use adhfit::fit::{fit, Bounds, FitPlan, Measured, Quantity};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
+use crate::cli::args::ModelArg;
 use crate::cli::output::{check_outputs, write_atomic, TempFile};
 
 /// Arguments of `adhfit fit`.
@@ -38,8 +36,8 @@ pub struct FitArgs {
     #[arg(long)]
     pub vcrit: Option<String>,
     /// Contact model: and, ad1 or ad2 (default: the experiment file's, else ad2).
-    #[arg(long)]
-    pub model: Option<String>,
+    #[arg(long, value_enum, ignore_case = true)]
+    pub model: Option<ModelArg>,
     /// Force noise σ [N] of the curves given on the command line (default: estimated).
     #[arg(long)]
     pub noise: Option<f64>,
@@ -57,8 +55,8 @@ pub struct FitArgs {
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub force_window: Option<String>,
     /// Segments to fit: approach, retract or both.
-    #[arg(long, default_value = "both")]
-    pub segment: String,
+    #[arg(long, default_value = "both", value_parser = segments)]
+    pub segment: Segments,
     /// Keep every N-th data row of each curve file given here, read line by line (for curves
     /// too long to fit at full resolution; every row is still checked).
     #[arg(long, default_value_t = 1, value_name = "N")]
@@ -131,24 +129,13 @@ fn number(s: &str, what: &str) -> Result<f64> {
     }
 }
 
-fn model(name: &str) -> Result<Model> {
-    Model::preset(name).with_context(|| format!("unknown model \"{name}\" (use and, ad1 or ad2)"))
+/// `--segment`: the library's names (approach or extend, retract, both or all; any case).
+fn segments(s: &str) -> std::result::Result<Segments, adhfit::Error> {
+    s.parse()
 }
 
-/// What a fit is set up with before any curve is read: the experiment file, the scenario,
-/// the model, the free parameters and the fitting range.
-struct Setup {
-    file: Option<(ExperimentFile, PathBuf)>,
-    scenario_path: PathBuf,
-    sc: Scenario,
-    model: Model,
-    free: Vec<Free>,
-    range: FitRange,
-}
-
-/// Reads and checks everything but the curves, so that a batch refuses a bad setting once
-/// (exit 2) instead of failing every curve.
-fn setup(a: &FitArgs) -> Result<Setup> {
+/// Parses the flags into the library's plan of the fit (the curves are given separately).
+fn plan(a: &FitArgs) -> Result<FitPlan> {
     if !a.batch {
         for (given, flag) in [
             (a.summary.is_some(), "--summary"),
@@ -159,33 +146,7 @@ fn setup(a: &FitArgs) -> Result<Setup> {
             }
         }
     }
-    let file = match &a.experiment {
-        Some(p) => Some((ExperimentFile::load(p)?, p.clone())),
-        None => None,
-    };
-    let scenario_path = match (&a.scenario, &file) {
-        (Some(p), _) => p.clone(),
-        (None, Some((f, p))) => match &f.scenario {
-            Some(s) => p.parent().unwrap_or(Path::new(".")).join(s),
-            None => bail!("give --scenario (the experiment file names none)"),
-        },
-        (None, None) => bail!("give --scenario SCENARIO.toml"),
-    };
-    let sc = Scenario::load(&scenario_path)?;
-    let model = match (&a.model, file.as_ref().and_then(|(f, _)| f.model.as_ref())) {
-        (Some(m), _) | (None, Some(m)) => model(m)?,
-        (None, None) => Model::AD2,
-    };
-    let mut names = a.free.clone();
-    if names.is_empty() {
-        if let Some((f, _)) = &file {
-            names = f.free.clone().unwrap_or_default();
-        }
-    }
-    let mut bounds: Vec<(Quantity, Bounds)> = match &file {
-        Some((f, p)) => f.bounds(p)?,
-        None => vec![],
-    };
+    let mut bounds: Vec<(Quantity, Bounds)> = Vec::new();
     for (q, v) in parse_pairs(&a.bounds, "--bounds")? {
         let (lo, hi) = v
             .split_once(':')
@@ -199,14 +160,11 @@ fn setup(a: &FitArgs) -> Result<Setup> {
             },
         ));
     }
-    let free: Vec<Free> = names
+    let free: Vec<Quantity> = a
+        .free
         .iter()
-        .map(|n| {
-            let quantity: Quantity = n.parse()?;
-            let bounds = bounds.iter().find(|(q, _)| *q == quantity).map(|b| b.1);
-            Ok(Free { quantity, bounds })
-        })
-        .collect::<Result<_>>()?;
+        .map(|n| n.parse())
+        .collect::<std::result::Result<_, _>>()?;
     let range = FitRange {
         max_indentation: a.max_indentation,
         force_window: match &a.force_window {
@@ -224,100 +182,62 @@ fn setup(a: &FitArgs) -> Result<Setup> {
             }
             None => None,
         },
-        segments: a.segment.parse().context("--segment")?,
+        segments: a.segment,
     };
     range
         .validate()
         .context("--max-indentation/--force-window")?;
-    // The combination of free parameters against the scenario (W and k_H, E and E*, ...).
-    let base = sc
-        .scene(model)
-        .with_context(|| format!("scenario {}", scenario_path.display()))?
-        .params;
-    ParameterSet::new(&sc, base, free.clone())?;
-    Ok(Setup {
-        file,
-        scenario_path,
-        sc,
-        model,
-        free,
-        range,
-    })
-}
-
-/// Builds the objective from the command line and the experiment file.
-pub fn objective(a: &FitArgs) -> Result<(Objective, FitOptions)> {
-    let Setup {
-        file,
-        scenario_path,
-        sc,
-        model,
-        free,
-        range,
-    } = setup(a)?;
-    let mut experiments = Vec::new();
-    let read = ReadOptions {
-        spring_constant: a.spring_constant,
-        stride: a.stride,
-    };
-    // A directory stands for its curve files: a joint fit over all of them.
-    for p in &crate::cli::batch::expand(&a.inputs)? {
-        let curve = ForceCurve::read_with(p, &read)?;
-        let mut e = Experiment::force_curve(curve);
-        if let Kind::ForceCurve(t) = &mut e.kind {
-            t.sigma = a.noise;
-            t.baseline_slope = a.baseline_slope;
-            t.retract_offset = a.retract_offset;
-            t.range = range;
+    let critical_velocity = match &a.vcrit {
+        Some(v) => {
+            let (value, sigma) = match v.split_once(':') {
+                Some((x, s)) => (number(x, "--vcrit")?, number(s, "--vcrit")?),
+                None => {
+                    let x = number(v, "--vcrit")?;
+                    (x, 0.01 * x)
+                }
+            };
+            Some(Measured::new("--vcrit", value, sigma)?)
         }
-        experiments.push(e);
-    }
-    if let Some((f, p)) = &file {
-        experiments.extend(f.experiments(p, sc.start().gap)?);
-    }
-    if let Some(v) = &a.vcrit {
-        let (value, sigma) = match v.split_once(':') {
-            Some((x, s)) => (number(x, "--vcrit")?, number(s, "--vcrit")?),
-            None => {
-                let x = number(v, "--vcrit")?;
-                (x, 0.01 * x)
-            }
-        };
-        experiments.push(Experiment::critical_velocity(Measured::new(
-            "--vcrit", value, sigma,
-        )?));
-    }
-    let obj = Objective::from_scenario(&sc, model, free, experiments)
-        .with_context(|| format!("scenario {}", scenario_path.display()))?;
-    let section = file
-        .as_ref()
-        .and_then(|(f, _)| f.fit.clone())
-        .unwrap_or_default();
-    let defaults = FitOptions::default();
-    let opts = FitOptions {
-        max_iterations: a
-            .max_iterations
-            .or(section.max_iterations)
-            .unwrap_or(defaults.max_iterations),
-        starts: a.starts.or(section.starts).unwrap_or(defaults.starts),
-        seed: a.seed,
+        None => None,
+    };
+    Ok(FitPlan {
+        scenario: a.scenario.clone(),
+        experiment: a.experiment.clone(),
+        model: a.model.map(Model::from),
+        free,
+        bounds,
+        curve: CurveOptions {
+            noise: a.noise,
+            baseline_slope: a.baseline_slope,
+            retract_offset: a.retract_offset,
+            range,
+            read: ReadOptions {
+                spring_constant: a.spring_constant,
+                stride: a.stride,
+            },
+        },
+        critical_velocity,
         initial: parse_pairs(&a.initial, "--initial")?
             .into_iter()
             .map(|(q, v)| Ok((q, number(&v, "--initial")?)))
             .collect::<Result<_>>()?,
+        max_iterations: a.max_iterations,
+        starts: a.starts,
+        seed: a.seed,
         verbose: a.verbose,
-    };
-    Ok((obj, opts))
+    })
 }
 
 /// `adhfit fit`: exit 0 when converged, 1 when the optimiser did not converge (the report is
 /// still written), 2 on bad input.
 pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
+    let plan = plan(&a)?;
+    let prepared = plan.prepare()?;
     if a.batch {
-        setup(&a)?;
-        return crate::cli::batch::run_batch(&a, force);
+        return crate::cli::batch::run_batch(&a, &prepared, force);
     }
-    let (obj, opts) = objective(&a)?;
+    // A directory stands for its curve files: a joint fit over all of them.
+    let (obj, opts) = prepared.objective(&crate::cli::batch::expand(&a.inputs)?)?;
     // Every file read, including those an experiment file lists (curves carry their path).
     let mut inputs: Vec<PathBuf> = a
         .inputs
@@ -329,7 +249,7 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     inputs.extend(
         obj.experiments
             .iter()
-            .filter(|e| matches!(e.kind, Kind::ForceCurve(_)))
+            .filter(|e| e.curve().is_some())
             .map(|e| PathBuf::from(&e.name)),
     );
     let outputs: Vec<&Path> = [&a.output, &a.curves_out, &a.plot]
@@ -366,82 +286,4 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
-}
-
-/// Arguments of `adhfit synth`.
-#[derive(Args)]
-pub struct SynthArgs {
-    /// Scenario with the parameters that make the curve.
-    #[arg(long)]
-    pub scenario: PathBuf,
-    /// Maximum force at the turning point [N].
-    #[arg(long)]
-    pub max_load: f64,
-    /// Standard deviation of Gaussian force noise [N].
-    #[arg(long, default_value_t = 0.0)]
-    pub noise: f64,
-    /// Points per segment.
-    #[arg(long, default_value_t = 1000)]
-    pub points: usize,
-    /// Noise seed.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Contact model: and, ad1 or ad2.
-    #[arg(long, default_value = "ad2")]
-    pub model: String,
-    /// Contact point in the data coordinates [m].
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    pub contact_offset: f64,
-    /// Force baseline [N].
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    pub force_offset: f64,
-    /// Output CSV (h_nm, force_nN, segment).
-    #[arg(short, long)]
-    pub output: PathBuf,
-}
-
-/// `adhfit synth`: writes the curve with `#` lines recording what made it.
-pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
-    check_outputs(&[&a.output], &[&a.scenario], force)?;
-    let sc = Scenario::load(&a.scenario)?;
-    let m = model(&a.model)?;
-    let p = sc.scene(m)?.params;
-    let opts = SynthOptions {
-        max_load: a.max_load,
-        points: a.points,
-        noise: a.noise,
-        seed: a.seed,
-        contact_offset: a.contact_offset,
-        force_offset: a.force_offset,
-        start_gap: None,
-    };
-    let name = a.output.display().to_string();
-    let curve = synthesize(&name, &p, m.normal, &opts)?;
-    let mut buf = Vec::new();
-    use std::io::Write;
-    writeln!(
-        buf,
-        "# adhfit synth {}: scenario {}, model {m}",
-        env!("CARGO_PKG_VERSION"),
-        a.scenario.display()
-    )?;
-    writeln!(
-        buf,
-        "# R_eff = {:e} m, E_star = {:e} Pa, a_F0 = {:e} m, F_L = {:e} N, W = {:e} J, k_H = {}",
-        p.r_eff,
-        p.e_star,
-        p.a_f0,
-        p.f_l,
-        p.w,
-        p.k_h().map_or("-".into(), |k| format!("{k:e}"))
-    )?;
-    writeln!(
-        buf,
-        "# max load {:e} N, {} points per segment, noise sigma {:e} N, seed {}, contact offset {:e} m, force offset {:e} N",
-        a.max_load, a.points, a.noise, a.seed, a.contact_offset, a.force_offset
-    )?;
-    curve.write_csv(&mut buf)?;
-    write_atomic(&a.output, &buf)?;
-    println!("wrote {} ({} points)", a.output.display(), curve.h.len());
-    Ok(ExitCode::SUCCESS)
 }

@@ -5,3 +5,4 @@ pub mod batch;
 pub mod bench;
 pub mod fit;
 pub mod output;
+pub mod synth;

@@ -9,6 +9,7 @@ pub mod experiment;
 pub mod guess;
 pub mod levenberg;
 pub mod objective;
+pub mod plan;
 pub mod points;
 pub mod quantity;
 pub mod report;
@@ -17,6 +18,7 @@ pub mod warnings;
 
 pub use experiment::{Experiment, Kind, Measured, Observable};
 pub use objective::Objective;
+pub use plan::{FitPlan, Prepared};
 pub use quantity::{Bounds, Free, ParameterSet, Quantity};
 pub use report::FitReport;
 pub use strategy::{fit, FitOptions};

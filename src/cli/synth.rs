@@ -1,0 +1,92 @@
+//! `adhfit synth`: a synthetic approach/retract force curve from a scenario's parameters,
+//! written as CSV with `#` lines recording what made it.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::contact::model::Model;
+use adhfit::io::scenario::Scenario;
+use anyhow::Result;
+use clap::Args;
+
+use crate::cli::args::ModelArg;
+use crate::cli::output::{check_outputs, write_atomic};
+
+/// Arguments of `adhfit synth`.
+#[derive(Args)]
+pub struct SynthArgs {
+    /// Scenario with the parameters that make the curve.
+    #[arg(long)]
+    pub scenario: PathBuf,
+    /// Maximum force at the turning point [N].
+    #[arg(long)]
+    pub max_load: f64,
+    /// Standard deviation of Gaussian force noise [N].
+    #[arg(long, default_value_t = 0.0)]
+    pub noise: f64,
+    /// Points per segment.
+    #[arg(long, default_value_t = 1000)]
+    pub points: usize,
+    /// Noise seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Contact model: and, ad1 or ad2.
+    #[arg(long, value_enum, ignore_case = true, default_value = "ad2")]
+    pub model: ModelArg,
+    /// Contact point in the data coordinates [m].
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub contact_offset: f64,
+    /// Force baseline [N].
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub force_offset: f64,
+    /// Output CSV (h_nm, force_nN, segment).
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+/// `adhfit synth`: writes the curve with `#` lines recording what made it.
+pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
+    check_outputs(&[&a.output], &[&a.scenario], force)?;
+    let sc = Scenario::load(&a.scenario)?;
+    let m = Model::from(a.model);
+    let p = sc.scene(m)?.params;
+    let opts = SynthOptions {
+        max_load: a.max_load,
+        points: a.points,
+        noise: a.noise,
+        seed: a.seed,
+        contact_offset: a.contact_offset,
+        force_offset: a.force_offset,
+        start_gap: None,
+    };
+    let name = a.output.display().to_string();
+    let curve = synthesize(&name, &p, m.normal, &opts)?;
+    let mut buf = Vec::new();
+    use std::io::Write;
+    writeln!(
+        buf,
+        "# adhfit synth {}: scenario {}, model {m}",
+        env!("CARGO_PKG_VERSION"),
+        a.scenario.display()
+    )?;
+    writeln!(
+        buf,
+        "# R_eff = {:e} m, E_star = {:e} Pa, a_F0 = {:e} m, F_L = {:e} N, W = {:e} J, k_H = {}",
+        p.r_eff,
+        p.e_star,
+        p.a_f0,
+        p.f_l,
+        p.w,
+        p.k_h().map_or("-".into(), |k| format!("{k:e}"))
+    )?;
+    writeln!(
+        buf,
+        "# max load {:e} N, {} points per segment, noise sigma {:e} N, seed {}, contact offset {:e} m, force offset {:e} N",
+        a.max_load, a.points, a.noise, a.seed, a.contact_offset, a.force_offset
+    )?;
+    curve.write_csv(&mut buf)?;
+    write_atomic(&a.output, &buf)?;
+    println!("wrote {} ({} points)", a.output.display(), curve.h.len());
+    Ok(ExitCode::SUCCESS)
+}
