@@ -9,10 +9,13 @@ pub mod experiment;
 pub mod guess;
 pub mod levenberg;
 pub mod objective;
+pub mod options;
 pub mod plan;
 pub mod points;
+pub mod problem;
 pub mod quantity;
 pub mod report;
+pub mod starts;
 pub mod strategy;
 pub mod warnings;
 

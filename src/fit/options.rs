@@ -1,0 +1,32 @@
+//! How to run a fit: iteration limit, starts, seed, starting values, verbosity.
+
+use crate::fit::quantity::Quantity;
+
+/// How to run a fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitOptions {
+    /// Iteration limit per start (default 200).
+    pub max_iterations: u64,
+    /// Number of starts (default 1): the first from the data-derived guess; the others are
+    /// the lowest-cost points of a scrambled Halton scan of [`SCAN_PER_START`](crate::fit::starts::SCAN_PER_START) points per start
+    /// over the box within a factor 3 of the guess in every free parameter.
+    pub starts: usize,
+    /// Seed of the multi-start perturbations.
+    pub seed: u64,
+    /// Starting values [SI] that override the guess.
+    pub initial: Vec<(Quantity, f64)>,
+    /// Print each iteration (cost, damping) to stderr through an argmin observer.
+    pub verbose: bool,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            max_iterations: 200,
+            starts: 1,
+            seed: 1,
+            initial: Vec::new(),
+            verbose: false,
+        }
+    }
+}
