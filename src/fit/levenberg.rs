@@ -1,5 +1,8 @@
 //! Levenberg–Marquardt for nonlinear least squares as an argmin [`Solver`].
 //!
+//! (Over 500 lines: about 420 of solver and 250 of its unit tests beside it, which exercise the
+//! damping, walls and exits through the solver's private state.)
+//!
 //! Minimises `½‖r(x)‖²` for residuals `r: Vec<f64>` (length m) and a Jacobian of m rows of n
 //! entries (row i = ∂r_i/∂x). An iteration evaluates the residuals once (the trial point) and,
 //! if the step is accepted, the Jacobian once. The solver stops with

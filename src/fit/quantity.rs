@@ -235,11 +235,8 @@ impl ParameterSet {
             if let Some(b) = f.bounds {
                 if !(b.lo > 0.0 && b.hi > b.lo && b.hi.is_finite()) {
                     return Err(Error::setting(
-                        "",
-                        format!(
-                            "bounds of {}: need 0 < lo < hi < ∞ (got {} .. {})",
-                            f.quantity, b.lo, b.hi
-                        ),
+                        format!("bounds of {}", f.quantity),
+                        format!("need 0 < lo < hi < ∞ (got {} .. {})", b.lo, b.hi),
                     ));
                 }
             }

@@ -7,7 +7,6 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::fit::experiment::Kind;
 use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
 use crate::io::staged::Staged;
@@ -18,7 +17,7 @@ use crate::plot::{err, range};
 pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()> {
     let pred = obj.model_values(&report.solution)?;
     let curves: Vec<usize> = (0..obj.experiments.len())
-        .filter(|&k| matches!(obj.experiments[k].kind, Kind::ForceCurve(_)))
+        .filter(|&k| obj.experiments[k].curve().is_some())
         .collect();
     if curves.is_empty() {
         return Err(Error::setting(
@@ -33,7 +32,7 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
         let root = SVGBackend::new(&tmp, (900, 520 * curves.len() as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(&e)?;
         for (row, &k) in root.split_evenly((curves.len(), 1)).iter().zip(&curves) {
-            let Kind::ForceCurve(t) = &obj.experiments[k].kind else {
+            let Some(t) = obj.experiments[k].curve() else {
                 continue;
             };
             let c = obj.nuisance_values(k, &report.solution)[0];
