@@ -10,7 +10,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::cli::fit::FitArgs;
 use crate::cli::output::{check_outputs, write_atomic};
 
 /// One curve of a batch.
@@ -123,28 +122,36 @@ fn summary_csv(rows: &[Row], free: &[String]) -> String {
     s
 }
 
-/// Runs the batch of `plan` (already prepared, so a bad setting is refused once): exit 0 when
-/// every curve converged, 1 when any did not or failed.
-pub fn run_batch(a: &FitArgs, plan: &Prepared<'_>, force: bool) -> Result<ExitCode> {
-    if a.experiment.is_some() || a.vcrit.is_some() {
-        bail!("--batch fits each curve on its own: --experiment and --vcrit belong to a joint fit");
-    }
-    if a.curves_out.is_some() || a.plot.is_some() {
-        bail!("--batch writes one summary (--output JSON, --summary CSV); --curves and --plot are per fit");
-    }
-    let files = expand(&a.inputs)?;
+/// What a batch reads and writes, from `fit`'s flags.
+pub struct Batch<'a> {
+    /// Curve files or directories of them.
+    pub inputs: &'a [PathBuf],
+    /// The scenario file, where given (an input that no output may replace).
+    pub scenario: Option<&'a Path>,
+    /// JSON with every curve's row.
+    pub output: Option<&'a Path>,
+    /// CSV with a row per curve.
+    pub summary: Option<&'a Path>,
+    /// Threads (default: all cores).
+    pub jobs: Option<usize>,
+    /// No progress bar and no table.
+    pub quiet: bool,
+    /// Print the JSON rows on stdout instead of the table.
+    pub json: bool,
+}
+
+/// Runs the batch `a` of `plan` (already prepared, so a bad setting is refused once): exit 0
+/// when every curve converged, 1 when any did not or failed.
+pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<ExitCode> {
+    let files = expand(a.inputs)?;
     if files.is_empty() {
         bail!("--batch: give curve files or a directory");
     }
-    let outputs: Vec<&Path> = [&a.output, &a.summary]
-        .into_iter()
-        .flatten()
-        .map(PathBuf::as_path)
-        .collect();
+    let outputs: Vec<&Path> = [a.output, a.summary].into_iter().flatten().collect();
     let inputs: Vec<&Path> = files
         .iter()
         .map(PathBuf::as_path)
-        .chain(a.scenario.as_deref())
+        .chain(a.scenario)
         .collect();
     check_outputs(&outputs, &inputs, force)?;
     let jobs = a
@@ -178,10 +185,10 @@ pub fn run_batch(a: &FitArgs, plan: &Prepared<'_>, force: bool) -> Result<ExitCo
         .iter()
         .find_map(|r| r.report.as_ref().map(|r| r.free.clone()))
         .unwrap_or_default();
-    if let Some(p) = &a.output {
+    if let Some(p) = a.output {
         write_atomic(p, serde_json::to_string_pretty(&rows)?.as_bytes())?;
     }
-    if let Some(p) = &a.summary {
+    if let Some(p) = a.summary {
         write_atomic(p, summary_csv(&rows, &free).as_bytes())?;
     }
     let bad = rows.iter().filter(|r| r.status != "converged").count();

@@ -14,6 +14,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 
 use crate::cli::args::ModelArg;
+use crate::cli::batch::{expand, run_batch, Batch};
 use crate::cli::output::{check_outputs, write_atomic, TempFile};
 
 /// Arguments of `adhfit fit`.
@@ -234,10 +235,27 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     let plan = plan(&a)?;
     let prepared = plan.prepare()?;
     if a.batch {
-        return crate::cli::batch::run_batch(&a, &prepared, force);
+        if a.experiment.is_some() || a.vcrit.is_some() {
+            bail!(
+                "--batch fits each curve on its own: --experiment and --vcrit belong to a joint fit"
+            );
+        }
+        if a.curves_out.is_some() || a.plot.is_some() {
+            bail!("--batch writes one summary (--output JSON, --summary CSV); --curves and --plot are per fit");
+        }
+        let batch = Batch {
+            inputs: &a.inputs,
+            scenario: a.scenario.as_deref(),
+            output: a.output.as_deref(),
+            summary: a.summary.as_deref(),
+            jobs: a.jobs,
+            quiet: a.quiet,
+            json: a.json,
+        };
+        return run_batch(&batch, &prepared, force);
     }
     // A directory stands for its curve files: a joint fit over all of them.
-    let (obj, opts) = prepared.objective(&crate::cli::batch::expand(&a.inputs)?)?;
+    let (obj, opts) = prepared.objective(&expand(&a.inputs)?)?;
     // Every file read, including those an experiment file lists (curves carry their path).
     let mut inputs: Vec<PathBuf> = a
         .inputs

@@ -5,12 +5,12 @@
 use num_dual::Dual64;
 
 use crate::error::Result;
+use crate::fit::candidate::{Candidate, Search};
 use crate::fit::covariance::analyse;
 use crate::fit::experiment::dispatch;
 use crate::fit::objective::Objective;
 use crate::fit::quantity::Quantity;
 use crate::fit::report::{Estimate, ExperimentFit, FitReport};
-use crate::fit::strategy::{Candidate, Search};
 use crate::fit::warnings::warnings;
 
 /// The report of `found`, the search's result for `obj` (wall time left at 0).

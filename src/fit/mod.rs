@@ -4,6 +4,7 @@
 //! files and settings into a fit.
 
 pub mod assemble;
+pub mod candidate;
 pub mod covariance;
 pub mod experiment;
 pub mod guess;

@@ -15,8 +15,8 @@ use crate::contact::model::Model;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{CurveTarget, Experiment, FitRange, Kind, Measured};
 use crate::fit::objective::Objective;
+use crate::fit::options::FitOptions;
 use crate::fit::quantity::{Bounds, Free, ParameterSet, Quantity};
-use crate::fit::strategy::FitOptions;
 use crate::io::experiment::ExperimentFile;
 use crate::io::scenario::Scenario;
 

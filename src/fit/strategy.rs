@@ -9,6 +9,7 @@ use argmin::core::{State, TerminationReason};
 
 use crate::error::{Error, Result};
 use crate::fit::assemble::assemble;
+use crate::fit::candidate::{Candidate, Search};
 use crate::fit::experiment::dispatch;
 use crate::fit::levenberg::Exit;
 use crate::fit::objective::Objective;
@@ -58,30 +59,6 @@ fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
 
 /// Scale [σ] of the Cauchy loss of the first pass.
 const ROBUST_SCALE: f64 = 3.0;
-
-/// The best point a run (or a series of runs) reached.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Candidate {
-    /// Cost ½ Σ r² of the solver's residuals (the least-squares pass: plain residuals).
-    pub cost: f64,
-    /// Coordinates of the point.
-    pub u: Vec<f64>,
-    /// Why the run that reached it stopped.
-    pub reason: String,
-    /// Whether that run met a convergence test.
-    pub converged: bool,
-}
-
-/// What the search found, and the work it took.
-#[derive(Clone, Debug)]
-pub struct Search {
-    /// The lowest-cost point.
-    pub best: Candidate,
-    /// The coordinates of the initial guess.
-    pub u0: Vec<f64>,
-    /// Iterations, evaluations and starts so far (wall time not yet set).
-    pub work: FitWork,
-}
 
 /// The candidate of a finished run, where it reached a finite cost. `limit`: the iteration
 /// limit, named in the reason when it stopped the run (the starts' runs; the edge moves report
