@@ -8,8 +8,8 @@ pub struct FitOptions {
     /// Iteration limit per start (default 200).
     pub max_iterations: u64,
     /// Number of starts (default 1): the first from the data-derived guess; the others are
-    /// the lowest-cost points of a scrambled Halton scan of `fit::starts::SCAN_PER_START` points per start
-    /// over the box within a factor 3 of the guess in every free parameter.
+    /// the lowest-cost points of a scrambled Halton scan of `fit::starts::SCAN_PER_START`
+    /// points per start over the box within a factor 3 of the guess in every free parameter.
     pub starts: usize,
     /// Seed of the multi-start perturbations.
     pub seed: u64,
