@@ -2,6 +2,7 @@
 //! writing curve files is in [`crate::io`].
 
 pub mod curve;
+pub mod features;
 pub mod synth;
 
 pub use curve::ForceCurve;

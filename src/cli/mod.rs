@@ -9,3 +9,4 @@ pub mod fit;
 pub mod integration;
 pub mod output;
 pub mod simulate;
+pub mod synth;

@@ -1,18 +1,28 @@
-//! Calibration: free parameters, experiments, the least-squares objective with exact dual-number
-//! Jacobians, the Levenberg–Marquardt solver on argmin, initial guesses, the fitting strategy
-//! and the report.
+//! Calibration: free parameters, experiments (one file per kind), the least-squares objective
+//! with exact dual-number Jacobians, the Levenberg–Marquardt solver on argmin, initial guesses,
+//! the fitting strategy, the report with its covariance and warnings, and the plan that turns
+//! files and settings into a fit.
 
+pub mod assemble;
+pub mod candidate;
+pub mod covariance;
 pub mod experiment;
 pub mod guess;
 pub mod levenberg;
 pub mod objective;
+pub mod options;
+pub mod plan;
 pub mod points;
+pub mod problem;
 pub mod quantity;
 pub mod report;
+pub mod starts;
 pub mod strategy;
+pub mod warnings;
 
 pub use experiment::{Experiment, Kind, Measured, Observable};
 pub use objective::Objective;
+pub use plan::{FitPlan, Prepared};
 pub use quantity::{Bounds, Free, ParameterSet, Quantity};
 pub use report::FitReport;
 pub use strategy::{fit, FitOptions};
