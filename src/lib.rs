@@ -22,7 +22,7 @@
 //!
 //! ## Simulate
 //! ```
-//! use adhfit::{contact::Model, impact::integrator::Options, impact::simulate::simulate, io::scenario::Scenario};
+//! use adhfit::{contact::Model, impact::{simulate, Options}, io::scenario::Scenario};
 //!
 //! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
 //! let scene = sc.scene(Model::AD1)?;
@@ -34,7 +34,7 @@
 //!
 //! ## Gradient
 //! ```
-//! use adhfit::{contact::Model, impact::integrator::{integrate, Options}, io::scenario::Scenario};
+//! use adhfit::{contact::Model, impact::{integrate, Options}, io::scenario::Scenario};
 //! use adhfit::impact::scene::{lift_start, Scene};
 //! use num_dual::Dual64;
 //!

@@ -21,8 +21,8 @@ use crate::contact::params::Params;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{dispatch, Context, Experiment, Values};
 use crate::fit::quantity::{Free, ParameterSet};
-use crate::impact::integrator::Options;
 use crate::impact::scene::Scene;
+use crate::impact::Options;
 use crate::io::scenario::Scenario;
 use crate::real::Real;
 

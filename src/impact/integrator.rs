@@ -5,8 +5,7 @@
 //! those of the true piecewise-smooth solution (event times carry dual parts too).
 //!
 //! [`integrate`] is the loop; each step is the [`Stepper`]'s. The types of a run live in their
-//! own files (options, observer, outcome, control) and are re-exported here under their old
-//! paths (`impact::integrator::Options`, ...) until every caller uses `impact::{...}`.
+//! own files (options, observer, outcome, control) and are re-exported by `impact`.
 
 use crate::error::Result;
 use crate::impact::event::EventKind;
@@ -14,12 +13,9 @@ use crate::impact::scene::{Scene, Start};
 use crate::impact::stepper::{Step, Stepper};
 use crate::real::Real;
 
-pub use crate::impact::control::Scales;
-pub use crate::impact::observer::{Observer, Sample};
-pub use crate::impact::options::{
-    Options, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION, MAX_STEP_FRACTION,
-};
-pub use crate::impact::outcome::{Outcome, Status, Work};
+use crate::impact::observer::Observer;
+use crate::impact::options::Options;
+use crate::impact::outcome::Outcome;
 
 /// Integrates `scene` from `start` with `opts`, reporting to `obs`.
 ///

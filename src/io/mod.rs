@@ -21,3 +21,4 @@ pub mod units;
 pub use csv_out::write_csv;
 pub use format::ReadOptions;
 pub use registry::{read_curve, read_curve_with, read_curves};
+pub use scenario::Scenario;

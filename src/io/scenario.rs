@@ -8,9 +8,9 @@ use crate::contact::params::{
     effective_modulus, mindlin_shear_modulus, non_negative, positive, Params,
 };
 use crate::error::{Error, Result};
-use crate::impact::integrator::{Options, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION};
 use crate::impact::method::Method;
 use crate::impact::scene::{Geometry, Scene, Start};
+use crate::impact::{Options, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -2,11 +2,11 @@
 
 use adhfit::contact::model::Model;
 use adhfit::contact::params::{effective_modulus, Params};
-use adhfit::impact::integrator::Options;
 use adhfit::impact::method::Method;
 use adhfit::impact::scene::{Geometry, Scene, Start};
 use adhfit::impact::simulate::simulate;
 use adhfit::impact::summary::Summary;
+use adhfit::impact::Options;
 
 /// The reference case scaled to a silica-like sphere of radius `r` [m] and modulus `e` [Pa] on
 /// the same material (F_L ∝ R as in DMT, W ∝ R², G_eff ∝ E).

@@ -5,7 +5,7 @@ use adhfit::contact::model::Model;
 use adhfit::fit::{
     fit, Experiment, FitOptions, FitReport, Kind, Measured, Objective, Observable, Quantity,
 };
-use adhfit::impact::integrator::integrate;
+use adhfit::impact::integrate;
 use adhfit::impact::scene::{lift_start, Start};
 use adhfit::impact::state::{OM, VN, VX};
 use adhfit::io::experiment::ExperimentFile;

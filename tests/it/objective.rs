@@ -5,8 +5,8 @@ use adhfit::afm::synth::{synthesize, SynthOptions};
 use adhfit::contact::model::Model;
 use adhfit::fit::experiment::{CurveTarget, History};
 use adhfit::fit::{Experiment, Free, Kind, Measured, Objective, Observable, Quantity};
-use adhfit::impact::integrator::Options;
 use adhfit::impact::method::Method;
+use adhfit::impact::Options;
 use adhfit::io::scenario::Scenario;
 use proptest::prelude::*;
 

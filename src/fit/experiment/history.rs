@@ -5,9 +5,9 @@ use crate::contact::params::Params;
 use crate::error::{Error, Result, SimulationFailure};
 use crate::fit::experiment::measurement::{Context, Measurement, PointColumns, Values};
 use crate::impact::event::EventKind;
-use crate::impact::integrator::{integrate, Observer, Sample, Status};
 use crate::impact::scene::Start;
 use crate::impact::state::{Mode, Vector};
+use crate::impact::{integrate, Observer, Sample, Status};
 use crate::real::Real;
 
 /// A sampled time history of one impact.

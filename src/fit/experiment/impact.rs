@@ -7,10 +7,10 @@ use crate::contact::params::Params;
 use crate::error::{Error, Result, SimulationFailure};
 use crate::fit::experiment::measured::Measured;
 use crate::fit::experiment::measurement::{Context, Measurement, PointColumns, Values};
-use crate::impact::integrator::{integrate, Status};
 use crate::impact::scene::Start;
 use crate::impact::state::{OM, VN, VX};
 use crate::impact::times::EventTimes;
+use crate::impact::{integrate, Status};
 use crate::real::Real;
 
 /// An observable of one impact at its end (rebound), MODEL.md §5.

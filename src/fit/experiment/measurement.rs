@@ -6,8 +6,8 @@
 use crate::contact::params::Params;
 use crate::error::Result;
 use crate::fit::report::Nuisance;
-use crate::impact::integrator::Options;
 use crate::impact::scene::{lift_start_at_edge, Scene, Start};
+use crate::impact::Options;
 use crate::real::Real;
 
 /// What a prediction runs in: the fit's scene (model, geometry; its parameters are the fixed
