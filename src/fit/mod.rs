@@ -7,6 +7,7 @@ pub mod assemble;
 pub mod candidate;
 pub mod covariance;
 pub mod experiment;
+pub mod experiment_file;
 pub mod guess;
 pub mod levenberg;
 pub mod objective;

@@ -1,5 +1,7 @@
 //! The experiment file (TOML): which data files and targets a fit matches, with weights,
-//! uncertainties, free parameters and bounds. Paths are relative to the file.
+//! uncertainties, free parameters and bounds. Paths are relative to the file. This is the
+//! file's layout only; turning it into experiments of a fit is
+//! `fit::experiment_file` (so `io` does not depend on `fit`).
 //!
 //! ```toml
 //! scenario = "../scenarios/paper_silica.toml"
@@ -35,15 +37,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::error::{Error, Result};
-use crate::fit::experiment::{
-    CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable, Segments,
-};
-use crate::fit::quantity::{Bounds, Quantity};
-use crate::impact::scene::Start;
-use crate::io::format::ReadOptions;
-use crate::io::history::{read_history, ForceHistory};
-use crate::io::registry::read_curve_with;
+use crate::error::Result;
 
 /// The file as written.
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -175,136 +169,5 @@ impl ExperimentFile {
     /// Reads the file.
     pub fn load(path: &Path) -> Result<Self> {
         crate::io::scenario::read_toml(path)
-    }
-
-    /// Bounds by quantity.
-    pub fn bounds(&self, path: &Path) -> Result<Vec<(Quantity, Bounds)>> {
-        self.bounds
-            .iter()
-            .map(|(k, [lo, hi])| {
-                let q: Quantity = k.parse().map_err(|e: Error| Error::Parse {
-                    path: path.to_path_buf(),
-                    message: format!("bounds: {e}"),
-                })?;
-                Ok((q, Bounds { lo: *lo, hi: *hi }))
-            })
-            .collect()
-    }
-
-    /// The experiments, with data files read relative to `dir`; `gap` is the start gap [m]
-    /// of impacts (the scenario's).
-    pub fn experiments(&self, path: &Path, gap: f64) -> Result<Vec<Experiment>> {
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let at = |what: &str, m: String| Error::Parse {
-            path: path.to_path_buf(),
-            message: format!("{what}: {m}"),
-        };
-        let mut out = Vec::new();
-        for c in &self.curve {
-            let opts = ReadOptions {
-                spring_constant: c.spring_constant_n_m,
-                stride: c.stride.unwrap_or(1),
-            };
-            let curve = read_curve_with(&dir.join(&c.file), &opts)?;
-            let segments = match &c.segment {
-                Some(s) => s.parse().map_err(|e: Error| {
-                    at(
-                        &format!("curve {}: segment", c.file.display()),
-                        e.to_string(),
-                    )
-                })?,
-                None => Segments::Both,
-            };
-            let range = FitRange {
-                max_indentation: c.max_indentation_m,
-                force_window: c.force_window_n.map(|[lo, hi]| (lo, hi)),
-                segments,
-            };
-            range
-                .validate()
-                .map_err(|e| at(&format!("curve {}", c.file.display()), e.to_string()))?;
-            out.push(Experiment {
-                name: curve.name.clone(),
-                weight: c.weight.unwrap_or(1.0),
-                kind: Kind::ForceCurve(CurveTarget {
-                    curve,
-                    sigma: c.noise_n,
-                    baseline_slope: c.baseline_slope,
-                    retract_offset: c.retract_offset,
-                    range,
-                }),
-            });
-        }
-        if let Some(v) = &self.critical_velocity {
-            let m = Measured::new("critical_velocity", v.value_m_s, v.sigma_m_s)
-                .map_err(|e| at("critical_velocity", e.to_string()))?;
-            let mut e = Experiment::critical_velocity(m);
-            e.weight = v.weight.unwrap_or(1.0);
-            out.push(e);
-        }
-        for (i, m) in self.impact.iter().enumerate() {
-            let name = m.name.clone().unwrap_or(format!("impact {}", i + 1));
-            let mut targets = Vec::new();
-            for (obs, v) in [
-                (Observable::Restitution, m.restitution),
-                (
-                    Observable::TangentialVelocity,
-                    m.rebound_tangential_velocity_m_s,
-                ),
-                (Observable::Spin, m.rebound_angular_velocity_rad_s),
-                (Observable::ContactDuration, m.contact_duration_s),
-            ] {
-                if let Some([value, sigma]) = v {
-                    let what = format!("impact[{i}].{}", obs.name());
-                    let meas =
-                        Measured::new(&what, value, sigma).map_err(|e| at(&what, e.to_string()))?;
-                    targets.push((obs, meas));
-                }
-            }
-            out.push(Experiment {
-                name,
-                weight: m.weight.unwrap_or(1.0),
-                kind: Kind::Impact {
-                    start: Start {
-                        gap,
-                        v_n: m.normal_velocity_m_s,
-                        v_t: m.tangential_velocity_m_s,
-                        omega: m.angular_velocity_rad_s,
-                    },
-                    targets,
-                },
-            });
-        }
-        for h in &self.history {
-            let file = dir.join(&h.file);
-            let ForceHistory { t, f_n, f_t } = read_history(&file)?;
-            let pair = |v: Option<Vec<f64>>, s: Option<f64>, col: &str| match (v, s) {
-                (Some(v), Some(s)) => Ok(Some((v, s))),
-                (None, _) => Ok(None),
-                (Some(_), None) => Err(at(
-                    "history",
-                    format!(
-                        "{} has a {col} column: give its sigma_{col}_n",
-                        file.display()
-                    ),
-                )),
-            };
-            out.push(Experiment {
-                name: h.file.display().to_string(),
-                weight: h.weight.unwrap_or(1.0),
-                kind: Kind::History(History {
-                    start: Start {
-                        gap,
-                        v_n: h.normal_velocity_m_s,
-                        v_t: h.tangential_velocity_m_s,
-                        omega: h.angular_velocity_rad_s,
-                    },
-                    t,
-                    f_n: pair(f_n, h.sigma_f_n_n, "f_n")?,
-                    f_t: pair(f_t, h.sigma_f_t_n, "f_t")?,
-                }),
-            });
-        }
-        Ok(out)
     }
 }
