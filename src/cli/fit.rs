@@ -37,7 +37,7 @@ pub struct FitArgs {
     #[arg(long)]
     pub vcrit: Option<String>,
     /// Contact model: and, ad1 or ad2 (default: the experiment file's, else ad2).
-    #[arg(long, value_enum, ignore_case = true)]
+    #[arg(long, value_enum, ignore_case = true, hide_possible_values = true)]
     pub model: Option<ModelArg>,
     /// Force noise σ [N] of the curves given on the command line (default: estimated).
     #[arg(long)]

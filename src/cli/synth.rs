@@ -32,7 +32,13 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Contact model: and, ad1 or ad2.
-    #[arg(long, value_enum, ignore_case = true, default_value = "ad2")]
+    #[arg(
+        long,
+        value_enum,
+        ignore_case = true,
+        hide_possible_values = true,
+        default_value = "ad2"
+    )]
     pub model: ModelArg,
     /// Contact point in the data coordinates [m].
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
