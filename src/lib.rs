@@ -2,23 +2,37 @@
 //!
 //! Simulation and, built on the same code, calibration of the adhesive–dissipative contact
 //! model of microparticles: DMT adhesion, Hertz elasticity, adhesion hysteresis and Mindlin-type
-//! stick/slip friction, as specified in MODEL.md (Jasevičius et al. 2014, equation numbers are
-//! the paper's).
+//! stick/slip friction, as implemented and documented in `docs/model.md` (Jasevičius et al.
+//! 2014; equation numbers are the paper's, "MODEL.md §N" cites the specification it restates).
 //!
 //! ## Model and conventions
 //! - Overlap `h = R − z` (> 0 in contact); the normal force `F_N` is positive when repulsive.
 //! - Normal laws ([`contact::normal`]): Hertz (eq. 4), approach attraction (eq. 1), loading
 //!   (eq. 3), AD unloading with the hysteresis force (eqs. 7–8), detachment (eq. 9).
 //! - Tangential laws ([`contact::tangential`]): stiffness `k_T = 8 G_eff sqrt(R h)` (eq. 13),
-//!   incremental stick, Coulomb limit `µ F_eff` with `F_eff` per [`model::FrictionLimit`]
+//!   incremental stick, Coulomb limit `µ F_eff` with `F_eff` per [`contact::FrictionLimit`]
 //!   (eqs. 16–18). `F_T` acts on the particle along +x; the contact point moves at
 //!   `v_c = ẋ − ωR`; the torque is `−R F_T`.
 //! - Units are SI everywhere in the API.
 //!
-//! Every law and the [integrator](integrator::integrate) are generic over [`Real`]: `f64` or a
+//! Every law and the [integrator](impact::integrate) are generic over [`Real`]: `f64` or a
 //! `num-dual` dual number. Branches are taken on real parts, and events are located on the
 //! step map with their times lifted to the dual type, so dual parts are exact derivatives of the
 //! computed solution.
+//!
+//! ## Layout
+//! The modules follow the design, each depending only on those listed before it:
+//! - [`contact`]: parameters, which laws are active, the laws and the quasi-static AFM path.
+//! - [`impact`]: scene, state, dynamics, step methods, events, [`impact::locate`] and
+//!   [`impact::control`], the [`impact::Stepper`] and [`impact::integrate`] loop, one observer
+//!   per file, [`impact::simulate()`], [`impact::critical_velocity`].
+//! - [`afm`]: the force-curve type, its data features, synthetic curves.
+//! - [`io`]: the curve-format registry ([`io::read_curves`]) and one reader per format, units,
+//!   scenario and experiment TOML, staged outputs.
+//! - [`fit`]: quantities, [`fit::experiment`] (one file per kind behind a dispatcher), the
+//!   objective, the solver and strategy, the report, and [`fit::FitPlan`] (files + settings →
+//!   a fit) for every front end.
+//! - [`plot`], [`table`], [`bench`]: figures, the simulate table, work–precision measurements.
 //!
 //! ## Simulate
 //! ```

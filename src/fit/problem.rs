@@ -1,4 +1,4 @@
-//! A fit's objective as argmin sees it ([`Problem`]): plain least squares, or the Cauchy loss of
+//! A fit's objective as argmin sees it (`Problem`): plain least squares, or the Cauchy loss of
 //! the robust first pass in the coordinates of the contact offsets; its walls (the curves'
 //! range edges); one Levenberg–Marquardt run with its progress observer.
 

@@ -11,7 +11,7 @@ use crate::fit::options::FitOptions;
 use crate::fit::quantity::Free;
 
 /// The coordinates of the initial guess (bounds respected). Each curve's range edge is put
-/// where its retract shows the cut-off, when it does; see [`start_coordinates`].
+/// where its retract shows the cut-off, when it does; see `start_coordinates`.
 pub fn initial_coordinates(obj: &Objective, opts: &FitOptions) -> Vec<f64> {
     start_coordinates(obj, opts, true)
 }
