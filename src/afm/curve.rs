@@ -162,6 +162,33 @@ pub(crate) fn check(
     Ok(())
 }
 
+/// Which segments of a curve a fit uses (or a tool selects).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Segments {
+    /// Approach and retract.
+    #[default]
+    Both,
+    /// The approach only.
+    Approach,
+    /// The retract only.
+    Retract,
+}
+
+impl std::str::FromStr for Segments {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "both" | "all" => Ok(Segments::Both),
+            "approach" | "extend" => Ok(Segments::Approach),
+            "retract" => Ok(Segments::Retract),
+            _ => Err(Error::setting(
+                "",
+                format!("segment \"{s}\": use approach, retract or both"),
+            )),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

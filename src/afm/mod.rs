@@ -5,4 +5,4 @@ pub mod curve;
 pub mod features;
 pub mod synth;
 
-pub use curve::ForceCurve;
+pub use curve::{ForceCurve, Segments};

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::fit::experiment::{
-    CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable, Segments,
+    CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable,
 };
 use crate::fit::quantity::{Bounds, Quantity};
 use crate::impact::scene::Start;
@@ -45,15 +45,7 @@ impl ExperimentFile {
                 stride: c.stride.unwrap_or(1),
             };
             let curve = read_curve_with(&dir.join(&c.file), &opts)?;
-            let segments = match &c.segment {
-                Some(s) => s.parse().map_err(|e: Error| {
-                    at(
-                        &format!("curve {}: segment", c.file.display()),
-                        e.to_string(),
-                    )
-                })?,
-                None => Segments::Both,
-            };
+            let segments = c.segment.unwrap_or_default();
             let range = FitRange {
                 max_indentation: c.max_indentation_m,
                 force_window: c.force_window_n.map(|[lo, hi]| (lo, hi)),

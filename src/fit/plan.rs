@@ -109,17 +109,8 @@ impl FitPlan {
             (None, None) => return Err(Error::setting("", "give --scenario SCENARIO.toml")),
         };
         let scenario = Scenario::load(&scenario_path)?;
-        let model = match (
-            self.model,
-            file.as_ref().and_then(|(f, _)| f.model.as_ref()),
-        ) {
-            (Some(m), _) => m,
-            (None, Some(name)) => Model::preset(name).ok_or_else(|| {
-                Error::setting(
-                    "",
-                    format!("unknown model \"{name}\" (use and, ad1 or ad2)"),
-                )
-            })?,
+        let model = match (self.model, file.as_ref().and_then(|(f, _)| f.model)) {
+            (Some(m), _) | (None, Some(m)) => m,
             (None, None) => Model::AD2,
         };
         let mut quantities = self.free.clone();

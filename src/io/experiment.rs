@@ -37,6 +37,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::afm::curve::Segments;
+use crate::contact::Model;
 use crate::error::Result;
 
 /// The file as written.
@@ -45,8 +47,9 @@ use crate::error::Result;
 pub struct ExperimentFile {
     /// Scenario file with the fixed parameters (relative to this file).
     pub scenario: Option<PathBuf>,
-    /// Model preset: AnD, AD1 or AD2.
-    pub model: Option<String>,
+    /// Model preset: AnD, AD1 or AD2 (any case).
+    #[serde(default, deserialize_with = "preset")]
+    pub model: Option<Model>,
     /// Free parameters.
     pub free: Option<Vec<String>>,
     /// Bounds [lo, hi] in SI per free parameter.
@@ -102,7 +105,8 @@ pub struct CurveEntry {
     /// Fit only points with force in [lo, hi] relative to the estimated baseline [N].
     pub force_window_n: Option<[f64; 2]>,
     /// Segments to fit: "approach", "retract" or "both" (default).
-    pub segment: Option<String>,
+    #[serde(default, deserialize_with = "segments")]
+    pub segment: Option<Segments>,
 }
 
 /// `[critical_velocity]`.
@@ -170,4 +174,20 @@ impl ExperimentFile {
     pub fn load(path: &Path) -> Result<Self> {
         crate::io::scenario::read_toml(path)
     }
+}
+
+/// A model preset by name, any case (`and`, `AD1`, ...).
+fn preset<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<Model>, D::Error> {
+    let name = String::deserialize(d)?;
+    Model::preset(&name).map(Some).ok_or_else(|| {
+        serde::de::Error::custom(format!("unknown model \"{name}\" (use and, ad1 or ad2)"))
+    })
+}
+
+/// Curve segments by name (`approach`, `retract`, `both`).
+fn segments<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<Segments>, D::Error> {
+    let name = String::deserialize(d)?;
+    name.parse().map(Some).map_err(serde::de::Error::custom)
 }

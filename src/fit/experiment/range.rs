@@ -2,34 +2,8 @@
 //! segments, relative to the curve's estimated contact point and baseline.
 
 use crate::afm::curve::ForceCurve;
+pub use crate::afm::curve::Segments;
 use crate::error::{Error, Result};
-
-/// Which segments of a curve enter the fit.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Segments {
-    /// Approach and retract.
-    #[default]
-    Both,
-    /// The approach only.
-    Approach,
-    /// The retract only.
-    Retract,
-}
-
-impl std::str::FromStr for Segments {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "both" | "all" => Ok(Segments::Both),
-            "approach" | "extend" => Ok(Segments::Approach),
-            "retract" => Ok(Segments::Retract),
-            _ => Err(Error::setting(
-                "",
-                format!("segment \"{s}\": use approach, retract or both"),
-            )),
-        }
-    }
-}
 
 /// The part of a curve that enters the fit, as AFM tools offer it (nanite's fit range,
 /// AtomicJ's force window). The whole measured path is still simulated, so the branch
