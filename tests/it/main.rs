@@ -15,3 +15,4 @@ mod range;
 mod reference;
 mod scenes;
 mod sequence;
+mod strength;
