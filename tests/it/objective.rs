@@ -54,20 +54,30 @@ pub fn curve(
 }
 
 /// Largest entry-wise difference between the dual and the finite-difference Jacobian,
-/// relative to the largest entry of its column.
+/// relative to the largest entry of its column in either (a dropped derivative, a column of
+/// zero dual parts against nonzero differences, scores 1).
 fn worst(obj: &Objective, u: &[f64], step: f64) -> f64 {
     let (_, jd) = obj.jacobian(u).unwrap();
     let jf = obj.jacobian_fd(u, step).unwrap();
+    let rows: Vec<bool> = (0..obj.rows()).map(|i| smooth(obj, u, i)).collect();
+    compare(&jd, &jf, &rows)
+}
+
+/// The comparison of [`worst`] on given matrices; `rows[i]` says whether row `i` counts.
+pub fn compare(jd: &[Vec<f64>], jf: &[Vec<f64>], rows: &[bool]) -> f64 {
+    let cols = jd.first().map_or(0, |r| r.len());
     let mut worst: f64 = 0.0;
-    for j in 0..obj.cols() {
-        let scale = jd.iter().map(|r| r[j].abs()).fold(0.0, f64::max);
+    for j in 0..cols {
+        let scale = jd
+            .iter()
+            .zip(jf)
+            .map(|(d, f)| d[j].abs().max(f[j].abs()))
+            .fold(0.0, f64::max);
         if scale == 0.0 {
+            // Neither has a derivative here (e.g. G_eff in a normal curve): nothing to compare.
             continue;
         }
-        for i in 0..obj.rows() {
-            if !smooth(obj, u, i) {
-                continue;
-            }
+        for i in (0..jd.len()).filter(|&i| rows[i]) {
             let d = (jd[i][j] - jf[i][j]).abs() / scale;
             if d > 1e-6 {
                 eprintln!("row {i} col {j}: dual {:e} fd {:e}", jd[i][j], jf[i][j]);
@@ -76,6 +86,39 @@ fn worst(obj: &Objective, u: &[f64], step: f64) -> f64 {
         }
     }
     worst
+}
+
+/// The comparison can fail: a dropped derivative (a column of the dual Jacobian zeroed) and a
+/// derivative off by 1e-4 are reported, while the intact Jacobian passes.
+#[test]
+fn jacobian_comparison_reports_a_dropped_or_wrong_column() {
+    let sc = scenario();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let obj = Objective::from_scenario(
+        &sc,
+        Model::AD2,
+        free(&[Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::EStar]),
+        vec![curve(&p, 1e-6, 0.0, 1)],
+    )
+    .unwrap();
+    let mut u = start_coordinates(&obj);
+    u[0] += 0.05;
+    u[4] += 1e-3;
+    let (_, jd) = obj.jacobian(&u).unwrap();
+    let jf = obj.jacobian_fd(&u, 1e-6).unwrap();
+    let rows: Vec<bool> = (0..obj.rows()).map(|i| smooth(&obj, &u, i)).collect();
+    assert!(compare(&jd, &jf, &rows) < 1e-6);
+    for j in 0..obj.cols() {
+        let mut dropped = jd.clone();
+        dropped.iter_mut().for_each(|r| r[j] = 0.0);
+        assert!(
+            compare(&dropped, &jf, &rows) > 0.1,
+            "column {j} dropped passed"
+        );
+        let mut off = jd.clone();
+        off.iter_mut().for_each(|r| r[j] *= 1.0 + 1e-4);
+        assert!(compare(&off, &jf, &rows) > 1e-5, "column {j} scaled passed");
+    }
 }
 
 /// Whether residual `i` is a smooth function of the coordinates within reach of the finite
@@ -203,7 +246,7 @@ fn history_jacobian_equals_finite_differences() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(crate::common::proptest_config(12))]
     /// Random valid parameters: the curve objective's Jacobian (four physical parameters and
     /// four nuisance) equals central differences.
     #[test]
