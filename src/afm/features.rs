@@ -122,3 +122,43 @@ pub fn noise_estimate(f: &[f64]) -> f64 {
     let (_, med, _) = d2.select_nth_unstable_by(mid, f64::total_cmp);
     (1.4826 * *med / 6f64.sqrt()).max(floor)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+    use rand_distr::{Distribution, Normal};
+
+    /// Seeded white noise of known σ on a smooth trend with a few kinks: the estimate is σ
+    /// within 3 % for 10⁵ samples (the MAD of 10⁵ second differences scatters by ~0.5 %), so a
+    /// constant factor in the estimator (√6, 1.4826) cannot pass.
+    #[test]
+    fn noise_estimate_recovers_the_sigma_of_white_noise() {
+        let mut rng = ChaCha8Rng::seed_from_u64(42);
+        for sigma in [1e-10, 2e-9, 5e-7] {
+            let d = Normal::new(0.0, sigma).unwrap();
+            let f: Vec<f64> = (0..100_000)
+                .map(|i| {
+                    let x = i as f64 / 100_000.0;
+                    // Trend: a parabola of 1000 σ and a kink at x = 0.5 (contact-like).
+                    let trend = 1000.0 * sigma * (x * x + (x - 0.5).max(0.0) * 3.0);
+                    trend + d.sample(&mut rng)
+                })
+                .collect();
+            let est = noise_estimate(&f);
+            assert!(
+                (est / sigma - 1.0).abs() < 0.03,
+                "σ = {sigma:e}: estimate {est:e}"
+            );
+        }
+    }
+
+    /// Noise-free data: the floor of 1e-12 of the largest |F|.
+    #[test]
+    fn noise_estimate_of_a_straight_line_is_the_floor() {
+        let f: Vec<f64> = (0..100).map(|i| 1e-9 * i as f64).collect();
+        let est = noise_estimate(&f);
+        assert!((est - 1e-12 * 99e-9).abs() < 1e-3 * est, "{est:e}");
+    }
+}

@@ -91,3 +91,59 @@ pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysi
         s2,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Straight-line least squares y ≈ a + b x: J = [1, x] (the Jacobian of r = model − y),
+    /// whose covariance has the closed form s² (XᵀX)⁻¹ with s² = Σr²/(n − 2):
+    /// var b = s²/Sxx, var a = s² (1/n + x̄²/Sxx), cov(a, b) = −s² x̄/Sxx.
+    #[test]
+    fn straight_line_covariance_is_the_closed_form() {
+        let n = 9;
+        let x: Vec<f64> = (0..n).map(|i| 0.5 + 1.5 * i as f64).collect();
+        // Residuals at the solution (any values orthogonal or not: only Σr² enters).
+        let r: Vec<f64> = (0..n).map(|i| [0.3, -0.1, 0.2, -0.4][i % 4]).collect();
+        // Columns of very different scale, as a fit's are.
+        let (sa, sb) = (1e3, 1e-4);
+        let jac: Vec<Vec<f64>> = x.iter().map(|&xi| vec![sa, sb * xi]).collect();
+        let a = analyse(&r, &jac, false);
+        let nf = n as f64;
+        let s2 = r.iter().map(|v| v * v).sum::<f64>() / (nf - 2.0);
+        let mean = x.iter().sum::<f64>() / nf;
+        let sxx: f64 = x.iter().map(|xi| (xi - mean) * (xi - mean)).sum();
+        let expect = [
+            [
+                s2 * (1.0 / nf + mean * mean / sxx) / (sa * sa),
+                -s2 * mean / sxx / (sa * sb),
+            ],
+            [-s2 * mean / sxx / (sa * sb), s2 / sxx / (sb * sb)],
+        ];
+        assert!((a.s2.unwrap() - s2).abs() <= 1e-14 * s2);
+        for (i, row) in expect.iter().enumerate() {
+            for (k, &want) in row.iter().enumerate() {
+                let got = a.cov[(i, k)];
+                assert!(
+                    (got - want).abs() <= 1e-10 * want.abs(),
+                    "cov[{i}][{k}] {got:e} vs {want:e}"
+                );
+            }
+        }
+        assert!(a.null.is_empty() && a.condition.is_finite());
+    }
+
+    /// Two identical columns: one null direction (1, −1)/√2, both rows undetermined (NaN).
+    #[test]
+    fn collinear_columns_are_a_null_direction() {
+        let jac: Vec<Vec<f64>> = (0..5)
+            .map(|i| vec![i as f64 + 1.0, i as f64 + 1.0])
+            .collect();
+        let a = analyse(&[0.1; 5], &jac, false);
+        assert_eq!(a.null.len(), 1);
+        let v = &a.null[0];
+        assert!((v[0].abs() - 0.5f64.sqrt()).abs() < 1e-9 && (v[0] + v[1]).abs() < 1e-9);
+        assert!(a.cov[(0, 0)].is_nan() && a.cov[(1, 1)].is_nan());
+        assert!(a.condition.is_infinite());
+    }
+}
