@@ -3,19 +3,54 @@
 use assert_cmd::Command;
 use predicates::prelude::*;
 
+/// The binary, run inside this test's sandbox (so nothing can land in the tree).
 fn adhfit() -> Command {
-    Command::cargo_bin("adhfit").unwrap()
+    let mut c = Command::cargo_bin("adhfit").unwrap();
+    c.current_dir(sandbox());
+    c
 }
 
-const SCENARIO: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/data/scenarios/paper_silica.toml"
-);
+thread_local! {
+    /// Each test (the harness runs each on its own thread) works on its own copy of the
+    /// shipped inputs, `data/` and `tests/data/`, in a temporary directory removed when the
+    /// test ends: a command that writes (or wrongly overwrites) its inputs cannot touch the
+    /// repository.
+    static SANDBOX: tempfile::TempDir = {
+        let dir = tempfile::tempdir().unwrap();
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        for sub in ["data", "tests/data"] {
+            copy_tree(&root.join(sub), &dir.path().join(sub));
+        }
+        dir
+    };
+}
+
+fn sandbox() -> std::path::PathBuf {
+    SANDBOX.with(|d| d.path().to_path_buf())
+}
+
+fn copy_tree(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let dst = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_tree(&e.path(), &dst);
+        } else {
+            std::fs::copy(e.path(), dst).unwrap();
+        }
+    }
+}
+
+/// The sandbox copy of the reference scenario.
+fn scenario() -> String {
+    data("data/scenarios/paper_silica.toml")
+}
 
 #[test]
 fn readme_command_prints_the_table() {
     adhfit()
-        .args(["simulate", SCENARIO, "--model", "all"])
+        .args(["simulate", scenario().as_str(), "--model", "all"])
         .assert()
         .success()
         .stdout(predicate::str::contains("AnD").and(predicate::str::contains("AD2")))
@@ -28,7 +63,13 @@ fn summary_json_has_the_contract_keys() {
     let out = dir.path().join("s.json");
     let trace = dir.path().join("t.csv");
     adhfit()
-        .args(["simulate", SCENARIO, "--model", "all", "--summary"])
+        .args([
+            "simulate",
+            scenario().as_str(),
+            "--model",
+            "all",
+            "--summary",
+        ])
         .arg(&out)
         .arg("--trace")
         .arg(&trace)
@@ -79,7 +120,13 @@ fn summary_json_has_the_contract_keys() {
     // An existing output is kept unless --force; then replaced. Single model: one object.
     let before = std::fs::read(&out).unwrap();
     adhfit()
-        .args(["simulate", SCENARIO, "--model", "ad1", "--summary"])
+        .args([
+            "simulate",
+            scenario().as_str(),
+            "--model",
+            "ad1",
+            "--summary",
+        ])
         .arg(&out)
         .assert()
         .code(2)
@@ -90,7 +137,7 @@ fn summary_json_has_the_contract_keys() {
     adhfit()
         .args([
             "simulate",
-            SCENARIO,
+            scenario().as_str(),
             "--model",
             "ad1",
             "--force",
@@ -108,7 +155,7 @@ fn summary_json_has_the_contract_keys() {
 #[test]
 fn malformed_scenario_names_the_field_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
-    let good = std::fs::read_to_string(SCENARIO).unwrap();
+    let good = std::fs::read_to_string(scenario()).unwrap();
     let cases = [
         (
             "poisson_ratio = 0.17\n\n[target]",
@@ -163,7 +210,14 @@ fn malformed_scenario_names_the_field_and_writes_nothing() {
 #[test]
 fn too_large_step_is_refused() {
     adhfit()
-        .args(["simulate", SCENARIO, "--method", "verlet", "--dt", "1e-9"])
+        .args([
+            "simulate",
+            scenario().as_str(),
+            "--method",
+            "verlet",
+            "--dt",
+            "1e-9",
+        ])
         .assert()
         .failure()
         .stderr(predicate::str::contains("tenth of the Hertz contact time"));
@@ -172,7 +226,7 @@ fn too_large_step_is_refused() {
 #[test]
 fn critical_velocity_matches_closed_form() {
     adhfit()
-        .args(["critical-velocity", SCENARIO, "--model", "ad1"])
+        .args(["critical-velocity", scenario().as_str(), "--model", "ad1"])
         .assert()
         .success()
         .stdout(predicate::str::contains("0.7086288"));
@@ -181,7 +235,7 @@ fn critical_velocity_matches_closed_form() {
 #[test]
 fn failed_simulation_exits_1_and_setting_conflicts_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let good = std::fs::read_to_string(SCENARIO).unwrap();
+    let good = std::fs::read_to_string(scenario()).unwrap();
     let short = dir.path().join("short.toml");
     std::fs::write(
         &short,
@@ -199,7 +253,7 @@ fn failed_simulation_exits_1_and_setting_conflicts_exit_2() {
         .stderr(predicate::str::contains("did not end"));
     assert!(!out.exists());
     adhfit()
-        .args(["simulate", SCENARIO, "--dt", "1e-12"])
+        .args(["simulate", scenario().as_str(), "--dt", "1e-12"])
         .assert()
         .code(2)
         .stderr(predicate::str::contains("time_step_s"));
@@ -210,15 +264,23 @@ fn velocity_overrides_reach_the_simulation() {
     // Below the critical velocity 0.7086 m/s the AD particle sticks.
     adhfit()
         .args([
-            "simulate", SCENARIO, "--model", "ad1", "--method", "verlet", "--vn", "0.5",
+            "simulate",
+            scenario().as_str(),
+            "--model",
+            "ad1",
+            "--method",
+            "verlet",
+            "--vn",
+            "0.5",
         ])
         .assert()
         .success()
         .stdout(predicate::str::contains("stuck"));
 }
 
+/// The sandbox copy of the shipped input `p` (a path relative to the repository root).
 fn data(p: &str) -> String {
-    format!("{}/{p}", env!("CARGO_MANIFEST_DIR"))
+    sandbox().join(p).to_string_lossy().into_owned()
 }
 
 #[test]
@@ -231,7 +293,7 @@ fn readme_fit_command_recovers_the_shipped_twin() {
         .args(["0.5", "1", "2"].map(|l| data(&format!("data/curves/silica_{l}uN.csv"))))
         .args([
             "--scenario",
-            SCENARIO,
+            scenario().as_str(),
             "--free",
             "a_F0,F_L,k_H,E_star",
             "--output",
@@ -328,7 +390,13 @@ fn bad_curve_files_name_file_line_and_column_and_write_nothing() {
         adhfit()
             .arg("fit")
             .arg(data(&format!("tests/data/{file}")))
-            .args(["--scenario", SCENARIO, "--free", "F_L", "--output"])
+            .args([
+                "--scenario",
+                scenario().as_str(),
+                "--free",
+                "F_L",
+                "--output",
+            ])
             .arg(&out)
             .arg("--curves")
             .arg(&points)
@@ -346,7 +414,7 @@ fn bad_curve_files_name_file_line_and_column_and_write_nothing() {
     adhfit()
         .arg("fit")
         .arg(data("tests/data/good_small.csv"))
-        .args(["--scenario", SCENARIO, "--free", "nonsense"])
+        .args(["--scenario", scenario().as_str(), "--free", "nonsense"])
         .assert()
         .code(2)
         .stderr(predicate::str::contains("unknown parameter"));
@@ -360,7 +428,7 @@ fn synth_then_fit_round_trip() {
         .args([
             "synth",
             "--scenario",
-            SCENARIO,
+            scenario().as_str(),
             "--max-load",
             "1e-6",
             "--noise",
@@ -383,7 +451,13 @@ fn synth_then_fit_round_trip() {
     adhfit()
         .args(["fit"])
         .arg(&curve)
-        .args(["--scenario", SCENARIO, "--free", "F_L,W,E_star", "--json"])
+        .args([
+            "--scenario",
+            scenario().as_str(),
+            "--free",
+            "F_L,W,E_star",
+            "--json",
+        ])
         .assert()
         .success()
         .stdout(predicate::str::contains("\"converged\": true"));
@@ -392,11 +466,11 @@ fn synth_then_fit_round_trip() {
         .args([
             "synth",
             "--scenario",
-            SCENARIO,
+            scenario().as_str(),
             "--max-load",
             "1e-6",
             "-o",
-            SCENARIO,
+            scenario().as_str(),
         ])
         .assert()
         .code(2);
@@ -459,7 +533,13 @@ fn fit_plot_draws_every_curve_with_its_pull_off() {
     adhfit()
         .arg("fit")
         .args(["0.5", "2"].map(|l| data(&format!("data/curves/silica_{l}uN.csv"))))
-        .args(["--scenario", SCENARIO, "--free", "F_L,W,E_star", "--plot"])
+        .args([
+            "--scenario",
+            scenario().as_str(),
+            "--free",
+            "F_L,W,E_star",
+            "--plot",
+        ])
         .arg(&svg)
         .assert()
         .success();
@@ -492,7 +572,14 @@ fn batch_fits_each_curve_reports_failures_and_goes_on() {
     let summary = dir.path().join("summary.csv");
     let json = dir.path().join("batch.json");
     adhfit()
-        .args(["fit", "--batch", "--jobs", "2", "--scenario", SCENARIO])
+        .args([
+            "fit",
+            "--batch",
+            "--jobs",
+            "2",
+            "--scenario",
+            scenario().as_str(),
+        ])
         .args(["--free", "a_F0,F_L,k_H,E_star", "--summary"])
         .arg(&summary)
         .arg("--output")
@@ -522,7 +609,14 @@ fn outputs_are_checked_before_any_work() {
     let before = std::fs::read(&curve).unwrap();
     let fit = || {
         let mut c = adhfit();
-        c.args(["fit", &curve, "--scenario", SCENARIO, "--free", "a_F0"]);
+        c.args([
+            "fit",
+            &curve,
+            "--scenario",
+            scenario().as_str(),
+            "--free",
+            "a_F0",
+        ]);
         c
     };
     // A curve named by an experiment file is an input too, even with --force.
@@ -568,7 +662,7 @@ fn fitting_range_flags_reach_the_fit() {
             "fit",
             &curve,
             "--scenario",
-            SCENARIO,
+            scenario().as_str(),
             "--free",
             "a_F0,F_L,k_H,E_star",
         ])
@@ -602,7 +696,14 @@ fn fitting_range_flags_reach_the_fit() {
         ),
     ] {
         adhfit()
-            .args(["fit", &curve, "--scenario", SCENARIO, "--free", "a_F0"])
+            .args([
+                "fit",
+                &curve,
+                "--scenario",
+                scenario().as_str(),
+                "--free",
+                "a_F0",
+            ])
             .args(flags)
             .assert()
             .code(2)
@@ -616,7 +717,7 @@ fn simulate_plot_draws_the_seven_figures_for_every_model() {
     let one = dir.path().join("impact.svg");
     let figs = dir.path().join("figs");
     adhfit()
-        .args(["simulate", SCENARIO, "--model", "all", "--plot"])
+        .args(["simulate", scenario().as_str(), "--model", "all", "--plot"])
         .arg(&one)
         .arg("--plot-dir")
         .arg(&figs)
@@ -643,7 +744,7 @@ fn simulate_plot_draws_the_seven_figures_for_every_model() {
     // No temporary files left; a second run refuses to overwrite without --force.
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
     adhfit()
-        .args(["simulate", SCENARIO, "--plot-dir"])
+        .args(["simulate", scenario().as_str(), "--plot-dir"])
         .arg(&figs)
         .assert()
         .code(2)
@@ -665,7 +766,7 @@ fn a_bad_setting_stops_a_batch_before_any_curve() {
         ),
     ] {
         adhfit()
-            .args(["fit", &dir, "--scenario", SCENARIO])
+            .args(["fit", &dir, "--scenario", scenario().as_str()])
             .args(flags)
             .assert()
             .code(2)
@@ -677,14 +778,20 @@ fn a_bad_setting_stops_a_batch_before_any_curve() {
 #[test]
 fn json_on_stdout_for_every_command_and_a_directory_as_a_joint_fit() {
     let out = adhfit()
-        .args(["simulate", SCENARIO, "--model", "ad1", "--json"])
+        .args(["simulate", scenario().as_str(), "--model", "ad1", "--json"])
         .output()
         .unwrap();
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["model"], "AD1");
     let out = adhfit()
-        .args(["critical-velocity", SCENARIO, "--model", "all", "--json"])
+        .args([
+            "critical-velocity",
+            scenario().as_str(),
+            "--model",
+            "all",
+            "--json",
+        ])
         .output()
         .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -703,7 +810,7 @@ fn json_on_stdout_for_every_command_and_a_directory_as_a_joint_fit() {
             "fit",
             &dir,
             "--scenario",
-            SCENARIO,
+            scenario().as_str(),
             "--free",
             "a_F0,F_L,k_H,E_star",
             "--json",
@@ -719,7 +826,7 @@ fn json_on_stdout_for_every_command_and_a_directory_as_a_joint_fit() {
             "--batch",
             &dir,
             "--scenario",
-            SCENARIO,
+            scenario().as_str(),
             "--free",
             "F_L,E_star",
             "--json",
@@ -740,7 +847,7 @@ fn stride_decimates_the_curves_read() {
             "fit",
             &data("data/curves/silica_2uN.csv"),
             "--scenario",
-            SCENARIO,
+            scenario().as_str(),
         ])
         .args(["--free", "F_L,W,E_star", "--stride", "2", "--json"])
         .output()

@@ -72,3 +72,62 @@ pub fn parameter_sets() -> Vec<(&'static str, Params<f64>, f64, f64)> {
         ("soft E = 1 GPa", params(0.6e-6, 1e9), 2.0, 2.5),
     ]
 }
+
+/// Proptest configuration for every property test: `cases` cases from a fixed seed (the same
+/// inputs on every run, so a CI failure reproduces; `PROPTEST_RNG_SEED` picks another), reading the committed regressions in
+/// `tests/proptest-regressions/` but never writing into the tree (a new failure is printed).
+pub fn proptest_config(cases: u32) -> proptest::test_runner::Config {
+    use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
+    Config {
+        cases,
+        // PROPTEST_RNG_SEED=N explores other inputs by hand (e.g. a long fuzz run).
+        rng_seed: std::env::var("PROPTEST_RNG_SEED")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .map_or(RngSeed::Fixed(0x11ad_f170), RngSeed::Fixed),
+        failure_persistence: Some(Box::new(ReadOnlyRegressions(
+            FileFailurePersistence::SourceParallel("proptest-regressions"),
+        ))),
+        ..Config::default()
+    }
+}
+
+/// Committed regression seeds, read and re-run first; new failures are printed, not saved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadOnlyRegressions(pub proptest::test_runner::FileFailurePersistence);
+
+impl proptest::test_runner::FailurePersistence for ReadOnlyRegressions {
+    fn load_persisted_failures2(
+        &self,
+        source_file: Option<&'static str>,
+    ) -> Vec<proptest::test_runner::PersistedSeed> {
+        self.0.load_persisted_failures2(source_file)
+    }
+
+    fn save_persisted_failure2(
+        &mut self,
+        source_file: Option<&'static str>,
+        seed: proptest::test_runner::PersistedSeed,
+        shrunken_value: &dyn std::fmt::Debug,
+    ) {
+        eprintln!(
+            "proptest failure in {source_file:?} (not saved into the tree): cc {seed} # \
+             shrinks to {shrunken_value:?}"
+        );
+    }
+
+    fn box_clone(&self) -> Box<dyn proptest::test_runner::FailurePersistence> {
+        Box::new(self.clone())
+    }
+
+    fn eq(&self, other: &dyn proptest::test_runner::FailurePersistence) -> bool {
+        other
+            .as_any()
+            .downcast_ref::<Self>()
+            .is_some_and(|o| o == self)
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}

@@ -210,7 +210,7 @@ fn the_corpus_reads() {
 
 proptest! {
     // ADHFIT_FUZZ_CASES=100000 for a long run; 300 per property in the test suite.
-    #![proptest_config(ProptestConfig { cases: fuzz_cases(), ..ProptestConfig::default() })]
+    #![proptest_config(crate::common::proptest_config(fuzz_cases()))]
 
     #[test]
     fn curve_reader_survives_mutated_real_files(

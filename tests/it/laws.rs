@@ -45,7 +45,7 @@ fn params() -> impl Strategy<Value = Params<f64>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(crate::common::proptest_config(200))]
 
     #[test]
     fn hertz_and_stiffness_gradients(p in params(), hf in 0.05..5.0f64) {
