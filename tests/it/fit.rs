@@ -92,7 +92,7 @@ fn three_noisy_curves_recover_the_parameters_within_three_standard_errors() {
         "well-posed fit warned: {:?}",
         r.warnings
     );
-    for e in &r.experiments {
+    for (k, e) in r.experiments.iter().enumerate() {
         // Residuals at the noise level, R² near 1.
         assert!(
             (e.rms / noise - 1.0).abs() < 0.15,
@@ -100,7 +100,19 @@ fn three_noisy_curves_recover_the_parameters_within_three_standard_errors() {
             e.name,
             e.rms
         );
-        assert!(e.r2.unwrap() > 0.999);
+        // R² from the known noise: 1 − R² = Σr²/SS_tot with Σr² ≈ N σ², whose relative spread
+        // is sqrt(2/N): allow 4 of those (was: R² > 0.999, which any fit of these passes).
+        let y = obj.measured(k);
+        let n = y.len() as f64;
+        let mean = y.iter().sum::<f64>() / n;
+        let ss_tot: f64 = y.iter().map(|v| (v - mean) * (v - mean)).sum();
+        let expected = n * noise * noise / ss_tot;
+        let got = 1.0 - e.r2.unwrap();
+        assert!(
+            (got / expected - 1.0).abs() < 4.0 * (2.0 / n).sqrt(),
+            "{}: 1 − R² = {got:e}, expected {expected:e} from σ",
+            e.name
+        );
     }
 }
 
