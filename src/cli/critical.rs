@@ -18,11 +18,17 @@ use crate::cli::integration::{setup, Integration, Setup, Velocities};
 pub struct CriticalArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
-    /// Contact model.
-    #[arg(long, value_enum, default_value = "ad2")]
+    /// Contact model: and, ad1, ad2, or all three (any case).
+    #[arg(
+        long,
+        value_enum,
+        ignore_case = true,
+        hide_possible_values = true,
+        default_value = "ad2"
+    )]
     model: ModelsArg,
     /// Relative width of the final bisection bracket.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
     rel_tol: f64,
     /// Print a JSON array of {model, simulated_m_s, closed_form_m_s, simulations} instead of
     /// the table.

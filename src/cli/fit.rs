@@ -34,13 +34,13 @@ pub struct FitArgs {
     #[arg(long)]
     pub experiment: Option<PathBuf>,
     /// Critical sticking velocity VALUE[:SIGMA] [m/s] (σ defaults to 1 % of the value).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub vcrit: Option<String>,
     /// Contact model: and, ad1 or ad2 (default: the experiment file's, else ad2).
     #[arg(long, value_enum, ignore_case = true, hide_possible_values = true)]
     pub model: Option<ModelArg>,
     /// Force noise σ [N] of the curves given on the command line (default: estimated).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub noise: Option<f64>,
     /// Also fit a baseline slope for the curves given on the command line.
     #[arg(long)]
@@ -50,7 +50,7 @@ pub struct FitArgs {
     pub retract_offset: bool,
     /// Fit only points up to this indentation [m] past the estimated contact point (the
     /// whole curve is still simulated).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub max_indentation: Option<f64>,
     /// Fit only points with LO ≤ F − baseline ≤ HI [N] (e.g. -1e-6:2e-7; inf allowed).
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
@@ -60,10 +60,15 @@ pub struct FitArgs {
     pub segment: Segments,
     /// Keep every N-th data row of each curve file given here, read line by line (for curves
     /// too long to fit at full resolution; every row is still checked).
-    #[arg(long, default_value_t = 1, value_name = "N")]
+    #[arg(
+        long,
+        default_value_t = 1,
+        value_name = "N",
+        allow_hyphen_values = true
+    )]
     pub stride: usize,
     /// Cantilever spring constant [N/m] for raw AFM heights (default: from the metadata).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub spring_constant: Option<f64>,
     /// Starting values NAME=VALUE[,NAME=VALUE...] [SI] instead of the data-derived guesses.
     #[arg(long, value_delimiter = ',')]
@@ -73,13 +78,13 @@ pub struct FitArgs {
     pub bounds: Vec<String>,
     /// Number of starts: the data-derived guess plus the best points of a scrambled Halton
     /// scan of the box within a factor 3 of it.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub starts: Option<usize>,
     /// Seed of the random shift of the Halton scan (--starts).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// Iteration limit per start.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub max_iterations: Option<u64>,
     /// Write the report as JSON.
     #[arg(long)]
@@ -95,7 +100,7 @@ pub struct FitArgs {
     #[arg(long)]
     pub batch: bool,
     /// Threads for --batch (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub jobs: Option<usize>,
     /// With --batch: a CSV with a row per curve (file, status, values, errors, RMS, R², warnings).
     #[arg(long, value_name = "FILE.csv")]

@@ -32,13 +32,13 @@ impl From<MethodArg> for IntegrationMethod {
 #[derive(Args)]
 pub struct Integration {
     /// Integration method (default: the scenario's, else dopri5).
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, ignore_case = true)]
     pub method: Option<MethodArg>,
     /// Verlet time step [s] (default 1/4000 of the Hertz contact time).
-    #[arg(long, conflicts_with = "tol")]
+    #[arg(long, conflicts_with = "tol", allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Dormand–Prince tolerance (default 1e-9).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub tol: Option<f64>,
 }
 
@@ -46,13 +46,13 @@ pub struct Integration {
 #[derive(Args)]
 pub struct Velocities {
     /// Normal impact velocity [m/s] (overrides the scenario).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub vn: Option<f64>,
     /// Tangential impact velocity [m/s].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub vt: Option<f64>,
     /// Initial angular velocity [rad/s].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub omega: Option<f64>,
 }
 

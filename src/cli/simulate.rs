@@ -18,8 +18,14 @@ use crate::cli::output::{check_outputs, write_atomic, TempFile};
 pub struct SimulateArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
-    /// Contact model: the paper's AnD, AD1, AD2, or all three.
-    #[arg(long, value_enum, default_value = "all")]
+    /// Contact model: the paper's AnD, AD1, AD2, or all three (any case).
+    #[arg(
+        long,
+        value_enum,
+        ignore_case = true,
+        hide_possible_values = true,
+        default_value = "all"
+    )]
     model: ModelsArg,
     /// Write the summary as JSON (an array with --model all).
     #[arg(long)]

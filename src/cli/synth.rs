@@ -20,16 +20,16 @@ pub struct SynthArgs {
     #[arg(long)]
     pub scenario: PathBuf,
     /// Maximum force at the turning point [N].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub max_load: f64,
     /// Standard deviation of Gaussian force noise [N].
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub noise: f64,
     /// Points per segment.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, allow_hyphen_values = true)]
     pub points: usize,
     /// Noise seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// Contact model: and, ad1 or ad2.
     #[arg(
@@ -41,10 +41,10 @@ pub struct SynthArgs {
     )]
     pub model: ModelArg,
     /// Contact point in the data coordinates [m].
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub contact_offset: f64,
     /// Force baseline [N].
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub force_offset: f64,
     /// Output CSV (h_nm, force_nN, segment).
     #[arg(short, long)]

@@ -330,9 +330,9 @@ impl Scenario {
                         "applies to method \"verlet\"; dopri5 takes integration.tolerance",
                     ));
                 }
-                Method::Dopri5 {
-                    tol: g.tolerance.unwrap_or(DEFAULT_TOLERANCE),
-                }
+                let tol = g.tolerance.unwrap_or(DEFAULT_TOLERANCE);
+                positive("integration.tolerance", tol)?;
+                Method::Dopri5 { tol }
             }
             IntegrationMethod::Verlet if g.tolerance.is_some() => {
                 return Err(Error::param(
@@ -342,7 +342,10 @@ impl Scenario {
             }
             IntegrationMethod::Verlet => Method::Verlet {
                 dt: match g.time_step_s {
-                    Some(dt) => dt,
+                    Some(dt) => {
+                        positive("integration.time_step_s", dt)?;
+                        dt
+                    }
                     None => DEFAULT_VERLET_FRACTION * scene.contact_time_scale(&self.start())?,
                 },
             },

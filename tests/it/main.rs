@@ -1,6 +1,7 @@
 //! Integration tests (one binary, topic modules).
 
 mod cli;
+mod cli_io;
 mod closed_forms;
 mod common;
 mod convergence;

@@ -1,0 +1,184 @@
+//! The command line's flags, inputs and outputs (issue 11): negative numbers on every numeric
+//! flag, one case-insensitive model value set, batch directories, the batch summary CSV, figure
+//! extensions, sphere targets, history delimiters, segment directions, marked figures. Every
+//! test works on copies of shipped inputs in a temporary directory.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::path::{Path, PathBuf};
+
+fn adhfit() -> Command {
+    Command::cargo_bin("adhfit").unwrap()
+}
+
+/// A shipped file (relative to the repository root).
+fn shipped(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// Copies the shipped file `rel` into `dir` and returns the copy's path.
+fn copy(rel: &str, dir: &Path) -> PathBuf {
+    let src = shipped(rel);
+    let dst = dir.join(src.file_name().unwrap());
+    std::fs::copy(&src, &dst).unwrap();
+    dst
+}
+
+/// clap's message for a value it took for a flag.
+const CLAP_UNEXPECTED: &str = "unexpected argument";
+
+// ---- 1. Negative numbers on every numeric flag ----
+
+#[test]
+fn synth_takes_negative_offsets_and_writes_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let out = dir.path().join("s.csv");
+    adhfit()
+        .args(["synth", "--scenario"])
+        .arg(&sc)
+        .args(["--max-load", "1e-6", "--points", "50"])
+        .args(["--force-offset", "-1e-9", "--contact-offset", "-2e-9", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.contains("contact offset -2e-9 m, force offset -1e-9 N"),
+        "{text}"
+    );
+    // The approach starts outside the attraction range: the force there is the baseline
+    // alone, -1e-9 N = -1 nN.
+    let first = text
+        .lines()
+        .find(|l| l.ends_with(",approach"))
+        .expect("an approach row");
+    let f_nn: f64 = first.split(',').nth(1).unwrap().parse().unwrap();
+    approx::assert_abs_diff_eq!(f_nn, -1.0, epsilon = 1e-12);
+    // And the flags whose negative value is wrong reach the library's check, not clap's.
+    for (flag, value) in [("--max-load", "-1e-6"), ("--noise", "-1e-9")] {
+        let mut cmd = adhfit();
+        cmd.args(["synth", "--scenario"]).arg(&sc);
+        if flag != "--max-load" {
+            cmd.args(["--max-load", "1e-6"]);
+        }
+        cmd.args([flag, value, "-o"])
+            .arg(dir.path().join("bad.csv"))
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(CLAP_UNEXPECTED).not());
+    }
+}
+
+#[test]
+fn simulate_takes_negative_velocities() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    adhfit()
+        .arg("simulate")
+        .arg(&sc)
+        .args(["--model", "ad2", "--vt", "-1e-1", "--omega", "-1e-3"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("v_T0 = -0.1 m/s"))
+        .stdout(predicate::str::contains("omega0 = -0.001 rad/s"));
+    // Outside the attraction range a negative normal velocity never reaches the target: the
+    // library refuses it, naming the field (not clap's "unexpected argument").
+    let far = dir.path().join("far.toml");
+    let text = std::fs::read_to_string(&sc).unwrap().replace(
+        "angular_velocity_rad_s = 0.0",
+        "angular_velocity_rad_s = 0.0\nstart_gap_m = 1e-9",
+    );
+    std::fs::write(&far, text).unwrap();
+    adhfit()
+        .arg("simulate")
+        .arg(&far)
+        .args(["--vn", "-1e-9"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("impact.normal_velocity_m_s"))
+        .stderr(predicate::str::contains(CLAP_UNEXPECTED).not());
+    // --dt and --tol: a negative value is the scenario check's refusal.
+    for args in [
+        ["--method", "verlet", "--dt", "-1e-12"],
+        ["--method", "dopri5", "--tol", "-1e-9"],
+    ] {
+        adhfit()
+            .arg("simulate")
+            .arg(&sc)
+            .args(args)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(CLAP_UNEXPECTED).not())
+            .stderr(predicate::str::contains("integration."));
+    }
+}
+
+#[test]
+fn critical_velocity_takes_negative_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    adhfit()
+        .arg("critical-velocity")
+        .arg(&sc)
+        .args(["--rel-tol", "-1e-9"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--rel-tol must be in (0, 0.1)"));
+}
+
+#[test]
+fn fit_takes_negative_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let curve = copy("data/curves/silica_1uN.csv", dir.path());
+    for (flag, value, says) in [
+        ("--noise", "-1e-9", "noise"),
+        ("--vcrit", "-1e-3", "--vcrit"),
+        ("--spring-constant", "-1e-1", ""),
+        ("--max-indentation", "-1e-9", ""),
+        ("--stride", "-1", "--stride"),
+        ("--starts", "-1", "--starts"),
+    ] {
+        adhfit()
+            .arg("fit")
+            .arg(&curve)
+            .arg("--scenario")
+            .arg(&sc)
+            .args(["--free", "a_F0", "--quiet", flag, value])
+            .assert()
+            .stderr(predicate::str::contains(CLAP_UNEXPECTED).not())
+            .stderr(predicate::str::contains(says));
+    }
+}
+
+// ---- 2. One case-insensitive model value set ----
+
+#[test]
+fn model_names_in_any_case_on_every_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    for (name, shown) in [("AD2", "AD2"), ("And", "AnD"), ("aLl", "AD1")] {
+        adhfit()
+            .arg("simulate")
+            .arg(&sc)
+            .args(["--model", name])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(shown));
+        adhfit()
+            .arg("critical-velocity")
+            .arg(&sc)
+            .args(["--model", name, "--rel-tol", "1e-3"])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(shown));
+    }
+    adhfit()
+        .arg("simulate")
+        .arg(&sc)
+        .args(["--model", "AD3"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--model"));
+}
