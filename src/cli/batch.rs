@@ -1,5 +1,7 @@
 //! `adhfit fit --batch`: every curve fitted on its own, in parallel, with a progress bar on a
-//! terminal; one summary row per curve; a failed curve is reported and the batch goes on.
+//! terminal; one summary row per curve; a failed curve is reported and the batch goes on. A
+//! directory stands for the files in it that a curve format recognises; the others are
+//! reported as skipped (stderr, and a `skipped` row in the JSON and the summary CSV).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,37 +14,104 @@ use serde::Serialize;
 
 use crate::cli::output::{check_outputs, write_atomic};
 
-/// One curve of a batch.
+/// What became of one file of a batch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+enum Status {
+    /// The fit converged.
+    Converged,
+    /// The fit ended without converging (its report is kept).
+    NotConverged,
+    /// The file could not be read or fitted (`error` says why).
+    Failed,
+    /// A file of a directory that is not a curve file (`error` says why); not fitted.
+    Skipped,
+}
+
+impl Status {
+    fn name(self) -> &'static str {
+        match self {
+            Status::Converged => "converged",
+            Status::NotConverged => "not_converged",
+            Status::Failed => "failed",
+            Status::Skipped => "skipped",
+        }
+    }
+}
+
+/// One file of a batch.
 #[derive(Serialize)]
 struct Row {
     file: String,
-    /// `converged`, `not_converged` or `failed`.
-    status: &'static str,
+    status: Status,
+    /// Why it failed or was skipped.
     error: Option<String>,
     report: Option<FitReport>,
 }
 
-/// The data files named by `inputs`: files as given, directories expanded to their `.csv`,
-/// `.tsv`, `.tab` and `.txt` files (sorted, not recursive).
-pub fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
+/// A file of a directory that is not a curve file, and why.
+pub struct Skipped {
+    /// The file.
+    pub file: PathBuf,
+    /// Why it is not a curve file.
+    pub reason: String,
+}
+
+/// The files of a batch or joint fit: the curve files, and the files of directories that are
+/// not curve files.
+pub struct Expanded {
+    /// Files as given, and the curve files of each directory (sorted, not recursive).
+    pub files: Vec<PathBuf>,
+    /// The files of the directories that no curve format recognises (extension, then content).
+    pub skipped: Vec<Skipped>,
+}
+
+/// The data files named by `inputs`: files as given (read whatever their name or content, so
+/// that a file that is not a curve is an error), directories expanded to the files that a
+/// registered curve format recognises ([`adhfit::io::registry::recognise`]: extension, then
+/// the first lines); the others are listed as skipped.
+pub fn expand_all(inputs: &[PathBuf]) -> Result<Expanded> {
+    use adhfit::io::registry::{recognise, Recognised};
+    let (mut files, mut skipped) = (Vec::new(), Vec::new());
     for p in inputs {
-        if p.is_dir() {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
-                .with_context(|| format!("reading the directory {}", p.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.is_file() && adhfit::io::registry::is_curve_file(f))
-                .collect();
-            files.sort();
-            if files.is_empty() {
-                bail!("{}: no .csv, .tsv, .tab or .txt files", p.display());
+        if !p.is_dir() {
+            files.push(p.clone());
+            continue;
+        }
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(p)
+            .with_context(|| format!("reading the directory {}", p.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|f| f.is_file())
+            .collect();
+        entries.sort();
+        let before = files.len();
+        for f in entries {
+            match recognise(&f)? {
+                Recognised::Curve => files.push(f),
+                Recognised::Not(reason) => skipped.push(Skipped { file: f, reason }),
             }
-            out.extend(files);
-        } else {
-            out.push(p.clone());
+        }
+        if files.len() == before {
+            bail!(
+                "{}: no curve files (.csv, .tsv, .tab or .txt whose content a curve format \
+                 recognises)",
+                p.display()
+            );
         }
     }
-    Ok(out)
+    Ok(Expanded { files, skipped })
+}
+
+/// The line on stderr for a skipped file.
+fn say_skipped(s: &Skipped) {
+    eprintln!("skipped {}: {}", s.file.display(), s.reason);
+}
+
+/// [`expand_all`]'s files; each skipped file is reported on stderr.
+pub fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let e = expand_all(inputs)?;
+    e.skipped.iter().for_each(say_skipped);
+    Ok(e.files)
 }
 
 /// Fits the one curve `file` with the batch's plan.
@@ -57,63 +126,53 @@ fn one(plan: &Prepared<'_>, file: &Path) -> Row {
         Ok(r) => Row {
             file,
             status: if r.converged {
-                "converged"
+                Status::Converged
             } else {
-                "not_converged"
+                Status::NotConverged
             },
             error: None,
             report: Some(r),
         },
         Err(e) => Row {
             file,
-            status: "failed",
+            status: Status::Failed,
             error: Some(format!("{e:#}")),
             report: None,
         },
     }
 }
 
-fn csv_cell(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-fn summary_csv(rows: &[Row], free: &[String]) -> String {
-    let mut s = String::from("file,status");
+/// The summary CSV (RFC 4180 quoting by the csv crate): a row per file with the values and
+/// standard errors of `free`, RMS, R², the warnings as one cell holding a JSON array of
+/// strings (so that a warning's commas, semicolons and quotes survive) and the error.
+fn summary_csv(rows: &[Row], free: &[String]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["file".to_string(), "status".into()];
     for f in free {
-        s += &format!(",{f},{f}_std_error");
+        header.push(f.clone());
+        header.push(format!("{f}_std_error"));
     }
-    s += ",rms_N,r2,warnings,error\n";
+    header.extend(["rms_N", "r2", "warnings", "error"].map(String::from));
+    w.write_record(&header)?;
     for r in rows {
-        s += &format!("{},{}", csv_cell(&r.file), r.status);
+        let mut rec = vec![r.file.clone(), r.status.name().to_string()];
         match &r.report {
             Some(rep) => {
                 for (_, e) in &rep.parameters {
-                    s += &format!(
-                        ",{:e},{}",
-                        e.value,
-                        e.std_error.map_or(String::new(), |x| format!("{x:e}"))
-                    );
+                    rec.push(format!("{:e}", e.value));
+                    rec.push(e.std_error.map_or(String::new(), |x| format!("{x:e}")));
                 }
                 let ex = &rep.experiments[0];
-                s += &format!(
-                    ",{:e},{},{},",
-                    ex.rms,
-                    ex.r2.map_or(String::new(), |x| x.to_string()),
-                    csv_cell(&rep.warnings.join("; "))
-                );
+                rec.push(format!("{:e}", ex.rms));
+                rec.push(ex.r2.map_or(String::new(), |x| x.to_string()));
+                rec.push(serde_json::to_string(&rep.warnings)?);
             }
-            None => {
-                s += &",".repeat(2 * free.len() + 3);
-                s += &format!(",{}", csv_cell(r.error.as_deref().unwrap_or("")));
-            }
+            None => rec.extend(std::iter::repeat_n(String::new(), 2 * free.len() + 3)),
         }
-        s.push('\n');
+        rec.push(r.error.clone().unwrap_or_default());
+        w.write_record(&rec)?;
     }
-    s
+    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
 }
 
 /// What a batch reads and writes, from `fit`'s flags.
@@ -137,7 +196,7 @@ pub struct Batch<'a> {
 /// Runs the batch `a` of `plan` (already prepared, so a bad setting is refused once): exit 0
 /// when every curve converged, 1 when any did not or failed.
 pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<ExitCode> {
-    let files = expand(a.inputs)?;
+    let Expanded { files, skipped } = expand_all(a.inputs)?;
     if files.is_empty() {
         bail!("--batch: give curve files or a directory");
     }
@@ -164,7 +223,8 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
         ProgressStyle::with_template("{bar:40} {pos}/{len} curves, {elapsed} (eta {eta}) {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let rows: Vec<Row> = pool.install(|| {
+    skipped.iter().for_each(say_skipped);
+    let mut rows: Vec<Row> = pool.install(|| {
         files
             .par_iter()
             .map(|f| {
@@ -175,6 +235,12 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
             .collect()
     });
     bar.finish_and_clear();
+    rows.extend(skipped.into_iter().map(|s| Row {
+        file: s.file.display().to_string(),
+        status: Status::Skipped,
+        error: Some(s.reason),
+        report: None,
+    }));
     let free: Vec<String> = rows
         .iter()
         .find_map(|r| r.report.as_ref().map(|r| r.free.clone()))
@@ -183,9 +249,11 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
         write_atomic(p, serde_json::to_string_pretty(&rows)?.as_bytes())?;
     }
     if let Some(p) = a.summary {
-        write_atomic(p, summary_csv(&rows, &free).as_bytes())?;
+        write_atomic(p, &summary_csv(&rows, &free)?)?;
     }
-    let bad = rows.iter().filter(|r| r.status != "converged").count();
+    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+    let (fitted, skips) = (rows.len() - count(Status::Skipped), count(Status::Skipped));
+    let bad = fitted - count(Status::Converged);
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else if !a.quiet {
@@ -200,20 +268,23 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
                     println!(
                         "{}: {} ({}; rms {:.3e} N; {} warnings)",
                         r.file,
-                        r.status,
+                        r.status.name(),
                         vals.join(", "),
                         rep.experiments[0].rms,
                         rep.warnings.len()
                     );
                 }
-                (None, Some(e)) => println!("{}: failed: {e}", r.file),
-                (None, None) => println!("{}: failed", r.file),
+                (None, Some(e)) => println!("{}: {}: {e}", r.file, r.status.name()),
+                (None, None) => println!("{}: {}", r.file, r.status.name()),
             }
         }
+        let skipped = match skips {
+            0 => String::new(),
+            n => format!("; {n} other files skipped"),
+        };
         println!(
-            "{} curves, {} converged, {bad} not",
-            rows.len(),
-            rows.len() - bad
+            "{fitted} curves, {} converged, {bad} not{skipped}",
+            fitted - bad
         );
     }
     Ok(if bad == 0 {

@@ -9,15 +9,38 @@
 use crate::afm::curve::ForceCurve;
 use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
 use crate::io::format::{Format, ReadOptions, Sniff};
-use crate::io::lines::{fields, Failure, Head, Lines};
+use crate::io::lines::{delimiter, fields, Failure, Head, Lines};
 use crate::io::units::Dimension;
 
 /// The format's registry entry.
 pub(crate) const FORMAT: Format = Format {
     extensions: &["csv", "tsv", "txt"],
-    sniff: |_| Sniff::Possible,
+    sniff,
     read,
 };
+
+/// Column-name prefixes of the distance columns (before `_<unit>`, any case).
+const DISTANCE_NAMES: [&str; 7] = ["h", "separation", "distance", "z", "tip", "height", "piezo"];
+
+/// Column-name prefixes of the force columns.
+const FORCE_NAMES: [&str; 2] = ["force", "f"];
+
+/// Possible when the header names a distance and a force column (whatever their units, so
+/// that a wrong unit is still read and refused with its message), else the fallback reader.
+fn sniff(head: &Head) -> Sniff {
+    let Some(first) = &head.first else {
+        return Sniff::Fallback;
+    };
+    let prefixes: Vec<String> = fields(&first.text, delimiter(&first.text))
+        .iter()
+        .map(|n| n.rsplit_once('_').map_or(*n, |(p, _)| p).to_lowercase())
+        .collect();
+    let has = |names: &[&str]| prefixes.iter().any(|p| names.contains(&p.as_str()));
+    match has(&DISTANCE_NAMES) && has(&FORCE_NAMES) {
+        true => Sniff::Possible,
+        false => Sniff::Fallback,
+    }
+}
 
 /// Reads the curve: the first data line is the header.
 fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failure> {
@@ -51,9 +74,7 @@ struct DistanceCol {
 
 /// The layout of header line `line`.
 fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, String> {
-    let count = |d: &char| header.matches(*d).count();
-    let delim = [',', ';', '\t'].into_iter().max_by_key(count);
-    let delim = delim.unwrap_or(',');
+    let delim = delimiter(header);
     let names: Vec<String> = fields(header, delim)
         .iter()
         .map(|s| s.to_string())

@@ -23,8 +23,13 @@ pub struct ReadOptions {
 pub(crate) enum Sniff {
     /// The content is this format's for certain (a marker only it writes).
     Sure,
-    /// The format can try to read it.
+    /// The content looks like this format's (a table format: its header names the columns
+    /// of a curve), so the format can read it.
     Possible,
+    /// Nothing in the content looks like this format's, but its reader can try (and will say
+    /// what is missing): chosen for a file named explicitly, never when files of a directory
+    /// are picked by content.
+    Fallback,
     /// Not this format.
     No,
 }

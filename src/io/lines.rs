@@ -158,6 +158,16 @@ pub(crate) fn is_data(line: &str) -> bool {
     !line.trim().is_empty() && comment(line).is_none()
 }
 
+/// The delimiter of a header line: the most frequent of comma, semicolon and tab (the text
+/// tables, curves and histories alike).
+pub(crate) fn delimiter(header: &str) -> char {
+    let count = |d: &char| header.matches(*d).count();
+    [',', ';', '\t']
+        .into_iter()
+        .max_by_key(count)
+        .unwrap_or(',')
+}
+
 /// Splits a line into trimmed fields, dropping one pair of surrounding double quotes.
 pub(crate) fn fields<'a>(line: &'a str, delim: char) -> Vec<&'a str> {
     let unquote = |t: &'a str| t.strip_prefix('"').and_then(|t| t.strip_suffix('"'));

@@ -29,8 +29,9 @@ fn extension(path: &Path) -> Option<String> {
     Some(path.extension()?.to_string_lossy().to_lowercase())
 }
 
-/// The format for a file named `path` whose first lines are `head`.
-fn choose(path: &Path, head: &Head) -> Option<&'static Format> {
+/// The format for a file named `path` whose first lines are `head`, with how well it
+/// recognises them.
+fn best(path: &Path, head: &Head) -> Option<(Sniff, &'static Format)> {
     let ext = extension(path);
     let claims = |f: &Format| ext.as_deref().is_some_and(|x| f.extensions.contains(&x));
     let rank = |f: &'static Format| match (f.sniff)(head) {
@@ -38,7 +39,54 @@ fn choose(path: &Path, head: &Head) -> Option<&'static Format> {
         s => Some(((s, !claims(f)), f)),
     };
     let ranked = FORMATS.iter().filter_map(rank);
-    ranked.min_by_key(|(r, _)| *r).map(|(_, f)| f)
+    ranked.min_by_key(|(r, _)| *r).map(|((s, _), f)| (s, f))
+}
+
+/// The format for a file named `path` whose first lines are `head`.
+fn choose(path: &Path, head: &Head) -> Option<&'static Format> {
+    best(path, head).map(|(_, f)| f)
+}
+
+/// Whether a file in a directory of curves is one, and if not, why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Recognised {
+    /// A registered format recognises the content (its reader may still refuse it, naming the
+    /// line: a curve file with an error is a curve file).
+    Curve,
+    /// Not a curve file, and why (for the line that reports it as skipped).
+    Not(String),
+}
+
+/// Whether `path`, found in a directory, is a curve file: its extension is one of
+/// [`CURVE_EXTENSIONS`] and a registered format recognises its first lines (the afmformats
+/// metadata block, or a table header naming a distance and a force column). Only the first
+/// lines are read. A file named explicitly is read whatever this says ([`read_curves`]).
+///
+/// # Errors
+/// [`Error::Io`] if the file cannot be opened or read.
+pub fn recognise(path: &Path) -> Result<Recognised> {
+    if !is_curve_file(path) {
+        let list = CURVE_EXTENSIONS.map(|x| format!(".{x}")).join(", ");
+        return Ok(Recognised::Not(format!("not a curve extension ({list})")));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
+    let mut lines = Lines::new(std::io::BufReader::new(file));
+    let head = match Head::read(&mut lines) {
+        Ok(h) => h,
+        Err(Failure::Io(source)) => {
+            let path = path.to_path_buf();
+            return Err(Error::Io { path, source });
+        }
+        Err(Failure::Msg(m)) => return Ok(Recognised::Not(format!("not a text table ({m})"))),
+    };
+    Ok(match best(path, &head) {
+        Some((Sniff::Sure | Sniff::Possible, _)) => Recognised::Curve,
+        _ => Recognised::Not(
+            "no curve format recognises its content (no afmformats metadata, no header naming \
+             a distance and a force column)"
+                .into(),
+        ),
+    })
 }
 
 /// Reads every curve of a file (today each format holds one; a force map holds many), named
@@ -134,6 +182,35 @@ mod tests {
         for x in CURVE_EXTENSIONS {
             assert!(FORMATS.iter().any(|f| f.extensions.contains(&x)), "{x}");
         }
+    }
+
+    #[test]
+    fn a_directory_file_is_a_curve_by_extension_then_content() {
+        let dir = tempfile::tempdir().unwrap();
+        let at = |name: &str, text: &str| {
+            let p = dir.path().join(name);
+            std::fs::write(&p, text).unwrap();
+            recognise(&p).unwrap()
+        };
+        let table = "# exported\nh_nm;force_nN\n0;0\n";
+        assert_eq!(at("a.csv", table), Recognised::Curve);
+        assert_eq!(at("a.txt", table), Recognised::Curve);
+        // A wrong unit is still a curve file: its reader refuses it, naming the column.
+        assert_eq!(at("u.csv", "h_furlong,force_nN\n0,0\n"), Recognised::Curve);
+        let meta = "# BEGIN METADATA\n# {}\n# END METADATA\n1\t2\t0\n";
+        assert_eq!(at("m.tab", meta), Recognised::Curve);
+        for (name, text) in [
+            ("notes.txt", "Measured on Tuesday; tip 3, replaced.\n"),
+            ("only_h.csv", "h_nm,time_s\n0,0\n"),
+            ("empty.txt", ""),
+            ("a.toml", table),
+            ("bin.txt", "\u{0}\u{1}\n"),
+        ] {
+            assert!(matches!(at(name, text), Recognised::Not(_)), "{name}");
+        }
+        std::fs::write(dir.path().join("latin1.txt"), b"h\xe9,f\n").unwrap();
+        let r = recognise(&dir.path().join("latin1.txt")).unwrap();
+        assert!(matches!(r, Recognised::Not(m) if m.contains("UTF-8")));
     }
 
     #[test]

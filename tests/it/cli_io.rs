@@ -182,3 +182,150 @@ fn model_names_in_any_case_on_every_command() {
         .code(2)
         .stderr(predicate::str::contains("--model"));
 }
+
+// ---- 3, 4. Batch directories: curve files by content, skips reported; the summary CSV ----
+
+/// A batch directory: two shipped curves (one under a name with `;`, `,` and `"`), a
+/// `notes.txt` and a `README.md`.
+fn batch_dir(dir: &Path) -> (PathBuf, PathBuf) {
+    let d = dir.join("curves");
+    std::fs::create_dir(&d).unwrap();
+    let odd = d.join("one; two, \"x\".csv");
+    std::fs::copy(shipped("data/curves/silica_1uN.csv"), &odd).unwrap();
+    copy("data/curves/silica_2uN.csv", &d);
+    std::fs::write(
+        d.join("notes.txt"),
+        "Measured on Tuesday; tip 3 was replaced.\n",
+    )
+    .unwrap();
+    std::fs::write(d.join("README.md"), "# Curves\n\nTwo loads.\n").unwrap();
+    (d, odd)
+}
+
+#[test]
+fn batch_directory_takes_curve_files_and_reports_the_skipped() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let (d, odd) = batch_dir(dir.path());
+    let (json, summary) = (dir.path().join("b.json"), dir.path().join("b.csv"));
+    // A bound that binds, so that every report carries warnings.
+    let out = adhfit()
+        .arg("fit")
+        .arg(&d)
+        .arg("--scenario")
+        .arg(&sc)
+        .args([
+            "--free",
+            "a_F0,E_star",
+            "--bounds",
+            "a_F0=1e-10:2e-10",
+            "--batch",
+        ])
+        .arg("--output")
+        .arg(&json)
+        .arg("--summary")
+        .arg(&summary)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(
+            "2 curves, 2 converged, 0 not; 2 other files skipped",
+        ))
+        .get_output()
+        .clone();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    for f in ["notes.txt", "README.md"] {
+        let line = format!("skipped {}: ", d.join(f).display());
+        assert!(stderr.contains(&line), "{stderr}");
+    }
+    let rows: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let status: Vec<(&str, &str)> = rows
+        .iter()
+        .map(|r| {
+            let f = r["file"].as_str().unwrap();
+            (
+                &f[f.rfind('/').unwrap() + 1..],
+                r["status"].as_str().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        status,
+        [
+            ("one; two, \"x\".csv", "converged"),
+            ("silica_2uN.csv", "converged"),
+            ("README.md", "skipped"),
+            ("notes.txt", "skipped"),
+        ]
+    );
+    // The summary read back by a CSV reader: every row has the header's fields, the file name
+    // and every warning survive as the JSON report has them.
+    let mut rd = csv::Reader::from_path(&summary).unwrap();
+    let header = rd.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let records: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
+    assert_eq!(records.len(), rows.len());
+    for (rec, row) in records.iter().zip(&rows) {
+        assert_eq!(rec.len(), header.len());
+        assert_eq!(&rec[col("file")], row["file"].as_str().unwrap());
+        assert_eq!(&rec[col("status")], row["status"].as_str().unwrap());
+        if row["status"] == "converged" {
+            let want: Vec<String> =
+                serde_json::from_value(row["report"]["warnings"].clone()).unwrap();
+            assert!(!want.is_empty());
+            let got: Vec<String> = serde_json::from_str(&rec[col("warnings")]).unwrap();
+            assert_eq!(got, want);
+            let a: f64 = rec[col("a_F0")].parse().unwrap();
+            approx::assert_relative_eq!(
+                a,
+                row["report"]["parameters"]["a_F0"]["value"]
+                    .as_f64()
+                    .unwrap(),
+                max_relative = 1e-15
+            );
+        } else {
+            assert!(!rec[col("error")].is_empty());
+        }
+    }
+    assert_eq!(records[0][col("file")], odd.display().to_string());
+}
+
+#[test]
+fn a_file_named_explicitly_is_read_whatever_it_is() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let (d, _) = batch_dir(dir.path());
+    adhfit()
+        .arg("fit")
+        .arg(d.join("notes.txt"))
+        .arg("--scenario")
+        .arg(&sc)
+        .args(["--free", "a_F0"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("notes.txt"));
+    // In a batch it is a failed row (exit 1), not a skip.
+    adhfit()
+        .arg("fit")
+        .arg(d.join("notes.txt"))
+        .arg(d.join("silica_2uN.csv"))
+        .arg("--scenario")
+        .arg(&sc)
+        .args(["--free", "a_F0", "--batch"])
+        .assert()
+        .code(1)
+        .stdout(predicate::str::contains("notes.txt: failed"));
+    // A directory without curve files is an error naming it.
+    let empty = dir.path().join("docs");
+    std::fs::create_dir(&empty).unwrap();
+    std::fs::write(empty.join("notes.txt"), "nothing here\n").unwrap();
+    adhfit()
+        .arg("fit")
+        .arg(&empty)
+        .arg("--scenario")
+        .arg(&sc)
+        .args(["--free", "a_F0", "--batch"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("no curve files"));
+}
