@@ -57,6 +57,15 @@ pub fn check_outputs(outputs: &[&Path], inputs: &[&Path], force: bool) -> Result
     Ok(())
 }
 
+/// Refuses a figure output `path` of `flag` that does not end in `.svg` (the figures are SVG
+/// only), before any work.
+pub fn check_svg(flag: &str, path: Option<&Path>) -> Result<()> {
+    match path {
+        Some(p) => adhfit::plot::check_svg_path(p).with_context(|| flag.to_string()),
+        None => Ok(()),
+    }
+}
+
 /// Whether two paths name the same file (the same text, or the same existing file).
 fn same(a: &Path, b: &Path) -> bool {
     a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)

@@ -11,7 +11,7 @@ use clap::Args;
 
 use crate::cli::args::ModelsArg;
 use crate::cli::integration::{setup, Integration, Setup, Velocities};
-use crate::cli::output::{check_outputs, write_atomic, TempFile};
+use crate::cli::output::{check_outputs, check_svg, write_atomic, TempFile};
 
 /// Arguments of `adhfit simulate`.
 #[derive(Args)]
@@ -61,6 +61,7 @@ pub fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
         options: mut opts,
     } = setup(&a.scenario, &a.integration, &a.velocities)?;
     opts.follow_stuck = a.follow_stuck;
+    check_svg("--plot", a.plot.as_deref())?;
     let figure_files: Vec<PathBuf> = match &a.plot_dir {
         Some(d) => {
             if d.exists() && !d.is_dir() {

@@ -14,7 +14,12 @@ use crate::plot::{err, range};
 
 /// Draws the force curves of `obj` at the fitted solution of `report` into `path` (SVG),
 /// written to a temporary file and renamed, so a failure leaves nothing.
+///
+/// # Errors
+/// [`Error::Parse`] if `path` does not end in `.svg` ([`crate::plot::check_svg_path`]) or
+/// drawing fails; [`Error::Setting`] if the fit has no force curves.
 pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()> {
+    crate::plot::check_svg_path(path)?;
     let pred = obj.model_values(&report.solution)?;
     let curves: Vec<usize> = (0..obj.experiments.len())
         .filter(|&k| obj.experiments[k].curve().is_some())

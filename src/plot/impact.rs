@@ -312,7 +312,9 @@ fn draw(
 
 /// Draws all seven figures of `runs` into one SVG at `path` (a 4 × 2 grid, the last cell
 /// naming the scenario `title`).
+/// `path` must end in `.svg` ([`crate::plot::check_svg_path`]).
 pub fn impact_figures(runs: &[Recording], title: &str, path: &Path) -> Result<()> {
+    crate::plot::check_svg_path(path)?;
     check(runs)?;
     let staged = Staged::new(path);
     let e = err(path);

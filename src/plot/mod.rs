@@ -12,6 +12,26 @@ mod impact;
 pub use fit::fit_curves;
 pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
 
+/// Checks that `path` names an SVG file (extension `.svg`, any case): the figures are drawn
+/// as SVG only, and SVG under another name (`.png`) would mislead every viewer.
+///
+/// # Errors
+/// [`Error::Parse`] naming the file and the extension it should have.
+pub fn check_svg_path(path: &Path) -> Result<(), Error> {
+    let ext = path.extension().map(|x| x.to_string_lossy().to_lowercase());
+    if ext.as_deref() == Some("svg") {
+        return Ok(());
+    }
+    let got = ext.map_or("no extension".to_string(), |x| format!(".{x}"));
+    Err(Error::Parse {
+        path: path.to_path_buf(),
+        message: format!(
+            "figures are written as SVG only: name the file *.svg (got {got}; convert it \
+             afterwards, e.g. rsvg-convert -o fig.png fig.svg)"
+        ),
+    })
+}
+
 /// The error of drawing into `path`.
 pub(crate) fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
     move |e| Error::Parse {

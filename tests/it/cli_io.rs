@@ -329,3 +329,48 @@ fn a_file_named_explicitly_is_read_whatever_it_is() {
         .code(2)
         .stderr(predicate::str::contains("no curve files"));
 }
+
+// ---- 5. Figures are SVG: another extension is refused before any work ----
+
+#[test]
+fn plot_outputs_must_be_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let curve = copy("data/curves/silica_1uN.csv", dir.path());
+    for name in ["p.png", "p.pdf", "p"] {
+        let p = dir.path().join(name);
+        let json = dir.path().join("r.json");
+        adhfit()
+            .arg("fit")
+            .arg(&curve)
+            .arg("--scenario")
+            .arg(&sc)
+            .args(["--free", "a_F0", "--plot"])
+            .arg(&p)
+            .arg("--output")
+            .arg(&json)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("--plot").and(predicate::str::contains(".svg")));
+        assert!(!p.exists() && !json.exists(), "{name}: no output");
+        adhfit()
+            .arg("simulate")
+            .arg(&sc)
+            .args(["--model", "ad2", "--plot"])
+            .arg(&p)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("--plot").and(predicate::str::contains(".svg")));
+        assert!(!p.exists(), "{name}");
+    }
+    // The extension in any case is SVG.
+    let p = dir.path().join("p.SVG");
+    adhfit()
+        .arg("simulate")
+        .arg(&sc)
+        .args(["--model", "ad2", "--plot"])
+        .arg(&p)
+        .assert()
+        .success();
+    assert!(std::fs::read_to_string(&p).unwrap().contains("<svg"));
+}
