@@ -17,12 +17,18 @@ pub fn simulation_table(
 ) -> String {
     let mut s = String::new();
     let f_l = scenario.contact.adhesion_force_n;
+    // A normal-only scene simulates v_N0 alone: the header shows only what was simulated.
+    let velocities = if scenario.normal_only() {
+        format!("v_N0 = {} m/s (normal motion only)", start.v_n)
+    } else {
+        format!(
+            "v_N0 = {} m/s, v_T0 = {} m/s, omega0 = {} rad/s",
+            start.v_n, start.v_t, start.omega
+        )
+    };
     let _ = writeln!(
         s,
-        "{title}: v_N0 = {} m/s, v_T0 = {} m/s, omega0 = {} rad/s; {} {:e}",
-        start.v_n,
-        start.v_t,
-        start.omega,
+        "{title}: {velocities}; {} {:e}",
         opts.method.name(),
         opts.method.setting()
     );

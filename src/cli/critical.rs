@@ -53,6 +53,9 @@ pub fn run_critical(a: CriticalArgs) -> Result<ExitCode> {
         start,
         options: opts,
     } = setup(&a.scenario, &a.integration, &a.velocities)?;
+    if let Some(w) = sc.unused_start() {
+        eprintln!("warning: {}: {w}", a.scenario.display());
+    }
     if !(a.rel_tol > 0.0 && a.rel_tol < 0.1) {
         bail!("--rel-tol must be in (0, 0.1) (got {})", a.rel_tol);
     }

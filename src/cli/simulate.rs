@@ -60,6 +60,9 @@ pub fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
         start,
         options: mut opts,
     } = setup(&a.scenario, &a.integration, &a.velocities)?;
+    if let Some(w) = sc.unused_start() {
+        eprintln!("warning: {}: {w}", a.scenario.display());
+    }
     opts.follow_stuck = a.follow_stuck;
     check_svg("--plot", a.plot.as_deref())?;
     let figure_files: Vec<PathBuf> = match &a.plot_dir {

@@ -307,6 +307,54 @@ impl Scenario {
         Ok(scene)
     }
 
+    /// Whether the scene moves along the normal only: a sphere target (two spheres have no
+    /// oblique scene) or `impact.scene = "normal"`.
+    pub fn normal_only(&self) -> bool {
+        self.target.kind == TargetKind::Sphere || self.impact.scene == Some(ImpactScene::Normal)
+    }
+
+    /// A warning when the initial condition has motion the scene does not simulate: a
+    /// non-zero tangential [m/s] or angular [rad/s] velocity in a normal-only scene
+    /// ([`Scenario::normal_only`]); it names the keys and their values. `None` otherwise.
+    pub fn unused_start(&self) -> Option<String> {
+        if !self.normal_only() {
+            return None;
+        }
+        let i = &self.impact;
+        let unused: Vec<String> = [
+            (
+                "impact.tangential_velocity_m_s",
+                i.tangential_velocity_m_s,
+                "m/s",
+            ),
+            (
+                "impact.angular_velocity_rad_s",
+                i.angular_velocity_rad_s,
+                "rad/s",
+            ),
+        ]
+        .into_iter()
+        .filter(|(_, v, _)| *v != 0.0)
+        .map(|(k, v, u)| format!("{k} = {v} {u}"))
+        .collect();
+        if unused.is_empty() {
+            return None;
+        }
+        let why = match self.target.kind {
+            TargetKind::Sphere => {
+                "target.kind = \"sphere\": two spheres move only along the normal"
+            }
+            TargetKind::Plane => {
+                "impact.scene = \"normal\": the particle moves only along the normal"
+            }
+        };
+        Some(format!(
+            "{why}, so {} {} not simulated",
+            unused.join(" and "),
+            if unused.len() == 1 { "is" } else { "are" }
+        ))
+    }
+
     /// The initial condition.
     pub fn start(&self) -> Start<f64> {
         let i = &self.impact;

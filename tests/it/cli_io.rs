@@ -374,3 +374,58 @@ fn plot_outputs_must_be_svg() {
         .success();
     assert!(std::fs::read_to_string(&p).unwrap().contains("<svg"));
 }
+
+// ---- 6. A sphere target simulates the normal motion only, and says so ----
+
+#[test]
+fn a_sphere_target_says_that_it_drops_the_tangential_motion() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let text = std::fs::read_to_string(&sc).unwrap().replace(
+        "kind = \"plane\"",
+        "kind = \"sphere\"\nradius_m = 1.8e-6\ndensity_kg_m3 = 2201.0",
+    );
+    let sphere = dir.path().join("spheres.toml");
+    std::fs::write(&sphere, &text).unwrap();
+    // The scenario has v_T0 = 1 m/s: a warning names the key, the header shows v_N0 only.
+    adhfit()
+        .arg("simulate")
+        .arg(&sphere)
+        .args(["--model", "ad2"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("warning:"))
+        .stderr(predicate::str::contains(
+            "impact.tangential_velocity_m_s = 1 m/s",
+        ))
+        .stderr(predicate::str::contains("angular").not())
+        .stdout(predicate::str::contains(
+            "v_N0 = 1 m/s (normal motion only)",
+        ))
+        .stdout(predicate::str::contains("v_T0").not());
+    adhfit()
+        .arg("critical-velocity")
+        .arg(&sphere)
+        .args(["--rel-tol", "1e-3", "--omega", "-2e3"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains(
+            "impact.tangential_velocity_m_s = 1 m/s and impact.angular_velocity_rad_s = -2000 rad/s",
+        ));
+    // Without tangential motion there is nothing to say; an oblique plane prints all three.
+    adhfit()
+        .arg("simulate")
+        .arg(&sphere)
+        .args(["--model", "ad2", "--vt", "0"])
+        .assert()
+        .success()
+        .stderr(predicate::str::is_empty());
+    adhfit()
+        .arg("simulate")
+        .arg(&sc)
+        .args(["--model", "ad2"])
+        .assert()
+        .success()
+        .stderr(predicate::str::is_empty())
+        .stdout(predicate::str::contains("v_T0 = 1 m/s"));
+}
