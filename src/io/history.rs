@@ -1,14 +1,14 @@
 //! Force-history files: a measured F_N(t) and/or F_T(t) of one impact, as CSV or TSV with the
 //! columns `t_<unit>` (s, ms, us, ns, ps) and `f_n_<unit>` and/or `f_t_<unit>` (N, mN, uN,
-//! nN, pN); `#` comments and blank lines are skipped. Read with the shared line reader and
-//! unit table; messages name the file, line and column. The accepted input is exactly what it
-//! was before the shared reader: no `;` separator, no quoted fields, and a byte-order mark
-//! stays part of the first column's name.
+//! nN, pN); `#` comments and blank lines are skipped. Read as the curve tables are: the shared
+//! line reader (a UTF-8 byte-order mark is dropped), the header's delimiter (comma, semicolon
+//! or tab, the most frequent), fields trimmed and unquoted, the shared unit table; messages
+//! name the file, line and column.
 
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::io::lines::Lines;
+use crate::io::lines::{delimiter, fields, Lines};
 use crate::io::units::Dimension;
 
 /// The columns of a history file, in SI units.
@@ -36,7 +36,7 @@ const COLUMNS: [(&str, Dimension); 3] = [
     ("f_t_", Dimension::Force),
 ];
 
-/// Reads a history file: comma- or tab-separated (tab if the header has one).
+/// Reads a history file: comma-, semicolon- or tab-separated (the header's most frequent).
 ///
 /// # Errors
 /// [`Error::Io`] if the file cannot be read as text; [`Error::Parse`] naming the line (and
@@ -51,17 +51,13 @@ pub fn read_history(path: &Path) -> Result<ForceHistory> {
         path: path.to_path_buf(),
         message: m,
     };
-    let mut lines = Lines::keeping_bom(text.as_bytes());
+    let mut lines = Lines::new(text.as_bytes());
     let mut next = || lines.next_data().map(|l| l.map_err(|f| f.at(path)));
     let header = next()
         .ok_or_else(|| err("no header line: the file is empty or has only comments".into()))??;
-    let delim = if header.text.contains('\t') {
-        '\t'
-    } else {
-        ','
-    };
-    let names: Vec<String> = (header.text.split(delim))
-        .map(|s| s.trim().to_string())
+    let delim = delimiter(&header.text);
+    let names: Vec<String> = (fields(&header.text, delim).into_iter())
+        .map(str::to_string)
         .collect();
     // SI value per unit, with the curve reader's prefixes (case-insensitive).
     let unit = |name: &str, prefix: &str, dim: Dimension| -> Result<Option<f64>> {
@@ -97,7 +93,7 @@ pub fn read_history(path: &Path) -> Result<ForceHistory> {
     let (mut t, mut f_n, mut f_t) = (Vec::new(), Vec::new(), Vec::new());
     while let Some(line) = next() {
         let line = line?;
-        let fields: Vec<&str> = line.text.split(delim).map(str::trim).collect();
+        let fields = fields(&line.text, delim);
         if fields.len() != names.len() {
             return Err(err(format!(
                 "line {}: {} fields, the header has {}",
@@ -143,6 +139,21 @@ mod tests {
         let p = dir.path().join("h.csv");
         std::fs::write(&p, text).unwrap();
         read_history(&p)
+    }
+
+    #[test]
+    fn semicolons_quotes_and_a_byte_order_mark_read_as_the_comma_file() {
+        let comma = read("# h\nt_us,f_n_nN,f_t_nN\n0,1,0.5\n1.5,-2,-0.25\n").unwrap();
+        assert_eq!(comma.t, [0.0, 1.5e-6]);
+        assert_eq!(comma.f_n.as_deref(), Some(&[1e-9, -2e-9][..]));
+        for text in [
+            "# h\nt_us;f_n_nN;f_t_nN\n0;1;0.5\n1.5;-2;-0.25\n",
+            "\u{feff}t_us,f_n_nN,f_t_nN\n0,1,0.5\n1.5,-2,-0.25\n",
+            "\u{feff}\"t_us\";\"f_n_nN\";\"f_t_nN\"\r\n0;1;0.5\r\n1.5;-2;-0.25\r\n",
+            "t_us\tf_n_nN\tf_t_nN\n0\t1\t0.5\n1.5\t-2\t-0.25\n",
+        ] {
+            assert_eq!(read(text).unwrap(), comma, "{text:?}");
+        }
     }
 
     #[test]

@@ -49,14 +49,12 @@ pub(crate) struct Line {
     pub text: String,
 }
 
-/// The lines of a reader one at a time, numbered from 1, without line ends and (unless made
-/// with [`Lines::keeping_bom`]) without a UTF-8 byte-order mark on the first; a line that is
-/// not UTF-8 is an error naming it.
+/// The lines of a reader one at a time, numbered from 1, without line ends and without a
+/// UTF-8 byte-order mark on the first; a line that is not UTF-8 is an error naming it.
 pub(crate) struct Lines<'a> {
     reader: Box<dyn BufRead + 'a>,
     buf: Vec<u8>,
     number: usize,
-    strip_bom: bool,
 }
 
 impl<'a> Lines<'a> {
@@ -66,16 +64,6 @@ impl<'a> Lines<'a> {
             reader: Box::new(reader),
             buf: Vec::new(),
             number: 0,
-            strip_bom: true,
-        }
-    }
-
-    /// As [`Lines::new`], but a byte-order mark stays part of the first line (the history
-    /// reader has always read it so; accepting it there is a change for a later issue).
-    pub(crate) fn keeping_bom(reader: impl BufRead + 'a) -> Self {
-        Lines {
-            strip_bom: false,
-            ..Lines::new(reader)
         }
     }
 
@@ -88,7 +76,7 @@ impl<'a> Lines<'a> {
             Ok(_) => {
                 self.number += 1;
                 let mut b = &self.buf[..];
-                if self.number == 1 && self.strip_bom {
+                if self.number == 1 {
                     b = b.strip_prefix("\u{feff}".as_bytes()).unwrap_or(b);
                 }
                 b = b.strip_suffix(b"\n").unwrap_or(b);
@@ -192,8 +180,6 @@ mod tests {
         let last = lines.next_data().unwrap().unwrap();
         assert_eq!((last.number, last.text.as_str()), (4, "last"));
         assert!(lines.next_line().is_none());
-        let mut kept = Lines::keeping_bom("\u{feff}a".as_bytes());
-        assert_eq!(kept.next_line().unwrap().unwrap().text, "\u{feff}a");
         let mut bad = Lines::new(&b"ok\n\xff\n"[..]);
         bad.next_line().unwrap().unwrap();
         match bad.next_line() {
