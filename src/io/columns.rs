@@ -157,6 +157,7 @@ pub(crate) fn read_rows(
         constant: &constant,
     };
     check(&h, &force, rs, &naming).map_err(|b| Failure::Msg(b.message))?;
+    directions(&h, rs, &at, dist)?;
     let spring_constant = lay.deflection_k.or(opts.spring_constant);
     Ok(ForceCurve {
         name: String::new(),
@@ -166,6 +167,43 @@ pub(crate) fn read_rows(
         spring_constant,
         lines: at,
     })
+}
+
+/// The overall trend of `h` along the rows: the sign of its least-squares slope against the
+/// row index (robust to noise, and to a curve that is not monotonic).
+fn trend(h: &[f64]) -> f64 {
+    let n = h.len() as f64;
+    let (mi, mh) = ((n - 1.0) / 2.0, h.iter().sum::<f64>() / n);
+    (h.iter().enumerate())
+        .map(|(i, x)| (i as f64 - mi) * (x - mh))
+        .sum()
+}
+
+/// Refuses a segment stored in the wrong direction: the approach must move into the sample
+/// overall (h rising along the rows), the retract out of it (h falling), judged by the
+/// segment's trend ([`trend`]), not by monotonicity. `at` are the rows' file lines, `dist`
+/// the distance column's name.
+fn directions(h: &[f64], rs: usize, at: &[usize], dist: &str) -> Result<(), String> {
+    let n = rs.min(h.len());
+    for (seg, range, inwards) in [("approach", 0..n, true), ("retract", n..h.len(), false)] {
+        let s = &h[range.clone()];
+        if s.len() < 2 || (trend(s) > 0.0) == inwards {
+            continue;
+        }
+        let line = |i: usize| at.get(i).copied().unwrap_or(0);
+        let (l0, l1) = (line(range.start), line(range.end - 1));
+        let (way, should) = match inwards {
+            true => ("out of", "into"),
+            false => ("into", "out of"),
+        };
+        let (h0, h1) = (s[0], s[s.len() - 1]);
+        return Err(format!(
+            "the {seg} (line {l0} to line {l1}) moves {way} the sample overall (overlap h from \
+             {h0:.4e} m to {h1:.4e} m, column \"{dist}\"): an {seg} must move {should} it; are \
+             its rows stored in reverse order?"
+        ));
+    }
+    Ok(())
 }
 
 /// The SI value of field `s` of column `c` on line `ln`.

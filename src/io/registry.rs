@@ -94,7 +94,9 @@ pub fn recognise(path: &Path) -> Result<Recognised> {
 /// content, then extension: the afmformats text export (a `# BEGIN METADATA` line; see
 /// [`afmformats`]) or a plain CSV/TSV with unit-suffixed headers (see [`csv`]). The approach
 /// direction is read from the data (the tip moves into the sample on the approach); without
-/// a segment column the retract starts after the maximum overlap.
+/// a segment column the retract starts after the maximum overlap. Each segment must move the
+/// right way overall (the approach into the sample, the retract out of it, judged by the
+/// trend of its rows, not by monotonicity): a segment stored in reverse order is refused.
 ///
 /// # Errors
 /// [`Error::Io`] if the file cannot be read; [`Error::Parse`] (naming line and column) if it

@@ -429,3 +429,77 @@ fn a_sphere_target_says_that_it_drops_the_tangential_motion() {
         .stderr(predicate::str::is_empty())
         .stdout(predicate::str::contains("v_T0 = 1 m/s"));
 }
+
+// ---- 8. A segment stored in the wrong direction is refused ----
+
+/// `text` with the data rows of `segment` (third field) in reverse order.
+fn reverse_segment(text: &str, segment: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let rows: Vec<usize> = (0..lines.len())
+        .filter(|&i| lines[i].ends_with(&format!(",{segment}")))
+        .collect();
+    let mut out = lines.clone();
+    for (k, &i) in rows.iter().enumerate() {
+        out[i] = lines[rows[rows.len() - 1 - k]];
+    }
+    out.join("\n") + "\n"
+}
+
+#[test]
+fn a_reversed_retract_or_approach_is_refused_naming_the_segment_and_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let good = std::fs::read_to_string(shipped("data/curves/silica_1uN.csv")).unwrap();
+    // silica_1uN.csv: header on line 4, approach on lines 5–1004, retract on 1005–2004.
+    for (seg, lines) in [
+        (
+            "retract",
+            "the retract (line 1005 to line 2004) moves into the sample",
+        ),
+        (
+            "approach",
+            "the approach (line 5 to line 1004) moves out of the sample",
+        ),
+    ] {
+        let p = dir.path().join(format!("reversed_{seg}.csv"));
+        std::fs::write(&p, reverse_segment(&good, seg)).unwrap();
+        let e = adhfit::io::read_curve(&p).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with(&p.display().to_string()), "{msg}");
+        assert!(
+            msg.contains(lines) && msg.contains("reverse order"),
+            "{msg}"
+        );
+        adhfit()
+            .arg("fit")
+            .arg(&p)
+            .arg("--scenario")
+            .arg(&sc)
+            .args(["--free", "a_F0"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(lines));
+    }
+}
+
+#[test]
+fn a_noisy_segment_that_is_not_monotonic_still_reads() {
+    // The direction is the overall trend: an approach from -3 to 2 nm and back, every row
+    // displaced by ±0.3 nm alternately (so h goes back and forth from row to row), reads.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("noisy.csv");
+    let mut text = String::from("h_nm,force_nN,segment\n");
+    for i in 0..=50 {
+        let wiggle = if i % 2 == 0 { 0.3 } else { -0.3 };
+        let h = -3.0 + 0.1 * f64::from(i) + wiggle;
+        text += &format!("{h},{},approach\n", 10.0 * h.max(0.0));
+    }
+    for i in 0..=50 {
+        let wiggle = if i % 2 == 0 { 0.3 } else { -0.3 };
+        let h = 2.0 - 0.1 * f64::from(i) + wiggle;
+        text += &format!("{h},{},retract\n", 10.0 * h.max(0.0));
+    }
+    std::fs::write(&p, text).unwrap();
+    let c = adhfit::io::read_curve(&p).unwrap();
+    assert_eq!((c.h.len(), c.retract_start), (102, 51));
+}
