@@ -9,6 +9,7 @@ use crate::impact::method::Method;
 use crate::impact::scene::{Scene, Start};
 use crate::impact::simulate::simulate;
 use crate::impact::state::{Mode, H};
+use crate::impact::summary::Points;
 use crate::impact::{Observer, Options, Sample};
 use crate::real::Real;
 
@@ -33,6 +34,35 @@ pub struct Recording {
     pub contact: Vec<bool>,
     /// Whether the particle is inside the attraction range (h > −a_F0).
     pub in_range: Vec<bool>,
+    /// The characteristic points of this run that exist (L, U, B, F, C, G, A, D; MODEL.md
+    /// §5), from its summary, in that order; the figures mark them.
+    pub points: Vec<Mark>,
+}
+
+/// A characteristic point of a recorded run: its letter and time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mark {
+    /// The letter (L, U, B, F, C, G, A, D).
+    pub label: &'static str,
+    /// Time [s].
+    pub t: f64,
+}
+
+/// The points of `p` that exist, as marks in the order L, U, B, F, C, G, A, D.
+pub fn marks(p: &Points) -> Vec<Mark> {
+    [
+        ("L", p.L.map(|x| x.t)),
+        ("U", p.U.map(|x| x.t)),
+        ("B", p.B.map(|x| x.t)),
+        ("F", p.F.map(|x| x.t)),
+        ("C", p.C.map(|x| x.t)),
+        ("G", p.G.map(|x| x.t)),
+        ("A", p.A.map(|x| x.t)),
+        ("D", p.D.map(|x| x.t)),
+    ]
+    .into_iter()
+    .filter_map(|(label, t)| Some(Mark { label, t: t? }))
+    .collect()
 }
 
 /// Observer that fills a [`Recording`]; asks for a sample every `spacing` seconds while the
@@ -108,9 +138,9 @@ impl<T: Real> Observer<T> for Recorder {
     }
 }
 
-/// Simulates one impact of `model` (its name in the figures) and records it. A run of its
-/// own: the sample times it asks for change the steps, so a summary or a trace must come from
-/// a plain run.
+/// Simulates one impact of `model` (its name in the figures) and records it, with the
+/// characteristic points of this same run. A run of its own: the sample times it asks for
+/// change the steps, so a summary or a trace must come from a plain run.
 pub fn record(
     scene: &Scene<f64>,
     start: &Start<f64>,
@@ -119,6 +149,7 @@ pub fn record(
 ) -> Result<Recording> {
     let spacing = Recorder::spacing(scene, start, opts)?;
     let mut rec = Recorder::new(model, spacing, scene.params.a_f0);
-    simulate(scene, start, opts, &mut rec)?;
+    let (summary, _) = simulate(scene, start, opts, &mut rec)?;
+    rec.run.points = marks(&summary.points);
     Ok(rec.run)
 }

@@ -1,6 +1,8 @@
 //! The paper-style figures of simulated impacts (Jasevičius et al. 2014, figs. 3–9):
 //! F_N(t), h(t), the F_N(h) loop, F_T(t), δ(t), F_T(δ), and F_T against F_N with the Coulomb
-//! cone ±F_T,crit = ±µ F_eff (MODEL.md §4), every recorded model overlaid.
+//! cone ±F_T,crit = ±µ F_eff (MODEL.md §4), every recorded model overlaid, each run's
+//! characteristic points (L, U, B, F, C, G, A, D where they exist) marked by a dot and their
+//! letter in the run's colour.
 
 use std::path::{Path, PathBuf};
 
@@ -188,6 +190,45 @@ fn colour(r: &Recording, k: usize) -> RGBColor {
     }
 }
 
+/// Where time `t` falls in the samples of `r`: the index `i` and weight `w` of the linear
+/// interpolation between samples `i` and `i + 1` (`None` outside the recorded times).
+fn bracket(r: &Recording, t: f64) -> Option<(usize, f64)> {
+    let n = r.t.len();
+    if n == 0 || !(r.t[0]..=r.t[n - 1]).contains(&t) {
+        return None;
+    }
+    // The last sample at or before t (events are samples, so a point's time is one).
+    let i =
+        r.t.partition_point(|&s| s <= t)
+            .saturating_sub(1)
+            .min(n - 1);
+    if i + 1 >= n || r.t[i + 1] <= r.t[i] {
+        return Some((i, 0.0));
+    }
+    Some((i, (t - r.t[i]) / (r.t[i + 1] - r.t[i])))
+}
+
+/// The characteristic points of `r` to mark in figure `fig`: letter and (x, y) in SI. In a
+/// contact-only figure only the points in contact (δ and the cone exist only there).
+fn marked(r: &Recording, fig: &Figure) -> Vec<(&'static str, f64, f64)> {
+    let value = |a: Axis, i: usize, w: f64| {
+        let v = a.values(r);
+        let (x, next) = (*v.get(i)?, v.get(i + 1));
+        Some(x + w * (next.copied().unwrap_or(x) - x))
+    };
+    r.points
+        .iter()
+        .filter_map(|m| {
+            let (i, w) = bracket(r, m.t)?;
+            let touching = r.contact[i] || r.contact.get(i + 1).is_some_and(|&c| c);
+            if fig.contact_only() && !touching {
+                return None;
+            }
+            Some((m.label, value(fig.x, i, w)?, value(fig.y, i, w)?))
+        })
+        .collect()
+}
+
 fn check(runs: &[Recording]) -> Result<()> {
     if runs.iter().all(|r| r.t.len() < 2) {
         return Err(Error::setting(
@@ -273,6 +314,21 @@ fn draw(
                 });
             }
         }
+        // The characteristic points, a dot and the letter in the run's colour.
+        let points: Vec<(&str, (f64, f64))> = marked(r, fig)
+            .into_iter()
+            .map(|(l, x, y)| (l, ((x - sx) * fx, (y - sy) * fy)))
+            .collect();
+        ch.draw_series(points.iter().map(|&(label, p)| {
+            EmptyElement::at(p)
+                + Circle::new((0, 0), 3, c.filled())
+                + Text::new(
+                    label.to_string(),
+                    (4, -14),
+                    ("sans-serif", 13).into_font().color(&c),
+                )
+        }))
+        .map_err(&e)?;
         if cone {
             // The limit along the path, on both sides, where the particle is in contact.
             for sign in [1.0, -1.0] {
@@ -384,6 +440,35 @@ mod tests {
         };
         assert_eq!(segments(&r, true), vec![1..3, 4..6]);
         assert_eq!(segments(&r, false), vec![0..7]);
+    }
+
+    #[test]
+    fn marks_sit_on_the_curve_at_their_times() {
+        use crate::impact::record::Mark;
+        let r = Recording {
+            t: vec![0.0, 1.0, 2.0, 3.0],
+            h: vec![-1.0, 1.0, 3.0, -1.0],
+            f_n: vec![0.0, 10.0, 30.0, 0.0],
+            f_t: vec![0.0, 1.0, -1.0, 0.0],
+            contact: vec![false, true, true, false],
+            in_range: vec![true; 4],
+            points: vec![
+                Mark { label: "L", t: 1.0 },
+                Mark { label: "U", t: 1.5 },
+                Mark { label: "D", t: 3.0 },
+                Mark { label: "X", t: 9.0 },
+            ],
+            ..Recording::default()
+        };
+        let h_t = &FIGURES[1];
+        assert_eq!(
+            marked(&r, h_t),
+            [("L", 1.0, 1.0), ("U", 1.5, 2.0), ("D", 3.0, -1.0)]
+        );
+        // F_T against F_N is drawn in contact only: D (after the contact) is not marked.
+        let cone = &FIGURES[6];
+        let labels: Vec<&str> = marked(&r, cone).iter().map(|m| m.0).collect();
+        assert_eq!(labels, ["L", "U"]);
     }
 
     #[test]

@@ -503,3 +503,67 @@ fn a_noisy_segment_that_is_not_monotonic_still_reads() {
     let c = adhfit::io::read_curve(&p).unwrap();
     assert_eq!((c.h.len(), c.retract_start), (102, 51));
 }
+
+// ---- 9. The simulate figures mark the characteristic points ----
+
+/// The one-letter texts of an SVG (the point labels; no other text is one letter).
+fn letters(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = t.split_once('>')?.1.split_once("</text>")?.0.trim();
+            (body.len() == 1).then(|| body.to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn simulate_figures_mark_each_characteristic_point_that_exists() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let (figs, all, json) = (
+        dir.path().join("figs"),
+        dir.path().join("all.svg"),
+        dir.path().join("s.json"),
+    );
+    adhfit()
+        .arg("simulate")
+        .arg(&sc)
+        .args(["--model", "all", "--plot-dir"])
+        .arg(&figs)
+        .arg("--plot")
+        .arg(&all)
+        .arg("--summary")
+        .arg(&json)
+        .assert()
+        .success();
+    let runs: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    // How many runs reach each point (AnD and AD1 have no G).
+    let reached = |p: &str| runs.iter().filter(|r| !r["points"][p].is_null()).count();
+    assert_eq!(reached("G"), 1);
+    for file in ["f_n_t.svg", "h_t.svg", "f_n_h.svg", "f_t_t.svg"] {
+        let got = letters(&std::fs::read_to_string(figs.join(file)).unwrap());
+        for p in ["L", "U", "B", "F", "C", "G", "A", "D"] {
+            let n = got.iter().filter(|l| *l == p).count();
+            assert_eq!(n, reached(p), "{file}: point {p}");
+        }
+        assert!(
+            got.iter().all(|l| "LUBFCGAD".contains(l.as_str())),
+            "{file}"
+        );
+    }
+    // The contact figures mark the points in contact: L, U, B, F, C and G at least.
+    let got = letters(&std::fs::read_to_string(figs.join("f_t_f_n.svg")).unwrap());
+    for p in ["L", "U", "B", "F", "C", "G"] {
+        assert_eq!(
+            got.iter().filter(|l| *l == p).count(),
+            reached(p),
+            "F_T(F_N): {p}"
+        );
+    }
+    assert!(!got.iter().any(|l| l == "D"), "D is outside the contact");
+    // The one-file figure marks them in each of its seven panels.
+    let got = letters(&std::fs::read_to_string(&all).unwrap());
+    assert!(got.iter().filter(|l| *l == "U").count() >= 7 * reached("U"));
+}
