@@ -1,7 +1,8 @@
 //! `adhfit fit --batch`: every curve fitted on its own, in parallel, with a progress bar on a
 //! terminal; one summary row per curve; a failed curve is reported and the batch goes on. A
 //! directory stands for the files in it that a curve format recognises; the others are
-//! reported as skipped (stderr, and a `skipped` row in the JSON and the summary CSV).
+//! reported as skipped on stderr, a line each, and counted in the table's last line (the JSON
+//! and the summary CSV keep a row per curve).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -24,8 +25,6 @@ enum Status {
     NotConverged,
     /// The file could not be read or fitted (`error` says why).
     Failed,
-    /// A file of a directory that is not a curve file (`error` says why); not fitted.
-    Skipped,
 }
 
 impl Status {
@@ -34,7 +33,6 @@ impl Status {
             Status::Converged => "converged",
             Status::NotConverged => "not_converged",
             Status::Failed => "failed",
-            Status::Skipped => "skipped",
         }
     }
 }
@@ -44,7 +42,7 @@ impl Status {
 struct Row {
     file: String,
     status: Status,
-    /// Why it failed or was skipped.
+    /// Why it failed.
     error: Option<String>,
     report: Option<FitReport>,
 }
@@ -224,7 +222,7 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     skipped.iter().for_each(say_skipped);
-    let mut rows: Vec<Row> = pool.install(|| {
+    let rows: Vec<Row> = pool.install(|| {
         files
             .par_iter()
             .map(|f| {
@@ -235,12 +233,6 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
             .collect()
     });
     bar.finish_and_clear();
-    rows.extend(skipped.into_iter().map(|s| Row {
-        file: s.file.display().to_string(),
-        status: Status::Skipped,
-        error: Some(s.reason),
-        report: None,
-    }));
     let free: Vec<String> = rows
         .iter()
         .find_map(|r| r.report.as_ref().map(|r| r.free.clone()))
@@ -251,9 +243,11 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
     if let Some(p) = a.summary {
         write_atomic(p, &summary_csv(&rows, &free)?)?;
     }
-    let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
-    let (fitted, skips) = (rows.len() - count(Status::Skipped), count(Status::Skipped));
-    let bad = fitted - count(Status::Converged);
+    let fitted = rows.len();
+    let bad = rows
+        .iter()
+        .filter(|r| r.status != Status::Converged)
+        .count();
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else if !a.quiet {
@@ -278,7 +272,7 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
                 (None, None) => println!("{}: {}", r.file, r.status.name()),
             }
         }
-        let skipped = match skips {
+        let skipped = match skipped.len() {
             0 => String::new(),
             n => format!("; {n} other files skipped"),
         };

@@ -249,13 +249,12 @@ fn batch_directory_takes_curve_files_and_reports_the_skipped() {
             )
         })
         .collect();
+    // A row per curve: the skipped files are reported on stderr only.
     assert_eq!(
         status,
         [
             ("one; two, \"x\".csv", "converged"),
             ("silica_2uN.csv", "converged"),
-            ("README.md", "skipped"),
-            ("notes.txt", "skipped"),
         ]
     );
     // The summary read back by a CSV reader: every row has the header's fields, the file name
