@@ -11,15 +11,21 @@ use clap::Args;
 
 use crate::cli::args::ModelsArg;
 use crate::cli::integration::{setup, Integration, Setup, Velocities};
-use crate::cli::output::{check_outputs, write_atomic, TempFile};
+use crate::cli::output::{check_outputs, check_svg, write_atomic, TempFile};
 
 /// Arguments of `adhfit simulate`.
 #[derive(Args)]
 pub struct SimulateArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
-    /// Contact model: the paper's AnD, AD1, AD2, or all three.
-    #[arg(long, value_enum, default_value = "all")]
+    /// Contact model: the paper's AnD, AD1, AD2, or all three (any case).
+    #[arg(
+        long,
+        value_enum,
+        ignore_case = true,
+        hide_possible_values = true,
+        default_value = "all"
+    )]
     model: ModelsArg,
     /// Write the summary as JSON (an array with --model all).
     #[arg(long)]
@@ -54,7 +60,11 @@ pub fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
         start,
         options: mut opts,
     } = setup(&a.scenario, &a.integration, &a.velocities)?;
+    if let Some(w) = sc.unused_start() {
+        eprintln!("warning: {}: {w}", a.scenario.display());
+    }
     opts.follow_stuck = a.follow_stuck;
+    check_svg("--plot", a.plot.as_deref())?;
     let figure_files: Vec<PathBuf> = match &a.plot_dir {
         Some(d) => {
             if d.exists() && !d.is_dir() {
