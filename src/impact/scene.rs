@@ -151,6 +151,17 @@ impl Scene<f64> {
                 "must be > 0 when the particle starts outside the attraction range",
             ));
         }
+        // At the range edge the attraction is cut off: a particle moving away never interacts.
+        if s.gap >= self.params.a_f0 && s.v_n < 0.0 {
+            return Err(Error::param(
+                "impact.normal_velocity_m_s",
+                format!(
+                    "must be ≥ 0 when the particle starts at the edge of the attraction range \
+                     (got {}: it moves away and never interacts)",
+                    s.v_n
+                ),
+            ));
+        }
         Ok(())
     }
 }
@@ -185,5 +196,28 @@ impl Start<f64> {
             v_t: 1.0,
             omega: 0.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_start_moving_away_from_the_range_edge_is_refused() {
+        let scene = Scene::reference_case(Model::AD2);
+        let edge = Start {
+            v_n: -1.0,
+            ..Start::reference_case()
+        };
+        assert!(edge.gap >= scene.params.a_f0);
+        let e = scene.validate_start(&edge).unwrap_err().to_string();
+        assert!(e.contains("impact.normal_velocity_m_s"), "{e}");
+        // Inside the range a particle moving away is still attracted back: allowed.
+        let inside = Start {
+            gap: 0.5 * scene.params.a_f0,
+            ..edge
+        };
+        assert!(scene.validate_start(&inside).is_ok());
     }
 }
