@@ -6,7 +6,7 @@ use num_dual::Dual64;
 
 use crate::error::Result;
 use crate::fit::candidate::{Candidate, Search};
-use crate::fit::covariance::analyse;
+use crate::fit::covariance::analyse_conditional;
 use crate::fit::experiment::dispatch;
 use crate::fit::objective::Objective;
 use crate::fit::quantity::Quantity;
@@ -30,7 +30,12 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         .experiments
         .iter()
         .any(|e| dispatch!(&e.kind, m => m.noise_estimated()));
-    let a = analyse(&r, &jac, sigma_known);
+    // Parameters at a bound are held there: the others' covariance is conditional on them.
+    let mut fixed = vec![false; obj.cols()];
+    for (i, f) in obj.set.free.iter().enumerate() {
+        fixed[i] = f.at_bound(u[i]).is_some();
+    }
+    let a = analyse_conditional(&r, &jac, sigma_known, &fixed);
     let pred = obj.predictions(&u)?;
     let se = |i: usize, scale: f64| {
         let v = a.cov[(i, i)];
@@ -52,11 +57,12 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
                     std_error: se(i, f.slope(u[i])),
                     initial: obj.set.value_of(&p_init, q),
                     unit: q.unit(),
+                    at_bound: f.at_bound(u[i]),
                 },
             )
         })
         .collect();
-    let derived = derived(obj, &u, &u0, &a.cov);
+    let derived = derived(obj, &u, &u0, &a.cov, &fixed);
     let i_a = obj.set.position(Quantity::AF0);
     let mut nuisance = Vec::new();
     for (k, e) in obj.experiments.iter().enumerate() {
@@ -129,12 +135,14 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
 }
 
 /// k_H when W is free (or k_H fixed but a_F0/F_L free), W when k_H is free, with errors by the
-/// delta method on the coordinates' covariance.
+/// delta method on the coordinates' covariance (conditional on the `fixed` coordinates, those
+/// at a bound).
 fn derived(
     obj: &Objective,
     u: &[f64],
     u0: &[f64],
     cov: &nalgebra::DMatrix<f64>,
+    fixed: &[bool],
 ) -> Vec<(String, Estimate)> {
     let set = &obj.set;
     let targets: Vec<Quantity> = if set.is_free(Quantity::KH) {
@@ -170,8 +178,9 @@ fn derived(
                 })
                 .collect();
             let mut var = 0.0;
-            for i in 0..np {
-                for j in 0..np {
+            let held = |i: usize| fixed.get(i).copied().unwrap_or(false);
+            for i in (0..np).filter(|&i| !held(i)) {
+                for j in (0..np).filter(|&j| !held(j)) {
                     var += grad[i] * cov[(i, j)] * grad[j];
                 }
             }
@@ -182,6 +191,7 @@ fn derived(
                     std_error: (var.is_finite() && var >= 0.0).then(|| var.sqrt()),
                     initial: f(u0),
                     unit: q.unit(),
+                    at_bound: None,
                 },
             )
         })

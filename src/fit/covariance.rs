@@ -18,6 +18,57 @@ pub(crate) struct Analysis {
     pub s2: Option<f64>,
 }
 
+/// [`analyse`] conditional on the coordinates `fixed` (parameters at a bound): they are left
+/// out of the Jacobian, so the others' covariance is that with them held, and their own rows
+/// and columns of the covariance are NaN (their column norms are still reported).
+pub(crate) fn analyse_conditional(
+    r: &[f64],
+    jac: &[Vec<f64>],
+    sigma_known: bool,
+    fixed: &[bool],
+) -> Analysis {
+    let n = jac.first().map_or(0, |j| j.len());
+    let keep: Vec<usize> = (0..n)
+        .filter(|&j| !fixed.get(j).copied().unwrap_or(false))
+        .collect();
+    if keep.len() == n {
+        return analyse(r, jac, sigma_known);
+    }
+    let reduced: Vec<Vec<f64>> = jac
+        .iter()
+        .map(|row| keep.iter().map(|&j| row[j]).collect())
+        .collect();
+    let a = analyse(r, &reduced, sigma_known);
+    let mut cov = DMatrix::from_element(n, n, f64::NAN);
+    for (i, &ki) in keep.iter().enumerate() {
+        for (k, &kk) in keep.iter().enumerate() {
+            cov[(ki, kk)] = a.cov[(i, k)];
+        }
+    }
+    let null = a
+        .null
+        .iter()
+        .map(|v| {
+            let mut full = vec![0.0; n];
+            for (i, &ki) in keep.iter().enumerate() {
+                full[ki] = v[i];
+            }
+            full
+        })
+        .collect();
+    let norms = (0..n)
+        .map(|j| jac.iter().map(|row| row[j] * row[j]).sum::<f64>().sqrt())
+        .collect();
+    // s² counts only the coordinates left free as unknowns.
+    Analysis {
+        cov,
+        condition: a.condition,
+        null,
+        norms,
+        s2: a.s2,
+    }
+}
+
 /// Covariance s² (JᵀJ)⁻¹ through the eigen decomposition of the unit-column normal matrix
 /// (pseudo-inverse: directions with eigenvalue below 1e-12 of the largest are undetermined).
 /// With no degrees of freedom left, `sigma_known` (every uncertainty given by the user) lets

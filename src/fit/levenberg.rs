@@ -103,16 +103,37 @@ pub fn is_converged(reason: &TerminationReason) -> bool {
     }
 }
 
-/// A problem whose cost jumps across known walls (e.g. where a data point crosses a model's
-/// cut-off). When a step is rejected and it left [`Walls::walls`]'s box around the current
-/// point, the solver retries at the same damping with the step kept inside: coordinates at a
-/// face whose descent direction points out are held, the others solve the damped system and
-/// the step is clipped to the box. Steps across a wall that lower the cost stay possible.
+/// Where a problem restricts the steps: hard bounds and soft walls.
+///
+/// [`Walls::bounds`] is a fixed box no point may leave (the bounds of a fit's parameters):
+/// the start is projected into it, and every step is a projected one (coordinates at a face
+/// whose descent direction points out are held, the others solve the damped system, and the
+/// step is clipped to the box); the gradient test counts only the coordinates not held, so a
+/// minimum on a face converges there.
+///
+/// [`Walls::walls`] is a box around the current point whose faces are walls the cost jumps
+/// across (e.g. where a data point crosses a model's cut-off). When a step is rejected and it
+/// left that box, the solver retries at the same damping with the step kept inside it, in the
+/// same way. Steps across a wall that lower the cost stay possible.
 pub trait Walls {
     /// A box `(lo, hi)` around `x` (entries may be infinite) whose faces are walls, or `None`.
     fn walls(&self, _x: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         None
     }
+
+    /// A fixed box `(lo, hi)` (entries may be infinite) that every point must stay in, or
+    /// `None`.
+    fn bounds(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        None
+    }
+}
+
+/// The coordinates of `x` at a face of the box `(lo, hi)` whose descent direction `−g` points
+/// out of it.
+fn held_at_faces(x: &[f64], g: &[f64], lo: &[f64], hi: &[f64]) -> Vec<bool> {
+    (0..x.len())
+        .map(|i| (x[i] <= lo[i] && g[i] > 0.0) || (x[i] >= hi[i] && g[i] < 0.0))
+        .collect()
 }
 
 /// Levenberg–Marquardt for min ½‖r(x)‖², as an argmin solver.
@@ -140,6 +161,7 @@ pub struct LevenbergMarquardt {
     jtj: Vec<Vec<f64>>,
     failures: u32,
     exit: Option<Exit>,
+    bounds: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl LevenbergMarquardt {
@@ -156,6 +178,7 @@ impl LevenbergMarquardt {
             jtj: Vec::new(),
             failures: 0,
             exit: None,
+            bounds: None,
         }
     }
 
@@ -212,6 +235,16 @@ impl LevenbergMarquardt {
         cholesky_solve(a, &rhs)
     }
 
+    /// Reduction −gᵀδ − ½ δᵀJᵀJδ of the undamped linear model for the step `d`.
+    fn linear_reduction(&self, g: &[f64], d: &[f64]) -> f64 {
+        let n = d.len();
+        let gd: f64 = d.iter().zip(g).map(|(s, g)| s * g).sum();
+        let q: f64 = (0..n)
+            .map(|i| d[i] * (0..n).map(|j| self.jtj[i][j] * d[j]).sum::<f64>())
+            .sum();
+        -gd - 0.5 * q
+    }
+
     /// `λ *= ν`, `ν *= 2`; beyond `LAMBDA_MAX` sets the damping exit unless `failed_eval`.
     /// Returns whether to stop.
     fn increase_damping(&mut self, failed_eval: bool) -> bool {
@@ -223,8 +256,19 @@ impl LevenbergMarquardt {
         self.exit.is_some()
     }
 
-    /// Store `JᵀJ`, update `D` and set the zero-residual / gtol exits; returns `Jᵀr`.
-    fn absorb(&mut self, jac: &[Vec<f64>], r: &[f64], n: usize) -> Result<Vec<f64>, Error> {
+    /// The coordinates of `x` held at a face of the bounds for the gradient `g` (none without
+    /// bounds).
+    fn held(&self, x: &[f64], g: &[f64]) -> Vec<bool> {
+        match &self.bounds {
+            Some((lo, hi)) => held_at_faces(x, g, lo, hi),
+            None => vec![false; x.len()],
+        }
+    }
+
+    /// Store `JᵀJ`, update `D` and set the zero-residual / gtol exits (the gradient test
+    /// without the coordinates held at a bound); returns `Jᵀr`.
+    fn absorb(&mut self, jac: &[Vec<f64>], r: &[f64], x: &[f64]) -> Result<Vec<f64>, Error> {
+        let n = x.len();
         if jac.len() != r.len() || jac.iter().any(|row| row.len() != n) {
             return Err(violated(format!("Jacobian is not {} x {n}", r.len())));
         }
@@ -243,8 +287,9 @@ impl LevenbergMarquardt {
             *d = d.max(jtj[i][i]).max(DIAG_FLOOR);
         }
         let rnorm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let held = self.held(x, &g);
         let cosine = (0..n)
-            .filter(|&i| jtj[i][i] > 0.0)
+            .filter(|&i| jtj[i][i] > 0.0 && !held[i])
             .map(|i| g[i].abs() / (jtj[i][i].sqrt() * rnorm))
             .fold(0.0, f64::max);
         if 0.5 * rnorm * rnorm <= 1e-300 {
@@ -331,16 +376,25 @@ where
     }
 
     fn init(&mut self, problem: &mut Problem<O>, mut state: LmState) -> Step {
-        let Some(x) = state.take_param() else {
+        let Some(mut x) = state.take_param() else {
             let text = "`LevenbergMarquardt` requires an initial parameter vector (`param`)";
             return Err(argmin_error!(NotInitialized, text));
         };
+        self.bounds = problem.problem("bounds", |o| Ok(o.bounds()))?;
+        if let Some((lo, hi)) = &self.bounds {
+            if lo.len() != x.len() || hi.len() != x.len() {
+                return Err(violated(format!("bounds are not of length {}", x.len())));
+            }
+            for i in 0..x.len() {
+                x[i] = x[i].max(lo[i]).min(hi[i]);
+            }
+        }
         let r = problem.apply(&x)?;
         let cost = half_sq(&r).ok_or_else(|| violated("initial residuals not finite".into()))?;
         let jac = problem.jacobian(&x)?;
         (self.lambda, self.nu, self.failures, self.exit) = (self.lambda0, 2.0, 0, None);
         self.diag.clear();
-        let g = self.absorb(&jac, &r, x.len())?;
+        let g = self.absorb(&jac, &r, &x)?;
         let state = state.param(x).residuals(r).jacobian(jac).gradient(g);
         Ok((state.cost(cost), None))
     }
@@ -353,15 +407,25 @@ where
         let log = |s: &Self, rho: f64, accepted: bool| {
             Some(kv!("lambda" => s.lambda; "rho" => rho; "accepted" => accepted;))
         };
-        let free = vec![false; n];
-        let delta = loop {
-            if let Some(delta) = self.solve(g, &free) {
+        let held = self.held(x, g);
+        let mut delta = loop {
+            if let Some(delta) = self.solve(g, &held) {
                 break delta;
             }
             if self.increase_damping(false) {
                 return Ok((state, log(self, f64::NAN, false)));
             }
         };
+        // A step that leaves the bounds is clipped to them (a projected step).
+        let mut clipped = false;
+        if let Some((lo, hi)) = &self.bounds {
+            for i in 0..n {
+                let d = (x[i] + delta[i]).max(lo[i]).min(hi[i]) - x[i];
+                if d.to_bits() != delta[i].to_bits() {
+                    (delta[i], clipped) = (d, true);
+                }
+            }
+        }
         let dnorm = |v: &[f64]| {
             v.iter()
                 .zip(&self.diag)
@@ -375,9 +439,15 @@ where
             true => Exit::NoStep,
             false => Exit::SmallStep,
         };
-        // Predicted reduction ½ δᵀ(λ D δ − g) of the linear model (a sum of non-negative terms).
-        let gd: f64 = delta.iter().zip(g).map(|(s, g)| s * g).sum();
-        let pred = 0.5 * (self.lambda * dnorm(&delta) - gd);
+        // Predicted reduction ½ δᵀ(λ D δ − g) of the linear model (a sum of non-negative terms);
+        // for a clipped step −gᵀδ − ½ δᵀJᵀJδ.
+        let pred = match clipped {
+            false => {
+                let gd: f64 = delta.iter().zip(g).map(|(s, g)| s * g).sum();
+                0.5 * (self.lambda * dnorm(&delta) - gd)
+            }
+            true => self.linear_reduction(g, &delta),
+        };
         let mut x_new: Vec<f64> = x.iter().zip(&delta).map(|(x, s)| x + s).collect();
         let (mut r_new, mut cost_new) = match trial(problem, &x_new, m) {
             Ok(t) => t,
@@ -396,25 +466,24 @@ where
         if rho <= RHO_ACCEPT {
             // A rejected step that crossed a wall: retry it inside the walls.
             let walls = problem.problem("walls", |o| Ok(o.walls(x)))?;
-            if let Some((lo, hi)) = walls.filter(|(lo, hi)| {
+            if let Some((mut lo, mut hi)) = walls.filter(|(lo, hi)| {
                 x_new
                     .iter()
                     .zip(lo.iter().zip(hi))
                     .any(|(v, (l, h))| v < l || v > h)
             }) {
-                let held: Vec<bool> = (0..n)
-                    .map(|i| (x[i] <= lo[i] && g[i] > 0.0) || (x[i] >= hi[i] && g[i] < 0.0))
-                    .collect();
+                // The walls within the bounds.
+                if let Some((bl, bh)) = &self.bounds {
+                    for i in 0..n {
+                        (lo[i], hi[i]) = (lo[i].max(bl[i]), hi[i].min(bh[i]));
+                    }
+                }
+                let held = held_at_faces(x, g, &lo, &hi);
                 if let Some(mut d) = self.solve(g, &held) {
                     for i in 0..n {
-                        d[i] = (x[i] + d[i]).clamp(lo[i], hi[i]) - x[i];
+                        d[i] = (x[i] + d[i]).max(lo[i]).min(hi[i]) - x[i];
                     }
-                    // Reduction −gᵀδ − ½ δᵀJᵀJδ of the linear model for the clipped step.
-                    let gd: f64 = d.iter().zip(g).map(|(s, g)| s * g).sum();
-                    let q: f64 = (0..n)
-                        .map(|i| d[i] * (0..n).map(|j| self.jtj[i][j] * d[j]).sum::<f64>())
-                        .sum();
-                    let pc = -gd - 0.5 * q;
+                    let pc = self.linear_reduction(g, &d);
                     let xc: Vec<f64> = x.iter().zip(&d).map(|(x, s)| x + s).collect();
                     if let (Ok((rc, cc)), true) = (trial(problem, &xc, m), pc > 0.0) {
                         let rc_rho = (cost - cc) / pc;
@@ -435,7 +504,7 @@ where
             return Ok((state, log(self, rho, false)));
         }
         let jac = problem.jacobian(&x_new)?;
-        let g_new = self.absorb(&jac, &r_new, n)?;
+        let g_new = self.absorb(&jac, &r_new, &x_new)?;
         let kv = log(self, rho, true);
         let factor = (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
         (self.lambda, self.nu) = ((self.lambda * factor).max(LAMBDA_MIN), 2.0);
@@ -548,6 +617,50 @@ mod tests {
         assert_relative_eq!(x[0], 1.0, epsilon = 0.0, max_relative = 1e-9);
         assert_relative_eq!(x[1], 5.0 + 1.0 / 18.5, epsilon = 0.0, max_relative = 1e-9);
         assert!(s.iter < 20, "{} iterations", s.iter);
+    }
+
+    /// The valley of [`Wall`] without the jump, its minimum (2, 5) outside the hard bounds
+    /// x ≤ 1: the constrained minimum is x = 1, y = 5 + 1/18.5 (as for the wall), reached
+    /// exactly and reported as converged (the gradient test skips the held coordinate).
+    struct Bounded;
+
+    impl Operator for Bounded {
+        type Param = Vec<f64>;
+        type Output = Vec<f64>;
+        fn apply(&self, x: &Vec<f64>) -> Result<Vec<f64>, Error> {
+            assert!(x[0] <= 1.0 && x[1] >= -1.0, "left the bounds: {x:?}");
+            Ok(vec![x[0] - 2.0 + 0.5 * (x[1] - 5.0), 3.0 * (x[1] - 5.0)])
+        }
+    }
+
+    impl Jacobian for Bounded {
+        type Param = Vec<f64>;
+        type Jacobian = Vec<Vec<f64>>;
+        fn jacobian(&self, _x: &Vec<f64>) -> Result<Vec<Vec<f64>>, Error> {
+            Ok(vec![vec![1.0, 0.5], vec![0.0, 3.0]])
+        }
+    }
+
+    impl Walls for Bounded {
+        fn bounds(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+            Some((vec![f64::NEG_INFINITY, -1.0], vec![1.0, f64::INFINITY]))
+        }
+    }
+
+    #[test]
+    fn hard_bounds_are_kept_and_a_minimum_on_a_face_converges() {
+        // Also from a start outside the box (projected into it).
+        for x0 in [vec![0.0, 0.0], vec![3.0, -4.0]] {
+            let res = Executor::new(Bounded, LevenbergMarquardt::new())
+                .configure(|s| s.param(x0).max_iters(100))
+                .run()
+                .unwrap();
+            let s = res.state;
+            let x = s.get_best_param().unwrap();
+            assert!(s.get_termination_reason().is_some_and(is_converged));
+            assert_relative_eq!(x[0], 1.0, epsilon = 0.0, max_relative = 1e-12);
+            assert_relative_eq!(x[1], 5.0 + 1.0 / 18.5, epsilon = 0.0, max_relative = 1e-9);
+        }
     }
 
     #[test]

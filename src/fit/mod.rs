@@ -24,6 +24,6 @@ pub mod warnings;
 pub use experiment::{Experiment, Kind, Measured, Observable};
 pub use objective::Objective;
 pub use plan::{FitPlan, Prepared};
-pub use quantity::{Bounds, Free, ParameterSet, Quantity};
+pub use quantity::{Bound, Bounds, Free, ParameterSet, Quantity};
 pub use report::FitReport;
 pub use strategy::{fit, FitOptions};

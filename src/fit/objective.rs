@@ -1,9 +1,9 @@
 //! The joint weighted least-squares objective: residuals of every experiment, and their exact
 //! Jacobian from the same generic code run with dual numbers.
 //!
-//! Coordinates `u`: first the free physical parameters (see [`Free::value`]: logarithms, squashed
-//! into bounds), then per force curve its nuisance parameters, scaled by the curve's length and
-//! force ranges: the data position of the range edge e = L u [m], from which the contact offset
+//! Coordinates `u`: first the free physical parameters (see [`Free::value`]: logarithms, kept in
+//! the box of their bounds, [`Objective::limits`]), then per force curve its nuisance
+//! parameters, scaled by the curve's length and force ranges: the data position of the range edge e = L u [m], from which the contact offset
 //! is c = e + a_F0 (model overlap h − c), force offset f₀ = F u [N] and optionally a baseline
 //! slope s = (F/L) u [N/m] (model force F(h − c) + f₀ + s h).
 //!
@@ -186,6 +186,20 @@ impl Objective {
             if let Some((l, h)) = dispatch!(&ex.kind, m => m.walls(u[b.col], scale)) {
                 (lo[b.col], hi[b.col]) = (l, h);
             }
+        }
+        (lo, hi)
+    }
+
+    /// The box of the coordinates that the bounds of the free parameters set (`ln lo ≤ u ≤
+    /// ln hi`, [`Free::limits`]); nuisance coordinates and unbounded parameters unbounded.
+    /// The optimiser keeps every point inside it.
+    pub fn limits(&self) -> (Vec<f64>, Vec<f64>) {
+        let (mut lo, mut hi) = (
+            vec![f64::NEG_INFINITY; self.cols],
+            vec![f64::INFINITY; self.cols],
+        );
+        for (i, f) in self.set.free.iter().enumerate() {
+            (lo[i], hi[i]) = f.limits();
         }
         (lo, hi)
     }

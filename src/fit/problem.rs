@@ -105,6 +105,17 @@ impl Walls for Problem<'_> {
     fn walls(&self, u: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         self.cauchy.is_none().then(|| self.obj.edge_box(u))
     }
+
+    /// The bounds of the free parameters (the same box in the contact coordinates of the
+    /// robust pass, which differ only in the nuisance columns).
+    fn bounds(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        self.obj
+            .set
+            .free
+            .iter()
+            .any(|f| f.bounds.is_some())
+            .then(|| self.obj.limits())
+    }
 }
 
 impl Jacobian for Problem<'_> {

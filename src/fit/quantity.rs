@@ -1,5 +1,6 @@
 //! The contact parameters a fit can free, how they enter [`Params`], and the coordinates the
-//! optimiser works in (logarithms of the positive quantities, squashed into optional bounds).
+//! optimiser works in (logarithms of the positive quantities, confined to a box by optional
+//! bounds).
 
 use std::fmt;
 use std::str::FromStr;
@@ -131,9 +132,14 @@ pub struct Bounds {
     pub hi: f64,
 }
 
-/// How one free parameter maps from the optimiser's coordinate u to its value x:
-/// `x = exp(u)` without bounds, `x = exp(ln lo + (ln hi − ln lo) σ(u))` with bounds
-/// (σ the logistic function), so every value the optimiser tries is valid.
+/// How one free parameter maps from the optimiser's coordinate u to its value x: `x = exp(u)`,
+/// and with bounds the coordinate is confined to the box `ln lo ≤ u ≤ ln hi`
+/// ([`Free::limits`]), which the optimiser enforces (projected steps, `fit::levenberg`).
+///
+/// The coordinate is not squashed into the bounds (a logistic map of u would make the
+/// Jacobian column vanish at a bound, so a fit could neither reach a bound that binds nor
+/// tell it from an undetermined parameter). A coordinate outside the box, which only a caller
+/// other than the optimiser can give, maps to the nearest bound, so every value is valid.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Free {
     /// The quantity.
@@ -142,48 +148,63 @@ pub struct Free {
     pub bounds: Option<Bounds>,
 }
 
+/// Which bound a parameter ended at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Bound {
+    /// At its lower bound.
+    Lower,
+    /// At its upper bound.
+    Upper,
+}
+
 impl Free {
-    /// Value x from the coordinate u, generic so derivative parts pass through.
-    pub fn value<T: Real>(&self, u: T) -> T {
+    /// The box `(ln lo, ln hi)` of the coordinate u; `(−∞, ∞)` without bounds.
+    pub fn limits(&self) -> (f64, f64) {
         match self.bounds {
-            None => u.exp(),
-            Some(b) => {
-                let (l0, l1) = (b.lo.ln(), b.hi.ln());
-                // The logistic function, written so that neither branch overflows (exp of a
-                // large argument would turn the derivative parts into inf/inf).
-                let s = if u.re() >= 0.0 {
-                    ((-u).exp() + 1.0).recip()
-                } else {
-                    let e = u.exp();
-                    e / (e + 1.0)
-                };
-                (s * (l1 - l0) + l0).exp()
-            }
+            None => (f64::NEG_INFINITY, f64::INFINITY),
+            Some(b) => (b.lo.ln(), b.hi.ln()),
         }
     }
 
-    /// The coordinate u of the value x (x strictly inside the bounds, clamped otherwise).
-    pub fn coordinate(&self, x: f64) -> f64 {
-        match self.bounds {
-            None => x.ln(),
-            Some(b) => {
-                let (l0, l1) = (b.lo.ln(), b.hi.ln());
-                let s = ((x.ln() - l0) / (l1 - l0)).clamp(1e-12, 1.0 - 1e-12);
-                (s / (1.0 - s)).ln()
-            }
+    /// Value x [SI] from the coordinate u, generic so derivative parts pass through (at a
+    /// bound itself the derivative is that of `exp`; beyond it, zero).
+    pub fn value<T: Real>(&self, u: T) -> T {
+        let (l0, l1) = self.limits();
+        if u.re() < l0 {
+            c::<T>(l0.exp())
+        } else if u.re() > l1 {
+            c::<T>(l1.exp())
+        } else {
+            u.exp()
         }
+    }
+
+    /// The coordinate u of the value x (clamped into the bounds).
+    pub fn coordinate(&self, x: f64) -> f64 {
+        let (l0, l1) = self.limits();
+        x.ln().clamp(l0, l1)
     }
 
     /// dx/du at u.
     pub fn slope(&self, u: f64) -> f64 {
-        match self.bounds {
-            None => u.exp(),
-            Some(b) => {
-                let (l0, l1) = (b.lo.ln(), b.hi.ln());
-                // σ(1 − σ) = e^{−|u|} / (1 + e^{−|u|})², finite for any u.
-                let e = (-u.abs()).exp();
-                self.value(u) * (l1 - l0) * e / ((1.0 + e) * (1.0 + e))
-            }
+        let (l0, l1) = self.limits();
+        if (l0..=l1).contains(&u) {
+            u.exp()
+        } else {
+            0.0
+        }
+    }
+
+    /// The bound the coordinate u sits at (within 1e-9 in ln x), if any.
+    pub fn at_bound(&self, u: f64) -> Option<Bound> {
+        let (l0, l1) = self.limits();
+        if u <= l0 + 1e-9 {
+            Some(Bound::Lower)
+        } else if u >= l1 - 1e-9 {
+            Some(Bound::Upper)
+        } else {
+            None
         }
     }
 }
@@ -403,6 +424,26 @@ mod tests {
                 "{u}"
             );
         }
+    }
+
+    /// At a bound the value is the bound and the slope that of exp (a fit can tell a bound
+    /// that binds from a parameter the data do not determine); beyond it the value stays at
+    /// the bound.
+    #[test]
+    fn a_bound_keeps_its_slope() {
+        let f = Free {
+            quantity: Quantity::FL,
+            bounds: Some(Bounds { lo: 1e-9, hi: 3e-9 }),
+        };
+        let (l0, l1) = f.limits();
+        assert_relative_eq!(f.value(l1), 3e-9, max_relative = 1e-14, epsilon = 0.0);
+        assert_relative_eq!(f.slope(l1), 3e-9, max_relative = 1e-14, epsilon = 0.0);
+        assert_relative_eq!(f.slope(l0), 1e-9, max_relative = 1e-14, epsilon = 0.0);
+        assert_eq!(f.at_bound(l1), Some(Bound::Upper));
+        assert_eq!(f.at_bound(l0), Some(Bound::Lower));
+        assert_eq!(f.at_bound(0.5 * (l0 + l1)), None);
+        assert_relative_eq!(f.value(l1 + 5.0), 3e-9, max_relative = 1e-14, epsilon = 0.0);
+        assert_relative_eq!(f.coordinate(1e-6), l1, max_relative = 1e-14, epsilon = 0.0);
     }
 
     #[test]

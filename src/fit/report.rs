@@ -9,17 +9,23 @@ use std::fmt::Write as _;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
+use crate::fit::quantity::Bound;
+
 /// One fitted parameter [SI].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Estimate {
     /// Fitted value.
     pub value: f64,
-    /// Standard error; `None` where the data do not determine it.
+    /// Standard error; `None` where the data do not determine it or the value is at a bound
+    /// (the other parameters' errors are then conditional on it).
     pub std_error: Option<f64>,
     /// Value at the start of the fit.
     pub initial: f64,
     /// SI unit.
     pub unit: &'static str,
+    /// The bound (`"lower"` or `"upper"`) the value ended at; `null` inside its bounds or
+    /// without bounds.
+    pub at_bound: Option<Bound>,
 }
 
 /// Nuisance parameters of one force curve [SI].
@@ -127,9 +133,11 @@ fn ordered<S: Serializer, V: Serialize>(v: &[(String, V)], s: S) -> Result<S::Ok
 }
 
 fn fmt_se(e: &Estimate) -> String {
-    match e.std_error {
-        Some(s) => format!("{s:.4e}"),
-        None => "undetermined".into(),
+    match (e.at_bound, e.std_error) {
+        (Some(Bound::Lower), _) => "at lower bound".into(),
+        (Some(Bound::Upper), _) => "at upper bound".into(),
+        (None, Some(s)) => format!("{s:.4e}"),
+        (None, None) => "undetermined".into(),
     }
 }
 

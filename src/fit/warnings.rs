@@ -66,8 +66,13 @@ pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
             }
         }
     }
+    let at_bound: Vec<bool> = report
+        .parameters
+        .iter()
+        .map(|(_, e)| e.at_bound.is_some())
+        .collect();
     for (i, name) in names.iter().enumerate() {
-        if a.norms[i] == 0.0 && !structural[i] {
+        if a.norms[i] == 0.0 && !structural[i] && !at_bound[i] {
             w.push(format!(
                 "{name}: no experiment depends on it; it is not determined"
             ));
@@ -122,13 +127,19 @@ pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
     }
     for (f, (name, e)) in obj.set.free.iter().zip(&report.parameters) {
         match f.bounds {
-            Some(b) if e.value <= b.lo * (1.0 + 1e-4) || e.value >= b.hi * (1.0 - 1e-4) => {
-                w.push(format!(
-                    "{name} = {:.4e} {} is at its bound ({:e} .. {:e}): the data push it \
-                     further, so the fit is conditional on the bound",
-                    e.value, e.unit, b.lo, b.hi
-                ))
-            }
+            Some(b) if e.at_bound.is_some() => w.push(format!(
+                "{name} = {:.4e} {} is at its {} bound ({:e} .. {:e}): the data push it \
+                 further, so the fit and the other standard errors are conditional on the bound",
+                e.value,
+                e.unit,
+                if e.at_bound == Some(crate::fit::quantity::Bound::Lower) {
+                    "lower"
+                } else {
+                    "upper"
+                },
+                b.lo,
+                b.hi
+            )),
             None if !e.value.is_normal() || !(1e-8..=1e8).contains(&(e.value / e.initial)) => w
                 .push(format!(
                     "{name} ran away from its start ({:.4e} → {:.4e} {}): the data do not bound \

@@ -6,6 +6,7 @@ mod common;
 mod convergence;
 mod figures;
 mod fit;
+mod fit_defects;
 mod fuzz;
 mod gradient;
 mod hard;
