@@ -185,9 +185,7 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
         },
         segments: a.segment,
     };
-    range
-        .validate()
-        .context("--max-indentation/--force-window")?;
+    // The plan checks the range (and every other setting) with the flags' names.
     let critical_velocity = match &a.vcrit {
         Some(v) => {
             let (value, sigma) = match v.split_once(':') {

@@ -130,6 +130,16 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         dof: obj.rows() as i64 - obj.cols() as i64,
         solution: u.clone(),
     };
+    // A non-finite estimate is never a converged fit.
+    if let Some((name, e)) = report
+        .parameters
+        .iter()
+        .chain(&report.derived)
+        .find(|(_, e)| !e.value.is_finite())
+    {
+        report.converged = false;
+        report.reason = format!("non-finite estimate {name} = {}", e.value);
+    }
     report.warnings = warnings(obj, &a, &report);
     Ok(report)
 }

@@ -21,7 +21,7 @@ use crate::io::scenario::Scenario;
 use crate::io::{read_curve_with, ReadOptions};
 
 /// How the curves given to the plan (not those of an experiment file) are fitted and read.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct CurveOptions {
     /// Force noise σ [N]; `None`: estimated from each curve.
     pub noise: Option<f64>,
@@ -31,8 +31,24 @@ pub struct CurveOptions {
     pub retract_offset: bool,
     /// Which points enter the fit.
     pub range: FitRange,
-    /// Spring constant [N/m] for raw AFM heights and the row stride.
+    /// Spring constant [N/m] for raw AFM heights and the row stride (≥ 1; the plan refuses 0).
     pub read: ReadOptions,
+}
+
+impl Default for CurveOptions {
+    /// Estimated noise, constant baseline, no retract offset, every point, every row.
+    fn default() -> Self {
+        CurveOptions {
+            noise: None,
+            baseline_slope: false,
+            retract_offset: false,
+            range: FitRange::default(),
+            read: ReadOptions {
+                spring_constant: None,
+                stride: 1,
+            },
+        }
+    }
 }
 
 /// A fit as files and settings.
@@ -81,20 +97,199 @@ pub struct Prepared<'a> {
     pub free: Vec<Free>,
 }
 
-/// `e` as a refusal of the scenario at `path` ("scenario PATH: why").
+/// What the settings of a curve are called where they are given: the command line's flags
+/// or an experiment file's keys, for the errors that refuse them.
+struct Names {
+    noise: &'static str,
+    stride: &'static str,
+    spring_constant: &'static str,
+    max_indentation: &'static str,
+    force_window: &'static str,
+}
+
+/// The flags of `adhfit fit` (and the Python keywords of the same names).
+const FLAGS: Names = Names {
+    noise: "--noise",
+    stride: "--stride",
+    spring_constant: "--spring-constant",
+    max_indentation: "--max-indentation",
+    force_window: "--force-window",
+};
+
+/// The keys of a `[[curve]]` of an experiment file.
+const FILE_KEYS: Names = Names {
+    noise: "noise_n",
+    stride: "stride",
+    spring_constant: "spring_constant_n_m",
+    max_indentation: "max_indentation_m",
+    force_window: "force_window_n",
+};
+
+/// Checks the settings of a curve: a noise σ > 0 [N], a stride ≥ 1, a spring constant > 0
+/// [N/m], a maximum indentation > 0 [m] and a force window LO < HI [N], all finite where
+/// given. `names` names them in the errors, `prefix` (e.g. the experiment file and curve)
+/// goes before the name.
+fn check_curve(
+    noise: Option<f64>,
+    read: &ReadOptions,
+    range: &FitRange,
+    names: &Names,
+    prefix: &str,
+) -> Result<()> {
+    let refuse =
+        |name: &str, reason: String| Err(Error::setting(format!("{prefix}{name}"), reason));
+    if let Some(s) = noise {
+        if !(s.is_finite() && s > 0.0) {
+            return refuse(
+                names.noise,
+                format!("the force noise σ must be a finite number > 0 N (got {s:e})"),
+            );
+        }
+    }
+    if read.stride == 0 {
+        return refuse(
+            names.stride,
+            "the stride must be ≥ 1 (1 keeps every row, N every N-th)".into(),
+        );
+    }
+    if let Some(k) = read.spring_constant {
+        if !(k.is_finite() && k > 0.0) {
+            return refuse(
+                names.spring_constant,
+                format!("the spring constant must be a finite number > 0 N/m (got {k:e})"),
+            );
+        }
+    }
+    if let Some(m) = range.max_indentation {
+        if !(m.is_finite() && m > 0.0) {
+            return refuse(
+                names.max_indentation,
+                format!("the maximum indentation must be a finite length > 0 m (got {m:e})"),
+            );
+        }
+    }
+    if range.force_window.is_some() {
+        if let Err(e) = range.validate() {
+            return refuse(names.force_window, e.to_string());
+        }
+    }
+    Ok(())
+}
+
+/// Checks the starting values and bounds against the free quantities: every one named must
+/// be free, a start must be finite and > 0 (the fit works in its logarithm) and inside the
+/// quantity's bounds. `bounds_from` says where each bound was given (flag or file).
+fn check_starts_and_bounds(
+    initial: &[(Quantity, f64)],
+    bounds: &[(Quantity, Bounds, String)],
+    free: &[Free],
+) -> Result<()> {
+    let names: Vec<&str> = free.iter().map(|f| f.quantity.name()).collect();
+    let not_free = |what: &str, q: Quantity| {
+        Error::setting(
+            what,
+            format!(
+                "{q} is not free (free: {}): add it to the free parameters or drop its {}",
+                names.join(", "),
+                if what == "--initial" {
+                    "starting value"
+                } else {
+                    "bounds"
+                }
+            ),
+        )
+    };
+    for (q, _, from) in bounds {
+        if !free.iter().any(|f| f.quantity == *q) {
+            return Err(not_free(from, *q));
+        }
+    }
+    for &(q, x) in initial {
+        let Some(f) = free.iter().find(|f| f.quantity == q) else {
+            return Err(not_free("--initial", q));
+        };
+        if !(x.is_finite() && x > 0.0) {
+            return Err(Error::setting(
+                "--initial",
+                format!(
+                    "{q} = {x:e}: a starting value must be a finite number > 0 {} (the fit works \
+                     in ln {q})",
+                    q.unit()
+                ),
+            ));
+        }
+        if let Some(b) = f.bounds {
+            if !(b.lo <= x && x <= b.hi) {
+                return Err(Error::setting(
+                    "--initial",
+                    format!(
+                        "{q} = {x:e} {} is outside its bounds {:e} .. {:e}",
+                        q.unit(),
+                        b.lo,
+                        b.hi
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `e` as a refusal of the scenario at `path` ("scenario PATH: why"); a refused experiment
+/// stays the experiment's.
 fn in_scenario(path: &Path) -> impl Fn(Error) -> Error + '_ {
-    move |e| Error::setting(format!("scenario {}", path.display()), e.to_string())
+    move |e| match e {
+        Error::Experiment { .. } => e,
+        e => Error::setting(format!("scenario {}", path.display()), e.to_string()),
+    }
 }
 
 impl FitPlan {
     /// Reads the experiment file and the scenario, resolves the model and the free quantities
     /// with their bounds, and checks their combination against the scenario (W and k_H, E and
-    /// E*, ...).
+    /// E*, ...), the curve settings (noise, stride, spring constant, fitting range; the
+    /// plan's and each curve's of the experiment file), the starting values and bounds (of
+    /// free quantities only, starts > 0 and inside the bounds) and the optimiser settings.
+    /// Errors name the flag or the file's key.
     pub fn prepare(&self) -> Result<Prepared<'_>> {
+        check_curve(
+            self.curve.noise,
+            &self.curve.read,
+            &self.curve.range,
+            &FLAGS,
+            "",
+        )?;
+        if self.starts == Some(0) {
+            return Err(Error::setting(
+                "--starts",
+                "the number of starts must be ≥ 1",
+            ));
+        }
         let file = match &self.experiment {
             Some(p) => Some((ExperimentFile::load(p)?, p.clone())),
             None => None,
         };
+        if let Some((f, p)) = &file {
+            for c in &f.curve {
+                let read = ReadOptions {
+                    spring_constant: c.spring_constant_n_m,
+                    stride: c.stride.unwrap_or(1),
+                };
+                let range = FitRange {
+                    max_indentation: c.max_indentation_m,
+                    force_window: c.force_window_n.map(|[lo, hi]| (lo, hi)),
+                    segments: c.segment.unwrap_or_default(),
+                };
+                let prefix = format!("{} curve {}: ", p.display(), c.file.display());
+                check_curve(c.noise_n, &read, &range, &FILE_KEYS, &prefix)?;
+            }
+            if f.fit.as_ref().and_then(|s| s.starts) == Some(0) {
+                return Err(Error::setting(
+                    format!("{}: fit.starts", p.display()),
+                    "the number of starts must be ≥ 1",
+                ));
+            }
+        }
         let scenario_path = match (&self.scenario, &file) {
             (Some(p), _) => p.clone(),
             (None, Some((f, p))) => match &f.scenario {
@@ -124,21 +319,35 @@ impl FitPlan {
                     .collect::<Result<_>>()?;
             }
         }
-        let mut bounds: Vec<(Quantity, Bounds)> = match &file {
-            Some((f, p)) => f.bounds(p)?,
+        // Each bound with where it was given (the file's key or the flag).
+        let mut bounds: Vec<(Quantity, Bounds, String)> = match &file {
+            Some((f, p)) => f
+                .bounds(p)?
+                .into_iter()
+                .map(|(q, b)| (q, b, format!("{}: bounds", p.display())))
+                .collect(),
             None => vec![],
         };
         for &(q, b) in &self.bounds {
-            bounds.retain(|(x, _)| *x != q);
-            bounds.push((q, b));
+            bounds.retain(|(x, _, _)| *x != q);
+            bounds.push((q, b, "--bounds".into()));
         }
         let free: Vec<Free> = quantities
             .into_iter()
             .map(|quantity| {
-                let bounds = bounds.iter().find(|(q, _)| *q == quantity).map(|b| b.1);
+                let bounds = bounds.iter().find(|(q, _, _)| *q == quantity).map(|b| b.1);
                 Free { quantity, bounds }
             })
             .collect();
+        for (q, b, from) in &bounds {
+            if !(b.lo > 0.0 && b.hi > b.lo && b.hi.is_finite()) {
+                return Err(Error::setting(
+                    from.as_str(),
+                    format!("{q}: need 0 < LO < HI < ∞ (got {} .. {})", b.lo, b.hi),
+                ));
+            }
+        }
+        check_starts_and_bounds(&self.initial, &bounds, &free)?;
         // The combination of free parameters against the scenario (W and k_H, E and E*, ...).
         let base = scenario
             .scene(model)

@@ -94,3 +94,125 @@ fn a_bound_that_binds_is_reached_and_reported() {
     assert!(a.std_error.is_some_and(|s| s > 0.0 && s < 0.01 * a.value));
     assert!(!r.table().contains("undetermined"), "{}", r.table());
 }
+
+fn adhfit() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("adhfit").unwrap()
+}
+
+/// A temporary directory with copies of the silica scenario and the 1 µN curve (CLI tests
+/// never run on the shipped inputs in place); returns it with the copies' paths.
+fn copies() -> (tempfile::TempDir, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sc = dir.path().join("paper_silica.toml");
+    let cv = dir.path().join("silica_1uN.csv");
+    std::fs::copy(root.join(SILICA), &sc).unwrap();
+    std::fs::copy(root.join(CURVE_1UN), &cv).unwrap();
+    let s = |p: PathBuf| p.to_str().unwrap().to_string();
+    (dir, s(sc), s(cv))
+}
+
+/// Item 2: settings that cannot be meant are refused with exit 2 and the flag named, before
+/// any output (each of these ran, or was silently dropped, before).
+#[test]
+fn bad_fit_settings_exit_2_naming_the_flag() {
+    let (dir, sc, cv) = copies();
+    let out = dir.path().join("fit.json");
+    for (extra, flag) in [
+        (
+            vec!["--free", "a_F0,F_L", "--initial", "F_L=-1e-9"],
+            "--initial",
+        ),
+        (
+            vec!["--free", "a_F0,F_L", "--initial", "F_L=0"],
+            "--initial",
+        ),
+        (
+            vec!["--free", "a_F0,F_L,E_star", "--initial", "E_star=-5"],
+            "--initial",
+        ),
+        // A start for, or bounds on, a parameter that is not free.
+        (
+            vec!["--free", "a_F0,F_L", "--initial", "E_star=5e10"],
+            "--initial",
+        ),
+        (
+            vec!["--free", "a_F0,F_L", "--bounds", "E_star=1e9:1e12"],
+            "--bounds",
+        ),
+        // A start outside the bounds.
+        (
+            vec![
+                "--free",
+                "a_F0,F_L",
+                "--initial",
+                "F_L=5e-9",
+                "--bounds",
+                "F_L=1e-9:3e-9",
+            ],
+            "--initial",
+        ),
+        (vec!["--free", "a_F0,F_L", "--stride", "0"], "--stride"),
+        (
+            vec!["--free", "a_F0,F_L", "--max-indentation=-1e-9"],
+            "--max-indentation",
+        ),
+        // A range too small to hold points in contact (gave E* = inf with exit 0).
+        (
+            vec!["--free", "a_F0,F_L,E_star", "--max-indentation", "1e-15"],
+            "--max-indentation",
+        ),
+        (vec!["--free", "a_F0,F_L", "--noise", "0"], "--noise"),
+        (vec!["--free", "a_F0,F_L", "--noise=-1e-9"], "--noise"),
+    ] {
+        let a = adhfit()
+            .args(["fit", &cv, "--scenario", &sc])
+            .args(&extra)
+            .arg("--output")
+            .arg(&out)
+            .assert()
+            .code(2)
+            .stdout(predicates::str::is_empty());
+        let err = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+        assert!(err.contains(flag), "{extra:?}: {err}");
+        assert!(!out.exists(), "{extra:?} wrote {}", out.display());
+    }
+}
+
+/// Item 2: the same checks in the library, so a batch refuses a bad noise once in
+/// `FitPlan::prepare` (before any curve is read) and an experiment file's keys are checked
+/// like the flags.
+#[test]
+fn the_plan_refuses_bad_settings_before_reading_curves() {
+    let mut p = plan(&[Quantity::AF0, Quantity::FL], &[]);
+    p.curve.noise = Some(-1e-9);
+    let e = p.prepare().unwrap_err();
+    assert!(
+        e.to_string().contains("--noise") && !e.is_computation(),
+        "{e}"
+    );
+    p.curve.noise = Some(f64::NAN);
+    assert!(p.prepare().is_err());
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(root.join(SILICA), dir.path().join("s.toml")).unwrap();
+    let file = dir.path().join("e.toml");
+    std::fs::write(
+        &file,
+        "scenario = \"s.toml\"\nfree = [\"a_F0\", \"F_L\"]\n\n[[curve]]\nfile = \"missing.csv\"\nstride = 0\n",
+    )
+    .unwrap();
+    let p = FitPlan {
+        experiment: Some(file.clone()),
+        ..FitPlan::default()
+    };
+    let e = p.prepare().unwrap_err().to_string();
+    assert!(e.contains("stride") && e.contains("e.toml"), "{e}");
+    std::fs::write(
+        &file,
+        "scenario = \"s.toml\"\nfree = [\"a_F0\"]\nbounds = { F_L = [1e-9, 3e-9] }\n",
+    )
+    .unwrap();
+    let e = p.prepare().unwrap_err().to_string();
+    assert!(e.contains("bounds") && e.contains("F_L is not free"), "{e}");
+}

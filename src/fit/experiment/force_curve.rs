@@ -118,6 +118,25 @@ impl Measurement for CurveTarget {
                 ),
             ));
         }
+        // A maximum indentation must leave points in contact: without them the elastic
+        // modulus is not determined (it would run off to infinity).
+        if let Some(m) = self.range.max_indentation {
+            let inside = index
+                .iter()
+                .filter(|&&i| self.curve.h[i] - ft.contact > 0.0)
+                .count();
+            if inside < MIN_POINTS {
+                return Err(Error::experiment(
+                    name,
+                    format!(
+                        "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
+                         keeps {inside} points in contact past the estimated contact point \
+                         {:e} m (at least {MIN_POINTS} needed): give a larger one",
+                        ft.contact
+                    ),
+                ));
+            }
+        }
         Ok(index)
     }
 

@@ -27,13 +27,14 @@ impl FitRange {
         *self == FitRange::default()
     }
 
-    /// Checks the limits are numbers in order.
+    /// Checks the limits: a maximum indentation finite and > 0 [m], a force window of
+    /// numbers LO < HI [N].
     pub fn validate(&self) -> Result<()> {
         if let Some(m) = self.max_indentation {
-            if !m.is_finite() {
+            if !(m.is_finite() && m > 0.0) {
                 return Err(Error::setting(
                     "",
-                    format!("maximum indentation must be a finite length in m (got {m})"),
+                    format!("maximum indentation must be a finite length > 0 m (got {m})"),
                 ));
             }
         }
