@@ -78,7 +78,8 @@ pub struct FitArgs {
     /// Seed of the random shift of the Halton scan (--starts).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Iteration limit per start.
+    /// Levenberg–Marquardt iterations per start, over all its passes (robust pass, least
+    /// squares, edge moves); a fit the limit stops is not converged (exit 1). Default 200.
     #[arg(long)]
     pub max_iterations: Option<u64>,
     /// Write the report as JSON.

@@ -14,6 +14,9 @@ pub struct Candidate {
     pub reason: String,
     /// Whether that run met a convergence test.
     pub converged: bool,
+    /// Iterations left of the per-start limit of the start it came from (for the edge moves
+    /// that continue from it).
+    pub iterations_left: u64,
 }
 
 /// What the search found, and the work it took.

@@ -162,12 +162,13 @@ impl Observe<LmState> for Progress {
 /// A finished run.
 pub(crate) type Run<'a> = OptimizationResult<Problem<'a>, LevenbergMarquardt, LmState>;
 
-/// One Levenberg–Marquardt run from `u`.
+/// One Levenberg–Marquardt run from `u` of at most `max_iters` iterations.
 pub(crate) fn run<'a>(
     obj: &'a Objective,
     cauchy: Option<f64>,
     robust_done: bool,
     u: Vec<f64>,
+    max_iters: u64,
     opts: &FitOptions,
 ) -> std::result::Result<Run<'a>, argmin::core::Error> {
     // The robust pass only has to reach the basin: loose tolerances; least squares polishes.
@@ -185,8 +186,8 @@ pub(crate) fn run<'a>(
         Some(_) => to_contact(obj, &u),
         None => u,
     };
-    let mut ex = Executor::new(Problem { obj, cauchy }, lm)
-        .configure(|s| s.param(u).max_iters(opts.max_iterations));
+    let mut ex =
+        Executor::new(Problem { obj, cauchy }, lm).configure(|s| s.param(u).max_iters(max_iters));
     if opts.verbose {
         ex = ex.add_observer(Progress, ObserverMode::Always);
     }

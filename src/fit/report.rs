@@ -69,7 +69,7 @@ pub struct ExperimentFit {
 /// wall time (the report's `effort`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FitWork {
-    /// Optimiser iterations, summed over starts.
+    /// Levenberg–Marquardt iterations, summed over all passes and starts.
     pub iterations: u64,
     /// Residual (cost) evaluations, f64.
     pub cost_evaluations: u64,
@@ -79,6 +79,8 @@ pub struct FitWork {
     pub wall_time_s: f64,
     /// Number of starting points tried.
     pub starts: usize,
+    /// The iteration limit per start (over its robust pass, least squares and edge moves).
+    pub max_iterations: u64,
 }
 
 /// The result of a fit (the `--output` JSON).
@@ -213,13 +215,14 @@ impl FitReport {
         let _ = writeln!(
             s,
             "condition number {:.3e}; cost {:.6e}; {} iterations, {} cost and {} Jacobian \
-             evaluations, {} start(s), {:.3} s",
+             evaluations, {} start(s) (limit {} iterations each), {:.3} s",
             self.condition_number,
             self.cost,
             self.effort.iterations,
             self.effort.cost_evaluations,
             self.effort.gradient_evaluations,
             self.effort.starts,
+            self.effort.max_iterations,
             self.effort.wall_time_s
         );
         for w in &self.warnings {

@@ -60,33 +60,35 @@ fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
 /// Scale [σ] of the Cauchy loss of the first pass.
 const ROBUST_SCALE: f64 = 3.0;
 
-/// The candidate of a finished run, where it reached a finite cost. `limit`: the iteration
-/// limit, named in the reason when it stopped the run (the starts' runs; the edge moves report
-/// argmin's text).
-fn candidate(res: &Run<'_>, limit: Option<u64>) -> Option<Candidate> {
+/// The candidate of a finished least-squares run, where it reached a finite cost. `limit`:
+/// the iteration limit per start, named in the reason when it stopped the run; `left`: the
+/// iterations of it still left after this run.
+fn candidate(res: &Run<'_>, limit: u64, left: u64) -> Option<Candidate> {
     let st = res.state();
     let reason = st.get_termination_reason();
     let converged = res.solver().exit().is_some_and(Exit::is_converged);
-    let reason = reason.map_or("stopped".to_string(), |r| match (r, limit) {
-        (TerminationReason::MaxItersReached, Some(n)) => format!("iteration limit {n} reached"),
-        (r, _) => r.text().to_string(),
+    let reason = reason.map_or("stopped".to_string(), |r| match r {
+        TerminationReason::MaxItersReached => format!(
+            "iteration limit {limit} reached (per start, over the robust pass, least squares \
+             and edge moves)"
+        ),
+        r => r.text().to_string(),
     });
-    let u = match limit {
-        Some(_) => st.get_best_param().or(st.get_param()),
-        None => st.get_best_param(),
-    }?;
+    let u = st.get_best_param().or(st.get_param())?;
     let cost = st.get_best_cost();
     cost.is_finite().then(|| Candidate {
         cost,
         u: u.clone(),
         reason,
         converged,
+        iterations_left: left,
     })
 }
 
 /// Searches the minimum of `obj`: from the guess (and more starts if asked) a robust pass when
 /// the data have walls (force curves), then least squares; the lowest cost is kept and
-/// improved by edge moves.
+/// improved by edge moves. `opts.max_iterations` limits the iterations of each start over
+/// all of its passes (the edge moves spend what the best start left).
 pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     let u0 = initial_coordinates(obj, opts);
     let mut starts = multistart(obj, &u0, opts)?;
@@ -110,11 +112,14 @@ pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
         .experiments
         .iter()
         .any(|e| dispatch!(&e.kind, m => m.has_walls()));
+    let limit = opts.max_iterations;
     for mut u in starts.0 {
         let mut robust = false;
+        let mut left = limit;
         if walled {
-            match run(obj, Some(ROBUST_SCALE), false, u.clone(), opts) {
+            match run(obj, Some(ROBUST_SCALE), false, u.clone(), left, opts) {
                 Ok(res) => {
+                    left = left.saturating_sub(res.state().get_iter());
                     count(&res, &mut iters, &mut n_cost, &mut n_jac);
                     if let Some(p) = res.state().get_best_param() {
                         u = from_contact(obj, p);
@@ -124,15 +129,16 @@ pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
                 Err(e) => last_error = Some(e.to_string()),
             }
         }
-        let res = match run(obj, None, robust, u, opts) {
+        let res = match run(obj, None, robust, u, left, opts) {
             Ok(res) => res,
             Err(e) => {
                 last_error = Some(e.to_string());
                 continue;
             }
         };
+        left = left.saturating_sub(res.state().get_iter());
         count(&res, &mut iters, &mut n_cost, &mut n_jac);
-        if let Some(c) = candidate(&res, Some(opts.max_iterations)) {
+        if let Some(c) = candidate(&res, limit, left) {
             if best.as_ref().is_none_or(|b| c.cost < b.cost) {
                 best = Some(c);
             }
@@ -145,11 +151,16 @@ pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
         let Some(b) = best.as_mut() else { break };
         let mut improved = false;
         for cand in edge_moves(obj, &b.u) {
-            let Ok(res) = run(obj, None, true, cand, opts) else {
+            if b.iterations_left == 0 {
+                break;
+            }
+            let Ok(res) = run(obj, None, true, cand, b.iterations_left, opts) else {
                 continue;
             };
             count(&res, &mut iters, &mut n_cost, &mut n_jac);
-            if let Some(c) = candidate(&res, None) {
+            let left = b.iterations_left.saturating_sub(res.state().get_iter());
+            b.iterations_left = left;
+            if let Some(c) = candidate(&res, limit, left) {
                 if c.cost < b.cost * (1.0 - 1e-9) {
                     *b = c;
                     improved = true;
@@ -175,6 +186,7 @@ pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
             gradient_evaluations: n_jac,
             wall_time_s: 0.0,
             starts: n_starts,
+            max_iterations: limit,
         },
     })
 }

@@ -216,3 +216,87 @@ fn the_plan_refuses_bad_settings_before_reading_curves() {
     let e = p.prepare().unwrap_err().to_string();
     assert!(e.contains("bounds") && e.contains("F_L is not free"), "{e}");
 }
+
+/// Item 3: `max_iterations` limits the iterations of each start over all its passes. The
+/// default fit of the 1 µN curve converges in N iterations; a limit of N gives the same fit,
+/// N − 1 stops it (not converged, the limit named), 0 leaves it at the start, and with three
+/// starts no more than 3 × the limit are spent.
+#[test]
+fn the_iteration_limit_counts_every_pass_of_a_start() {
+    let free = [Quantity::AF0, Quantity::FL, Quantity::EStar];
+    let (obj, opts) = objective(&plan(&free, &[]), &[CURVE_1UN]);
+    let full = fit(&obj, &opts).unwrap();
+    assert!(full.converged, "{}", full.reason);
+    let n = full.effort.iterations;
+    assert!(n >= 2 && n <= opts.max_iterations, "{n}");
+    let with = |limit: u64, starts: usize| {
+        let o = FitOptions {
+            max_iterations: limit,
+            starts,
+            ..opts.clone()
+        };
+        fit(&obj, &o).unwrap()
+    };
+    let exact = with(n, 1);
+    assert!(
+        exact.converged && exact.effort.iterations == n,
+        "{}",
+        exact.table()
+    );
+    assert_eq!(exact.solution, full.solution);
+    for limit in [n - 1, 5, 2, 1] {
+        let r = with(limit, 1);
+        assert!(!r.converged, "limit {limit}: {}", r.table());
+        assert!(
+            r.reason.contains(&format!("iteration limit {limit}")),
+            "{}",
+            r.reason
+        );
+        assert!(
+            r.effort.iterations <= limit,
+            "limit {limit}: {}",
+            r.effort.iterations
+        );
+        assert_eq!(r.effort.max_iterations, limit);
+    }
+    let zero = with(0, 1);
+    assert_eq!(zero.effort.iterations, 0);
+    for (_, e) in &zero.parameters {
+        assert_eq!(e.value.to_bits(), e.initial.to_bits());
+    }
+    let three = with(4, 3);
+    assert!(
+        three.effort.iterations <= 3 * 4,
+        "{}",
+        three.effort.iterations
+    );
+}
+
+/// Item 3 on the command line: a limit of 5 (printed "19 iterations … converged" before) and
+/// of 2 end "NOT converged" with exit 1, the limit named and the report still written.
+#[test]
+fn the_iteration_limit_on_the_command_line() {
+    let (dir, sc, cv) = copies();
+    for limit in ["5", "2"] {
+        let out = dir.path().join(format!("fit{limit}.json"));
+        let a = adhfit()
+            .args(["fit", &cv, "--scenario", &sc, "--free", "a_F0,F_L,E_star"])
+            .args(["--max-iterations", limit, "--output"])
+            .arg(&out)
+            .assert()
+            .code(1);
+        let table = String::from_utf8_lossy(&a.get_output().stdout).to_string();
+        assert!(
+            table.contains("NOT converged") && table.contains(&format!("iteration limit {limit}")),
+            "{table}"
+        );
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(v["converged"], false);
+        let it = v["effort"]["iterations"].as_u64().unwrap();
+        assert!(
+            it <= limit.parse().unwrap(),
+            "{it} iterations for limit {limit}"
+        );
+    }
+}
