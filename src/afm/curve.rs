@@ -29,6 +29,19 @@ pub struct ForceCurve {
     pub spring_constant: Option<f64>,
     /// 1-based line number in the file of each point (for messages); empty for in-memory curves.
     pub lines: Vec<usize>,
+    /// The file's columns the distance and the force came from (for messages); `None` for
+    /// in-memory curves.
+    pub columns: Option<Columns>,
+}
+
+/// The columns of a curve file that a curve was read from, as the header names them (with
+/// their units, e.g. `h_nm`, `force_nN`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Columns {
+    /// The distance column.
+    pub distance: String,
+    /// The force column.
+    pub force: String,
 }
 
 impl ForceCurve {
@@ -59,6 +72,7 @@ impl ForceCurve {
             retract_start,
             spring_constant,
             lines,
+            columns: None,
         })
     }
 

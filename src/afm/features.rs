@@ -6,6 +6,114 @@
 
 use crate::afm::curve::ForceCurve;
 
+/// SI prefixes by power of ten (multiples of 3), for suggesting a unit.
+const PREFIXES: [(i32, &str); 8] = [
+    (-18, "a"),
+    (-15, "f"),
+    (-12, "p"),
+    (-9, "n"),
+    (-6, "u"),
+    (-3, "m"),
+    (0, ""),
+    (3, "k"),
+];
+
+/// The power of ten of the prefix of `unit` (e.g. `nm` → −9, `N` → 0, `µN` → −6) for the base
+/// unit `base` (`m` or `N`), if it is one of [`PREFIXES`].
+fn prefix_power(unit: &str, base: &str) -> Option<i32> {
+    let p = unit.strip_suffix(base)?;
+    let p = if p == "µ" || p == "μ" { "u" } else { p };
+    PREFIXES.iter().find(|(_, s)| *s == p).map(|(e, _)| *e)
+}
+
+/// The unit a column `name` (`h_m`, `force_uN`) would have if its values were 10^`power`
+/// times smaller in SI, e.g. `h_m` with −9 → `nm`; `None` where the name shows no unit.
+fn shifted_unit(name: &str, base: &str, power: i32) -> Option<String> {
+    let unit = name.rsplit_once('_').map_or(name, |(_, u)| u);
+    let e = prefix_power(unit, base)? + power;
+    PREFIXES
+        .iter()
+        .find(|(x, _)| *x == e)
+        .map(|(_, p)| format!("{p}{base}"))
+}
+
+/// The smallest number of factors 1000 that bring `value` below `limit`, if at most 6 do.
+fn thousands(value: f64, limit: f64) -> Option<i32> {
+    (1..=6).find(|&k| value * 10f64.powi(-3 * k) < limit)
+}
+
+/// Checks that a curve's distances and forces are plausible in SI for a probe of effective
+/// radius `r_eff` [m] and effective modulus `e_star` [Pa] (a wrong unit in a header is the
+/// usual cause otherwise): the indentation past the estimated contact point below R (the
+/// model assumes h ≪ R), the largest force above the baseline below (4/3) E* R², the Hertz
+/// force at h = R (eq. 4), and neither the distance span below 1 pm nor the force span below
+/// 1 fN. The reason otherwise, naming the column (where the curve was read from a file) and
+/// the unit that would bring the values into range (indentation below R/10, force below
+/// 0.1^{3/2} (4/3) E* R²).
+pub fn check_units(curve: &ForceCurve, r_eff: f64, e_star: f64) -> Result<(), String> {
+    let cols = curve.columns.as_ref();
+    let dist = cols.map_or("the distances".to_string(), |c| {
+        format!("column \"{}\"", c.distance)
+    });
+    let frc = cols.map_or("the forces".to_string(), |c| {
+        format!("column \"{}\"", c.force)
+    });
+    let suggest = |name: Option<&String>, base: &str, k: Option<i32>| -> String {
+        match (
+            k,
+            name.and_then(|n| k.and_then(|k| shifted_unit(n, base, -3 * k))),
+        ) {
+            (Some(_), Some(u)) => format!(": the values look like {u}, not {}", unit_of(name)),
+            (Some(k), None) => format!(": the values look 1e{} times too large", 3 * k),
+            (None, _) => String::new(),
+        }
+    };
+    let ft = features(curve, noise_estimate(&curve.force));
+    let (h_lo, h_hi) = crate::afm::curve::min_max(&curve.h);
+    if ft.h_u >= r_eff {
+        let k = thousands(ft.h_u, 0.1 * r_eff);
+        return Err(format!(
+            "{dist}: the indentation past the estimated contact point reaches {:.3e} m, not \
+             below the probe radius R = {r_eff:.3e} m (the model needs h ≪ R){}",
+            ft.h_u,
+            suggest(cols.map(|c| &c.distance), "m", k)
+        ));
+    }
+    if h_hi - h_lo < 1e-12 {
+        return Err(format!(
+            "{dist}: the distances span {:.3e} m, less than 1 pm: check the column's unit",
+            h_hi - h_lo
+        ));
+    }
+    let elastic = 4.0 / 3.0 * e_star * r_eff * r_eff;
+    if ft.f_u >= elastic {
+        let k = thousands(ft.f_u, 0.1f64.powf(1.5) * elastic);
+        return Err(format!(
+            "{frc}: the force reaches {:.3e} N above the baseline, beyond (4/3) E* R² = \
+             {elastic:.3e} N, the Hertz force at an indentation of the probe radius{}",
+            ft.f_u,
+            suggest(cols.map(|c| &c.force), "N", k)
+        ));
+    }
+    let (f_lo, f_hi) = crate::afm::curve::min_max(&curve.force);
+    if f_hi - f_lo < 1e-15 {
+        return Err(format!(
+            "{frc}: the forces span {:.3e} N, less than 1 fN: check the column's unit",
+            f_hi - f_lo
+        ));
+    }
+    Ok(())
+}
+
+/// The unit part of a column name (`h_m` → `m`), or the name itself.
+fn unit_of(name: Option<&String>) -> String {
+    name.map_or(String::new(), |n| {
+        n.rsplit_once('_')
+            .map_or(n.as_str(), |(_, u)| u)
+            .to_string()
+    })
+}
+
 /// Features read off one force curve, in SI units and data coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CurveFeatures {
@@ -121,4 +229,20 @@ pub fn noise_estimate(f: &[f64]) -> f64 {
     let mid = d2.len() / 2;
     let (_, med, _) = d2.select_nth_unstable_by(mid, f64::total_cmp);
     (1.4826 * *med / 6f64.sqrt()).max(floor)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn units_shift_by_thousands() {
+        assert_eq!(shifted_unit("h_m", "m", -9).as_deref(), Some("nm"));
+        assert_eq!(shifted_unit("force_uN", "N", -3).as_deref(), Some("nN"));
+        assert_eq!(shifted_unit("separation_µm", "m", 3).as_deref(), Some("mm"));
+        assert_eq!(shifted_unit("h", "m", -9), None);
+        assert_eq!(thousands(0.8, 6e-8), Some(3));
+        assert_eq!(thousands(1e3, 6e-4), Some(3));
+        assert_eq!(thousands(1e30, 1e-10), None);
+    }
 }

@@ -83,6 +83,8 @@ impl Objective {
         let (mut row, mut col) = (0, set.len());
         for e in &experiments {
             e.validate()?;
+            dispatch!(&e.kind, m => m.plausible(&set.base))
+                .map_err(|m| Error::experiment(&e.name, m))?;
             let w = e.weight.sqrt();
             let Values {
                 data: measured,

@@ -3,7 +3,7 @@
 //! reader finds the [`Layout`] (which columns are distance, force and segment, in which units),
 //! and [`read_rows`] reads the rows into a checked [`ForceCurve`], streaming, with the stride.
 
-use crate::afm::curve::{check, min_max, ForceCurve, Naming};
+use crate::afm::curve::{check, min_max, Columns, ForceCurve, Naming};
 use crate::io::format::ReadOptions;
 use crate::io::lines::{fields, Failure, Line, Lines};
 
@@ -165,6 +165,10 @@ pub(crate) fn read_rows(
         retract_start: rs,
         spring_constant,
         lines: at,
+        columns: Some(Columns {
+            distance: lay.dist.name.clone(),
+            force: lay.force.name.clone(),
+        }),
     })
 }
 

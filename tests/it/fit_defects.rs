@@ -300,3 +300,59 @@ fn the_iteration_limit_on_the_command_line() {
         );
     }
 }
+
+/// Item 4: a header whose unit is wrong by a factor 1000^k (the 1 µN curve's `h_nm`
+/// relabelled `h_m`: an indentation of 0.8 m on a 0.6 µm sphere, which fitted to a_F0 =
+/// 0.34 m with exit 0; or `force_nN` relabelled `force_N`: 1000 N, beyond the Hertz force
+/// (4/3) E* R² ≈ 0.019 N at h = R) is refused before fitting with exit 2, naming the file,
+/// the column and the likely unit.
+#[test]
+fn a_wrong_unit_in_a_header_is_refused_naming_the_column() {
+    let (dir, sc, cv) = copies();
+    let text = std::fs::read_to_string(&cv).unwrap();
+    for (from, to, unit) in [("h_nm", "h_m", "nm"), ("force_nN", "force_N", "nN")] {
+        assert!(text.contains(from));
+        let bad = dir.path().join(format!("{to}.csv"));
+        std::fs::write(&bad, text.replacen(from, to, 1)).unwrap();
+        let a = adhfit()
+            .args(["fit", bad.to_str().unwrap(), "--scenario", &sc])
+            .args(["--free", "a_F0,F_L,E_star"])
+            .assert()
+            .code(2)
+            .stdout(predicates::str::is_empty());
+        let err = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+        assert!(
+            err.contains(&format!("{to}.csv"))
+                && err.contains(&format!("column \"{to}\""))
+                && err.contains(&format!("look like {unit}")),
+            "{err}"
+        );
+    }
+}
+
+/// Item 4: every shipped curve (and the test curve) passes the unit check against its
+/// scenario, so the check refuses only what is implausible.
+#[test]
+fn shipped_curves_pass_the_unit_check() {
+    use adhfit::afm::features::check_units;
+    let silica = Scenario::load(SILICA.as_ref()).unwrap();
+    let p = silica.scene(Model::AD2).unwrap().params;
+    for c in [
+        "data/curves/silica_0.5uN.csv",
+        CURVE_1UN,
+        "data/curves/silica_2uN.csv",
+        "tests/data/good_small.csv",
+    ] {
+        let curve = adhfit::io::read_curve_with(Path::new(c), &Default::default()).unwrap();
+        assert!(curve.columns.is_some(), "{c}");
+        check_units(&curve, p.r_eff, p.e_star).unwrap_or_else(|e| panic!("{c}: {e}"));
+    }
+    let soft = Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref()).unwrap();
+    let p = soft.scene(Model::AD2).unwrap().params;
+    let curve = adhfit::io::read_curve_with(
+        Path::new("data/afm/force-save-example.tab"),
+        &Default::default(),
+    )
+    .unwrap();
+    check_units(&curve, p.r_eff, p.e_star).unwrap();
+}

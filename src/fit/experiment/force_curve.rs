@@ -5,7 +5,7 @@
 //! edge, its guess clues and output columns.
 
 use crate::afm::curve::{ForceCurve, MIN_POINTS};
-use crate::afm::features::{features, noise_estimate};
+use crate::afm::features::{check_units, features, noise_estimate};
 use crate::contact::params::Params;
 use crate::contact::path::path_force;
 use crate::error::{Error, Result};
@@ -71,6 +71,11 @@ impl Measurement for CurveTarget {
             }
         }
         self.range.validate().map_err(|e| e.to_string())
+    }
+
+    /// The curve's units against the probe ([`check_units`]).
+    fn plausible(&self, base: &Params<f64>) -> std::result::Result<(), String> {
+        check_units(&self.curve, base.r_eff, base.e_star)
     }
 
     fn values(&self, w: f64) -> Values {

@@ -105,6 +105,12 @@ pub trait Measurement {
     /// Checks the data are usable; the reason otherwise.
     fn check(&self) -> std::result::Result<(), String>;
 
+    /// Checks the data are physically plausible for the fixed parameters `base` [SI] (e.g. a
+    /// curve's units against the probe radius and the elastic scale); the reason otherwise.
+    fn plausible(&self, _base: &Params<f64>) -> std::result::Result<(), String> {
+        Ok(())
+    }
+
     /// Measured values and their weights; `w` is sqrt of the experiment's weight.
     fn values(&self, w: f64) -> Values;
 
