@@ -71,8 +71,11 @@ pub(crate) fn analyse_conditional(
 
 /// Covariance s² (JᵀJ)⁻¹ through the eigen decomposition of the unit-column normal matrix
 /// (pseudo-inverse: directions with eigenvalue below 1e-12 of the largest are undetermined).
-/// With no degrees of freedom left, `sigma_known` (every uncertainty given by the user) lets
-/// s² = 1 stand in for the residual variance.
+/// With `sigma_known` (every uncertainty given by the user, so the residuals are in units of
+/// known σ) the covariance is (JᵀJ)⁻¹ itself (absolute σ: the errors scale with the σ given);
+/// otherwise it is scaled by the residual variance s² = Σr²/(n − p) (σ estimated from the
+/// fit). s² is reported either way where n > p, and stands at 1 without degrees of freedom
+/// when σ is known.
 pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysis {
     let (m, n) = (jac.len(), jac.first().map_or(0, |j| j.len()));
     let norms: Vec<f64> = (0..n)
@@ -118,7 +121,10 @@ pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysi
             null.push(vu);
         }
     }
-    let s2v = s2.unwrap_or(f64::NAN);
+    let s2v = match sigma_known {
+        true => 1.0,
+        false => s2.unwrap_or(f64::NAN),
+    };
     let mut cov = DMatrix::from_fn(n, n, |i, k| {
         if norms[i] == 0.0 || norms[k] == 0.0 {
             f64::NAN

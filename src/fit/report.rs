@@ -41,8 +41,11 @@ pub struct Nuisance {
     /// Extra force offset [N] of the retract segment, where fitted.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub retract_offset: Option<f64>,
-    /// Standard errors of the above, in the same order.
-    pub std_errors: Vec<Option<f64>>,
+    /// Standard errors [SI] of the above, keyed by the same names in the same order
+    /// (`contact_offset`, `force_offset`, then `baseline_slope` and `retract_offset` where
+    /// fitted); `null` where undetermined.
+    #[serde(serialize_with = "ordered")]
+    pub std_errors: Vec<(String, Option<f64>)>,
     /// Force noise σ [N] used to weigh the curve (given, or estimated from the data).
     pub noise: f64,
 }

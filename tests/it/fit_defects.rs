@@ -356,3 +356,201 @@ fn shipped_curves_pass_the_unit_check() {
     .unwrap();
     check_units(&curve, p.r_eff, p.e_star).unwrap();
 }
+
+/// The standard error of `name`.
+fn se(r: &FitReport, name: &str) -> f64 {
+    let e = &r.parameters.iter().find(|(n, _)| n == name).unwrap().1;
+    e.std_error.expect("standard error")
+}
+
+const AFS: [Quantity; 3] = [Quantity::AF0, Quantity::FL, Quantity::EStar];
+
+/// Item 5: `nuisance.std_errors` is an object keyed like the nuisance values, in their order.
+#[test]
+fn nuisance_standard_errors_are_keyed_by_name() {
+    let (_dir, sc, cv) = copies();
+    let a = adhfit()
+        .args(["fit", &cv, "--scenario", &sc, "--free", "a_F0,F_L,E_star"])
+        .args(["--retract-offset", "--baseline-slope", "--json"])
+        .assert()
+        .success();
+    let v: serde_json::Value = serde_json::from_slice(&a.get_output().stdout).unwrap();
+    let n = v["nuisance"].as_object().unwrap().values().next().unwrap();
+    let se = n["std_errors"]
+        .as_object()
+        .expect("std_errors is an object");
+    let order = [
+        "contact_offset",
+        "force_offset",
+        "baseline_slope",
+        "retract_offset",
+    ];
+    let mut keys: Vec<&str> = se.keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    let mut want = order.to_vec();
+    want.sort_unstable();
+    assert_eq!(keys, want);
+    // The order as written (serde_json's Value sorts its keys).
+    let text = String::from_utf8_lossy(&a.get_output().stdout).to_string();
+    let block = &text[text.find("\"std_errors\"").unwrap()..];
+    let at: Vec<usize> = order
+        .iter()
+        .map(|k| block.find(&format!("\"{k}\"")).unwrap())
+        .collect();
+    assert!(at.windows(2).all(|w| w[0] < w[1]), "{block}");
+    for k in order {
+        assert!(n[k].is_number(), "{k}: {n}");
+        assert!(se[k].as_f64().is_some_and(|s| s > 0.0), "{k}: {n}");
+    }
+}
+
+/// Item 6, `--noise`: with σ given the residuals are in units of σ, so for σ and 2σ the
+/// minimum is the same, the cost falls by exactly 4 (χ² ∝ 1/σ²) and every standard error
+/// doubles (absolute σ: (JᵀJ)⁻¹ with J ∝ 1/σ). Before, the errors were rescaled by s² and
+/// did not depend on the σ given.
+#[test]
+fn a_given_noise_scales_the_errors_and_the_cost_exactly() {
+    let fitted = |sigma: f64| {
+        let mut p = plan(&AFS, &[]);
+        p.curve.noise = Some(sigma);
+        let (obj, opts) = objective(&p, &[CURVE_1UN]);
+        let r = fit(&obj, &opts).unwrap();
+        assert!(r.converged, "{}", r.reason);
+        r
+    };
+    let (a, b) = (fitted(2e-9), fitted(4e-9));
+    assert!(
+        (a.cost / b.cost - 4.0).abs() < 1e-6 * 4.0,
+        "{} / {}",
+        a.cost,
+        b.cost
+    );
+    for q in AFS {
+        let n = q.name();
+        assert!((value(&a, n) / value(&b, n) - 1.0).abs() < 1e-6, "{n}");
+        let ratio = se(&b, n) / se(&a, n);
+        assert!(
+            (ratio - 2.0).abs() < 1e-4,
+            "{n}: standard errors ratio {ratio}"
+        );
+    }
+}
+
+/// Item 6, `--initial`: a start a factor 3 off in every parameter is used (with no
+/// iterations the fit stays there) and reaches the minimum of the default start within a
+/// hundredth of the standard errors.
+#[test]
+fn a_given_start_is_used_and_reaches_the_same_minimum() {
+    let (obj, opts) = objective(&plan(&AFS, &[]), &[CURVE_1UN]);
+    let default = fit(&obj, &opts).unwrap();
+    let start: Vec<(Quantity, f64)> = AFS
+        .iter()
+        .zip([3.0, 1.0 / 3.0, 3.0])
+        .map(|(&q, f)| (q, f * value(&default, q.name())))
+        .collect();
+    let mut p = plan(&AFS, &[]);
+    p.initial = start.clone();
+    p.max_iterations = Some(0);
+    let (obj0, opts0) = objective(&p, &[CURVE_1UN]);
+    let stay = fit(&obj0, &opts0).unwrap();
+    for (q, x) in &start {
+        let e = &stay
+            .parameters
+            .iter()
+            .find(|(n, _)| n == q.name())
+            .unwrap()
+            .1;
+        assert!((e.initial / x - 1.0).abs() < 1e-12 && (e.value / x - 1.0).abs() < 1e-12);
+    }
+    p.max_iterations = None;
+    let (obj1, opts1) = objective(&p, &[CURVE_1UN]);
+    let r = fit(&obj1, &opts1).unwrap();
+    assert!(r.converged, "{}", r.reason);
+    for q in AFS {
+        let n = q.name();
+        let d = (value(&r, n) - value(&default, n)).abs();
+        assert!(
+            d <= 0.01 * se(&default, n),
+            "{n}: {d:e} vs {:e}",
+            se(&default, n)
+        );
+    }
+}
+
+/// Item 6, `--starts`: more starts include the first, so the best of them is never worse than
+/// one start, and they are counted.
+#[test]
+fn more_starts_are_never_worse_than_one() {
+    for curve in [CURVE_1UN, "data/curves/silica_0.5uN.csv"] {
+        let mut p = plan(&AFS, &[]);
+        let (obj, opts) = objective(&p, &[curve]);
+        let one = fit(&obj, &opts).unwrap();
+        p.starts = Some(4);
+        let (obj4, opts4) = objective(&p, &[curve]);
+        let four = fit(&obj4, &opts4).unwrap();
+        assert!(four.effort.starts >= 4, "{}", four.effort.starts);
+        assert!(
+            four.cost <= one.cost * (1.0 + 1e-12),
+            "{curve}: {} > {}",
+            four.cost,
+            one.cost
+        );
+    }
+}
+
+/// Item 6, `--retract-offset`: a synthetic curve (σ = 2 nN) whose retract rows are shifted
+/// by r₀ = 5 nN (cantilever drag) gives back r₀ within 3 standard errors, and a fit without
+/// the option misses the curve (RMS above 2σ: the offset is 2.5 σ).
+#[test]
+fn a_retract_offset_is_recovered_within_three_standard_errors() {
+    use adhfit::afm::synth::{synthesize, SynthOptions};
+    let sc = Scenario::load(SILICA.as_ref()).unwrap();
+    let p = sc.scene(Model::AD2).unwrap().params;
+    let (sigma, r0) = (2e-9, 5e-9);
+    let opts = SynthOptions {
+        max_load: 1e-6,
+        points: 400,
+        noise: sigma,
+        seed: 7,
+        contact_offset: 1e-9,
+        force_offset: 1e-9,
+        ..SynthOptions::default()
+    };
+    let mut c = synthesize("drag", &p, Model::AD2.normal, &opts).unwrap();
+    let rs = c.retract_start;
+    c.force[rs..].iter_mut().for_each(|f| *f += r0);
+    let run = |with: bool| {
+        let mut e = Experiment::force_curve(c.clone());
+        if let adhfit::fit::Kind::ForceCurve(t) = &mut e.kind {
+            t.sigma = Some(sigma);
+            t.retract_offset = with;
+        }
+        let free = AFS
+            .iter()
+            .map(|&quantity| Free {
+                quantity,
+                bounds: None,
+            })
+            .collect();
+        let obj = Objective::from_scenario(&sc, Model::AD2, free, vec![e]).unwrap();
+        fit(&obj, &FitOptions::default()).unwrap()
+    };
+    let r = run(true);
+    assert!(r.converged, "{}", r.reason);
+    let n = &r.nuisance[0].1;
+    let got = n.retract_offset.unwrap();
+    let s = n
+        .std_errors
+        .iter()
+        .find(|(k, _)| k == "retract_offset")
+        .and_then(|(_, s)| *s)
+        .unwrap();
+    assert!((got - r0).abs() <= 3.0 * s, "{got:e} ± {s:e} vs {r0:e}");
+    assert!(s < 0.1 * r0, "{s:e}");
+    let without = run(false);
+    assert!(
+        without.experiments[0].rms > 1.1 * sigma,
+        "{}",
+        without.experiments[0].rms
+    );
+}

@@ -45,6 +45,18 @@ pub enum NuisanceKind {
     RetractOffset,
 }
 
+impl NuisanceKind {
+    /// The name in reports (the field of [`Nuisance`] that holds its value).
+    pub fn name(self) -> &'static str {
+        match self {
+            NuisanceKind::ContactOffset => "contact_offset",
+            NuisanceKind::ForceOffset => "force_offset",
+            NuisanceKind::BaselineSlope => "baseline_slope",
+            NuisanceKind::RetractOffset => "retract_offset",
+        }
+    }
+}
+
 impl CurveTarget {
     /// The nuisance parameters, in coordinate order.
     pub fn nuisance(&self) -> Vec<NuisanceKind> {
@@ -355,7 +367,11 @@ impl Measurement for CurveTarget {
             force_offset: values[1],
             baseline_slope: value(NuisanceKind::BaselineSlope),
             retract_offset: value(NuisanceKind::RetractOffset),
-            std_errors,
+            std_errors: kinds
+                .iter()
+                .zip(std_errors)
+                .map(|(k, s)| (k.name().to_string(), s))
+                .collect(),
             noise,
         })
     }
