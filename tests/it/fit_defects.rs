@@ -177,6 +177,21 @@ fn bad_fit_settings_exit_2_naming_the_flag() {
         assert!(err.contains(flag), "{extra:?}: {err}");
         assert!(!out.exists(), "{extra:?} wrote {}", out.display());
     }
+    // A batch refuses a bad noise once, before fitting any curve (it failed each curve).
+    let batch = dir.path().join("batch");
+    std::fs::create_dir(&batch).unwrap();
+    std::fs::copy(&cv, batch.join("a.csv")).unwrap();
+    std::fs::copy(&cv, batch.join("b.csv")).unwrap();
+    let a = adhfit()
+        .args(["fit", "--batch", batch.to_str().unwrap(), "--scenario", &sc])
+        .args(["--free", "a_F0,F_L", "--noise=-1e-9", "--quiet"])
+        .arg("--output")
+        .arg(&out)
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+    assert!(err.contains("--noise") && !err.contains("a.csv"), "{err}");
+    assert!(!out.exists());
 }
 
 /// Item 2: the same checks in the library, so a batch refuses a bad noise once in
