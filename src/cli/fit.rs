@@ -83,7 +83,8 @@ pub struct FitArgs {
     /// Seed of the random shift of the Halton scan (--starts).
     #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
-    /// Iteration limit per start.
+    /// Levenberg–Marquardt iterations per start, over all its passes (robust pass, least
+    /// squares, edge moves); a fit the limit stops is not converged (exit 1). Default 200.
     #[arg(long, allow_hyphen_values = true)]
     pub max_iterations: Option<u64>,
     /// Write the report as JSON.
@@ -190,9 +191,7 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
         },
         segments: a.segment,
     };
-    range
-        .validate()
-        .context("--max-indentation/--force-window")?;
+    // The plan checks the range (and every other setting) with the flags' names.
     let critical_velocity = match &a.vcrit {
         Some(v) => {
             let (value, sigma) = match v.split_once(':') {

@@ -18,10 +18,64 @@ pub(crate) struct Analysis {
     pub s2: Option<f64>,
 }
 
+/// [`analyse`] conditional on the coordinates `fixed` (parameters at a bound): they are left
+/// out of the Jacobian, so the others' covariance is that with them held, and their own rows
+/// and columns of the covariance are NaN (their column norms are still reported).
+pub(crate) fn analyse_conditional(
+    r: &[f64],
+    jac: &[Vec<f64>],
+    sigma_known: bool,
+    fixed: &[bool],
+) -> Analysis {
+    let n = jac.first().map_or(0, |j| j.len());
+    let keep: Vec<usize> = (0..n)
+        .filter(|&j| !fixed.get(j).copied().unwrap_or(false))
+        .collect();
+    if keep.len() == n {
+        return analyse(r, jac, sigma_known);
+    }
+    let reduced: Vec<Vec<f64>> = jac
+        .iter()
+        .map(|row| keep.iter().map(|&j| row[j]).collect())
+        .collect();
+    let a = analyse(r, &reduced, sigma_known);
+    let mut cov = DMatrix::from_element(n, n, f64::NAN);
+    for (i, &ki) in keep.iter().enumerate() {
+        for (k, &kk) in keep.iter().enumerate() {
+            cov[(ki, kk)] = a.cov[(i, k)];
+        }
+    }
+    let null = a
+        .null
+        .iter()
+        .map(|v| {
+            let mut full = vec![0.0; n];
+            for (i, &ki) in keep.iter().enumerate() {
+                full[ki] = v[i];
+            }
+            full
+        })
+        .collect();
+    let norms = (0..n)
+        .map(|j| jac.iter().map(|row| row[j] * row[j]).sum::<f64>().sqrt())
+        .collect();
+    // s² counts only the coordinates left free as unknowns.
+    Analysis {
+        cov,
+        condition: a.condition,
+        null,
+        norms,
+        s2: a.s2,
+    }
+}
+
 /// Covariance s² (JᵀJ)⁻¹ through the eigen decomposition of the unit-column normal matrix
 /// (pseudo-inverse: directions with eigenvalue below 1e-12 of the largest are undetermined).
-/// With no degrees of freedom left, `sigma_known` (every uncertainty given by the user) lets
-/// s² = 1 stand in for the residual variance.
+/// With `sigma_known` (every uncertainty given by the user, so the residuals are in units of
+/// known σ) the covariance is (JᵀJ)⁻¹ itself (absolute σ: the errors scale with the σ given);
+/// otherwise it is scaled by the residual variance s² = Σr²/(n − p) (σ estimated from the
+/// fit). s² is reported either way where n > p, and stands at 1 without degrees of freedom
+/// when σ is known.
 pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysis {
     let (m, n) = (jac.len(), jac.first().map_or(0, |j| j.len()));
     let norms: Vec<f64> = (0..n)
@@ -67,7 +121,10 @@ pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysi
             null.push(vu);
         }
     }
-    let s2v = s2.unwrap_or(f64::NAN);
+    let s2v = match sigma_known {
+        true => 1.0,
+        false => s2.unwrap_or(f64::NAN),
+    };
     let mut cov = DMatrix::from_fn(n, n, |i, k| {
         if norms[i] == 0.0 || norms[k] == 0.0 {
             f64::NAN

@@ -9,17 +9,23 @@ use std::fmt::Write as _;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
+use crate::fit::quantity::Bound;
+
 /// One fitted parameter [SI].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Estimate {
     /// Fitted value.
     pub value: f64,
-    /// Standard error; `None` where the data do not determine it.
+    /// Standard error; `None` where the data do not determine it or the value is at a bound
+    /// (the other parameters' errors are then conditional on it).
     pub std_error: Option<f64>,
     /// Value at the start of the fit.
     pub initial: f64,
     /// SI unit.
     pub unit: &'static str,
+    /// The bound (`"lower"` or `"upper"`) the value ended at; `null` inside its bounds or
+    /// without bounds.
+    pub at_bound: Option<Bound>,
 }
 
 /// Nuisance parameters of one force curve [SI].
@@ -35,8 +41,11 @@ pub struct Nuisance {
     /// Extra force offset [N] of the retract segment, where fitted.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub retract_offset: Option<f64>,
-    /// Standard errors of the above, in the same order.
-    pub std_errors: Vec<Option<f64>>,
+    /// Standard errors [SI] of the above, keyed by the same names in the same order
+    /// (`contact_offset`, `force_offset`, then `baseline_slope` and `retract_offset` where
+    /// fitted); `null` where undetermined.
+    #[serde(serialize_with = "ordered")]
+    pub std_errors: Vec<(String, Option<f64>)>,
     /// Force noise σ [N] used to weigh the curve (given, or estimated from the data).
     pub noise: f64,
 }
@@ -63,7 +72,7 @@ pub struct ExperimentFit {
 /// wall time (the report's `effort`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FitWork {
-    /// Optimiser iterations, summed over starts.
+    /// Levenberg–Marquardt iterations, summed over all passes and starts.
     pub iterations: u64,
     /// Residual (cost) evaluations, f64.
     pub cost_evaluations: u64,
@@ -73,6 +82,8 @@ pub struct FitWork {
     pub wall_time_s: f64,
     /// Number of starting points tried.
     pub starts: usize,
+    /// The iteration limit per start (over its robust pass, least squares and edge moves).
+    pub max_iterations: u64,
 }
 
 /// The result of a fit (the `--output` JSON).
@@ -127,9 +138,11 @@ fn ordered<S: Serializer, V: Serialize>(v: &[(String, V)], s: S) -> Result<S::Ok
 }
 
 fn fmt_se(e: &Estimate) -> String {
-    match e.std_error {
-        Some(s) => format!("{s:.4e}"),
-        None => "undetermined".into(),
+    match (e.at_bound, e.std_error) {
+        (Some(Bound::Lower), _) => "at lower bound".into(),
+        (Some(Bound::Upper), _) => "at upper bound".into(),
+        (None, Some(s)) => format!("{s:.4e}"),
+        (None, None) => "undetermined".into(),
     }
 }
 
@@ -205,13 +218,14 @@ impl FitReport {
         let _ = writeln!(
             s,
             "condition number {:.3e}; cost {:.6e}; {} iterations, {} cost and {} Jacobian \
-             evaluations, {} start(s), {:.3} s",
+             evaluations, {} start(s) (limit {} iterations each), {:.3} s",
             self.condition_number,
             self.cost,
             self.effort.iterations,
             self.effort.cost_evaluations,
             self.effort.gradient_evaluations,
             self.effort.starts,
+            self.effort.max_iterations,
             self.effort.wall_time_s
         );
         for w in &self.warnings {

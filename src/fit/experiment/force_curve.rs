@@ -5,7 +5,7 @@
 //! edge, its guess clues and output columns.
 
 use crate::afm::curve::{ForceCurve, MIN_POINTS};
-use crate::afm::features::{features, noise_estimate};
+use crate::afm::features::{check_units, features, noise_estimate};
 use crate::contact::params::Params;
 use crate::contact::path::path_force;
 use crate::error::{Error, Result};
@@ -45,6 +45,18 @@ pub enum NuisanceKind {
     RetractOffset,
 }
 
+impl NuisanceKind {
+    /// The name in reports (the field of [`Nuisance`] that holds its value).
+    pub fn name(self) -> &'static str {
+        match self {
+            NuisanceKind::ContactOffset => "contact_offset",
+            NuisanceKind::ForceOffset => "force_offset",
+            NuisanceKind::BaselineSlope => "baseline_slope",
+            NuisanceKind::RetractOffset => "retract_offset",
+        }
+    }
+}
+
 impl CurveTarget {
     /// The nuisance parameters, in coordinate order.
     pub fn nuisance(&self) -> Vec<NuisanceKind> {
@@ -71,6 +83,11 @@ impl Measurement for CurveTarget {
             }
         }
         self.range.validate().map_err(|e| e.to_string())
+    }
+
+    /// The curve's units against the probe ([`check_units`]).
+    fn plausible(&self, base: &Params<f64>) -> std::result::Result<(), String> {
+        check_units(&self.curve, base.r_eff, base.e_star)
     }
 
     fn values(&self, w: f64) -> Values {
@@ -117,6 +134,25 @@ impl Measurement for CurveTarget {
                     ft.baseline
                 ),
             ));
+        }
+        // A maximum indentation must leave points in contact: without them the elastic
+        // modulus is not determined (it would run off to infinity).
+        if let Some(m) = self.range.max_indentation {
+            let inside = index
+                .iter()
+                .filter(|&&i| self.curve.h[i] - ft.contact > 0.0)
+                .count();
+            if inside < MIN_POINTS {
+                return Err(Error::experiment(
+                    name,
+                    format!(
+                        "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
+                         keeps {inside} points in contact past the estimated contact point \
+                         {:e} m (at least {MIN_POINTS} needed): give a larger one",
+                        ft.contact
+                    ),
+                ));
+            }
         }
         Ok(index)
     }
@@ -331,7 +367,11 @@ impl Measurement for CurveTarget {
             force_offset: values[1],
             baseline_slope: value(NuisanceKind::BaselineSlope),
             retract_offset: value(NuisanceKind::RetractOffset),
-            std_errors,
+            std_errors: kinds
+                .iter()
+                .zip(std_errors)
+                .map(|(k, s)| (k.name().to_string(), s))
+                .collect(),
             noise,
         })
     }

@@ -313,7 +313,7 @@ fn independent_twin_three_curves_recover_the_truth_within_three_standard_errors(
         );
     }
     for (name, n) in &r.nuisance {
-        let se = |i: usize| n.std_errors[i].expect("nuisance standard error");
+        let se = |i: usize| n.std_errors[i].1.expect("nuisance standard error");
         assert!(
             (n.contact_offset - 0.7e-9).abs() <= 3.0 * se(0),
             "{name}: contact {:e} ± {:e}",
