@@ -2,7 +2,10 @@
 //! from the equations alone, Monte Carlo checks of the standard errors, and tests that catch
 //! small plausible bugs no other test caught.
 
+mod history;
 mod independent;
 mod monte_carlo;
 mod plausible;
+mod spring;
 mod tangential;
+mod turning;
