@@ -508,7 +508,40 @@ fn bench_quick_writes_the_report_with_the_contract_keys() {
         ] {
             assert!(p.get(k).is_some(), "impact.{k}");
         }
-        assert!(p["error"].as_f64().unwrap() < 1e-2);
+    }
+    // Errors against the dopri5 1e-13 reference, checked against what the methods promise:
+    // Verlet is second order, so each 8× smaller step cuts the error 64× (within 1.5×);
+    // dopri5 errors fall with the tolerance and stay within 10× it from 1e-6 down (the
+    // accuracy classes the README's table offers; at 1e-3 the step limit of t_c/10 rules).
+    for model in ["AnD", "AD1", "AD2"] {
+        let rows = |method: &str| -> Vec<(f64, f64)> {
+            impact
+                .iter()
+                .filter(|p| p["model"] == model && p["method"] == method)
+                .map(|p| (p["setting"].as_f64().unwrap(), p["error"].as_f64().unwrap()))
+                .collect()
+        };
+        let verlet = rows("verlet");
+        assert_eq!(verlet.len(), 3);
+        for w in verlet.windows(2) {
+            let (dt, ratio) = (w[0].0 / w[1].0, w[0].1 / w[1].1);
+            let expected = dt * dt;
+            assert!(
+                ratio > expected / 1.5 && ratio < expected * 1.5,
+                "{model} verlet: step ÷{dt:.1} cut the error ÷{ratio:.1}, second order wants ÷{expected:.1}"
+            );
+        }
+        let dopri = rows("dopri5");
+        assert_eq!(dopri.len(), 3);
+        for w in dopri.windows(2) {
+            assert!(w[1].1 < w[0].1, "{model} dopri5: {w:?}");
+        }
+        for &(tol, err) in dopri.iter().filter(|(tol, _)| *tol <= 1e-6) {
+            assert!(
+                err <= 10.0 * tol,
+                "{model} dopri5 tol {tol:e}: error {err:e}"
+            );
+        }
     }
     for k in [
         "impact_1e-6_time_s",

@@ -51,6 +51,30 @@ fn within_three_standard_errors(
     }
 }
 
+/// Standard errors of the free parameters predicted from the fitted point alone:
+/// s·sqrt(diag (JᵀJ)⁻¹) over all coordinates (free and nuisance), J by central finite
+/// differences of the residuals, s² the reported residual variance. In the optimiser's
+/// logarithmic coordinates, so a parameter x gets x·σ_u.
+fn linearised_std_errors(obj: &Objective, r: &FitReport) -> Vec<f64> {
+    let x: Vec<f64> = r.parameters.iter().map(|(_, e)| e.value).collect();
+    let p = obj.set.params(&x);
+    let mut u = obj.coordinates(&p);
+    for (k, (_, n)) in r.nuisance.iter().enumerate() {
+        let mut v = vec![n.contact_offset, n.force_offset];
+        v.extend(n.baseline_slope);
+        v.extend(n.retract_offset);
+        u.extend(obj.nuisance_coordinates(k, &v, p.a_f0));
+    }
+    let jac = obj.jacobian_fd(&u, 1e-6).unwrap();
+    let (m, n) = (jac.len(), u.len());
+    let j = nalgebra::DMatrix::from_fn(m, n, |i, k| jac[i][k]);
+    let cov = (j.transpose() * &j).try_inverse().unwrap();
+    let s2 = r.residual_variance.unwrap();
+    (0..x.len())
+        .map(|i| x[i] * (s2 * cov[(i, i)]).sqrt())
+        .collect()
+}
+
 const NORMAL: [Quantity; 4] = [Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::EStar];
 
 #[test]
@@ -80,11 +104,18 @@ fn three_noisy_curves_recover_the_parameters_within_three_standard_errors() {
     let r = fit(&obj, &opts).unwrap();
     assert!(r.converged, "{}", r.reason);
     within_three_standard_errors(&r, &obj, &p, &NORMAL);
-    for q in NORMAL {
+    // The reported standard errors against s·sqrt(diag (JᵀJ)⁻¹) with J from central finite
+    // differences of the residuals at the fitted point (independent of the dual Jacobian and
+    // of the covariance code): within 1e-5 (central differences at step 1e-6 are accurate to
+    // about 1e-10 relative here, measured agreement 4e-9; any scaling error of the covariance
+    // fails).
+    let predicted = linearised_std_errors(&obj, &r);
+    for (i, q) in NORMAL.iter().enumerate() {
         let (_, se) = value(&r, q.name());
         assert!(
-            se < 0.1 * obj.set.value_of(&p, q),
-            "{q}: standard error {se:e} too large"
+            (se / predicted[i] - 1.0).abs() < 1e-5,
+            "{q}: standard error {se:e}, linearised prediction {:e}",
+            predicted[i]
         );
     }
     assert!(

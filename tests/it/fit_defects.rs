@@ -561,7 +561,14 @@ fn a_retract_offset_is_recovered_within_three_standard_errors() {
         .and_then(|(_, s)| *s)
         .unwrap();
     assert!((got - r0).abs() <= 3.0 * s, "{got:e} ± {s:e} vs {r0:e}");
-    assert!(s < 0.1 * r0, "{s:e}");
+    // The retract offset is the difference of two baselines measured by n = 400 points each
+    // (σ given): its error cannot beat σ·sqrt(2/n) (two independent means) and, with the other
+    // coordinates sharing the points, should not exceed it by more than 3×.
+    let floor = sigma * (2.0 / 400.0f64).sqrt();
+    assert!(
+        s >= 0.99 * floor && s <= 3.0 * floor,
+        "{s:e} vs σ·sqrt(2/n) = {floor:e}"
+    );
     let without = run(false);
     assert!(
         without.experiments[0].rms > 1.1 * sigma,
