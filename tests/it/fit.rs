@@ -294,7 +294,6 @@ fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
     let e = &r.experiments[0];
     assert_eq!(e.points, 8400);
     let r2 = e.r2.unwrap();
-    assert!(r2 > 0.8 && r2 < 0.99, "R² {r2}");
     // A soft sample is not a DMT-Hertz contact: the report must say so, and that the curve
     // (no jump-in) does not determine F_L.
     assert!(
@@ -308,9 +307,134 @@ fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
         r.warnings
     );
     let (e_star, se) = value(&r, "E_star");
+    let c = match &obj.experiments[0].kind {
+        Kind::ForceCurve(t) => &t.curve,
+        _ => unreachable!(),
+    };
+    let nu = &r.nuisance[0].1;
+    let (h, f) = (&c.h, &c.force);
+    // The whole curve is in the fitting range: its points are the data below.
+    assert_eq!(obj.selected(0).len(), h.len());
+    let n = h.len() as f64;
+    let param = |name: &str| {
+        r.parameters
+            .iter()
+            .find(|(n, _)| n == name)
+            .unwrap()
+            .1
+            .value
+    };
+    let f_l = param("F_L");
+
+    // (1) Independent Hertz fits (docs/model.md §4, eqs. 3, 4, 7, 8, path rules of §9.1),
+    // written here from the equations: with the contact point c, offsets f0 and r, baseline
+    // slope s, F_L, W and a_F0 held at the fit's, every point in contact (d = h − c ≥ 0) obeys
+    // F − f0 − s h [− r on the retract] + F_L + F_d(d) = K d^{3/2}, with F_d = 0 while loading
+    // (d at its running maximum h_U) and F_d = 2W/(a_F0 + h_U) (h_U − d)/h_U while unloading:
+    // linear in the one unknown K = (4/3) E* sqrt(R_eff), so K = Σ y x / Σ x² (x = d^{3/2}).
+    // Points out of contact do not depend on E*.
+    let (a_f0, w) = (param("a_F0"), param("W"));
+    let slope = nu.baseline_slope.unwrap();
+    let ret = nu.retract_offset.unwrap();
+    let (mut hu, mut detached): (Option<f64>, bool) = (None, false);
+    // Σ y x and Σ x² of the approach's and the retract's contact points.
+    let mut sums = [[0.0; 2]; 2];
+    for &i in obj.selected(0) {
+        let d = h[i] - nu.contact_offset;
+        if d <= -a_f0 {
+            (hu, detached) = (None, false);
+            continue;
+        }
+        if d < 0.0 {
+            detached |= hu.is_some();
+            continue;
+        }
+        let fd = match hu {
+            Some(top) if !detached && d < top => 2.0 * w / (a_f0 + top) * (top - d) / top,
+            _ => {
+                (hu, detached) = (Some(d), false);
+                0.0
+            }
+        };
+        let seg = usize::from(i >= c.retract_start);
+        let x = d.powf(1.5);
+        let y = f[i] - nu.force_offset - slope * h[i] - ret * seg as f64 + f_l + fd;
+        sums[seg][0] += y * x;
+        sums[seg][1] += x * x;
+    }
+    // A plane target: R_eff is the probe radius of the scenario file.
+    let r_eff: f64 = sc.particle.radius_m;
+    let e_of = |k: f64| 3.0 * k / (4.0 * r_eff.sqrt());
+    let e_app = e_of(sums[0][0] / sums[0][1]);
+    let e_ret = e_of(sums[1][0] / sums[1][1]);
+    let e_joint = e_of((sums[0][0] + sums[1][0]) / (sums[0][1] + sums[1][1]));
+    // The fit's E* minimises the cost in E* with the rest held, so it is this joint K's to
+    // within its convergence: 1 % of its standard error is far more than a converged fit
+    // leaves (measured 8e-4 σ) and far less than a wrong Hertz prefactor, R_eff, F_d or
+    // offset would move it. The joint estimate is the Σx²-weighted mean of the approach's
+    // and the retract's (434 and 282 Pa): the soft sample's unloading is softer than
+    // Hertz − F_d, so the approach alone is 15 % stiffer; the fit's E* lies between them.
     assert!(
-        e_star > 50.0 && e_star < 5e3 && se < 0.1 * e_star,
-        "E* {e_star} ± {se}"
+        (e_star - e_joint).abs() < 0.01 * se,
+        "E* {e_star:e} ± {se:e}, independent joint Hertz fit {e_joint:e}"
+    );
+    assert!(
+        e_ret < e_star && e_star < e_app,
+        "E* {e_star:e} outside approach {e_app:e} / retract {e_ret:e}"
+    );
+
+    // (2) R² against the noise floor (σ the report's noise estimate) and the best straight
+    // line F = α + β h through the curve (closed-form least squares: R² = S_hF²/(S_hh SS_tot)).
+    let mean = f.iter().sum::<f64>() / n;
+    let ss_tot: f64 = f.iter().map(|x| (x - mean).powi(2)).sum();
+    let r2_noise = 1.0 - n * nu.noise * nu.noise / ss_tot;
+    let hm = h.iter().sum::<f64>() / n;
+    let shh: f64 = h.iter().map(|x| (x - hm).powi(2)).sum();
+    let shf: f64 = h.iter().zip(f).map(|(x, y)| (x - hm) * (y - mean)).sum();
+    let r2_line = shf * shf / (shh * ss_tot);
+    // The "systematic misfit" warning says the residuals exceed the noise: worse than a
+    // model that matches the curve to its noise (R² = 1 − Nσ²/SS_tot), better than a line.
+    assert!(
+        r2 < r2_noise && r2 > r2_line,
+        "R² {r2}: noise-limited {r2_noise}, straight line {r2_line}"
+    );
+
+    // (3) The standard error of E* against the linearised prediction s · sqrt((JᵀJ)⁻¹_EE), J by
+    // central differences of the residuals (independent of the dual Jacobian and of the
+    // covariance code), inverted over all coordinates (free and nuisance) but those at a bound,
+    // which the report holds (its errors are conditional on them). Measured: 5 parts in 1e7.
+    let u = &r.solution;
+    let jf = obj.jacobian_fd(u, 1e-6).unwrap();
+    let keep: Vec<usize> = (0..obj.cols())
+        .filter(|&j| j >= obj.set.len() || obj.set.free[j].at_bound(u[j]).is_none())
+        .collect();
+    let m = keep.len();
+    let jtj = nalgebra::DMatrix::from_fn(m, m, |a, b| {
+        jf.iter()
+            .map(|row| row[keep[a]] * row[keep[b]])
+            .sum::<f64>()
+    });
+    let inv = jtj.try_inverse().unwrap();
+    let ie = obj
+        .set
+        .free
+        .iter()
+        .position(|x| x.quantity == Quantity::EStar)
+        .unwrap();
+    let ke = keep.iter().position(|&j| j == ie).unwrap();
+    // s² = Σr²/(n − p) from the residuals themselves, p counting the coordinates kept.
+    let res = obj.residuals(u).unwrap();
+    let s2 = res.iter().map(|x| x * x).sum::<f64>() / (res.len() - m) as f64;
+    let s2_report = r.residual_variance.unwrap();
+    assert!(
+        (s2_report - s2).abs() < 1e-9 * s2,
+        "s² {s2_report:e}, from the residuals {s2:e}"
+    );
+    // E* = exp(u_E): se(E*) = E* · sd(u_E).
+    let se_pred = e_star * (s2 * inv[(ke, ke)]).sqrt();
+    assert!(
+        (se - se_pred).abs() < 0.1 * se_pred,
+        "se(E*) {se:e}, linearised from finite differences {se_pred:e}"
     );
 }
 
