@@ -392,6 +392,14 @@ fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
     let shh: f64 = h.iter().map(|x| (x - hm).powi(2)).sum();
     let shf: f64 = h.iter().zip(f).map(|(x, y)| (x - hm) * (y - mean)).sum();
     let r2_line = shf * shf / (shh * ss_tot);
+    // The reported R² is 1 − SS_res/SS_tot of the model values at the solution.
+    let model = &obj.model_values(&r.solution).unwrap()[0];
+    let ss_res: f64 = model.iter().zip(f).map(|(m, y)| (m - y).powi(2)).sum();
+    assert!(
+        (r2 - (1.0 - ss_res / ss_tot)).abs() < 1e-9,
+        "R² {r2}, from the model values {}",
+        1.0 - ss_res / ss_tot
+    );
     // The "systematic misfit" warning says the residuals exceed the noise: worse than a
     // model that matches the curve to its noise (R² = 1 − Nσ²/SS_tot), better than a line.
     assert!(
