@@ -469,10 +469,11 @@ fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
         (s2_report - s2).abs() < 1e-9 * s2,
         "s² {s2_report:e}, from the residuals {s2:e}"
     );
-    // E* = exp(u_E): se(E*) = E* · sd(u_E).
+    // E* = exp(u_E): se(E*) = E* · sd(u_E). Central differences at step 1e-6 agree with the
+    // dual Jacobian to far better than 1e-3 here (measured 4.5e-7 relative on se).
     let se_pred = e_star * (s2 * inv[(ke, ke)]).sqrt();
     assert!(
-        (se - se_pred).abs() < 0.1 * se_pred,
+        (se - se_pred).abs() < 1e-3 * se_pred,
         "se(E*) {se:e}, linearised from finite differences {se_pred:e}"
     );
 }
