@@ -3,6 +3,8 @@
 //! takes ([`ReadOptions`]). Formats and the registry both depend on this file, so neither
 //! depends on the other's internals.
 
+use std::path::Path;
+
 use crate::afm::curve::ForceCurve;
 use crate::io::lines::{Failure, Head, Lines};
 
@@ -44,6 +46,20 @@ pub(crate) struct Format {
     /// Reads the curves of a file after its first lines.
     pub read:
         fn(Head, &mut Lines<'_>, &ReadOptions) -> std::result::Result<Vec<ForceCurve>, Failure>,
+}
+
+/// A curve format stored as a binary archive (JPK's ZIP files): read from the path, not as
+/// lines, and chosen by extension or by the first bytes of the file.
+pub(crate) struct ArchiveFormat {
+    /// The format's name (as `info` will report it).
+    #[allow(dead_code)]
+    pub name: &'static str,
+    /// Extensions of the format's files (lower case, no dot).
+    pub extensions: &'static [&'static str],
+    /// Whether the file's first bytes are this format's.
+    pub magic: fn(&[u8]) -> bool,
+    /// Reads the curves of the file.
+    pub read: fn(&Path, &ReadOptions) -> std::result::Result<Vec<ForceCurve>, Failure>,
 }
 
 /// Whether a spring constant [N/m] is usable: positive and finite.

@@ -10,6 +10,7 @@ pub mod csv_out;
 pub mod experiment;
 pub mod format;
 pub mod history;
+pub mod jpk;
 mod lines;
 pub mod registry;
 pub mod scenario;

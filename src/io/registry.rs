@@ -9,12 +9,16 @@ use std::path::Path;
 
 use crate::afm::curve::ForceCurve;
 use crate::error::{Error, Result};
-use crate::io::format::{positive, Format, ReadOptions, Sniff};
+use crate::io::format::{positive, ArchiveFormat, Format, ReadOptions, Sniff};
 use crate::io::lines::{Failure, Head, Lines};
-use crate::io::{afmformats, csv};
+use crate::io::{afmformats, csv, jpk};
 
 /// Every curve format, most specific first.
 const FORMATS: [Format; 2] = [afmformats::FORMAT, csv::FORMAT];
+
+/// Every archive (binary) curve format: chosen by extension, then by the file's first bytes,
+/// before the text formats.
+const ARCHIVES: [ArchiveFormat; 1] = [jpk::format::FORMAT];
 
 /// The extensions of curve files, lower case without the dot (what `fit --batch DIR` picks
 /// up): `csv`, `tsv`, `tab` and `txt`.
@@ -27,6 +31,23 @@ pub fn is_curve_file(path: &Path) -> bool {
 
 fn extension(path: &Path) -> Option<String> {
     Some(path.extension()?.to_string_lossy().to_lowercase())
+}
+
+/// The archive format of `path`: the one its extension belongs to, else the one whose magic
+/// bytes the file starts with.
+fn archive(path: &Path) -> Result<Option<&'static ArchiveFormat>> {
+    let ext = extension(path);
+    let by_ext = ARCHIVES
+        .iter()
+        .find(|f| ext.as_deref().is_some_and(|x| f.extensions.contains(&x)));
+    if by_ext.is_some() {
+        return Ok(by_ext);
+    }
+    let mut head = Vec::with_capacity(8);
+    let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, 8), &mut head)
+        .map_err(|e| Failure::Io(e).at(path))?;
+    Ok(ARCHIVES.iter().find(|f| (f.magic)(&head)))
 }
 
 /// The format for a file named `path` whose first lines are `head`, with how well it
@@ -107,13 +128,10 @@ pub fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
         let reason = format!("must be a positive number [N/m], got {k}");
         return Err(Error::param("spring_constant", reason));
     }
-    let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
-    let mut lines = Lines::new(std::io::BufReader::new(file));
-    let head = Head::read(&mut lines).map_err(|e| e.at(path))?;
-    let format = choose(path, &head).ok_or_else(|| {
-        Failure::from("not a curve file: no known format reads its content").at(path)
-    })?;
-    let mut curves = (format.read)(head, &mut lines, opts).map_err(|e| e.at(path))?;
+    let mut curves = match archive(path)? {
+        Some(format) => (format.read)(path, opts).map_err(|e| e.at(path))?,
+        None => read_text(path, opts)?,
+    };
     let (name, many) = (path.display().to_string(), curves.len() > 1);
     for (i, c) in curves.iter_mut().enumerate() {
         c.name = if many {
@@ -123,6 +141,17 @@ pub fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
         };
     }
     Ok(curves)
+}
+
+/// Reads the curves of a text file: the format chosen by its first lines, then extension.
+fn read_text(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
+    let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
+    let mut lines = Lines::new(std::io::BufReader::new(file));
+    let head = Head::read(&mut lines).map_err(|e| e.at(path))?;
+    let format = choose(path, &head).ok_or_else(|| {
+        Failure::from("not a curve file: no known format reads its content").at(path)
+    })?;
+    (format.read)(head, &mut lines, opts).map_err(|e| e.at(path))
 }
 
 /// Reads a file that holds one curve, with default [`ReadOptions`]; see [`read_curve_with`].

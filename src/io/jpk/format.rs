@@ -1,0 +1,97 @@
+//! The `jpk-force` registry entry: a `.jpk-force` file (or any file whose content is a ZIP
+//! archive) read as a fit curve, built as the afmformats `.tab` reader builds it: the extend
+//! segments are the approach, the retract segments the retract (pauses are skipped), the tip
+//! position = height (measured) + force / spring constant and h = −tip, oriented so that the
+//! approach moves into the sample.
+
+use std::path::Path;
+
+use crate::afm::curve::{check, Columns, ForceCurve, Naming};
+use crate::io::format::{ArchiveFormat, ReadOptions};
+use crate::io::jpk::curve::{read, JpkCurve};
+use crate::io::jpk::segment::Style;
+use crate::io::lines::Failure;
+
+/// The format's registry entry.
+pub(crate) const FORMAT: ArchiveFormat = ArchiveFormat {
+    name: "jpk-force",
+    extensions: &["jpk-force"],
+    magic: |head| head.starts_with(b"PK\x03\x04"),
+    read: read_curves,
+};
+
+/// Reads the file's one curve.
+fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failure> {
+    let jpk = read(path, opts)?;
+    Ok(vec![force_curve(&jpk)?])
+}
+
+/// The fit curve of a JPK curve: approach (extend segments) then retract (retract segments),
+/// pauses skipped, h = ±(height (measured) + force / spring constant). The curve has no name
+/// yet.
+///
+/// # Errors
+/// If an extend segment follows a retract, or the curve fails the checks of
+/// [`ForceCurve::new`] (for example a file without an extend or a retract segment).
+pub(crate) fn force_curve(jpk: &JpkCurve) -> Result<ForceCurve, Failure> {
+    let k = jpk.spring_constant;
+    let (mut h, mut force, mut retract_start) = (Vec::new(), Vec::new(), None);
+    for s in &jpk.segments {
+        match (s.style, retract_start) {
+            (Style::Pause, _) => continue,
+            (Style::Extend, Some(_)) => {
+                return Err(format!(
+                    "segment {} is an extend after a retract: a fit needs the approach before \
+                     the retract",
+                    s.index
+                )
+                .into())
+            }
+            (Style::Retract, None) => retract_start = Some(h.len()),
+            _ => {}
+        }
+        let tip = |(d, f): (&f64, &f64)| -(d + f / k);
+        h.extend(s.height_measured.iter().zip(&s.force).map(tip));
+        force.extend_from_slice(&s.force);
+    }
+    let rs = retract_start.unwrap_or(h.len());
+    // h = −tip unless that makes the approach move out of the sample (as the `.tab` reader).
+    if rs > 0 && h.get(rs - 1).is_some_and(|&last| last < h[0]) {
+        h.iter_mut().for_each(|x| *x = -*x);
+    }
+    let styles: Vec<String> = (jpk.segments.iter())
+        .map(|s| format!("{}", s.index) + ":" + style_name(s.style))
+        .collect();
+    let few = format!(
+        " (segments {}: a fit needs extend and retract segments)",
+        styles.join(", ")
+    );
+    let constant = " (column \"height (measured)\")";
+    let naming = Naming {
+        lines: &[],
+        few: &few,
+        constant,
+    };
+    check(&h, &force, rs, &naming).map_err(|b| Failure::Msg(b.message))?;
+    Ok(ForceCurve {
+        name: String::new(),
+        h,
+        force,
+        retract_start: rs,
+        spring_constant: Some(k),
+        lines: Vec::new(),
+        columns: Some(Columns {
+            distance: "height (measured)".into(),
+            force: "force".into(),
+        }),
+    })
+}
+
+/// The style as JPK writes it.
+fn style_name(s: Style) -> &'static str {
+    match s {
+        Style::Extend => "extend",
+        Style::Pause => "pause",
+        Style::Retract => "retract",
+    }
+}
