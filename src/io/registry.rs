@@ -2,7 +2,8 @@
 //! A format is picked by content first, then by extension: a format that recognises the
 //! content for certain (afmformats: its metadata block) wins over one that can merely read it
 //! (the generic CSV/TSV table), and among equals the one the file's extension belongs to,
-//! then the registry's order. A new format is one file with a
+//! then the registry's order. Archive formats (JPK) come first, chosen by extension or by
+//! their first bytes. A new format is one file with a
 //! `Format` entry (see [`crate::io::format`]) and one line in `FORMATS`.
 
 use std::path::Path;
@@ -111,7 +112,10 @@ pub fn recognise(path: &Path) -> Result<Recognised> {
 }
 
 /// Reads every curve of a file (today each format holds one; a force map holds many), named
-/// by the path as given (with `#1`, `#2`, … if there are several). The format is chosen by
+/// by the path as given (with `#1`, `#2`, … if there are several). A `.jpk-force` file, or
+/// any file that starts as a ZIP archive, is a JPK force curve (see [`crate::io::jpk`]: the
+/// extend then the retract segments, pauses skipped, h from height (measured) + force /
+/// spring constant as for the afmformats export). Otherwise the format is chosen by
 /// content, then extension: the afmformats text export (a `# BEGIN METADATA` line; see
 /// [`afmformats`]) or a plain CSV/TSV with unit-suffixed headers (see [`csv`]). The approach
 /// direction is read from the data (the tip moves into the sample on the approach); without

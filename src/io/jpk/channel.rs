@@ -227,7 +227,7 @@ pub(crate) fn calibration(p: &Props, ch: &str, col: Column) -> Result<Calibratio
 /// If the byte count is not a whole number of samples.
 pub(crate) fn decode(raw: &[u8], cal: &Calibration) -> Result<Vec<f64>, String> {
     let size = cal.encoding.size();
-    if raw.len() % size != 0 {
+    if !raw.len().is_multiple_of(size) {
         return Err(format!(
             "{} bytes is not a whole number of {size}-byte samples",
             raw.len()
