@@ -354,3 +354,34 @@ fn fit_of_jpk_force_equals_fit_of_tab() {
     let (tab, _) = fit("data/afm/force-save-example.tab");
     assert!((jpk - tab).abs() < 1e-3 * se, "E* {jpk} vs {tab} (se {se})");
 }
+
+/// The CLI: a file without spring constant exits 2 naming the file and `--spring-constant`;
+/// with `--spring-constant 12` it fits.
+#[test]
+fn cli_refuses_a_missing_spring_constant_and_takes_one() {
+    let run = || {
+        let mut c = assert_cmd::Command::cargo_bin("adhfit").unwrap();
+        c.current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args([
+                "fit",
+                MODIFIED,
+                "--scenario",
+                "data/scenarios/afm_soft_sample.toml",
+            ])
+            .args(["--free", "E_star"]);
+        c
+    };
+    let out = run().assert().code(2);
+    let err = String::from_utf8_lossy(&out.get_output().stderr).to_string();
+    for part in [MODIFIED, "spring constant is missing", "--spring-constant"] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    let out = run()
+        .args(["--spring-constant", "12", "--json"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("spring constant is missing"), "{err}");
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["parameters"]["E_star"]["value"].as_f64().is_some(), "{v}");
+}

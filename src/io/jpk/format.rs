@@ -23,17 +23,18 @@ pub(crate) const FORMAT: ArchiveFormat = ArchiveFormat {
 /// Reads the file's one curve.
 fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failure> {
     let jpk = read(path, opts)?;
-    Ok(vec![force_curve(&jpk)?])
+    Ok(vec![force_curve(&jpk, opts.stride)?])
 }
 
 /// The fit curve of a JPK curve: approach (extend segments) then retract (retract segments),
-/// pauses skipped, h = ±(height (measured) + force / spring constant). The curve has no name
-/// yet.
+/// pauses skipped, h = ±(height (measured) + force / spring constant), every `stride`-th point
+/// kept (0 and 1 keep all; counted over approach and retract as the text readers count rows).
+/// The curve has no name yet.
 ///
 /// # Errors
 /// If an extend segment follows a retract, or the curve fails the checks of
 /// [`ForceCurve::new`] (for example a file without an extend or a retract segment).
-pub(crate) fn force_curve(jpk: &JpkCurve) -> Result<ForceCurve, Failure> {
+pub(crate) fn force_curve(jpk: &JpkCurve, stride: usize) -> Result<ForceCurve, Failure> {
     let k = jpk.spring_constant;
     let (mut h, mut force, mut retract_start) = (Vec::new(), Vec::new(), None);
     for s in &jpk.segments {
@@ -54,7 +55,12 @@ pub(crate) fn force_curve(jpk: &JpkCurve) -> Result<ForceCurve, Failure> {
         h.extend(s.height_measured.iter().zip(&s.force).map(tip));
         force.extend_from_slice(&s.force);
     }
-    let rs = retract_start.unwrap_or(h.len());
+    let mut rs = retract_start.unwrap_or(h.len());
+    let stride = stride.max(1);
+    if stride > 1 {
+        let keep = |v: Vec<f64>| v.into_iter().step_by(stride).collect::<Vec<f64>>();
+        (h, force, rs) = (keep(h), keep(force), rs.div_ceil(stride));
+    }
     // h = −tip unless that makes the approach move out of the sample (as the `.tab` reader).
     if rs > 0 && h.get(rs - 1).is_some_and(|&last| last < h[0]) {
         h.iter_mut().for_each(|x| *x = -*x);
