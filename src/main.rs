@@ -39,9 +39,7 @@ fn main() -> ExitCode {
     let run = match cli.command {
         Command::Simulate(a) => cli::simulate::run_simulate(a, cli.force),
         Command::CriticalVelocity(a) => cli::critical::run_critical(a),
-        // `fit`'s figure is checked here, before the fit runs (its runner draws it last).
-        Command::Fit(a) => cli::output::check_svg("--plot", a.plot.as_deref())
-            .and_then(|()| cli::fit::run_fit(*a, cli.force)),
+        Command::Fit(a) => cli::fit::run_fit(*a, cli.force),
         Command::Synth(a) => cli::synth::run_synth(a, cli.force),
         Command::Bench(a) => cli::bench::run_bench(a, cli.force),
     };

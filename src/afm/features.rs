@@ -85,7 +85,8 @@ pub fn check_units(curve: &ForceCurve, r_eff: f64, e_star: f64) -> Result<(), St
             h_hi - h_lo
         ));
     }
-    let elastic = 4.0 / 3.0 * e_star * r_eff * r_eff;
+    // The Hertz force at an indentation of the probe radius, (4/3) E* R² (eq. 4 at h = R).
+    let elastic = crate::contact::hertz(e_star, r_eff, r_eff);
     if ft.f_u >= elastic {
         let k = thousands(ft.f_u, 0.1f64.powf(1.5) * elastic);
         return Err(format!(

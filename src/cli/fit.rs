@@ -236,6 +236,8 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
 /// `adhfit fit`: exit 0 when converged, 1 when the optimiser did not converge (the report is
 /// still written), 2 on bad input.
 pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
+    // The figure's name is checked before the fit runs (it is drawn last).
+    crate::cli::output::check_svg("--plot", a.plot.as_deref())?;
     let plan = plan(&a)?;
     let prepared = plan.prepare()?;
     if a.batch {

@@ -121,22 +121,16 @@ pub(crate) fn read_rows(
         if !(row - 1).is_multiple_of(stride) {
             continue;
         }
-        h.push(sign * (d + lay.deflection_k.map_or(0.0, |k| f / k)));
+        h.push(sign * tip_position(d, f, lay.deflection_k));
         force.push(f);
         at.push(ln);
     }
     if h.is_empty() {
         return Err(format!("line {}: no data rows after the header", lay.line).into());
     }
-    // Tip positions: h = −tip unless that makes the approach move out of the sample.
     let seg_rs = (lay.segment.as_ref()).map(|_| retract_from.map_or(h.len(), |r| r.0));
-    let ((lo, hi), h0) = (min_max(&h), h.first().copied().unwrap_or(0.0));
-    let outwards = match seg_rs {
-        Some(n) => h.get(n.wrapping_sub(1)).is_some_and(|&last| last < h0),
-        None => hi - h0 < h0 - lo,
-    };
-    if lay.distance == Distance::Tip && outwards {
-        h.iter_mut().for_each(|x| *x = -*x);
+    if lay.distance == Distance::Tip {
+        orient_tip(&mut h, seg_rs);
     }
     let max = h.iter().enumerate().rev().max_by(|a, b| a.1.total_cmp(b.1));
     let imax = max.map_or(0, |m| m.0);
@@ -171,6 +165,28 @@ pub(crate) fn read_rows(
             force: lay.force.name.clone(),
         }),
     })
+}
+
+/// The tip position [m] from a measured height `height` [m] and the force `force` [N]: the
+/// height corrected by the cantilever's deflection F/k where the spring constant `k` [N/m]
+/// applies (raw heights), else the height itself.
+pub(crate) fn tip_position(height: f64, force: f64, k: Option<f64>) -> f64 {
+    height + k.map_or(0.0, |k| force / k)
+}
+
+/// Orients overlaps `h` read as h = −tip: flips them where that makes the approach move out of
+/// the sample. With the retract start known (`retract_start`), the approach's last point must
+/// lie deeper than its first; without, the first point must lie nearer the minimum than the
+/// maximum.
+pub(crate) fn orient_tip(h: &mut [f64], retract_start: Option<usize>) {
+    let ((lo, hi), h0) = (min_max(h), h.first().copied().unwrap_or(0.0));
+    let outwards = match retract_start {
+        Some(n) => h.get(n.wrapping_sub(1)).is_some_and(|&last| last < h0),
+        None => hi - h0 < h0 - lo,
+    };
+    if outwards {
+        h.iter_mut().for_each(|x| *x = -*x);
+    }
 }
 
 /// The overall trend of `h` along the rows: the sign of its least-squares slope against the

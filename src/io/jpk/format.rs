@@ -7,6 +7,7 @@
 use std::path::Path;
 
 use crate::afm::curve::{check, Columns, ForceCurve, Naming};
+use crate::io::columns::{orient_tip, tip_position};
 use crate::io::format::{ArchiveFormat, ReadOptions};
 use crate::io::jpk::curve::{read, JpkCurve};
 use crate::io::jpk::segment::Style;
@@ -51,7 +52,7 @@ pub(crate) fn force_curve(jpk: &JpkCurve, stride: usize) -> Result<ForceCurve, F
             (Style::Retract, None) => retract_start = Some(h.len()),
             _ => {}
         }
-        let tip = |(d, f): (&f64, &f64)| -(d + f / k);
+        let tip = |(&d, &f): (&f64, &f64)| -tip_position(d, f, Some(k));
         h.extend(s.height_measured.iter().zip(&s.force).map(tip));
         force.extend_from_slice(&s.force);
     }
@@ -62,9 +63,7 @@ pub(crate) fn force_curve(jpk: &JpkCurve, stride: usize) -> Result<ForceCurve, F
         (h, force, rs) = (keep(h), keep(force), rs.div_ceil(stride));
     }
     // h = −tip unless that makes the approach move out of the sample (as the `.tab` reader).
-    if rs > 0 && h.get(rs - 1).is_some_and(|&last| last < h[0]) {
-        h.iter_mut().for_each(|x| *x = -*x);
-    }
+    orient_tip(&mut h, Some(rs));
     let styles: Vec<String> = (jpk.segments.iter())
         .map(|s| format!("{}", s.index) + ":" + style_name(s.style))
         .collect();
