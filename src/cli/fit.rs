@@ -70,6 +70,10 @@ pub struct FitArgs {
     /// Cantilever spring constant [N/m] for raw AFM heights (default: from the metadata).
     #[arg(long, allow_hyphen_values = true)]
     pub spring_constant: Option<f64>,
+    /// Deflection sensitivity [m/V] of JPK files (default: from the file; replaces the file's
+    /// volts-to-metres step, so the force is recomputed from the raw deflection).
+    #[arg(long, allow_hyphen_values = true)]
+    pub sensitivity: Option<f64>,
     /// Starting values NAME=VALUE[,NAME=VALUE...] [SI] instead of the data-derived guesses.
     #[arg(long, value_delimiter = ',')]
     pub initial: Vec<String>,
@@ -219,6 +223,7 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
             read: ReadOptions {
                 spring_constant: a.spring_constant,
                 stride: a.stride,
+                sensitivity: a.sensitivity,
             },
         },
         critical_velocity,

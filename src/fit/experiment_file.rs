@@ -43,6 +43,7 @@ impl ExperimentFile {
             let opts = ReadOptions {
                 spring_constant: c.spring_constant_n_m,
                 stride: c.stride.unwrap_or(1),
+                sensitivity: c.sensitivity_m_v,
             };
             let curve = read_curve_with(&dir.join(&c.file), &opts)?;
             let segments = c.segment.unwrap_or_default();

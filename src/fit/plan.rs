@@ -46,6 +46,7 @@ impl Default for CurveOptions {
             read: ReadOptions {
                 spring_constant: None,
                 stride: 1,
+                sensitivity: None,
             },
         }
     }
@@ -103,6 +104,7 @@ struct Names {
     noise: &'static str,
     stride: &'static str,
     spring_constant: &'static str,
+    sensitivity: &'static str,
     max_indentation: &'static str,
     force_window: &'static str,
 }
@@ -112,6 +114,7 @@ const FLAGS: Names = Names {
     noise: "--noise",
     stride: "--stride",
     spring_constant: "--spring-constant",
+    sensitivity: "--sensitivity",
     max_indentation: "--max-indentation",
     force_window: "--force-window",
 };
@@ -121,6 +124,7 @@ const FILE_KEYS: Names = Names {
     noise: "noise_n",
     stride: "stride",
     spring_constant: "spring_constant_n_m",
+    sensitivity: "sensitivity_m_v",
     max_indentation: "max_indentation_m",
     force_window: "force_window_n",
 };
@@ -157,6 +161,14 @@ fn check_curve(
             return refuse(
                 names.spring_constant,
                 format!("the spring constant must be a finite number > 0 N/m (got {k:e})"),
+            );
+        }
+    }
+    if let Some(s) = read.sensitivity {
+        if !(s.is_finite() && s > 0.0) {
+            return refuse(
+                names.sensitivity,
+                format!("the sensitivity must be a finite number > 0 m/V (got {s:e})"),
             );
         }
     }
@@ -274,6 +286,7 @@ impl FitPlan {
                 let read = ReadOptions {
                     spring_constant: c.spring_constant_n_m,
                     stride: c.stride.unwrap_or(1),
+                    sensitivity: c.sensitivity_m_v,
                 };
                 let range = FitRange {
                     max_indentation: c.max_indentation_m,

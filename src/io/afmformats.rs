@@ -15,6 +15,7 @@ const BEGIN: &str = "BEGIN METADATA";
 
 /// The format's registry entry.
 pub(crate) const FORMAT: Format = Format {
+    name: "afm-tab",
     extensions: &["tab"],
     sniff,
     read,

@@ -14,6 +14,7 @@ use crate::io::units::Dimension;
 
 /// The format's registry entry.
 pub(crate) const FORMAT: Format = Format {
+    name: "csv",
     extensions: &["csv", "tsv", "txt"],
     sniff,
     read,

@@ -98,6 +98,8 @@ pub struct CurveEntry {
     pub retract_offset: bool,
     /// Cantilever spring constant [N/m] for raw AFM columns.
     pub spring_constant_n_m: Option<f64>,
+    /// Deflection sensitivity [m/V] replacing a JPK file's.
+    pub sensitivity_m_v: Option<f64>,
     /// Keep every n-th data row of the file (default 1: all).
     pub stride: Option<usize>,
     /// Fit only points up to this indentation past the estimated contact point [m].

@@ -3,8 +3,6 @@
 //! takes ([`ReadOptions`]). Formats and the registry both depend on this file, so neither
 //! depends on the other's internals.
 
-use std::path::Path;
-
 use crate::afm::curve::ForceCurve;
 use crate::io::lines::{Failure, Head, Lines};
 
@@ -18,6 +16,9 @@ pub struct ReadOptions {
     /// every row is still checked, so a curve too large for memory at full resolution can be
     /// read decimated.
     pub stride: usize,
+    /// Deflection sensitivity [m/V]; overrides the file's (JPK files: the distance step of the
+    /// vDeflection calibration, JPK.md §8). Text formats hold forces already and ignore it.
+    pub sensitivity: Option<f64>,
 }
 
 /// How well a format recognises a file's first lines.
@@ -39,6 +40,8 @@ pub(crate) enum Sniff {
 /// A curve file format: the extensions it is saved under (lower case, no dot), how it
 /// recognises its content, and its reader (which gets the first lines and the rest).
 pub(crate) struct Format {
+    /// The format's name (as `info` reports it).
+    pub name: &'static str,
     /// Extensions of the format's files.
     pub extensions: &'static [&'static str],
     /// Whether the first lines are this format's.
@@ -46,20 +49,6 @@ pub(crate) struct Format {
     /// Reads the curves of a file after its first lines.
     pub read:
         fn(Head, &mut Lines<'_>, &ReadOptions) -> std::result::Result<Vec<ForceCurve>, Failure>,
-}
-
-/// A curve format stored as a binary archive (JPK's ZIP files): read from the path, not as
-/// lines, and chosen by extension or by the first bytes of the file.
-pub(crate) struct ArchiveFormat {
-    /// The format's name (as `info` will report it).
-    #[allow(dead_code)]
-    pub name: &'static str,
-    /// Extensions of the format's files (lower case, no dot).
-    pub extensions: &'static [&'static str],
-    /// Whether the file's first bytes are this format's.
-    pub magic: fn(&[u8]) -> bool,
-    /// Reads the curves of the file.
-    pub read: fn(&Path, &ReadOptions) -> std::result::Result<Vec<ForceCurve>, Failure>,
 }
 
 /// Whether a spring constant [N/m] is usable: positive and finite.

@@ -14,6 +14,7 @@ pub mod jpk;
 mod lines;
 pub mod registry;
 pub mod scenario;
+pub mod source;
 pub mod staged;
 #[cfg(test)]
 mod test_support;
@@ -23,3 +24,4 @@ pub use csv_out::write_csv;
 pub use format::ReadOptions;
 pub use registry::{read_curve, read_curve_with, read_curves};
 pub use scenario::Scenario;
+pub use source::{CurveFile, CurveMeta, SegmentMeta};

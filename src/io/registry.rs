@@ -2,53 +2,84 @@
 //! A format is picked by content first, then by extension: a format that recognises the
 //! content for certain (afmformats: its metadata block) wins over one that can merely read it
 //! (the generic CSV/TSV table), and among equals the one the file's extension belongs to,
-//! then the registry's order. Archive formats (JPK) come first, chosen by extension or by
-//! their first bytes. A new format is one file with a
-//! `Format` entry (see [`crate::io::format`]) and one line in `FORMATS`.
+//! then the registry's order. JPK files (ZIP archives) come first, chosen by extension or by
+//! their first bytes, and are opened as [`crate::io::source::CurveFile`]s whose curves are read
+//! one at a time. A new text format is one file with a `Format` entry (see
+//! [`crate::io::format`]) and one line in `FORMATS`.
 
 use std::path::Path;
 
 use crate::afm::curve::ForceCurve;
 use crate::error::{Error, Result};
-use crate::io::format::{positive, ArchiveFormat, Format, ReadOptions, Sniff};
+use crate::io::format::{positive, Format, ReadOptions, Sniff};
+use crate::io::jpk::JpkKind;
 use crate::io::lines::{Failure, Head, Lines};
+use crate::io::source::CurveFile;
 use crate::io::{afmformats, csv, jpk};
 
 /// Every curve format, most specific first.
 const FORMATS: [Format; 2] = [afmformats::FORMAT, csv::FORMAT];
 
-/// Every archive (binary) curve format: chosen by extension, then by the file's first bytes,
-/// before the text formats.
-const ARCHIVES: [ArchiveFormat; 1] = [jpk::format::FORMAT];
-
-/// The extensions of curve files, lower case without the dot (what `fit --batch DIR` picks
-/// up): `csv`, `tsv`, `tab` and `txt`.
+/// The extensions of text curve files, lower case without the dot: `csv`, `tsv`, `tab` and
+/// `txt`.
 pub const CURVE_EXTENSIONS: [&str; 4] = ["csv", "tsv", "tab", "txt"];
 
-/// Whether `path`'s extension (any case) is one of [`CURVE_EXTENSIONS`].
+/// What adhfit reads, for the message about a file it does not.
+pub const READS: &str = "JPK .jpk-force, .jpk-force-map, .jpk-qi-data and .jpk-qi-series files; \
+    afmformats .tab exports; CSV/TSV tables with unit-suffixed headers (h_nm, force_nN, …)";
+
+/// Whether `path`'s extension (any case) is a text curve extension ([`CURVE_EXTENSIONS`]) or
+/// a JPK one (`jpk-force`, `jpk-force-map`, `jpk-qi-data`, `jpk-qi-series`): what
+/// `fit --batch DIR` picks up.
 pub fn is_curve_file(path: &Path) -> bool {
-    extension(path).is_some_and(|x| CURVE_EXTENSIONS.contains(&x.as_str()))
+    extension(path).is_some_and(|x| CURVE_EXTENSIONS.contains(&x.as_str()) || jpk_extension(&x))
+}
+
+/// Whether `x` (lower case) is a JPK extension.
+fn jpk_extension(x: &str) -> bool {
+    JpkKind::ALL.iter().any(|k| k.name() == x)
 }
 
 fn extension(path: &Path) -> Option<String> {
     Some(path.extension()?.to_string_lossy().to_lowercase())
 }
 
-/// The archive format of `path`: the one its extension belongs to, else the one whose magic
-/// bytes the file starts with.
-fn archive(path: &Path) -> Result<Option<&'static ArchiveFormat>> {
-    let ext = extension(path);
-    let by_ext = ARCHIVES
-        .iter()
-        .find(|f| ext.as_deref().is_some_and(|x| f.extensions.contains(&x)));
-    if by_ext.is_some() {
-        return Ok(by_ext);
-    }
-    let mut head = Vec::with_capacity(8);
+/// The first bytes of `path` (at most `n`).
+fn first_bytes(path: &Path, n: u64) -> Result<Vec<u8>> {
+    let mut head = Vec::with_capacity(n as usize);
     let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
-    std::io::Read::read_to_end(&mut std::io::Read::take(file, 8), &mut head)
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, n), &mut head)
         .map_err(|e| Failure::Io(e).at(path))?;
-    Ok(ARCHIVES.iter().find(|f| (f.magic)(&head)))
+    Ok(head)
+}
+
+/// Whether `path` is read as a JPK archive: by its extension (any case), else by its first
+/// bytes (a ZIP archive's).
+pub(crate) fn is_archive(path: &Path) -> Result<bool> {
+    if extension(path).is_some_and(|x| jpk_extension(&x)) {
+        return Ok(true);
+    }
+    Ok(jpk::format::magic(&first_bytes(path, 8)?))
+}
+
+/// Whether the bytes look like binary data, not text: a NUL byte (text formats never hold
+/// one; UTF-16 text and every binary format do).
+fn is_binary(head: &[u8]) -> bool {
+    head.contains(&0)
+}
+
+/// Checks the overrides of `opts`: a spring constant and sensitivity, where given, positive
+/// and finite.
+pub(crate) fn check_options(opts: &ReadOptions) -> Result<()> {
+    if let Some(k) = opts.spring_constant.filter(|&k| !positive(k)) {
+        let reason = format!("must be a positive number [N/m], got {k}");
+        return Err(Error::param("spring_constant", reason));
+    }
+    if let Some(s) = opts.sensitivity.filter(|&s| !positive(s)) {
+        let reason = format!("must be a positive number [m/V], got {s}");
+        return Err(Error::param("sensitivity", reason));
+    }
+    Ok(())
 }
 
 /// The format for a file named `path` whose first lines are `head`, with how well it
@@ -89,7 +120,16 @@ pub enum Recognised {
 pub fn recognise(path: &Path) -> Result<Recognised> {
     if !is_curve_file(path) {
         let list = CURVE_EXTENSIONS.map(|x| format!(".{x}")).join(", ");
-        return Ok(Recognised::Not(format!("not a curve extension ({list})")));
+        let jpk = JpkKind::ALL.map(|k| format!(".{}", k.name())).join(", ");
+        return Ok(Recognised::Not(format!(
+            "not a curve extension ({list}, {jpk})"
+        )));
+    }
+    if extension(path).is_some_and(|x| jpk_extension(&x)) {
+        return Ok(match jpk::format::magic(&first_bytes(path, 8)?) {
+            true => Recognised::Curve,
+            false => Recognised::Not("a JPK extension, but not a ZIP archive".into()),
+        });
     }
     let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
     let mut lines = Lines::new(std::io::BufReader::new(file));
@@ -111,51 +151,49 @@ pub fn recognise(path: &Path) -> Result<Recognised> {
     })
 }
 
-/// Reads every curve of a file (today each format holds one; a force map holds many), named
-/// by the path as given (with `#1`, `#2`, … if there are several). A `.jpk-force` file, or
-/// any file that starts as a ZIP archive, is a JPK force curve (see [`crate::io::jpk`]: the
-/// extend then the retract segments, pauses skipped, h from height (measured) + force /
-/// spring constant as for the afmformats export). Otherwise the format is chosen by
-/// content, then extension: the afmformats text export (a `# BEGIN METADATA` line; see
-/// [`afmformats`]) or a plain CSV/TSV with unit-suffixed headers (see [`csv`]). The approach
-/// direction is read from the data (the tip moves into the sample on the approach); without
-/// a segment column the retract starts after the maximum overlap. Each segment must move the
-/// right way overall (the approach into the sample, the retract out of it, judged by the
-/// trend of its rows, not by monotonicity): a segment stored in reverse order is refused.
+/// Reads every curve of a file, named by the path as given (with `#0`, `#1`, … if there are
+/// several, as `adhfit info` numbers them). A JPK file (`.jpk-force`, `.jpk-force-map`,
+/// `.jpk-qi-data`, `.jpk-qi-series`, or any file that starts as a ZIP archive; see
+/// [`crate::io::jpk`]) gives one curve per curve of the file: the extend then the retract
+/// segments, pauses skipped, h from height (measured) + force / spring constant as for the
+/// afmformats export. Otherwise the format is chosen by content, then extension: the
+/// afmformats text export (a `# BEGIN METADATA` line; see [`afmformats`]) or a plain CSV/TSV
+/// with unit-suffixed headers (see [`csv`]). The approach direction is read from the data
+/// (the tip moves into the sample on the approach); without a segment column the retract
+/// starts after the maximum overlap. Each segment must move the right way overall (the
+/// approach into the sample, the retract out of it, judged by the trend of its rows, not by
+/// monotonicity): a segment stored in reverse order is refused. A map is read whole here; to
+/// read its curves one at a time, open it as a [`CurveFile`].
 ///
 /// # Errors
-/// [`Error::Io`] if the file cannot be read; [`Error::Parse`] (naming line and column) if it
-/// is malformed or a curve fails the checks of [`ForceCurve::new`];
-/// [`Error::InvalidParameter`] if `opts.spring_constant` is not positive and finite.
+/// [`Error::Io`] if the file cannot be read; [`Error::Parse`] (naming line and column, or the
+/// archive entry) if it is malformed, is not a format adhfit reads, or a curve fails the
+/// checks of [`ForceCurve::new`]; [`Error::InvalidParameter`] if `opts.spring_constant` or
+/// `opts.sensitivity` is not positive and finite.
 pub fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
-    if let Some(k) = opts.spring_constant.filter(|&k| !positive(k)) {
-        let reason = format!("must be a positive number [N/m], got {k}");
-        return Err(Error::param("spring_constant", reason));
-    }
-    let mut curves = match archive(path)? {
-        Some(format) => (format.read)(path, opts).map_err(|e| e.at(path))?,
-        None => read_text(path, opts)?,
-    };
-    let (name, many) = (path.display().to_string(), curves.len() > 1);
-    for (i, c) in curves.iter_mut().enumerate() {
-        c.name = if many {
-            format!("{name}#{}", i + 1)
-        } else {
-            name.clone()
-        };
-    }
-    Ok(curves)
+    let file = CurveFile::open(path, opts)?;
+    (0..file.len()).map(|i| file.curve(i)).collect()
 }
 
 /// Reads the curves of a text file: the format chosen by its first lines, then extension.
-fn read_text(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
+/// Returns the format's name and the curves (not yet named). A binary file (a NUL byte in its
+/// first 4 KiB) is refused as not a format adhfit reads, listing what it reads.
+pub(crate) fn read_text(
+    path: &Path,
+    opts: &ReadOptions,
+) -> Result<(&'static str, Vec<ForceCurve>)> {
+    if is_binary(&first_bytes(path, 4096)?) {
+        let msg = format!("not a format adhfit reads (it reads: {READS})");
+        return Err(Failure::from(msg).at(path));
+    }
     let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
     let mut lines = Lines::new(std::io::BufReader::new(file));
     let head = Head::read(&mut lines).map_err(|e| e.at(path))?;
     let format = choose(path, &head).ok_or_else(|| {
-        Failure::from("not a curve file: no known format reads its content").at(path)
+        Failure::from(format!("not a format adhfit reads (it reads: {READS})")).at(path)
     })?;
-    (format.read)(head, &mut lines, opts).map_err(|e| e.at(path))
+    let curves = (format.read)(head, &mut lines, opts).map_err(|e| e.at(path))?;
+    Ok((format.name, curves))
 }
 
 /// Reads a file that holds one curve, with default [`ReadOptions`]; see [`read_curve_with`].

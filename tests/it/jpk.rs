@@ -52,7 +52,28 @@ fn column(c: &JpkCurve, name: &str) -> Vec<f64> {
 /// sampled values, min, max, argmin, argmax (bit for bit) and the mean (numpy's pairwise sum,
 /// so to 1e-12 relative).
 fn matches_afmformats(c: &JpkCurve, want: &Value) {
-    let w = &want["curves"][0];
+    matches_curve(c, &want["curves"][0]);
+}
+
+/// [`matches_afmformats`] for one curve `w` of the expected JSON: also its number (`enum`),
+/// position and grid index.
+fn matches_curve(c: &JpkCurve, w: &Value) {
+    assert_eq!(c.number as u64, w["enum"].as_u64().unwrap(), "enum");
+    let (x, y) = c.position.expect("position");
+    same(x, &w["position_x"], "position x");
+    same(y, &w["position_y"], "position y");
+    match (c.grid, w.get("grid_index_x")) {
+        (Some((ix, iy)), Some(wx)) => {
+            assert_eq!(ix as u64, wx.as_u64().unwrap(), "grid index x");
+            assert_eq!(
+                iy as u64,
+                w["grid_index_y"].as_u64().unwrap(),
+                "grid index y"
+            );
+        }
+        (None, None) => {}
+        (g, wx) => panic!("grid {g:?} against {wx:?}"),
+    }
     same(c.spring_constant, &w["spring_constant"], "spring constant");
     same(c.sensitivity, &w["sensitivity"], "sensitivity");
     let counts: Vec<u64> = c.segments.iter().map(|s| s.force.len() as u64).collect();
@@ -128,6 +149,46 @@ fn matches_afmformats(c: &JpkCurve, want: &Value) {
             "{name} mean {mean} {wm}"
         );
     }
+}
+
+/// Every `data/jpk/*.expected.json` (real JPK files of the afmformats sdist: single curves,
+/// force maps with sparse curve numbers, a QI map and a QI series, format 0.12, CRLF headers,
+/// creep compliance, stress relaxation, overrides): the file read natively, with the overrides
+/// the JSON names, equals afmformats' values curve by curve.
+#[test]
+fn every_shipped_jpk_file_equals_afmformats() {
+    let dir = shipped("data/jpk");
+    let mut seen = 0;
+    let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_string_lossy().ends_with(".expected.json"))
+        .collect();
+    names.sort();
+    for json in names {
+        let want: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let file = dir.join(want["file"].as_str().unwrap());
+        let over = &want["meta_override"];
+        let opts = ReadOptions {
+            spring_constant: over["spring constant"].as_f64(),
+            sensitivity: over["sensitivity"].as_f64(),
+            ..ReadOptions::default()
+        };
+        let f = adhfit::io::CurveFile::open(&file, &opts).unwrap();
+        let curves = want["curves"].as_array().unwrap();
+        assert_eq!(f.len(), curves.len(), "{}", json.display());
+        for (i, w) in curves.iter().enumerate() {
+            let c = f.jpk_curve(i).unwrap().unwrap();
+            matches_curve(&c, w);
+            let m = f.meta(i).unwrap();
+            assert_eq!(m.imaging_mode, want["imaging_mode"].as_str());
+            assert_eq!(m.spring_constant_n_m, Some(c.spring_constant));
+            seen += 1;
+        }
+    }
+    // 15 expected files (single-modified three times: k = 12; k = 10; k = 10 and s = 0.05),
+    // 23 curves (map2x2 4, reference points 3, QI map 4, the 12 others 1 each).
+    assert_eq!(seen, 23);
 }
 
 #[test]
@@ -239,7 +300,7 @@ fn bad_archives_are_named_errors() {
     }
     // A zip by content, whatever the extension, read as JPK: it says what is missing.
     let e = at("zip.csv", &zip_with(&[("notes.txt", b"x")]));
-    assert!(e.contains("no segments/ folder"), "{e}");
+    assert!(e.contains("no segments/ or index/N/ folder"), "{e}");
 }
 
 /// A zip archive of `entries`.

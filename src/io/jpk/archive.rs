@@ -1,10 +1,13 @@
 //! The JPK container (JPK.md §2): an ordinary ZIP archive, stored and deflated entries mixed,
 //! invalid DOS timestamps tolerated (never read). Entries are read whole, up to a bound, so a
 //! hostile archive declaring huge sizes cannot exhaust memory; every error names the entry.
+//! An open archive is cheap to clone (the central directory is shared, each clone reads the
+//! file at its own position), so the threads of a map batch read curves side by side.
 
 use std::fs::File;
-use std::io::{BufReader, Read};
+use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
+use std::sync::Arc;
 
 use crate::io::lines::Failure;
 
@@ -12,10 +15,96 @@ use crate::io::lines::Failure;
 /// `long` channel is 80 MB).
 pub(crate) const MAX_ENTRY: u64 = 256 << 20;
 
+/// An open file read at a position of its own: clones share the file handle, not the position
+/// (positioned reads, no seek of the shared handle). Small reads (the central directory's
+/// records) go through a buffer of [`BUFFER`] bytes.
+#[derive(Clone, Debug)]
+pub(crate) struct SharedFile {
+    file: Arc<File>,
+    pos: u64,
+    len: u64,
+    /// Bytes of the file from `buf_start` on.
+    buf: Vec<u8>,
+    buf_start: u64,
+}
+
+/// Size of a [`SharedFile`]'s read buffer [bytes].
+const BUFFER: usize = 16 << 10;
+
+impl SharedFile {
+    fn open(path: &Path) -> std::io::Result<Self> {
+        let file = File::open(path)?;
+        let len = file.metadata()?.len();
+        Ok(SharedFile {
+            file: Arc::new(file),
+            pos: 0,
+            len,
+            buf: Vec::new(),
+            buf_start: 0,
+        })
+    }
+}
+
+impl Read for SharedFile {
+    fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+        let in_buffer = |s: &Self| {
+            let off = s.pos.checked_sub(s.buf_start)?;
+            let off = usize::try_from(off).ok()?;
+            (off < s.buf.len()).then_some(off)
+        };
+        let off = match in_buffer(self) {
+            Some(off) => off,
+            None if out.len() >= BUFFER => {
+                let n = read_at(&self.file, out, self.pos)?;
+                self.pos += n as u64;
+                return Ok(n);
+            }
+            None => {
+                self.buf.resize(BUFFER, 0);
+                let n = read_at(&self.file, &mut self.buf, self.pos)?;
+                self.buf.truncate(n);
+                self.buf_start = self.pos;
+                if n == 0 {
+                    return Ok(0);
+                }
+                0
+            }
+        };
+        let n = out.len().min(self.buf.len() - off);
+        out[..n].copy_from_slice(&self.buf[off..off + n]);
+        self.pos += n as u64;
+        Ok(n)
+    }
+}
+
+impl Seek for SharedFile {
+    fn seek(&mut self, to: SeekFrom) -> std::io::Result<u64> {
+        let new = match to {
+            SeekFrom::Start(p) => Some(p),
+            SeekFrom::End(d) => self.len.checked_add_signed(d),
+            SeekFrom::Current(d) => self.pos.checked_add_signed(d),
+        };
+        let invalid = || std::io::Error::new(std::io::ErrorKind::InvalidInput, "seek before 0");
+        self.pos = new.ok_or_else(invalid)?;
+        Ok(self.pos)
+    }
+}
+
+#[cfg(unix)]
+fn read_at(file: &File, buf: &mut [u8], pos: u64) -> std::io::Result<usize> {
+    std::os::unix::fs::FileExt::read_at(file, buf, pos)
+}
+
+#[cfg(windows)]
+fn read_at(file: &File, buf: &mut [u8], pos: u64) -> std::io::Result<usize> {
+    std::os::windows::fs::FileExt::seek_read(file, buf, pos)
+}
+
 /// An open JPK archive and its entry names, sorted.
+#[derive(Clone)]
 pub(crate) struct Archive {
-    zip: zip::ZipArchive<BufReader<File>>,
-    names: Vec<String>,
+    zip: zip::ZipArchive<SharedFile>,
+    names: Arc<Vec<String>>,
 }
 
 impl Archive {
@@ -25,14 +114,15 @@ impl Archive {
     /// [`Failure::Io`] if the file cannot be opened, a message if it is not a readable ZIP
     /// archive (truncated, not a ZIP at all).
     pub(crate) fn open(path: &Path) -> Result<Self, Failure> {
-        let file = File::open(path).map_err(Failure::Io)?;
-        let zip = zip::ZipArchive::new(BufReader::new(file)).map_err(|e| {
+        let file = SharedFile::open(path).map_err(Failure::Io)?;
+        let zip = zip::ZipArchive::new(file).map_err(|e| {
             format!(
                 "not a readable JPK archive (a JPK file is a ZIP archive: {e}; is it truncated?)"
             )
         })?;
         let mut names: Vec<String> = zip.file_names().map(str::to_string).collect();
         names.sort();
+        let names = Arc::new(names);
         Ok(Archive { zip, names })
     }
 

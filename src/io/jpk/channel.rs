@@ -68,9 +68,12 @@ pub(crate) struct Chosen {
 }
 
 /// The first entry (in sorted order) of the segment folder `dir` whose stem (after the last
-/// `/`, up to the first `.`) is a candidate of `col`.
+/// `/`, up to the first `.`) is a candidate of `col`. `names` is sorted, so the folder's
+/// entries are one run found by bisection (a map has 10⁵ entries). afmformats takes the names
+/// that *contain* `dir`; only names that start with it occur in JPK's files.
 pub(crate) fn choose(names: &[String], dir: &str, col: Column) -> Option<Chosen> {
-    let mut inside = names.iter().filter(|n| n.contains(dir));
+    let from = names.partition_point(|n| n.as_str() < dir);
+    let mut inside = names[from..].iter().take_while(|n| n.starts_with(dir));
     inside.find_map(|n| {
         let file = n.rsplit('/').next().unwrap_or(n);
         let stem = file.split('.').next().unwrap_or(file);

@@ -1,30 +1,18 @@
-//! The `jpk-force` registry entry: a `.jpk-force` file (or any file whose content is a ZIP
-//! archive) read as a fit curve, built as the afmformats `.tab` reader builds it: the extend
+//! A JPK curve as a fit curve, built as the afmformats `.tab` reader builds it: the extend
 //! segments are the approach, the retract segments the retract (pauses are skipped), the tip
 //! position = height (measured) + force / spring constant and h = −tip, oriented so that the
-//! approach moves into the sample.
-
-use std::path::Path;
+//! approach moves into the sample. Creep-compliance and stress-relaxation curves are refused:
+//! their information is in the pause, which a force–distance fit does not use.
 
 use crate::afm::curve::{check, Columns, ForceCurve, Naming};
 use crate::io::columns::{orient_tip, tip_position};
-use crate::io::format::{ArchiveFormat, ReadOptions};
-use crate::io::jpk::curve::{read, JpkCurve};
-use crate::io::jpk::segment::Style;
+use crate::io::jpk::curve::{ImagingMode, JpkCurve};
+use crate::io::jpk::segment::{SegmentInfo, Style};
 use crate::io::lines::Failure;
 
-/// The format's registry entry.
-pub(crate) const FORMAT: ArchiveFormat = ArchiveFormat {
-    name: "jpk-force",
-    extensions: &["jpk-force"],
-    magic: |head| head.starts_with(b"PK\x03\x04"),
-    read: read_curves,
-};
-
-/// Reads the file's one curve.
-fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failure> {
-    let jpk = read(path, opts)?;
-    Ok(vec![force_curve(&jpk, opts.stride)?])
+/// Whether a file is a JPK file by its first bytes: a ZIP archive's local header.
+pub(crate) fn magic(head: &[u8]) -> bool {
+    head.starts_with(b"PK\x03\x04")
 }
 
 /// The fit curve of a JPK curve: approach (extend segments) then retract (retract segments),
@@ -36,6 +24,24 @@ fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failu
 /// If an extend segment follows a retract, or the curve fails the checks of
 /// [`ForceCurve::new`] (for example a file without an extend or a retract segment).
 pub(crate) fn force_curve(jpk: &JpkCurve, stride: usize) -> Result<ForceCurve, Failure> {
+    let infos: Vec<SegmentInfo> = jpk.segments.iter().map(|s| s.info()).collect();
+    let mode = ImagingMode::of(&infos);
+    if mode != ImagingMode::ForceDistance {
+        let names: Vec<String> = (jpk.segments.iter())
+            .map(|s| match &s.settings_type {
+                Some(t) => format!("{}: {} ({t})", s.index, style_name(s.style)),
+                None => format!("{}: {}", s.index, style_name(s.style)),
+            })
+            .collect();
+        return Err(format!(
+            "is a {} curve (segments {}): force–distance fitting needs extend/retract \
+             segments, and this curve's information is in its pause; adhfit reads and shows \
+             it (adhfit info, adhfit convert) but does not fit it",
+            mode.name(),
+            names.join(", ")
+        )
+        .into());
+    }
     let k = jpk.spring_constant;
     let (mut h, mut force, mut retract_start) = (Vec::new(), Vec::new(), None);
     for s in &jpk.segments {
@@ -93,7 +99,7 @@ pub(crate) fn force_curve(jpk: &JpkCurve, stride: usize) -> Result<ForceCurve, F
 }
 
 /// The style as JPK writes it.
-fn style_name(s: Style) -> &'static str {
+pub(crate) fn style_name(s: Style) -> &'static str {
     match s {
         Style::Extend => "extend",
         Style::Pause => "pause",

@@ -45,6 +45,21 @@ pub struct Segment {
     pub channels: [String; 3],
 }
 
+impl Segment {
+    /// The segment's header values.
+    pub fn info(&self) -> SegmentInfo {
+        SegmentInfo {
+            index: self.index,
+            style: self.style,
+            settings_type: self.settings_type.clone(),
+            points: self.force.len(),
+            duration: self.duration,
+            spring_constant: self.spring_constant,
+            sensitivity: self.sensitivity,
+        }
+    }
+}
+
 /// The most points a segment may declare (2²⁶ ≈ 6.7·10⁷; real segments have ≤ 10⁵).
 const MAX_POINTS: f64 = 67_108_864.0;
 
@@ -58,12 +73,31 @@ pub(crate) struct Place<'a> {
     pub start: f64,
 }
 
-/// Reads segment `at` with resolved properties `p`.
+/// What a segment header says, without the data: role, actual point count and duration,
+/// calibration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SegmentInfo {
+    /// Segment number S (`segments/S/`).
+    pub index: usize,
+    /// Its role.
+    pub style: Style,
+    /// `force-segment-header.settings.segment-settings.type` (`z-extend-force`, …), if given.
+    pub settings_type: Option<String>,
+    /// Actual point count (`force-segment-header.num-points`).
+    pub points: usize,
+    /// Actual duration [s] (`force-segment-header.duration`).
+    pub duration: f64,
+    /// Spring constant [N/m] of the force conversion (the override if one is given).
+    pub spring_constant: f64,
+    /// Sensitivity [m/V] of the distance conversion (the override if one is given).
+    pub sensitivity: f64,
+}
+
+/// The header of segment `index` with resolved properties `p`.
 ///
 /// # Errors
-/// A message naming the missing key, the missing channel, or the `.dat` entry that does not
-/// match the declared point count.
-pub(crate) fn read(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<Segment, Failure> {
+/// A message naming the missing or malformed key, or saying which calibration is missing.
+pub(crate) fn header(p: &Props, index: usize) -> Result<SegmentInfo, Failure> {
     let key = |k: &str| format!("force-segment-header.{k}");
     let need = |k: &str| {
         num(p, &key(k)).ok_or_else(|| format!("no number \"{}\" in the segment header", key(k)))
@@ -72,8 +106,10 @@ pub(crate) fn read(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<Segme
     if !(0.0..=MAX_POINTS).contains(&points) {
         return Err(format!("\"{}\" = {points} is not a point count", key("num-points")).into());
     }
-    let n = points.round() as usize;
     let duration = need("duration")?;
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(format!("\"{}\" = {duration} is not a duration", key("duration")).into());
+    }
     let style = match text(p, &key("settings.style")) {
         Some("extend") => Style::Extend,
         Some("pause") => Style::Pause,
@@ -93,6 +129,25 @@ pub(crate) fn read(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<Segme
         (Some(k), Some(s)) => (k, s),
         _ => return Err(missing_calibration(k.is_none(), s.is_none()).into()),
     };
+    Ok(SegmentInfo {
+        index,
+        style,
+        settings_type: text(p, &key("settings.segment-settings.type")).map(str::to_string),
+        points: points.round() as usize,
+        duration,
+        spring_constant,
+        sensitivity,
+    })
+}
+
+/// Reads segment `at` with resolved properties `p`.
+///
+/// # Errors
+/// As [`header`], and a message naming the missing channel, or the `.dat` entry that does not
+/// match the declared point count.
+pub(crate) fn read(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<Segment, Failure> {
+    let info = header(p, at.index)?;
+    let n = info.points;
     let mut column = |col: Column| -> Result<(String, Vec<f64>), Failure> {
         let ch = choose(zip.names(), at.dir, col)
             .ok_or_else(|| format!("no channel for column \"{}\" in {}", col.name(), at.dir))?;
@@ -114,15 +169,15 @@ pub(crate) fn read(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<Segme
     let (p_ch, height_piezo) = column(Column::HeightPiezo)?;
     Ok(Segment {
         index: at.index,
-        style,
-        settings_type: text(p, &key("settings.segment-settings.type")).map(str::to_string),
-        duration,
-        spring_constant,
-        sensitivity,
+        style: info.style,
+        settings_type: info.settings_type,
+        duration: info.duration,
+        spring_constant: info.spring_constant,
+        sensitivity: info.sensitivity,
         force,
         height_measured,
         height_piezo,
-        time: time_axis(at.start, duration, n),
+        time: time_axis(at.start, info.duration, n),
         channels: [f_ch, m_ch, p_ch],
     })
 }
@@ -135,8 +190,9 @@ fn missing_calibration(k: bool, s: bool) -> String {
         _ => "sensitivity is missing",
     };
     let how = match (k, s) {
-        (true, _) => "give it with --spring-constant (N/m)",
-        _ => "the file's force needs it (a calibration curve?)",
+        (true, true) => "give them with --spring-constant (N/m) and --sensitivity (m/V)",
+        (true, false) => "give it with --spring-constant (N/m)",
+        _ => "give it with --sensitivity (m/V)",
     };
     format!(
         "the {what} (no \"{VDEFLECTION}.force|distance.scaling.multiplier\": the file's force \

@@ -1,0 +1,247 @@
+//! A file of curves, whatever its format: [`CurveFile`] opens it once and gives the number of
+//! curves, each curve's metadata ([`CurveMeta`], what `adhfit info` prints) and each curve as
+//! a fit curve, one at a time. A JPK map is never read whole: a curve is read when it is
+//! asked for, from any thread, so a batch over a 128 × 128 map holds a few curves at a time.
+//! Text formats (one curve per file) are read when opened.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::afm::curve::ForceCurve;
+use crate::error::{Error, Result};
+use crate::io::format::ReadOptions;
+use crate::io::jpk::format::{force_curve, style_name};
+use crate::io::jpk::{JpkFile, JpkInfo};
+use crate::io::lines::Failure;
+
+/// The metadata of one curve of a file (JSON keys as `adhfit info --json` writes them; other
+/// tools read them).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CurveMeta {
+    /// The curve's 0-based position in the file (what `--curve` selects).
+    pub index: usize,
+    /// JPK's curve number (the folder N of `index/N/`; sparse in extracts); `null` for text
+    /// formats.
+    pub number: Option<usize>,
+    /// Spring constant [N/m] (the override if one is given); `null` if unknown.
+    pub spring_constant_n_m: Option<f64>,
+    /// Deflection sensitivity [m/V] (the override if one is given); `null` if unknown.
+    pub sensitivity_m_v: Option<f64>,
+    /// Position x [m] on the sample; `null` if unknown.
+    pub x_m: Option<f64>,
+    /// Position y [m] on the sample; `null` if unknown.
+    pub y_m: Option<f64>,
+    /// Grid index `[ix, iy]` on a map's grid; `null` outside maps.
+    pub grid: Option<[usize; 2]>,
+    /// `force-distance`, `creep-compliance` or `stress-relaxation` (JPK files); `null` for
+    /// text formats (force–distance by construction).
+    pub imaging_mode: Option<&'static str>,
+    /// The segments in order.
+    pub segments: Vec<SegmentMeta>,
+}
+
+/// One segment of a curve.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SegmentMeta {
+    /// `extend`, `pause` or `retract` (JPK's names; text formats: `approach`, `retract`).
+    pub name: String,
+    /// Number of points.
+    pub points: usize,
+    /// Duration [s]; `null` where the file does not say.
+    pub duration_s: Option<f64>,
+}
+
+impl CurveMeta {
+    /// The metadata of JPK curve `index` from its headers.
+    fn from_jpk(index: usize, info: &JpkInfo) -> Self {
+        CurveMeta {
+            index,
+            number: Some(info.number),
+            spring_constant_n_m: Some(info.spring_constant),
+            sensitivity_m_v: Some(info.sensitivity),
+            x_m: info.position.map(|p| p.0),
+            y_m: info.position.map(|p| p.1),
+            grid: info.grid.map(|(x, y)| [x, y]),
+            imaging_mode: Some(info.imaging_mode().name()),
+            segments: (info.segments.iter())
+                .map(|s| SegmentMeta {
+                    name: style_name(s.style).into(),
+                    points: s.points,
+                    duration_s: Some(s.duration),
+                })
+                .collect(),
+        }
+    }
+
+    /// The metadata of a text curve: its spring constant, approach and retract.
+    fn from_curve(index: usize, c: &ForceCurve) -> Self {
+        let seg = |name: &str, points| SegmentMeta {
+            name: name.into(),
+            points,
+            duration_s: None,
+        };
+        CurveMeta {
+            index,
+            number: None,
+            spring_constant_n_m: c.spring_constant,
+            sensitivity_m_v: None,
+            x_m: None,
+            y_m: None,
+            grid: None,
+            imaging_mode: None,
+            segments: vec![
+                seg("approach", c.retract_start.min(c.h.len())),
+                seg("retract", c.h.len().saturating_sub(c.retract_start)),
+            ],
+        }
+    }
+}
+
+/// What a [`CurveFile`] holds.
+enum Content {
+    /// A JPK file: curves read on demand.
+    Jpk(Box<JpkFile>),
+    /// A text format's curves, read when opened.
+    Text {
+        format: &'static str,
+        curves: Vec<ForceCurve>,
+    },
+}
+
+/// An open file of curves.
+pub struct CurveFile {
+    path: PathBuf,
+    content: Content,
+    stride: usize,
+}
+
+impl CurveFile {
+    /// Opens `path` with `opts` (spring constant and sensitivity overrides, stride). The format
+    /// is chosen as [`crate::io::read_curves`] chooses it.
+    ///
+    /// # Errors
+    /// [`Error::Io`] if the file cannot be read; [`Error::Parse`] naming the file (and line,
+    /// or archive entry) if it is not a curve file or is malformed;
+    /// [`Error::InvalidParameter`] if an override is not positive and finite.
+    pub fn open(path: &Path, opts: &ReadOptions) -> Result<Self> {
+        crate::io::registry::check_options(opts)?;
+        let content = match crate::io::registry::is_archive(path)? {
+            true => Content::Jpk(Box::new(JpkFile::open(path, opts)?)),
+            false => {
+                let (format, curves) = crate::io::registry::read_text(path, opts)?;
+                Content::Text { format, curves }
+            }
+        };
+        Ok(CurveFile {
+            path: path.to_path_buf(),
+            content,
+            stride: opts.stride,
+        })
+    }
+
+    /// The path as given.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The format's name: `jpk-force`, `jpk-force-map`, `jpk-qi-data`, `jpk-qi-series`,
+    /// `afm-tab` or `csv`.
+    pub fn format(&self) -> &'static str {
+        match &self.content {
+            Content::Jpk(j) => j.kind().name(),
+            Content::Text { format, .. } => format,
+        }
+    }
+
+    /// The number of curves.
+    pub fn len(&self) -> usize {
+        match &self.content {
+            Content::Jpk(j) => j.len(),
+            Content::Text { curves, .. } => curves.len(),
+        }
+    }
+
+    /// Whether the file holds no curve.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The JPK file, if it is one (for its raw segments: [`JpkFile`]).
+    pub fn jpk(&self) -> Option<&JpkFile> {
+        match &self.content {
+            Content::Jpk(j) => Some(j),
+            Content::Text { .. } => None,
+        }
+    }
+
+    /// The name of curve `i`: the path as given, with `#i` if the file holds several.
+    pub fn name(&self, i: usize) -> String {
+        match self.len() {
+            1 => self.path.display().to_string(),
+            _ => format!("{}#{i}", self.path.display()),
+        }
+    }
+
+    /// The metadata of curve `i` (JPK: from the headers only, no data read).
+    ///
+    /// # Errors
+    /// [`Error::Parse`] naming the file and entry if a header is missing or malformed, or `i`
+    /// is past the last curve.
+    pub fn meta(&self, i: usize) -> Result<CurveMeta> {
+        match &self.content {
+            Content::Jpk(j) => {
+                let info = j.info(i).map_err(|e| e.at(&self.path))?;
+                Ok(CurveMeta::from_jpk(i, &info))
+            }
+            Content::Text { curves, .. } => {
+                let c = curves.get(i).ok_or_else(|| self.no_curve(i))?;
+                Ok(CurveMeta::from_curve(i, c))
+            }
+        }
+    }
+
+    /// Curve `i` as a fit curve, named by [`CurveFile::name`].
+    ///
+    /// # Errors
+    /// [`Error::Parse`] naming the file (and entry) if the curve cannot be read or fails the
+    /// checks of [`ForceCurve::new`], or is not a force–distance curve, or `i` is past the last.
+    pub fn curve(&self, i: usize) -> Result<ForceCurve> {
+        let mut c = match &self.content {
+            Content::Jpk(j) => {
+                let read = || force_curve(&j.curve(i)?, self.stride);
+                read().map_err(|e| self.in_curve(e, i))?
+            }
+            Content::Text { curves, .. } => curves.get(i).ok_or_else(|| self.no_curve(i))?.clone(),
+        };
+        c.name = self.name(i);
+        Ok(c)
+    }
+
+    /// The raw JPK curve `i` (every segment and channel), if the file is a JPK file.
+    ///
+    /// # Errors
+    /// As [`CurveFile::curve`].
+    pub fn jpk_curve(&self, i: usize) -> Option<Result<crate::io::jpk::JpkCurve>> {
+        let j = self.jpk()?;
+        Some(j.curve(i).map_err(|e| self.in_curve(e, i)))
+    }
+
+    /// `e` tied to the file, naming the curve if the file holds several.
+    fn in_curve(&self, e: Failure, i: usize) -> Error {
+        match (e, self.len()) {
+            (Failure::Msg(m), n) if n > 1 => Failure::Msg(format!("curve {i}: {m}")).at(&self.path),
+            (e, _) => e.at(&self.path),
+        }
+    }
+
+    /// The error for a curve index past the last.
+    fn no_curve(&self, i: usize) -> Error {
+        let n = self.len();
+        Failure::from(format!(
+            "has {n} curves (0 to {}), no curve {i}",
+            n.saturating_sub(1)
+        ))
+        .at(&self.path)
+    }
+}
