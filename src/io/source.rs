@@ -58,8 +58,8 @@ impl CurveMeta {
         CurveMeta {
             index,
             number: Some(info.number),
-            spring_constant_n_m: Some(info.spring_constant),
-            sensitivity_m_v: Some(info.sensitivity),
+            spring_constant_n_m: info.spring_constant,
+            sensitivity_m_v: info.sensitivity,
             x_m: info.position.map(|p| p.0),
             y_m: info.position.map(|p| p.1),
             grid: info.grid.map(|(x, y)| [x, y]),

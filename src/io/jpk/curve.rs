@@ -74,10 +74,12 @@ impl JpkKind {
 pub struct JpkInfo {
     /// JPK's curve number: the folder N of `index/N/` (sparse in extracts; 0 for a single file).
     pub number: usize,
-    /// Spring constant [N/m] (segment 0's; the override if one is given).
-    pub spring_constant: f64,
-    /// Sensitivity [m/V] (segment 0's; the override if one is given).
-    pub sensitivity: f64,
+    /// Spring constant [N/m] (segment 0's; the override if one is given); `None` if the file
+    /// does not define it.
+    pub spring_constant: Option<f64>,
+    /// Sensitivity [m/V] (segment 0's; the override if one is given); `None` if the file does
+    /// not define it.
+    pub sensitivity: Option<f64>,
     /// Position (x, y) [m] of the curve on the sample, where the header gives it.
     pub position: Option<(f64, f64)>,
     /// Grid index (ix, iy) on the map's grid (from the position, JPK.md §9); `None` for single
@@ -259,10 +261,11 @@ impl JpkFile {
         let (info, segments) = self.walk(i, |at, header, p| {
             segment::read(&mut zip, at, p).map_err(|e| in_entry(e, header))
         })?;
+        let s0 = &segments[0];
         Ok(JpkCurve {
             number: info.number,
-            spring_constant: info.spring_constant,
-            sensitivity: info.sensitivity,
+            spring_constant: s0.spring_constant,
+            sensitivity: s0.sensitivity,
             position: info.position,
             grid: info.grid,
             segments,

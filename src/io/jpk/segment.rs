@@ -54,8 +54,8 @@ impl Segment {
             settings_type: self.settings_type.clone(),
             points: self.force.len(),
             duration: self.duration,
-            spring_constant: self.spring_constant,
-            sensitivity: self.sensitivity,
+            spring_constant: Some(self.spring_constant),
+            sensitivity: Some(self.sensitivity),
         }
     }
 }
@@ -87,16 +87,18 @@ pub struct SegmentInfo {
     pub points: usize,
     /// Actual duration [s] (`force-segment-header.duration`).
     pub duration: f64,
-    /// Spring constant [N/m] of the force conversion (the override if one is given).
-    pub spring_constant: f64,
-    /// Sensitivity [m/V] of the distance conversion (the override if one is given).
-    pub sensitivity: f64,
+    /// Spring constant [N/m] of the force conversion (the override if one is given); `None`
+    /// if the file does not define it (a calibration curve).
+    pub spring_constant: Option<f64>,
+    /// Sensitivity [m/V] of the distance conversion (the override if one is given); `None` if
+    /// the file does not define it.
+    pub sensitivity: Option<f64>,
 }
 
 /// The header of segment `index` with resolved properties `p`.
 ///
 /// # Errors
-/// A message naming the missing or malformed key, or saying which calibration is missing.
+/// A message naming the missing or malformed key.
 pub(crate) fn header(p: &Props, index: usize) -> Result<SegmentInfo, Failure> {
     let key = |k: &str| format!("force-segment-header.{k}");
     let need = |k: &str| {
@@ -124,11 +126,7 @@ pub(crate) fn header(p: &Props, index: usize) -> Result<SegmentInfo, Failure> {
         }
     };
     let calib = |slot: &str| num(p, &format!("{VDEFLECTION}.{slot}.scaling.multiplier"));
-    let (k, s) = (calib("force"), calib("distance"));
-    let (spring_constant, sensitivity) = match (k, s) {
-        (Some(k), Some(s)) => (k, s),
-        _ => return Err(missing_calibration(k.is_none(), s.is_none()).into()),
-    };
+    let (spring_constant, sensitivity) = (calib("force"), calib("distance"));
     Ok(SegmentInfo {
         index,
         style,
@@ -143,10 +141,16 @@ pub(crate) fn header(p: &Props, index: usize) -> Result<SegmentInfo, Failure> {
 /// Reads segment `at` with resolved properties `p`.
 ///
 /// # Errors
-/// As [`header`], and a message naming the missing channel, or the `.dat` entry that does not
-/// match the declared point count.
+/// As [`header`], a message saying which calibration is missing (the force needs the spring
+/// constant and the sensitivity; afmformats refuses such a file whole) and how to give it,
+/// and a message naming the missing channel, or the `.dat` entry that does not match the
+/// declared point count.
 pub(crate) fn read(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<Segment, Failure> {
     let info = header(p, at.index)?;
+    let (k, s) = (info.spring_constant, info.sensitivity);
+    let (Some(spring_constant), Some(sensitivity)) = (k, s) else {
+        return Err(missing_calibration(k.is_none(), s.is_none()).into());
+    };
     let n = info.points;
     let mut column = |col: Column| -> Result<(String, Vec<f64>), Failure> {
         let ch = choose(zip.names(), at.dir, col)
@@ -172,8 +176,8 @@ pub(crate) fn read(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<Segme
         style: info.style,
         settings_type: info.settings_type,
         duration: info.duration,
-        spring_constant: info.spring_constant,
-        sensitivity: info.sensitivity,
+        spring_constant,
+        sensitivity,
         force,
         height_measured,
         height_piezo,
