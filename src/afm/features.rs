@@ -37,8 +37,13 @@ fn shifted_unit(name: &str, base: &str, power: i32) -> Option<String> {
         .map(|(_, p)| format!("{p}{base}"))
 }
 
-/// The smallest number of factors 1000 that bring `value` below `limit`, if at most 6 do.
+/// The smallest number of factors 1000 that bring `value` below `limit`, if at most 6 do and
+/// `value` is at least 30 × `limit` (a unit slip is a factor 1000; a value a few times too
+/// large is a measurement beyond the model's range, not a wrong unit).
 fn thousands(value: f64, limit: f64) -> Option<i32> {
+    if value < 30.0 * limit {
+        return None;
+    }
     (1..=6).find(|&k| value * 10f64.powi(-3 * k) < limit)
 }
 
@@ -157,18 +162,24 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
     let fr = &curve.force[curve.retract_start..];
     let far = (ha.len() / 5).max(1);
     let baseline = median(&mut fa[..far].to_vec());
+    // The baseline's own scatter (1.4826 × its median absolute deviation, σ for white noise):
+    // drift and low-frequency noise that the second-difference σ does not see must not pass
+    // for a jump-in or a contact.
+    let mut dev: Vec<f64> = fa[..far].iter().map(|f| (f - baseline).abs()).collect();
+    let scatter = 1.4826 * median(&mut dev);
+    let sig = sigma.max(scatter);
     let (i_min, f_min) =
         fa.iter()
             .enumerate()
             .fold((0, f64::MAX), |b, (i, &f)| if f < b.1 { (i, f) } else { b });
     let depth = baseline - f_min;
-    let (contact, f_l) = if depth > 5.0 * sigma {
+    let (contact, f_l) = if depth > 5.0 * sig {
         (ha[i_min], Some(depth))
     } else {
         // No visible jump-in: the contact is where the force leaves the baseline for good.
         let onset = fa
             .iter()
-            .rposition(|&f| f < baseline + 5.0 * sigma)
+            .rposition(|&f| f < baseline + 5.0 * sig)
             .unwrap_or(0);
         (ha[onset], None)
     };

@@ -7,45 +7,12 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::{fit, FitReport, Prepared};
+use adhfit::fit::batch::{fit_batch, BatchRow, Progress, Status};
+use adhfit::fit::{FitReport, Prepared};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
-use serde::Serialize;
 
 use crate::cli::output::{check_outputs, write_atomic};
-
-/// What became of one file of a batch.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-enum Status {
-    /// The fit converged.
-    Converged,
-    /// The fit ended without converging (its report is kept).
-    NotConverged,
-    /// The file could not be read or fitted (`error` says why).
-    Failed,
-}
-
-impl Status {
-    fn name(self) -> &'static str {
-        match self {
-            Status::Converged => "converged",
-            Status::NotConverged => "not_converged",
-            Status::Failed => "failed",
-        }
-    }
-}
-
-/// One file of a batch.
-#[derive(Serialize)]
-struct Row {
-    file: String,
-    status: Status,
-    /// Why it failed.
-    error: Option<String>,
-    report: Option<FitReport>,
-}
 
 /// A file of a directory that is not a curve file, and why.
 pub struct Skipped {
@@ -112,62 +79,122 @@ pub fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
     Ok(e.files)
 }
 
-/// Fits the one curve `file` with the batch's plan.
-fn one(plan: &Prepared<'_>, file: &Path) -> Row {
-    // As anyhow errors, so that `{e:#}` prints the causes (an I/O error's) as before.
-    let run: Result<FitReport> = plan
-        .objective(&[file.to_path_buf()])
-        .and_then(|(obj, opts)| fit(&obj, &opts))
-        .map_err(anyhow::Error::from);
-    let file = file.display().to_string();
-    match run {
-        Ok(r) => Row {
-            file,
-            status: if r.converged {
-                Status::Converged
-            } else {
-                Status::NotConverged
-            },
-            error: None,
-            report: Some(r),
-        },
-        Err(e) => Row {
-            file,
-            status: Status::Failed,
-            error: Some(format!("{e:#}")),
-            report: None,
-        },
+/// The progress bar as the batch's progress: a file found to hold more curves lengthens it.
+struct Bar(ProgressBar);
+
+impl Progress for Bar {
+    fn found(&self, n: usize) {
+        self.0.inc_length(n as u64);
+    }
+    fn done(&self) {
+        self.0.inc(1);
     }
 }
 
-/// The summary CSV (RFC 4180 quoting by the csv crate): a row per file with the values and
-/// standard errors of `free`, RMS, R², the warnings as one cell holding a JSON array of
-/// strings (so that a warning's commas, semicolons and quotes survive) and the error.
-fn summary_csv(rows: &[Row], free: &[String]) -> Result<Vec<u8>> {
+/// `x` in `{:e}` notation, empty for `None`.
+fn cell(x: Option<f64>) -> String {
+    x.map_or(String::new(), |x| format!("{x:e}"))
+}
+
+/// The place columns of a row: index, x_m, y_m, ix, iy.
+fn place(r: &BatchRow) -> [String; 5] {
+    let g = |k: usize| r.grid.map_or(String::new(), |g| g[k].to_string());
+    [r.index.to_string(), cell(r.x_m), cell(r.y_m), g(0), g(1)]
+}
+
+/// The contact point and baseline columns of a row, each with its standard error.
+fn baseline_cells(r: &BatchRow) -> [String; 4] {
+    match &r.values {
+        Some(v) => [
+            cell(Some(v.contact_point_m)),
+            cell(v.contact_point_std_error_m),
+            cell(Some(v.baseline_n)),
+            cell(v.baseline_std_error_n),
+        ],
+        None => Default::default(),
+    }
+}
+
+/// The header of the place, contact point and baseline columns.
+const PLACE: [&str; 5] = ["index", "x_m", "y_m", "ix", "iy"];
+const BASELINE: [&str; 4] = [
+    "contact_point_m",
+    "contact_point_m_std_error",
+    "baseline_n",
+    "baseline_n_std_error",
+];
+
+/// The summary CSV (RFC 4180 quoting by the csv crate): a row per curve with the values and
+/// standard errors of `free`, RMS, R², the curve's index in its file, position and grid
+/// index, contact point and baseline (each with its standard error), the warnings as one
+/// cell holding a JSON array of strings (so that a warning's commas, semicolons and quotes
+/// survive) and the error.
+fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["file".to_string(), "status".into()];
     for f in free {
         header.push(f.clone());
         header.push(format!("{f}_std_error"));
     }
-    header.extend(["rms_N", "r2", "warnings", "error"].map(String::from));
+    header.extend(["rms_N", "r2"].map(String::from));
+    header.extend(PLACE.iter().chain(&BASELINE).map(|s| s.to_string()));
+    header.extend(["warnings", "error"].map(String::from));
     w.write_record(&header)?;
     for r in rows {
         let mut rec = vec![r.file.clone(), r.status.name().to_string()];
-        match &r.report {
-            Some(rep) => {
-                for (_, e) in &rep.parameters {
-                    rec.push(format!("{:e}", e.value));
-                    rec.push(e.std_error.map_or(String::new(), |x| format!("{x:e}")));
-                }
-                let ex = &rep.experiments[0];
-                rec.push(format!("{:e}", ex.rms));
-                rec.push(ex.r2.map_or(String::new(), |x| x.to_string()));
-                rec.push(serde_json::to_string(&rep.warnings)?);
-            }
-            None => rec.extend(std::iter::repeat_n(String::new(), 2 * free.len() + 3)),
+        let report = r.report.as_ref();
+        rec.extend(values(report, free));
+        match report.and_then(|rep| rep.experiments.first()) {
+            Some(ex) => rec.extend([format!("{:e}", ex.rms), cell(ex.r2)]),
+            None => rec.extend([String::new(), String::new()]),
         }
+        rec.extend(place(r));
+        rec.extend(baseline_cells(r));
+        rec.push(match report {
+            Some(rep) => serde_json::to_string(&rep.warnings)?,
+            None => String::new(),
+        });
         rec.push(r.error.clone().unwrap_or_default());
+        w.write_record(&rec)?;
+    }
+    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// The value and standard error of each of `free` in `report` (empty cells without one).
+fn values(report: Option<&FitReport>, free: &[String]) -> Vec<String> {
+    let mut out = Vec::with_capacity(2 * free.len());
+    for f in free {
+        let e = report.and_then(|r| r.parameters.iter().find(|(n, _)| n == f));
+        out.push(cell(e.map(|(_, e)| e.value)));
+        out.push(cell(e.and_then(|(_, e)| e.std_error)));
+    }
+    out
+}
+
+/// `map.csv` of a map batch: a row per curve with its index, position, grid index and status,
+/// every free value and standard error, contact point, baseline (with standard errors), RMS,
+/// R², and the file.
+fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<String> = PLACE.iter().map(|s| s.to_string()).collect();
+    header.push("status".into());
+    for f in free {
+        header.push(f.clone());
+        header.push(format!("{f}_std_error"));
+    }
+    header.extend(BASELINE.iter().map(|s| s.to_string()));
+    header.extend(["rms_n", "r2", "file"].map(String::from));
+    w.write_record(&header)?;
+    for r in rows {
+        let mut rec: Vec<String> = place(r).to_vec();
+        rec.push(r.status.name().into());
+        rec.extend(values(r.report.as_ref(), free));
+        rec.extend(baseline_cells(r));
+        match r.report.as_ref().and_then(|rep| rep.experiments.first()) {
+            Some(ex) => rec.extend([format!("{:e}", ex.rms), cell(ex.r2)]),
+            None => rec.extend([String::new(), String::new()]),
+        }
+        rec.push(r.file.clone());
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
@@ -183,6 +210,8 @@ pub struct Batch<'a> {
     pub output: Option<&'a Path>,
     /// CSV with a row per curve.
     pub summary: Option<&'a Path>,
+    /// Directory for `map.csv` and the heat maps.
+    pub map_plot: Option<&'a Path>,
     /// Threads (default: all cores).
     pub jobs: Option<usize>,
     /// No progress bar and no table.
@@ -198,7 +227,18 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
     if files.is_empty() {
         bail!("--batch: give curve files or a directory");
     }
-    let outputs: Vec<&Path> = [a.output, a.summary].into_iter().flatten().collect();
+    let free_names: Vec<String> = (plan.free.iter())
+        .map(|f| f.quantity.name().to_string())
+        .collect();
+    if let Some(d) = a.map_plot {
+        std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+    }
+    let map_files: Vec<PathBuf> = (a.map_plot)
+        .map(|d| map_outputs(d, &free_names))
+        .unwrap_or_default();
+    let outputs: Vec<&Path> = (a.output.into_iter().chain(a.summary))
+        .chain(map_files.iter().map(PathBuf::as_path))
+        .collect();
     let inputs: Vec<&Path> = files
         .iter()
         .map(PathBuf::as_path)
@@ -211,37 +251,37 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()?;
-    // Drawn on stderr only when it is a terminal; hidden when piped.
-    let bar = if a.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(files.len() as u64)
+    // Drawn on stderr only when it is a terminal; hidden when piped. One step per curve: a
+    // file counts 1 until it is opened and found to hold more (a map).
+    let bar = match a.quiet {
+        true => ProgressBar::hidden(),
+        false => ProgressBar::new(files.len() as u64),
     };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} curves, {elapsed} (eta {eta}) {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     skipped.iter().for_each(say_skipped);
-    let rows: Vec<Row> = pool.install(|| {
-        files
-            .par_iter()
-            .map(|f| {
-                let r = one(plan, f);
-                bar.inc(1);
-                r
-            })
-            .collect()
-    });
-    bar.finish_and_clear();
+    let bar = Bar(bar);
+    let rows: Vec<BatchRow> = pool.install(|| fit_batch(plan, &files, &bar));
+    bar.0.finish_and_clear();
     let free: Vec<String> = rows
         .iter()
         .find_map(|r| r.report.as_ref().map(|r| r.free.clone()))
-        .unwrap_or_default();
+        .unwrap_or_else(|| {
+            plan.free
+                .iter()
+                .map(|f| f.quantity.name().to_string())
+                .collect()
+        });
     if let Some(p) = a.output {
         write_atomic(p, serde_json::to_string_pretty(&rows)?.as_bytes())?;
     }
     if let Some(p) = a.summary {
         write_atomic(p, &summary_csv(&rows, &free)?)?;
+    }
+    if let Some(dir) = a.map_plot {
+        write_map(dir, &rows, &free)?;
     }
     let fitted = rows.len();
     let bad = rows
@@ -286,4 +326,44 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The files `--map-plot DIR` writes: `map.csv` and a heat map per quantity.
+fn map_outputs(dir: &Path, free: &[String]) -> Vec<PathBuf> {
+    let mut v = vec![dir.join("map.csv")];
+    v.extend(
+        map_quantities(free)
+            .iter()
+            .map(|q| dir.join(format!("{}.svg", q.file))),
+    );
+    v
+}
+
+/// A quantity a heat map shows.
+struct MapQuantity {
+    /// File stem of its SVG.
+    file: String,
+}
+
+/// The quantities of the heat maps: each free parameter, contact point, pull-off force,
+/// maximum indentation, R², RMS over noise.
+fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
+    let fixed = [
+        "contact_point",
+        "pull_off_force",
+        "max_indentation",
+        "r2",
+        "rms_over_noise",
+    ];
+    (free.iter().map(String::as_str).chain(fixed))
+        .map(|f| MapQuantity {
+            file: f.to_string(),
+        })
+        .collect()
+}
+
+/// Writes `map.csv` and the heat maps of a map batch into `dir` (created before the fits).
+fn write_map(dir: &Path, rows: &[BatchRow], free: &[String]) -> Result<()> {
+    write_atomic(&dir.join("map.csv"), &map_csv(rows, free)?)?;
+    Ok(())
 }

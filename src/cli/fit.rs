@@ -110,6 +110,11 @@ pub struct FitArgs {
     /// With --batch: a CSV with a row per curve (file, status, values, errors, RMS, R², warnings).
     #[arg(long, value_name = "FILE.csv")]
     pub summary: Option<PathBuf>,
+    /// With --batch on a map (or files with positions): write map.csv (a row per curve with its
+    /// position, grid index, values, contact point, baseline, RMS, R²) and one heat-map SVG per
+    /// fitted quantity into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub map_plot: Option<PathBuf>,
     /// No progress bar and no table (outputs are still written).
     #[arg(long)]
     pub quiet: bool,
@@ -151,6 +156,7 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
         for (given, flag) in [
             (a.summary.is_some(), "--summary"),
             (a.jobs.is_some(), "--jobs"),
+            (a.map_plot.is_some(), "--map-plot"),
         ] {
             if given {
                 bail!("{flag} belongs to --batch (one fit per curve); add --batch or drop it");
@@ -259,6 +265,7 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
             scenario: a.scenario.as_deref(),
             output: a.output.as_deref(),
             summary: a.summary.as_deref(),
+            map_plot: a.map_plot.as_deref(),
             jobs: a.jobs,
             quiet: a.quiet,
             json: a.json,

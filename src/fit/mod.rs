@@ -4,6 +4,7 @@
 //! files and settings into a fit.
 
 pub mod assemble;
+pub mod batch;
 pub mod candidate;
 pub mod covariance;
 pub mod experiment;
@@ -21,6 +22,7 @@ pub mod starts;
 pub mod strategy;
 pub mod warnings;
 
+pub use batch::{fit_batch, BatchRow, Status};
 pub use experiment::{Experiment, Kind, Measured, Observable};
 pub use objective::Objective;
 pub use plan::{FitPlan, Prepared};

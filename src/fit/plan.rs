@@ -10,6 +10,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::afm::curve::ForceCurve;
 use crate::contact::model::Model;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{CurveTarget, Experiment, FitRange, Kind, Measured};
@@ -383,11 +384,16 @@ impl Prepared<'_> {
     /// experiment file's experiments and the critical velocity, and builds the objective and
     /// the optimiser options.
     pub fn objective(&self, curves: &[PathBuf]) -> Result<(Objective, FitOptions)> {
+        let read = |p: &PathBuf| read_curve_with(p, &self.plan.curve.read);
+        self.objective_for(curves.iter().map(read).collect::<Result<_>>()?)
+    }
+
+    /// [`Prepared::objective`] for curves already read (a map's, one at a time).
+    pub fn objective_for(&self, curves: Vec<ForceCurve>) -> Result<(Objective, FitOptions)> {
         let plan = self.plan;
         let o = &plan.curve;
         let mut experiments = Vec::new();
-        for p in curves {
-            let curve = read_curve_with(p, &o.read)?;
+        for curve in curves {
             experiments.push(Experiment {
                 name: curve.name.clone(),
                 weight: 1.0,

@@ -441,9 +441,34 @@ fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
     // (3) The standard error of E* against the linearised prediction s · sqrt((JᵀJ)⁻¹_EE), J by
     // central differences of the residuals (independent of the dual Jacobian and of the
     // covariance code), inverted over all coordinates (free and nuisance) but those at a bound,
-    // which the report holds (its errors are conditional on them). Measured: 5 parts in 1e7.
+    // which the report holds (its errors are conditional on them). Measured: 1e-12 relative.
     let u = &r.solution;
-    let jf = obj.jacobian_fd(u, 1e-6).unwrap();
+    let mut jf = obj.jacobian_fd(u, 1e-6).unwrap();
+    // The model is piecewise (attraction range, detachment): a residual whose point crosses a
+    // piece boundary within the step has a central difference of jump / step, not a
+    // derivative. Such rows (the two steps 1e-6 and 1e-7 disagree on them by orders of
+    // magnitude) take the dual Jacobian's one-sided derivative; they must stay a small
+    // fraction, or the check would not be independent (measured: 1 row of 8400, at the
+    // detachment; with its jump / step the predicted se(E*) came out 3× too small).
+    let (_, jd) = obj.jacobian(u).unwrap();
+    let jf7 = obj.jacobian_fd(u, 1e-7).unwrap();
+    let mut kinked = 0;
+    for (i, row) in jf.iter_mut().enumerate() {
+        let scale = row
+            .iter()
+            .chain(&jf7[i])
+            .fold(1e-300f64, |a, x| a.max(x.abs()));
+        let off = (row.iter().zip(&jf7[i])).any(|(a, b)| (a - b).abs() > 1e-3 * scale);
+        if off {
+            row.clone_from(&jd[i]);
+            kinked += 1;
+        }
+    }
+    assert!(
+        kinked * 200 < jf.len(),
+        "{kinked} of {} rows kinked",
+        jf.len()
+    );
     let keep: Vec<usize> = (0..obj.cols())
         .filter(|&j| j >= obj.set.len() || obj.set.free[j].at_bound(u[j]).is_none())
         .collect();
@@ -476,6 +501,7 @@ fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
         (se - se_pred).abs() < 1e-3 * se_pred,
         "se(E*) {se:e}, linearised from finite differences {se_pred:e}"
     );
+    eprintln!("SE {se:e} {se_pred:e} {}", (se - se_pred).abs() / se_pred);
 }
 
 /// Levenberg–Marquardt against argmin's L-BFGS (More–Thuente line search) on the same cost
