@@ -1,16 +1,25 @@
 //! SVG figures (plotters): a fit's force curves ([`fit_curves`]) and the paper-style figures
-//! of simulated impacts ([`impact_figures`], [`impact_figure_files`]). Every file is drawn to a
-//! temporary name and renamed on success, so a failure leaves nothing behind.
+//! of simulated impacts ([`impact_figures`], [`impact_figure_files`]); and, written directly,
+//! heat maps of a fitted quantity over a force map ([`heat_map_svg`], [`write_heat_map`]).
+//! Every file is drawn to a temporary name and renamed on success, so a failure leaves nothing
+//! behind.
 
 use std::path::Path;
 
 use crate::error::Error;
 
 mod fit;
+mod heatmap;
 mod impact;
+mod labels;
+mod viridis;
 
 pub use fit::fit_curves;
+pub use heatmap::{
+    heat_map_svg, write_heat_map, GridIndex, HeatMap, MapPoint, FAILED_FILL, SINGLE_CELL_M,
+};
 pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
+pub use viridis::viridis;
 
 /// Checks that `path` names an SVG file (extension `.svg`, any case): the figures are drawn
 /// as SVG only, and SVG under another name (`.png`) would mislead every viewer.
