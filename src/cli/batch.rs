@@ -341,29 +341,98 @@ fn map_outputs(dir: &Path, free: &[String]) -> Vec<PathBuf> {
 
 /// A quantity a heat map shows.
 struct MapQuantity {
-    /// File stem of its SVG.
+    /// File stem of its SVG (and the title).
     file: String,
+    /// The name on the colour bar.
+    label: String,
+    /// Its SI unit ("" dimensionless).
+    unit: &'static str,
+    /// Its value in a row, where the row has one.
+    value: Box<dyn Fn(&BatchRow) -> Option<f64>>,
 }
 
 /// The quantities of the heat maps: each free parameter, contact point, pull-off force,
 /// maximum indentation, R², RMS over noise.
 fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
-    let fixed = [
-        "contact_point",
-        "pull_off_force",
-        "max_indentation",
-        "r2",
-        "rms_over_noise",
-    ];
-    (free.iter().map(String::as_str).chain(fixed))
-        .map(|f| MapQuantity {
-            file: f.to_string(),
+    let mut v: Vec<MapQuantity> = (free.iter())
+        .map(|f| {
+            let name = f.clone();
+            let unit = f.parse::<adhfit::fit::Quantity>().map_or("", |q| q.unit());
+            MapQuantity {
+                file: f.clone(),
+                label: f.clone(),
+                unit,
+                value: Box::new(move |r: &BatchRow| {
+                    let rep = r.report.as_ref()?;
+                    let e = rep.parameters.iter().find(|(n, _)| *n == name)?;
+                    Some(e.1.value)
+                }),
+            }
         })
-        .collect()
+        .collect();
+    type Pick = fn(&adhfit::fit::batch::CurveValues) -> f64;
+    let values: [(&str, &str, &'static str, Pick); 4] = [
+        ("contact_point", "contact point", "m", |v| v.contact_point_m),
+        ("pull_off_force", "pull-off force", "N", |v| v.pull_off_n),
+        ("max_indentation", "maximum indentation", "m", |v| v.max_indentation_m),
+        ("rms_over_noise", "RMS / noise", "", |v| v.rms_over_noise),
+    ];
+    for (file, label, unit, pick) in values {
+        v.push(MapQuantity {
+            file: file.into(),
+            label: label.into(),
+            unit,
+            value: Box::new(move |r: &BatchRow| r.values.as_ref().map(pick)),
+        });
+    }
+    v.push(MapQuantity {
+        file: "r2".into(),
+        label: "R²".into(),
+        unit: "",
+        value: Box::new(|r: &BatchRow| {
+            let rep = r.report.as_ref()?;
+            rep.experiments.first()?.r2
+        }),
+    });
+    v
 }
 
-/// Writes `map.csv` and the heat maps of a map batch into `dir` (created before the fits).
+/// Writes `map.csv` and the heat maps of a map batch into `dir` (created before the fits): a
+/// heat map per quantity on the curves' positions, failed curves (and curves whose fit gave
+/// no value) marked. Curves without a position are left out of the heat maps (`map.csv`
+/// keeps them); if none has one there is no map to draw.
 fn write_map(dir: &Path, rows: &[BatchRow], free: &[String]) -> Result<()> {
+    use adhfit::plot::{write_heat_map, GridIndex, HeatMap, MapPoint};
     write_atomic(&dir.join("map.csv"), &map_csv(rows, free)?)?;
+    let placed: Vec<&BatchRow> = rows
+        .iter()
+        .filter(|r| r.x_m.is_some() && r.y_m.is_some())
+        .collect();
+    if placed.is_empty() {
+        bail!(
+            "--map-plot: no curve has a position (x, y), so there is no map to draw (map.csv \
+             is written); positions come from JPK force and QI maps"
+        );
+    }
+    for q in map_quantities(free) {
+        let points: Vec<MapPoint> = (placed.iter())
+            .map(|r| MapPoint {
+                x_m: r.x_m.unwrap_or(0.0),
+                y_m: r.y_m.unwrap_or(0.0),
+                grid: r.grid.map(|g| GridIndex {
+                    column: g[0],
+                    row: g[1],
+                }),
+                value: (q.value)(r),
+            })
+            .collect();
+        let map = HeatMap {
+            title: &q.file,
+            quantity: &q.label,
+            unit: q.unit,
+            points: &points,
+        };
+        write_heat_map(&dir.join(format!("{}.svg", q.file)), &map)?;
+    }
     Ok(())
 }
