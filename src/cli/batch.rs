@@ -339,6 +339,9 @@ fn map_outputs(dir: &Path, free: &[String]) -> Vec<PathBuf> {
     v
 }
 
+/// How a heat map's value is read from a row.
+type Value = Box<dyn Fn(&BatchRow) -> Option<f64>>;
+
 /// A quantity a heat map shows.
 struct MapQuantity {
     /// File stem of its SVG (and the title).
@@ -348,7 +351,7 @@ struct MapQuantity {
     /// Its SI unit ("" dimensionless).
     unit: &'static str,
     /// Its value in a row, where the row has one.
-    value: Box<dyn Fn(&BatchRow) -> Option<f64>>,
+    value: Value,
 }
 
 /// The quantities of the heat maps: each free parameter, contact point, pull-off force,
