@@ -377,7 +377,9 @@ fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
     let values: [(&str, &str, &'static str, Pick); 4] = [
         ("contact_point", "contact point", "m", |v| v.contact_point_m),
         ("pull_off_force", "pull-off force", "N", |v| v.pull_off_n),
-        ("max_indentation", "maximum indentation", "m", |v| v.max_indentation_m),
+        ("max_indentation", "maximum indentation", "m", |v| {
+            v.max_indentation_m
+        }),
         ("rms_over_noise", "RMS / noise", "", |v| v.rms_over_noise),
     ];
     for (file, label, unit, pick) in values {

@@ -52,22 +52,22 @@ fn heat_map<'a>(points: &'a [MapPoint]) -> HeatMap<'a> {
 
 /// A cell of the SVG: its class, rectangle [px] and fill.
 #[derive(Debug)]
-struct Cell {
-    failed: bool,
+pub(crate) struct Cell {
+    pub failed: bool,
     x: f64,
     y: f64,
     w: f64,
     h: f64,
-    fill: String,
+    pub fill: String,
 }
 
 impl Cell {
-    fn centre(&self) -> (f64, f64) {
+    pub(crate) fn centre(&self) -> (f64, f64) {
         (self.x + self.w / 2.0, self.y + self.h / 2.0)
     }
 }
 
-fn cells_of(svg: &str) -> Vec<Cell> {
+pub(crate) fn cells_of(svg: &str) -> Vec<Cell> {
     let doc = roxmltree::Document::parse(svg).expect("the SVG is well-formed XML");
     let num = |n: &roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f64>().unwrap();
     doc.descendants()
@@ -88,7 +88,7 @@ fn cells_of(svg: &str) -> Vec<Cell> {
 }
 
 /// All text of the SVG, one string per `<text>`.
-fn texts(svg: &str) -> Vec<String> {
+pub(crate) fn texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).unwrap();
     doc.descendants()
         .filter(|n| n.has_tag_name("text"))
@@ -101,7 +101,7 @@ fn hex(c: RGBColor) -> String {
 }
 
 /// The SVG rendered by resvg at its own size (shapes only: no fonts are loaded).
-fn render(svg: &str) -> Pixmap {
+pub(crate) fn render(svg: &str) -> Pixmap {
     let tree = usvg::Tree::from_str(svg, &usvg::Options::default()).expect("usvg parses it");
     let size = tree.size().to_int_size();
     let mut pixmap = Pixmap::new(size.width(), size.height()).unwrap();
@@ -110,7 +110,7 @@ fn render(svg: &str) -> Pixmap {
 }
 
 /// The colour at pixel (x, y), within `tol` per channel of `want`.
-fn assert_pixel(p: &Pixmap, (x, y): (f64, f64), want: RGBColor, tol: u8, what: &str) {
+pub(crate) fn assert_pixel(p: &Pixmap, (x, y): (f64, f64), want: RGBColor, tol: u8, what: &str) {
     let c = p.pixel(x as u32, y as u32).expect("inside the image");
     let got = [c.red(), c.green(), c.blue()];
     let close = got

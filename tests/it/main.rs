@@ -14,6 +14,7 @@ mod hard;
 mod heatmap;
 mod jpk;
 mod laws;
+mod map;
 mod objective;
 mod range;
 mod reference;

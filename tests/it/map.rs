@@ -1,0 +1,155 @@
+//! A map batch on the shipped JPK force map (3 curves of a 25 × 25 grid, sparse curve numbers):
+//! `map.csv` holds a row per curve with the positions and grid indices afmformats reads (the
+//! expected JSON, an independent reader), the summary gains them too, and one heat map per
+//! quantity is drawn with a cell per curve, coloured by the fitted value (checked on the
+//! structure and on pixels rendered by resvg).
+
+use std::path::Path;
+
+use adhfit::plot::viridis;
+use serde_json::Value;
+
+use crate::heatmap::{assert_pixel, cells_of, render, texts};
+
+const MAP: &str = "data/jpk/fmt-jpk-fd_map-data-reference-points.jpk-force-map";
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn map_batch_writes_map_csv_and_one_heat_map_per_quantity() {
+    let dir = tempfile::tempdir().unwrap();
+    let (plots, summary) = (dir.path().join("plots"), dir.path().join("summary.csv"));
+    let out = assert_cmd::Command::cargo_bin("adhfit")
+        .unwrap()
+        .current_dir(root())
+        .args(["fit", MAP, "--batch", "--quiet"])
+        .args(["--scenario", "data/scenarios/cellhesion_map.toml"])
+        .args(["--free", "E_star", "--baseline-slope", "--retract-offset"])
+        .arg("--map-plot")
+        .arg(&plots)
+        .arg("--summary")
+        .arg(&summary)
+        .output()
+        .unwrap();
+    assert!(out.status.code().is_some(), "{out:?}");
+    let want: Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join(format!("{MAP}.expected.json"))).unwrap(),
+    )
+    .unwrap();
+    let curves = want["curves"].as_array().unwrap();
+    // map.csv: a row per curve, in the file's order, at afmformats' positions and grid cells.
+    let mut r = csv::Reader::from_path(plots.join("map.csv")).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    for col in [
+        "index",
+        "x_m",
+        "y_m",
+        "ix",
+        "iy",
+        "status",
+        "E_star",
+        "E_star_std_error",
+        "contact_point_m",
+        "baseline_n",
+        "rms_n",
+        "r2",
+    ] {
+        assert!(header.iter().any(|h| h == col), "{col}: {header:?}");
+    }
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), curves.len());
+    let mut e_star = Vec::new();
+    for (i, (row, w)) in rows.iter().zip(curves).enumerate() {
+        assert_eq!(row[col("index")], i.to_string());
+        let num = |c: &str| row[col(c)].parse::<f64>().unwrap();
+        assert_eq!(
+            num("x_m").to_bits(),
+            w["position_x"].as_f64().unwrap().to_bits()
+        );
+        assert_eq!(
+            num("y_m").to_bits(),
+            w["position_y"].as_f64().unwrap().to_bits()
+        );
+        assert_eq!(row[col("ix")], w["grid_index_x"].to_string());
+        assert_eq!(row[col("iy")], w["grid_index_y"].to_string());
+        assert_eq!(&row[col("status")], "converged", "{row:?}");
+        e_star.push(num("E_star"));
+    }
+    // The summary CSV carries the same places.
+    let mut s = csv::Reader::from_path(&summary).unwrap();
+    let sh: Vec<String> = s.headers().unwrap().iter().map(String::from).collect();
+    for c in [
+        "index",
+        "x_m",
+        "y_m",
+        "ix",
+        "iy",
+        "contact_point_m",
+        "baseline_n",
+    ] {
+        assert!(sh.iter().any(|h| h == c), "{c}: {sh:?}");
+    }
+    assert_eq!(s.records().count(), curves.len());
+    // One heat map per quantity: a cell per curve, none failed, titled, and the cells of the
+    // lowest and highest E* rendered in the colour map's end colours.
+    for q in [
+        "E_star",
+        "contact_point",
+        "pull_off_force",
+        "max_indentation",
+        "r2",
+        "rms_over_noise",
+    ] {
+        let svg = std::fs::read_to_string(plots.join(format!("{q}.svg"))).unwrap();
+        let cells = cells_of(&svg);
+        assert_eq!(cells.len(), curves.len(), "{q}");
+        assert!(cells.iter().all(|c| !c.failed), "{q}");
+        assert!(texts(&svg).iter().any(|t| t == q), "{q}: title");
+    }
+    let svg = std::fs::read_to_string(plots.join("E_star.svg")).unwrap();
+    let cells = cells_of(&svg);
+    let pixels = render(&svg);
+    let lo = (0..3)
+        .min_by(|&a, &b| e_star[a].total_cmp(&e_star[b]))
+        .unwrap();
+    let hi = (0..3)
+        .max_by(|&a, &b| e_star[a].total_cmp(&e_star[b]))
+        .unwrap();
+    assert_pixel(&pixels, cells[lo].centre(), viridis(0.0), 2, "lowest E*");
+    assert_pixel(&pixels, cells[hi].centre(), viridis(1.0), 2, "highest E*");
+}
+
+/// `--map-plot` on curves without positions writes `map.csv` and says why there is no map;
+/// the flag belongs to `--batch`.
+#[test]
+fn map_plot_needs_positions_and_batch() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        assert_cmd::Command::cargo_bin("adhfit")
+            .unwrap()
+            .current_dir(root())
+            .args(["fit", "data/curves/silica_2uN.csv"])
+            .args([
+                "--scenario",
+                "data/scenarios/paper_silica.toml",
+                "--free",
+                "E_star",
+            ])
+            .arg("--map-plot")
+            .arg(dir.path().join("p"))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let out = run(&[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--map-plot belongs to --batch"));
+    let out = run(&["--batch", "--quiet"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no curve has a position"), "{err}");
+    assert!(dir.path().join("p/map.csv").exists());
+}
