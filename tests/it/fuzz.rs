@@ -148,7 +148,7 @@ fn check_error(e: &adhfit::Error, path: &Path) {
 
 /// A curve that read goes through the objective, its Jacobian and a short fit without
 /// panicking (errors are fine: the data may be nonsense).
-fn through_the_fit(c: ForceCurve) {
+pub(crate) fn through_the_fit(c: ForceCurve) {
     let sc = scenario();
     let Ok(obj) = Objective::from_scenario(
         &sc,
@@ -181,7 +181,7 @@ fn read_curve(dir: &Path, name: &str, bytes: &[u8], deep: bool) {
     }
 }
 
-fn fuzz_cases() -> u32 {
+pub(crate) fn fuzz_cases() -> u32 {
     std::env::var("ADHFIT_FUZZ_CASES")
         .ok()
         .and_then(|s| s.parse().ok())

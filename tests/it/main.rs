@@ -9,6 +9,7 @@ mod figures;
 mod fit;
 mod fit_defects;
 mod fuzz;
+mod fuzz_jpk;
 mod gradient;
 mod hard;
 mod heatmap;
