@@ -212,7 +212,11 @@ pub fn read_curve_with(path: &Path, opts: &ReadOptions) -> Result<ForceCurve> {
     let mut curves = read_curves(path, opts)?;
     match curves.len() {
         1 => Ok(curves.remove(0)),
-        n => Err(Failure::from(format!("holds {n} curves, not one (read them as a map)")).at(path)),
+        n => Err(Failure::from(format!(
+            "holds {n} curves (a map): fit each with --batch (adhfit info lists them, \
+             adhfit convert --curve N writes one)"
+        ))
+        .at(path)),
     }
 }
 
