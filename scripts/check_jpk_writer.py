@@ -31,10 +31,17 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     """The command line."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("map", help="the .jpk-force-map file")
-    p.add_argument("--expected", help="JSON of the written values (examples/jpk_map.rs)")
+    p.add_argument(
+        "--expected", help="JSON of the written values (examples/jpk_map.rs)"
+    )
     p.add_argument("--spring-constant", type=float, help="expected k [N/m]")
     p.add_argument("--sensitivity", type=float, help="expected sensitivity [m/V]")
     p.add_argument("--grid", help="expected grid NXxNY")
+    p.add_argument(
+        "--heat",
+        action="store_true",
+        help="print the deepest tip position (height + force/k) of each cell as a grid [nm]",
+    )
     return p.parse_args(argv)
 
 
@@ -73,6 +80,7 @@ def main(argv: list[str]) -> int:
     s_want = args.sensitivity or (expected or {}).get("sensitivity")
     step_x = md0["grid size x"] / nx
     step_y = md0["grid size y"] / ny
+    deepest = np.full((ny, nx), np.nan)
     worst = {"force": 0.0, "height (measured)": 0.0, "height (piezo)": 0.0}
     for n, d in enumerate(data):
         md = d.metadata
@@ -91,6 +99,7 @@ def main(argv: list[str]) -> int:
             f"{force.max():.6g} N, height {hm.min():.6g} .. {hm.max():.6g} m, "
             f"id {md['curve id']}"
         )
+        deepest[gj % ny, gi % nx] = float(np.min(hm + force / k))
         check(enum == n, f"curve {n}: enum {enum}")
         check((gi, gj) == (n % nx, n // nx), f"curve {n}: grid index ({gi}, {gj})")
         cx = md["grid center x"] - md["grid size x"] / 2 + (gi + 0.5) * step_x
@@ -121,6 +130,10 @@ def main(argv: list[str]) -> int:
             err = float(np.max(np.abs(got - want))) / step
             worst[col] = max(worst[col], err)
             check(err <= 0.5 + 1e-3, f"curve {n}: {col} off by {err:.4f} steps")
+    if args.heat:
+        print("deepest tip position (height + force/k) [nm], row j = 0 first:")
+        for row in deepest:
+            print(" ".join(f"{1e9 * v:7.2f}" for v in row))
     if expected is not None:
         print(
             f"encoder steps: force {expected['force_step']:.6g} N, height "

@@ -10,3 +10,4 @@ pub mod integration;
 pub mod output;
 pub mod simulate;
 pub mod synth;
+pub mod synth_map;

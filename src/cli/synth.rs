@@ -1,5 +1,6 @@
 //! `adhfit synth`: a synthetic approach/retract force curve from a scenario's parameters,
-//! written as CSV with `#` lines recording what made it.
+//! written as CSV with `#` lines recording what made it; with `--map`, a force map of such
+//! curves as a JPK file (`cli/synth_map.rs`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,6 +13,7 @@ use clap::Args;
 
 use crate::cli::args::ModelArg;
 use crate::cli::output::{check_outputs, write_atomic};
+use crate::cli::synth_map::{run_synth_map, MapArgs};
 
 /// Arguments of `adhfit synth`.
 #[derive(Args)]
@@ -46,13 +48,19 @@ pub struct SynthArgs {
     /// Force baseline [N].
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub force_offset: f64,
-    /// Output CSV (h_nm, force_nN, segment).
+    /// Output CSV (h_nm, force_nN, segment); with --map, the .jpk-force-map.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// The map mode.
+    #[command(flatten)]
+    pub map: MapArgs,
 }
 
 /// `adhfit synth`: writes the curve with `#` lines recording what made it.
 pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
+    if let Some(size) = a.map.map {
+        return run_synth_map(&a, size, force);
+    }
     check_outputs(&[&a.output], &[&a.scenario], force)?;
     let sc = Scenario::load(&a.scenario)?;
     let m = Model::from(a.model);

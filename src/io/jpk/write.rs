@@ -86,6 +86,18 @@ pub struct MapLayout {
 }
 
 impl MapLayout {
+    /// A grid of `ilength × jlength` square cells of side `pitch_m` [m] centred on (0, 0).
+    pub fn centred(ilength: usize, jlength: usize, pitch_m: f64) -> Self {
+        MapLayout {
+            ilength,
+            jlength,
+            ulength_m: ilength as f64 * pitch_m,
+            vlength_m: jlength as f64 * pitch_m,
+            xcenter_m: 0.0,
+            ycenter_m: 0.0,
+        }
+    }
+
     /// Number of cells, `ilength · jlength`.
     pub fn len(&self) -> usize {
         self.ilength * self.jlength
