@@ -12,6 +12,7 @@ mod fuzz;
 mod gradient;
 mod hard;
 mod jpk;
+mod jpk_write;
 mod laws;
 mod objective;
 mod range;

@@ -1,7 +1,7 @@
 //! Fit curves ([`ForceCurve`]) written as JPK curves: the approach as an `extend` segment,
 //! the retract as a `retract` one, and the measured height the reader turns back into the
 //! same overlap. The reader's tip position is height + force / k and its h = −tip (JPK.md
-//! §11, [`super::format`]), so the height written is −h − force / k: the approach (h rising)
+//! §11, `io/jpk/format.rs`), so the height written is −h − force / k: the approach (h rising)
 //! moves the tip toward the sample, its height falling, as in JPK's files.
 //!
 //! [`write_curve_map`] writes a map of curves made on the fly in two passes over them (the

@@ -261,3 +261,104 @@ pub(crate) fn segment_header(seg: &WriteSegment<'_>, n: usize) -> PropsOut {
     }
     p
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::jpk::properties::{parse, Raw};
+    use crate::io::jpk::resolve::{num, resolve, text, Overrides, Sources, VDEFLECTION};
+
+    fn b(x: f64) -> u64 {
+        x.to_bits()
+    }
+
+    fn back(p: &PropsOut) -> Raw {
+        parse(&p.to_bytes(COMMENT)).unwrap()
+    }
+
+    /// Every header parses back with the reader's parser, and a segment's properties resolve
+    /// (JPK.md §4) to the calibration, encoders and settings written.
+    #[test]
+    fn headers_parse_back_and_resolve_to_what_was_written() {
+        let cal = Calibration {
+            spring_constant: 0.05,
+            sensitivity: 6e-8,
+            force_range_n: 2e-8,
+            height_range_m: 5e-6,
+        };
+        let layout = MapLayout::centred(3, 2, 1e-6);
+        let (force, height) = ([1e-9, 2e-9], [1e-7, -1e-7]);
+        let seg = WriteSegment {
+            style: Style::Retract,
+            duration_s: 0.75,
+            force_n: &force,
+            height_m: &height,
+        };
+        let curve = WriteCurve {
+            segments: &[seg],
+            x_m: -1e-6,
+            y_m: 5e-7,
+        };
+        let top = back(&map_header(&layout));
+        assert_eq!(top["force-scan-map.position-pattern.grid.ilength"], "3");
+        assert_eq!(top["force-scan-map.position-pattern.grid.ulength"], "3e-6");
+        let (curve_h, segment, shared) = (
+            back(&curve_header(&curve, 4)),
+            back(&segment_header(&seg, 4)),
+            back(&shared(&cal)),
+        );
+        assert_eq!(shared["lcd-infos.count"], "3");
+        let src = Sources {
+            curve: &curve_h,
+            segment: &segment,
+            shared: &shared,
+            top: &top,
+        };
+        let p = resolve(&src, Overrides::default());
+        let n = |k: &str| num(&p, k).unwrap_or_else(|| panic!("{k}")).to_bits();
+        assert_eq!(
+            n(&format!("{VDEFLECTION}.force.scaling.multiplier")),
+            b(0.05)
+        );
+        assert_eq!(
+            n(&format!("{VDEFLECTION}.distance.scaling.multiplier")),
+            b(6e-8)
+        );
+        assert_eq!(
+            n("channel.vDeflection.encoder.scaling.multiplier"),
+            b(cal.volts_per_raw())
+        );
+        assert_eq!(
+            n("channel.capacitiveSensorHeight.encoder.scaling.multiplier"),
+            b(cal.height_step_m())
+        );
+        assert_eq!(
+            text(
+                &p,
+                "channel.height.conversion-set.conversion.calibrated.base-calibration-slot"
+            ),
+            Some("nominal")
+        );
+        assert_eq!(
+            text(&p, "force-segment-header.settings.style"),
+            Some("retract")
+        );
+        assert_eq!(
+            text(&p, "force-segment-header.settings.feedback-mode.name"),
+            Some("contact")
+        );
+        assert_eq!(
+            text(&p, "force-segment-header.time-stamp"),
+            Some(TIME_STAMP)
+        );
+        assert_eq!(text(&p, "type"), Some("force-scan-map"));
+        assert_eq!(n("force-segment-header.num-points"), b(2.0));
+        assert_eq!(n("force-segment-header.duration"), b(0.75));
+        assert_eq!(
+            n("force-segment-header.settings.segment-settings.z-end"),
+            b(-1e-7)
+        );
+        assert_eq!(n("force-scan-series.header.position.x"), b(-1e-6));
+        assert_eq!(n("force-scan-series.header.position-index"), b(4.0));
+    }
+}

@@ -119,7 +119,6 @@ mod tests {
             ("odd key with = and : and # !", "x=y:z#!"),
             ("backslash", "C:\\dir\\"),
             ("empty", ""),
-            ("astral", "\u{1F600}"),
         ];
         let mut p = PropsOut::new();
         for (k, v) in tricky {

@@ -376,7 +376,7 @@ fn check_curve(curve: &WriteCurve<'_>, cal: &Calibration, n: usize) -> Result<()
             ("force_n", seg.force_n, cal.force_range_n, "N"),
             ("height_m", seg.height_m, cal.height_range_m, "m"),
         ] {
-            if let Some(i) = v.iter().position(|x| !(x.abs() <= range)) {
+            if let Some(i) = v.iter().position(|x| !x.is_finite() || x.abs() > range) {
                 return Err(Error::param(
                     &format!("{at}.{col}[{i}]"),
                     format!(
