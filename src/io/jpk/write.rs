@@ -219,8 +219,9 @@ const RAW_MAX: f64 = i32::MAX as f64;
 
 /// A force map being written: the headers at [`ForceMapWriter::new`], then each curve as it is
 /// [pushed](ForceMapWriter::push) (`index/N/`, N = 0, 1, … in push order), the ZIP directory at
-/// [`ForceMapWriter::finish`]. Only the current curve is in memory (and the ZIP writer's list
-/// of entries, about 200 bytes per entry, 13 entries per two-segment curve).
+/// [`ForceMapWriter::finish`]. Only the current curve is in memory, and the ZIP writer's list
+/// of entries for the directory written at the end (13 entries per two-segment curve, about
+/// 7 kB: 120 MB for a 128×128 map, whatever the number of points).
 pub struct ForceMapWriter<W: Write + Seek> {
     zip: ZipWriter<W>,
     cal: Calibration,
