@@ -14,6 +14,7 @@ mod gradient;
 mod hard;
 mod heatmap;
 mod jpk;
+mod jpk_write;
 mod laws;
 mod map;
 mod objective;

@@ -2,16 +2,24 @@
 //! reference): the ZIP container, the `.properties` headers, the resolution of a segment's
 //! properties, channel decoding and calibration, segments, map positions and grid indices,
 //! the file and its curves ([`JpkFile`]: `.jpk-force`, `.jpk-force-map`, `.jpk-qi-data`,
-//! `.jpk-qi-series`), and the fit curve a JPK curve makes ([`crate::afm::curve::ForceCurve`]).
+//! `.jpk-qi-series`), and the fit curve a JPK curve makes ([`crate::afm::curve::ForceCurve`]);
+//! and the writer of single curves and force maps ([`write`], [`export`] for fit curves).
 
 mod archive;
 mod channel;
 pub mod curve;
+pub mod export;
 pub(crate) mod format;
+mod headers_out;
 mod position;
 mod properties;
+mod props_out;
 mod resolve;
 pub mod segment;
+pub mod write;
 
 pub use curve::{read_jpk_force, ImagingMode, JpkCurve, JpkFile, JpkInfo, JpkKind};
 pub use segment::{Segment, SegmentInfo, Style};
+pub use write::{
+    write_force, write_force_map, Calibration, ForceMapWriter, MapLayout, WriteCurve, WriteSegment,
+};
