@@ -32,6 +32,10 @@ enum Command {
     Synth(cli::synth::SynthArgs),
     /// Work–precision report: error against cost for every method and setting, targets.
     Bench(cli::bench::BenchArgs),
+    /// The curves of a file with their metadata (calibration, position, segments).
+    Info(cli::info::InfoArgs),
+    /// Write a file's curves as CSV that adhfit reads back (time, heights, force, tip).
+    Convert(cli::convert::ConvertArgs),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +46,8 @@ fn main() -> ExitCode {
         Command::Fit(a) => cli::fit::run_fit(*a, cli.force),
         Command::Synth(a) => cli::synth::run_synth(a, cli.force),
         Command::Bench(a) => cli::bench::run_bench(a, cli.force),
+        Command::Info(a) => cli::info::run_info(a),
+        Command::Convert(a) => cli::convert::run_convert(a, cli.force),
     };
     match run {
         Ok(code) => code,

@@ -4,8 +4,10 @@
 pub mod args;
 pub mod batch;
 pub mod bench;
+pub mod convert;
 pub mod critical;
 pub mod fit;
+pub mod info;
 pub mod integration;
 pub mod output;
 pub mod simulate;

@@ -3,11 +3,14 @@
 //! METADATA` comment lines, a commented tab-separated column header, then rows of force [N],
 //! heights [m] and the segment (0 approach, 1 retract). The tip position is height (measured,
 //! else piezo) + force / spring constant (from the metadata unless given), and h = −tip.
-//! Recognised by its metadata block, whatever the file's extension.
+//! Recognised by its metadata block, whatever the file's extension. The metadata also gives
+//! what `adhfit info` shows: sensitivity, position (`position x`, `position y`), grid index
+//! (`grid index x`, `grid index y`), segment durations (`duration approach`, `duration
+//! retract`) and imaging mode, where present.
 
-use crate::afm::curve::ForceCurve;
 use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
-use crate::io::format::{positive, Format, ReadOptions, Sniff};
+use crate::io::format::{positive, Format, ReadOptions, Sniff, TextCurve, TextMeta};
+use crate::io::jpk::ImagingMode;
 use crate::io::lines::{comment, Failure, Head, Lines};
 
 /// The comment line that opens the metadata.
@@ -30,14 +33,36 @@ fn sniff(head: &Head) -> Sniff {
 }
 
 /// Reads the curve: the header is in the comments, the first data line is the first row.
-fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failure> {
+fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<TextCurve>, Failure> {
     let pre: Vec<&str> = head.pre.iter().map(String::as_str).collect();
-    let lay = layout(&pre, opts)?;
-    Ok(vec![read_rows(&lay, head.first, lines, opts)?])
+    let (lay, meta) = layout(&pre, opts)?;
+    let rows = read_rows(&lay, head.first, lines, opts)?;
+    let curves = rows.into_iter().map(|r| TextCurve {
+        curve: r.curve,
+        meta: meta.clone(),
+    });
+    Ok(curves.collect())
 }
 
-/// The layout; `pre` are the lines before the first data line.
-fn layout(pre: &[&str], opts: &ReadOptions) -> Result<Layout, String> {
+/// What the metadata says besides the spring constant (values of the wrong type are ignored:
+/// they are shown, not used).
+fn text_meta(meta: &serde_json::Value) -> TextMeta {
+    let num = |k: &str| meta.get(k).and_then(serde_json::Value::as_f64);
+    let index = |k: &str| meta.get(k)?.as_u64().and_then(|i| usize::try_from(i).ok());
+    let mode = meta.get("imaging mode").and_then(serde_json::Value::as_str);
+    TextMeta {
+        sensitivity: num("sensitivity"),
+        x: num("position x"),
+        y: num("position y"),
+        grid: (index("grid index x").zip(index("grid index y"))).map(|(x, y)| [x, y]),
+        approach_s: num("duration approach"),
+        retract_s: num("duration retract"),
+        imaging_mode: mode.and_then(ImagingMode::from_name),
+    }
+}
+
+/// The layout and the metadata; `pre` are the lines before the first data line.
+fn layout(pre: &[&str], opts: &ReadOptions) -> Result<(Layout, TextMeta), String> {
     let is = |i: &usize, w| pre.get(*i).and_then(|l| comment(l)) == Some(w);
     let b = (0..pre.len()).find(|i| is(i, BEGIN)).unwrap_or(0);
     let e = (b..pre.len()).find(|i| is(i, "END METADATA"));
@@ -91,7 +116,7 @@ fn layout(pre: &[&str], opts: &ReadOptions) -> Result<Layout, String> {
         )
     })?;
     let segment = find("segment");
-    Ok(Layout {
+    let lay = Layout {
         names,
         line,
         delim: '\t',
@@ -99,8 +124,11 @@ fn layout(pre: &[&str], opts: &ReadOptions) -> Result<Layout, String> {
         distance: Distance::Tip,
         force,
         segment,
+        curve: None,
         deflection_k: Some(k),
-    })
+        spring_constant: meta_k.and_then(|v| v.as_f64()),
+    };
+    Ok((lay, text_meta(&meta)))
 }
 
 #[cfg(test)]

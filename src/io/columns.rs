@@ -1,7 +1,8 @@
 //! Column tables, the shape shared by the text curve formats (CSV/TSV and the afmformats
 //! export): a header names the columns, each later data line holds one point. A format's
-//! reader finds the [`Layout`] (which columns are distance, force and segment, in which units),
-//! and [`read_rows`] reads the rows into a checked [`ForceCurve`], streaming, with the stride.
+//! reader finds the [`Layout`] (which columns are distance, force, segment and curve, in which
+//! units), and [`read_rows`] reads the rows into checked [`ForceCurve`]s (one per value of the
+//! curve column, else one), streaming, with the stride.
 
 use crate::afm::curve::{check, min_max, Columns, ForceCurve, Naming};
 use crate::io::format::ReadOptions;
@@ -53,8 +54,12 @@ pub(crate) struct Layout {
     pub force: Col,
     /// The approach/retract label column, if any.
     pub segment: Option<Col>,
+    /// The curve column, if any: a change of its value starts the next curve.
+    pub curve: Option<Col>,
     /// Spring constant [N/m] of the deflection correction `height + force / k`, if it applies.
     pub deflection_k: Option<f64>,
+    /// The file's spring constant [N/m] (its metadata), if it has one; an override replaces it.
+    pub spring_constant: Option<f64>,
 }
 
 /// The message for a header without a column `what`, listing the columns found.
@@ -64,17 +69,69 @@ pub(crate) fn missing(line: usize, what: &str, names: &[String]) -> String {
     format!("line {line}: no {what}; columns found: {found}")
 }
 
-/// Reads the data rows after the header into a curve: `pending` is a data line already read
+/// One curve's rows, as [`read_rows`] reads them.
+pub(crate) struct Rows {
+    /// The curve (not yet named).
+    pub curve: ForceCurve,
+    /// The value of its `curve` column, if the table has one.
+    pub key: Option<String>,
+}
+
+/// Reads the data rows after the header into curves: `pending` is a data line already read
 /// (afmformats: the first row; CSV: none, the first data line was the header). Every row is
-/// checked, every `opts.stride`-th is kept. Tip positions are oriented so that the approach
-/// moves into the sample; without a segment column the retract starts after the maximum
-/// overlap. The curve has no name yet.
+/// checked, every `opts.stride`-th of each curve is kept; rows labelled `pause` are skipped.
+/// With a curve column ([`Layout::curve`]) a change of its value starts the next curve, and
+/// a value met again after another curve is refused (each curve's rows are contiguous).
+/// Tip positions are oriented so that the approach moves into the sample; without a segment
+/// column the retract starts after the maximum overlap. The curves have no name yet.
 pub(crate) fn read_rows(
     lay: &Layout,
-    mut pending: Option<Line>,
+    pending: Option<Line>,
     lines: &mut Lines<'_>,
     opts: &ReadOptions,
-) -> Result<ForceCurve, Failure> {
+) -> Result<Vec<Rows>, Failure> {
+    let mut next = match pending {
+        Some(l) => Some(l),
+        None => lines.next_data().transpose()?,
+    };
+    let (mut out, mut began) = (Vec::new(), Vec::<(String, usize)>::new());
+    while let Some(first) = next.take() {
+        let key = match &lay.curve {
+            Some(c) => {
+                let k = fields(&first.text, lay.delim).get(c.idx).copied();
+                let k = k.unwrap_or("").to_string();
+                if let Some((_, l0)) = began.iter().find(|(b, _)| *b == k) {
+                    let (ln, name) = (first.number, &c.name);
+                    return Err(format!(
+                        "line {ln}, column \"{name}\": curve {k} again, after another curve (its \
+                         rows began on line {l0}; each curve's rows must be contiguous)"
+                    )
+                    .into());
+                }
+                began.push((k.clone(), first.number));
+                Some(k)
+            }
+            None => None,
+        };
+        let (curve, after) = read_curve(lay, first, key.as_deref(), lines, opts)?;
+        out.push(Rows { curve, key });
+        next = after;
+    }
+    if out.is_empty() {
+        return Err(format!("line {}: no data rows after the header", lay.line).into());
+    }
+    Ok(out)
+}
+
+/// Reads one curve from its first row `first` on: up to the end, or to the first row whose
+/// curve column is not `key` (returned, to start the next curve).
+fn read_curve(
+    lay: &Layout,
+    first: Line,
+    key: Option<&str>,
+    lines: &mut Lines<'_>,
+    opts: &ReadOptions,
+) -> Result<(ForceCurve, Option<Line>), Failure> {
     let sign = if lay.distance == Distance::Overlap {
         1.0
     } else {
@@ -82,7 +139,8 @@ pub(crate) fn read_rows(
     };
     let (mut h, mut force, mut at, mut retract_from) = (vec![], vec![], vec![], None);
     let stride = opts.stride.max(1);
-    let mut row = 0usize;
+    let (mut row, mut pending, mut after) = (0usize, Some(first), None);
+    let mut span = (usize::MAX, 0usize);
     loop {
         let Line { number: ln, text } = match pending.take() {
             Some(l) => l,
@@ -101,21 +159,31 @@ pub(crate) fn read_rows(
             let msg = format!("{n} fields, but the header on line {hl} has {ncols} columns");
             return Err(format!("line {ln}: {msg} ({which})").into());
         }
+        if let (Some(c), Some(k)) = (&lay.curve, key) {
+            if field(c) != k {
+                after = Some(Line { number: ln, text });
+                break;
+            }
+        }
+        span = (span.0.min(ln), ln);
+        let label = match &lay.segment {
+            Some(c) => label(field(c), ln, c)?,
+            None => Label::Approach,
+        };
         let d = number(field(&lay.dist), ln, &lay.dist)?;
         let f = number(field(&lay.force), ln, &lay.force)?;
-        if let Some(c) = &lay.segment {
-            match (is_retract(field(c), ln, c)?, retract_from) {
-                (false, Some((_, rl))) => {
-                    let (name, h) = (&c.name, "all approach rows must come before the retract");
-                    return Err(format!(
-                        "line {ln}, column \"{name}\": approach after the retract began on line \
-                         {rl} ({h})"
-                    )
-                    .into());
-                }
-                (true, None) => retract_from = Some((h.len(), ln)),
-                _ => {}
+        match (label, retract_from, &lay.segment) {
+            (Label::Pause, _, _) => continue,
+            (Label::Approach, Some((_, rl)), Some(c)) => {
+                let (name, h) = (&c.name, "all approach rows must come before the retract");
+                return Err(format!(
+                    "line {ln}, column \"{name}\": approach after the retract began on line \
+                     {rl} ({h})"
+                )
+                .into());
             }
+            (Label::Retract, None, _) => retract_from = Some((h.len(), ln)),
+            _ => {}
         }
         row += 1;
         if !(row - 1).is_multiple_of(stride) {
@@ -126,7 +194,11 @@ pub(crate) fn read_rows(
         at.push(ln);
     }
     if h.is_empty() {
-        return Err(format!("line {}: no data rows after the header", lay.line).into());
+        let ((l0, l1), seg) = (span, lay.segment.as_ref().map_or("", |c| c.name.as_str()));
+        return Err(format!(
+            "line {l0} to line {l1}: only pause rows, no approach or retract (column \"{seg}\")"
+        )
+        .into());
     }
     let seg_rs = (lay.segment.as_ref()).map(|_| retract_from.map_or(h.len(), |r| r.0));
     if lay.distance == Distance::Tip {
@@ -152,8 +224,8 @@ pub(crate) fn read_rows(
     };
     check(&h, &force, rs, &naming).map_err(|b| Failure::Msg(b.message))?;
     directions(&h, rs, &at, dist)?;
-    let spring_constant = lay.deflection_k.or(opts.spring_constant);
-    Ok(ForceCurve {
+    let spring_constant = opts.spring_constant.or(lay.spring_constant);
+    let curve = ForceCurve {
         name: String::new(),
         h,
         force,
@@ -164,14 +236,18 @@ pub(crate) fn read_rows(
             distance: lay.dist.name.clone(),
             force: lay.force.name.clone(),
         }),
-    })
+    };
+    Ok((curve, after))
 }
 
 /// The tip position [m] from a measured height `height` [m] and the force `force` [N]: the
 /// height corrected by the cantilever's deflection F/k where the spring constant `k` [N/m]
 /// applies (raw heights), else the height itself.
 pub(crate) fn tip_position(height: f64, force: f64, k: Option<f64>) -> f64 {
-    height + k.map_or(0.0, |k| force / k)
+    match k {
+        Some(k) => height + force / k,
+        None => height,
+    }
 }
 
 /// Orients overlaps `h` read as h = −tip: flips them where that makes the approach move out of
@@ -237,14 +313,26 @@ fn number(s: &str, ln: usize, c: &Col) -> Result<f64, String> {
     Err(format!("line {ln}, column \"{}\": \"{s}\" {why}", c.name))
 }
 
-/// Whether segment label `s` (column `c`, line `ln`) marks the retract.
-fn is_retract(s: &str, ln: usize, c: &Col) -> Result<bool, String> {
+/// What a segment label marks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Label {
+    /// The approach (JPK's extend).
+    Approach,
+    /// A pause between them: skipped, as the JPK reader skips pause segments.
+    Pause,
+    /// The retract.
+    Retract,
+}
+
+/// What segment label `s` (column `c`, line `ln`) marks.
+fn label(s: &str, ln: usize, c: &Col) -> Result<Label, String> {
     match s.to_lowercase().as_str() {
-        "approach" | "0" | "a" | "extend" | "trace" => Ok(false),
-        "retract" | "1" | "r" | "retrace" => Ok(true),
+        "approach" | "0" | "a" | "extend" | "trace" => Ok(Label::Approach),
+        "retract" | "1" | "r" | "retrace" => Ok(Label::Retract),
+        "pause" => Ok(Label::Pause),
         _ => Err(format!(
             "line {ln}, column \"{}\": unknown segment label \"{s}\" (use approach/retract, 0/1, \
-             a/r, extend/retract or trace/retrace)",
+             a/r, extend/retract or trace/retrace; pause rows are skipped)",
             c.name
         )),
     }

@@ -1,15 +1,21 @@
 //! Plain CSV/TSV curves with unit-suffixed headers: the delimiter (comma, tab or semicolon) is
 //! the header's most frequent; the header names a distance column `h_<u>`, `separation_<u>`,
-//! `distance_<u>`, `z_<u>` or `tip_<u>` (u = m, mm, um, nm, pm; `z` and `tip` are the tip
-//! position), or a raw cantilever height `height_<u>` or `piezo_<u>` (tip = height + force /
-//! spring constant, which must then be given), a force column `force_<u>` or `f_<u>` (u = N,
-//! mN, uN, nN, pN) and optionally `segment`. Names and units are case-insensitive. This is the
-//! generic text table: it reads any text that no more specific format claims.
+//! `distance_<u>`, `z_<u>`, `tip_<u>` or `tip_position_<u>` (u = m, mm, um, nm, pm; `z` and
+//! `tip` are the tip position), or a raw cantilever height `height_<u>` or `piezo_<u>` (tip =
+//! height + force / spring constant, which must then be given), a force column `force_<u>` or
+//! `f_<u>` (u = N, mN, uN, nN, pN), optionally `segment` (approach/retract, extend/retract, …;
+//! `pause` rows are skipped) and optionally `curve`: a file of several curves, each curve's
+//! rows contiguous, a change of the value starting the next (what `adhfit convert` writes;
+//! other columns, such as its `time_s` and `height_measured_m`, are not read). Names and units
+//! are case-insensitive. Metadata comments (`# spring_constant_n_m = K`, `# curve N: …`; see
+//! [`crate::io::csv_meta`]) give each curve's spring constant, sensitivity, position, grid
+//! index and imaging mode. This is the generic text table: it reads any text that no more
+//! specific format claims.
 
-use crate::afm::curve::ForceCurve;
 use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
-use crate::io::format::{Format, ReadOptions, Sniff};
-use crate::io::lines::{delimiter, fields, Failure, Head, Lines};
+use crate::io::csv_meta::{self, CsvMeta, Note};
+use crate::io::format::{Format, ReadOptions, Sniff, TextCurve};
+use crate::io::lines::{delimiter, fields, Failure, Head, Line, Lines};
 use crate::io::units::Dimension;
 
 /// The format's registry entry.
@@ -21,7 +27,16 @@ pub(crate) const FORMAT: Format = Format {
 };
 
 /// Column-name prefixes of the distance columns (before `_<unit>`, any case).
-const DISTANCE_NAMES: [&str; 7] = ["h", "separation", "distance", "z", "tip", "height", "piezo"];
+const DISTANCE_NAMES: [&str; 8] = [
+    "h",
+    "separation",
+    "distance",
+    "z",
+    "tip",
+    "tip_position",
+    "height",
+    "piezo",
+];
 
 /// Column-name prefixes of the force columns.
 const FORCE_NAMES: [&str; 2] = ["force", "f"];
@@ -43,13 +58,47 @@ fn sniff(head: &Head) -> Sniff {
     }
 }
 
-/// Reads the curve: the first data line is the header.
-fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failure> {
+/// Reads the curves: the first data line is the header; the metadata comments before it and
+/// between the rows give their metadata.
+fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<TextCurve>, Failure> {
     let header = head
         .first
         .ok_or("no header line: the file is empty or has only comments")?;
-    let lay = layout(&header.text, header.number, opts)?;
-    Ok(vec![read_rows(&lay, None, lines, opts)?])
+    let mut notes = Vec::new();
+    for (i, text) in head.pre.iter().enumerate() {
+        let line = Line {
+            number: i + 1,
+            text: text.clone(),
+        };
+        notes.extend(csv_meta::parse(&line)?);
+    }
+    let file = (notes.iter().filter(|n| n.curve.is_none()))
+        .fold(CsvMeta::default(), |m, n| m.under(&n.meta));
+    let lay = layout(&header.text, header.number, opts, file.spring_constant)?;
+    lines.keep_comments(csv_meta::is_note);
+    let rows = read_rows(&lay, None, lines, opts)?;
+    for l in lines.take_kept() {
+        notes.extend(csv_meta::parse(&l)?);
+    }
+    let keys: Vec<&str> = (rows.iter())
+        .map(|r| r.key.as_deref().unwrap_or("0"))
+        .collect();
+    if let Some(n) = (notes.iter()).find(|n| n.curve.as_deref().is_some_and(|c| !keys.contains(&c))) {
+        let (ln, c) = (n.line, n.curve.as_deref().unwrap_or(""));
+        let have = keys.join(", ");
+        return Err(format!("line {ln}: metadata for curve {c}, but the file has no curve {c} (its curves: {have})").into());
+    }
+    let of = |key: &str| -> CsvMeta {
+        let own = notes.iter().filter(|n: &&Note| n.curve.as_deref() == Some(key));
+        own.fold(file.clone(), |m, n| m.under(&n.meta))
+    };
+    let curves = rows.into_iter().map(|r| {
+        let m = of(r.key.as_deref().unwrap_or("0"));
+        let mut curve = r.curve;
+        curve.spring_constant = opts.spring_constant.or(m.spring_constant);
+        TextCurve { curve, meta: m.meta }
+    });
+    Ok(curves.collect())
 }
 
 /// At most one column of a kind; `name` gives a column's name for the message.
@@ -73,14 +122,21 @@ struct DistanceCol {
     distance: Distance,
 }
 
-/// The layout of header line `line`.
-fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, String> {
+/// The layout of header line `line`; `file_k` is the spring constant [N/m] of the file's
+/// metadata comment, if any.
+fn layout(
+    header: &str,
+    line: usize,
+    opts: &ReadOptions,
+    file_k: Option<f64>,
+) -> Result<Layout, String> {
     let delim = delimiter(header);
     let names: Vec<String> = fields(header, delim)
         .iter()
         .map(|s| s.to_string())
         .collect();
     let (mut dist, mut force, mut segment, mut raw) = (vec![], vec![], vec![], vec![]);
+    let mut curve = vec![];
     for (idx, name) in names.iter().enumerate() {
         let (prefix, unit) = name.rsplit_once('_').unwrap_or((name, ""));
         let u = unit.to_lowercase();
@@ -101,7 +157,7 @@ fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, Strin
         match prefix.to_lowercase().as_str() {
             "h" => dist.push(len(Distance::Overlap)?),
             "separation" | "distance" => dist.push(len(Distance::Separation)?),
-            "z" | "tip" => dist.push(len(Distance::Tip)?),
+            "z" | "tip" | "tip_position" => dist.push(len(Distance::Tip)?),
             "height" | "piezo" => {
                 raw.push(name.clone());
                 dist.push(len(Distance::Tip)?)
@@ -112,6 +168,7 @@ fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, Strin
                 force.push(Col::new(idx, name, per_si));
             }
             "segment" if unit.is_empty() => segment.push(Col::new(idx, name, 1.0)),
+            "curve" if unit.is_empty() => curve.push(Col::new(idx, name, 1.0)),
             _ => {}
         }
     }
@@ -126,14 +183,16 @@ fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, Strin
     let force =
         single(force, |c| &c.name, "force", line)?.ok_or_else(|| missing(line, what, &names))?;
     let segment = single(segment, |c| &c.name, "segment", line)?;
+    let curve = single(curve, |c| &c.name, "curve", line)?;
     // A raw cantilever base height: the tip is the height plus the deflection F/k.
     let deflection_k = match raw.first() {
-        Some(name) => Some(opts.spring_constant.ok_or_else(|| {
+        Some(name) => Some(opts.spring_constant.or(file_k).ok_or_else(|| {
             format!(
                 "line {line}, column \"{name}\": a raw height needs the cantilever spring \
                  constant for the tip position = height + force / k (give --spring-constant, or \
-                 spring_constant_n_m in the experiment file; or name the column tip_<unit> if it \
-                 is the tip position already)"
+                 spring_constant_n_m in the experiment file or a \"# spring_constant_n_m = K\" \
+                 line before the header; or name the column tip_<unit> if it is the tip \
+                 position already)"
             )
         })?),
         None => None,
@@ -146,7 +205,9 @@ fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, Strin
         distance,
         force,
         segment,
+        curve,
         deflection_k,
+        spring_constant: file_k,
     })
 }
 

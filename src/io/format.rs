@@ -4,6 +4,7 @@
 //! depends on the other's internals.
 
 use crate::afm::curve::ForceCurve;
+use crate::io::jpk::ImagingMode;
 use crate::io::lines::{Failure, Head, Lines};
 
 /// Options for reading curve files.
@@ -48,7 +49,37 @@ pub(crate) struct Format {
     pub sniff: fn(&Head) -> Sniff,
     /// Reads the curves of a file after its first lines.
     pub read:
-        fn(Head, &mut Lines<'_>, &ReadOptions) -> std::result::Result<Vec<ForceCurve>, Failure>,
+        fn(Head, &mut Lines<'_>, &ReadOptions) -> std::result::Result<Vec<TextCurve>, Failure>,
+}
+
+/// A curve a text format read, with what its file says about it besides the points.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct TextCurve {
+    /// The fit curve (not yet named).
+    pub curve: ForceCurve,
+    /// Its metadata.
+    pub meta: TextMeta,
+}
+
+/// What a text file says about a curve besides its points: the afmformats metadata block, or
+/// the `# key = value` comments of a CSV (see [`crate::io::csv`]). The spring constant is the
+/// curve's own ([`ForceCurve::spring_constant`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct TextMeta {
+    /// Deflection sensitivity [m/V].
+    pub sensitivity: Option<f64>,
+    /// Position x [m] on the sample.
+    pub x: Option<f64>,
+    /// Position y [m] on the sample.
+    pub y: Option<f64>,
+    /// Grid index `[ix, iy]` on a map's grid.
+    pub grid: Option<[usize; 2]>,
+    /// Duration of the approach [s].
+    pub approach_s: Option<f64>,
+    /// Duration of the retract [s].
+    pub retract_s: Option<f64>,
+    /// The imaging mode the file records.
+    pub imaging_mode: Option<ImagingMode>,
 }
 
 /// Whether a spring constant [N/m] is usable: positive and finite.

@@ -55,6 +55,10 @@ pub(crate) struct Lines<'a> {
     reader: Box<dyn BufRead + 'a>,
     buf: Vec<u8>,
     number: usize,
+    /// Which comment lines [`Lines::next_data`] keeps (none unless set).
+    keep: Option<fn(&str) -> bool>,
+    /// The comment lines kept.
+    kept: Vec<Line>,
 }
 
 impl<'a> Lines<'a> {
@@ -64,7 +68,20 @@ impl<'a> Lines<'a> {
             reader: Box::new(reader),
             buf: Vec::new(),
             number: 0,
+            keep: None,
+            kept: Vec::new(),
         }
+    }
+
+    /// Keeps the comment lines for which `keep` holds that [`Lines::next_data`] passes over
+    /// (for [`Lines::take_kept`]): a format's metadata comments between its rows.
+    pub(crate) fn keep_comments(&mut self, keep: fn(&str) -> bool) {
+        self.keep = Some(keep);
+    }
+
+    /// The comment lines kept so far, in order (emptied).
+    pub(crate) fn take_kept(&mut self) -> Vec<Line> {
+        std::mem::take(&mut self.kept)
     }
 
     /// The next line, `None` at the end.
@@ -96,7 +113,11 @@ impl<'a> Lines<'a> {
     pub(crate) fn next_data(&mut self) -> Option<Result<Line, Failure>> {
         loop {
             match self.next_line()? {
-                Ok(l) if !is_data(&l.text) => continue,
+                Ok(l) if !is_data(&l.text) => {
+                    if self.keep.is_some_and(|keep| keep(&l.text)) {
+                        self.kept.push(l);
+                    }
+                }
                 other => return Some(other),
             }
         }

@@ -5,11 +5,14 @@
 
 pub mod afmformats;
 mod columns;
+pub mod convert;
 pub mod csv;
+mod csv_meta;
 pub mod csv_out;
 pub mod experiment;
 pub mod format;
 pub mod history;
+pub mod info;
 pub mod jpk;
 mod lines;
 pub mod registry;

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use crate::afm::curve::ForceCurve;
 use crate::error::{Error, Result};
-use crate::io::format::{positive, Format, ReadOptions, Sniff};
+use crate::io::format::{positive, Format, ReadOptions, Sniff, TextCurve};
 use crate::io::jpk::JpkKind;
 use crate::io::lines::{Failure, Head, Lines};
 use crate::io::source::CurveFile;
@@ -176,12 +176,10 @@ pub fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
 }
 
 /// Reads the curves of a text file: the format chosen by its first lines, then extension.
-/// Returns the format's name and the curves (not yet named). A binary file (a NUL byte in its
+/// Returns the format's name and the curves (not yet named) with their metadata (the
+/// sensitivity override of `opts` replacing the file's). A binary file (a NUL byte in its
 /// first 4 KiB) is refused as not a format adhfit reads, listing what it reads.
-pub(crate) fn read_text(
-    path: &Path,
-    opts: &ReadOptions,
-) -> Result<(&'static str, Vec<ForceCurve>)> {
+pub(crate) fn read_text(path: &Path, opts: &ReadOptions) -> Result<(&'static str, Vec<TextCurve>)> {
     if is_binary(&first_bytes(path, 4096)?) {
         let msg = format!("not a format adhfit reads (it reads: {READS})");
         return Err(Failure::from(msg).at(path));
@@ -192,7 +190,10 @@ pub(crate) fn read_text(
     let format = choose(path, &head).ok_or_else(|| {
         Failure::from(format!("not a format adhfit reads (it reads: {READS})")).at(path)
     })?;
-    let curves = (format.read)(head, &mut lines, opts).map_err(|e| e.at(path))?;
+    let mut curves = (format.read)(head, &mut lines, opts).map_err(|e| e.at(path))?;
+    for c in &mut curves {
+        c.meta.sensitivity = opts.sensitivity.or(c.meta.sensitivity);
+    }
     Ok((format.name, curves))
 }
 

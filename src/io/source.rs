@@ -10,9 +10,9 @@ use serde::Serialize;
 
 use crate::afm::curve::ForceCurve;
 use crate::error::{Error, Result};
-use crate::io::format::ReadOptions;
+use crate::io::format::{ReadOptions, TextCurve};
 use crate::io::jpk::format::{force_curve, style_name};
-use crate::io::jpk::{JpkFile, JpkInfo};
+use crate::io::jpk::{ImagingMode, JpkFile, JpkInfo};
 use crate::io::lines::Failure;
 
 /// The metadata of one curve of a file (JSON keys as `adhfit info --json` writes them; other
@@ -74,25 +74,31 @@ impl CurveMeta {
         }
     }
 
-    /// The metadata of a text curve: its spring constant, approach and retract.
-    fn from_curve(index: usize, c: &ForceCurve) -> Self {
-        let seg = |name: &str, points| SegmentMeta {
+    /// The metadata of a text curve: its spring constant, what its file says (sensitivity,
+    /// position, grid index, durations, imaging mode), approach and retract.
+    fn from_text(index: usize, t: &TextCurve) -> Self {
+        let (c, m) = (&t.curve, &t.meta);
+        let seg = |name: &str, points, duration_s| SegmentMeta {
             name: name.into(),
             points,
-            duration_s: None,
+            duration_s,
         };
         CurveMeta {
             index,
             number: None,
             spring_constant_n_m: c.spring_constant,
-            sensitivity_m_v: None,
-            x_m: None,
-            y_m: None,
-            grid: None,
-            imaging_mode: None,
+            sensitivity_m_v: m.sensitivity,
+            x_m: m.x,
+            y_m: m.y,
+            grid: m.grid,
+            imaging_mode: m.imaging_mode.map(ImagingMode::name),
             segments: vec![
-                seg("approach", c.retract_start.min(c.h.len())),
-                seg("retract", c.h.len().saturating_sub(c.retract_start)),
+                seg("approach", c.retract_start.min(c.h.len()), m.approach_s),
+                seg(
+                    "retract",
+                    c.h.len().saturating_sub(c.retract_start),
+                    m.retract_s,
+                ),
             ],
         }
     }
@@ -102,10 +108,10 @@ impl CurveMeta {
 enum Content {
     /// A JPK file: curves read on demand.
     Jpk(Box<JpkFile>),
-    /// A text format's curves, read when opened.
+    /// A text format's curves with their metadata, read when opened.
     Text {
         format: &'static str,
-        curves: Vec<ForceCurve>,
+        curves: Vec<TextCurve>,
     },
 }
 
@@ -196,7 +202,7 @@ impl CurveFile {
             }
             Content::Text { curves, .. } => {
                 let c = curves.get(i).ok_or_else(|| self.no_curve(i))?;
-                Ok(CurveMeta::from_curve(i, c))
+                Ok(CurveMeta::from_text(i, c))
             }
         }
     }
@@ -205,17 +211,41 @@ impl CurveFile {
     ///
     /// # Errors
     /// [`Error::Parse`] naming the file (and entry) if the curve cannot be read or fails the
-    /// checks of [`ForceCurve::new`], or is not a force–distance curve, or `i` is past the last.
+    /// checks of [`ForceCurve::new`], or is not a force–distance curve (a JPK curve's pauses,
+    /// or a text curve's recorded imaging mode, say so), or `i` is past the last.
     pub fn curve(&self, i: usize) -> Result<ForceCurve> {
         let mut c = match &self.content {
             Content::Jpk(j) => {
                 let read = || force_curve(&j.curve(i)?, self.stride);
                 read().map_err(|e| self.in_curve(e, i))?
             }
-            Content::Text { curves, .. } => curves.get(i).ok_or_else(|| self.no_curve(i))?.clone(),
+            Content::Text { curves, .. } => {
+                let t = curves.get(i).ok_or_else(|| self.no_curve(i))?;
+                match t.meta.imaging_mode {
+                    Some(m) if m != ImagingMode::ForceDistance => {
+                        let msg = format!(
+                            "is a {} curve (its imaging_mode metadata): force–distance fitting \
+                             needs extend/retract segments, and this curve's information is in \
+                             its pause; adhfit reads and shows it (adhfit info, adhfit convert) \
+                             but does not fit it",
+                            m.name()
+                        );
+                        return Err(self.in_curve(msg.into(), i));
+                    }
+                    _ => t.curve.clone(),
+                }
+            }
         };
         c.name = self.name(i);
         Ok(c)
+    }
+
+    /// Text curve `i` as read (whatever its imaging mode), `None` for JPK files.
+    pub(crate) fn text_curve(&self, i: usize) -> Option<&ForceCurve> {
+        match &self.content {
+            Content::Jpk(_) => None,
+            Content::Text { curves, .. } => curves.get(i).map(|t| &t.curve),
+        }
     }
 
     /// The raw JPK curve `i` (every segment and channel), if the file is a JPK file.
@@ -236,7 +266,7 @@ impl CurveFile {
     }
 
     /// The error for a curve index past the last.
-    fn no_curve(&self, i: usize) -> Error {
+    pub(crate) fn no_curve(&self, i: usize) -> Error {
         let n = self.len();
         Failure::from(format!(
             "has {n} curves (0 to {}), no curve {i}",

@@ -122,6 +122,18 @@ impl ImagingMode {
         }
     }
 
+    /// Every mode.
+    pub const ALL: [ImagingMode; 3] = [
+        ImagingMode::ForceDistance,
+        ImagingMode::CreepCompliance,
+        ImagingMode::StressRelaxation,
+    ];
+
+    /// The mode named `name` (as [`ImagingMode::name`] writes it), if any.
+    pub fn from_name(name: &str) -> Option<ImagingMode> {
+        ImagingMode::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     /// afmformats' name: `force-distance`, `creep-compliance`, `stress-relaxation`.
     pub fn name(self) -> &'static str {
         match self {
