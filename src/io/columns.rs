@@ -95,6 +95,8 @@ pub(crate) fn read_rows(
         None => lines.next_data().transpose()?,
     };
     let (mut out, mut began) = (Vec::new(), Vec::<(String, usize)>::new());
+    // Every curve's rows are read before any is checked, so interleaved curves are reported
+    // as such rather than as a curve cut short.
     while let Some(first) = next.take() {
         let key = match &lay.curve {
             Some(c) => {
@@ -113,25 +115,42 @@ pub(crate) fn read_rows(
             }
             None => None,
         };
-        let (curve, after) = read_curve(lay, first, key.as_deref(), lines, opts)?;
-        out.push(Rows { curve, key });
+        let (rows, after) = gather(lay, first, key.as_deref(), lines, opts)?;
+        out.push((rows, key));
         next = after;
     }
+    let out: Vec<Rows> = (out.into_iter())
+        .map(|(rows, key)| Ok(Rows { curve: finish(lay, rows, opts)?, key }))
+        .collect::<Result<_, Failure>>()?;
     if out.is_empty() {
         return Err(format!("line {}: no data rows after the header", lay.line).into());
     }
     Ok(out)
 }
 
-/// Reads one curve from its first row `first` on: up to the end, or to the first row whose
-/// curve column is not `key` (returned, to start the next curve).
-fn read_curve(
+/// One curve's rows as read, not yet checked.
+struct Gathered {
+    /// Overlaps h [m] (tip positions not yet oriented).
+    h: Vec<f64>,
+    /// Forces [N].
+    force: Vec<f64>,
+    /// Each point's 1-based line.
+    at: Vec<usize>,
+    /// The index and line of the first retract point, if a segment column marks one.
+    retract_from: Option<(usize, usize)>,
+    /// The first and last line of the curve's rows (pauses included).
+    span: (usize, usize),
+}
+
+/// Reads one curve's rows from its first row `first` on: up to the end, or to the first row
+/// whose curve column is not `key` (returned, to start the next curve).
+fn gather(
     lay: &Layout,
     first: Line,
     key: Option<&str>,
     lines: &mut Lines<'_>,
     opts: &ReadOptions,
-) -> Result<(ForceCurve, Option<Line>), Failure> {
+) -> Result<(Gathered, Option<Line>), Failure> {
     let sign = if lay.distance == Distance::Overlap {
         1.0
     } else {
@@ -193,6 +212,26 @@ fn read_curve(
         force.push(f);
         at.push(ln);
     }
+    let rows = Gathered {
+        h,
+        force,
+        at,
+        retract_from,
+        span,
+    };
+    Ok((rows, after))
+}
+
+/// The checked curve of `rows`: tip positions oriented, the retract start found, the
+/// segments' sizes and directions checked.
+fn finish(lay: &Layout, rows: Gathered, opts: &ReadOptions) -> Result<ForceCurve, Failure> {
+    let Gathered {
+        mut h,
+        force,
+        at,
+        retract_from,
+        span,
+    } = rows;
     if h.is_empty() {
         let ((l0, l1), seg) = (span, lay.segment.as_ref().map_or("", |c| c.name.as_str()));
         return Err(format!(
@@ -237,7 +276,7 @@ fn read_curve(
             force: lay.force.name.clone(),
         }),
     };
-    Ok((curve, after))
+    Ok(curve)
 }
 
 /// The tip position [m] from a measured height `height` [m] and the force `force` [N]: the

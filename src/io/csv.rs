@@ -311,6 +311,134 @@ mod tests {
         }
     }
 
+    /// `rows` under `header` as the file `curves.csv`, read as a [`CurveFile`].
+    fn open(text: &str) -> (tempfile::TempDir, crate::Result<crate::io::CurveFile>) {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("curves.csv");
+        std::fs::write(&p, text).unwrap();
+        let f = crate::io::CurveFile::open(&p, &ReadOptions::default());
+        (dir, f)
+    }
+
+    /// Curve `n`'s rows in `adhfit convert`'s layout: extend, pause, retract (tip positions
+    /// from 10 nm down to 5 nm and back, offset by `n` nm).
+    fn converted(n: usize) -> String {
+        let row = |i: usize| {
+            let (seg, z) = match i {
+                0..6 => ("extend", 10 - i),
+                6..8 => ("pause", 5),
+                _ => ("retract", i - 3),
+            };
+            let tip = (z + n) as f64 * 1e-9;
+            format!("{n},{seg},{}e-3,,,{}e-9,{tip:e}\n", i, 10 - z)
+        };
+        (0..14).map(row).collect()
+    }
+
+    const HEADER: &str =
+        "curve,segment,time_s,height_measured_m,height_piezo_m,force_n,tip_position_m\n";
+
+    #[test]
+    fn a_curve_column_splits_curves_and_pauses_are_skipped() {
+        let text = format!(
+            "# spring_constant_n_m = 0.5\n# curve 0: x_m = 1e-6; grid = [3, 4]\n{HEADER}{}\
+             # curve 1: spring_constant_n_m = 2e-2; imaging_mode = creep-compliance\n{}",
+            converted(0),
+            converted(1)
+        );
+        let (_dir, f) = open(&text);
+        let f = f.unwrap();
+        assert_eq!((f.len(), f.format()), (2, "csv"));
+        let c = f.curve(0).unwrap();
+        assert!(c.name.ends_with("curves.csv#0"), "{}", c.name);
+        // 6 extend rows, 2 pauses skipped, 6 retract rows; h = −tip, lines as in the file.
+        assert_eq!((c.h.len(), c.retract_start), (12, 6));
+        assert_eq!((c.lines[0], c.lines[5], c.lines[6]), (4, 9, 12));
+        assert_eq!(c.h[0].to_bits(), (-1e-8f64).to_bits());
+        assert_eq!(c.force[5].to_bits(), 5e-9f64.to_bits());
+        assert_eq!(c.spring_constant, Some(0.5));
+        let m = f.meta(0).unwrap();
+        assert_eq!((m.x_m, m.y_m, m.grid), (Some(1e-6), None, Some([3, 4])));
+        // Curve 1: its own spring constant over the file's; its imaging mode refuses the fit.
+        let m = f.meta(1).unwrap();
+        assert_eq!(m.spring_constant_n_m, Some(2e-2));
+        assert_eq!(m.imaging_mode, Some("creep-compliance"));
+        let e = f.curve(1).unwrap_err().to_string();
+        assert!(e.contains("curves.csv: curve 1: is a creep-compliance curve"), "{e}");
+        assert!(e.contains("force–distance fitting needs extend/retract segments"), "{e}");
+        // One curve value: one curve, named by the path.
+        let (_dir, f) = open(&format!("{HEADER}{}", converted(3)));
+        let f = f.unwrap();
+        assert_eq!(f.len(), 1);
+        assert!(f.curve(0).unwrap().name.ends_with("curves.csv"));
+    }
+
+    #[test]
+    fn curves_must_be_contiguous_and_notes_must_name_a_curve() {
+        let (a, b) = (converted(0), converted(1));
+        let (half, rest) = a.split_at(a.find("0,pause").unwrap());
+        let text = format!("{HEADER}{half}{b}{rest}");
+        let (_dir, f) = open(&text);
+        let e = f.err().unwrap().to_string();
+        assert!(
+            e.contains("line 22, column \"curve\": curve 0 again, after another curve (its rows \
+                        began on line 2; each curve's rows must be contiguous)"),
+            "{e}"
+        );
+        for (text, want) in [
+            (
+                format!("# curve 7: x_m = 1\n{HEADER}{a}"),
+                "line 1: metadata for curve 7, but the file has no curve 7 (its curves: 0)",
+            ),
+            (
+                format!("{HEADER}{}", a.replace("extend", "pause").replace("retract", "pause")),
+                "line 2 to line 15: only pause rows, no approach or retract (column \"segment\")",
+            ),
+            (
+                format!("{HEADER}{a}").replace("0,pause,6e-3", "0,pause,6e-3,"),
+                "line 8: 8 fields",
+            ),
+            (
+                format!("# sensitivity_m_v = 0\n{HEADER}{a}"),
+                "line 1: metadata \"sensitivity_m_v = 0\": \"0\" is not a positive number",
+            ),
+            (
+                format!("curve,curve,h_nm,force_nN\n0,0,1,1\n"),
+                "line 1: two curve columns",
+            ),
+        ] {
+            let (_dir, f) = open(&text);
+            let e = f.err().unwrap().to_string();
+            assert!(e.contains(want), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_file_spring_constant_comment_serves_raw_heights() {
+        let rows: String = (0..11)
+            .map(|i| {
+                let z = if i < 6 { 10 - 2 * i } else { 2 * (i - 5) };
+                let f = if i < 6 { 4 * i } else { 4 * (10 - i) };
+                format!("{z},{f}\n")
+            })
+            .collect();
+        let with = format!("# spring_constant_n_m = 4\nheight_nm,force_nN\n{rows}");
+        let c = read_ok(&with);
+        assert_eq!(c.spring_constant, Some(4.0));
+        assert_relative_eq!(c.h[5], -(0.0 + 20e-9 / 4.0), max_relative = 1e-12);
+        // An override replaces the comment's value.
+        let opts = ReadOptions {
+            spring_constant: Some(8.0),
+            ..ReadOptions::default()
+        };
+        let c = read_str(&with, &opts).unwrap();
+        assert_eq!(c.spring_constant, Some(8.0));
+        assert_relative_eq!(c.h[5], -(20e-9 / 8.0), max_relative = 1e-12);
+        fails! {
+            format!("height_nm,force_nN\n{rows}") => "\"# spring_constant_n_m = K\" line";
+        }
+    }
+
     #[test]
     fn errors_name_file_line_and_column() {
         let (g, few) = (good().join("\n"), [&good()[..2], &good()[5..]].concat());
