@@ -120,7 +120,12 @@ pub(crate) fn read_rows(
         next = after;
     }
     let out: Vec<Rows> = (out.into_iter())
-        .map(|(rows, key)| Ok(Rows { curve: finish(lay, rows, opts)?, key }))
+        .map(|(rows, key)| {
+            Ok(Rows {
+                curve: finish(lay, rows, opts)?,
+                key,
+            })
+        })
         .collect::<Result<_, Failure>>()?;
     if out.is_empty() {
         return Err(format!("line {}: no data rows after the header", lay.line).into());

@@ -126,7 +126,9 @@ fn write_curve(file: &CurveFile, i: usize, w: &mut impl Write) -> std::result::R
         }
         return Ok(rows);
     }
-    let c = file.text_curve(i).ok_or_else(|| Step::Read(file.no_curve(i)))?;
+    let c = file
+        .text_curve(i)
+        .ok_or_else(|| Step::Read(file.no_curve(i)))?;
     for (j, (h, f)) in c.h.iter().zip(&c.force).enumerate() {
         let style = if j < c.retract_start {
             "extend"

@@ -83,20 +83,29 @@ fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<Tex
     let keys: Vec<&str> = (rows.iter())
         .map(|r| r.key.as_deref().unwrap_or("0"))
         .collect();
-    if let Some(n) = (notes.iter()).find(|n| n.curve.as_deref().is_some_and(|c| !keys.contains(&c))) {
+    if let Some(n) = (notes.iter()).find(|n| n.curve.as_deref().is_some_and(|c| !keys.contains(&c)))
+    {
         let (ln, c) = (n.line, n.curve.as_deref().unwrap_or(""));
         let have = keys.join(", ");
-        return Err(format!("line {ln}: metadata for curve {c}, but the file has no curve {c} (its curves: {have})").into());
+        return Err(format!(
+            "line {ln}: metadata for curve {c}, but the file has no curve {c} (its curves: {have})"
+        )
+        .into());
     }
     let of = |key: &str| -> CsvMeta {
-        let own = notes.iter().filter(|n: &&Note| n.curve.as_deref() == Some(key));
+        let own = notes
+            .iter()
+            .filter(|n: &&Note| n.curve.as_deref() == Some(key));
         own.fold(file.clone(), |m, n| m.under(&n.meta))
     };
     let curves = rows.into_iter().map(|r| {
         let m = of(r.key.as_deref().unwrap_or("0"));
         let mut curve = r.curve;
         curve.spring_constant = opts.spring_constant.or(m.spring_constant);
-        TextCurve { curve, meta: m.meta }
+        TextCurve {
+            curve,
+            meta: m.meta,
+        }
     });
     Ok(curves.collect())
 }
@@ -364,8 +373,14 @@ mod tests {
         assert_eq!(m.spring_constant_n_m, Some(2e-2));
         assert_eq!(m.imaging_mode, Some("creep-compliance"));
         let e = f.curve(1).unwrap_err().to_string();
-        assert!(e.contains("curves.csv: curve 1: is a creep-compliance curve"), "{e}");
-        assert!(e.contains("force–distance fitting needs extend/retract segments"), "{e}");
+        assert!(
+            e.contains("curves.csv: curve 1: is a creep-compliance curve"),
+            "{e}"
+        );
+        assert!(
+            e.contains("force–distance fitting needs extend/retract segments"),
+            "{e}"
+        );
         // One curve value: one curve, named by the path.
         let (_dir, f) = open(&format!("{HEADER}{}", converted(3)));
         let f = f.unwrap();
@@ -381,8 +396,10 @@ mod tests {
         let (_dir, f) = open(&text);
         let e = f.err().unwrap().to_string();
         assert!(
-            e.contains("line 22, column \"curve\": curve 0 again, after another curve (its rows \
-                        began on line 2; each curve's rows must be contiguous)"),
+            e.contains(
+                "line 22, column \"curve\": curve 0 again, after another curve (its rows \
+                        began on line 2; each curve's rows must be contiguous)"
+            ),
             "{e}"
         );
         for (text, want) in [
@@ -391,7 +408,10 @@ mod tests {
                 "line 1: metadata for curve 7, but the file has no curve 7 (its curves: 0)",
             ),
             (
-                format!("{HEADER}{}", a.replace("extend", "pause").replace("retract", "pause")),
+                format!(
+                    "{HEADER}{}",
+                    a.replace("extend", "pause").replace("retract", "pause")
+                ),
                 "line 2 to line 15: only pause rows, no approach or retract (column \"segment\")",
             ),
             (

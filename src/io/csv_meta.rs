@@ -197,7 +197,9 @@ mod tests {
         assert_eq!(t.grid, Some([9, 4]));
         assert_eq!(t.imaging_mode, Some(ImagingMode::CreepCompliance));
         // The file's form: one key, every curve.
-        let n = parse(&line("  # spring_constant_n_m = 0.0109")).unwrap().unwrap();
+        let n = parse(&line("  # spring_constant_n_m = 0.0109"))
+            .unwrap()
+            .unwrap();
         assert_eq!((n.curve, n.meta.spring_constant), (None, Some(0.0109)));
         // Over the file's values, a curve's win where given.
         let curve = CsvMeta {
@@ -212,9 +214,21 @@ mod tests {
             },
         };
         let both = file.under(&curve);
-        assert_eq!((both.spring_constant, both.meta.sensitivity), (Some(2.0), Some(5e-8)));
-        for other in ["# exported", "# curve 3: a good one", "# x = 1", "h_nm,force_nN", "#"] {
-            assert!(!is_note(other) && parse(&line(other)).unwrap().is_none(), "{other}");
+        assert_eq!(
+            (both.spring_constant, both.meta.sensitivity),
+            (Some(2.0), Some(5e-8))
+        );
+        for other in [
+            "# exported",
+            "# curve 3: a good one",
+            "# x = 1",
+            "h_nm,force_nN",
+            "#",
+        ] {
+            assert!(
+                !is_note(other) && parse(&line(other)).unwrap().is_none(),
+                "{other}"
+            );
         }
         let empty = CurveMeta {
             spring_constant_n_m: None,
@@ -231,11 +245,17 @@ mod tests {
     #[test]
     fn bad_notes_name_the_line() {
         for (text, want) in [
-            ("# spring_constant_n_m = -1", "line 4: metadata \"spring_constant_n_m = -1\": \"-1\" is not a positive number"),
+            (
+                "# spring_constant_n_m = -1",
+                "line 4: metadata \"spring_constant_n_m = -1\": \"-1\" is not a positive number",
+            ),
             ("# x_m = 1; y_m", "\"y_m\": not key = value"),
             ("# x_m = 1; z_m = 2", "unknown key \"z_m\""),
             ("# curve 1: grid = [1]", "\"[1]\" is not [ix, iy]"),
-            ("# imaging_mode = tapping", "unknown imaging mode (one of force-distance,"),
+            (
+                "# imaging_mode = tapping",
+                "unknown imaging mode (one of force-distance,",
+            ),
             ("# y_m = inf", "\"inf\" is not a finite number"),
         ] {
             let e = parse(&line(text)).unwrap_err();

@@ -52,7 +52,9 @@ pub fn table_row(m: &CurveMeta) -> String {
     let um = |v: Option<f64>| or_dash(v.map(|x| format!("{:.3}", x * 1e6)));
     let segments: Vec<String> = (m.segments.iter())
         .map(|s| {
-            let d = s.duration_s.map_or(String::new(), |d| format!(" {} s", sig(d, 4)));
+            let d = s
+                .duration_s
+                .map_or(String::new(), |d| format!(" {} s", sig(d, 4)));
             format!("{} {} pts{d}", s.name, s.points)
         })
         .collect();
@@ -171,10 +173,21 @@ mod tests {
             }],
         };
         let row = table_row(&m);
-        for want in ["416", "-1219.766", "—", "9,4", "0.01095", "84.67", "extend 10000 pts 5 s"] {
+        for want in [
+            "416",
+            "-1219.766",
+            "—",
+            "9,4",
+            "0.01095",
+            "84.67",
+            "extend 10000 pts 5 s",
+        ] {
             assert!(row.contains(want), "{row:?} lacks {want}");
         }
-        assert_eq!((sig(35.028, 4), sig(0.028000000000000004, 4)), ("35.03".into(), "0.028".into()));
+        assert_eq!(
+            (sig(35.028, 4), sig(0.028000000000000004, 4)),
+            ("35.03".into(), "0.028".into())
+        );
         let mut miss = Missing {
             needed: true,
             ..Missing::default()
@@ -184,7 +197,10 @@ mod tests {
         m.spring_constant_n_m = None;
         miss.add(&m);
         let notes = miss.notes();
-        assert!(notes.contains("spring constant of 1 of 2 curves (first: curve 2)"), "{notes}");
+        assert!(
+            notes.contains("spring constant of 1 of 2 curves (first: curve 2)"),
+            "{notes}"
+        );
         assert!(notes.contains("--spring-constant K [N/m]") && !notes.contains("--sensitivity"));
         let line = json_curve(&m, false);
         assert!(line.starts_with(",\n{\"index\":2,\"number\":416,\"spring_constant_n_m\":null"));

@@ -11,6 +11,7 @@ mod fit_defects;
 mod fuzz;
 mod gradient;
 mod hard;
+mod info_convert;
 mod jpk;
 mod laws;
 mod objective;
