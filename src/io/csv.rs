@@ -423,7 +423,7 @@ mod tests {
                 "line 1: metadata \"sensitivity_m_v = 0\": \"0\" is not a positive number",
             ),
             (
-                format!("curve,curve,h_nm,force_nN\n0,0,1,1\n"),
+                "curve,curve,h_nm,force_nN\n0,0,1,1\n".to_string(),
                 "line 1: two curve columns",
             ),
         ] {
