@@ -1,15 +1,21 @@
 //! Plain CSV/TSV curves with unit-suffixed headers: the delimiter (comma, tab or semicolon) is
 //! the header's most frequent; the header names a distance column `h_<u>`, `separation_<u>`,
-//! `distance_<u>`, `z_<u>` or `tip_<u>` (u = m, mm, um, nm, pm; `z` and `tip` are the tip
-//! position), or a raw cantilever height `height_<u>` or `piezo_<u>` (tip = height + force /
-//! spring constant, which must then be given), a force column `force_<u>` or `f_<u>` (u = N,
-//! mN, uN, nN, pN) and optionally `segment`. Names and units are case-insensitive. This is the
-//! generic text table: it reads any text that no more specific format claims.
+//! `distance_<u>`, `z_<u>`, `tip_<u>` or `tip_position_<u>` (u = m, mm, um, nm, pm; `z` and
+//! `tip` are the tip position), or a raw cantilever height `height_<u>` or `piezo_<u>` (tip =
+//! height + force / spring constant, which must then be given), a force column `force_<u>` or
+//! `f_<u>` (u = N, mN, uN, nN, pN), optionally `segment` (approach/retract, extend/retract, …;
+//! `pause` rows are skipped) and optionally `curve`: a file of several curves, each curve's
+//! rows contiguous, a change of the value starting the next (what `adhfit convert` writes;
+//! other columns, such as its `time_s` and `height_measured_m`, are not read). Names and units
+//! are case-insensitive. Metadata comments (`# spring_constant_n_m = K`, `# curve N: …`; see
+//! the README's force-curve files section) give each curve's spring constant, sensitivity,
+//! position, grid index and imaging mode. This is the generic text table: it reads any text
+//! that no more specific format claims.
 
-use crate::afm::curve::ForceCurve;
 use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
-use crate::io::format::{Format, ReadOptions, Sniff};
-use crate::io::lines::{delimiter, fields, Failure, Head, Lines};
+use crate::io::csv_meta::{self, CsvMeta, Note};
+use crate::io::format::{Format, ReadOptions, Sniff, TextCurve};
+use crate::io::lines::{delimiter, fields, Failure, Head, Line, Lines};
 use crate::io::units::Dimension;
 
 /// The format's registry entry.
@@ -21,7 +27,16 @@ pub(crate) const FORMAT: Format = Format {
 };
 
 /// Column-name prefixes of the distance columns (before `_<unit>`, any case).
-const DISTANCE_NAMES: [&str; 7] = ["h", "separation", "distance", "z", "tip", "height", "piezo"];
+const DISTANCE_NAMES: [&str; 8] = [
+    "h",
+    "separation",
+    "distance",
+    "z",
+    "tip",
+    "tip_position",
+    "height",
+    "piezo",
+];
 
 /// Column-name prefixes of the force columns.
 const FORCE_NAMES: [&str; 2] = ["force", "f"];
@@ -43,13 +58,56 @@ fn sniff(head: &Head) -> Sniff {
     }
 }
 
-/// Reads the curve: the first data line is the header.
-fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<ForceCurve>, Failure> {
+/// Reads the curves: the first data line is the header; the metadata comments before it and
+/// between the rows give their metadata.
+fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<TextCurve>, Failure> {
     let header = head
         .first
         .ok_or("no header line: the file is empty or has only comments")?;
-    let lay = layout(&header.text, header.number, opts)?;
-    Ok(vec![read_rows(&lay, None, lines, opts)?])
+    let mut notes = Vec::new();
+    for (i, text) in head.pre.iter().enumerate() {
+        let line = Line {
+            number: i + 1,
+            text: text.clone(),
+        };
+        notes.extend(csv_meta::parse(&line)?);
+    }
+    let file = (notes.iter().filter(|n| n.curve.is_none()))
+        .fold(CsvMeta::default(), |m, n| m.under(&n.meta));
+    let lay = layout(&header.text, header.number, opts, file.spring_constant)?;
+    lines.keep_comments(csv_meta::is_note);
+    let rows = read_rows(&lay, None, lines, opts)?;
+    for l in lines.take_kept() {
+        notes.extend(csv_meta::parse(&l)?);
+    }
+    let keys: Vec<&str> = (rows.iter())
+        .map(|r| r.key.as_deref().unwrap_or("0"))
+        .collect();
+    if let Some(n) = (notes.iter()).find(|n| n.curve.as_deref().is_some_and(|c| !keys.contains(&c)))
+    {
+        let (ln, c) = (n.line, n.curve.as_deref().unwrap_or(""));
+        let have = keys.join(", ");
+        return Err(format!(
+            "line {ln}: metadata for curve {c}, but the file has no curve {c} (its curves: {have})"
+        )
+        .into());
+    }
+    let of = |key: &str| -> CsvMeta {
+        let own = notes
+            .iter()
+            .filter(|n: &&Note| n.curve.as_deref() == Some(key));
+        own.fold(file.clone(), |m, n| m.under(&n.meta))
+    };
+    let curves = rows.into_iter().map(|r| {
+        let m = of(r.key.as_deref().unwrap_or("0"));
+        let mut curve = r.curve;
+        curve.spring_constant = opts.spring_constant.or(m.spring_constant);
+        TextCurve {
+            curve,
+            meta: m.meta,
+        }
+    });
+    Ok(curves.collect())
 }
 
 /// At most one column of a kind; `name` gives a column's name for the message.
@@ -73,14 +131,21 @@ struct DistanceCol {
     distance: Distance,
 }
 
-/// The layout of header line `line`.
-fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, String> {
+/// The layout of header line `line`; `file_k` is the spring constant [N/m] of the file's
+/// metadata comment, if any.
+fn layout(
+    header: &str,
+    line: usize,
+    opts: &ReadOptions,
+    file_k: Option<f64>,
+) -> Result<Layout, String> {
     let delim = delimiter(header);
     let names: Vec<String> = fields(header, delim)
         .iter()
         .map(|s| s.to_string())
         .collect();
     let (mut dist, mut force, mut segment, mut raw) = (vec![], vec![], vec![], vec![]);
+    let mut curve = vec![];
     for (idx, name) in names.iter().enumerate() {
         let (prefix, unit) = name.rsplit_once('_').unwrap_or((name, ""));
         let u = unit.to_lowercase();
@@ -101,7 +166,7 @@ fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, Strin
         match prefix.to_lowercase().as_str() {
             "h" => dist.push(len(Distance::Overlap)?),
             "separation" | "distance" => dist.push(len(Distance::Separation)?),
-            "z" | "tip" => dist.push(len(Distance::Tip)?),
+            "z" | "tip" | "tip_position" => dist.push(len(Distance::Tip)?),
             "height" | "piezo" => {
                 raw.push(name.clone());
                 dist.push(len(Distance::Tip)?)
@@ -112,6 +177,7 @@ fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, Strin
                 force.push(Col::new(idx, name, per_si));
             }
             "segment" if unit.is_empty() => segment.push(Col::new(idx, name, 1.0)),
+            "curve" if unit.is_empty() => curve.push(Col::new(idx, name, 1.0)),
             _ => {}
         }
     }
@@ -126,14 +192,16 @@ fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, Strin
     let force =
         single(force, |c| &c.name, "force", line)?.ok_or_else(|| missing(line, what, &names))?;
     let segment = single(segment, |c| &c.name, "segment", line)?;
+    let curve = single(curve, |c| &c.name, "curve", line)?;
     // A raw cantilever base height: the tip is the height plus the deflection F/k.
     let deflection_k = match raw.first() {
-        Some(name) => Some(opts.spring_constant.ok_or_else(|| {
+        Some(name) => Some(opts.spring_constant.or(file_k).ok_or_else(|| {
             format!(
                 "line {line}, column \"{name}\": a raw height needs the cantilever spring \
                  constant for the tip position = height + force / k (give --spring-constant, or \
-                 spring_constant_n_m in the experiment file; or name the column tip_<unit> if it \
-                 is the tip position already)"
+                 spring_constant_n_m in the experiment file or a \"# spring_constant_n_m = K\" \
+                 line before the header; or name the column tip_<unit> if it is the tip \
+                 position already)"
             )
         })?),
         None => None,
@@ -146,7 +214,9 @@ fn layout(header: &str, line: usize, opts: &ReadOptions) -> Result<Layout, Strin
         distance,
         force,
         segment,
+        curve,
         deflection_k,
+        spring_constant: file_k,
     })
 }
 
@@ -247,6 +317,145 @@ mod tests {
         fails! {
             text.clone() => "line 1, column \"Height_um\": a raw height needs the cantilever \
                 spring constant|give --spring-constant";
+        }
+    }
+
+    /// `rows` under `header` as the file `curves.csv`, read as a [`CurveFile`].
+    fn open(text: &str) -> (tempfile::TempDir, crate::Result<crate::io::CurveFile>) {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("curves.csv");
+        std::fs::write(&p, text).unwrap();
+        let f = crate::io::CurveFile::open(&p, &ReadOptions::default());
+        (dir, f)
+    }
+
+    /// Curve `n`'s rows in `adhfit convert`'s layout: extend, pause, retract (tip positions
+    /// from 10 nm down to 5 nm and back, offset by `n` nm).
+    fn converted(n: usize) -> String {
+        let row = |i: usize| {
+            let (seg, z) = match i {
+                0..6 => ("extend", 10 - i),
+                6..8 => ("pause", 5),
+                _ => ("retract", i - 3),
+            };
+            let tip = (z + n) as f64 * 1e-9;
+            format!("{n},{seg},{}e-3,,,{}e-9,{tip:e}\n", i, 10 - z)
+        };
+        (0..14).map(row).collect()
+    }
+
+    const HEADER: &str =
+        "curve,segment,time_s,height_measured_m,height_piezo_m,force_n,tip_position_m\n";
+
+    #[test]
+    fn a_curve_column_splits_curves_and_pauses_are_skipped() {
+        let text = format!(
+            "# spring_constant_n_m = 0.5\n# curve 0: x_m = 1e-6; grid = [3, 4]\n{HEADER}{}\
+             # curve 1: spring_constant_n_m = 2e-2; imaging_mode = creep-compliance\n{}",
+            converted(0),
+            converted(1)
+        );
+        let (_dir, f) = open(&text);
+        let f = f.unwrap();
+        assert_eq!((f.len(), f.format()), (2, "csv"));
+        let c = f.curve(0).unwrap();
+        assert!(c.name.ends_with("curves.csv#0"), "{}", c.name);
+        // 6 extend rows, 2 pauses skipped, 6 retract rows; h = −tip, lines as in the file.
+        assert_eq!((c.h.len(), c.retract_start), (12, 6));
+        assert_eq!((c.lines[0], c.lines[5], c.lines[6]), (4, 9, 12));
+        assert_eq!(c.h[0].to_bits(), (-1e-8f64).to_bits());
+        assert_eq!(c.force[5].to_bits(), 5e-9f64.to_bits());
+        assert_eq!(c.spring_constant, Some(0.5));
+        let m = f.meta(0).unwrap();
+        assert_eq!((m.x_m, m.y_m, m.grid), (Some(1e-6), None, Some([3, 4])));
+        // Curve 1: its own spring constant over the file's; its imaging mode refuses the fit.
+        let m = f.meta(1).unwrap();
+        assert_eq!(m.spring_constant_n_m, Some(2e-2));
+        assert_eq!(m.imaging_mode, Some("creep-compliance"));
+        let e = f.curve(1).unwrap_err().to_string();
+        assert!(
+            e.contains("curves.csv: curve 1: is a creep-compliance curve"),
+            "{e}"
+        );
+        assert!(
+            e.contains("force–distance fitting needs extend/retract segments"),
+            "{e}"
+        );
+        // One curve value: one curve, named by the path.
+        let (_dir, f) = open(&format!("{HEADER}{}", converted(3)));
+        let f = f.unwrap();
+        assert_eq!(f.len(), 1);
+        assert!(f.curve(0).unwrap().name.ends_with("curves.csv"));
+    }
+
+    #[test]
+    fn curves_must_be_contiguous_and_notes_must_name_a_curve() {
+        let (a, b) = (converted(0), converted(1));
+        let (half, rest) = a.split_at(a.find("0,pause").unwrap());
+        let text = format!("{HEADER}{half}{b}{rest}");
+        let (_dir, f) = open(&text);
+        let e = f.err().unwrap().to_string();
+        assert!(
+            e.contains(
+                "line 22, column \"curve\": curve 0 again, after another curve (its rows \
+                        began on line 2; each curve's rows must be contiguous)"
+            ),
+            "{e}"
+        );
+        for (text, want) in [
+            (
+                format!("# curve 7: x_m = 1\n{HEADER}{a}"),
+                "line 1: metadata for curve 7, but the file has no curve 7 (its curves: 0)",
+            ),
+            (
+                format!(
+                    "{HEADER}{}",
+                    a.replace("extend", "pause").replace("retract", "pause")
+                ),
+                "line 2 to line 15: only pause rows, no approach or retract (column \"segment\")",
+            ),
+            (
+                format!("{HEADER}{a}").replace("0,pause,6e-3", "0,pause,6e-3,"),
+                "line 8: 8 fields",
+            ),
+            (
+                format!("# sensitivity_m_v = 0\n{HEADER}{a}"),
+                "line 1: metadata \"sensitivity_m_v = 0\": \"0\" is not a positive number",
+            ),
+            (
+                "curve,curve,h_nm,force_nN\n0,0,1,1\n".to_string(),
+                "line 1: two curve columns",
+            ),
+        ] {
+            let (_dir, f) = open(&text);
+            let e = f.err().unwrap().to_string();
+            assert!(e.contains(want), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_file_spring_constant_comment_serves_raw_heights() {
+        let rows: String = (0..11)
+            .map(|i| {
+                let z = if i < 6 { 10 - 2 * i } else { 2 * (i - 5) };
+                let f = if i < 6 { 4 * i } else { 4 * (10 - i) };
+                format!("{z},{f}\n")
+            })
+            .collect();
+        let with = format!("# spring_constant_n_m = 4\nheight_nm,force_nN\n{rows}");
+        let c = read_ok(&with);
+        assert_eq!(c.spring_constant, Some(4.0));
+        assert_relative_eq!(c.h[5], -(0.0 + 20e-9 / 4.0), max_relative = 1e-12);
+        // An override replaces the comment's value.
+        let opts = ReadOptions {
+            spring_constant: Some(8.0),
+            ..ReadOptions::default()
+        };
+        let c = read_str(&with, &opts).unwrap();
+        assert_eq!(c.spring_constant, Some(8.0));
+        assert_relative_eq!(c.h[5], -(20e-9 / 8.0), max_relative = 1e-12);
+        fails! {
+            format!("height_nm,force_nN\n{rows}") => "\"# spring_constant_n_m = K\" line";
         }
     }
 

@@ -13,6 +13,7 @@ mod fuzz_jpk;
 mod gradient;
 mod hard;
 mod heatmap;
+mod info_convert;
 mod jpk;
 mod jpk_write;
 mod laws;
