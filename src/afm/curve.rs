@@ -46,11 +46,13 @@ pub struct Columns {
 
 impl ForceCurve {
     /// Builds a curve from overlaps `h` [m] and forces `force` [N]; `h[..retract_start]` is the
-    /// approach, the rest the retract.
+    /// approach, the rest the retract. One of the two may be empty (an approach-only or a
+    /// retract-only curve, which a fit of that segment alone uses).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if the lengths differ, a value is not finite, a segment has
-    /// fewer than [`MIN_POINTS`] points, or a segment's `h` does not change.
+    /// fewer than [`MIN_POINTS`] points (but none), both are empty, or a segment's `h` does not
+    /// change.
     pub fn new(
         name: impl Into<String>,
         h: Vec<f64>,
@@ -86,6 +88,15 @@ impl ForceCurve {
     pub fn retract(&self) -> (&[f64], &[f64]) {
         let n = self.retract_start;
         (split(&self.h, n).1, split(&self.force, n).1)
+    }
+
+    /// The segment the curve lacks (an approach-only or retract-only measurement), if any.
+    pub fn missing_segment(&self) -> Option<Segments> {
+        match (self.retract_start == 0, self.retract_start >= self.h.len()) {
+            (true, _) => Some(Segments::Approach),
+            (_, true) => Some(Segments::Retract),
+            _ => None,
+        }
     }
 }
 
@@ -154,12 +165,18 @@ pub(crate) fn check(
     }
     let (approach, retract) = split(h, rs);
     let n0 = approach.len();
+    // One segment may be missing (an approach-only or retract-only measurement, fitted with
+    // that segment alone), not both.
+    let one_empty = approach.is_empty() != retract.is_empty();
     for (seg, s, start) in [("approach", approach, 0), ("retract", retract, n0)] {
         let span = match s.len() {
             0 => String::new(),
             n => format!(" ({} to {})", at(start), at(start + n - 1)),
         };
         let n = s.len();
+        if n == 0 && one_empty {
+            continue;
+        }
         if n < MIN_POINTS {
             let msg = format!("the {seg} has {n} points{span}, at least {MIN_POINTS} are needed");
             return broken("retract_start", msg + naming.few);
@@ -221,7 +238,8 @@ mod tests {
                 4,
                 "approach has 4 points (point 0 to point 3)",
             ),
-            (h.clone(), h.clone(), 11, "retract has 0 points, at least 5"),
+            (vec![], vec![], 0, "approach has 0 points, at least 5"),
+            (h.clone(), h.clone(), 7, "retract has 3 points"),
             (
                 vec![1.0; 10],
                 h.clone(),
@@ -242,5 +260,12 @@ mod tests {
         }
         c.retract_start = 100;
         assert_eq!((c.approach().0.len(), c.retract().0.len()), (10, 0));
+        // One segment alone is a curve (fitted with that segment only).
+        let only = ForceCurve::new("a", h.clone(), h.clone(), 10).unwrap();
+        assert_eq!(only.missing_segment(), Some(Segments::Retract));
+        let back: Vec<f64> = h.iter().rev().copied().collect();
+        let only = ForceCurve::new("r", back.clone(), back, 0).unwrap();
+        assert_eq!(only.missing_segment(), Some(Segments::Approach));
+        assert_eq!(c.missing_segment(), Some(Segments::Retract));
     }
 }

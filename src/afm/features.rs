@@ -153,13 +153,25 @@ pub fn median(v: &mut [f64]) -> f64 {
     *v.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
-/// Reads the features of `curve` with force noise `sigma` [N].
+/// Reads the features of `curve` with force noise `sigma` [N]. A retract-only curve is read as
+/// if its retract were the approach run backwards (baseline at its far end, contact where the
+/// force leaves it); an approach-only curve has no pull-off (F_A = 0) and no range edge.
 pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
-    let (ha, fa) = (
-        &curve.h[..curve.retract_start],
-        &curve.force[..curve.retract_start],
-    );
-    let fr = &curve.force[curve.retract_start..];
+    if curve.retract_start == 0 && !curve.h.is_empty() {
+        let rev = |v: &[f64]| v.iter().rev().copied().collect::<Vec<f64>>();
+        let n = curve.h.len();
+        let mirrored = ForceCurve {
+            h: rev(&curve.h),
+            force: rev(&curve.force),
+            retract_start: n,
+            lines: Vec::new(),
+            ..curve.clone()
+        };
+        return features(&mirrored, sigma);
+    }
+    let rs = curve.retract_start.min(curve.h.len());
+    let (ha, fa) = (&curve.h[..rs], &curve.force[..rs]);
+    let fr = &curve.force[rs..];
     let far = (ha.len() / 5).max(1);
     let baseline = median(&mut fa[..far].to_vec());
     // The baseline's own scatter (1.4826 × its median absolute deviation, σ for white noise):
@@ -185,7 +197,11 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
     };
     let h_max = curve.h.iter().fold(f64::MIN, |a, &h| a.max(h));
     let f_max = curve.force.iter().fold(f64::MIN, |a, &f| a.max(f));
-    let f_ret_min = fr.iter().fold(f64::MAX, |a, &f| a.min(f));
+    // Without a retract the pull-off is not measured: F_A = 0.
+    let f_ret_min = match fr.is_empty() {
+        true => baseline,
+        false => fr.iter().fold(f64::MAX, |a, &f| a.min(f)),
+    };
     // The range edge: the farthest approach point before contact already below F_L/8.
     let a_f0 = f_l.and_then(|fl| {
         let thr = baseline - (fl / 8.0).max(3.0 * sigma);
@@ -198,7 +214,6 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
     });
     // The jump-off: on the retract after its minimum the force returns to the baseline with
     // a jump of (F_L + F_d0)/4 where the points leave the range (MODEL.md §3, eq. 9).
-    let rs = curve.retract_start;
     let i_pull = fr
         .iter()
         .enumerate()
@@ -211,7 +226,10 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .filter(|&(_, step)| step > 10.0 * sigma && step > 0.05 * (baseline - f_ret_min))
         .map(|(i, _)| 0.5 * (curve.h[rs + i] + curve.h[rs + i + 1]));
-    let retract_baseline = median(&mut fr[fr.len() - (fr.len() / 5).max(1)..].to_vec());
+    let retract_baseline = match fr.is_empty() {
+        true => baseline,
+        false => median(&mut fr[fr.len() - (fr.len() / 5).max(1)..].to_vec()),
+    };
     CurveFeatures {
         edge,
         retract_baseline,

@@ -301,6 +301,8 @@ pub(crate) fn tip_position(height: f64, force: f64, k: Option<f64>) -> f64 {
 pub(crate) fn orient_tip(h: &mut [f64], retract_start: Option<usize>) {
     let ((lo, hi), h0) = (min_max(h), h.first().copied().unwrap_or(0.0));
     let outwards = match retract_start {
+        // A retract-only curve: it must move out of the sample (h falling).
+        Some(0) => h.last().is_some_and(|&last| last > h0),
         Some(n) => h.get(n.wrapping_sub(1)).is_some_and(|&last| last < h0),
         None => hi - h0 < h0 - lo,
     };

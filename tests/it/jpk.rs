@@ -446,3 +446,92 @@ fn cli_refuses_a_missing_spring_constant_and_takes_one() {
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["parameters"]["E_star"]["value"].as_f64().is_some(), "{v}");
 }
+
+/// An approach-only JPK curve (one extend segment) and a retract-only one: read, listed, and
+/// fitted with `--segment approach` / `--segment retract` (the Hertz force of the soft AFM
+/// scenario, so the fit recovers its E*); a fit of both segments says which flag to give.
+#[test]
+fn one_segment_curves_fit_with_that_segment() {
+    use adhfit::io::jpk::{write_force, Calibration, Style, WriteCurve, WriteSegment};
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = shipped("data/scenarios/afm_soft_sample.toml");
+    let sc = adhfit::io::scenario::Scenario::load(&scenario).unwrap();
+    // The AnD curve of the scenario (MODEL.md eqs. 4–5), split into its two segments.
+    let model = adhfit::contact::model::Model::AND;
+    let opts = adhfit::afm::synth::SynthOptions {
+        max_load: 3e-9,
+        points: 200,
+        ..Default::default()
+    };
+    let p = sc.scene(model).unwrap().params;
+    let c = adhfit::afm::synth::synthesize("and", &p, model.normal, &opts).unwrap();
+    let (h, f) = (c.approach().0.to_vec(), c.approach().1.to_vec());
+    let k = 0.1;
+    let height: Vec<f64> = h.iter().zip(&f).map(|(h, f)| -h - f / k).collect();
+    let (rh, rf) = (c.retract().0, c.retract().1);
+    let rh: Vec<f64> = rh.iter().zip(rf).map(|(h, f)| -h - f / k).collect();
+    let rf = rf.to_vec();
+    let cal = Calibration {
+        spring_constant: k,
+        sensitivity: 5e-8,
+        force_range_n: 2.0 * f.iter().fold(0.0f64, |a, &x| a.max(x.abs())),
+        height_range_m: 1e-6,
+    };
+    let fit = |path: &Path, segment: &str| {
+        assert_cmd::Command::cargo_bin("adhfit")
+            .unwrap()
+            .arg("fit")
+            .arg(path)
+            .arg("--scenario")
+            .arg(&scenario)
+            .args([
+                "--free",
+                "E_star",
+                "--model",
+                "and",
+                "--json",
+                "--segment",
+                segment,
+            ])
+            .output()
+            .unwrap()
+    };
+    for (name, style, hs, fs, segment) in [
+        ("extend.jpk-force", Style::Extend, &height, &f, "approach"),
+        ("retract.jpk-force", Style::Retract, &rh, &rf, "retract"),
+    ] {
+        let seg = [WriteSegment {
+            style,
+            duration_s: 1.0,
+            force_n: fs,
+            height_m: hs,
+        }];
+        let curve = WriteCurve {
+            segments: &seg,
+            x_m: 0.0,
+            y_m: 0.0,
+        };
+        let path = dir.path().join(name);
+        let w = write_force(std::io::Cursor::new(Vec::new()), &cal, &curve).unwrap();
+        std::fs::write(&path, w.into_inner()).unwrap();
+        let c = read_curve(&path).unwrap();
+        assert_eq!(c.h.len(), 200, "{name}");
+        let out = fit(&path, segment);
+        assert_eq!(out.status.code(), Some(0), "{name}: {out:?}");
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let e = v["parameters"]["E_star"]["value"].as_f64().unwrap();
+        // Noise-free data of the model itself: E* to the fit's convergence.
+        assert!(
+            (e / p.e_star - 1.0).abs() < 1e-6,
+            "{name}: E* {e:e}, want {:e}",
+            p.e_star
+        );
+        let out = fit(&path, "both");
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!("--segment {segment}")),
+            "{name}: {err}"
+        );
+    }
+}

@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::fit::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
-use crate::fit::experiment::range::FitRange;
+use crate::fit::experiment::range::{FitRange, Segments};
 use crate::fit::report::Nuisance;
 use crate::real::{c, Real};
 
@@ -81,6 +81,28 @@ impl Measurement for CurveTarget {
             if !(s.is_finite() && s > 0.0) {
                 return Err(format!("force noise must be > 0 N (got {s})"));
             }
+        }
+        // An approach-only (retract-only) curve is fitted with its one segment alone.
+        let (lacks, has) = match self.curve.missing_segment() {
+            Some(Segments::Retract) => ("retract", Segments::Approach),
+            Some(_) => ("approach", Segments::Retract),
+            None => ("", self.range.segments),
+        };
+        if self.range.segments != has {
+            let only = if has == Segments::Approach {
+                "approach"
+            } else {
+                "retract"
+            };
+            return Err(format!(
+                "the curve has no {lacks} (a {only}-only measurement): fit it with --segment \
+                 {only} (segment = \"{only}\" in an experiment file)"
+            ));
+        }
+        if self.curve.missing_segment().is_some() && self.retract_offset {
+            return Err(format!(
+                "the curve has no {lacks}: a separate retract offset needs both segments"
+            ));
         }
         self.range.validate().map_err(|e| e.to_string())
     }
