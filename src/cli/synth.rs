@@ -56,6 +56,21 @@ pub struct SynthArgs {
     pub map: MapArgs,
 }
 
+impl SynthArgs {
+    /// The curve options the flags give.
+    pub fn options(&self) -> SynthOptions {
+        SynthOptions {
+            max_load: self.max_load,
+            points: self.points,
+            noise: self.noise,
+            seed: self.seed,
+            contact_offset: self.contact_offset,
+            force_offset: self.force_offset,
+            start_gap: None,
+        }
+    }
+}
+
 /// `adhfit synth`: writes the curve with `#` lines recording what made it.
 pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
     if let Some(size) = a.map.map {
@@ -65,15 +80,7 @@ pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
     let sc = Scenario::load(&a.scenario)?;
     let m = Model::from(a.model);
     let p = sc.scene(m)?.params;
-    let opts = SynthOptions {
-        max_load: a.max_load,
-        points: a.points,
-        noise: a.noise,
-        seed: a.seed,
-        contact_offset: a.contact_offset,
-        force_offset: a.force_offset,
-        start_gap: None,
-    };
+    let opts = a.options();
     let name = a.output.display().to_string();
     let curve = synthesize(&name, &p, m.normal, &opts)?;
     let mut buf = Vec::new();

@@ -152,15 +152,7 @@ pub fn run_synth_map(a: &SynthArgs, size: MapSize, force: bool) -> Result<ExitCo
     });
     let map = SynthMap::new(size.nx, size.ny, a.map.pitch, variation)?;
     let layout = MapLayout::centred(size.nx, size.ny, a.map.pitch);
-    let opts = SynthOptions {
-        max_load: a.max_load,
-        points: a.points,
-        noise: a.noise,
-        seed: a.seed,
-        contact_offset: a.contact_offset,
-        force_offset: a.force_offset,
-        start_gap: None,
-    };
+    let opts = a.options();
     let make = |n: usize| {
         let pn = match (&set, map.value(n)) {
             (Some(set), Some(v)) => set.params(&[v]),
