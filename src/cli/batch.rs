@@ -8,10 +8,13 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use adhfit::fit::batch::{fit_batch, BatchRow, Progress, Status};
-use adhfit::fit::{FitReport, Prepared};
+use adhfit::fit::Prepared;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::cli::map::{
+    baseline_cells, cell, map_outputs, place, values, write_map, BASELINE, PLACE,
+};
 use crate::cli::output::{check_outputs, write_atomic};
 
 /// A file of a directory that is not a curve file, and why.
@@ -91,39 +94,6 @@ impl Progress for Bar {
     }
 }
 
-/// `x` in `{:e}` notation, empty for `None`.
-fn cell(x: Option<f64>) -> String {
-    x.map_or(String::new(), |x| format!("{x:e}"))
-}
-
-/// The place columns of a row: index, x_m, y_m, ix, iy.
-fn place(r: &BatchRow) -> [String; 5] {
-    let g = |k: usize| r.grid.map_or(String::new(), |g| g[k].to_string());
-    [r.index.to_string(), cell(r.x_m), cell(r.y_m), g(0), g(1)]
-}
-
-/// The contact point and baseline columns of a row, each with its standard error.
-fn baseline_cells(r: &BatchRow) -> [String; 4] {
-    match &r.values {
-        Some(v) => [
-            cell(Some(v.contact_point_m)),
-            cell(v.contact_point_std_error_m),
-            cell(Some(v.baseline_n)),
-            cell(v.baseline_std_error_n),
-        ],
-        None => Default::default(),
-    }
-}
-
-/// The header of the place, contact point and baseline columns.
-const PLACE: [&str; 5] = ["index", "x_m", "y_m", "ix", "iy"];
-const BASELINE: [&str; 4] = [
-    "contact_point_m",
-    "contact_point_m_std_error",
-    "baseline_n",
-    "baseline_n_std_error",
-];
-
 /// The summary CSV (RFC 4180 quoting by the csv crate): a row per curve with the values and
 /// standard errors of `free`, RMS, R², the curve's index in its file, position and grid
 /// index, contact point and baseline (each with its standard error), the warnings as one
@@ -155,46 +125,6 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
             None => String::new(),
         });
         rec.push(r.error.clone().unwrap_or_default());
-        w.write_record(&rec)?;
-    }
-    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
-}
-
-/// The value and standard error of each of `free` in `report` (empty cells without one).
-fn values(report: Option<&FitReport>, free: &[String]) -> Vec<String> {
-    let mut out = Vec::with_capacity(2 * free.len());
-    for f in free {
-        let e = report.and_then(|r| r.parameters.iter().find(|(n, _)| n == f));
-        out.push(cell(e.map(|(_, e)| e.value)));
-        out.push(cell(e.and_then(|(_, e)| e.std_error)));
-    }
-    out
-}
-
-/// `map.csv` of a map batch: a row per curve with its index, position, grid index and status,
-/// every free value and standard error, contact point, baseline (with standard errors), RMS,
-/// R², and the file.
-fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header: Vec<String> = PLACE.iter().map(|s| s.to_string()).collect();
-    header.push("status".into());
-    for f in free {
-        header.push(f.clone());
-        header.push(format!("{f}_std_error"));
-    }
-    header.extend(BASELINE.iter().map(|s| s.to_string()));
-    header.extend(["rms_n", "r2", "file"].map(String::from));
-    w.write_record(&header)?;
-    for r in rows {
-        let mut rec: Vec<String> = place(r).to_vec();
-        rec.push(r.status.name().into());
-        rec.extend(values(r.report.as_ref(), free));
-        rec.extend(baseline_cells(r));
-        match r.report.as_ref().and_then(|rep| rep.experiments.first()) {
-            Some(ex) => rec.extend([format!("{:e}", ex.rms), cell(ex.r2)]),
-            None => rec.extend([String::new(), String::new()]),
-        }
-        rec.push(r.file.clone());
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
@@ -326,118 +256,4 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
     } else {
         ExitCode::from(1)
     })
-}
-
-/// The files `--map-plot DIR` writes: `map.csv` and a heat map per quantity.
-fn map_outputs(dir: &Path, free: &[String]) -> Vec<PathBuf> {
-    let mut v = vec![dir.join("map.csv")];
-    v.extend(
-        map_quantities(free)
-            .iter()
-            .map(|q| dir.join(format!("{}.svg", q.file))),
-    );
-    v
-}
-
-/// How a heat map's value is read from a row.
-type Value = Box<dyn Fn(&BatchRow) -> Option<f64>>;
-
-/// A quantity a heat map shows.
-struct MapQuantity {
-    /// File stem of its SVG (and the title).
-    file: String,
-    /// The name on the colour bar.
-    label: String,
-    /// Its SI unit ("" dimensionless).
-    unit: &'static str,
-    /// Its value in a row, where the row has one.
-    value: Value,
-}
-
-/// The quantities of the heat maps: each free parameter, contact point, pull-off force,
-/// maximum indentation, R², RMS over noise.
-fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
-    let mut v: Vec<MapQuantity> = (free.iter())
-        .map(|f| {
-            let name = f.clone();
-            let unit = f.parse::<adhfit::fit::Quantity>().map_or("", |q| q.unit());
-            MapQuantity {
-                file: f.clone(),
-                label: f.clone(),
-                unit,
-                value: Box::new(move |r: &BatchRow| {
-                    let rep = r.report.as_ref()?;
-                    let e = rep.parameters.iter().find(|(n, _)| *n == name)?;
-                    Some(e.1.value)
-                }),
-            }
-        })
-        .collect();
-    type Pick = fn(&adhfit::fit::batch::CurveValues) -> f64;
-    let values: [(&str, &str, &'static str, Pick); 4] = [
-        ("contact_point", "contact point", "m", |v| v.contact_point_m),
-        ("pull_off_force", "pull-off force", "N", |v| v.pull_off_n),
-        ("max_indentation", "maximum indentation", "m", |v| {
-            v.max_indentation_m
-        }),
-        ("rms_over_noise", "RMS / noise", "", |v| v.rms_over_noise),
-    ];
-    for (file, label, unit, pick) in values {
-        v.push(MapQuantity {
-            file: file.into(),
-            label: label.into(),
-            unit,
-            value: Box::new(move |r: &BatchRow| r.values.as_ref().map(pick)),
-        });
-    }
-    v.push(MapQuantity {
-        file: "r2".into(),
-        label: "R²".into(),
-        unit: "",
-        value: Box::new(|r: &BatchRow| {
-            let rep = r.report.as_ref()?;
-            rep.experiments.first()?.r2
-        }),
-    });
-    v
-}
-
-/// Writes `map.csv` and the heat maps of a map batch into `dir` (created before the fits): a
-/// heat map per quantity on the curves' positions, failed curves (and curves whose fit gave
-/// no value) marked. Curves without a position are left out of the heat maps (`map.csv`
-/// keeps them); if none has one there is no map to draw.
-fn write_map(dir: &Path, rows: &[BatchRow], free: &[String]) -> Result<()> {
-    use adhfit::plot::{write_heat_map, GridIndex, HeatMap, MapPoint};
-    write_atomic(&dir.join("map.csv"), &map_csv(rows, free)?)?;
-    let placed: Vec<&BatchRow> = rows
-        .iter()
-        .filter(|r| r.x_m.is_some() && r.y_m.is_some())
-        .collect();
-    if placed.is_empty() {
-        bail!(
-            "--map-plot: no curve has a position (x, y), so there is no map to draw (map.csv \
-             is written); positions come from JPK force and QI maps"
-        );
-    }
-    for q in map_quantities(free) {
-        let points: Vec<MapPoint> = (placed.iter())
-            .map(|r| MapPoint {
-                x_m: r.x_m.unwrap_or(0.0),
-                y_m: r.y_m.unwrap_or(0.0),
-                grid: r.grid.map(|g| GridIndex {
-                    column: g[0],
-                    row: g[1],
-                }),
-                value: (q.value)(r),
-            })
-            .collect();
-        let map = HeatMap {
-            title: &q.file,
-            quantity: &q.label,
-            unit: q.unit,
-            points: &points,
-        };
-        write_heat_map(&dir.join(format!("{}.svg", q.file)), &map)?;
-    }
-    Ok(())
 }

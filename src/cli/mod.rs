@@ -9,6 +9,7 @@ pub mod critical;
 pub mod fit;
 pub mod info;
 pub mod integration;
+pub mod map;
 pub mod output;
 pub mod simulate;
 pub mod synth;
