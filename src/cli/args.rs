@@ -1,9 +1,10 @@
 //! Closed sets of command-line values shared by several commands, as clap value enums.
 
 use adhfit::contact::Model;
+use adhfit::fit::FitModel;
 use clap::ValueEnum;
 
-/// One contact-model preset (`fit`, `synth`).
+/// One contact-model preset (`synth`).
 #[allow(missing_docs)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ModelArg {
@@ -11,6 +12,32 @@ pub enum ModelArg {
     And,
     Ad1,
     Ad2,
+}
+
+/// The model of a fit (`fit --model`): the nested force-curve models and the presets.
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FitModelArg {
+    // Variants without doc comments: clap would print them in `--help` as value descriptions.
+    Hertz,
+    Dmt,
+    Ad,
+    And,
+    Ad1,
+    Ad2,
+}
+
+impl From<FitModelArg> for FitModel {
+    fn from(m: FitModelArg) -> FitModel {
+        match m {
+            FitModelArg::Hertz => FitModel::Hertz,
+            FitModelArg::Dmt => FitModel::Dmt,
+            FitModelArg::Ad => FitModel::Ad,
+            FitModelArg::And => FitModel::Preset(Model::AND),
+            FitModelArg::Ad1 => FitModel::Preset(Model::AD1),
+            FitModelArg::Ad2 => FitModel::Preset(Model::AD2),
+        }
+    }
 }
 
 impl From<ModelArg> for Model {

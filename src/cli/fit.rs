@@ -4,16 +4,15 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::contact::model::Model;
-use adhfit::fit::experiment::{FitRange, Segments};
+use adhfit::fit::experiment::Segments;
 use adhfit::fit::plan::CurveOptions;
 use adhfit::fit::points::write_points;
-use adhfit::fit::{fit, Bounds, FitPlan, Measured, Quantity};
-use adhfit::io::ReadOptions;
+use adhfit::fit::{fit, Bounds, FitModel, FitPlan, Measured, Quantity};
+use adhfit::io::{ProbeSettings, ReadOptions};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
-use crate::cli::args::ModelArg;
+use crate::cli::args::FitModelArg;
 use crate::cli::batch::{expand, run_batch, Batch};
 use crate::cli::output::{check_outputs, write_atomic, TempFile};
 
@@ -24,9 +23,27 @@ pub struct FitArgs {
     /// them (every .csv/.tsv/.tab/.txt): one joint fit, or one fit each with --batch.
     #[arg(value_name = "CURVE")]
     pub inputs: Vec<PathBuf>,
-    /// Scenario with the fixed parameters (default: the experiment file's).
+    /// Scenario with the fixed parameters (default: the experiment file's); for impact data
+    /// and joint fits. Refused together with a probe description.
     #[arg(long)]
     pub scenario: Option<PathBuf>,
+    /// Probe–sample file (TOML: [probe] radius_m, rigid or youngs_modulus_pa +
+    /// poisson_ratio; [sample] youngs_modulus_pa, poisson_ratio; [adhesion]) for force
+    /// curves, instead of a scenario; the flags below override it.
+    #[arg(long, value_name = "FILE")]
+    pub probe: Option<PathBuf>,
+    /// Probe radius R [m] (paraboloid or sphere); with no probe modulus the probe is rigid.
+    #[arg(long, value_name = "R_M", allow_hyphen_values = true)]
+    pub radius: Option<f64>,
+    /// Poisson ratio ν of the sample, in (−1, 0.5] (default 0.5).
+    #[arg(long, value_name = "NU", allow_hyphen_values = true)]
+    pub poisson: Option<f64>,
+    /// Young's modulus [Pa] of an elastic probe (with --probe-poisson).
+    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
+    pub probe_modulus: Option<f64>,
+    /// Poisson ratio of an elastic probe.
+    #[arg(long, value_name = "NU", allow_hyphen_values = true)]
+    pub probe_poisson: Option<f64>,
     /// Free parameters, comma-separated: a_F0, F_L, k_H or W, E_star or E, G_eff, mu.
     #[arg(long, value_delimiter = ',')]
     pub free: Vec<String>,
@@ -36,9 +53,11 @@ pub struct FitArgs {
     /// Critical sticking velocity VALUE[:SIGMA] [m/s] (σ defaults to 1 % of the value).
     #[arg(long, allow_hyphen_values = true)]
     pub vcrit: Option<String>,
-    /// Contact model: and, ad1 or ad2 (default: the experiment file's, else ad2).
+    /// Model: hertz (elastic), dmt (attraction: AnD), ad (and hysteresis: AD2), or the
+    /// presets and, ad1, ad2. Default: the experiment file's; with a probe description hertz
+    /// when no adhesion parameter is free, else ad; with a scenario ad2.
     #[arg(long, value_enum, ignore_case = true, hide_possible_values = true)]
-    pub model: Option<ModelArg>,
+    pub model: Option<FitModelArg>,
     /// Force noise σ [N] of the curves given on the command line (default: estimated).
     #[arg(long, allow_hyphen_values = true)]
     pub noise: Option<f64>,
@@ -55,9 +74,10 @@ pub struct FitArgs {
     /// Fit only points with LO ≤ F − baseline ≤ HI [N] (e.g. -1e-6:2e-7; inf allowed).
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub force_window: Option<String>,
-    /// Segments to fit: approach, retract or both.
-    #[arg(long, default_value = "both", value_parser = segments)]
-    pub segment: Segments,
+    /// Segments to fit: approach, retract or both (default: approach for --model hertz,
+    /// both otherwise).
+    #[arg(long, value_parser = segments)]
+    pub segment: Option<Segments>,
     /// Keep every N-th data row of each curve file given here, read line by line (for curves
     /// too long to fit at full resolution; every row is still checked).
     #[arg(
@@ -182,24 +202,20 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
         .iter()
         .map(|n| n.parse())
         .collect::<std::result::Result<_, _>>()?;
-    let range = FitRange {
-        max_indentation: a.max_indentation,
-        force_window: match &a.force_window {
-            Some(w) => {
-                let (lo, hi) = w
-                    .split_once(':')
-                    .with_context(|| format!("--force-window: \"{w}\" is not LO:HI [N]"))?;
-                let bound = |s: &str| -> Result<f64> {
-                    match s.trim().parse::<f64>() {
-                        Ok(v) if !v.is_nan() => Ok(v),
-                        _ => bail!("--force-window: \"{s}\" is not a number [N]"),
-                    }
-                };
-                Some((bound(lo)?, bound(hi)?))
-            }
-            None => None,
-        },
-        segments: a.segment,
+    let force_window = match &a.force_window {
+        Some(w) => {
+            let (lo, hi) = w
+                .split_once(':')
+                .with_context(|| format!("--force-window: \"{w}\" is not LO:HI [N]"))?;
+            let bound = |s: &str| -> Result<f64> {
+                match s.trim().parse::<f64>() {
+                    Ok(v) if !v.is_nan() => Ok(v),
+                    _ => bail!("--force-window: \"{s}\" is not a number [N]"),
+                }
+            };
+            Some((bound(lo)?, bound(hi)?))
+        }
+        None => None,
     };
     // The plan checks the range (and every other setting) with the flags' names.
     let critical_velocity = match &a.vcrit {
@@ -217,15 +233,24 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
     };
     Ok(FitPlan {
         scenario: a.scenario.clone(),
+        probe: ProbeSettings {
+            file: a.probe.clone(),
+            radius_m: a.radius,
+            sample_poisson: a.poisson,
+            probe_modulus_pa: a.probe_modulus,
+            probe_poisson: a.probe_poisson,
+        },
         experiment: a.experiment.clone(),
-        model: a.model.map(Model::from),
+        model: a.model.map(FitModel::from),
         free,
         bounds,
         curve: CurveOptions {
             noise: a.noise,
             baseline_slope: a.baseline_slope,
             retract_offset: a.retract_offset,
-            range,
+            max_indentation: a.max_indentation,
+            force_window,
+            segments: a.segment,
             read: ReadOptions {
                 spring_constant: a.spring_constant,
                 stride: a.stride,
@@ -280,6 +305,7 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
         .iter()
         .chain(&a.experiment)
         .chain(&a.scenario)
+        .chain(&a.probe)
         .cloned()
         .collect();
     inputs.extend(

@@ -124,7 +124,7 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         warnings: Vec::new(),
         experiments: experiment_fits(obj, &pred),
         effort: work,
-        model: obj.model().to_string(),
+        model: obj.fit_model.name(),
         cost,
         residual_variance: a.s2,
         dof: obj.rows() as i64 - obj.cols() as i64,
@@ -144,7 +144,8 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
     Ok(report)
 }
 
-/// k_H when W is free (or k_H fixed but a_F0/F_L free), W when k_H is free, with errors by the
+/// k_H when W is free (or k_H fixed but a_F0/F_L free), W when k_H is free, E* when E is
+/// free and E when E* is (where E is defined: no E* fixed directly), with errors by the
 /// delta method on the coordinates' covariance (conditional on the `fixed` coordinates, those
 /// at a bound).
 fn derived(
@@ -155,7 +156,7 @@ fn derived(
     fixed: &[bool],
 ) -> Vec<(String, Estimate)> {
     let set = &obj.set;
-    let targets: Vec<Quantity> = if set.is_free(Quantity::KH) {
+    let mut targets: Vec<Quantity> = if set.is_free(Quantity::KH) {
         vec![Quantity::W]
     } else if set.is_free(Quantity::W) || set.is_free(Quantity::AF0) || set.is_free(Quantity::FL) {
         vec![Quantity::KH, Quantity::W]
@@ -165,6 +166,11 @@ fn derived(
     } else {
         vec![]
     };
+    if set.is_free(Quantity::E) {
+        targets.push(Quantity::EStar);
+    } else if set.is_free(Quantity::EStar) && set.has_youngs_modulus() {
+        targets.push(Quantity::E);
+    }
     let np = set.len();
     targets
         .into_iter()
@@ -182,8 +188,8 @@ fn derived(
                         .collect();
                     let p = set.params(&x);
                     match q {
-                        Quantity::W => p.w.eps,
-                        _ => (p.w / (p.a_f0 * p.f_l)).eps,
+                        Quantity::KH => (p.w / (p.a_f0 * p.f_l)).eps,
+                        q => set.value_of(&p, q).eps,
                     }
                 })
                 .collect();

@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use crate::afm::curve::Segments;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{
     CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable,
@@ -31,8 +32,14 @@ impl ExperimentFile {
     }
 
     /// The experiments, with data files read relative to `dir`; `gap` is the start gap [m]
-    /// of impacts (the scenario's).
-    pub fn experiments(&self, path: &Path, gap: f64) -> Result<Vec<Experiment>> {
+    /// of impacts (the scenario's), `segments` those of curves that name none (the model's
+    /// default).
+    pub fn experiments(
+        &self,
+        path: &Path,
+        gap: f64,
+        segments: Segments,
+    ) -> Result<Vec<Experiment>> {
         let dir = path.parent().unwrap_or(Path::new("."));
         let at = |what: &str, m: String| Error::Parse {
             path: path.to_path_buf(),
@@ -46,7 +53,7 @@ impl ExperimentFile {
                 sensitivity: c.sensitivity_m_v,
             };
             let curve = read_curve_with(&dir.join(&c.file), &opts)?;
-            let segments = c.segment.unwrap_or_default();
+            let segments = c.segment.unwrap_or(segments);
             let range = FitRange {
                 max_indentation: c.max_indentation_m,
                 force_window: c.force_window_n.map(|[lo, hi]| (lo, hi)),

@@ -20,6 +20,7 @@ use crate::contact::model::Model;
 use crate::contact::params::Params;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{dispatch, Context, Experiment, Values};
+use crate::fit::model::FitModel;
 use crate::fit::quantity::{Free, ParameterSet};
 use crate::impact::scene::Scene;
 use crate::impact::Options;
@@ -59,6 +60,9 @@ pub struct Objective {
     pub experiments: Vec<Experiment>,
     /// Force noise σ [N] used for each force curve (given or estimated); `None` for the others.
     pub curve_sigma: Vec<Option<f64>>,
+    /// The model as chosen (`hertz`, `dmt`, `ad` or a preset), for the report; the scene's
+    /// preset unless [`Objective::with_model`] says otherwise.
+    pub fit_model: FitModel,
     blocks: Vec<Block>,
     rows: usize,
     cols: usize,
@@ -109,6 +113,7 @@ impl Objective {
             col += e.nuisance();
         }
         Ok(Objective {
+            fit_model: FitModel::Preset(scene.model),
             set,
             scene,
             options,
@@ -132,6 +137,12 @@ impl Objective {
         let options = scenario.options(&scene)?;
         let set = ParameterSet::new(scenario, scene.params, free)?;
         Objective::new(set, scene, options, experiments)
+    }
+
+    /// The objective with its model named `model` in reports (its laws are the scene's).
+    pub fn with_model(mut self, model: FitModel) -> Self {
+        self.fit_model = model;
+        self
     }
 
     /// Number of residuals.

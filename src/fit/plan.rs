@@ -11,13 +11,17 @@
 use std::path::{Path, PathBuf};
 
 use crate::afm::curve::ForceCurve;
+use crate::afm::curve::Segments;
 use crate::contact::model::Model;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{CurveTarget, Experiment, FitRange, Kind, Measured};
+use crate::fit::model::FitModel;
 use crate::fit::objective::Objective;
 use crate::fit::options::FitOptions;
-use crate::fit::quantity::{Bounds, Free, ParameterSet, Quantity};
+use crate::fit::quantity::{Bounds, Free, Quantity};
+use crate::fit::setup::{in_scenario, Setup};
 use crate::io::experiment::ExperimentFile;
+use crate::io::probe::ProbeSettings;
 use crate::io::scenario::Scenario;
 use crate::io::{read_curve_with, ReadOptions};
 
@@ -30,20 +34,40 @@ pub struct CurveOptions {
     pub baseline_slope: bool,
     /// Also fit a separate baseline offset [N] of the retract segment (cantilever drag).
     pub retract_offset: bool,
-    /// Which points enter the fit.
-    pub range: FitRange,
+    /// Keep points with indentation h_data − c₀ ≤ this [m] (c₀ the estimated contact point).
+    pub max_indentation: Option<f64>,
+    /// Keep points with lo ≤ F − f₀ ≤ hi [N] (f₀ the estimated baseline).
+    pub force_window: Option<(f64, f64)>,
+    /// Segments to fit; `None`: the model's default (the approach for `hertz`, both
+    /// otherwise, [`FitModel::default_segments`]; the model's default is also that of an
+    /// experiment file's curves that name none).
+    pub segments: Option<Segments>,
     /// Spring constant [N/m] for raw AFM heights and the row stride (≥ 1; the plan refuses 0).
     pub read: ReadOptions,
 }
 
+impl CurveOptions {
+    /// The fitting range, with `segments` where none is given.
+    pub fn range(&self, segments: Segments) -> FitRange {
+        FitRange {
+            max_indentation: self.max_indentation,
+            force_window: self.force_window,
+            segments: self.segments.unwrap_or(segments),
+        }
+    }
+}
+
 impl Default for CurveOptions {
-    /// Estimated noise, constant baseline, no retract offset, every point, every row.
+    /// Estimated noise, constant baseline, no retract offset, every point of the model's
+    /// default segments, every row.
     fn default() -> Self {
         CurveOptions {
             noise: None,
             baseline_slope: false,
             retract_offset: false,
-            range: FitRange::default(),
+            max_indentation: None,
+            force_window: None,
+            segments: None,
             read: ReadOptions {
                 spring_constant: None,
                 stride: 1,
@@ -56,12 +80,18 @@ impl Default for CurveOptions {
 /// A fit as files and settings.
 #[derive(Clone, Debug, Default)]
 pub struct FitPlan {
-    /// Scenario with the fixed parameters; `None`: the one the experiment file names.
+    /// Scenario with the fixed parameters; `None`: the one the experiment file names, or
+    /// the probe description. Refused together with a probe description.
     pub scenario: Option<PathBuf>,
+    /// Probe–sample description for force curves (`--probe FILE`, `--radius`, ...), instead
+    /// of a scenario: nothing an impact needs is asked for.
+    pub probe: ProbeSettings,
     /// Experiment file (TOML) listing curves, targets, weights, bounds.
     pub experiment: Option<PathBuf>,
-    /// Contact model; `None`: the experiment file's, else AD2.
-    pub model: Option<Model>,
+    /// Model; `None`: the experiment file's, else with a probe description `hertz` when no
+    /// adhesion parameter (a_F0, F_L, k_H, W) is free and `ad` when one is, else (a
+    /// scenario) AD2.
+    pub model: Option<FitModel>,
     /// Free quantities; empty: the experiment file's list.
     pub free: Vec<Quantity>,
     /// Bounds [SI] of free quantities, replacing the experiment file's for the same quantity.
@@ -89,12 +119,10 @@ pub struct Prepared<'a> {
     pub plan: &'a FitPlan,
     /// The experiment file, with its path.
     pub file: Option<(ExperimentFile, PathBuf)>,
-    /// Path of the scenario used.
-    pub scenario_path: PathBuf,
-    /// The scenario.
-    pub scenario: Scenario,
+    /// The scenario or probe description.
+    pub setup: Setup,
     /// The model.
-    pub model: Model,
+    pub model: FitModel,
     /// The free quantities with their bounds.
     pub free: Vec<Free>,
 }
@@ -248,15 +276,6 @@ fn check_starts_and_bounds(
     Ok(())
 }
 
-/// `e` as a refusal of the scenario at `path` ("scenario PATH: why"); a refused experiment
-/// stays the experiment's.
-fn in_scenario(path: &Path) -> impl Fn(Error) -> Error + '_ {
-    move |e| match e {
-        Error::Experiment { .. } => e,
-        e => Error::setting(format!("scenario {}", path.display()), e.to_string()),
-    }
-}
-
 impl FitPlan {
     /// Reads the experiment file and the scenario, resolves the model and the free quantities
     /// with their bounds, and checks their combination against the scenario (W and k_H, E and
@@ -268,7 +287,7 @@ impl FitPlan {
         check_curve(
             self.curve.noise,
             &self.curve.read,
-            &self.curve.range,
+            &self.curve.range(Segments::Both),
             &FLAGS,
             "",
         )?;
@@ -304,24 +323,7 @@ impl FitPlan {
                 ));
             }
         }
-        let scenario_path = match (&self.scenario, &file) {
-            (Some(p), _) => p.clone(),
-            (None, Some((f, p))) => match &f.scenario {
-                Some(s) => p.parent().unwrap_or(Path::new(".")).join(s),
-                None => {
-                    return Err(Error::setting(
-                        "",
-                        "give --scenario (the experiment file names none)",
-                    ))
-                }
-            },
-            (None, None) => return Err(Error::setting("", "give --scenario SCENARIO.toml")),
-        };
-        let scenario = Scenario::load(&scenario_path)?;
-        let model = match (self.model, file.as_ref().and_then(|(f, _)| f.model)) {
-            (Some(m), _) | (None, Some(m)) => m,
-            (None, None) => Model::AD2,
-        };
+        let setup = self.setup(file.as_ref())?;
         let mut quantities = self.free.clone();
         if quantities.is_empty() {
             if let Some((f, _)) = &file {
@@ -333,6 +335,20 @@ impl FitPlan {
                     .collect::<Result<_>>()?;
             }
         }
+        let adhesion_free = quantities
+            .iter()
+            .any(|q| matches!(q, Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W));
+        let model = match (self.model, file.as_ref().and_then(|(f, _)| f.model)) {
+            (Some(m), _) => m,
+            (None, Some(m)) => FitModel::Preset(m),
+            // Until `auto` exists: the simplest model that has the free parameters.
+            (None, None) => match &setup {
+                Setup::Probe(_) if adhesion_free => FitModel::Ad,
+                Setup::Probe(_) => FitModel::Hertz,
+                Setup::Scenario { .. } => FitModel::Preset(Model::AD2),
+            },
+        };
+        model.check_free(&quantities)?;
         // Each bound with where it was given (the file's key or the flag).
         let mut bounds: Vec<(Quantity, Bounds, String)> = match &file {
             Some((f, p)) => f
@@ -362,20 +378,73 @@ impl FitPlan {
             }
         }
         check_starts_and_bounds(&self.initial, &bounds, &free)?;
-        // The combination of free parameters against the scenario (W and k_H, E and E*, ...).
-        let base = scenario
-            .scene(model)
-            .map_err(in_scenario(&scenario_path))?
-            .params;
-        ParameterSet::new(&scenario, base, free.clone())?;
+        // The combination of free parameters against the scenario or probe (W and k_H, E
+        // and E*, values the model needs, ...).
+        setup.parts(model, &free)?;
         Ok(Prepared {
             plan: self,
             file,
-            scenario_path,
-            scenario,
+            setup,
             model,
             free,
         })
+    }
+
+    /// The scenario (the plan's, else the experiment file's) or the probe description; both
+    /// together are refused, as is a probe description with experiments that need an
+    /// impact scene (a critical velocity, impacts, force histories).
+    fn setup(&self, file: Option<&(ExperimentFile, PathBuf)>) -> Result<Setup> {
+        if self.probe.is_given() {
+            let both = "a scenario and a probe description (--probe, --radius, --poisson, \
+                        --probe-modulus, --probe-poisson) both give the probe and sample: give \
+                        one (a scenario for impact data and joint fits, a probe for force \
+                        curves)";
+            if self.scenario.is_some() {
+                return Err(Error::setting("--scenario", both));
+            }
+            if let Some((f, p)) = file {
+                if f.scenario.is_some() {
+                    return Err(Error::setting(format!("{}: scenario", p.display()), both));
+                }
+                if f.critical_velocity.is_some() || !f.impact.is_empty() || !f.history.is_empty() {
+                    return Err(Error::setting(
+                        p.display().to_string(),
+                        "critical velocities, impacts and force histories need an impact \
+                         scene: give a --scenario instead of a probe description",
+                    ));
+                }
+            }
+            if self.critical_velocity.is_some() {
+                return Err(Error::setting(
+                    "--vcrit",
+                    "a critical velocity needs an impact scene (mass, materials): give a \
+                     --scenario instead of a probe description",
+                ));
+            }
+            return Ok(Setup::Probe(self.probe.resolve()?));
+        }
+        let path = match (&self.scenario, file) {
+            (Some(p), _) => p.clone(),
+            (None, Some((f, p))) => match &f.scenario {
+                Some(s) => p.parent().unwrap_or(Path::new(".")).join(s),
+                None => {
+                    return Err(Error::setting(
+                        "",
+                        "give --scenario (the experiment file names none) or a probe \
+                         description (--probe FILE or --radius R)",
+                    ))
+                }
+            },
+            (None, None) => {
+                return Err(Error::setting(
+                    "",
+                    "give --scenario SCENARIO.toml, or for force curves a probe description \
+                     (--probe FILE or --radius R)",
+                ))
+            }
+        };
+        let scenario = Scenario::load(&path)?;
+        Ok(Setup::Scenario { path, scenario })
     }
 }
 
@@ -392,6 +461,7 @@ impl Prepared<'_> {
     pub fn objective_for(&self, curves: Vec<ForceCurve>) -> Result<(Objective, FitOptions)> {
         let plan = self.plan;
         let o = &plan.curve;
+        let segments = self.model.default_segments();
         let mut experiments = Vec::new();
         for curve in curves {
             experiments.push(Experiment {
@@ -402,19 +472,28 @@ impl Prepared<'_> {
                     sigma: o.noise,
                     baseline_slope: o.baseline_slope,
                     retract_offset: o.retract_offset,
-                    range: o.range,
+                    range: o.range(segments),
                 }),
             });
         }
         if let Some((f, p)) = &self.file {
-            experiments.extend(f.experiments(p, self.scenario.start().gap)?);
+            let gap = match &self.setup {
+                Setup::Scenario { scenario, .. } => scenario.start().gap,
+                // Impacts are refused with a probe description; the gap is unused.
+                Setup::Probe(_) => 0.0,
+            };
+            experiments.extend(f.experiments(p, gap, segments)?);
         }
         if let Some(v) = plan.critical_velocity {
             experiments.push(Experiment::critical_velocity(v));
         }
-        let obj =
-            Objective::from_scenario(&self.scenario, self.model, self.free.clone(), experiments)
-                .map_err(in_scenario(&self.scenario_path))?;
+        let parts = self.setup.parts(self.model, &self.free)?;
+        let obj = Objective::new(parts.set, parts.scene, parts.options, experiments)
+            .map_err(|e| match &self.setup {
+                Setup::Scenario { path, .. } => in_scenario(path)(e),
+                Setup::Probe(_) => e,
+            })?
+            .with_model(self.model);
         let section = self
             .file
             .as_ref()

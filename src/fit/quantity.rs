@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::contact::params::Params;
 use crate::error::{Error, Result};
+use crate::io::probe::{HysteresisValue, ProbeSample};
 use crate::io::scenario::Scenario;
 use crate::real::{c, Real};
 
@@ -218,14 +219,38 @@ enum Hysteresis {
     Factor(f64),
 }
 
-/// The materials behind E*, for a free Young's modulus.
+/// The materials behind E*, for a free Young's modulus E: 1/E* = (1 − ν²)/E + `compliance`,
+/// or, for a scenario of one material on both bodies, E* = E / (2(1 − ν²)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Materials {
-    e1: f64,
-    nu1: f64,
-    nu2: f64,
+    /// The other body's term (1 − ν1²)/E1 [1/Pa] of 1/E* (0 for a rigid probe).
+    compliance: f64,
+    /// Poisson ratio ν [-] of the body whose E is free (the sample, or both when `same`).
+    nu: f64,
+    /// Both bodies are of the same material and move together.
     same: bool,
+    /// E* is fixed directly (a scenario's `contact.effective_modulus_pa`): E is undefined.
     fixed_e_star: bool,
+}
+
+impl Materials {
+    /// E* [Pa] from E [Pa] (generic so derivative parts pass through).
+    fn e_star<T: Real>(&self, e: T) -> T {
+        if self.same {
+            e / (2.0 * (1.0 - self.nu * self.nu))
+        } else {
+            (e.recip() * (1.0 - self.nu * self.nu) + self.compliance).recip()
+        }
+    }
+
+    /// E [Pa] from E* [Pa].
+    fn e<T: Real>(&self, e_star: T) -> T {
+        if self.same {
+            e_star * (2.0 * (1.0 - self.nu * self.nu))
+        } else {
+            (e_star.recip() - self.compliance).recip() * (1.0 - self.nu * self.nu)
+        }
+    }
 }
 
 /// The parameters of a fit: the free ones (in order) and the fixed rest from a scenario.
@@ -239,46 +264,58 @@ pub struct ParameterSet {
     materials: Materials,
 }
 
+/// Rejects an empty list, duplicates, bad bounds, W together with k_H and E together with
+/// E_star.
+fn check_free_list(free: &[Free]) -> Result<()> {
+    if free.is_empty() {
+        return Err(Error::setting(
+            "",
+            "no free parameters: name some with --free",
+        ));
+    }
+    for (i, f) in free.iter().enumerate() {
+        if free[..i].iter().any(|g| g.quantity == f.quantity) {
+            return Err(Error::setting("", format!("{} is named twice", f.quantity)));
+        }
+        if let Some(b) = f.bounds {
+            if !(b.lo > 0.0 && b.hi > b.lo && b.hi.is_finite()) {
+                return Err(Error::setting(
+                    format!("bounds of {}", f.quantity),
+                    format!("need 0 < lo < hi < ∞ (got {} .. {})", b.lo, b.hi),
+                ));
+            }
+        }
+    }
+    let has = |q| free.iter().any(|f: &Free| f.quantity == q);
+    if has(Quantity::W) && has(Quantity::KH) {
+        return Err(Error::setting(
+            "",
+            "free either W or k_H, not both (W = k_H a_F0 F_L)",
+        ));
+    }
+    if has(Quantity::E) && has(Quantity::EStar) {
+        return Err(Error::setting("", "free either E or E_star, not both"));
+    }
+    Ok(())
+}
+
 impl ParameterSet {
     /// Free `free` (with optional bounds) on top of the scenario's values. Rejects duplicates,
     /// W together with k_H, E together with E_star, and a free E where the scenario fixes E*.
     pub fn new(scenario: &Scenario, base: Params<f64>, free: Vec<Free>) -> Result<Self> {
-        if free.is_empty() {
-            return Err(Error::setting(
-                "",
-                "no free parameters: name some with --free",
-            ));
-        }
-        for (i, f) in free.iter().enumerate() {
-            if free[..i].iter().any(|g| g.quantity == f.quantity) {
-                return Err(Error::setting("", format!("{} is named twice", f.quantity)));
-            }
-            if let Some(b) = f.bounds {
-                if !(b.lo > 0.0 && b.hi > b.lo && b.hi.is_finite()) {
-                    return Err(Error::setting(
-                        format!("bounds of {}", f.quantity),
-                        format!("need 0 < lo < hi < ∞ (got {} .. {})", b.lo, b.hi),
-                    ));
-                }
-            }
-        }
+        check_free_list(&free)?;
         let has = |q| free.iter().any(|f: &Free| f.quantity == q);
-        if has(Quantity::W) && has(Quantity::KH) {
-            return Err(Error::setting(
-                "",
-                "free either W or k_H, not both (W = k_H a_F0 F_L)",
-            ));
-        }
-        if has(Quantity::E) && has(Quantity::EStar) {
-            return Err(Error::setting("", "free either E or E_star, not both"));
-        }
         let (p, t, k) = (&scenario.particle, &scenario.target, &scenario.contact);
+        let same = p.youngs_modulus_pa.to_bits() == t.youngs_modulus_pa.to_bits()
+            && p.poisson_ratio.to_bits() == t.poisson_ratio.to_bits();
         let materials = Materials {
-            e1: p.youngs_modulus_pa,
-            nu1: p.poisson_ratio,
-            nu2: t.poisson_ratio,
-            same: p.youngs_modulus_pa.to_bits() == t.youngs_modulus_pa.to_bits()
-                && p.poisson_ratio.to_bits() == t.poisson_ratio.to_bits(),
+            compliance: (1.0 - p.poisson_ratio * p.poisson_ratio) / p.youngs_modulus_pa,
+            nu: if same {
+                p.poisson_ratio
+            } else {
+                t.poisson_ratio
+            },
+            same,
             fixed_e_star: k.effective_modulus_pa.is_some(),
         };
         if has(Quantity::E) && materials.fixed_e_star {
@@ -300,6 +337,43 @@ impl ParameterSet {
         })
     }
 
+    /// Free `free` on top of `base` for a probe–sample description: E is the sample's
+    /// Young's modulus with its ν and the probe fixed (1/E* = (1 − ν²)/E + (1 − ν_p²)/E_p,
+    /// the probe term 0 when rigid); k_H is held fixed where the description gives it
+    /// (W follows a_F0 and F_L), else W.
+    pub fn for_probe(probe: &ProbeSample, base: Params<f64>, free: Vec<Free>) -> Result<Self> {
+        check_free_list(&free)?;
+        let materials = Materials {
+            compliance: probe.probe_compliance(),
+            nu: probe.sample_poisson,
+            same: false,
+            fixed_e_star: false,
+        };
+        let hysteresis = match probe.hysteresis {
+            Some(HysteresisValue::Factor(k)) => Hysteresis::Factor(k),
+            _ => Hysteresis::Energy,
+        };
+        Ok(ParameterSet {
+            base,
+            free,
+            hysteresis,
+            materials,
+        })
+    }
+
+    /// The elastic-only variant (MODEL.md eq. 4, `--model hertz`): F_L = W = 0 held fixed.
+    pub fn elastic_only(mut self) -> Self {
+        self.base.f_l = 0.0;
+        self.base.w = 0.0;
+        self.hysteresis = Hysteresis::Energy;
+        self
+    }
+
+    /// Whether E and E* convert into each other (E is defined: no E* fixed directly).
+    pub fn has_youngs_modulus(&self) -> bool {
+        !self.materials.fixed_e_star
+    }
+
     /// Number of free parameters.
     pub fn len(&self) -> usize {
         self.free.len()
@@ -316,21 +390,14 @@ impl ParameterSet {
     }
 
     /// The current value [SI] of `q` in `p` (k_H from W; E from E* by the material rule).
-    pub fn value_of(&self, p: &Params<f64>, q: Quantity) -> f64 {
+    pub fn value_of<T: Real>(&self, p: &Params<T>, q: Quantity) -> T {
         match q {
             Quantity::AF0 => p.a_f0,
             Quantity::FL => p.f_l,
-            Quantity::KH => p.k_h().unwrap_or(0.0),
+            Quantity::KH => p.k_h().unwrap_or(T::zero()),
             Quantity::W => p.w,
             Quantity::EStar => p.e_star,
-            Quantity::E => {
-                let m = &self.materials;
-                if m.same {
-                    2.0 * p.e_star * (1.0 - m.nu1 * m.nu1)
-                } else {
-                    (1.0 - m.nu2 * m.nu2) / (1.0 / p.e_star - (1.0 - m.nu1 * m.nu1) / m.e1)
-                }
-            }
+            Quantity::E => self.materials.e(p.e_star),
             Quantity::GEff => p.g_eff,
             Quantity::Mu => p.mu,
         }
@@ -347,14 +414,7 @@ impl ParameterSet {
                 Quantity::KH => k_h = Some(v),
                 Quantity::W => p.w = v,
                 Quantity::EStar => p.e_star = v,
-                Quantity::E => {
-                    let m = &self.materials;
-                    p.e_star = if m.same {
-                        v / (2.0 * (1.0 - m.nu1 * m.nu1))
-                    } else {
-                        (v.recip() * (1.0 - m.nu2 * m.nu2) + (1.0 - m.nu1 * m.nu1) / m.e1).recip()
-                    };
-                }
+                Quantity::E => p.e_star = self.materials.e_star(v),
                 Quantity::GEff => p.g_eff = v,
                 Quantity::Mu => p.mu = v,
             }

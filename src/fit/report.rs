@@ -98,7 +98,8 @@ pub struct FitReport {
     /// Fitted free parameters by name.
     #[serde(serialize_with = "ordered")]
     pub parameters: Vec<(String, Estimate)>,
-    /// Dependent quantities (k_H when W is free and vice versa), with propagated errors.
+    /// Dependent quantities (k_H when W is free and vice versa, E* when E is free and vice
+    /// versa), with propagated errors.
     #[serde(serialize_with = "ordered")]
     pub derived: Vec<(String, Estimate)>,
     /// Nuisance parameters per force curve, by name.
@@ -116,7 +117,7 @@ pub struct FitReport {
     pub experiments: Vec<ExperimentFit>,
     /// The work it took.
     pub effort: FitWork,
-    /// Normal and friction model.
+    /// The model used: `hertz`, `dmt`, `ad`, or a preset `AnD`, `AD1`, `AD2`.
     pub model: String,
     /// Final cost ½ Σ r² (weighted, σ-normalised residuals).
     pub cost: f64,

@@ -15,6 +15,7 @@ pub mod history;
 pub mod info;
 pub mod jpk;
 mod lines;
+pub mod probe;
 pub mod registry;
 pub mod scenario;
 pub mod source;
@@ -25,6 +26,7 @@ pub mod units;
 
 pub use csv_out::write_csv;
 pub use format::ReadOptions;
+pub use probe::{ProbeFile, ProbeSample, ProbeSettings};
 pub use registry::{read_curve, read_curve_with, read_curves};
 pub use scenario::Scenario;
 pub use source::{CurveFile, CurveMeta, SegmentMeta};

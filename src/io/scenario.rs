@@ -52,7 +52,7 @@ pub struct Body {
     pub inertia_kg_m2: Option<f64>,
     /// Young's modulus [Pa].
     pub youngs_modulus_pa: f64,
-    /// Poisson ratio [-], −1 < ν < 0.5.
+    /// Poisson ratio [-], −1 < ν ≤ 0.5.
     pub poisson_ratio: f64,
 }
 
@@ -437,13 +437,20 @@ fn mass(who: &str, r: f64, rho: Option<f64>, m: Option<f64>) -> Result<f64> {
     }
 }
 
-fn poisson(field: &str, nu: f64) -> Result<()> {
-    if nu.is_finite() && nu > -1.0 && nu < 0.5 {
+/// Rejects a Poisson ratio outside (−1, 0.5]: ν = 0.5 (incompressible: cells, gels,
+/// rubbers) is allowed, since no formula of the model divides by 1 − 2ν (E* = E/(1 − ν²),
+/// G = E/(2(1 + ν)) and Mindlin's 1/G* = (2 − ν1)/G1 + (2 − ν2)/G2 are all finite there);
+/// ν > 0.5 would mean a negative bulk modulus E/(3(1 − 2ν)), ν ≤ −1 a negative shear modulus.
+pub(crate) fn poisson(field: &str, nu: f64) -> Result<()> {
+    if nu.is_finite() && nu > -1.0 && nu <= 0.5 {
         Ok(())
     } else {
         Err(Error::param(
             field,
-            format!("must be in (−1, 0.5) (got {nu})"),
+            format!(
+                "must be in (−1, 0.5] (got {nu}): above 0.5 the bulk modulus E/(3(1 − 2ν)) \
+                 would be negative, at −1 or below the shear modulus E/(2(1 + ν))"
+            ),
         ))
     }
 }

@@ -1,0 +1,146 @@
+//! The model of a fit: the nested normal models of a force curve (`hertz` ⊂ `dmt` ⊂ `ad`,
+//! MODEL.md §3 and §7) and the paper's presets (`and`, `ad1`, `ad2`) as before.
+//!
+//! Each nested model adds to the one before: `hertz` is the elastic law alone (eq. 4,
+//! F = (4/3) E* sqrt(R) h^{3/2}: F_L = W = 0), `dmt` adds the paper's attraction without
+//! hysteresis (eqs. 1, 3: the AnD law), `ad` adds the hysteresis (eqs. 7–9: the AD law).
+//! AD1 and AD2 share the normal law of `ad` and differ only in the friction limit (MODEL.md
+//! §4), which a normal force curve does not see: `ad` is AD2 (so a joint fit with tangential
+//! data keeps the paper's AD2 limit), and `ad1` stays available as the preset.
+//!
+//! A later `auto` (fit the nested sequence, keep the simplest the data support) is one more
+//! variant here: [`FitModel::nested`] lists the sequence it would fit.
+
+use std::fmt;
+
+use crate::afm::curve::Segments;
+use crate::contact::model::Model;
+use crate::error::{Error, Result};
+use crate::fit::quantity::Quantity;
+
+/// The model of a fit (`--model`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FitModel {
+    /// Elastic only (eq. 4): no attraction, no hysteresis.
+    Hertz,
+    /// The paper's attraction without hysteresis (eqs. 1, 3): the AnD normal law.
+    Dmt,
+    /// Attraction and hysteresis (eqs. 1, 3, 7–9): the AD normal law, AD2's friction limit.
+    Ad,
+    /// One of the paper's presets AnD, AD1, AD2 (MODEL.md §4).
+    Preset(Model),
+}
+
+impl FitModel {
+    /// The nested sequence, simplest first.
+    pub fn nested() -> [FitModel; 3] {
+        [FitModel::Hertz, FitModel::Dmt, FitModel::Ad]
+    }
+
+    /// The contact model the laws run with (`hertz` runs AnD with F_L = W = 0).
+    pub fn contact(self) -> Model {
+        match self {
+            FitModel::Hertz | FitModel::Dmt => Model::AND,
+            FitModel::Ad => Model::AD2,
+            FitModel::Preset(m) => m,
+        }
+    }
+
+    /// Whether the model has no attraction (F_L and W are held at 0).
+    pub fn elastic(self) -> bool {
+        self == FitModel::Hertz
+    }
+
+    /// The name in reports: `hertz`, `dmt`, `ad`, or the preset's (`AnD`, `AD1`, `AD2`).
+    pub fn name(self) -> String {
+        match self {
+            FitModel::Hertz => "hertz".into(),
+            FitModel::Dmt => "dmt".into(),
+            FitModel::Ad => "ad".into(),
+            FitModel::Preset(m) => m.to_string(),
+        }
+    }
+
+    /// The segments a curve is fitted on unless told otherwise: the approach for `hertz`
+    /// (the retract of a real curve carries the adhesion and hysteresis it does not model),
+    /// both otherwise.
+    pub fn default_segments(self) -> Segments {
+        match self {
+            FitModel::Hertz => Segments::Approach,
+            _ => Segments::Both,
+        }
+    }
+
+    /// Refuses free quantities the model does not have: a_F0, F_L, k_H, W for `hertz`,
+    /// k_H and W for `dmt` (no hysteresis). The presets accept everything, as before.
+    pub fn check_free(self, free: &[Quantity]) -> Result<()> {
+        let refused: &[Quantity] = match self {
+            FitModel::Hertz => &[Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::W],
+            FitModel::Dmt => &[Quantity::KH, Quantity::W],
+            FitModel::Ad | FitModel::Preset(_) => &[],
+        };
+        let bad: Vec<&str> = free
+            .iter()
+            .filter(|q| refused.contains(q))
+            .map(|q| q.name())
+            .collect();
+        if bad.is_empty() {
+            return Ok(());
+        }
+        let why = match self {
+            FitModel::Hertz => {
+                "is elastic only (F = (4/3) E* sqrt(R) h^{3/2}, no attraction or hysteresis): \
+                 free E or E_star, or choose --model dmt (attraction) or ad (and hysteresis)"
+            }
+            _ => "has no hysteresis: choose --model ad to fit k_H or W",
+        };
+        Err(Error::setting(
+            "--model",
+            format!(
+                "model {} {why}; {} cannot be free",
+                self.name(),
+                bad.join(", ")
+            ),
+        ))
+    }
+}
+
+impl From<Model> for FitModel {
+    fn from(m: Model) -> Self {
+        FitModel::Preset(m)
+    }
+}
+
+impl fmt::Display for FitModel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nested_models_refuse_what_they_lack() {
+        assert!(FitModel::Hertz.check_free(&[Quantity::E]).is_ok());
+        assert!(FitModel::Hertz.check_free(&[Quantity::EStar]).is_ok());
+        let e = FitModel::Hertz
+            .check_free(&[Quantity::E, Quantity::AF0])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("hertz") && e.contains("a_F0"), "{e}");
+        assert!(FitModel::Dmt
+            .check_free(&[Quantity::FL, Quantity::AF0])
+            .is_ok());
+        assert!(FitModel::Dmt.check_free(&[Quantity::KH]).is_err());
+        assert!(FitModel::Ad.check_free(&[Quantity::KH]).is_ok());
+        assert!(FitModel::Preset(Model::AND)
+            .check_free(&[Quantity::KH])
+            .is_ok());
+        assert_eq!(FitModel::Dmt.contact(), Model::AND);
+        assert_eq!(FitModel::Ad.contact(), Model::AD2);
+        assert_eq!(FitModel::Hertz.default_segments(), Segments::Approach);
+        assert_eq!(FitModel::from(Model::AD1).name(), "AD1");
+    }
+}
