@@ -204,7 +204,7 @@ fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
 pub struct Batch<'a> {
     /// Curve files or directories of them.
     pub inputs: &'a [PathBuf],
-    /// The scenario file, where given (an input that no output may replace).
+    /// The scenario or probe file, where given (an input that no output may replace).
     pub scenario: Option<&'a Path>,
     /// JSON with every curve's row.
     pub output: Option<&'a Path>,

@@ -287,7 +287,8 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
         }
         let batch = Batch {
             inputs: &a.inputs,
-            scenario: a.scenario.as_deref(),
+            // The scenario or the probe file: an input no output may replace.
+            scenario: a.scenario.as_deref().or(a.probe.as_deref()),
             output: a.output.as_deref(),
             summary: a.summary.as_deref(),
             map_plot: a.map_plot.as_deref(),

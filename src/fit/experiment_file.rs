@@ -32,9 +32,14 @@ impl ExperimentFile {
     }
 
     /// The experiments, with data files read relative to `dir`; `gap` is the start gap [m]
-    /// of impacts (the scenario's), `segments` those of curves that name none (the model's
-    /// default).
-    pub fn experiments(
+    /// of impacts (the scenario's). Curves that name no segment fit both.
+    pub fn experiments(&self, path: &Path, gap: f64) -> Result<Vec<Experiment>> {
+        self.experiments_with(path, gap, Segments::Both)
+    }
+
+    /// [`ExperimentFile::experiments`] with `segments` for the curves that name none (the
+    /// model's default).
+    pub fn experiments_with(
         &self,
         path: &Path,
         gap: f64,

@@ -482,7 +482,7 @@ impl Prepared<'_> {
                 // Impacts are refused with a probe description; the gap is unused.
                 Setup::Probe(_) => 0.0,
             };
-            experiments.extend(f.experiments(p, gap, segments)?);
+            experiments.extend(f.experiments_with(p, gap, segments)?);
         }
         if let Some(v) = plan.critical_velocity {
             experiments.push(Experiment::critical_velocity(v));

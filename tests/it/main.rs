@@ -19,6 +19,7 @@ mod jpk_write;
 mod laws;
 mod map;
 mod objective;
+mod probe;
 mod range;
 mod reference;
 mod scenes;
