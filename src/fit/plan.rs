@@ -444,7 +444,10 @@ impl FitPlan {
             }
         };
         let scenario = Scenario::load(&path)?;
-        Ok(Setup::Scenario { path, scenario })
+        Ok(Setup::Scenario {
+            path,
+            scenario: Box::new(scenario),
+        })
     }
 }
 

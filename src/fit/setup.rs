@@ -21,8 +21,8 @@ pub enum Setup {
     Scenario {
         /// Its path.
         path: PathBuf,
-        /// The scenario.
-        scenario: Scenario,
+        /// The scenario (boxed: it is much larger than a probe description).
+        scenario: Box<Scenario>,
     },
     /// A probe–sample description (force curves only).
     Probe(ProbeSample),
