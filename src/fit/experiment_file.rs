@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use crate::afm::curve::Segments;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{
     CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable,
@@ -31,8 +32,19 @@ impl ExperimentFile {
     }
 
     /// The experiments, with data files read relative to `dir`; `gap` is the start gap [m]
-    /// of impacts (the scenario's).
+    /// of impacts (the scenario's). Curves that name no segment fit both.
     pub fn experiments(&self, path: &Path, gap: f64) -> Result<Vec<Experiment>> {
+        self.experiments_with(path, gap, Segments::Both)
+    }
+
+    /// [`ExperimentFile::experiments`] with `segments` for the curves that name none (the
+    /// model's default).
+    pub fn experiments_with(
+        &self,
+        path: &Path,
+        gap: f64,
+        segments: Segments,
+    ) -> Result<Vec<Experiment>> {
         let dir = path.parent().unwrap_or(Path::new("."));
         let at = |what: &str, m: String| Error::Parse {
             path: path.to_path_buf(),
@@ -46,7 +58,7 @@ impl ExperimentFile {
                 sensitivity: c.sensitivity_m_v,
             };
             let curve = read_curve_with(&dir.join(&c.file), &opts)?;
-            let segments = c.segment.unwrap_or_default();
+            let segments = c.segment.unwrap_or(segments);
             let range = FitRange {
                 max_indentation: c.max_indentation_m,
                 force_window: c.force_window_n.map(|[lo, hi]| (lo, hi)),
