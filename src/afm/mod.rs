@@ -3,6 +3,7 @@
 
 pub mod curve;
 pub mod features;
+pub mod noise;
 pub mod synth;
 pub mod synth_map;
 

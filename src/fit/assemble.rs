@@ -35,7 +35,7 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
     for (i, f) in obj.set.free.iter().enumerate() {
         fixed[i] = f.at_bound(u[i]).is_some();
     }
-    let a = analyse_conditional(&r, &jac, sigma_known, &fixed);
+    let a = analyse_conditional(&r, &jac, sigma_known, &fixed, &obj.row_inflation());
     let pred = obj.predictions(&u)?;
     let se = |i: usize, scale: f64| {
         let v = a.cov[(i, i)];
@@ -86,7 +86,9 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
             })
             .collect();
         let noise = obj.curve_sigma[k].unwrap_or(f64::NAN);
-        if let Some(n) = dispatch!(&e.kind, m => m.nuisance_report(&v, std_errors, noise)) {
+        let estimate = obj.curve_noise[k].as_ref();
+        if let Some(n) = dispatch!(&e.kind, m => m.nuisance_report(&v, std_errors, noise, estimate))
+        {
             nuisance.push((e.name.clone(), n));
         }
     }

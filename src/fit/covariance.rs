@@ -1,6 +1,6 @@
 //! Covariance and identifiability of the coordinates at a fit's solution: s² (JᵀJ)⁻¹ by the
-//! eigen decomposition of the unit-column normal matrix, its condition number and null
-//! directions.
+//! eigen decomposition of the unit-column normal matrix (with a sandwich for rows whose noise
+//! is correlated), its condition number and null directions.
 
 use nalgebra::{DMatrix, SymmetricEigen};
 
@@ -26,19 +26,20 @@ pub(crate) fn analyse_conditional(
     jac: &[Vec<f64>],
     sigma_known: bool,
     fixed: &[bool],
+    inflation: &[f64],
 ) -> Analysis {
     let n = jac.first().map_or(0, |j| j.len());
     let keep: Vec<usize> = (0..n)
         .filter(|&j| !fixed.get(j).copied().unwrap_or(false))
         .collect();
     if keep.len() == n {
-        return analyse(r, jac, sigma_known);
+        return analyse(r, jac, sigma_known, inflation);
     }
     let reduced: Vec<Vec<f64>> = jac
         .iter()
         .map(|row| keep.iter().map(|&j| row[j]).collect())
         .collect();
-    let a = analyse(r, &reduced, sigma_known);
+    let a = analyse(r, &reduced, sigma_known, inflation);
     let mut cov = DMatrix::from_element(n, n, f64::NAN);
     for (i, &ki) in keep.iter().enumerate() {
         for (k, &kk) in keep.iter().enumerate() {
@@ -76,7 +77,19 @@ pub(crate) fn analyse_conditional(
 /// otherwise it is scaled by the residual variance s² = Σr²/(n − p) (σ estimated from the
 /// fit). s² is reported either way where n > p, and stands at 1 without degrees of freedom
 /// when σ is known.
-pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysis {
+///
+/// `inflation` (one factor ≥ 1 per row, or empty for none) is the variance inflation of rows
+/// whose noise is correlated (an AR(1) curve's (1 + ρ)/(1 − ρ), `NoiseEstimate::
+/// variance_inflation`): the covariance is then the sandwich A⁻¹ (Σ_i f_i J_iᵀ J_i) A⁻¹ with
+/// A = JᵀJ, which is f (JᵀJ)⁻¹ when every row has the same factor f, and gives each curve of a
+/// joint fit the weight of its own correlation. The condition number, null directions and s²
+/// are those of J itself.
+pub(crate) fn analyse(
+    r: &[f64],
+    jac: &[Vec<f64>],
+    sigma_known: bool,
+    inflation: &[f64],
+) -> Analysis {
     let (m, n) = (jac.len(), jac.first().map_or(0, |j| j.len()));
     let norms: Vec<f64> = (0..n)
         .map(|j| jac.iter().map(|row| row[j] * row[j]).sum::<f64>().sqrt())
@@ -120,6 +133,20 @@ pub(crate) fn analyse(r: &[f64], jac: &[Vec<f64>], sigma_known: bool) -> Analysi
             vu.iter_mut().for_each(|x| *x /= len);
             null.push(vu);
         }
+    }
+    // The sandwich's meat in the unit-column normalisation, where any row is inflated.
+    if inflation.len() == m && inflation.iter().any(|&f| f > 1.0) {
+        let meat = DMatrix::from_fn(n, n, |i, k| {
+            if norms[i] == 0.0 || norms[k] == 0.0 {
+                return 0.0;
+            }
+            jac.iter()
+                .zip(inflation)
+                .map(|(row, f)| f * row[i] * row[k])
+                .sum::<f64>()
+                / (norms[i] * norms[k])
+        });
+        inv = &inv * meat * &inv;
     }
     let s2v = match sigma_known {
         true => 1.0,
@@ -165,7 +192,7 @@ mod tests {
         // Columns of very different scale, as a fit's are.
         let (sa, sb) = (1e3, 1e-4);
         let jac: Vec<Vec<f64>> = x.iter().map(|&xi| vec![sa, sb * xi]).collect();
-        let a = analyse(&r, &jac, false);
+        let a = analyse(&r, &jac, false, &[]);
         let nf = n as f64;
         let s2 = r.iter().map(|v| v * v).sum::<f64>() / (nf - 2.0);
         let mean = x.iter().sum::<f64>() / nf;
@@ -196,7 +223,7 @@ mod tests {
         let jac: Vec<Vec<f64>> = (0..5)
             .map(|i| vec![i as f64 + 1.0, i as f64 + 1.0])
             .collect();
-        let a = analyse(&[0.1; 5], &jac, false);
+        let a = analyse(&[0.1; 5], &jac, false, &[]);
         assert_eq!(a.null.len(), 1);
         let v = &a.null[0];
         assert!((v[0].abs() - 0.5f64.sqrt()).abs() < 1e-9 && (v[0] + v[1]).abs() < 1e-9);

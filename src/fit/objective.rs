@@ -16,6 +16,7 @@
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 
+use crate::afm::noise::NoiseEstimate;
 use crate::contact::model::Model;
 use crate::contact::params::Params;
 use crate::error::{Error, Result};
@@ -59,6 +60,9 @@ pub struct Objective {
     pub experiments: Vec<Experiment>,
     /// Force noise σ [N] used for each force curve (given or estimated); `None` for the others.
     pub curve_sigma: Vec<Option<f64>>,
+    /// How each force curve's σ was estimated, with its autocorrelation; `None` where σ is
+    /// given and for the other kinds.
+    pub curve_noise: Vec<Option<NoiseEstimate>>,
     blocks: Vec<Block>,
     rows: usize,
     cols: usize,
@@ -80,6 +84,7 @@ impl Objective {
         }
         let mut blocks = Vec::with_capacity(experiments.len());
         let mut curve_sigma = Vec::with_capacity(experiments.len());
+        let mut curve_noise = Vec::with_capacity(experiments.len());
         let (mut row, mut col) = (0, set.len());
         for e in &experiments {
             e.validate()?;
@@ -91,6 +96,7 @@ impl Objective {
                 scale,
                 nuisance_scales,
                 noise: sigma,
+                noise_estimate,
             } = dispatch!(&e.kind, m => m.values(w));
             let index = dispatch!(&e.kind, m => m.selected(&e.name, sigma, measured.len()))?;
             let (data, scale) = index.iter().map(|&i| (measured[i], scale[i])).unzip();
@@ -105,6 +111,7 @@ impl Objective {
                 nuisance_scales,
             });
             curve_sigma.push(sigma);
+            curve_noise.push(noise_estimate);
             row += n;
             col += e.nuisance();
         }
@@ -114,6 +121,7 @@ impl Objective {
             options,
             experiments,
             curve_sigma,
+            curve_noise,
             blocks,
             rows: row,
             cols: col,
@@ -137,6 +145,19 @@ impl Objective {
     /// Number of residuals.
     pub fn rows(&self) -> usize {
         self.rows
+    }
+
+    /// The variance inflation [1] of every residual row for correlated noise: that of its
+    /// curve's estimated noise ([`NoiseEstimate::variance_inflation`]), 1 for rows of
+    /// experiments whose uncertainty is given or that are not curves.
+    pub fn row_inflation(&self) -> Vec<f64> {
+        let mut v = vec![1.0; self.rows];
+        for (b, n) in self.blocks.iter().zip(&self.curve_noise) {
+            if let Some(n) = n {
+                v[b.row..b.row + b.index.len()].fill(n.variance_inflation());
+            }
+        }
+        v
     }
 
     /// Number of coordinates (free physical parameters plus nuisance).

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
+use crate::afm::noise::NoiseMethod;
 use crate::fit::quantity::Bound;
 
 /// One fitted parameter [SI].
@@ -48,6 +49,27 @@ pub struct Nuisance {
     pub std_errors: Vec<(String, Option<f64>)>,
     /// Force noise σ [N] used to weigh the curve (given, or estimated from the data).
     pub noise: f64,
+    /// How `noise` was found: `baseline` (robust standard deviation of the detrended
+    /// baseline), `second_differences` (the baseline was too short) or `given` (`--noise`).
+    pub noise_method: NoiseMethod,
+    /// Autocorrelation [1] of the baseline's noise at lags 1, 2, … points; `null` where σ is
+    /// given or came from second differences.
+    pub noise_autocorrelation: Option<Vec<f64>>,
+    /// Number of baseline points σ and the autocorrelation were estimated from (0 where
+    /// given or from second differences).
+    pub noise_points: usize,
+    /// Bandwidth [points] of the Newey–West estimate of the noise's long-run variance
+    /// (lags below it enter); 0 where σ is given or came from second differences.
+    pub noise_bandwidth: f64,
+    /// The factor [1] the standard errors of the fit were multiplied by for this curve's
+    /// correlated noise: the square root of the long-run variance ratio of its baseline noise
+    /// ([`NoiseEstimate::variance_inflation`], Newey–West, at least 1); 1 where σ is given or
+    /// came from second differences. In a joint fit of several curves each curve's rows carry
+    /// their own factor (a sandwich covariance, `fit::covariance`), so a parameter's error
+    /// grows by a mean of the factors weighted by what each curve says about it.
+    ///
+    /// [`NoiseEstimate::variance_inflation`]: crate::afm::noise::NoiseEstimate::variance_inflation
+    pub std_error_inflation: f64,
 }
 
 /// How well one experiment is matched.
@@ -137,6 +159,26 @@ fn ordered<S: Serializer, V: Serialize>(v: &[(String, V)], s: S) -> Result<S::Ok
     m.end()
 }
 
+/// Where a curve's noise came from, for the table: the method, the baseline's lag-1
+/// autocorrelation and the factor on the standard errors.
+fn noise_origin(n: &Nuisance) -> String {
+    match &n.noise_autocorrelation {
+        Some(a) => format!(
+            "{}, {} points, lag-1 autocorrelation {:.3}: standard errors ×{:.3} (Newey–West, \
+             {:.0} lags)",
+            n.noise_method.name(),
+            n.noise_points,
+            a.first().copied().unwrap_or(f64::NAN),
+            n.std_error_inflation,
+            n.noise_bandwidth
+        ),
+        None if n.noise_method == NoiseMethod::SecondDifferences => {
+            "second differences: baseline too short, no autocorrelation".to_string()
+        }
+        None => n.noise_method.name().to_string(),
+    }
+}
+
 fn fmt_se(e: &Estimate) -> String {
     match (e.at_bound, e.std_error) {
         (Some(Bound::Lower), _) => "at lower bound".into(),
@@ -182,14 +224,16 @@ impl FitReport {
         for (name, n) in &self.nuisance {
             let _ = writeln!(
                 s,
-                "curve {name}: contact offset {:.4e} m, force offset {:.4e} N{}, noise {:.3e} N",
+                "curve {name}: contact offset {:.4e} m, force offset {:.4e} N{}, noise {:.3e} N \
+                 ({})",
                 n.contact_offset,
                 n.force_offset,
                 n.baseline_slope
                     .map_or(String::new(), |b| format!(", slope {b:.4e} N/m"))
                     + &n.retract_offset
                         .map_or(String::new(), |r| format!(", retract offset {r:.4e} N")),
-                n.noise
+                n.noise,
+                noise_origin(n)
             );
         }
         let _ = writeln!(

@@ -32,6 +32,7 @@ impl Measurement for CriticalVelocity<'_> {
             scale: vec![w / self.0.sigma],
             nuisance_scales: Vec::new(),
             noise: None,
+            noise_estimate: None,
         }
     }
 

@@ -5,7 +5,8 @@
 //! edge, its guess clues and output columns.
 
 use crate::afm::curve::{ForceCurve, MIN_POINTS};
-use crate::afm::features::{check_units, features, noise_estimate};
+use crate::afm::features::{check_units, features};
+use crate::afm::noise::{baseline_noise, NoiseEstimate, NoiseMethod};
 use crate::contact::params::Params;
 use crate::contact::path::path_force;
 use crate::error::{Error, Result};
@@ -21,7 +22,9 @@ use crate::real::{c, Real};
 pub struct CurveTarget {
     /// The data (overlap in data coordinates, force).
     pub curve: ForceCurve,
-    /// Force noise σ [N]; `None`: estimated from the data (second differences, robust).
+    /// Force noise σ [N]; `None`: estimated from the data (the robust standard deviation of
+    /// the baseline, [`baseline_noise`], whose autocorrelation then inflates the standard
+    /// errors).
     pub sigma: Option<f64>,
     /// Fit a baseline slope [N/m] as well as the offset.
     pub baseline_slope: bool,
@@ -92,7 +95,11 @@ impl Measurement for CurveTarget {
 
     fn values(&self, w: f64) -> Values {
         let f = &self.curve.force;
-        let s = self.sigma.unwrap_or_else(|| noise_estimate(f));
+        let estimate = self.sigma.is_none().then(|| baseline_noise(&self.curve));
+        let s = self
+            .sigma
+            .or(estimate.as_ref().map(|e| e.sigma))
+            .unwrap_or(f64::NAN);
         let range = |v: &[f64]| {
             let (lo, hi) = v
                 .iter()
@@ -113,6 +120,7 @@ impl Measurement for CurveTarget {
                 })
                 .collect(),
             noise: Some(s),
+            noise_estimate: estimate,
         }
     }
 
@@ -359,6 +367,7 @@ impl Measurement for CurveTarget {
         values: &[f64],
         std_errors: Vec<Option<f64>>,
         noise: f64,
+        estimate: Option<&NoiseEstimate>,
     ) -> Option<Nuisance> {
         let kinds = self.nuisance();
         let value = |want: NuisanceKind| kinds.iter().position(|&x| x == want).map(|i| values[i]);
@@ -373,6 +382,13 @@ impl Measurement for CurveTarget {
                 .map(|(k, s)| (k.name().to_string(), s))
                 .collect(),
             noise,
+            noise_method: estimate.map_or(NoiseMethod::Given, |e| e.method),
+            noise_autocorrelation: estimate
+                .map(|e| e.autocorrelation.clone())
+                .filter(|a| !a.is_empty()),
+            noise_points: estimate.map_or(0, |e| e.points),
+            noise_bandwidth: estimate.map_or(0.0, |e| e.long_run.bandwidth),
+            std_error_inflation: estimate.map_or(1.0, |e| e.variance_inflation().sqrt()),
         })
     }
 }

@@ -64,6 +64,7 @@ impl Measurement for History {
             scale: s,
             nuisance_scales: Vec::new(),
             noise: None,
+            noise_estimate: None,
         }
     }
 

@@ -67,6 +67,7 @@ impl Measurement for Impact<'_> {
             scale: self.targets.iter().map(|(_, m)| w / m.sigma).collect(),
             nuisance_scales: Vec::new(),
             noise: None,
+            noise_estimate: None,
         }
     }
 

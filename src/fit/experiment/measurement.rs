@@ -3,6 +3,7 @@
 //! columns). The objective, the guess, the strategy and the report reach the kinds only
 //! through it.
 
+use crate::afm::noise::NoiseEstimate;
 use crate::contact::params::Params;
 use crate::error::Result;
 use crate::fit::report::Nuisance;
@@ -50,6 +51,9 @@ pub struct Values {
     pub nuisance_scales: Vec<f64>,
     /// Force noise σ [N] of a force curve (given or estimated); `None` for the other kinds.
     pub noise: Option<f64>,
+    /// How a force curve's σ was estimated from its data, with the autocorrelation of its
+    /// noise; `None` where σ is given and for the other kinds.
+    pub noise_estimate: Option<NoiseEstimate>,
 }
 
 /// What one experiment says about the starting parameters and its own nuisances.
@@ -203,13 +207,15 @@ pub trait Measurement {
         false
     }
 
-    /// The report of the nuisance `values` [SI] with their standard errors and the noise
-    /// [data unit], for kinds that have nuisances.
+    /// The report of the nuisance `values` [SI] with their standard errors, the noise
+    /// [data unit], how it was estimated (`None`: given) and the factor the standard errors
+    /// were multiplied by for its autocorrelation, for kinds that have nuisances.
     fn nuisance_report(
         &self,
         _values: &[f64],
         _std_errors: Vec<Option<f64>>,
         _noise: f64,
+        _estimate: Option<&NoiseEstimate>,
     ) -> Option<Nuisance> {
         None
     }
