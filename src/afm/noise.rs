@@ -106,19 +106,37 @@ impl NoiseEstimate {
     }
 }
 
-/// The indices `0..end` of the baseline of `curve`: the approach points before the contact
-/// estimate of [`features`] (with force noise `sigma` [N]) by more than a tenth of the
-/// distance from the first point to the contact and by more than 1.5 times the attraction
-/// range the approach shows, so that neither the contact nor the attractive tail enters.
+/// The indices `0..end` of the baseline of `curve`: the approach points before the contact by
+/// more than a tenth of the distance from the first point to the contact, so that neither
+/// the contact nor a short-range attractive tail enters (the attraction range that
+/// [`features`] reads off a noisy approach is not reliable enough to widen the margin: one
+/// deep noise point far out sets it; a longer tail is clipped by [`robust_scale`]). The contact is the onset of repulsion (the last approach point
+/// below the baseline of [`features`] + 5 robust σ of the approach's far fifth, with force
+/// noise `sigma` [N] as a floor; the same σ for the features), or the jump-in of [`features`] where that lies in the second half
+/// of the way to the onset (a deep noise point far out is not a jump-in).
 pub fn baseline_end(curve: &ForceCurve, sigma: f64) -> usize {
-    let ha = &curve.h[..curve.retract_start];
+    let (ha, fa) = (
+        &curve.h[..curve.retract_start],
+        &curve.force[..curve.retract_start],
+    );
     let Some(&first) = ha.first() else {
         return 0;
     };
-    let ft = features(curve, sigma);
-    let margin = (0.1 * (ft.contact - first)).max(1.5 * ft.a_f0.unwrap_or(0.0));
+    let far = (fa.len() / 5).max(1);
+    let sig = robust_scale(&fa[..far]).max(sigma);
+    let ft = features(curve, sig);
+    let onset = fa
+        .iter()
+        .rposition(|&f| f < ft.baseline + 5.0 * sig)
+        .map_or(first, |i| ha[i]);
+    let jump_in = ft
+        .f_l
+        .map(|_| ft.contact)
+        .filter(|&c| c < onset && c > first + 0.5 * (onset - first));
+    let contact = jump_in.unwrap_or(onset);
+    let margin = 0.1 * (contact - first);
     ha.iter()
-        .position(|&h| h >= ft.contact - margin)
+        .position(|&h| h >= contact - margin)
         .unwrap_or(ha.len())
 }
 

@@ -18,6 +18,7 @@ mod jpk;
 mod jpk_write;
 mod laws;
 mod map;
+mod noise;
 mod objective;
 mod range;
 mod reference;
