@@ -194,7 +194,7 @@ pub fn long_run_factor(x: &[f64]) -> LongRun {
     let rho = autocorrelation(x, 1)[0].clamp(-MAX_RHO, MAX_RHO);
     let alpha = 4.0 * rho * rho / ((1.0 - rho).powi(2) * (1.0 + rho).powi(2));
     let s = (1.1447 * (alpha * n as f64).cbrt()).min(n as f64 / 3.0);
-    if !(s > 1.0) {
+    if s.is_nan() || s <= 1.0 {
         return LongRun {
             factor: 1.0,
             bandwidth: s.max(0.0),
@@ -253,7 +253,7 @@ pub fn robust_scale(r: &[f64]) -> f64 {
     let mut dev: Vec<f64> = r.iter().map(|x| (x - centre).abs()).collect();
     let mut s = 1.4826 * median(&mut dev);
     for _ in 0..20 {
-        if !(s > 0.0) {
+        if s.is_nan() || s <= 0.0 {
             return s.max(0.0);
         }
         let kept: Vec<f64> = r

@@ -217,6 +217,36 @@ mod tests {
         assert!(a.null.is_empty() && a.condition.is_finite());
     }
 
+    /// The sandwich: one factor f on every row scales the covariance by f; factors on two
+    /// halves of a straight line's rows give (XᵀX)⁻¹ (Σ f_i x_i x_iᵀ) (XᵀX)⁻¹, computed here
+    /// directly with nalgebra.
+    #[test]
+    fn inflated_rows_give_the_sandwich_covariance() {
+        let n = 10;
+        let jac: Vec<Vec<f64>> = (0..n).map(|i| vec![2.0, 0.3 * i as f64 + 1.0]).collect();
+        let r = vec![0.1; n];
+        let plain = analyse(&r, &jac, true, &[]);
+        let same = analyse(&r, &jac, true, &[4.0; 10]);
+        for i in 0..2 {
+            for k in 0..2 {
+                let want = 4.0 * plain.cov[(i, k)];
+                assert!((same.cov[(i, k)] - want).abs() <= 1e-12 * want.abs());
+            }
+        }
+        let f: Vec<f64> = (0..n).map(|i| if i < 5 { 1.0 } else { 9.0 }).collect();
+        let a = analyse(&r, &jac, true, &f);
+        let x = DMatrix::from_fn(n, 2, |i, k| jac[i][k]);
+        let fx = DMatrix::from_fn(n, 2, |i, k| f[i] * jac[i][k]);
+        let inv = (x.transpose() * &x).try_inverse().unwrap();
+        let want = &inv * (x.transpose() * fx) * &inv;
+        for i in 0..2 {
+            for k in 0..2 {
+                let w = want[(i, k)];
+                assert!((a.cov[(i, k)] - w).abs() <= 1e-10 * w.abs(), "{i}{k}");
+            }
+        }
+    }
+
     /// Two identical columns: one null direction (1, −1)/√2, both rows undetermined (NaN).
     #[test]
     fn collinear_columns_are_a_null_direction() {

@@ -54,7 +54,10 @@ fn within_three_standard_errors(
 /// Standard errors of the free parameters predicted from the fitted point alone:
 /// s·sqrt(diag (JᵀJ)⁻¹) over all coordinates (free and nuisance), J by central finite
 /// differences of the residuals, s² the reported residual variance. In the optimiser's
-/// logarithmic coordinates, so a parameter x gets x·σ_u.
+/// logarithmic coordinates, so a parameter x gets x·σ_u. Curves whose noise was estimated
+/// carry the documented variance inflation of their correlated noise (`std_error_inflation`
+/// squared, `NoiseEstimate::variance_inflation`) on their rows: the covariance is the
+/// sandwich (JᵀJ)⁻¹ (Σ_k f_k J_kᵀ J_k) (JᵀJ)⁻¹, which is (JᵀJ)⁻¹ for white noise (f_k = 1).
 fn linearised_std_errors(obj: &Objective, r: &FitReport) -> Vec<f64> {
     let x: Vec<f64> = r.parameters.iter().map(|(_, e)| e.value).collect();
     let p = obj.set.params(&x);
@@ -68,7 +71,18 @@ fn linearised_std_errors(obj: &Objective, r: &FitReport) -> Vec<f64> {
     let jac = obj.jacobian_fd(&u, 1e-6).unwrap();
     let (m, n) = (jac.len(), u.len());
     let j = nalgebra::DMatrix::from_fn(m, n, |i, k| jac[i][k]);
-    let cov = (j.transpose() * &j).try_inverse().unwrap();
+    let inv = (j.transpose() * &j).try_inverse().unwrap();
+    let mut fj = j.clone();
+    let mut row = 0;
+    for (e, (_, nu)) in r.experiments.iter().zip(&r.nuisance) {
+        let f = nu.std_error_inflation * nu.std_error_inflation;
+        for i in row..row + e.points {
+            fj.row_mut(i).scale_mut(f);
+        }
+        row += e.points;
+    }
+    assert_eq!(row, m, "one nuisance block per curve");
+    let cov = &inv * (j.transpose() * fj) * &inv;
     let s2 = r.residual_variance.unwrap();
     (0..x.len())
         .map(|i| x[i] * (s2 * cov[(i, i)]).sqrt())
