@@ -8,10 +8,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use adhfit::fit::batch::{fit_batch, BatchRow, Progress, Status};
-use adhfit::fit::Prepared;
+use adhfit::fit::{Prepared, Verdict};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::cli::fit::verdict_exit;
 use crate::cli::map::{
     baseline_cells, cell, map_outputs, place, values, write_map, BASELINE, PLACE,
 };
@@ -98,7 +99,9 @@ impl Progress for Bar {
 /// standard errors of `free`, RMS, R², the curve's index in its file, position and grid
 /// index, contact point and baseline (each with its standard error), the warnings as one
 /// cell holding a JSON array of strings (so that a warning's commas, semicolons and quotes
-/// survive) and the error.
+/// survive), the error, the verdict (`good`, `poor`, `failed`) and its reasons (a JSON array
+/// of strings, as the warnings). `status` keeps what the optimiser did (`converged`,
+/// `not_converged`, `failed`).
 fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["file".to_string(), "status".into()];
@@ -108,7 +111,7 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     }
     header.extend(["rms_N", "r2"].map(String::from));
     header.extend(PLACE.iter().chain(&BASELINE).map(|s| s.to_string()));
-    header.extend(["warnings", "error"].map(String::from));
+    header.extend(["warnings", "error", "verdict", "reasons"].map(String::from));
     w.write_record(&header)?;
     for r in rows {
         let mut rec = vec![r.file.clone(), r.status.name().to_string()];
@@ -125,6 +128,8 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
             None => String::new(),
         });
         rec.push(r.error.clone().unwrap_or_default());
+        rec.push(r.verdict.name().to_string());
+        rec.push(serde_json::to_string(&r.reasons())?);
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
@@ -148,10 +153,13 @@ pub struct Batch<'a> {
     pub quiet: bool,
     /// Print the JSON rows on stdout instead of the table.
     pub json: bool,
+    /// A poor verdict exits 0 instead of 3.
+    pub accept_poor: bool,
 }
 
-/// Runs the batch `a` of `plan` (already prepared, so a bad setting is refused once): exit 0
-/// when every curve converged, 1 when any did not or failed.
+/// Runs the batch `a` of `plan` (already prepared, so a bad setting is refused once): the exit
+/// status of the worst verdict (failed 1, poor 3 or 0 with `--accept-poor`, good 0); each
+/// curve that is not good is named on stderr with its reasons.
 pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<ExitCode> {
     let Expanded { files, skipped } = expand_all(a.inputs)?;
     if files.is_empty() {
@@ -218,6 +226,20 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
         .iter()
         .filter(|r| r.status != Status::Converged)
         .count();
+    let count = |v: Verdict| rows.iter().filter(|r| r.verdict == v).count();
+    let worst = rows
+        .iter()
+        .map(|r| r.verdict)
+        .max()
+        .unwrap_or(Verdict::Good);
+    for r in rows.iter().filter(|r| r.verdict != Verdict::Good) {
+        eprintln!(
+            "{}: {}: {}",
+            r.file,
+            r.verdict.name(),
+            r.reasons().join("; ")
+        );
+    }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else if !a.quiet {
@@ -230,15 +252,16 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
                         .map(|(n, e)| format!("{n} {:.4e}", e.value))
                         .collect();
                     println!(
-                        "{}: {} ({}; rms {:.3e} N; {} warnings)",
+                        "{}: {} {} ({}; rms {:.3e} N; {} warnings)",
                         r.file,
+                        r.verdict.name(),
                         r.status.name(),
                         vals.join(", "),
                         rep.experiments[0].rms,
                         rep.warnings.len()
                     );
                 }
-                (None, Some(e)) => println!("{}: {}: {e}", r.file, r.status.name()),
+                (None, Some(e)) => println!("{}: {}: {e}", r.file, r.verdict.name()),
                 (None, None) => println!("{}: {}", r.file, r.status.name()),
             }
         }
@@ -247,13 +270,12 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
             n => format!("; {n} other files skipped"),
         };
         println!(
-            "{fitted} curves, {} converged, {bad} not{skipped}",
+            "{fitted} curves: {} good, {} poor, {} failed ({} converged, {bad} not){skipped}",
+            count(Verdict::Good),
+            count(Verdict::Poor),
+            count(Verdict::Failed),
             fitted - bad
         );
     }
-    Ok(if bad == 0 {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(verdict_exit(worst, a.accept_poor))
 }

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use adhfit::fit::experiment::Segments;
 use adhfit::fit::plan::CurveOptions;
 use adhfit::fit::points::write_points;
-use adhfit::fit::{fit, Bounds, FitModel, FitPlan, Measured, Quantity};
+use adhfit::fit::{fit, Bounds, FitModel, FitPlan, Measured, Quantity, Verdict};
 use adhfit::io::{ProbeSettings, ReadOptions};
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -121,7 +121,7 @@ pub struct FitArgs {
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
     /// Fit every curve (file, or each .csv/.tsv/.tab/.txt of a directory) on its own, in
-    /// parallel, instead of one joint fit; exit 1 if any fails or does not converge.
+    /// parallel, instead of one joint fit; the exit status is the worst curve's verdict.
     #[arg(long)]
     pub batch: bool,
     /// Threads for --batch (default: all cores).
@@ -135,6 +135,11 @@ pub struct FitArgs {
     /// fitted quantity into DIR.
     #[arg(long, value_name = "DIR")]
     pub map_plot: Option<PathBuf>,
+    /// Exit 0 for a fit whose verdict is poor (it converged but the data do not support it),
+    /// instead of 3, for scripts that filter on the reported `status` later. A poor fit still
+    /// says so on stderr.
+    #[arg(long)]
+    pub accept_poor: bool,
     /// No progress bar and no table (outputs are still written).
     #[arg(long)]
     pub quiet: bool,
@@ -269,8 +274,8 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
     })
 }
 
-/// `adhfit fit`: exit 0 when converged, 1 when the optimiser did not converge (the report is
-/// still written), 2 on bad input.
+/// `adhfit fit`: the exit status of the fit's verdict ([`verdict_exit`]; the report is written
+/// whatever it is), 2 on bad input.
 pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     // The figure's name is checked before the fit runs (it is drawn last).
     crate::cli::output::check_svg("--plot", a.plot.as_deref())?;
@@ -295,6 +300,7 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
             jobs: a.jobs,
             quiet: a.quiet,
             json: a.json,
+            accept_poor: a.accept_poor,
         };
         return run_batch(&batch, &prepared, force);
     }
@@ -344,9 +350,21 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     } else if !a.quiet {
         print!("{}", report.table());
     }
-    Ok(if report.converged {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    if report.status != Verdict::Good {
+        eprintln!("{}", report.verdict_line());
+        for r in &report.reasons {
+            eprintln!("  {r}");
+        }
+    }
+    Ok(verdict_exit(report.status, a.accept_poor))
+}
+
+/// The exit status of a verdict: 0 good, 3 poor (0 with `--accept-poor`), 1 failed.
+pub fn verdict_exit(v: Verdict, accept_poor: bool) -> ExitCode {
+    match v {
+        Verdict::Good => ExitCode::SUCCESS,
+        Verdict::Poor if accept_poor => ExitCode::SUCCESS,
+        Verdict::Poor => ExitCode::from(3),
+        Verdict::Failed => ExitCode::from(1),
+    }
 }

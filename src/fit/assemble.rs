@@ -11,7 +11,8 @@ use crate::fit::experiment::dispatch;
 use crate::fit::objective::Objective;
 use crate::fit::quantity::Quantity;
 use crate::fit::report::{Estimate, ExperimentFit, FitReport};
-use crate::fit::warnings::warnings;
+use crate::fit::verdict::{judge, Verdict};
+use crate::fit::warnings::findings;
 
 /// The report of `found`, the search's result for `obj` (wall time left at 0).
 pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
@@ -112,6 +113,8 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
     let mut report = FitReport {
         converged,
         reason,
+        status: Verdict::Good,
+        reasons: Vec::new(),
         free: obj
             .set
             .free
@@ -142,7 +145,9 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         report.converged = false;
         report.reason = format!("non-finite estimate {name} = {}", e.value);
     }
-    report.warnings = warnings(obj, &a, &report);
+    let found = findings(obj, &a, &report);
+    (report.status, report.reasons) = judge(&found);
+    report.warnings = found.into_iter().map(|f| f.text).collect();
     Ok(report)
 }
 

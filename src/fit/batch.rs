@@ -13,6 +13,7 @@ use crate::afm::curve::ForceCurve;
 use crate::fit::plan::Prepared;
 use crate::fit::report::FitReport;
 use crate::fit::strategy::fit;
+use crate::fit::verdict::Verdict;
 use crate::io::source::{CurveFile, CurveMeta};
 
 /// What became of one curve of a batch.
@@ -97,6 +98,9 @@ pub struct BatchRow {
     pub index: usize,
     /// What became of it.
     pub status: Status,
+    /// The fit's verdict (its report's `status`); `failed` where the curve could not be read
+    /// or fitted.
+    pub verdict: Verdict,
     /// Why it failed.
     pub error: Option<String>,
     /// Position x [m] on the sample, where the file gives it.
@@ -112,12 +116,23 @@ pub struct BatchRow {
 }
 
 impl BatchRow {
+    /// Why the verdict is not good: the report's reasons, or the error of a curve that could
+    /// not be read or fitted (`error: …`).
+    pub fn reasons(&self) -> Vec<String> {
+        match (&self.report, &self.error) {
+            (Some(r), _) => r.reasons.clone(),
+            (None, Some(e)) => vec![format!("error: {e}")],
+            (None, None) => Vec::new(),
+        }
+    }
+
     /// A failed row for curve `index` named `file`, with what is known of its place.
     fn failed(file: String, index: usize, meta: Option<&CurveMeta>, error: String) -> Self {
         BatchRow {
             file,
             index,
             status: Status::Failed,
+            verdict: Verdict::Failed,
             error: Some(error),
             x_m: meta.and_then(|m| m.x_m),
             y_m: meta.and_then(|m| m.y_m),
@@ -194,6 +209,7 @@ fn fit_curve(plan: &Prepared<'_>, file: &CurveFile, i: usize) -> BatchRow {
                 true => Status::Converged,
                 false => Status::NotConverged,
             },
+            verdict: r.status,
             error: None,
             x_m: meta.and_then(|m| m.x_m),
             y_m: meta.and_then(|m| m.y_m),

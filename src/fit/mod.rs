@@ -22,6 +22,7 @@ pub mod report;
 pub mod setup;
 pub mod starts;
 pub mod strategy;
+pub mod verdict;
 pub mod warnings;
 
 pub use batch::{fit_batch, BatchRow, Status};
@@ -33,3 +34,4 @@ pub use quantity::{Bound, Bounds, Free, ParameterSet, Quantity};
 pub use report::FitReport;
 pub use setup::Setup;
 pub use strategy::{fit, FitOptions};
+pub use verdict::Verdict;

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::afm::noise::NoiseMethod;
 use crate::fit::quantity::Bound;
+use crate::fit::verdict::Verdict;
 
 /// One fitted parameter [SI].
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -115,6 +116,13 @@ pub struct FitReport {
     pub converged: bool,
     /// Why it stopped.
     pub reason: String,
+    /// The verdict: `good`, `poor` (converged, but the data do not support the fit) or
+    /// `failed` (not converged); which checks decide it is in `fit::verdict`.
+    pub status: Verdict,
+    /// Why the verdict is not `good`: one string per reason, opening with the check's name
+    /// (`at_bound: …`, `misfit: …`, `not_converged: …`) and giving the numbers; each is also
+    /// among the `warnings`. Empty for a good fit.
+    pub reasons: Vec<String>,
     /// Free parameters, in order.
     pub free: Vec<String>,
     /// Fitted free parameters by name.
@@ -276,6 +284,25 @@ impl FitReport {
         for w in &self.warnings {
             let _ = writeln!(s, "warning: {w}");
         }
+        let _ = writeln!(s, "{}", self.verdict_line());
         s
+    }
+
+    /// The verdict and its reasons on one line: `verdict: good`, or `verdict: poor (2
+    /// reasons: at_bound, misfit)`.
+    pub fn verdict_line(&self) -> String {
+        if self.reasons.is_empty() {
+            return format!("verdict: {}", self.status.name());
+        }
+        let names: Vec<&str> = (self.reasons.iter())
+            .map(|r| r.split_once(':').map_or(r.as_str(), |(n, _)| n))
+            .collect();
+        format!(
+            "verdict: {} ({} reason{}: {})",
+            self.status.name(),
+            names.len(),
+            if names.len() == 1 { "" } else { "s" },
+            names.join(", ")
+        )
     }
 }

@@ -7,11 +7,23 @@ use crate::fit::experiment::dispatch;
 use crate::fit::objective::Objective;
 use crate::fit::quantity::Quantity;
 use crate::fit::report::FitReport;
+use crate::fit::verdict::{Check, Finding, MIN_IN_CONTACT};
+
+/// Collects findings: a check and its text.
+struct Findings(Vec<Finding>);
+
+impl Findings {
+    fn push(&mut self, check: Check, text: String) {
+        self.0.push(Finding { check, text });
+    }
+}
 
 /// Identifiability warnings: structural (what the kinds of data can carry, MODEL.md §5, §7)
 /// and numerical (undetermined directions, strong correlations, large errors, misfit).
-pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec<String> {
-    let mut w = Vec::new();
+/// Each finding carries its [`Check`], which decides whether it weighs on the verdict
+/// (`fit::verdict`); the warnings are their texts.
+pub(crate) fn findings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec<Finding> {
+    let mut w = Findings(Vec::new());
     let tangential = obj
         .experiments
         .iter()
@@ -25,12 +37,15 @@ pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
     for (i, f) in obj.set.free.iter().enumerate() {
         if !f.quantity.is_normal() && !tangential {
             structural[i] = true;
-            w.push(format!(
-                "{q}: normal force curves and critical velocities carry no information on {q} \
+            w.push(
+                Check::Undetermined,
+                format!(
+                    "{q}: normal force curves and critical velocities carry no information on {q} \
                  (it needs tangential data: oblique rebounds or F_T histories); it stays at its \
                  start value",
-                q = f.quantity
-            ));
+                    q = f.quantity
+                ),
+            );
         }
     }
     if !shaped {
@@ -47,11 +62,14 @@ pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
             .map(|f| f.quantity.name())
             .collect();
         if hyst.len() > 1 {
-            w.push(format!(
-                "a critical velocity alone fixes only W = k_H a_F0 F_L (eq. 5): {} are not \
+            w.push(
+                Check::Undetermined,
+                format!(
+                    "a critical velocity alone fixes only W = k_H a_F0 F_L (eq. 5): {} are not \
                  separately determined; add force curves or fix all but one",
-                hyst.join(", ")
-            ));
+                    hyst.join(", ")
+                ),
+            );
             for (i, f) in obj.set.free.iter().enumerate() {
                 structural[i] |= hyst.contains(&f.quantity.name());
             }
@@ -59,10 +77,13 @@ pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
         for (i, f) in obj.set.free.iter().enumerate() {
             if matches!(f.quantity, Quantity::EStar | Quantity::E) {
                 structural[i] = true;
-                w.push(format!(
-                    "{}: a critical velocity does not depend on the elastic modulus",
-                    f.quantity
-                ));
+                w.push(
+                    Check::Undetermined,
+                    format!(
+                        "{}: a critical velocity does not depend on the elastic modulus",
+                        f.quantity
+                    ),
+                );
             }
         }
     }
@@ -73,9 +94,10 @@ pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
         .collect();
     for (i, name) in names.iter().enumerate() {
         if a.norms[i] == 0.0 && !structural[i] && !at_bound[i] {
-            w.push(format!(
-                "{name}: no experiment depends on it; it is not determined"
-            ));
+            w.push(
+                Check::Undetermined,
+                format!("{name}: no experiment depends on it; it is not determined"),
+            );
         }
     }
     for v in &a.null {
@@ -87,14 +109,20 @@ pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
             .collect();
         match involved.len() {
             0 => {}
-            1 => w.push(format!(
-                "{}: the data do not determine it (a null direction of the Jacobian)",
-                involved[0]
-            )),
-            _ => w.push(format!(
-                "the data determine only combinations of {}: the Jacobian is rank-deficient",
-                involved.join(", ")
-            )),
+            1 => w.push(
+                Check::Undetermined,
+                format!(
+                    "{}: the data do not determine it (a null direction of the Jacobian)",
+                    involved[0]
+                ),
+            ),
+            _ => w.push(
+                Check::RankDeficient,
+                format!(
+                    "the data determine only combinations of {}: the Jacobian is rank-deficient",
+                    involved.join(", ")
+                ),
+            ),
         }
     }
     for i in 0..names.len() {
@@ -107,80 +135,159 @@ pub(crate) fn warnings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
                 e.std_error.is_none_or(|s| s > 0.05 * e.value.abs())
             };
             if r.abs() > 0.995 && (loose(i) || loose(j)) && !structural[i] && !structural[j] {
-                w.push(format!(
+                w.push(
+                    Check::Correlated,
+                    format!(
                     "{} and {} are strongly correlated (ρ = {r:.4}): the data determine mainly \
                      a combination of them",
                     names[j], names[i]
-                ));
+                ),
+                );
             }
         }
     }
     for (i, (name, e)) in report.parameters.iter().enumerate() {
         if let Some(se) = e.std_error {
             if se > 0.5 * e.value.abs() && !structural[i] {
-                w.push(format!(
-                    "{name} is poorly determined: its standard error is {:.0} % of its value",
-                    100.0 * se / e.value.abs()
-                ));
+                w.push(
+                    Check::LargeError,
+                    format!(
+                        "{name} is poorly determined: its standard error is {:.0} % of its value",
+                        100.0 * se / e.value.abs()
+                    ),
+                );
             }
         }
     }
     for (f, (name, e)) in obj.set.free.iter().zip(&report.parameters) {
         match f.bounds {
-            Some(b) if e.at_bound.is_some() => w.push(format!(
-                "{name} = {:.4e} {} is at its {} bound ({:e} .. {:e}): the data push it \
+            Some(b) if e.at_bound.is_some() => w.push(
+                Check::AtBound,
+                format!(
+                    "{name} = {:.4e} {} is at its {} bound ({:e} .. {:e}): the data push it \
                  further, so the fit and the other standard errors are conditional on the bound",
-                e.value,
-                e.unit,
-                if e.at_bound == Some(crate::fit::quantity::Bound::Lower) {
-                    "lower"
-                } else {
-                    "upper"
-                },
-                b.lo,
-                b.hi
-            )),
+                    e.value,
+                    e.unit,
+                    if e.at_bound == Some(crate::fit::quantity::Bound::Lower) {
+                        "lower"
+                    } else {
+                        "upper"
+                    },
+                    b.lo,
+                    b.hi
+                ),
+            ),
             None if !e.value.is_normal() || !(1e-8..=1e8).contains(&(e.value / e.initial)) => w
-                .push(format!(
+                .push(
+                    Check::RanAway,
+                    format!(
                     "{name} ran away from its start ({:.4e} → {:.4e} {}): the data do not bound \
                      it; fix it, give --bounds, or add data that constrain it",
                     e.initial, e.value, e.unit
-                )),
+                ),
+                ),
             _ => {}
         }
     }
     if a.condition > 1e8 && a.condition.is_finite() {
-        w.push(format!(
-            "the problem is ill-conditioned (condition number {:.2e}): standard errors are \
+        w.push(
+            Check::IllConditioned,
+            format!(
+                "the problem is ill-conditioned (condition number {:.2e}): standard errors are \
              unreliable",
-            a.condition
-        ));
+                a.condition
+            ),
+        );
     }
     for (k, e) in report.experiments.iter().enumerate() {
         if let Some(sigma) = obj.curve_sigma[k] {
             if e.rms > 3.0 * sigma {
-                w.push(format!(
+                w.push(
+                    Check::Misfit,
+                    format!(
                     "{}: residual RMS {:.3e} N is {:.1}× the noise estimate {:.3e} N: the model \
                      does not describe this curve within its noise (systematic misfit)",
                     e.name,
                     e.rms,
                     e.rms / sigma,
                     sigma
-                ));
+                ),
+                );
             }
         }
     }
     if report.residual_variance.is_none() {
-        w.push(format!(
-            "{} residuals for {} unknowns: no standard errors",
-            obj.rows(),
-            obj.cols()
-        ));
+        w.push(
+            Check::NoStandardErrors,
+            format!(
+                "{} residuals for {} unknowns: no standard errors",
+                obj.rows(),
+                obj.cols()
+            ),
+        );
     }
+    contact(obj, report, &mut w);
     if !report.converged {
-        w.push(format!("the optimiser did not converge: {}", report.reason));
+        w.push(
+            Check::NotConverged,
+            format!("the optimiser did not converge: {}", report.reason),
+        );
     }
     let mut seen = std::collections::HashSet::new();
-    w.retain(|x| seen.insert(x.clone()));
-    w
+    w.0.retain(|x| seen.insert(x.text.clone()));
+    w.0
+}
+
+/// Where each curve's fitted contact point lies: inside the data, and with enough fitted points
+/// past it (h_data > contact offset: in contact, for every model).
+fn contact(obj: &Objective, report: &FitReport, w: &mut Findings) {
+    let curves =
+        (obj.experiments.iter().enumerate()).filter_map(|(k, e)| e.curve().map(|t| (k, e, t)));
+    for ((k, e, t), (_, n)) in curves.zip(&report.nuisance) {
+        let c = n.contact_offset;
+        let h = &t.curve.h;
+        let (lo, hi) = h
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        if !(lo..=hi).contains(&c) {
+            w.push(
+                Check::ContactOutside,
+                format!(
+                    "{}: the fitted contact point {c:.4e} m lies outside the data ({lo:.4e} .. \
+                     {hi:.4e} m): the curve does not show its contact",
+                    e.name
+                ),
+            );
+        }
+        let fitted = obj.selected(k);
+        let inside = fitted
+            .iter()
+            .filter(|&&i| h.get(i).is_some_and(|&x| x > c))
+            .count();
+        if inside == 0 {
+            w.push(
+                Check::BaselineOnly,
+                format!(
+                    "{}: none of the {} fitted points is past the fitted contact point \
+                     {c:.4e} m: the fitting range holds only baseline, so the contact \
+                     parameters are not determined; widen the range",
+                    e.name,
+                    fitted.len()
+                ),
+            );
+        } else if inside < MIN_IN_CONTACT {
+            w.push(
+                Check::FewInContact,
+                format!(
+                    "{}: only {inside} of the {} fitted points are past the fitted contact \
+                     point {c:.4e} m (at least {MIN_IN_CONTACT} wanted): the contact region \
+                     barely enters the fit",
+                    e.name,
+                    fitted.len()
+                ),
+            );
+        }
+    }
 }

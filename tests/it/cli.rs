@@ -620,9 +620,14 @@ fn batch_fits_each_curve_reports_failures_and_goes_on() {
         .arg(&curves)
         .assert()
         .code(1)
-        .stdout(predicate::str::contains("3 curves, 2 converged, 1 not"))
-        // Piped: no progress bar on stderr.
-        .stderr(predicate::str::is_empty());
+        .stdout(predicate::str::contains(
+            "3 curves: 2 good, 0 poor, 1 failed (2 converged, 1 not)",
+        ))
+        // Piped: no progress bar on stderr; the failed curve is named there, and only it.
+        .stderr(
+            predicate::str::contains("bad_nan.csv: failed: error: ")
+                .and(predicate::function(|s: &str| s.lines().count() == 1)),
+        );
     let csv = std::fs::read_to_string(&summary).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 4);
@@ -633,6 +638,13 @@ fn batch_fits_each_curve_reports_failures_and_goes_on() {
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(v.as_array().unwrap().len(), 3);
     assert_eq!(v[1]["report"]["converged"], true);
+    // The verdict beside the optimiser's status: JSON rows and the summary's last columns.
+    assert_eq!(v[0]["verdict"], "failed");
+    assert_eq!(v[1]["verdict"], "good");
+    assert_eq!(v[1]["report"]["status"], "good");
+    assert!(lines[0].ends_with(",warnings,error,verdict,reasons"));
+    assert!(lines[1].contains(",failed,\"[\"\"error: "));
+    assert!(lines[2].ends_with(",good,[]") && lines[3].ends_with(",good,[]"));
 }
 
 #[test]
@@ -705,6 +717,8 @@ fn fitting_range_flags_reach_the_fit() {
             "--max-indentation",
             "0.4e-9",
             "--quiet",
+            // k_H is not determined by the approach alone: the verdict is poor.
+            "--accept-poor",
         ])
         .arg("--curves")
         .arg(&points)

@@ -226,9 +226,10 @@ fn batch_directory_takes_curve_files_and_reports_the_skipped() {
         .arg("--summary")
         .arg(&summary)
         .assert()
-        .success()
+        // The bound on a_F0 binds on both curves: both verdicts are poor, so the batch is.
+        .code(3)
         .stdout(predicate::str::contains(
-            "2 curves, 2 converged, 0 not; 2 other files skipped",
+            "2 curves: 0 good, 2 poor, 0 failed (2 converged, 0 not); 2 other files skipped",
         ))
         .get_output()
         .clone();

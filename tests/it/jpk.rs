@@ -401,6 +401,7 @@ fn fit_of_jpk_force_equals_fit_of_tab() {
                 "--json",
                 "--retract-offset",
                 "--baseline-slope",
+                "--accept-poor",
             ])
             .assert()
             .success();
@@ -492,6 +493,9 @@ fn one_segment_curves_fit_with_that_segment() {
                 "--json",
                 "--segment",
                 segment,
+                // A noiseless curve: its RMS (1e-18 N) is hundreds of times its noise estimate
+                // (3e-21 N), so the verdict is poor.
+                "--accept-poor",
             ])
             .output()
             .unwrap()

@@ -23,7 +23,7 @@ fn fit_json(args: &[&str]) -> Value {
     let out = adhfit()
         .arg("fit")
         .args(args)
-        .arg("--json")
+        .args(["--json", "--accept-poor"])
         .assert()
         .success();
     serde_json::from_slice(&out.get_output().stdout).unwrap()
@@ -129,6 +129,8 @@ fn hertz_fit_of_the_real_curve_matches_an_independent_fit() {
         let out = adhfit()
             .args(["fit", file, "--radius", "5e-6", "--poisson", "0.5"])
             .args(["--model", "hertz", "--free", "E", "--json", "--force"])
+            // Hertz leaves 3.1× the noise on this real curve: the verdict is poor.
+            .arg("--accept-poor")
             .arg("--curves")
             .arg(&csv)
             .assert()

@@ -22,6 +22,7 @@ fn fit(dir: &std::path::Path, file: &str, extra: &[&str]) -> (f64, f64, f64) {
             "a_F0,F_L,E_star",
         ])
         .args(extra)
+        .arg("--accept-poor")
         .arg("--output")
         .arg(&out)
         .assert()

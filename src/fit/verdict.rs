@@ -1,0 +1,164 @@
+//! A fit's verdict: `good`, `poor` or `failed`, with its reasons. The reasons are the findings
+//! of `fit::warnings` whose [`Check`] weighs on the verdict: every finding is a warning, and
+//! the checks below decide which of them also make a fit poor or failed (one source of truth:
+//! a reason is a warning's text prefixed by its check's name, never a re-parsed string).
+//!
+//! - **failed**: [`Check::NotConverged`], the optimiser met no convergence test (or an
+//!   estimate is not finite): the numbers are not a minimum and mean nothing.
+//! - **poor**: the fit ran to a minimum but the data do not support it: parameters not
+//!   determined ([`Check::Undetermined`], [`Check::RankDeficient`]), held at a bound
+//!   ([`Check::AtBound`]) or run away ([`Check::RanAway`]), a misfit beyond the noise
+//!   ([`Check::Misfit`]), too few fitted points in contact ([`Check::FewInContact`]), a
+//!   contact point outside the data ([`Check::ContactOutside`]), a fitting range holding only
+//!   baseline ([`Check::BaselineOnly`]).
+//! - warnings only (the verdict stays good): strong correlations, large standard errors,
+//!   ill-conditioning and too few residuals for standard errors; the values are still a
+//!   determined minimum, read their errors.
+
+use serde::Serialize;
+
+/// A fit's verdict, from best to worst.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// Converged, and no check that weighs on the verdict fired.
+    Good,
+    /// Converged, but the data do not support the fit (see the reasons).
+    Poor,
+    /// Not converged (or no fit at all): the numbers mean nothing.
+    Failed,
+}
+
+impl Verdict {
+    /// The name in tables, CSV and JSON: `good`, `poor`, `failed`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Good => "good",
+            Verdict::Poor => "poor",
+            Verdict::Failed => "failed",
+        }
+    }
+}
+
+/// The check behind a finding of `fit::warnings`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Check {
+    /// A parameter the data (or the kinds of data) do not determine.
+    Undetermined,
+    /// The Jacobian is rank-deficient: only combinations of parameters are determined.
+    RankDeficient,
+    /// Two parameters strongly correlated, one of them loose.
+    Correlated,
+    /// A standard error above half the value.
+    LargeError,
+    /// A parameter ended at one of its bounds.
+    AtBound,
+    /// A parameter ran away from its start (no bounds).
+    RanAway,
+    /// The condition number is above 1e8.
+    IllConditioned,
+    /// A curve's residual RMS is beyond 3× its noise.
+    Misfit,
+    /// Fewer than [`MIN_IN_CONTACT`] fitted points of a curve are in contact (at least one).
+    FewInContact,
+    /// The fitted contact point of a curve lies outside its data.
+    ContactOutside,
+    /// No fitted point of a curve is in contact: the fitting range holds only baseline.
+    BaselineOnly,
+    /// No more residuals than unknowns: no standard errors.
+    NoStandardErrors,
+    /// The optimiser did not converge.
+    NotConverged,
+}
+
+/// Fewer fitted points in contact than this make a curve's fit poor: a modulus (and the
+/// contact point) from a handful of points past contact is not determined by the curve.
+pub const MIN_IN_CONTACT: usize = 10;
+
+impl Check {
+    /// The name that opens a reason: `undetermined`, `rank_deficient`, `at_bound`, …
+    pub fn name(self) -> &'static str {
+        match self {
+            Check::Undetermined => "undetermined",
+            Check::RankDeficient => "rank_deficient",
+            Check::Correlated => "correlated",
+            Check::LargeError => "large_error",
+            Check::AtBound => "at_bound",
+            Check::RanAway => "ran_away",
+            Check::IllConditioned => "ill_conditioned",
+            Check::Misfit => "misfit",
+            Check::FewInContact => "few_in_contact",
+            Check::ContactOutside => "contact_outside_data",
+            Check::BaselineOnly => "baseline_only",
+            Check::NoStandardErrors => "no_standard_errors",
+            Check::NotConverged => "not_converged",
+        }
+    }
+
+    /// The verdict this check imposes when it fires (`Good`: a warning only).
+    pub fn verdict(self) -> Verdict {
+        match self {
+            Check::NotConverged => Verdict::Failed,
+            Check::Undetermined
+            | Check::RankDeficient
+            | Check::AtBound
+            | Check::RanAway
+            | Check::Misfit
+            | Check::FewInContact
+            | Check::ContactOutside
+            | Check::BaselineOnly => Verdict::Poor,
+            Check::Correlated
+            | Check::LargeError
+            | Check::IllConditioned
+            | Check::NoStandardErrors => Verdict::Good,
+        }
+    }
+}
+
+/// One finding of the checks: which check, and its message (the warning's text).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Finding {
+    /// The check that fired.
+    pub check: Check,
+    /// What it found, with the numbers.
+    pub text: String,
+}
+
+/// The verdict of `findings` and its reasons (`check_name: text`, in the findings' order).
+pub fn judge(findings: &[Finding]) -> (Verdict, Vec<String>) {
+    let verdict = findings
+        .iter()
+        .map(|f| f.check.verdict())
+        .max()
+        .unwrap_or(Verdict::Good);
+    let reasons = findings
+        .iter()
+        .filter(|f| f.check.verdict() > Verdict::Good)
+        .map(|f| format!("{}: {}", f.check.name(), f.text))
+        .collect();
+    (verdict, reasons)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn finding(check: Check) -> Finding {
+        Finding {
+            check,
+            text: "x".into(),
+        }
+    }
+
+    #[test]
+    fn the_worst_check_decides_and_warnings_alone_stay_good() {
+        assert_eq!(judge(&[]), (Verdict::Good, vec![]));
+        assert_eq!(judge(&[finding(Check::Correlated)]).0, Verdict::Good);
+        let (v, r) = judge(&[finding(Check::Correlated), finding(Check::AtBound)]);
+        assert_eq!((v, r), (Verdict::Poor, vec!["at_bound: x".to_string()]));
+        let (v, r) = judge(&[finding(Check::Misfit), finding(Check::NotConverged)]);
+        assert_eq!(v, Verdict::Failed);
+        assert_eq!(r.len(), 2);
+        assert!(Verdict::Failed > Verdict::Poor && Verdict::Poor > Verdict::Good);
+    }
+}
