@@ -26,3 +26,4 @@ mod reference;
 mod scenes;
 mod sequence;
 mod strength;
+mod verdict;
