@@ -146,7 +146,19 @@ pub fn non_negative(field: &str, x: f64) -> Result<()> {
 
 /// Effective modulus from two materials: 1/E* = (1−ν1²)/E1 + (1−ν2²)/E2 [Pa].
 pub fn effective_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
-    1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
+    effective_modulus_with(e1, nu1, compliance(e2, nu2))
+}
+
+/// A body's term (1 − ν²)/E [1/Pa] of 1/E* (0 for a rigid body, E = ∞).
+pub fn compliance(e: f64, nu: f64) -> f64 {
+    (1.0 - nu * nu) / e
+}
+
+/// Effective modulus E* [Pa] of a body of Young's modulus `e` [Pa] and Poisson ratio `nu`
+/// against another of compliance `other` [1/Pa] ([`compliance`]): 1/E* = (1−ν²)/E + other.
+/// Generic, so that a free E's derivative parts pass through.
+pub fn effective_modulus_with<T: Real>(e: T, nu: f64, other: f64) -> T {
+    (e.recip() * (1.0 - nu * nu) + other).recip()
 }
 
 /// Mindlin's effective shear modulus for two materials,

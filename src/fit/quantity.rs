@@ -7,7 +7,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::params::Params;
+use crate::contact::params::{compliance, effective_modulus_with, Params};
 use crate::error::{Error, Result};
 use crate::io::probe::{HysteresisValue, ProbeSample};
 use crate::io::scenario::Scenario;
@@ -239,7 +239,7 @@ impl Materials {
         if self.same {
             e / (2.0 * (1.0 - self.nu * self.nu))
         } else {
-            (e.recip() * (1.0 - self.nu * self.nu) + self.compliance).recip()
+            effective_modulus_with(e, self.nu, self.compliance)
         }
     }
 
@@ -309,7 +309,7 @@ impl ParameterSet {
         let same = p.youngs_modulus_pa.to_bits() == t.youngs_modulus_pa.to_bits()
             && p.poisson_ratio.to_bits() == t.poisson_ratio.to_bits();
         let materials = Materials {
-            compliance: (1.0 - p.poisson_ratio * p.poisson_ratio) / p.youngs_modulus_pa,
+            compliance: compliance(p.youngs_modulus_pa, p.poisson_ratio),
             nu: if same {
                 p.poisson_ratio
             } else {

@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::params::{non_negative, positive};
+use crate::contact::params::{compliance, effective_modulus_with, non_negative, positive};
 use crate::error::{Error, Result};
 use crate::io::scenario::{poisson, read_toml};
 
@@ -328,14 +328,13 @@ impl ProbeSample {
             ProbeMaterial::Elastic {
                 youngs_modulus_pa: e,
                 poisson_ratio: nu,
-            } => (1.0 - nu * nu) / e,
+            } => compliance(e, nu),
         }
     }
 
     /// E* [Pa] for a sample modulus `e` [Pa]: 1/E* = (1 − ν²)/E + (1 − ν_p²)/E_p (MODEL.md §2).
     pub fn effective_modulus(&self, e: f64) -> f64 {
-        let nu = self.sample_poisson;
-        1.0 / ((1.0 - nu * nu) / e + self.probe_compliance())
+        effective_modulus_with(e, self.sample_poisson, self.probe_compliance())
     }
 }
 
