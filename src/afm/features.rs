@@ -5,6 +5,8 @@
 //! guess (`fit::guess`) and its fitting ranges (`fit::experiment`) are built on these.
 
 use crate::afm::curve::ForceCurve;
+pub use crate::afm::robust::median;
+use crate::afm::robust::robust_scale;
 
 /// SI prefixes by power of ten (multiples of 3), for suggesting a unit.
 const PREFIXES: [(i32, &str); 8] = [
@@ -127,6 +129,9 @@ pub struct CurveFeatures {
     pub baseline: f64,
     /// Contact point in data coordinates [m] (the jump-in minimum, or the onset of repulsion).
     pub contact: f64,
+    /// Onset of repulsion [m] in data coordinates: the last approach point below the baseline
+    /// + 5 σ, σ the larger of the given noise and the baseline's robust standard deviation.
+    pub onset: f64,
     /// Jump-in force F_L [N] (depth of the approach minimum below the baseline).
     pub f_l: Option<f64>,
     /// Maximum overlap h_U [m] past the contact point.
@@ -142,15 +147,6 @@ pub struct CurveFeatures {
     pub edge: Option<f64>,
     /// Force baseline [N] of the retract (median of its far part, the last fifth).
     pub retract_baseline: f64,
-}
-
-/// The median of `v` (reordered in place); 0 for an empty slice.
-pub fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let mid = v.len() / 2;
-    *v.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 /// Reads the features of `curve` with force noise `sigma` [N]. A retract-only curve is read as
@@ -174,26 +170,24 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
     let fr = &curve.force[rs..];
     let far = (ha.len() / 5).max(1);
     let baseline = median(&mut fa[..far].to_vec());
-    // The baseline's own scatter (1.4826 × its median absolute deviation, σ for white noise):
-    // drift and low-frequency noise that the second-difference σ does not see must not pass
-    // for a jump-in or a contact.
-    let mut dev: Vec<f64> = fa[..far].iter().map(|f| (f - baseline).abs()).collect();
-    let scatter = 1.4826 * median(&mut dev);
-    let sig = sigma.max(scatter);
+    // The baseline's own scatter (its robust standard deviation): drift and low-frequency
+    // noise that the second-difference σ does not see must not pass for a jump-in or a
+    // contact.
+    let sig = sigma.max(robust_scale(&fa[..far]));
     let (i_min, f_min) =
         fa.iter()
             .enumerate()
             .fold((0, f64::MAX), |b, (i, &f)| if f < b.1 { (i, f) } else { b });
     let depth = baseline - f_min;
-    let (contact, f_l) = if depth > 5.0 * sig {
-        (ha[i_min], Some(depth))
-    } else {
-        // No visible jump-in: the contact is where the force leaves the baseline for good.
-        let onset = fa
-            .iter()
-            .rposition(|&f| f < baseline + 5.0 * sig)
-            .unwrap_or(0);
-        (ha[onset], None)
+    // Where the force leaves the baseline for good.
+    let onset = ha[fa
+        .iter()
+        .rposition(|&f| f < baseline + 5.0 * sig)
+        .unwrap_or(0)];
+    let (contact, f_l) = match depth > 5.0 * sig {
+        true => (ha[i_min], Some(depth)),
+        // No visible jump-in: the contact is the onset of repulsion.
+        false => (onset, None),
     };
     let h_max = curve.h.iter().fold(f64::MIN, |a, &h| a.max(h));
     let f_max = curve.force.iter().fold(f64::MIN, |a, &f| a.max(f));
@@ -235,6 +229,7 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
         retract_baseline,
         baseline,
         contact,
+        onset,
         f_l,
         h_u: (h_max - contact).max(f64::MIN_POSITIVE),
         f_u: f_max - baseline,

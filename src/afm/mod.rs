@@ -4,6 +4,7 @@
 pub mod curve;
 pub mod features;
 pub mod noise;
+pub mod robust;
 pub mod synth;
 pub mod synth_map;
 

@@ -10,7 +10,8 @@
 use serde::Serialize;
 
 use crate::afm::curve::ForceCurve;
-use crate::afm::features::{features, median, noise_estimate};
+use crate::afm::features::{features, noise_estimate};
+use crate::afm::robust::{median, robust_scale, CLIP};
 
 /// Number of autocorrelation lags reported (1..=LAGS).
 pub const LAGS: usize = 5;
@@ -18,15 +19,6 @@ pub const LAGS: usize = 5;
 /// Fewest baseline points from which σ and the autocorrelation are estimated; shorter
 /// baselines fall back to second differences.
 pub const MIN_BASELINE_POINTS: usize = 50;
-
-/// Points farther than this many robust σ from the baseline line are left out of the
-/// standard deviation (spikes, a stray jump-in): the clip of [`robust_scale`].
-const CLIP: f64 = 3.5;
-
-/// The standard deviation of a unit normal truncated at ±[`CLIP`]:
-/// sqrt(1 − 2cφ(c)/(2Φ(c) − 1)) at c = 3.5, with φ(3.5) = 8.7268e-4 and
-/// 2Φ(3.5) − 1 = 0.999535 (a clipped normal sample is that much narrower).
-const CLIPPED_SD: f64 = 0.996_940;
 
 /// The largest lag-1 autocorrelation used to choose the bandwidth: closer to 1 the baseline
 /// is drift, not noise.
@@ -110,25 +102,17 @@ impl NoiseEstimate {
 /// more than a tenth of the distance from the first point to the contact, so that neither
 /// the contact nor a short-range attractive tail enters (the attraction range that
 /// [`features`] reads off a noisy approach is not reliable enough to widen the margin: one
-/// deep noise point far out sets it; a longer tail is clipped by [`robust_scale`]). The contact is the onset of repulsion (the last approach point
-/// below the baseline of [`features`] + 5 robust σ of the approach's far fifth, with force
-/// noise `sigma` [N] as a floor; the same σ for the features), or the jump-in of [`features`] where that lies in the second half
-/// of the way to the onset (a deep noise point far out is not a jump-in).
+/// deep noise point far out sets it; a longer tail is clipped by [`robust_scale`]). The
+/// contact is the onset of repulsion of [`features`] (force noise `sigma` [N] as a floor of
+/// its σ), or its jump-in where that lies in the second half of the way to the onset (a deep
+/// noise point far out is not a jump-in).
 pub fn baseline_end(curve: &ForceCurve, sigma: f64) -> usize {
-    let (ha, fa) = (
-        &curve.h[..curve.retract_start],
-        &curve.force[..curve.retract_start],
-    );
+    let ha = &curve.h[..curve.retract_start.min(curve.h.len())];
     let Some(&first) = ha.first() else {
         return 0;
     };
-    let far = (fa.len() / 5).max(1);
-    let sig = robust_scale(&fa[..far]).max(sigma);
-    let ft = features(curve, sig);
-    let onset = fa
-        .iter()
-        .rposition(|&f| f < ft.baseline + 5.0 * sig)
-        .map_or(first, |i| ha[i]);
+    let ft = features(curve, sigma);
+    let onset = ft.onset;
     let jump_in = ft
         .f_l
         .map(|_| ft.contact)
@@ -237,44 +221,6 @@ fn detrended(h: &[f64], f: &[f64]) -> Vec<f64> {
     } else {
         first
     }
-}
-
-/// A robust standard deviation [unit of `r`] of the values `r`: the standard deviation of
-/// those within [`CLIP`] = 3.5 scales of their centre, divided by that of a unit normal
-/// clipped there (0.99694), iterated from 1.4826 × the median absolute deviation until it
-/// settles. For normal data it is consistent and about 97 % efficient (the MAD alone is
-/// 37 % efficient: its σ would scatter 1.6 times as much); points farther out than the clip
-/// (spikes) do not count.
-pub fn robust_scale(r: &[f64]) -> f64 {
-    if r.is_empty() {
-        return 0.0;
-    }
-    let mut centre = median(&mut r.to_vec());
-    let mut dev: Vec<f64> = r.iter().map(|x| (x - centre).abs()).collect();
-    let mut s = 1.4826 * median(&mut dev);
-    for _ in 0..20 {
-        if s.is_nan() || s <= 0.0 {
-            return s.max(0.0);
-        }
-        let kept: Vec<f64> = r
-            .iter()
-            .copied()
-            .filter(|x| (x - centre).abs() <= CLIP * s)
-            .collect();
-        let n = kept.len() as f64;
-        if kept.len() < 2 {
-            return s;
-        }
-        let mean = kept.iter().sum::<f64>() / n;
-        let var = kept.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0);
-        let next = var.sqrt() / CLIPPED_SD;
-        let settled = (next - s).abs() <= 1e-9 * s;
-        (centre, s) = (mean, next);
-        if settled {
-            break;
-        }
-    }
-    s
 }
 
 /// The sample autocorrelation ρ_k = Σ_i x_i x_{i+k} / Σ_i x_i² [1] at lags k = 1..=`lags` of
