@@ -111,5 +111,9 @@ fn a_64_by_64_map_is_fitted_in_bounded_memory() {
         // Rows are small: the report of a 1-parameter fit (measured 1.5 kB).
         assert!(rows < (n * n * 4) << 10, "{n}×{n}: rows {rows} B");
     }
-    assert!(8 << 20 < curves_whole / 4, "{curves_whole} B whole");
+    let working64 = peak64.saturating_sub(d64 + rows64);
+    assert!(
+        4 * working64 < curves_whole,
+        "64×64: {working64} B held, {curves_whole} B for the curves read whole"
+    );
 }

@@ -33,7 +33,8 @@ fn map_batch_writes_map_csv_and_one_heat_map_per_quantity() {
         .arg(&summary)
         .output()
         .unwrap();
-    assert!(out.status.code().is_some(), "{out:?}");
+    // Every fit ran (0 good, 3 poor: these curves misfit a Hertz–DMT law beyond their noise).
+    assert!(matches!(out.status.code(), Some(0 | 3)), "{out:?}");
     let want: Value = serde_json::from_str(
         &std::fs::read_to_string(root().join(format!("{MAP}.expected.json"))).unwrap(),
     )
