@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use adhfit::fit::experiment::Segments;
 use adhfit::fit::plan::CurveOptions;
 use adhfit::fit::points::write_points;
-use adhfit::fit::{fit, Bounds, FitModel, FitPlan, Measured, Quantity, Verdict};
+use adhfit::fit::{fit_curves, Bounds, FitModel, FitPlan, Fitted, Measured, Quantity, Verdict};
 use adhfit::io::{ProbeSettings, ReadOptions};
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -305,7 +305,9 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
         return run_batch(&batch, &prepared, force);
     }
     // A directory stands for its curve files: a joint fit over all of them.
-    let (obj, opts) = prepared.objective(&expand(&a.inputs)?)?;
+    let curves = prepared.read(&expand(&a.inputs)?)?;
+    // Built before the fit to know every file it reads (an experiment file's curves too).
+    let (obj, _) = prepared.objective_for(curves.clone())?;
     // Every file read, including those an experiment file lists (curves carry their path).
     let mut inputs: Vec<PathBuf> = a
         .inputs
@@ -328,7 +330,11 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
         .collect();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     check_outputs(&outputs, &inputs, force)?;
-    let report = fit(&obj, &opts)?;
+    let Fitted {
+        objective: obj,
+        report,
+        ..
+    } = fit_curves(&prepared, curves)?;
     let json = serde_json::to_string_pretty(&report)?;
     if let Some(p) = &a.curves_out {
         let t = TempFile::create(p)?;

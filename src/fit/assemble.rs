@@ -130,6 +130,7 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         experiments: experiment_fits(obj, &pred),
         effort: work,
         model: obj.fit_model.name(),
+        model_selection: None,
         cost,
         residual_variance: a.s2,
         dof: obj.rows() as i64 - obj.cols() as i64,
@@ -151,7 +152,8 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
     Ok(report)
 }
 
-/// k_H when W is free (or k_H fixed but a_F0/F_L free), W when k_H is free, E* when E is
+/// k_H when W is free (or k_H fixed but a_F0/F_L free), W when k_H is free (for a hysteretic
+/// law only), E* when E is
 /// free and E when E* is (where E is defined: no E* fixed directly), with errors by the
 /// delta method on the coordinates' covariance (conditional on the `fixed` coordinates, those
 /// at a bound).
@@ -163,7 +165,11 @@ fn derived(
     fixed: &[bool],
 ) -> Vec<(String, Estimate)> {
     let set = &obj.set;
-    let mut targets: Vec<Quantity> = if set.is_free(Quantity::KH) {
+    // A law without hysteresis (AnD: `hertz`, `dmt`) has no W or k_H to derive.
+    let hysteretic = obj.model().dissipative();
+    let mut targets: Vec<Quantity> = if !hysteretic {
+        vec![]
+    } else if set.is_free(Quantity::KH) {
         vec![Quantity::W]
     } else if set.is_free(Quantity::W) || set.is_free(Quantity::AF0) || set.is_free(Quantity::FL) {
         vec![Quantity::KH, Quantity::W]

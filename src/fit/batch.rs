@@ -12,7 +12,7 @@ use serde::Serialize;
 use crate::afm::curve::ForceCurve;
 use crate::fit::plan::Prepared;
 use crate::fit::report::FitReport;
-use crate::fit::strategy::fit;
+use crate::fit::select::fit_curves;
 use crate::fit::verdict::Verdict;
 use crate::io::source::{CurveFile, CurveMeta};
 
@@ -198,9 +198,7 @@ fn fit_curve(plan: &Prepared<'_>, file: &CurveFile, i: usize) -> BatchRow {
         Ok(c) => c,
         Err(e) => return BatchRow::failed(name, i, meta, error_text(&e)),
     };
-    let run = plan
-        .objective_for(vec![curve.clone()])
-        .and_then(|(obj, opts)| fit(&obj, &opts));
+    let run = fit_curves(plan, vec![curve.clone()]).map(|f| f.report);
     match run {
         Ok(r) => BatchRow {
             file: name,

@@ -8,8 +8,9 @@
 //! §4), which a normal force curve does not see: `ad` is AD2 (so a joint fit with tangential
 //! data keeps the paper's AD2 limit), and `ad1` stays available as the preset.
 //!
-//! A later `auto` (fit the nested sequence, keep the simplest the data support) is one more
-//! variant here: [`FitModel::nested`] lists the sequence it would fit.
+//! `auto` fits the nested sequence [`FitModel::nested`] and keeps the model the data support
+//! best by the Bayesian information criterion (`fit::select`): the simplest one unless the
+//! richer one lowers the criterion.
 
 use std::fmt;
 
@@ -29,6 +30,10 @@ pub enum FitModel {
     Ad,
     /// One of the paper's presets AnD, AD1, AD2 (MODEL.md §4).
     Preset(Model),
+    /// Fit `hertz`, `dmt` and `ad` and keep the one the data support (`fit::select`). Where
+    /// one model is needed before the choice (checks of the setup, the segments), it stands
+    /// for the richest, `ad`.
+    Auto,
 }
 
 impl FitModel {
@@ -41,7 +46,7 @@ impl FitModel {
     pub fn contact(self) -> Model {
         match self {
             FitModel::Hertz | FitModel::Dmt => Model::AND,
-            FitModel::Ad => Model::AD2,
+            FitModel::Ad | FitModel::Auto => Model::AD2,
             FitModel::Preset(m) => m,
         }
     }
@@ -57,13 +62,14 @@ impl FitModel {
             FitModel::Hertz => "hertz".into(),
             FitModel::Dmt => "dmt".into(),
             FitModel::Ad => "ad".into(),
+            FitModel::Auto => "auto".into(),
             FitModel::Preset(m) => m.to_string(),
         }
     }
 
     /// The segments a curve is fitted on unless told otherwise: the approach for `hertz`
     /// (the retract of a real curve carries the adhesion and hysteresis it does not model),
-    /// both otherwise.
+    /// both otherwise (`auto` compares its candidates on the same points: both).
     pub fn default_segments(self) -> Segments {
         match self {
             FitModel::Hertz => Segments::Approach,
@@ -77,7 +83,7 @@ impl FitModel {
         let refused: &[Quantity] = match self {
             FitModel::Hertz => &[Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::W],
             FitModel::Dmt => &[Quantity::KH, Quantity::W],
-            FitModel::Ad | FitModel::Preset(_) => &[],
+            FitModel::Ad | FitModel::Auto | FitModel::Preset(_) => &[],
         };
         let bad: Vec<&str> = free
             .iter()

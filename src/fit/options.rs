@@ -17,6 +17,11 @@ pub struct FitOptions {
     pub seed: u64,
     /// Starting values [SI] that override the guess.
     pub initial: Vec<(Quantity, f64)>,
+    /// Starting nuisance values [SI] per experiment (a curve's contact offset, force offset,
+    /// then slope and retract offset where fitted, as the report's `nuisance` gives them)
+    /// that override the data-derived ones: another fit's solution, to continue from it. An
+    /// experiment whose list is empty or of the wrong length keeps the guess.
+    pub nuisance: Vec<Vec<f64>>,
     /// Print each iteration (cost, damping) to stderr through an argmin observer.
     pub verbose: bool,
 }
@@ -28,6 +33,7 @@ impl Default for FitOptions {
             starts: 1,
             seed: 1,
             initial: Vec::new(),
+            nuisance: Vec::new(),
             verbose: false,
         }
     }

@@ -123,8 +123,11 @@ pub struct Prepared<'a> {
     pub setup: Setup,
     /// The model.
     pub model: FitModel,
-    /// The free quantities with their bounds.
+    /// The free quantities with their bounds (for `auto`, those of its richest candidate).
     pub free: Vec<Free>,
+    /// The models the fit runs, each with its free quantities: the model alone, or for
+    /// `auto` the nested sequence `hertz`, `dmt`, `ad` ([`auto_candidates`]).
+    pub candidates: Vec<(FitModel, Vec<Free>)>,
 }
 
 /// What the settings of a curve are called where they are given: the command line's flags
@@ -341,9 +344,9 @@ impl FitPlan {
         let model = match (self.model, file.as_ref().and_then(|(f, _)| f.model)) {
             (Some(m), _) => m,
             (None, Some(m)) => FitModel::Preset(m),
-            // Until `auto` exists: the simplest model that has the free parameters.
+            // With adhesion free the data choose among the nested models.
             (None, None) => match &setup {
-                Setup::Probe(_) if adhesion_free => FitModel::Ad,
+                Setup::Probe(_) if adhesion_free => FitModel::Auto,
                 Setup::Probe(_) => FitModel::Hertz,
                 Setup::Scenario { .. } => FitModel::Preset(Model::AD2),
             },
@@ -377,16 +380,24 @@ impl FitPlan {
                 ));
             }
         }
+        let candidates = match model {
+            FitModel::Auto => auto_candidates(&setup, &free),
+            m => vec![(m, free.clone())],
+        };
+        let free = candidates.last().map_or(free, |c| c.1.clone());
         check_starts_and_bounds(&self.initial, &bounds, &free)?;
         // The combination of free parameters against the scenario or probe (W and k_H, E
-        // and E*, values the model needs, ...).
-        setup.parts(model, &free)?;
+        // and E*, values the model needs, ...), for every model the fit runs.
+        for (m, f) in &candidates {
+            setup.parts(*m, f)?;
+        }
         Ok(Prepared {
             plan: self,
             file,
             setup,
             model,
             free,
+            candidates,
         })
     }
 
@@ -451,17 +462,80 @@ impl FitPlan {
     }
 }
 
+/// The candidates of `auto`: `hertz`, `dmt` and `ad`, each with the free quantities it has.
+/// The given ones it lacks are left out (a_F0, F_L, k_H, W for `hertz`; k_H, W for `dmt`);
+/// the ones it needs and neither the given list nor the description holds are added: a_F0 and
+/// F_L for `dmt` and `ad`, k_H for `ad` (a scenario holds every value, so nothing is added).
+/// A `hertz` candidate with nothing free is left out.
+pub fn auto_candidates(setup: &Setup, free: &[Free]) -> Vec<(FitModel, Vec<Free>)> {
+    let mut out = Vec::new();
+    for model in FitModel::nested() {
+        let mut f: Vec<Free> = (free.iter())
+            .filter(|x| model.check_free(&[x.quantity]).is_ok())
+            .copied()
+            .collect();
+        if let Setup::Probe(p) = setup {
+            let has = |f: &[Free], q: &[Quantity]| f.iter().any(|x| q.contains(&x.quantity));
+            let mut need = Vec::new();
+            if model != FitModel::Hertz {
+                if p.adhesion_distance_m.is_none() && !has(&f, &[Quantity::AF0]) {
+                    need.push(Quantity::AF0);
+                }
+                if p.adhesion_force_n.is_none() && !has(&f, &[Quantity::FL]) {
+                    need.push(Quantity::FL);
+                }
+            }
+            if model == FitModel::Ad
+                && p.hysteresis.is_none()
+                && !has(&f, &[Quantity::KH, Quantity::W])
+            {
+                need.push(Quantity::KH);
+            }
+            f.extend(need.into_iter().map(|quantity| Free {
+                quantity,
+                bounds: None,
+            }));
+        }
+        if !f.is_empty() {
+            out.push((model, f));
+        }
+    }
+    out
+}
+
 impl Prepared<'_> {
     /// Reads `curves` (one experiment each, with the plan's curve options), adds the
     /// experiment file's experiments and the critical velocity, and builds the objective and
     /// the optimiser options.
     pub fn objective(&self, curves: &[PathBuf]) -> Result<(Objective, FitOptions)> {
-        let read = |p: &PathBuf| read_curve_with(p, &self.plan.curve.read);
-        self.objective_for(curves.iter().map(read).collect::<Result<_>>()?)
+        self.objective_for(self.read(curves)?)
     }
 
-    /// [`Prepared::objective`] for curves already read (a map's, one at a time).
+    /// Reads `curves` with the plan's reading options (spring constant, sensitivity, stride).
+    pub fn read(&self, curves: &[PathBuf]) -> Result<Vec<ForceCurve>> {
+        let read = |p: &PathBuf| read_curve_with(p, &self.plan.curve.read);
+        curves.iter().map(read).collect()
+    }
+
+    /// [`Prepared::objective`] for curves already read (a map's, one at a time); for `auto`
+    /// the objective of its richest candidate (`fit::select::fit_curves` fits them all).
     pub fn objective_for(&self, curves: Vec<ForceCurve>) -> Result<(Objective, FitOptions)> {
+        let (model, free) = match self.candidates.last() {
+            Some((m, f)) => (*m, f.as_slice()),
+            None => (self.model, self.free.as_slice()),
+        };
+        self.objective_with(curves, model, free)
+    }
+
+    /// [`Prepared::objective_for`] with `model` and `free` instead of the plan's (a candidate
+    /// of `auto`); the segments stay those of the plan's model, so that every candidate is
+    /// fitted to the same points.
+    pub fn objective_with(
+        &self,
+        curves: Vec<ForceCurve>,
+        model: FitModel,
+        free: &[Free],
+    ) -> Result<(Objective, FitOptions)> {
         let plan = self.plan;
         let o = &plan.curve;
         let segments = self.model.default_segments();
@@ -490,13 +564,13 @@ impl Prepared<'_> {
         if let Some(v) = plan.critical_velocity {
             experiments.push(Experiment::critical_velocity(v));
         }
-        let parts = self.setup.parts(self.model, &self.free)?;
+        let parts = self.setup.parts(model, free)?;
         let obj = Objective::new(parts.set, parts.scene, parts.options, experiments)
             .map_err(|e| match &self.setup {
                 Setup::Scenario { path, .. } => in_scenario(path)(e),
                 Setup::Probe(_) => e,
             })?
-            .with_model(self.model);
+            .with_model(model);
         let section = self
             .file
             .as_ref()
@@ -511,6 +585,7 @@ impl Prepared<'_> {
             starts: plan.starts.or(section.starts).unwrap_or(defaults.starts),
             seed: plan.seed,
             initial: plan.initial.clone(),
+            nuisance: Vec::new(),
             verbose: plan.verbose,
         };
         Ok((obj, opts))

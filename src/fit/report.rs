@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::afm::noise::NoiseMethod;
 use crate::fit::quantity::Bound;
+use crate::fit::select::ModelSelection;
 use crate::fit::verdict::Verdict;
 
 /// One fitted parameter [SI].
@@ -147,8 +148,13 @@ pub struct FitReport {
     pub experiments: Vec<ExperimentFit>,
     /// The work it took.
     pub effort: FitWork,
-    /// The model used: `hertz`, `dmt`, `ad`, or a preset `AnD`, `AD1`, `AD2`.
+    /// The model used: `hertz`, `dmt`, `ad`, or a preset `AnD`, `AD1`, `AD2` (for `auto`, the
+    /// chosen one).
     pub model: String,
+    /// For `--model auto`: every candidate with its cost and criterion, and the choice
+    /// (`fit::select`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_selection: Option<ModelSelection>,
     /// Final cost ½ Σ r² (weighted, σ-normalised residuals).
     pub cost: f64,
     /// Residual variance s² = Σ r² / (n − p) that scales the covariance.
@@ -212,6 +218,29 @@ impl FitReport {
             },
             self.reason
         );
+        if let Some(sel) = &self.model_selection {
+            let _ = writeln!(
+                s,
+                "model selection ({}: χ²_eff + k ln n_eff, smallest wins):",
+                sel.criterion.to_uppercase()
+            );
+            for c in &sel.candidates {
+                let d = c
+                    .delta_bic
+                    .map_or("not eligible".into(), |d| format!("ΔBIC {d:.1}"));
+                let _ = writeln!(
+                    s,
+                    "  {:<6} {:<28} χ²_eff {:>12.4e}  k {:>3}  BIC {:>12.4e}  {d}, {}{}",
+                    c.model,
+                    c.free.join(","),
+                    c.chi2,
+                    c.parameters,
+                    c.bic,
+                    c.status.name(),
+                    if c.chosen { "  ← chosen" } else { "" }
+                );
+            }
+        }
         let _ = writeln!(
             s,
             "{:<8} {:>13} {:>13} {:>8} {:>13}  unit",

@@ -39,8 +39,14 @@ pub(crate) fn start_coordinates(obj: &Objective, opts: &FitOptions, data_edge: b
     let a_f0 = obj.params(&u).a_f0;
     for (k, n) in g.nuisance.iter().enumerate() {
         let mut n = n.clone();
-        if let (Some(c), Some(e), true) = (n.first_mut(), g.edges[k], data_edge) {
-            *c = e + a_f0;
+        match opts.nuisance.get(k) {
+            // A given start (another fit's solution) is kept as it is.
+            Some(given) if given.len() == n.len() => n.clone_from(given),
+            _ => {
+                if let (Some(c), Some(e), true) = (n.first_mut(), g.edges[k], data_edge) {
+                    *c = e + a_f0;
+                }
+            }
         }
         u.extend(obj.nuisance_coordinates(k, &n, a_f0));
     }

@@ -1,5 +1,6 @@
 //! Integration tests (one binary, topic modules).
 
+mod auto;
 mod cli;
 mod cli_io;
 mod closed_forms;

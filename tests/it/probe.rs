@@ -180,8 +180,13 @@ fn the_default_model_and_segment_follow_the_free_parameters() {
     )
     .unwrap();
     let p = probe.to_str().unwrap();
+    // Adhesion free and no model: `auto` chooses among the nested models, on both segments.
     let v = fit_json(&[TAB, "--probe", p, "--free", "E,F_L"]);
-    assert_eq!(v["model"], "ad");
+    assert_eq!(v["model_selection"]["chosen"], v["model"]);
+    assert_eq!(
+        v["model_selection"]["candidates"].as_array().unwrap().len(),
+        3
+    );
     assert_eq!(points(&v), 8400);
     let v = fit_json(&[TAB, "--probe", p, "--model", "dmt", "--free", "E,F_L"]);
     assert_eq!(v["model"], "dmt");

@@ -1,0 +1,311 @@
+//! `--model auto`: fit the nested models `hertz` ⊂ `dmt` ⊂ `ad` (MODEL.md §3, §7) on the same
+//! points and keep the one the data support best by the Bayesian information criterion.
+//!
+//! The criterion of a candidate with k coordinates (free parameters and nuisance: contact
+//! point, baseline, ...) fitted to n residuals r_i (σ-normalised) is
+//!
+//! ```text
+//! BIC = χ²_eff + k ln n_eff,   χ²_eff = Σ r_i² / λ_i,   n_eff = Σ 1 / λ_i
+//! ```
+//!
+//! where λ_i ≥ 1 is the long-run variance ratio of the noise of the curve of residual i (the
+//! square of the standard-error inflation of `afm::noise`, 1 for white or given noise). With
+//! correlated noise n points carry the information of about n/λ independent ones, and χ²
+//! differences between models are inflated by λ: dividing by it keeps a model from being
+//! chosen for fitting the noise's low-frequency wiggles. For white noise this is Schwarz's
+//! criterion itself (−2 ln L up to a constant shared by all candidates, as the σ are the same).
+//!
+//! The smallest BIC wins; a richer model must lower it (beat the ln n_eff per added parameter),
+//! so ties go to the simpler. A candidate that did not converge (verdict `failed`) is not
+//! eligible. The report of the chosen model carries every candidate under `model_selection`.
+
+use serde::Serialize;
+
+use crate::afm::curve::ForceCurve;
+use crate::error::{Error, Result};
+use crate::fit::model::FitModel;
+use crate::fit::objective::Objective;
+use crate::fit::options::FitOptions;
+use crate::fit::plan::Prepared;
+use crate::fit::quantity::{Free, Quantity};
+use crate::fit::report::FitReport;
+use crate::fit::strategy::fit;
+use crate::fit::verdict::Verdict;
+
+/// The name of the criterion in reports.
+pub const CRITERION: &str = "bic";
+
+/// One candidate model of an `auto` fit, as the report lists it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CandidateFit {
+    /// The model: `hertz`, `dmt` or `ad`.
+    pub model: String,
+    /// Its free parameters.
+    pub free: Vec<String>,
+    /// Final cost ½ Σ r² (σ-normalised residuals).
+    pub cost: f64,
+    /// χ²_eff = Σ r_i²/λ_i: the residual sum of squares corrected for correlated noise.
+    pub chi2: f64,
+    /// Number of coordinates k (free parameters and nuisance).
+    pub parameters: usize,
+    /// Number of residuals n.
+    pub points: usize,
+    /// Effective number of independent residuals n_eff = Σ 1/λ_i.
+    pub effective_points: f64,
+    /// BIC = χ²_eff + k ln n_eff.
+    pub bic: f64,
+    /// BIC minus the smallest BIC of the eligible candidates (0 for the chosen one).
+    pub delta_bic: Option<f64>,
+    /// The candidate's verdict (`failed` candidates are not eligible).
+    pub status: Verdict,
+    /// Whether this candidate was chosen.
+    pub chosen: bool,
+    /// Why the candidate could not be fitted at all, if it could not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// The choice of an `auto` fit (the report's `model_selection`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModelSelection {
+    /// The criterion: `bic` (see the module documentation).
+    pub criterion: &'static str,
+    /// The criterion as a formula.
+    pub formula: &'static str,
+    /// The chosen model.
+    pub chosen: String,
+    /// Every candidate, simplest first.
+    pub candidates: Vec<CandidateFit>,
+}
+
+/// A finished fit: the objective it ran on (the chosen model's, for `auto`), its options and
+/// its report.
+#[derive(Debug)]
+pub struct Fitted {
+    /// The objective of the reported model.
+    pub objective: Objective,
+    /// The optimiser options.
+    pub options: FitOptions,
+    /// The report (with `model_selection` for `auto`).
+    pub report: FitReport,
+}
+
+/// The start of a hysteresis factor k_H [1] warm-started from a model without hysteresis.
+const NEAR_NONE: f64 = 1e-3;
+
+/// Starts the free quantities of `options` that `from` fitted as well from its values (a
+/// user's starting value is kept), a k_H it lacks near 0, and the curves' nuisance from its
+/// solution.
+fn warm_start(options: &mut FitOptions, free: &[Free], from: &FitReport, obj: &Objective) {
+    options.nuisance = (obj.experiments.iter())
+        .map(|e| {
+            let n = from.nuisance.iter().find(|(name, _)| *name == e.name);
+            n.map_or_else(Vec::new, |(_, n)| {
+                let mut v = vec![n.contact_offset, n.force_offset];
+                v.extend(n.baseline_slope);
+                v.extend(n.retract_offset);
+                v
+            })
+        })
+        .collect();
+    let has = |n: &str| (from.parameters.iter().chain(&from.derived)).any(|(x, _)| x == n);
+    // A hysteresis the other model lacks starts near none (k_H → 0 is the model without).
+    let near_none = !has("k_H") && !has("W");
+    for f in free {
+        if near_none && f.quantity == Quantity::KH {
+            let given = options.initial.iter().any(|(q, _)| *q == f.quantity);
+            if !given
+                && f.bounds
+                    .is_none_or(|b| b.lo <= NEAR_NONE && NEAR_NONE <= b.hi)
+            {
+                options.initial.push((Quantity::KH, NEAR_NONE));
+            }
+            continue;
+        }
+        let name = f.quantity.name();
+        let value = (from.parameters.iter().chain(&from.derived))
+            .find(|(n, _)| n == name)
+            .map(|(_, e)| e.value);
+        let given = options.initial.iter().any(|(q, _)| *q == f.quantity);
+        if let (Some(v), false) = (value, given) {
+            let inside = f.bounds.is_none_or(|b| b.lo <= v && v <= b.hi);
+            if v.is_finite() && v > 0.0 && inside {
+                options.initial.push((f.quantity, v));
+            }
+        }
+    }
+}
+
+/// The corrected χ², the effective number of residuals and the criterion of `report`'s solution
+/// of `obj`: (χ²_eff, n_eff, BIC).
+pub fn criterion(obj: &Objective, report: &FitReport) -> Result<(f64, f64, f64)> {
+    let r = obj.residuals(&report.solution)?;
+    let lambda = obj.row_inflation();
+    let chi2: f64 = r.iter().zip(&lambda).map(|(r, l)| r * r / l).sum();
+    let n_eff: f64 = lambda.iter().map(|l| 1.0 / l).sum();
+    let k = obj.cols() as f64;
+    Ok((chi2, n_eff, chi2 + k * n_eff.max(1.0).ln()))
+}
+
+/// Fits `curves` with the plan's model; for `auto` with each candidate model, keeping the one
+/// of smallest BIC among those that converged.
+///
+/// # Errors
+/// A model's objective cannot be built (bad curves or settings), or, for `auto`, no candidate
+/// could be fitted (the error of the last one).
+pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fitted> {
+    if prepared.model != FitModel::Auto {
+        let (objective, options) = prepared.objective_for(curves)?;
+        let report = fit(&objective, &options)?;
+        return Ok(Fitted {
+            objective,
+            options,
+            report,
+        });
+    }
+    let run = |model: FitModel, free: &[Free], from: Option<&FitReport>| {
+        prepared
+            .objective_with(curves.clone(), model, free)
+            .and_then(|(objective, mut options)| {
+                if let Some(r) = from {
+                    warm_start(&mut options, free, r, &objective);
+                }
+                let report = fit(&objective, &options)?;
+                Ok(Fitted {
+                    objective,
+                    options,
+                    report,
+                })
+            })
+    };
+    let clock = std::time::Instant::now();
+    let work = std::cell::RefCell::new((0u64, 0u64, 0u64, 0usize));
+    let tally = |f: &Result<Fitted>| {
+        if let Ok(f) = f {
+            let e = &f.report.effort;
+            let mut w = work.borrow_mut();
+            *w = (
+                w.0 + e.iterations,
+                w.1 + e.cost_evaluations,
+                w.2 + e.gradient_evaluations,
+                w.3 + e.starts,
+            );
+        }
+    };
+    let mut fits: Vec<(FitModel, Result<Fitted>)> = (prepared.candidates.iter())
+        .map(|(model, free)| (*model, run(*model, free, None)))
+        .inspect(|(_, f)| tally(f))
+        .collect();
+    // The models are nested, so a richer model's minimum is at most a simpler one's: a
+    // candidate whose cost is above another's when nesting says it need not be (a richer one
+    // above a simpler one; a simpler one above a richer one, whose solution it may share) may
+    // have stopped in a local minimum, and is fitted again from the other's values.
+    for i in 0..fits.len() {
+        for j in 0..fits.len() {
+            let (Ok(a), Ok(b)) = (&fits[i].1, &fits[j].1) else {
+                continue;
+            };
+            if i == j || b.report.cost >= a.report.cost * (1.0 - 1e-6) {
+                continue;
+            }
+            let (model, free) = &prepared.candidates[i];
+            let again = run(*model, free, Some(&b.report));
+            tally(&again);
+            if let Ok(again) = again {
+                if again.report.cost < a.report.cost * (1.0 - 1e-9) {
+                    fits[i].1 = Ok(again);
+                }
+            }
+        }
+    }
+    let mut rows = Vec::with_capacity(fits.len());
+    for (model, run) in &fits {
+        let free = (prepared.candidates.iter())
+            .find(|(m, _)| m == model)
+            .map(|(_, f)| f.iter().map(|f| f.quantity.name().to_string()).collect())
+            .unwrap_or_default();
+        let row = match run {
+            Ok(f) => {
+                let (chi2, n_eff, bic) = criterion(&f.objective, &f.report)?;
+                CandidateFit {
+                    model: model.name(),
+                    free,
+                    cost: f.report.cost,
+                    chi2,
+                    parameters: f.objective.cols(),
+                    points: f.objective.rows(),
+                    effective_points: n_eff,
+                    bic,
+                    delta_bic: None,
+                    status: f.report.status,
+                    chosen: false,
+                    error: None,
+                }
+            }
+            Err(e) => CandidateFit {
+                model: model.name(),
+                free,
+                cost: f64::NAN,
+                chi2: f64::NAN,
+                parameters: 0,
+                points: 0,
+                effective_points: 0.0,
+                bic: f64::NAN,
+                delta_bic: None,
+                status: Verdict::Failed,
+                chosen: false,
+                error: Some(e.to_string()),
+            },
+        };
+        rows.push(row);
+    }
+    let eligible = |r: &CandidateFit| r.status != Verdict::Failed && r.bic.is_finite();
+    // The smallest BIC; on a tie the simpler (earlier) candidate.
+    let best = (rows.iter().enumerate()).filter(|(_, r)| eligible(r)).fold(
+        None::<(usize, f64)>,
+        |b, (i, r)| match b {
+            Some((_, v)) if v <= r.bic => b,
+            _ => Some((i, r.bic)),
+        },
+    );
+    // No candidate converged: report the richest one that ran, as failed.
+    let chosen = match best {
+        Some((i, _)) => i,
+        None => match fits.iter().rposition(|(_, r)| r.is_ok()) {
+            Some(i) => i,
+            None => {
+                let last = fits.into_iter().next_back().map(|(_, r)| r);
+                return match last {
+                    Some(Err(e)) => Err(e),
+                    _ => Err(Error::Fit("--model auto: no candidate model".into())),
+                };
+            }
+        },
+    };
+    let min = best.map(|b| b.1);
+    for (i, r) in rows.iter_mut().enumerate() {
+        r.chosen = i == chosen;
+        if let (Some(m), true) = (min, eligible(r)) {
+            r.delta_bic = Some(r.bic - m);
+        }
+    }
+    let selection = ModelSelection {
+        criterion: CRITERION,
+        formula: "BIC = chi2_eff + k ln n_eff; chi2_eff = sum r_i^2/lambda_i, n_eff = sum \
+                  1/lambda_i (lambda_i: the long-run variance ratio of the curve's noise)",
+        chosen: rows[chosen].model.clone(),
+        candidates: rows,
+    };
+    let (_, run) = fits.swap_remove(chosen);
+    let mut fitted = run?;
+    fitted.report.model_selection = Some(selection);
+    // The work of every candidate and refit, not the chosen one's alone.
+    let (iterations, costs, jacobians, starts) = work.into_inner();
+    let effort = &mut fitted.report.effort;
+    effort.iterations = iterations;
+    effort.cost_evaluations = costs;
+    effort.gradient_evaluations = jacobians;
+    effort.starts = starts;
+    effort.wall_time_s = clock.elapsed().as_secs_f64();
+    Ok(fitted)
+}
