@@ -9,8 +9,10 @@ use crate::fit::candidate::{Candidate, Search};
 use crate::fit::covariance::analyse_conditional;
 use crate::fit::experiment::dispatch;
 use crate::fit::objective::Objective;
+use crate::fit::quality::{curve_quality, rating};
 use crate::fit::quantity::Quantity;
 use crate::fit::report::{Estimate, ExperimentFit, FitReport};
+use crate::fit::tabor::tabor;
 use crate::fit::verdict::{judge, Verdict};
 use crate::fit::warnings::findings;
 
@@ -23,6 +25,7 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         ..
     } = found.best;
     let u0 = found.u0;
+    let stand_ins = found.stand_ins;
     let np = obj.set.len();
     let (r, jac) = obj.jacobian(&u)?;
     let mut work = found.work;
@@ -131,6 +134,7 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         effort: work,
         model: obj.fit_model.name(),
         model_selection: None,
+        tabor: None,
         cost,
         residual_variance: a.s2,
         dof: obj.rows() as i64 - obj.cols() as i64,
@@ -146,8 +150,32 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         report.converged = false;
         report.reason = format!("non-finite estimate {name} = {}", e.value);
     }
-    let found = findings(obj, &a, &report);
+    // The Tabor parameter where adhesion is fitted.
+    let adhesion_free = (obj.set.free.iter()).any(|f| {
+        matches!(
+            f.quantity,
+            Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W
+        )
+    });
+    if adhesion_free && !obj.fit_model.elastic() {
+        report.tabor = tabor(p_fit.r_eff, p_fit.e_star, p_fit.f_l, p_fit.a_f0).map(|mut t| {
+            let inputs = [Quantity::EStar, Quantity::E, Quantity::FL, Quantity::AF0];
+            t.determined = (report.parameters.iter().zip(&obj.set.free))
+                .filter(|(_, f)| inputs.contains(&f.quantity))
+                .all(|((_, e), _)| e.std_error.is_some_and(|s| s < 0.5 * e.value.abs()));
+            t
+        });
+    }
+    let found = findings(obj, &a, &report, &stand_ins);
     (report.status, report.reasons) = judge(&found);
+    // Quality ratings, with the verdict known (a failed fit rates 0).
+    for (k, ex) in report.experiments.iter_mut().enumerate() {
+        let rows = &r[obj.rows_of(k)];
+        if let Some(t) = curve_quality(obj, k, &u, rows) {
+            ex.quality = Some(rating(&t, report.status));
+            ex.quality_terms = Some(t);
+        }
+    }
     report.warnings = found.into_iter().map(|f| f.text).collect();
     Ok(report)
 }
@@ -262,6 +290,8 @@ pub(crate) fn experiment_fits(obj: &Objective, pred: &[Vec<f64>]) -> Vec<Experim
                 rms: (ss_res / n).sqrt(),
                 rms_unit: dispatch!(&e.kind, m => m.rms_unit()),
                 r2: r2.filter(|x| x.is_finite()),
+                quality: None,
+                quality_terms: None,
             }
         })
         .collect()

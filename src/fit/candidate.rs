@@ -1,6 +1,7 @@
 //! What the search hands to the report: the best point found ([`Candidate`]) with the start it
 //! came from and the work it took ([`Search`]).
 
+use crate::fit::quantity::Quantity;
 use crate::fit::report::FitWork;
 
 /// The best point a run (or a series of runs) reached.
@@ -28,4 +29,6 @@ pub struct Search {
     pub u0: Vec<f64>,
     /// Iterations, evaluations and starts so far (wall time not yet set).
     pub work: FitWork,
+    /// The free quantities that started from a stand-in value (`fit::starts::stand_ins`).
+    pub stand_ins: Vec<Quantity>,
 }

@@ -17,12 +17,14 @@ pub mod options;
 pub mod plan;
 pub mod points;
 pub mod problem;
+pub mod quality;
 pub mod quantity;
 pub mod report;
 pub mod select;
 pub mod setup;
 pub mod starts;
 pub mod strategy;
+pub mod tabor;
 pub mod verdict;
 pub mod warnings;
 

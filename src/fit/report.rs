@@ -10,8 +10,10 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 use crate::afm::noise::NoiseMethod;
+use crate::fit::quality::QualityTerms;
 use crate::fit::quantity::Bound;
 use crate::fit::select::ModelSelection;
+use crate::fit::tabor::Tabor;
 use crate::fit::verdict::Verdict;
 
 /// One fitted parameter [SI].
@@ -90,6 +92,11 @@ pub struct ExperimentFit {
     pub rms_unit: &'static str,
     /// Coefficient of determination 1 − SS_res/SS_tot (`None` with fewer than 2 points).
     pub r2: Option<f64>,
+    /// Quality rating 0–10 of a force curve's fit (`fit::quality`: misfit, residual
+    /// structure, contact depth and coverage; 0 for a failed fit); `null` for other kinds.
+    pub quality: Option<f64>,
+    /// The rating's terms, each in [0, 1]; `null` for other kinds.
+    pub quality_terms: Option<QualityTerms>,
 }
 
 /// The work a fit took: optimiser iterations, residual and Jacobian evaluations, starts and
@@ -155,6 +162,10 @@ pub struct FitReport {
     /// (`fit::select`); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model_selection: Option<ModelSelection>,
+    /// The Tabor parameter of the fitted adhesion (`fit::tabor`), when the model has
+    /// attraction and an adhesion parameter is free; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tabor: Option<Tabor>,
     /// Final cost ½ Σ r² (weighted, σ-normalised residuals).
     pub cost: f64,
     /// Residual variance s² = Σ r² / (n − p) that scales the covariance.

@@ -4,11 +4,15 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::contact::params::Params;
 use crate::error::Result;
 use crate::fit::guess::guess;
 use crate::fit::objective::Objective;
 use crate::fit::options::FitOptions;
-use crate::fit::quantity::Free;
+use crate::fit::quantity::{Free, Quantity};
+use crate::fit::setup::{
+    STAND_IN_MODULUS, START_ADHESION_DISTANCE, START_ADHESION_FORCE, START_HYSTERESIS_FACTOR,
+};
 
 /// The coordinates of the initial guess (bounds respected). Each curve's range edge is put
 /// where its retract shows the cut-off, when it does; see `start_coordinates`.
@@ -28,11 +32,8 @@ pub(crate) fn start_coordinates(obj: &Objective, opts: &FitOptions, data_edge: b
         .free
         .iter()
         .map(|f: &Free| {
-            let given = opts.initial.iter().find(|(q, _)| *q == f.quantity);
-            let mut x = given.map_or_else(|| obj.set.value_of(&g.params, f.quantity), |g| g.1);
-            if !(x.is_finite() && x > 0.0) {
-                x = obj.set.value_of(&obj.set.base, f.quantity);
-            }
+            let x = start_value(obj, opts, &g.params, f.quantity)
+                .unwrap_or_else(|| stand_in(&g.params, f.quantity));
             f.coordinate(x)
         })
         .collect();
@@ -51,6 +52,59 @@ pub(crate) fn start_coordinates(obj: &Objective, opts: &FitOptions, data_edge: b
         u.extend(obj.nuisance_coordinates(k, &n, a_f0));
     }
     u
+}
+
+/// The start of `q`: the user's, else the guess's (`guessed`), else the description's, where it
+/// is finite and > 0 (the fit works in ln q); `None` where none is (a value of 0 a scenario
+/// holds, that the data show no feature of).
+fn start_value(
+    obj: &Objective,
+    opts: &FitOptions,
+    guessed: &Params<f64>,
+    q: Quantity,
+) -> Option<f64> {
+    let ok = |x: f64| (x.is_finite() && x > 0.0).then_some(x);
+    let given = opts.initial.iter().find(|(x, _)| *x == q).map(|g| g.1);
+    given
+        .and_then(ok)
+        .or_else(|| ok(obj.set.value_of(guessed, q)))
+        .or_else(|| ok(obj.set.value_of(&obj.set.base, q)))
+}
+
+/// The stand-in start of a quantity that has no start ([`start_value`]): a_F0 1 nm
+/// ([`START_ADHESION_DISTANCE`]), F_L 10 pN ([`START_ADHESION_FORCE`]), k_H 1
+/// ([`START_HYSTERESIS_FACTOR`]), W = k_H a_F0 F_L with these, G_eff = 0.4 E*, µ = 0.3,
+/// E* or E 1 TPa ([`STAND_IN_MODULUS`]).
+pub fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
+    let a = if p.a_f0 > 0.0 {
+        p.a_f0
+    } else {
+        START_ADHESION_DISTANCE
+    };
+    let f = if p.f_l > 0.0 {
+        p.f_l
+    } else {
+        START_ADHESION_FORCE
+    };
+    match q {
+        Quantity::AF0 => START_ADHESION_DISTANCE,
+        Quantity::FL => START_ADHESION_FORCE,
+        Quantity::KH => START_HYSTERESIS_FACTOR,
+        Quantity::W => START_HYSTERESIS_FACTOR * a * f,
+        Quantity::GEff => 0.4 * p.e_star,
+        Quantity::Mu => 0.3,
+        Quantity::EStar | Quantity::E => STAND_IN_MODULUS,
+    }
+}
+
+/// The free quantities that start from a [`stand_in`]: no starting value, no data feature,
+/// and 0 (or no value) in the scenario or description.
+pub fn stand_ins(obj: &Objective, opts: &FitOptions) -> Vec<Quantity> {
+    let g = guess(obj);
+    (obj.set.free.iter())
+        .map(|f| f.quantity)
+        .filter(|&q| start_value(obj, opts, &g.params, q).is_none())
+        .collect()
 }
 
 /// Points of the multi-start scan per requested start.

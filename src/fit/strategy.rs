@@ -16,7 +16,7 @@ use crate::fit::objective::Objective;
 use crate::fit::problem::{count, from_contact, run, Run};
 use crate::fit::quantity::Quantity;
 use crate::fit::report::{FitReport, FitWork};
-use crate::fit::starts::{multistart, start_coordinates};
+use crate::fit::starts::{multistart, stand_ins, start_coordinates};
 
 pub use crate::fit::options::FitOptions;
 pub use crate::fit::starts::{initial_coordinates, SCAN_PER_START};
@@ -179,6 +179,7 @@ pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     };
     Ok(Search {
         best,
+        stand_ins: stand_ins(obj, opts),
         u0,
         work: FitWork {
             iterations: iters,

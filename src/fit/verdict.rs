@@ -10,10 +10,12 @@
 //!   ([`Check::AtBound`]) or run away ([`Check::RanAway`]), a misfit beyond the noise
 //!   ([`Check::Misfit`]), too few fitted points in contact ([`Check::FewInContact`]), a
 //!   contact point outside the data ([`Check::ContactOutside`]), a fitting range holding only
-//!   baseline ([`Check::BaselineOnly`]).
+//!   baseline ([`Check::BaselineOnly`]), a parameter with no start that the data did not move
+//!   from its stand-in ([`Check::ZeroStart`]).
 //! - warnings only (the verdict stays good): strong correlations, large standard errors,
-//!   ill-conditioning and too few residuals for standard errors; the values are still a
-//!   determined minimum, read their errors.
+//!   ill-conditioning, too few residuals for standard errors, a stand-in start the data moved
+//!   away from, a Tabor parameter in the JKR regime; the values are still a determined
+//!   minimum, read their errors (and, in the JKR regime, the model's validity).
 
 use serde::Serialize;
 
@@ -69,6 +71,14 @@ pub enum Check {
     NoStandardErrors,
     /// The optimiser did not converge.
     NotConverged,
+    /// A free parameter had no start (0 in the scenario, no data feature, no `--initial`),
+    /// started from a stand-in, and the data did not move it.
+    ZeroStart,
+    /// As [`Check::ZeroStart`], but the data moved it away from the stand-in (a warning).
+    StandInStart,
+    /// The Tabor parameter of the fitted adhesion is in the JKR regime (`fit::tabor`), where
+    /// the DMT-type model does not hold (a warning).
+    JkrRegime,
 }
 
 /// Fewer fitted points in contact than this make a curve's fit poor: a modulus (and the
@@ -92,6 +102,9 @@ impl Check {
             Check::BaselineOnly => "baseline_only",
             Check::NoStandardErrors => "no_standard_errors",
             Check::NotConverged => "not_converged",
+            Check::ZeroStart => "zero_start",
+            Check::StandInStart => "stand_in_start",
+            Check::JkrRegime => "jkr_regime",
         }
     }
 
@@ -106,8 +119,11 @@ impl Check {
             | Check::Misfit
             | Check::FewInContact
             | Check::ContactOutside
-            | Check::BaselineOnly => Verdict::Poor,
+            | Check::BaselineOnly
+            | Check::ZeroStart => Verdict::Poor,
             Check::Correlated
+            | Check::StandInStart
+            | Check::JkrRegime
             | Check::LargeError
             | Check::IllConditioned
             | Check::NoStandardErrors => Verdict::Good,

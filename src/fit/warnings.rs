@@ -7,6 +7,7 @@ use crate::fit::experiment::dispatch;
 use crate::fit::objective::Objective;
 use crate::fit::quantity::Quantity;
 use crate::fit::report::FitReport;
+use crate::fit::tabor::{Regime, JKR_LIMIT};
 use crate::fit::verdict::{Check, Finding, MIN_IN_CONTACT};
 
 /// Collects findings: a check and its text.
@@ -22,7 +23,14 @@ impl Findings {
 /// and numerical (undetermined directions, strong correlations, large errors, misfit).
 /// Each finding carries its [`Check`], which decides whether it weighs on the verdict
 /// (`fit::verdict`); the warnings are their texts.
-pub(crate) fn findings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec<Finding> {
+/// `stand_ins` are the free quantities that started from a stand-in value (no start, no data
+/// feature, 0 in the scenario).
+pub(crate) fn findings(
+    obj: &Objective,
+    a: &Analysis,
+    report: &FitReport,
+    stand_ins: &[Quantity],
+) -> Vec<Finding> {
     let mut w = Findings(Vec::new());
     let tangential = obj
         .experiments
@@ -160,6 +168,34 @@ pub(crate) fn findings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
         }
     }
     for (f, (name, e)) in obj.set.free.iter().zip(&report.parameters) {
+        if stand_ins.contains(&f.quantity) {
+            // ln x cannot start from 0: the fit started from a stand-in. Where the data did
+            // not move it, the value is the stand-in's, not the data's.
+            let moved = (e.value / e.initial).ln().abs();
+            let stuck = !(moved.is_finite() && moved > 1e-3);
+            w.push(
+                if stuck {
+                    Check::ZeroStart
+                } else {
+                    Check::StandInStart
+                },
+                format!(
+                    "{name} had no start (0 in the scenario or description, no feature of it in \
+                     the data, no --initial): it started from the stand-in {:.4e} {}{}",
+                    e.initial,
+                    e.unit,
+                    if stuck {
+                        format!(
+                            " and the data did not move it (it ended at {:.4e}): give a start \
+                             with --initial {name}=VALUE, or fix it",
+                            e.value
+                        )
+                    } else {
+                        format!(" and ended at {:.4e}", e.value)
+                    }
+                ),
+            );
+        }
         match f.bounds {
             Some(b) if e.at_bound.is_some() => w.push(
                 Check::AtBound,
@@ -227,6 +263,17 @@ pub(crate) fn findings(obj: &Objective, a: &Analysis, report: &FitReport) -> Vec
         );
     }
     contact(obj, report, &mut w);
+    if let Some(t) = (report.tabor.as_ref()).filter(|t| t.regime == Regime::Jkr && t.determined) {
+        w.push(
+            Check::JkrRegime,
+            format!(
+                "Tabor parameter {:.3} > {JKR_LIMIT}: the fitted contact is in the JKR regime, \
+                 where this DMT-type model (attraction outside a Hertz contact) does not hold; \
+                 read E* and F_L as biased (W_a = {:.3e} J/m², z0 = a_F0 = {:.3e} m)",
+                t.value, t.work_of_adhesion_j_m2, t.z0_m
+            ),
+        );
+    }
     if !report.converged {
         w.push(
             Check::NotConverged,

@@ -312,3 +312,162 @@ fn a_batch_exits_with_its_worst_verdict() {
     args.push("--accept-poor");
     batch(&args).assert().code(0);
 }
+
+/// The silica scenario with `from` replaced by `to` (e.g. a value set to 0), in `dir`.
+fn scenario_with(dir: &std::path::Path, from: &str, to: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root(SILICA)).unwrap();
+    assert!(text.contains(from), "{from}");
+    let p = dir.join("scenario.toml");
+    std::fs::write(&p, text.replace(from, to)).unwrap();
+    p
+}
+
+#[test]
+fn a_zero_start_the_data_do_not_move_is_poor() {
+    // µ = 0 in the scenario: ln µ has no start, the fit starts it from the stand-in 0.3, and
+    // a normal force curve cannot move it (it carries no friction).
+    let dir = tempfile::tempdir().unwrap();
+    let sc = scenario_with(
+        dir.path(),
+        "friction_coefficient = 0.3",
+        "friction_coefficient = 0.0",
+    );
+    let mut p = plan(&[Quantity::EStar, Quantity::Mu]);
+    p.scenario = Some(sc);
+    let r = fit_with(p, vec![curve(11)]);
+    consistent(&r);
+    assert_eq!(r.status, Verdict::Poor);
+    assert!(reasons(&r).contains(&"zero_start"), "{:?}", r.reasons);
+    let mu = &r.parameters.iter().find(|(n, _)| n == "mu").unwrap().1;
+    assert_eq!((mu.initial, mu.value), (0.3, 0.3));
+    // Never "ran away from its start (0 → 0)".
+    assert!(r
+        .warnings
+        .iter()
+        .all(|w| !w.contains("0.0000e0 → 0.0000e0")));
+}
+
+#[test]
+fn a_zero_in_the_scenario_starts_from_the_data() {
+    // F_L = 0 in the scenario and a jump-in hidden in the 2 nN noise (F_L = 5 nN < 5σ): F_L
+    // starts from the largest depth the noise can hide, 2.5σ, not from 0 (where ln F_L would
+    // be stuck), and the curve pulls it to its true 5 nN.
+    let dir = tempfile::tempdir().unwrap();
+    let sc = scenario_with(
+        dir.path(),
+        "adhesion_force_n = 5e-9 ",
+        "adhesion_force_n = 0.0 ",
+    );
+    let mut p = plan(&[Quantity::EStar, Quantity::FL]);
+    p.scenario = Some(sc);
+    let r = fit_with(p, vec![curve(12)]);
+    consistent(&r);
+    let fl = &r.parameters.iter().find(|(n, _)| n == "F_L").unwrap().1;
+    let sigma = r.nuisance[0].1.noise;
+    assert!(
+        (fl.initial / (2.5 * sigma) - 1.0).abs() < 1e-9,
+        "{:e}",
+        fl.initial
+    );
+    let se = fl.std_error.unwrap();
+    assert!(
+        (fl.value - 5e-9).abs() < 4.0 * se,
+        "F_L {:e} ± {se:e}",
+        fl.value
+    );
+    assert!(
+        r.warnings.iter().all(|w| !w.contains("no start")),
+        "{:?}",
+        r.warnings
+    );
+    assert_eq!(r.status, Verdict::Good, "{:?}", r.reasons);
+}
+
+#[test]
+fn the_tabor_parameter_is_reported_with_adhesion_and_warns_in_jkr() {
+    // The silica curve: μ_T = (R W_a²/(E*² a_F0³))^{1/3} with W_a = F_L/(2πR), from the
+    // fitted values, and DMT (the paper's values give 0.0265).
+    // (a_F0 stays the scenario's: the 400-point curve has hardly a point in its 0.34 nm
+    // range, so a free a_F0 would be undetermined, and so would μ_T.)
+    let r = fit_with(plan(&[Quantity::EStar, Quantity::FL]), vec![curve(13)]);
+    let t = r.tabor.as_ref().expect("adhesion is fitted");
+    let v = |n: &str| r.parameters.iter().find(|(x, _)| x == n).unwrap().1.value;
+    let (fl, a, e) = (v("F_L"), 0.336e-9_f64, v("E_star"));
+    let w_a = fl / (2.0 * std::f64::consts::PI * 0.6e-6);
+    let mu = (0.6e-6 * w_a * w_a / (e * e * a.powi(3))).cbrt();
+    assert!((t.value - mu).abs() < 1e-9 * mu, "{} vs {mu}", t.value);
+    assert!(
+        t.value < 0.1 && serde_json::to_value(t).unwrap()["regime"] == "dmt",
+        "{t:?} {:?}",
+        r.parameters
+    );
+    assert!(r.warnings.iter().all(|w| !w.contains("JKR")));
+    // No adhesion free: no Tabor parameter.
+    assert!(fit_with(plan(&[Quantity::EStar]), vec![curve(13)])
+        .tabor
+        .is_none());
+    // A soft sample (E = 3.9 MPa, E* = 2.0 MPa) with the same adhesion is deep in JKR: the
+    // true μ_T = 0.0265 × (38.6 GPa / 2.0 MPa)^{2/3} ≈ 19; the fit warns (the verdict stays
+    // with the fit).
+    let dir = tempfile::tempdir().unwrap();
+    let sc = scenario_with(
+        dir.path(),
+        "youngs_modulus_pa = 75e9",
+        "youngs_modulus_pa = 3.9e6",
+    );
+    let soft = Scenario::load(&sc).unwrap();
+    let p = soft.scene(Model::AND).unwrap().params;
+    let opts = SynthOptions {
+        points: 400,
+        noise: 1e-10,
+        seed: 14,
+        max_load: 2e-8,
+        ..SynthOptions::default()
+    };
+    let c = synthesize("soft", &p, Model::AND.normal, &opts).unwrap();
+    let mut pl = plan(&[Quantity::EStar, Quantity::FL]);
+    pl.scenario = Some(sc);
+    let truth = adhfit::fit::tabor::tabor(p.r_eff, p.e_star, p.f_l, p.a_f0).unwrap();
+    assert!(truth.value > 5.0, "{}", truth.value);
+    let r = fit_with(pl, vec![c]);
+    let t = r.tabor.as_ref().unwrap();
+    assert!(
+        (t.value / truth.value - 1.0).abs() < 0.2,
+        "{} vs {}",
+        t.value,
+        truth.value
+    );
+    assert!(
+        r.warnings.iter().any(|w| w.contains("JKR regime")),
+        "{:?}",
+        r.warnings
+    );
+}
+
+#[test]
+fn the_quality_rating_follows_its_terms() {
+    // A clean fit rates high; the same curve weighed with a 10× too small noise (misfit 10×,
+    // q_fit = (1.2/10)² ≈ 0.014) rates near 0; each rating is 10 × the product of its terms.
+    let good = fit_with(plan(&[Quantity::EStar, Quantity::FL]), vec![curve(15)]);
+    let e = &good.experiments[0];
+    let t = e.quality_terms.unwrap();
+    assert!(e.quality.unwrap() >= 8.0, "{:?} {t:?}", e.quality);
+    let product = 10.0 * t.misfit * t.structure * t.depth * t.coverage;
+    assert!((e.quality.unwrap() - product).abs() <= 0.05 + 1e-12);
+    assert_eq!(t.misfit, 1.0);
+    let mut p = plan(&[Quantity::EStar, Quantity::FL]);
+    p.curve.noise = Some(2e-10);
+    let bad = fit_with(p, vec![curve(15)]);
+    let tb = bad.experiments[0].quality_terms.unwrap();
+    let rho = bad.experiments[0].rms / 2e-10;
+    assert!((tb.misfit - (1.2 / rho).powi(2)).abs() < 1e-12);
+    assert!(bad.experiments[0].quality.unwrap() < 1.0);
+    // Depth: the largest fitted force above the baseline over σ, log10(s)/2 — the curve is
+    // loaded to 1 µN with 2 nN noise: s ≈ 500, full marks.
+    assert_eq!(t.depth, 1.0);
+    // A failed fit rates 0.
+    let mut p = plan(&[Quantity::EStar, Quantity::FL]);
+    p.max_iterations = Some(1);
+    let failed = fit_with(p, vec![curve(15)]);
+    assert_eq!(failed.experiments[0].quality, Some(0.0));
+}

@@ -339,8 +339,12 @@ impl Measurement for CurveTarget {
             let a_now = ft.a_f0.unwrap_or(base.a_f0);
             0.5 * (ft.f_a - fl) * (a_now + ft.h_u)
         });
+        // A jump-in hidden in the noise is at most 5σ deep (`features`' threshold): F_L then
+        // starts at half of that, not at a stand-in the logarithmic coordinate cannot climb
+        // from (its gradient vanishes with F_L).
+        let f_l = ft.f_l.or((noise > 0.0).then_some(2.5 * noise));
         Clues {
-            f_l: ft.f_l,
+            f_l,
             a_f0,
             e_star,
             w,
