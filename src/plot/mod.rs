@@ -1,4 +1,5 @@
-//! SVG figures (plotters): a fit's force curves ([`fit_curves`]) and the paper-style figures
+//! SVG figures (plotters): a fit's force curves ([`fit_curves`], zoomed on the contact
+//! region [`FittedCurve::zoom`]) and the paper-style figures
 //! of simulated impacts ([`impact_figures`], [`impact_figure_files`]); and, written directly,
 //! heat maps of a fitted quantity over a force map ([`heat_map_svg`], [`write_heat_map`]).
 //! Every file is drawn to a temporary name and renamed on success, so a failure leaves nothing
@@ -8,11 +9,14 @@ use std::path::Path;
 
 use crate::error::Error;
 
+mod axis;
+mod decimate;
 mod fit;
 mod heatmap;
 mod impact;
 mod labels;
 mod viridis;
+mod zoom;
 
 pub use fit::fit_curves;
 pub use heatmap::{
@@ -20,6 +24,7 @@ pub use heatmap::{
 };
 pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
 pub use viridis::viridis;
+pub use zoom::{FittedCurve, Span};
 
 /// Checks that `path` names an SVG file (extension `.svg`, any case): the figures are drawn
 /// as SVG only, and SVG under another name (`.png`) would mislead every viewer.

@@ -1,0 +1,250 @@
+//! The zoom of a fitted force curve's figure: the contact region, from as far before the
+//! fitted contact point as the probe went past it (or as far as the attraction reaches, if
+//! that is farther) to the deepest overlap; and cutting a polyline to such a window.
+
+/// An overlap range [m] in model coordinates h − c (c the fitted contact offset).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Span {
+    /// Lower end [m].
+    pub lo: f64,
+    /// Upper end [m].
+    pub hi: f64,
+}
+
+impl Span {
+    /// True when `x` [m] lies in the span (ends included).
+    pub fn contains(&self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+}
+
+/// A force curve after a fit, every slice one value per data point, baselines removed.
+#[derive(Clone, Copy, Debug)]
+pub struct FittedCurve<'a> {
+    /// Model overlap h − c [m] (c the fitted contact offset).
+    pub overlap: &'a [f64],
+    /// Measured force minus the fitted baseline (offset, slope, retract offset) [N].
+    pub force: &'a [f64],
+    /// Model force minus the same baseline: the contact force [N].
+    pub model: &'a [f64],
+}
+
+/// Margin on each side of the zoom, as a fraction of its width before the margin.
+const MARGIN: f64 = 0.08;
+/// The model counts as attracting where its contact force exceeds this fraction of its
+/// largest magnitude (the laws have compact support; this only absorbs rounding).
+const MODEL_TOL: f64 = 1e-3;
+/// A dip of the measured force below the baseline before contact counts as attraction when
+/// deeper than this many noise σ ...
+const DIP_SIGMAS: f64 = 5.0;
+/// ... and than this fraction of the largest measured |force|.
+const DIP_FRACTION: f64 = 0.05;
+
+impl FittedCurve<'_> {
+    /// The zoom window [m] of overlap h − c: from −max(d, r) to d, d the deepest overlap and
+    /// r the attraction range (the farthest point before contact where the model's contact
+    /// force is not zero, or where the measured force has its deepest dip below the
+    /// baseline, if that dip stands out of the noise by 5 σ and 5 % of the largest force),
+    /// widened by 8 % on each side and kept within the whole curve's range padded by 5 %.
+    /// A curve the fit leaves out of contact (d ≤ 0) is shown whole.
+    pub fn zoom(&self) -> Span {
+        let n = self.overlap.len().min(self.force.len()).min(self.model.len());
+        let ok: Vec<usize> = (0..n)
+            .filter(|&i| {
+                self.overlap[i].is_finite() && self.force[i].is_finite() && self.model[i].is_finite()
+            })
+            .collect();
+        let (w0, w1) = crate::plot::range(ok.iter().map(|&i| self.overlap[i]));
+        let whole = Span { lo: w0, hi: w1 };
+        let depth = ok.iter().map(|&i| self.overlap[i]).fold(f64::MIN, f64::max);
+        if ok.is_empty() || depth <= 0.0 {
+            return whole;
+        }
+        let before: Vec<usize> = ok.iter().copied().filter(|&i| self.overlap[i] < 0.0).collect();
+        let peak = |v: &[f64]| ok.iter().fold(0.0f64, |m, &i| m.max(v[i].abs()));
+        let model_tol = MODEL_TOL * peak(self.model);
+        let r_model = before
+            .iter()
+            .filter(|&&i| self.model[i].abs() > model_tol)
+            .map(|&i| -self.overlap[i])
+            .fold(0.0, f64::max);
+        let finite: Vec<f64> = ok.iter().map(|&i| self.force[i]).collect();
+        let sigma = crate::afm::features::noise_estimate(&finite);
+        let dip_tol = (DIP_SIGMAS * sigma).max(DIP_FRACTION * peak(self.force));
+        let r_data = before
+            .iter()
+            .min_by(|&&a, &&b| self.force[a].total_cmp(&self.force[b]))
+            .filter(|&&i| -self.force[i] > dip_tol)
+            .map_or(0.0, |&i| -self.overlap[i]);
+        let reach = depth.max(r_model).max(r_data);
+        let pad = MARGIN * (reach + depth);
+        Span {
+            lo: (-reach - pad).max(whole.lo),
+            hi: (depth + pad).min(whole.hi),
+        }
+    }
+}
+
+/// The parts of the polyline `pts` (x, y) inside `lo ≤ x ≤ hi`, each a polyline of its own;
+/// a segment that crosses an end is cut there (linear interpolation), so the line reaches the
+/// window's edge and stops.
+pub(crate) fn clip(pts: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Vec<(f64, f64)>> {
+    let inside = |p: &(f64, f64)| lo <= p.0 && p.0 <= hi;
+    let cut = |a: (f64, f64), b: (f64, f64), x: f64| {
+        let t = (x - a.0) / (b.0 - a.0);
+        (x, a.1 + t * (b.1 - a.1))
+    };
+    // The crossing of the edge between an inside point `a` and an outside point `b`.
+    let edge = |a: (f64, f64), b: (f64, f64)| cut(a, b, if b.0 < lo { lo } else { hi });
+    let mut parts = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for (i, &p) in pts.iter().enumerate() {
+        let prev = i.checked_sub(1).map(|j| pts[j]);
+        match (inside(&p), prev) {
+            (true, Some(q)) if !inside(&q) && q.0.is_finite() => {
+                cur.push(edge(p, q));
+                cur.push(p);
+            }
+            (true, _) => cur.push(p),
+            (false, Some(q)) if inside(&q) => {
+                if p.0.is_finite() {
+                    cur.push(edge(q, p));
+                }
+                parts.push(std::mem::take(&mut cur));
+            }
+            (false, Some(q)) if p.0.is_finite() && q.0.is_finite() && q.0.min(p.0) < lo && q.0.max(p.0) > hi => {
+                // A segment over the whole window.
+                let (a, b) = if q.0 < p.0 { (q, p) } else { (p, q) };
+                parts.push(vec![cut(a, b, lo), cut(a, b, hi)]);
+            }
+            (false, _) => {}
+        }
+    }
+    parts.push(cur);
+    parts.retain(|p| p.len() > 1);
+    parts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// A Hertz curve in data coordinates: approach from −20 µm to the contact point c₀ = 3 µm
+    /// and on to 3.5 µm (500 nm indentation), back the same way; F = k (h − c₀)^{3/2}.
+    fn hertz(c0: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = 2000;
+        let (start, end) = (-20e-6, c0 + 500e-9);
+        let mut h: Vec<f64> = (0..n)
+            .map(|i| start + (end - start) * i as f64 / (n - 1) as f64)
+            .collect();
+        let back: Vec<f64> = h.iter().rev().copied().collect();
+        h.extend(back);
+        let f = h
+            .iter()
+            .map(|&h| {
+                let d = h - c0;
+                if d > 0.0 { 2.0 * d * d.sqrt() } else { 0.0 }
+            })
+            .collect();
+        (h, f)
+    }
+
+    #[test]
+    fn the_zoom_spans_the_contact_region_of_a_known_contact_point() {
+        let c0 = 3e-6;
+        let (h, f) = hertz(c0);
+        // The fitted contact offset is the true one: the overlap is h − c₀.
+        let x: Vec<f64> = h.iter().map(|h| h - c0).collect();
+        let z = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
+        let depth = 500e-9;
+        assert!(z.contains(0.0) && z.contains(depth * (1.0 - 1e-12)), "{z:?}");
+        // From −d to d with 8 % of 2d on either side.
+        assert_relative_eq!(z.lo, -depth - 0.16 * depth, max_relative = 1e-9);
+        assert_relative_eq!(z.hi, depth + 0.16 * depth, max_relative = 1e-9);
+        // The 23 µm of baseline before contact are left to the overview.
+        assert!(z.lo > -2.0 * depth);
+    }
+
+    #[test]
+    fn attraction_farther_out_than_the_indentation_widens_the_zoom() {
+        let c0 = 3e-6;
+        let (h, mut f) = hertz(c0);
+        let x: Vec<f64> = h.iter().map(|h| h - c0).collect();
+        let model = f.clone();
+        // A pull-off 2 µm before contact on the retract: a dip of −1 (the indentation's
+        // force peak is 2 × (5e-7)^{3/2} ≈ 7e-10, so it is the largest force here).
+        let i_dip = x
+            .iter()
+            .enumerate()
+            .skip(2000)
+            .min_by(|a, b| (a.1 + 2e-6).abs().total_cmp(&(b.1 + 2e-6).abs()))
+            .map(|(i, _)| i)
+            .unwrap();
+        f[i_dip] = -1e-9;
+        let z = FittedCurve { overlap: &x, force: &f, model: &model }.zoom();
+        assert!(z.contains(x[i_dip]) && z.contains(0.0), "{z:?}");
+        assert_relative_eq!(z.lo, x[i_dip] - 0.08 * (-x[i_dip] + 500e-9), max_relative = 1e-9);
+        // The model's own attraction counts as well: an attractive tail down to −1 µm.
+        let tail: Vec<f64> = x
+            .iter()
+            .zip(&model)
+            .map(|(&x, &m)| if (-1e-6..0.0).contains(&x) { -1e-10 } else { m })
+            .collect();
+        let z = FittedCurve { overlap: &x, force: &tail, model: &tail }.zoom();
+        let first = x.iter().copied().filter(|&x| x >= -1e-6).fold(f64::MAX, f64::min);
+        assert_relative_eq!(z.lo, first - 0.08 * (-first + 500e-9), max_relative = 1e-9);
+    }
+
+    #[test]
+    fn noise_before_contact_does_not_widen_the_zoom() {
+        let c0 = 3e-6;
+        let (h, f) = hertz(c0);
+        let x: Vec<f64> = h.iter().map(|h| h - c0).collect();
+        // Alternating ±σ noise with one −3 σ point far out: not a dip.
+        let sigma = 1e-12;
+        let mut noisy: Vec<f64> = f
+            .iter()
+            .enumerate()
+            .map(|(i, f)| f + if i % 2 == 0 { sigma } else { -sigma })
+            .collect();
+        noisy[100] = -3.0 * sigma;
+        let clean = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
+        let z = FittedCurve { overlap: &x, force: &noisy, model: &f }.zoom();
+        assert_eq!(z, clean);
+    }
+
+    #[test]
+    fn a_curve_out_of_contact_is_shown_whole() {
+        let x: Vec<f64> = (0..100).map(|i| -1e-6 + 1e-8 * i as f64).collect();
+        let f = vec![0.0; 100];
+        let z = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
+        let (lo, hi) = crate::plot::range(x.iter().copied());
+        assert_eq!(z, Span { lo, hi });
+        // Nothing finite: a unit span, no panic.
+        let nan = [f64::NAN; 3];
+        let z = FittedCurve { overlap: &nan, force: &nan, model: &nan }.zoom();
+        assert!(z.lo < z.hi);
+    }
+
+    #[test]
+    fn clipping_cuts_segments_at_the_window_edges() {
+        let pts = [(-2.0, -2.0), (0.0, 0.0), (2.0, 2.0), (4.0, 4.0), (0.5, 0.5), (-4.0, 0.0)];
+        let parts = clip(&pts, -1.0, 1.0);
+        let want = [
+            vec![(-1.0, -1.0), (0.0, 0.0), (1.0, 1.0)],
+            vec![(1.0, 1.0), (0.5, 0.5), (-1.0, 1.0 / 3.0)],
+        ];
+        assert_eq!(parts.len(), want.len(), "{parts:?}");
+        for (got, want) in parts.iter().zip(&want) {
+            assert_eq!(got.len(), want.len(), "{parts:?}");
+            for (a, b) in got.iter().zip(want) {
+                assert_relative_eq!(a.0, b.0, epsilon = 1e-12);
+                assert_relative_eq!(a.1, b.1, epsilon = 1e-12);
+            }
+        }
+        // A segment across the whole window keeps its part in it.
+        assert_eq!(clip(&[(-3.0, 0.0), (3.0, 6.0)], -1.0, 1.0), vec![vec![(-1.0, 2.0), (1.0, 4.0)]]);
+        assert!(clip(&[(5.0, 0.0), (6.0, 1.0)], -1.0, 1.0).is_empty());
+    }
+}
