@@ -97,12 +97,12 @@ struct Curve<'a> {
     in_fit: Vec<bool>,
     /// First retract point.
     n_app: usize,
+    /// Whether the fitting range limits the indentation or the force (not only the segments).
+    ranged: bool,
     /// Fitted contact offset c [m] in data coordinates.
     contact: f64,
     /// The zoom window [m].
     zoom: Span,
-    /// The overlap range [m] of the fitted points, when it leaves part of the curve out.
-    fitted: Option<Span>,
     /// The model's pull-off: its point and the depth F_A [N] below the model's baseline.
     pull_off: Option<(usize, f64)>,
 }
@@ -150,13 +150,6 @@ impl<'a> Curve<'a> {
         for &i in obj.selected(k) {
             in_fit[i] = true;
         }
-        let span = |pick: &dyn Fn(usize) -> bool| {
-            let v = (0..x.len()).filter(|&i| pick(i)).map(|i| x[i]);
-            v.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)))
-        };
-        let (f0, f1) = span(&|i| in_fit[i]);
-        let (a0, a1) = span(&|_| true);
-        let fitted = (f0 <= f1 && (f0 > a0 || f1 < a1)).then_some(Span { lo: f0, hi: f1 });
         let peak = contact_force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
         let pull_off = (n_app..x.len())
             .min_by(|&a, &b| contact_force[a].total_cmp(&contact_force[b]))
@@ -169,9 +162,9 @@ impl<'a> Curve<'a> {
             model: model.to_vec(),
             in_fit,
             n_app,
+            ranged: t.range.max_indentation.is_some() || t.range.force_window.is_some(),
             contact,
             zoom,
-            fitted,
             pull_off,
         })
     }
@@ -179,6 +172,17 @@ impl<'a> Curve<'a> {
     /// Indices of the points inside the zoom.
     fn in_zoom(&self) -> impl Iterator<Item = usize> + '_ {
         (0..self.x.len()).filter(|&i| self.zoom.contains(self.x[i]))
+    }
+
+    /// The overlap range of the fitted points in the zoom, when the fitting range limits the
+    /// indentation or the force (a fit of one segment leaves points out, not overlaps: its
+    /// points outside are grey, with no span).
+    fn fitted_span(&self) -> Option<Span> {
+        let (lo, hi) = self
+            .in_zoom()
+            .filter(|&i| self.in_fit[i])
+            .fold((f64::MAX, f64::MIN), |(a, b), i| (a.min(self.x[i]), b.max(self.x[i])));
+        (self.ranged && lo <= hi).then_some(Span { lo, hi })
     }
 
     /// Approach and retract: their points, colours and names.
@@ -206,12 +210,9 @@ impl<'a> Curve<'a> {
         mesh(&mut ch, None, &format!("force [{}N]", pf.symbol))?;
         let at = |x: f64, y: f64| (x / px.factor, y / pf.factor);
         let (sy0, sy1) = (y0 / pf.factor, y1 / pf.factor);
-        if let Some(f) = self.fitted {
-            let (a, b) = (f.lo.max(lo), f.hi.min(hi));
-            if a < b {
-                let rect = Rectangle::new([(a / px.factor, sy0), (b / px.factor, sy1)], FITTED.filled());
-                legend_box(ch.draw_series([rect]).map_err(s)?, "fitted overlap range", FITTED);
-            }
+        if let Some(f) = self.fitted_span() {
+            let rect = Rectangle::new([(f.lo / px.factor, sy0), (f.hi / px.factor, sy1)], FITTED.filled());
+            legend_box(ch.draw_series([rect]).map_err(s)?, "fitted overlap range", FITTED);
         }
         let out: Vec<(f64, f64)> = self
             .in_zoom()
@@ -380,7 +381,7 @@ fn chart<'a, 'b>(
         .margin_right(20)
         .x_label_area_size(if x_desc { 38 } else { 22 })
         .y_label_area_size(64)
-        .build_cartesian_2d(axis(x0, x1, px, 10.0), axis(y0, y1, py, 6.0))
+        .build_cartesian_2d(axis(x0, x1, px, 10.0), axis(y0, y1, py, 8.0))
         .map_err(s)
 }
 

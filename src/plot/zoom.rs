@@ -29,8 +29,10 @@ pub struct FittedCurve<'a> {
     pub model: &'a [f64],
 }
 
+/// A zoom wider than this fraction of the whole curve shows the whole curve.
+const WHOLE: f64 = 0.8;
 /// Margin on each side of the zoom, as a fraction of its width before the margin.
-const MARGIN: f64 = 0.08;
+const MARGIN: f64 = 0.05;
 /// The model counts as attracting where its contact force exceeds this fraction of its
 /// largest magnitude (the laws have compact support; this only absorbs rounding).
 const MODEL_TOL: f64 = 1e-3;
@@ -45,8 +47,9 @@ impl FittedCurve<'_> {
     /// r the attraction range (the farthest point before contact where the model's contact
     /// force is not zero, or where the measured force has its deepest dip below the
     /// baseline, if that dip stands out of the noise by 5 σ and 5 % of the largest force),
-    /// widened by 8 % on each side and kept within the whole curve's range padded by 5 %.
-    /// A curve the fit leaves out of contact (d ≤ 0) is shown whole.
+    /// widened by 5 % on each side and kept within the whole curve's range padded by 5 %.
+    /// A curve the fit leaves out of contact (d ≤ 0), or whose zoom would span more than 80 %
+    /// of it, is shown whole.
     pub fn zoom(&self) -> Span {
         let n = self.overlap.len().min(self.force.len()).min(self.model.len());
         let ok: Vec<usize> = (0..n)
@@ -78,9 +81,13 @@ impl FittedCurve<'_> {
             .map_or(0.0, |&i| -self.overlap[i]);
         let reach = depth.max(r_model).max(r_data);
         let pad = MARGIN * (reach + depth);
-        Span {
+        let zoom = Span {
             lo: (-reach - pad).max(whole.lo),
             hi: (depth + pad).min(whole.hi),
+        };
+        match zoom.hi - zoom.lo > WHOLE * (whole.hi - whole.lo) {
+            true => whole,
+            false => zoom,
         }
     }
 }
@@ -159,9 +166,9 @@ mod tests {
         let z = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
         let depth = 500e-9;
         assert!(z.contains(0.0) && z.contains(depth * (1.0 - 1e-12)), "{z:?}");
-        // From −d to d with 8 % of 2d on either side.
-        assert_relative_eq!(z.lo, -depth - 0.16 * depth, max_relative = 1e-9);
-        assert_relative_eq!(z.hi, depth + 0.16 * depth, max_relative = 1e-9);
+        // From −d to d with 5 % of 2d on either side.
+        assert_relative_eq!(z.lo, -depth - 0.1 * depth, max_relative = 1e-9);
+        assert_relative_eq!(z.hi, depth + 0.1 * depth, max_relative = 1e-9);
         // The 23 µm of baseline before contact are left to the overview.
         assert!(z.lo > -2.0 * depth);
     }
@@ -184,7 +191,7 @@ mod tests {
         f[i_dip] = -1e-9;
         let z = FittedCurve { overlap: &x, force: &f, model: &model }.zoom();
         assert!(z.contains(x[i_dip]) && z.contains(0.0), "{z:?}");
-        assert_relative_eq!(z.lo, x[i_dip] - 0.08 * (-x[i_dip] + 500e-9), max_relative = 1e-9);
+        assert_relative_eq!(z.lo, x[i_dip] - 0.05 * (-x[i_dip] + 500e-9), max_relative = 1e-9);
         // The model's own attraction counts as well: an attractive tail down to −1 µm.
         let tail: Vec<f64> = x
             .iter()
@@ -193,7 +200,7 @@ mod tests {
             .collect();
         let z = FittedCurve { overlap: &x, force: &tail, model: &tail }.zoom();
         let first = x.iter().copied().filter(|&x| x >= -1e-6).fold(f64::MAX, f64::min);
-        assert_relative_eq!(z.lo, first - 0.08 * (-first + 500e-9), max_relative = 1e-9);
+        assert_relative_eq!(z.lo, first - 0.05 * (-first + 500e-9), max_relative = 1e-9);
     }
 
     #[test]
@@ -218,6 +225,14 @@ mod tests {
     fn a_curve_out_of_contact_is_shown_whole() {
         let x: Vec<f64> = (0..100).map(|i| -1e-6 + 1e-8 * i as f64).collect();
         let f = vec![0.0; 100];
+        let z = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
+        let (lo, hi) = crate::plot::range(x.iter().copied());
+        assert_eq!(z, Span { lo, hi });
+        // A curve that is mostly contact: the zoom would be nearly all of it.
+        let (h, f) = hertz(0.0);
+        let short: Vec<usize> = (0..h.len()).filter(|&i| h[i] > -400e-9).collect();
+        let x: Vec<f64> = short.iter().map(|&i| h[i]).collect();
+        let f: Vec<f64> = short.iter().map(|&i| f[i]).collect();
         let z = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
         let (lo, hi) = crate::plot::range(x.iter().copied());
         assert_eq!(z, Span { lo, hi });
