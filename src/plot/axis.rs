@@ -60,7 +60,10 @@ mod tests {
     #[test]
     fn labels_follow_the_tick_step() {
         let labels = |a: &Ticked| -> Vec<String> {
-            a.key_points(BoldPoints(10)).iter().map(|v| a.format_ext(v)).collect()
+            a.key_points(BoldPoints(10))
+                .iter()
+                .map(|v| a.format_ext(v))
+                .collect()
         };
         // Steps of 0.5 (the first of 0.1, 0.2, 0.5 at least 2.32 / 10): one decimal.
         let a = Ticked::new(-1.16, 1.16, 10.0);

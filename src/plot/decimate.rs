@@ -90,10 +90,15 @@ mod tests {
         let mut y = 200i64;
         (0..n)
             .map(|i| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 y += ((state >> 33) % 7) as i64 - 3;
                 let spike = if i == n / 3 { -150 } else { 0 };
-                ((i as i64 * width as i64 / n as i64) as i32, (y + spike) as i32)
+                (
+                    (i as i64 * width as i64 / n as i64) as i32,
+                    (y + spike) as i32,
+                )
             })
             .collect()
     }
@@ -118,7 +123,10 @@ mod tests {
         assert_eq!(raw, kept);
         assert_eq!(keep.first(), Some(&0));
         assert_eq!(keep.last(), Some(&(px.len() - 1)));
-        assert!(keep.windows(2).all(|w| w[0] < w[1]), "ascending, no repeats");
+        assert!(
+            keep.windows(2).all(|w| w[0] < w[1]),
+            "ascending, no repeats"
+        );
         assert!(keep.len() <= 4 * width as usize, "{} points", keep.len());
         // The spike is kept.
         assert!(keep.contains(&(px.len() / 3)));
@@ -143,13 +151,27 @@ mod tests {
         assert_eq!(polyline(&[(3, 4)]), vec![0]);
         assert_eq!(polyline(&[(0, 0), (1, 5), (2, 1)]), vec![0, 1, 2]);
         // Going back and forth between two columns keeps every point.
-        assert_eq!(polyline(&[(0, 0), (1, 0), (0, 0), (1, 0)]), vec![0, 1, 2, 3]);
+        assert_eq!(
+            polyline(&[(0, 0), (1, 0), (0, 0), (1, 0)]),
+            vec![0, 1, 2, 3]
+        );
     }
 
     #[test]
     fn straight_runs_keep_their_ends_and_corners() {
         // A flat stretch, a corner, a diagonal, a repeat and a turn back.
-        let px = [(0, 5), (1, 5), (2, 5), (3, 5), (4, 6), (5, 7), (5, 7), (6, 8), (5, 8), (4, 8)];
+        let px = [
+            (0, 5),
+            (1, 5),
+            (2, 5),
+            (3, 5),
+            (4, 6),
+            (5, 7),
+            (5, 7),
+            (6, 8),
+            (5, 8),
+            (4, 8),
+        ];
         let all: Vec<usize> = (0..px.len()).collect();
         assert_eq!(straight(&px, &all), vec![0, 3, 7, 9]);
         // On the decimated walk: every dropped point lies on the segment between the points

@@ -1,18 +1,19 @@
 //! SVG figures of a fit. For every force curve, three panels:
 //! - a zoom on the contact region ([`FittedCurve::zoom`]): data and model, approach and
 //!   retract told apart, the points outside the fitting range in grey (and the fitted overlap
-//!   range shaded when it is narrower than the curve), the fitted contact point as a vertical
-//!   line and the model's pull-off marked;
+//!   range shaded when the range limits indentation or force), the fitted contact point as a
+//!   vertical line and the model's pull-off marked;
 //! - the residuals under it, on the same overlap axis;
 //! - the whole curve, with the zoom window shaded.
 //!
 //! Axes carry SI prefixes chosen for the values shown (nm or µm, pN, nN or µN). Every series
-//! is decimated in the pixels of its panel ([`crate::plot::decimate`]), so a curve of 10⁵
-//! points draws as fast, and looks the same, as one of a few hundred.
+//! is decimated in the pixels of its panel ([`crate::plot::decimate`]), so the file's size
+//! follows the figure's pixels, not the curve's points.
 
+use std::collections::HashSet;
+use std::ops::Range;
 use std::path::Path;
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
@@ -20,31 +21,33 @@ use crate::fit::experiment::force_curve::NuisanceKind;
 use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
 use crate::io::staged::Staged;
-use crate::plot::axis::Ticked;
-use crate::plot::decimate;
-use crate::plot::labels::{prefix_for, sig, Prefix, LENGTH_PREFIXES, VALUE_PREFIXES};
-use crate::plot::zoom::{clip, FittedCurve, Span};
+use crate::plot::chart::{
+    chart, legend, line, mesh, s, span, zero_line, Area, Draw, Frame, Points,
+};
+use crate::plot::clip::clip;
+use crate::plot::labels::{prefix_for, sig, LENGTH_PREFIXES, VALUE_PREFIXES};
+use crate::plot::zoom::{FittedCurve, Span};
 use crate::plot::{err, range};
 
 /// Figure width [px].
 const WIDTH: u32 = 900;
 /// Height of one curve's three panels [px].
 const ROW: u32 = 900;
-/// Marker radius of data points [px] (and the pixel cell that keeps one of them).
-const DOT: i32 = 1;
 
 const BLUE: RGBColor = RGBColor(40, 90, 200);
 const RED: RGBColor = RGBColor(200, 50, 40);
-/// Data markers: the segment's colour halfway to white, opaque (overlapping markers then
-/// look like one, which is what lets the decimation drop them).
+/// Measured points: the segment's colour halfway to white, opaque (markers on top of each
+/// other then look like one, which is what lets the decimation drop them).
 const BLUE_DATA: RGBColor = RGBColor(140, 170, 228);
 const RED_DATA: RGBColor = RGBColor(228, 150, 145);
-/// Data outside the fitting range.
+/// Points outside the fitting range.
 const GREY: RGBColor = RGBColor(175, 175, 175);
 /// The fitted overlap range.
 const FITTED: RGBColor = RGBColor(226, 242, 222);
-/// The zoom window in the overview.
+/// The zoom window in the overview, and its border.
 const WINDOW: RGBColor = RGBColor(255, 240, 200);
+const WINDOW_EDGE: RGBColor = RGBColor(200, 160, 60);
+/// The contact point.
 const CONTACT: RGBColor = RGBColor(30, 130, 70);
 
 /// Draws the force curves of `obj` at the fitted solution of `report` into `path` (SVG),
@@ -75,9 +78,11 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
             let h = row.dim_in_pixel().1;
             let (top, rest) = row.split_vertically(h * 50 / 100);
             let (middle, bottom) = rest.split_vertically(h * 19 / 100);
-            curve.zoom_panel(&top).map_err(err(path))?;
-            curve.residual_panel(&middle).map_err(err(path))?;
-            curve.overview_panel(&bottom).map_err(err(path))?;
+            let drawn = curve
+                .zoom_panel(&top)
+                .and_then(|()| curve.residual_panel(&middle))
+                .and_then(|()| curve.overview_panel(&bottom));
+            drawn.map_err(err(path))?;
         }
         root.present().map_err(&e)?;
     }
@@ -103,14 +108,19 @@ struct Curve<'a> {
     contact: f64,
     /// The zoom window [m].
     zoom: Span,
-    /// The model's pull-off: its point and the depth F_A [N] below the model's baseline.
+    /// The model's pull-off: its point and its depth F_A [N] below the model's baseline.
     pull_off: Option<(usize, f64)>,
 }
 
-/// Error of a drawing call, to be given its path by the caller.
-type Draw<T = ()> = std::result::Result<T, String>;
-type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
-type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<Ticked, Ticked>>;
+/// A segment of a curve: its points, colours and name.
+struct Segment {
+    points: Range<usize>,
+    /// Colour of the model and of the residuals.
+    color: RGBColor,
+    /// Colour of the measured points.
+    light: RGBColor,
+    name: &'static str,
+}
 
 impl<'a> Curve<'a> {
     /// The curve of experiment `k` at coordinates `u` with model values `model`; `None` for
@@ -120,8 +130,8 @@ impl<'a> Curve<'a> {
         let (h, n_app) = (&t.curve.h, t.curve.retract_start);
         let nuisance = obj.nuisance_values(k, u);
         let contact = nuisance[0];
-        // The model's baseline: what the nuisance parameters add to the contact force
-        // (as CurveTarget::predict adds them).
+        // The model's baseline: what the nuisance parameters add to the contact force (as
+        // CurveTarget::predict adds them).
         let baseline: Vec<f64> = (0..h.len())
             .map(|i| {
                 t.nuisance()
@@ -137,7 +147,8 @@ impl<'a> Curve<'a> {
                     .sum()
             })
             .collect();
-        let less = |v: &[f64]| -> Vec<f64> { v.iter().zip(&baseline).map(|(a, b)| a - b).collect() };
+        let less =
+            |v: &[f64]| -> Vec<f64> { v.iter().zip(&baseline).map(|(a, b)| a - b).collect() };
         let x: Vec<f64> = h.iter().map(|h| h - contact).collect();
         let (force, contact_force) = (less(&t.curve.force), less(model));
         let zoom = FittedCurve {
@@ -169,184 +180,202 @@ impl<'a> Curve<'a> {
         })
     }
 
-    /// Indices of the points inside the zoom.
-    fn in_zoom(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.x.len()).filter(|&i| self.zoom.contains(self.x[i]))
+    /// Approach and retract.
+    fn segments(&self) -> [Segment; 2] {
+        [
+            Segment {
+                points: 0..self.n_app,
+                color: BLUE,
+                light: BLUE_DATA,
+                name: "approach",
+            },
+            Segment {
+                points: self.n_app..self.x.len(),
+                color: RED,
+                light: RED_DATA,
+                name: "retract",
+            },
+        ]
+    }
+
+    /// The runs of consecutive points of `seg` that are all inside the fitting range, or
+    /// all outside it.
+    fn runs(&self, seg: &Range<usize>) -> Vec<(Range<usize>, bool)> {
+        let mut out = Vec::new();
+        let mut start = seg.start;
+        while start < seg.end {
+            let fit = self.in_fit[start];
+            let end = (start..seg.end)
+                .find(|&i| self.in_fit[i] != fit)
+                .unwrap_or(seg.end);
+            out.push((start..end, fit));
+            start = end;
+        }
+        out
+    }
+
+    /// Draws the measured values `y` [SI] of every segment: points outside the fitting range
+    /// in grey first, then those inside in `colour(segment)`, labelled (once each) if `named`.
+    fn measured(
+        &self,
+        ch: &mut crate::plot::chart::Chart<'_, '_>,
+        f: &Frame,
+        y: &dyn Fn(usize) -> f64,
+        colour: &dyn Fn(&Segment) -> RGBColor,
+        named: bool,
+    ) -> Draw {
+        let n = (0..self.x.len())
+            .filter(|&i| f.x.0 <= self.x[i] && self.x[i] <= f.x.1)
+            .count();
+        let how = Points::for_count(ch, n);
+        let mut labelled = HashSet::new();
+        for pass in [false, true] {
+            for seg in self.segments() {
+                for (run, fit) in self.runs(&seg.points).into_iter().filter(|r| r.1 == pass) {
+                    let label = match fit {
+                        true => format!("data, {}", seg.name),
+                        false => "data outside the fitting range".to_string(),
+                    };
+                    let label = (named && labelled.insert(label.clone())).then_some(label);
+                    let pts: Vec<(f64, f64)> = run.map(|i| f.at(self.x[i], y(i))).collect();
+                    let color = if fit { colour(&seg) } else { GREY };
+                    how.draw(ch, &pts, color, label.as_deref())?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Data and model, zoomed on the contact region.
+    fn zoom_panel(&self, area: &Area<'_>) -> Draw {
+        let Span { lo, hi } = self.zoom;
+        let window = crate::plot::clip::Rect {
+            x: (lo, hi),
+            y: (f64::NEG_INFINITY, f64::INFINITY),
+        };
+        // The model's parts in the window decide the force range with the data there.
+        let model: Vec<Vec<(f64, f64)>> = self
+            .segments()
+            .iter()
+            .flat_map(|seg| {
+                clip(
+                    &seg.points
+                        .clone()
+                        .map(|i| (self.x[i], self.model[i]))
+                        .collect::<Vec<_>>(),
+                    window,
+                )
+            })
+            .collect();
+        let ys = (0..self.x.len())
+            .filter(|&i| self.zoom.contains(self.x[i]))
+            .map(|i| self.data[i])
+            .chain(model.iter().flatten().map(|p| p.1));
+        let f = Frame::new((lo, hi), range(ys));
+        let mut ch = chart(area, Some(self.name), &f, false)?;
+        mesh(&mut ch, None, &format!("force [{}N]", f.py.symbol))?;
+        if let Some(fit) = self.fitted_span() {
+            let (a, b) = (f.at(fit.lo, 0.0).0, f.at(fit.hi, 0.0).0);
+            span(&mut ch, (a, b), FITTED, None, "fitted overlap range")?;
+        }
+        self.measured(&mut ch, &f, &|i| self.data[i], &|seg| seg.light, true)?;
+        for seg in self.segments() {
+            let pts: Vec<(f64, f64)> = seg
+                .points
+                .clone()
+                .map(|i| f.at(self.x[i], self.model[i]))
+                .collect();
+            let label = format!("model, {}", seg.name);
+            line(&mut ch, &pts, seg.color.stroke_width(2), Some(&label))?;
+        }
+        let c = format!("contact point c = {}", length(self.contact));
+        zero_line(&mut ch, CONTACT, Some(&c))?;
+        let font = ("sans-serif", 13).into_font().color(&CONTACT);
+        let top = f.at(0.0, f.y.1);
+        ch.draw_series([EmptyElement::at(top) + Text::new("contact point", (4, 3), font)])
+            .map_err(s)?;
+        if let Some((i, f_a)) = self.pull_off {
+            let p = f.at(self.x[i], self.model[i]);
+            ch.draw_series([Cross::new(p, 6, BLACK.stroke_width(2))])
+                .map_err(s)?
+                .label(format!("model pull-off F_A = {}", force(f_a)))
+                .legend(|(a, b)| Cross::new((a + 10, b), 4, BLACK));
+        }
+        legend(&mut ch)
     }
 
     /// The overlap range of the fitted points in the zoom, when the fitting range limits the
     /// indentation or the force (a fit of one segment leaves points out, not overlaps: its
     /// points outside are grey, with no span).
     fn fitted_span(&self) -> Option<Span> {
-        let (lo, hi) = self
-            .in_zoom()
-            .filter(|&i| self.in_fit[i])
-            .fold((f64::MAX, f64::MIN), |(a, b), i| (a.min(self.x[i]), b.max(self.x[i])));
+        let (lo, hi) = (0..self.x.len())
+            .filter(|&i| self.in_fit[i] && self.zoom.contains(self.x[i]))
+            .fold((f64::MAX, f64::MIN), |(a, b), i| {
+                (a.min(self.x[i]), b.max(self.x[i]))
+            });
         (self.ranged && lo <= hi).then_some(Span { lo, hi })
     }
 
-    /// Approach and retract: their points, colours and names.
-    fn segments(&self) -> [(std::ops::Range<usize>, RGBColor, RGBColor, &'static str); 2] {
-        [
-            (0..self.n_app, BLUE, BLUE_DATA, "approach"),
-            (self.n_app..self.x.len(), RED, RED_DATA, "retract"),
-        ]
-    }
-
-    /// Data and model, zoomed on the contact region.
-    fn zoom_panel(&self, area: &Area<'_>) -> Draw {
-        let Span { lo, hi } = self.zoom;
-        let model: Vec<Vec<Vec<(f64, f64)>>> = self
-            .segments()
-            .map(|(seg, ..)| clip(&seg.map(|i| (self.x[i], self.model[i])).collect::<Vec<_>>(), lo, hi))
-            .into();
-        let ys = self
-            .in_zoom()
-            .map(|i| self.data[i])
-            .chain(model.iter().flatten().flatten().map(|p| p.1));
-        let (y0, y1) = range(ys);
-        let (px, pf) = (length_prefix(lo, hi), value_prefix(y0, y1));
-        let mut ch = chart(area, Some(self.name), (lo, hi, px), (y0, y1, pf), false)?;
-        mesh(&mut ch, None, &format!("force [{}N]", pf.symbol))?;
-        let at = |x: f64, y: f64| (x / px.factor, y / pf.factor);
-        let (sy0, sy1) = (y0 / pf.factor, y1 / pf.factor);
-        if let Some(f) = self.fitted_span() {
-            let rect = Rectangle::new([(f.lo / px.factor, sy0), (f.hi / px.factor, sy1)], FITTED.filled());
-            legend_box(ch.draw_series([rect]).map_err(s)?, "fitted overlap range", FITTED);
-        }
-        let out: Vec<(f64, f64)> = self
-            .in_zoom()
-            .filter(|&i| !self.in_fit[i])
-            .map(|i| at(self.x[i], self.data[i]))
-            .collect();
-        dots(&mut ch, &out, GREY, Some("data outside the fitting range"))?;
-        for (seg, _, light, name) in self.segments() {
-            let pts: Vec<(f64, f64)> = seg
-                .filter(|&i| self.in_fit[i] && self.zoom.contains(self.x[i]))
-                .map(|i| at(self.x[i], self.data[i]))
-                .collect();
-            dots(&mut ch, &pts, light, Some(&format!("data, {name}")))?;
-        }
-        for ((_, color, _, name), parts) in self.segments().into_iter().zip(&model) {
-            for (j, part) in parts.iter().enumerate() {
-                let pts: Vec<(f64, f64)> = part.iter().map(|p| at(p.0, p.1)).collect();
-                let label = (j == 0).then(|| format!("model, {name}"));
-                line(&mut ch, &pts, color.stroke_width(2), label.as_deref())?;
-            }
-        }
-        let c = format!("contact point c = {}", length(self.contact));
-        contact_line(&mut ch, sy0, sy1, Some(&c))?;
-        let font = ("sans-serif", 13).into_font().color(&CONTACT);
-        ch.draw_series([EmptyElement::at((0.0, sy1)) + Text::new("contact point", (4, 3), font)])
-            .map_err(s)?;
-        if let Some((i, f_a)) = self.pull_off {
-            ch.draw_series([Cross::new(at(self.x[i], self.model[i]), 6, BLACK.stroke_width(2))])
-                .map_err(s)?
-                .label(format!("model pull-off F_A = {}", force(f_a)))
-                .legend(|(a, b)| Cross::new((a + 10, b), 4, BLACK));
-        }
-        ch.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(s)?;
-        Ok(())
-    }
-
     /// Residuals (model − data) over the zoom; the axis spans the fitted points' residuals
-    /// (points outside the fitting range beyond them are left out).
+    /// (points outside the fitting range beyond them are cut off).
     fn residual_panel(&self, area: &Area<'_>) -> Draw {
         let Span { lo, hi } = self.zoom;
         let res = |i: usize| self.model[i] - self.data[i];
-        let fitted: Vec<usize> = self.in_zoom().filter(|&i| self.in_fit[i]).collect();
-        let (r0, r1) = match fitted.is_empty() {
-            true => range(self.in_zoom().map(res)),
-            false => range(fitted.iter().map(|&i| res(i))),
+        let shown = |fit_only: bool| {
+            (0..self.x.len())
+                .filter(move |&i| self.zoom.contains(self.x[i]) && (self.in_fit[i] || !fit_only))
+                .map(res)
         };
-        let (px, pr) = (length_prefix(lo, hi), value_prefix(r0, r1));
-        let mut ch = chart(area, None, (lo, hi, px), (r0, r1, pr), true)?;
+        let r = match shown(true).next().is_some() {
+            true => range(shown(true)),
+            false => range(shown(false)),
+        };
+        let f = Frame::new((lo, hi), r);
+        let mut ch = chart(area, None, &f, true)?;
         mesh(
             &mut ch,
-            Some(&format!("overlap h − c [{}m] (c: the fitted contact point)", px.symbol)),
-            &format!("residual [{}N]", pr.symbol),
+            Some(&format!(
+                "overlap h − c [{}m] (c: the fitted contact point)",
+                f.px.symbol
+            )),
+            &format!("residual [{}N]", f.py.symbol),
         )?;
-        let (sr0, sr1) = (r0 / pr.factor, r1 / pr.factor);
-        line(&mut ch, &[(lo / px.factor, 0.0), (hi / px.factor, 0.0)], BLACK.mix(0.5).stroke_width(1), None)?;
-        let at = |i: usize| (self.x[i] / px.factor, res(i) / pr.factor);
-        let out: Vec<(f64, f64)> = self
-            .in_zoom()
-            .filter(|&i| !self.in_fit[i])
-            .map(at)
-            .filter(|p| (sr0..=sr1).contains(&p.1))
-            .collect();
-        dots(&mut ch, &out, GREY, None)?;
-        for (seg, color, ..) in self.segments() {
-            let pts: Vec<(f64, f64)> = seg
-                .filter(|&i| self.in_fit[i] && self.zoom.contains(self.x[i]))
-                .map(at)
-                .collect();
-            dots(&mut ch, &pts, color, None)?;
-        }
-        contact_line(&mut ch, sr0, sr1, None)
+        let axis = [f.at(lo, 0.0), f.at(hi, 0.0)];
+        line(&mut ch, &axis, BLACK.mix(0.5).stroke_width(1), None)?;
+        self.measured(&mut ch, &f, &res, &|seg| seg.color, false)?;
+        zero_line(&mut ch, CONTACT, None)
     }
 
     /// The whole curve, with the zoom window shaded.
     fn overview_panel(&self, area: &Area<'_>) -> Draw {
-        let (x0, x1) = range(self.x.iter().copied());
-        let (y0, y1) = range(self.data.iter().chain(&self.model).copied());
-        let (px, pf) = (length_prefix(x0, x1), value_prefix(y0, y1));
-        let mut ch = chart(area, Some("whole curve"), (x0, x1, px), (y0, y1, pf), true)?;
+        let x = range(self.x.iter().copied());
+        let f = Frame::new(x, range(self.data.iter().chain(&self.model).copied()));
+        let mut ch = chart(area, Some("whole curve"), &f, true)?;
         mesh(
             &mut ch,
-            Some(&format!("overlap h − c [{}m]", px.symbol)),
-            &format!("force [{}N]", pf.symbol),
+            Some(&format!("overlap h − c [{}m]", f.px.symbol)),
+            &format!("force [{}N]", f.py.symbol),
         )?;
-        let (sy0, sy1) = (y0 / pf.factor, y1 / pf.factor);
-        let (z0, z1) = (self.zoom.lo / px.factor, self.zoom.hi / px.factor);
-        let window = Rectangle::new([(z0, sy0), (z1, sy1)], WINDOW.filled());
-        legend_box(ch.draw_series([window]).map_err(s)?, "zoom window (top panels)", WINDOW);
-        ch.draw_series([Rectangle::new([(z0, sy0), (z1, sy1)], RGBColor(200, 160, 60).stroke_width(1))])
-            .map_err(s)?;
-        let at = |i: usize, v: &[f64]| (self.x[i] / px.factor, v[i] / pf.factor);
-        for (seg, color, light, _) in self.segments() {
-            // The data as a line, grey where it is outside the fitting range.
-            let mut start = seg.start;
-            while start < seg.end {
-                let fit = self.in_fit[start];
-                let end = (start..seg.end).find(|&i| self.in_fit[i] != fit).unwrap_or(seg.end);
-                let pts: Vec<(f64, f64)> = (start..end).map(|i| at(i, &self.data)).collect();
-                line(&mut ch, &pts, if fit { light } else { GREY }.stroke_width(1), None)?;
-                start = end;
-            }
-            let pts: Vec<(f64, f64)> = seg.map(|i| at(i, &self.model)).collect();
-            line(&mut ch, &pts, color.stroke_width(1), None)?;
+        let (a, b) = (f.at(self.zoom.lo, 0.0).0, f.at(self.zoom.hi, 0.0).0);
+        span(
+            &mut ch,
+            (a, b),
+            WINDOW,
+            Some(WINDOW_EDGE),
+            "zoom window (top panels)",
+        )?;
+        self.measured(&mut ch, &f, &|i| self.data[i], &|seg| seg.light, false)?;
+        for seg in self.segments() {
+            let pts: Vec<(f64, f64)> = seg
+                .points
+                .clone()
+                .map(|i| f.at(self.x[i], self.model[i]))
+                .collect();
+            line(&mut ch, &pts, seg.color.stroke_width(1), None)?;
         }
-        contact_line(&mut ch, sy0, sy1, None)?;
-        ch.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(s)?;
-        Ok(())
+        zero_line(&mut ch, CONTACT, None)?;
+        legend(&mut ch)
     }
-}
-
-fn s<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
-}
-
-/// The prefix of lengths spanning [lo, hi] [m]: nm below 1 µm, then µm, mm.
-fn length_prefix(lo: f64, hi: f64) -> Prefix {
-    prefix_for(lo.abs().max(hi.abs()), &LENGTH_PREFIXES)
-}
-
-/// The prefix of forces spanning [lo, hi] [N] (pN, nN, µN, ...).
-fn value_prefix(lo: f64, hi: f64) -> Prefix {
-    prefix_for(lo.abs().max(hi.abs()), &VALUE_PREFIXES)
 }
 
 /// A force [N] to 3 significant digits with its prefix (`842 nN`).
@@ -359,90 +388,4 @@ fn force(f: f64) -> String {
 fn length(x: f64) -> String {
     let p = prefix_for(x, &LENGTH_PREFIXES);
     format!("{} {}m", sig(x / p.factor, 4), p.symbol)
-}
-
-/// A chart on `area` over x ∈ [lo, hi] and y ∈ [lo, hi] (SI), drawn in the prefixed units
-/// with round ticks; a caption if given; room for the x axis's description if `x_desc`.
-fn chart<'a, 'b>(
-    area: &'a Area<'b>,
-    caption: Option<&str>,
-    (x0, x1, px): (f64, f64, Prefix),
-    (y0, y1, py): (f64, f64, Prefix),
-    x_desc: bool,
-) -> Draw<Chart<'a, 'b>> {
-    let axis = |lo: f64, hi: f64, p: Prefix, target: f64| {
-        Ticked::new(lo / p.factor, hi / p.factor, target)
-    };
-    let mut b = ChartBuilder::on(area);
-    if let Some(c) = caption {
-        b.caption(c, ("sans-serif", 16));
-    }
-    b.margin(10)
-        .margin_right(20)
-        .x_label_area_size(if x_desc { 38 } else { 22 })
-        .y_label_area_size(64)
-        .build_cartesian_2d(axis(x0, x1, px, 10.0), axis(y0, y1, py, 8.0))
-        .map_err(s)
-}
-
-/// The mesh of `ch`: its grid, tick labels and axis descriptions.
-fn mesh(ch: &mut Chart<'_, '_>, x_desc: Option<&str>, y_desc: &str) -> Draw {
-    let mut m = ch.configure_mesh();
-    m.bold_line_style(BLACK.mix(0.12))
-        .label_style(("sans-serif", 12))
-        .y_desc(y_desc);
-    if let Some(d) = x_desc {
-        m.x_desc(d);
-    }
-    m.draw().map_err(s)
-}
-
-/// Draws the polyline `pts` (chart units), decimated in the chart's pixels.
-fn line(ch: &mut Chart<'_, '_>, pts: &[(f64, f64)], style: ShapeStyle, label: Option<&str>) -> Draw {
-    let px: Vec<decimate::Pixel> = pts.iter().map(|p| ch.backend_coord(p)).collect();
-    let keep = decimate::straight(&px, &decimate::polyline(&px));
-    let anno = ch
-        .draw_series(LineSeries::new(keep.iter().map(|&i| pts[i]), style))
-        .map_err(s)?;
-    if let Some(l) = label {
-        anno.label(l)
-            .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], style));
-    }
-    Ok(())
-}
-
-/// Draws markers at `pts` (chart units), one per pixel.
-fn dots(ch: &mut Chart<'_, '_>, pts: &[(f64, f64)], color: RGBColor, label: Option<&str>) -> Draw {
-    if pts.is_empty() {
-        return Ok(());
-    }
-    let px: Vec<decimate::Pixel> = pts.iter().map(|p| ch.backend_coord(p)).collect();
-    let keep = decimate::scatter(&px, DOT);
-    let anno = ch
-        .draw_series(keep.iter().map(|&i| Circle::new(pts[i], DOT as u32, color.filled())))
-        .map_err(s)?;
-    if let Some(l) = label {
-        anno.label(l)
-            .legend(move |(a, b)| Circle::new((a + 10, b), 3, color.filled()));
-    }
-    Ok(())
-}
-
-/// The fitted contact point (overlap 0): a dashed vertical line from y0 to y1 (chart units).
-fn contact_line(ch: &mut Chart<'_, '_>, y0: f64, y1: f64, label: Option<&str>) -> Draw {
-    let style = CONTACT.stroke_width(1);
-    let anno = ch
-        .draw_series(DashedLineSeries::new([(0.0, y0), (0.0, y1)], 6, 4, style))
-        .map_err(s)?;
-    if let Some(l) = label {
-        anno.label(l)
-            .legend(move |(a, b)| PathElement::new(vec![(a + 10, b - 6), (a + 10, b + 6)], style));
-    }
-    Ok(())
-}
-
-/// Gives a shaded span its legend entry.
-fn legend_box(anno: &mut plotters::chart::SeriesAnno<'_, SVGBackend<'_>>, label: &str, color: RGBColor) {
-    anno.label(label)
-        .legend(move |(a, b)| Rectangle::new([(a, b - 5), (a + 20, b + 5)], color.filled()));
 }

@@ -10,6 +10,8 @@ use std::path::Path;
 use crate::error::Error;
 
 mod axis;
+mod chart;
+mod clip;
 mod decimate;
 mod fit;
 mod heatmap;

@@ -1,6 +1,6 @@
 //! The zoom of a fitted force curve's figure: the contact region, from as far before the
 //! fitted contact point as the probe went past it (or as far as the attraction reaches, if
-//! that is farther) to the deepest overlap; and cutting a polyline to such a window.
+//! that is farther) to the deepest overlap.
 
 /// An overlap range [m] in model coordinates h − c (c the fitted contact offset).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,10 +51,16 @@ impl FittedCurve<'_> {
     /// A curve the fit leaves out of contact (d ≤ 0), or whose zoom would span more than 80 %
     /// of it, is shown whole.
     pub fn zoom(&self) -> Span {
-        let n = self.overlap.len().min(self.force.len()).min(self.model.len());
+        let n = self
+            .overlap
+            .len()
+            .min(self.force.len())
+            .min(self.model.len());
         let ok: Vec<usize> = (0..n)
             .filter(|&i| {
-                self.overlap[i].is_finite() && self.force[i].is_finite() && self.model[i].is_finite()
+                self.overlap[i].is_finite()
+                    && self.force[i].is_finite()
+                    && self.model[i].is_finite()
             })
             .collect();
         let (w0, w1) = crate::plot::range(ok.iter().map(|&i| self.overlap[i]));
@@ -63,7 +69,11 @@ impl FittedCurve<'_> {
         if ok.is_empty() || depth <= 0.0 {
             return whole;
         }
-        let before: Vec<usize> = ok.iter().copied().filter(|&i| self.overlap[i] < 0.0).collect();
+        let before: Vec<usize> = ok
+            .iter()
+            .copied()
+            .filter(|&i| self.overlap[i] < 0.0)
+            .collect();
         let peak = |v: &[f64]| ok.iter().fold(0.0f64, |m, &i| m.max(v[i].abs()));
         let model_tol = MODEL_TOL * peak(self.model);
         let r_model = before
@@ -92,46 +102,6 @@ impl FittedCurve<'_> {
     }
 }
 
-/// The parts of the polyline `pts` (x, y) inside `lo ≤ x ≤ hi`, each a polyline of its own;
-/// a segment that crosses an end is cut there (linear interpolation), so the line reaches the
-/// window's edge and stops.
-pub(crate) fn clip(pts: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Vec<(f64, f64)>> {
-    let inside = |p: &(f64, f64)| lo <= p.0 && p.0 <= hi;
-    let cut = |a: (f64, f64), b: (f64, f64), x: f64| {
-        let t = (x - a.0) / (b.0 - a.0);
-        (x, a.1 + t * (b.1 - a.1))
-    };
-    // The crossing of the edge between an inside point `a` and an outside point `b`.
-    let edge = |a: (f64, f64), b: (f64, f64)| cut(a, b, if b.0 < lo { lo } else { hi });
-    let mut parts = Vec::new();
-    let mut cur: Vec<(f64, f64)> = Vec::new();
-    for (i, &p) in pts.iter().enumerate() {
-        let prev = i.checked_sub(1).map(|j| pts[j]);
-        match (inside(&p), prev) {
-            (true, Some(q)) if !inside(&q) && q.0.is_finite() => {
-                cur.push(edge(p, q));
-                cur.push(p);
-            }
-            (true, _) => cur.push(p),
-            (false, Some(q)) if inside(&q) => {
-                if p.0.is_finite() {
-                    cur.push(edge(q, p));
-                }
-                parts.push(std::mem::take(&mut cur));
-            }
-            (false, Some(q)) if p.0.is_finite() && q.0.is_finite() && q.0.min(p.0) < lo && q.0.max(p.0) > hi => {
-                // A segment over the whole window.
-                let (a, b) = if q.0 < p.0 { (q, p) } else { (p, q) };
-                parts.push(vec![cut(a, b, lo), cut(a, b, hi)]);
-            }
-            (false, _) => {}
-        }
-    }
-    parts.push(cur);
-    parts.retain(|p| p.len() > 1);
-    parts
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -151,7 +121,11 @@ mod tests {
             .iter()
             .map(|&h| {
                 let d = h - c0;
-                if d > 0.0 { 2.0 * d * d.sqrt() } else { 0.0 }
+                if d > 0.0 {
+                    2.0 * d * d.sqrt()
+                } else {
+                    0.0
+                }
             })
             .collect();
         (h, f)
@@ -163,9 +137,17 @@ mod tests {
         let (h, f) = hertz(c0);
         // The fitted contact offset is the true one: the overlap is h − c₀.
         let x: Vec<f64> = h.iter().map(|h| h - c0).collect();
-        let z = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
+        let z = FittedCurve {
+            overlap: &x,
+            force: &f,
+            model: &f,
+        }
+        .zoom();
         let depth = 500e-9;
-        assert!(z.contains(0.0) && z.contains(depth * (1.0 - 1e-12)), "{z:?}");
+        assert!(
+            z.contains(0.0) && z.contains(depth * (1.0 - 1e-12)),
+            "{z:?}"
+        );
         // From −d to d with 5 % of 2d on either side.
         assert_relative_eq!(z.lo, -depth - 0.1 * depth, max_relative = 1e-9);
         assert_relative_eq!(z.hi, depth + 0.1 * depth, max_relative = 1e-9);
@@ -189,17 +171,35 @@ mod tests {
             .map(|(i, _)| i)
             .unwrap();
         f[i_dip] = -1e-9;
-        let z = FittedCurve { overlap: &x, force: &f, model: &model }.zoom();
+        let z = FittedCurve {
+            overlap: &x,
+            force: &f,
+            model: &model,
+        }
+        .zoom();
         assert!(z.contains(x[i_dip]) && z.contains(0.0), "{z:?}");
-        assert_relative_eq!(z.lo, x[i_dip] - 0.05 * (-x[i_dip] + 500e-9), max_relative = 1e-9);
+        assert_relative_eq!(
+            z.lo,
+            x[i_dip] - 0.05 * (-x[i_dip] + 500e-9),
+            max_relative = 1e-9
+        );
         // The model's own attraction counts as well: an attractive tail down to −1 µm.
         let tail: Vec<f64> = x
             .iter()
             .zip(&model)
             .map(|(&x, &m)| if (-1e-6..0.0).contains(&x) { -1e-10 } else { m })
             .collect();
-        let z = FittedCurve { overlap: &x, force: &tail, model: &tail }.zoom();
-        let first = x.iter().copied().filter(|&x| x >= -1e-6).fold(f64::MAX, f64::min);
+        let z = FittedCurve {
+            overlap: &x,
+            force: &tail,
+            model: &tail,
+        }
+        .zoom();
+        let first = x
+            .iter()
+            .copied()
+            .filter(|&x| x >= -1e-6)
+            .fold(f64::MAX, f64::min);
         assert_relative_eq!(z.lo, first - 0.05 * (-first + 500e-9), max_relative = 1e-9);
     }
 
@@ -216,8 +216,18 @@ mod tests {
             .map(|(i, f)| f + if i % 2 == 0 { sigma } else { -sigma })
             .collect();
         noisy[100] = -3.0 * sigma;
-        let clean = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
-        let z = FittedCurve { overlap: &x, force: &noisy, model: &f }.zoom();
+        let clean = FittedCurve {
+            overlap: &x,
+            force: &f,
+            model: &f,
+        }
+        .zoom();
+        let z = FittedCurve {
+            overlap: &x,
+            force: &noisy,
+            model: &f,
+        }
+        .zoom();
         assert_eq!(z, clean);
     }
 
@@ -225,7 +235,12 @@ mod tests {
     fn a_curve_out_of_contact_is_shown_whole() {
         let x: Vec<f64> = (0..100).map(|i| -1e-6 + 1e-8 * i as f64).collect();
         let f = vec![0.0; 100];
-        let z = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
+        let z = FittedCurve {
+            overlap: &x,
+            force: &f,
+            model: &f,
+        }
+        .zoom();
         let (lo, hi) = crate::plot::range(x.iter().copied());
         assert_eq!(z, Span { lo, hi });
         // A curve that is mostly contact: the zoom would be nearly all of it.
@@ -233,33 +248,22 @@ mod tests {
         let short: Vec<usize> = (0..h.len()).filter(|&i| h[i] > -400e-9).collect();
         let x: Vec<f64> = short.iter().map(|&i| h[i]).collect();
         let f: Vec<f64> = short.iter().map(|&i| f[i]).collect();
-        let z = FittedCurve { overlap: &x, force: &f, model: &f }.zoom();
+        let z = FittedCurve {
+            overlap: &x,
+            force: &f,
+            model: &f,
+        }
+        .zoom();
         let (lo, hi) = crate::plot::range(x.iter().copied());
         assert_eq!(z, Span { lo, hi });
         // Nothing finite: a unit span, no panic.
         let nan = [f64::NAN; 3];
-        let z = FittedCurve { overlap: &nan, force: &nan, model: &nan }.zoom();
-        assert!(z.lo < z.hi);
-    }
-
-    #[test]
-    fn clipping_cuts_segments_at_the_window_edges() {
-        let pts = [(-2.0, -2.0), (0.0, 0.0), (2.0, 2.0), (4.0, 4.0), (0.5, 0.5), (-4.0, 0.0)];
-        let parts = clip(&pts, -1.0, 1.0);
-        let want = [
-            vec![(-1.0, -1.0), (0.0, 0.0), (1.0, 1.0)],
-            vec![(1.0, 1.0), (0.5, 0.5), (-1.0, 1.0 / 3.0)],
-        ];
-        assert_eq!(parts.len(), want.len(), "{parts:?}");
-        for (got, want) in parts.iter().zip(&want) {
-            assert_eq!(got.len(), want.len(), "{parts:?}");
-            for (a, b) in got.iter().zip(want) {
-                assert_relative_eq!(a.0, b.0, epsilon = 1e-12);
-                assert_relative_eq!(a.1, b.1, epsilon = 1e-12);
-            }
+        let z = FittedCurve {
+            overlap: &nan,
+            force: &nan,
+            model: &nan,
         }
-        // A segment across the whole window keeps its part in it.
-        assert_eq!(clip(&[(-3.0, 0.0), (3.0, 6.0)], -1.0, 1.0), vec![vec![(-1.0, 2.0), (1.0, 4.0)]]);
-        assert!(clip(&[(5.0, 0.0), (6.0, 1.0)], -1.0, 1.0).is_empty());
+        .zoom();
+        assert!(z.lo < z.hi);
     }
 }
