@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use crate::plot::axis::Ticked;
 use crate::plot::clip::{clip, Rect};
 use crate::plot::decimate;
-use crate::plot::labels::{prefix_for, Prefix, LENGTH_PREFIXES, VALUE_PREFIXES};
+use crate::plot::labels::{prefix_for, ticks, Prefix, LENGTH_PREFIXES, VALUE_PREFIXES};
 
 /// A drawing error, given its file by the caller.
 pub(crate) type Draw<T = ()> = std::result::Result<T, String>;
@@ -75,9 +75,15 @@ pub(crate) fn chart<'a, 'b>(
     x_desc: bool,
 ) -> Draw<Chart<'a, 'b>> {
     let r = f.rect();
-    // About one tick per 80 px across and per 45 px up.
+    // About one tick per 80 px across and per 45 px up, but at least 3 up: a short panel
+    // whose range falls just short of two steps of 1, 2 or 5 gets the next smaller step.
     let (w, h) = area.dim_in_pixel();
-    let (tx, ty) = (f64::from(w) / 80.0, (f64::from(h) / 45.0).max(3.0));
+    let tx = f64::from(w) / 80.0;
+    let ty = (f64::from(h) / 45.0).max(3.0);
+    let ty = match ticks(r.y.0, r.y.1, ty).values.len() < 3 {
+        true => 2.0 * ty,
+        false => ty,
+    };
     let mut b = ChartBuilder::on(area);
     if let Some(c) = caption {
         b.caption(c, ("sans-serif", 16));

@@ -22,7 +22,7 @@ use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
 use crate::io::staged::Staged;
 use crate::plot::chart::{
-    chart, legend, line, mesh, s, span, zero_line, Area, Draw, Frame, Points,
+    chart, legend, line, mesh, s, span, zero_line, Area, Chart, Draw, Frame, Points,
 };
 use crate::plot::clip::clip;
 use crate::plot::labels::{prefix_for, sig, LENGTH_PREFIXES, VALUE_PREFIXES};
@@ -127,14 +127,18 @@ impl<'a> Curve<'a> {
     /// an experiment that is not a force curve.
     fn new(obj: &'a Objective, u: &[f64], k: usize, model: &[f64]) -> Option<Self> {
         let t = obj.experiments[k].curve()?;
-        let (h, n_app) = (&t.curve.h, t.curve.retract_start);
+        // One model value per point (Objective::model_values); never read past either.
+        let n = t.curve.h.len().min(t.curve.force.len()).min(model.len());
+        let (h, data, model) = (&t.curve.h[..n], &t.curve.force[..n], &model[..n]);
+        let n_app = t.curve.retract_start.min(n);
         let nuisance = obj.nuisance_values(k, u);
-        let contact = nuisance[0];
+        let contact = *nuisance.first()?;
         // The model's baseline: what the nuisance parameters add to the contact force (as
         // CurveTarget::predict adds them).
-        let baseline: Vec<f64> = (0..h.len())
+        let kinds = t.nuisance();
+        let baseline: Vec<f64> = (0..n)
             .map(|i| {
-                t.nuisance()
+                kinds
                     .iter()
                     .zip(&nuisance)
                     .map(|(kind, &v)| match kind {
@@ -150,7 +154,7 @@ impl<'a> Curve<'a> {
         let less =
             |v: &[f64]| -> Vec<f64> { v.iter().zip(&baseline).map(|(a, b)| a - b).collect() };
         let x: Vec<f64> = h.iter().map(|h| h - contact).collect();
-        let (force, contact_force) = (less(&t.curve.force), less(model));
+        let (force, contact_force) = (less(data), less(model));
         let zoom = FittedCurve {
             overlap: &x,
             force: &force,
@@ -158,7 +162,7 @@ impl<'a> Curve<'a> {
         }
         .zoom();
         let mut in_fit = vec![false; x.len()];
-        for &i in obj.selected(k) {
+        for &i in obj.selected(k).iter().filter(|&&i| i < n) {
             in_fit[i] = true;
         }
         let peak = contact_force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
@@ -169,7 +173,7 @@ impl<'a> Curve<'a> {
         Some(Curve {
             name: &obj.experiments[k].name,
             x,
-            data: t.curve.force.clone(),
+            data: data.to_vec(),
             model: model.to_vec(),
             in_fit,
             n_app,
@@ -218,7 +222,7 @@ impl<'a> Curve<'a> {
     /// in grey first, then those inside in `colour(segment)`, labelled (once each) if `named`.
     fn measured(
         &self,
-        ch: &mut crate::plot::chart::Chart<'_, '_>,
+        ch: &mut Chart<'_, '_>,
         f: &Frame,
         y: &dyn Fn(usize) -> f64,
         colour: &dyn Fn(&Segment) -> RGBColor,
@@ -237,7 +241,14 @@ impl<'a> Curve<'a> {
                         false => "data outside the fitting range".to_string(),
                     };
                     let label = (named && labelled.insert(label.clone())).then_some(label);
-                    let pts: Vec<(f64, f64)> = run.map(|i| f.at(self.x[i], y(i))).collect();
+                    // A line runs on to the next run's first point: no gap between runs,
+                    // and a run of one point is still drawn.
+                    let end = match how {
+                        Points::Line => (run.end + 1).min(seg.points.end),
+                        Points::Dots => run.end,
+                    };
+                    let pts: Vec<(f64, f64)> =
+                        (run.start..end).map(|i| f.at(self.x[i], y(i))).collect();
                     let color = if fit { colour(&seg) } else { GREY };
                     how.draw(ch, &pts, color, label.as_deref())?;
                 }

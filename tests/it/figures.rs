@@ -168,7 +168,12 @@ fn fit_plot_marks_the_pull_off_of_an_adhesive_curve() {
     let label = "model pull-off F_A = ";
     let at = text.find(label).expect("pull-off label") + label.len();
     let value: String = text[at..].chars().take_while(|c| *c != '<').collect();
-    let nn: f64 = value.trim().strip_suffix(" nN").expect(&value).parse().unwrap();
+    let nn: f64 = value
+        .trim()
+        .strip_suffix(" nN")
+        .expect(&value)
+        .parse()
+        .unwrap();
     let h_u = 1.8595205e-9 - 1e-9;
     let f_a = 5e-9 + 2.0 * 5e-16 / (0.336e-9 + h_u);
     assert!((nn * 1e-9 - f_a).abs() < 0.01 * f_a, "{nn} nN vs {f_a:e} N");
