@@ -159,6 +159,7 @@ impl<'a> Curve<'a> {
             overlap: &x,
             force: &force,
             model: &contact_force,
+            retract_start: n_app,
         }
         .zoom();
         let mut in_fit = vec![false; x.len()];

@@ -131,6 +131,7 @@ fn fit_plot_of_a_real_curve_zooms_on_the_contact_and_stays_small() {
         overlap: &x,
         force: &force,
         model: &model,
+        retract_start: curve.retract_start,
     }
     .zoom();
     let (lo, hi) = x
