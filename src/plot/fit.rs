@@ -25,7 +25,7 @@ use crate::plot::chart::{
     chart, legend, line, mesh, s, span, zero_line, Area, Chart, Draw, Frame, Points,
 };
 use crate::plot::clip::clip;
-use crate::plot::labels::{prefix_for, sig, LENGTH_PREFIXES, VALUE_PREFIXES};
+use crate::plot::labels::{quantity, LENGTH_PREFIXES, VALUE_PREFIXES};
 use crate::plot::zoom::{FittedCurve, Span};
 use crate::plot::{err, range};
 
@@ -300,7 +300,8 @@ impl<'a> Curve<'a> {
             let label = format!("model, {}", seg.name);
             line(&mut ch, &pts, seg.color.stroke_width(2), Some(&label))?;
         }
-        let c = format!("contact point c = {}", length(self.contact));
+        let c = quantity(self.contact, "m", &LENGTH_PREFIXES, 4);
+        let c = format!("contact point c = {c}");
         zero_line(&mut ch, CONTACT, Some(&c))?;
         let font = ("sans-serif", 13).into_font().color(&CONTACT);
         let top = f.at(0.0, f.y.1);
@@ -310,7 +311,10 @@ impl<'a> Curve<'a> {
             let p = f.at(self.x[i], self.model[i]);
             ch.draw_series([Cross::new(p, 6, BLACK.stroke_width(2))])
                 .map_err(s)?
-                .label(format!("model pull-off F_A = {}", force(f_a)))
+                .label(format!(
+                    "model pull-off F_A = {}",
+                    quantity(f_a, "N", &VALUE_PREFIXES, 3)
+                ))
                 .legend(|(a, b)| Cross::new((a + 10, b), 4, BLACK));
         }
         legend(&mut ch)
@@ -388,16 +392,4 @@ impl<'a> Curve<'a> {
         zero_line(&mut ch, CONTACT, None)?;
         legend(&mut ch)
     }
-}
-
-/// A force [N] to 3 significant digits with its prefix (`842 nN`).
-fn force(f: f64) -> String {
-    let p = prefix_for(f, &VALUE_PREFIXES);
-    format!("{} {}N", sig(f / p.factor, 3), p.symbol)
-}
-
-/// A length [m] to 4 significant digits with its prefix (`-51.47 µm`).
-fn length(x: f64) -> String {
-    let p = prefix_for(x, &LENGTH_PREFIXES);
-    format!("{} {}m", sig(x / p.factor, 4), p.symbol)
 }

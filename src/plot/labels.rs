@@ -95,6 +95,13 @@ pub(crate) fn sig(v: f64, digits: i32) -> String {
     format!("{v:.decimals$}")
 }
 
+/// `v` [SI] to `digits` significant digits in the prefix of `table` that labels it 1 to 999,
+/// with its unit: `quantity(8.41e-7, "N", &VALUE_PREFIXES, 3)` is `841 nN`.
+pub(crate) fn quantity(v: f64, unit: &str, table: &[Prefix], digits: i32) -> String {
+    let p = prefix_for(v, table);
+    format!("{} {}{unit}", sig(v / p.factor, digits), p.symbol)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,5 +151,13 @@ mod tests {
         assert_eq!(sig(123456.0, 4), "123456");
         assert_eq!(sig(0.0, 4), "0");
         assert_eq!(sig(f64::NAN, 4), "NaN");
+    }
+
+    #[test]
+    fn quantities_carry_their_prefix() {
+        assert_eq!(quantity(8.414e-7, "N", &VALUE_PREFIXES, 3), "841 nN");
+        assert_eq!(quantity(1.14e-6, "N", &VALUE_PREFIXES, 3), "1.14 µN");
+        assert_eq!(quantity(-5.1473e-5, "m", &LENGTH_PREFIXES, 4), "-51.47 µm");
+        assert_eq!(quantity(1e-9, "m", &LENGTH_PREFIXES, 4), "1.000 nm");
     }
 }
