@@ -14,7 +14,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::fit::verdict_exit;
 use crate::cli::map::{
-    baseline_cells, cell, map_outputs, place, values, write_map, BASELINE, PLACE,
+    baseline_cells, cell, map_outputs, place, quality_cells, values, write_map, BASELINE, PLACE,
+    QUALITY,
 };
 use crate::cli::output::{check_outputs, write_atomic};
 
@@ -100,7 +101,8 @@ impl Progress for Bar {
 /// index, contact point and baseline (each with its standard error), the warnings as one
 /// cell holding a JSON array of strings (so that a warning's commas, semicolons and quotes
 /// survive), the error, the verdict (`good`, `poor`, `failed`) and its reasons (a JSON array
-/// of strings, as the warnings). `status` keeps what the optimiser did (`converged`,
+/// of strings, as the warnings), with the quality rating 0–10 and the model before the
+/// warnings. `status` keeps what the optimiser did (`converged`,
 /// `not_converged`, `failed`).
 fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -111,6 +113,7 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     }
     header.extend(["rms_N", "r2"].map(String::from));
     header.extend(PLACE.iter().chain(&BASELINE).map(|s| s.to_string()));
+    header.extend(QUALITY.map(String::from));
     header.extend(["warnings", "error", "verdict", "reasons"].map(String::from));
     w.write_record(&header)?;
     for r in rows {
@@ -123,6 +126,7 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
         }
         rec.extend(place(r));
         rec.extend(baseline_cells(r));
+        rec.extend(quality_cells(r));
         rec.push(match report {
             Some(rep) => serde_json::to_string(&rep.warnings)?,
             None => String::new(),
@@ -203,15 +207,9 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
     let bar = Bar(bar);
     let rows: Vec<BatchRow> = pool.install(|| fit_batch(plan, &files, &bar));
     bar.0.finish_and_clear();
-    let free: Vec<String> = rows
-        .iter()
-        .find_map(|r| r.report.as_ref().map(|r| r.free.clone()))
-        .unwrap_or_else(|| {
-            plan.free
-                .iter()
-                .map(|f| f.quantity.name().to_string())
-                .collect()
-        });
+    // The plan's free quantities (for `auto` its richest candidate's): a curve whose chosen
+    // model lacks one leaves its cells empty.
+    let free = free_names;
     if let Some(p) = a.output {
         write_atomic(p, serde_json::to_string_pretty(&rows)?.as_bytes())?;
     }
@@ -251,11 +249,14 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
                         .iter()
                         .map(|(n, e)| format!("{n} {:.4e}", e.value))
                         .collect();
+                    let quality = (rep.experiments.first().and_then(|e| e.quality))
+                        .map_or(String::new(), |q| format!("; quality {q:.1}"));
                     println!(
-                        "{}: {} {} ({}; rms {:.3e} N; {} warnings)",
+                        "{}: {} {} ({} {}; rms {:.3e} N{quality}; {} warnings)",
                         r.file,
                         r.verdict.name(),
                         r.status.name(),
+                        rep.model,
                         vals.join(", "),
                         rep.experiments[0].rms,
                         rep.warnings.len()

@@ -33,6 +33,20 @@ pub(crate) fn baseline_cells(r: &BatchRow) -> [String; 4] {
     }
 }
 
+/// The header of the quality columns: the rating 0–10 (`fit::quality`) and the model the
+/// fit used (for `--model auto`, the one it chose).
+pub(crate) const QUALITY: [&str; 2] = ["quality", "model"];
+
+/// The quality columns of a row ([`QUALITY`]).
+pub(crate) fn quality_cells(r: &BatchRow) -> [String; 2] {
+    let rep = r.report.as_ref();
+    let q = rep.and_then(|rep| rep.experiments.first()).and_then(|e| e.quality);
+    [
+        q.map_or(String::new(), |q| format!("{q:.1}")),
+        rep.map_or(String::new(), |rep| rep.model.clone()),
+    ]
+}
+
 /// The header of the place, contact point and baseline columns.
 pub(crate) const PLACE: [&str; 5] = ["index", "x_m", "y_m", "ix", "iy"];
 pub(crate) const BASELINE: [&str; 4] = [
@@ -66,6 +80,7 @@ pub(crate) fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     }
     header.extend(BASELINE.iter().map(|s| s.to_string()));
     header.extend(["rms_n", "r2", "file"].map(String::from));
+    header.extend(QUALITY.map(String::from));
     w.write_record(&header)?;
     for r in rows {
         let mut rec: Vec<String> = place(r).to_vec();
@@ -77,6 +92,7 @@ pub(crate) fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
             None => rec.extend([String::new(), String::new()]),
         }
         rec.push(r.file.clone());
+        rec.extend(quality_cells(r));
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
@@ -109,7 +125,7 @@ struct MapQuantity {
 }
 
 /// The quantities of the heat maps: each free parameter, contact point, pull-off force,
-/// maximum indentation, R², RMS over noise.
+/// maximum indentation, RMS over noise, quality, R².
 fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
     let mut v: Vec<MapQuantity> = (free.iter())
         .map(|f| {
@@ -144,6 +160,15 @@ fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
             value: Box::new(move |r: &BatchRow| r.values.as_ref().map(pick)),
         });
     }
+    v.push(MapQuantity {
+        file: "quality".into(),
+        label: "quality (0-10)".into(),
+        unit: "",
+        value: Box::new(|r: &BatchRow| {
+            let rep = r.report.as_ref()?;
+            rep.experiments.first()?.quality
+        }),
+    });
     v.push(MapQuantity {
         file: "r2".into(),
         label: "R²".into(),

@@ -78,6 +78,10 @@ fn map_batch_writes_map_csv_and_one_heat_map_per_quantity() {
         assert_eq!(row[col("iy")], w["grid_index_y"].to_string());
         assert_eq!(&row[col("status")], "converged", "{row:?}");
         e_star.push(num("E_star"));
+        // The quality rating, 0–10 to one decimal, and the model of the fit.
+        let q = num("quality");
+        assert!((0.0..=10.0).contains(&q) && (10.0 * q).fract() == 0.0, "{q}");
+        assert_eq!(&row[col("model")], "AD2");
     }
     // The summary CSV carries the same places.
     let mut s = csv::Reader::from_path(&summary).unwrap();
@@ -90,6 +94,8 @@ fn map_batch_writes_map_csv_and_one_heat_map_per_quantity() {
         "iy",
         "contact_point_m",
         "baseline_n",
+        "quality",
+        "model",
     ] {
         assert!(sh.iter().any(|h| h == c), "{c}: {sh:?}");
     }
@@ -103,6 +109,7 @@ fn map_batch_writes_map_csv_and_one_heat_map_per_quantity() {
         "max_indentation",
         "r2",
         "rms_over_noise",
+        "quality",
     ] {
         let svg = std::fs::read_to_string(plots.join(format!("{q}.svg"))).unwrap();
         let cells = cells_of(&svg);
