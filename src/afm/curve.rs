@@ -32,6 +32,12 @@ pub struct ForceCurve {
     /// The file's columns the distance and the force came from (for messages); `None` for
     /// in-memory curves.
     pub columns: Option<Columns>,
+    /// How the file's tip position relates to the overlap: tip = `tip_sign` · h [m] (±1),
+    /// for files that give a tip position (JPK/afmformats "tip position" = height + F/k,
+    /// nanite's convention; a separation column); `None` for files that give overlaps
+    /// directly and for in-memory curves, whose reports take tip = −h
+    /// ([`ForceCurve::tip_position`]).
+    pub tip_sign: Option<f64>,
 }
 
 /// The columns of a curve file that a curve was read from, as the header names them (with
@@ -75,7 +81,14 @@ impl ForceCurve {
             spring_constant,
             lines,
             columns: None,
+            tip_sign: None,
         })
+    }
+
+    /// The tip position [m] of the data position `h` [m]: `tip_sign` · h, or −h where the
+    /// curve has no tip coordinate (overlaps grow into the sample, tip positions away from it).
+    pub fn tip_position(&self, h: f64) -> f64 {
+        self.tip_sign.unwrap_or(-1.0) * h
     }
 
     /// The approach segment: (overlap [m], force [N]).

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::experiment::Segments;
+use adhfit::fit::experiment::{ContactPointMethod, RangeFrom, Segments};
 use adhfit::fit::plan::CurveOptions;
 use adhfit::fit::points::write_points;
 use adhfit::fit::{fit, Bounds, FitModel, FitPlan, Measured, Quantity, Verdict};
@@ -78,6 +78,17 @@ pub struct FitArgs {
     /// both otherwise).
     #[arg(long, value_parser = segments)]
     pub segment: Option<Segments>,
+    /// How the contact point is estimated for the start and the fitting range: deviation
+    /// (from the baseline, or the jump-in; default), gradient (zero crossing of the force
+    /// gradient against the baseline's) or piecewise (a fit of a straight baseline plus a
+    /// Hertz term; for tilted baselines).
+    #[arg(long, value_name = "METHOD", value_parser = contact_point)]
+    pub contact_point: Option<ContactPointMethod>,
+    /// What --max-indentation and --force-window are measured from: estimate (the
+    /// estimated contact point and baseline, once; default) or fitted (chosen again from the
+    /// fitted ones and the fit rerun until the range settles, at most 5 fits).
+    #[arg(long, value_name = "FROM", value_parser = range_from)]
+    pub range_from: Option<RangeFrom>,
     /// Keep every N-th data row of each curve file given here, read line by line (for curves
     /// too long to fit at full resolution; every row is still checked).
     #[arg(
@@ -94,7 +105,9 @@ pub struct FitArgs {
     /// volts-to-metres step, so the force is recomputed from the raw deflection).
     #[arg(long, allow_hyphen_values = true)]
     pub sensitivity: Option<f64>,
-    /// Starting values NAME=VALUE[,NAME=VALUE...] [SI] instead of the data-derived guesses.
+    /// Starting values NAME=VALUE[,NAME=VALUE...] [SI] instead of the data-derived guesses;
+    /// contact_offset=C [m] starts the contact point of the curves given here at the data
+    /// position C (the report's contact_offset) and measures the fitting range from it.
     #[arg(long, value_delimiter = ',')]
     pub initial: Vec<String>,
     /// Bounds NAME=LO:HI[,...] [SI].
@@ -151,6 +164,36 @@ pub struct FitArgs {
     pub verbose: bool,
 }
 
+/// The name of the contact point's start among the `--initial` pairs (any case, `_` or `-`).
+fn is_contact_offset(name: &str) -> bool {
+    let n: String = (name.trim().chars())
+        .filter(|c| !matches!(c, '_' | '-'))
+        .collect();
+    n.eq_ignore_ascii_case("contactoffset")
+}
+
+/// `--initial`: the contact point's start [m] (the last `contact_offset=` given, checked by
+/// the plan) and the quantities' starting values.
+fn initial(items: &[String]) -> Result<(Option<f64>, Vec<(Quantity, f64)>)> {
+    let (mut contact, mut rest) = (None, Vec::new());
+    for s in items {
+        match s.split_once('=') {
+            Some((k, v)) if is_contact_offset(k) => {
+                let x = v.trim().parse::<f64>().map_err(|_| {
+                    anyhow::anyhow!("--initial contact_offset: \"{v}\" is not a number [m]")
+                })?;
+                contact = Some(x);
+            }
+            _ => rest.push(s.clone()),
+        }
+    }
+    let quantities = parse_pairs(&rest, "--initial")?
+        .into_iter()
+        .map(|(q, v)| Ok((q, number(&v, "--initial")?)))
+        .collect::<Result<_>>()?;
+    Ok((contact, quantities))
+}
+
 fn parse_pairs(items: &[String], what: &str) -> Result<Vec<(Quantity, String)>> {
     items
         .iter()
@@ -172,6 +215,16 @@ fn number(s: &str, what: &str) -> Result<f64> {
 
 /// `--segment`: the library's names (approach or extend, retract, both or all; any case).
 fn segments(s: &str) -> std::result::Result<Segments, adhfit::Error> {
+    s.parse()
+}
+
+/// `--contact-point`: deviation, gradient or piecewise (any case).
+fn contact_point(s: &str) -> std::result::Result<ContactPointMethod, adhfit::Error> {
+    s.parse()
+}
+
+/// `--range-from`: estimate or fitted (any case).
+fn range_from(s: &str) -> std::result::Result<RangeFrom, adhfit::Error> {
     s.parse()
 }
 
@@ -223,6 +276,7 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
         None => None,
     };
     // The plan checks the range (and every other setting) with the flags' names.
+    let (contact_offset, initial) = initial(&a.initial)?;
     let critical_velocity = match &a.vcrit {
         Some(v) => {
             let (value, sigma) = match v.split_once(':') {
@@ -261,12 +315,12 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
                 stride: a.stride,
                 sensitivity: a.sensitivity,
             },
+            contact_point: a.contact_point.unwrap_or_default(),
+            range_from: a.range_from.unwrap_or_default(),
+            contact_offset,
         },
         critical_velocity,
-        initial: parse_pairs(&a.initial, "--initial")?
-            .into_iter()
-            .map(|(q, v)| Ok((q, number(&v, "--initial")?)))
-            .collect::<Result<_>>()?,
+        initial,
         max_iterations: a.max_iterations,
         starts: a.starts,
         seed: a.seed,

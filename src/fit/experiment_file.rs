@@ -7,14 +7,27 @@ use std::path::Path;
 use crate::afm::curve::Segments;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{
-    CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable,
+    ContactSettings, CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable,
 };
+use crate::io::experiment::CurveEntry;
 use crate::fit::quantity::{Bounds, Quantity};
 use crate::impact::scene::Start;
 use crate::io::experiment::ExperimentFile;
 use crate::io::format::ReadOptions;
 use crate::io::history::{read_history, ForceHistory};
 use crate::io::registry::read_curve_with;
+
+impl CurveEntry {
+    /// The curve's contact-point settings (`contact_point`, `contact_offset_m`,
+    /// `range_from`; the defaults where absent).
+    pub fn contact(&self) -> ContactSettings {
+        ContactSettings {
+            method: self.contact_point.unwrap_or_default(),
+            start: self.contact_offset_m,
+            range_from: self.range_from.unwrap_or_default(),
+        }
+    }
+}
 
 impl ExperimentFile {
     /// Bounds by quantity.
@@ -76,6 +89,7 @@ impl ExperimentFile {
                     baseline_slope: c.baseline_slope,
                     retract_offset: c.retract_offset,
                     range,
+                    contact: c.contact(),
                 }),
             });
         }

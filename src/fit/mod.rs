@@ -9,6 +9,7 @@ pub mod candidate;
 pub mod covariance;
 pub mod experiment;
 pub mod experiment_file;
+pub mod follow;
 pub mod guess;
 pub mod levenberg;
 pub mod model;

@@ -43,6 +43,8 @@ struct Block {
     scale: Vec<f64>,
     /// Every measured value, in model order (inside the fitting range or not).
     measured: Vec<f64>,
+    /// sqrt(w)/σ of every value (inside the fitting range or not).
+    weights: Vec<f64>,
     /// Scale [SI per coordinate unit] of each nuisance coordinate (a curve's L [m], F [N],
     /// F/L [N/m]).
     nuisance_scales: Vec<f64>,
@@ -103,7 +105,8 @@ impl Objective {
                 noise_estimate,
             } = dispatch!(&e.kind, m => m.values(w));
             let index = dispatch!(&e.kind, m => m.selected(&e.name, sigma, measured.len()))?;
-            let (data, scale) = index.iter().map(|&i| (measured[i], scale[i])).unzip();
+            let weights = scale;
+            let (data, scale) = index.iter().map(|&i| (measured[i], weights[i])).unzip();
             let n = index.len();
             blocks.push(Block {
                 row,
@@ -112,6 +115,7 @@ impl Objective {
                 data,
                 scale,
                 measured,
+                weights,
                 nuisance_scales,
             });
             curve_sigma.push(sigma);
@@ -271,6 +275,32 @@ impl Objective {
     /// [`Objective::model_values`] (for a curve, its points inside the fitting range).
     pub fn selected(&self, k: usize) -> &[usize] {
         &self.blocks[k].index
+    }
+
+    /// The objective with experiment `k`'s values `index` (indices into
+    /// [`Objective::model_values`], increasing) entering the fit instead of its current
+    /// selection (a curve's fitting range chosen again); the coordinates keep their layout.
+    ///
+    /// # Errors
+    /// [`Error::Setting`] where an index is past the experiment's values.
+    pub fn with_selected(mut self, k: usize, index: Vec<usize>) -> Result<Objective> {
+        let b = &mut self.blocks[k];
+        if let Some(&i) = index.iter().find(|&&i| i >= b.measured.len()) {
+            return Err(Error::setting(
+                "",
+                format!("value {i} of {} selected, past its end", b.measured.len()),
+            ));
+        }
+        b.data = index.iter().map(|&i| b.measured[i]).collect();
+        b.scale = index.iter().map(|&i| b.weights[i]).collect();
+        b.index = index;
+        let mut row = 0;
+        for b in &mut self.blocks {
+            b.row = row;
+            row += b.index.len();
+        }
+        self.rows = row;
+        Ok(self)
     }
 
     /// The rows of experiment `k` in the residual vector.

@@ -14,7 +14,10 @@ use crate::afm::curve::ForceCurve;
 use crate::afm::curve::Segments;
 use crate::contact::model::Model;
 use crate::error::{Error, Result};
-use crate::fit::experiment::{CurveTarget, Experiment, FitRange, Kind, Measured};
+use crate::fit::experiment::{
+    ContactPointMethod, ContactSettings, CurveTarget, Experiment, FitRange, Kind, Measured,
+    RangeFrom,
+};
 use crate::fit::model::FitModel;
 use crate::fit::objective::Objective;
 use crate::fit::options::FitOptions;
@@ -44,6 +47,14 @@ pub struct CurveOptions {
     pub segments: Option<Segments>,
     /// Spring constant [N/m] for raw AFM heights and the row stride (≥ 1; the plan refuses 0).
     pub read: ReadOptions,
+    /// How the contact point is estimated (`--contact-point`; default `deviation`).
+    pub contact_point: ContactPointMethod,
+    /// What the fitting range is measured from (`--range-from`; default `estimate`).
+    pub range_from: RangeFrom,
+    /// Start value of the contact offset [m] in data coordinates (`--initial
+    /// contact_offset=`), for every curve given to the plan; it replaces the estimate as the
+    /// start and as the range's reference. `None`: the estimate.
+    pub contact_offset: Option<f64>,
 }
 
 impl CurveOptions {
@@ -55,11 +66,20 @@ impl CurveOptions {
             segments: self.segments.unwrap_or(segments),
         }
     }
+
+    /// The contact-point settings.
+    pub fn contact(&self) -> ContactSettings {
+        ContactSettings {
+            method: self.contact_point,
+            start: self.contact_offset,
+            range_from: self.range_from,
+        }
+    }
 }
 
 impl Default for CurveOptions {
     /// Estimated noise, constant baseline, no retract offset, every point of the model's
-    /// default segments, every row.
+    /// default segments, every row; the deviation contact point, the range from it.
     fn default() -> Self {
         CurveOptions {
             noise: None,
@@ -73,6 +93,9 @@ impl Default for CurveOptions {
                 stride: 1,
                 sensitivity: None,
             },
+            contact_point: ContactPointMethod::Deviation,
+            range_from: RangeFrom::Estimate,
+            contact_offset: None,
         }
     }
 }
@@ -136,6 +159,7 @@ struct Names {
     sensitivity: &'static str,
     max_indentation: &'static str,
     force_window: &'static str,
+    contact_offset: &'static str,
 }
 
 /// The flags of `adhfit fit` (and the Python keywords of the same names).
@@ -146,6 +170,7 @@ const FLAGS: Names = Names {
     sensitivity: "--sensitivity",
     max_indentation: "--max-indentation",
     force_window: "--force-window",
+    contact_offset: "--initial contact_offset",
 };
 
 /// The keys of a `[[curve]]` of an experiment file.
@@ -156,21 +181,34 @@ const FILE_KEYS: Names = Names {
     sensitivity: "sensitivity_m_v",
     max_indentation: "max_indentation_m",
     force_window: "force_window_n",
+    contact_offset: "contact_offset_m",
 };
 
 /// Checks the settings of a curve: a noise σ > 0 [N], a stride ≥ 1, a spring constant > 0
-/// [N/m], a maximum indentation > 0 [m] and a force window LO < HI [N], all finite where
-/// given. `names` names them in the errors, `prefix` (e.g. the experiment file and curve)
-/// goes before the name.
+/// [N/m], a maximum indentation > 0 [m], a force window LO < HI [N] and a contact-point start
+/// [m], all finite where given. `names` names them in the errors, `prefix` (e.g. the
+/// experiment file and curve) goes before the name.
 fn check_curve(
     noise: Option<f64>,
     read: &ReadOptions,
     range: &FitRange,
+    contact: &ContactSettings,
     names: &Names,
     prefix: &str,
 ) -> Result<()> {
     let refuse =
         |name: &str, reason: String| Err(Error::setting(format!("{prefix}{name}"), reason));
+    if let Some(c) = contact.start {
+        if !c.is_finite() {
+            return refuse(
+                names.contact_offset,
+                format!(
+                    "the contact point's start must be a finite position [m] in data \
+                     coordinates, as the report's contact_offset (got {c:e})"
+                ),
+            );
+        }
+    }
     if let Some(s) = noise {
         if !(s.is_finite() && s > 0.0) {
             return refuse(
@@ -288,6 +326,7 @@ impl FitPlan {
             self.curve.noise,
             &self.curve.read,
             &self.curve.range(Segments::Both),
+            &self.curve.contact(),
             &FLAGS,
             "",
         )?;
@@ -314,7 +353,7 @@ impl FitPlan {
                     segments: c.segment.unwrap_or_default(),
                 };
                 let prefix = format!("{} curve {}: ", p.display(), c.file.display());
-                check_curve(c.noise_n, &read, &range, &FILE_KEYS, &prefix)?;
+                check_curve(c.noise_n, &read, &range, &c.contact(), &FILE_KEYS, &prefix)?;
             }
             if f.fit.as_ref().and_then(|s| s.starts) == Some(0) {
                 return Err(Error::setting(
@@ -476,6 +515,7 @@ impl Prepared<'_> {
                     baseline_slope: o.baseline_slope,
                     retract_offset: o.retract_offset,
                     range: o.range(segments),
+                    contact: o.contact(),
                 }),
             });
         }

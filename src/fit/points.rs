@@ -4,6 +4,7 @@ use std::io::Write;
 
 use crate::error::{Error, Result};
 use crate::fit::experiment::{dispatch, PointColumns};
+use crate::fit::follow::fitted_points;
 use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
 
@@ -25,7 +26,7 @@ pub fn write_points(obj: &Objective, report: &FitReport, mut w: impl Write) -> R
     for (k, e) in obj.experiments.iter().enumerate() {
         let data = obj.measured(k);
         let mut in_fit = vec![false; data.len()];
-        for &i in obj.selected(k) {
+        for &i in fitted_points(obj, report, k) {
             in_fit[i] = true;
         }
         let name = e.name.replace(',', ";");

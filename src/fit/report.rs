@@ -10,6 +10,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 use crate::afm::noise::NoiseMethod;
+use crate::fit::experiment::contact::{ContactPointSource, RangeFrom};
 use crate::fit::quantity::Bound;
 use crate::fit::verdict::Verdict;
 
@@ -71,6 +72,36 @@ pub struct Nuisance {
     ///
     /// [`NoiseEstimate::variance_inflation`]: crate::afm::noise::NoiseEstimate::variance_inflation
     pub std_error_inflation: f64,
+    /// The fitted contact point in tip coordinates, against its estimate.
+    pub contact_point: ContactPoint,
+}
+
+/// A curve's contact point in the file's tip coordinates (the tip position the file gives,
+/// JPK/afmformats "tip position" = height + F/k, nanite's convention; for curves given as
+/// overlaps, and in memory, tip = −h_data), fitted and estimated.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactPoint {
+    /// The fitted contact point [m], tip coordinates (the `contact_offset` converted).
+    pub tip_position_m: f64,
+    /// Its standard error [m]; `null` where undetermined.
+    pub std_error_m: Option<f64>,
+    /// Where the estimate came from: `deviation`, `gradient`, `piecewise` (the
+    /// `--contact-point` method) or `given` (`--initial contact_offset=`).
+    pub method: ContactPointSource,
+    /// The estimate [m], tip coordinates: the start of the contact offset.
+    pub estimate_tip_position_m: f64,
+    /// Fitted − estimate [m], tip coordinates.
+    pub shift_m: f64,
+    /// What the fitting range was measured from: `estimate` or `fitted`.
+    pub range_from: RangeFrom,
+    /// The fits run [1]: 1 where the range was chosen once; with `range_from = fitted` one
+    /// more for each time the range chosen from the fitted contact point and baseline
+    /// differed from the last (at most `fit::follow::MAX_ROUNDS`).
+    pub range_rounds: usize,
+    /// The indices of the points the last fit used, where the range followed the fitted
+    /// contact point; `None`: the objective's selection. Not serialised.
+    #[serde(skip)]
+    pub fitted_points: Option<Vec<usize>>,
 }
 
 /// How well one experiment is matched.
@@ -243,6 +274,26 @@ impl FitReport {
                         .map_or(String::new(), |r| format!(", retract offset {r:.4e} N")),
                 n.noise,
                 noise_origin(n)
+            );
+            let cp = &n.contact_point;
+            let rounds = match cp.range_from {
+                RangeFrom::Estimate => "the range from the estimate".to_string(),
+                RangeFrom::Fitted => format!(
+                    "the range from the fitted contact point ({} fit{})",
+                    cp.range_rounds,
+                    if cp.range_rounds == 1 { "" } else { "s" }
+                ),
+            };
+            let _ = writeln!(
+                s,
+                "  contact point (tip position) {:.4e} m{}, estimate {:.4e} m ({}), shift {:+.4e} \
+                 m; {rounds}",
+                cp.tip_position_m,
+                cp.std_error_m
+                    .map_or(String::new(), |e| format!(" ± {e:.2e}")),
+                cp.estimate_tip_position_m,
+                cp.method.name(),
+                cp.shift_m,
             );
         }
         let _ = writeln!(

@@ -1,14 +1,15 @@
 //! The fitting strategy, from an [`Objective`] to its best [`Candidate`]: from each start
 //! (`fit::starts`) a robust (Cauchy) pass where the data have walls, then least squares
 //! (`fit::problem`, Levenberg–Marquardt with exact dual-number Jacobians); the lowest cost is
-//! improved by edge moves; [`fit`] hands it to `fit::assemble` for the report.
+//! improved by edge moves; [`fit`] hands it to `fit::follow` (which refits curves whose range
+//! follows the fitted contact point) and `fit::assemble` for the report.
 
 use std::time::Instant;
 
 use argmin::core::{State, TerminationReason};
 
 use crate::error::{Error, Result};
-use crate::fit::assemble::assemble;
+use crate::fit::follow::follow;
 use crate::fit::candidate::{Candidate, Search};
 use crate::fit::experiment::dispatch;
 use crate::fit::levenberg::Exit;
@@ -100,6 +101,18 @@ pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     {
         starts.0.insert(1, by_contact);
     }
+    search_from(obj, opts, starts, u0)
+}
+
+/// [`search`] from the given starting points (with the cost evaluations it took to find
+/// them), reporting `u0` as the start of the fit: the passes of every start, then the edge
+/// moves from the best.
+pub(crate) fn search_from(
+    obj: &Objective,
+    opts: &FitOptions,
+    starts: (Vec<Vec<f64>>, u64),
+    u0: Vec<f64>,
+) -> Result<Search> {
     let mut best: Option<Candidate> = None;
     let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
     let n_starts = starts.0.len();
@@ -193,10 +206,12 @@ pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
 
 /// Fits `obj`: runs Levenberg–Marquardt from the guess (and more starts if asked), keeps the
 /// lowest cost, and reports values, errors, correlations, warnings and the work it took.
+/// Curves whose range follows the fitted contact point (`range_from = fitted`) are fitted
+/// again with the range chosen from the fit until it settles (`fit::follow`).
 pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
     let clock = Instant::now();
     let found = search(obj, opts)?;
-    let mut report = assemble(obj, found)?;
+    let mut report = follow(obj, opts, found)?;
     report.effort.wall_time_s = clock.elapsed().as_secs_f64();
     Ok(report)
 }

@@ -245,9 +245,12 @@ fn finish(lay: &Layout, rows: Gathered, opts: &ReadOptions) -> Result<ForceCurve
         .into());
     }
     let seg_rs = (lay.segment.as_ref()).map(|_| retract_from.map_or(h.len(), |r| r.0));
-    if lay.distance == Distance::Tip {
-        orient_tip(&mut h, seg_rs);
-    }
+    // h = −value for separations and tip positions, unless orienting flips it.
+    let tip_sign = match lay.distance {
+        Distance::Overlap => None,
+        Distance::Separation => Some(-1.0),
+        Distance::Tip => Some(if orient_tip(&mut h, seg_rs) { 1.0 } else { -1.0 }),
+    };
     let max = h.iter().enumerate().rev().max_by(|a, b| a.1.total_cmp(b.1));
     let imax = max.map_or(0, |m| m.0);
     let rs = seg_rs.unwrap_or(imax + 1);
@@ -280,6 +283,7 @@ fn finish(lay: &Layout, rows: Gathered, opts: &ReadOptions) -> Result<ForceCurve
             distance: lay.dist.name.clone(),
             force: lay.force.name.clone(),
         }),
+        tip_sign,
     };
     Ok(curve)
 }
@@ -297,8 +301,8 @@ pub(crate) fn tip_position(height: f64, force: f64, k: Option<f64>) -> f64 {
 /// Orients overlaps `h` read as h = −tip: flips them where that makes the approach move out of
 /// the sample. With the retract start known (`retract_start`), the approach's last point must
 /// lie deeper than its first; without, the first point must lie nearer the minimum than the
-/// maximum.
-pub(crate) fn orient_tip(h: &mut [f64], retract_start: Option<usize>) {
+/// maximum. True where it flipped them (h = +tip).
+pub(crate) fn orient_tip(h: &mut [f64], retract_start: Option<usize>) -> bool {
     let ((lo, hi), h0) = (min_max(h), h.first().copied().unwrap_or(0.0));
     let outwards = match retract_start {
         // A retract-only curve: it must move out of the sample (h falling).
@@ -309,6 +313,7 @@ pub(crate) fn orient_tip(h: &mut [f64], retract_start: Option<usize>) {
     if outwards {
         h.iter_mut().for_each(|x| *x = -*x);
     }
+    outwards
 }
 
 /// The overall trend of `h` along the rows: the sign of its least-squares slope against the

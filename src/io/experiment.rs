@@ -15,6 +15,9 @@
 //! max_indentation_m = 5e-9  # optional fitting range, from the estimated contact point
 //! force_window_n = [-1e-6, 2e-7]   # optional, relative to the estimated baseline
 //! segment = "both"          # or "approach", "retract"
+//! contact_point = "piecewise"   # or "deviation" (default), "gradient"
+//! range_from = "fitted"     # or "estimate" (default): what the range is measured from
+//! contact_offset_m = 1.2e-6 # optional start of the contact offset (data coordinates)
 //!
 //! [critical_velocity]
 //! value_m_s = 0.7086
@@ -37,6 +40,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::afm::contact_point::{ContactPointMethod, RangeFrom};
 use crate::afm::curve::Segments;
 use crate::contact::Model;
 use crate::error::Result;
@@ -109,6 +113,15 @@ pub struct CurveEntry {
     /// Segments to fit: "approach", "retract" or "both" (default).
     #[serde(default, deserialize_with = "segments")]
     pub segment: Option<Segments>,
+    /// Contact-point method: "deviation" (default), "gradient" or "piecewise".
+    #[serde(default, deserialize_with = "by_name")]
+    pub contact_point: Option<ContactPointMethod>,
+    /// What the fitting range is measured from: "estimate" (default) or "fitted".
+    #[serde(default, deserialize_with = "by_name")]
+    pub range_from: Option<RangeFrom>,
+    /// Start value of the contact offset [m] in data coordinates (the report's
+    /// `contact_offset`); it replaces the estimate as the start and the range's reference.
+    pub contact_offset_m: Option<f64>,
 }
 
 /// `[critical_velocity]`.
@@ -184,6 +197,17 @@ fn preset<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<
     Model::preset(&name).map(Some).ok_or_else(|| {
         serde::de::Error::custom(format!("unknown model \"{name}\" (use and, ad1 or ad2)"))
     })
+}
+
+/// A closed choice by its name (the type's `FromStr`: contact-point methods, range
+/// references).
+fn by_name<'de, D, T>(d: D) -> std::result::Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: std::str::FromStr<Err = crate::error::Error>,
+{
+    let name = String::deserialize(d)?;
+    name.parse().map(Some).map_err(serde::de::Error::custom)
 }
 
 /// Curve segments by name (`approach`, `retract`, `both`).

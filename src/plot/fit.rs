@@ -7,6 +7,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
+use crate::fit::follow::fitted_points;
 use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
 use crate::io::staged::Staged;
@@ -48,7 +49,7 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
             let model: Vec<f64> = pred[k].iter().map(|f| f * 1e9).collect();
             let res: Vec<f64> = model.iter().zip(&data).map(|(m, d)| m - d).collect();
             let mut in_fit = vec![false; x.len()];
-            for &i in obj.selected(k) {
+            for &i in fitted_points(obj, report, k) {
                 in_fit[i] = true;
             }
             let excluded = in_fit.iter().any(|f| !f);

@@ -49,6 +49,7 @@ pub fn curve(
             baseline_slope: true,
             retract_offset: true,
             range: Default::default(),
+            contact: Default::default(),
         }),
     }
 }

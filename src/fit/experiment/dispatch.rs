@@ -74,6 +74,7 @@ impl Experiment {
                 baseline_slope: false,
                 retract_offset: false,
                 range: FitRange::default(),
+                contact: Default::default(),
             }),
         }
     }

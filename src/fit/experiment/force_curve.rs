@@ -2,9 +2,11 @@
 //! ([`CurveTarget`]), the part of it that enters the fit ([`FitRange`], [`Segments`]), its
 //! nuisance parameters ([`NuisanceKind`]) and its [`Measurement`]: the quasi-static prediction
 //! F_N(h − c) + f₀ + s h (+ r on the retract), MODEL.md §7, the cut-off walls of its range
-//! edge, its guess clues and output columns.
+//! edge, its guess clues and output columns. The contact point that starts c and places the
+//! range is the curve's [`ContactSettings`]' ([`CurveTarget::reference`]).
 
-use crate::afm::curve::{ForceCurve, MIN_POINTS};
+use crate::afm::contact_point::{estimate, ContactEstimate};
+use crate::afm::curve::{min_max, ForceCurve, MIN_POINTS};
 use crate::afm::features::{check_units, features};
 use crate::afm::noise::{baseline_noise, NoiseEstimate, NoiseMethod};
 use crate::contact::params::Params;
@@ -13,8 +15,9 @@ use crate::error::{Error, Result};
 use crate::fit::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
+use crate::fit::experiment::contact::ContactSettings;
 use crate::fit::experiment::range::{FitRange, Segments};
-use crate::fit::report::Nuisance;
+use crate::fit::report::{ContactPoint, Nuisance};
 use crate::real::{c, Real};
 
 /// A force curve to fit, with its noise and nuisance options.
@@ -33,6 +36,9 @@ pub struct CurveTarget {
     pub retract_offset: bool,
     /// Which points enter the fit (default: all).
     pub range: FitRange,
+    /// How the contact point is estimated and started, and what the range is measured from
+    /// (default: the deviation estimate, the range chosen once from it).
+    pub contact: ContactSettings,
 }
 
 /// A nuisance parameter of a force curve.
@@ -61,6 +67,62 @@ impl NuisanceKind {
 }
 
 impl CurveTarget {
+    /// The contact point and baseline the fit starts from and (with `range_from =
+    /// estimate`) measures its range from, for force noise `noise` [N]: the estimate of the
+    /// curve's method, with the user's start value as the contact point where given.
+    pub fn reference(&self, noise: f64) -> ContactEstimate {
+        let mut r = estimate(&self.curve, noise, self.contact.method);
+        if let Some(c) = self.contact.start {
+            r.contact_m = c;
+        }
+        r
+    }
+
+    /// The indices of the points in the fitting range measured from `reference` (`what`
+    /// names it in errors: `estimated`, `given`, `fitted`), checked: at least
+    /// [`MIN_POINTS`], and as many in contact with a maximum indentation.
+    pub fn select_from(
+        &self,
+        name: &str,
+        reference: &ContactEstimate,
+        what: &str,
+    ) -> Result<Vec<usize>> {
+        let n = self.curve.h.len();
+        let (contact, baseline) = (reference.contact_m, reference.baseline_at(reference.contact_m));
+        let index = self.range.select_from(&self.curve, reference);
+        if index.len() < MIN_POINTS {
+            return Err(Error::experiment(
+                name,
+                format!(
+                    "the fitting range keeps {} of its {n} points (at least {MIN_POINTS} \
+                     needed; the {what} contact point is at {contact:e} m and the baseline at \
+                     {baseline:e} N): widen the maximum indentation, the force window or the \
+                     segments",
+                    index.len(),
+                ),
+            ));
+        }
+        // A maximum indentation must leave points in contact: without them the elastic
+        // modulus is not determined (it would run off to infinity).
+        if let Some(m) = self.range.max_indentation {
+            let inside = index
+                .iter()
+                .filter(|&&i| self.curve.h[i] - contact > 0.0)
+                .count();
+            if inside < MIN_POINTS {
+                return Err(Error::experiment(
+                    name,
+                    format!(
+                        "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
+                         keeps {inside} points in contact past the {what} contact point \
+                         {contact:e} m (at least {MIN_POINTS} needed): give a larger one",
+                    ),
+                ));
+            }
+        }
+        Ok(index)
+    }
+
     /// The nuisance parameters, in coordinate order.
     pub fn nuisance(&self) -> Vec<NuisanceKind> {
         let mut v = vec![NuisanceKind::ContactOffset, NuisanceKind::ForceOffset];
@@ -71,6 +133,27 @@ impl CurveTarget {
             v.push(NuisanceKind::RetractOffset);
         }
         v
+    }
+}
+
+impl CurveTarget {
+    /// The report of the fitted contact point `c` [m, data coordinates] with standard error
+    /// `std_error` [m] against the start of [`CurveTarget::reference`] (force noise `noise`
+    /// [N]), in tip coordinates ([`ForceCurve::tip_position`]); one fit (the follow loop,
+    /// `fit::follow`, counts its rounds).
+    fn contact_point(&self, c: f64, std_error: Option<f64>, noise: f64) -> ContactPoint {
+        let start = self.reference(noise).contact_m;
+        let (tip, tip_start) = (self.curve.tip_position(c), self.curve.tip_position(start));
+        ContactPoint {
+            tip_position_m: tip,
+            std_error_m: std_error,
+            method: self.contact.source(),
+            estimate_tip_position_m: tip_start,
+            shift_m: tip - tip_start,
+            range_from: self.contact.range_from,
+            range_rounds: 1,
+            fitted_points: None,
+        }
     }
 }
 
@@ -150,41 +233,11 @@ impl Measurement for CurveTarget {
         if self.range.is_all() {
             return Ok((0..n).collect());
         }
-        let ft = features(&self.curve, noise.unwrap_or(0.0));
-        let index = self.range.select(&self.curve, ft.contact, ft.baseline);
-        if index.len() < MIN_POINTS {
-            return Err(Error::experiment(
-                name,
-                format!(
-                    "the fitting range keeps {} of its {n} points (at least {MIN_POINTS} \
-                     needed; the estimated contact point is at {:e} m and the baseline at {:e} \
-                     N): widen the maximum indentation, the force window or the segments",
-                    index.len(),
-                    ft.contact,
-                    ft.baseline
-                ),
-            ));
-        }
-        // A maximum indentation must leave points in contact: without them the elastic
-        // modulus is not determined (it would run off to infinity).
-        if let Some(m) = self.range.max_indentation {
-            let inside = index
-                .iter()
-                .filter(|&&i| self.curve.h[i] - ft.contact > 0.0)
-                .count();
-            if inside < MIN_POINTS {
-                return Err(Error::experiment(
-                    name,
-                    format!(
-                        "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
-                         keeps {inside} points in contact past the estimated contact point \
-                         {:e} m (at least {MIN_POINTS} needed): give a larger one",
-                        ft.contact
-                    ),
-                ));
-            }
-        }
-        Ok(index)
+        let what = match self.contact.start {
+            Some(_) => "given",
+            None => "estimated",
+        };
+        self.select_from(name, &self.reference(noise.unwrap_or(0.0)), what)
     }
 
     fn nuisance_count(&self) -> usize {
@@ -318,27 +371,47 @@ impl Measurement for CurveTarget {
         other.is_finite().then(|| (h + other) / 2.0)
     }
 
+    /// The start from the data features, with the contact point and baseline of
+    /// [`CurveTarget::reference`] (the features' own with the default settings): the
+    /// maximum indentation h_U and load past that contact point give E*, the force offset
+    /// starts at the baseline (its value at h_data = 0 where a slope is fitted, else its
+    /// level at the contact point), the slope at the method's tilt (0 where it has none). A
+    /// user's start value also drops the retract's jump-off as the start of the range edge,
+    /// so that the first start keeps the user's contact point.
     fn clues(&self, noise: f64, base: &Params<f64>) -> Clues {
         let ft = features(&self.curve, noise);
+        let reference = self.reference(noise);
+        let contact = reference.contact_m;
         let fl = ft.f_l.unwrap_or(0.0);
         let r = base.r_eff;
+        // The deepest point and the largest force above the baseline there (the features'
+        // h_U and F_U with the default settings).
+        let (_, h_max) = min_max(&self.curve.h);
+        let (i_max, f_max) = (self.curve.force.iter().enumerate())
+            .fold((0, f64::MIN), |b, (i, &f)| if f > b.1 { (i, f) } else { b });
+        let h_u = (h_max - contact).max(f64::MIN_POSITIVE);
+        let f_u = match reference.slope_n_m {
+            Some(_) => f_max - reference.baseline_at(self.curve.h[i_max]),
+            None => f_max - reference.baseline_n,
+        };
         // The attraction range: contact point minus the retract's jump-off position where
         // both show, else the approach's onset of attraction.
-        let a_f0 = match (
-            ft.edge.map(|e| ft.contact - e).filter(|&v| v > 0.0),
-            ft.a_f0,
-        ) {
+        let a_f0 = match (ft.edge.map(|e| contact - e).filter(|&v| v > 0.0), ft.a_f0) {
             (Some(v), _) | (None, Some(v)) => Some(v),
             (None, None) => None,
         };
         // Loading: F_U + F_L = (4/3) E* sqrt(R) h_U^{3/2} (eqs. 3–4).
-        let load = ft.f_u + fl;
-        let e_star = (load > 0.0).then(|| 0.75 * load / (r.sqrt() * ft.h_u * ft.h_u.sqrt()));
+        let load = f_u + fl;
+        let e_star = (load > 0.0).then(|| 0.75 * load / (r.sqrt() * h_u * h_u.sqrt()));
         // Pull-off: F_A = F_L + 2W/(a_F0 + h_U) (eq. 7).
         let w = (ft.f_a > fl).then(|| {
             let a_now = ft.a_f0.unwrap_or(base.a_f0);
-            0.5 * (ft.f_a - fl) * (a_now + ft.h_u)
+            0.5 * (ft.f_a - fl) * (a_now + h_u)
         });
+        let offset = match self.baseline_slope {
+            true => reference.baseline_n,
+            false => reference.baseline_at(contact),
+        };
         Clues {
             f_l: ft.f_l,
             a_f0,
@@ -349,13 +422,13 @@ impl Measurement for CurveTarget {
                 .nuisance()
                 .iter()
                 .map(|n| match n {
-                    NuisanceKind::ContactOffset => ft.contact,
-                    NuisanceKind::ForceOffset => ft.baseline,
-                    NuisanceKind::BaselineSlope => 0.0,
+                    NuisanceKind::ContactOffset => contact,
+                    NuisanceKind::ForceOffset => offset,
+                    NuisanceKind::BaselineSlope => reference.slope_n_m.unwrap_or(0.0),
                     NuisanceKind::RetractOffset => ft.retract_baseline - ft.baseline,
                 })
                 .collect(),
-            edge: ft.edge,
+            edge: ft.edge.filter(|_| self.contact.start.is_none()),
         }
     }
 
@@ -393,6 +466,7 @@ impl Measurement for CurveTarget {
     ) -> Option<Nuisance> {
         let kinds = self.nuisance();
         let value = |want: NuisanceKind| kinds.iter().position(|&x| x == want).map(|i| values[i]);
+        let std_errors_c = std_errors.first().copied().flatten();
         Some(Nuisance {
             contact_offset: values[0],
             force_offset: values[1],
@@ -411,6 +485,7 @@ impl Measurement for CurveTarget {
             noise_points: estimate.map_or(0, |e| e.points),
             noise_bandwidth: estimate.map_or(0.0, |e| e.long_run.bandwidth),
             std_error_inflation: estimate.map_or(1.0, |e| e.variance_inflation().sqrt()),
+            contact_point: self.contact_point(values[0], std_errors_c, noise),
         })
     }
 }

@@ -3,8 +3,10 @@
 //! [`Measurement`] (its prediction, nuisances, validation, guess clues and output columns);
 //! [`Kind`] lists the kinds and `dispatch!` calls the right implementation, as parry keeps one
 //! contact query per file behind a query dispatcher. A new kind is its file, a [`Kind`]
-//! variant and one dispatch line.
+//! variant and one dispatch line. A curve's fitting range ([`range`]) and contact-point
+//! settings ([`contact`]) have their own files.
 
+pub mod contact;
 pub mod critical;
 pub mod dispatch;
 pub mod force_curve;
@@ -14,6 +16,7 @@ pub mod measured;
 pub mod measurement;
 pub mod range;
 
+pub use contact::{ContactPointMethod, ContactPointSource, ContactSettings, RangeFrom};
 pub(crate) use dispatch::dispatch;
 pub use dispatch::{Experiment, Kind};
 pub use force_curve::{CurveTarget, NuisanceKind};

@@ -1,6 +1,7 @@
 //! The part of a force curve that enters a fit: a maximum indentation, a force window and the
 //! segments, relative to the curve's estimated contact point and baseline.
 
+use crate::afm::contact_point::ContactEstimate;
 use crate::afm::curve::ForceCurve;
 pub use crate::afm::curve::Segments;
 use crate::error::{Error, Result};
@@ -54,6 +55,19 @@ impl FitRange {
     /// Indices of the points of `curve` in the range, given the contact-point estimate
     /// `contact` [m] (data coordinates) and the baseline estimate `baseline` [N].
     pub fn select(&self, curve: &ForceCurve, contact: f64, baseline: f64) -> Vec<usize> {
+        let reference = ContactEstimate {
+            contact_m: contact,
+            baseline_n: baseline,
+            slope_n_m: None,
+        };
+        self.select_from(curve, &reference)
+    }
+
+    /// Indices of the points of `curve` in the range measured from `reference`: its contact
+    /// point [m] (data coordinates) and its baseline, tilted where it has a slope (the force
+    /// window is then relative to `baseline_n + slope_n_m · h_data` at each point).
+    pub fn select_from(&self, curve: &ForceCurve, reference: &ContactEstimate) -> Vec<usize> {
+        let contact = reference.contact_m;
         (0..curve.h.len())
             .filter(|&i| {
                 let retract = i >= curve.retract_start;
@@ -65,7 +79,7 @@ impl FitRange {
                 let ind = self
                     .max_indentation
                     .is_none_or(|m| curve.h[i] - contact <= m);
-                let f = curve.force[i] - baseline;
+                let f = curve.force[i] - reference.baseline_at(curve.h[i]);
                 let win = self.force_window.is_none_or(|(lo, hi)| lo <= f && f <= hi);
                 seg && ind && win
             })
@@ -110,6 +124,17 @@ mod tests {
             ..all
         };
         assert_eq!(win.select(&c, 0.0, 1e-9), vec![14, 15, 16]);
+        // A baseline tilted by 0.5 nN per nm: F − (0.5 h) in [2, 4] nN is h in [4, 8] nm.
+        let tilted = ContactEstimate {
+            contact_m: 0.0,
+            baseline_n: 0.0,
+            slope_n_m: Some(0.5),
+        };
+        let win = FitRange {
+            segments: Segments::Approach,
+            ..win
+        };
+        assert_eq!(win.select_from(&c, &tilted), vec![4, 5, 6, 7, 8]);
     }
 
     #[test]

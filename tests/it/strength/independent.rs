@@ -170,6 +170,7 @@ pub fn experiment(c: ForceCurve, sigma: Option<f64>, slope: bool) -> Experiment 
             baseline_slope: slope,
             retract_offset: slope,
             range: Default::default(),
+            contact: Default::default(),
         }),
     }
 }
