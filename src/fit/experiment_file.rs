@@ -9,9 +9,9 @@ use crate::error::{Error, Result};
 use crate::fit::experiment::{
     ContactSettings, CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable,
 };
-use crate::io::experiment::CurveEntry;
 use crate::fit::quantity::{Bounds, Quantity};
 use crate::impact::scene::Start;
+use crate::io::experiment::CurveEntry;
 use crate::io::experiment::ExperimentFile;
 use crate::io::format::ReadOptions;
 use crate::io::history::{read_history, ForceHistory};

@@ -28,9 +28,8 @@ pub const MAX_ROUNDS: usize = 5;
 pub(crate) fn follow(obj: &Objective, opts: &FitOptions, found: Search) -> Result<FitReport> {
     let following: Vec<usize> = (obj.experiments.iter().enumerate())
         .filter(|(_, e)| {
-            e.curve().is_some_and(|t| {
-                t.contact.range_from == RangeFrom::Fitted && !t.range.is_all()
-            })
+            e.curve()
+                .is_some_and(|t| t.contact.range_from == RangeFrom::Fitted && !t.range.is_all())
         })
         .map(|(k, _)| k)
         .collect();
@@ -104,7 +103,10 @@ pub fn fitted_points<'a>(obj: &'a Objective, report: &'a FitReport, k: usize) ->
 
 /// The current selections of the experiments `following`.
 fn selections(obj: &Objective, following: &[usize]) -> Vec<Vec<usize>> {
-    following.iter().map(|&k| obj.selected(k).to_vec()).collect()
+    following
+        .iter()
+        .map(|&k| obj.selected(k).to_vec())
+        .collect()
 }
 
 /// The ranges of the curves `following`, chosen from the contact points and baselines of
@@ -132,7 +134,12 @@ fn reselect(obj: &Objective, report: &FitReport, following: &[usize]) -> Result<
 /// order), if it is a curve.
 fn nuisance_entry(obj: &Objective, k: usize) -> Option<usize> {
     obj.experiments[k].curve()?;
-    Some(obj.experiments[..k].iter().filter(|e| e.curve().is_some()).count())
+    Some(
+        obj.experiments[..k]
+            .iter()
+            .filter(|e| e.curve().is_some())
+            .count(),
+    )
 }
 
 /// Adds the work of `more` to `total` (the starts and limit stay the first fit's).

@@ -9,9 +9,9 @@ use std::time::Instant;
 use argmin::core::{State, TerminationReason};
 
 use crate::error::{Error, Result};
-use crate::fit::follow::follow;
 use crate::fit::candidate::{Candidate, Search};
 use crate::fit::experiment::dispatch;
+use crate::fit::follow::follow;
 use crate::fit::levenberg::Exit;
 use crate::fit::objective::Objective;
 use crate::fit::problem::{count, from_contact, run, Run};

@@ -249,7 +249,11 @@ fn finish(lay: &Layout, rows: Gathered, opts: &ReadOptions) -> Result<ForceCurve
     let tip_sign = match lay.distance {
         Distance::Overlap => None,
         Distance::Separation => Some(-1.0),
-        Distance::Tip => Some(if orient_tip(&mut h, seg_rs) { 1.0 } else { -1.0 }),
+        Distance::Tip => Some(if orient_tip(&mut h, seg_rs) {
+            1.0
+        } else {
+            -1.0
+        }),
     };
     let max = h.iter().enumerate().rev().max_by(|a, b| a.1.total_cmp(b.1));
     let imax = max.map_or(0, |m| m.0);

@@ -4,6 +4,7 @@ mod cli;
 mod cli_io;
 mod closed_forms;
 mod common;
+mod contact_point;
 mod convergence;
 mod figures;
 mod fit;

@@ -12,10 +12,10 @@ use crate::afm::noise::{baseline_noise, NoiseEstimate, NoiseMethod};
 use crate::contact::params::Params;
 use crate::contact::path::path_force;
 use crate::error::{Error, Result};
+use crate::fit::experiment::contact::ContactSettings;
 use crate::fit::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
-use crate::fit::experiment::contact::ContactSettings;
 use crate::fit::experiment::range::{FitRange, Segments};
 use crate::fit::report::{ContactPoint, Nuisance};
 use crate::real::{c, Real};
@@ -88,7 +88,10 @@ impl CurveTarget {
         what: &str,
     ) -> Result<Vec<usize>> {
         let n = self.curve.h.len();
-        let (contact, baseline) = (reference.contact_m, reference.baseline_at(reference.contact_m));
+        let (contact, baseline) = (
+            reference.contact_m,
+            reference.baseline_at(reference.contact_m),
+        );
         let index = self.range.select_from(&self.curve, reference);
         if index.len() < MIN_POINTS {
             return Err(Error::experiment(

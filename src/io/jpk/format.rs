@@ -69,7 +69,11 @@ pub(crate) fn force_curve(jpk: &JpkCurve, stride: usize) -> Result<ForceCurve, F
         (h, force, rs) = (keep(h), keep(force), rs.div_ceil(stride));
     }
     // h = −tip unless that makes the approach move out of the sample (as the `.tab` reader).
-    let tip_sign = if orient_tip(&mut h, Some(rs)) { 1.0 } else { -1.0 };
+    let tip_sign = if orient_tip(&mut h, Some(rs)) {
+        1.0
+    } else {
+        -1.0
+    };
     let styles: Vec<String> = (jpk.segments.iter())
         .map(|s| format!("{}", s.index) + ":" + style_name(s.style))
         .collect();
