@@ -172,9 +172,16 @@ fn is_contact_offset(name: &str) -> bool {
     n.eq_ignore_ascii_case("contactoffset")
 }
 
-/// `--initial`: the contact point's start [m] (the last `contact_offset=` given, checked by
-/// the plan) and the quantities' starting values.
-fn initial(items: &[String]) -> Result<(Option<f64>, Vec<(Quantity, f64)>)> {
+/// The starting values of `--initial`.
+struct Initial {
+    /// The contact point's start [m] (the last `contact_offset=` given; the plan checks it).
+    contact_offset: Option<f64>,
+    /// The quantities' starting values [SI].
+    quantities: Vec<(Quantity, f64)>,
+}
+
+/// `--initial`: the contact point's start and the quantities' starting values.
+fn initial(items: &[String]) -> Result<Initial> {
     let (mut contact, mut rest) = (None, Vec::new());
     for s in items {
         match s.split_once('=') {
@@ -191,7 +198,10 @@ fn initial(items: &[String]) -> Result<(Option<f64>, Vec<(Quantity, f64)>)> {
         .into_iter()
         .map(|(q, v)| Ok((q, number(&v, "--initial")?)))
         .collect::<Result<_>>()?;
-    Ok((contact, quantities))
+    Ok(Initial {
+        contact_offset: contact,
+        quantities,
+    })
 }
 
 fn parse_pairs(items: &[String], what: &str) -> Result<Vec<(Quantity, String)>> {
@@ -276,7 +286,10 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
         None => None,
     };
     // The plan checks the range (and every other setting) with the flags' names.
-    let (contact_offset, initial) = initial(&a.initial)?;
+    let Initial {
+        contact_offset,
+        quantities: initial,
+    } = initial(&a.initial)?;
     let critical_velocity = match &a.vcrit {
         Some(v) => {
             let (value, sigma) = match v.split_once(':') {
