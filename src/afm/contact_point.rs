@@ -6,8 +6,8 @@
 //! - `deviation`: the curve's [`features`] contact: the jump-in minimum where one shows, else
 //!   the onset of repulsion (the last approach point below the median baseline + 5 σ). Exact
 //!   on flat baselines; a tilted baseline crosses the threshold early.
-//! - `gradient`: the zero crossing of the smoothed force gradient dF/dh relative to the
-//!   baseline's own gradient, going back from the deepest point (after nanite's
+//! - `gradient`: going back from the deepest point, where the smoothed force gradient dF/dh
+//!   falls to the baseline's own gradient (within its noise; after nanite's
 //!   `gradient_zero_crossing`). A tilt is a constant gradient and drops out.
 //! - `piecewise`: a least-squares fit of a straight baseline plus a Hertz term,
 //!   F = b₀ + b₁ h + a (h − c)^{3/2} for h > c (eq. 4), over the contact point c. Uses every
@@ -201,11 +201,13 @@ fn moving_average(v: &[f64], w: usize) -> Vec<f64> {
 /// points, its gradient dF/dh as the difference across w points, smoothed again. The
 /// baseline's gradient g₀ (a tilt) and its scatter s_g are the median and robust standard
 /// deviation over the far fifth of the approach. Going back from the deepest point, the
-/// gradient first falls below g₀ + max(5 s_g, 1 % of its peak above g₀) (the robust
-/// detection), then to g₀ itself: that zero crossing of the excess gradient is the contact
-/// (at a jump-in, its minimum; on a Hertz onset the excess √(h − c) rises from zero there).
-/// Smoothing spreads the onset over the two windows, so half of them is added back. The
-/// baseline is g₀ h plus the median of F − g₀ h over the far fifth.
+/// contact is where the gradient first falls to g₀ + max(5 s_g, 1 % of its peak above g₀):
+/// nanite's criterion (1 % of the peak), measured from the baseline's gradient instead of 0
+/// and above the gradient's noise. The Hertz gradient rises as √(h − c) from the contact, so
+/// the threshold is met a few nanometres past it; at a jump-in the gradient changes sign at
+/// the minimum. Going back from the deepest point, slow drift of the baseline before the
+/// contact (the gradient wandering about g₀) does not enter. The baseline is g₀ h plus the
+/// median of F − g₀ h over the far fifth.
 fn gradient(h: &[f64], f: &[f64]) -> ContactEstimate {
     let n = h.len();
     let w = gradient_window(n);
@@ -228,13 +230,7 @@ fn gradient(h: &[f64], f: &[f64]) -> ContactEstimate {
     let s_g = robust_scale(&g[..far]);
     let peak = g.iter().fold(f64::NEG_INFINITY, |a, &x| a.max(x)) - g0;
     let threshold = (5.0 * s_g).max(0.01 * peak);
-    let top = n - 1;
-    let detected = (0..=top)
-        .rev()
-        .find(|&i| g[i] - g0 <= threshold)
-        .unwrap_or(0);
-    let crossing = (0..=detected).rev().find(|&i| g[i] <= g0).unwrap_or(0);
-    let at = (crossing + w).min(top);
+    let at = (0..n).rev().find(|&i| g[i] - g0 <= threshold).unwrap_or(0);
     let offset: Vec<f64> = (0..far).map(|i| f[i] - g0 * h[i]).collect();
     ContactEstimate {
         contact_m: h[at],
@@ -472,13 +468,14 @@ mod tests {
 
     /// Flat baseline, 2000 points (1.25 nm apart; δ₅ = 65 nm, δ₁ = 22 nm): the deviation
     /// onset lies where the Hertz force reaches 5 σ, give or take the noise, so within
-    /// [−0.2 δ₅, 2 δ₅]; the gradient crossing within δ₅ plus the two windows of 20 points
-    /// (50 nm) its smoothing spans; the piecewise fit, which uses every point, within δ₁
-    /// (its scatter is a few nm). Five seeds.
+    /// [−0.2 δ₅, 2 δ₅]; the gradient criterion within δ₁ plus the half-width of its
+    /// smoothing kernel (two moving averages of 20 points and a difference across 20: 1.5
+    /// windows, 37 nm), which spreads the onset over that much; the piecewise fit, which
+    /// uses every point, within δ₁ (its scatter is a few nm). Five seeds.
     #[test]
     fn every_method_finds_the_contact_of_a_flat_hertz_curve() {
         let (d5, d1) = (depth_at(5.0), depth_at(1.0));
-        let window = 2.0 * gradient_window(2000) as f64 * 2.5e-6 / 1999.0;
+        let spread = 1.5 * gradient_window(2000) as f64 * 2.5e-6 / 1999.0;
         for seed in 0..5 {
             let c = curve(2000, 0.0, 0.0, seed);
             let e = error(&c, ContactPointMethod::Deviation);
@@ -487,7 +484,7 @@ mod tests {
                 "deviation: {e:e} (δ₅ {d5:e})"
             );
             let e = error(&c, ContactPointMethod::Gradient);
-            assert!(e.abs() < d5 + window, "gradient: {e:e} (δ₅ {d5:e})");
+            assert!(e.abs() < d1 + spread, "gradient: {e:e} (δ₁ {d1:e})");
             let e = error(&c, ContactPointMethod::Piecewise);
             assert!(e.abs() < d1, "piecewise: {e:e} (δ₁ {d1:e})");
         }
@@ -501,13 +498,13 @@ mod tests {
     #[test]
     fn gradient_and_piecewise_see_through_a_tilted_baseline() {
         let (d5, d1) = (depth_at(5.0), depth_at(1.0));
-        let window = 2.0 * gradient_window(2000) as f64 * 2.5e-6 / 1999.0;
+        let spread = 1.5 * gradient_window(2000) as f64 * 2.5e-6 / 1999.0;
         for seed in 10..15 {
             let c = curve(2000, TILT, 0.0, seed);
             let e = error(&c, ContactPointMethod::Deviation);
             assert!(e < -4.0 * d5, "deviation should fail on the tilt: {e:e}");
             let g = estimate(&c, SIGMA, ContactPointMethod::Gradient);
-            assert!((g.contact_m - C).abs() < d5 + window, "gradient: {g:?}");
+            assert!((g.contact_m - C).abs() < d1 + spread, "gradient: {g:?}");
             let s = g.slope_n_m.unwrap();
             assert!((s / TILT - 1.0).abs() < 0.3, "gradient slope {s:e}");
             let p = estimate(&c, SIGMA, ContactPointMethod::Piecewise);
@@ -522,20 +519,20 @@ mod tests {
 
     /// A jump-in of 30 σ: the deviation method takes its minimum, which noise moves along
     /// the flat Hertz side (F − F_min < 3 σ) but not up the steep attractive side: within
-    /// [−2 spacings, δ₃]. The gradient's zero crossing is the minimum of the smoothed force,
-    /// which the smoothing moves along the same flat side by up to its two windows: within
-    /// δ₃ + 50 nm.
+    /// [−2 spacings, δ₃]. The gradient changes sign at the minimum of the smoothed force,
+    /// which the smoothing moves along the same flat side by up to its kernel's half-width
+    /// (1.5 windows, 37 nm): within δ₃ + 37 nm.
     #[test]
     fn deviation_and_gradient_take_the_jump_in_minimum() {
         let d3 = depth_at(3.0);
         let spacing = 2.5e-6 / 1999.0;
-        let window = 2.0 * gradient_window(2000) as f64 * spacing;
+        let spread = 1.5 * gradient_window(2000) as f64 * spacing;
         for seed in 20..25 {
             let c = curve(2000, 0.0, 30.0 * SIGMA, seed);
             let e = error(&c, ContactPointMethod::Deviation);
             assert!(e > -2.0 * spacing && e < d3, "deviation: {e:e}");
             let e = error(&c, ContactPointMethod::Gradient);
-            assert!(e.abs() < d3 + window, "gradient: {e:e}");
+            assert!(e.abs() < d3 + spread, "gradient: {e:e}");
         }
     }
 
