@@ -37,9 +37,9 @@ pub(crate) fn follow(obj: &Objective, opts: &FitOptions, found: Search) -> Resul
         return assemble(obj, found);
     }
     let u0 = found.u0.clone();
-    let mut work = found.work.clone();
     let mut current = obj.clone();
     let mut report = assemble(&current, found)?;
+    let mut work = report.effort.clone();
     let mut fits = 1;
     let mut seen = vec![selections(&current, &following)];
     let trouble = loop {
@@ -67,8 +67,8 @@ pub(crate) fn follow(obj: &Objective, opts: &FitOptions, found: Search) -> Resul
             Ok(f) => f,
             Err(e) => break Some(format!("the fit with the ranges chosen again failed: {e}")),
         };
-        add(&mut work, &found.work);
         report = assemble(&refit, found)?;
+        add(&mut work, &report.effort);
         current = refit;
         seen.push(next);
         fits += 1;
