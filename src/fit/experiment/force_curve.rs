@@ -3,21 +3,20 @@
 //! nuisance parameters ([`NuisanceKind`]) and its [`Measurement`]: the quasi-static prediction
 //! F_N(h − c) + f₀ + s h (+ r on the retract), MODEL.md §7, the cut-off walls of its range
 //! edge, its guess clues and output columns. The contact point that starts c and places the
-//! range is the curve's [`ContactSettings`]' ([`CurveTarget::reference`]).
+//! range comes from the curve's [`ContactSettings`] (`fit::experiment::contact`).
 
-use crate::afm::contact_point::{estimate, ContactEstimate};
-use crate::afm::curve::{min_max, ForceCurve, MIN_POINTS};
+use crate::afm::curve::{min_max, ForceCurve};
 use crate::afm::features::{check_units, features};
 use crate::afm::noise::{baseline_noise, NoiseEstimate, NoiseMethod};
 use crate::contact::params::Params;
 use crate::contact::path::path_force;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::fit::experiment::contact::ContactSettings;
 use crate::fit::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
 use crate::fit::experiment::range::{FitRange, Segments};
-use crate::fit::report::{ContactPoint, Nuisance};
+use crate::fit::report::Nuisance;
 use crate::real::{c, Real};
 
 /// A force curve to fit, with its noise and nuisance options.
@@ -67,65 +66,6 @@ impl NuisanceKind {
 }
 
 impl CurveTarget {
-    /// The contact point and baseline the fit starts from and (with `range_from =
-    /// estimate`) measures its range from, for force noise `noise` [N]: the estimate of the
-    /// curve's method, with the user's start value as the contact point where given.
-    pub fn reference(&self, noise: f64) -> ContactEstimate {
-        let mut r = estimate(&self.curve, noise, self.contact.method);
-        if let Some(c) = self.contact.start {
-            r.contact_m = c;
-        }
-        r
-    }
-
-    /// The indices of the points in the fitting range measured from `reference` (`what`
-    /// names it in errors: `estimated`, `given`, `fitted`), checked: at least
-    /// [`MIN_POINTS`], and as many in contact with a maximum indentation.
-    pub fn select_from(
-        &self,
-        name: &str,
-        reference: &ContactEstimate,
-        what: &str,
-    ) -> Result<Vec<usize>> {
-        let n = self.curve.h.len();
-        let (contact, baseline) = (
-            reference.contact_m,
-            reference.baseline_at(reference.contact_m),
-        );
-        let index = self.range.select_from(&self.curve, reference);
-        if index.len() < MIN_POINTS {
-            return Err(Error::experiment(
-                name,
-                format!(
-                    "the fitting range keeps {} of its {n} points (at least {MIN_POINTS} \
-                     needed; the {what} contact point is at {contact:e} m and the baseline at \
-                     {baseline:e} N): widen the maximum indentation, the force window or the \
-                     segments",
-                    index.len(),
-                ),
-            ));
-        }
-        // A maximum indentation must leave points in contact: without them the elastic
-        // modulus is not determined (it would run off to infinity).
-        if let Some(m) = self.range.max_indentation {
-            let inside = index
-                .iter()
-                .filter(|&&i| self.curve.h[i] - contact > 0.0)
-                .count();
-            if inside < MIN_POINTS {
-                return Err(Error::experiment(
-                    name,
-                    format!(
-                        "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
-                         keeps {inside} points in contact past the {what} contact point \
-                         {contact:e} m (at least {MIN_POINTS} needed): give a larger one",
-                    ),
-                ));
-            }
-        }
-        Ok(index)
-    }
-
     /// The nuisance parameters, in coordinate order.
     pub fn nuisance(&self) -> Vec<NuisanceKind> {
         let mut v = vec![NuisanceKind::ContactOffset, NuisanceKind::ForceOffset];
@@ -136,27 +76,6 @@ impl CurveTarget {
             v.push(NuisanceKind::RetractOffset);
         }
         v
-    }
-}
-
-impl CurveTarget {
-    /// The report of the fitted contact point `c` [m, data coordinates] with standard error
-    /// `std_error` [m] against the start of [`CurveTarget::reference`] (force noise `noise`
-    /// [N]), in tip coordinates ([`ForceCurve::tip_position`]); one fit (the follow loop,
-    /// `fit::follow`, counts its rounds).
-    fn contact_point(&self, c: f64, std_error: Option<f64>, noise: f64) -> ContactPoint {
-        let start = self.reference(noise).contact_m;
-        let (tip, tip_start) = (self.curve.tip_position(c), self.curve.tip_position(start));
-        ContactPoint {
-            tip_position_m: tip,
-            std_error_m: std_error,
-            method: self.contact.source(),
-            estimate_tip_position_m: tip_start,
-            shift_m: tip - tip_start,
-            range_from: self.contact.range_from,
-            range_rounds: 1,
-            fitted_points: None,
-        }
     }
 }
 
