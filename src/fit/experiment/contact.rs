@@ -42,12 +42,6 @@ impl ContactSettings {
             (None, ContactPointMethod::Piecewise) => ContactPointSource::Piecewise,
         }
     }
-
-    /// Whether the start and the range come from the default estimate alone (the deviation
-    /// method, no start value): the fit behaves as it did before these settings existed.
-    pub fn is_default_estimate(&self) -> bool {
-        self.start.is_none() && self.method == ContactPointMethod::Deviation
-    }
 }
 
 impl CurveTarget {
@@ -163,11 +157,9 @@ mod tests {
     #[test]
     fn a_start_value_is_reported_as_given() {
         let mut s = ContactSettings::default();
-        assert!(s.is_default_estimate());
         assert_eq!(s.source(), ContactPointSource::Deviation);
         s.method = ContactPointMethod::Piecewise;
         assert_eq!(s.source().name(), "piecewise");
-        assert!(!s.is_default_estimate());
         s.start = Some(1e-6);
         assert_eq!(s.source(), ContactPointSource::Given);
         let json = serde_json::to_string(&s.source()).unwrap();
