@@ -40,7 +40,9 @@ pub(crate) const QUALITY: [&str; 2] = ["quality", "model"];
 /// The quality columns of a row ([`QUALITY`]).
 pub(crate) fn quality_cells(r: &BatchRow) -> [String; 2] {
     let rep = r.report.as_ref();
-    let q = rep.and_then(|rep| rep.experiments.first()).and_then(|e| e.quality);
+    let q = rep
+        .and_then(|rep| rep.experiments.first())
+        .and_then(|e| e.quality);
     [
         q.map_or(String::new(), |q| format!("{q:.1}")),
         rep.map_or(String::new(), |rep| rep.model.clone()),

@@ -18,6 +18,7 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::fit::experiment::force_curve::NuisanceKind;
+use crate::fit::follow::fitted_points;
 use crate::fit::objective::Objective;
 use crate::fit::report::FitReport;
 use crate::io::staged::Staged;
@@ -60,7 +61,7 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
     crate::plot::check_svg_path(path)?;
     let pred = obj.model_values(&report.solution)?;
     let curves: Vec<Curve<'_>> = (0..obj.experiments.len())
-        .filter_map(|k| Curve::new(obj, &report.solution, k, &pred[k]))
+        .filter_map(|k| Curve::new(obj, report, k, &pred[k]))
         .collect();
     if curves.is_empty() {
         return Err(Error::setting(
@@ -125,7 +126,8 @@ struct Segment {
 impl<'a> Curve<'a> {
     /// The curve of experiment `k` at coordinates `u` with model values `model`; `None` for
     /// an experiment that is not a force curve.
-    fn new(obj: &'a Objective, u: &[f64], k: usize, model: &[f64]) -> Option<Self> {
+    fn new(obj: &'a Objective, report: &'a FitReport, k: usize, model: &[f64]) -> Option<Self> {
+        let u = &report.solution;
         let t = obj.experiments[k].curve()?;
         // One model value per point (Objective::model_values); never read past either.
         let n = t.curve.h.len().min(t.curve.force.len()).min(model.len());
@@ -163,7 +165,9 @@ impl<'a> Curve<'a> {
         }
         .zoom();
         let mut in_fit = vec![false; x.len()];
-        for &i in obj.selected(k).iter().filter(|&&i| i < n) {
+        // The points of the fit's last range (it follows the contact point with
+        // `--range-from fitted`).
+        for &i in fitted_points(obj, report, k).iter().filter(|&&i| i < n) {
             in_fit[i] = true;
         }
         let peak = contact_force.iter().fold(0.0f64, |m, f| m.max(f.abs()));

@@ -80,7 +80,10 @@ fn map_batch_writes_map_csv_and_one_heat_map_per_quantity() {
         e_star.push(num("E_star"));
         // The quality rating, 0–10 to one decimal, and the model of the fit.
         let q = num("quality");
-        assert!((0.0..=10.0).contains(&q) && (10.0 * q).fract() == 0.0, "{q}");
+        assert!(
+            (0.0..=10.0).contains(&q) && (10.0 * q).fract() == 0.0,
+            "{q}"
+        );
         assert_eq!(&row[col("model")], "AD2");
     }
     // The summary CSV carries the same places.
