@@ -313,3 +313,54 @@ fn the_plan_takes_a_probe_description() {
     let e = r.parameters.iter().find(|(n, _)| n == "E").unwrap().1.value;
     approx::assert_relative_eq!(e, 291.82, max_relative = 1e-4);
 }
+
+/// Acceptance of issue 13: a Hertz fit of the shipped real curve with a probe description and
+/// `--model hertz` gives the E of an independent implementation (`scripts/hertz_reference.py`:
+/// numpy reads the .tab, scipy's Levenberg–Marquardt fits nanite's paraboloidal Hertz model,
+/// E, contact point and baseline free, on the same 6000 approach points) to 1e-4, and the same
+/// contact point (to 1 nm, 1/2 of its standard error) and baseline (to 1e-4).
+#[test]
+fn a_hertz_fit_of_the_real_curve_matches_an_independent_scipy_fit() {
+    let want: Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("data/afm/force-save-example.hertz.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let probe = dir.path().join("probe.toml");
+    std::fs::write(
+        &probe,
+        "[probe]\nradius_m = 5e-6\nrigid = true\n[sample]\npoisson_ratio = 0.5\n",
+    )
+    .unwrap();
+    let v = fit_json(&[
+        TAB,
+        "--probe",
+        probe.to_str().unwrap(),
+        "--model",
+        "hertz",
+        "--free",
+        "E",
+    ]);
+    assert_eq!(v["model"], "hertz");
+    assert_eq!(v["experiments"][0]["points"], want["points"]);
+    let e = v["parameters"]["E"]["value"].as_f64().unwrap();
+    let e_ref = want["youngs_modulus_pa"].as_f64().unwrap();
+    assert!((e / e_ref - 1.0).abs() < 1e-4, "E {e} vs scipy {e_ref}");
+    let n = &v["nuisance"][TAB];
+    let cp = n["contact_point"]["tip_position_m"].as_f64().unwrap();
+    let cp_ref = want["contact_point_tip_m"].as_f64().unwrap();
+    assert!(
+        (cp - cp_ref).abs() < 1e-9,
+        "contact point {cp} vs scipy {cp_ref}"
+    );
+    let f0 = n["force_offset"].as_f64().unwrap();
+    let f0_ref = want["baseline_n"].as_f64().unwrap();
+    assert!(
+        (f0 / f0_ref - 1.0).abs() < 1e-4,
+        "baseline {f0} vs scipy {f0_ref}"
+    );
+}
