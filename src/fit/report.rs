@@ -77,6 +77,11 @@ pub struct Nuisance {
     pub std_error_inflation: f64,
     /// The fitted contact point in tip coordinates, against its estimate.
     pub contact_point: ContactPoint,
+    /// Maximum indentation [m]: the largest overlap past the fitted contact point.
+    pub max_indentation_m: f64,
+    /// Pull-off force [N]: the fitted baseline minus the lowest retract force (the adhesion
+    /// the retract shows); `null` for an approach-only curve.
+    pub pull_off_n: Option<f64>,
 }
 
 /// A curve's contact point in the file's tip coordinates (the tip position the file gives,
@@ -236,6 +241,31 @@ fn noise_origin(n: &Nuisance) -> String {
     }
 }
 
+/// `value ± std_error unit` in the SI prefix that reads the value 1 to 999 (`291.82 ± 0.41
+/// Pa`, `38.64 ± 0.02 GPa`, `51.4731 µm ± 1.98 nm`), with the digits the error supports
+/// (two significant digits of the error; four of the value without one). Dimensionless
+/// values (`-`) keep their unit-free form.
+pub fn readable(value: f64, std_error: Option<f64>, unit: &str) -> String {
+    use crate::plot::labels::{prefix_for, sig, VALUE_PREFIXES};
+    if unit == "-" || unit.is_empty() || !value.is_finite() {
+        return match std_error {
+            Some(e) => format!("{} ± {}", sig(value, 4), sig(e, 2)),
+            None => sig(value, 4),
+        };
+    }
+    let p = prefix_for(value, &VALUE_PREFIXES);
+    let (v, unit) = (value / p.factor, format!("{}{unit}", p.symbol));
+    match std_error.filter(|e| e.is_finite() && *e > 0.0) {
+        Some(e) => {
+            let e = e / p.factor;
+            // Decimals down to the error's second significant digit.
+            let decimals = (1 - e.log10().floor() as i32).clamp(0, 12) as usize;
+            format!("{v:.decimals$} ± {e:.decimals$} {unit}")
+        }
+        None => format!("{} {unit}", sig(v, 4)),
+    }
+}
+
 fn fmt_se(e: &Estimate) -> String {
     match (e.at_bound, e.std_error) {
         (Some(Bound::Lower), _) => "at lower bound".into(),
@@ -301,6 +331,10 @@ impl FitReport {
                 e.unit
             );
         }
+        let values: Vec<String> = (self.parameters.iter().chain(&self.derived))
+            .map(|(name, e)| format!("{name} = {}", readable(e.value, e.std_error, e.unit)))
+            .collect();
+        let _ = writeln!(s, "  {}", values.join("; "));
         for (name, n) in &self.nuisance {
             let _ = writeln!(
                 s,
@@ -334,6 +368,14 @@ impl FitReport {
                 cp.estimate_tip_position_m,
                 cp.method.name(),
                 cp.shift_m,
+            );
+            let _ = writeln!(
+                s,
+                "  contact point {}, maximum indentation {}, pull-off force {}",
+                readable(cp.tip_position_m, cp.std_error_m, "m"),
+                readable(n.max_indentation_m, None, "m"),
+                n.pull_off_n
+                    .map_or("- (no retract)".into(), |f| readable(f, None, "N")),
             );
         }
         let _ = writeln!(
@@ -395,5 +437,19 @@ impl FitReport {
             if names.len() == 1 { "" } else { "s" },
             names.join(", ")
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::readable;
+
+    #[test]
+    fn values_read_in_their_prefix_with_the_digits_their_error_supports() {
+        assert_eq!(readable(291.82002, Some(0.40729), "Pa"), "291.82 ± 0.41 Pa");
+        assert_eq!(readable(3.8644e10, Some(2.16e7), "Pa"), "38.644 ± 0.022 GPa");
+        assert_eq!(readable(2.5e3, Some(120.0), "Pa"), "2.50 ± 0.12 kPa");
+        assert_eq!(readable(4.941e-9, None, "N"), "4.941 nN");
+        assert_eq!(readable(290.9, Some(9.5), "-"), "290.9 ± 9.5");
     }
 }

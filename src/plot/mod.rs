@@ -16,7 +16,7 @@ mod decimate;
 mod fit;
 mod heatmap;
 mod impact;
-mod labels;
+pub(crate) mod labels;
 mod viridis;
 mod zoom;
 

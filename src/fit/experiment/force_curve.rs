@@ -412,6 +412,13 @@ impl Measurement for CurveTarget {
             noise_bandwidth: estimate.map_or(0.0, |e| e.long_run.bandwidth),
             std_error_inflation: estimate.map_or(1.0, |e| e.variance_inflation().sqrt()),
             contact_point: self.contact_point(values[0], std_errors_c, noise),
+            max_indentation_m: (self.curve.h.iter()).fold(f64::NEG_INFINITY, |a, &h| a.max(h))
+                - values[0],
+            pull_off_n: {
+                let retract = &self.curve.force[self.curve.retract_start..];
+                (!retract.is_empty())
+                    .then(|| values[1] - retract.iter().fold(f64::INFINITY, |a, &f| a.min(f)))
+            },
         })
     }
 }
