@@ -128,10 +128,11 @@ pub fn baseline_end(curve: &ForceCurve, sigma: f64) -> usize {
 /// of the residuals of a straight line fitted to force against distance there (real
 /// baselines tilt), the autocorrelation that of the same residuals. With fewer than
 /// [`MIN_BASELINE_POINTS`] baseline points, σ from second differences ([`noise_estimate`])
-/// and no autocorrelation. σ is floored at 1e-12 of the largest |F| (noise-free data).
+/// and no autocorrelation. σ is floored at the [`resolution_floor`] (noise-free data).
 pub fn baseline_noise(curve: &ForceCurve) -> NoiseEstimate {
     let f = &curve.force;
-    let fallback = noise_estimate(f);
+    let floor = resolution_floor(f);
+    let fallback = noise_estimate(f).max(floor);
     let end = baseline_end(curve, fallback);
     if end < MIN_BASELINE_POINTS {
         return NoiseEstimate {
@@ -142,8 +143,6 @@ pub fn baseline_noise(curve: &ForceCurve) -> NoiseEstimate {
             long_run: LongRun::WHITE,
         };
     }
-    let peak = f.iter().fold(0.0f64, |a, &x| a.max(x.abs()));
-    let floor = (1e-12 * peak).max(f64::MIN_POSITIVE);
     let r = detrended(&curve.h[..end], &f[..end]);
     let sigma = robust_scale(&r);
     let (autocorrelation, long_run) = if sigma > floor {
@@ -163,6 +162,19 @@ pub fn baseline_noise(curve: &ForceCurve) -> NoiseEstimate {
         points: end,
         long_run,
     }
+}
+
+/// The smallest noise σ [N] a curve is credited with: the quantisation noise q/√12 of a 24-bit
+/// converter spanning the curve's forces, q = (max − min)/2²⁴, about 1.7e-8 of the span. No
+/// instrument resolves a force more finely, and a noiseless (synthetic, or rounded) curve
+/// would otherwise be weighed with a σ of rounding errors (1e-21 N), against which any model
+/// misfits.
+pub fn resolution_floor(force: &[f64]) -> f64 {
+    let (lo, hi) = (force.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+        (a.min(x), b.max(x))
+    });
+    let span = if hi > lo { hi - lo } else { 0.0 };
+    (span / (16_777_216.0 * 12f64.sqrt())).max(f64::MIN_POSITIVE)
 }
 
 /// The long-run variance ratio of the series `x` (residuals, in time order) by the

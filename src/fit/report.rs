@@ -447,7 +447,10 @@ mod tests {
     #[test]
     fn values_read_in_their_prefix_with_the_digits_their_error_supports() {
         assert_eq!(readable(291.82002, Some(0.40729), "Pa"), "291.82 ± 0.41 Pa");
-        assert_eq!(readable(3.8644e10, Some(2.16e7), "Pa"), "38.644 ± 0.022 GPa");
+        assert_eq!(
+            readable(3.8644e10, Some(2.16e7), "Pa"),
+            "38.644 ± 0.022 GPa"
+        );
         assert_eq!(readable(2.5e3, Some(120.0), "Pa"), "2.50 ± 0.12 kPa");
         assert_eq!(readable(4.941e-9, None, "N"), "4.941 nN");
         assert_eq!(readable(290.9, Some(9.5), "-"), "290.9 ± 9.5");

@@ -493,9 +493,6 @@ fn one_segment_curves_fit_with_that_segment() {
                 "--json",
                 "--segment",
                 segment,
-                // A noiseless curve: its RMS (1e-18 N) is hundreds of times its noise estimate
-                // (3e-21 N), so the verdict is poor.
-                "--accept-poor",
             ])
             .output()
             .unwrap()
@@ -520,6 +517,8 @@ fn one_segment_curves_fit_with_that_segment() {
         std::fs::write(&path, w.into_inner()).unwrap();
         let c = read_curve(&path).unwrap();
         assert_eq!(c.h.len(), 200, "{name}");
+        // A noiseless curve is weighed with the resolution floor of its σ (`afm::noise`), not
+        // its rounding errors (3e-21 N, against which its 1e-18 N RMS read as misfit): good.
         let out = fit(&path, segment);
         assert_eq!(out.status.code(), Some(0), "{name}: {out:?}");
         let v: Value = serde_json::from_slice(&out.stdout).unwrap();
