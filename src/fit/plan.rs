@@ -112,7 +112,7 @@ pub struct FitPlan {
     /// Experiment file (TOML) listing curves, targets, weights, bounds.
     pub experiment: Option<PathBuf>,
     /// Model; `None`: the experiment file's, else with a probe description `hertz` when no
-    /// adhesion parameter (a_F0, F_L, k_H, W) is free and `ad` when one is, else (a
+    /// adhesion parameter (a_F0, F_L, k_H, W) is free and `auto` when one is, else (a
     /// scenario) AD2.
     pub model: Option<FitModel>,
     /// Free quantities; empty: the experiment file's list.
