@@ -54,8 +54,9 @@ pub struct FitArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub vcrit: Option<String>,
     /// Model: hertz (elastic), dmt (attraction: AnD), ad (and hysteresis: AD2), auto (fit
-    /// the three, keep the smallest BIC), or the presets and, ad1, ad2. Default: the experiment file's; with a probe description hertz
-    /// when no adhesion parameter is free, else auto; with a scenario ad2.
+    /// the three, keep the smallest BIC), or the presets and, ad1, ad2. Default: the
+    /// experiment file's; with a probe description hertz when no adhesion parameter is free,
+    /// else auto; with a scenario ad2.
     #[arg(long, value_enum, ignore_case = true, hide_possible_values = true)]
     pub model: Option<FitModelArg>,
     /// Force noise σ [N] of the curves given on the command line (default: estimated).
