@@ -57,7 +57,16 @@ fn thousands(value: f64, limit: f64) -> Option<i32> {
 /// 1 fN. The reason otherwise, naming the column (where the curve was read from a file) and
 /// the unit that would bring the values into range (indentation below R/10, force below
 /// 0.1^{3/2} (4/3) E* R²).
-pub fn check_units(curve: &ForceCurve, r_eff: f64, e_star: f64) -> Result<(), String> {
+///
+/// `reference` is the contact point [m] and baseline [N] to measure the indentation and force
+/// from (the fit's chosen contact-point method or the user's start: a tilted baseline puts
+/// the default estimate microns early); `None`: the features' own estimate.
+pub fn check_units(
+    curve: &ForceCurve,
+    r_eff: f64,
+    e_star: f64,
+    reference: Option<(f64, f64)>,
+) -> Result<(), String> {
     let cols = curve.columns.as_ref();
     let dist = cols.map_or("the distances".to_string(), |c| {
         format!("column \"{}\"", c.distance)
@@ -75,8 +84,12 @@ pub fn check_units(curve: &ForceCurve, r_eff: f64, e_star: f64) -> Result<(), St
             (None, _) => String::new(),
         }
     };
-    let ft = features(curve, noise_estimate(&curve.force));
+    let mut ft = features(curve, noise_estimate(&curve.force));
     let (h_lo, h_hi) = crate::afm::curve::min_max(&curve.h);
+    if let Some((contact, baseline)) = reference {
+        ft.h_u = h_hi - contact;
+        ft.f_u = curve.force.iter().fold(f64::MIN, |a, &f| a.max(f)) - baseline;
+    }
     if ft.h_u >= r_eff {
         let k = thousands(ft.h_u, 0.1 * r_eff);
         return Err(format!(

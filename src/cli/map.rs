@@ -83,6 +83,7 @@ pub(crate) fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     header.extend(BASELINE.iter().map(|s| s.to_string()));
     header.extend(["rms_n", "r2", "file"].map(String::from));
     header.extend(QUALITY.map(String::from));
+    header.push("verdict".into());
     w.write_record(&header)?;
     for r in rows {
         let mut rec: Vec<String> = place(r).to_vec();
@@ -95,6 +96,7 @@ pub(crate) fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
         }
         rec.push(r.file.clone());
         rec.extend(quality_cells(r));
+        rec.push(r.verdict.name().into());
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))

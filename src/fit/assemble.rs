@@ -236,8 +236,11 @@ fn derived(
                 .collect();
             let mut var = 0.0;
             let held = |i: usize| fixed.get(i).copied().unwrap_or(false);
-            for i in (0..np).filter(|&i| !held(i)) {
-                for j in (0..np).filter(|&j| !held(j)) {
+            // A coordinate the quantity does not depend on adds nothing, even where its own
+            // variance is undetermined (NaN): E* from E does not need F_L's.
+            let used = |i: usize| !held(i) && grad[i] != 0.0;
+            for i in (0..np).filter(|&i| used(i)) {
+                for j in (0..np).filter(|&j| used(j)) {
                     var += grad[i] * cov[(i, j)] * grad[j];
                 }
             }

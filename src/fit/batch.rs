@@ -42,7 +42,8 @@ impl Status {
 /// Values a map shows besides the fitted parameters, read off the fitted curve.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct CurveValues {
-    /// Contact point [m] in data coordinates (the fitted `contact_offset`).
+    /// Contact point [m] in tip coordinates (the report's `contact_point.tip_position_m`: the
+    /// file's tip position, as nanite and JPK give it).
     pub contact_point_m: f64,
     /// Its standard error [m], where determined.
     pub contact_point_std_error_m: Option<f64>,
@@ -78,8 +79,8 @@ impl CurveValues {
             .fold(f64::INFINITY, |a, &f| a.min(f));
         let deepest = curve.h.iter().fold(f64::NEG_INFINITY, |a, &h| a.max(h));
         Some(CurveValues {
-            contact_point_m: n.contact_offset,
-            contact_point_std_error_m: se("contact_offset"),
+            contact_point_m: n.contact_point.tip_position_m,
+            contact_point_std_error_m: n.contact_point.std_error_m,
             baseline_n: n.force_offset,
             baseline_std_error_n: se("force_offset"),
             pull_off_n: n.force_offset - lowest,

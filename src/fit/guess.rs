@@ -27,6 +27,7 @@ pub struct Guess {
 pub fn guess(obj: &Objective) -> Guess {
     let mut p = obj.set.base;
     let (mut f_l, mut a, mut w, mut e) = (vec![], vec![], vec![], vec![]);
+    let mut hidden = vec![];
     let mut w_exact = None;
     let mut nuisance = Vec::with_capacity(obj.experiments.len());
     let mut edges = Vec::with_capacity(obj.experiments.len());
@@ -34,6 +35,7 @@ pub fn guess(obj: &Objective) -> Guess {
         let noise = obj.curve_sigma[k].unwrap_or(0.0);
         let clues = dispatch!(&ex.kind, m => m.clues(noise, &obj.set.base));
         f_l.extend(clues.f_l);
+        hidden.extend(clues.f_l_hidden);
         a.extend(clues.a_f0);
         e.extend(clues.e_star);
         w.extend(clues.w);
@@ -43,6 +45,11 @@ pub fn guess(obj: &Objective) -> Guess {
     }
     if !f_l.is_empty() {
         p.f_l = median(&mut f_l);
+    } else if !(p.f_l > 0.0) && !hidden.is_empty() {
+        // No jump-in shows and the description holds none (0, or no value): F_L starts at
+        // half the deepest one the noise could hide, not at 0, where ln F_L would be stuck
+        // (its gradient vanishes with F_L).
+        p.f_l = 0.5 * median(&mut hidden);
     }
     if !a.is_empty() {
         p.a_f0 = median(&mut a);

@@ -419,6 +419,12 @@ impl FitPlan {
                 ));
             }
         }
+        if let (FitModel::Auto, Setup::Scenario { .. }) = (model, &setup) {
+            return Err(Error::setting(
+                "--model",
+                "auto chooses among the force-curve models of a probe description (--radius                  or --probe): a scenario holds every value, so its candidates would not be                  nested; with a scenario give hertz, dmt, ad or a preset (and, ad1, ad2)",
+            ));
+        }
         let candidates = match model {
             FitModel::Auto => auto_candidates(&setup, &free),
             m => vec![(m, free.clone())],
@@ -575,9 +581,20 @@ impl Prepared<'_> {
         model: FitModel,
         free: &[Free],
     ) -> Result<(Objective, FitOptions)> {
+        self.objective_on(curves, model, free, self.model.default_segments())
+    }
+
+    /// [`Prepared::objective_with`] on `segments` where the plan gives none (an `auto` fit
+    /// that chose `hertz` reports it on the approach, as `--model hertz` would fit it).
+    pub fn objective_on(
+        &self,
+        curves: Vec<ForceCurve>,
+        model: FitModel,
+        free: &[Free],
+        segments: Segments,
+    ) -> Result<(Objective, FitOptions)> {
         let plan = self.plan;
         let o = &plan.curve;
-        let segments = self.model.default_segments();
         let mut experiments = Vec::new();
         for curve in curves {
             experiments.push(Experiment {

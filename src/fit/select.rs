@@ -16,12 +16,14 @@
 //! criterion itself (−2 ln L up to a constant shared by all candidates, as the σ are the same).
 //!
 //! The smallest BIC wins; a richer model must lower it (beat the ln n_eff per added parameter),
-//! so ties go to the simpler. A candidate that did not converge (verdict `failed`) is not
-//! eligible. The report of the chosen model carries every candidate under `model_selection`.
+//! so ties go to the simpler. Candidates with a good verdict are preferred (a model whose
+//! parameters the data leave undetermined is not one they support); a candidate that did not
+//! converge (verdict `failed`) is not eligible. When `hertz` wins on both segments, its
+//! report is a fit of the approach alone, as `--model hertz` fits a curve. The report of the chosen model carries every candidate under `model_selection`.
 
 use serde::Serialize;
 
-use crate::afm::curve::ForceCurve;
+use crate::afm::curve::{ForceCurve, Segments};
 use crate::error::{Error, Result};
 use crate::fit::model::FitModel;
 use crate::fit::objective::Objective;
@@ -76,6 +78,11 @@ pub struct ModelSelection {
     pub chosen: String,
     /// Every candidate, simplest first.
     pub candidates: Vec<CandidateFit>,
+    /// The segments the chosen model was fitted on again for the report (`approach` when
+    /// `hertz` is chosen and no `--segment` is given); absent where the report is the
+    /// candidate's own fit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reported_on: Option<&'static str>,
 }
 
 /// A finished fit: the objective it ran on (the chosen model's, for `auto`), its options and
@@ -260,14 +267,19 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
         rows.push(row);
     }
     let eligible = |r: &CandidateFit| r.status != Verdict::Failed && r.bic.is_finite();
-    // The smallest BIC; on a tie the simpler (earlier) candidate.
-    let best = (rows.iter().enumerate()).filter(|(_, r)| eligible(r)).fold(
-        None::<(usize, f64)>,
-        |b, (i, r)| match b {
-            Some((_, v)) if v <= r.bic => b,
-            _ => Some((i, r.bic)),
-        },
-    );
+    // The smallest BIC; on a tie the simpler (earlier) candidate. Candidates whose verdict
+    // is good come first: a model whose parameters the data do not determine (poor) is not
+    // one they support, whatever its χ².
+    let smallest = |tier: &dyn Fn(&CandidateFit) -> bool| {
+        (rows.iter().enumerate())
+            .filter(|(_, r)| eligible(r) && tier(r))
+            .fold(None::<(usize, f64)>, |b, (i, r)| match b {
+                Some((_, v)) if v <= r.bic => b,
+                _ => Some((i, r.bic)),
+            })
+    };
+    let best = smallest(&|r| r.status == Verdict::Good).or_else(|| smallest(&|_| true));
+    let min = smallest(&|_| true).map(|b| b.1);
     // No candidate converged: report the richest one that ran, as failed.
     let chosen = match best {
         Some((i, _)) => i,
@@ -282,7 +294,6 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
             }
         },
     };
-    let min = best.map(|b| b.1);
     for (i, r) in rows.iter_mut().enumerate() {
         r.chosen = i == chosen;
         if let (Some(m), true) = (min, eligible(r)) {
@@ -295,9 +306,30 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
                   1/lambda_i (lambda_i: the long-run variance ratio of the curve's noise)",
         chosen: rows[chosen].model.clone(),
         candidates: rows,
+        reported_on: None,
     };
-    let (_, run) = fits.swap_remove(chosen);
+    let (model, run) = fits.swap_remove(chosen);
     let mut fitted = run?;
+    // Chosen on both segments, `hertz` is reported on the approach, as `--model hertz` fits
+    // it (its retract carries the adhesion it does not model), unless --segment says.
+    let mut selection = selection;
+    let both = curves.iter().all(|c| c.missing_segment().is_none());
+    if model == FitModel::Hertz && prepared.plan.curve.segments.is_none() && both {
+        let free = &prepared.candidates[chosen].1;
+        let again = prepared
+            .objective_on(curves.clone(), model, free, Segments::Approach)
+            .and_then(|(objective, options)| {
+                let report = fit(&objective, &options)?;
+                Ok(Fitted {
+                    objective,
+                    options,
+                    report,
+                })
+            });
+        tally(&again);
+        fitted = again?;
+        selection.reported_on = Some("approach");
+    }
     fitted.report.model_selection = Some(selection);
     // The work of every candidate and refit, not the chosen one's alone.
     let (iterations, costs, jacobians, starts) = work.into_inner();

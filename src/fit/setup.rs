@@ -163,7 +163,9 @@ pub fn quasi_static_scene(
     let f_l = match probe.adhesion_force_n {
         _ if !attraction => 0.0,
         Some(f) => f,
-        None if has(Quantity::FL) => START_ADHESION_FORCE,
+        // Free and not given: the start comes from the data (the jump-in depth, or half the
+        // depth the noise could hide; `fit::guess`), else START_ADHESION_FORCE.
+        None if has(Quantity::FL) => 0.0,
         None => {
             return Err(missing(
                 "adhesion.adhesion_force_n",

@@ -168,6 +168,19 @@ pub(crate) fn findings(
         }
     }
     for (f, (name, e)) in obj.set.free.iter().zip(&report.parameters) {
+        if e.initial == 0.0 && e.value == 0.0 {
+            // A value the others fix at 0 (k_H = W/(a_F0 F_L) with F_L held at 0): not a
+            // runaway, a parameter the fit could not start.
+            w.push(
+                Check::ZeroStart,
+                format!(
+                    "{name} started at 0 and stayed there: the fit works in ln {name}, and the \
+                     fixed values make it 0 (k_H and W need a_F0 and F_L > 0); give the fixed \
+                     values, free them too, or fix {name}"
+                ),
+            );
+            continue;
+        }
         if stand_ins.contains(&f.quantity) {
             // ln x cannot start from 0: the fit started from a stand-in. Where the data did
             // not move it, the value is the stand-in's, not the data's.

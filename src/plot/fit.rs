@@ -223,6 +223,18 @@ impl<'a> Curve<'a> {
         out
     }
 
+    /// Draws the model of every segment in its colour, `width` px wide, labelled if `named`.
+    fn model_lines(&self, ch: &mut Chart<'_, '_>, f: &Frame, width: u32, named: bool) -> Draw {
+        for seg in self.segments() {
+            let pts: Vec<(f64, f64)> = (seg.points.clone())
+                .map(|i| f.at(self.x[i], self.model[i]))
+                .collect();
+            let label = named.then(|| format!("model, {}", seg.name));
+            line(ch, &pts, seg.color.stroke_width(width), label.as_deref())?;
+        }
+        Ok(())
+    }
+
     /// Draws the measured values `y` [SI] of every segment: points outside the fitting range
     /// in grey first, then those inside in `colour(segment)`, labelled (once each) if `named`.
     fn measured(
@@ -295,15 +307,7 @@ impl<'a> Curve<'a> {
             span(&mut ch, (a, b), FITTED, None, "fitted overlap range")?;
         }
         self.measured(&mut ch, &f, &|i| self.data[i], &|seg| seg.light, true)?;
-        for seg in self.segments() {
-            let pts: Vec<(f64, f64)> = seg
-                .points
-                .clone()
-                .map(|i| f.at(self.x[i], self.model[i]))
-                .collect();
-            let label = format!("model, {}", seg.name);
-            line(&mut ch, &pts, seg.color.stroke_width(2), Some(&label))?;
-        }
+        self.model_lines(&mut ch, &f, 2, true)?;
         let c = quantity(self.contact, "m", &LENGTH_PREFIXES, 4);
         let c = format!("contact point c = {c}");
         zero_line(&mut ch, CONTACT, Some(&c))?;
@@ -385,14 +389,7 @@ impl<'a> Curve<'a> {
             "zoom window (top panels)",
         )?;
         self.measured(&mut ch, &f, &|i| self.data[i], &|seg| seg.light, false)?;
-        for seg in self.segments() {
-            let pts: Vec<(f64, f64)> = seg
-                .points
-                .clone()
-                .map(|i| f.at(self.x[i], self.model[i]))
-                .collect();
-            line(&mut ch, &pts, seg.color.stroke_width(1), None)?;
-        }
+        self.model_lines(&mut ch, &f, 1, false)?;
         zero_line(&mut ch, CONTACT, None)?;
         legend(&mut ch)
     }

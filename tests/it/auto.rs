@@ -114,6 +114,14 @@ fn auto_picks_the_model_each_curve_was_made_with() {
                     "seed {seed}: {table:?}"
                 );
             }
+            // `hertz`, chosen on both segments, is reported on the approach (1000 points).
+            if model == FitModel::Hertz {
+                assert_eq!(sel.reported_on, Some("approach"));
+                assert_eq!(r.experiments[0].points, 1000);
+            } else {
+                assert_eq!(sel.reported_on, None);
+                assert_eq!(r.experiments[0].points, 2000);
+            }
             // The chosen model recovers E* within 4 standard errors.
             let e = &r.parameters.iter().find(|(n, _)| n == "E_star").unwrap().1;
             let se = e.std_error.unwrap();
@@ -126,6 +134,15 @@ fn auto_picks_the_model_each_curve_was_made_with() {
             );
         }
     }
+}
+
+/// `adhfit fit CSV` with the silica probe and sample.
+fn silica_fit(csv: &std::path::Path) -> assert_cmd::Command {
+    let mut c = assert_cmd::Command::cargo_bin("adhfit").unwrap();
+    c.arg("fit").arg(csv);
+    c.args(["--radius", "0.6e-6", "--poisson", "0.17"]);
+    c.args(["--probe-modulus", "75e9", "--probe-poisson", "0.17"]);
+    c
 }
 
 #[test]
@@ -144,17 +161,7 @@ fn auto_is_the_default_with_adhesion_free_and_the_json_lists_the_candidates() {
     }
     std::fs::write(&csv, text).unwrap();
     let out = dir.path().join("fit.json");
-    assert_cmd::Command::cargo_bin("adhfit")
-        .unwrap()
-        .args([
-            "fit",
-            csv.to_str().unwrap(),
-            "--radius",
-            "0.6e-6",
-            "--poisson",
-            "0.17",
-        ])
-        .args(["--probe-modulus", "75e9", "--probe-poisson", "0.17"])
+    silica_fit(&csv)
         .args([
             "--free",
             "E_star,a_F0,F_L",
@@ -191,19 +198,28 @@ fn auto_is_the_default_with_adhesion_free_and_the_json_lists_the_candidates() {
         assert!(sel["candidates"][1][key].is_number(), "{key}");
     }
     // A fit without adhesion free stays hertz, with no selection in the report.
-    assert_cmd::Command::cargo_bin("adhfit")
-        .unwrap()
-        .args([
-            "fit",
-            csv.to_str().unwrap(),
-            "--radius",
-            "0.6e-6",
-            "--poisson",
-            "0.17",
-        ])
-        .args(["--probe-modulus", "75e9", "--probe-poisson", "0.17"])
+    silica_fit(&csv)
         .args(["--free", "E_star", "--json", "--accept-poor"])
         .assert()
         .stdout(predicate::str::contains("\"model\": \"hertz\""))
         .stdout(predicate::str::contains("model_selection").not());
+}
+
+#[test]
+fn auto_with_a_scenario_is_refused() {
+    assert_cmd::Command::cargo_bin("adhfit")
+        .unwrap()
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args([
+            "fit",
+            "data/curves/silica_1uN.csv",
+            "--scenario",
+            "data/scenarios/paper_silica.toml",
+        ])
+        .args(["--model", "auto", "--free", "E_star,F_L"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "auto chooses among the force-curve models",
+        ));
 }

@@ -366,3 +366,26 @@ fn experiment_file_curves_take_the_contact_point_keys() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("contact_offset_m"), "{stderr}");
 }
+
+#[test]
+fn the_unit_check_measures_the_indentation_from_the_chosen_contact_point() {
+    // A baseline tilted by 100 σ over the approach: the deviation estimate is microns early,
+    // so the indentation past it passes for more than the probe radius and the curve is
+    // refused as a unit slip (exit 2). Measured from the piecewise estimate (or a start
+    // value) the indentation is the true 1 µm, and the curve is fitted.
+    let dir = tempfile::tempdir().unwrap();
+    let steep = write_curve(dir.path(), "steep.csv", 100.0 * SIGMA / 9e-6, "h_m", 5);
+    let (code, _, err) = fit(&steep, &[]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not below the probe radius"), "{err}");
+    for extra in [
+        &["--contact-point", "piecewise", "--range-from", "fitted"][..],
+        &["--initial", "contact_offset=2e-6", "--range-from", "fitted"][..],
+    ] {
+        let (code, v, err) = fit(&steep, extra);
+        assert!(code == 0 || code == 3, "{extra:?}: {code} {err}");
+        let e = &v["parameters"]["E"];
+        let (value, se) = (num(&e["value"]), num(&e["std_error"]));
+        assert!((value - E).abs() < 4.0 * se, "{extra:?}: E {value} ± {se}");
+    }
+}

@@ -360,7 +360,7 @@ fn shipped_curves_pass_the_unit_check() {
     ] {
         let curve = adhfit::io::read_curve_with(Path::new(c), &Default::default()).unwrap();
         assert!(curve.columns.is_some(), "{c}");
-        check_units(&curve, p.r_eff, p.e_star).unwrap_or_else(|e| panic!("{c}: {e}"));
+        check_units(&curve, p.r_eff, p.e_star, None).unwrap_or_else(|e| panic!("{c}: {e}"));
     }
     let soft = Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref()).unwrap();
     let p = soft.scene(Model::AD2).unwrap().params;
@@ -369,7 +369,7 @@ fn shipped_curves_pass_the_unit_check() {
         &Default::default(),
     )
     .unwrap();
-    check_units(&curve, p.r_eff, p.e_star).unwrap();
+    check_units(&curve, p.r_eff, p.e_star, None).unwrap();
 }
 
 /// The standard error of `name`.

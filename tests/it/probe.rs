@@ -187,7 +187,17 @@ fn the_default_model_and_segment_follow_the_free_parameters() {
         v["model_selection"]["candidates"].as_array().unwrap().len(),
         3
     );
-    assert_eq!(points(&v), 8400);
+    // Chosen on both segments; `hertz` is reported on the approach alone.
+    for c in v["model_selection"]["candidates"].as_array().unwrap() {
+        assert_eq!(c["points"], 8400, "{c}");
+    }
+    match v["model"].as_str().unwrap() {
+        "hertz" => {
+            assert_eq!(points(&v), 6000);
+            assert_eq!(v["model_selection"]["reported_on"], "approach");
+        }
+        _ => assert_eq!(points(&v), 8400),
+    }
     let v = fit_json(&[TAB, "--probe", p, "--model", "dmt", "--free", "E,F_L"]);
     assert_eq!(v["model"], "dmt");
     // An elastic probe of 1 kPa, ν_p = 0.3: the fitted E* is the combination.

@@ -471,3 +471,23 @@ fn the_quality_rating_follows_its_terms() {
     let failed = fit_with(p, vec![curve(15)]);
     assert_eq!(failed.experiments[0].quality, Some(0.0));
 }
+
+#[test]
+fn a_parameter_the_fixed_values_hold_at_zero_is_a_zero_start_not_a_runaway() {
+    // F_L = 0 and W = 0 fixed: k_H = W/(a_F0 F_L) starts at 0 and ln k_H cannot move.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root(SILICA))
+        .unwrap()
+        .replace("adhesion_force_n = 5e-9 ", "adhesion_force_n = 0.0 ")
+        .replace("hysteresis_energy_j = 0.5e-15", "hysteresis_energy_j = 0.0");
+    let sc = dir.path().join("zero.toml");
+    std::fs::write(&sc, text).unwrap();
+    let mut p = plan(&[Quantity::EStar, Quantity::KH]);
+    p.scenario = Some(sc);
+    p.model = Some(FitModel::Preset(Model::AD2));
+    let r = fit_with(p, vec![curve(16)]);
+    consistent(&r);
+    assert!(reasons(&r).contains(&"zero_start"), "{:?}", r.reasons);
+    assert!(!reasons(&r).contains(&"ran_away"), "{:?}", r.reasons);
+    assert_eq!(r.status, Verdict::Poor);
+}

@@ -117,7 +117,12 @@ impl Measurement for CurveTarget {
 
     /// The curve's units against the probe ([`check_units`]).
     fn plausible(&self, base: &Params<f64>) -> std::result::Result<(), String> {
-        check_units(&self.curve, base.r_eff, base.e_star)
+        let noise = self
+            .sigma
+            .unwrap_or_else(|| baseline_noise(&self.curve).sigma);
+        let r = self.reference(noise);
+        let reference = (r.contact_m, r.baseline_at(r.contact_m));
+        check_units(&self.curve, base.r_eff, base.e_star, Some(reference))
     }
 
     fn values(&self, w: f64) -> Values {
@@ -330,16 +335,15 @@ impl Measurement for CurveTarget {
             let a_now = ft.a_f0.unwrap_or(base.a_f0);
             0.5 * (ft.f_a - fl) * (a_now + h_u)
         });
-        // A jump-in hidden in the noise is at most 5σ deep (`features`' threshold): F_L then
-        // starts at half of that, not at a stand-in the logarithmic coordinate cannot climb
-        // from (its gradient vanishes with F_L).
-        let f_l = ft.f_l.or((noise > 0.0).then_some(2.5 * noise));
+        let f_l = ft.f_l;
+        let f_l_hidden = (f_l.is_none() && noise > 0.0).then_some(5.0 * noise);
         let offset = match self.baseline_slope {
             true => reference.baseline_n,
             false => reference.baseline_at(contact),
         };
         Clues {
             f_l,
+            f_l_hidden,
             a_f0,
             e_star,
             w,

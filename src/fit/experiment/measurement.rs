@@ -61,6 +61,9 @@ pub struct Values {
 pub struct Clues {
     /// Jump-in force F_L [N].
     pub f_l: Option<f64>,
+    /// The deepest jump-in [N] the curve's noise could hide (5σ, the detection threshold of
+    /// `afm::features`), where none shows: a start for an F_L that has none otherwise.
+    pub f_l_hidden: Option<f64>,
     /// Attraction range a_F0 [m].
     pub a_f0: Option<f64>,
     /// Effective modulus E* [Pa].
