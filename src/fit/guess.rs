@@ -45,7 +45,7 @@ pub fn guess(obj: &Objective) -> Guess {
     }
     if !f_l.is_empty() {
         p.f_l = median(&mut f_l);
-    } else if !(p.f_l > 0.0) && !hidden.is_empty() {
+    } else if (p.f_l.is_nan() || p.f_l <= 0.0) && !hidden.is_empty() {
         // No jump-in shows and the description holds none (0, or no value): F_L starts at
         // half the deepest one the noise could hide, not at 0, where ln F_L would be stuck
         // (its gradient vanishes with F_L).
