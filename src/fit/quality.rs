@@ -1,12 +1,14 @@
 //! The quality rating of a fitted force curve, 0–10, for filtering a batch or a map: the
 //! product of four terms in [0, 1], times 10, rounded to 0.1 (0 for a failed fit).
 //!
-//! - **misfit** `q_fit = min(1, (1.2/ρ)²)`, ρ the RMS of the σ-normalised residuals (1 for a
-//!   fit that explains the curve to its noise; up to 1.2 counts as full marks).
-//! - **structure** `q_struct = 1 − max(0, a_res − a_noise)`, a_res the lag-1
+//! - **misfit** `q_fit = min(1, 1.5/ρ)`, ρ the RMS of the σ-normalised residuals (1 for a
+//!   fit that explains the curve to its noise; up to 1.5 counts as full marks, the verdict's
+//!   misfit threshold 3 halves it).
+//! - **structure** `q_struct = 1 − max(0, a_res − a_noise)/2`, a_res the lag-1
 //!   autocorrelation of the residuals of the fitted points in contact, a_noise that of the
 //!   baseline's noise (0 where σ is given): systematic misfit leaves long runs of residuals of
-//!   one sign, a_res → 1, even where the RMS looks fine.
+//!   one sign, a_res → 1, even where the RMS looks fine (at most halving the rating: the
+//!   misfit term already counts how large the misfit is).
 //! - **depth** `q_depth = clamp(log10(s)/2, 0, 1)`, s the largest fitted force above the
 //!   fitted baseline over σ: a contact 100σ deep earns full marks, 10σ half, the noise none.
 //! - **coverage** `q_cover = min(1, n_c/50) · (1 + f_c)/2`, n_c the fitted points in contact
@@ -68,7 +70,7 @@ pub fn curve_quality(obj: &Objective, k: usize, u: &[f64], r: &[f64]) -> Option<
     let selected = obj.selected(k);
     let n = r.len().max(1) as f64;
     let rho = (r.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
-    let misfit = if rho <= 1.2 { 1.0 } else { (1.2 / rho).powi(2) };
+    let misfit = if rho <= 1.5 { 1.0 } else { 1.5 / rho };
     let contact: Vec<usize> = (0..selected.len())
         .filter(|&j| t.curve.h[selected[j]] > c)
         .collect();
@@ -76,7 +78,7 @@ pub fn curve_quality(obj: &Objective, k: usize, u: &[f64], r: &[f64]) -> Option<
     let a_noise = (obj.curve_noise[k].as_ref())
         .and_then(|e| e.autocorrelation.first().copied())
         .unwrap_or(0.0);
-    let structure = 1.0 - (lag1(&r_contact) - a_noise).clamp(0.0, 1.0);
+    let structure = 1.0 - 0.5 * (lag1(&r_contact) - a_noise).clamp(0.0, 1.0);
     let deepest = (contact.iter())
         .map(|&j| t.curve.force[selected[j]] - f0)
         .fold(0.0, f64::max);

@@ -447,7 +447,7 @@ fn the_tabor_parameter_is_reported_with_adhesion_and_warns_in_jkr() {
 #[test]
 fn the_quality_rating_follows_its_terms() {
     // A clean fit rates high; the same curve weighed with a 10× too small noise (misfit 10×,
-    // q_fit = (1.2/10)² ≈ 0.014) rates near 0; each rating is 10 × the product of its terms.
+    // q_fit = 1.5/10 = 0.15) rates low; each rating is 10 × the product of its terms.
     let good = fit_with(plan(&[Quantity::EStar, Quantity::FL]), vec![curve(15)]);
     let e = &good.experiments[0];
     let t = e.quality_terms.unwrap();
@@ -460,8 +460,8 @@ fn the_quality_rating_follows_its_terms() {
     let bad = fit_with(p, vec![curve(15)]);
     let tb = bad.experiments[0].quality_terms.unwrap();
     let rho = bad.experiments[0].rms / 2e-10;
-    assert!((tb.misfit - (1.2 / rho).powi(2)).abs() < 1e-12);
-    assert!(bad.experiments[0].quality.unwrap() < 1.0);
+    assert!((tb.misfit - 1.5 / rho).abs() < 1e-12);
+    assert!(bad.experiments[0].quality.unwrap() < 1.6);
     // Depth: the largest fitted force above the baseline over σ, log10(s)/2 — the curve is
     // loaded to 1 µN with 2 nN noise: s ≈ 500, full marks.
     assert_eq!(t.depth, 1.0);
