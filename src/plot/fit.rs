@@ -105,8 +105,9 @@ struct Curve<'a> {
     n_app: usize,
     /// Whether the fitting range limits the indentation or the force (not only the segments).
     ranged: bool,
-    /// Fitted contact offset c [m] in data coordinates.
-    contact: f64,
+    /// Fitted contact point [m] in tip coordinates (the report's `tip_position_m`; the x axis
+    /// is h − c with c the contact offset in data coordinates).
+    contact_tip: f64,
     /// The zoom window [m].
     zoom: Span,
     /// The model's pull-off: its point and its depth F_A [N] below the model's baseline.
@@ -183,7 +184,9 @@ impl<'a> Curve<'a> {
             in_fit,
             n_app,
             ranged: t.range.max_indentation.is_some() || t.range.force_window.is_some(),
-            contact,
+            contact_tip: (report.nuisance.iter())
+                .find(|(name, _)| *name == obj.experiments[k].name)
+                .map_or(-contact, |(_, n)| n.contact_point.tip_position_m),
             zoom,
             pull_off,
         })
@@ -225,7 +228,11 @@ impl<'a> Curve<'a> {
 
     /// Draws the model of every segment in its colour, `width` px wide, labelled if `named`.
     fn model_lines(&self, ch: &mut Chart<'_, '_>, f: &Frame, width: u32, named: bool) -> Draw {
-        for seg in self.segments() {
+        // A segment the fit left out (the retract of an approach-only fit) has no model to
+        // show: drawn, it would lie over the fitted one.
+        for seg in
+            (self.segments().into_iter()).filter(|s| s.points.clone().any(|i| self.in_fit[i]))
+        {
             let pts: Vec<(f64, f64)> = (seg.points.clone())
                 .map(|i| f.at(self.x[i], self.model[i]))
                 .collect();
@@ -308,8 +315,8 @@ impl<'a> Curve<'a> {
         }
         self.measured(&mut ch, &f, &|i| self.data[i], &|seg| seg.light, true)?;
         self.model_lines(&mut ch, &f, 2, true)?;
-        let c = quantity(self.contact, "m", &LENGTH_PREFIXES, 4);
-        let c = format!("contact point c = {c}");
+        let c = quantity(self.contact_tip, "m", &LENGTH_PREFIXES, 4);
+        let c = format!("contact point {c} (tip position)");
         zero_line(&mut ch, CONTACT, Some(&c))?;
         let font = ("sans-serif", 13).into_font().color(&CONTACT);
         let top = f.at(0.0, f.y.1);
