@@ -1,8 +1,10 @@
 //! The contact model of MODEL.md §3–4: its parameters, which laws are active, and the laws
 //! themselves as small pure functions generic over [`Real`](crate::Real), plus the
-//! quasi-static paths (F_N(h) along an AFM curve).
+//! quasi-static paths (F_N(h) along an AFM curve, F_T(x) along a lateral record at a held load).
 
 pub mod energy;
+pub mod lateral;
+pub mod load_control;
 pub mod model;
 pub mod normal;
 pub mod params;
@@ -10,6 +12,11 @@ pub mod path;
 pub mod tangential;
 
 pub use energy::{approach_potential, outgoing_potential};
+pub use lateral::{
+    effective_stiffness, friction_force, lateral_path, LateralContact, LateralRecord,
+    RecordResponse,
+};
+pub use load_control::{loading_overlap, unloading_overlap, Held, LoadControl, Unholdable};
 pub use model::{FrictionLimit, Model, NormalModel};
 pub use normal::{
     attraction, attraction_slope, dissipation_amplitude, dissipation_force, hertz, hertz_slope,
