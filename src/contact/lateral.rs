@@ -10,9 +10,9 @@
 
 use crate::contact::load_control::{Held, LoadControl};
 use crate::contact::model::{FrictionLimit, Model};
-use crate::contact::normal::{dissipation_force, hertz, Branch};
+use crate::contact::normal::hertz;
 use crate::contact::params::{non_negative, positive, Params};
-use crate::contact::tangential::{friction_limit, return_map, tangential_stiffness, Effective};
+use crate::contact::tangential::{return_map, tangential_stiffness};
 use crate::error::{Error, Result};
 use crate::real::{c, Real};
 
@@ -58,19 +58,16 @@ pub struct RecordResponse<T> {
 
 /// Friction limit F_c [N] of a contact held at `held` (MODEL.md §8 "Limits on these
 /// branches"): µ max(0, F_eff) with F_eff from `limit` (eqs. 16–18). On both holdable branches
-/// F_H − F_d = F_N + F_L, so `hertz` gives µ (F_N + F_L + F_d(h)) (it remembers the maximum
-/// load) and `hertz_minus_dissipation` µ max(0, F_N + F_L).
+/// F_H − F_d = F_N + F_L, so `hertz` gives µ F_H(h) = µ (F_N + F_L + F_d(h)) (it remembers the
+/// maximum load) and `hertz_minus_dissipation` µ max(0, F_N + F_L), taken in that form (F_H and
+/// F_d each reach µN after a high load, and their difference would lose digits).
 pub fn friction_force<T: Real>(p: &Params<T>, limit: FrictionLimit, held: &Held<T>) -> T {
     let f_h = hertz(p.e_star, p.r_eff, held.h);
-    let f_d = match held.branch {
-        Branch::Unloading { h_u, f_d0 } => dissipation_force(f_d0, h_u, held.h),
-        _ => T::zero(),
+    let eff = match limit {
+        FrictionLimit::Hertz => f_h,
+        FrictionLimit::HertzMinusDissipation => p.f_l + held.load,
+        FrictionLimit::HertzPlusAdhesion => f_h + p.f_l,
     };
-    let at = |force| Effective {
-        force,
-        slope: T::zero(),
-    };
-    let eff = friction_limit(limit, at(f_h), at(f_d), p.f_l).force;
     if eff.re() > 0.0 {
         p.mu * eff
     } else {

@@ -18,6 +18,8 @@ use std::fmt;
 /// A held normal load: the branch it sits on (with its history) and its overlap.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Held<T> {
+    /// The held normal load set point F_N* [N].
+    pub load: f64,
     /// The normal branch: [`Branch::Loading`], or [`Branch::Unloading`] with the contact's
     /// running maximum overlap h_U [m] and hysteresis amplitude F_d0 [N] (0 for AnD, which
     /// follows the loading curve both ways).
@@ -113,7 +115,7 @@ impl<T: Real> LoadControl<T> {
                 self.h_u = h;
                 Branch::Loading
             };
-            return Ok(Held { branch, h });
+            return Ok(Held { load, branch, h });
         }
         let f_d0 = dissipation_amplitude(p.w, p.a_f0, self.h_u);
         let bound = -f_l - f_d0.re();
@@ -122,6 +124,7 @@ impl<T: Real> LoadControl<T> {
         }
         let h = unloading_overlap(p, self.h_u, f_d0, load);
         Ok(Held {
+            load,
             branch: Branch::Unloading {
                 h_u: self.h_u,
                 f_d0,

@@ -18,6 +18,7 @@ mod heatmap;
 mod info_convert;
 mod jpk;
 mod jpk_write;
+mod lateral;
 mod laws;
 mod map;
 mod noise;
