@@ -111,6 +111,23 @@ impl FitModel {
     }
 }
 
+impl std::str::FromStr for FitModel {
+    type Err = String;
+
+    /// `hertz`, `dmt`, `ad`, `auto` or a preset `and`, `ad1`, `ad2`, any case.
+    fn from_str(name: &str) -> std::result::Result<Self, String> {
+        match name.to_ascii_lowercase().as_str() {
+            "hertz" => Ok(FitModel::Hertz),
+            "dmt" => Ok(FitModel::Dmt),
+            "ad" => Ok(FitModel::Ad),
+            "auto" => Ok(FitModel::Auto),
+            _ => Model::preset(name).map(FitModel::Preset).ok_or_else(|| {
+                format!("unknown model \"{name}\" (use hertz, dmt, ad, auto, and, ad1 or ad2)")
+            }),
+        }
+    }
+}
+
 impl From<Model> for FitModel {
     fn from(m: Model) -> Self {
         FitModel::Preset(m)
@@ -148,5 +165,12 @@ mod tests {
         assert_eq!(FitModel::Ad.contact(), Model::AD2);
         assert_eq!(FitModel::Hertz.default_segments(), Segments::Approach);
         assert_eq!(FitModel::from(Model::AD1).name(), "AD1");
+        assert_eq!("Hertz".parse::<FitModel>(), Ok(FitModel::Hertz));
+        assert_eq!("AUTO".parse::<FitModel>(), Ok(FitModel::Auto));
+        assert_eq!("ad2".parse::<FitModel>(), Ok(FitModel::Preset(Model::AD2)));
+        assert!("sticky"
+            .parse::<FitModel>()
+            .unwrap_err()
+            .contains("hertz, dmt"));
     }
 }

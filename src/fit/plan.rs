@@ -380,9 +380,18 @@ impl FitPlan {
         let adhesion_free = quantities
             .iter()
             .any(|q| matches!(q, Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W));
-        let model = match (self.model, file.as_ref().and_then(|(f, _)| f.model)) {
+        let file_model = match &file {
+            Some((f, p)) => (f.model.as_deref())
+                .map(|n| {
+                    n.parse::<FitModel>()
+                        .map_err(|e| Error::setting(format!("{}: model", p.display()), e))
+                })
+                .transpose()?,
+            None => None,
+        };
+        let model = match (self.model, file_model) {
             (Some(m), _) => m,
-            (None, Some(m)) => FitModel::Preset(m),
+            (None, Some(m)) => m,
             // With adhesion free the data choose among the nested models.
             (None, None) => match &setup {
                 Setup::Probe(_) if adhesion_free => FitModel::Auto,

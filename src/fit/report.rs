@@ -414,6 +414,22 @@ impl FitReport {
             self.effort.max_iterations,
             self.effort.wall_time_s
         );
+        if let Some(t) = &self.tabor {
+            let _ = writeln!(
+                s,
+                "Tabor parameter {:.3} ({}{}): W_a = {:.3e} J/m², z0 = {:.3e} m ({})",
+                t.value,
+                match t.regime {
+                    crate::fit::tabor::Regime::Dmt => "DMT regime",
+                    crate::fit::tabor::Regime::Transition => "DMT–JKR transition",
+                    crate::fit::tabor::Regime::Jkr => "JKR regime: this model does not hold",
+                },
+                if t.determined { "" } else { "; not determined" },
+                t.work_of_adhesion_j_m2,
+                t.z0_m,
+                t.mapping
+            );
+        }
         for w in &self.warnings {
             let _ = writeln!(s, "warning: {w}");
         }

@@ -42,7 +42,6 @@ use serde::Deserialize;
 
 use crate::afm::contact_point::{ContactPointMethod, RangeFrom};
 use crate::afm::curve::Segments;
-use crate::contact::Model;
 use crate::error::Result;
 
 /// The file as written.
@@ -51,9 +50,10 @@ use crate::error::Result;
 pub struct ExperimentFile {
     /// Scenario file with the fixed parameters (relative to this file).
     pub scenario: Option<PathBuf>,
-    /// Model preset: AnD, AD1 or AD2 (any case).
-    #[serde(default, deserialize_with = "preset")]
-    pub model: Option<Model>,
+    /// Model, any case: `hertz`, `dmt`, `ad`, `auto` (the force-curve models, with a probe
+    /// description) or a preset `AnD`, `AD1`, `AD2`; checked by the plan
+    /// (`fit::FitModel`'s `FromStr`), which names this file in its error.
+    pub model: Option<String>,
     /// Free parameters.
     pub free: Option<Vec<String>>,
     /// Bounds [lo, hi] in SI per free parameter.
@@ -189,14 +189,6 @@ impl ExperimentFile {
     pub fn load(path: &Path) -> Result<Self> {
         crate::io::scenario::read_toml(path)
     }
-}
-
-/// A model preset by name, any case (`and`, `AD1`, ...).
-fn preset<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<Model>, D::Error> {
-    let name = String::deserialize(d)?;
-    Model::preset(&name).map(Some).ok_or_else(|| {
-        serde::de::Error::custom(format!("unknown model \"{name}\" (use and, ad1 or ad2)"))
-    })
 }
 
 /// A closed choice by its name (the type's `FromStr`: contact-point methods, range

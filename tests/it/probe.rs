@@ -374,3 +374,36 @@ fn a_hertz_fit_of_the_real_curve_matches_an_independent_scipy_fit() {
         "baseline {f0} vs scipy {f0_ref}"
     );
 }
+
+/// An experiment file names the force-curve models too (`model = "hertz"`), and a wrong name is
+/// refused naming the file and its key.
+#[test]
+fn an_experiment_file_names_the_nested_models() {
+    let dir = tempfile::tempdir().unwrap();
+    let tab = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(TAB);
+    let write = |model: &str| {
+        let p = dir.path().join(format!("{model}.toml"));
+        let text = format!(
+            "model = \"{model}\"\nfree = [\"E\"]\n[[curve]]\nfile = {:?}\nsegment = \"approach\"\n",
+            tab.display().to_string()
+        );
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let p = write("Hertz");
+    let v = fit_json(&["--experiment", p.to_str().unwrap(), "--radius", "5e-6"]);
+    assert_eq!(v["model"], "hertz");
+    let p = write("sticky");
+    adhfit()
+        .args([
+            "fit",
+            "--experiment",
+            p.to_str().unwrap(),
+            "--radius",
+            "5e-6",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("sticky.toml: model"))
+        .stderr(predicates::str::contains("use hertz, dmt, ad, auto"));
+}

@@ -96,7 +96,14 @@ impl CurveTarget {
                     format!(
                         "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
                          keeps {inside} points in contact past the {what} contact point \
-                         {contact:e} m (at least {MIN_POINTS} needed): give a larger one",
+                         {contact:e} m (at least {MIN_POINTS} needed): give a larger one{}",
+                        if what == "given" {
+                            " (a start value is in data coordinates, the report's \
+                             contact_offset, not its tip_position_m: for a file of tip \
+                             positions the two differ in sign)"
+                        } else {
+                            ""
+                        },
                     ),
                 ));
             }
