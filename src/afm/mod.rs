@@ -7,6 +7,7 @@ pub mod features;
 pub mod noise;
 pub mod robust;
 pub mod synth;
+pub mod synth_lateral;
 pub mod synth_map;
 
 pub use contact_point::{ContactEstimate, ContactPointMethod, RangeFrom};

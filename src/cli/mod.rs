@@ -13,4 +13,5 @@ pub mod map;
 pub mod output;
 pub mod simulate;
 pub mod synth;
+pub mod synth_lateral;
 pub mod synth_map;

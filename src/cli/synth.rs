@@ -13,6 +13,7 @@ use clap::Args;
 
 use crate::cli::args::ModelArg;
 use crate::cli::output::{check_outputs, write_atomic};
+use crate::cli::synth_lateral::{run_synth_lateral, LateralArgs};
 use crate::cli::synth_map::{run_synth_map, MapArgs};
 
 /// Arguments of `adhfit synth`.
@@ -21,9 +22,13 @@ pub struct SynthArgs {
     /// Scenario with the parameters that make the curve.
     #[arg(long)]
     pub scenario: PathBuf,
-    /// Maximum force at the turning point [N].
-    #[arg(long, allow_hyphen_values = true)]
-    pub max_load: f64,
+    /// Maximum force at the turning point [N] (a force curve; not with --lateral-loads).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        required_unless_present = "lateral_loads"
+    )]
+    pub max_load: Option<f64>,
     /// Standard deviation of Gaussian force noise [N].
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub noise: f64,
@@ -54,13 +59,16 @@ pub struct SynthArgs {
     /// The map mode.
     #[command(flatten)]
     pub map: MapArgs,
+    /// The lateral-record mode.
+    #[command(flatten)]
+    pub lateral: LateralArgs,
 }
 
 impl SynthArgs {
     /// The curve options the flags give.
     pub fn options(&self) -> SynthOptions {
         SynthOptions {
-            max_load: self.max_load,
+            max_load: self.max_load.unwrap_or(f64::NAN),
             points: self.points,
             noise: self.noise,
             seed: self.seed,
@@ -73,6 +81,15 @@ impl SynthArgs {
 
 /// `adhfit synth`: writes the curve with `#` lines recording what made it.
 pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
+    if !a.lateral.lateral_loads.is_empty() {
+        if a.map.map.is_some() || a.max_load.is_some() {
+            anyhow::bail!(
+                "--lateral-loads writes lateral records: --map and --max-load belong to force \
+                 curves"
+            );
+        }
+        return run_synth_lateral(&a, force);
+    }
     if let Some(size) = a.map.map {
         return run_synth_map(&a, size, force);
     }
@@ -104,7 +121,7 @@ pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
     writeln!(
         buf,
         "# max load {:e} N, {} points per segment, noise sigma {:e} N, seed {}, contact offset {:e} m, force offset {:e} N",
-        a.max_load, a.points, a.noise, a.seed, a.contact_offset, a.force_offset
+        opts.max_load, a.points, a.noise, a.seed, a.contact_offset, a.force_offset
     )?;
     adhfit::io::write_csv(&curve, &mut buf)?;
     write_atomic(&a.output, &buf)?;

@@ -29,4 +29,5 @@ mod reference;
 mod scenes;
 mod sequence;
 mod strength;
+mod synth_lateral;
 mod verdict;
