@@ -3,6 +3,9 @@
 
 use std::collections::BTreeMap;
 
+/// A record's load [N] and its samples (x [m], F_T [N]).
+type Record = (f64, Vec<(f64, f64)>);
+
 fn root(p: &str) -> String {
     format!("{}/{p}", env!("CARGO_MANIFEST_DIR"))
 }
@@ -46,7 +49,7 @@ fn synthetic_lateral_records_follow_the_closed_form_loop() {
         "contact,record,x_m,force_lat_N,force_normal_N"
     );
     // Rows by (contact, record): a fresh contact per record.
-    let mut records: BTreeMap<(usize, usize), (f64, Vec<(f64, f64)>)> = BTreeMap::new();
+    let mut records: BTreeMap<(usize, usize), Record> = BTreeMap::new();
     for l in lines {
         let c: Vec<&str> = l.split(',').collect();
         let key = (c[0].parse().unwrap(), c[1].parse().unwrap());
