@@ -7,6 +7,7 @@
 use crate::afm::curve::{check, min_max, Columns, ForceCurve, Naming};
 use crate::io::format::ReadOptions;
 use crate::io::lines::{fields, Failure, Line, Lines};
+use crate::io::units::Dimension;
 
 /// How a distance column maps to the overlap h.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,6 +61,30 @@ pub(crate) struct Layout {
     pub deflection_k: Option<f64>,
     /// The file's spring constant [N/m] (its metadata), if it has one; an override replaces it.
     pub spring_constant: Option<f64>,
+}
+
+/// Column `idx` of header line `line`, named `name` = `<prefix>_<unit>`, measuring `dim`: its
+/// unit looked up (any case) in the shared table, else a message naming the line and column.
+pub(crate) fn unit_col(
+    idx: usize,
+    name: &str,
+    (prefix, unit): (&str, &str),
+    dim: Dimension,
+    line: usize,
+) -> Result<Col, String> {
+    if let Some(per_si) = dim.per_si(&unit.to_lowercase()) {
+        return Ok(Col::new(idx, name, per_si));
+    }
+    let (at, list) = (format!("line {line}, column \"{name}\""), dim.units());
+    let what = match dim {
+        Dimension::Length => "length",
+        Dimension::Force => "force",
+        Dimension::Time => "time",
+    };
+    Err(match unit {
+        "" => format!("{at}: no unit (name it {prefix}_<unit>, unit one of {list})"),
+        _ => format!("{at}: unknown {what} unit \"{unit}\" (use {list})"),
+    })
 }
 
 /// The message for a header without a column `what`, listing the columns found.
@@ -173,16 +198,9 @@ fn gather(
                 None => break,
             },
         };
-        let (fs, ncols) = (fields(&text, lay.delim), lay.names.len());
+        let fs = fields(&text, lay.delim);
         let field = |c: &Col| fs.get(c.idx).copied().unwrap_or("");
-        if fs.len() != ncols {
-            let (n, hl) = (fs.len(), lay.line);
-            let which = (lay.names.get(n)).map_or("more fields than columns".into(), |c| {
-                format!("column \"{c}\" is missing")
-            });
-            let msg = format!("{n} fields, but the header on line {hl} has {ncols} columns");
-            return Err(format!("line {ln}: {msg} ({which})").into());
-        }
+        width(fs.len(), &lay.names, lay.line, ln)?;
         if let (Some(c), Some(k)) = (&lay.curve, key) {
             if field(c) != k {
                 after = Some(Line { number: ln, text });
@@ -357,8 +375,22 @@ fn directions(h: &[f64], rs: usize, at: &[usize], dist: &str) -> Result<(), Stri
     Ok(())
 }
 
+/// Refuses row `ln` of `n` fields under the header on line `header` naming the columns
+/// `names`: every row has one field per column.
+pub(crate) fn width(n: usize, names: &[String], header: usize, ln: usize) -> Result<(), String> {
+    let ncols = names.len();
+    if n == ncols {
+        return Ok(());
+    }
+    let which = (names.get(n)).map_or("more fields than columns".into(), |c| {
+        format!("column \"{c}\" is missing")
+    });
+    let msg = format!("{n} fields, but the header on line {header} has {ncols} columns");
+    Err(format!("line {ln}: {msg} ({which})"))
+}
+
 /// The SI value of field `s` of column `c` on line `ln`.
-fn number(s: &str, ln: usize, c: &Col) -> Result<f64, String> {
+pub(crate) fn number(s: &str, ln: usize, c: &Col) -> Result<f64, String> {
     let why = match s.parse::<f64>() {
         Ok(v) if v.is_finite() => return Ok(v / c.per_si),
         Ok(_) => "is not finite (NaN and infinite values are not allowed)",

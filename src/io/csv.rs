@@ -12,7 +12,7 @@
 //! position, grid index and imaging mode. This is the generic text table: it reads any text
 //! that no more specific format claims.
 
-use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
+use crate::io::columns::{missing, read_rows, unit_col, Col, Distance, Layout};
 use crate::io::csv_meta::{self, CsvMeta, Note};
 use crate::io::format::{Format, ReadOptions, Sniff, TextCurve};
 use crate::io::lines::{delimiter, fields, Failure, Head, Line, Lines};
@@ -111,7 +111,7 @@ fn read(head: Head, lines: &mut Lines<'_>, opts: &ReadOptions) -> Result<Vec<Tex
 }
 
 /// At most one column of a kind; `name` gives a column's name for the message.
-fn single<T>(
+pub(crate) fn single<T>(
     mut v: Vec<T>,
     name: fn(&T) -> &str,
     what: &str,
@@ -148,20 +148,9 @@ fn layout(
     let mut curve = vec![];
     for (idx, name) in names.iter().enumerate() {
         let (prefix, unit) = name.rsplit_once('_').unwrap_or((name, ""));
-        let u = unit.to_lowercase();
-        let bad = |what, list| {
-            let at = format!("line {line}, column \"{name}\"");
-            match unit {
-                "" => format!("{at}: no unit (name it {prefix}_<unit>, unit one of {list})"),
-                _ => format!("{at}: unknown {what} unit \"{unit}\" (use {list})"),
-            }
-        };
-        let len = |distance| match Dimension::Length.per_si(&u) {
-            Some(per_si) => Ok(DistanceCol {
-                col: Col::new(idx, name, per_si),
-                distance,
-            }),
-            None => Err(bad("length", Dimension::Length.units())),
+        let len = |distance| {
+            let col = unit_col(idx, name, (prefix, unit), Dimension::Length, line)?;
+            Ok::<_, String>(DistanceCol { col, distance })
         };
         match prefix.to_lowercase().as_str() {
             "h" => dist.push(len(Distance::Overlap)?),
@@ -172,9 +161,7 @@ fn layout(
                 dist.push(len(Distance::Tip)?)
             }
             "force" | "f" => {
-                let per_si = (Dimension::Force.per_si(&u))
-                    .ok_or_else(|| bad("force", Dimension::Force.units()))?;
-                force.push(Col::new(idx, name, per_si));
+                force.push(unit_col(idx, name, (prefix, unit), Dimension::Force, line)?)
             }
             "segment" if unit.is_empty() => segment.push(Col::new(idx, name, 1.0)),
             "curve" if unit.is_empty() => curve.push(Col::new(idx, name, 1.0)),
