@@ -1,7 +1,7 @@
 //! Files: the curve-format registry with one reader per format (CSV/TSV, afmformats), the
 //! unit-suffix table and numbered-line reading they share, lateral force records (friction
-//! loops), force histories, scenario and experiment TOML, staged (atomic) outputs and the curve CSV writer. Readers depend on the
-//! curve type in [`crate::afm`], never the reverse.
+//! loops), force histories, scenario and experiment TOML, staged (atomic) outputs and the curve
+//! CSV writer. Readers depend on the curve type in [`crate::afm`], never the reverse.
 
 pub mod afmformats;
 mod columns;
