@@ -124,7 +124,9 @@ fn the_lever_sign_negates_the_lateral_force_only() {
 #[test]
 fn contacts_and_records_group_in_file_order() {
     let f = read(GOOD, LateralSign::Tip).unwrap();
-    let shape: Vec<(&str, Vec<(&str, Vec<usize>)>)> = (f.contacts.iter())
+    /// A record as (id, sample lines); a contact as (id, records).
+    type Shape<'a> = Vec<(&'a str, Vec<(&'a str, Vec<usize>)>)>;
+    let shape: Shape<'_> = (f.contacts.iter())
         .map(|c| {
             let recs = (c.records.iter())
                 .map(|r| (r.id.as_str(), r.lines.clone()))
