@@ -126,3 +126,47 @@ fn lateral_synth_refuses_curve_flags_and_unholdable_loads() {
     let out = run(&[]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// What `synth --lateral-loads` writes, the lateral reader reads back: the same contacts and
+/// records, loads, positions and forces bit for bit (shortest round-trip floats).
+#[test]
+fn synthetic_records_read_back_bit_for_bit() {
+    use adhfit::afm::synth_lateral::{synthesize_lateral, write_lateral_csv, LateralSynthOptions};
+    use adhfit::contact::model::Model;
+    use adhfit::io::scenario::Scenario;
+    use adhfit::io::{read_lateral, LateralReadOptions};
+    let sc = Scenario::load(root("data/scenarios/paper_silica.toml").as_ref()).unwrap();
+    let p = sc.scene(Model::AD1).unwrap().params;
+    let opts = LateralSynthOptions {
+        loads: vec![20e-9, 100e-9, 50e-9],
+        within_contact: true,
+        noise: 1e-10,
+        force_offset: 2e-10,
+        k_lat: Some(30.0),
+        ..LateralSynthOptions::default()
+    };
+    let records = synthesize_lateral(&p, Model::AD1, &opts).unwrap();
+    let mut buf = Vec::new();
+    write_lateral_csv(&records, &mut buf).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("lat.csv");
+    std::fs::write(&path, buf).unwrap();
+    let file = read_lateral(&path, &LateralReadOptions::default()).unwrap();
+    assert_eq!(file.contacts.len(), 1);
+    let read = &file.contacts[0].records;
+    assert_eq!(read.len(), records.len());
+    for (r, w) in read.iter().zip(&records) {
+        assert_eq!(r.id, w.record.to_string());
+        assert_eq!(r.load.to_bits(), w.load.to_bits());
+        assert!(r
+            .x
+            .iter()
+            .zip(&w.x)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(r
+            .force
+            .iter()
+            .zip(&w.force)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+}
