@@ -11,7 +11,7 @@
 use crate::contact::load_control::{Held, LoadControl};
 use crate::contact::model::{FrictionLimit, Model};
 use crate::contact::normal::hertz;
-use crate::contact::params::{non_negative, positive, Params};
+use crate::contact::params::{positive, Params};
 use crate::contact::tangential::{return_map, tangential_stiffness};
 use crate::error::{Error, Result};
 use crate::real::{c, Real};
@@ -148,16 +148,9 @@ fn record_name(i: usize) -> String {
     format!("lateral record {i}")
 }
 
-/// Refuses inputs the path cannot use (MODEL.md §2 ranges for the parameters it reads).
+/// Refuses inputs the path cannot use (the MODEL.md §2 ranges of [`Params::validate`]).
 fn check<T: Real>(p: &Params<T>, k_lat: Option<T>, contact: &LateralContact<'_, T>) -> Result<()> {
-    let q = p.re();
-    positive("r_eff", q.r_eff)?;
-    positive("e_star", q.e_star)?;
-    positive("g_eff", q.g_eff)?;
-    positive("a_f0", q.a_f0)?;
-    non_negative("mu", q.mu)?;
-    non_negative("f_l", q.f_l)?;
-    non_negative("w", q.w)?;
+    p.re().validate()?;
     if let Some(k) = k_lat {
         positive("k_lat", k.re())?;
     }
