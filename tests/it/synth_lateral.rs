@@ -10,18 +10,23 @@ fn root(p: &str) -> String {
     format!("{}/{p}", env!("CARGO_MANIFEST_DIR"))
 }
 
+/// `adhfit synth` with the paper's silica scenario.
+fn silica_synth() -> assert_cmd::Command {
+    let mut c = assert_cmd::Command::cargo_bin("adhfit").unwrap();
+    c.args([
+        "synth",
+        "--scenario",
+        &root("data/scenarios/paper_silica.toml"),
+    ]);
+    c
+}
+
 #[test]
 fn synthetic_lateral_records_follow_the_closed_form_loop() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("lat.csv");
     let (amplitude, k_lat, n) = (20e-9, 10.0, 400);
-    assert_cmd::Command::cargo_bin("adhfit")
-        .unwrap()
-        .args([
-            "synth",
-            "--scenario",
-            &root("data/scenarios/paper_silica.toml"),
-        ])
+    silica_synth()
         .args([
             "--lateral-loads",
             "20e-9,100e-9",
@@ -103,13 +108,7 @@ fn synthetic_lateral_records_follow_the_closed_form_loop() {
 fn lateral_synth_refuses_curve_flags_and_unholdable_loads() {
     let run = |args: &[&str]| {
         let dir = tempfile::tempdir().unwrap();
-        assert_cmd::Command::cargo_bin("adhfit")
-            .unwrap()
-            .args([
-                "synth",
-                "--scenario",
-                &root("data/scenarios/paper_silica.toml"),
-            ])
+        silica_synth()
             .args(args)
             .arg("-o")
             .arg(dir.path().join("x.csv"))
