@@ -17,6 +17,7 @@
 
 use serde::Serialize;
 
+use crate::afm::noise::autocorrelation;
 use crate::fit::objective::Objective;
 use crate::fit::verdict::Verdict;
 
@@ -44,21 +45,6 @@ impl QualityTerms {
 /// Points in contact that earn full coverage marks.
 const FULL_COVERAGE_POINTS: f64 = 50.0;
 
-/// The lag-1 autocorrelation of `r` (0 for fewer than 3 values or no variance).
-fn lag1(r: &[f64]) -> f64 {
-    if r.len() < 3 {
-        return 0.0;
-    }
-    let m = r.iter().sum::<f64>() / r.len() as f64;
-    let var: f64 = r.iter().map(|x| (x - m) * (x - m)).sum();
-    let cov: f64 = r.windows(2).map(|w| (w[0] - m) * (w[1] - m)).sum();
-    if var > 0.0 {
-        cov / var
-    } else {
-        0.0
-    }
-}
-
 /// The rating terms of experiment `k` of `obj` at the coordinates `u`, with its normalised
 /// residuals `r` (the rows of `k`, one per selected point); `None` where `k` is not a force
 /// curve or has no noise σ.
@@ -78,7 +64,8 @@ pub fn curve_quality(obj: &Objective, k: usize, u: &[f64], r: &[f64]) -> Option<
     let a_noise = (obj.curve_noise[k].as_ref())
         .and_then(|e| e.autocorrelation.first().copied())
         .unwrap_or(0.0);
-    let structure = 1.0 - 0.5 * (lag1(&r_contact) - a_noise).clamp(0.0, 1.0);
+    let a_res = autocorrelation(&r_contact, 1)[0];
+    let structure = 1.0 - 0.5 * (a_res - a_noise).clamp(0.0, 1.0);
     let deepest = (contact.iter())
         .map(|&j| t.curve.force[selected[j]] - f0)
         .fold(0.0, f64::max);
@@ -119,7 +106,9 @@ mod tests {
         assert!(rating(&t, Verdict::Failed).abs() < 1e-12);
         let half = QualityTerms { depth: 0.5, ..t };
         assert!((half.rating() - 5.0).abs() < 1e-12);
-        // Lag-1 autocorrelation: alternating signs −1 (nearly), a straight run +1 (nearly).
+        // The structure term's lag-1 autocorrelation (afm::noise): alternating signs −1
+        // (nearly), a straight run +1 (nearly), none for a constant.
+        let lag1 = |x: &[f64]| autocorrelation(x, 1)[0];
         let alt: Vec<f64> = (0..1000)
             .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
             .collect();
