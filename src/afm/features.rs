@@ -253,14 +253,14 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
 
 /// Robust force-noise estimate σ [N] from second differences: for white noise of variance σ²,
 /// `F[i+1] − 2F[i] + F[i−1]` has variance 6σ²; the median absolute deviation ignores the few
-/// kinks and the smooth trend. Floored at 1e-12 of the largest |F| (noise-free data).
+/// kinks and the smooth trend. Floored at the instrument resolution
+/// ([`resolution_floor`](crate::afm::noise::resolution_floor): noise-free data).
 pub fn noise_estimate(f: &[f64]) -> f64 {
     let mut d2: Vec<f64> = f
         .windows(3)
         .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
         .collect();
-    let peak = f.iter().fold(0.0f64, |a, &x| a.max(x.abs()));
-    let floor = (1e-12 * peak).max(f64::MIN_POSITIVE);
+    let floor = crate::afm::noise::resolution_floor(f);
     if d2.is_empty() {
         return floor;
     }
@@ -300,12 +300,14 @@ mod tests {
         }
     }
 
-    /// Noise-free data: the floor of 1e-12 of the largest |F|.
+    /// Noise-free data: the floor, the quantisation noise of a 24-bit converter over the
+    /// 99 nN span, 99e-9 / (2²⁴ √12).
     #[test]
     fn noise_estimate_of_a_straight_line_is_the_floor() {
         let f: Vec<f64> = (0..100).map(|i| 1e-9 * i as f64).collect();
         let est = noise_estimate(&f);
-        assert!((est - 1e-12 * 99e-9).abs() < 1e-3 * est, "{est:e}");
+        let floor = 99e-9 / (16_777_216.0 * 12f64.sqrt());
+        assert!((est - floor).abs() < 1e-3 * est, "{est:e}");
     }
 
     #[test]

@@ -132,7 +132,7 @@ pub fn baseline_end(curve: &ForceCurve, sigma: f64) -> usize {
 pub fn baseline_noise(curve: &ForceCurve) -> NoiseEstimate {
     let f = &curve.force;
     let floor = resolution_floor(f);
-    let fallback = noise_estimate(f).max(floor);
+    let fallback = noise_estimate(f);
     let end = baseline_end(curve, fallback);
     if end < MIN_BASELINE_POINTS {
         return NoiseEstimate {
