@@ -84,18 +84,24 @@ pub fn check_units(
             (None, _) => String::new(),
         }
     };
-    let mut ft = features(curve, noise_estimate(&curve.force));
     let (h_lo, h_hi) = crate::afm::curve::min_max(&curve.h);
-    if let Some((contact, baseline)) = reference {
-        ft.h_u = h_hi - contact;
-        ft.f_u = curve.force.iter().fold(f64::MIN, |a, &f| a.max(f)) - baseline;
-    }
-    if ft.h_u >= r_eff {
-        let k = thousands(ft.h_u, 0.1 * r_eff);
+    // Indentation and force past the contact point: the caller's, else the features'.
+    let (h_u, f_u) = match reference {
+        Some((contact, baseline)) => {
+            let f_max = curve.force.iter().fold(f64::MIN, |a, &f| a.max(f));
+            (h_hi - contact, f_max - baseline)
+        }
+        None => {
+            let ft = features(curve, noise_estimate(&curve.force));
+            (ft.h_u, ft.f_u)
+        }
+    };
+    if h_u >= r_eff {
+        let k = thousands(h_u, 0.1 * r_eff);
         return Err(format!(
             "{dist}: the indentation past the estimated contact point reaches {:.3e} m, not \
              below the probe radius R = {r_eff:.3e} m (the model needs h ≪ R){}",
-            ft.h_u,
+            h_u,
             suggest(cols.map(|c| &c.distance), "m", k)
         ));
     }
@@ -107,12 +113,12 @@ pub fn check_units(
     }
     // The Hertz force at an indentation of the probe radius, (4/3) E* R² (eq. 4 at h = R).
     let elastic = crate::contact::hertz(e_star, r_eff, r_eff);
-    if ft.f_u >= elastic {
-        let k = thousands(ft.f_u, 0.1f64.powf(1.5) * elastic);
+    if f_u >= elastic {
+        let k = thousands(f_u, 0.1f64.powf(1.5) * elastic);
         return Err(format!(
             "{frc}: the force reaches {:.3e} N above the baseline, beyond (4/3) E* R² = \
              {elastic:.3e} N, the Hertz force at an indentation of the probe radius{}",
-            ft.f_u,
+            f_u,
             suggest(cols.map(|c| &c.force), "N", k)
         ));
     }

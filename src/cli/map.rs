@@ -147,21 +147,25 @@ fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
             }
         })
         .collect();
-    type Pick = fn(&adhfit::fit::batch::CurveValues) -> f64;
+    type Pick = fn(&adhfit::fit::batch::CurveValues) -> Option<f64>;
     let values: [(&str, &str, &'static str, Pick); 4] = [
-        ("contact_point", "contact point", "m", |v| v.contact_point_m),
+        ("contact_point", "contact point", "m", |v| {
+            Some(v.contact_point_m)
+        }),
         ("pull_off_force", "pull-off force", "N", |v| v.pull_off_n),
         ("max_indentation", "maximum indentation", "m", |v| {
-            v.max_indentation_m
+            Some(v.max_indentation_m)
         }),
-        ("rms_over_noise", "RMS / noise", "", |v| v.rms_over_noise),
+        ("rms_over_noise", "RMS / noise", "", |v| {
+            Some(v.rms_over_noise)
+        }),
     ];
     for (file, label, unit, pick) in values {
         v.push(MapQuantity {
             file: file.into(),
             label: label.into(),
             unit,
-            value: Box::new(move |r: &BatchRow| r.values.as_ref().map(pick)),
+            value: Box::new(move |r: &BatchRow| r.values.as_ref().and_then(pick)),
         });
     }
     v.push(MapQuantity {

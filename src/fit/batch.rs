@@ -9,7 +9,6 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::afm::curve::ForceCurve;
 use crate::fit::plan::Prepared;
 use crate::fit::report::FitReport;
 use crate::fit::select::fit_curves;
@@ -52,9 +51,10 @@ pub struct CurveValues {
     /// Its standard error [N], where determined.
     pub baseline_std_error_n: Option<f64>,
     /// Pull-off force [N]: the baseline minus the lowest retract force (the adhesion the
-    /// retract shows).
-    pub pull_off_n: f64,
-    /// Maximum indentation [m]: the largest overlap past the fitted contact point.
+    /// retract shows; the report's `pull_off_n`); `null` for an approach-only curve.
+    pub pull_off_n: Option<f64>,
+    /// Maximum indentation [m]: the largest overlap past the fitted contact point (the
+    /// report's `max_indentation_m`).
     pub max_indentation_m: f64,
     /// RMS residual over the force noise σ the fit weighed the curve with (about 1 for a fit
     /// that explains the curve to its noise).
@@ -62,9 +62,9 @@ pub struct CurveValues {
 }
 
 impl CurveValues {
-    /// The values of `curve` fitted in `report` (its first experiment and nuisance), if the
-    /// report has them.
-    fn of(curve: &ForceCurve, report: &FitReport) -> Option<Self> {
+    /// The values fitted in `report` (its first experiment and nuisance), if the report has
+    /// them.
+    fn of(report: &FitReport) -> Option<Self> {
         let (_, n) = report.nuisance.first()?;
         let ex = report.experiments.first()?;
         let se = |name: &str| {
@@ -72,19 +72,13 @@ impl CurveValues {
                 .find(|(k, _)| k == name)
                 .and_then(|(_, s)| *s)
         };
-        let lowest = curve
-            .retract()
-            .1
-            .iter()
-            .fold(f64::INFINITY, |a, &f| a.min(f));
-        let deepest = curve.h.iter().fold(f64::NEG_INFINITY, |a, &h| a.max(h));
         Some(CurveValues {
             contact_point_m: n.contact_point.tip_position_m,
             contact_point_std_error_m: n.contact_point.std_error_m,
             baseline_n: n.force_offset,
             baseline_std_error_n: se("force_offset"),
-            pull_off_n: n.force_offset - lowest,
-            max_indentation_m: deepest - n.contact_offset,
+            pull_off_n: n.pull_off_n,
+            max_indentation_m: n.max_indentation_m,
             rms_over_noise: ex.rms / n.noise,
         })
     }
@@ -213,7 +207,7 @@ fn fit_curve(plan: &Prepared<'_>, file: &CurveFile, i: usize) -> BatchRow {
             x_m: meta.and_then(|m| m.x_m),
             y_m: meta.and_then(|m| m.y_m),
             grid: meta.and_then(|m| m.grid),
-            values: CurveValues::of(&curve, &r),
+            values: CurveValues::of(&r),
             report: Some(r),
         },
         Err(e) => BatchRow::failed(name, i, meta, error_text(&e)),
