@@ -578,23 +578,12 @@ impl Prepared<'_> {
             Some((m, f)) => (*m, f.as_slice()),
             None => (self.model, self.free.as_slice()),
         };
-        self.objective_with(curves, model, free)
-    }
-
-    /// [`Prepared::objective_for`] with `model` and `free` instead of the plan's (a candidate
-    /// of `auto`); the segments stay those of the plan's model, so that every candidate is
-    /// fitted to the same points.
-    pub fn objective_with(
-        &self,
-        curves: Vec<ForceCurve>,
-        model: FitModel,
-        free: &[Free],
-    ) -> Result<(Objective, FitOptions)> {
         self.objective_on(curves, model, free, self.model.default_segments())
     }
 
-    /// [`Prepared::objective_with`] on `segments` where the plan gives none (an `auto` fit
-    /// that chose `hertz` reports it on the approach, as `--model hertz` would fit it).
+    /// [`Prepared::objective_for`] with `model` and `free` instead of the plan's (a candidate
+    /// of `auto`) and `segments` where the plan gives none: `auto` fits its candidates on the
+    /// same points, and a chosen `hertz` on the approach, as `--model hertz` fits it.
     pub fn objective_on(
         &self,
         curves: Vec<ForceCurve>,

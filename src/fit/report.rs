@@ -213,6 +213,17 @@ pub struct FitReport {
     pub solution: Vec<f64>,
 }
 
+impl Nuisance {
+    /// The values [SI] in coordinate order, as `std_errors` names them: contact offset, force
+    /// offset, then the slope and retract offset where fitted.
+    pub fn values(&self) -> Vec<f64> {
+        let mut v = vec![self.contact_offset, self.force_offset];
+        v.extend(self.baseline_slope);
+        v.extend(self.retract_offset);
+        v
+    }
+}
+
 fn ordered<S: Serializer, V: Serialize>(v: &[(String, V)], s: S) -> Result<S::Ok, S::Error> {
     let mut m = s.serialize_map(Some(v.len()))?;
     for (k, x) in v {

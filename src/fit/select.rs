@@ -100,6 +100,21 @@ pub struct Fitted {
 /// The start of a hysteresis factor k_H [1] warm-started from a model without hysteresis.
 const NEAR_NONE: f64 = 1e-3;
 
+impl Fitted {
+    /// Fits `objective` with `options`.
+    ///
+    /// # Errors
+    /// No start gives a finite cost ([`fit`]).
+    pub fn run(objective: Objective, options: FitOptions) -> Result<Fitted> {
+        let report = fit(&objective, &options)?;
+        Ok(Fitted {
+            objective,
+            options,
+            report,
+        })
+    }
+}
+
 /// Starts the free quantities of `options` that `from` fitted as well from its values (a
 /// user's starting value is kept), a k_H it lacks near 0, and the curves' nuisance from its
 /// solution.
@@ -107,12 +122,7 @@ fn warm_start(options: &mut FitOptions, free: &[Free], from: &FitReport, obj: &O
     options.nuisance = (obj.experiments.iter())
         .map(|e| {
             let n = from.nuisance.iter().find(|(name, _)| *name == e.name);
-            n.map_or_else(Vec::new, |(_, n)| {
-                let mut v = vec![n.contact_offset, n.force_offset];
-                v.extend(n.baseline_slope);
-                v.extend(n.retract_offset);
-                v
-            })
+            n.map_or_else(Vec::new, |(_, n)| n.values())
         })
         .collect();
     let has = |n: &str| (from.parameters.iter().chain(&from.derived)).any(|(x, _)| x == n);
@@ -163,28 +173,19 @@ pub fn criterion(obj: &Objective, report: &FitReport) -> Result<(f64, f64, f64)>
 pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fitted> {
     if prepared.model != FitModel::Auto {
         let (objective, options) = prepared.objective_for(curves)?;
-        let report = fit(&objective, &options)?;
-        return Ok(Fitted {
-            objective,
-            options,
-            report,
-        });
+        return Fitted::run(objective, options);
     }
-    let run = |model: FitModel, free: &[Free], from: Option<&FitReport>| {
-        prepared
-            .objective_with(curves.clone(), model, free)
-            .and_then(|(objective, mut options)| {
-                if let Some(r) = from {
-                    warm_start(&mut options, free, r, &objective);
-                }
-                let report = fit(&objective, &options)?;
-                Ok(Fitted {
-                    objective,
-                    options,
-                    report,
-                })
-            })
+    let segments = prepared.model.default_segments();
+    // One candidate's fit on `segments`, warm-started from another's report where given.
+    let fit_on = |model: FitModel, free: &[Free], segments, from: Option<&FitReport>| {
+        let (objective, mut options) =
+            prepared.objective_on(curves.clone(), model, free, segments)?;
+        if let Some(r) = from {
+            warm_start(&mut options, free, r, &objective);
+        }
+        Fitted::run(objective, options)
     };
+    let run = |model, free: &[Free], from: Option<&FitReport>| fit_on(model, free, segments, from);
     let clock = std::time::Instant::now();
     let work = std::cell::RefCell::new((0u64, 0u64, 0u64, 0usize));
     let tally = |f: &Result<Fitted>| {
@@ -315,17 +316,12 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
     let mut selection = selection;
     let both = curves.iter().all(|c| c.missing_segment().is_none());
     if model == FitModel::Hertz && prepared.plan.curve.segments.is_none() && both {
-        let free = &prepared.candidates[chosen].1;
-        let again = prepared
-            .objective_on(curves.clone(), model, free, Segments::Approach)
-            .and_then(|(objective, options)| {
-                let report = fit(&objective, &options)?;
-                Ok(Fitted {
-                    objective,
-                    options,
-                    report,
-                })
-            });
+        let again = fit_on(
+            model,
+            &prepared.candidates[chosen].1,
+            Segments::Approach,
+            None,
+        );
         tally(&again);
         fitted = again?;
         selection.reported_on = Some("approach");
