@@ -28,6 +28,7 @@ fn main() -> Result<(), adhfit::Error> {
         a_f0: 0.336e-9,
         f_l: 5e-9,
         w: 0.5e-15,
+        k_lat: f64::INFINITY,
     };
     params.validate()?;
     // Start at the edge of the attraction range, moving in at 45°.

@@ -4,6 +4,7 @@
 pub mod contact_point;
 pub mod curve;
 pub mod features;
+pub mod friction_loop;
 pub mod noise;
 pub mod robust;
 pub mod synth;

@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use adhfit::fit::experiment::{ContactPointMethod, RangeFrom, Segments};
-use adhfit::fit::plan::CurveOptions;
+use adhfit::fit::plan::{CurveOptions, LateralOptions};
 use adhfit::fit::points::write_points;
 use adhfit::fit::{fit_curves, Bounds, FitModel, FitPlan, Fitted, Measured, Quantity, Verdict};
+use adhfit::io::LateralSign;
 use adhfit::io::{ProbeSettings, ReadOptions};
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -54,11 +55,26 @@ pub struct FitArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub vcrit: Option<String>,
     /// Model: hertz (elastic), dmt (attraction: AnD), ad (and hysteresis: AD2), auto (fit
-    /// the three, keep the smallest BIC), or the presets and, ad1, ad2. Default: the
-    /// experiment file's; with a probe description hertz when no adhesion parameter is free,
-    /// else auto; with a scenario ad2.
+    /// the three, keep the smallest BIC; with a scenario and --lateral: fit the friction
+    /// limits ad1 and ad2 and report their cost ratio), or the presets and, ad1, ad2.
+    /// Default: the experiment file's; with a probe description hertz when no adhesion
+    /// parameter is free, else auto; with a scenario ad2.
     #[arg(long, value_enum, ignore_case = true, hide_possible_values = true)]
     pub model: Option<FitModelArg>,
+    /// Lateral force records (friction loops; CSV with contact, record, x_<unit>,
+    /// force_lat_<unit>, force_normal_<unit>) to fit jointly: each contact is one experiment.
+    /// Needs a --scenario; free G_eff, mu (and k_lat, F_L, ...) to fit them.
+    #[arg(long, value_name = "FILE", num_args = 1..)]
+    pub lateral: Vec<PathBuf>,
+    /// Lateral stiffness [N/m] of the lever and tip of the --lateral records, in series with
+    /// the contact (the start when k_lat is free). Without it and without k_lat free the
+    /// lever is laterally rigid.
+    #[arg(long, value_name = "N_M", allow_hyphen_values = true)]
+    pub k_lat: Option<f64>,
+    /// Which body the --lateral files' force acts on: tip (MODEL.md's sign, default) or
+    /// lever (the reaction, as most instruments report it: negated on reading).
+    #[arg(long, value_name = "SIDE", value_parser = lateral_sign)]
+    pub lateral_sign: Option<LateralSign>,
     /// Force noise σ [N] of the curves given on the command line (default: estimated).
     #[arg(long, allow_hyphen_values = true)]
     pub noise: Option<f64>,
@@ -234,6 +250,11 @@ fn contact_point(s: &str) -> std::result::Result<ContactPointMethod, adhfit::Err
     s.parse()
 }
 
+/// `--lateral-sign`: tip or lever (any case).
+fn lateral_sign(s: &str) -> std::result::Result<LateralSign, String> {
+    s.parse()
+}
+
 /// `--range-from`: estimate or fitted (any case).
 fn range_from(s: &str) -> std::result::Result<RangeFrom, adhfit::Error> {
     s.parse()
@@ -334,6 +355,11 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
             contact_offset,
         },
         critical_velocity,
+        lateral: LateralOptions {
+            files: a.lateral.clone(),
+            k_lat: a.k_lat,
+            sign: a.lateral_sign.unwrap_or_default(),
+        },
         initial,
         max_iterations: a.max_iterations,
         starts: a.starts,
@@ -350,9 +376,10 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     let plan = plan(&a)?;
     let prepared = plan.prepare()?;
     if a.batch {
-        if a.experiment.is_some() || a.vcrit.is_some() {
+        if a.experiment.is_some() || a.vcrit.is_some() || !a.lateral.is_empty() {
             bail!(
-                "--batch fits each curve on its own: --experiment and --vcrit belong to a joint fit"
+                "--batch fits each curve on its own: --experiment, --vcrit and --lateral belong \
+                 to a joint fit"
             );
         }
         if a.curves_out.is_some() || a.plot.is_some() {
@@ -383,6 +410,7 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
         .chain(&a.experiment)
         .chain(&a.scenario)
         .chain(&a.probe)
+        .chain(&a.lateral)
         .cloned()
         .collect();
     inputs.extend(
@@ -390,6 +418,11 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
             .iter()
             .filter(|e| e.curve().is_some())
             .map(|e| PathBuf::from(&e.name)),
+    );
+    inputs.extend(
+        obj.experiments
+            .iter()
+            .filter_map(|e| Some(e.lateral()?.file.clone())),
     );
     let outputs: Vec<&Path> = [&a.output, &a.curves_out, &a.plot]
         .into_iter()

@@ -28,6 +28,10 @@ pub struct Params<T> {
     pub f_l: T,
     /// Hysteresis energy W [J] dissipated per AD contact cycle (eq. 6).
     pub w: T,
+    /// Lateral stiffness k_lat [N/m] of the AFM lever and tip in series with the contact's
+    /// tangential spring in lateral force records (MODEL.md §8 "Cantilever in series");
+    /// `f64::INFINITY` is a laterally rigid lever. No impact reads it.
+    pub k_lat: T,
 }
 
 impl<T: Real> Params<T> {
@@ -44,6 +48,7 @@ impl<T: Real> Params<T> {
             a_f0: f(self.a_f0),
             f_l: f(self.f_l),
             w: f(self.w),
+            k_lat: f(self.k_lat),
         }
     }
 
@@ -86,6 +91,7 @@ impl Params<f64> {
             a_f0: 0.336e-9,
             f_l: 5e-9,
             w: 0.5e-15,
+            k_lat: f64::INFINITY,
         }
     }
 
@@ -101,6 +107,12 @@ impl Params<f64> {
         positive("a_f0", self.a_f0)?;
         non_negative("f_l", self.f_l)?;
         non_negative("w", self.w)?;
+        if self.k_lat.is_nan() || self.k_lat <= 0.0 {
+            return Err(Error::param(
+                "k_lat",
+                format!("must be > 0 (infinite: a rigid lever; got {})", self.k_lat),
+            ));
+        }
         Ok(())
     }
 

@@ -7,7 +7,8 @@ use std::path::Path;
 use crate::afm::curve::Segments;
 use crate::error::{Error, Result};
 use crate::fit::experiment::{
-    ContactSettings, CurveTarget, Experiment, FitRange, History, Kind, Measured, Observable,
+    ContactSettings, CurveTarget, Experiment, FitRange, History, Kind, LateralTarget, Measured,
+    Observable,
 };
 use crate::fit::quantity::{Bounds, Quantity};
 use crate::impact::scene::Start;
@@ -15,6 +16,7 @@ use crate::io::experiment::CurveEntry;
 use crate::io::experiment::ExperimentFile;
 use crate::io::format::ReadOptions;
 use crate::io::history::{read_history, ForceHistory};
+use crate::io::lateral::{read_lateral, LateralFile, LateralReadOptions};
 use crate::io::registry::read_curve_with;
 
 impl CurveEntry {
@@ -163,6 +165,38 @@ impl ExperimentFile {
                 }),
             });
         }
+        for l in &self.lateral {
+            let opts = LateralReadOptions { sign: l.sign };
+            let file = read_lateral(&dir.join(&l.file), &opts)?;
+            for e in lateral_experiments(file, l.k_lat_n_m, l.noise_n) {
+                out.push(Experiment {
+                    weight: l.weight.unwrap_or(1.0),
+                    ..e
+                });
+            }
+        }
         Ok(out)
     }
+}
+
+/// One experiment per contact of the lateral file `file` (named "FILE contact ID"), with the
+/// lever's lateral stiffness `k_lat` [N/m] where known and the noise `sigma` [N] where given.
+pub fn lateral_experiments(
+    file: LateralFile,
+    k_lat: Option<f64>,
+    sigma: Option<f64>,
+) -> Vec<Experiment> {
+    let path = file.path.display().to_string();
+    (file.contacts.into_iter())
+        .map(|contact| Experiment {
+            name: format!("{path} contact {}", contact.id),
+            weight: 1.0,
+            kind: Kind::Lateral(LateralTarget {
+                file: file.path.clone(),
+                contact,
+                k_lat,
+                sigma,
+            }),
+        })
+        .collect()
 }

@@ -3,9 +3,12 @@
 //! range (a_F0) and the critical velocity (W). MODEL.md §3, §7.
 
 use crate::afm::features::median;
+use crate::contact::load_control::loading_overlap;
 use crate::contact::params::Params;
 use crate::fit::experiment::dispatch;
+use crate::fit::experiment::LateralClue;
 use crate::fit::objective::Objective;
+use crate::fit::quantity::Quantity;
 
 /// A start for the fit: physical parameters (the scenario's values where the data say
 /// nothing) and the nuisance values [SI] of each experiment.
@@ -20,7 +23,7 @@ pub struct Guess {
 }
 
 /// Guesses every parameter the data carry a feature of; keeps the scenario's values for the
-/// rest (G_eff and µ always: they need tangential data and have no direct feature). Each
+/// rest (G_eff and µ unless lateral records give them, [`lateral_starts`]). Each
 /// experiment gives its [`Clues`](crate::fit::experiment::Clues); several estimates of a
 /// parameter give their median, and a directly fixed W (a critical velocity) overrides the
 /// others.
@@ -28,6 +31,7 @@ pub fn guess(obj: &Objective) -> Guess {
     let mut p = obj.set.base;
     let (mut f_l, mut a, mut w, mut e) = (vec![], vec![], vec![], vec![]);
     let mut hidden = vec![];
+    let mut lateral = vec![];
     let mut w_exact = None;
     let mut nuisance = Vec::with_capacity(obj.experiments.len());
     let mut edges = Vec::with_capacity(obj.experiments.len());
@@ -40,6 +44,7 @@ pub fn guess(obj: &Objective) -> Guess {
         e.extend(clues.e_star);
         w.extend(clues.w);
         w_exact = clues.w_exact.or(w_exact);
+        lateral.extend(clues.lateral);
         nuisance.push(clues.nuisance);
         edges.push(clues.edge);
     }
@@ -63,9 +68,84 @@ pub fn guess(obj: &Objective) -> Guess {
     if let Some(v) = w_exact {
         p.w = v;
     }
+    lateral_starts(&mut p, &lateral, obj.set.is_free(Quantity::KLat));
     Guess {
         params: p,
         nuisance,
         edges,
     }
+}
+
+/// Starts of µ, G_eff and k_lat from lateral records' loops (MODEL.md §8), on the records the
+/// loading branch holds (F_c = µ (F_N + F_L) on it for every limit, h from Hertz at F_N + F_L
+/// with the parameters `p` guessed so far):
+/// - µ: the median of friction / (F_N + F_L);
+/// - k_lat, when free and `p` holds no finite one: from 1/k_eff = 1/k_lat + 1/(8 G_eff
+///   sqrt(R h)), the intercept of 1/k_eff against h^(−1/2) over the records at distinct loads
+///   of levers the files do not give, where it is positive; else 3 times the stiffest stick
+///   slope (k_T = 1.5 k_eff: one load cannot tell them apart);
+/// - G_eff: the median of k_T / (8 sqrt(R h)) with k_T = (1/k_eff − 1/k_lat)⁻¹ (each
+///   record's own lever, else `p`'s).
+///
+/// Values the records cannot give keep `p`'s.
+pub fn lateral_starts(p: &mut Params<f64>, clues: &[LateralClue], k_lat_free: bool) {
+    let held: Vec<(&LateralClue, f64)> = (clues.iter())
+        .filter(|c| c.loading && c.load + p.f_l > 0.0)
+        .map(|c| (c, loading_overlap(p, c.load)))
+        .filter(|(_, h)| h.is_finite() && *h > 0.0)
+        .collect();
+    let mut mu: Vec<f64> = (held.iter())
+        .map(|(c, _)| c.friction / (c.load + p.f_l))
+        .filter(|m| m.is_finite() && *m > 0.0)
+        .collect();
+    if !mu.is_empty() {
+        p.mu = median(&mut mu);
+    }
+    let slopes: Vec<(f64, f64, Option<f64>)> = (held.iter())
+        .filter_map(|(c, h)| c.stick_slope.map(|k| (*h, k, c.k_lat)))
+        .collect();
+    if k_lat_free && !p.k_lat.is_finite() {
+        let shared: Vec<(f64, f64)> = (slopes.iter())
+            .filter(|s| s.2.is_none())
+            .map(|s| (s.0.powf(-0.5), 1.0 / s.1))
+            .collect();
+        let stiffest = shared.iter().map(|s| 1.0 / s.1).fold(0.0, f64::max);
+        let fitted = intercept(&shared).filter(|a| *a > 0.0).map(|a| 1.0 / a);
+        p.k_lat = match fitted {
+            Some(k) => k,
+            None if stiffest > 0.0 => 3.0 * stiffest,
+            None => p.k_lat,
+        };
+    }
+    let mut g: Vec<f64> = (slopes.iter())
+        .filter_map(|&(h, k_eff, own)| {
+            let k_lat = own.unwrap_or(p.k_lat);
+            let k_t = 1.0 / (1.0 / k_eff - 1.0 / k_lat);
+            let g = k_t / (8.0 * (p.r_eff * h).sqrt());
+            (g.is_finite() && g > 0.0).then_some(g)
+        })
+        .collect();
+    if !g.is_empty() {
+        p.g_eff = median(&mut g);
+    }
+}
+
+/// The intercept a of the least-squares line y = a + b x through `xy`, where at least two
+/// distinct x give one and the slope b is positive (a stiffness that grows with the load).
+fn intercept(xy: &[(f64, f64)]) -> Option<f64> {
+    if xy.len() < 2 {
+        return None;
+    }
+    let n = xy.len() as f64;
+    let (mx, my) = (
+        xy.iter().map(|p| p.0).sum::<f64>() / n,
+        xy.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = xy.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = xy.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    if sxx.is_nan() || sxx <= 1e-12 * mx * mx * n {
+        return None;
+    }
+    let b = sxy / sxx;
+    (b > 0.0).then_some(my - b * mx)
 }

@@ -37,6 +37,12 @@ pub enum FitModel {
 }
 
 impl FitModel {
+    /// The friction limits `auto` compares on lateral records with a scenario: AD1 and AD2
+    /// (MODEL.md §4, §8), which share the normal law.
+    pub fn limits() -> [FitModel; 2] {
+        [FitModel::Preset(Model::AD1), FitModel::Preset(Model::AD2)]
+    }
+
     /// The nested sequence, simplest first.
     pub fn nested() -> [FitModel; 3] {
         [FitModel::Hertz, FitModel::Dmt, FitModel::Ad]

@@ -190,8 +190,10 @@ impl Objective {
     /// offset c = e + a_F0 first (see the module documentation).
     pub fn nuisance_values(&self, k: usize, u: &[f64]) -> Vec<f64> {
         let mut v = self.scaled_nuisance(k, u);
-        if let Some(c) = v.first_mut() {
-            *c += self.params(u).a_f0;
+        if self.edge_first(k) {
+            if let Some(c) = v.first_mut() {
+                *c += self.params(u).a_f0;
+            }
         }
         v
     }
@@ -246,12 +248,21 @@ impl Objective {
     /// first) at physical parameters with adhesion distance `a_f0` [m]: the inverse of
     /// [`Objective::nuisance_values`].
     pub fn nuisance_coordinates(&self, k: usize, v: &[f64], a_f0: f64) -> Vec<f64> {
+        let edge = self.edge_first(k);
         self.nuisance_scales(k)
             .iter()
             .zip(v)
             .enumerate()
-            .map(|(i, (s, x))| if i == 0 { (x - a_f0) / s } else { x / s })
+            .map(|(i, (s, x))| match i == 0 && edge {
+                true => (x - a_f0) / s,
+                false => x / s,
+            })
             .collect()
+    }
+
+    /// Whether experiment `k`'s first nuisance coordinate is a range edge (a curve's).
+    fn edge_first(&self, k: usize) -> bool {
+        dispatch!(&self.experiments[k].kind, m => m.edge_first())
     }
 
     /// Scale [SI per coordinate unit] of each nuisance coordinate of experiment `k`.

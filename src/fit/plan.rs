@@ -18,12 +18,14 @@ use crate::fit::experiment::{
     ContactPointMethod, ContactSettings, CurveTarget, Experiment, FitRange, Kind, Measured,
     RangeFrom,
 };
+use crate::fit::experiment_file::lateral_experiments;
 use crate::fit::model::FitModel;
 use crate::fit::objective::Objective;
 use crate::fit::options::FitOptions;
 use crate::fit::quantity::{Bounds, Free, Quantity};
 use crate::fit::setup::{in_scenario, Setup};
 use crate::io::experiment::ExperimentFile;
+use crate::io::lateral::{read_lateral, LateralReadOptions, LateralSign};
 use crate::io::probe::ProbeSettings;
 use crate::io::scenario::Scenario;
 use crate::io::{read_curve_with, ReadOptions};
@@ -100,6 +102,18 @@ impl Default for CurveOptions {
     }
 }
 
+/// The lateral force files given to the plan (`--lateral`), not those of an experiment file.
+#[derive(Clone, Debug, Default)]
+pub struct LateralOptions {
+    /// Lateral force files (friction loops, `io::lateral`); each contact is one experiment.
+    pub files: Vec<PathBuf>,
+    /// Lateral stiffness [N/m] of their lever and tip (`--k-lat`): fixed, or the start of a
+    /// free k_lat; `None`: a laterally rigid lever unless k_lat is free.
+    pub k_lat: Option<f64>,
+    /// Which body their lateral force acts on (`--lateral-sign`; default the tip).
+    pub sign: LateralSign,
+}
+
 /// A fit as files and settings.
 #[derive(Clone, Debug, Default)]
 pub struct FitPlan {
@@ -123,6 +137,8 @@ pub struct FitPlan {
     pub curve: CurveOptions,
     /// A critical sticking velocity v ± σ [m/s] to fit as well.
     pub critical_velocity: Option<Measured>,
+    /// Lateral force records to fit as well.
+    pub lateral: LateralOptions,
     /// Starting values [SI] that override the data-derived guess.
     pub initial: Vec<(Quantity, f64)>,
     /// Iteration limit per start; `None`: the experiment file's, else the default.
@@ -149,8 +165,11 @@ pub struct Prepared<'a> {
     /// The free quantities with their bounds (for `auto`, those of its richest candidate).
     pub free: Vec<Free>,
     /// The models the fit runs, each with its free quantities: the model alone, or for
-    /// `auto` the nested sequence `hertz`, `dmt`, `ad` ([`auto_candidates`]).
+    /// `auto` the nested sequence `hertz`, `dmt`, `ad` ([`auto_candidates`]), or with a
+    /// scenario and lateral records the friction limits AD1 and AD2.
     pub candidates: Vec<(FitModel, Vec<Free>)>,
+    /// The experiments of the plan's lateral files (one per contact).
+    pub lateral: Vec<Experiment>,
 }
 
 /// What the settings of a curve are called where they are given: the command line's flags
@@ -366,6 +385,36 @@ impl FitPlan {
             }
         }
         let setup = self.setup(file.as_ref())?;
+        if let Some(k) = self.lateral.k_lat {
+            if !(k.is_finite() && k > 0.0) {
+                return Err(Error::setting(
+                    "--k-lat",
+                    format!(
+                        "the lever's lateral stiffness must be a finite number > 0 N/m (got \
+                         {k:e})"
+                    ),
+                ));
+            }
+        }
+        let mut lateral = Vec::new();
+        for path in &self.lateral.files {
+            let opts = LateralReadOptions {
+                sign: self.lateral.sign,
+            };
+            lateral.extend(lateral_experiments(read_lateral(path, &opts)?, None, None));
+        }
+        let file_lateral = file.as_ref().map_or(&[][..], |(f, _)| &f.lateral[..]);
+        let has_lateral = !lateral.is_empty() || !file_lateral.is_empty();
+        if let (true, Setup::Probe(_)) = (has_lateral, &setup) {
+            return Err(Error::setting(
+                "--lateral",
+                "lateral force records need a --scenario (the tangential modulus G_eff, the \
+                 friction coefficient and the friction limit are a scenario's), not a probe \
+                 description",
+            ));
+        }
+        // Whether any lateral record uses the fit's k_lat (gives none of its own).
+        let fit_lever = !lateral.is_empty() || file_lateral.iter().any(|l| l.k_lat_n_m.is_none());
         let mut quantities = self.free.clone();
         if quantities.is_empty() {
             if let Some((f, _)) = &file {
@@ -400,6 +449,13 @@ impl FitPlan {
             },
         };
         model.check_free(&quantities)?;
+        if quantities.contains(&Quantity::KLat) && !fit_lever {
+            return Err(Error::setting(
+                "--free",
+                "k_lat is free but no lateral record uses it: give lateral force files \
+                 (--lateral, or [[lateral]] entries without k_lat_n_m)",
+            ));
+        }
         // Each bound with where it was given (the file's key or the flag).
         let mut bounds: Vec<(Quantity, Bounds, String)> = match &file {
             Some((f, p)) => f
@@ -428,15 +484,20 @@ impl FitPlan {
                 ));
             }
         }
-        if let (FitModel::Auto, Setup::Scenario { .. }) = (model, &setup) {
+        if let (FitModel::Auto, Setup::Scenario { .. }, false) = (model, &setup, has_lateral) {
             return Err(Error::setting(
                 "--model",
                 "auto chooses among the force-curve models of a probe description (--radius                  or --probe): a scenario holds every value, so its candidates would not be                  nested; with a scenario give hertz, dmt, ad or a preset (and, ad1, ad2)",
             ));
         }
-        let candidates = match model {
-            FitModel::Auto => auto_candidates(&setup, &free),
-            m => vec![(m, free.clone())],
+        let candidates = match (model, &setup) {
+            // With a scenario, `auto` compares the friction limits on the lateral records.
+            (FitModel::Auto, Setup::Scenario { .. }) => FitModel::limits()
+                .into_iter()
+                .map(|m| (m, free.clone()))
+                .collect(),
+            (FitModel::Auto, _) => auto_candidates(&setup, &free),
+            (m, _) => vec![(m, free.clone())],
         };
         let free = candidates.last().map_or(free, |c| c.1.clone());
         check_starts_and_bounds(&self.initial, &bounds, &free)?;
@@ -452,6 +513,7 @@ impl FitPlan {
             model,
             free,
             candidates,
+            lateral,
         })
     }
 
@@ -619,7 +681,12 @@ impl Prepared<'_> {
         if let Some(v) = plan.critical_velocity {
             experiments.push(Experiment::critical_velocity(v));
         }
-        let parts = self.setup.parts(model, free)?;
+        experiments.extend(self.lateral.iter().cloned());
+        let mut parts = self.setup.parts(model, free)?;
+        if let Some(k) = plan.lateral.k_lat {
+            parts.set.base.k_lat = k;
+            parts.scene.params.k_lat = k;
+        }
         let obj = Objective::new(parts.set, parts.scene, parts.options, experiments)
             .map_err(|e| match &self.setup {
                 Setup::Scenario { path, .. } => in_scenario(path)(e),

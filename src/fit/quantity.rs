@@ -41,11 +41,15 @@ pub enum Quantity {
     /// Friction coefficient µ [-].
     #[serde(rename = "mu")]
     Mu,
+    /// Lateral stiffness k_lat [N/m] of the AFM lever and tip, in series with the contact in
+    /// lateral force records (MODEL.md §8): shared by the lateral records that give none.
+    #[serde(rename = "k_lat")]
+    KLat,
 }
 
 impl Quantity {
     /// Every quantity, in the canonical order of reports.
-    pub const ALL: [Quantity; 8] = [
+    pub const ALL: [Quantity; 9] = [
         Quantity::AF0,
         Quantity::FL,
         Quantity::KH,
@@ -54,6 +58,7 @@ impl Quantity {
         Quantity::E,
         Quantity::GEff,
         Quantity::Mu,
+        Quantity::KLat,
     ];
 
     /// The name used on the command line and in reports.
@@ -67,6 +72,7 @@ impl Quantity {
             Quantity::E => "E",
             Quantity::GEff => "G_eff",
             Quantity::Mu => "mu",
+            Quantity::KLat => "k_lat",
         }
     }
 
@@ -78,12 +84,13 @@ impl Quantity {
             Quantity::KH | Quantity::Mu => "-",
             Quantity::W => "J",
             Quantity::EStar | Quantity::E | Quantity::GEff => "Pa",
+            Quantity::KLat => "N/m",
         }
     }
 
     /// Whether the quantity changes the normal force law (and so a force curve).
     pub fn is_normal(self) -> bool {
-        !matches!(self, Quantity::GEff | Quantity::Mu)
+        !matches!(self, Quantity::GEff | Quantity::Mu | Quantity::KLat)
     }
 }
 
@@ -111,12 +118,13 @@ impl FromStr for Quantity {
             "e" => Quantity::E,
             "geff" | "g" => Quantity::GEff,
             "mu" | "µ" => Quantity::Mu,
+            "klat" => Quantity::KLat,
             _ => {
                 return Err(Error::setting(
                     "",
                     format!(
                         "unknown parameter \"{s}\" (choose from a_F0, F_L, k_H, W, E_star, E, \
-                     G_eff, mu)"
+                     G_eff, mu, k_lat)"
                     ),
                 ))
             }
@@ -400,6 +408,7 @@ impl ParameterSet {
             Quantity::E => self.materials.e(p.e_star),
             Quantity::GEff => p.g_eff,
             Quantity::Mu => p.mu,
+            Quantity::KLat => p.k_lat,
         }
     }
 
@@ -417,6 +426,7 @@ impl ParameterSet {
                 Quantity::E => p.e_star = self.materials.e_star(v),
                 Quantity::GEff => p.g_eff = v,
                 Quantity::Mu => p.mu = v,
+                Quantity::KLat => p.k_lat = v,
             }
         }
         let w_free = self.free.iter().any(|f| f.quantity == Quantity::W);

@@ -83,7 +83,7 @@ impl Setup {
                 }
             }
             Setup::Probe(probe) => {
-                for bad in [Quantity::GEff, Quantity::Mu] {
+                for bad in [Quantity::GEff, Quantity::Mu, Quantity::KLat] {
                     if q.contains(&bad) {
                         return Err(Error::setting(
                             "--free",
@@ -203,6 +203,7 @@ pub fn quasi_static_scene(
         a_f0,
         f_l,
         w,
+        k_lat: f64::INFINITY,
     };
     params.validate()?;
     Ok(Scene {

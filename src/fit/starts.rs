@@ -71,10 +71,14 @@ fn start_value(
         .or_else(|| ok(obj.set.value_of(&obj.set.base, q)))
 }
 
+/// Stand-in lateral stiffness [N/m] of lever and tip: the middle of the usual 10–1000 N/m of
+/// AFM levers (the lateral records' stick slopes give the start where they can).
+pub const STAND_IN_LATERAL_STIFFNESS: f64 = 100.0;
+
 /// The stand-in start of a quantity that has no start ([`start_value`]): a_F0 1 nm
 /// ([`START_ADHESION_DISTANCE`]), F_L 10 pN ([`START_ADHESION_FORCE`]), k_H 1
 /// ([`START_HYSTERESIS_FACTOR`]), W = k_H a_F0 F_L with these, G_eff = 0.4 E*, µ = 0.3,
-/// E* or E 1 TPa ([`STAND_IN_MODULUS`]).
+/// E* or E 1 TPa ([`STAND_IN_MODULUS`]), k_lat 100 N/m ([`STAND_IN_LATERAL_STIFFNESS`]).
 pub fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
     let a = if p.a_f0 > 0.0 {
         p.a_f0
@@ -94,6 +98,7 @@ pub fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
         Quantity::GEff => 0.4 * p.e_star,
         Quantity::Mu => 0.3,
         Quantity::EStar | Quantity::E => STAND_IN_MODULUS,
+        Quantity::KLat => STAND_IN_LATERAL_STIFFNESS,
     }
 }
 

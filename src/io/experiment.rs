@@ -33,6 +33,12 @@
 //! file = "history.csv"                   # columns t_<unit>, f_n_<unit> and/or f_t_<unit>
 //! normal_velocity_m_s = 1.0
 //! sigma_f_n_n = 1e-8
+//!
+//! [[lateral]]
+//! file = "loops.csv"        # contact, record, x_<unit>, force_lat_<unit>, force_normal_<unit>
+//! k_lat_n_m = 120.0         # optional: this lever's lateral stiffness (else the fit's k_lat)
+//! sign = "lever"            # optional: the file's force is on the lever (default "tip")
+//! noise_n = 2e-10           # optional; estimated from the data otherwise
 //! ```
 
 use std::collections::BTreeMap;
@@ -72,6 +78,9 @@ pub struct ExperimentFile {
     /// Force histories.
     #[serde(default)]
     pub history: Vec<HistoryEntry>,
+    /// Lateral force records (friction loops).
+    #[serde(default)]
+    pub lateral: Vec<LateralEntry>,
 }
 
 /// `[fit]`.
@@ -180,6 +189,25 @@ pub struct HistoryEntry {
     pub sigma_f_n_n: Option<f64>,
     /// σ of F_T [N].
     pub sigma_f_t_n: Option<f64>,
+    /// Weight (default 1).
+    pub weight: Option<f64>,
+}
+
+/// `[[lateral]]`: a lateral force file (each contact in it one experiment).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LateralEntry {
+    /// CSV with `contact`, `record`, `x_<unit>`, `force_lat_<unit>`, `force_normal_<unit>`
+    /// columns (`io::lateral`).
+    pub file: PathBuf,
+    /// Lateral stiffness [N/m] of this file's lever and tip, where known; else the fit's
+    /// k_lat (`--k-lat`, free, or rigid).
+    pub k_lat_n_m: Option<f64>,
+    /// Which body the file's lateral force acts on: `tip` (default) or `lever`.
+    #[serde(default)]
+    pub sign: crate::io::lateral::LateralSign,
+    /// Lateral force noise σ [N]; estimated when absent.
+    pub noise_n: Option<f64>,
     /// Weight (default 1).
     pub weight: Option<f64>,
 }

@@ -292,6 +292,7 @@ impl Scenario {
             a_f0: c.adhesion_distance_m,
             f_l: c.adhesion_force_n,
             w,
+            k_lat: f64::INFINITY,
         };
         params.validate()?;
         let scene = Scene {

@@ -7,6 +7,7 @@ use crate::error::{Error, Result};
 use crate::fit::experiment::force_curve::CurveTarget;
 use crate::fit::experiment::history::History;
 use crate::fit::experiment::impact::Observable;
+use crate::fit::experiment::lateral::LateralTarget;
 use crate::fit::experiment::measured::Measured;
 use crate::fit::experiment::range::FitRange;
 use crate::impact::scene::Start;
@@ -27,6 +28,8 @@ pub enum Kind {
     },
     /// Force history of an impact.
     History(History),
+    /// One contact of an AFM lateral force file: friction loops at held loads (MODEL.md §8).
+    Lateral(LateralTarget),
 }
 
 /// Runs `$body` with `$m` bound to the [`Measurement`] of the kind `$kind` (a `&Kind`).
@@ -46,6 +49,7 @@ macro_rules! dispatch {
                 $body
             }
             K::History($m) => $body,
+            K::Lateral($m) => $body,
         }
     }};
 }
@@ -96,7 +100,16 @@ impl Experiment {
         }
     }
 
-    /// The kind's name in reports: `force_curve`, `critical_velocity`, `impact`, `history`.
+    /// The lateral experiment, if the experiment is one.
+    pub fn lateral(&self) -> Option<&LateralTarget> {
+        match &self.kind {
+            Kind::Lateral(t) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// The kind's name in reports: `force_curve`, `critical_velocity`, `impact`, `history`,
+    /// `lateral_curve`.
     pub fn kind_name(&self) -> &'static str {
         dispatch!(&self.kind, m => m.kind_name())
     }

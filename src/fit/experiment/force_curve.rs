@@ -359,6 +359,7 @@ impl Measurement for CurveTarget {
                 })
                 .collect(),
             edge: ft.edge.filter(|_| self.contact.start.is_none()),
+            lateral: Vec::new(),
         }
     }
 
@@ -381,6 +382,10 @@ impl Measurement for CurveTarget {
 
     fn rms_unit(&self) -> &'static str {
         "N"
+    }
+
+    fn edge_first(&self) -> bool {
+        true
     }
 
     fn noise_estimated(&self) -> bool {

@@ -76,6 +76,9 @@ pub struct Clues {
     pub nuisance: Vec<f64>,
     /// Data position of the retract's range edge [m], where visible.
     pub edge: Option<f64>,
+    /// Per lateral record: its load, friction and stick slope (`fit::guess` turns them into
+    /// starts of µ, G_eff and k_lat).
+    pub lateral: Vec<crate::fit::experiment::lateral::LateralClue>,
 }
 
 /// The derivative of every fitted value with respect to one nuisance that enters linearly
@@ -197,6 +200,12 @@ pub trait Measurement {
 
     /// Whether the data carry tangential information (G_eff, µ).
     fn tangential(&self) -> bool {
+        false
+    }
+
+    /// Whether the first nuisance coordinate is a curve's range edge e, whose value is the
+    /// contact offset c = e + a_F0 (`Objective::nuisance_values`).
+    fn edge_first(&self) -> bool {
         false
     }
 
