@@ -7,7 +7,7 @@ use num_dual::Dual64;
 use crate::error::Result;
 use crate::fit::candidate::{Candidate, Search};
 use crate::fit::covariance::analyse_conditional;
-use crate::fit::experiment::dispatch;
+use crate::fit::experiment::{dispatch, Context};
 use crate::fit::objective::Objective;
 use crate::fit::quality::{curve_quality, rating};
 use crate::fit::quantity::Quantity;
@@ -112,6 +112,17 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
                 .collect()
         })
         .collect();
+    let mut experiments = experiment_fits(obj, &pred);
+    for (k, (e, fit)) in obj.experiments.iter().zip(&mut experiments).enumerate() {
+        if let Some(t) = e.lateral() {
+            let ctx = Context {
+                scene: &obj.scene,
+                options: &obj.options,
+                name: &e.name,
+            };
+            fit.lateral = t.fit_state(&ctx, &p_fit, &obj.nuisance_values(k, &u));
+        }
+    }
     let cost = 0.5 * r.iter().map(|x| x * x).sum::<f64>();
     let mut report = FitReport {
         converged,
@@ -130,7 +141,7 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
         correlation,
         condition_number: a.condition,
         warnings: Vec::new(),
-        experiments: experiment_fits(obj, &pred),
+        experiments,
         effort: work,
         model: obj.fit_model.name(),
         model_selection: None,
@@ -295,6 +306,7 @@ pub(crate) fn experiment_fits(obj: &Objective, pred: &[Vec<f64>]) -> Vec<Experim
                 r2: r2.filter(|x| x.is_finite()),
                 quality: None,
                 quality_terms: None,
+                lateral: None,
             }
         })
         .collect()

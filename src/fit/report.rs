@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::afm::noise::NoiseMethod;
 use crate::fit::experiment::contact::{ContactPointSource, RangeFrom};
+use crate::fit::experiment::LateralFit;
 use crate::fit::quality::QualityTerms;
 use crate::fit::quantity::Bound;
 use crate::fit::select::ModelSelection;
@@ -133,6 +134,10 @@ pub struct ExperimentFit {
     pub quality: Option<f64>,
     /// The rating's terms, each in [0, 1]; `null` for other kinds.
     pub quality_terms: Option<QualityTerms>,
+    /// A lateral experiment's fitted state: per record its branch, overlap, friction (fitted
+    /// and measured), stiffnesses and offset, and the lever used; absent for other kinds.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<LateralFit>,
 }
 
 /// The work a fit took: optimiser iterations, residual and Jacobian evaluations, starts and
@@ -323,6 +328,9 @@ impl FitReport {
                     if c.chosen { "  ← chosen" } else { "" }
                 );
             }
+            if let Some(r) = sel.cost_ratio {
+                let _ = writeln!(s, "  cost ratio (next best / chosen): {r:.4e}");
+            }
         }
         let _ = writeln!(
             s,
@@ -404,6 +412,20 @@ impl FitReport {
                 e.r2.map_or("-".into(), |r| format!("{r:.6}")),
                 e.rms_unit
             );
+            for r in e.lateral.iter().flat_map(|l| &l.records) {
+                let _ = writeln!(
+                    s,
+                    "  record {:<6} F_N {:>9} {:<9} F_c {:>9} (loop {:>9})  k_eff {:>10}  \
+                     slips {:>3.0} %",
+                    r.record,
+                    readable(r.load_n, None, "N"),
+                    r.branch,
+                    readable(r.friction_n, None, "N"),
+                    readable(r.measured_friction_n, None, "N"),
+                    readable(r.stick_slope_n_m, None, "N/m"),
+                    100.0 * r.slip_fraction
+                );
+            }
         }
         if self.correlation.len() > 1 {
             let _ = writeln!(s, "correlation:");

@@ -1,5 +1,7 @@
 //! `--model auto`: fit the nested models `hertz` ⊂ `dmt` ⊂ `ad` (MODEL.md §3, §7) on the same
-//! points and keep the one the data support best by the Bayesian information criterion.
+//! points and keep the one the data support best by the Bayesian information criterion; with
+//! a scenario and lateral records, fit the friction limits AD1 and AD2 (MODEL.md §8) instead,
+//! and report their cost ratio.
 //!
 //! The criterion of a candidate with k coordinates (free parameters and nuisance: contact
 //! point, baseline, ...) fitted to n residuals r_i (σ-normalised) is
@@ -78,6 +80,12 @@ pub struct ModelSelection {
     pub chosen: String,
     /// Every candidate, simplest first.
     pub candidates: Vec<CandidateFit>,
+    /// The smallest cost among the other candidates that ran, over the chosen one's [1]:
+    /// above 1 the chosen model fits better. For the friction limits AD1 and AD2 on
+    /// lateral records (same parameters, so the BIC differs by χ² alone) this is the
+    /// comparison itself: far above 1 the other limit is rejected; near 1 the data cannot
+    /// tell them apart. `null` with a single candidate.
+    pub cost_ratio: Option<f64>,
     /// The segments the chosen model was fitted on again for the report (`approach` when
     /// `hertz` is chosen and no `--segment` is given); absent where the report is the
     /// candidate's own fit.
@@ -301,12 +309,19 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
             r.delta_bic = Some(r.bic - m);
         }
     }
+    let chosen_cost = rows[chosen].cost;
+    let cost_ratio = (rows.iter().enumerate())
+        .filter(|(i, r)| *i != chosen && r.cost.is_finite())
+        .map(|(_, r)| r.cost / chosen_cost)
+        .filter(|x| x.is_finite())
+        .reduce(f64::min);
     let selection = ModelSelection {
         criterion: CRITERION,
         formula: "BIC = chi2_eff + k ln n_eff; chi2_eff = sum r_i^2/lambda_i, n_eff = sum \
                   1/lambda_i (lambda_i: the long-run variance ratio of the curve's noise)",
         chosen: rows[chosen].model.clone(),
         candidates: rows,
+        cost_ratio,
         reported_on: None,
     };
     let (model, run) = fits.swap_remove(chosen);

@@ -79,6 +79,9 @@ pub enum Check {
     /// The Tabor parameter of the fitted adhesion is in the JKR regime (`fit::tabor`), where
     /// the DMT-type model does not hold (a warning).
     JkrRegime,
+    /// Every lateral record sits on the loading branch, where AD1 and AD2 give the same
+    /// records: the data cannot tell the friction limits apart (a warning).
+    LimitUndecided,
 }
 
 /// Fewer fitted points in contact than this make a curve's fit poor: a modulus (and the
@@ -105,6 +108,7 @@ impl Check {
             Check::ZeroStart => "zero_start",
             Check::StandInStart => "stand_in_start",
             Check::JkrRegime => "jkr_regime",
+            Check::LimitUndecided => "limit_undecided",
         }
     }
 
@@ -124,6 +128,7 @@ impl Check {
             Check::Correlated
             | Check::StandInStart
             | Check::JkrRegime
+            | Check::LimitUndecided
             | Check::LargeError
             | Check::IllConditioned
             | Check::NoStandardErrors => Verdict::Good,

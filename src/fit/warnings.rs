@@ -276,6 +276,7 @@ pub(crate) fn findings(
         );
     }
     contact(obj, report, &mut w);
+    lateral(obj, &mut w);
     if let Some(t) = (report.tabor.as_ref()).filter(|t| t.regime == Regime::Jkr && t.determined) {
         w.push(
             Check::JkrRegime,
@@ -349,5 +350,61 @@ fn contact(obj: &Objective, report: &FitReport, w: &mut Findings) {
                 ),
             );
         }
+    }
+}
+
+/// What lateral records cannot tell (MODEL.md §8 "What the data determine"): G_eff from a free
+/// k_lat at one load, and AD1 from AD2 on the loading branch.
+fn lateral(obj: &Objective, w: &mut Findings) {
+    let records: Vec<_> = (obj.experiments.iter())
+        .filter_map(|e| e.lateral())
+        .collect();
+    if records.is_empty() {
+        return;
+    }
+    let other_tangential = (obj.experiments.iter())
+        .any(|e| e.lateral().is_none() && dispatch!(&e.kind, m => m.tangential()));
+    // The loads of the records that use the fit's k_lat (their files give none).
+    let mut loads: Vec<f64> = (records.iter())
+        .filter(|t| t.k_lat.is_none())
+        .flat_map(|t| t.contact.records.iter().map(|r| r.load))
+        .collect();
+    loads.sort_by(f64::total_cmp);
+    loads.dedup_by(|a, b| (*a - *b).abs() <= 1e-6 * a.abs().max(b.abs()));
+    let free = |q| obj.set.is_free(q);
+    if free(Quantity::KLat) && free(Quantity::GEff) && loads.len() == 1 && !other_tangential {
+        let generic = "the data determine only combinations of G_eff, k_lat:";
+        w.0.retain(|x| !(x.check == Check::RankDeficient && x.text.starts_with(generic)));
+        w.push(
+            Check::RankDeficient,
+            format!(
+                "G_eff and k_lat are not separable: every lateral record is held at one normal \
+                 load ({:.4e} N), where the stick slope fixes only k_eff, 1/k_eff = 1/k_T + \
+                 1/k_lat (their Jacobian columns are collinear); fix k_lat (--k-lat, from a \
+                 lateral calibration of the lever) or add records at loads spread as widely as \
+                 the tip allows",
+                loads[0]
+            ),
+        );
+    }
+    let limits_differ = obj.model().dissipative()
+        && (free(Quantity::Mu) || free(Quantity::GEff) || free(Quantity::FL));
+    let lowered = records.iter().any(|t| {
+        let mut top = f64::NEG_INFINITY;
+        t.contact.records.iter().any(|r| {
+            let down = r.load < top;
+            top = top.max(r.load);
+            down
+        })
+    });
+    if limits_differ && !lowered {
+        w.push(
+            Check::LimitUndecided,
+            "every lateral record sits on the loading branch (each contact's loads only rise), \
+             where AD1 and AD2 give identical records: the data cannot tell the friction limits \
+             apart; to tell them, lower the load within one contact (e.g. 20 → 50 → 100 → 50 → \
+             20 nN) and fit with --model auto"
+                .to_string(),
+        );
     }
 }
