@@ -276,7 +276,7 @@ pub(crate) fn findings(
         );
     }
     contact(obj, report, &mut w);
-    lateral(obj, &mut w);
+    lateral(obj, report, &mut w);
     if let Some(t) = (report.tabor.as_ref()).filter(|t| t.regime == Regime::Jkr && t.determined) {
         w.push(
             Check::JkrRegime,
@@ -355,7 +355,7 @@ fn contact(obj: &Objective, report: &FitReport, w: &mut Findings) {
 
 /// What lateral records cannot tell (MODEL.md §8 "What the data determine"): G_eff from a free
 /// k_lat at one load, and AD1 from AD2 on the loading branch.
-fn lateral(obj: &Objective, w: &mut Findings) {
+fn lateral(obj: &Objective, report: &FitReport, w: &mut Findings) {
     let records: Vec<_> = (obj.experiments.iter())
         .filter_map(|e| e.lateral())
         .collect();
@@ -386,6 +386,23 @@ fn lateral(obj: &Objective, w: &mut Findings) {
                 loads[0]
             ),
         );
+    }
+    let (ig, ik) = (obj.set.position(Quantity::GEff), obj.set.position(Quantity::KLat));
+    if let (Some(ig), Some(ik), true) = (ig, ik, loads.len() > 1) {
+        let r = report.correlation[ig][ik];
+        if r.abs() > 0.9 {
+            w.push(
+                Check::Correlated,
+                format!(
+                    "G_eff and k_lat are strongly correlated (ρ = {r:.4}): the records separate \
+                     them only through k_T ∝ (F_N + F_L)^(1/3) over their {} loads ({:.3e} .. \
+                     {:.3e} N); a wider load range, or a known k_lat, determines G_eff better",
+                    loads.len(),
+                    loads[0],
+                    loads[loads.len() - 1]
+                ),
+            );
+        }
     }
     let limits_differ = obj.model().dissipative()
         && (free(Quantity::Mu) || free(Quantity::GEff) || free(Quantity::FL));
