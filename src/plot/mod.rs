@@ -1,7 +1,9 @@
 //! SVG figures (plotters): a fit's force curves ([`fit_curves`], zoomed on the contact
 //! region [`FittedCurve::zoom`]) and the paper-style figures
-//! of simulated impacts ([`impact_figures`], [`impact_figure_files`]); and, written directly,
-//! heat maps of a fitted quantity over a force map ([`heat_map_svg`], [`write_heat_map`]).
+//! of simulated impacts ([`impact_figures`], [`impact_figure_files`]); a lateral fit's friction
+//! loops and its friction–load line ([`lateral_figure`], with the loops' measured friction
+//! [`half_loop_height`]); and, written directly, heat maps of a fitted quantity over a force
+//! map ([`heat_map_svg`], [`write_heat_map`]).
 //! Every file is drawn to a temporary name and renamed on success, so a failure leaves nothing
 //! behind.
 
@@ -17,6 +19,7 @@ mod fit;
 mod heatmap;
 mod impact;
 pub(crate) mod labels;
+mod lateral;
 mod viridis;
 mod zoom;
 
@@ -25,6 +28,7 @@ pub use heatmap::{
     heat_map_svg, write_heat_map, GridIndex, HeatMap, MapPoint, FAILED_FILL, SINGLE_CELL_M,
 };
 pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
+pub use lateral::{half_loop_height, lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
 pub use viridis::viridis;
 pub use zoom::{FittedCurve, Span};
 

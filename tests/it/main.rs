@@ -19,6 +19,7 @@ mod info_convert;
 mod jpk;
 mod jpk_write;
 mod lateral;
+mod lateral_figure;
 mod lateral_io;
 mod laws;
 mod map;
