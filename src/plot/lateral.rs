@@ -542,7 +542,7 @@ mod tests {
     }
 
     #[test]
-    fn stick_segments_run_down_the_slope_after_a_reversal_at_the_top() {
+    fn stick_segments_follow_minus_k_eff_away_from_each_reversal() {
         // One reversal at x = +A (the fitted force there −F_c): x then decreases and the
         // force rises by 2F_c over 2F_c/k_eff.
         let x = [0.0, 0.5, 1.0, 0.5, 0.0, -0.5, -1.0, -0.5];
