@@ -96,6 +96,20 @@ mod tests {
         assert_relative_eq!(s, k, max_relative = 1e-9);
     }
 
+    /// Spikes and non-finite samples do not move the plateaus' quantiles.
+    #[test]
+    fn spikes_and_gaps_leave_the_height() {
+        let (k, f_c, a) = (300.0, 7.5e-9, 1e-9);
+        let (_, mut f) = parallelogram(k, f_c, a, 400);
+        let clean = loop_height(&f);
+        f[123] += 10.0 * f_c;
+        f[321] = f64::NAN;
+        f[700] = f64::INFINITY;
+        assert_eq!(loop_height(&f), clean);
+        assert!(loop_height(&[f64::NAN]).1.is_nan());
+        assert_eq!(loop_height(&[3.0]), (3.0, 0.0));
+    }
+
     #[test]
     fn a_flat_record_has_no_stick_slope() {
         let x: Vec<f64> = (0..100).map(|i| i as f64 * 1e-12).collect();

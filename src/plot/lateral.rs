@@ -4,7 +4,7 @@
 //!   in its pixels like [`crate::plot::fit_curves`]) and the fitted model over it, the fitted
 //!   plateaus offset ± F_c as dashed lines, and the fitted stick slope −k_eff as a short band
 //!   after each reversal of the ramp, over the stick range 2F_c/k_eff.
-//! - The friction–load panel draws each record's measured friction ([`half_loop_height`]) and
+//! - The friction–load panel draws each record's measured friction ([`loop_height`](crate::afm::friction_loop::loop_height)) and
 //!   fitted F_c against the normal load, loading and unloading told apart, with the fitted
 //!   line F_c(F_N) the caller samples.
 //!
@@ -37,9 +37,6 @@ const MAX_STICK_MARKS: usize = 12;
 /// A reversal of x counts once x has come back by this share of its whole span: noise in the
 /// positions smaller than that does not make reversals.
 const REVERSAL_SHARE: f64 = 0.02;
-/// Quantiles of the lateral force whose difference is the plateau-to-plateau height.
-const LOW_QUANTILE: f64 = 0.05;
-const HIGH_QUANTILE: f64 = 0.95;
 
 const BLUE: RGBColor = RGBColor(40, 90, 200);
 const RED: RGBColor = RGBColor(200, 50, 40);
@@ -84,7 +81,7 @@ pub struct LateralLoop<'a> {
 pub struct FrictionPoint {
     /// Normal load set point F_N* [N].
     pub load: f64,
-    /// Measured friction [N]: half the data's plateau-to-plateau height ([`half_loop_height`]);
+    /// Measured friction [N]: half the data's plateau-to-plateau height ([`loop_height`](crate::afm::friction_loop::loop_height));
     /// a non-finite value is not drawn.
     pub measured: f64,
     /// Fitted friction limit F_c [N] of the record.
@@ -150,33 +147,6 @@ pub fn lateral_figure(
         root.present().map_err(&e)?;
     }
     staged.commit()
-}
-
-/// Half the plateau-to-plateau height [N] of measured lateral forces (the usual friction-loop
-/// estimate of F_c): the 95th minus the 5th percentile (linear between order statistics) of
-/// the finite values, halved, so that single spikes do not set it. Each plateau must hold
-/// more than 5 % of the samples (a loop sliding over most of its ramp does). Noise of standard
-/// deviation σ on plateaus holding about 45 % of the samples each makes it read high by about
-/// 1.2σ (the 95th percentile of all samples is the 89th of the upper plateau's). NaN when
-/// there is no finite value.
-pub fn half_loop_height(force: &[f64]) -> f64 {
-    let mut v: Vec<f64> = force.iter().copied().filter(|f| f.is_finite()).collect();
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_unstable_by(f64::total_cmp);
-    0.5 * (quantile(&v, HIGH_QUANTILE) - quantile(&v, LOW_QUANTILE))
-}
-
-/// The `q` quantile (0..=1) of the ascending, non-empty `sorted`: linear between the order
-/// statistics at positions q (n − 1).
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    let pos = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
-    let (i, t) = (pos.floor() as usize, pos.fract());
-    match sorted.get(i + 1) {
-        Some(&next) => sorted[i] + t * (next - sorted[i]),
-        None => sorted[i],
-    }
 }
 
 /// A reversal of the base's direction: where it was and where it goes from there.
@@ -457,47 +427,6 @@ mod tests {
                 (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
             })
             .collect()
-    }
-
-    #[test]
-    fn half_loop_height_is_f_c_on_a_parallelogram_despite_a_spike() {
-        // Steady loop of a triangle ±A (MODEL.md §8): after the reversal at +A the force
-        // climbs from −F_c along slope k over 2F_c/k, then stays at +F_c; after −A back down.
-        let (f_c, k, a, n) = (7.5e-9, 300.0, 1e-9, 400);
-        let offset = 2e-9;
-        let mut force = Vec::new();
-        for _ in 0..3 {
-            for i in 0..n {
-                let x = a - 2.0 * a * i as f64 / n as f64;
-                force.push((-f_c + k * (a - x)).min(f_c));
-            }
-            for i in 0..n {
-                let x = -a + 2.0 * a * i as f64 / n as f64;
-                force.push((f_c - k * (x + a)).max(-f_c));
-            }
-        }
-        let noise = 1e-4 * f_c;
-        for (f, e) in force.iter_mut().zip(jitter(6 * n, 7)) {
-            *f += offset + noise * e;
-        }
-        // One spike of 10 F_c, and a non-finite sample, change nothing.
-        force[123] += 10.0 * f_c;
-        force[321] = f64::NAN;
-        // The quantiles land on the plateaus (each holds 46 % of the samples): F_c to the
-        // noise amplitude.
-        assert_abs_diff_eq!(half_loop_height(&force), f_c, epsilon = noise);
-        assert!(half_loop_height(&[]).is_nan());
-        assert!(half_loop_height(&[f64::NAN]).is_nan());
-        assert_abs_diff_eq!(half_loop_height(&[3.0]), 0.0);
-    }
-
-    #[test]
-    fn quantiles_interpolate_between_order_statistics() {
-        let v: Vec<f64> = (0..=10).map(f64::from).collect();
-        assert_abs_diff_eq!(quantile(&v, 0.95), 9.5, epsilon = 1e-12);
-        assert_abs_diff_eq!(quantile(&v, 0.05), 0.5, epsilon = 1e-12);
-        assert_abs_diff_eq!(quantile(&v, 1.0), 10.0);
-        assert_abs_diff_eq!(quantile(&v, 0.0), 0.0);
     }
 
     /// A triangle wave of period `p` samples between −1 and 1, shifted by `phase` samples:

@@ -2,7 +2,7 @@
 //! region [`FittedCurve::zoom`]) and the paper-style figures
 //! of simulated impacts ([`impact_figures`], [`impact_figure_files`]); a lateral fit's friction
 //! loops and its friction–load line ([`lateral_figure`], with the loops' measured friction
-//! [`half_loop_height`]); and, written directly, heat maps of a fitted quantity over a force
+//! [`loop_height`](crate::afm::friction_loop::loop_height)); and, written directly, heat maps of a fitted quantity over a force
 //! map ([`heat_map_svg`], [`write_heat_map`]).
 //! Every file is drawn to a temporary name and renamed on success, so a failure leaves nothing
 //! behind.
@@ -28,7 +28,7 @@ pub use heatmap::{
     heat_map_svg, write_heat_map, GridIndex, HeatMap, MapPoint, FAILED_FILL, SINGLE_CELL_M,
 };
 pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
-pub use lateral::{half_loop_height, lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
+pub use lateral::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
 pub use viridis::viridis;
 pub use zoom::{FittedCurve, Span};
 

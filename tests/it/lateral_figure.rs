@@ -9,7 +9,13 @@ use adhfit::contact::lateral::{lateral_path, LateralContact, LateralRecord};
 use adhfit::contact::model::Model;
 use adhfit::contact::normal::Branch;
 use adhfit::contact::params::Params;
-use adhfit::plot::{half_loop_height, lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
+use adhfit::afm::friction_loop::loop_height;
+use adhfit::plot::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
+
+/// Half the loop's height [N].
+fn half_loop_height(force: &[f64]) -> f64 {
+    loop_height(force).1
+}
 use approx::assert_relative_eq;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
