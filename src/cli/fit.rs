@@ -147,7 +147,9 @@ pub struct FitArgs {
     /// Write data, model and residual per point as CSV.
     #[arg(long = "curves", value_name = "FILE")]
     pub curves_out: Option<PathBuf>,
-    /// Draw the force curves (data, model, residuals, pull-off) as SVG.
+    /// Draw the force curves (data, model, residuals, pull-off) as SVG; lateral records (their
+    /// loops with the stick slope and ±F_c, and friction against load) go to FILE too, or
+    /// beside it as FILE-lateral.svg when there are force curves as well.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
     /// Fit every curve (file, or each .csv/.tsv/.tab/.txt of a directory) on its own, in
@@ -424,7 +426,11 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
             .iter()
             .filter_map(|e| Some(e.lateral()?.file.clone())),
     );
-    let outputs: Vec<&Path> = [&a.output, &a.curves_out, &a.plot]
+    let lateral_plot = (a.plot.as_deref())
+        .filter(|_| obj.experiments.iter().any(|e| e.curve().is_some()))
+        .filter(|_| obj.experiments.iter().any(|e| e.lateral().is_some()))
+        .map(lateral_plot_path);
+    let outputs: Vec<&Path> = [&a.output, &a.curves_out, &a.plot, &lateral_plot]
         .into_iter()
         .flatten()
         .map(PathBuf::as_path)
@@ -447,7 +453,18 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
             .with_context(|| format!("writing {}", p.display()))?;
     }
     if let Some(p) = &a.plot {
-        adhfit::plot::fit_curves(&obj, &report, p)?;
+        let curves = obj.experiments.iter().any(|e| e.curve().is_some());
+        let lateral = obj.experiments.iter().any(|e| e.lateral().is_some());
+        if curves || !lateral {
+            adhfit::plot::fit_curves(&obj, &report, p)?;
+        }
+        if lateral {
+            let to = match curves {
+                true => lateral_plot_path(p),
+                false => p.clone(),
+            };
+            adhfit::plot::fit_lateral(&obj, &report, &to)?;
+        }
     }
     if let Some(p) = &a.output {
         write_atomic(p, json.as_bytes())?;
@@ -464,6 +481,15 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
         }
     }
     Ok(verdict_exit(report.status, a.accept_poor))
+}
+
+/// Where `--plot PATH` draws the lateral records when it draws force curves too:
+/// `STEM-lateral.svg` beside PATH.
+pub fn lateral_plot_path(p: &Path) -> PathBuf {
+    let stem = p
+        .file_stem()
+        .map_or("fit".into(), |s| s.to_string_lossy().into_owned());
+    p.with_file_name(format!("{stem}-lateral.svg"))
 }
 
 /// The exit status of a verdict: 0 good, 3 poor (0 with `--accept-poor`), 1 failed.

@@ -387,7 +387,10 @@ fn lateral(obj: &Objective, report: &FitReport, w: &mut Findings) {
             ),
         );
     }
-    let (ig, ik) = (obj.set.position(Quantity::GEff), obj.set.position(Quantity::KLat));
+    let (ig, ik) = (
+        obj.set.position(Quantity::GEff),
+        obj.set.position(Quantity::KLat),
+    );
     if let (Some(ig), Some(ik), true) = (ig, ik, loads.len() > 1) {
         let r = report.correlation[ig][ik];
         if r.abs() > 0.9 {

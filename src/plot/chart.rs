@@ -110,11 +110,16 @@ pub(crate) fn mesh(ch: &mut Chart<'_, '_>, x_desc: Option<&str>, y_desc: &str) -
 
 /// The legend of `ch`, upper left.
 pub(crate) fn legend<'a, 'b: 'a>(ch: &mut Chart<'a, 'b>) -> Draw {
+    legend_at(ch, SeriesLabelPosition::UpperLeft)
+}
+
+/// [`legend`] at `position`.
+pub(crate) fn legend_at<'a, 'b: 'a>(ch: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> Draw {
     ch.configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(position)
         .draw()
         .map_err(s)
 }

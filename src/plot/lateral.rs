@@ -17,7 +17,9 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::io::staged::Staged;
-use crate::plot::chart::{chart, legend, line, mesh, s, Area, Chart, Draw, Frame, Points};
+use crate::plot::chart::{
+    chart, legend, legend_at, line, mesh, s, Area, Chart, Draw, Frame, Points,
+};
 use crate::plot::clip::Rect;
 use crate::plot::labels::{prefix_for, quantity, sig, VALUE_PREFIXES};
 use crate::plot::{err, range};
@@ -399,7 +401,7 @@ fn friction_panel(area: &Area<'_>, fr: &FrictionLoad<'_>) -> Draw {
             .label("fitted F_c per record")
             .legend(move |(a, b)| Cross::new((a + 10, b), 5, style));
     }
-    legend(&mut ch)
+    legend_at(&mut ch, SeriesLabelPosition::LowerRight)
 }
 
 /// The chart's rectangle in chart units.

@@ -20,6 +20,7 @@ mod heatmap;
 mod impact;
 pub(crate) mod labels;
 mod lateral;
+mod lateral_fit;
 mod viridis;
 mod zoom;
 
@@ -29,6 +30,7 @@ pub use heatmap::{
 };
 pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
 pub use lateral::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
+pub use lateral_fit::fit_lateral;
 pub use viridis::viridis;
 pub use zoom::{FittedCurve, Span};
 
