@@ -20,6 +20,7 @@ mod jpk;
 mod jpk_write;
 mod lateral;
 mod lateral_figure;
+mod lateral_fit;
 mod lateral_io;
 mod laws;
 mod map;
