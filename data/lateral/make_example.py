@@ -44,5 +44,5 @@ for c, r, load, samples in records:
         nxt = samples[j + 1][0] if j + 1 < len(samples) else x
         prv = samples[j - 1][0] if j > 0 else x
         seg = "trace" if (x > prv or (j == 0 and nxt >= x)) else "retrace"
-        print(f"{c},{r},{seg},{cyc},{x * 1e9:.6g},{f * 1e9:.6g},{load * 1e9:.6g}")
+        print(f"{c},{r},{seg},{cyc},{x * 1e9:.10g},{f * 1e9:.10g},{load * 1e9:.10g}")
         x_prev = x

@@ -487,7 +487,11 @@ impl FitPlan {
         if let (FitModel::Auto, Setup::Scenario { .. }, false) = (model, &setup, has_lateral) {
             return Err(Error::setting(
                 "--model",
-                "auto chooses among the force-curve models of a probe description (--radius                  or --probe): a scenario holds every value, so its candidates would not be                  nested; with a scenario give hertz, dmt, ad or a preset (and, ad1, ad2)",
+                "auto chooses among the force-curve models of a probe description (--radius or \
+                 --probe), or with a scenario between the friction limits AD1 and AD2 on \
+                 lateral records (--lateral): a scenario holds every value, so its force-curve \
+                 candidates would not be nested; give hertz, dmt, ad or a preset (and, ad1, \
+                 ad2), or add lateral records",
             ));
         }
         let candidates = match (model, &setup) {

@@ -123,7 +123,12 @@ fn known_lever_three_loads_recovers_g_eff_and_mu() {
             seed,
         );
         let free = [Quantity::GEff, Quantity::Mu];
-        let r = fit(&plan(vec![f], Some(150.0), &free, FitModel::Preset(Model::AD2)));
+        let r = fit(&plan(
+            vec![f],
+            Some(150.0),
+            &free,
+            FitModel::Preset(Model::AD2),
+        ));
         assert_eq!(r.status, Verdict::Good, "{:?}", r.warnings);
         within_3_se(&r, "G_eff", p.g_eff);
         within_3_se(&r, "mu", p.mu);

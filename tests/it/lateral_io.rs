@@ -310,8 +310,9 @@ fn the_example_file_reads_and_matches_the_lateral_path() {
         [vec![(20e-9, 201), (50e-9, 161)], vec![(100e-9, 201)]]
     );
     // The script's closed form against the library's path, AD1 and AD2 alike on the loading
-    // branch, with the README's k_lat = 100 N/m and f_init = 0. Tolerance: the file's 6
-    // significant digits of forces up to 31.5 nN (≤ 5e-5 nN rounding).
+    // branch, with the README's k_lat = 100 N/m and f_init = 0. Tolerance: the file's 10
+    // significant digits of forces up to 31.5 nN (≤ 5e-9 nN = 5e-18 N rounding) and
+    // the path's own rounding (≈ 1e-16 of 31.5 nN).
     for model in [Model::AD1, Model::AD2] {
         let p = silica(model);
         for c in &f.contacts {
@@ -325,7 +326,7 @@ fn the_example_file_reads_and_matches_the_lateral_path() {
                 for (j, (&got, &want)) in r.force.iter().zip(&o.force).enumerate() {
                     let line = r.lines[j];
                     assert!(
-                        (got - want).abs() < 1e-13,
+                        (got - want).abs() < 1e-16,
                         "line {line}: {got:e} vs {want:e} N"
                     );
                 }

@@ -19,6 +19,7 @@ mod info_convert;
 mod jpk;
 mod jpk_write;
 mod lateral;
+mod lateral_cli;
 mod lateral_figure;
 mod lateral_fit;
 mod lateral_io;
