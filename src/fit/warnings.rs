@@ -353,6 +353,10 @@ fn contact(obj: &Objective, report: &FitReport, w: &mut Findings) {
     }
 }
 
+/// Fewer slipping samples than this in every lateral record leave the friction limit bounded
+/// only from below (a clip of the loop's noisy extremes fits as well as any larger F_c).
+pub const MIN_SLIDING: usize = 10;
+
 /// What lateral records cannot tell (MODEL.md §8 "What the data determine"): G_eff from a free
 /// k_lat at one load, and AD1 from AD2 on the loading branch.
 fn lateral(obj: &Objective, report: &FitReport, w: &mut Findings) {
@@ -406,6 +410,21 @@ fn lateral(obj: &Objective, report: &FitReport, w: &mut Findings) {
                 ),
             );
         }
+    }
+    let slides = (report.experiments.iter())
+        .filter_map(|e| e.lateral.as_ref())
+        .flat_map(|l| &l.records)
+        .any(|r| r.slipped_samples >= MIN_SLIDING);
+    if !slides && (free(Quantity::Mu) || free(Quantity::FL)) && !other_tangential {
+        w.push(
+            Check::Undetermined,
+            format!(
+                "no lateral record slides over {MIN_SLIDING} samples or more at the fitted \
+                 parameters: the loops show the stick slope but hardly the friction limit F_c, \
+                 which they bound only from below, so µ (and F_L through it) is not \
+                 determined; ramp the base over an amplitude a few times F_c/k_eff"
+            ),
+        );
     }
     let limits_differ = obj.model().dissipative()
         && (free(Quantity::Mu) || free(Quantity::GEff) || free(Quantity::FL));

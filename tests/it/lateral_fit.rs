@@ -432,3 +432,36 @@ fn kink_margin(obj: &adhfit::fit::Objective, u: &[f64]) -> f64 {
     }
     margin
 }
+
+/// Loops whose amplitude is below the stick range (A < F_c/k_eff: every sample sticks) show
+/// k_eff but not F_c, which they bound only from below (a limit that clips the loop's noisy
+/// extremes fits as well as the true one): G_eff is determined, the fit is poor, and the
+/// report says why.
+#[test]
+fn loops_that_never_slide_leave_mu_undetermined() {
+    let dir = tempfile::tempdir().unwrap();
+    let opts = LateralSynthOptions {
+        loads: vec![20e-9, 50e-9],
+        amplitude: 0.01e-9,
+        noise: 20e-12,
+        ..LateralSynthOptions::default()
+    };
+    let p = silica();
+    let recs = synthesize_lateral(&p, Model::AD2, &opts).unwrap();
+    // The premise: at 20 nN, F_c/k_eff is far above the amplitude.
+    let k_t = 8.0 * p.g_eff * (p.r_eff * ((20e-9 + p.f_l) / p.hertz_k()).powf(2.0 / 3.0)).sqrt();
+    assert!(p.mu * (20e-9 + p.f_l) / k_t > 2.0 * opts.amplitude);
+    let path = dir.path().join("stick.csv");
+    write_lateral_csv(&recs, &mut std::fs::File::create(&path).unwrap()).unwrap();
+    let free = [Quantity::GEff, Quantity::Mu];
+    let r = fit(&plan(vec![path], None, &free, FitModel::Preset(Model::AD2)));
+    assert_eq!(r.status, Verdict::Poor);
+    within_3_se(&r, "G_eff", p.g_eff);
+    assert!(
+        r.reasons
+            .iter()
+            .any(|w| w.starts_with("undetermined: no lateral record slides")),
+        "{:?}",
+        r.reasons
+    );
+}

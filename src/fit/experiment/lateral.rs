@@ -84,6 +84,8 @@ pub struct RecordFit {
     pub force_offset_n: f64,
     /// Fraction [1] of the samples that slip (a Coulomb clip acted).
     pub slip_fraction: f64,
+    /// Number of samples that slip.
+    pub slipped_samples: usize,
 }
 
 /// A lateral experiment's fitted state (`experiments[].lateral`).
@@ -177,6 +179,7 @@ impl LateralTarget {
                 force_offset_n: nuisance.get(1 + i).copied().unwrap_or(f64::NAN),
                 slip_fraction: r.slipped.iter().filter(|s| **s).count() as f64
                     / r.slipped.len().max(1) as f64,
+                slipped_samples: r.slipped.iter().filter(|s| **s).count(),
             })
             .collect();
         let f_c1 = resp.first().map_or(0.0, |r| r.f_c);
