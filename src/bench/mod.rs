@@ -1,12 +1,19 @@
 //! Work–precision measurements behind `adhfit bench`: the measuring ([`measure`]), the impact
-//! ladder and timing tools (`workprecision`), the report with its CSV and markdown renderings
-//! (`report`) and its figure (`plot`).
+//! ladder and timing tools (`workprecision`), the Hertz fits of the real curves (`hertz`), the
+//! QI map (`map`), the targets and their verdicts (`target`), the report with its CSV and
+//! markdown renderings (`report`), its figure (`plot`) and the scratch directory the inputs
+//! are read from (`scratch`).
 
+pub mod hertz;
+pub mod map;
 pub mod plot;
 pub mod report;
 pub mod run;
+pub mod scratch;
+pub mod target;
 pub mod workprecision;
 
 pub use plot::work_precision_figure;
-pub use report::{Report, Targets};
+pub use report::{Report, Scope, Targets};
 pub use run::{measure, BenchOptions};
+pub use target::{Status, Target, TargetEntry, TARGETS};

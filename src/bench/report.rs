@@ -1,16 +1,23 @@
 //! The work–precision report of `adhfit bench`: its measured figures ([`Report`], written as
 //! `bench.json`) and its renderings as CSV (the impact ladder) and markdown (ladder, cheapest
-//! setting per accuracy, the performance targets).
+//! setting per accuracy, the performance targets with status, factor and what would close a
+//! miss, the Hertz fits, the map, the critical velocity).
 
 use std::fmt::Write as _;
 
-use serde::Serialize;
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
 
+use crate::bench::hertz::HertzFit;
+use crate::bench::map::MapRun;
+use crate::bench::target::{Status, TargetEntry, TARGETS};
 use crate::bench::workprecision::{cheapest, Failure, ImpactPoint};
 use crate::contact::model::Model;
+use crate::impact::Critical;
 
-/// The figures measured against the performance targets.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// The figures measured against the performance targets (bench.json's `targets`: plain
+/// numbers, `null` where not measured; [`Report::target_status`] judges them).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Targets {
     /// Median time [s] of one AD2 impact at the cheapest setting within 1e-6 (none reached it:
     /// `None`).
@@ -20,17 +27,80 @@ pub struct Targets {
     #[serde(rename = "impact_1e-4_time_s")]
     pub impact_1e_4: Option<f64>,
     /// Cost of the rebound Jacobian for 1 parameter over one f64 impact [-].
-    pub jacobian1_over_f64: f64,
+    pub jacobian1_over_f64: Option<f64>,
     /// The same for 4 parameters [-].
-    pub jacobian4_over_f64: f64,
+    pub jacobian4_over_f64: Option<f64>,
     /// The same for 6 parameters [-].
-    pub jacobian6_over_f64: f64,
+    pub jacobian6_over_f64: Option<f64>,
     /// Median time [s] of the quasi-static force on a 2000-point curve.
-    pub curve_eval_2000_s: f64,
+    pub curve_eval_2000_s: Option<f64>,
     /// Median time [s] of a 4 + 2 parameter fit to a 2000-point curve.
-    pub fit_2000_s: f64,
+    pub fit_2000_s: Option<f64>,
     /// Wall time [s] of 1024 such fits on 2 threads (not measured with `--quick`: `None`).
     pub batch_1024_2threads_s: Option<f64>,
+    /// Median time [s] of the Hertz fit (E, contact point, baseline) of the 2000-point real
+    /// JPK approach (`bench::hertz`).
+    pub fit_hertz_2000_s: Option<f64>,
+    /// The same for the 6000-point real approach [s] (the shipped example curve).
+    pub fit_hertz_6000_s: Option<f64>,
+    /// The same for the 10 000-point real approach [s].
+    pub fit_hertz_10000_s: Option<f64>,
+    /// Wall time [s] of the Hertz fits of a 128 × 128 map of 1000-point curves from its file on
+    /// 2 threads (`bench::map`; not measured with `--quick`: `None`).
+    pub qi_map_16384_2threads_s: Option<f64>,
+    /// Median time of the objective's Jacobian (4 + 2 coordinates) on the 2000-point curve
+    /// over that of its f64 residuals, timed alternately [-]. Both calls run the whole
+    /// objective (prediction, fitting range, weights), so the ratio is the cost of the
+    /// dual-number directions.
+    pub curve_jacobian_2000_over_eval: Option<f64>,
+    /// The same Jacobian time over the bare quasi-static force of the curve
+    /// (`curve_eval_2000_s`) [-], the ratio issue 15 quoted (28×).
+    pub curve_jacobian_2000_over_path_force: Option<f64>,
+    /// Impact simulations of the AD2 critical velocity to 1e-9 relative on the reference
+    /// scene.
+    pub critical_velocity_simulations: Option<u32>,
+}
+
+impl Targets {
+    /// The figure bench.json's `targets` holds under `key`, if measured (`None` also for a
+    /// key that is not there).
+    pub fn value(&self, key: &str) -> Option<f64> {
+        match key {
+            "impact_1e-6_time_s" => self.impact_1e_6,
+            "impact_1e-4_time_s" => self.impact_1e_4,
+            "jacobian1_over_f64" => self.jacobian1_over_f64,
+            "jacobian4_over_f64" => self.jacobian4_over_f64,
+            "jacobian6_over_f64" => self.jacobian6_over_f64,
+            "curve_eval_2000_s" => self.curve_eval_2000_s,
+            "fit_2000_s" => self.fit_2000_s,
+            "batch_1024_2threads_s" => self.batch_1024_2threads_s,
+            "fit_hertz_2000_s" => self.fit_hertz_2000_s,
+            "fit_hertz_6000_s" => self.fit_hertz_6000_s,
+            "fit_hertz_10000_s" => self.fit_hertz_10000_s,
+            "qi_map_16384_2threads_s" => self.qi_map_16384_2threads_s,
+            "curve_jacobian_2000_over_eval" => self.curve_jacobian_2000_over_eval,
+            "curve_jacobian_2000_over_path_force" => self.curve_jacobian_2000_over_path_force,
+            "critical_velocity_simulations" => self.critical_velocity_simulations.map(f64::from),
+            _ => None,
+        }
+    }
+
+    /// Every target of [`TARGETS`] judged on these figures, in the catalogue's order.
+    pub fn status(&self) -> Vec<TargetEntry> {
+        TARGETS.iter().map(|t| t.judge(self.value(t.key))).collect()
+    }
+}
+
+/// What a run of the bench measured.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Scope {
+    /// Everything.
+    #[default]
+    All,
+    /// Only the Hertz fits of the real curves (`--hertz-only`, for
+    /// `scripts/nanite_compare.py`).
+    HertzFits,
 }
 
 /// Everything `adhfit bench` measured.
@@ -44,19 +114,41 @@ pub struct Report {
     pub version: &'static str,
     /// Whether the short ladder and budgets were used.
     pub quick: bool,
+    /// `all`, or `hertz_fits` for `--hertz-only`.
+    pub scope: Scope,
     /// The work–precision ladder of every model.
     pub impact: Vec<ImpactPoint>,
     /// Settings of the ladder that failed.
     pub failures: Vec<Failure>,
-    /// The figures against the targets.
+    /// The figures against the targets, as plain numbers.
     pub targets: Targets,
+    /// Every target with its figure, target, unit, status, factor and, for a miss, what would
+    /// close it (a map by the keys of `targets`, in the order of
+    /// [`TARGETS`](crate::bench::target::TARGETS)).
+    #[serde(serialize_with = "by_key")]
+    pub target_status: Vec<TargetEntry>,
+    /// The Hertz fits of the real curves, 2000, 6000 and 10 000 points.
+    pub hertz: Vec<HertzFit>,
+    /// The map fit (the small map with `--quick`); `None` when not measured.
+    pub qi_map: Option<MapRun>,
+    /// The AD2 critical velocity search on the reference scene; `None` when not measured.
+    pub critical_velocity: Option<Critical>,
     /// Curves fitted in the batch.
     pub batch_curves: usize,
-    /// Wall time [s] of the batch.
-    pub batch_s: f64,
+    /// Wall time [s] of the batch; `None` when not measured.
+    pub batch_s: Option<f64>,
     /// Fits of the batch that converged (in the markdown, not in the JSON).
     #[serde(skip)]
     pub batch_converged: usize,
+}
+
+/// The target entries as a map by key, in order.
+fn by_key<S: Serializer>(v: &[TargetEntry], s: S) -> Result<S::Ok, S::Error> {
+    let mut m = s.serialize_map(Some(v.len()))?;
+    for e in v {
+        m.serialize_entry(e.key, e)?;
+    }
+    m.end()
 }
 
 /// The machine as the report names it: CPU model, logical cores, OS.
@@ -90,29 +182,35 @@ impl Report {
     }
 
     /// The report as markdown (`bench.md`, also printed): the ladder, the cheapest setting per
-    /// accuracy, and the targets with their status.
+    /// accuracy, the targets with their status, factor and what would close a miss, then the
+    /// figures behind them.
     pub fn markdown(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "# adhfit work–precision report\n");
         let _ = writeln!(
             s,
-            "adhfit {} ({} build) on {}{}. Reference oblique impact of MODEL.md §6 (AD2 and the \
-             others); error = largest relative deviation of the rebound v_N, v_T, ω and of t_L, \
-             t_U, t_A from dopri5 at tolerance 1e-13; time = median wall time per impact on one \
-             core.\n",
+            "adhfit {} ({} build) on {}{}{}.",
             self.version,
             self.profile,
             self.machine,
-            if self.quick { " (--quick)" } else { "" }
+            if self.quick { " (--quick)" } else { "" },
+            match self.scope {
+                Scope::All => "",
+                Scope::HertzFits => " (--hertz-only: the Hertz fits alone)",
+            }
         );
-        self.ladder_table(&mut s);
-        self.cheapest_table(&mut s);
-        self.targets_table(&mut s);
-        let _ = writeln!(
-            s,
-            "\nBatch measured: {} curves in {:.2} s on 2 threads, {} converged.",
-            self.batch_curves, self.batch_s, self.batch_converged
-        );
+        if !self.impact.is_empty() || !self.failures.is_empty() {
+            let _ = writeln!(
+                s,
+                "\nReference oblique impact of MODEL.md §6 (AD2 and the others); error = largest \
+                 relative deviation of the rebound v_N, v_T, ω and of t_L, t_U, t_A from dopri5 \
+                 at tolerance 1e-13; time = median wall time per impact on one core.\n"
+            );
+            self.ladder_table(&mut s);
+            self.cheapest_table(&mut s);
+        }
+        targets_table(&mut s, &self.target_status);
+        self.details(&mut s);
         s
     }
 
@@ -170,53 +268,82 @@ impl Report {
         }
     }
 
-    fn targets_table(&self, s: &mut String) {
+    /// The figures behind the targets: the other Jacobian ratios, the Hertz fits, the map,
+    /// the critical velocity and the batch.
+    fn details(&self, s: &mut String) {
         let t = &self.targets;
-        let _ = writeln!(s, "\n## Targets\n");
-        let _ = writeln!(s, "| quantity | measured | target | status |");
-        let _ = writeln!(s, "| --- | --- | --- | --- |");
-        target(
-            s,
-            "AD2 impact, all quantities within 1e-6",
-            t.impact_1e_6,
-            20e-6,
-            us,
-        );
-        target(s, "AD2 impact within 1e-4", t.impact_1e_4, 20e-6, us);
-        let ratio = |x: f64| format!("{x:.2}×");
-        target(
-            s,
-            "Jacobian, 6 parameters / f64 impact",
-            Some(t.jacobian6_over_f64),
-            4.0,
-            ratio,
-        );
-        let _ = writeln!(
-            s,
-            "| Jacobian, 1 and 4 parameters / f64 impact | {:.2}×, {:.2}× | | |",
-            t.jacobian1_over_f64, t.jacobian4_over_f64
-        );
-        let _ = writeln!(
-            s,
-            "| quasi-static force, 2000-point curve (no target) | {} | | |",
-            us(t.curve_eval_2000_s)
-        );
-        let ms = |x: f64| format!("{:.2} ms", x * 1e3);
-        target(
-            s,
-            "fit 4 + 2 parameters, 2000 points",
-            Some(t.fit_2000_s),
-            2e-3,
-            ms,
-        );
-        let sec = |x: f64| format!("{x:.2} s");
-        target(
-            s,
-            "1024 such fits on 2 threads",
-            t.batch_1024_2threads_s,
-            2.0,
-            sec,
-        );
+        let _ = writeln!(s, "\n## Behind the targets\n");
+        if let (Some(j1), Some(j4)) = (t.jacobian1_over_f64, t.jacobian4_over_f64) {
+            let _ = writeln!(
+                s,
+                "- Impact Jacobian for 1 and 4 parameters: {j1:.2}× and {j4:.2}× an f64 impact."
+            );
+        }
+        if let Some(e) = t.curve_eval_2000_s {
+            let _ = writeln!(
+                s,
+                "- Quasi-static force of the 2000-point curve (no target): {}.",
+                us(e)
+            );
+        }
+        if let Some(r) = t.curve_jacobian_2000_over_path_force {
+            let _ = writeln!(
+                s,
+                "- Curve Jacobian over that bare force evaluation: {r:.1}× (the target is \
+                 judged against one f64 residual evaluation of the objective)."
+            );
+        }
+        if !self.hertz.is_empty() {
+            let _ = writeln!(
+                s,
+                "\nHertz fits of the shipped real JPK curves (R = 5 µm, ν = 0.5, free E, \
+                 contact point, baseline; approach only; median of the fit call):\n"
+            );
+            let _ = writeln!(s, "| file | points | E | iterations | time |");
+            let _ = writeln!(s, "| --- | --- | --- | --- | --- |");
+            for h in &self.hertz {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {:.6e} Pa | {}{} | {} |",
+                    h.file,
+                    h.points,
+                    h.youngs_modulus_pa,
+                    h.iterations,
+                    if h.converged { "" } else { " (not converged)" },
+                    crate::bench::target::Unit::Seconds.format(h.time_s)
+                );
+            }
+        }
+        if let Some(m) = &self.qi_map {
+            let _ = writeln!(
+                s,
+                "\nMap measured: {}×{} curves of {} points ({:.1} MB, written in {:.1} s), \
+                 Hertz fits from the file on {} threads in {:.2} s, {} converged.",
+                m.nx,
+                m.ny,
+                m.points_per_curve,
+                m.file_bytes as f64 / 1e6,
+                m.write_s,
+                m.threads,
+                m.fit_s,
+                m.converged
+            );
+        }
+        if let Some(c) = &self.critical_velocity {
+            let _ = writeln!(
+                s,
+                "\nCritical velocity (AD2 reference scene, 1e-9 relative): {:.9e} m/s in {} \
+                 simulations (closed form {:.9e} m/s).",
+                c.simulated, c.simulations, c.closed_form
+            );
+        }
+        if let Some(b) = self.batch_s {
+            let _ = writeln!(
+                s,
+                "\nBatch measured: {} curves in {b:.2} s on 2 threads, {} converged.",
+                self.batch_curves, self.batch_converged
+            );
+        }
     }
 }
 
@@ -225,17 +352,180 @@ fn us(s: f64) -> String {
     format!("{:.1} µs", s * 1e6)
 }
 
-/// One target line: measured value, the target, and by how much it is missed.
-fn target(s: &mut String, what: &str, value: Option<f64>, goal: f64, unit: fn(f64) -> String) {
-    let _ = match value {
-        Some(v) if v <= goal => writeln!(s, "| {what} | {} | ≤ {} | met |", unit(v), unit(goal)),
-        Some(v) => writeln!(
+/// The targets table: quantity, measured, target, status, factor and what would close a miss.
+fn targets_table(s: &mut String, entries: &[TargetEntry]) {
+    let _ = writeln!(s, "\n## Targets\n");
+    let _ = writeln!(
+        s,
+        "Factor: measured / target (target / measured for a bound from below); above 1 the \
+         target is missed by that factor.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| quantity | key | measured | target | status | factor | what would close it |"
+    );
+    let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- |");
+    for e in entries {
+        let measured = e
+            .measured
+            .map_or("not measured".into(), |m| e.unit.format(m));
+        let factor = e.factor.map_or("-".into(), |f| format!("{f:.2}"));
+        let status = match e.status {
+            Status::Missed => format!(
+                "missed by {}×",
+                e.factor.map_or("?".into(), |f| format!("{f:.1}"))
+            ),
+            other => other.name().replace('_', " "),
+        };
+        let _ = writeln!(
             s,
-            "| {what} | {} | ≤ {} | missed by {:.1}× |",
-            unit(v),
-            unit(goal),
-            v / goal
-        ),
-        None => writeln!(s, "| {what} | not measured | ≤ {} | - |", unit(goal)),
-    };
+            "| {} | `{}` | {measured} | {} {} | {status} | {factor} | {} |",
+            e.quantity,
+            e.key,
+            e.bound.symbol(),
+            e.unit.format(e.target),
+            e.to_close.unwrap_or("")
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::target::target;
+
+    /// A report with the given figures and nothing else measured.
+    fn report(targets: Targets) -> Report {
+        Report {
+            machine: "test machine".into(),
+            profile: "release",
+            version: "0",
+            quick: false,
+            scope: Scope::All,
+            impact: vec![],
+            failures: vec![],
+            target_status: targets.status(),
+            targets,
+            hertz: vec![],
+            qi_map: None,
+            critical_velocity: None,
+            batch_curves: 0,
+            batch_s: None,
+            batch_converged: 0,
+        }
+    }
+
+    /// The markdown row of the target `key`.
+    fn row<'a>(md: &'a str, key: &str) -> &'a str {
+        md.lines()
+            .find(|l| l.contains(&format!("`{key}`")))
+            .unwrap_or_else(|| panic!("no row for {key} in\n{md}"))
+    }
+
+    #[test]
+    fn every_target_key_reads_its_figure() {
+        // Distinct figures, so a key wired to the wrong field shows.
+        let t = Targets {
+            impact_1e_6: Some(1.0),
+            impact_1e_4: Some(2.0),
+            jacobian1_over_f64: Some(3.0),
+            jacobian4_over_f64: Some(4.0),
+            jacobian6_over_f64: Some(5.0),
+            curve_eval_2000_s: Some(6.0),
+            fit_2000_s: Some(7.0),
+            batch_1024_2threads_s: Some(8.0),
+            fit_hertz_2000_s: Some(9.0),
+            fit_hertz_6000_s: Some(10.0),
+            fit_hertz_10000_s: Some(11.0),
+            qi_map_16384_2threads_s: Some(12.0),
+            curve_jacobian_2000_over_eval: Some(13.0),
+            curve_jacobian_2000_over_path_force: Some(14.0),
+            critical_velocity_simulations: Some(15),
+        };
+        let json = serde_json::to_value(&t).unwrap();
+        let keys = json.as_object().unwrap();
+        assert_eq!(keys.len(), 15);
+        for (k, v) in keys {
+            approx::assert_relative_eq!(t.value(k).unwrap(), v.as_f64().unwrap());
+        }
+        // Every target has its figure among them.
+        for e in t.status() {
+            assert!(e.measured.is_some(), "{}", e.key);
+        }
+        assert_eq!(t.value("no_such_key"), None);
+    }
+
+    #[test]
+    fn a_missed_target_shows_its_factor_and_what_would_close_it() {
+        let r = report(Targets {
+            fit_hertz_6000_s: Some(2.5e-3),
+            critical_velocity_simulations: Some(8),
+            ..Targets::default()
+        });
+        let md = r.markdown();
+        let missed = row(&md, "fit_hertz_6000_s");
+        let note = target("fit_hertz_6000_s").unwrap().to_close;
+        assert!(missed.contains("2.50 ms"), "{missed}");
+        assert!(missed.contains("≤ 1.00 ms"), "{missed}");
+        assert!(missed.contains("missed by 2.5×"), "{missed}");
+        assert!(missed.contains("| 2.50 |"), "{missed}");
+        assert!(missed.contains(note), "{missed}");
+        // At the target is met, with its factor and no note.
+        let met = row(&md, "critical_velocity_simulations");
+        assert!(met.contains("| met | 1.00 |"), "{met}");
+        assert!(met.ends_with("|  |"), "{met}");
+        // A figure not measured stays in the table.
+        let none = row(&md, "qi_map_16384_2threads_s");
+        assert!(
+            none.contains("not measured") && none.contains("≤ 10.00 s"),
+            "{none}"
+        );
+        assert_eq!(
+            md.matches(note).count(),
+            1,
+            "only the missed Hertz fit has a note"
+        );
+    }
+
+    #[test]
+    fn bench_json_keeps_the_numbers_and_adds_the_status_map() {
+        let r = report(Targets {
+            impact_1e_6: Some(15e-6),
+            jacobian6_over_f64: Some(2.0),
+            ..Targets::default()
+        });
+        let v = serde_json::to_value(&r).unwrap();
+        approx::assert_relative_eq!(v["targets"]["impact_1e-6_time_s"].as_f64().unwrap(), 15e-6);
+        assert!(v["targets"]["fit_hertz_6000_s"].is_null());
+        let st = v["target_status"].as_object().unwrap();
+        assert_eq!(st.len(), TARGETS.len());
+        let missed = &st["impact_1e-6_time_s"];
+        assert_eq!(missed["status"], "missed");
+        assert_eq!(missed["bound"], "at_most");
+        assert_eq!(missed["unit"], "seconds");
+        approx::assert_relative_eq!(
+            missed["factor"].as_f64().unwrap(),
+            1.5,
+            max_relative = 1e-12
+        );
+        approx::assert_relative_eq!(missed["target"].as_f64().unwrap(), 10e-6);
+        assert!(missed["to_close"]
+            .as_str()
+            .unwrap()
+            .contains("dense output"));
+        let met = &st["jacobian6_over_f64"];
+        assert_eq!(met["status"], "met");
+        assert!(met["to_close"].is_null());
+        let none = &st["fit_hertz_6000_s"];
+        assert_eq!(none["status"], "not_measured");
+        assert!(none["measured"].is_null() && none["factor"].is_null());
+        // The map keeps the catalogue's order in the text.
+        let text = serde_json::to_string(&r).unwrap();
+        let status = &text[text.find("\"target_status\"").unwrap()..];
+        let at: Vec<usize> = TARGETS
+            .iter()
+            .map(|t| status.find(&format!("\"{}\":", t.key)).unwrap())
+            .collect();
+        assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
+    }
 }

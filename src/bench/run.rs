@@ -1,47 +1,120 @@
-//! The measurements of `adhfit bench`, in order: the work–precision ladder of every preset on
-//! the reference impact, the Jacobian cost at the cheapest 1e-6 setting, the quasi-static
-//! force and a fit on a 2000-point synthetic curve, and a batch of independent fits on two
-//! threads. Front ends call [`measure`] and write the [`Report`].
+//! The measurements of `adhfit bench`, in order: the Hertz fits of the shipped real curves
+//! (`bench::hertz`), the work–precision ladder of every preset on the reference impact, the
+//! Jacobian cost at the cheapest 1e-6 setting, the quasi-static force, the objective's
+//! Jacobian and a fit on a 2000-point synthetic curve, a batch of independent fits on two
+//! threads, the QI map from its file (`bench::map`) and the critical velocity. Front ends call
+//! [`measure`] and write the [`Report`].
 
 use std::path::Path;
 use std::time::Instant;
 
 use crate::afm::synth::{synthesize, SynthOptions};
 use crate::afm::ForceCurve;
-use crate::bench::report::{machine, Report, Targets};
-use crate::bench::workprecision::{cheapest, impact_ladder, jacobian_ratio, ladder, median_time};
+use crate::bench::hertz::{hertz_fits, time_at};
+use crate::bench::map::qi_map;
+use crate::bench::report::{machine, Report, Scope, Targets};
+use crate::bench::workprecision::{
+    cheapest, impact_ladder, jacobian_ratio, ladder, median_time, paired_median_times,
+};
 use crate::contact::model::Model;
 use crate::contact::path::path_force;
 use crate::error::{Error, Result};
 use crate::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-use crate::impact::{Method, Options, Scene, Start};
+use crate::impact::{critical_velocity, Method, Options, Scene, Start};
 use crate::io::scenario::Scenario;
 
 /// How much to measure.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct BenchOptions {
     /// A short ladder and short timing budgets (a smoke test; the figures are rougher); the
-    /// batch is 64 curves instead of 1024 and is not reported as the 1024-curve figure.
+    /// batch is 64 curves instead of 1024 and the map 8 × 8 instead of 128 × 128, neither
+    /// reported as the target's figure.
     pub quick: bool,
+    /// Everything, or only the Hertz fits of the real curves.
+    pub scope: Scope,
+}
+
+/// Side of the QI map: 128 (16 384 curves), or 8 with `quick`.
+fn map_side(quick: bool) -> usize {
+    if quick {
+        8
+    } else {
+        128
+    }
 }
 
 /// Runs every measurement; `progress` receives a line after each stage (the CLI prints them
-/// on stderr). Takes minutes (seconds with `quick`).
+/// on stderr). Takes minutes (seconds with `quick`, or with [`Scope::HertzFits`]).
 pub fn measure(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Report> {
     let quick = opts.quick;
     let budget = if quick { 0.02 } else { 0.3 };
+    // The real-curve Hertz fits come first: they are what `--hertz-only` measures.
+    let hertz = hertz_fits(budget * 5.0)?;
+    progress(&format!(
+        "Hertz fits of the real curves: {}",
+        hertz
+            .iter()
+            .map(|h| format!("{} points {:.2} ms", h.points, h.time_s * 1e3))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    let mut targets = Targets {
+        fit_hertz_2000_s: time_at(&hertz, 2000),
+        fit_hertz_6000_s: time_at(&hertz, 6000),
+        fit_hertz_10000_s: time_at(&hertz, 10000),
+        ..Targets::default()
+    };
+    let mut report = Report {
+        machine: machine(),
+        profile: if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        },
+        version: env!("CARGO_PKG_VERSION"),
+        quick,
+        scope: opts.scope,
+        impact: Vec::new(),
+        failures: Vec::new(),
+        target_status: Vec::new(),
+        targets: Targets::default(),
+        hertz,
+        qi_map: None,
+        critical_velocity: None,
+        batch_curves: 0,
+        batch_s: None,
+        batch_converged: 0,
+    };
+    if opts.scope == Scope::All {
+        measure_the_rest(quick, budget, &mut targets, &mut report, progress)?;
+    }
+    report.target_status = targets.status();
+    report.targets = targets;
+    Ok(report)
+}
+
+/// Everything but the Hertz fits: the impact ladder and Jacobians, the synthetic curve's
+/// evaluation, Jacobian and fit, the batch, the map and the critical velocity.
+fn measure_the_rest(
+    quick: bool,
+    budget: f64,
+    targets: &mut Targets,
+    report: &mut Report,
+    progress: &mut dyn FnMut(&str),
+) -> Result<()> {
     let methods = ladder(quick);
-    let (mut impact, mut failures) = (Vec::new(), Vec::new());
     for model in Model::PRESETS {
         let (scene, start) = reference(model);
         let (p, f) = impact_ladder(&scene, &start, &methods, budget)?;
         progress(&format!("{model}: {} settings measured", p.len()));
-        impact.extend(p);
-        failures.extend(f);
+        report.impact.extend(p);
+        report.failures.extend(f);
     }
     let ad2 = Model::AD2.to_string();
-    let t6 = cheapest(&impact, &ad2, 1e-6).cloned();
-    let t4 = cheapest(&impact, &ad2, 1e-4).cloned();
+    let t6 = cheapest(&report.impact, &ad2, 1e-6).cloned();
+    let t4 = cheapest(&report.impact, &ad2, 1e-4).cloned();
+    targets.impact_1e_6 = t6.as_ref().map(|p| p.time_per_impact_s);
+    targets.impact_1e_4 = t4.as_ref().map(|p| p.time_per_impact_s);
     // Gradient cost at the cheapest 1e-6 setting (dopri5 1e-6 if none met it).
     let (scene, start) = reference(Model::AD2);
     let method = match &t6 {
@@ -50,11 +123,11 @@ pub fn measure(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Re
         None => Method::Dopri5 { tol: 1e-6 },
     };
     let iopts = Options::new(method);
-    let j1 = jacobian_ratio::<1>(&scene, &start, &iopts, budget * 3.0);
-    let j4 = jacobian_ratio::<4>(&scene, &start, &iopts, budget * 3.0);
-    let j6 = jacobian_ratio::<6>(&scene, &start, &iopts, budget * 3.0);
+    targets.jacobian1_over_f64 = Some(jacobian_ratio::<1>(&scene, &start, &iopts, budget * 3.0));
+    targets.jacobian4_over_f64 = Some(jacobian_ratio::<4>(&scene, &start, &iopts, budget * 3.0));
+    targets.jacobian6_over_f64 = Some(jacobian_ratio::<6>(&scene, &start, &iopts, budget * 3.0));
     progress("gradients measured");
-    // Quasi-static curve and fit.
+    // Quasi-static curve: its force, the objective's residuals against its Jacobian, the fit.
     let sc = reference_scenario()?;
     let curve = bench_curve(&sc, 1, 1e-6)?;
     let h = curve.h.clone();
@@ -62,7 +135,14 @@ pub fn measure(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Re
     let u = crate::fit::strategy::initial_coordinates(&obj, &FitOptions::default());
     let params = obj.params(&u);
     let curve_eval = median_time(budget, || path_force(&params, Model::AD2.normal, &h));
-    let fit_time = median_time(budget * 5.0, || fit(&obj, &FitOptions::default()));
+    let (residuals, jacobian) =
+        paired_median_times(budget * 3.0, || obj.residuals(&u), || obj.jacobian(&u));
+    targets.curve_eval_2000_s = Some(curve_eval);
+    targets.curve_jacobian_2000_over_eval = Some(jacobian / residuals);
+    targets.curve_jacobian_2000_over_path_force = Some(jacobian / curve_eval);
+    targets.fit_2000_s = Some(median_time(budget * 5.0, || {
+        fit(&obj, &FitOptions::default())
+    }));
     progress("fit measured");
     // Batch: independent fits on two threads.
     let n_batch = if quick { 64 } else { 1024 };
@@ -88,31 +168,29 @@ pub fn measure(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Re
     progress(&format!(
         "batch of {n_batch}: {ok} converged in {batch_s:.2} s"
     ));
-    Ok(Report {
-        machine: machine(),
-        profile: if cfg!(debug_assertions) {
-            "debug"
-        } else {
-            "release"
-        },
-        version: env!("CARGO_PKG_VERSION"),
-        quick,
-        impact,
-        failures,
-        targets: Targets {
-            impact_1e_6: t6.as_ref().map(|p| p.time_per_impact_s),
-            impact_1e_4: t4.as_ref().map(|p| p.time_per_impact_s),
-            jacobian1_over_f64: j1,
-            jacobian4_over_f64: j4,
-            jacobian6_over_f64: j6,
-            curve_eval_2000_s: curve_eval,
-            fit_2000_s: fit_time,
-            batch_1024_2threads_s: (!quick).then_some(batch_s),
-        },
-        batch_curves: n_batch,
-        batch_s,
-        batch_converged: ok,
-    })
+    targets.batch_1024_2threads_s = (!quick).then_some(batch_s);
+    report.batch_curves = n_batch;
+    report.batch_s = Some(batch_s);
+    report.batch_converged = ok;
+    // The QI map, end to end from its file.
+    let side = map_side(quick);
+    let map = qi_map(side)?;
+    progress(&format!(
+        "map of {side}×{side}: {} converged in {:.2} s (written in {:.1} s)",
+        map.converged, map.fit_s, map.write_s
+    ));
+    targets.qi_map_16384_2threads_s = (map.curves == 16384).then_some(map.fit_s);
+    report.qi_map = Some(map);
+    // The critical velocity on the reference scene, with the default integration settings.
+    let (scene, start) = reference(Model::AD2);
+    let critical = critical_velocity(&scene, &start, &Options::default(), 1e-9)?;
+    progress(&format!(
+        "critical velocity: {} simulations",
+        critical.simulations
+    ));
+    targets.critical_velocity_simulations = Some(critical.simulations);
+    report.critical_velocity = Some(critical);
+    Ok(())
 }
 
 /// The reference oblique impact of MODEL.md §6.

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use adhfit::bench::{measure, work_precision_figure, BenchOptions};
+use adhfit::bench::{measure, work_precision_figure, BenchOptions, Scope};
 use anyhow::{Context, Result};
 use clap::Args;
 
@@ -15,9 +15,15 @@ use crate::cli::output::{check_outputs, write_atomic};
 #[derive(Args)]
 pub struct BenchArgs {
     /// A short ladder and short timing budgets (for a smoke test; the figures are rougher);
-    /// the batch target is measured on 64 curves and not reported as the 1024-curve figure.
+    /// the batch is measured on 64 curves and the map on 8 × 8, neither reported as the
+    /// target's figure (1024 curves, 128 × 128).
     #[arg(long)]
     pub quick: bool,
+    /// Measure only the Hertz fits of the shipped real curves (2000, 6000, 10 000 points; a
+    /// few seconds), e.g. for scripts/nanite_compare.py; every other figure is reported as not
+    /// measured.
+    #[arg(long)]
+    pub hertz_only: bool,
     /// Directory for bench.csv, bench.md, bench.svg and bench.json.
     #[arg(long, default_value = "bench-report")]
     pub output: PathBuf,
@@ -35,9 +41,14 @@ pub fn run_bench(a: BenchArgs, force: bool) -> Result<ExitCode> {
         let files: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
         check_outputs(&files, &[], force)?;
     }
-    let report = measure(&BenchOptions { quick: a.quick }, &mut |line| {
-        eprintln!("{line}")
-    })?;
+    let opts = BenchOptions {
+        quick: a.quick,
+        scope: match a.hertz_only {
+            true => Scope::HertzFits,
+            false => Scope::All,
+        },
+    };
+    let report = measure(&opts, &mut |line| eprintln!("{line}"))?;
     std::fs::create_dir_all(&a.output)
         .with_context(|| format!("creating {}", a.output.display()))?;
     let out = |name: &str| a.output.join(name);

@@ -1,0 +1,149 @@
+//! Hertz fits of the shipped real JPK curves, timed as `adhfit fit CURVE --radius 5e-6
+//! --poisson 0.5 --model hertz --free E` runs them: three free coordinates (E, the contact
+//! point, the force baseline) on the approach segment.
+//!
+//! The sizes are three real curves at their own resolution (none decimated), as issue 15
+//! compared adhfit with nanite: `fmt-jpk-fd_spot3-0192.jpk-force` (2000 approach points),
+//! `force-save-example.jpk-force` (6000, the curve of the README's AFM quick start) and
+//! `fmt-jpk-fd_flipsign_2015.05.22-15.31.49.352.jpk-force` (10 000). They are compiled into
+//! the library (about 310 kB) so that the bench runs anywhere, and written to a scratch
+//! directory to be read as the command line reads them. `scripts/nanite_compare.py` fits the
+//! same files with nanite.
+//!
+//! The objective is built once through [`FitPlan`] and [`Prepared`], as the command line
+//! builds it (reading, noise and contact-point estimates, fitting range); only the fit call
+//! [`fit`] is timed, the figure the report's `effort.wall_time_s` gives for one run.
+
+use serde::Serialize;
+
+use crate::bench::scratch::Scratch;
+use crate::bench::workprecision::median_time;
+use crate::error::{Error, Result};
+use crate::fit::{fit, FitModel, FitPlan, Quantity};
+use crate::io::ProbeSettings;
+
+/// Probe radius [m] of the fits (an assumption: the files do not give it; README, AFM quick
+/// start).
+pub const RADIUS_M: f64 = 5e-6;
+/// Sample Poisson ratio [-] of the fits.
+pub const POISSON: f64 = 0.5;
+
+/// A shipped real curve, compiled in.
+#[derive(Clone, Copy, Debug)]
+pub struct RealCurve {
+    /// File name under `data/jpk/`.
+    pub file: &'static str,
+    /// Points of its approach segment (the points a Hertz fit uses).
+    pub approach_points: usize,
+    /// The file's bytes.
+    pub bytes: &'static [u8],
+}
+
+/// The three real curves, 2000, 6000 and 10 000 approach points.
+pub const REAL_CURVES: [RealCurve; 3] = [
+    RealCurve {
+        file: "fmt-jpk-fd_spot3-0192.jpk-force",
+        approach_points: 2000,
+        bytes: include_bytes!("../../data/jpk/fmt-jpk-fd_spot3-0192.jpk-force"),
+    },
+    RealCurve {
+        file: "force-save-example.jpk-force",
+        approach_points: 6000,
+        bytes: include_bytes!("../../data/jpk/force-save-example.jpk-force"),
+    },
+    RealCurve {
+        file: "fmt-jpk-fd_flipsign_2015.05.22-15.31.49.352.jpk-force",
+        approach_points: 10000,
+        bytes: include_bytes!(
+            "../../data/jpk/fmt-jpk-fd_flipsign_2015.05.22-15.31.49.352.jpk-force"
+        ),
+    },
+];
+
+/// One timed Hertz fit (an entry of bench.json's `hertz`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HertzFit {
+    /// The file under `data/jpk/`.
+    pub file: &'static str,
+    /// Points that entered the fit.
+    pub points: usize,
+    /// Fitted Young's modulus E [Pa] of the sample (R = 5 µm, ν = 0.5).
+    pub youngs_modulus_pa: f64,
+    /// Fitted contact point [m] in the file's tip coordinates.
+    pub contact_point_m: f64,
+    /// Levenberg–Marquardt iterations of the fit.
+    pub iterations: u64,
+    /// Residual evaluations (f64).
+    pub cost_evaluations: u64,
+    /// Jacobian evaluations (dual numbers).
+    pub gradient_evaluations: u64,
+    /// Whether the fit converged.
+    pub converged: bool,
+    /// Median wall time [s] of the fit call.
+    pub time_s: f64,
+}
+
+/// The plan of `adhfit fit --radius 5e-6 --poisson 0.5 --model hertz --free E` (also the
+/// plan of the QI map's fits).
+pub fn hertz_plan() -> FitPlan {
+    FitPlan {
+        probe: ProbeSettings {
+            radius_m: Some(RADIUS_M),
+            sample_poisson: Some(POISSON),
+            ..ProbeSettings::default()
+        },
+        model: Some(FitModel::Hertz),
+        free: vec![Quantity::E],
+        ..FitPlan::default()
+    }
+}
+
+/// Fits each of [`REAL_CURVES`] once for its figures, then times the fit call for `budget`
+/// seconds (at least 5 runs) and keeps the median.
+///
+/// # Errors
+/// The scratch directory cannot be written, or a curve cannot be read or fitted.
+pub fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
+    let dir = Scratch::new()?;
+    let plan = hertz_plan();
+    let prepared = plan.prepare()?;
+    let mut out = Vec::with_capacity(REAL_CURVES.len());
+    for c in REAL_CURVES {
+        let path = dir.write(c.file, c.bytes)?;
+        let (obj, opts) = prepared.objective_for(prepared.read(&[path])?)?;
+        let report = fit(&obj, &opts)?;
+        let e = report
+            .parameters
+            .iter()
+            .find(|(n, _)| n == Quantity::E.name())
+            .map(|(_, e)| e.value)
+            .ok_or_else(|| Error::Fit(format!("{}: the Hertz fit reports no E", c.file)))?;
+        let contact = report
+            .nuisance
+            .first()
+            .map_or(f64::NAN, |(_, n)| n.contact_point.tip_position_m);
+        let time_s = median_time(budget, || fit(&obj, &opts));
+        out.push(HertzFit {
+            file: c.file,
+            points: obj.rows(),
+            youngs_modulus_pa: e,
+            contact_point_m: contact,
+            iterations: report.effort.iterations,
+            cost_evaluations: report.effort.cost_evaluations,
+            gradient_evaluations: report.effort.gradient_evaluations,
+            converged: report.converged,
+            time_s,
+        });
+    }
+    Ok(out)
+}
+
+/// The median time [s] of the fit of the real curve with `approach_points` points, if
+/// `fits` holds it.
+pub fn time_at(fits: &[HertzFit], approach_points: usize) -> Option<f64> {
+    let file = REAL_CURVES
+        .iter()
+        .find(|c| c.approach_points == approach_points)?
+        .file;
+    fits.iter().find(|f| f.file == file).map(|f| f.time_s)
+}

@@ -1,0 +1,349 @@
+//! The performance targets of `adhfit bench` (issue 15) and how a measured figure is judged
+//! against one: [`Target`] holds what is wanted (the bound, its unit, what would close a
+//! miss), [`TargetEntry`] the verdict on one measurement (the report's `target_status`).
+//!
+//! The factor says how far a figure is from its target in the direction that matters: for a
+//! bound from above (`≤`, times and cost ratios) it is measured / target, for a bound from
+//! below (`≥`, speed-ups) target / measured. Either way a factor ≤ 1 meets the target and a
+//! factor of 2.5 misses it 2.5-fold.
+
+use serde::Serialize;
+
+/// Whether a figure meets its target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Measured and within the target (factor ≤ 1).
+    Met,
+    /// Measured and outside the target (factor > 1).
+    Missed,
+    /// Not measured in this run (e.g. the 16 384-curve map with `--quick`).
+    NotMeasured,
+}
+
+impl Status {
+    /// The name in bench.json and bench.md: `met`, `missed`, `not_measured`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Met => "met",
+            Status::Missed => "missed",
+            Status::NotMeasured => "not_measured",
+        }
+    }
+}
+
+/// Which way a target bounds its figure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bound {
+    /// The figure must be at most the target (times, cost ratios, simulation counts).
+    AtMost,
+    /// The figure must be at least the target (speed-ups).
+    AtLeast,
+}
+
+impl Bound {
+    /// The relation as bench.md writes it: `≤` or `≥`.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Bound::AtMost => "≤",
+            Bound::AtLeast => "≥",
+        }
+    }
+}
+
+/// The unit of a figure and of its target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Unit {
+    /// Wall time [s].
+    Seconds,
+    /// A ratio of two costs or times [-].
+    Ratio,
+    /// A number of impact simulations [-].
+    Simulations,
+}
+
+impl Unit {
+    /// `x` in this unit as bench.md writes it: times in µs, ms or s (three significant
+    /// figures), ratios with `×`, counts as integers.
+    pub fn format(self, x: f64) -> String {
+        match self {
+            Unit::Seconds if x < 1e-3 => format!("{:.1} µs", x * 1e6),
+            Unit::Seconds if x < 1.0 => format!("{:.2} ms", x * 1e3),
+            Unit::Seconds => format!("{x:.2} s"),
+            Unit::Ratio => format!("{x:.2}×"),
+            Unit::Simulations => format!("{x:.0}"),
+        }
+    }
+}
+
+/// A performance target: the figure it bounds, the bound and what would close a miss.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Target {
+    /// The figure's key in bench.json's `targets` and `target_status`.
+    pub key: &'static str,
+    /// What is measured, for bench.md.
+    pub quantity: &'static str,
+    /// The target value, in `unit` [s, -, or simulations].
+    pub value: f64,
+    /// Which way it bounds the figure.
+    pub bound: Bound,
+    /// The unit of the figure and the target.
+    pub unit: Unit,
+    /// What would close a miss: the direction the measurements point to (issue 15).
+    pub to_close: &'static str,
+}
+
+/// The verdict on one figure against its target (an entry of bench.json's `target_status`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TargetEntry {
+    /// The figure's key (the map's key in bench.json, not repeated inside the entry).
+    #[serde(skip)]
+    pub key: &'static str,
+    /// What is measured.
+    pub quantity: &'static str,
+    /// The measured value in `unit`; `null` when not measured.
+    pub measured: Option<f64>,
+    /// The target value in `unit`.
+    pub target: f64,
+    /// `at_most` or `at_least`.
+    pub bound: Bound,
+    /// `seconds`, `ratio` or `simulations`.
+    pub unit: Unit,
+    /// `met`, `missed` or `not_measured`.
+    pub status: Status,
+    /// How far from the target in the direction that matters (measured / target for
+    /// `at_most`, target / measured for `at_least`): ≤ 1 met, > 1 missed by that factor;
+    /// `null` when not measured.
+    pub factor: Option<f64>,
+    /// What would close the miss; `null` unless missed.
+    pub to_close: Option<&'static str>,
+}
+
+impl Target {
+    /// Judges `measured` (`None`, or a value that is not finite: not measured) against the
+    /// target.
+    pub fn judge(&self, measured: Option<f64>) -> TargetEntry {
+        let measured = measured.filter(|m| m.is_finite());
+        let factor = measured.map(|m| match self.bound {
+            Bound::AtMost => m / self.value,
+            Bound::AtLeast => self.value / m,
+        });
+        let status = match factor {
+            None => Status::NotMeasured,
+            Some(f) if f <= 1.0 => Status::Met,
+            // A NaN factor (0 / 0) cannot be said to meet the target.
+            Some(_) => Status::Missed,
+        };
+        TargetEntry {
+            key: self.key,
+            quantity: self.quantity,
+            measured,
+            target: self.value,
+            bound: self.bound,
+            unit: self.unit,
+            status,
+            factor,
+            to_close: (status == Status::Missed).then_some(self.to_close),
+        }
+    }
+}
+
+/// What would close a miss of the Hertz fits of real curves.
+const HERTZ_CLOSE: &str = "fewer LM iterations: eliminate the linear nuisances (baseline, and \
+                           E through the Hertz prefactor) by variable projection, leaving the \
+                           contact point the only nonlinear coordinate; start least squares \
+                           from the guess instead of a robust pass when no cut-off is crossed";
+
+/// What would close a miss of the AD2 impact times.
+const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) to locate events \
+                            without re-taking steps, then one step to the event; analytic flight \
+                            through the constant-force range h ∈ (−a_F0, 0)";
+
+/// The targets of issue 15 (and today's batch target), in the order bench.md lists them.
+pub const TARGETS: [Target; 11] = [
+    Target {
+        key: "fit_hertz_6000_s",
+        quantity: "Hertz fit (E, contact point, baseline), 6000-point real JPK approach",
+        value: 1e-3,
+        bound: Bound::AtMost,
+        unit: Unit::Seconds,
+        to_close: HERTZ_CLOSE,
+    },
+    Target {
+        key: "fit_hertz_2000_s",
+        quantity: "Hertz fit, 2000-point real JPK approach",
+        value: 1e-3,
+        bound: Bound::AtMost,
+        unit: Unit::Seconds,
+        to_close: HERTZ_CLOSE,
+    },
+    Target {
+        key: "fit_hertz_10000_s",
+        quantity: "Hertz fit, 10 000-point real JPK approach",
+        value: 1e-3,
+        bound: Bound::AtMost,
+        unit: Unit::Seconds,
+        to_close: HERTZ_CLOSE,
+    },
+    Target {
+        key: "fit_2000_s",
+        quantity: "adhesive fit 4 + 2 parameters, 2000-point synthetic curve",
+        value: 1e-3,
+        bound: Bound::AtMost,
+        unit: Unit::Seconds,
+        to_close: "fewer iterations: variable projection of the linear nuisances (force \
+                   offset, slope, retract offset); least squares from a good guess instead of \
+                   a robust pass; skip edge moves when no point lies near an edge",
+    },
+    Target {
+        key: "batch_1024_2threads_s",
+        quantity: "1024 such fits on 2 threads",
+        value: 2.0,
+        bound: Bound::AtMost,
+        unit: Unit::Seconds,
+        to_close: "cheaper single fits (the 4 + 2-parameter target above)",
+    },
+    Target {
+        key: "qi_map_16384_2threads_s",
+        quantity: "128 × 128 QI map (1000-point curves) from its file, Hertz fits on 2 threads",
+        value: 10.0,
+        bound: Bound::AtMost,
+        unit: Unit::Seconds,
+        to_close: "cheaper Hertz fits (the real-curve targets above: the map is 16 384 of \
+                   them) and less per-curve overhead in reading the map",
+    },
+    Target {
+        key: "curve_jacobian_2000_over_eval",
+        quantity: "curve Jacobian (4 + 2 coordinates), 2000 points / one f64 residual evaluation",
+        value: 4.0,
+        bound: Bound::AtMost,
+        unit: Unit::Ratio,
+        to_close: "a flat row-major Jacobian buffer reused between calls (no Vec<Vec<f64>> per \
+                   call); dual directions only for the nonlinear coordinates, the linear \
+                   nuisances' columns in closed form",
+    },
+    Target {
+        key: "impact_1e-6_time_s",
+        quantity: "AD2 reference impact, every quantity within 1e-6",
+        value: 10e-6,
+        bound: Bound::AtMost,
+        unit: Unit::Seconds,
+        to_close: IMPACT_CLOSE,
+    },
+    Target {
+        key: "impact_1e-4_time_s",
+        quantity: "AD2 reference impact within 1e-4",
+        value: 6e-6,
+        bound: Bound::AtMost,
+        unit: Unit::Seconds,
+        to_close: IMPACT_CLOSE,
+    },
+    Target {
+        key: "jacobian6_over_f64",
+        quantity: "impact Jacobian, 6 parameters / f64 impact",
+        value: 3.0,
+        bound: Bound::AtMost,
+        unit: Unit::Ratio,
+        to_close: "dual numbers only where the parameters enter (the contact force), the \
+                   step control and event location in f64 on the same steps",
+    },
+    Target {
+        key: "critical_velocity_simulations",
+        quantity: "AD2 critical velocity to 1e-9 relative: impact simulations",
+        value: 8.0,
+        bound: Bound::AtMost,
+        unit: Unit::Simulations,
+        to_close: "Newton on the stuck/rebound energy margin with its exact derivative from \
+                   dual numbers, started from the closed form sqrt(2W/m_eff), instead of \
+                   bisection",
+    },
+];
+
+/// The target named `key`, if it is one of [`TARGETS`].
+pub fn target(key: &str) -> Option<&'static Target> {
+    TARGETS.iter().find(|t| t.key == key)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(bound: Bound) -> Target {
+        Target {
+            key: "x",
+            quantity: "x",
+            value: 2.0,
+            bound,
+            unit: Unit::Seconds,
+            to_close: "do less",
+        }
+    }
+
+    #[test]
+    fn a_bound_from_above_is_met_up_to_the_target_and_missed_beyond_it() {
+        let at_most = t(Bound::AtMost);
+        let met = at_most.judge(Some(1.0));
+        assert_eq!(met.status, Status::Met);
+        approx::assert_relative_eq!(met.factor.unwrap(), 0.5);
+        assert_eq!(met.to_close, None);
+        assert_eq!(at_most.judge(Some(2.0)).status, Status::Met);
+        let missed = at_most.judge(Some(5.0));
+        assert_eq!(missed.status, Status::Missed);
+        approx::assert_relative_eq!(missed.factor.unwrap(), 2.5);
+        assert_eq!(missed.to_close, Some("do less"));
+    }
+
+    #[test]
+    fn a_bound_from_below_takes_the_factor_the_other_way() {
+        let at_least = t(Bound::AtLeast);
+        let missed = at_least.judge(Some(0.5));
+        assert_eq!(missed.status, Status::Missed);
+        approx::assert_relative_eq!(missed.factor.unwrap(), 4.0);
+        let met = at_least.judge(Some(8.0));
+        assert_eq!(met.status, Status::Met);
+        approx::assert_relative_eq!(met.factor.unwrap(), 0.25);
+        // No speed-up at all misses by an infinite factor.
+        assert_eq!(at_least.judge(Some(0.0)).status, Status::Missed);
+    }
+
+    #[test]
+    fn no_figure_or_a_non_finite_one_is_not_measured() {
+        for m in [None, Some(f64::NAN), Some(f64::INFINITY)] {
+            let e = t(Bound::AtMost).judge(m);
+            assert_eq!(e.status, Status::NotMeasured, "{m:?}");
+            assert_eq!((e.measured, e.factor, e.to_close), (None, None, None));
+        }
+    }
+
+    #[test]
+    fn the_catalogue_holds_every_issue_15_key_once_with_a_note() {
+        for key in [
+            "fit_hertz_6000_s",
+            "fit_2000_s",
+            "qi_map_16384_2threads_s",
+            "curve_jacobian_2000_over_eval",
+            "impact_1e-6_time_s",
+            "impact_1e-4_time_s",
+            "jacobian6_over_f64",
+            "critical_velocity_simulations",
+        ] {
+            assert_eq!(TARGETS.iter().filter(|t| t.key == key).count(), 1, "{key}");
+        }
+        assert!(TARGETS
+            .iter()
+            .all(|t| t.value > 0.0 && !t.to_close.is_empty()));
+        approx::assert_relative_eq!(target("fit_hertz_6000_s").unwrap().value, 1e-3);
+        assert!(target("nothing").is_none());
+    }
+
+    #[test]
+    fn units_format_as_the_report_writes_them() {
+        assert_eq!(Unit::Seconds.format(2.5e-6), "2.5 µs");
+        assert_eq!(Unit::Seconds.format(3.25e-3), "3.25 ms");
+        assert_eq!(Unit::Seconds.format(12.0), "12.00 s");
+        assert_eq!(Unit::Ratio.format(3.456), "3.46×");
+        assert_eq!(Unit::Simulations.format(32.0), "32");
+    }
+}
