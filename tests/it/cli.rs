@@ -557,6 +557,106 @@ fn bench_quick_writes_the_report_with_the_contract_keys() {
     assert!(v["targets"]["batch_1024_2threads_s"].is_null());
     let svg = std::fs::read_to_string(out.join("bench.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("AD2 dopri5"));
+    bench_targets_are_reported(&v, &std::fs::read_to_string(out.join("bench.md")).unwrap());
+}
+
+/// Issue 15's acceptance on a quick report `v` (and its markdown `md`): every target key in
+/// `targets` and, judged, in `target_status`; the quick map not passed off as the 128 × 128
+/// figure; the Hertz fits on the real curves' points with the modulus of an independent fit.
+fn bench_targets_are_reported(v: &serde_json::Value, md: &str) {
+    let keys = [
+        "fit_hertz_6000_s",
+        "fit_hertz_2000_s",
+        "fit_hertz_10000_s",
+        "fit_2000_s",
+        "qi_map_16384_2threads_s",
+        "curve_jacobian_2000_over_eval",
+        "impact_1e-6_time_s",
+        "impact_1e-4_time_s",
+        "jacobian6_over_f64",
+        "critical_velocity_simulations",
+    ];
+    for k in keys {
+        assert!(v["targets"].get(k).is_some(), "targets.{k}");
+        let e = &v["target_status"][k];
+        for f in [
+            "quantity", "measured", "target", "bound", "unit", "status", "factor",
+        ] {
+            assert!(e.get(f).is_some(), "target_status.{k}.{f}");
+        }
+        let status = e["status"].as_str().unwrap();
+        assert!(md.contains(&format!("`{k}`")), "bench.md lists {k}");
+        if k == "qi_map_16384_2threads_s" {
+            assert_eq!(status, "not_measured", "the quick map is 8 × 8");
+            continue;
+        }
+        // Measured: the factor is the figure over the target, a miss says what would close it.
+        let (m, t) = (
+            e["measured"].as_f64().unwrap(),
+            e["target"].as_f64().unwrap(),
+        );
+        approx::assert_relative_eq!(e["factor"].as_f64().unwrap(), m / t, max_relative = 1e-12);
+        approx::assert_relative_eq!(m, v["targets"][k].as_f64().unwrap(), max_relative = 1e-12);
+        assert_eq!(status, if m <= t { "met" } else { "missed" }, "{k}");
+        assert_eq!(e["to_close"].is_string(), status == "missed", "{k}");
+    }
+    let map = &v["qi_map"];
+    assert_eq!(
+        (map["nx"].as_u64(), map["curves"].as_u64()),
+        (Some(8), Some(64))
+    );
+    assert_eq!(map["points_per_curve"].as_u64(), Some(1000));
+    assert_eq!(
+        v["targets"]["critical_velocity_simulations"],
+        v["critical_velocity"]["simulations"]
+    );
+    let hertz = v["hertz"].as_array().unwrap();
+    let points: Vec<u64> = hertz
+        .iter()
+        .map(|h| h["points"].as_u64().unwrap())
+        .collect();
+    assert_eq!(points, [2000, 6000, 10000]);
+    // The 6000-point curve is the README's: its E is that of scipy's independent fit of
+    // the same points (data/afm/force-save-example.hertz.json), as tests/it/probe.rs holds
+    // `adhfit fit` to it.
+    let reference: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(data("data/afm/force-save-example.hertz.json")).unwrap(),
+    )
+    .unwrap();
+    let example = hertz
+        .iter()
+        .find(|h| h["file"] == "force-save-example.jpk-force")
+        .unwrap();
+    approx::assert_relative_eq!(
+        example["youngs_modulus_pa"].as_f64().unwrap(),
+        reference["youngs_modulus_pa"].as_f64().unwrap(),
+        max_relative = 1e-4
+    );
+}
+
+#[test]
+fn bench_hertz_only_measures_the_real_curve_fits_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("report");
+    adhfit()
+        .args(["bench", "--quick", "--hertz-only", "--output"])
+        .arg(&out)
+        .assert()
+        .success();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("bench.json")).unwrap()).unwrap();
+    assert_eq!(v["scope"], "hertz_fits");
+    assert_eq!(v["impact"].as_array().map(Vec::len), Some(0));
+    assert_eq!(v["hertz"].as_array().map(Vec::len), Some(3));
+    for (k, e) in v["target_status"].as_object().unwrap() {
+        let measured = e["status"] != "not_measured";
+        assert_eq!(
+            measured,
+            k.starts_with("fit_hertz_"),
+            "{k}: {}",
+            e["status"]
+        );
+    }
 }
 
 #[test]
