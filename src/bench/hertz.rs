@@ -17,7 +17,7 @@
 use serde::Serialize;
 
 use crate::bench::scratch::Scratch;
-use crate::bench::workprecision::median_time;
+use crate::bench::workprecision::{median_time, paired_median_times};
 use crate::error::{Error, Result};
 use crate::fit::{fit, FitModel, FitPlan, Quantity};
 use crate::io::ProbeSettings;
@@ -81,6 +81,22 @@ pub struct HertzFit {
     pub converged: bool,
     /// Median wall time [s] of the fit call.
     pub time_s: f64,
+    /// Median wall time [s] of one f64 residual evaluation of the objective at the solution.
+    pub residuals_s: f64,
+    /// Median wall time [s] of one Jacobian evaluation (with its residuals) at the solution.
+    pub jacobian_s: f64,
+}
+
+impl HertzFit {
+    /// The share of the fit's time its evaluations account for [-]: (residual evaluations ×
+    /// their time + Jacobian evaluations × theirs) / the fit's time. Near 1 the time is in
+    /// the evaluations (fewer or cheaper ones close a miss); well below 1 it is in the
+    /// strategy around them.
+    pub fn evaluation_share(&self) -> f64 {
+        (self.cost_evaluations as f64 * self.residuals_s
+            + self.gradient_evaluations as f64 * self.jacobian_s)
+            / self.time_s
+    }
 }
 
 /// The plan of `adhfit fit --radius 5e-6 --poisson 0.5 --model hertz --free E` (also the
@@ -99,7 +115,8 @@ pub fn hertz_plan() -> FitPlan {
 }
 
 /// Fits each of [`REAL_CURVES`] once for its figures, then times the fit call for `budget`
-/// seconds (at least 5 runs) and keeps the median.
+/// seconds (at least 5 runs) and keeps the median; also the objective's residuals and
+/// Jacobian at the solution (a fifth of `budget`), to tell how much of the fit they take.
 ///
 /// # Errors
 /// The scratch directory cannot be written, or a curve cannot be read or fitted.
@@ -123,6 +140,9 @@ pub fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
             .first()
             .map_or(f64::NAN, |(_, n)| n.contact_point.tip_position_m);
         let time_s = median_time(budget, || fit(&obj, &opts));
+        let u = &report.solution;
+        let (residuals_s, jacobian_s) =
+            paired_median_times(budget / 5.0, || obj.residuals(u), || obj.jacobian(u));
         out.push(HertzFit {
             file: c.file,
             points: obj.rows(),
@@ -133,6 +153,8 @@ pub fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
             gradient_evaluations: report.effort.gradient_evaluations,
             converged: report.converged,
             time_s,
+            residuals_s,
+            jacobian_s,
         });
     }
     Ok(out)
@@ -146,4 +168,50 @@ pub fn time_at(fits: &[HertzFit], approach_points: usize) -> Option<f64> {
         .find(|c| c.approach_points == approach_points)?
         .file;
     fits.iter().find(|f| f.file == file).map(|f| f.time_s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_evaluations_share_is_their_summed_time_over_the_fit() {
+        let h = HertzFit {
+            file: "x",
+            points: 6000,
+            youngs_modulus_pa: 1.0,
+            contact_point_m: 0.0,
+            iterations: 9,
+            cost_evaluations: 10,
+            gradient_evaluations: 5,
+            converged: true,
+            time_s: 40e-3,
+            residuals_s: 1e-3,
+            jacobian_s: 2e-3,
+        };
+        // (10 × 1 ms + 5 × 2 ms) / 40 ms.
+        approx::assert_relative_eq!(h.evaluation_share(), 0.5, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn sizes_name_their_curves() {
+        let fit = |file, time_s| HertzFit {
+            file,
+            points: 0,
+            youngs_modulus_pa: 1.0,
+            contact_point_m: 0.0,
+            iterations: 0,
+            cost_evaluations: 0,
+            gradient_evaluations: 0,
+            converged: true,
+            time_s,
+            residuals_s: 0.0,
+            jacobian_s: 0.0,
+        };
+        let fits = [fit(REAL_CURVES[1].file, 3.0), fit(REAL_CURVES[0].file, 2.0)];
+        approx::assert_relative_eq!(time_at(&fits, 2000).unwrap(), 2.0);
+        approx::assert_relative_eq!(time_at(&fits, 6000).unwrap(), 3.0);
+        assert_eq!(time_at(&fits, 10000), None);
+        assert_eq!(time_at(&fits, 1234), None);
+    }
 }

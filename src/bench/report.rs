@@ -10,7 +10,7 @@ use serde::{Serialize, Serializer};
 
 use crate::bench::hertz::HertzFit;
 use crate::bench::map::MapRun;
-use crate::bench::target::{Status, TargetEntry, TARGETS};
+use crate::bench::target::{Status, TargetEntry, Unit, TARGETS};
 use crate::bench::workprecision::{cheapest, Failure, ImpactPoint};
 use crate::contact::model::Model;
 use crate::impact::Critical;
@@ -299,18 +299,28 @@ impl Report {
                 "\nHertz fits of the shipped real JPK curves (R = 5 µm, ν = 0.5, free E, \
                  contact point, baseline; approach only; median of the fit call):\n"
             );
-            let _ = writeln!(s, "| file | points | E | iterations | time |");
-            let _ = writeln!(s, "| --- | --- | --- | --- | --- |");
+            let _ = writeln!(
+                s,
+                "| file | points | E | iterations | residuals, Jacobians | time | one residual, \
+                 one Jacobian | evaluations' share |"
+            );
+            let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- |");
+            let sec = |x| Unit::Seconds.format(x);
             for h in &self.hertz {
                 let _ = writeln!(
                     s,
-                    "| {} | {} | {:.6e} Pa | {}{} | {} |",
+                    "| {} | {} | {:.6e} Pa | {}{} | {}, {} | {} | {}, {} | {:.0} % |",
                     h.file,
                     h.points,
                     h.youngs_modulus_pa,
                     h.iterations,
                     if h.converged { "" } else { " (not converged)" },
-                    crate::bench::target::Unit::Seconds.format(h.time_s)
+                    h.cost_evaluations,
+                    h.gradient_evaluations,
+                    sec(h.time_s),
+                    sec(h.residuals_s),
+                    sec(h.jacobian_s),
+                    100.0 * h.evaluation_share()
                 );
             }
         }

@@ -150,11 +150,14 @@ impl Target {
     }
 }
 
-/// What would close a miss of the Hertz fits of real curves.
-const HERTZ_CLOSE: &str = "fewer LM iterations: eliminate the linear nuisances (baseline, and \
-                           E through the Hertz prefactor) by variable projection, leaving the \
-                           contact point the only nonlinear coordinate; start least squares \
-                           from the guess instead of a robust pass when no cut-off is crossed";
+/// What would close a miss of the Hertz fits of real curves (bench.md's Hertz table shows
+/// where their time goes).
+const HERTZ_CLOSE: &str = "cheaper Jacobians, which take most of the fit (5–15× a residual \
+                           evaluation: one Vec per row): a flat buffer reused between \
+                           iterations, or the three Hertz columns in closed form; and fewer \
+                           LM iterations: variable projection of the baseline (and of E, \
+                           linear through the Hertz prefactor), leaving the contact point the \
+                           only nonlinear coordinate";
 
 /// What would close a miss of the AD2 impact times.
 const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) to locate events \
