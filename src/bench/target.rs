@@ -152,12 +152,13 @@ impl Target {
 
 /// What would close a miss of the Hertz fits of real curves (bench.md's Hertz table shows
 /// where their time goes).
-const HERTZ_CLOSE: &str = "cheaper Jacobians, which take most of the fit (5–15× a residual \
-                           evaluation: one Vec per row): a flat buffer reused between \
-                           iterations, or the three Hertz columns in closed form; and fewer \
-                           LM iterations: variable projection of the baseline (and of E, \
-                           linear through the Hertz prefactor), leaving the contact point the \
-                           only nonlinear coordinate";
+const HERTZ_CLOSE: &str = "cheaper Jacobians (each costs several residual evaluations, one \
+                           Vec per row; bench.md's Hertz table gives the share of the fit the \
+                           evaluations take): a flat buffer reused between iterations, or the \
+                           three Hertz columns in closed form; fewer LM iterations: variable \
+                           projection of the baseline (and of E, linear through the Hertz \
+                           prefactor), leaving the contact point the only nonlinear \
+                           coordinate; less strategy around the evaluations (the rest)";
 
 /// What would close a miss of the AD2 impact times.
 const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) to locate events \
