@@ -28,9 +28,11 @@ use argmin::core::{
 };
 use argmin::{argmin_error, kv};
 
+use crate::fit::rows::Rows;
+
 /// The iteration state of [`LevenbergMarquardt`]: parameters, gradient `Jᵀr`, Jacobian, no
 /// Hessian, residuals and cost `½‖r‖²`.
-pub type LmState = IterState<Vec<f64>, Vec<f64>, Vec<Vec<f64>>, (), Vec<f64>, f64>;
+pub type LmState = IterState<Vec<f64>, Vec<f64>, Rows, (), Vec<f64>, f64>;
 
 const LAMBDA0: f64 = 1e-3; // initial damping, relative to D
 const RHO_ACCEPT: f64 = 1e-3; // accept a step with a larger gain ratio
@@ -267,12 +269,12 @@ impl LevenbergMarquardt {
 
     /// Store `JᵀJ`, update `D` and set the zero-residual / gtol exits (the gradient test
     /// without the coordinates held at a bound); returns `Jᵀr`.
-    fn absorb(&mut self, jac: &[Vec<f64>], r: &[f64], x: &[f64]) -> Result<Vec<f64>, Error> {
+    fn absorb(&mut self, jac: &Rows, r: &[f64], x: &[f64]) -> Result<Vec<f64>, Error> {
         let n = x.len();
-        if jac.len() != r.len() || jac.iter().any(|row| row.len() != n) {
+        if jac.rows() != r.len() || jac.cols() != n {
             return Err(violated(format!("Jacobian is not {} x {n}", r.len())));
         }
-        if jac.iter().flatten().any(|v| !v.is_finite()) {
+        if jac.entries().iter().any(|v| !v.is_finite()) {
             return Err(violated("Jacobian is not finite".into()));
         }
         let (mut jtj, mut g) = (vec![vec![0.0; n]; n], vec![0.0; n]);
@@ -292,12 +294,13 @@ impl LevenbergMarquardt {
             .filter(|&i| jtj[i][i] > 0.0 && !held[i])
             .map(|i| g[i].abs() / (jtj[i][i].sqrt() * rnorm))
             .fold(0.0, f64::max);
-        if 0.5 * rnorm * rnorm <= 1e-300 {
+        self.jtj = jtj;
+        let cost = 0.5 * rnorm * rnorm;
+        if cost <= 1e-300 {
             self.exit = Some(Exit::ZeroResidual);
         } else if cosine <= self.gtol {
             self.exit = Some(Exit::Orthogonal);
         }
-        self.jtj = jtj;
         Ok(g)
     }
 }
@@ -368,7 +371,7 @@ fn cholesky_solve(mut a: Vec<Vec<f64>>, b: &[f64]) -> Option<Vec<f64>> {
 impl<O> Solver<O, LmState> for LevenbergMarquardt
 where
     O: Operator<Param = Vec<f64>, Output = Vec<f64>>
-        + Jacobian<Param = Vec<f64>, Jacobian = Vec<Vec<f64>>>
+        + Jacobian<Param = Vec<f64>, Jacobian = Rows>
         + Walls,
 {
     fn name(&self) -> &str {
@@ -551,9 +554,9 @@ mod tests {
 
     impl Jacobian for Ls<'_> {
         type Param = Vec<f64>;
-        type Jacobian = Vec<Vec<f64>>;
-        fn jacobian(&self, x: &Vec<f64>) -> Result<Vec<Vec<f64>>, Error> {
-            Ok((self.1)(x))
+        type Jacobian = Rows;
+        fn jacobian(&self, x: &Vec<f64>) -> Result<Rows, Error> {
+            Ok(Rows::from_rows(&(self.1)(x), x.len()))
         }
     }
 
@@ -590,9 +593,12 @@ mod tests {
 
     impl Jacobian for Wall {
         type Param = Vec<f64>;
-        type Jacobian = Vec<Vec<f64>>;
-        fn jacobian(&self, _x: &Vec<f64>) -> Result<Vec<Vec<f64>>, Error> {
-            Ok(vec![vec![1.0, 0.5], vec![0.0, 3.0], vec![0.0, 0.0]])
+        type Jacobian = Rows;
+        fn jacobian(&self, _x: &Vec<f64>) -> Result<Rows, Error> {
+            Ok(Rows::from_rows(
+                &[vec![1.0, 0.5], vec![0.0, 3.0], vec![0.0, 0.0]],
+                2,
+            ))
         }
     }
 
@@ -635,9 +641,9 @@ mod tests {
 
     impl Jacobian for Bounded {
         type Param = Vec<f64>;
-        type Jacobian = Vec<Vec<f64>>;
-        fn jacobian(&self, _x: &Vec<f64>) -> Result<Vec<Vec<f64>>, Error> {
-            Ok(vec![vec![1.0, 0.5], vec![0.0, 3.0]])
+        type Jacobian = Rows;
+        fn jacobian(&self, _x: &Vec<f64>) -> Result<Rows, Error> {
+            Ok(Rows::from_rows(&[vec![1.0, 0.5], vec![0.0, 3.0]], 2))
         }
     }
 

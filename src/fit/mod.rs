@@ -21,6 +21,7 @@ pub mod problem;
 pub mod quality;
 pub mod quantity;
 pub mod report;
+pub mod rows;
 pub mod select;
 pub mod setup;
 pub mod starts;

@@ -23,6 +23,7 @@ use crate::error::{Error, Result};
 use crate::fit::experiment::{dispatch, Context, Experiment, Values};
 use crate::fit::model::FitModel;
 use crate::fit::quantity::{Free, ParameterSet};
+use crate::fit::rows::Rows;
 use crate::impact::scene::Scene;
 use crate::impact::Options;
 use crate::io::scenario::Scenario;
@@ -385,8 +386,14 @@ impl Objective {
     /// numbers through the same laws and integrator (one pass per experiment, as many
     /// derivative directions as the experiment depends on).
     pub fn jacobian(&self, u: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
+        let (r, jac) = self.jacobian_rows(u)?;
+        Ok((r, jac.to_rows()))
+    }
+
+    /// [`Objective::jacobian`] in one row-major buffer (what the optimiser takes).
+    pub fn jacobian_rows(&self, u: &[f64]) -> Result<(Vec<f64>, Rows)> {
         let mut r = vec![0.0; self.rows];
-        let mut jac = vec![vec![0.0; self.cols]; self.rows];
+        let mut jac = Rows::zeros(self.rows, self.cols);
         for k in 0..self.experiments.len() {
             let n = self.set.len() + self.dual_nuisance(k);
             macro_rules! go {
@@ -425,7 +432,7 @@ impl Objective {
         k: usize,
         u: &[f64],
         r: &mut [f64],
-        jac: &mut [Vec<f64>],
+        jac: &mut Rows,
     ) -> Result<()> {
         type D<const N: usize> = DualSVec64<N>;
         let seed = |i: usize, v: f64| D::<N>::new(v, Derivative::derivative_generic(Const, U1, i));
@@ -457,15 +464,16 @@ impl Objective {
             let row = b.row + i;
             r[row] = (m.re - b.data[i]) * b.scale[i];
             let eps = m.eps.unwrap_generic(Const::<N>, U1);
+            let out = jac.row_mut(row);
             for j in 0..np {
-                jac[row][j] = eps[j] * b.scale[i];
+                out[j] = eps[j] * b.scale[i];
             }
             for j in 0..nd {
-                jac[row][col + j] = eps[np + j] * b.scale[i];
+                out[col + j] = eps[np + j] * b.scale[i];
             }
             for l in &linear {
                 let j = l.nuisance;
-                jac[row][col + j] = l.derivative[i] * scales[j] * b.scale[i];
+                out[col + j] = l.derivative[i] * scales[j] * b.scale[i];
             }
         }
         Ok(())

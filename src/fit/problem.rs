@@ -9,6 +9,7 @@ use crate::fit::levenberg::{LevenbergMarquardt, LmState, Walls};
 use crate::fit::objective::Objective;
 use crate::fit::options::FitOptions;
 use crate::fit::quantity::Quantity;
+use crate::fit::rows::Rows;
 
 /// The objective as argmin sees it; with `cauchy = Some(c)` the residuals are mapped to
 /// `c sign(r) sqrt(ln(1 + (r/c)²))`, so that least squares on them minimises the Cauchy loss
@@ -46,7 +47,7 @@ fn shift_edges(obj: &Objective, x: &[f64], sign: f64) -> Vec<f64> {
 
 /// The Jacobian with respect to the contact coordinates from that with respect to `u`:
 /// ∂r/∂v_a = ∂r/∂u_a − Σ_k ∂r/∂e_k (da/du_a)/L_k for the a_F0 coordinate; others unchanged.
-fn jacobian_in_contact(obj: &Objective, u: &[f64], jac: &mut [Vec<f64>]) {
+fn jacobian_in_contact(obj: &Objective, u: &[f64], jac: &mut Rows) {
     let Some(ia) = obj.set.position(Quantity::AF0) else {
         return;
     };
@@ -120,15 +121,15 @@ impl Walls for Problem<'_> {
 
 impl Jacobian for Problem<'_> {
     type Param = Vec<f64>;
-    type Jacobian = Vec<Vec<f64>>;
-    fn jacobian(&self, v: &Vec<f64>) -> std::result::Result<Vec<Vec<f64>>, argmin::core::Error> {
+    type Jacobian = Rows;
+    fn jacobian(&self, v: &Vec<f64>) -> std::result::Result<Rows, argmin::core::Error> {
         let u = self.coordinates(v);
-        let (r, mut jac) = self.obj.jacobian(&u)?;
+        let (r, mut jac) = self.obj.jacobian_rows(&u)?;
         if self.cauchy.is_some() {
             jacobian_in_contact(self.obj, &u, &mut jac);
         }
         if let Some(c) = self.cauchy {
-            for (x, row) in r.iter().zip(&mut jac) {
+            for (x, row) in r.iter().zip(jac.iter_mut()) {
                 let d = cauchy(*x, c).1;
                 row.iter_mut().for_each(|v| *v *= d);
             }
@@ -243,8 +244,9 @@ mod tests {
         for (a, b) in from_contact(&obj, &v).iter().zip(&u) {
             assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0));
         }
-        let (_, mut jac) = obj.jacobian(&u).unwrap();
-        jacobian_in_contact(&obj, &u, &mut jac);
+        let (_, mut rows) = obj.jacobian_rows(&u).unwrap();
+        jacobian_in_contact(&obj, &u, &mut rows);
+        let jac = rows.to_rows();
         let h = 1e-6;
         for j in 0..v.len() {
             let (mut a, mut b) = (v.clone(), v.clone());
