@@ -1,5 +1,6 @@
-//! `adhfit critical-velocity`: the critical sticking velocity of each model by bisection on
-//! simulated impacts, beside the closed form sqrt(2W/m), as a table or JSON.
+//! `adhfit critical-velocity`: the critical sticking velocity of each model by safeguarded
+//! Newton on simulated impacts (the escape margin and its exact derivative from dual numbers),
+//! beside the closed form sqrt(2W/m), as a table or JSON.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -27,7 +28,8 @@ pub struct CriticalArgs {
         default_value = "ad2"
     )]
     model: ModelsArg,
-    /// Relative width of the final bisection bracket.
+    /// Relative tolerance: the search stops when its Newton step, or its bracket of stuck and
+    /// rebound speeds, is narrower than this fraction of the speed.
     #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
     rel_tol: f64,
     /// Print a JSON array of {model, simulated_m_s, closed_form_m_s, simulations} instead of

@@ -232,6 +232,32 @@ fn critical_velocity_matches_closed_form() {
         .stdout(predicate::str::contains("0.7086288"));
 }
 
+/// Issue 15: the JSON `simulations` counts the impacts of the Newton search, at most 8 at the
+/// default 1e-9 (the bisection took 32), and one for AnD, which never sticks.
+#[test]
+fn critical_velocity_json_counts_at_most_8_impacts() {
+    let out = adhfit()
+        .args([
+            "critical-velocity",
+            scenario().as_str(),
+            "--model",
+            "all",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for row in v.as_array().unwrap() {
+        let n = row["simulations"].as_u64().unwrap();
+        if row["model"] == "AnD" {
+            assert_eq!(n, 1);
+        } else {
+            assert!((1..=8).contains(&n), "{row}");
+        }
+    }
+}
+
 #[test]
 fn failed_simulation_exits_1_and_setting_conflicts_exit_2() {
     let dir = tempfile::tempdir().unwrap();
@@ -844,7 +870,7 @@ fn json_on_stdout_for_every_command_and_a_directory_as_a_joint_fit() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let ad2 = &v[2];
     assert_eq!(ad2["model"], "AD2");
-    // Bisection on simulated impacts against sqrt(2W/m_eff) (MODEL.md eq. 5).
+    // The search on simulated impacts against sqrt(2W/m_eff) (MODEL.md eq. 5).
     let (s, c) = (
         ad2["simulated_m_s"].as_f64().unwrap(),
         ad2["closed_form_m_s"].as_f64().unwrap(),

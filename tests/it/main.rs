@@ -7,6 +7,7 @@ mod closed_forms;
 mod common;
 mod contact_point;
 mod convergence;
+mod critical;
 mod figures;
 mod fit;
 mod fit_defects;
