@@ -93,7 +93,7 @@ pub enum SimulationFailure {
         /// What is missing.
         reason: String,
     },
-    /// A search over simulations (the critical velocity's bisection) found no answer.
+    /// A search over simulations (the critical velocity's Newton search) found no answer.
     Search(String),
 }
 

@@ -21,7 +21,7 @@ pub struct Options {
     /// Limit on accepted steps.
     pub max_steps: u64,
     /// Stop as soon as the outcome is decided (at the first maximum overlap the energy tells
-    /// whether the particle will escape), e.g. for critical-velocity bisection.
+    /// whether the particle will escape), e.g. for the critical-velocity search.
     pub stop_at_verdict: bool,
     /// After a stuck verdict, follow the particle as it bounces in the attraction well (each
     /// new contact dissipates W again) until it can no longer leave the contact: at a maximum
