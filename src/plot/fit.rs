@@ -27,6 +27,7 @@ use crate::plot::chart::{
 };
 use crate::plot::clip::clip;
 use crate::plot::labels::{quantity, LENGTH_PREFIXES, VALUE_PREFIXES};
+use crate::plot::palette::{BLUE, BLUE_DATA, RED, RED_DATA};
 use crate::plot::zoom::{FittedCurve, Span};
 use crate::plot::{err, range};
 
@@ -35,12 +36,6 @@ const WIDTH: u32 = 900;
 /// Height of one curve's three panels [px].
 const ROW: u32 = 900;
 
-const BLUE: RGBColor = RGBColor(40, 90, 200);
-const RED: RGBColor = RGBColor(200, 50, 40);
-/// Measured points: the segment's colour halfway to white, opaque (markers on top of each
-/// other then look like one, which is what lets the decimation drop them).
-const BLUE_DATA: RGBColor = RGBColor(140, 170, 228);
-const RED_DATA: RGBColor = RGBColor(228, 150, 145);
 /// Points outside the fitting range.
 const GREY: RGBColor = RGBColor(175, 175, 175);
 /// The fitted overlap range.

@@ -22,6 +22,7 @@ use crate::plot::chart::{
 };
 use crate::plot::clip::Rect;
 use crate::plot::labels::{prefix_for, quantity, sig, VALUE_PREFIXES};
+use crate::plot::palette::{BLUE, BLUE_DATA, RED, RED_DATA};
 use crate::plot::{err, range};
 
 /// Figure width [px]: two loop panels side by side.
@@ -40,11 +41,6 @@ const MAX_STICK_MARKS: usize = 12;
 /// positions smaller than that does not make reversals.
 const REVERSAL_SHARE: f64 = 0.02;
 
-const BLUE: RGBColor = RGBColor(40, 90, 200);
-const RED: RGBColor = RGBColor(200, 50, 40);
-/// Measured points: the branch's colour halfway to white, opaque.
-const BLUE_DATA: RGBColor = RGBColor(150, 178, 232);
-const RED_DATA: RGBColor = RGBColor(232, 158, 152);
 /// Measured friction on the loading branch: lighter than the model's blue, so the fitted
 /// value's black cross on it shows.
 const BLUE_MARKER: RGBColor = RGBColor(110, 150, 225);

@@ -21,6 +21,7 @@ mod impact;
 pub(crate) mod labels;
 mod lateral;
 mod lateral_fit;
+mod palette;
 mod viridis;
 mod zoom;
 
