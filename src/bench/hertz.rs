@@ -83,7 +83,8 @@ pub struct HertzFit {
     pub time_s: f64,
     /// Median wall time [s] of one f64 residual evaluation of the objective at the solution.
     pub residuals_s: f64,
-    /// Median wall time [s] of one Jacobian evaluation (with its residuals) at the solution.
+    /// Median wall time [s] of one Jacobian evaluation (with its residuals; the row-major
+    /// buffer the optimiser takes) at the solution.
     pub jacobian_s: f64,
 }
 
@@ -142,7 +143,7 @@ pub fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
         let time_s = median_time(budget, || fit(&obj, &opts));
         let u = &report.solution;
         let (residuals_s, jacobian_s) =
-            paired_median_times(budget / 5.0, || obj.residuals(u), || obj.jacobian(u));
+            paired_median_times(budget / 5.0, || obj.residuals(u), || obj.jacobian_rows(u));
         out.push(HertzFit {
             file: c.file,
             points: obj.rows(),

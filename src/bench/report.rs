@@ -48,8 +48,9 @@ pub struct Targets {
     /// Wall time [s] of the Hertz fits of a 128 × 128 map of 1000-point curves from its file on
     /// 2 threads (`bench::map`; not measured with `--quick`: `None`).
     pub qi_map_16384_2threads_s: Option<f64>,
-    /// Median time of the objective's Jacobian (4 + 2 coordinates) on the 2000-point curve
-    /// over that of its f64 residuals, timed alternately [-]. Both calls run the whole
+    /// Median time of the objective's Jacobian (4 + 2 coordinates; `Objective::jacobian_rows`,
+    /// the row-major buffer the optimiser takes) on the 2000-point curve over that of its f64
+    /// residuals, timed alternately [-]. Both calls run the whole
     /// objective (prediction, fitting range, weights), so the ratio is the cost of the
     /// dual-number directions.
     pub curve_jacobian_2000_over_eval: Option<f64>,

@@ -136,7 +136,7 @@ fn measure_the_rest(
     let params = obj.params(&u);
     let curve_eval = median_time(budget, || path_force(&params, Model::AD2.normal, &h));
     let (residuals, jacobian) =
-        paired_median_times(budget * 3.0, || obj.residuals(&u), || obj.jacobian(&u));
+        paired_median_times(budget * 3.0, || obj.residuals(&u), || obj.jacobian_rows(&u));
     targets.curve_eval_2000_s = Some(curve_eval);
     targets.curve_jacobian_2000_over_eval = Some(jacobian / residuals);
     targets.curve_jacobian_2000_over_path_force = Some(jacobian / curve_eval);

@@ -152,13 +152,13 @@ impl Target {
 
 /// What would close a miss of the Hertz fits of real curves (bench.md's Hertz table shows
 /// where their time goes).
-const HERTZ_CLOSE: &str = "cheaper Jacobians (each costs several residual evaluations, one \
-                           Vec per row; bench.md's Hertz table gives the share of the fit the \
-                           evaluations take): a flat buffer reused between iterations, or the \
-                           three Hertz columns in closed form; fewer LM iterations: variable \
-                           projection of the baseline (and of E, linear through the Hertz \
-                           prefactor), leaving the contact point the only nonlinear \
-                           coordinate; less strategy around the evaluations (the rest)";
+const HERTZ_CLOSE: &str = "cheaper Jacobians (each costs several residual evaluations; \
+                           bench.md's Hertz table gives the share of the fit the evaluations \
+                           take): the three Hertz columns in closed form, or dual numbers for \
+                           the contact point alone; fewer LM iterations: variable projection \
+                           of the baseline (and of E, linear through the Hertz prefactor), \
+                           leaving the contact point the only nonlinear coordinate; less \
+                           strategy around the evaluations (the rest of the time)";
 
 /// What would close a miss of the AD2 impact times.
 const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) to locate events \
@@ -224,9 +224,9 @@ pub const TARGETS: [Target; 11] = [
         value: 4.0,
         bound: Bound::AtMost,
         unit: Unit::Ratio,
-        to_close: "a flat row-major Jacobian buffer reused between calls (no Vec<Vec<f64>> per \
-                   call); dual directions only for the nonlinear coordinates, the linear \
-                   nuisances' columns in closed form",
+        to_close: "dual directions only for the nonlinear coordinates, the linear nuisances' \
+                   columns in closed form; the row buffer reused between iterations, JᵀJ and \
+                   Jᵀr accumulated while the rows are produced",
     },
     Target {
         key: "impact_1e-6_time_s",
