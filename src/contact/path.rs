@@ -13,9 +13,22 @@ use crate::real::Real;
 /// back up), detachment after contact ends; leaving the range ends the cycle.
 pub fn path_force<T: Real>(p: &Params<T>, model: NormalModel, h: &[T]) -> Vec<T> {
     let mut out = Vec::with_capacity(h.len());
+    path_force_into(p, model, h.iter().copied(), &mut out);
+    out
+}
+
+/// [`path_force`] of the overlaps `h` [m] appended to `out`, without an overlap or force
+/// vector of its own (a fit's Jacobian of a long curve allocates once instead of three
+/// times).
+pub fn path_force_into<T: Real>(
+    p: &Params<T>,
+    model: NormalModel,
+    h: impl IntoIterator<Item = T>,
+    out: &mut Vec<T>,
+) {
     let mut branch = Branch::Approach;
     let mut prev = T::zero();
-    for &hi in h {
+    for hi in h {
         let (x, in_range) = (hi.re(), hi.re() > -p.a_f0.re());
         branch = match branch {
             Branch::Approach | Branch::Detachment { .. } if !in_range => Branch::Approach,
@@ -43,7 +56,6 @@ pub fn path_force<T: Real>(p: &Params<T>, model: NormalModel, h: &[T]) -> Vec<T>
         });
         prev = hi;
     }
-    out
 }
 
 #[cfg(test)]

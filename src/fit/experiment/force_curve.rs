@@ -9,7 +9,7 @@ use crate::afm::curve::{min_max, ForceCurve};
 use crate::afm::features::{check_units, features};
 use crate::afm::noise::{baseline_noise, NoiseEstimate, NoiseMethod};
 use crate::contact::params::Params;
-use crate::contact::path::path_force;
+use crate::contact::path::path_force_into;
 use crate::error::Result;
 use crate::fit::experiment::contact::ContactSettings;
 use crate::fit::experiment::measurement::{
@@ -216,19 +216,19 @@ impl Measurement for CurveTarget {
                 NuisanceKind::RetractOffset => ret = Some(v),
             }
         }
-        let h: Vec<T> = self.curve.h.iter().map(|&h| c::<T>(h) - off).collect();
-        let f = path_force(p, ctx.scene.model.normal, &h);
+        let start = out.len();
+        let h = self.curve.h.iter().map(|&h| c::<T>(h) - off);
+        path_force_into(p, ctx.scene.model.normal, h, out);
         let n_app = self.curve.retract_start;
-        out.extend(self.curve.h.iter().zip(f).enumerate().map(|(i, (&hd, f))| {
-            let mut v = f + f0;
+        for (i, (v, &hd)) in out[start..].iter_mut().zip(&self.curve.h).enumerate() {
+            *v += f0;
             if let Some(s) = slope {
-                v += s * hd;
+                *v += s * hd;
             }
-            match ret {
-                Some(r) if i >= n_app => v + r,
-                _ => v,
+            if let (Some(r), true) = (ret, i >= n_app) {
+                *v += r;
             }
-        }));
+        }
         Ok(())
     }
 
