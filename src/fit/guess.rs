@@ -87,8 +87,15 @@ pub fn guess(obj: &Objective) -> Guess {
 /// - G_eff: the median of k_T / (8 sqrt(R h)) with k_T = (1/k_eff − 1/k_lat)⁻¹ (each
 ///   record's own lever, else `p`'s).
 ///
-/// Values the records cannot give keep `p`'s.
+/// A start of F_L at or below the most tensile load is raised to 1.5 times it (every record is
+/// held). Values the records cannot give keep `p`'s.
 pub fn lateral_starts(p: &mut Params<f64>, clues: &[LateralClue], k_lat_free: bool) {
+    // Every record is held, so F_L exceeds the most tensile load (MODEL.md §8): a start of a
+    // free F_L below it would leave that record unholdable.
+    let lowest = clues.iter().map(|c| c.load).fold(f64::INFINITY, f64::min);
+    if lowest.is_finite() && lowest + p.f_l <= 0.0 {
+        p.f_l = -1.5 * lowest;
+    }
     let held: Vec<(&LateralClue, f64)> = (clues.iter())
         .filter(|c| c.loading && c.load + p.f_l > 0.0)
         .map(|c| (c, loading_overlap(p, c.load)))
@@ -148,4 +155,52 @@ fn intercept(xy: &[(f64, f64)]) -> Option<f64> {
     }
     let b = sxy / sxx;
     (b > 0.0).then_some(my - b * mx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn clue(load: f64, friction: f64, stick_slope: Option<f64>) -> LateralClue {
+        LateralClue {
+            load,
+            loading: true,
+            friction,
+            stick_slope,
+            k_lat: None,
+        }
+    }
+
+    /// µ = F_c/(F_N + F_L) and G_eff = k_T/(8 sqrt(R h)) on the loading branch; k_lat from
+    /// the intercept of 1/k_eff against h^(−1/2) (exact for records made with the series law);
+    /// F_L raised above the most tensile load.
+    #[test]
+    fn starts_from_the_loops() {
+        let truth = Params::reference_case();
+        let k_lat = 150.0;
+        let clues: Vec<LateralClue> = [20e-9, 100e-9, 400e-9]
+            .iter()
+            .map(|&load| {
+                let h = loading_overlap(&truth, load);
+                let k_t = 8.0 * truth.g_eff * (truth.r_eff * h).sqrt();
+                let k_eff = 1.0 / (1.0 / k_t + 1.0 / k_lat);
+                clue(load, truth.mu * (load + truth.f_l), Some(k_eff))
+            })
+            .collect();
+        let mut p = Params {
+            k_lat: f64::INFINITY,
+            ..truth
+        };
+        lateral_starts(&mut p, &clues, true);
+        for (got, want) in [(p.mu, truth.mu), (p.g_eff, truth.g_eff), (p.k_lat, k_lat)] {
+            assert!((got / want - 1.0).abs() < 1e-9, "{got} vs {want}");
+        }
+        let mut q = truth;
+        lateral_starts(
+            &mut q,
+            &[clue(-8e-9, 1e-9, None), clue(10e-9, 4e-9, None)],
+            false,
+        );
+        assert!((q.f_l - 12e-9).abs() < 1e-20, "{}", q.f_l);
+    }
 }
