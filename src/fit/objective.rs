@@ -360,7 +360,7 @@ impl Objective {
         let mut out = Vec::with_capacity(self.experiments.len());
         for k in 0..self.experiments.len() {
             let nuis = self.scaled_nuisance(k, u);
-            let mut v = Vec::new();
+            let mut v = Vec::with_capacity(self.blocks[k].measured.len());
             self.predict(k, &p, &nuis, &mut v)?;
             out.push(v);
         }
@@ -455,7 +455,8 @@ impl Objective {
                 false => D::<N>::from(u[col + i] * scales[i]),
             })
             .collect();
-        let mut pred = Vec::with_capacity(b.data.len());
+        // Every value is predicted (the fitting range selects among them afterwards).
+        let mut pred = Vec::with_capacity(b.measured.len());
         self.predict(k, &p, &nuis, &mut pred)?;
         // Nuisances that enter linearly (a curve's f₀ + s h + r [retract]) have their columns
         // in closed form.
