@@ -120,7 +120,8 @@ pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
                 options: &obj.options,
                 name: &e.name,
             };
-            fit.lateral = t.fit_state(&ctx, &p_fit, &obj.nuisance_values(k, &u));
+            let noise = obj.curve_sigma[k].unwrap_or(f64::NAN);
+            fit.lateral = t.fit_state(&ctx, &p_fit, &obj.nuisance_values(k, &u), noise);
         }
     }
     let cost = 0.5 * r.iter().map(|x| x * x).sum::<f64>();

@@ -14,6 +14,7 @@ use crate::afm::curve::ForceCurve;
 use crate::afm::curve::Segments;
 use crate::contact::model::Model;
 use crate::error::{Error, Result};
+use crate::fit::experiment::lateral::check_lateral_stiffness;
 use crate::fit::experiment::{
     ContactPointMethod, ContactSettings, CurveTarget, Experiment, FitRange, Kind, Measured,
     RangeFrom,
@@ -386,15 +387,7 @@ impl FitPlan {
         }
         let setup = self.setup(file.as_ref())?;
         if let Some(k) = self.lateral.k_lat {
-            if !(k.is_finite() && k > 0.0) {
-                return Err(Error::setting(
-                    "--k-lat",
-                    format!(
-                        "the lever's lateral stiffness must be a finite number > 0 N/m (got \
-                         {k:e})"
-                    ),
-                ));
-            }
+            check_lateral_stiffness(k).map_err(|e| Error::setting("--k-lat", e))?;
         }
         let mut lateral = Vec::new();
         for path in &self.lateral.files {

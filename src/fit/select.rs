@@ -215,7 +215,10 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
     // The models are nested, so a richer model's minimum is at most a simpler one's: a
     // candidate whose cost is above another's when nesting says it need not be (a richer one
     // above a simpler one; a simpler one above a richer one, whose solution it may share) may
-    // have stopped in a local minimum, and is fitted again from the other's values.
+    // have stopped in a local minimum, and is fitted again from the other's values. The
+    // friction limits AD1 and AD2 are not nested, but share every parameter: the worse one
+    // is fitted again from the better one's values too, so that the comparison rejects a
+    // limit for its law, not for the minimum its own start found.
     for i in 0..fits.len() {
         for j in 0..fits.len() {
             let (Ok(a), Ok(b)) = (&fits[i].1, &fits[j].1) else {

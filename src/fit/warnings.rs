@@ -428,14 +428,11 @@ fn lateral(obj: &Objective, report: &FitReport, w: &mut Findings) {
     }
     let limits_differ = obj.model().dissipative()
         && (free(Quantity::Mu) || free(Quantity::GEff) || free(Quantity::FL));
-    let lowered = records.iter().any(|t| {
-        let mut top = f64::NEG_INFINITY;
-        t.contact.records.iter().any(|r| {
-            let down = r.load < top;
-            top = top.max(r.load);
-            down
-        })
-    });
+    // The branches the fit held the records on (a lowered load sits on the unloading one).
+    let lowered = (report.experiments.iter())
+        .filter_map(|e| e.lateral.as_ref())
+        .flat_map(|l| &l.records)
+        .any(|r| r.branch == "unloading");
     if limits_differ && !lowered {
         w.push(
             Check::LimitUndecided,

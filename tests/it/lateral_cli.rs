@@ -119,13 +119,15 @@ fn the_lever_sign_negates_the_force() {
     let r = json(&out);
     close(&r, "G_eff", 5.838e9, 1e-7);
     close(&r, "mu", 0.3, 1e-7);
-    // Read as the force on the tip, the stick slope has the wrong sign: no good fit.
+    // Read as the force on the tip, the stick slope has the wrong sign: the fit converges
+    // but misses the loops (poor, exit 3).
     fit()
         .arg("--lateral")
         .arg(&path)
         .args(["--k-lat", "100", "--free", "G_eff,mu", "--quiet"])
         .assert()
-        .code(predicate::ne(0));
+        .code(3)
+        .stderr(predicate::str::contains("misfit"));
 }
 
 #[test]

@@ -157,12 +157,14 @@ impl LateralTarget {
     }
 
     /// The fitted state of every record at `p` with the nuisance values `nuisance` (v, then
-    /// the offsets), for the report; `None` where the path cannot be evaluated.
+    /// the offsets) and the noise σ [N] the fit weighed them with, for the report; `None`
+    /// where the path cannot be evaluated.
     pub fn fit_state(
         &self,
         ctx: &Context<'_>,
         p: &Params<f64>,
         nuisance: &[f64],
+        noise: f64,
     ) -> Option<LateralFit> {
         let v = *nuisance.first()?;
         let resp = self.responses(ctx, p, v).ok()?;
@@ -192,9 +194,20 @@ impl LateralTarget {
                 (None, false) => "rigid",
             },
             initial_force_n: f_c1 * v.tanh(),
-            noise_n: self.noise(),
+            noise_n: noise,
             records,
         })
+    }
+}
+
+/// Refuses a lever's lateral stiffness k [N/m] that is not finite and > 0 (an experiment
+/// file's `k_lat_n_m`, `--k-lat`); the reason otherwise.
+pub fn check_lateral_stiffness(k: f64) -> std::result::Result<(), String> {
+    match k.is_finite() && k > 0.0 {
+        true => Ok(()),
+        false => Err(format!(
+            "the lever's lateral stiffness must be a finite number > 0 N/m (got {k:e})"
+        )),
     }
 }
 
@@ -219,11 +232,7 @@ impl Measurement for LateralTarget {
             return Err("the contact has no records".into());
         }
         if let Some(k) = self.k_lat {
-            if !(k.is_finite() && k > 0.0) {
-                return Err(format!(
-                    "the lever's lateral stiffness must be a finite number > 0 N/m (got {k:e})"
-                ));
-            }
+            check_lateral_stiffness(k)?;
         }
         if let Some(s) = self.sigma {
             if !(s.is_finite() && s > 0.0) {
