@@ -43,6 +43,18 @@ impl Scales {
         component[FT] = force * p.mu.clamp(1e-3, 1.0);
         component[DEL] = len;
         component[WT] = energy;
+        // The energy balance is judged against the start's energy: when the attraction gives
+        // the particle far more than it brought (a small, slow particle: the arrival energy is
+        // 300 times the start's at R = 1 nm, 1 m/s), every scale shrinks by that ratio so the
+        // balance error stays a fixed fraction of the start's energy (down to 1e-3 of the
+        // arrival energy: slower than that the run is all adhesion).
+        let start_energy = 0.5 * p.m_eff * (start.v_n * start.v_n + start.v_t * start.v_t)
+            + 0.5 * p.inertia * start.omega * start.omega;
+        let arrival_energy = energy.max(start_energy);
+        let shrink = (start_energy / arrival_energy).clamp(1e-3, 1.0);
+        for c in &mut component {
+            *c *= shrink;
+        }
         let flight = (start.gap - p.a_f0).max(0.0) / start.v_n.abs().max(f64::MIN_POSITIVE);
         let approach = 2.0 * p.a_f0 / v;
         let max_time = opts

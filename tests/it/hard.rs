@@ -38,6 +38,50 @@ fn extreme_parameters_keep_the_energy_balance() {
     }
 }
 
+/// The energy balance holds to 1e-8 of the start's energy at the default tolerance over the
+/// whole range: radii 1 nm to 100 µm, moduli 1 MPa to 1 TPa (the reference material scaled as
+/// in `params`), speeds from half the critical velocity to 100 m/s, head-on to 71.6°, every
+/// model. The slow small particles are the hard part: at R = 1 nm and 1 m/s the attraction
+/// gives the particle about 300 times the energy it brought.
+#[test]
+fn the_energy_balance_holds_across_sizes_moduli_and_speeds() {
+    let mut misses = Vec::new();
+    for r in [1e-9, 3e-9, 10e-9, 100e-9, 0.6e-6, 10e-6, 100e-6] {
+        for e in [1e6, 1e8, 75e9, 1e12] {
+            let p = params(r, e);
+            let v_cr = p.critical_velocity();
+            for v in [0.5 * v_cr, 1.5 * v_cr, 1.0, 100.0] {
+                for tangent in [0.0, 1.0, 3.0] {
+                    for model in Model::PRESETS {
+                        let st = start(&p, v, v * tangent);
+                        let at = format!("R = {r:e} m, E = {e:e} Pa, v = {v:.3e} m/s, v_T/v_N = {tangent}, {model}");
+                        match adhfit::impact::simulate::simulate(
+                            &oblique(p, model),
+                            &st,
+                            &dopri(adhfit::impact::options::DEFAULT_TOLERANCE),
+                            &mut (),
+                        ) {
+                            Ok((s, _)) => {
+                                let rel = s.energy.balance_error.abs() / s.energy.initial;
+                                if !(rel <= 1e-8) {
+                                    misses.push(format!("{at}: {rel:e}"));
+                                }
+                            }
+                            Err(err) => misses.push(format!("{at}: {err}")),
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        misses.is_empty(),
+        "{} misses:\n{}",
+        misses.len(),
+        misses.join("\n")
+    );
+}
+
 #[test]
 fn zero_hysteresis_equals_and_exactly() {
     let p = Params {
