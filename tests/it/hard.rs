@@ -63,7 +63,7 @@ fn the_energy_balance_holds_across_sizes_moduli_and_speeds() {
                         ) {
                             Ok((s, _)) => {
                                 let rel = s.energy.balance_error.abs() / s.energy.initial;
-                                if !(rel <= 1e-8) {
+                                if rel.is_nan() || rel > 1e-8 {
                                     misses.push(format!("{at}: {rel:e}"));
                                 }
                             }
