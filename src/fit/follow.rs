@@ -13,6 +13,7 @@ use crate::fit::candidate::Search;
 use crate::fit::objective::Objective;
 use crate::fit::options::FitOptions;
 use crate::fit::report::{FitReport, FitWork};
+use crate::fit::starts::stand_ins;
 use crate::fit::strategy::search_from;
 
 /// Most fits of one objective whose ranges follow the fitted contact points (the first
@@ -63,7 +64,7 @@ pub(crate) fn follow(obj: &Objective, opts: &FitOptions, found: Search) -> Resul
             refit = refit.with_selected(k, index.clone())?;
         }
         let start = (vec![report.solution.clone()], 0);
-        let found = match search_from(&refit, opts, start, u0.clone()) {
+        let found = match search_from(&refit, opts, start, u0.clone(), stand_ins(&refit, opts)) {
             Ok(f) => f,
             Err(e) => break Some(format!("the fit with the ranges chosen again failed: {e}")),
         };

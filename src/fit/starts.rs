@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::contact::params::Params;
 use crate::error::Result;
-use crate::fit::guess::guess;
+use crate::fit::guess::{guess, Guess};
 use crate::fit::objective::Objective;
 use crate::fit::options::FitOptions;
 use crate::fit::quantity::{Free, Quantity};
@@ -26,7 +26,17 @@ pub fn initial_coordinates(obj: &Objective, opts: &FitOptions) -> Vec<f64> {
 /// (a user's start), the first keeps the edge and moves the contact point, the second the
 /// opposite, and the fit tries both.
 pub(crate) fn start_coordinates(obj: &Objective, opts: &FitOptions, data_edge: bool) -> Vec<f64> {
-    let g = guess(obj);
+    start_coordinates_from(obj, opts, &guess(obj), data_edge)
+}
+
+/// [`start_coordinates`] from the guess `g` of `obj` (computed once per fit: it reads every
+/// curve's features).
+pub(crate) fn start_coordinates_from(
+    obj: &Objective,
+    opts: &FitOptions,
+    g: &Guess,
+    data_edge: bool,
+) -> Vec<f64> {
     let mut u: Vec<f64> = obj
         .set
         .free
@@ -105,7 +115,11 @@ pub fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
 /// The free quantities that start from a [`stand_in`]: no starting value, no data feature,
 /// and 0 (or no value) in the scenario or description.
 pub fn stand_ins(obj: &Objective, opts: &FitOptions) -> Vec<Quantity> {
-    let g = guess(obj);
+    stand_ins_from(obj, opts, &guess(obj))
+}
+
+/// [`stand_ins`] from the guess `g` of `obj`.
+pub(crate) fn stand_ins_from(obj: &Objective, opts: &FitOptions, g: &Guess) -> Vec<Quantity> {
     (obj.set.free.iter())
         .map(|f| f.quantity)
         .filter(|&q| start_value(obj, opts, &g.params, q).is_none())

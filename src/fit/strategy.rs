@@ -12,12 +12,13 @@ use crate::error::{Error, Result};
 use crate::fit::candidate::{Candidate, Search};
 use crate::fit::experiment::dispatch;
 use crate::fit::follow::follow;
+use crate::fit::guess::guess;
 use crate::fit::levenberg::Exit;
 use crate::fit::objective::Objective;
 use crate::fit::problem::{count, from_contact, run, Run};
 use crate::fit::quantity::Quantity;
 use crate::fit::report::{FitReport, FitWork};
-use crate::fit::starts::{multistart, stand_ins, start_coordinates};
+use crate::fit::starts::{multistart, stand_ins_from, start_coordinates_from};
 
 pub use crate::fit::options::FitOptions;
 pub use crate::fit::starts::{initial_coordinates, SCAN_PER_START};
@@ -91,9 +92,10 @@ fn candidate(res: &Run<'_>, limit: u64, left: u64) -> Option<Candidate> {
 /// improved by edge moves. `opts.max_iterations` limits the iterations of each start over
 /// all of its passes (the edge moves spend what the best start left).
 pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
-    let u0 = initial_coordinates(obj, opts);
+    let g = guess(obj);
+    let u0 = start_coordinates_from(obj, opts, &g, true);
     let mut starts = multistart(obj, &u0, opts)?;
-    let by_contact = start_coordinates(obj, opts, false);
+    let by_contact = start_coordinates_from(obj, opts, &g, false);
     if by_contact
         .iter()
         .zip(&u0)
@@ -101,17 +103,18 @@ pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     {
         starts.0.insert(1, by_contact);
     }
-    search_from(obj, opts, starts, u0)
+    search_from(obj, opts, starts, u0, stand_ins_from(obj, opts, &g))
 }
 
 /// [`search`] from the given starting points (with the cost evaluations it took to find
-/// them), reporting `u0` as the start of the fit: the passes of every start, then the edge
-/// moves from the best.
+/// them), reporting `u0` as the start of the fit and `stand_ins` as the quantities that
+/// started from a stand-in: the passes of every start, then the edge moves from the best.
 pub(crate) fn search_from(
     obj: &Objective,
     opts: &FitOptions,
     starts: (Vec<Vec<f64>>, u64),
     u0: Vec<f64>,
+    stand_ins: Vec<Quantity>,
 ) -> Result<Search> {
     let mut best: Option<Candidate> = None;
     let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
@@ -192,7 +195,7 @@ pub(crate) fn search_from(
     };
     Ok(Search {
         best,
-        stand_ins: stand_ins(obj, opts),
+        stand_ins,
         u0,
         work: FitWork {
             iterations: iters,
