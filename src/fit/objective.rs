@@ -51,6 +51,14 @@ struct Block {
     nuisance_scales: Vec<f64>,
 }
 
+impl Block {
+    /// How many of the experiment's values a fit needs predicted: up to the last one in the
+    /// fitting range.
+    fn needed(&self) -> usize {
+        self.index.iter().max().map_or(0, |&i| i + 1)
+    }
+}
+
 /// The objective of a fit.
 #[derive(Clone, Debug)]
 pub struct Objective {
@@ -367,13 +375,18 @@ impl Objective {
         Ok(out)
     }
 
-    /// The residual vector at `u` (f64 model).
+    /// The residual vector at `u` (f64 model). Each experiment is predicted up to its last
+    /// value in the fitting range only.
     pub fn residuals(&self, u: &[f64]) -> Result<Vec<f64>> {
-        let pred = self.predictions(u)?;
+        let p = self.params(u);
         let mut r = Vec::with_capacity(self.rows);
-        for (b, m) in self.blocks.iter().zip(&pred) {
+        let mut v = Vec::new();
+        for (k, b) in self.blocks.iter().enumerate() {
+            let nuis = self.scaled_nuisance(k, u);
+            v.clear();
+            self.predict_first(k, &p, &nuis, b.needed(), &mut v)?;
             r.extend(
-                m.iter()
+                (b.index.iter().map(|&i| v[i]))
                     .zip(&b.data)
                     .zip(&b.scale)
                     .map(|((m, d), s)| (m - d) * s),
@@ -455,9 +468,10 @@ impl Objective {
                 false => D::<N>::from(u[col + i] * scales[i]),
             })
             .collect();
-        // Every value is predicted (the fitting range selects among them afterwards).
-        let mut pred = Vec::with_capacity(b.measured.len());
-        self.predict(k, &p, &nuis, &mut pred)?;
+        // The values up to the last in the fitting range are predicted (the range selects
+        // among them afterwards).
+        let mut pred = Vec::with_capacity(b.needed());
+        self.predict_first(k, &p, &nuis, b.needed(), &mut pred)?;
         // Nuisances that enter linearly (a curve's f₀ + s h + r [retract]) have their columns
         // in closed form.
         let linear = dispatch!(&self.experiments[k].kind, m => m.linear_columns(&b.index));
@@ -502,6 +516,24 @@ impl Objective {
             name: &e.name,
         };
         dispatch!(&e.kind, m => m.predict(&ctx, p, nuis, out))
+    }
+
+    /// The first `n` model values of experiment `k` ([`Measurement::predict_first`](crate::fit::experiment::Measurement::predict_first)).
+    fn predict_first<T: Real>(
+        &self,
+        k: usize,
+        p: &Params<T>,
+        nuis: &[T],
+        n: usize,
+        out: &mut Vec<T>,
+    ) -> Result<()> {
+        let e = &self.experiments[k];
+        let ctx = Context {
+            scene: &self.scene,
+            options: &self.options,
+            name: &e.name,
+        };
+        dispatch!(&e.kind, m => m.predict_first(&ctx, p, nuis, n, out))
     }
 
     /// The model (normal law and friction limit) of the fit.

@@ -205,6 +205,20 @@ impl Measurement for CurveTarget {
         nuis: &[T],
         out: &mut Vec<T>,
     ) -> Result<()> {
+        self.predict_first(ctx, p, nuis, self.curve.h.len(), out)
+    }
+
+    /// The path's force at a point depends on the points before it only (the history of the
+    /// overlap): the first `n` values are those of a path that stops there (an approach fit
+    /// does not predict its retract).
+    fn predict_first<T: Real>(
+        &self,
+        ctx: &Context<'_>,
+        p: &Params<T>,
+        nuis: &[T],
+        n: usize,
+        out: &mut Vec<T>,
+    ) -> Result<()> {
         let (mut off, mut f0) = (T::zero(), T::zero());
         let (mut slope, mut ret) = (None, None);
         for (kind, &v) in self.nuisance().iter().zip(nuis) {
@@ -217,7 +231,7 @@ impl Measurement for CurveTarget {
             }
         }
         let start = out.len();
-        let h = self.curve.h.iter().map(|&h| c::<T>(h) - off);
+        let h = self.curve.h.iter().take(n).map(|&h| c::<T>(h) - off);
         path_force_into(p, ctx.scene.model.normal, h, out);
         let n_app = self.curve.retract_start;
         for (i, (v, &hd)) in out[start..].iter_mut().zip(&self.curve.h).enumerate() {

@@ -155,6 +155,23 @@ pub trait Measurement {
         out: &mut Vec<T>,
     ) -> Result<()>;
 
+    /// The first `n` values of [`Measurement::predict`], for a fit whose range ends there.
+    /// The default predicts every value and drops the rest; a kind whose values depend on the
+    /// ones before them only (a curve's path) stops at `n`.
+    fn predict_first<T: Real>(
+        &self,
+        ctx: &Context<'_>,
+        p: &Params<T>,
+        nuis: &[T],
+        n: usize,
+        out: &mut Vec<T>,
+    ) -> Result<()> {
+        let start = out.len();
+        self.predict(ctx, p, nuis, out)?;
+        out.truncate(start + n);
+        Ok(())
+    }
+
     /// Whether the cost jumps where a value crosses a cut-off of the model (a curve's range
     /// edge): the search then starts with a robust pass.
     fn has_walls(&self) -> bool {
