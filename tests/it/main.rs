@@ -28,6 +28,7 @@ mod laws;
 mod map;
 mod noise;
 mod objective;
+mod prefix_prediction;
 mod probe;
 mod range;
 mod reference;
