@@ -152,13 +152,17 @@ impl Target {
 
 /// What would close a miss of the Hertz fits of real curves (bench.md's Hertz table shows
 /// where their time goes).
-const HERTZ_CLOSE: &str = "cheaper Jacobians (each costs several residual evaluations; \
-                           bench.md's Hertz table gives the share of the fit the evaluations \
-                           take): the three Hertz columns in closed form, or dual numbers for \
-                           the contact point alone; fewer LM iterations: variable projection \
-                           of the baseline (and of E, linear through the Hertz prefactor), \
-                           leaving the contact point the only nonlinear coordinate; less \
-                           strategy around the evaluations (the rest of the time)";
+const HERTZ_CLOSE: &str = "fewer iterations: the robust (Cauchy) pass converges linearly \
+                           (16 of the 30 iterations at 6000 points, 44 of 94 at 10 000, where \
+                           it wanders off to a baseline-only point that least squares then \
+                           climbs back from). Its second-order correction (Triggs; scipy's \
+                           least_squares applies it) cut these to 20 and 29 iterations at the \
+                           same cost (1e-11), but changed the minimum found in three \
+                           adversarial tests, so it waits for a guard that keeps the careful \
+                           route's minimum; variable projection of the baseline and of E \
+                           (linear through the Hertz prefactor) would leave the contact point \
+                           the only nonlinear coordinate. Cheaper Jacobians: dual numbers \
+                           for the contact point alone";
 
 /// What would close a miss of the AD2 impact times.
 const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) to locate events \
