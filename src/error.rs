@@ -166,4 +166,19 @@ impl Error {
     pub fn is_computation(&self) -> bool {
         matches!(self, Error::Simulation(_) | Error::Fit(_))
     }
+
+    /// The message with its causes (an I/O error's), each once, as the command line prints
+    /// it after `error: ` and the Python bindings raise it.
+    pub fn with_causes(&self) -> String {
+        let mut msg = self.to_string();
+        let mut cause = std::error::Error::source(self);
+        while let Some(c) = cause {
+            let c_text = c.to_string();
+            if !msg.contains(&c_text) {
+                msg = format!("{msg}: {c_text}");
+            }
+            cause = c.source();
+        }
+        msg
+    }
 }

@@ -7,13 +7,17 @@
 //! (its zero, the contact point, is not known and is fitted); the force [N] is positive when
 //! repulsive.
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::{Error, Result};
 
 /// Minimum number of points in each segment (approach and retract).
 pub const MIN_POINTS: usize = 5;
 
 /// One measured (or synthetic) force–distance curve in SI units, in the model's convention.
-#[derive(Debug, Clone, PartialEq)]
+/// Serialisable (every field, bit for bit through `serde_json`'s `float_roundtrip`), so that
+/// front ends can move curves between processes (the Python bindings pickle them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ForceCurve {
     /// Display name (the file name as given).
     pub name: String,
@@ -42,7 +46,7 @@ pub struct ForceCurve {
 
 /// The columns of a curve file that a curve was read from, as the header names them (with
 /// their units, e.g. `h_nm`, `force_nN`).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Columns {
     /// The distance column.
     pub distance: String,

@@ -7,8 +7,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::batch::{fit_batch, BatchRow, Progress, Status};
-use adhfit::fit::{Prepared, Verdict};
+use adhfit::fit::batch::{fit_batch_shard, BatchRow, Progress, Status};
+use adhfit::fit::{Prepared, Shard, Verdict};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -153,6 +153,8 @@ pub struct Batch<'a> {
     pub map_plot: Option<&'a Path>,
     /// Threads (default: all cores).
     pub jobs: Option<usize>,
+    /// The share of the batch to fit (`--shard K/N`; default all of it).
+    pub shard: Shard,
     /// No progress bar and no table.
     pub quiet: bool,
     /// Print the JSON rows on stdout instead of the table.
@@ -205,7 +207,7 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
     );
     skipped.iter().for_each(say_skipped);
     let bar = Bar(bar);
-    let rows: Vec<BatchRow> = pool.install(|| fit_batch(plan, &files, &bar));
+    let rows: Vec<BatchRow> = pool.install(|| fit_batch_shard(plan, &files, a.shard, &bar));
     bar.0.finish_and_clear();
     // The plan's free quantities (for `auto` its richest candidate's): a curve whose chosen
     // model lacks one leaves its cells empty.
@@ -266,10 +268,13 @@ pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<Exit
                 (None, None) => println!("{}: {}", r.file, r.status.name()),
             }
         }
-        let skipped = match skipped.len() {
+        let mut skipped = match skipped.len() {
             0 => String::new(),
             n => format!("; {n} other files skipped"),
         };
+        if !a.shard.is_all() {
+            skipped.push_str(&format!("; shard {}", a.shard));
+        }
         println!(
             "{fitted} curves: {} good, {} poor, {} failed ({} converged, {bad} not){skipped}",
             count(Verdict::Good),

@@ -7,7 +7,9 @@ use std::process::ExitCode;
 use adhfit::fit::experiment::{ContactPointMethod, RangeFrom, Segments};
 use adhfit::fit::plan::{CurveOptions, LateralOptions};
 use adhfit::fit::points::write_points;
-use adhfit::fit::{fit_curves, Bounds, FitModel, FitPlan, Fitted, Measured, Quantity, Verdict};
+use adhfit::fit::{
+    fit_curves, Bounds, FitModel, FitPlan, Fitted, Measured, Quantity, Shard, Verdict,
+};
 use adhfit::io::LateralSign;
 use adhfit::io::{ProbeSettings, ReadOptions};
 use anyhow::{bail, Context, Result};
@@ -159,6 +161,11 @@ pub struct FitArgs {
     /// Threads for --batch (default: all cores).
     #[arg(long, allow_hyphen_values = true)]
     pub jobs: Option<usize>,
+    /// With --batch: fit only share K of N (1 ≤ K ≤ N), the curves whose position i in the
+    /// batch (0-based, file order then curve order: the order of the rows) has i mod N = K − 1;
+    /// for array jobs (K = $SLURM_ARRAY_TASK_ID with --array=1-N).
+    #[arg(long, value_name = "K/N", value_parser = shard)]
+    pub shard: Option<Shard>,
     /// With --batch: a CSV with a row per curve (file, status, values, errors, RMS, R², warnings).
     #[arg(long, value_name = "FILE.csv")]
     pub summary: Option<PathBuf>,
@@ -257,6 +264,11 @@ fn lateral_sign(s: &str) -> std::result::Result<LateralSign, String> {
     s.parse()
 }
 
+/// `--shard`: K/N with 1 ≤ K ≤ N.
+fn shard(s: &str) -> std::result::Result<Shard, adhfit::Error> {
+    s.parse()
+}
+
 /// `--range-from`: estimate or fitted (any case).
 fn range_from(s: &str) -> std::result::Result<RangeFrom, adhfit::Error> {
     s.parse()
@@ -269,6 +281,7 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
             (a.summary.is_some(), "--summary"),
             (a.jobs.is_some(), "--jobs"),
             (a.map_plot.is_some(), "--map-plot"),
+            (a.shard.is_some(), "--shard"),
         ] {
             if given {
                 bail!("{flag} belongs to --batch (one fit per curve); add --batch or drop it");
@@ -395,6 +408,7 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
             summary: a.summary.as_deref(),
             map_plot: a.map_plot.as_deref(),
             jobs: a.jobs,
+            shard: a.shard.unwrap_or_default(),
             quiet: a.quiet,
             json: a.json,
             accept_poor: a.accept_poor,

@@ -9,9 +9,11 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::afm::curve::ForceCurve;
 use crate::fit::plan::Prepared;
 use crate::fit::report::FitReport;
 use crate::fit::select::fit_curves;
+use crate::fit::shard::Shard;
 use crate::fit::verdict::Verdict;
 use crate::io::source::{CurveFile, CurveMeta};
 
@@ -156,26 +158,66 @@ impl Progress for () {
 /// then curve order. `progress` learns how many curves each file holds (counted as 1 until it
 /// is opened) and when each is done.
 pub fn fit_batch(plan: &Prepared<'_>, files: &[PathBuf], progress: &dyn Progress) -> Vec<BatchRow> {
+    fit_batch_shard(plan, files, Shard::ALL, progress)
+}
+
+/// [`fit_batch`] of the curves `shard` keeps ([`Shard`]: position i in the batch's row order
+/// with i mod N = K − 1). A file that cannot be opened is one position (its failed row), as in
+/// the whole batch. To number the curves, a sharded batch first opens every file to count its
+/// curves (a map's directory, a text file's rows), then opens each again to fit its share.
+pub fn fit_batch_shard(
+    plan: &Prepared<'_>,
+    files: &[PathBuf],
+    shard: Shard,
+    progress: &dyn Progress,
+) -> Vec<BatchRow> {
+    let counts: Vec<usize> = match shard.is_all() {
+        true => vec![0; files.len()],
+        false => files
+            .par_iter()
+            .map(|f| CurveFile::open(f, &plan.plan.curve.read).map_or(1, |c| c.len()))
+            .collect(),
+    };
+    let offsets: Vec<usize> = (counts.iter())
+        .scan(0, |at, n| {
+            let first = *at;
+            *at += n;
+            Some(first)
+        })
+        .collect();
     let per_file: Vec<Vec<BatchRow>> = files
         .par_iter()
-        .map(|f| fit_file(plan, f, progress))
+        .zip(offsets)
+        .map(|(f, first)| fit_file(plan, f, |i| shard.keeps(first + i), progress))
         .collect();
     per_file.into_iter().flatten().collect()
 }
 
-/// The rows of one file.
-fn fit_file(plan: &Prepared<'_>, path: &Path, progress: &dyn Progress) -> Vec<BatchRow> {
+/// The rows of the curves `keep` selects (by index in the file) of one file.
+fn fit_file(
+    plan: &Prepared<'_>,
+    path: &Path,
+    keep: impl Fn(usize) -> bool + Sync,
+    progress: &dyn Progress,
+) -> Vec<BatchRow> {
     let file = match CurveFile::open(path, &plan.plan.curve.read) {
         Ok(f) => f,
         Err(e) => {
             progress.done();
             let name = path.display().to_string();
-            return vec![BatchRow::failed(name, 0, None, error_text(&e))];
+            return match keep(0) {
+                true => vec![BatchRow::failed(name, 0, None, error_text(&e))],
+                false => Vec::new(),
+            };
         }
     };
-    progress.found(file.len().saturating_sub(1));
-    (0..file.len())
-        .into_par_iter()
+    let kept: Vec<usize> = (0..file.len()).filter(|&i| keep(i)).collect();
+    match kept.len() {
+        // The file counted 1 until it was opened.
+        0 => progress.done(),
+        n => progress.found(n - 1),
+    }
+    kept.into_par_iter()
         .map(|i| {
             let row = fit_curve(plan, &file, i);
             progress.done();
@@ -189,15 +231,26 @@ fn fit_curve(plan: &Prepared<'_>, file: &CurveFile, i: usize) -> BatchRow {
     let name = file.name(i);
     let meta = file.meta(i);
     let meta = meta.as_ref().ok();
-    let curve = match file.curve(i) {
-        Ok(c) => c,
-        Err(e) => return BatchRow::failed(name, i, meta, error_text(&e)),
-    };
-    let run = fit_curves(plan, vec![curve.clone()]).map(|f| f.report);
-    match run {
+    match file.curve(i) {
+        Ok(c) => fit_row(plan, c, i, meta),
+        Err(e) => BatchRow::failed(name, i, meta, error_text(&e)),
+    }
+}
+
+/// The row of one curve already read (or built in memory) fitted on its own with `plan`, as
+/// a batch fits each of its curves: `index` is its position in its file, `meta` its place on
+/// the sample where known. A fit that cannot run is a failed row, as in a batch.
+pub fn fit_row(
+    plan: &Prepared<'_>,
+    curve: ForceCurve,
+    index: usize,
+    meta: Option<&CurveMeta>,
+) -> BatchRow {
+    let name = curve.name.clone();
+    match fit_curves(plan, vec![curve]).map(|f| f.report) {
         Ok(r) => BatchRow {
             file: name,
-            index: i,
+            index,
             status: match r.converged {
                 true => Status::Converged,
                 false => Status::NotConverged,
@@ -210,20 +263,11 @@ fn fit_curve(plan: &Prepared<'_>, file: &CurveFile, i: usize) -> BatchRow {
             values: CurveValues::of(&r),
             report: Some(r),
         },
-        Err(e) => BatchRow::failed(name, i, meta, error_text(&e)),
+        Err(e) => BatchRow::failed(name, index, meta, error_text(&e)),
     }
 }
 
-/// An error's message with its causes (an I/O error's), as the command line prints them.
+/// An error's message with its causes, as the command line prints them.
 fn error_text(e: &crate::Error) -> String {
-    let mut msg = e.to_string();
-    let mut cause = std::error::Error::source(e);
-    while let Some(c) = cause {
-        let c_text = c.to_string();
-        if !msg.contains(&c_text) {
-            msg = format!("{msg}: {c_text}");
-        }
-        cause = c.source();
-    }
-    msg
+    e.with_causes()
 }

@@ -1,0 +1,144 @@
+//! The settings of a fit as the Python layer passes them (a dict whose keys are the command
+//! line's flags with `_` for `-`), parsed into the library's [`FitPlan`] as `cli/fit.rs`
+//! parses the flags: the plan then checks every value with the flags' names.
+
+use std::path::PathBuf;
+
+use adhfit::fit::experiment::{ContactPointMethod, RangeFrom, Segments};
+use adhfit::fit::plan::{CurveOptions, LateralOptions};
+use adhfit::fit::{Bounds, FitModel, FitPlan, Measured, Quantity};
+use adhfit::io::{LateralSign, ProbeSettings, ReadOptions};
+use pyo3::prelude::*;
+
+use crate::errors::{setting, OrPy};
+
+/// The settings dict (every key present; `None` where not given).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+pub struct Settings {
+    scenario: Option<PathBuf>,
+    probe_file: Option<PathBuf>,
+    radius: Option<f64>,
+    poisson: Option<f64>,
+    probe_modulus: Option<f64>,
+    probe_poisson: Option<f64>,
+    experiment: Option<PathBuf>,
+    model: Option<String>,
+    free: Vec<String>,
+    bounds: Vec<(String, f64, f64)>,
+    initial: Vec<(String, f64)>,
+    noise: Option<f64>,
+    baseline_slope: bool,
+    retract_offset: bool,
+    max_indentation: Option<f64>,
+    force_window: Option<(f64, f64)>,
+    segment: Option<String>,
+    contact_point: Option<String>,
+    range_from: Option<String>,
+    stride: usize,
+    spring_constant: Option<f64>,
+    sensitivity: Option<f64>,
+    vcrit: Option<(f64, Option<f64>)>,
+    lateral: Vec<PathBuf>,
+    k_lat: Option<f64>,
+    lateral_sign: Option<String>,
+    starts: Option<usize>,
+    seed: u64,
+    max_iterations: Option<u64>,
+}
+
+/// Whether `name` is the contact point's start among the initial values (`contact_offset`,
+/// any case, `_` or `-`), as `--initial contact_offset=` names it.
+fn is_contact_offset(name: &str) -> bool {
+    let n: String = (name.trim().chars())
+        .filter(|c| !matches!(c, '_' | '-'))
+        .collect();
+    n.eq_ignore_ascii_case("contactoffset")
+}
+
+impl Settings {
+    /// The plan of these settings.
+    pub fn plan(&self) -> PyResult<FitPlan> {
+        let quantity = |n: &str| n.parse::<Quantity>().or_py();
+        let free = (self.free.iter())
+            .map(|n| quantity(n))
+            .collect::<PyResult<_>>()?;
+        let mut bounds: Vec<(Quantity, Bounds)> = Vec::new();
+        for (n, lo, hi) in &self.bounds {
+            let q = quantity(n)?;
+            bounds.retain(|(b, _)| *b != q);
+            bounds.push((q, Bounds { lo: *lo, hi: *hi }));
+        }
+        let (mut contact_offset, mut initial) = (None, Vec::new());
+        for (n, v) in &self.initial {
+            match is_contact_offset(n) {
+                true => contact_offset = Some(*v),
+                false => initial.push((quantity(n)?, *v)),
+            }
+        }
+        let model = (self.model.as_deref())
+            .map(|m| m.parse::<FitModel>().map_err(|e| setting("model", e)))
+            .transpose()?;
+        let segments = (self.segment.as_deref())
+            .map(|s| s.parse::<Segments>().or_py())
+            .transpose()?;
+        let contact_point = (self.contact_point.as_deref())
+            .map(|s| s.parse::<ContactPointMethod>().or_py())
+            .transpose()?;
+        let range_from = (self.range_from.as_deref())
+            .map(|s| s.parse::<RangeFrom>().or_py())
+            .transpose()?;
+        let lateral_sign = (self.lateral_sign.as_deref())
+            .map(|s| {
+                s.parse::<LateralSign>()
+                    .map_err(|e| setting("lateral_sign", e))
+            })
+            .transpose()?;
+        let critical_velocity = match self.vcrit {
+            // σ defaults to 1 % of the value, as --vcrit VALUE.
+            Some((v, s)) => Some(Measured::new("--vcrit", v, s.unwrap_or(0.01 * v)).or_py()?),
+            None => None,
+        };
+        Ok(FitPlan {
+            scenario: self.scenario.clone(),
+            probe: ProbeSettings {
+                file: self.probe_file.clone(),
+                radius_m: self.radius,
+                sample_poisson: self.poisson,
+                probe_modulus_pa: self.probe_modulus,
+                probe_poisson: self.probe_poisson,
+            },
+            experiment: self.experiment.clone(),
+            model,
+            free,
+            bounds,
+            curve: CurveOptions {
+                noise: self.noise,
+                baseline_slope: self.baseline_slope,
+                retract_offset: self.retract_offset,
+                max_indentation: self.max_indentation,
+                force_window: self.force_window,
+                segments,
+                read: ReadOptions {
+                    spring_constant: self.spring_constant,
+                    stride: self.stride,
+                    sensitivity: self.sensitivity,
+                },
+                contact_point: contact_point.unwrap_or_default(),
+                range_from: range_from.unwrap_or_default(),
+                contact_offset,
+            },
+            critical_velocity,
+            lateral: LateralOptions {
+                files: self.lateral.clone(),
+                k_lat: self.k_lat,
+                sign: lateral_sign.unwrap_or_default(),
+            },
+            initial,
+            max_iterations: self.max_iterations,
+            starts: self.starts,
+            seed: self.seed,
+            verbose: false,
+        })
+    }
+}
