@@ -97,7 +97,7 @@ fn trace_dict<'py>(py: Python<'py>, bytes: &[u8]) -> PyResult<Bound<'py, PyDict>
         for (j, cell) in rec.iter().enumerate().take(HEADER.len()) {
             match NAMES.contains(&HEADER[j]) {
                 true => names[j].push(cell.to_string()),
-                false => numbers[j].push(cell.parse().map_err(|_| bad(format!("{cell}")))?),
+                false => numbers[j].push(cell.parse().map_err(|_| bad(cell.to_string()))?),
             }
         }
     }

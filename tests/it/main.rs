@@ -33,6 +33,7 @@ mod range;
 mod reference;
 mod scenes;
 mod sequence;
+mod shard;
 mod strength;
 mod synth_lateral;
 mod verdict;
