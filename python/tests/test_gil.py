@@ -25,9 +25,10 @@ def test_threads_fit_in_parallel():
     curves = [curve] * 8
     one_fit(curve)  # warm up
     ratios = []
-    # Best of three rounds, so that another job's burst on this 2-core machine does not
-    # decide it; with the GIL held the threaded run takes as long as the serial one or longer.
-    for _ in range(3):
+    # Best of six rounds, so that another job's burst on this 2-core machine does not decide
+    # it; with the GIL held the threaded run takes as long as the serial one or longer (ratio
+    # ≥ 1), released it takes about half (0.5–0.6 measured on an idle 2-core machine).
+    for _ in range(6):
         t0 = time.perf_counter()
         serial = [one_fit(c) for c in curves]
         t1 = time.perf_counter()
@@ -36,9 +37,9 @@ def test_threads_fit_in_parallel():
         t2 = time.perf_counter()
         assert threaded == serial
         ratios.append((t2 - t1) / (t1 - t0))
-        if ratios[-1] < 0.8:
+        if ratios[-1] < 0.9:
             break
-    assert min(ratios) < 0.8, f"threaded / serial wall time: {ratios}"
+    assert min(ratios) < 0.9, f"threaded / serial wall time: {ratios}"
 
 
 def test_python_runs_during_a_fit():
