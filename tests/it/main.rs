@@ -34,6 +34,7 @@ mod range;
 mod reference;
 mod scenes;
 mod sequence;
+mod shard;
 mod strength;
 mod synth_lateral;
 mod verdict;
