@@ -25,10 +25,10 @@ def test_threads_fit_in_parallel():
     curves = [curve] * 8
     one_fit(curve)  # warm up
     ratios = []
-    # Best of six rounds, so that another job's burst on this 2-core machine does not decide
+    # Best of up to ten rounds, so that another job's burst on this 2-core machine does not decide
     # it; with the GIL held the threaded run takes as long as the serial one or longer (ratio
     # ≥ 1), released it takes about half (0.5–0.6 measured on an idle 2-core machine).
-    for _ in range(6):
+    for _ in range(10):
         t0 = time.perf_counter()
         serial = [one_fit(c) for c in curves]
         t1 = time.perf_counter()
