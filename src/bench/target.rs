@@ -157,9 +157,10 @@ const HERTZ_CLOSE: &str = "fewer iterations: the robust (Cauchy) pass converges 
                            it wanders off to a baseline-only point that least squares then \
                            climbs back from). Its second-order correction (Triggs; scipy's \
                            least_squares applies it) cut these to 20 and 29 iterations at the \
-                           same cost (1e-11), but changed the minimum found in three \
-                           adversarial tests, so it waits for a guard that keeps the careful \
-                           route's minimum; variable projection of the baseline and of E \
+                           same cost (1e-11), but changed the outcome of four tests (another \
+                           minimum in two AD fits, a non-finite Jacobian, the tilted-baseline \
+                           defect), so it waits for a guard that keeps the careful route's \
+                           minimum; variable projection of the baseline and of E \
                            (linear through the Hertz prefactor) would leave the contact point \
                            the only nonlinear coordinate. Cheaper Jacobians: dual numbers \
                            for the contact point alone";
