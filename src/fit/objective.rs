@@ -509,13 +509,7 @@ impl Objective {
         nuis: &[T],
         out: &mut Vec<T>,
     ) -> Result<()> {
-        let e = &self.experiments[k];
-        let ctx = Context {
-            scene: &self.scene,
-            options: &self.options,
-            name: &e.name,
-        };
-        dispatch!(&e.kind, m => m.predict(&ctx, p, nuis, out))
+        self.predict_first(k, p, nuis, self.blocks[k].measured.len(), out)
     }
 
     /// The first `n` model values of experiment `k` ([`Measurement::predict_first`](crate::fit::experiment::Measurement::predict_first)).
