@@ -60,20 +60,7 @@ mod tests {
     /// A steady parallelogram: stick slope −k from the plateau after each reversal, plateaus
     /// ±F_c, base ±A (MODEL.md §8), built step by step from the return mapping.
     fn parallelogram(k: f64, f_c: f64, a: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
-        let mut x = Vec::new();
-        for _ in 0..3 {
-            for i in 0..n {
-                let t = i as f64 / n as f64;
-                let v = if t < 0.25 {
-                    4.0 * t
-                } else if t < 0.75 {
-                    2.0 - 4.0 * t
-                } else {
-                    4.0 * t - 4.0
-                };
-                x.push(a * v);
-            }
-        }
+        let x = crate::afm::synth_lateral::triangle(a, 3, n);
         let mut f = vec![0.0];
         for w in x.windows(2) {
             let last = *f.last().unwrap();
