@@ -38,6 +38,9 @@ struct Block {
     col: usize,
     /// Which of the experiment's predicted values enter the fit (a curve's fitting range).
     index: Vec<usize>,
+    /// How many of the experiment's values a fit needs predicted: up to the last one in
+    /// `index` (a curve's fitting range ends there).
+    needed: usize,
     /// Measured values of those, in model order.
     data: Vec<f64>,
     /// sqrt(w)/σ per value.
@@ -51,12 +54,9 @@ struct Block {
     nuisance_scales: Vec<f64>,
 }
 
-impl Block {
-    /// How many of the experiment's values a fit needs predicted: up to the last one in the
-    /// fitting range.
-    fn needed(&self) -> usize {
-        self.index.iter().max().map_or(0, |&i| i + 1)
-    }
+/// How many values a fit that uses the values `index` needs predicted.
+fn needed(index: &[usize]) -> usize {
+    index.iter().max().map_or(0, |&i| i + 1)
 }
 
 /// The objective of a fit.
@@ -120,6 +120,7 @@ impl Objective {
             blocks.push(Block {
                 row,
                 col,
+                needed: needed(&index),
                 index,
                 data,
                 scale,
@@ -313,6 +314,7 @@ impl Objective {
         }
         b.data = index.iter().map(|&i| b.measured[i]).collect();
         b.scale = index.iter().map(|&i| b.weights[i]).collect();
+        b.needed = needed(&index);
         b.index = index;
         let mut row = 0;
         for b in &mut self.blocks {
@@ -384,7 +386,7 @@ impl Objective {
         for (k, b) in self.blocks.iter().enumerate() {
             let nuis = self.scaled_nuisance(k, u);
             v.clear();
-            self.predict_first(k, &p, &nuis, b.needed(), &mut v)?;
+            self.predict_first(k, &p, &nuis, b.needed, &mut v)?;
             r.extend(
                 (b.index.iter().map(|&i| v[i]))
                     .zip(&b.data)
@@ -470,8 +472,8 @@ impl Objective {
             .collect();
         // The values up to the last in the fitting range are predicted (the range selects
         // among them afterwards).
-        let mut pred = Vec::with_capacity(b.needed());
-        self.predict_first(k, &p, &nuis, b.needed(), &mut pred)?;
+        let mut pred = Vec::with_capacity(b.needed);
+        self.predict_first(k, &p, &nuis, b.needed, &mut pred)?;
         // Nuisances that enter linearly (a curve's f₀ + s h + r [retract]) have their columns
         // in closed form.
         let linear = dispatch!(&self.experiments[k].kind, m => m.linear_columns(&b.index));
