@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use adhfit::fit::experiment::{ContactPointMethod, RangeFrom, Segments};
-use adhfit::fit::plan::{CurveOptions, LateralOptions};
+use adhfit::fit::plan::{is_contact_offset, CurveOptions, LateralOptions};
 use adhfit::fit::{Bounds, FitModel, FitPlan, Measured, Quantity};
 use adhfit::io::{LateralSign, ProbeSettings, ReadOptions};
 use pyo3::prelude::*;
@@ -47,15 +47,6 @@ pub struct Settings {
     max_iterations: Option<u64>,
 }
 
-/// Whether `name` is the contact point's start among the initial values (`contact_offset`,
-/// any case, `_` or `-`), as `--initial contact_offset=` names it.
-fn is_contact_offset(name: &str) -> bool {
-    let n: String = (name.trim().chars())
-        .filter(|c| !matches!(c, '_' | '-'))
-        .collect();
-    n.eq_ignore_ascii_case("contactoffset")
-}
-
 impl Settings {
     /// The plan of these settings.
     pub fn plan(&self) -> PyResult<FitPlan> {
@@ -95,8 +86,7 @@ impl Settings {
             })
             .transpose()?;
         let critical_velocity = match self.vcrit {
-            // σ defaults to 1 % of the value, as --vcrit VALUE.
-            Some((v, s)) => Some(Measured::new("--vcrit", v, s.unwrap_or(0.01 * v)).or_py()?),
+            Some((v, s)) => Some(Measured::critical_velocity("--vcrit", v, s).or_py()?),
             None => None,
         };
         Ok(FitPlan {

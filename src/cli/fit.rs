@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use adhfit::fit::experiment::{ContactPointMethod, RangeFrom, Segments};
-use adhfit::fit::plan::{CurveOptions, LateralOptions};
+use adhfit::fit::plan::{is_contact_offset, CurveOptions, LateralOptions};
 use adhfit::fit::points::write_points;
 use adhfit::fit::{
     fit_curves, Bounds, FitModel, FitPlan, Fitted, Measured, Quantity, Shard, Verdict,
@@ -190,14 +190,6 @@ pub struct FitArgs {
     pub verbose: bool,
 }
 
-/// The name of the contact point's start among the `--initial` pairs (any case, `_` or `-`).
-fn is_contact_offset(name: &str) -> bool {
-    let n: String = (name.trim().chars())
-        .filter(|c| !matches!(c, '_' | '-'))
-        .collect();
-    n.eq_ignore_ascii_case("contactoffset")
-}
-
 /// The starting values of `--initial`.
 struct Initial {
     /// The contact point's start [m] (the last `contact_offset=` given; the plan checks it).
@@ -330,13 +322,10 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
     let critical_velocity = match &a.vcrit {
         Some(v) => {
             let (value, sigma) = match v.split_once(':') {
-                Some((x, s)) => (number(x, "--vcrit")?, number(s, "--vcrit")?),
-                None => {
-                    let x = number(v, "--vcrit")?;
-                    (x, 0.01 * x)
-                }
+                Some((x, s)) => (number(x, "--vcrit")?, Some(number(s, "--vcrit")?)),
+                None => (number(v, "--vcrit")?, None),
             };
-            Some(Measured::new("--vcrit", value, sigma)?)
+            Some(Measured::critical_velocity("--vcrit", value, sigma)?)
         }
         None => None,
     };

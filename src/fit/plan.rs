@@ -115,6 +115,16 @@ pub struct LateralOptions {
     pub sign: LateralSign,
 }
 
+/// Whether `name` names the contact point's start among the starting values
+/// (`contact_offset`, any case, with or without `_` or `-`), as `--initial contact_offset=C`
+/// and Python's `initial={"contact_offset": C}` give it ([`CurveOptions::contact_offset`]).
+pub fn is_contact_offset(name: &str) -> bool {
+    let n: String = (name.trim().chars())
+        .filter(|c| !matches!(c, '_' | '-'))
+        .collect();
+    n.eq_ignore_ascii_case("contactoffset")
+}
+
 /// A fit as files and settings.
 #[derive(Clone, Debug, Default)]
 pub struct FitPlan {

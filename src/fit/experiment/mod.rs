@@ -25,6 +25,6 @@ pub use force_curve::{CurveTarget, NuisanceKind};
 pub use history::History;
 pub use impact::Observable;
 pub use lateral::{LateralClue, LateralFit, LateralTarget, RecordFit};
-pub use measured::Measured;
+pub use measured::{Measured, CRITICAL_VELOCITY_RELATIVE_SIGMA};
 pub use measurement::{Clues, Context, LinearColumn, Measurement, PointColumns, Values};
 pub use range::{FitRange, Segments};
