@@ -294,11 +294,10 @@ impl Curve {
 pub fn curves_of(file: &CurveFile) -> adhfit::Result<Vec<CurveState>> {
     (0..file.len())
         .map(|i| {
-            let curve = file.curve(i)?;
+            let (curve, raw) = file.curve_and_raw(i)?;
             let meta = serde_json::to_value(file.meta(i)?).ok();
             let (mut time, mut height) = (None, None);
-            if let Some(raw) = file.jpk_curve(i) {
-                let raw = raw?;
+            if let Some(raw) = raw {
                 let kept = || raw.segments.iter().filter(|s| s.style != Style::Pause);
                 let t: Vec<f64> = kept().flat_map(|s| s.time.iter().copied()).collect();
                 let z: Vec<f64> = kept()

@@ -214,9 +214,24 @@ impl CurveFile {
     /// checks of [`ForceCurve::new`], or is not a force–distance curve (a JPK curve's pauses,
     /// or a text curve's recorded imaging mode, say so), or `i` is past the last.
     pub fn curve(&self, i: usize) -> Result<ForceCurve> {
-        let mut c = match &self.content {
+        self.curve_and_raw(i).map(|(c, _)| c)
+    }
+
+    /// Curve `i` as [`CurveFile::curve`] gives it, with the raw JPK curve it was made from
+    /// (every segment and channel; `None` for text files), from one decoding.
+    ///
+    /// # Errors
+    /// As [`CurveFile::curve`].
+    pub fn curve_and_raw(
+        &self,
+        i: usize,
+    ) -> Result<(ForceCurve, Option<crate::io::jpk::JpkCurve>)> {
+        let (mut c, raw) = match &self.content {
             Content::Jpk(j) => {
-                let read = || force_curve(&j.curve(i)?, self.stride);
+                let read = || {
+                    let raw = j.curve(i)?;
+                    Ok((force_curve(&raw, self.stride)?, Some(raw)))
+                };
                 read().map_err(|e| self.in_curve(e, i))?
             }
             Content::Text { curves, .. } => {
@@ -232,12 +247,12 @@ impl CurveFile {
                         );
                         return Err(self.in_curve(msg.into(), i));
                     }
-                    _ => t.curve.clone(),
+                    _ => (t.curve.clone(), None),
                 }
             }
         };
         c.name = self.name(i);
-        Ok(c)
+        Ok((c, raw))
     }
 
     /// Text curve `i` as read (whatever its imaging mode), `None` for JPK files.
