@@ -158,8 +158,8 @@ const HERTZ_CLOSE: &str = "fewer iterations: the robust (Cauchy) pass converges 
                            climbs back from). Its second-order correction (Triggs; scipy's \
                            least_squares applies it) cut these to 20 and 29 iterations at the \
                            same cost (1e-11), but changed the outcome of four tests (another \
-                           minimum in two AD fits, a non-finite Jacobian, the tilted-baseline \
-                           defect), so it waits for a guard that keeps the careful route's \
+                           minimum in an AD fit, an iteration-limit count, a non-finite \
+                           Jacobian, the tilted-baseline defect), so it waits for a guard that keeps the careful route's \
                            minimum; variable projection of the baseline and of E \
                            (linear through the Hertz prefactor) would leave the contact point \
                            the only nonlinear coordinate. Cheaper Jacobians: dual numbers \
