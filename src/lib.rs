@@ -1,105 +1,84 @@
-//! # adhfit
+//! # adhfit-cli
 //!
-//! Simulation and, built on the same code, calibration of the adhesive–dissipative contact
-//! model of microparticles: DMT adhesion, Hertz elasticity, adhesion hysteresis and Mindlin-type
-//! stick/slip friction, as implemented and documented in `docs/model.md` (Jasevičius et al.
-//! 2014; equation numbers are the paper's, "MODEL.md §N" cites the specification it restates).
+//! The `adhfit` command-line tool over the facade crate `adhfit`: [`run`] parses the arguments,
+//! dispatches to one command's runner in `cli/` (one file per command) and turns an error into
+//! its message and exit code; `bench/` holds the work–precision measurements behind
+//! `adhfit bench`. `src/main.rs` only calls [`run`].
 //!
-//! ## Model and conventions
-//! - Overlap `h = R − z` (> 0 in contact); the normal force `F_N` is positive when repulsive.
-//! - Normal laws ([`contact::normal`]): Hertz (eq. 4), approach attraction (eq. 1), loading
-//!   (eq. 3), AD unloading with the hysteresis force (eqs. 7–8), detachment (eq. 9).
-//! - Tangential laws ([`contact::tangential`]): stiffness `k_T = 8 G_eff sqrt(R h)` (eq. 13),
-//!   incremental stick, Coulomb limit `µ F_eff` with `F_eff` per [`contact::FrictionLimit`]
-//!   (eqs. 16–18). `F_T` acts on the particle along +x; the contact point moves at
-//!   `v_c = ẋ − ωR`; the torque is `−R F_T`.
-//! - Units are SI everywhere in the API.
-//!
-//! Every law and the [integrator](impact::integrate) are generic over [`Real`]: `f64` or a
-//! `num-dual` dual number. Branches are taken on real parts, and events are located on the
-//! step map with their times lifted to the dual type, so dual parts are exact derivatives of the
-//! computed solution.
-//!
-//! ## Layout
-//! The modules follow the design, each depending only on those listed before it:
-//! - [`contact`]: parameters, which laws are active, the laws and the quasi-static AFM path.
-//! - [`impact`]: scene, state, dynamics, step methods, events, [`impact::locate`] and
-//!   [`impact::control`], the [`impact::Stepper`] and [`impact::integrate`] loop, one observer
-//!   per file, [`impact::simulate()`], [`impact::critical_velocity`].
-//! - [`afm`]: the force-curve type, its data features, synthetic curves.
-//! - [`io`]: the curve-format registry ([`io::read_curves`]) and one reader per format, units,
-//!   scenario and experiment TOML, staged outputs.
-//! - [`fit`]: quantities, [`fit::experiment`] (one file per kind behind a dispatcher), the
-//!   objective, the solver and strategy, the report, and [`fit::FitPlan`] (files + settings →
-//!   a fit) for every front end.
-//! - [`plot`], [`table`], [`bench`]: figures, the simulate table, work–precision measurements.
-//!
-//! ## Simulate
-//! ```
-//! use adhfit::{contact::Model, impact::{simulate, Options}, io::scenario::Scenario};
-//!
-//! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
-//! let scene = sc.scene(Model::AD1)?;
-//! let (summary, _) = simulate(&scene, &sc.start(), &Options::default(), &mut ())?;
-//! let u = summary.points.U.unwrap();
-//! assert!((u.h - 1.3165e-9).abs() < 1e-12); // maximum overlap [m]
-//! # Ok::<(), adhfit::Error>(())
-//! ```
-//!
-//! ## Gradient
-//! ```
-//! use adhfit::{contact::Model, impact::{integrate, Options}, io::scenario::Scenario};
-//! use adhfit::impact::scene::{lift_start, Scene};
-//! use num_dual::Dual64;
-//!
-//! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
-//! let s = sc.scene(Model::AD2)?;
-//! let mut params = s.params.map(Dual64::from);
-//! params.w = Dual64::new(s.params.w, 1.0); // d/dW
-//! let scene = Scene { params, model: s.model, geometry: s.geometry, z0: s.z0 };
-//! let out = integrate(&scene, &lift_start(&sc.start()), &Options::default(), &mut ())?;
-//! let v = -out.y[adhfit::impact::state::VN]; // rebound normal velocity
-//! // v = sqrt(v0² − 2W/m), so dv/dW = −1/(m v):
-//! let exact = -1.0 / (s.params.m_eff * v.re);
-//! assert!(((v.eps - exact) / exact).abs() < 1e-6);
-//! # Ok::<(), adhfit::Error>(())
-//! ```
-//!
-//! ## Fit
-//! ```
-//! use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-//! use adhfit::{contact::Model, io::read_curve, io::scenario::Scenario};
-//!
-//! let sc = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;
-//! let curve = read_curve("data/curves/silica_2uN.csv".as_ref())?;
-//! let free = vec![Free { quantity: Quantity::EStar, bounds: None }];
-//! let obj = Objective::from_scenario(&sc, Model::AD2, free, vec![Experiment::force_curve(curve)])?;
-//! let report = fit(&obj, &FitOptions::default())?;
-//! let (name, e_star) = &report.parameters[0];
-//! assert_eq!(name, "E_star");
-//! // The curve was made with E* = 38.616 GPa (data/curves/README.md).
-//! assert!((e_star.value - 38.616e9).abs() < 3.0 * e_star.std_error.unwrap());
-//! # Ok::<(), adhfit::Error>(())
-//! ```
-#![warn(missing_docs)]
-#![deny(clippy::float_cmp)]
-// Units are written in brackets ([N], [m]); they are not links.
-#![allow(rustdoc::broken_intra_doc_links)]
+//! The README's code blocks are compiled and run as doctests of this crate (from the
+//! repository's root, where the shipped data are).
 
-pub mod afm;
-pub mod bench;
-pub mod contact;
-pub mod error;
-pub mod fit;
-pub mod impact;
-pub mod io;
-pub mod plot;
-pub mod real;
-pub mod table;
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
 
-pub use error::{Error, Result};
-pub use real::Real;
+mod bench;
+mod cli;
+
+use cli::critical::CriticalArgs;
+use cli::simulate::SimulateArgs;
+
+/// Simulate and calibrate the adhesive–dissipative contact model of microparticles.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+    /// Replace output files that exist already (inputs are never overwritten).
+    #[arg(long, global = true)]
+    force: bool,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate an impact: characteristic points, rebound, energy.
+    Simulate(SimulateArgs),
+    /// Find the critical sticking velocity by bisection on simulated impacts.
+    CriticalVelocity(CriticalArgs),
+    /// Fit free contact parameters to force curves, a critical velocity, impact data.
+    Fit(Box<cli::fit::FitArgs>),
+    /// Write a synthetic approach/retract force curve from a scenario's parameters.
+    Synth(cli::synth::SynthArgs),
+    /// Work–precision report: error against cost for every method and setting, targets.
+    Bench(cli::bench::BenchArgs),
+    /// The curves of a file with their metadata (calibration, position, segments).
+    Info(cli::info::InfoArgs),
+    /// Write a file's curves as CSV that adhfit reads back (time, heights, force, tip).
+    Convert(cli::convert::ConvertArgs),
+}
+
+/// Runs the command line of this process and returns its exit code.
+pub fn run() -> ExitCode {
+    let cli = Cli::parse();
+    let run = match cli.command {
+        Command::Simulate(a) => cli::simulate::run_simulate(a, cli.force),
+        Command::CriticalVelocity(a) => cli::critical::run_critical(a),
+        Command::Fit(a) => cli::fit::run_fit(*a, cli.force),
+        Command::Synth(a) => cli::synth::run_synth(a, cli.force),
+        Command::Bench(a) => cli::bench::run_bench(a, cli.force),
+        Command::Info(a) => cli::info::run_info(a),
+        Command::Convert(a) => cli::convert::run_convert(a, cli.force),
+    };
+    match run {
+        Ok(code) => code,
+        Err(e) => {
+            // The context chain, without causes whose text a message already includes.
+            let mut msg = e.to_string();
+            for cause in e.chain().skip(1) {
+                let c = cause.to_string();
+                if !msg.contains(&c) {
+                    msg = format!("{msg}: {c}");
+                }
+            }
+            eprintln!("error: {msg}");
+            // 1: the simulation itself failed; 2: usage, input or a refused setting.
+            match e.downcast_ref::<adhfit::Error>() {
+                Some(e) if e.is_computation() => ExitCode::from(1),
+                _ => ExitCode::from(2),
+            }
+        }
+    }
+}
 
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
-pub struct ReadmeDoctests;
+struct ReadmeDoctests;

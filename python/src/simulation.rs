@@ -5,8 +5,9 @@ use std::path::PathBuf;
 
 use adhfit::afm::synth::{synthesize, SynthOptions};
 use adhfit::contact::model::Model;
-use adhfit::impact::trace::HEADER;
-use adhfit::impact::{simulate as run, TraceWriter};
+use adhfit::impact::simulate as run;
+use adhfit::io::trace::HEADER;
+use adhfit::io::TraceWriter;
 use adhfit::io::{ProbeSettings, Scenario};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;

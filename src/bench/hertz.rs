@@ -18,9 +18,9 @@ use serde::Serialize;
 
 use crate::bench::scratch::Scratch;
 use crate::bench::workprecision::{median_time, paired_median_times};
-use crate::error::{Error, Result};
-use crate::fit::{fit, FitModel, FitPlan, Quantity};
-use crate::io::ProbeSettings;
+use adhfit::error::{Error, Result};
+use adhfit::fit::{fit, FitModel, FitPlan, Quantity};
+use adhfit::io::ProbeSettings;
 
 /// Probe radius [m] of the fits (an assumption: the files do not give it; README, AFM quick
 /// start).

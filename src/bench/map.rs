@@ -16,14 +16,14 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::afm::synth::{synthesize, SynthOptions};
-use crate::afm::synth_map::{Pattern, SynthMap, Variation};
 use crate::bench::hertz::hertz_plan;
 use crate::bench::scratch::Scratch;
-use crate::error::{Error, Result};
-use crate::fit::{fit_batch, FitModel, Status};
-use crate::io::jpk::export::write_curve_map;
-use crate::io::jpk::MapLayout;
+use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::afm::synth_map::{Pattern, SynthMap, Variation};
+use adhfit::error::{Error, Result};
+use adhfit::fit::{fit_batch, FitModel, Status};
+use adhfit::io::jpk::export::write_curve_map;
+use adhfit::io::jpk::MapLayout;
 
 /// Points per segment of the map's curves (1000 per curve).
 pub const SEGMENT_POINTS: usize = 500;

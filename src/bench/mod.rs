@@ -4,14 +4,14 @@
 //! markdown renderings (`report`), its figure (`plot`) and the scratch directory the inputs
 //! are read from (`scratch`).
 
-pub mod hertz;
-pub mod map;
-pub mod plot;
-pub mod report;
-pub mod run;
-pub mod scratch;
-pub mod target;
-pub mod workprecision;
+mod hertz;
+mod map;
+mod plot;
+mod report;
+mod run;
+mod scratch;
+mod target;
+mod workprecision;
 
 pub use plot::work_precision_figure;
 pub use report::{Report, Scope, Targets};

@@ -7,9 +7,9 @@ use plotters::prelude::*;
 
 use crate::bench::report::Report;
 use crate::bench::workprecision::ImpactPoint;
-use crate::contact::model::Model;
-use crate::error::{Error, Result};
-use crate::plot::err;
+use adhfit::contact::model::Model;
+use adhfit::error::{Error, Result};
+use adhfit::plot::drawing_error as err;
 
 /// Draws the figure of `report` into `path` (through a temporary file renamed on success).
 pub fn work_precision_figure(report: &Report, path: &Path) -> Result<()> {

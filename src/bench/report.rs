@@ -12,8 +12,8 @@ use crate::bench::hertz::HertzFit;
 use crate::bench::map::MapRun;
 use crate::bench::target::{Status, TargetEntry, Unit, TARGETS};
 use crate::bench::workprecision::{cheapest, Failure, ImpactPoint};
-use crate::contact::model::Model;
-use crate::impact::Critical;
+use adhfit::contact::model::Model;
+use adhfit::impact::Critical;
 
 /// The figures measured against the performance targets (bench.json's `targets`: plain
 /// numbers, `null` where not measured; [`Report::target_status`] judges them).

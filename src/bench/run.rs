@@ -8,20 +8,20 @@
 use std::path::Path;
 use std::time::Instant;
 
-use crate::afm::synth::{synthesize, SynthOptions};
-use crate::afm::ForceCurve;
 use crate::bench::hertz::{hertz_fits, time_at};
 use crate::bench::map::qi_map;
 use crate::bench::report::{machine, Report, Scope, Targets};
 use crate::bench::workprecision::{
     cheapest, impact_ladder, jacobian_ratio, ladder, median_time, paired_median_times,
 };
-use crate::contact::model::Model;
-use crate::contact::path::path_force;
-use crate::error::{Error, Result};
-use crate::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-use crate::impact::{critical_velocity, Method, Options, Scene, Start};
-use crate::io::scenario::Scenario;
+use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::afm::ForceCurve;
+use adhfit::contact::model::Model;
+use adhfit::contact::path::path_force;
+use adhfit::error::{Error, Result};
+use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
+use adhfit::impact::{critical_velocity, Method, Options, Scene, Start};
+use adhfit::io::scenario::Scenario;
 
 /// How much to measure.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -132,7 +132,7 @@ fn measure_the_rest(
     let curve = bench_curve(&sc, 1, 1e-6)?;
     let h = curve.h.clone();
     let obj = curve_objective(&sc, curve)?;
-    let u = crate::fit::strategy::initial_coordinates(&obj, &FitOptions::default());
+    let u = adhfit::fit::strategy::initial_coordinates(&obj, &FitOptions::default());
     let params = obj.params(&u);
     let curve_eval = median_time(budget, || path_force(&params, Model::AD2.normal, &h));
     let (residuals, jacobian) =

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
-use crate::error::{Error, Result};
+use adhfit::error::{Error, Result};
 
 /// A directory of its own under [`std::env::temp_dir`], removed on drop.
 #[derive(Debug)]

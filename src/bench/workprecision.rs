@@ -10,14 +10,14 @@ use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 use serde::Serialize;
 
-use crate::contact::model::Model;
-use crate::contact::params::Params;
-use crate::error::Result;
-use crate::impact::method::Method;
-use crate::impact::scene::{lift_start_at_edge, Scene, Start};
-use crate::impact::state::{OM, VN, VX};
-use crate::impact::times::EventTimes;
-use crate::impact::{integrate, Options};
+use adhfit::contact::model::Model;
+use adhfit::contact::params::Params;
+use adhfit::error::Result;
+use adhfit::impact::method::Method;
+use adhfit::impact::scene::{lift_start_at_edge, Scene, Start};
+use adhfit::impact::state::{OM, VN, VX};
+use adhfit::impact::times::EventTimes;
+use adhfit::impact::{integrate, Options};
 
 /// The observed quantities of one impact.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

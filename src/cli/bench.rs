@@ -1,11 +1,11 @@
-//! `adhfit bench`: measures the work–precision report in the library ([`adhfit::bench`]) and
+//! `adhfit bench`: measures the work–precision report in the library (`bench/`) and
 //! writes it as bench.json, bench.csv, bench.md (also printed) and bench.svg.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use adhfit::bench::{measure, work_precision_figure, BenchOptions, Scope};
+use crate::bench::{measure, work_precision_figure, BenchOptions, Scope};
 use anyhow::{Context, Result};
 use clap::Args;
 

@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::impact::{record, simulate, Recording, Summary, TraceWriter};
+use adhfit::impact::{record, simulate, Recording, Summary};
+use adhfit::io::TraceWriter;
 use adhfit::plot::{impact_figure_files, impact_figures, FIGURES};
 use anyhow::{bail, Context, Result};
 use clap::Args;

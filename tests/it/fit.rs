@@ -2,6 +2,7 @@
 //! identifiability warnings, the shipped real curve, and the optimiser choice.
 
 use adhfit::contact::model::Model;
+use adhfit::fit::FileExperiments;
 use adhfit::fit::{
     fit, Experiment, FitOptions, FitReport, Kind, Measured, Objective, Observable, Quantity,
 };

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use adhfit::afm::curve::{ForceCurve, MIN_POINTS};
 use adhfit::contact::model::Model;
+use adhfit::fit::FileExperiments;
 use adhfit::fit::{fit, Experiment, FitOptions, Objective, Quantity};
 use adhfit::io::experiment::ExperimentFile;
 use adhfit::io::history::{read_history, ForceHistory};

@@ -6,8 +6,9 @@ use adhfit::contact::model::Model;
 use adhfit::fit::experiment::History;
 use adhfit::fit::{Experiment, Kind, Objective, Quantity};
 use adhfit::impact::method::Method;
-use adhfit::impact::{simulate, Options, TraceWriter};
+use adhfit::impact::{simulate, Options};
 use adhfit::io::history::read_history;
+use adhfit::io::TraceWriter;
 
 /// One history of a rebound-like pulse, written in three unit pairs: (time unit, units of it
 /// per second, force unit, units per newton). Values are exact decimal multiples so each file

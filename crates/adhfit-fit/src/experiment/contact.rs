@@ -1,0 +1,175 @@
+//! How a force curve's contact point enters its fit ([`ContactSettings`]): the estimator
+//! (`--contact-point`, [`ContactPointMethod`]), a user's start value (`--initial
+//! contact_offset=`), and whether the fitting range is measured from the estimate or follows
+//! the fitted contact point (`--range-from`, [`RangeFrom`]); and where the reported estimate
+//! came from ([`ContactPointSource`]).
+//!
+//! A start value is the user's estimate: it replaces the method's contact point both as the
+//! start of the contact offset and as the reference of the fitting range (with
+//! `--range-from estimate`), while the baseline still comes from the method. A curve's
+//! reference ([`CurveTarget::reference`]), its range measured from a reference
+//! ([`CurveTarget::select_from`]) and its reported contact point are here too.
+
+use serde::Serialize;
+
+use crate::experiment::force_curve::CurveTarget;
+use crate::report::ContactPoint;
+use adhfit_afm::afm::contact_point::estimate;
+pub use adhfit_afm::afm::contact_point::{ContactEstimate, ContactPointMethod, RangeFrom};
+use adhfit_afm::afm::curve::MIN_POINTS;
+use adhfit_core::error::{Error, Result};
+
+/// The contact-point settings of one curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactSettings {
+    /// How the contact point is estimated from the data (default `deviation`).
+    pub method: ContactPointMethod,
+    /// The user's start value of the contact offset [m] in data coordinates (the report's
+    /// `contact_offset`); `None`: the method's estimate.
+    pub start: Option<f64>,
+    /// Whether the fitting range is measured from the estimate (default) or follows the
+    /// fitted contact point and baseline.
+    pub range_from: RangeFrom,
+}
+
+impl ContactSettings {
+    /// Where the reported estimate comes from: the user's start value, else the method.
+    pub fn source(&self) -> ContactPointSource {
+        match (self.start, self.method) {
+            (Some(_), _) => ContactPointSource::Given,
+            (None, ContactPointMethod::Deviation) => ContactPointSource::Deviation,
+            (None, ContactPointMethod::Gradient) => ContactPointSource::Gradient,
+            (None, ContactPointMethod::Piecewise) => ContactPointSource::Piecewise,
+        }
+    }
+}
+
+impl CurveTarget {
+    /// The contact point and baseline the fit starts from and (with `range_from =
+    /// estimate`) measures its range from, for force noise `noise` [N]: the estimate of the
+    /// curve's method, with the user's start value as the contact point where given.
+    pub fn reference(&self, noise: f64) -> ContactEstimate {
+        let mut r = estimate(&self.curve, noise, self.contact.method);
+        if let Some(c) = self.contact.start {
+            r.contact_m = c;
+        }
+        r
+    }
+
+    /// The indices of the points in the fitting range measured from `reference` (`what`
+    /// names it in errors: `estimated`, `given`, `fitted`), checked: at least
+    /// [`MIN_POINTS`], and as many in contact with a maximum indentation.
+    pub fn select_from(
+        &self,
+        name: &str,
+        reference: &ContactEstimate,
+        what: &str,
+    ) -> Result<Vec<usize>> {
+        let n = self.curve.h.len();
+        let (contact, baseline) = (
+            reference.contact_m,
+            reference.baseline_at(reference.contact_m),
+        );
+        let index = self.range.select_from(&self.curve, reference);
+        if index.len() < MIN_POINTS {
+            return Err(Error::experiment(
+                name,
+                format!(
+                    "the fitting range keeps {} of its {n} points (at least {MIN_POINTS} \
+                     needed; the {what} contact point is at {contact:e} m and the baseline at \
+                     {baseline:e} N): widen the maximum indentation, the force window or the \
+                     segments",
+                    index.len(),
+                ),
+            ));
+        }
+        // A maximum indentation must leave points in contact: without them the elastic
+        // modulus is not determined (it would run off to infinity).
+        if let Some(m) = self.range.max_indentation {
+            let inside = index
+                .iter()
+                .filter(|&&i| self.curve.h[i] - contact > 0.0)
+                .count();
+            if inside < MIN_POINTS {
+                return Err(Error::experiment(
+                    name,
+                    format!(
+                        "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
+                         keeps {inside} points in contact past the {what} contact point \
+                         {contact:e} m (at least {MIN_POINTS} needed): give a larger one{}",
+                        if what == "given" {
+                            " (a start value is in data coordinates, the report's \
+                             contact_offset, not its tip_position_m: for a file of tip \
+                             positions the two differ in sign)"
+                        } else {
+                            ""
+                        },
+                    ),
+                ));
+            }
+        }
+        Ok(index)
+    }
+
+    /// The report of the fitted contact point `c` [m, data coordinates] with standard error
+    /// `std_error` [m] against the start of [`CurveTarget::reference`] (force noise `noise`
+    /// [N]), in tip coordinates ([`ForceCurve::tip_position`]); one fit (the follow loop,
+    /// `fit::follow`, counts its rounds).
+    pub(crate) fn contact_point(&self, c: f64, std_error: Option<f64>, noise: f64) -> ContactPoint {
+        let start = self.reference(noise).contact_m;
+        let (tip, tip_start) = (self.curve.tip_position(c), self.curve.tip_position(start));
+        ContactPoint {
+            tip_position_m: tip,
+            std_error_m: std_error,
+            method: self.contact.source(),
+            estimate_tip_position_m: tip_start,
+            shift_m: tip - tip_start,
+            range_from: self.contact.range_from,
+            range_rounds: 1,
+            fitted_points: None,
+        }
+    }
+}
+
+/// Where a curve's contact-point estimate came from, as the report names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactPointSource {
+    /// The deviation-from-baseline (or jump-in) estimate.
+    Deviation,
+    /// The gradient zero crossing.
+    Gradient,
+    /// The piecewise baseline + Hertz fit.
+    Piecewise,
+    /// The user's start value (`--initial contact_offset=`, `contact_offset_m`).
+    Given,
+}
+
+impl ContactPointSource {
+    /// The name in reports: `deviation`, `gradient`, `piecewise`, `given`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactPointSource::Deviation => "deviation",
+            ContactPointSource::Gradient => "gradient",
+            ContactPointSource::Piecewise => "piecewise",
+            ContactPointSource::Given => "given",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_start_value_is_reported_as_given() {
+        let mut s = ContactSettings::default();
+        assert_eq!(s.source(), ContactPointSource::Deviation);
+        s.method = ContactPointMethod::Piecewise;
+        assert_eq!(s.source().name(), "piecewise");
+        s.start = Some(1e-6);
+        assert_eq!(s.source(), ContactPointSource::Given);
+        let json = serde_json::to_string(&s.source()).unwrap();
+        assert_eq!(json, "\"given\"");
+    }
+}

@@ -1,0 +1,447 @@
+//! A force curve as an experiment: the curve with its noise and nuisance options
+//! ([`CurveTarget`]), the part of it that enters the fit ([`FitRange`], [`Segments`]), its
+//! nuisance parameters ([`NuisanceKind`]) and its [`Measurement`]: the quasi-static prediction
+//! F_N(h − c) + f₀ + s h (+ r on the retract), MODEL.md §7, the cut-off walls of its range
+//! edge, its guess clues and output columns. The contact point that starts c and places the
+//! range comes from the curve's [`ContactSettings`] (`fit::experiment::contact`).
+
+use crate::experiment::contact::ContactSettings;
+use crate::experiment::measurement::{
+    Clues, Context, LinearColumn, Measurement, PointColumns, Values,
+};
+use crate::experiment::range::{FitRange, Segments};
+use crate::report::Nuisance;
+use adhfit_afm::afm::curve::{min_max, ForceCurve};
+use adhfit_afm::afm::features::{check_units, features};
+use adhfit_afm::afm::noise::{baseline_noise, NoiseEstimate, NoiseMethod};
+use adhfit_core::contact::params::Params;
+use adhfit_core::contact::path::path_force_into;
+use adhfit_core::error::Result;
+use adhfit_core::real::{c, Real};
+
+/// A force curve to fit, with its noise and nuisance options.
+#[derive(Clone, Debug)]
+pub struct CurveTarget {
+    /// The data (overlap in data coordinates, force).
+    pub curve: ForceCurve,
+    /// Force noise σ [N]; `None`: estimated from the data (the robust standard deviation of
+    /// the baseline, [`baseline_noise`], whose autocorrelation then inflates the standard
+    /// errors).
+    pub sigma: Option<f64>,
+    /// Fit a baseline slope [N/m] as well as the offset.
+    pub baseline_slope: bool,
+    /// Fit a separate force offset [N] of the retract segment (hydrodynamic drag on the
+    /// cantilever shifts the baseline by opposite amounts when approaching and retracting).
+    pub retract_offset: bool,
+    /// Which points enter the fit (default: all).
+    pub range: FitRange,
+    /// How the contact point is estimated and started, and what the range is measured from
+    /// (default: the deviation estimate, the range chosen once from it).
+    pub contact: ContactSettings,
+}
+
+/// A nuisance parameter of a force curve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NuisanceKind {
+    /// Contact point in data coordinates [m]: the model overlap is h_data − c.
+    ContactOffset,
+    /// Force baseline f₀ [N] added to the model.
+    ForceOffset,
+    /// Baseline slope s [N/m]: s · h_data added to the model.
+    BaselineSlope,
+    /// Extra offset [N] of the retract segment.
+    RetractOffset,
+}
+
+impl NuisanceKind {
+    /// The name in reports (the field of [`Nuisance`] that holds its value).
+    pub fn name(self) -> &'static str {
+        match self {
+            NuisanceKind::ContactOffset => "contact_offset",
+            NuisanceKind::ForceOffset => "force_offset",
+            NuisanceKind::BaselineSlope => "baseline_slope",
+            NuisanceKind::RetractOffset => "retract_offset",
+        }
+    }
+}
+
+impl CurveTarget {
+    /// The nuisance parameters, in coordinate order.
+    pub fn nuisance(&self) -> Vec<NuisanceKind> {
+        let mut v = vec![NuisanceKind::ContactOffset, NuisanceKind::ForceOffset];
+        if self.baseline_slope {
+            v.push(NuisanceKind::BaselineSlope);
+        }
+        if self.retract_offset {
+            v.push(NuisanceKind::RetractOffset);
+        }
+        v
+    }
+}
+
+impl Measurement for CurveTarget {
+    fn kind_name(&self) -> &'static str {
+        "force_curve"
+    }
+
+    fn check(&self) -> std::result::Result<(), String> {
+        if let Some(s) = self.sigma {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(format!("force noise must be > 0 N (got {s})"));
+            }
+        }
+        // An approach-only (retract-only) curve is fitted with its one segment alone.
+        let (lacks, has) = match self.curve.missing_segment() {
+            Some(Segments::Retract) => ("retract", Segments::Approach),
+            Some(_) => ("approach", Segments::Retract),
+            None => ("", self.range.segments),
+        };
+        if self.range.segments != has {
+            let only = if has == Segments::Approach {
+                "approach"
+            } else {
+                "retract"
+            };
+            return Err(format!(
+                "the curve has no {lacks} (a {only}-only measurement): fit it with --segment \
+                 {only} (segment = \"{only}\" in an experiment file)"
+            ));
+        }
+        if self.curve.missing_segment().is_some() && self.retract_offset {
+            return Err(format!(
+                "the curve has no {lacks}: a separate retract offset needs both segments"
+            ));
+        }
+        self.range.validate().map_err(|e| e.to_string())
+    }
+
+    /// The curve's units against the probe ([`check_units`]).
+    fn plausible(&self, base: &Params<f64>) -> std::result::Result<(), String> {
+        let noise = self
+            .sigma
+            .unwrap_or_else(|| baseline_noise(&self.curve).sigma);
+        let r = self.reference(noise);
+        let reference = (r.contact_m, r.baseline_at(r.contact_m));
+        check_units(&self.curve, base.r_eff, base.e_star, Some(reference))
+    }
+
+    fn values(&self, w: f64) -> Values {
+        let f = &self.curve.force;
+        let estimate = self.sigma.is_none().then(|| baseline_noise(&self.curve));
+        let s = self
+            .sigma
+            .or(estimate.as_ref().map(|e| e.sigma))
+            .unwrap_or(f64::NAN);
+        let range = |v: &[f64]| {
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+            (hi - lo).max(f64::MIN_POSITIVE)
+        };
+        let (length, force) = (range(&self.curve.h), range(f));
+        Values {
+            data: f.clone(),
+            scale: vec![w / s; f.len()],
+            nuisance_scales: self
+                .nuisance()
+                .iter()
+                .map(|n| match n {
+                    NuisanceKind::ContactOffset => length,
+                    NuisanceKind::ForceOffset | NuisanceKind::RetractOffset => force,
+                    NuisanceKind::BaselineSlope => force / length,
+                })
+                .collect(),
+            noise: Some(s),
+            noise_estimate: estimate,
+        }
+    }
+
+    fn selected(&self, name: &str, noise: Option<f64>, n: usize) -> Result<Vec<usize>> {
+        if self.range.is_all() {
+            return Ok((0..n).collect());
+        }
+        let what = match self.contact.start {
+            Some(_) => "given",
+            None => "estimated",
+        };
+        self.select_from(name, &self.reference(noise.unwrap_or(0.0)), what)
+    }
+
+    fn nuisance_count(&self) -> usize {
+        self.nuisance().len()
+    }
+
+    /// The contact offset: the model depends on it nonlinearly; the force offset, slope and
+    /// retract offset enter linearly and get their columns in closed form.
+    fn dual_nuisance(&self) -> usize {
+        1
+    }
+
+    fn linear_columns(&self, index: &[usize]) -> Vec<LinearColumn> {
+        let c = &self.curve;
+        self.nuisance()
+            .into_iter()
+            .enumerate()
+            .skip(self.dual_nuisance())
+            .map(|(j, kind)| LinearColumn {
+                nuisance: j,
+                derivative: index
+                    .iter()
+                    .map(|&idx| match kind {
+                        NuisanceKind::ForceOffset => 1.0,
+                        NuisanceKind::BaselineSlope => c.h[idx],
+                        NuisanceKind::RetractOffset => f64::from(u8::from(idx >= c.retract_start)),
+                        NuisanceKind::ContactOffset => 0.0,
+                    })
+                    .collect(),
+            })
+            .collect()
+    }
+
+    fn predict<T: Real>(
+        &self,
+        ctx: &Context<'_>,
+        p: &Params<T>,
+        nuis: &[T],
+        out: &mut Vec<T>,
+    ) -> Result<()> {
+        self.predict_first(ctx, p, nuis, self.curve.h.len(), out)
+    }
+
+    /// The path's force at a point depends on the points before it only (the history of the
+    /// overlap): the first `n` values are those of a path that stops there (an approach fit
+    /// does not predict its retract).
+    fn predict_first<T: Real>(
+        &self,
+        ctx: &Context<'_>,
+        p: &Params<T>,
+        nuis: &[T],
+        n: usize,
+        out: &mut Vec<T>,
+    ) -> Result<()> {
+        let (mut off, mut f0) = (T::zero(), T::zero());
+        let (mut slope, mut ret) = (None, None);
+        for (kind, &v) in self.nuisance().iter().zip(nuis) {
+            match kind {
+                // The coordinate is the range edge e; c = e + a_F0.
+                NuisanceKind::ContactOffset => off = v + p.a_f0,
+                NuisanceKind::ForceOffset => f0 = v,
+                NuisanceKind::BaselineSlope => slope = Some(v),
+                NuisanceKind::RetractOffset => ret = Some(v),
+            }
+        }
+        let start = out.len();
+        let h = self.curve.h.iter().take(n).map(|&h| c::<T>(h) - off);
+        path_force_into(p, ctx.scene.model.normal, h, out);
+        let n_app = self.curve.retract_start;
+        for (i, (v, &hd)) in out[start..].iter_mut().zip(&self.curve.h).enumerate() {
+            *v += f0;
+            if let Some(s) = slope {
+                *v += s * hd;
+            }
+            if let (Some(r), true) = (ret, i >= n_app) {
+                *v += r;
+            }
+        }
+        Ok(())
+    }
+
+    fn has_walls(&self) -> bool {
+        true
+    }
+
+    /// Keeps the range edge e between the same two retract points (no point changes side of
+    /// the cut-off at h = −a_F0, where the model force jumps).
+    fn walls(&self, u: f64, scale: f64) -> Option<(f64, f64)> {
+        let e = u * scale;
+        // In range: h_data > e.
+        let retract = &self.curve.h[self.curve.retract_start..];
+        let below = retract
+            .iter()
+            .copied()
+            .filter(|&h| h <= e)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let above = retract
+            .iter()
+            .copied()
+            .filter(|&h| h > e)
+            .fold(f64::INFINITY, f64::min);
+        let lo = below / scale;
+        let hi = if above.is_finite() {
+            // Short of the point itself, which would leave the range at e = h.
+            (above - 1e-9 * (above - below.max(e - 1.0))) / scale
+        } else {
+            f64::INFINITY
+        };
+        Some((lo, hi.max(u)))
+    }
+
+    /// The point with the largest residual, when it exceeds 10 σ and sits at the edge (its
+    /// neighbour on the far side is out of range in the model): the edge goes halfway between
+    /// the point and that neighbour, so that the point changes side with a margin the next
+    /// least-squares steps can use.
+    fn edge_move(
+        &self,
+        residuals: &[f64],
+        selected: &[usize],
+        contact: f64,
+        a_f0: f64,
+    ) -> Option<f64> {
+        let t = self;
+        let n = t.curve.h.len();
+        let (i, ri) = residuals
+            .iter()
+            .zip(selected)
+            .map(|(r, &i)| (i, r))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+        if ri.abs() < 10.0 {
+            return None;
+        }
+        let c = contact;
+        let h = t.curve.h[i] - c;
+        let hs: Vec<f64> = [i.checked_sub(1), (i + 1 < n).then_some(i + 1)]
+            .into_iter()
+            .flatten()
+            .map(|j| t.curve.h[j] - c)
+            .collect();
+        let other = if h <= -a_f0 {
+            hs.iter().copied().fold(f64::INFINITY, f64::min)
+        } else {
+            hs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        };
+        other.is_finite().then(|| (h + other) / 2.0)
+    }
+
+    /// The start from the data features, with the contact point and baseline of
+    /// [`CurveTarget::reference`] (the features' own with the default settings): the
+    /// maximum indentation h_U and load past that contact point give E*, the force offset
+    /// starts at the baseline (its value at h_data = 0 where a slope is fitted, else its
+    /// level at the contact point), the slope at the method's tilt (0 where it has none). A
+    /// user's start value also drops the retract's jump-off as the start of the range edge,
+    /// so that the first start keeps the user's contact point.
+    fn clues(&self, noise: f64, base: &Params<f64>) -> Clues {
+        let ft = features(&self.curve, noise);
+        let reference = self.reference(noise);
+        let contact = reference.contact_m;
+        let fl = ft.f_l.unwrap_or(0.0);
+        let r = base.r_eff;
+        // The deepest point and the largest force above the baseline there (the features'
+        // h_U and F_U with the default settings).
+        let (_, h_max) = min_max(&self.curve.h);
+        let (i_max, f_max) = (self.curve.force.iter().enumerate())
+            .fold((0, f64::MIN), |b, (i, &f)| if f > b.1 { (i, f) } else { b });
+        let h_u = (h_max - contact).max(f64::MIN_POSITIVE);
+        let f_u = match reference.slope_n_m {
+            Some(_) => f_max - reference.baseline_at(self.curve.h[i_max]),
+            None => f_max - reference.baseline_n,
+        };
+        // The attraction range: contact point minus the retract's jump-off position where
+        // both show, else the approach's onset of attraction.
+        let a_f0 = match (ft.edge.map(|e| contact - e).filter(|&v| v > 0.0), ft.a_f0) {
+            (Some(v), _) | (None, Some(v)) => Some(v),
+            (None, None) => None,
+        };
+        // Loading: F_U + F_L = (4/3) E* sqrt(R) h_U^{3/2} (eqs. 3–4).
+        let load = f_u + fl;
+        let e_star = (load > 0.0).then(|| 0.75 * load / (r.sqrt() * h_u * h_u.sqrt()));
+        // Pull-off: F_A = F_L + 2W/(a_F0 + h_U) (eq. 7).
+        let w = (ft.f_a > fl).then(|| {
+            let a_now = ft.a_f0.unwrap_or(base.a_f0);
+            0.5 * (ft.f_a - fl) * (a_now + h_u)
+        });
+        let f_l = ft.f_l;
+        let f_l_hidden = (f_l.is_none() && noise > 0.0).then_some(5.0 * noise);
+        let offset = match self.baseline_slope {
+            true => reference.baseline_n,
+            false => reference.baseline_at(contact),
+        };
+        Clues {
+            f_l,
+            f_l_hidden,
+            a_f0,
+            e_star,
+            w,
+            w_exact: None,
+            nuisance: self
+                .nuisance()
+                .iter()
+                .map(|n| match n {
+                    NuisanceKind::ContactOffset => contact,
+                    NuisanceKind::ForceOffset => offset,
+                    NuisanceKind::BaselineSlope => reference.slope_n_m.unwrap_or(0.0),
+                    NuisanceKind::RetractOffset => ft.retract_baseline - ft.baseline,
+                })
+                .collect(),
+            edge: ft.edge.filter(|_| self.contact.start.is_none()),
+            lateral: Vec::new(),
+        }
+    }
+
+    fn columns(&self, i: usize, nuisance: &[f64]) -> PointColumns {
+        let c = nuisance[0];
+        let h = self.curve.h[i];
+        let seg = if i < self.curve.retract_start {
+            "approach"
+        } else {
+            "retract"
+        };
+        PointColumns {
+            segment: seg.to_string(),
+            x: format!("{h:e}"),
+            x_unit: "m",
+            overlap: format!("{:e}", h - c),
+            unit: "N",
+        }
+    }
+
+    fn rms_unit(&self) -> &'static str {
+        "N"
+    }
+
+    fn edge_first(&self) -> bool {
+        true
+    }
+
+    fn noise_estimated(&self) -> bool {
+        self.sigma.is_none()
+    }
+
+    fn nuisance_report(
+        &self,
+        values: &[f64],
+        std_errors: Vec<Option<f64>>,
+        noise: f64,
+        estimate: Option<&NoiseEstimate>,
+    ) -> Option<Nuisance> {
+        let kinds = self.nuisance();
+        let value = |want: NuisanceKind| kinds.iter().position(|&x| x == want).map(|i| values[i]);
+        let std_errors_c = std_errors.first().copied().flatten();
+        Some(Nuisance {
+            contact_offset: values[0],
+            force_offset: values[1],
+            baseline_slope: value(NuisanceKind::BaselineSlope),
+            retract_offset: value(NuisanceKind::RetractOffset),
+            std_errors: kinds
+                .iter()
+                .zip(std_errors)
+                .map(|(k, s)| (k.name().to_string(), s))
+                .collect(),
+            noise,
+            noise_method: estimate.map_or(NoiseMethod::Given, |e| e.method),
+            noise_autocorrelation: estimate
+                .map(|e| e.autocorrelation.clone())
+                .filter(|a| !a.is_empty()),
+            noise_points: estimate.map_or(0, |e| e.points),
+            noise_bandwidth: estimate.map_or(0.0, |e| e.long_run.bandwidth),
+            std_error_inflation: estimate.map_or(1.0, |e| e.variance_inflation().sqrt()),
+            contact_point: self.contact_point(values[0], std_errors_c, noise),
+            max_indentation_m: (self.curve.h.iter()).fold(f64::NEG_INFINITY, |a, &h| a.max(h))
+                - values[0],
+            pull_off_n: {
+                let retract = &self.curve.force[self.curve.retract_start..];
+                (!retract.is_empty())
+                    .then(|| values[1] - retract.iter().fold(f64::INFINITY, |a, &f| a.min(f)))
+            },
+        })
+    }
+}

@@ -1,0 +1,251 @@
+//! What every kind of experiment provides to the fit: the [`Measurement`] trait and the
+//! named values it passes (the fitted values, guess clues, linear nuisance columns, output
+//! columns). The objective, the guess, the strategy and the report reach the kinds only
+//! through it.
+
+use crate::report::Nuisance;
+use adhfit_afm::afm::noise::NoiseEstimate;
+use adhfit_core::contact::params::Params;
+use adhfit_core::error::Result;
+use adhfit_core::impact::scene::{lift_start_at_edge, Scene, Start};
+use adhfit_core::impact::Options;
+use adhfit_core::real::Real;
+
+/// What a prediction runs in: the fit's scene (model, geometry; its parameters are the fixed
+/// base), the integration options and the experiment's name (for errors).
+#[derive(Clone, Copy, Debug)]
+pub struct Context<'a> {
+    /// The scene of the fit.
+    pub scene: &'a Scene<f64>,
+    /// Integration options for impact experiments.
+    pub options: &'a Options,
+    /// Name of the experiment in reports.
+    pub name: &'a str,
+}
+
+impl Context<'_> {
+    /// The fit's scene with the parameters `p`.
+    pub fn scene_with<T: Real>(&self, p: &Params<T>) -> Scene<T> {
+        Scene {
+            params: *p,
+            model: self.scene.model,
+            geometry: self.scene.geometry,
+            z0: self.scene.z0,
+        }
+    }
+
+    /// The start, lifted; a start at the range edge follows a free a_F0.
+    pub fn lifted_start<T: Real>(&self, s: &Start<f64>, p: &Params<T>) -> Start<T> {
+        lift_start_at_edge(s, self.scene.params.a_f0, p.a_f0)
+    }
+}
+
+/// The values an experiment is fitted to, all of them (before a fitting range).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Values {
+    /// Measured values, in model order [data units].
+    pub data: Vec<f64>,
+    /// sqrt(w)/σ per value [1/data unit].
+    pub scale: Vec<f64>,
+    /// Scale [SI per coordinate unit] of each nuisance coordinate.
+    pub nuisance_scales: Vec<f64>,
+    /// Force noise σ [N] of a force curve (given or estimated); `None` for the other kinds.
+    pub noise: Option<f64>,
+    /// How a force curve's σ was estimated from its data, with the autocorrelation of its
+    /// noise; `None` where σ is given and for the other kinds.
+    pub noise_estimate: Option<NoiseEstimate>,
+}
+
+/// What one experiment says about the starting parameters and its own nuisances.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Clues {
+    /// Jump-in force F_L [N].
+    pub f_l: Option<f64>,
+    /// The deepest jump-in [N] the curve's noise could hide (5σ, the detection threshold of
+    /// `afm::features`), where none shows: a start for an F_L that has none otherwise.
+    pub f_l_hidden: Option<f64>,
+    /// Attraction range a_F0 [m].
+    pub a_f0: Option<f64>,
+    /// Effective modulus E* [Pa].
+    pub e_star: Option<f64>,
+    /// Work of adhesion W [J], as one estimate among others (their median is used).
+    pub w: Option<f64>,
+    /// Work of adhesion W [J] fixed directly (a critical velocity, eq. 5): overrides `w`.
+    pub w_exact: Option<f64>,
+    /// Starting nuisance values [SI], in coordinate order (contact offset first).
+    pub nuisance: Vec<f64>,
+    /// Data position of the retract's range edge [m], where visible.
+    pub edge: Option<f64>,
+    /// Per lateral record: its load, friction and stick slope (`fit::guess` turns them into
+    /// starts of µ, G_eff and k_lat).
+    pub lateral: Vec<crate::experiment::lateral::LateralClue>,
+}
+
+/// The derivative of every fitted value with respect to one nuisance that enters linearly
+/// (its Jacobian column in closed form, before scaling).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinearColumn {
+    /// Which nuisance coordinate (0-based within the experiment).
+    pub nuisance: usize,
+    /// ∂value/∂nuisance [data unit per SI unit] of each fitted value.
+    pub derivative: Vec<f64>,
+}
+
+/// The descriptive columns of one point in the `--curves` CSV.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointColumns {
+    /// Segment or component (`approach`, `f_n`, an observable's name, or empty).
+    pub segment: String,
+    /// Abscissa (data overlap [m], sample time [s]) or empty.
+    pub x: String,
+    /// Unit of `x`.
+    pub x_unit: &'static str,
+    /// Model overlap h − c [m] of curves, else empty.
+    pub overlap: String,
+    /// Unit of data and model.
+    pub unit: &'static str,
+}
+
+/// One kind of experiment. Defaults fit a kind without nuisance parameters, fitting every
+/// value, with nothing to say about the starting point.
+pub trait Measurement {
+    /// The kind's name in reports: `force_curve`, `critical_velocity`, `impact`, `history`.
+    fn kind_name(&self) -> &'static str;
+
+    /// Checks the data are usable; the reason otherwise.
+    fn check(&self) -> std::result::Result<(), String>;
+
+    /// Checks the data are physically plausible for the fixed parameters `base` [SI] (e.g. a
+    /// curve's units against the probe radius and the elastic scale); the reason otherwise.
+    fn plausible(&self, _base: &Params<f64>) -> std::result::Result<(), String> {
+        Ok(())
+    }
+
+    /// Measured values and their weights; `w` is sqrt of the experiment's weight.
+    fn values(&self, w: f64) -> Values;
+
+    /// Indices of the values that enter the fit (default: all `n`).
+    fn selected(&self, _name: &str, _noise: Option<f64>, n: usize) -> Result<Vec<usize>> {
+        Ok((0..n).collect())
+    }
+
+    /// Number of nuisance coordinates.
+    fn nuisance_count(&self) -> usize {
+        0
+    }
+
+    /// How many of the nuisance coordinates (the first ones) need dual directions; the rest
+    /// enter linearly ([`Measurement::linear_columns`]).
+    fn dual_nuisance(&self) -> usize {
+        0
+    }
+
+    /// Closed-form Jacobian columns of the linear nuisances, for the values `index`.
+    fn linear_columns(&self, _index: &[usize]) -> Vec<LinearColumn> {
+        Vec::new()
+    }
+
+    /// Predictions in data units, generic over the scalar; `nuis` are the scaled nuisance
+    /// coordinates [SI] (a curve's range edge first).
+    fn predict<T: Real>(
+        &self,
+        ctx: &Context<'_>,
+        p: &Params<T>,
+        nuis: &[T],
+        out: &mut Vec<T>,
+    ) -> Result<()>;
+
+    /// The first `n` values of [`Measurement::predict`], for a fit whose range ends there.
+    /// The default predicts every value and drops the rest; a kind whose values depend on the
+    /// ones before them only (a curve's path) stops at `n`.
+    fn predict_first<T: Real>(
+        &self,
+        ctx: &Context<'_>,
+        p: &Params<T>,
+        nuis: &[T],
+        n: usize,
+        out: &mut Vec<T>,
+    ) -> Result<()> {
+        let start = out.len();
+        self.predict(ctx, p, nuis, out)?;
+        out.truncate(start + n);
+        Ok(())
+    }
+
+    /// Whether the cost jumps where a value crosses a cut-off of the model (a curve's range
+    /// edge): the search then starts with a robust pass.
+    fn has_walls(&self) -> bool {
+        false
+    }
+
+    /// The box `(lo, hi)` of the first nuisance coordinate `u` (scale `scale`) whose faces are
+    /// walls of the cost, if it has any.
+    fn walls(&self, _u: f64, _scale: f64) -> Option<(f64, f64)> {
+        None
+    }
+
+    /// A new model position [m] of the range edge that moves the worst point across it, from
+    /// the fitted `residuals` of the `selected` values, the contact offset `contact` [m] and
+    /// `a_f0` [m].
+    fn edge_move(
+        &self,
+        _residuals: &[f64],
+        _selected: &[usize],
+        _contact: f64,
+        _a_f0: f64,
+    ) -> Option<f64> {
+        None
+    }
+
+    /// What the data say about the start, given the noise `noise` [data unit] and the fixed
+    /// base parameters.
+    fn clues(&self, _noise: f64, _base: &Params<f64>) -> Clues {
+        Clues::default()
+    }
+
+    /// Output columns of value `i`, given the nuisance values [SI] at the solution.
+    fn columns(&self, i: usize, nuisance: &[f64]) -> PointColumns;
+
+    /// Unit of the RMS of the residuals in reports.
+    fn rms_unit(&self) -> &'static str;
+
+    /// Whether the report's residuals are in units of σ (values of mixed units); those have no
+    /// R².
+    fn residuals_in_sigma(&self) -> bool {
+        false
+    }
+
+    /// Whether the data carry tangential information (G_eff, µ).
+    fn tangential(&self) -> bool {
+        false
+    }
+
+    /// Whether the first nuisance coordinate is a curve's range edge e, whose value is the
+    /// contact offset c = e + a_F0 (`Objective::nuisance_values`).
+    fn edge_first(&self) -> bool {
+        false
+    }
+
+    /// Whether the data fix only the work of adhesion W (no shape of a force law).
+    fn only_work_of_adhesion(&self) -> bool {
+        false
+    }
+
+    /// Whether the uncertainty is estimated from the data rather than given.
+    fn noise_estimated(&self) -> bool {
+        false
+    }
+
+    /// The report of the nuisance `values` [SI] with their standard errors, the noise
+    /// [data unit], how it was estimated (`None`: given) and the factor the standard errors
+    /// were multiplied by for its autocorrelation, for kinds that have nuisances.
+    fn nuisance_report(
+        &self,
+        _values: &[f64],
+        _std_errors: Vec<Option<f64>>,
+        _noise: f64,
+        _estimate: Option<&NoiseEstimate>,
+    ) -> Option<Nuisance> {
+        None
+    }
+}

@@ -1,0 +1,221 @@
+//! The fitting strategy, from an [`Objective`] to its best [`Candidate`]: from each start
+//! (`fit::starts`) a robust (Cauchy) pass where the data have walls, then least squares
+//! (`fit::problem`, Levenberg–Marquardt with exact dual-number Jacobians); the lowest cost is
+//! improved by edge moves; [`fit`] hands it to `fit::follow` (which refits curves whose range
+//! follows the fitted contact point) and `fit::assemble` for the report.
+
+use std::time::Instant;
+
+use argmin::core::{State, TerminationReason};
+
+use crate::candidate::{Candidate, Search};
+use crate::experiment::dispatch;
+use crate::follow::follow;
+use crate::guess::guess;
+use crate::levenberg::Exit;
+use crate::objective::Objective;
+use crate::problem::{count, from_contact, run, Run};
+use crate::quantity::Quantity;
+use crate::report::{FitReport, FitWork};
+use crate::starts::{multistart, stand_ins_from, start_coordinates_from};
+use adhfit_core::error::{Error, Result};
+
+pub use crate::options::FitOptions;
+pub use crate::starts::{initial_coordinates, SCAN_PER_START};
+
+/// Starting points that move a curve's range edge just across its point with the largest
+/// residual (see [`Measurement::edge_move`](crate::experiment::Measurement::edge_move)):
+/// the edge coordinate, with the contact point following, and when a_F0 is free also a_F0
+/// instead, with the contact point kept.
+fn edge_moves(obj: &Objective, u: &[f64]) -> Vec<Vec<f64>> {
+    let Ok(r) = obj.residuals(u) else {
+        return vec![];
+    };
+    let p = obj.params(u);
+    let i_a = obj.set.position(Quantity::AF0);
+    let mut out = Vec::new();
+    for (k, e) in obj.experiments.iter().enumerate() {
+        let (col, n) = obj.nuisance_columns(k);
+        if n == 0 {
+            continue;
+        }
+        let c = obj.nuisance_values(k, u)[0];
+        let rk = &r[obj.rows_of(k)];
+        let Some(mid) = dispatch!(&e.kind, m => m.edge_move(rk, obj.selected(k), c, p.a_f0)) else {
+            continue;
+        };
+        // The edge's new data position e = c + m (m the model midpoint): the edge coordinate
+        // moves, with a_F0 kept (the contact point moves) or, when a_F0 is free, with
+        // a_F0 = −m (the contact point stays).
+        let scale = obj.nuisance_scales(k)[0];
+        let mut v = u.to_vec();
+        v[col] = (c + mid) / scale;
+        out.push(v.clone());
+        if let (Some(j), true) = (i_a, mid < 0.0) {
+            v[j] = obj.set.free[j].coordinate(-mid);
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// Scale [σ] of the Cauchy loss of the first pass.
+const ROBUST_SCALE: f64 = 3.0;
+
+/// The candidate of a finished least-squares run, where it reached a finite cost. `limit`:
+/// the iteration limit per start, named in the reason when it stopped the run; `left`: the
+/// iterations of it still left after this run.
+fn candidate(res: &Run<'_>, limit: u64, left: u64) -> Option<Candidate> {
+    let st = res.state();
+    let reason = st.get_termination_reason();
+    let converged = res.solver().exit().is_some_and(Exit::is_converged);
+    let reason = reason.map_or("stopped".to_string(), |r| match r {
+        TerminationReason::MaxItersReached => format!(
+            "iteration limit {limit} reached (per start, over the robust pass, least squares \
+             and edge moves)"
+        ),
+        r => r.text().to_string(),
+    });
+    let u = st.get_best_param().or(st.get_param())?;
+    let cost = st.get_best_cost();
+    cost.is_finite().then(|| Candidate {
+        cost,
+        u: u.clone(),
+        reason,
+        converged,
+        iterations_left: left,
+    })
+}
+
+/// Searches the minimum of `obj`: from the guess (and more starts if asked) a robust pass when
+/// the data have walls (force curves), then least squares; the lowest cost is kept and
+/// improved by edge moves. `opts.max_iterations` limits the iterations of each start over
+/// all of its passes (the edge moves spend what the best start left).
+pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
+    let g = guess(obj);
+    let u0 = start_coordinates_from(obj, opts, &g, true);
+    let mut starts = multistart(obj, &u0, opts)?;
+    let by_contact = start_coordinates_from(obj, opts, &g, false);
+    if by_contact
+        .iter()
+        .zip(&u0)
+        .any(|(a, b)| (a - b).abs() > 1e-9 * (1.0 + b.abs()))
+    {
+        starts.0.insert(1, by_contact);
+    }
+    search_from(obj, opts, starts, u0, stand_ins_from(obj, opts, &g))
+}
+
+/// [`search`] from the given starting points (with the cost evaluations it took to find
+/// them), reporting `u0` as the start of the fit and `stand_ins` as the quantities that
+/// started from a stand-in: the passes of every start, then the edge moves from the best.
+pub(crate) fn search_from(
+    obj: &Objective,
+    opts: &FitOptions,
+    starts: (Vec<Vec<f64>>, u64),
+    u0: Vec<f64>,
+    stand_ins: Vec<Quantity>,
+) -> Result<Search> {
+    let mut best: Option<Candidate> = None;
+    let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
+    let n_starts = starts.0.len();
+    let mut last_error = None;
+    // Force curves make the cost jump where a point crosses the range edge (the cut-off of
+    // MODEL.md §3; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares then
+    // stalls against such a wall far from the optimum, so a first pass uses the Cauchy loss
+    // (bounded jumps), and the least-squares pass starts where it ends.
+    let walled = obj
+        .experiments
+        .iter()
+        .any(|e| dispatch!(&e.kind, m => m.has_walls()));
+    let limit = opts.max_iterations;
+    for mut u in starts.0 {
+        let mut robust = false;
+        let mut left = limit;
+        if walled {
+            match run(obj, Some(ROBUST_SCALE), false, u.clone(), left, opts) {
+                Ok(res) => {
+                    left = left.saturating_sub(res.state().get_iter());
+                    count(&res, &mut iters, &mut n_cost, &mut n_jac);
+                    if let Some(p) = res.state().get_best_param() {
+                        u = from_contact(obj, p);
+                        robust = true;
+                    }
+                }
+                Err(e) => last_error = Some(e.to_string()),
+            }
+        }
+        let res = match run(obj, None, robust, u, left, opts) {
+            Ok(res) => res,
+            Err(e) => {
+                last_error = Some(e.to_string());
+                continue;
+            }
+        };
+        left = left.saturating_sub(res.state().get_iter());
+        count(&res, &mut iters, &mut n_cost, &mut n_jac);
+        if let Some(c) = candidate(&res, limit, left) {
+            if best.as_ref().is_none_or(|b| c.cost < b.cost) {
+                best = Some(c);
+            }
+        }
+    }
+    // The cut-off at h = −a_F0 can leave a point on the wrong side of it, where its residual
+    // is (F_L + F_d0)/4, dozens of σ, and no gradient says so: try the moves that put such a
+    // point across the edge and keep what lowers the cost.
+    for _ in 0..3 {
+        let Some(b) = best.as_mut() else { break };
+        let mut improved = false;
+        for cand in edge_moves(obj, &b.u) {
+            if b.iterations_left == 0 {
+                break;
+            }
+            let Ok(res) = run(obj, None, true, cand, b.iterations_left, opts) else {
+                continue;
+            };
+            count(&res, &mut iters, &mut n_cost, &mut n_jac);
+            let left = b.iterations_left.saturating_sub(res.state().get_iter());
+            b.iterations_left = left;
+            if let Some(c) = candidate(&res, limit, left) {
+                if c.cost < b.cost * (1.0 - 1e-9) {
+                    *b = c;
+                    improved = true;
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    let Some(best) = best else {
+        return Err(Error::Fit(format!(
+            "no start gave a finite cost{}",
+            last_error.map_or(String::new(), |e| format!(": {e}"))
+        )));
+    };
+    Ok(Search {
+        best,
+        stand_ins,
+        u0,
+        work: FitWork {
+            iterations: iters,
+            cost_evaluations: n_cost,
+            gradient_evaluations: n_jac,
+            wall_time_s: 0.0,
+            starts: n_starts,
+            max_iterations: limit,
+        },
+    })
+}
+
+/// Fits `obj`: runs Levenberg–Marquardt from the guess (and more starts if asked), keeps the
+/// lowest cost, and reports values, errors, correlations, warnings and the work it took.
+/// Curves whose range follows the fitted contact point (`range_from = fitted`) are fitted
+/// again with the range chosen from the fit until it settles (`fit::follow`).
+pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
+    let clock = Instant::now();
+    let found = search(obj, opts)?;
+    let mut report = follow(obj, opts, found)?;
+    report.effort.wall_time_s = clock.elapsed().as_secs_f64();
+    Ok(report)
+}

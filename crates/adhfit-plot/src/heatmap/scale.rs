@@ -1,0 +1,310 @@
+//! The map's two scales: positions (the cells' pitch, the drawn area, its length prefix) and
+//! values (the colour range and its prefix).
+
+use crate::viridis::viridis;
+use adhfit_core::error::{Error, Result};
+use adhfit_core::si::{prefix_for, Prefix, LENGTH_PREFIXES, NONE, VALUE_PREFIXES};
+
+use super::{GridIndex, HeatMap, MapPoint, SINGLE_CELL_M};
+use plotters::style::RGBColor;
+
+/// Cell size [m] along x and y.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Pitch {
+    pub x: f64,
+    pub y: f64,
+}
+
+/// The pitch: from the grid indices where they vary, else the smallest gap between distinct
+/// positions; an axis with neither takes the other's, and a lone point [`SINGLE_CELL_M`].
+fn pitch(points: &[MapPoint]) -> Pitch {
+    let x = axis_pitch(points, |p| p.x_m, |g| g.column);
+    let y = axis_pitch(points, |p| p.y_m, |g| g.row);
+    match (x, y) {
+        (Some(x), Some(y)) => Pitch { x, y },
+        (Some(a), None) | (None, Some(a)) => Pitch { x: a, y: a },
+        (None, None) => Pitch {
+            x: SINGLE_CELL_M,
+            y: SINGLE_CELL_M,
+        },
+    }
+}
+
+fn axis_pitch(
+    points: &[MapPoint],
+    pos: impl Fn(&MapPoint) -> f64,
+    index: impl Fn(&GridIndex) -> usize,
+) -> Option<f64> {
+    let ok = |d: f64| (d.is_finite() && d > 0.0).then_some(d);
+    // Grid: mean position at the lowest and the highest index.
+    let indexed: Vec<(usize, f64)> = points
+        .iter()
+        .filter_map(|p| p.grid.as_ref().map(|g| (index(g), pos(p))))
+        .collect();
+    let lo = indexed.iter().map(|e| e.0).min();
+    let hi = indexed.iter().map(|e| e.0).max();
+    if let (Some(lo), Some(hi)) = (lo, hi) {
+        let mean = |i: usize| {
+            let at: Vec<f64> = indexed.iter().filter(|e| e.0 == i).map(|e| e.1).collect();
+            at.iter().sum::<f64>() / at.len() as f64
+        };
+        if hi > lo {
+            if let Some(d) = ok(((mean(hi) - mean(lo)) / (hi - lo) as f64).abs()) {
+                return Some(d);
+            }
+        }
+    }
+    // Positions: the smallest gap between distinct values (closer than 1e-3 of the span: equal).
+    let mut v: Vec<f64> = points.iter().map(&pos).collect();
+    v.sort_by(f64::total_cmp);
+    let span = v.last()? - v.first()?;
+    v.windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|&d| d > 1e-3 * span)
+        .min_by(f64::total_cmp)
+        .and_then(ok)
+}
+
+/// Where the map lies [m] and how it is labelled.
+pub(super) struct Frame {
+    pub pitch: Pitch,
+    /// The drawn area [m]: the cells, padded so that neither side is under a quarter of the other.
+    pub x0: f64,
+    pub x1: f64,
+    pub y0: f64,
+    pub y1: f64,
+    pub axis: Prefix,
+}
+
+/// The drawn area's longer side [px].
+const PLOT_PX: f64 = 480.0;
+/// The shorter side is at least this share of the longer.
+const MIN_ASPECT: f64 = 0.25;
+
+impl Frame {
+    pub fn new(points: &[MapPoint]) -> Result<Self> {
+        if points.is_empty() {
+            return Err(Error::setting(
+                "points",
+                "a heat map needs at least one point",
+            ));
+        }
+        for (k, p) in points.iter().enumerate() {
+            for (name, v) in [("x_m", p.x_m), ("y_m", p.y_m)] {
+                if !v.is_finite() {
+                    return Err(Error::param(
+                        &format!("points[{k}].{name}"),
+                        format!("the position is {v}, not a finite number of metres"),
+                    ));
+                }
+            }
+        }
+        let pitch = pitch(points);
+        let bounds = |f: fn(&MapPoint) -> f64, cell: f64| {
+            let (lo, hi) = points
+                .iter()
+                .map(f)
+                .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+            (lo - cell / 2.0, hi + cell / 2.0)
+        };
+        let (mut x0, mut x1) = bounds(|p| p.x_m, pitch.x);
+        let (mut y0, mut y1) = bounds(|p| p.y_m, pitch.y);
+        let (wx, wy) = (x1 - x0, y1 - y0);
+        if !(wx.is_finite() && wy.is_finite() && wx > 0.0 && wy > 0.0) {
+            return Err(Error::param(
+                "points",
+                format!("the positions span {wx:e} m × {wy:e} m, too far to draw"),
+            ));
+        }
+        let min_side = MIN_ASPECT * wx.max(wy);
+        if wx < min_side {
+            (x0, x1) = (x0 - (min_side - wx) / 2.0, x1 + (min_side - wx) / 2.0);
+        }
+        if wy < min_side {
+            (y0, y1) = (y0 - (min_side - wy) / 2.0, y1 + (min_side - wy) / 2.0);
+        }
+        let axis = prefix_for((x1 - x0).max(y1 - y0), &LENGTH_PREFIXES);
+        Ok(Frame {
+            pitch,
+            x0,
+            x1,
+            y0,
+            y1,
+            axis,
+        })
+    }
+
+    /// Pixels per metre (the same along x and y).
+    pub fn scale(&self) -> f64 {
+        PLOT_PX / (self.x1 - self.x0).max(self.y1 - self.y0)
+    }
+}
+
+/// The values mapped to the ends of the colour map [unit of the values].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Range {
+    /// Mapped to the first colour.
+    pub lo: f64,
+    /// Mapped to the last colour; above `lo`.
+    pub hi: f64,
+}
+
+impl Range {
+    /// Where `v` lies: 0 at `lo`, 1 at `hi` (in halves, so that a range near ±f64::MAX does
+    /// not overflow).
+    pub fn fraction(&self, v: f64) -> f64 {
+        (v / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
+    }
+}
+
+/// How values are coloured and labelled.
+pub(super) struct Colours {
+    /// Min–max of the finite values (`None`: there are none), padded by ±5 % (±1 for 0) when
+    /// they are all equal so that they take the middle colour.
+    pub range: Option<Range>,
+    /// The prefix of the colour bar's labels (none for a dimensionless quantity).
+    pub prefix: Prefix,
+    /// How many curves have no finite value.
+    pub failed: usize,
+}
+
+impl Colours {
+    pub fn new(points: &[MapPoint], unit: &str) -> Self {
+        let finite = || {
+            points
+                .iter()
+                .filter_map(|p| p.value.filter(|v| v.is_finite()))
+        };
+        let failed = points.len() - finite().count();
+        let lo = finite().min_by(f64::total_cmp);
+        let hi = finite().max_by(f64::total_cmp);
+        let range = lo.zip(hi).map(|(lo, hi)| match hi > lo {
+            true => Range { lo, hi },
+            false => {
+                let pad = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
+                Range {
+                    lo: lo - pad,
+                    hi: hi + pad,
+                }
+            }
+        });
+        let prefix = match (unit.is_empty(), range) {
+            (false, Some(r)) => prefix_for(r.lo.abs().max(r.hi.abs()), &VALUE_PREFIXES),
+            _ => NONE,
+        };
+        Colours {
+            range,
+            prefix,
+            failed,
+        }
+    }
+
+    /// The values' unit with its prefix (`kPa`), empty for a dimensionless quantity.
+    pub fn unit(&self, map: &HeatMap<'_>) -> String {
+        match map.unit.is_empty() {
+            true => String::new(),
+            false => format!("{}{}", self.prefix.symbol, map.unit),
+        }
+    }
+
+    /// `failed: 3 of 64`.
+    pub fn legend(&self, map: &HeatMap<'_>) -> String {
+        format!("failed: {} of {}", self.failed, map.points.len())
+    }
+
+    /// The colour of a finite value.
+    pub fn of(&self, v: f64) -> RGBColor {
+        viridis(self.range.map_or(0.5, |r| r.fraction(v)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn at(x_m: f64, y_m: f64, grid: Option<(usize, usize)>, value: Option<f64>) -> MapPoint {
+        MapPoint {
+            x_m,
+            y_m,
+            grid: grid.map(|(column, row)| GridIndex { column, row }),
+            value,
+        }
+    }
+
+    #[test]
+    fn the_pitch_is_position_over_index_or_the_smallest_gap() {
+        // Grid 3 µm along x, 1 µm along y, with columns 1 and 2 missing.
+        let g = [
+            at(0.0, 0.0, Some((0, 0)), None),
+            at(9e-6, 0.0, Some((3, 0)), None),
+            at(0.0, 1e-6, Some((0, 1)), None),
+        ];
+        let p = pitch(&g);
+        assert_relative_eq!(p.x, 3e-6, max_relative = 1e-12);
+        assert_relative_eq!(p.y, 1e-6, max_relative = 1e-12);
+        // Without indices: the smallest gap, 9 µm along x.
+        let bare = g.map(|p| MapPoint { grid: None, ..p });
+        assert_relative_eq!(pitch(&bare).x, 9e-6, max_relative = 1e-12);
+        // Jitter below 1e-3 of the span is the same position.
+        let jitter = [
+            at(0.0, 0.0, None, None),
+            at(1e-12, 5e-6, None, None),
+            at(5e-6, 0.0, None, None),
+        ];
+        assert_relative_eq!(pitch(&jitter).x, 5e-6, max_relative = 1e-6);
+        // One row: square cells of the row's pitch; one point: SINGLE_CELL_M.
+        let row = [at(0.0, 2e-6, None, None), at(4e-7, 2e-6, None, None)];
+        assert_eq!(pitch(&row), Pitch { x: 4e-7, y: 4e-7 });
+        let one = [at(1.0, 1.0, Some((4, 4)), None)];
+        assert_eq!(
+            pitch(&one),
+            Pitch {
+                x: SINGLE_CELL_M,
+                y: SINGLE_CELL_M
+            }
+        );
+    }
+
+    #[test]
+    fn the_colour_range_is_min_to_max_of_the_finite_values() {
+        let v = [
+            Some(3.0),
+            None,
+            Some(f64::NAN),
+            Some(-1.0),
+            Some(f64::INFINITY),
+        ];
+        let points: Vec<MapPoint> = v.iter().map(|&v| at(0.0, 0.0, None, v)).collect();
+        let c = Colours::new(&points, "Pa");
+        assert_eq!(c.range, Some(Range { lo: -1.0, hi: 3.0 }));
+        assert_eq!(c.failed, 3);
+        assert_eq!(c.prefix.symbol, "");
+        assert_eq!(c.of(-1.0), viridis(0.0));
+        assert_eq!(c.of(3.0), viridis(1.0));
+        assert_eq!(c.of(1.0), viridis(0.5));
+        // All equal: padded, in the middle colour.
+        let same = [at(0.0, 0.0, None, Some(2e4)), at(1.0, 0.0, None, Some(2e4))];
+        let c = Colours::new(&same, "Pa");
+        assert_eq!(c.of(2e4), viridis(0.5));
+        assert_eq!(c.prefix.symbol, "k");
+        assert_eq!(
+            c.unit(&super::super::HeatMap {
+                title: "",
+                quantity: "",
+                unit: "Pa",
+                points: &same
+            }),
+            "kPa"
+        );
+        let zero = [at(0.0, 0.0, None, Some(0.0))];
+        assert_eq!(
+            Colours::new(&zero, "N").range,
+            Some(Range { lo: -1.0, hi: 1.0 })
+        );
+        // No values: no range, no prefix.
+        let none = [at(0.0, 0.0, None, None)];
+        let c = Colours::new(&none, "N");
+        assert_eq!((c.range, c.prefix.symbol, c.failed), (None, "", 1));
+    }
+}
