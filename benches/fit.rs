@@ -1,12 +1,12 @@
 //! Calibration kernels: the quasi-static force of a 2000-point curve, its residual Jacobian
 //! (4 physical + 2 nuisance parameters) and one full fit.
 
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::contact::model::Model;
-use adhfit::contact::path::path_force;
-use adhfit::fit::strategy::initial_coordinates;
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::contact::Model;
+use adhfit::contact::path_force;
+use adhfit::fit::initial_coordinates;
 use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 

@@ -2,17 +2,17 @@
 //! impact, and the dual-number Jacobian of the rebound w.r.t. six parameters.
 //! Run with `cargo bench`.
 
-use adhfit::contact::model::Model;
-use adhfit::impact::method::Method;
-use adhfit::impact::scene::{lift_start, Geometry, Scene};
+use adhfit::contact::Model;
+use adhfit::impact::Method;
+use adhfit::impact::{Geometry, lift_start, Scene};
 use adhfit::impact::{integrate, Options};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 use std::hint::black_box;
 
-fn reference() -> (Scene<f64>, adhfit::impact::scene::Start<f64>) {
+fn reference() -> (Scene<f64>, adhfit::impact::Start<f64>) {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/data/scenarios/paper_silica.toml"

@@ -7,10 +7,10 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, FitReport, Free, Objective, Quantity};
 use adhfit::io::read_curve;
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 use rayon::prelude::*;
 
 fn fit_one(sc: &Scenario, path: &Path) -> Result<FitReport, adhfit::Error> {

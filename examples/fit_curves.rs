@@ -3,10 +3,10 @@
 //!
 //! `cargo run --release --example fit_curves`
 
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
 use adhfit::io::read_curve;
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 
 fn main() -> Result<(), adhfit::Error> {
     let scenario = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;

@@ -3,11 +3,11 @@
 //!
 //! `cargo run --release --example gradient`
 
-use adhfit::contact::model::Model;
-use adhfit::impact::scene::{lift_start, Scene};
-use adhfit::impact::state::VN;
+use adhfit::contact::Model;
+use adhfit::impact::{lift_start, Scene};
+use adhfit::impact::VN;
 use adhfit::impact::{integrate, Options};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 use num_dual::{Dual64, DualStruct};
 
 fn main() -> Result<(), adhfit::Error> {

@@ -7,7 +7,7 @@
 use std::fs::File;
 use std::io::BufWriter;
 
-use adhfit::io::jpk::{Calibration, ForceMapWriter, MapLayout, Style, WriteCurve, WriteSegment};
+use adhfit::io::{Calibration, ForceMapWriter, MapLayout, Style, WriteCurve, WriteSegment};
 use serde_json::json;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

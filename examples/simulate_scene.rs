@@ -5,11 +5,11 @@
 //!
 //! `cargo run --release --example simulate_scene`
 
-use adhfit::contact::model::Model;
-use adhfit::contact::params::{effective_modulus, mindlin_shear_modulus, Params};
-use adhfit::impact::record::record;
-use adhfit::impact::scene::{Geometry, Scene, Start};
-use adhfit::impact::simulate::simulate;
+use adhfit::contact::Model;
+use adhfit::contact::{effective_modulus, mindlin_shear_modulus, Params};
+use adhfit::impact::record;
+use adhfit::impact::{Geometry, Scene, Start};
+use adhfit::impact::simulate;
 use adhfit::impact::Options;
 use adhfit::plot::impact_figures;
 

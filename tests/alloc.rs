@@ -4,10 +4,10 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
-use adhfit::impact::method::Method;
-use adhfit::impact::scene::{Scene, Start};
+use adhfit::contact::Model;
+use adhfit::contact::Params;
+use adhfit::impact::Method;
+use adhfit::impact::{Scene, Start};
 use adhfit::impact::{integrate, Options};
 
 struct Counting;

@@ -5,9 +5,9 @@
 
 use std::path::PathBuf;
 
-use adhfit::afm::curve::ForceCurve;
-use adhfit::io::jpk::Style;
-use adhfit::io::registry::{recognise as recognise_file, Recognised};
+use adhfit::afm::ForceCurve;
+use adhfit::io::Style;
+use adhfit::io::{recognise as recognise_file, Recognised};
 use adhfit::io::{CurveFile, ReadOptions};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;

@@ -5,9 +5,9 @@
 
 use std::path::PathBuf;
 
-use adhfit::afm::curve::ForceCurve;
-use adhfit::fit::batch::{fit_batch_shard, fit_row, BatchRow};
-use adhfit::fit::follow::fitted_points;
+use adhfit::afm::ForceCurve;
+use adhfit::fit::{BatchRow, fit_batch_shard, fit_row};
+use adhfit::fit::fitted_points;
 use adhfit::fit::{fit_curves, Fitted, Shard};
 use adhfit::io::CurveMeta;
 use numpy::IntoPyArray;

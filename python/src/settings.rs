@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use adhfit::fit::experiment::{ContactPointMethod, RangeFrom, Segments};
-use adhfit::fit::plan::{is_contact_offset, CurveOptions, LateralOptions};
+use adhfit::fit::{ContactPointMethod, RangeFrom, Segments};
+use adhfit::fit::{CurveOptions, is_contact_offset, LateralOptions};
 use adhfit::fit::{Bounds, FitModel, FitPlan, Measured, Quantity};
 use adhfit::io::{LateralSign, ProbeSettings, ReadOptions};
 use pyo3::prelude::*;

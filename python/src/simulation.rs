@@ -3,10 +3,10 @@
 
 use std::path::PathBuf;
 
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::contact::model::Model;
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::contact::Model;
 use adhfit::impact::simulate as run;
-use adhfit::io::trace::HEADER;
+use adhfit::io::HEADER;
 use adhfit::io::TraceWriter;
 use adhfit::io::{ProbeSettings, Scenario};
 use numpy::IntoPyArray;

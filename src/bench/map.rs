@@ -18,12 +18,12 @@ use serde::Serialize;
 
 use crate::bench::hertz::hertz_plan;
 use crate::bench::scratch::Scratch;
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::afm::synth_map::{Pattern, SynthMap, Variation};
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::afm::{Pattern, SynthMap, Variation};
 use adhfit::error::{Error, Result};
 use adhfit::fit::{fit_batch, FitModel, Status};
-use adhfit::io::jpk::export::write_curve_map;
-use adhfit::io::jpk::MapLayout;
+use adhfit::io::write_curve_map;
+use adhfit::io::MapLayout;
 
 /// Points per segment of the map's curves (1000 per curve).
 pub const SEGMENT_POINTS: usize = 500;

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use crate::bench::report::Report;
 use crate::bench::workprecision::ImpactPoint;
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use adhfit::error::{Error, Result};
 use adhfit::plot::drawing_error as err;
 

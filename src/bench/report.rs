@@ -12,7 +12,7 @@ use crate::bench::hertz::HertzFit;
 use crate::bench::map::MapRun;
 use crate::bench::target::{Status, TargetEntry, Unit, TARGETS};
 use crate::bench::workprecision::{cheapest, Failure, ImpactPoint};
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use adhfit::impact::Critical;
 
 /// The figures measured against the performance targets (bench.json's `targets`: plain

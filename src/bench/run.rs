@@ -14,14 +14,14 @@ use crate::bench::report::{machine, Report, Scope, Targets};
 use crate::bench::workprecision::{
     cheapest, impact_ladder, jacobian_ratio, ladder, median_time, paired_median_times,
 };
-use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::afm::{synthesize, SynthOptions};
 use adhfit::afm::ForceCurve;
-use adhfit::contact::model::Model;
-use adhfit::contact::path::path_force;
+use adhfit::contact::Model;
+use adhfit::contact::path_force;
 use adhfit::error::{Error, Result};
 use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
 use adhfit::impact::{critical_velocity, Method, Options, Scene, Start};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 
 /// How much to measure.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -132,7 +132,7 @@ fn measure_the_rest(
     let curve = bench_curve(&sc, 1, 1e-6)?;
     let h = curve.h.clone();
     let obj = curve_objective(&sc, curve)?;
-    let u = adhfit::fit::strategy::initial_coordinates(&obj, &FitOptions::default());
+    let u = adhfit::fit::initial_coordinates(&obj, &FitOptions::default());
     let params = obj.params(&u);
     let curve_eval = median_time(budget, || path_force(&params, Model::AD2.normal, &h));
     let (residuals, jacobian) =

@@ -10,13 +10,13 @@ use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 use serde::Serialize;
 
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
+use adhfit::contact::Model;
+use adhfit::contact::Params;
 use adhfit::error::Result;
-use adhfit::impact::method::Method;
-use adhfit::impact::scene::{lift_start_at_edge, Scene, Start};
-use adhfit::impact::state::{OM, VN, VX};
-use adhfit::impact::times::EventTimes;
+use adhfit::impact::Method;
+use adhfit::impact::{lift_start_at_edge, Scene, Start};
+use adhfit::impact::{OM, VN, VX};
+use adhfit::impact::EventTimes;
 use adhfit::impact::{integrate, Options};
 
 /// The observed quantities of one impact.

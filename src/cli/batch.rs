@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::batch::{fit_batch_shard, BatchRow, Progress, Status};
+use adhfit::fit::{BatchRow, fit_batch_shard, Progress, Status};
 use adhfit::fit::{Prepared, Shard, Verdict};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -38,10 +38,10 @@ pub struct Expanded {
 
 /// The data files named by `inputs`: files as given (read whatever their name or content, so
 /// that a file that is not a curve is an error), directories expanded to the files that a
-/// registered curve format recognises ([`adhfit::io::registry::recognise`]: extension, then
+/// registered curve format recognises ([`adhfit::io::recognise`]: extension, then
 /// the first lines); the others are listed as skipped.
 pub fn expand_all(inputs: &[PathBuf]) -> Result<Expanded> {
-    use adhfit::io::registry::{recognise, Recognised};
+    use adhfit::io::{recognise, Recognised};
     let (mut files, mut skipped) = (Vec::new(), Vec::new());
     for p in inputs {
         if !p.is_dir() {

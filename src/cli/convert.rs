@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use adhfit::io::convert::convert;
+use adhfit::io::convert;
 use adhfit::io::{CurveFile, ReadOptions};
 use anyhow::Result;
 use clap::Args;

@@ -4,9 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::experiment::{ContactPointMethod, RangeFrom, Segments};
-use adhfit::fit::plan::{is_contact_offset, CurveOptions, LateralOptions};
-use adhfit::fit::points::write_points;
+use adhfit::fit::{ContactPointMethod, RangeFrom, Segments};
+use adhfit::fit::{CurveOptions, is_contact_offset, LateralOptions};
+use adhfit::fit::write_points;
 use adhfit::fit::{
     fit_curves, Bounds, FitModel, FitPlan, Fitted, Measured, Quantity, Shard, Verdict,
 };

@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use adhfit::io::info::{json_curve, json_head, table_head, table_row, Missing, JSON_TAIL};
+use adhfit::io::{json_curve, json_head, JSON_TAIL, Missing, table_head, table_row};
 use adhfit::io::{CurveFile, ReadOptions};
 use anyhow::Result;
 use clap::Args;

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use adhfit::contact::Model;
 use adhfit::impact::{Options, Start};
-use adhfit::io::scenario::{IntegrationMethod, Scenario};
+use adhfit::io::{IntegrationMethod, Scenario};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::fit::batch::BatchRow;
+use adhfit::fit::BatchRow;
 use adhfit::fit::FitReport;
 use anyhow::{bail, Result};
 
@@ -147,7 +147,7 @@ fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
             }
         })
         .collect();
-    type Pick = fn(&adhfit::fit::batch::CurveValues) -> Option<f64>;
+    type Pick = fn(&adhfit::fit::CurveValues) -> Option<f64>;
     let values: [(&str, &str, &'static str, Pick); 4] = [
         ("contact_point", "contact point", "m", |v| {
             Some(v.contact_point_m)

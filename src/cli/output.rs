@@ -2,7 +2,7 @@
 //! existing file unless `--force`, never twice), then written atomically (temporary file +
 //! rename), so a failed or interrupted run leaves what was there before.
 //!
-//! The staging itself is the library's one mechanism, [`adhfit::io::staged::Staged`] (the
+//! The staging itself is the library's one mechanism, [`adhfit::io::Staged`] (the
 //! figures use it too); this file adds only the command line's rules (`--force`, inputs) and
 //! an open file over it, with the CLI's error contexts.
 
@@ -10,7 +10,7 @@ use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::Path;
 
-use adhfit::io::staged::Staged;
+use adhfit::io::Staged;
 
 /// Refuses to write `out` over the input file `input`.
 pub fn refuse_input(out: &Path, input: &Path) -> Result<()> {

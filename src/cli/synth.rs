@@ -5,9 +5,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::contact::model::Model;
-use adhfit::io::scenario::Scenario;
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::contact::Model;
+use adhfit::io::Scenario;
 use anyhow::Result;
 use clap::Args;
 

@@ -3,9 +3,9 @@
 
 use std::process::ExitCode;
 
-use adhfit::afm::synth_lateral::{synthesize_lateral, write_lateral_csv, LateralSynthOptions};
-use adhfit::contact::model::Model;
-use adhfit::io::scenario::Scenario;
+use adhfit::afm::{LateralSynthOptions, synthesize_lateral, write_lateral_csv};
+use adhfit::contact::Model;
+use adhfit::io::Scenario;
 use anyhow::Result;
 use clap::Args;
 

@@ -4,13 +4,13 @@
 use std::io::BufWriter;
 use std::process::ExitCode;
 
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::afm::synth_map::{Pattern, SynthMap, Variation};
-use adhfit::contact::model::Model;
-use adhfit::fit::quantity::{Free, ParameterSet, Quantity};
-use adhfit::io::jpk::export::write_curve_map;
-use adhfit::io::jpk::MapLayout;
-use adhfit::io::scenario::Scenario;
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::afm::{Pattern, SynthMap, Variation};
+use adhfit::contact::Model;
+use adhfit::fit::{Free, ParameterSet, Quantity};
+use adhfit::io::write_curve_map;
+use adhfit::io::MapLayout;
+use adhfit::io::Scenario;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 

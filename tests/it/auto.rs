@@ -2,13 +2,13 @@
 //! several seeds, the criterion picks the model the curve was made with, and the report lists
 //! every candidate with its criterion.
 
-use adhfit::afm::curve::ForceCurve;
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
-use adhfit::fit::select::fit_curves;
+use adhfit::afm::ForceCurve;
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::contact::Model;
+use adhfit::contact::Params;
+use adhfit::fit::fit_curves;
 use adhfit::fit::{FitModel, FitPlan, Quantity};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 use adhfit::io::ProbeSettings;
 use predicates::prelude::*;
 

@@ -2,12 +2,12 @@
 //! three other parameter sets.
 
 use crate::common::*;
-use adhfit::contact::model::Model;
-use adhfit::contact::params::HERTZ_TIME_FACTOR;
-use adhfit::impact::critical::critical_velocity;
-use adhfit::impact::event::EventKind;
-use adhfit::impact::scene::{Geometry, Scene, Start};
-use adhfit::impact::state::{Mode, OM, VX};
+use adhfit::contact::Model;
+use adhfit::contact::HERTZ_TIME_FACTOR;
+use adhfit::impact::critical_velocity;
+use adhfit::impact::EventKind;
+use adhfit::impact::{Geometry, Scene, Start};
+use adhfit::impact::{Mode, OM, VX};
 use adhfit::impact::{integrate, Observer, Sample};
 use approx::assert_relative_eq;
 
@@ -141,7 +141,7 @@ struct AngularMomentum {
 }
 
 impl AngularMomentum {
-    fn check(&mut self, y: &adhfit::impact::state::Vector<f64>) {
+    fn check(&mut self, y: &adhfit::impact::Vector<f64>) {
         let p = &self.scene.params;
         let l = p.inertia * y[OM] + p.m_eff * p.lever * y[VX];
         let l0 = *self.l0.get_or_insert(l);
@@ -183,5 +183,5 @@ fn angular_momentum_about_the_contact_point_is_conserved() {
 
 fn verlet_for(scene: &Scene<f64>, st: &Start<f64>) -> adhfit::impact::Options {
     let t_c = scene.contact_time_scale(st).unwrap();
-    adhfit::impact::Options::new(adhfit::impact::method::Method::Verlet { dt: t_c / 500.0 })
+    adhfit::impact::Options::new(adhfit::impact::Method::Verlet { dt: t_c / 500.0 })
 }

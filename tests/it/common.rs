@@ -1,11 +1,11 @@
 //! Fixtures: the reference case and parameter sets around it.
 
-use adhfit::contact::model::Model;
-use adhfit::contact::params::{effective_modulus, Params};
-use adhfit::impact::method::Method;
-use adhfit::impact::scene::{Geometry, Scene, Start};
-use adhfit::impact::simulate::simulate;
-use adhfit::impact::summary::Summary;
+use adhfit::contact::Model;
+use adhfit::contact::{effective_modulus, Params};
+use adhfit::impact::Method;
+use adhfit::impact::{Geometry, Scene, Start};
+use adhfit::impact::simulate;
+use adhfit::impact::Summary;
 use adhfit::impact::Options;
 
 /// The reference case scaled to a silica-like sphere of radius `r` [m] and modulus `e` [Pa] on

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use adhfit::afm::contact_point::{estimate, ContactPointMethod};
+use adhfit::afm::{ContactPointMethod, estimate};
 use adhfit::io::read_curve;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

@@ -1,9 +1,9 @@
 //! Convergence orders once events are located: Verlet 2, Dormand–Prince 5.
 
 use crate::common::*;
-use adhfit::contact::model::Model;
-use adhfit::impact::method::Method;
-use adhfit::impact::summary::Summary;
+use adhfit::contact::Model;
+use adhfit::impact::Method;
+use adhfit::impact::Summary;
 use adhfit::impact::Options;
 
 /// Largest relative error of the rebound and characteristic-time figures against `r`.

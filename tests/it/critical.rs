@@ -4,12 +4,12 @@
 //! differences and against its closed form m_eff v_N0.
 
 use crate::common::*;
-use adhfit::contact::energy::approach_potential;
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
-use adhfit::impact::critical::critical_velocity;
-use adhfit::impact::method::Method;
-use adhfit::impact::scene::{Geometry, Scene, Start};
+use adhfit::contact::approach_potential;
+use adhfit::contact::Model;
+use adhfit::contact::Params;
+use adhfit::impact::critical_velocity;
+use adhfit::impact::Method;
+use adhfit::impact::{Geometry, Scene, Start};
 use adhfit::impact::{escape_margin, escape_margin_slope, integrate, Options, Status};
 
 /// The reference: the old bisection, written again here on the integrator's verdicts alone

@@ -1,10 +1,10 @@
 //! The figures: the history recorded for the impact figures (dense and faithful to the run
 //! it draws), and the figures of a fit's force curves (zoomed on the contact, decimated).
 
-use adhfit::contact::model::Model;
-use adhfit::impact::record::Recorder;
-use adhfit::impact::scene::Start;
-use adhfit::impact::simulate::simulate;
+use adhfit::contact::Model;
+use adhfit::impact::Recorder;
+use adhfit::impact::Start;
+use adhfit::impact::simulate;
 use adhfit::impact::Options;
 
 use crate::objective::scenario;
@@ -113,7 +113,7 @@ fn fit_plot_of_a_real_curve_zooms_on_the_contact_and_stays_small() {
     let c = nuisance["contact_offset"].as_f64().unwrap();
     let f0 = nuisance["force_offset"].as_f64().unwrap();
     let e_star = v["derived"]["E_star"]["value"].as_f64().unwrap();
-    let curve = adhfit::io::registry::read_curve(std::path::Path::new(TAB)).unwrap();
+    let curve = adhfit::io::read_curve(std::path::Path::new(TAB)).unwrap();
     let x: Vec<f64> = curve.h.iter().map(|h| h - c).collect();
     let force: Vec<f64> = curve.force.iter().map(|f| f - f0).collect();
     // Hertz: F = (4/3) E* √R δ^{3/2} for δ > 0.

@@ -1,15 +1,15 @@
 //! Twin experiments (data synthesised from known parameters, fitted from a perturbed start),
 //! identifiability warnings, the shipped real curve, and the optimiser choice.
 
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use adhfit::fit::FileExperiments;
 use adhfit::fit::{
     fit, Experiment, FitOptions, FitReport, Kind, Measured, Objective, Observable, Quantity,
 };
 use adhfit::impact::integrate;
-use adhfit::impact::scene::{lift_start, Start};
-use adhfit::impact::state::{OM, VN, VX};
-use adhfit::io::experiment::ExperimentFile;
+use adhfit::impact::{lift_start, Start};
+use adhfit::impact::{OM, VN, VX};
+use adhfit::io::ExperimentFile;
 
 use crate::objective::{curve, free, scenario};
 
@@ -20,7 +20,7 @@ fn value(r: &FitReport, name: &str) -> (f64, f64) {
 
 /// Starting values a factor 2 off the truth, alternating up and down.
 fn off(
-    p: &adhfit::contact::params::Params<f64>,
+    p: &adhfit::contact::Params<f64>,
     qs: &[Quantity],
     obj: &Objective,
 ) -> Vec<(Quantity, f64)> {
@@ -39,7 +39,7 @@ fn off(
 fn within_three_standard_errors(
     r: &FitReport,
     obj: &Objective,
-    p: &adhfit::contact::params::Params<f64>,
+    p: &adhfit::contact::Params<f64>,
     qs: &[Quantity],
 ) {
     for &q in qs {
@@ -213,7 +213,7 @@ fn critical_velocity_plus_one_curve() {
 }
 
 /// Observables of oblique impacts at the scenario's truth.
-fn impact_experiments(sc: &adhfit::io::scenario::Scenario, sigma: f64) -> Vec<Experiment> {
+fn impact_experiments(sc: &adhfit::io::Scenario, sigma: f64) -> Vec<Experiment> {
     let scene = sc.scene(Model::AD2).unwrap();
     let opts = sc.options(&scene).unwrap();
     [(1.0, 0.3), (1.0, 1.0), (0.8, 2.0)]
@@ -318,7 +318,7 @@ fn warnings_fire_where_the_data_cannot_identify() {
 fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
     let path = std::path::Path::new("data/experiments/afm_real.toml");
     let f = ExperimentFile::load(path).unwrap();
-    let sc = adhfit::io::scenario::Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref())
+    let sc = adhfit::io::Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref())
         .unwrap();
     let ex = f.experiments(path, sc.start().gap).unwrap();
     let bounds = f.bounds(path).unwrap();
@@ -575,7 +575,7 @@ fn levenberg_marquardt_beats_lbfgs_on_the_curve_problem() {
         ..FitOptions::default()
     };
     let lm = fit(&obj, &opts).unwrap();
-    let u0 = adhfit::fit::strategy::initial_coordinates(&obj, &opts);
+    let u0 = adhfit::fit::initial_coordinates(&obj, &opts);
     let (r0, j0) = obj.jacobian(&u0).unwrap();
     let d: Vec<f64> = (0..u0.len())
         .map(|c| {
@@ -627,7 +627,7 @@ fn levenberg_marquardt_beats_lbfgs_on_the_curve_problem() {
 
 #[test]
 fn force_history_recovers_hysteresis_shear_modulus_and_friction() {
-    use adhfit::fit::experiment::History;
+    use adhfit::fit::History;
     let sc = scenario();
     let p = sc.scene(Model::AD2).unwrap().params;
     let qs = [Quantity::W, Quantity::GEff, Quantity::Mu];

@@ -4,11 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use adhfit::fit::{
     fit, Bounds, Experiment, FitOptions, FitPlan, FitReport, Free, Objective, Quantity,
 };
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 
 const SILICA: &str = "data/scenarios/paper_silica.toml";
 const CURVE_1UN: &str = "data/curves/silica_1uN.csv";
@@ -349,7 +349,7 @@ fn a_wrong_unit_in_a_header_is_refused_naming_the_column() {
 /// scenario, so the check refuses only what is implausible.
 #[test]
 fn shipped_curves_pass_the_unit_check() {
-    use adhfit::afm::features::check_units;
+    use adhfit::afm::check_units;
     let silica = Scenario::load(SILICA.as_ref()).unwrap();
     let p = silica.scene(Model::AD2).unwrap().params;
     for c in [
@@ -518,7 +518,7 @@ fn more_starts_are_never_worse_than_one() {
 /// the option misses the curve (RMS above 2σ: the offset is 2.5 σ).
 #[test]
 fn a_retract_offset_is_recovered_within_three_standard_errors() {
-    use adhfit::afm::synth::{synthesize, SynthOptions};
+    use adhfit::afm::{synthesize, SynthOptions};
     let sc = Scenario::load(SILICA.as_ref()).unwrap();
     let p = sc.scene(Model::AD2).unwrap().params;
     let (sigma, r0) = (2e-9, 5e-9);

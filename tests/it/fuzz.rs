@@ -7,13 +7,13 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::afm::curve::{ForceCurve, MIN_POINTS};
-use adhfit::contact::model::Model;
+use adhfit::afm::{ForceCurve, MIN_POINTS};
+use adhfit::contact::Model;
 use adhfit::fit::FileExperiments;
 use adhfit::fit::{fit, Experiment, FitOptions, Objective, Quantity};
-use adhfit::io::experiment::ExperimentFile;
-use adhfit::io::history::{read_history, ForceHistory};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::ExperimentFile;
+use adhfit::io::{ForceHistory, read_history};
+use adhfit::io::Scenario;
 use proptest::prelude::*;
 
 use crate::objective::{free, scenario};

@@ -2,11 +2,11 @@
 //! piecewise-smooth solution: they equal central finite differences.
 
 use crate::common::*;
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
-use adhfit::impact::method::Method;
-use adhfit::impact::scene::{lift_start, Scene};
-use adhfit::impact::state::{OM, VN, VX};
+use adhfit::contact::Model;
+use adhfit::contact::Params;
+use adhfit::impact::Method;
+use adhfit::impact::{lift_start, Scene};
+use adhfit::impact::{OM, VN, VX};
 use adhfit::impact::{integrate, Options};
 use approx::assert_relative_eq;
 use num_dual::{Dual64, DualStruct};
@@ -26,7 +26,7 @@ fn observables<T: adhfit::Real>(p: &Params<f64>, k: usize, x: T, opts: &Options)
     let scene = Scene {
         params: q,
         model: Model::AD2,
-        geometry: adhfit::impact::scene::Geometry::ObliquePlane,
+        geometry: adhfit::impact::Geometry::ObliquePlane,
         z0: p.lever,
     };
     let mut st = lift_start::<T>(&start(p, 1.0, 1.0));

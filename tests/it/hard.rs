@@ -2,8 +2,8 @@
 //! status and an energy balance error ≤ 1e-8 of the initial energy.
 
 use crate::common::*;
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
+use adhfit::contact::Model;
+use adhfit::contact::Params;
 use adhfit::impact::Status;
 use approx::assert_relative_eq;
 
@@ -55,10 +55,10 @@ fn the_energy_balance_holds_across_sizes_moduli_and_speeds() {
                     for model in Model::PRESETS {
                         let st = start(&p, v, v * tangent);
                         let at = format!("R = {r:e} m, E = {e:e} Pa, v = {v:.3e} m/s, v_T/v_N = {tangent}, {model}");
-                        match adhfit::impact::simulate::simulate(
+                        match adhfit::impact::simulate(
                             &oblique(p, model),
                             &st,
-                            &dopri(adhfit::impact::options::DEFAULT_TOLERANCE),
+                            &dopri(adhfit::impact::DEFAULT_TOLERANCE),
                             &mut (),
                         ) {
                             Ok((s, _)) => {
@@ -108,7 +108,7 @@ fn balanced(
     name: &str,
     p: &Params<f64>,
     model: Model,
-    st: &adhfit::impact::scene::Start<f64>,
+    st: &adhfit::impact::Start<f64>,
 ) -> Status {
     let s = run(&oblique(*p, model), st, &dopri(1e-9));
     let e = s.energy;
@@ -134,7 +134,7 @@ fn head_on_and_a_start_inside_the_attraction_range() {
         );
         // Starting at half the range: the attraction has already pulled on the particle, so
         // it arrives faster than v_N0 but the energy bookkeeping starts from that point.
-        let inside = adhfit::impact::scene::Start {
+        let inside = adhfit::impact::Start {
             gap: 0.5 * p.a_f0,
             ..start(&p, 1.0, 1.0)
         };
@@ -148,7 +148,7 @@ fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
     // ν → 0.5 (0.4999) stays valid; both follow h_max = (5 m v² / 4K)^{2/5} and
     // t_c = 2.9433 h_max / v (MODEL.md §6).
     let nu = 0.4999;
-    let e_star = adhfit::contact::params::effective_modulus(75e9, nu, 75e9, nu);
+    let e_star = adhfit::contact::effective_modulus(75e9, nu, 75e9, nu);
     for (name, p, v) in [
         (
             "barely touching",
@@ -200,7 +200,7 @@ fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
 
 #[test]
 fn a_too_large_user_step_is_refused_not_silently_wrong() {
-    use adhfit::impact::method::Method;
+    use adhfit::impact::Method;
     use adhfit::impact::{integrate, Options};
     let p = reference();
     let scene = oblique(p, Model::AD2);
@@ -220,9 +220,9 @@ fn a_too_large_user_step_is_refused_not_silently_wrong() {
 
 #[test]
 fn gradients_stay_finite_and_exact_in_hard_cases() {
-    use adhfit::impact::method::Method;
-    use adhfit::impact::scene::{lift_start, Scene};
-    use adhfit::impact::state::{VN, VX};
+    use adhfit::impact::Method;
+    use adhfit::impact::{lift_start, Scene};
+    use adhfit::impact::{VN, VX};
     use adhfit::impact::{integrate, Options};
     use num_dual::Dual64;
     let base = reference();
@@ -242,7 +242,7 @@ fn gradients_stay_finite_and_exact_in_hard_cases() {
             let scene = Scene {
                 params: q,
                 model: Model::AD2,
-                geometry: adhfit::impact::scene::Geometry::ObliquePlane,
+                geometry: adhfit::impact::Geometry::ObliquePlane,
                 z0: p.lever,
             };
             let o = integrate(

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::io::jpk::{read_jpk_force, JpkCurve, Style};
+use adhfit::io::{JpkCurve, read_jpk_force, Style};
 use adhfit::io::{read_curve, read_curve_with, ReadOptions};
 use serde_json::Value;
 
@@ -33,7 +33,7 @@ fn same(x: f64, want: &Value, what: &str) {
 
 /// The concatenated column `name` of every segment.
 fn column(c: &JpkCurve, name: &str) -> Vec<f64> {
-    let pick = |s: &adhfit::io::jpk::Segment| match name {
+    let pick = |s: &adhfit::io::Segment| match name {
         "force" => s.force.clone(),
         "height (measured)" => s.height_measured.clone(),
         "height (piezo)" => s.height_piezo.clone(),
@@ -453,19 +453,19 @@ fn cli_refuses_a_missing_spring_constant_and_takes_one() {
 /// scenario, so the fit recovers its E*); a fit of both segments says which flag to give.
 #[test]
 fn one_segment_curves_fit_with_that_segment() {
-    use adhfit::io::jpk::{write_force, Calibration, Style, WriteCurve, WriteSegment};
+    use adhfit::io::{Calibration, Style, write_force, WriteCurve, WriteSegment};
     let dir = tempfile::tempdir().unwrap();
     let scenario = shipped("data/scenarios/afm_soft_sample.toml");
-    let sc = adhfit::io::scenario::Scenario::load(&scenario).unwrap();
+    let sc = adhfit::io::Scenario::load(&scenario).unwrap();
     // The AnD curve of the scenario (MODEL.md eqs. 4–5), split into its two segments.
-    let model = adhfit::contact::model::Model::AND;
-    let opts = adhfit::afm::synth::SynthOptions {
+    let model = adhfit::contact::Model::AND;
+    let opts = adhfit::afm::SynthOptions {
         max_load: 3e-9,
         points: 200,
         ..Default::default()
     };
     let p = sc.scene(model).unwrap().params;
-    let c = adhfit::afm::synth::synthesize("and", &p, model.normal, &opts).unwrap();
+    let c = adhfit::afm::synthesize("and", &p, model.normal, &opts).unwrap();
     let (h, f) = (c.approach().0.to_vec(), c.approach().1.to_vec());
     let k = 0.1;
     let height: Vec<f64> = h.iter().zip(&f).map(|(h, f)| -h - f / k).collect();

@@ -5,14 +5,11 @@
 
 use std::io::{Cursor, Read};
 
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
-use adhfit::io::jpk::export::JpkHeights;
-use adhfit::io::jpk::{
-    read_jpk_force, write_force, write_force_map, Calibration, MapLayout, Style, WriteCurve,
-    WriteSegment,
-};
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::contact::Model;
+use adhfit::contact::Params;
+use adhfit::io::JpkHeights;
+use adhfit::io::{Calibration, MapLayout, read_jpk_force, Style, write_force, write_force_map, WriteCurve, WriteSegment};
 use adhfit::io::ReadOptions;
 use assert_cmd::Command;
 use predicates::prelude::*;

@@ -3,11 +3,11 @@
 //! loading and AD unloading branches, the lever in series, and dual derivatives equal to central
 //! differences through stick/slip transitions and load changes.
 
-use adhfit::contact::lateral::{lateral_path, LateralContact, LateralRecord, RecordResponse};
-use adhfit::contact::model::Model;
-use adhfit::contact::normal::Branch;
-use adhfit::contact::params::Params;
-use adhfit::io::scenario::Scenario;
+use adhfit::contact::{lateral_path, LateralContact, LateralRecord, RecordResponse};
+use adhfit::contact::Model;
+use adhfit::contact::Branch;
+use adhfit::contact::Params;
+use adhfit::io::Scenario;
 use approx::{assert_abs_diff_eq, assert_relative_eq};
 use num_dual::{Dual64, DualStruct};
 

@@ -4,12 +4,12 @@
 
 use std::path::Path;
 
-use adhfit::afm::friction_loop::loop_height;
-use adhfit::afm::synth_lateral::triangle;
-use adhfit::contact::lateral::{lateral_path, LateralContact, LateralRecord};
-use adhfit::contact::model::Model;
-use adhfit::contact::normal::Branch;
-use adhfit::contact::params::Params;
+use adhfit::afm::loop_height;
+use adhfit::afm::triangle;
+use adhfit::contact::{lateral_path, LateralContact, LateralRecord};
+use adhfit::contact::Model;
+use adhfit::contact::Branch;
+use adhfit::contact::Params;
 use adhfit::plot::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
 
 /// Half the loop's height [N].

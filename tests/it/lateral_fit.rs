@@ -6,15 +6,15 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::afm::synth_lateral::{synthesize_lateral, write_lateral_csv, LateralSynthOptions};
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
-use adhfit::fit::plan::LateralOptions;
-use adhfit::fit::select::fit_curves;
-use adhfit::fit::strategy::initial_coordinates;
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::afm::{LateralSynthOptions, synthesize_lateral, write_lateral_csv};
+use adhfit::contact::Model;
+use adhfit::contact::Params;
+use adhfit::fit::LateralOptions;
+use adhfit::fit::fit_curves;
+use adhfit::fit::initial_coordinates;
 use adhfit::fit::{FitModel, FitPlan, FitReport, Quantity, Verdict};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 
 fn root(p: &str) -> String {
     format!("{}/{p}", env!("CARGO_MANIFEST_DIR"))
@@ -398,17 +398,17 @@ fn lateral_jacobians_equal_central_differences() {
 /// The smallest distance, relative to F_c, of any sample's trial force (or a load change's
 /// kept force) from the friction limit: how far every sample is from a stick/slip switch.
 fn kink_margin(obj: &adhfit::fit::Objective, u: &[f64]) -> f64 {
-    use adhfit::contact::lateral::{lateral_path, LateralContact};
+    use adhfit::contact::{lateral_path, LateralContact};
     let p = obj.params(u);
     let mut margin = f64::INFINITY;
     for (k, e) in obj.experiments.iter().enumerate() {
         let t = e.lateral().unwrap();
         let v = obj.nuisance_values(k, u)[0];
         let recs = t.contact.records();
-        let first = adhfit::contact::load_control::LoadControl::fresh(obj.model().normal)
+        let first = adhfit::contact::LoadControl::fresh(obj.model().normal)
             .hold(&p, recs[0].load)
             .unwrap();
-        let fc1 = adhfit::contact::lateral::friction_force(&p, obj.model().limit, &first);
+        let fc1 = adhfit::contact::friction_force(&p, obj.model().limit, &first);
         let f_init = fc1 * v.tanh();
         let k_lat = t.k_lat.or(Some(p.k_lat).filter(|k| k.is_finite()));
         let contact = LateralContact {

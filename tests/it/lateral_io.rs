@@ -6,11 +6,11 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::contact::lateral::{lateral_path, LateralContact};
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
-use adhfit::io::lateral::{read_lateral, LateralFile, LateralReadOptions, LateralSign};
-use adhfit::io::scenario::Scenario;
+use adhfit::contact::{lateral_path, LateralContact};
+use adhfit::contact::Model;
+use adhfit::contact::Params;
+use adhfit::io::{LateralFile, LateralReadOptions, LateralSign, read_lateral};
+use adhfit::io::Scenario;
 use approx::assert_abs_diff_eq;
 use proptest::prelude::*;
 

@@ -1,7 +1,7 @@
 //! Property tests: dual-number derivatives of each contact law equal central finite
 //! differences over random valid parameters and states.
 
-use adhfit::contact::params::Params;
+use adhfit::contact::Params;
 use adhfit::contact::{
     approach_potential, attraction, dissipation_amplitude, dissipation_force, hertz, normal_force,
     outgoing_potential, tangential_stiffness, Branch,

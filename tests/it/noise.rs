@@ -3,13 +3,13 @@
 //! of E* corrected for the autocorrelation (Newey–West long-run variance) matches the scatter
 //! of E* over independent noise realisations, which the white-noise formula underestimates.
 
-use adhfit::afm::noise::{baseline_noise, NoiseMethod};
-use adhfit::afm::synth::{synthesize, SynthOptions};
+use adhfit::afm::{baseline_noise, NoiseMethod};
+use adhfit::afm::{synthesize, SynthOptions};
 use adhfit::afm::ForceCurve;
 use adhfit::afm::Segments;
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, FitReport, Kind, Objective, Quantity};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -28,7 +28,7 @@ const REALISATIONS: usize = 40;
 fn clean_curve() -> (ForceCurve, Scenario) {
     let sc = Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref()).unwrap();
     let p = sc.scene(Model::AD2).unwrap().params;
-    let h_u = adhfit::afm::synth::overlap_at_load(&p, 2e-9);
+    let h_u = adhfit::afm::overlap_at_load(&p, 2e-9);
     let opts = SynthOptions {
         max_load: 2e-9,
         points: 4000,
@@ -101,7 +101,7 @@ fn baseline_noise_recovers_sigma_and_rho_of_correlated_noise() {
                 "ρ = {rho}, seed {seed}: ρ̂ {:?}",
                 est.autocorrelation
             );
-            let old = adhfit::afm::features::noise_estimate(&c.force);
+            let old = adhfit::afm::noise_estimate(&c.force);
             if rho >= 0.8 {
                 assert!(old < 0.5 * SIGMA, "second differences {old:e}");
             }

@@ -1,13 +1,13 @@
 //! The objective's dual-number Jacobian against central finite differences, for every kind of
 //! experiment, and over random valid parameters (proptest).
 
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::contact::model::Model;
-use adhfit::fit::experiment::{CurveTarget, History};
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::contact::Model;
+use adhfit::fit::{CurveTarget, History};
 use adhfit::fit::{Experiment, Free, Kind, Measured, Objective, Observable, Quantity};
-use adhfit::impact::method::Method;
+use adhfit::impact::Method;
 use adhfit::impact::Options;
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 use proptest::prelude::*;
 
 pub fn scenario() -> Scenario {
@@ -25,7 +25,7 @@ pub fn free(qs: &[Quantity]) -> Vec<Free> {
 
 /// A synthetic curve experiment of the scenario's parameters (or `p`) at `load`.
 pub fn curve(
-    p: &adhfit::contact::params::Params<f64>,
+    p: &adhfit::contact::Params<f64>,
     load: f64,
     noise: f64,
     seed: u64,
@@ -146,7 +146,7 @@ fn smooth(obj: &Objective, u: &[f64], i: usize) -> bool {
 }
 
 fn start_coordinates(obj: &Objective) -> Vec<f64> {
-    adhfit::fit::strategy::initial_coordinates(obj, &Default::default())
+    adhfit::fit::initial_coordinates(obj, &Default::default())
 }
 
 #[test]

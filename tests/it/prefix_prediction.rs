@@ -26,7 +26,7 @@ fn check(plan: &FitPlan, files: &[&str]) {
     let curves = prepared.read(&paths).unwrap();
     let (obj, opts) = prepared.objective_for(curves).unwrap();
     let report = fit(&obj, &opts).unwrap();
-    let u0 = adhfit::fit::strategy::initial_coordinates(&obj, &opts);
+    let u0 = adhfit::fit::initial_coordinates(&obj, &opts);
     for u in [&u0, &report.solution] {
         let careful = careful_residuals(&obj, u);
         // The f64 pass bit for bit; the dual pass's real parts to rounding (dual arithmetic

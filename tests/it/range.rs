@@ -1,9 +1,9 @@
 //! Fitting ranges: points outside a curve's range leave the fit untouched, while the whole
 //! path is still simulated (so the retract branch keeps the maximum overlap reached).
 
-use adhfit::afm::features::features;
-use adhfit::contact::model::Model;
-use adhfit::fit::experiment::{FitRange, Segments};
+use adhfit::afm::features;
+use adhfit::contact::Model;
+use adhfit::fit::{FitRange, Segments};
 use adhfit::fit::{fit, Experiment, FitOptions, Kind, Objective, Quantity};
 
 use crate::objective::{curve, free, scenario};

@@ -1,7 +1,7 @@
 //! The public reference figures of MODEL.md §6, within 1e-4 relative.
 
 use crate::common::*;
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use approx::assert_relative_eq;
 
 const TOL: f64 = 1e-4;
@@ -68,7 +68,7 @@ fn shipped_scenario_is_the_reference_case() {
         env!("CARGO_MANIFEST_DIR"),
         "/data/scenarios/paper_silica.toml"
     );
-    let sc = adhfit::io::scenario::Scenario::load(std::path::Path::new(path)).unwrap();
+    let sc = adhfit::io::Scenario::load(std::path::Path::new(path)).unwrap();
     let scene = sc.scene(Model::AD2).unwrap();
     let p = reference();
     assert_relative_eq!(

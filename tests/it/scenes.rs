@@ -1,11 +1,11 @@
 //! The scenes: normal-only, two spheres, starts away from the range edge, default settings.
 
 use crate::common::*;
-use adhfit::contact::model::Model;
-use adhfit::impact::method::Method;
-use adhfit::impact::scene::{Geometry, Scene, Start};
+use adhfit::contact::Model;
+use adhfit::impact::Method;
+use adhfit::impact::{Geometry, Scene, Start};
 use adhfit::impact::{Options, Status};
-use adhfit::io::scenario::{ImpactScene, Scenario, TargetKind};
+use adhfit::io::{ImpactScene, Scenario, TargetKind};
 use approx::assert_relative_eq;
 
 fn scenario() -> Scenario {

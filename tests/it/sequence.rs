@@ -1,7 +1,7 @@
 //! The paper's qualitative sequence (MODEL.md §4–6).
 
 use crate::common::*;
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 
 #[test]
 fn slip_stick_slip_in_all_three_models() {
@@ -34,7 +34,7 @@ fn ad_contact_lasts_longer_and_only_ad2_reaches_g() {
     let and = run(&oblique(p, Model::AND), &s0, &dopri(1e-9));
     let ad1 = run(&oblique(p, Model::AD1), &s0, &dopri(1e-9));
     let ad2 = run(&oblique(p, Model::AD2), &s0, &dopri(1e-9));
-    let dur = |s: &adhfit::impact::summary::Summary| s.points.A.unwrap().t - s.points.L.unwrap().t;
+    let dur = |s: &adhfit::impact::Summary| s.points.A.unwrap().t - s.points.L.unwrap().t;
     assert!(dur(&ad1) > dur(&and));
     assert!(dur(&ad2) > dur(&and));
     assert!(and.points.G.is_none() && ad1.points.G.is_none());

@@ -130,9 +130,9 @@ fn lateral_synth_refuses_curve_flags_and_unholdable_loads() {
 /// records, loads, positions and forces bit for bit (shortest round-trip floats).
 #[test]
 fn synthetic_records_read_back_bit_for_bit() {
-    use adhfit::afm::synth_lateral::{synthesize_lateral, write_lateral_csv, LateralSynthOptions};
-    use adhfit::contact::model::Model;
-    use adhfit::io::scenario::Scenario;
+    use adhfit::afm::{LateralSynthOptions, synthesize_lateral, write_lateral_csv};
+    use adhfit::contact::Model;
+    use adhfit::io::Scenario;
     use adhfit::io::{read_lateral, LateralReadOptions};
     let sc = Scenario::load(root("data/scenarios/paper_silica.toml").as_ref()).unwrap();
     let p = sc.scene(Model::AD1).unwrap().params;

@@ -2,11 +2,11 @@
 //! JSON `status` and `reasons`, and the exit codes 0 (good), 3 (poor), 1 (failed) with
 //! `--accept-poor`.
 
-use adhfit::afm::curve::ForceCurve;
-use adhfit::afm::synth::{synthesize, SynthOptions};
-use adhfit::contact::model::Model;
+use adhfit::afm::ForceCurve;
+use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::contact::Model;
 use adhfit::fit::{fit, Bounds, FitModel, FitPlan, FitReport, Quantity, Verdict};
-use adhfit::io::scenario::Scenario;
+use adhfit::io::Scenario;
 use predicates::prelude::*;
 
 const SILICA: &str = "data/scenarios/paper_silica.toml";
@@ -427,7 +427,7 @@ fn the_tabor_parameter_is_reported_with_adhesion_and_warns_in_jkr() {
     let c = synthesize("soft", &p, Model::AND.normal, &opts).unwrap();
     let mut pl = plan(&[Quantity::EStar, Quantity::FL]);
     pl.scenario = Some(sc);
-    let truth = adhfit::fit::tabor::tabor(p.r_eff, p.e_star, p.f_l, p.a_f0).unwrap();
+    let truth = adhfit::fit::tabor(p.r_eff, p.e_star, p.f_l, p.a_f0).unwrap();
     assert!(truth.value > 5.0, "{}", truth.value);
     let r = fit_with(pl, vec![c]);
     let t = r.tabor.as_ref().unwrap();

@@ -14,8 +14,8 @@ use crate::report::FitReport;
 use crate::select::fit_curves;
 use crate::shard::Shard;
 use crate::verdict::Verdict;
-use adhfit_afm::afm::curve::ForceCurve;
-use adhfit_afm::io::source::{CurveFile, CurveMeta};
+use adhfit_afm::afm::ForceCurve;
+use adhfit_afm::io::{CurveFile, CurveMeta};
 
 /// What became of one curve of a batch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

@@ -9,15 +9,15 @@ use crate::experiment::{
     Observable,
 };
 use crate::quantity::{Bounds, Quantity};
-use adhfit_afm::afm::curve::Segments;
-use adhfit_afm::io::experiment::CurveEntry;
-use adhfit_afm::io::experiment::ExperimentFile;
-use adhfit_afm::io::format::ReadOptions;
-use adhfit_afm::io::history::{read_history, ForceHistory};
-use adhfit_afm::io::lateral::{read_lateral, LateralFile, LateralReadOptions};
-use adhfit_afm::io::registry::read_curve_with;
+use adhfit_afm::afm::Segments;
+use adhfit_afm::io::CurveEntry;
+use adhfit_afm::io::ExperimentFile;
+use adhfit_afm::io::ReadOptions;
+use adhfit_afm::io::{ForceHistory, read_history};
+use adhfit_afm::io::{LateralFile, LateralReadOptions, read_lateral};
+use adhfit_afm::io::read_curve_with;
 use adhfit_core::error::{Error, Result};
-use adhfit_core::impact::scene::Start;
+use adhfit_core::impact::Start;
 
 /// A curve entry's contact-point settings (`contact_point`, `contact_offset_m`,
 /// `range_from`; the defaults where absent).

@@ -13,7 +13,7 @@ use crate::options::FitOptions;
 use crate::report::{FitReport, FitWork};
 use crate::starts::stand_ins;
 use crate::strategy::search_from;
-use adhfit_afm::afm::contact_point::{ContactEstimate, RangeFrom};
+use adhfit_afm::afm::{ContactEstimate, RangeFrom};
 use adhfit_core::error::Result;
 
 /// Most fits of one objective whose ranges follow the fitted contact points (the first

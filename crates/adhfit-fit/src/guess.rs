@@ -6,9 +6,9 @@ use crate::experiment::dispatch;
 use crate::experiment::LateralClue;
 use crate::objective::Objective;
 use crate::quantity::Quantity;
-use adhfit_afm::afm::features::median;
-use adhfit_core::contact::load_control::loading_overlap;
-use adhfit_core::contact::params::Params;
+use adhfit_afm::afm::median;
+use adhfit_core::contact::loading_overlap;
+use adhfit_core::contact::Params;
 
 /// A start for the fit: physical parameters (the scenario's values where the data say
 /// nothing) and the nuisance values [SI] of each experiment.

@@ -15,8 +15,8 @@
 use std::fmt;
 
 use crate::quantity::Quantity;
-use adhfit_afm::afm::curve::Segments;
-use adhfit_core::contact::model::Model;
+use adhfit_afm::afm::Segments;
+use adhfit_core::contact::Model;
 use adhfit_core::error::{Error, Result};
 
 /// The model of a fit (`--model`).

@@ -20,12 +20,12 @@ use crate::experiment::{dispatch, Context, Experiment, Values};
 use crate::model::FitModel;
 use crate::quantity::{Free, ParameterSet};
 use crate::rows::Rows;
-use adhfit_afm::afm::noise::NoiseEstimate;
-use adhfit_afm::io::scenario::Scenario;
-use adhfit_core::contact::model::Model;
-use adhfit_core::contact::params::Params;
+use adhfit_afm::afm::NoiseEstimate;
+use adhfit_afm::io::Scenario;
+use adhfit_core::contact::Model;
+use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result};
-use adhfit_core::impact::scene::Scene;
+use adhfit_core::impact::Scene;
 use adhfit_core::impact::Options;
 use adhfit_core::real::Real;
 

@@ -21,14 +21,14 @@ use crate::objective::Objective;
 use crate::options::FitOptions;
 use crate::quantity::{Bounds, Free, Quantity};
 use crate::setup::{in_scenario, Setup};
-use adhfit_afm::afm::curve::ForceCurve;
-use adhfit_afm::afm::curve::Segments;
-use adhfit_afm::io::experiment::ExperimentFile;
-use adhfit_afm::io::lateral::{read_lateral, LateralReadOptions, LateralSign};
-use adhfit_afm::io::probe::ProbeSettings;
-use adhfit_afm::io::scenario::Scenario;
+use adhfit_afm::afm::ForceCurve;
+use adhfit_afm::afm::Segments;
+use adhfit_afm::io::ExperimentFile;
+use adhfit_afm::io::{LateralReadOptions, LateralSign, read_lateral};
+use adhfit_afm::io::ProbeSettings;
+use adhfit_afm::io::Scenario;
 use adhfit_afm::io::{read_curve_with, ReadOptions};
-use adhfit_core::contact::model::Model;
+use adhfit_core::contact::Model;
 use adhfit_core::error::{Error, Result};
 
 /// How the curves given to the plan (not those of an experiment file) are fitted and read.

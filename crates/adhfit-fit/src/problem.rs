@@ -210,8 +210,8 @@ mod tests {
     use crate::options::FitOptions;
     use crate::quantity::{Free, Quantity};
     use crate::starts::initial_coordinates;
-    use adhfit_afm::afm::synth::{synthesize, SynthOptions};
-    use adhfit_afm::io::scenario::Scenario;
+    use adhfit_afm::afm::{synthesize, SynthOptions};
+    use adhfit_afm::io::Scenario;
 
     /// The robust pass's contact coordinates: the round trip is the identity and the
     /// transformed Jacobian equals central differences of the residuals in those coordinates.
@@ -226,7 +226,7 @@ mod tests {
         )
         .unwrap();
         let p = sc
-            .scene(adhfit_core::contact::model::Model::AD2)
+            .scene(adhfit_core::contact::Model::AD2)
             .unwrap()
             .params;
         let opts = SynthOptions {
@@ -238,7 +238,7 @@ mod tests {
         let c = synthesize(
             "c",
             &p,
-            adhfit_core::contact::model::Model::AD2.normal,
+            adhfit_core::contact::Model::AD2.normal,
             &opts,
         )
         .unwrap();
@@ -250,7 +250,7 @@ mod tests {
             .to_vec();
         let obj = Objective::from_scenario(
             &sc,
-            adhfit_core::contact::model::Model::AD2,
+            adhfit_core::contact::Model::AD2,
             free,
             vec![Experiment::force_curve(c)],
         )

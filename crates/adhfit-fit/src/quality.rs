@@ -19,7 +19,7 @@ use serde::Serialize;
 
 use crate::objective::Objective;
 use crate::verdict::Verdict;
-use adhfit_afm::afm::noise::autocorrelation;
+use adhfit_afm::afm::autocorrelation;
 
 /// The terms of the rating, each in [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -16,7 +16,7 @@ use crate::quantity::Bound;
 use crate::select::ModelSelection;
 use crate::tabor::Tabor;
 use crate::verdict::Verdict;
-use adhfit_afm::afm::noise::NoiseMethod;
+use adhfit_afm::afm::NoiseMethod;
 
 /// One fitted parameter [SI].
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -74,7 +74,7 @@ pub struct Nuisance {
     /// their own factor (a sandwich covariance, `fit::covariance`), so a parameter's error
     /// grows by a mean of the factors weighted by what each curve says about it.
     ///
-    /// [`NoiseEstimate::variance_inflation`]: adhfit_afm::afm::noise::NoiseEstimate::variance_inflation
+    /// [`NoiseEstimate::variance_inflation`]: adhfit_afm::afm::NoiseEstimate::variance_inflation
     pub std_error_inflation: f64,
     /// The fitted contact point in tip coordinates, against its estimate.
     pub contact_point: ContactPoint,

@@ -33,7 +33,7 @@ use crate::quantity::{Free, Quantity};
 use crate::report::FitReport;
 use crate::strategy::fit;
 use crate::verdict::Verdict;
-use adhfit_afm::afm::curve::{ForceCurve, Segments};
+use adhfit_afm::afm::{ForceCurve, Segments};
 use adhfit_core::error::{Error, Result};
 
 /// The name of the criterion in reports.

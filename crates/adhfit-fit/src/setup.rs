@@ -6,12 +6,12 @@ use std::path::{Path, PathBuf};
 
 use crate::model::FitModel;
 use crate::quantity::{Free, ParameterSet, Quantity};
-use adhfit_afm::io::probe::{HysteresisValue, ProbeSample};
-use adhfit_afm::io::scenario::Scenario;
-use adhfit_core::contact::params::Params;
+use adhfit_afm::io::{HysteresisValue, ProbeSample};
+use adhfit_afm::io::Scenario;
+use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result};
-use adhfit_core::impact::method::Method;
-use adhfit_core::impact::scene::{Geometry, Scene};
+use adhfit_core::impact::Method;
+use adhfit_core::impact::{Geometry, Scene};
 use adhfit_core::impact::{Options, DEFAULT_TOLERANCE};
 
 /// Where the fixed parameters of a fit come from.

@@ -11,7 +11,7 @@ use crate::quantity::{Free, Quantity};
 use crate::setup::{
     STAND_IN_MODULUS, START_ADHESION_DISTANCE, START_ADHESION_FORCE, START_HYSTERESIS_FACTOR,
 };
-use adhfit_core::contact::params::Params;
+use adhfit_core::contact::Params;
 use adhfit_core::error::Result;
 
 /// The coordinates of the initial guess (bounds respected). Each curve's range edge is put

@@ -23,13 +23,13 @@ use crate::clip::clip;
 use crate::palette::{BLUE, BLUE_DATA, RED, RED_DATA};
 use crate::zoom::{FittedCurve, Span};
 use crate::{err, range};
-use adhfit_afm::io::staged::Staged;
+use adhfit_afm::io::Staged;
 use adhfit_core::error::{Error, Result};
 use adhfit_core::si::{quantity, LENGTH_PREFIXES, VALUE_PREFIXES};
-use adhfit_fit::experiment::force_curve::NuisanceKind;
-use adhfit_fit::follow::fitted_points;
-use adhfit_fit::objective::Objective;
-use adhfit_fit::report::FitReport;
+use adhfit_fit::NuisanceKind;
+use adhfit_fit::fitted_points;
+use adhfit_fit::Objective;
+use adhfit_fit::FitReport;
 
 /// Figure width [px].
 const WIDTH: u32 = 900;

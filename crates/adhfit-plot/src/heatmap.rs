@@ -11,7 +11,7 @@ use std::path::Path;
 
 use plotters::style::RGBColor;
 
-use adhfit_afm::io::staged::Staged;
+use adhfit_afm::io::Staged;
 use adhfit_core::error::{Error, Result};
 
 mod draw;

@@ -10,9 +10,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::{err, range};
-use adhfit_afm::io::staged::Staged;
+use adhfit_afm::io::Staged;
 use adhfit_core::error::{Error, Result};
-use adhfit_core::impact::record::Recording;
+use adhfit_core::impact::Recording;
 
 /// A quantity on an axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -444,7 +444,7 @@ mod tests {
 
     #[test]
     fn marks_sit_on_the_curve_at_their_times() {
-        use adhfit_core::impact::record::Mark;
+        use adhfit_core::impact::Mark;
         let r = Recording {
             t: vec![0.0, 1.0, 2.0, 3.0],
             h: vec![-1.0, 1.0, 3.0, -1.0],

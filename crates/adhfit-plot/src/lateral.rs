@@ -4,7 +4,7 @@
 //!   in its pixels like [`crate::fit_curves`]) and the fitted model over it, the fitted
 //!   plateaus offset ± F_c as dashed lines, and the fitted stick slope −k_eff as a short band
 //!   after each reversal of the ramp, over the stick range 2F_c/k_eff.
-//! - The friction–load panel draws each record's measured friction ([`loop_height`](adhfit_afm::afm::friction_loop::loop_height)) and
+//! - The friction–load panel draws each record's measured friction ([`loop_height`](adhfit_afm::afm::loop_height)) and
 //!   fitted F_c against the normal load, loading and unloading told apart, with the fitted
 //!   line F_c(F_N) the caller samples.
 //!
@@ -19,7 +19,7 @@ use crate::chart::{chart, legend, legend_at, line, mesh, s, Area, Chart, Draw, F
 use crate::clip::Rect;
 use crate::palette::{BLUE, BLUE_DATA, RED, RED_DATA};
 use crate::{err, range};
-use adhfit_afm::io::staged::Staged;
+use adhfit_afm::io::Staged;
 use adhfit_core::error::{Error, Result};
 use adhfit_core::si::{prefix_for, quantity, sig, VALUE_PREFIXES};
 
@@ -77,7 +77,7 @@ pub struct LateralLoop<'a> {
 pub struct FrictionPoint {
     /// Normal load set point F_N* [N].
     pub load: f64,
-    /// Measured friction [N]: half the data's plateau-to-plateau height ([`loop_height`](adhfit_afm::afm::friction_loop::loop_height));
+    /// Measured friction [N]: half the data's plateau-to-plateau height ([`loop_height`](adhfit_afm::afm::loop_height));
     /// a non-finite value is not drawn.
     pub measured: f64,
     /// Fitted friction limit F_c [N] of the record.

@@ -4,7 +4,7 @@
 //! region [`FittedCurve::zoom`]) and the paper-style figures
 //! of simulated impacts ([`impact_figures`], [`impact_figure_files`]); a lateral fit's friction
 //! loops and its friction–load line ([`lateral_figure`], with the loops' measured friction
-//! [`loop_height`](adhfit_afm::afm::friction_loop::loop_height)); and, written directly, heat maps of a fitted quantity over a force
+//! [`loop_height`](adhfit_afm::afm::loop_height)); and, written directly, heat maps of a fitted quantity over a force
 //! map ([`heat_map_svg`], [`write_heat_map`]).
 //! Every file is drawn to a temporary name and renamed on success, so a failure leaves nothing
 //! behind.
@@ -84,3 +84,6 @@ pub(crate) fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
     let pad = 0.05 * (hi - lo).max(1e-12 * hi.abs().max(lo.abs())).max(1e-30);
     (lo - pad, hi + pad)
 }
+
+// The face: what users outside this module need.
+pub use table::simulation_table;

@@ -1,8 +1,8 @@
 //! Readable tables of results for the terminal.
 
-use adhfit_afm::io::scenario::Scenario;
-use adhfit_core::impact::scene::Start;
-use adhfit_core::impact::summary::Summary;
+use adhfit_afm::io::Scenario;
+use adhfit_core::impact::Start;
+use adhfit_core::impact::Summary;
 use adhfit_core::impact::{Options, Status};
 use std::fmt::Write;
 

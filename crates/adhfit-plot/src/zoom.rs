@@ -85,7 +85,7 @@ impl FittedCurve<'_> {
             .map(|&i| -self.overlap[i])
             .fold(0.0, f64::max);
         let finite: Vec<f64> = ok.iter().map(|&i| self.force[i]).collect();
-        let sigma = adhfit_afm::afm::features::noise_estimate(&finite);
+        let sigma = adhfit_afm::afm::noise_estimate(&finite);
         let dip_tol = (DIP_SIGMAS * sigma).max(DIP_FRACTION * peak(self.force));
         // Each segment's dip below its own far baseline (the median of its far fifth: the
         // approach's first, the retract's last), which a drag offset between the segments
@@ -101,7 +101,7 @@ impl FittedCurve<'_> {
                     false => pts.get(pts.len().checked_sub(far)?..)?,
                 };
                 let mut base: Vec<f64> = far.iter().map(|&i| self.force[i]).collect();
-                let base = adhfit_afm::afm::robust::median(&mut base);
+                let base = adhfit_afm::afm::median(&mut base);
                 before
                     .iter()
                     .filter(|i| seg.contains(i))

@@ -65,7 +65,7 @@
 //! params.w = Dual64::new(s.params.w, 1.0); // d/dW
 //! let scene = Scene { params, model: s.model, geometry: s.geometry, z0: s.z0 };
 //! let out = integrate(&scene, &lift_start(&sc.start()), &Options::default(), &mut ())?;
-//! let v = -out.y[adhfit::impact::state::VN]; // rebound normal velocity
+//! let v = -out.y[adhfit::impact::VN]; // rebound normal velocity
 //! // v = sqrt(v0² − 2W/m), so dv/dW = −1/(m v):
 //! let exact = -1.0 / (s.params.m_eff * v.re);
 //! assert!(((v.eps - exact) / exact).abs() < 1e-6);

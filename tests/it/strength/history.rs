@@ -2,12 +2,12 @@
 //! values) and the History experiment's predictions against an independent trace of the same
 //! impact (the library's `TraceWriter` observer).
 
-use adhfit::contact::model::Model;
-use adhfit::fit::experiment::History;
+use adhfit::contact::Model;
+use adhfit::fit::History;
 use adhfit::fit::{Experiment, Kind, Objective, Quantity};
-use adhfit::impact::method::Method;
+use adhfit::impact::Method;
 use adhfit::impact::{simulate, Options};
-use adhfit::io::history::read_history;
+use adhfit::io::read_history;
 use adhfit::io::TraceWriter;
 
 /// One history of a rebound-like pulse, written in three unit pairs: (time unit, units of it

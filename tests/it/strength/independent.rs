@@ -6,11 +6,11 @@
 //! cycle; leaving the range ends it). The curve twins fit data made by this generator, so a
 //! wrong law in `contact::path::path_force` cannot confirm itself.
 
-use adhfit::afm::curve::ForceCurve;
-use adhfit::contact::model::{Model, NormalModel};
-use adhfit::contact::params::Params;
-use adhfit::contact::path::path_force;
-use adhfit::fit::experiment::CurveTarget;
+use adhfit::afm::ForceCurve;
+use adhfit::contact::{Model, NormalModel};
+use adhfit::contact::Params;
+use adhfit::contact::path_force;
+use adhfit::fit::CurveTarget;
 use adhfit::fit::{fit, Experiment, FitOptions, Kind, Objective, Quantity};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

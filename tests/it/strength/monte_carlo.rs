@@ -4,7 +4,7 @@
 //! bands for that many draws.
 
 use super::independent::{curve, experiment, Law};
-use adhfit::contact::model::Model;
+use adhfit::contact::Model;
 use adhfit::fit::{fit, FitOptions, Objective, Quantity};
 
 #[test]

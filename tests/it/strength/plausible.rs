@@ -2,8 +2,8 @@
 //! fail with the bug put in by hand (see the commit messages).
 
 use crate::common::{oblique, reference, run, start};
-use adhfit::contact::model::Model;
-use adhfit::impact::method::Method;
+use adhfit::contact::Model;
+use adhfit::impact::Method;
 use adhfit::impact::Options;
 
 /// AnD with µ = 0 is conservative (MODEL.md §6): the energy balance error of velocity Verlet is

@@ -3,7 +3,7 @@
 //! `tip_nm` by the test; a wrong k changes the result.
 
 use super::independent::{curve, Law};
-use adhfit::contact::model::{Model, NormalModel};
+use adhfit::contact::{Model, NormalModel};
 use assert_cmd::Command;
 
 /// Fits `file` in `dir` (scenario copied there) with `extra` flags; the E_star and a_F0 values

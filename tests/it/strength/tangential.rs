@@ -7,9 +7,9 @@
 
 use super::independent::{Cycle, Law};
 use crate::common::{dopri, oblique, reference, run, start};
-use adhfit::contact::model::Model;
-use adhfit::contact::params::Params;
-use adhfit::impact::summary::Summary;
+use adhfit::contact::Model;
+use adhfit::contact::Params;
+use adhfit::impact::Summary;
 
 /// What the simple integrator reports, the summary's points computed the same way (B = largest
 /// |F_T|, F = first zero of F_T after B, C = first stick → slip after F).
@@ -29,7 +29,7 @@ struct Simple {
 /// Semi-implicit Euler at step `dt` [s] of the reference oblique impact (v_N0 = v_T0 = 1 m/s,
 /// ω0 = 0, from h = −a_F0) for `model`.
 fn simple(p: &Params<f64>, model: Model, dt: f64) -> Simple {
-    use adhfit::contact::model::NormalModel;
+    use adhfit::contact::NormalModel;
     let ad = model.normal == NormalModel::AD;
     // AD2 limits friction by F_H − F_d (eq. 18), AnD and AD1 by F_H (eqs. 16, 17).
     let minus_dissipation = model == Model::AD2;

@@ -3,7 +3,7 @@
 //! generator (turning point at a known row) makes a turning point taken one sample late visible.
 
 use super::independent::{curve, experiment, Law};
-use adhfit::contact::model::{Model, NormalModel};
+use adhfit::contact::{Model, NormalModel};
 use adhfit::fit::{Objective, Quantity};
 
 /// 40 points per segment: the approach ends at row 39 with h = h_U exactly, the retract starts
@@ -30,7 +30,7 @@ fn turning_point_is_the_row_of_the_largest_overlap() {
         text += &format!("{:e},{:e}\n", h * 1e9, f * 1e9);
     }
     std::fs::write(&file, text).unwrap();
-    let read = adhfit::io::registry::read_curve(&file).unwrap();
+    let read = adhfit::io::read_curve(&file).unwrap();
     assert_eq!(read.retract_start, n, "retract split of the read curve");
     // The objective at the truth (contact offset 0: range edge e = −a_F0; force offset 0).
     let obj = Objective::from_scenario(

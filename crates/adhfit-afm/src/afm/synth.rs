@@ -6,9 +6,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use crate::afm::curve::ForceCurve;
-use adhfit_core::contact::model::NormalModel;
-use adhfit_core::contact::params::Params;
-use adhfit_core::contact::path::path_force;
+use adhfit_core::contact::NormalModel;
+use adhfit_core::contact::Params;
+use adhfit_core::contact::path_force;
 use adhfit_core::error::{Error, Result};
 
 /// What to synthesise.

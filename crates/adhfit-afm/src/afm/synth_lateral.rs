@@ -10,9 +10,9 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use adhfit_core::contact::lateral::{lateral_path, LateralContact, LateralRecord};
-use adhfit_core::contact::model::Model;
-use adhfit_core::contact::params::Params;
+use adhfit_core::contact::{lateral_path, LateralContact, LateralRecord};
+use adhfit_core::contact::Model;
+use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result};
 
 /// How the records are made.

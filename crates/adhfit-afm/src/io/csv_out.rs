@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use crate::afm::curve::ForceCurve;
+use crate::afm::ForceCurve;
 use adhfit_core::error::{Error, Result};
 
 /// Writes `curve` as CSV with the header `h_nm,force_nN,segment` (overlap [nm], force [nN],

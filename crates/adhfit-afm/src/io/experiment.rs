@@ -46,8 +46,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::afm::contact_point::{ContactPointMethod, RangeFrom};
-use crate::afm::curve::Segments;
+use crate::afm::{ContactPointMethod, RangeFrom};
+use crate::afm::Segments;
 use adhfit_core::error::Result;
 
 /// The file as written.

@@ -3,7 +3,7 @@
 //! takes ([`ReadOptions`]). Formats and the registry both depend on this file, so neither
 //! depends on the other's internals.
 
-use crate::afm::curve::ForceCurve;
+use crate::afm::ForceCurve;
 use crate::io::jpk::ImagingMode;
 use crate::io::lines::{Failure, Head, Lines};
 

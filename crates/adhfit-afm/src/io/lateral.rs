@@ -19,7 +19,7 @@ use crate::io::columns::{missing, number, unit_col, width, Col};
 use crate::io::csv::single;
 use crate::io::lines::{delimiter, fields, Failure, Line, Lines};
 use crate::io::units::Dimension;
-use adhfit_core::contact::lateral::LateralRecord;
+use adhfit_core::contact::LateralRecord;
 use adhfit_core::error::Result;
 
 /// Which body the file's lateral force acts on.
@@ -121,9 +121,9 @@ pub struct LateralFileRecord {
 }
 
 impl LateralFileContact {
-    /// The physics input of [`adhfit_core::contact::lateral::lateral_path`] for this contact: each
+    /// The physics input of [`adhfit_core::contact::lateral_path`] for this contact: each
     /// record's load set point [N] and base positions [m], in file order. Borrow them into a
-    /// [`LateralContact`](adhfit_core::contact::lateral::LateralContact) with the contact's initial
+    /// [`LateralContact`](adhfit_core::contact::LateralContact) with the contact's initial
     /// tangential force.
     pub fn records(&self) -> Vec<LateralRecord<'_>> {
         (self.records.iter())

@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::io::scenario::{poisson, read_toml};
-use adhfit_core::contact::params::{compliance, effective_modulus_with, non_negative, positive};
+use adhfit_core::contact::{compliance, effective_modulus_with, non_negative, positive};
 use adhfit_core::error::{Error, Result};
 
 /// A probe–sample file as written.

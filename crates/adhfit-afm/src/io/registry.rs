@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use crate::afm::curve::ForceCurve;
+use crate::afm::ForceCurve;
 use crate::io::format::{positive, Format, ReadOptions, Sniff, TextCurve};
 use crate::io::jpk::JpkKind;
 use crate::io::lines::{Failure, Head, Lines};

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::afm::curve::ForceCurve;
+use crate::afm::ForceCurve;
 use crate::io::format::{ReadOptions, TextCurve};
 use crate::io::jpk::format::{force_curve, style_name};
 use crate::io::jpk::{ImagingMode, JpkFile, JpkInfo};

@@ -1,7 +1,7 @@
 //! Helpers of the curve readers' unit tests: a small valid CSV, edits of it, and reading text
 //! through a temporary `curve.csv`.
 
-use crate::afm::curve::ForceCurve;
+use crate::afm::ForceCurve;
 use crate::io::format::ReadOptions;
 use crate::io::registry::read_curve_with;
 use adhfit_core::error::Result;

@@ -1,7 +1,7 @@
 //! The time history of an impact, streamed as CSV rows to any writer (never held in memory).
 
-use adhfit_core::impact::event::EventKind;
-use adhfit_core::impact::state::{Mode, OM, VN, VX, X};
+use adhfit_core::impact::EventKind;
+use adhfit_core::impact::{Mode, OM, VN, VX, X};
 use adhfit_core::impact::{Observer, Sample};
 use adhfit_core::real::Real;
 use std::io::Write;
@@ -69,13 +69,13 @@ impl<W: Write> TraceWriter<W> {
         let rec = [
             self.model.clone(),
             num(s.t.re()),
-            num(y[adhfit_core::impact::state::H].re()),
+            num(y[adhfit_core::impact::H].re()),
             num(s.forces.f_n.re()),
             num(s.forces.f_t.re()),
             num(s.delta().re()),
             num(s.delta_el().re()),
             num(y[X].re()),
-            num(s.scene.z0 - y[adhfit_core::impact::state::H].re()),
+            num(s.scene.z0 - y[adhfit_core::impact::H].re()),
             num(y[VX].re()),
             num(-y[VN].re()),
             num(y[OM].re()),

@@ -2,14 +2,14 @@
 //! themselves as small pure functions generic over [`Real`](crate::Real), plus the
 //! quasi-static paths (F_N(h) along an AFM curve, F_T(x) along a lateral record at a held load).
 
-pub mod energy;
-pub mod lateral;
-pub mod load_control;
-pub mod model;
-pub mod normal;
-pub mod params;
-pub mod path;
-pub mod tangential;
+mod energy;
+mod lateral;
+mod load_control;
+mod model;
+mod normal;
+mod params;
+mod path;
+mod tangential;
 
 pub use energy::{approach_potential, outgoing_potential};
 pub use lateral::{
@@ -24,3 +24,14 @@ pub use normal::{
 };
 pub use params::Params;
 pub use tangential::{friction_limit, return_map, tangential_stiffness, Effective, ReturnMap};
+
+// The face: what users outside this module need.
+pub use params::HERTZ_TIME_FACTOR;
+pub use params::compliance;
+pub use params::effective_modulus;
+pub use params::effective_modulus_with;
+pub use params::mindlin_shear_modulus;
+pub use params::non_negative;
+pub use params::positive;
+pub use path::path_force;
+pub use path::path_force_into;

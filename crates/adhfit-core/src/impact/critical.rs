@@ -303,7 +303,7 @@ mod tests {
 
     #[test]
     fn rel_tol_is_checked() {
-        let scene = Scene::reference_case(crate::contact::model::Model::AD2);
+        let scene = Scene::reference_case(crate::contact::Model::AD2);
         let start = Start::reference_case();
         for t in [0.0, -1e-9, 0.1, f64::NAN] {
             let e = critical_velocity(&scene, &start, &Options::default(), t).unwrap_err();

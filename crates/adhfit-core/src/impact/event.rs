@@ -1,7 +1,7 @@
 //! Events: the points where the law changes or a characteristic point is reached. The
 //! integrator locates each one as a root of an event function g(y) of the state.
 
-use crate::contact::model::FrictionLimit;
+use crate::contact::FrictionLimit;
 use crate::contact::Branch;
 use crate::impact::dynamics::Forces;
 use crate::impact::scene::Scene;

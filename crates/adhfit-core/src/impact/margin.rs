@@ -108,7 +108,7 @@ pub fn escape_margin_slope(
 #[cfg(all(test, feature = "dual"))]
 mod tests {
     use super::*;
-    use crate::contact::model::Model;
+    use crate::contact::Model;
     use approx::assert_relative_eq;
 
     #[test]

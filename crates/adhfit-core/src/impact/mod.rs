@@ -5,26 +5,26 @@
 //! record, event times), and the two studies built on it (a plain simulation, the critical
 //! sticking velocity).
 
-pub mod control;
+mod control;
 #[cfg(feature = "dual")]
-pub mod critical;
-pub mod dynamics;
-pub mod event;
-pub mod integrator;
-pub mod locate;
-pub mod margin;
-pub mod method;
-pub mod observer;
-pub mod options;
-pub mod outcome;
-pub mod record;
-pub mod scene;
-pub mod simulate;
-pub mod state;
-pub mod stepper;
-pub mod summary;
-pub mod times;
-pub mod transition;
+mod critical;
+mod dynamics;
+mod event;
+mod integrator;
+mod locate;
+mod margin;
+mod method;
+mod observer;
+mod options;
+mod outcome;
+mod record;
+mod scene;
+mod simulate;
+mod state;
+mod stepper;
+mod summary;
+mod times;
+mod transition;
 
 #[cfg(feature = "dual")]
 pub use critical::{critical_velocity, Critical};
@@ -44,3 +44,15 @@ pub use state::{Mode, Vector};
 pub use stepper::{Step, Stepper};
 pub use summary::{Summary, SummaryRecorder, WorkReport};
 pub use times::EventTimes;
+
+// The face: what users outside this module need.
+pub use record::Mark;
+pub use record::Recorder;
+pub use scene::Geometry;
+pub use scene::lift_start;
+pub use scene::lift_start_at_edge;
+pub use state::H;
+pub use state::OM;
+pub use state::VN;
+pub use state::VX;
+pub use state::X;

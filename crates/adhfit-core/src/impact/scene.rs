@@ -1,7 +1,7 @@
 //! What is simulated: the contact parameters, the model and which degrees of freedom exist.
 
-use crate::contact::model::Model;
-use crate::contact::params::Params;
+use crate::contact::Model;
+use crate::contact::Params;
 use crate::error::{Error, Result};
 use crate::impact::state::{Vector, H, N, N_NORMAL, OM, VN, VX};
 use crate::real::{c, Real};

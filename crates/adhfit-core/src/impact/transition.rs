@@ -3,7 +3,7 @@
 //! stuck verdict at a maximum overlap, stick/slip changes) and says whether the run goes on,
 //! and [`decide_stick`] chooses the tangential mode a contact starts in.
 
-use crate::contact::model::NormalModel;
+use crate::contact::NormalModel;
 use crate::contact::{dissipation_amplitude, outgoing_potential, Branch};
 use crate::impact::dynamics::Forces;
 use crate::impact::event::EventKind;

@@ -3,7 +3,7 @@
 
 use crate::experiment::measured::Measured;
 use crate::experiment::measurement::{Clues, Context, Measurement, PointColumns, Values};
-use adhfit_core::contact::params::Params;
+use adhfit_core::contact::Params;
 use adhfit_core::error::Result;
 use adhfit_core::real::Real;
 

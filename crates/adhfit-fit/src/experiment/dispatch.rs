@@ -8,9 +8,9 @@ use crate::experiment::impact::Observable;
 use crate::experiment::lateral::LateralTarget;
 use crate::experiment::measured::Measured;
 use crate::experiment::range::FitRange;
-use adhfit_afm::afm::curve::ForceCurve;
+use adhfit_afm::afm::ForceCurve;
 use adhfit_core::error::{Error, Result};
-use adhfit_core::impact::scene::Start;
+use adhfit_core::impact::Start;
 
 /// What is measured.
 #[derive(Clone, Debug)]

@@ -2,11 +2,11 @@
 //! recorded by the [`Samples`] observer during one integration per evaluation.
 
 use crate::experiment::measurement::{Context, Measurement, PointColumns, Values};
-use adhfit_core::contact::params::Params;
+use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result, SimulationFailure};
-use adhfit_core::impact::event::EventKind;
-use adhfit_core::impact::scene::Start;
-use adhfit_core::impact::state::{Mode, Vector};
+use adhfit_core::impact::EventKind;
+use adhfit_core::impact::Start;
+use adhfit_core::impact::{Mode, Vector};
 use adhfit_core::impact::{integrate, Observer, Sample, Status};
 use adhfit_core::real::Real;
 

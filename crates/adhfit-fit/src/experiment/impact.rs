@@ -5,11 +5,11 @@ use serde::Serialize;
 
 use crate::experiment::measured::Measured;
 use crate::experiment::measurement::{Context, Measurement, PointColumns, Values};
-use adhfit_core::contact::params::Params;
+use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result, SimulationFailure};
-use adhfit_core::impact::scene::Start;
-use adhfit_core::impact::state::{OM, VN, VX};
-use adhfit_core::impact::times::EventTimes;
+use adhfit_core::impact::Start;
+use adhfit_core::impact::{OM, VN, VX};
+use adhfit_core::impact::EventTimes;
 use adhfit_core::impact::{integrate, Status};
 use adhfit_core::real::Real;
 

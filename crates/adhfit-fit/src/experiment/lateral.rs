@@ -19,13 +19,13 @@ use serde::Serialize;
 use crate::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
-use adhfit_afm::afm::features::noise_estimate;
-use adhfit_afm::afm::friction_loop::{loop_height, stick_slope};
-use adhfit_afm::io::lateral::LateralFileContact;
-use adhfit_core::contact::lateral::{friction_force, lateral_path, LateralContact, RecordResponse};
-use adhfit_core::contact::load_control::LoadControl;
-use adhfit_core::contact::normal::Branch;
-use adhfit_core::contact::params::Params;
+use adhfit_afm::afm::noise_estimate;
+use adhfit_afm::afm::{loop_height, stick_slope};
+use adhfit_afm::io::LateralFileContact;
+use adhfit_core::contact::{friction_force, lateral_path, LateralContact, RecordResponse};
+use adhfit_core::contact::LoadControl;
+use adhfit_core::contact::Branch;
+use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result};
 use adhfit_core::real::{c, Real};
 
@@ -153,7 +153,7 @@ impl LateralTarget {
         let mut s: Vec<f64> = (self.contact.records.iter())
             .map(|r| noise_estimate(&r.force))
             .collect();
-        adhfit_afm::afm::features::median(&mut s)
+        adhfit_afm::afm::median(&mut s)
     }
 
     /// The fitted state of every record at `p` with the nuisance values `nuisance` (v, then

@@ -4,10 +4,10 @@
 //! through it.
 
 use crate::report::Nuisance;
-use adhfit_afm::afm::noise::NoiseEstimate;
-use adhfit_core::contact::params::Params;
+use adhfit_afm::afm::NoiseEstimate;
+use adhfit_core::contact::Params;
 use adhfit_core::error::Result;
-use adhfit_core::impact::scene::{lift_start_at_edge, Scene, Start};
+use adhfit_core::impact::{lift_start_at_edge, Scene, Start};
 use adhfit_core::impact::Options;
 use adhfit_core::real::Real;
 

@@ -10,7 +10,7 @@
 
 use std::io::{Seek, Write};
 
-use crate::afm::curve::ForceCurve;
+use crate::afm::ForceCurve;
 use crate::io::jpk::write::{
     Calibration, ForceMapWriter, MapLayout, Style, WriteCurve, WriteSegment,
 };

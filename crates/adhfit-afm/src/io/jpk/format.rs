@@ -4,7 +4,7 @@
 //! approach moves into the sample. Creep-compliance and stress-relaxation curves are refused:
 //! their information is in the pause, which a force–distance fit does not use.
 
-use crate::afm::curve::{check, Columns, ForceCurve, Naming};
+use crate::afm::{check, Columns, ForceCurve, Naming};
 use crate::io::columns::{orient_tip, tip_position};
 use crate::io::jpk::curve::{ImagingMode, JpkCurve};
 use crate::io::jpk::segment::{SegmentInfo, Style};

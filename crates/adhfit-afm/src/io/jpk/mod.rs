@@ -2,7 +2,7 @@
 //! reference): the ZIP container, the `.properties` headers, the resolution of a segment's
 //! properties, channel decoding and calibration, segments, map positions and grid indices,
 //! the file and its curves ([`JpkFile`]: `.jpk-force`, `.jpk-force-map`, `.jpk-qi-data`,
-//! `.jpk-qi-series`), and the fit curve a JPK curve makes ([`crate::afm::curve::ForceCurve`]);
+//! `.jpk-qi-series`), and the fit curve a JPK curve makes ([`crate::afm::ForceCurve`]);
 //! and the writer of single curves and force maps ([`write`], [`export`] for fit curves).
 
 mod archive;
