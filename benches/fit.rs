@@ -2,10 +2,8 @@
 //! (4 physical + 2 nuisance parameters) and one full fit.
 
 use adhfit::afm::{synthesize, SynthOptions};
-use adhfit::contact::Model;
-use adhfit::contact::path_force;
-use adhfit::fit::initial_coordinates;
-use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
+use adhfit::contact::{path_force, Model};
+use adhfit::fit::{fit, initial_coordinates, Experiment, FitOptions, Free, Objective, Quantity};
 use adhfit::io::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;

@@ -3,9 +3,7 @@
 //! Run with `cargo bench`.
 
 use adhfit::contact::Model;
-use adhfit::impact::Method;
-use adhfit::impact::{Geometry, lift_start, Scene};
-use adhfit::impact::{integrate, Options};
+use adhfit::impact::{integrate, lift_start, Geometry, Method, Options, Scene};
 use adhfit::io::Scenario;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, U1};

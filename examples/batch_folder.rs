@@ -9,8 +9,7 @@ use std::path::{Path, PathBuf};
 
 use adhfit::contact::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, FitReport, Free, Objective, Quantity};
-use adhfit::io::read_curve;
-use adhfit::io::Scenario;
+use adhfit::io::{read_curve, Scenario};
 use rayon::prelude::*;
 
 fn fit_one(sc: &Scenario, path: &Path) -> Result<FitReport, adhfit::Error> {

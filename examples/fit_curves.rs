@@ -5,8 +5,7 @@
 
 use adhfit::contact::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
-use adhfit::io::read_curve;
-use adhfit::io::Scenario;
+use adhfit::io::{read_curve, Scenario};
 
 fn main() -> Result<(), adhfit::Error> {
     let scenario = Scenario::load("data/scenarios/paper_silica.toml".as_ref())?;

@@ -4,9 +4,7 @@
 //! `cargo run --release --example gradient`
 
 use adhfit::contact::Model;
-use adhfit::impact::{lift_start, Scene};
-use adhfit::impact::VN;
-use adhfit::impact::{integrate, Options};
+use adhfit::impact::{integrate, lift_start, Options, Scene, VN};
 use adhfit::io::Scenario;
 use num_dual::{Dual64, DualStruct};
 

@@ -5,12 +5,8 @@
 //!
 //! `cargo run --release --example simulate_scene`
 
-use adhfit::contact::Model;
-use adhfit::contact::{effective_modulus, mindlin_shear_modulus, Params};
-use adhfit::impact::record;
-use adhfit::impact::{Geometry, Scene, Start};
-use adhfit::impact::simulate;
-use adhfit::impact::Options;
+use adhfit::contact::{effective_modulus, mindlin_shear_modulus, Model, Params};
+use adhfit::impact::{record, simulate, Geometry, Options, Scene, Start};
 use adhfit::plot::impact_figures;
 
 fn main() -> Result<(), adhfit::Error> {

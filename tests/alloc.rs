@@ -4,11 +4,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use adhfit::contact::Model;
-use adhfit::contact::Params;
-use adhfit::impact::Method;
-use adhfit::impact::{Scene, Start};
-use adhfit::impact::{integrate, Options};
+use adhfit::contact::{Model, Params};
+use adhfit::impact::{integrate, Method, Options, Scene, Start};
 
 struct Counting;
 

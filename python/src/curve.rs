@@ -6,9 +6,7 @@
 use std::path::PathBuf;
 
 use adhfit::afm::ForceCurve;
-use adhfit::io::Style;
-use adhfit::io::{recognise as recognise_file, Recognised};
-use adhfit::io::{CurveFile, ReadOptions};
+use adhfit::io::{recognise as recognise_file, CurveFile, ReadOptions, Recognised, Style};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyTuple};

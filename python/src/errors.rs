@@ -4,9 +4,8 @@
 //! as the command line's exit codes sort the library's errors (2 for the first two, 1 for the
 //! last). The message is the command line's, causes included.
 
-use pyo3::create_exception;
 use pyo3::exceptions::PyException;
-use pyo3::PyErr;
+use pyo3::{create_exception, PyErr};
 
 create_exception!(
     adhfit,

@@ -6,9 +6,7 @@
 use std::path::PathBuf;
 
 use adhfit::afm::ForceCurve;
-use adhfit::fit::{BatchRow, fit_batch_shard, fit_row};
-use adhfit::fit::fitted_points;
-use adhfit::fit::{fit_curves, Fitted, Shard};
+use adhfit::fit::{fit_batch_shard, fit_curves, fit_row, fitted_points, BatchRow, Fitted, Shard};
 use adhfit::io::CurveMeta;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;

@@ -4,9 +4,10 @@
 
 use std::path::PathBuf;
 
-use adhfit::fit::{ContactPointMethod, RangeFrom, Segments};
-use adhfit::fit::{CurveOptions, is_contact_offset, LateralOptions};
-use adhfit::fit::{Bounds, FitModel, FitPlan, Measured, Quantity};
+use adhfit::fit::{
+    is_contact_offset, Bounds, ContactPointMethod, CurveOptions, FitModel, FitPlan, LateralOptions,
+    Measured, Quantity, RangeFrom, Segments,
+};
 use adhfit::io::{LateralSign, ProbeSettings, ReadOptions};
 use pyo3::prelude::*;
 

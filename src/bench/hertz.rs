@@ -24,13 +24,13 @@ use adhfit::io::ProbeSettings;
 
 /// Probe radius [m] of the fits (an assumption: the files do not give it; README, AFM quick
 /// start).
-pub const RADIUS_M: f64 = 5e-6;
+pub(super) const RADIUS_M: f64 = 5e-6;
 /// Sample Poisson ratio [-] of the fits.
-pub const POISSON: f64 = 0.5;
+pub(super) const POISSON: f64 = 0.5;
 
 /// A shipped real curve, compiled in.
 #[derive(Clone, Copy, Debug)]
-pub struct RealCurve {
+pub(super) struct RealCurve {
     /// File name under `data/jpk/`.
     pub file: &'static str,
     /// Points of its approach segment (the points a Hertz fit uses).
@@ -40,7 +40,7 @@ pub struct RealCurve {
 }
 
 /// The three real curves, 2000, 6000 and 10 000 approach points.
-pub const REAL_CURVES: [RealCurve; 3] = [
+pub(super) const REAL_CURVES: [RealCurve; 3] = [
     RealCurve {
         file: "fmt-jpk-fd_spot3-0192.jpk-force",
         approach_points: 2000,
@@ -62,7 +62,7 @@ pub const REAL_CURVES: [RealCurve; 3] = [
 
 /// One timed Hertz fit (an entry of bench.json's `hertz`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct HertzFit {
+pub(crate) struct HertzFit {
     /// The file under `data/jpk/`.
     pub file: &'static str,
     /// Points that entered the fit.
@@ -93,7 +93,7 @@ impl HertzFit {
     /// their time + Jacobian evaluations × theirs) / the fit's time. Near 1 the time is in
     /// the evaluations (fewer or cheaper ones close a miss); well below 1 it is in the
     /// strategy around them.
-    pub fn evaluation_share(&self) -> f64 {
+    pub(crate) fn evaluation_share(&self) -> f64 {
         (self.cost_evaluations as f64 * self.residuals_s
             + self.gradient_evaluations as f64 * self.jacobian_s)
             / self.time_s
@@ -102,7 +102,7 @@ impl HertzFit {
 
 /// The plan of `adhfit fit --radius 5e-6 --poisson 0.5 --model hertz --free E` (also the
 /// plan of the QI map's fits).
-pub fn hertz_plan() -> FitPlan {
+pub(super) fn hertz_plan() -> FitPlan {
     FitPlan {
         probe: ProbeSettings {
             radius_m: Some(RADIUS_M),
@@ -121,7 +121,7 @@ pub fn hertz_plan() -> FitPlan {
 ///
 /// # Errors
 /// The scratch directory cannot be written, or a curve cannot be read or fitted.
-pub fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
+pub(super) fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
     let dir = Scratch::new()?;
     let plan = hertz_plan();
     let prepared = plan.prepare()?;
@@ -163,7 +163,7 @@ pub fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
 
 /// The median time [s] of the fit of the real curve with `approach_points` points, if
 /// `fits` holds it.
-pub fn time_at(fits: &[HertzFit], approach_points: usize) -> Option<f64> {
+pub(super) fn time_at(fits: &[HertzFit], approach_points: usize) -> Option<f64> {
     let file = REAL_CURVES
         .iter()
         .find(|c| c.approach_points == approach_points)?

@@ -18,21 +18,19 @@ use serde::Serialize;
 
 use crate::bench::hertz::hertz_plan;
 use crate::bench::scratch::Scratch;
-use adhfit::afm::{synthesize, SynthOptions};
-use adhfit::afm::{Pattern, SynthMap, Variation};
+use adhfit::afm::{synthesize, Pattern, SynthMap, SynthOptions, Variation};
 use adhfit::error::{Error, Result};
 use adhfit::fit::{fit_batch, FitModel, Status};
-use adhfit::io::write_curve_map;
-use adhfit::io::MapLayout;
+use adhfit::io::{write_curve_map, MapLayout};
 
 /// Points per segment of the map's curves (1000 per curve).
-pub const SEGMENT_POINTS: usize = 500;
+pub(super) const SEGMENT_POINTS: usize = 500;
 /// Threads of the map fit.
-pub const THREADS: usize = 2;
+pub(super) const THREADS: usize = 2;
 
 /// A measured map fit (bench.json's `qi_map`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct MapRun {
+pub(crate) struct MapRun {
     /// Cells along x.
     pub nx: usize,
     /// Cells along y.
@@ -58,7 +56,7 @@ pub struct MapRun {
 /// # Errors
 /// The map cannot be synthesised or written, or the thread pool cannot be built. A curve
 /// that fails to fit is counted as not converged, as the batch reports it.
-pub fn qi_map(side: usize) -> Result<MapRun> {
+pub(super) fn qi_map(side: usize) -> Result<MapRun> {
     let dir = Scratch::new()?;
     let path = dir.path().join(format!("qi{side}x{side}.jpk-force-map"));
     let plan = hertz_plan();

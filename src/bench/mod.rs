@@ -13,7 +13,6 @@ mod scratch;
 mod target;
 mod workprecision;
 
-pub use plot::work_precision_figure;
-pub use report::{Report, Scope, Targets};
-pub use run::{measure, BenchOptions};
-pub use target::{Status, Target, TargetEntry, TARGETS};
+pub(crate) use plot::work_precision_figure;
+pub(crate) use report::Scope;
+pub(crate) use run::{measure, BenchOptions};

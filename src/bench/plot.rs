@@ -12,7 +12,7 @@ use adhfit::error::{Error, Result};
 use adhfit::plot::drawing_error as err;
 
 /// Draws the figure of `report` into `path` (through a temporary file renamed on success).
-pub fn work_precision_figure(report: &Report, path: &Path) -> Result<()> {
+pub(crate) fn work_precision_figure(report: &Report, path: &Path) -> Result<()> {
     let tmp = path.with_extension("svg.tmp");
     draw(report, &tmp).map_err(err(path))?;
     std::fs::rename(&tmp, path).map_err(|source| Error::Io {

@@ -18,7 +18,7 @@ use adhfit::impact::Critical;
 /// The figures measured against the performance targets (bench.json's `targets`: plain
 /// numbers, `null` where not measured; [`Report::target_status`] judges them).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
-pub struct Targets {
+pub(crate) struct Targets {
     /// Median time [s] of one AD2 impact at the cheapest setting within 1e-6 (none reached it:
     /// `None`).
     #[serde(rename = "impact_1e-6_time_s")]
@@ -65,7 +65,7 @@ pub struct Targets {
 impl Targets {
     /// The figure bench.json's `targets` holds under `key`, if measured (`None` also for a
     /// key that is not there).
-    pub fn value(&self, key: &str) -> Option<f64> {
+    pub(crate) fn value(&self, key: &str) -> Option<f64> {
         match key {
             "impact_1e-6_time_s" => self.impact_1e_6,
             "impact_1e-4_time_s" => self.impact_1e_4,
@@ -87,7 +87,7 @@ impl Targets {
     }
 
     /// Every target of [`TARGETS`] judged on these figures, in the catalogue's order.
-    pub fn status(&self) -> Vec<TargetEntry> {
+    pub(crate) fn status(&self) -> Vec<TargetEntry> {
         TARGETS.iter().map(|t| t.judge(self.value(t.key))).collect()
     }
 }
@@ -95,7 +95,7 @@ impl Targets {
 /// What a run of the bench measured.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Scope {
+pub(crate) enum Scope {
     /// Everything.
     #[default]
     All,
@@ -106,7 +106,7 @@ pub enum Scope {
 
 /// Everything `adhfit bench` measured.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Report {
+pub(crate) struct Report {
     /// CPU model, logical cores and OS.
     pub machine: String,
     /// `release` or `debug`.
@@ -153,7 +153,7 @@ fn by_key<S: Serializer>(v: &[TargetEntry], s: S) -> Result<S::Ok, S::Error> {
 }
 
 /// The machine as the report names it: CPU model, logical cores, OS.
-pub fn machine() -> String {
+pub(super) fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|s| {
@@ -169,7 +169,7 @@ pub fn machine() -> String {
 
 impl Report {
     /// The impact ladder as CSV (`bench.csv`), SI units.
-    pub fn csv(&self) -> String {
+    pub(crate) fn csv(&self) -> String {
         let mut s =
             String::from("model,method,setting,error,time_per_impact_s,force_evaluations\n");
         for p in &self.impact {
@@ -185,7 +185,7 @@ impl Report {
     /// The report as markdown (`bench.md`, also printed): the ladder, the cheapest setting per
     /// accuracy, the targets with their status, factor and what would close a miss, then the
     /// figures behind them.
-    pub fn markdown(&self) -> String {
+    pub(crate) fn markdown(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "# adhfit work–precision report\n");
         let _ = writeln!(

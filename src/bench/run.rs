@@ -14,10 +14,8 @@ use crate::bench::report::{machine, Report, Scope, Targets};
 use crate::bench::workprecision::{
     cheapest, impact_ladder, jacobian_ratio, ladder, median_time, paired_median_times,
 };
-use adhfit::afm::{synthesize, SynthOptions};
-use adhfit::afm::ForceCurve;
-use adhfit::contact::Model;
-use adhfit::contact::path_force;
+use adhfit::afm::{synthesize, ForceCurve, SynthOptions};
+use adhfit::contact::{path_force, Model};
 use adhfit::error::{Error, Result};
 use adhfit::fit::{fit, Experiment, FitOptions, Free, Objective, Quantity};
 use adhfit::impact::{critical_velocity, Method, Options, Scene, Start};
@@ -25,7 +23,7 @@ use adhfit::io::Scenario;
 
 /// How much to measure.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct BenchOptions {
+pub(crate) struct BenchOptions {
     /// A short ladder and short timing budgets (a smoke test; the figures are rougher); the
     /// batch is 64 curves instead of 1024 and the map 8 × 8 instead of 128 × 128, neither
     /// reported as the target's figure.
@@ -45,7 +43,7 @@ fn map_side(quick: bool) -> usize {
 
 /// Runs every measurement; `progress` receives a line after each stage (the CLI prints them
 /// on stderr). Takes minutes (seconds with `quick`, or with [`Scope::HertzFits`]).
-pub fn measure(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Report> {
+pub(crate) fn measure(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Report> {
     let quick = opts.quick;
     let budget = if quick { 0.02 } else { 0.3 };
     // The real-curve Hertz fits come first: they are what `--hertz-only` measures.

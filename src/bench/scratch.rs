@@ -9,7 +9,7 @@ use adhfit::error::{Error, Result};
 
 /// A directory of its own under [`std::env::temp_dir`], removed on drop.
 #[derive(Debug)]
-pub struct Scratch {
+pub(super) struct Scratch {
     path: PathBuf,
 }
 
@@ -18,7 +18,7 @@ impl Scratch {
     ///
     /// # Errors
     /// The directory cannot be created (the error names it).
-    pub fn new() -> Result<Self> {
+    pub(super) fn new() -> Result<Self> {
         let nanos = SystemTime::now()
             .duration_since(UNIX_EPOCH)
             .map_or(0, |d| d.as_nanos());
@@ -32,7 +32,7 @@ impl Scratch {
     }
 
     /// The directory.
-    pub fn path(&self) -> &Path {
+    pub(super) fn path(&self) -> &Path {
         &self.path
     }
 
@@ -40,7 +40,7 @@ impl Scratch {
     ///
     /// # Errors
     /// The file cannot be written (the error names it).
-    pub fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
+    pub(super) fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
         let path = self.path.join(name);
         std::fs::write(&path, bytes).map_err(|source| Error::Io {
             path: path.clone(),

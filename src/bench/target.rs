@@ -12,7 +12,7 @@ use serde::Serialize;
 /// Whether a figure meets its target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Status {
+pub(crate) enum Status {
     /// Measured and within the target (factor ≤ 1).
     Met,
     /// Measured and outside the target (factor > 1).
@@ -23,7 +23,7 @@ pub enum Status {
 
 impl Status {
     /// The name in bench.json and bench.md: `met`, `missed`, `not_measured`.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Status::Met => "met",
             Status::Missed => "missed",
@@ -35,16 +35,17 @@ impl Status {
 /// Which way a target bounds its figure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Bound {
+pub(crate) enum Bound {
     /// The figure must be at most the target (times, cost ratios, simulation counts).
     AtMost,
     /// The figure must be at least the target (speed-ups).
+    #[cfg_attr(not(test), allow(dead_code, reason = "no target is a speed-up yet"))]
     AtLeast,
 }
 
 impl Bound {
     /// The relation as bench.md writes it: `≤` or `≥`.
-    pub fn symbol(self) -> &'static str {
+    pub(crate) fn symbol(self) -> &'static str {
         match self {
             Bound::AtMost => "≤",
             Bound::AtLeast => "≥",
@@ -55,7 +56,7 @@ impl Bound {
 /// The unit of a figure and of its target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Unit {
+pub(crate) enum Unit {
     /// Wall time [s].
     Seconds,
     /// A ratio of two costs or times [-].
@@ -67,7 +68,7 @@ pub enum Unit {
 impl Unit {
     /// `x` in this unit as bench.md writes it: times in µs, ms or s (three significant
     /// figures), ratios with `×`, counts as integers.
-    pub fn format(self, x: f64) -> String {
+    pub(crate) fn format(self, x: f64) -> String {
         match self {
             Unit::Seconds if x < 1e-3 => format!("{:.1} µs", x * 1e6),
             Unit::Seconds if x < 1.0 => format!("{:.2} ms", x * 1e3),
@@ -80,7 +81,7 @@ impl Unit {
 
 /// A performance target: the figure it bounds, the bound and what would close a miss.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Target {
+pub(crate) struct Target {
     /// The figure's key in bench.json's `targets` and `target_status`.
     pub key: &'static str,
     /// What is measured, for bench.md.
@@ -97,7 +98,7 @@ pub struct Target {
 
 /// The verdict on one figure against its target (an entry of bench.json's `target_status`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct TargetEntry {
+pub(crate) struct TargetEntry {
     /// The figure's key (the map's key in bench.json, not repeated inside the entry).
     #[serde(skip)]
     pub key: &'static str,
@@ -124,7 +125,7 @@ pub struct TargetEntry {
 impl Target {
     /// Judges `measured` (`None`, or a value that is not finite: not measured) against the
     /// target.
-    pub fn judge(&self, measured: Option<f64>) -> TargetEntry {
+    pub(crate) fn judge(&self, measured: Option<f64>) -> TargetEntry {
         let measured = measured.filter(|m| m.is_finite());
         let factor = measured.map(|m| match self.bound {
             Bound::AtMost => m / self.value,
@@ -171,7 +172,7 @@ const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) t
                             through the constant-force range h ∈ (−a_F0, 0)";
 
 /// The targets of issue 15 (and today's batch target), in the order bench.md lists them.
-pub const TARGETS: [Target; 11] = [
+pub(crate) const TARGETS: [Target; 11] = [
     Target {
         key: "fit_hertz_6000_s",
         quantity: "Hertz fit (E, contact point, baseline), 6000-point real JPK approach",
@@ -271,7 +272,8 @@ pub const TARGETS: [Target; 11] = [
 ];
 
 /// The target named `key`, if it is one of [`TARGETS`].
-pub fn target(key: &str) -> Option<&'static Target> {
+#[cfg(test)]
+pub(super) fn target(key: &str) -> Option<&'static Target> {
     TARGETS.iter().find(|t| t.key == key)
 }
 

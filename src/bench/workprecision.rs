@@ -10,18 +10,15 @@ use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 use serde::Serialize;
 
-use adhfit::contact::Model;
 use adhfit::contact::Params;
 use adhfit::error::Result;
-use adhfit::impact::Method;
-use adhfit::impact::{lift_start_at_edge, Scene, Start};
-use adhfit::impact::{OM, VN, VX};
-use adhfit::impact::EventTimes;
-use adhfit::impact::{integrate, Options};
+use adhfit::impact::{
+    integrate, lift_start_at_edge, EventTimes, Method, Options, Scene, Start, OM, VN, VX,
+};
 
 /// The observed quantities of one impact.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Observed {
+pub(super) struct Observed {
     /// Rebound normal velocity [m/s] (0 when stuck).
     pub v_n: f64,
     /// Rebound tangential velocity [m/s].
@@ -43,7 +40,7 @@ impl Observed {
 
     /// Largest relative difference to `reference` over all quantities (a quantity whose
     /// reference is zero is compared on the scale of the largest velocity).
-    pub fn error(&self, reference: &Observed) -> f64 {
+    pub(super) fn error(&self, reference: &Observed) -> f64 {
         let (a, b) = (self.values(), reference.values());
         let v_scale = b[0].abs().max(b[1].abs()).max(f64::MIN_POSITIVE);
         let om_scale = b[2].abs().max(f64::MIN_POSITIVE);
@@ -63,7 +60,11 @@ impl Observed {
 }
 
 /// Runs one impact and reads its observables; also returns the force evaluations.
-pub fn observe(scene: &Scene<f64>, start: &Start<f64>, opts: &Options) -> Result<(Observed, u64)> {
+pub(super) fn observe(
+    scene: &Scene<f64>,
+    start: &Start<f64>,
+    opts: &Options,
+) -> Result<(Observed, u64)> {
     let mut times = EventTimes::default();
     let o = integrate(scene, start, opts, &mut times)?;
     Ok((
@@ -81,7 +82,7 @@ pub fn observe(scene: &Scene<f64>, start: &Start<f64>, opts: &Options) -> Result
 
 /// Median wall time [s] of `f`, repeated until `budget` seconds have passed and at least 5
 /// runs (at most 100 000).
-pub fn median_time<R>(budget: f64, mut f: impl FnMut() -> R) -> f64 {
+pub(super) fn median_time<R>(budget: f64, mut f: impl FnMut() -> R) -> f64 {
     let mut times = Vec::new();
     let start = Instant::now();
     while times.len() < 5 || (start.elapsed().as_secs_f64() < budget && times.len() < 100_000) {
@@ -95,7 +96,7 @@ pub fn median_time<R>(budget: f64, mut f: impl FnMut() -> R) -> f64 {
 
 /// One point of the work–precision ladder.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ImpactPoint {
+pub(crate) struct ImpactPoint {
     /// Model name.
     pub model: String,
     /// `verlet` or `dopri5`.
@@ -112,7 +113,7 @@ pub struct ImpactPoint {
 
 /// A setting that failed (listed, not dropped).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Failure {
+pub(crate) struct Failure {
     /// Model name.
     pub model: String,
     /// Method.
@@ -125,7 +126,7 @@ pub struct Failure {
 
 /// The settings of a ladder: tolerances for dopri5, fractions of the Hertz contact time for
 /// Verlet.
-pub fn ladder(quick: bool) -> Vec<Method> {
+pub(super) fn ladder(quick: bool) -> Vec<Method> {
     let tols: &[f64] = if quick {
         &[1e-3, 1e-6, 1e-9]
     } else {
@@ -146,7 +147,7 @@ pub fn ladder(quick: bool) -> Vec<Method> {
 
 /// Measures the ladder for `model` on the scene and start; Verlet settings in the ladder are
 /// fractions of the contact time and are scaled here. Returns the points and the failures.
-pub fn impact_ladder(
+pub(super) fn impact_ladder(
     scene: &Scene<f64>,
     start: &Start<f64>,
     methods: &[Method],
@@ -185,7 +186,7 @@ pub fn impact_ladder(
 }
 
 /// The cheapest point (shortest median time) with error ≤ `accuracy`.
-pub fn cheapest<'a>(
+pub(super) fn cheapest<'a>(
     points: &'a [ImpactPoint],
     model: &str,
     accuracy: f64,
@@ -198,7 +199,7 @@ pub fn cheapest<'a>(
 
 /// Medians [s] of `f` and `g` timed alternately (the same machine conditions for both, so
 /// their ratio is steadier than that of two separate medians).
-pub fn paired_median_times<A, B>(
+pub(super) fn paired_median_times<A, B>(
     budget: f64,
     mut f: impl FnMut() -> A,
     mut g: impl FnMut() -> B,
@@ -221,7 +222,7 @@ pub fn paired_median_times<A, B>(
 
 /// Cost of the rebound Jacobian with respect to the first `N` of (W, F_L, E*, G_eff, µ, a_F0)
 /// by `DualSVec64<N>`, divided by one f64 simulation, timed alternately.
-pub fn jacobian_ratio<const N: usize>(
+pub(super) fn jacobian_ratio<const N: usize>(
     scene: &Scene<f64>,
     start: &Start<f64>,
     opts: &Options,
@@ -258,9 +259,4 @@ pub fn jacobian_ratio<const N: usize>(
         || integrate(&s, &st, opts, &mut ()),
     );
     dual / plain
-}
-
-/// The three presets on the reference scene.
-pub fn models() -> [Model; 3] {
-    Model::PRESETS
 }

@@ -55,7 +55,7 @@ impl From<ModelArg> for Model {
 /// One preset or all of them (`simulate`, `critical-velocity`).
 #[allow(missing_docs)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ModelsArg {
+pub(crate) enum ModelsArg {
     // Variants without doc comments: clap would print them in `--help` as value descriptions.
     And,
     Ad1,
@@ -65,7 +65,7 @@ pub enum ModelsArg {
 
 impl ModelsArg {
     /// The models to run, in the paper's order.
-    pub fn models(self) -> Vec<Model> {
+    pub(crate) fn models(self) -> Vec<Model> {
         match self {
             ModelsArg::And => vec![Model::AND],
             ModelsArg::Ad1 => vec![Model::AD1],

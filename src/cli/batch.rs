@@ -7,8 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::{BatchRow, fit_batch_shard, Progress, Status};
-use adhfit::fit::{Prepared, Shard, Verdict};
+use adhfit::fit::{fit_batch_shard, BatchRow, Prepared, Progress, Shard, Status, Verdict};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -20,7 +19,7 @@ use crate::cli::map::{
 use crate::cli::output::{check_outputs, write_atomic};
 
 /// A file of a directory that is not a curve file, and why.
-pub struct Skipped {
+pub(crate) struct Skipped {
     /// The file.
     pub file: PathBuf,
     /// Why it is not a curve file.
@@ -29,7 +28,7 @@ pub struct Skipped {
 
 /// The files of a batch or joint fit: the curve files, and the files of directories that are
 /// not curve files.
-pub struct Expanded {
+pub(crate) struct Expanded {
     /// Files as given, and the curve files of each directory (sorted, not recursive).
     pub files: Vec<PathBuf>,
     /// The files of the directories that no curve format recognises (extension, then content).
@@ -40,7 +39,7 @@ pub struct Expanded {
 /// that a file that is not a curve is an error), directories expanded to the files that a
 /// registered curve format recognises ([`adhfit::io::recognise`]: extension, then
 /// the first lines); the others are listed as skipped.
-pub fn expand_all(inputs: &[PathBuf]) -> Result<Expanded> {
+pub(crate) fn expand_all(inputs: &[PathBuf]) -> Result<Expanded> {
     use adhfit::io::{recognise, Recognised};
     let (mut files, mut skipped) = (Vec::new(), Vec::new());
     for p in inputs {
@@ -78,7 +77,7 @@ fn say_skipped(s: &Skipped) {
 }
 
 /// [`expand_all`]'s files; each skipped file is reported on stderr.
-pub fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+pub(crate) fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let e = expand_all(inputs)?;
     e.skipped.iter().for_each(say_skipped);
     Ok(e.files)
@@ -140,7 +139,7 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
 }
 
 /// What a batch reads and writes, from `fit`'s flags.
-pub struct Batch<'a> {
+pub(crate) struct Batch<'a> {
     /// Curve files or directories of them.
     pub inputs: &'a [PathBuf],
     /// The scenario or probe file, where given (an input that no output may replace).
@@ -166,7 +165,7 @@ pub struct Batch<'a> {
 /// Runs the batch `a` of `plan` (already prepared, so a bad setting is refused once): the exit
 /// status of the worst verdict (failed 1, poor 3 or 0 with `--accept-poor`, good 0); each
 /// curve that is not good is named on stderr with its reasons.
-pub fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<ExitCode> {
+pub(crate) fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<ExitCode> {
     let Expanded { files, skipped } = expand_all(a.inputs)?;
     if files.is_empty() {
         bail!("--batch: give curve files or a directory");

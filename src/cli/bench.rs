@@ -13,7 +13,7 @@ use crate::cli::output::{check_outputs, write_atomic};
 
 /// Arguments of `adhfit bench`.
 #[derive(Args)]
-pub struct BenchArgs {
+pub(crate) struct BenchArgs {
     /// A short ladder and short timing budgets (for a smoke test; the figures are rougher);
     /// the batch is measured on 64 curves and the map on 8 × 8, neither reported as the
     /// target's figure (1024 curves, 128 × 128).
@@ -30,7 +30,7 @@ pub struct BenchArgs {
 }
 
 /// `adhfit bench`.
-pub fn run_bench(a: BenchArgs, force: bool) -> Result<ExitCode> {
+pub(crate) fn run_bench(a: BenchArgs, force: bool) -> Result<ExitCode> {
     let clock = Instant::now();
     // Checked before the minutes of measuring, not after.
     if a.output.is_dir() {

@@ -4,8 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use adhfit::io::convert;
-use adhfit::io::{CurveFile, ReadOptions};
+use adhfit::io::{convert, CurveFile, ReadOptions};
 use anyhow::Result;
 use clap::Args;
 
@@ -13,7 +12,7 @@ use crate::cli::output::check_outputs;
 
 /// Arguments of `adhfit convert`.
 #[derive(Args, Clone)]
-pub struct ConvertArgs {
+pub(crate) struct ConvertArgs {
     /// A curve file: JPK (.jpk-force, .jpk-force-map, .jpk-qi-data, .jpk-qi-series),
     /// afmformats .tab or CSV/TSV.
     #[arg(value_name = "FILE")]
@@ -34,7 +33,7 @@ pub struct ConvertArgs {
 }
 
 /// `adhfit convert`: exit 0, or 2 if the file cannot be read or the output written.
-pub fn run_convert(a: ConvertArgs, force: bool) -> Result<ExitCode> {
+pub(crate) fn run_convert(a: ConvertArgs, force: bool) -> Result<ExitCode> {
     check_outputs(&[a.output.as_path()], &[a.file.as_path()], force)?;
     let opts = ReadOptions {
         spring_constant: a.spring_constant,

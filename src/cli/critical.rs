@@ -16,7 +16,7 @@ use crate::cli::integration::{setup, Integration, Setup, Velocities};
 
 /// Arguments of `adhfit critical-velocity`.
 #[derive(Args)]
-pub struct CriticalArgs {
+pub(crate) struct CriticalArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
     /// Contact model: and, ad1, ad2, or all three (any case).
@@ -49,7 +49,7 @@ struct Row {
 }
 
 /// `adhfit critical-velocity`.
-pub fn run_critical(a: CriticalArgs) -> Result<ExitCode> {
+pub(crate) fn run_critical(a: CriticalArgs) -> Result<ExitCode> {
     let Setup {
         scenario: sc,
         start,

@@ -4,14 +4,14 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::{ContactPointMethod, RangeFrom, Segments};
-use adhfit::fit::{CurveOptions, is_contact_offset, LateralOptions};
-use adhfit::fit::write_points;
 use adhfit::fit::{
     fit_curves, Bounds, FitModel, FitPlan, Fitted, Measured, Quantity, Shard, Verdict,
 };
-use adhfit::io::LateralSign;
-use adhfit::io::{ProbeSettings, ReadOptions};
+use adhfit::fit::{
+    is_contact_offset, write_points, ContactPointMethod, CurveOptions, LateralOptions, RangeFrom,
+    Segments,
+};
+use adhfit::io::{LateralSign, ProbeSettings, ReadOptions};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
@@ -21,7 +21,7 @@ use crate::cli::output::{check_outputs, write_atomic, TempFile};
 
 /// Arguments of `adhfit fit`.
 #[derive(Args, Clone)]
-pub struct FitArgs {
+pub(crate) struct FitArgs {
     /// Force-curve files (CSV/TSV with unit headers, or afmformats text), or directories of
     /// them (every .csv/.tsv/.tab/.txt): one joint fit, or one fit each with --batch.
     #[arg(value_name = "CURVE")]
@@ -374,7 +374,7 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
 
 /// `adhfit fit`: the exit status of the fit's verdict ([`verdict_exit`]; the report is written
 /// whatever it is), 2 on bad input.
-pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
+pub(crate) fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
     // The figure's name is checked before the fit runs (it is drawn last).
     crate::cli::output::check_svg("--plot", a.plot.as_deref())?;
     let plan = plan(&a)?;
@@ -488,7 +488,7 @@ pub fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
 
 /// Where `--plot PATH` draws the lateral records when it draws force curves too:
 /// `STEM-lateral.svg` beside PATH.
-pub fn lateral_plot_path(p: &Path) -> PathBuf {
+pub(crate) fn lateral_plot_path(p: &Path) -> PathBuf {
     let stem = p
         .file_stem()
         .map_or("fit".into(), |s| s.to_string_lossy().into_owned());
@@ -496,7 +496,7 @@ pub fn lateral_plot_path(p: &Path) -> PathBuf {
 }
 
 /// The exit status of a verdict: 0 good, 3 poor (0 with `--accept-poor`), 1 failed.
-pub fn verdict_exit(v: Verdict, accept_poor: bool) -> ExitCode {
+pub(crate) fn verdict_exit(v: Verdict, accept_poor: bool) -> ExitCode {
     match v {
         Verdict::Good => ExitCode::SUCCESS,
         Verdict::Poor if accept_poor => ExitCode::SUCCESS,

@@ -5,14 +5,15 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use adhfit::io::{json_curve, json_head, JSON_TAIL, Missing, table_head, table_row};
-use adhfit::io::{CurveFile, ReadOptions};
+use adhfit::io::{
+    json_curve, json_head, table_head, table_row, CurveFile, Missing, ReadOptions, JSON_TAIL,
+};
 use anyhow::Result;
 use clap::Args;
 
 /// Arguments of `adhfit info`.
 #[derive(Args, Clone)]
-pub struct InfoArgs {
+pub(crate) struct InfoArgs {
     /// A curve file: JPK (.jpk-force, .jpk-force-map, .jpk-qi-data, .jpk-qi-series),
     /// afmformats .tab or CSV/TSV.
     #[arg(value_name = "FILE")]
@@ -29,7 +30,7 @@ pub struct InfoArgs {
 }
 
 /// `adhfit info`: exit 0, or 2 if the file cannot be read.
-pub fn run_info(a: InfoArgs) -> Result<ExitCode> {
+pub(crate) fn run_info(a: InfoArgs) -> Result<ExitCode> {
     let opts = ReadOptions {
         spring_constant: a.spring_constant,
         sensitivity: a.sensitivity,

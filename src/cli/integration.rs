@@ -30,7 +30,7 @@ impl From<MethodArg> for IntegrationMethod {
 
 /// `--method`, `--dt`, `--tol`.
 #[derive(Args)]
-pub struct Integration {
+pub(crate) struct Integration {
     /// Integration method (default: the scenario's, else dopri5).
     #[arg(long, value_enum, ignore_case = true)]
     pub method: Option<MethodArg>,
@@ -44,7 +44,7 @@ pub struct Integration {
 
 /// `--vn`, `--vt`, `--omega`.
 #[derive(Args)]
-pub struct Velocities {
+pub(crate) struct Velocities {
     /// Normal impact velocity [m/s] (overrides the scenario).
     #[arg(long, allow_hyphen_values = true)]
     pub vn: Option<f64>,
@@ -57,7 +57,7 @@ pub struct Velocities {
 }
 
 /// A scenario with the command-line values written in, its start and its options.
-pub struct Setup {
+pub(crate) struct Setup {
     /// The scenario after the overrides.
     pub scenario: Scenario,
     /// Its start values.
@@ -68,7 +68,7 @@ pub struct Setup {
 
 /// Scenario, start and options after the command-line overrides, which are written into the
 /// scenario so that the library applies its own defaults and checks once.
-pub fn setup(path: &Path, integ: &Integration, vel: &Velocities) -> Result<Setup> {
+pub(crate) fn setup(path: &Path, integ: &Integration, vel: &Velocities) -> Result<Setup> {
     let mut sc = Scenario::load(path)?;
     let imp = &mut sc.impact;
     imp.normal_velocity_m_s = vel.vn.unwrap_or(imp.normal_velocity_m_s);

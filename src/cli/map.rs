@@ -3,8 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::fit::BatchRow;
-use adhfit::fit::FitReport;
+use adhfit::fit::{BatchRow, FitReport};
 use anyhow::{bail, Result};
 
 use crate::cli::output::write_atomic;

@@ -13,7 +13,7 @@ use std::path::Path;
 use adhfit::io::Staged;
 
 /// Refuses to write `out` over the input file `input`.
-pub fn refuse_input(out: &Path, input: &Path) -> Result<()> {
+pub(crate) fn refuse_input(out: &Path, input: &Path) -> Result<()> {
     if let (Ok(a), Ok(b)) = (out.canonicalize(), input.canonicalize()) {
         if a == b {
             bail!("refusing to overwrite the input {}", input.display());
@@ -25,7 +25,7 @@ pub fn refuse_input(out: &Path, input: &Path) -> Result<()> {
 /// Checks the outputs of a run before it starts: none is one of the `inputs` (refused even
 /// with `force`), none is named twice, each one's directory exists, and none exists already
 /// unless `force`.
-pub fn check_outputs(outputs: &[&Path], inputs: &[&Path], force: bool) -> Result<()> {
+pub(crate) fn check_outputs(outputs: &[&Path], inputs: &[&Path], force: bool) -> Result<()> {
     for (i, out) in outputs.iter().enumerate() {
         for input in inputs {
             refuse_input(out, input)?;
@@ -59,7 +59,7 @@ pub fn check_outputs(outputs: &[&Path], inputs: &[&Path], force: bool) -> Result
 
 /// Refuses a figure output `path` of `flag` that does not end in `.svg` (the figures are SVG
 /// only), before any work.
-pub fn check_svg(flag: &str, path: Option<&Path>) -> Result<()> {
+pub(crate) fn check_svg(flag: &str, path: Option<&Path>) -> Result<()> {
     match path {
         Some(p) => adhfit::plot::check_svg_path(p).with_context(|| flag.to_string()),
         None => Ok(()),
@@ -73,14 +73,14 @@ fn same(a: &Path, b: &Path) -> bool {
 
 /// An open file written under a temporary name next to its destination and renamed into
 /// place only on success ([`Staged`]), so that a failed run leaves no partial output.
-pub struct TempFile {
+pub(crate) struct TempFile {
     staged: Staged,
     file: std::fs::File,
 }
 
 impl TempFile {
     /// Creates the temporary file of `dest` (nothing is at `dest` until [`TempFile::commit`]).
-    pub fn create(dest: &Path) -> Result<Self> {
+    pub(crate) fn create(dest: &Path) -> Result<Self> {
         let staged = Staged::new(dest);
         let file = std::fs::File::create(&staged.tmp)
             .with_context(|| format!("cannot create {}", dest.display()))?;
@@ -88,12 +88,12 @@ impl TempFile {
     }
 
     /// The open temporary file.
-    pub fn file(&self) -> &std::fs::File {
+    pub(crate) fn file(&self) -> &std::fs::File {
         &self.file
     }
 
     /// Syncs the file and renames it into place (callers name the destination in errors).
-    pub fn commit(self) -> Result<()> {
+    pub(crate) fn commit(self) -> Result<()> {
         self.file.sync_all()?;
         drop(self.file);
         Ok(self.staged.commit()?)
@@ -101,7 +101,7 @@ impl TempFile {
 }
 
 /// Writes `bytes` to `dest` through a [`TempFile`].
-pub fn write_atomic(dest: &Path, bytes: &[u8]) -> Result<()> {
+pub(crate) fn write_atomic(dest: &Path, bytes: &[u8]) -> Result<()> {
     let t = TempFile::create(dest)?;
     t.file().write_all(bytes)?;
     t.commit()

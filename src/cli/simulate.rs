@@ -16,7 +16,7 @@ use crate::cli::output::{check_outputs, check_svg, write_atomic, TempFile};
 
 /// Arguments of `adhfit simulate`.
 #[derive(Args)]
-pub struct SimulateArgs {
+pub(crate) struct SimulateArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
     /// Contact model: the paper's AnD, AD1, AD2, or all three (any case).
@@ -55,7 +55,7 @@ pub struct SimulateArgs {
 }
 
 /// `adhfit simulate`.
-pub fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
+pub(crate) fn run_simulate(a: SimulateArgs, force: bool) -> Result<ExitCode> {
     let Setup {
         scenario: sc,
         start,

@@ -18,7 +18,7 @@ use crate::cli::synth_map::{run_synth_map, MapArgs};
 
 /// Arguments of `adhfit synth`.
 #[derive(Args)]
-pub struct SynthArgs {
+pub(crate) struct SynthArgs {
     /// Scenario with the parameters that make the curve.
     #[arg(long)]
     pub scenario: PathBuf,
@@ -66,7 +66,7 @@ pub struct SynthArgs {
 
 impl SynthArgs {
     /// The curve options the flags give.
-    pub fn options(&self) -> SynthOptions {
+    pub(crate) fn options(&self) -> SynthOptions {
         SynthOptions {
             max_load: self.max_load.unwrap_or(f64::NAN),
             points: self.points,
@@ -80,7 +80,7 @@ impl SynthArgs {
 }
 
 /// `adhfit synth`: writes the curve with `#` lines recording what made it.
-pub fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
+pub(crate) fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
     if !a.lateral.lateral_loads.is_empty() {
         if a.map.map.is_some() || a.max_load.is_some() {
             anyhow::bail!(

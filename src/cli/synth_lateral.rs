@@ -3,7 +3,7 @@
 
 use std::process::ExitCode;
 
-use adhfit::afm::{LateralSynthOptions, synthesize_lateral, write_lateral_csv};
+use adhfit::afm::{synthesize_lateral, write_lateral_csv, LateralSynthOptions};
 use adhfit::contact::Model;
 use adhfit::io::Scenario;
 use anyhow::Result;
@@ -14,7 +14,7 @@ use crate::cli::synth::SynthArgs;
 
 /// The lateral-record mode of `adhfit synth`.
 #[derive(Args, Clone, Debug)]
-pub struct LateralArgs {
+pub(crate) struct LateralArgs {
     /// Write lateral force records (friction loops) instead of a force curve: the normal load
     /// set points [N], comma-separated, one record each (e.g. 20e-9,50e-9,100e-9).
     #[arg(
@@ -44,7 +44,7 @@ pub struct LateralArgs {
 }
 
 /// Writes the lateral records of `a` with `#` lines recording what made them.
-pub fn run_synth_lateral(a: &SynthArgs, force: bool) -> Result<ExitCode> {
+pub(crate) fn run_synth_lateral(a: &SynthArgs, force: bool) -> Result<ExitCode> {
     check_outputs(&[&a.output], &[&a.scenario], force)?;
     let sc = Scenario::load(&a.scenario)?;
     let m = Model::from(a.model);

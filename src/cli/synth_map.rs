@@ -4,13 +4,10 @@
 use std::io::BufWriter;
 use std::process::ExitCode;
 
-use adhfit::afm::{synthesize, SynthOptions};
-use adhfit::afm::{Pattern, SynthMap, Variation};
+use adhfit::afm::{synthesize, Pattern, SynthMap, SynthOptions, Variation};
 use adhfit::contact::Model;
 use adhfit::fit::{Free, ParameterSet, Quantity};
-use adhfit::io::write_curve_map;
-use adhfit::io::MapLayout;
-use adhfit::io::Scenario;
+use adhfit::io::{write_curve_map, MapLayout, Scenario};
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 
@@ -19,7 +16,7 @@ use crate::cli::synth::SynthArgs;
 
 /// The map flags of `adhfit synth`.
 #[derive(Args)]
-pub struct MapArgs {
+pub(crate) struct MapArgs {
     /// Write a synthetic force map of NX×NY curves (e.g. 64x64) as a JPK .jpk-force-map
     /// (afmformats reads it) instead of one CSV curve. Curve N sits in cell (N mod NX, N div
     /// NX), its noise seeded with --seed + N.
@@ -58,7 +55,7 @@ pub struct MapArgs {
 
 /// A map's size, NX×NY cells.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct MapSize {
+pub(crate) struct MapSize {
     /// Cells along x.
     pub nx: usize,
     /// Cells along y.
@@ -117,7 +114,7 @@ fn parse_vary(s: &str) -> Result<(Quantity, f64, f64)> {
 }
 
 /// `adhfit synth --map`: writes the map, streaming, through a temporary file.
-pub fn run_synth_map(a: &SynthArgs, size: MapSize, force: bool) -> Result<ExitCode> {
+pub(crate) fn run_synth_map(a: &SynthArgs, size: MapSize, force: bool) -> Result<ExitCode> {
     check_outputs(&[&a.output], &[&a.scenario], force)?;
     if a.output.extension().and_then(|e| e.to_str()) != Some("jpk-force-map") {
         bail!(

@@ -2,14 +2,10 @@
 //! several seeds, the criterion picks the model the curve was made with, and the report lists
 //! every candidate with its criterion.
 
-use adhfit::afm::ForceCurve;
-use adhfit::afm::{synthesize, SynthOptions};
-use adhfit::contact::Model;
-use adhfit::contact::Params;
-use adhfit::fit::fit_curves;
-use adhfit::fit::{FitModel, FitPlan, Quantity};
-use adhfit::io::Scenario;
-use adhfit::io::ProbeSettings;
+use adhfit::afm::{synthesize, ForceCurve, SynthOptions};
+use adhfit::contact::{Model, Params};
+use adhfit::fit::{fit_curves, FitModel, FitPlan, Quantity};
+use adhfit::io::{ProbeSettings, Scenario};
 use predicates::prelude::*;
 
 fn root(p: &str) -> String {

@@ -2,13 +2,10 @@
 //! three other parameter sets.
 
 use crate::common::*;
-use adhfit::contact::Model;
-use adhfit::contact::HERTZ_TIME_FACTOR;
-use adhfit::impact::critical_velocity;
-use adhfit::impact::EventKind;
-use adhfit::impact::{Geometry, Scene, Start};
-use adhfit::impact::{Mode, OM, VX};
-use adhfit::impact::{integrate, Observer, Sample};
+use adhfit::contact::{Model, HERTZ_TIME_FACTOR};
+use adhfit::impact::{
+    critical_velocity, integrate, EventKind, Geometry, Mode, Observer, Sample, Scene, Start, OM, VX,
+};
 use approx::assert_relative_eq;
 
 #[test]

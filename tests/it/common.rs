@@ -1,16 +1,11 @@
 //! Fixtures: the reference case and parameter sets around it.
 
-use adhfit::contact::Model;
-use adhfit::contact::{effective_modulus, Params};
-use adhfit::impact::Method;
-use adhfit::impact::{Geometry, Scene, Start};
-use adhfit::impact::simulate;
-use adhfit::impact::Summary;
-use adhfit::impact::Options;
+use adhfit::contact::{effective_modulus, Model, Params};
+use adhfit::impact::{simulate, Geometry, Method, Options, Scene, Start, Summary};
 
 /// The reference case scaled to a silica-like sphere of radius `r` [m] and modulus `e` [Pa] on
 /// the same material (F_L ∝ R as in DMT, W ∝ R², G_eff ∝ E).
-pub fn params(r: f64, e: f64) -> Params<f64> {
+pub(crate) fn params(r: f64, e: f64) -> Params<f64> {
     let p = Params::reference_case();
     let k = r / p.r_eff;
     let m = p.m_eff * k.powi(3);
@@ -28,12 +23,12 @@ pub fn params(r: f64, e: f64) -> Params<f64> {
 }
 
 /// The reference case of MODEL.md §6.
-pub fn reference() -> Params<f64> {
+pub(crate) fn reference() -> Params<f64> {
     Params::reference_case()
 }
 
 /// An oblique scene.
-pub fn oblique(p: Params<f64>, model: Model) -> Scene<f64> {
+pub(crate) fn oblique(p: Params<f64>, model: Model) -> Scene<f64> {
     Scene {
         params: p,
         model,
@@ -43,7 +38,7 @@ pub fn oblique(p: Params<f64>, model: Model) -> Scene<f64> {
 }
 
 /// A start at the range edge.
-pub fn start(p: &Params<f64>, v_n: f64, v_t: f64) -> Start<f64> {
+pub(crate) fn start(p: &Params<f64>, v_n: f64, v_t: f64) -> Start<f64> {
     Start {
         gap: p.a_f0,
         v_n,
@@ -53,18 +48,18 @@ pub fn start(p: &Params<f64>, v_n: f64, v_t: f64) -> Start<f64> {
 }
 
 /// Dormand–Prince options at `tol`.
-pub fn dopri(tol: f64) -> Options {
+pub(crate) fn dopri(tol: f64) -> Options {
     Options::new(Method::Dopri5 { tol })
 }
 
 /// Simulates and returns the summary.
-pub fn run(scene: &Scene<f64>, s: &Start<f64>, opts: &Options) -> Summary {
+pub(crate) fn run(scene: &Scene<f64>, s: &Start<f64>, opts: &Options) -> Summary {
     simulate(scene, s, opts, &mut ()).expect("simulation").0
 }
 
 /// The parameter sets of the closed-form tests: reference, smaller and larger particles, softer
 /// material, with their impact velocities (v_N0, v_T0).
-pub fn parameter_sets() -> Vec<(&'static str, Params<f64>, f64, f64)> {
+pub(crate) fn parameter_sets() -> Vec<(&'static str, Params<f64>, f64, f64)> {
     vec![
         ("reference", reference(), 1.0, 1.0),
         ("small R = 0.1 um", params(0.1e-6, 75e9), 3.0, 1.0),
@@ -76,7 +71,7 @@ pub fn parameter_sets() -> Vec<(&'static str, Params<f64>, f64, f64)> {
 /// Proptest configuration for every property test: `cases` cases from a fixed seed (the same
 /// inputs on every run, so a CI failure reproduces; `PROPTEST_RNG_SEED` picks another), reading the committed regressions in
 /// `tests/proptest-regressions/` but never writing into the tree (a new failure is printed).
-pub fn proptest_config(cases: u32) -> proptest::test_runner::Config {
+pub(crate) fn proptest_config(cases: u32) -> proptest::test_runner::Config {
     use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
     Config {
         cases,
@@ -94,7 +89,7 @@ pub fn proptest_config(cases: u32) -> proptest::test_runner::Config {
 
 /// Committed regression seeds, read and re-run first; new failures are printed, not saved.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ReadOnlyRegressions(pub proptest::test_runner::FileFailurePersistence);
+pub(crate) struct ReadOnlyRegressions(pub proptest::test_runner::FileFailurePersistence);
 
 impl proptest::test_runner::FailurePersistence for ReadOnlyRegressions {
     fn load_persisted_failures2(

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use adhfit::afm::{ContactPointMethod, estimate};
+use adhfit::afm::{estimate, ContactPointMethod};
 use adhfit::io::read_curve;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

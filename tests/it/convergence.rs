@@ -2,9 +2,7 @@
 
 use crate::common::*;
 use adhfit::contact::Model;
-use adhfit::impact::Method;
-use adhfit::impact::Summary;
-use adhfit::impact::Options;
+use adhfit::impact::{Method, Options, Summary};
 
 /// Largest relative error of the rebound and characteristic-time figures against `r`.
 fn error(s: &Summary, r: &Summary) -> f64 {

@@ -4,13 +4,11 @@
 //! differences and against its closed form m_eff v_N0.
 
 use crate::common::*;
-use adhfit::contact::approach_potential;
-use adhfit::contact::Model;
-use adhfit::contact::Params;
-use adhfit::impact::critical_velocity;
-use adhfit::impact::Method;
-use adhfit::impact::{Geometry, Scene, Start};
-use adhfit::impact::{escape_margin, escape_margin_slope, integrate, Options, Status};
+use adhfit::contact::{approach_potential, Model, Params};
+use adhfit::impact::{
+    critical_velocity, escape_margin, escape_margin_slope, integrate, Geometry, Method, Options,
+    Scene, Start, Status,
+};
 
 /// The reference: the old bisection, written again here on the integrator's verdicts alone
 /// (no margin, no derivative), between 0 (stuck: at rest the particle cannot gain the W it

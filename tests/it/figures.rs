@@ -2,10 +2,7 @@
 //! it draws), and the figures of a fit's force curves (zoomed on the contact, decimated).
 
 use adhfit::contact::Model;
-use adhfit::impact::Recorder;
-use adhfit::impact::Start;
-use adhfit::impact::simulate;
-use adhfit::impact::Options;
+use adhfit::impact::{simulate, Options, Recorder, Start};
 
 use crate::objective::scenario;
 

@@ -6,9 +6,7 @@ use adhfit::fit::FileExperiments;
 use adhfit::fit::{
     fit, Experiment, FitOptions, FitReport, Kind, Measured, Objective, Observable, Quantity,
 };
-use adhfit::impact::integrate;
-use adhfit::impact::{lift_start, Start};
-use adhfit::impact::{OM, VN, VX};
+use adhfit::impact::{integrate, lift_start, Start, OM, VN, VX};
 use adhfit::io::ExperimentFile;
 
 use crate::objective::{curve, free, scenario};
@@ -19,11 +17,7 @@ fn value(r: &FitReport, name: &str) -> (f64, f64) {
 }
 
 /// Starting values a factor 2 off the truth, alternating up and down.
-fn off(
-    p: &adhfit::contact::Params<f64>,
-    qs: &[Quantity],
-    obj: &Objective,
-) -> Vec<(Quantity, f64)> {
+fn off(p: &adhfit::contact::Params<f64>, qs: &[Quantity], obj: &Objective) -> Vec<(Quantity, f64)> {
     qs.iter()
         .enumerate()
         .map(|(i, &q)| {
@@ -318,8 +312,7 @@ fn warnings_fire_where_the_data_cannot_identify() {
 fn shipped_real_curve_fit_converges_and_reports_its_misfit() {
     let path = std::path::Path::new("data/experiments/afm_real.toml");
     let f = ExperimentFile::load(path).unwrap();
-    let sc = adhfit::io::Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref())
-        .unwrap();
+    let sc = adhfit::io::Scenario::load("data/scenarios/afm_soft_sample.toml".as_ref()).unwrap();
     let ex = f.experiments(path, sc.start().gap).unwrap();
     let bounds = f.bounds(path).unwrap();
     let free = f

@@ -9,11 +9,8 @@ use std::path::{Path, PathBuf};
 
 use adhfit::afm::{ForceCurve, MIN_POINTS};
 use adhfit::contact::Model;
-use adhfit::fit::FileExperiments;
-use adhfit::fit::{fit, Experiment, FitOptions, Objective, Quantity};
-use adhfit::io::ExperimentFile;
-use adhfit::io::{ForceHistory, read_history};
-use adhfit::io::Scenario;
+use adhfit::fit::{fit, Experiment, FileExperiments, FitOptions, Objective, Quantity};
+use adhfit::io::{read_history, ExperimentFile, ForceHistory, Scenario};
 use proptest::prelude::*;
 
 use crate::objective::{free, scenario};

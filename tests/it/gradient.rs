@@ -2,12 +2,8 @@
 //! piecewise-smooth solution: they equal central finite differences.
 
 use crate::common::*;
-use adhfit::contact::Model;
-use adhfit::contact::Params;
-use adhfit::impact::Method;
-use adhfit::impact::{lift_start, Scene};
-use adhfit::impact::{OM, VN, VX};
-use adhfit::impact::{integrate, Options};
+use adhfit::contact::{Model, Params};
+use adhfit::impact::{integrate, lift_start, Method, Options, Scene, OM, VN, VX};
 use approx::assert_relative_eq;
 use num_dual::{Dual64, DualStruct};
 

@@ -2,8 +2,7 @@
 //! status and an energy balance error ≤ 1e-8 of the initial energy.
 
 use crate::common::*;
-use adhfit::contact::Model;
-use adhfit::contact::Params;
+use adhfit::contact::{Model, Params};
 use adhfit::impact::Status;
 use approx::assert_relative_eq;
 
@@ -104,12 +103,7 @@ fn zero_hysteresis_equals_and_exactly() {
 }
 
 /// Energy balance, finiteness and status of one run.
-fn balanced(
-    name: &str,
-    p: &Params<f64>,
-    model: Model,
-    st: &adhfit::impact::Start<f64>,
-) -> Status {
+fn balanced(name: &str, p: &Params<f64>, model: Model, st: &adhfit::impact::Start<f64>) -> Status {
     let s = run(&oblique(*p, model), st, &dopri(1e-9));
     let e = s.energy;
     assert!(
@@ -200,8 +194,7 @@ fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
 
 #[test]
 fn a_too_large_user_step_is_refused_not_silently_wrong() {
-    use adhfit::impact::Method;
-    use adhfit::impact::{integrate, Options};
+    use adhfit::impact::{integrate, Method, Options};
     let p = reference();
     let scene = oblique(p, Model::AD2);
     let t_c = p.hertz_contact_time(1.0);
@@ -220,10 +213,7 @@ fn a_too_large_user_step_is_refused_not_silently_wrong() {
 
 #[test]
 fn gradients_stay_finite_and_exact_in_hard_cases() {
-    use adhfit::impact::Method;
-    use adhfit::impact::{lift_start, Scene};
-    use adhfit::impact::{VN, VX};
-    use adhfit::impact::{integrate, Options};
+    use adhfit::impact::{integrate, lift_start, Method, Options, Scene, VN, VX};
     use num_dual::Dual64;
     let base = reference();
     let opts = Options::new(Method::Dopri5 { tol: 1e-12 });

@@ -3,8 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::io::{JpkCurve, read_jpk_force, Style};
-use adhfit::io::{read_curve, read_curve_with, ReadOptions};
+use adhfit::io::{read_curve, read_curve_with, read_jpk_force, JpkCurve, ReadOptions, Style};
 use serde_json::Value;
 
 const EXAMPLE: &str = "data/jpk/force-save-example.jpk-force";
@@ -453,7 +452,7 @@ fn cli_refuses_a_missing_spring_constant_and_takes_one() {
 /// scenario, so the fit recovers its E*); a fit of both segments says which flag to give.
 #[test]
 fn one_segment_curves_fit_with_that_segment() {
-    use adhfit::io::{Calibration, Style, write_force, WriteCurve, WriteSegment};
+    use adhfit::io::{write_force, Calibration, Style, WriteCurve, WriteSegment};
     let dir = tempfile::tempdir().unwrap();
     let scenario = shipped("data/scenarios/afm_soft_sample.toml");
     let sc = adhfit::io::Scenario::load(&scenario).unwrap();

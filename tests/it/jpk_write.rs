@@ -6,11 +6,11 @@
 use std::io::{Cursor, Read};
 
 use adhfit::afm::{synthesize, SynthOptions};
-use adhfit::contact::Model;
-use adhfit::contact::Params;
-use adhfit::io::JpkHeights;
-use adhfit::io::{Calibration, MapLayout, read_jpk_force, Style, write_force, write_force_map, WriteCurve, WriteSegment};
-use adhfit::io::ReadOptions;
+use adhfit::contact::{Model, Params};
+use adhfit::io::{
+    read_jpk_force, write_force, write_force_map, Calibration, JpkHeights, MapLayout, ReadOptions,
+    Style, WriteCurve, WriteSegment,
+};
 use assert_cmd::Command;
 use predicates::prelude::*;
 

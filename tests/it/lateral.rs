@@ -3,10 +3,9 @@
 //! loading and AD unloading branches, the lever in series, and dual derivatives equal to central
 //! differences through stick/slip transitions and load changes.
 
-use adhfit::contact::{lateral_path, LateralContact, LateralRecord, RecordResponse};
-use adhfit::contact::Model;
-use adhfit::contact::Branch;
-use adhfit::contact::Params;
+use adhfit::contact::{
+    lateral_path, Branch, LateralContact, LateralRecord, Model, Params, RecordResponse,
+};
 use adhfit::io::Scenario;
 use approx::{assert_abs_diff_eq, assert_relative_eq};
 use num_dual::{Dual64, DualStruct};

@@ -4,12 +4,8 @@
 
 use std::path::Path;
 
-use adhfit::afm::loop_height;
-use adhfit::afm::triangle;
-use adhfit::contact::{lateral_path, LateralContact, LateralRecord};
-use adhfit::contact::Model;
-use adhfit::contact::Branch;
-use adhfit::contact::Params;
+use adhfit::afm::{loop_height, triangle};
+use adhfit::contact::{lateral_path, Branch, LateralContact, LateralRecord, Model, Params};
 use adhfit::plot::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
 
 /// Half the loop's height [N].

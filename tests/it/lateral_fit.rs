@@ -6,14 +6,14 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::afm::{synthesize, SynthOptions};
-use adhfit::afm::{LateralSynthOptions, synthesize_lateral, write_lateral_csv};
-use adhfit::contact::Model;
-use adhfit::contact::Params;
-use adhfit::fit::LateralOptions;
-use adhfit::fit::fit_curves;
-use adhfit::fit::initial_coordinates;
-use adhfit::fit::{FitModel, FitPlan, FitReport, Quantity, Verdict};
+use adhfit::afm::{
+    synthesize, synthesize_lateral, write_lateral_csv, LateralSynthOptions, SynthOptions,
+};
+use adhfit::contact::{Model, Params};
+use adhfit::fit::{
+    fit_curves, initial_coordinates, FitModel, FitPlan, FitReport, LateralOptions, Quantity,
+    Verdict,
+};
 use adhfit::io::Scenario;
 
 fn root(p: &str) -> String {

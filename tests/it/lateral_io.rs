@@ -6,11 +6,8 @@
 
 use std::path::{Path, PathBuf};
 
-use adhfit::contact::{lateral_path, LateralContact};
-use adhfit::contact::Model;
-use adhfit::contact::Params;
-use adhfit::io::{LateralFile, LateralReadOptions, LateralSign, read_lateral};
-use adhfit::io::Scenario;
+use adhfit::contact::{lateral_path, LateralContact, Model, Params};
+use adhfit::io::{read_lateral, LateralFile, LateralReadOptions, LateralSign, Scenario};
 use approx::assert_abs_diff_eq;
 use proptest::prelude::*;
 

@@ -3,10 +3,7 @@
 //! of E* corrected for the autocorrelation (Newey–West long-run variance) matches the scatter
 //! of E* over independent noise realisations, which the white-noise formula underestimates.
 
-use adhfit::afm::{baseline_noise, NoiseMethod};
-use adhfit::afm::{synthesize, SynthOptions};
-use adhfit::afm::ForceCurve;
-use adhfit::afm::Segments;
+use adhfit::afm::{baseline_noise, synthesize, ForceCurve, NoiseMethod, Segments, SynthOptions};
 use adhfit::contact::Model;
 use adhfit::fit::{fit, Experiment, FitOptions, FitReport, Kind, Objective, Quantity};
 use adhfit::io::Scenario;

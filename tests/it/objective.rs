@@ -3,18 +3,18 @@
 
 use adhfit::afm::{synthesize, SynthOptions};
 use adhfit::contact::Model;
-use adhfit::fit::{CurveTarget, History};
-use adhfit::fit::{Experiment, Free, Kind, Measured, Objective, Observable, Quantity};
-use adhfit::impact::Method;
-use adhfit::impact::Options;
+use adhfit::fit::{
+    CurveTarget, Experiment, Free, History, Kind, Measured, Objective, Observable, Quantity,
+};
+use adhfit::impact::{Method, Options};
 use adhfit::io::Scenario;
 use proptest::prelude::*;
 
-pub fn scenario() -> Scenario {
+pub(crate) fn scenario() -> Scenario {
     Scenario::load("data/scenarios/paper_silica.toml".as_ref()).expect("scenario")
 }
 
-pub fn free(qs: &[Quantity]) -> Vec<Free> {
+pub(crate) fn free(qs: &[Quantity]) -> Vec<Free> {
     qs.iter()
         .map(|&quantity| Free {
             quantity,
@@ -24,7 +24,7 @@ pub fn free(qs: &[Quantity]) -> Vec<Free> {
 }
 
 /// A synthetic curve experiment of the scenario's parameters (or `p`) at `load`.
-pub fn curve(
+pub(crate) fn curve(
     p: &adhfit::contact::Params<f64>,
     load: f64,
     noise: f64,
@@ -65,7 +65,7 @@ fn worst(obj: &Objective, u: &[f64], step: f64) -> f64 {
 }
 
 /// The comparison of [`worst`] on given matrices; `rows[i]` says whether row `i` counts.
-pub fn compare(jd: &[Vec<f64>], jf: &[Vec<f64>], rows: &[bool]) -> f64 {
+pub(crate) fn compare(jd: &[Vec<f64>], jf: &[Vec<f64>], rows: &[bool]) -> f64 {
     let cols = jd.first().map_or(0, |r| r.len());
     let mut worst: f64 = 0.0;
     for j in 0..cols {

@@ -3,8 +3,7 @@
 
 use adhfit::afm::features;
 use adhfit::contact::Model;
-use adhfit::fit::{FitRange, Segments};
-use adhfit::fit::{fit, Experiment, FitOptions, Kind, Objective, Quantity};
+use adhfit::fit::{fit, Experiment, FitOptions, FitRange, Kind, Objective, Quantity, Segments};
 
 use crate::objective::{curve, free, scenario};
 

@@ -2,9 +2,7 @@
 
 use crate::common::*;
 use adhfit::contact::Model;
-use adhfit::impact::Method;
-use adhfit::impact::{Geometry, Scene, Start};
-use adhfit::impact::{Options, Status};
+use adhfit::impact::{Geometry, Method, Options, Scene, Start, Status};
 use adhfit::io::{ImpactScene, Scenario, TargetKind};
 use approx::assert_relative_eq;
 

@@ -130,10 +130,9 @@ fn lateral_synth_refuses_curve_flags_and_unholdable_loads() {
 /// records, loads, positions and forces bit for bit (shortest round-trip floats).
 #[test]
 fn synthetic_records_read_back_bit_for_bit() {
-    use adhfit::afm::{LateralSynthOptions, synthesize_lateral, write_lateral_csv};
+    use adhfit::afm::{synthesize_lateral, write_lateral_csv, LateralSynthOptions};
     use adhfit::contact::Model;
-    use adhfit::io::Scenario;
-    use adhfit::io::{read_lateral, LateralReadOptions};
+    use adhfit::io::{read_lateral, LateralReadOptions, Scenario};
     let sc = Scenario::load(root("data/scenarios/paper_silica.toml").as_ref()).unwrap();
     let p = sc.scene(Model::AD1).unwrap().params;
     let opts = LateralSynthOptions {

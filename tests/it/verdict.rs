@@ -2,8 +2,7 @@
 //! JSON `status` and `reasons`, and the exit codes 0 (good), 3 (poor), 1 (failed) with
 //! `--accept-poor`.
 
-use adhfit::afm::ForceCurve;
-use adhfit::afm::{synthesize, SynthOptions};
+use adhfit::afm::{synthesize, ForceCurve, SynthOptions};
 use adhfit::contact::Model;
 use adhfit::fit::{fit, Bounds, FitModel, FitPlan, FitReport, Quantity, Verdict};
 use adhfit::io::Scenario;

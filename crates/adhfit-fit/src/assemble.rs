@@ -17,7 +17,7 @@ use crate::warnings::findings;
 use adhfit_core::error::Result;
 
 /// The report of `found`, the search's result for `obj` (wall time left at 0).
-pub fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
+pub(crate) fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
     let Candidate {
         u,
         reason,

@@ -6,7 +6,7 @@ use crate::report::FitWork;
 
 /// The best point a run (or a series of runs) reached.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Candidate {
+pub(crate) struct Candidate {
     /// Cost ½ Σ r² of the solver's residuals (the least-squares pass: plain residuals).
     pub cost: f64,
     /// Coordinates of the point.
@@ -22,7 +22,7 @@ pub struct Candidate {
 
 /// What the search found, and the work it took.
 #[derive(Clone, Debug)]
-pub struct Search {
+pub(crate) struct Search {
     /// The lowest-cost point.
     pub best: Candidate,
     /// The coordinates of the initial guess.

@@ -10,12 +10,10 @@ use crate::experiment::{
 };
 use crate::quantity::{Bounds, Quantity};
 use adhfit_afm::afm::Segments;
-use adhfit_afm::io::CurveEntry;
-use adhfit_afm::io::ExperimentFile;
-use adhfit_afm::io::ReadOptions;
-use adhfit_afm::io::{ForceHistory, read_history};
-use adhfit_afm::io::{LateralFile, LateralReadOptions, read_lateral};
-use adhfit_afm::io::read_curve_with;
+use adhfit_afm::io::{
+    read_curve_with, read_history, read_lateral, CurveEntry, ExperimentFile, ForceHistory,
+    LateralFile, LateralReadOptions, ReadOptions,
+};
 use adhfit_core::error::{Error, Result};
 use adhfit_core::impact::Start;
 
@@ -191,7 +189,7 @@ impl FileExperiments for ExperimentFile {
 
 /// One experiment per contact of the lateral file `file` (named "FILE contact ID"), with the
 /// lever's lateral stiffness `k_lat` [N/m] where known and the noise `sigma` [N] where given.
-pub fn lateral_experiments(
+pub(crate) fn lateral_experiments(
     file: LateralFile,
     k_lat: Option<f64>,
     sigma: Option<f64>,

@@ -18,7 +18,7 @@ use adhfit_core::error::Result;
 
 /// Most fits of one objective whose ranges follow the fitted contact points (the first
 /// included).
-pub const MAX_ROUNDS: usize = 5;
+pub(crate) const MAX_ROUNDS: usize = 5;
 
 /// The report of `found` (the first search of `obj`), refitted while the ranges of curves
 /// with `range_from = fitted` change: see the module documentation. The report's effort sums

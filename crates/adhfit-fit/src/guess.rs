@@ -2,18 +2,16 @@
 //! the jump-in (contact point and F_L), the loading slope (E*), the pull-off (W), the attraction
 //! range (a_F0) and the critical velocity (W). MODEL.md §3, §7.
 
-use crate::experiment::dispatch;
-use crate::experiment::LateralClue;
+use crate::experiment::{dispatch, LateralClue};
 use crate::objective::Objective;
 use crate::quantity::Quantity;
 use adhfit_afm::afm::median;
-use adhfit_core::contact::loading_overlap;
-use adhfit_core::contact::Params;
+use adhfit_core::contact::{loading_overlap, Params};
 
 /// A start for the fit: physical parameters (the scenario's values where the data say
 /// nothing) and the nuisance values [SI] of each experiment.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Guess {
+pub(crate) struct Guess {
     /// Parameters with the data-derived values filled in.
     pub params: Params<f64>,
     /// Per experiment: contact offset [m], force offset [N], slope [N/m] (curves only).
@@ -27,7 +25,7 @@ pub struct Guess {
 /// experiment gives its [`Clues`](crate::experiment::Clues); several estimates of a
 /// parameter give their median, and a directly fixed W (a critical velocity) overrides the
 /// others.
-pub fn guess(obj: &Objective) -> Guess {
+pub(crate) fn guess(obj: &Objective) -> Guess {
     let mut p = obj.set.base;
     let (mut f_l, mut a, mut w, mut e) = (vec![], vec![], vec![], vec![]);
     let mut hidden = vec![];
@@ -89,7 +87,7 @@ pub fn guess(obj: &Objective) -> Guess {
 ///
 /// A start of F_L at or below the most tensile load is raised to 1.5 times it (every record is
 /// held). Values the records cannot give keep `p`'s.
-pub fn lateral_starts(p: &mut Params<f64>, clues: &[LateralClue], k_lat_free: bool) {
+pub(crate) fn lateral_starts(p: &mut Params<f64>, clues: &[LateralClue], k_lat_free: bool) {
     // Every record is held, so F_L exceeds the most tensile load (MODEL.md §8): a start of a
     // free F_L below it would leave that record unholdable.
     let lowest = clues.iter().map(|c| c.load).fold(f64::INFINITY, f64::min);

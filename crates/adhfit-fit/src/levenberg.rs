@@ -32,7 +32,7 @@ use crate::rows::Rows;
 
 /// The iteration state of [`LevenbergMarquardt`]: parameters, gradient `Jᵀr`, Jacobian, no
 /// Hessian, residuals and cost `½‖r‖²`.
-pub type LmState = IterState<Vec<f64>, Vec<f64>, Rows, (), Vec<f64>, f64>;
+pub(crate) type LmState = IterState<Vec<f64>, Vec<f64>, Rows, (), Vec<f64>, f64>;
 
 const LAMBDA0: f64 = 1e-3; // initial damping, relative to D
 const RHO_ACCEPT: f64 = 1e-3; // accept a step with a larger gain ratio
@@ -46,7 +46,7 @@ const NO_STEP: &str = "stopped: no step reduces the cost (damping 1e16)";
 /// Why [`LevenbergMarquardt`] stopped, as the solver sets it; [`Exit::text`] is what argmin's
 /// [`TerminationReason::SolverExit`] carries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Exit {
+pub(crate) enum Exit {
     /// Cost ≤ 1e-300.
     ZeroResidual,
     /// The residuals are orthogonal to the Jacobian columns within gtol.
@@ -61,7 +61,8 @@ pub enum Exit {
 
 impl Exit {
     /// Every exit, for looking one up by its text.
-    pub const ALL: [Exit; 5] = [
+    #[cfg(test)]
+    pub(crate) const ALL: [Exit; 5] = [
         Exit::ZeroResidual,
         Exit::Orthogonal,
         Exit::SmallReduction,
@@ -70,7 +71,7 @@ impl Exit {
     ];
 
     /// The termination text (module docs).
-    pub fn text(self) -> &'static str {
+    pub(crate) fn text(self) -> &'static str {
         match self {
             Exit::ZeroResidual => "converged: zero residual",
             Exit::Orthogonal => "converged: residuals orthogonal to the Jacobian columns (gtol)",
@@ -81,7 +82,7 @@ impl Exit {
     }
 
     /// Whether this exit is a convergence test met.
-    pub fn is_converged(self) -> bool {
+    pub(crate) fn is_converged(self) -> bool {
         match self {
             Exit::ZeroResidual | Exit::Orthogonal | Exit::SmallReduction | Exit::SmallStep => true,
             Exit::NoStep => false,
@@ -95,7 +96,8 @@ type Step = Result<(LmState, Option<KV>), Error>;
 /// `SolverConverged` or the text of a converged [`Exit`]. `MaxItersReached`,
 /// `TargetCostReached`, the damping exit, timeouts etc. do not. Where the solver is at hand,
 /// [`LevenbergMarquardt::exit`] gives the value itself.
-pub fn is_converged(reason: &TerminationReason) -> bool {
+#[cfg(test)]
+pub(crate) fn is_converged(reason: &TerminationReason) -> bool {
     match reason {
         TerminationReason::SolverConverged => true,
         TerminationReason::SolverExit(text) => Exit::ALL
@@ -117,7 +119,7 @@ pub fn is_converged(reason: &TerminationReason) -> bool {
 /// across (e.g. where a data point crosses a model's cut-off). When a step is rejected and it
 /// left that box, the solver retries at the same damping with the step kept inside it, in the
 /// same way. Steps across a wall that lower the cost stay possible.
-pub trait Walls {
+pub(crate) trait Walls {
     /// A box `(lo, hi)` around `x` (entries may be infinite) whose faces are walls, or `None`.
     fn walls(&self, _x: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         None
@@ -152,7 +154,7 @@ fn held_at_faces(x: &[f64], g: &[f64], lo: &[f64], hi: &[f64]) -> Vec<bool> {
 /// `½‖r‖²`, residuals, Jacobian and gradient `Jᵀr`. Each iteration logs `lambda` (after the
 /// update for a rejection, before it for an acceptance), `rho` and `accepted`.
 #[derive(Clone, Debug)]
-pub struct LevenbergMarquardt {
+pub(crate) struct LevenbergMarquardt {
     gtol: f64,
     xtol: f64,
     ftol: f64,
@@ -168,7 +170,7 @@ pub struct LevenbergMarquardt {
 
 impl LevenbergMarquardt {
     /// A solver with the default tolerances `gtol = 1e-10`, `xtol = 1e-10`, `ftol = 1e-12`.
-    pub fn new() -> Self {
+    pub(crate) fn new() -> Self {
         LevenbergMarquardt {
             gtol: 1e-10,
             xtol: 1e-10,
@@ -186,14 +188,14 @@ impl LevenbergMarquardt {
 
     /// Set the gradient (cosine) tolerance; negative or NaN means 0.
     #[must_use]
-    pub fn with_gtol(mut self, gtol: f64) -> Self {
+    pub(crate) fn with_gtol(mut self, gtol: f64) -> Self {
         self.gtol = gtol.max(0.0);
         self
     }
 
     /// Set the relative step tolerance; negative or NaN means 0.
     #[must_use]
-    pub fn with_xtol(mut self, xtol: f64) -> Self {
+    pub(crate) fn with_xtol(mut self, xtol: f64) -> Self {
         self.xtol = xtol.max(0.0);
         self
     }
@@ -202,7 +204,7 @@ impl LevenbergMarquardt {
     /// the optimum (e.g. after a robust pass) converges in fewer iterations from a small λ₀;
     /// a poor one costs a few rejected steps to raise it. Clamped to [1e-20, 1e16].
     #[must_use]
-    pub fn with_lambda(mut self, lambda0: f64) -> Self {
+    pub(crate) fn with_lambda(mut self, lambda0: f64) -> Self {
         self.lambda0 = if lambda0.is_finite() {
             lambda0.clamp(LAMBDA_MIN, LAMBDA_MAX)
         } else {
@@ -213,7 +215,7 @@ impl LevenbergMarquardt {
 
     /// Set the relative cost-reduction tolerance; negative or NaN means 0.
     #[must_use]
-    pub fn with_ftol(mut self, ftol: f64) -> Self {
+    pub(crate) fn with_ftol(mut self, ftol: f64) -> Self {
         self.ftol = ftol.max(0.0);
         self
     }
@@ -308,7 +310,7 @@ impl LevenbergMarquardt {
 impl LevenbergMarquardt {
     /// Why the last run stopped, where the solver itself stopped it (`None` when argmin did:
     /// iteration limit, target cost, timeout).
-    pub fn exit(&self) -> Option<Exit> {
+    pub(crate) fn exit(&self) -> Option<Exit> {
         self.exit
     }
 }

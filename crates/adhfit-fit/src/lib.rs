@@ -51,20 +51,32 @@ pub use strategy::{fit, FitOptions};
 pub use verdict::Verdict;
 
 // The face: what users outside this module need.
-pub use batch::CurveValues;
-pub use batch::Progress;
-pub use experiment::ContactPointMethod;
-pub use experiment::CurveTarget;
-pub use experiment::FitRange;
-pub use experiment::History;
-pub use experiment::RangeFrom;
-pub use experiment::Segments;
+pub use batch::{CurveValues, Progress};
 pub use experiment::force_curve::NuisanceKind;
+pub use experiment::{ContactPointMethod, CurveTarget, FitRange, History, RangeFrom, Segments};
 pub use follow::fitted_points;
-pub use plan::CurveOptions;
-pub use plan::LateralOptions;
-pub use plan::is_contact_offset;
+pub use plan::{is_contact_offset, CurveOptions, LateralOptions};
 pub use points::write_points;
 pub use report::readable;
 pub use strategy::initial_coordinates;
 pub use tabor::tabor;
+
+// Types that appear in the face (fields, arguments, results), so users can name them.
+pub use experiment::contact::ContactPointSource;
+pub use experiment::contact::ContactSettings;
+pub use experiment::lateral::LateralFit;
+pub use experiment::lateral::LateralTarget;
+pub use experiment::lateral::RecordFit;
+pub use experiment::measurement::Context;
+pub use quality::QualityTerms;
+pub use report::ContactPoint;
+pub use report::Estimate;
+pub use report::ExperimentFit;
+pub use report::FitWork;
+pub use report::Nuisance;
+pub use rows::Rows;
+pub use select::CandidateFit;
+pub use select::ModelSelection;
+pub use setup::Parts;
+pub use tabor::Regime;
+pub use tabor::Tabor;

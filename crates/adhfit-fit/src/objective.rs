@@ -22,11 +22,9 @@ use crate::quantity::{Free, ParameterSet};
 use crate::rows::Rows;
 use adhfit_afm::afm::NoiseEstimate;
 use adhfit_afm::io::Scenario;
-use adhfit_core::contact::Model;
-use adhfit_core::contact::Params;
+use adhfit_core::contact::{Model, Params};
 use adhfit_core::error::{Error, Result};
-use adhfit_core::impact::Scene;
-use adhfit_core::impact::Options;
+use adhfit_core::impact::{Options, Scene};
 use adhfit_core::real::Real;
 
 /// Layout of one experiment in the residual vector and the coordinates.

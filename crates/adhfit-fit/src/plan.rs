@@ -21,13 +21,11 @@ use crate::objective::Objective;
 use crate::options::FitOptions;
 use crate::quantity::{Bounds, Free, Quantity};
 use crate::setup::{in_scenario, Setup};
-use adhfit_afm::afm::ForceCurve;
-use adhfit_afm::afm::Segments;
-use adhfit_afm::io::ExperimentFile;
-use adhfit_afm::io::{LateralReadOptions, LateralSign, read_lateral};
-use adhfit_afm::io::ProbeSettings;
-use adhfit_afm::io::Scenario;
-use adhfit_afm::io::{read_curve_with, ReadOptions};
+use adhfit_afm::afm::{ForceCurve, Segments};
+use adhfit_afm::io::{
+    read_curve_with, read_lateral, ExperimentFile, LateralReadOptions, LateralSign, ProbeSettings,
+    ReadOptions, Scenario,
+};
 use adhfit_core::contact::Model;
 use adhfit_core::error::{Error, Result};
 
@@ -597,7 +595,7 @@ impl FitPlan {
 /// the ones it needs and neither the given list nor the description holds are added: a_F0 and
 /// F_L for `dmt` and `ad`, k_H for `ad` (a scenario holds every value, so nothing is added).
 /// A `hertz` candidate with nothing free is left out.
-pub fn auto_candidates(setup: &Setup, free: &[Free]) -> Vec<(FitModel, Vec<Free>)> {
+pub(crate) fn auto_candidates(setup: &Setup, free: &[Free]) -> Vec<(FitModel, Vec<Free>)> {
     let mut out = Vec::new();
     for model in FitModel::nested() {
         let mut f: Vec<Free> = (free.iter())

@@ -9,7 +9,7 @@ use crate::report::FitReport;
 use adhfit_core::error::{Error, Result};
 
 /// Header of the points CSV.
-pub const HEADER: &str =
+pub(crate) const HEADER: &str =
     "experiment,kind,point,segment,x,x_unit,overlap_m,data,model,residual,unit,in_fit";
 
 /// Writes one row per data point at the fitted solution: `x` is the data overlap [m] of

@@ -225,23 +225,14 @@ mod tests {
             .as_ref(),
         )
         .unwrap();
-        let p = sc
-            .scene(adhfit_core::contact::Model::AD2)
-            .unwrap()
-            .params;
+        let p = sc.scene(adhfit_core::contact::Model::AD2).unwrap().params;
         let opts = SynthOptions {
             max_load: 1e-6,
             points: 200,
             contact_offset: 0.5e-9,
             ..SynthOptions::default()
         };
-        let c = synthesize(
-            "c",
-            &p,
-            adhfit_core::contact::Model::AD2.normal,
-            &opts,
-        )
-        .unwrap();
+        let c = synthesize("c", &p, adhfit_core::contact::Model::AD2.normal, &opts).unwrap();
         let free = [Quantity::AF0, Quantity::FL, Quantity::EStar]
             .map(|quantity| Free {
                 quantity,

@@ -48,7 +48,12 @@ const FULL_COVERAGE_POINTS: f64 = 50.0;
 /// The rating terms of experiment `k` of `obj` at the coordinates `u`, with its normalised
 /// residuals `r` (the rows of `k`, one per selected point); `None` where `k` is not a force
 /// curve or has no noise σ.
-pub fn curve_quality(obj: &Objective, k: usize, u: &[f64], r: &[f64]) -> Option<QualityTerms> {
+pub(crate) fn curve_quality(
+    obj: &Objective,
+    k: usize,
+    u: &[f64],
+    r: &[f64],
+) -> Option<QualityTerms> {
     let t = obj.experiments[k].curve()?;
     let sigma = obj.curve_sigma[k].filter(|s| *s > 0.0)?;
     let nuis = obj.nuisance_values(k, u);
@@ -82,7 +87,7 @@ pub fn curve_quality(obj: &Objective, k: usize, u: &[f64], r: &[f64]) -> Option<
 }
 
 /// The rating of a fit with `terms` and verdict `status`: 0 for a failed fit.
-pub fn rating(terms: &QualityTerms, status: Verdict) -> f64 {
+pub(crate) fn rating(terms: &QualityTerms, status: Verdict) -> f64 {
     match status {
         Verdict::Failed => 0.0,
         _ => terms.rating(),

@@ -7,8 +7,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use adhfit_afm::io::{HysteresisValue, ProbeSample};
-use adhfit_afm::io::Scenario;
+use adhfit_afm::io::{HysteresisValue, ProbeSample, Scenario};
 use adhfit_core::contact::{compliance, effective_modulus_with, Params};
 use adhfit_core::error::{Error, Result};
 use adhfit_core::real::{c, Real};

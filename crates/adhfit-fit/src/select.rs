@@ -37,7 +37,7 @@ use adhfit_afm::afm::{ForceCurve, Segments};
 use adhfit_core::error::{Error, Result};
 
 /// The name of the criterion in reports.
-pub const CRITERION: &str = "bic";
+pub(crate) const CRITERION: &str = "bic";
 
 /// One candidate model of an `auto` fit, as the report lists it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -163,7 +163,7 @@ fn warm_start(options: &mut FitOptions, free: &[Free], from: &FitReport, obj: &O
 
 /// The corrected χ², the effective number of residuals and the criterion of `report`'s solution
 /// of `obj`: (χ²_eff, n_eff, BIC).
-pub fn criterion(obj: &Objective, report: &FitReport) -> Result<(f64, f64, f64)> {
+pub(crate) fn criterion(obj: &Objective, report: &FitReport) -> Result<(f64, f64, f64)> {
     let r = obj.residuals(&report.solution)?;
     let lambda = obj.row_inflation();
     let chi2: f64 = r.iter().zip(&lambda).map(|(r, l)| r * r / l).sum();

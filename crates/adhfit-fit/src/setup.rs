@@ -6,13 +6,10 @@ use std::path::{Path, PathBuf};
 
 use crate::model::FitModel;
 use crate::quantity::{Free, ParameterSet, Quantity};
-use adhfit_afm::io::{HysteresisValue, ProbeSample};
-use adhfit_afm::io::Scenario;
+use adhfit_afm::io::{HysteresisValue, ProbeSample, Scenario};
 use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result};
-use adhfit_core::impact::Method;
-use adhfit_core::impact::{Geometry, Scene};
-use adhfit_core::impact::{Options, DEFAULT_TOLERANCE};
+use adhfit_core::impact::{Geometry, Method, Options, Scene, DEFAULT_TOLERANCE};
 
 /// Where the fixed parameters of a fit come from.
 #[derive(Clone, Debug)]
@@ -40,18 +37,18 @@ pub struct Parts {
 }
 
 /// Starting value of a free a_F0 [m] that the description does not give: 1 nm.
-pub const START_ADHESION_DISTANCE: f64 = 1e-9;
+pub(crate) const START_ADHESION_DISTANCE: f64 = 1e-9;
 /// Starting value of a free F_L [N] that the description does not give: 10 pN (not 0: the
 /// fit works in ln F_L).
-pub const START_ADHESION_FORCE: f64 = 1e-11;
+pub(crate) const START_ADHESION_FORCE: f64 = 1e-11;
 /// Starting value of a free k_H [-] (or W = k_H a_F0 F_L) that the description does not
 /// give: 1.
-pub const START_HYSTERESIS_FACTOR: f64 = 1.0;
+pub(crate) const START_HYSTERESIS_FACTOR: f64 = 1.0;
 /// Stand-in sample modulus [Pa] when E or E_star is free and no start is given: 1 TPa,
 /// stiffer than any sample, so that the check of the curve's force scale against
 /// (4/3) E* R² is as lenient as physics allows. The fit starts from the data's loading
 /// slope, not from this.
-pub const STAND_IN_MODULUS: f64 = 1e12;
+pub(crate) const STAND_IN_MODULUS: f64 = 1e12;
 
 /// `e` as a refusal of the scenario at `path` ("scenario PATH: why"); a refused experiment
 /// stays the experiment's.
@@ -122,7 +119,7 @@ impl Setup {
 /// [`START_ADHESION_DISTANCE`], [`START_ADHESION_FORCE`], [`START_HYSTERESIS_FACTOR`] or
 /// [`STAND_IN_MODULUS`] (the data-derived guess replaces most); a fixed one the model needs
 /// is an error naming its key.
-pub fn quasi_static_scene(
+pub(crate) fn quasi_static_scene(
     probe: &ProbeSample,
     model: FitModel,
     free: &[Quantity],

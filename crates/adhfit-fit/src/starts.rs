@@ -83,13 +83,13 @@ fn start_value(
 
 /// Stand-in lateral stiffness [N/m] of lever and tip: the middle of the usual 10–1000 N/m of
 /// AFM levers (the lateral records' stick slopes give the start where they can).
-pub const STAND_IN_LATERAL_STIFFNESS: f64 = 100.0;
+pub(crate) const STAND_IN_LATERAL_STIFFNESS: f64 = 100.0;
 
 /// The stand-in start of a quantity that has no start ([`start_value`]): a_F0 1 nm
 /// ([`START_ADHESION_DISTANCE`]), F_L 10 pN ([`START_ADHESION_FORCE`]), k_H 1
 /// ([`START_HYSTERESIS_FACTOR`]), W = k_H a_F0 F_L with these, G_eff = 0.4 E*, µ = 0.3,
 /// E* or E 1 TPa ([`STAND_IN_MODULUS`]), k_lat 100 N/m ([`STAND_IN_LATERAL_STIFFNESS`]).
-pub fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
+pub(crate) fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
     let a = if p.a_f0 > 0.0 {
         p.a_f0
     } else {
@@ -114,7 +114,7 @@ pub fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
 
 /// The free quantities that start from a [`stand_in`]: no starting value, no data feature,
 /// and 0 (or no value) in the scenario or description.
-pub fn stand_ins(obj: &Objective, opts: &FitOptions) -> Vec<Quantity> {
+pub(crate) fn stand_ins(obj: &Objective, opts: &FitOptions) -> Vec<Quantity> {
     stand_ins_from(obj, opts, &guess(obj))
 }
 
@@ -127,7 +127,7 @@ pub(crate) fn stand_ins_from(obj: &Objective, opts: &FitOptions, g: &Guess) -> V
 }
 
 /// Points of the multi-start scan per requested start.
-pub const SCAN_PER_START: usize = 64;
+pub(crate) const SCAN_PER_START: usize = 64;
 
 /// Radical inverse of `i` in base `b` (the Halton sequence).
 fn radical_inverse(mut i: u64, b: u64) -> f64 {

@@ -21,7 +21,7 @@ use crate::starts::{multistart, stand_ins_from, start_coordinates_from};
 use adhfit_core::error::{Error, Result};
 
 pub use crate::options::FitOptions;
-pub use crate::starts::{initial_coordinates, SCAN_PER_START};
+pub use crate::starts::initial_coordinates;
 
 /// Starting points that move a curve's range edge just across its point with the largest
 /// residual (see [`Measurement::edge_move`](crate::experiment::Measurement::edge_move)):
@@ -91,7 +91,7 @@ fn candidate(res: &Run<'_>, limit: u64, left: u64) -> Option<Candidate> {
 /// the data have walls (force curves), then least squares; the lowest cost is kept and
 /// improved by edge moves. `opts.max_iterations` limits the iterations of each start over
 /// all of its passes (the edge moves spend what the best start left).
-pub fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
+pub(crate) fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     let g = guess(obj);
     let u0 = start_coordinates_from(obj, opts, &g, true);
     let mut starts = multistart(obj, &u0, opts)?;

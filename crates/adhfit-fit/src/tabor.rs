@@ -14,12 +14,13 @@
 use serde::Serialize;
 
 /// Below this μ_T the contact is DMT-like.
-pub const DMT_LIMIT: f64 = 0.1;
+pub(crate) const DMT_LIMIT: f64 = 0.1;
 /// Above this μ_T the contact is JKR-like: this model does not hold.
-pub const JKR_LIMIT: f64 = 5.0;
+pub(crate) const JKR_LIMIT: f64 = 5.0;
 
 /// The mapping of the paper's parameters onto Tabor's, as the report states it.
-pub const MAPPING: &str = "W_a = F_L/(2 pi R) (DMT pull-off), z0 = a_F0 (separation of force \
+pub(crate) const MAPPING: &str =
+    "W_a = F_L/(2 pi R) (DMT pull-off), z0 = a_F0 (separation of force \
                            equilibrium)";
 
 /// The adhesion regime of a Tabor parameter.

@@ -44,7 +44,7 @@ impl Verdict {
 
 /// The check behind a finding of `fit::warnings`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Check {
+pub(crate) enum Check {
     /// A parameter the data (or the kinds of data) do not determine.
     Undetermined,
     /// The Jacobian is rank-deficient: only combinations of parameters are determined.
@@ -86,11 +86,11 @@ pub enum Check {
 
 /// Fewer fitted points in contact than this make a curve's fit poor: a modulus (and the
 /// contact point) from a handful of points past contact is not determined by the curve.
-pub const MIN_IN_CONTACT: usize = 10;
+pub(crate) const MIN_IN_CONTACT: usize = 10;
 
 impl Check {
     /// The name that opens a reason: `undetermined`, `rank_deficient`, `at_bound`, …
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Check::Undetermined => "undetermined",
             Check::RankDeficient => "rank_deficient",
@@ -113,7 +113,7 @@ impl Check {
     }
 
     /// The verdict this check imposes when it fires (`Good`: a warning only).
-    pub fn verdict(self) -> Verdict {
+    pub(crate) fn verdict(self) -> Verdict {
         match self {
             Check::NotConverged => Verdict::Failed,
             Check::Undetermined
@@ -138,7 +138,7 @@ impl Check {
 
 /// One finding of the checks: which check, and its message (the warning's text).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Finding {
+pub(crate) struct Finding {
     /// The check that fired.
     pub check: Check,
     /// What it found, with the numbers.
@@ -146,7 +146,7 @@ pub struct Finding {
 }
 
 /// The verdict of `findings` and its reasons (`check_name: text`, in the findings' order).
-pub fn judge(findings: &[Finding]) -> (Verdict, Vec<String>) {
+pub(crate) fn judge(findings: &[Finding]) -> (Verdict, Vec<String>) {
     let verdict = findings
         .iter()
         .map(|f| f.check.verdict())

@@ -355,7 +355,7 @@ fn contact(obj: &Objective, report: &FitReport, w: &mut Findings) {
 
 /// Fewer slipping samples than this in every lateral record leave the friction limit bounded
 /// only from below (a clip of the loop's noisy extremes fits as well as any larger F_c).
-pub const MIN_SLIDING: usize = 10;
+pub(crate) const MIN_SLIDING: usize = 10;
 
 /// What lateral records cannot tell (MODEL.md §8 "What the data determine"): G_eff from a free
 /// k_lat at one load, and AD1 from AD2 on the loading branch.

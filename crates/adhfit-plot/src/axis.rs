@@ -17,7 +17,7 @@ pub(crate) struct Ticked {
 
 impl Ticked {
     /// The axis over `lo..hi` (chart units) with about `target` ticks.
-    pub fn new(lo: f64, hi: f64, target: f64) -> Self {
+    pub(crate) fn new(lo: f64, hi: f64, target: f64) -> Self {
         Ticked {
             coord: (lo..hi).into(),
             ticks: ticks(lo, hi, target),

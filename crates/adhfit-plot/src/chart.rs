@@ -42,7 +42,7 @@ pub(crate) struct Frame {
 impl Frame {
     /// The frame of x ∈ `x` [m] and y ∈ `y` [N or any SI unit], each with the prefix that
     /// labels its larger end 1 to 999.
-    pub fn new(x: (f64, f64), y: (f64, f64)) -> Self {
+    pub(crate) fn new(x: (f64, f64), y: (f64, f64)) -> Self {
         let big = |r: (f64, f64)| r.0.abs().max(r.1.abs());
         Frame {
             x,
@@ -53,12 +53,12 @@ impl Frame {
     }
 
     /// The point (x [m], y [SI]) in chart units.
-    pub fn at(&self, x: f64, y: f64) -> (f64, f64) {
+    pub(crate) fn at(&self, x: f64, y: f64) -> (f64, f64) {
         (x / self.px.factor, y / self.py.factor)
     }
 
     /// The panel's rectangle in chart units.
-    pub fn rect(&self) -> Rect {
+    pub(crate) fn rect(&self) -> Rect {
         let (a, b) = (self.at(self.x.0, self.y.0), self.at(self.x.1, self.y.1));
         Rect {
             x: (a.0, b.0),
@@ -188,7 +188,7 @@ pub(crate) enum Points {
 
 impl Points {
     /// The way to draw `n` points across the plotting area of `ch`.
-    pub fn for_count(ch: &Chart<'_, '_>, n: usize) -> Self {
+    pub(crate) fn for_count(ch: &Chart<'_, '_>, n: usize) -> Self {
         match n > ch.plotting_area().dim_in_pixel().0 as usize {
             true => Points::Line,
             false => Points::Dots,
@@ -197,7 +197,7 @@ impl Points {
 
     /// Draws the measured points `pts` (chart units, consecutive points of one run) in
     /// `color`.
-    pub fn draw(
+    pub(crate) fn draw(
         self,
         ch: &mut Chart<'_, '_>,
         pts: &[(f64, f64)],

@@ -13,7 +13,7 @@ pub(crate) struct Rect {
 
 impl Rect {
     /// True when `p` lies in the rectangle (edges included).
-    pub fn contains(&self, p: (f64, f64)) -> bool {
+    pub(crate) fn contains(&self, p: (f64, f64)) -> bool {
         self.x.0 <= p.0 && p.0 <= self.x.1 && self.y.0 <= p.1 && p.1 <= self.y.1
     }
 

@@ -26,10 +26,7 @@ use crate::{err, range};
 use adhfit_afm::io::Staged;
 use adhfit_core::error::{Error, Result};
 use adhfit_core::si::{quantity, LENGTH_PREFIXES, VALUE_PREFIXES};
-use adhfit_fit::NuisanceKind;
-use adhfit_fit::fitted_points;
-use adhfit_fit::Objective;
-use adhfit_fit::FitReport;
+use adhfit_fit::{fitted_points, FitReport, NuisanceKind, Objective};
 
 /// Figure width [px].
 const WIDTH: u32 = 900;

@@ -12,7 +12,7 @@ pub(crate) struct Ticks {
 
 impl Ticks {
     /// The label of `v`.
-    pub fn label(&self, v: f64) -> String {
+    pub(crate) fn label(&self, v: f64) -> String {
         format!("{v:.*}", self.decimals)
     }
 }

@@ -6,8 +6,7 @@ use std::path::Path;
 
 use crate::lateral::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
 use adhfit_core::error::{Error, Result};
-use adhfit_fit::Objective;
-use adhfit_fit::{FitReport, readable};
+use adhfit_fit::{readable, FitReport, Objective};
 
 /// Samples of the fitted friction line.
 const LINE_POINTS: usize = 64;

@@ -1,9 +1,7 @@
 //! Readable tables of results for the terminal.
 
 use adhfit_afm::io::Scenario;
-use adhfit_core::impact::Start;
-use adhfit_core::impact::Summary;
-use adhfit_core::impact::{Options, Status};
+use adhfit_core::impact::{Options, Start, Status, Summary};
 use std::fmt::Write;
 
 /// A table of the characteristic points and rebound figures, one column per summary, in

@@ -93,10 +93,40 @@
 // Units are written in brackets ([N], [m]); they are not links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
-pub use adhfit_afm::{afm, io};
-pub use adhfit_core::{contact, error, impact, real, si};
+pub use adhfit_afm::afm;
+pub use adhfit_core::{contact, error, real, si};
 pub use adhfit_fit as fit;
 pub use adhfit_plot as plot;
 pub use adhfit_plot::table;
 
 pub use adhfit_core::{Error, Real, Result};
+
+/// The impact simulator ([`adhfit_core::impact`]). `scene` and `state` keep the paths the
+/// documentation used before the faces (`adhfit::impact::scene::Scene`).
+pub mod impact {
+    pub use adhfit_core::impact::*;
+
+    /// Scene and start: the same items as [`super::impact`]'s.
+    pub mod scene {
+        pub use adhfit_core::impact::{lift_start, lift_start_at_edge, Geometry, Scene, Start};
+    }
+
+    /// The state vector's index constants and the mode: the same items as [`super::impact`]'s.
+    pub mod state {
+        pub use adhfit_core::impact::{Mode, Stick, Vector, H, OM, VN, VX, X};
+    }
+}
+
+/// Files ([`adhfit_afm::io`]). `scenario` keeps the path the documentation used before the
+/// faces (`adhfit::io::scenario::Scenario`).
+pub mod io {
+    pub use adhfit_afm::io::*;
+
+    /// The scenario TOML: the same items as [`super::io`]'s.
+    pub mod scenario {
+        pub use adhfit_afm::io::{
+            Body, Contact, Impact, ImpactScene, Integration, IntegrationMethod, Scenario, Target,
+            TargetKind,
+        };
+    }
+}

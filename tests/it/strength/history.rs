@@ -3,12 +3,9 @@
 //! impact (the library's `TraceWriter` observer).
 
 use adhfit::contact::Model;
-use adhfit::fit::History;
-use adhfit::fit::{Experiment, Kind, Objective, Quantity};
-use adhfit::impact::Method;
-use adhfit::impact::{simulate, Options};
-use adhfit::io::read_history;
-use adhfit::io::TraceWriter;
+use adhfit::fit::{Experiment, History, Kind, Objective, Quantity};
+use adhfit::impact::{simulate, Method, Options};
+use adhfit::io::{read_history, TraceWriter};
 
 /// One history of a rebound-like pulse, written in three unit pairs: (time unit, units of it
 /// per second, force unit, units per newton). Values are exact decimal multiples so each file

@@ -7,11 +7,8 @@
 //! wrong law in `contact::path::path_force` cannot confirm itself.
 
 use adhfit::afm::ForceCurve;
-use adhfit::contact::{Model, NormalModel};
-use adhfit::contact::Params;
-use adhfit::contact::path_force;
-use adhfit::fit::CurveTarget;
-use adhfit::fit::{fit, Experiment, FitOptions, Kind, Objective, Quantity};
+use adhfit::contact::{path_force, Model, NormalModel, Params};
+use adhfit::fit::{fit, CurveTarget, Experiment, FitOptions, Kind, Objective, Quantity};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -19,7 +16,7 @@ use rand_distr::{Distribution, Normal};
 /// The few numbers the normal law needs, copied out of `Params` so that nothing else of the
 /// library is used: R_eff [m], E* [Pa], a_F0 [m], F_L [N], W [J].
 #[derive(Clone, Copy, Debug)]
-pub struct Law {
+pub(super) struct Law {
     pub r: f64,
     pub e_star: f64,
     pub a: f64,
@@ -30,7 +27,7 @@ pub struct Law {
 }
 
 impl Law {
-    pub fn of(p: &Params<f64>, model: NormalModel) -> Law {
+    pub(super) fn of(p: &Params<f64>, model: NormalModel) -> Law {
         Law {
             r: p.r_eff,
             e_star: p.e_star,
@@ -61,13 +58,13 @@ impl Law {
     }
 
     /// The force [N] at each overlap of the path `h` [m], in order.
-    pub fn path(&self, h: &[f64]) -> Vec<f64> {
+    pub(super) fn path(&self, h: &[f64]) -> Vec<f64> {
         let mut st = Cycle::default();
         h.iter().map(|&x| self.force(&mut st, x)).collect()
     }
 
     /// The force [N] at overlap `x` [m] next on a path whose history is `st` (updated).
-    pub fn force(&self, st: &mut Cycle, x: f64) -> f64 {
+    pub(super) fn force(&self, st: &mut Cycle, x: f64) -> f64 {
         if x <= -self.a {
             // Outside the range: no force, the cycle is over.
             *st = Cycle::default();
@@ -100,12 +97,12 @@ impl Law {
     }
 
     /// F_d = F_d0 (h_U − h)/h_U (eq. 8) [N].
-    pub fn dissipation(&self, h_u: f64, x: f64) -> f64 {
+    pub(super) fn dissipation(&self, h_u: f64, x: f64) -> f64 {
         self.f_d0(h_u) * (h_u - x) / h_u
     }
 
     /// Hertz (eq. 4) [N], 0 out of contact.
-    pub fn hertz_force(&self, x: f64) -> f64 {
+    pub(super) fn hertz_force(&self, x: f64) -> f64 {
         if x > 0.0 {
             self.hertz(x)
         } else {
@@ -114,7 +111,7 @@ impl Law {
     }
 
     /// h_U at which the loading force F_H − F_L equals `load` [N].
-    pub fn overlap_at(&self, load: f64) -> f64 {
+    pub(super) fn overlap_at(&self, load: f64) -> f64 {
         ((load + self.f_l) / (4.0 / 3.0 * self.e_star * self.r.sqrt())).powf(2.0 / 3.0)
     }
 }
@@ -123,7 +120,7 @@ impl Law {
 /// touched (None before contact), `out` whether that contact has ended (the next touch is a new
 /// cycle).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Cycle {
+pub(super) struct Cycle {
     pub h_u: Option<f64>,
     pub out: bool,
 }
@@ -132,7 +129,7 @@ pub struct Cycle {
 /// overlap where the load is `load` [N] and back, shifted by `contact` [m] in h and `offset`
 /// [N] in force, with white Gaussian noise of σ = `noise` [N] (seed `seed`).
 #[allow(clippy::too_many_arguments)]
-pub fn curve(
+pub(super) fn curve(
     law: &Law,
     load: f64,
     n: usize,
@@ -160,7 +157,7 @@ pub fn curve(
 }
 
 /// A force-curve experiment on an independent curve (σ known when `sigma` is given).
-pub fn experiment(c: ForceCurve, sigma: Option<f64>, slope: bool) -> Experiment {
+pub(super) fn experiment(c: ForceCurve, sigma: Option<f64>, slope: bool) -> Experiment {
     Experiment {
         name: c.name.clone(),
         weight: 1.0,

@@ -3,8 +3,7 @@
 
 use crate::common::{oblique, reference, run, start};
 use adhfit::contact::Model;
-use adhfit::impact::Method;
-use adhfit::impact::Options;
+use adhfit::impact::{Method, Options};
 
 /// AnD with µ = 0 is conservative (MODEL.md §6): the energy balance error of velocity Verlet is
 /// the method's global error, second order, so halving dt must divide it by at least about 4.

@@ -7,8 +7,7 @@
 
 use super::independent::{Cycle, Law};
 use crate::common::{dopri, oblique, reference, run, start};
-use adhfit::contact::Model;
-use adhfit::contact::Params;
+use adhfit::contact::{Model, Params};
 use adhfit::impact::Summary;
 
 /// What the simple integrator reports, the summary's points computed the same way (B = largest

@@ -5,7 +5,7 @@
 //! guess (`fit::guess`) and its fitting ranges (`fit::experiment`) are built on these.
 
 use crate::afm::curve::ForceCurve;
-pub use crate::afm::robust::median;
+pub(super) use crate::afm::robust::median;
 use crate::afm::robust::robust_scale;
 
 /// SI prefixes by power of ten (multiples of 3), for suggesting a unit.

@@ -16,28 +16,17 @@ pub use curve::{ForceCurve, Segments};
 
 // The face: what users outside this module need.
 pub use contact_point::estimate;
-pub use curve::Columns;
-pub use curve::MIN_POINTS;
-pub(crate) use curve::Naming;
-pub(crate) use curve::check;
-pub use curve::min_max;
-pub use features::check_units;
-pub use features::features;
-pub use features::noise_estimate;
-pub use friction_loop::loop_height;
-pub use friction_loop::stick_slope;
-pub use noise::NoiseEstimate;
-pub use noise::NoiseMethod;
-pub use noise::autocorrelation;
-pub use noise::baseline_noise;
+pub(crate) use curve::{check, Naming};
+pub use curve::{min_max, Columns, MIN_POINTS};
+pub use features::{check_units, features, noise_estimate};
+pub use friction_loop::{loop_height, stick_slope};
+pub use noise::{autocorrelation, baseline_noise, NoiseEstimate, NoiseMethod};
 pub use robust::median;
-pub use synth::SynthOptions;
-pub use synth::overlap_at_load;
-pub use synth::synthesize;
-pub use synth_lateral::LateralSynthOptions;
-pub use synth_lateral::synthesize_lateral;
-pub use synth_lateral::triangle;
-pub use synth_lateral::write_lateral_csv;
-pub use synth_map::Pattern;
-pub use synth_map::SynthMap;
-pub use synth_map::Variation;
+pub use synth::{overlap_at_load, synthesize, SynthOptions};
+pub use synth_lateral::{synthesize_lateral, triangle, write_lateral_csv, LateralSynthOptions};
+pub use synth_map::{Pattern, SynthMap, Variation};
+
+// Types that appear in the face (fields, arguments, results), so users can name them.
+pub use features::CurveFeatures;
+pub use noise::LongRun;
+pub use synth_lateral::SyntheticRecord;

@@ -14,11 +14,11 @@ use crate::afm::features::{features, noise_estimate};
 use crate::afm::robust::{median, robust_scale, CLIP};
 
 /// Number of autocorrelation lags reported (1..=LAGS).
-pub const LAGS: usize = 5;
+pub(super) const LAGS: usize = 5;
 
 /// Fewest baseline points from which σ and the autocorrelation are estimated; shorter
 /// baselines fall back to second differences.
-pub const MIN_BASELINE_POINTS: usize = 50;
+pub(super) const MIN_BASELINE_POINTS: usize = 50;
 
 /// The largest lag-1 autocorrelation used to choose the bandwidth: closer to 1 the baseline
 /// is drift, not noise.
@@ -106,7 +106,7 @@ impl NoiseEstimate {
 /// contact is the onset of repulsion of [`features`] (force noise `sigma` [N] as a floor of
 /// its σ), or its jump-in where that lies in the second half of the way to the onset (a deep
 /// noise point far out is not a jump-in).
-pub fn baseline_end(curve: &ForceCurve, sigma: f64) -> usize {
+pub(super) fn baseline_end(curve: &ForceCurve, sigma: f64) -> usize {
     let ha = &curve.h[..curve.retract_start.min(curve.h.len())];
     let Some(&first) = ha.first() else {
         return 0;
@@ -169,7 +169,7 @@ pub fn baseline_noise(curve: &ForceCurve) -> NoiseEstimate {
 /// instrument resolves a force more finely, and a noiseless (synthetic, or rounded) curve
 /// would otherwise be weighed with a σ of rounding errors (1e-21 N), against which any model
 /// misfits.
-pub fn resolution_floor(force: &[f64]) -> f64 {
+pub(super) fn resolution_floor(force: &[f64]) -> f64 {
     let (lo, hi) = (force.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
         (a.min(x), b.max(x))
     });
@@ -185,7 +185,7 @@ pub fn resolution_floor(force: &[f64]) -> f64 {
 /// shrunk below the white-noise ones. For AR(1) noise it tends to (1 + ρ)/(1 − ρ), for
 /// oscillating noise (negative ρ at some lags) it stays near 1 where the AR(1) formula would
 /// inflate.
-pub fn long_run_factor(x: &[f64]) -> LongRun {
+pub(super) fn long_run_factor(x: &[f64]) -> LongRun {
     let n = x.len();
     let rho = autocorrelation(x, 1)[0].clamp(-MAX_RHO, MAX_RHO);
     let alpha = 4.0 * rho * rho / ((1.0 - rho).powi(2) * (1.0 + rho).powi(2));

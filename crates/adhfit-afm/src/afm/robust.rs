@@ -25,7 +25,7 @@ pub fn median(v: &mut [f64]) -> f64 {
 /// settles. For normal data it is consistent and about 97 % efficient (the MAD alone is
 /// 37 % efficient: its σ would scatter 1.6 times as much); points farther out than the clip
 /// (spikes) do not count.
-pub fn robust_scale(r: &[f64]) -> f64 {
+pub(super) fn robust_scale(r: &[f64]) -> f64 {
     if r.is_empty() {
         return 0.0;
     }

@@ -6,9 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use crate::afm::curve::ForceCurve;
-use adhfit_core::contact::NormalModel;
-use adhfit_core::contact::Params;
-use adhfit_core::contact::path_force;
+use adhfit_core::contact::{path_force, NormalModel, Params};
 use adhfit_core::error::{Error, Result};
 
 /// What to synthesise.

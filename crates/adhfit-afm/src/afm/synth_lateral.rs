@@ -10,9 +10,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use adhfit_core::contact::{lateral_path, LateralContact, LateralRecord};
-use adhfit_core::contact::Model;
-use adhfit_core::contact::Params;
+use adhfit_core::contact::{lateral_path, LateralContact, LateralRecord, Model, Params};
 use adhfit_core::error::{Error, Result};
 
 /// How the records are made.
@@ -182,7 +180,7 @@ pub fn synthesize_lateral(
 }
 
 /// The columns of a lateral CSV, in order.
-pub const LATERAL_COLUMNS: [&str; 5] =
+pub(super) const LATERAL_COLUMNS: [&str; 5] =
     ["contact", "record", "x_m", "force_lat_N", "force_normal_N"];
 
 /// Writes `records` as a lateral CSV: the header [`LATERAL_COLUMNS`], a row per sample, floats

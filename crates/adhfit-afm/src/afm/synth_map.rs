@@ -47,7 +47,7 @@ pub struct SynthMap {
 }
 
 /// The largest map (1024 × 1024 cells).
-pub const MAX_CELLS: usize = 1 << 20;
+pub(super) const MAX_CELLS: usize = 1 << 20;
 
 /// Disc diameter and rim width as fractions of the map's shorter side.
 const DISC_DIAMETER: f64 = 0.6;

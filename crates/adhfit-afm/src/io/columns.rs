@@ -4,7 +4,7 @@
 //! units), and [`read_rows`] reads the rows into checked [`ForceCurve`]s (one per value of the
 //! curve column, else one), streaming, with the stride.
 
-use crate::afm::{check, Columns, ForceCurve, min_max, Naming};
+use crate::afm::{check, min_max, Columns, ForceCurve, Naming};
 use crate::io::format::ReadOptions;
 use crate::io::lines::{fields, Failure, Line, Lines};
 use crate::io::units::Dimension;

@@ -24,7 +24,7 @@ use crate::io::staged::Staged;
 use adhfit_core::error::{Error, Result};
 
 /// The columns, in order (the header line is them joined by commas).
-pub const COLUMNS: [&str; 7] = [
+pub(super) const COLUMNS: [&str; 7] = [
     "curve",
     "segment",
     "time_s",

@@ -46,8 +46,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::afm::{ContactPointMethod, RangeFrom};
-use crate::afm::Segments;
+use crate::afm::{ContactPointMethod, RangeFrom, Segments};
 use adhfit_core::error::Result;
 
 /// The file as written.

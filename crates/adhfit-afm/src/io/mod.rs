@@ -37,35 +37,40 @@ pub use trace::TraceWriter;
 
 // The face: what users outside this module need.
 pub use convert::convert;
-pub use experiment::CurveEntry;
-pub use experiment::ExperimentFile;
-pub use history::ForceHistory;
-pub use history::read_history;
-pub use info::JSON_TAIL;
-pub use info::Missing;
-pub use info::json_curve;
-pub use info::json_head;
-pub use info::table_head;
-pub use info::table_row;
-pub use jpk::Calibration;
-pub use jpk::ForceMapWriter;
-pub use jpk::JpkCurve;
-pub use jpk::MapLayout;
-pub use jpk::Segment;
-pub use jpk::Style;
-pub use jpk::WriteCurve;
-pub use jpk::WriteSegment;
-pub use jpk::read_jpk_force;
-pub use jpk::write_force;
-pub use jpk::write_force_map;
-pub use jpk::export::JpkHeights;
-pub use jpk::export::write_curve_map;
+pub use experiment::{CurveEntry, ExperimentFile};
+pub use history::{read_history, ForceHistory};
+pub use info::{json_curve, json_head, table_head, table_row, Missing, JSON_TAIL};
+pub use jpk::export::{write_curve_map, JpkHeights};
+pub use jpk::{
+    read_jpk_force, write_force, write_force_map, Calibration, ForceMapWriter, JpkCurve, MapLayout,
+    Segment, Style, WriteCurve, WriteSegment,
+};
 pub use lateral::LateralFileContact;
 pub use probe::HysteresisValue;
-pub use registry::Recognised;
-pub use registry::recognise;
-pub use scenario::ImpactScene;
-pub use scenario::IntegrationMethod;
-pub use scenario::TargetKind;
+pub use registry::{recognise, Recognised};
+pub use scenario::{ImpactScene, IntegrationMethod, TargetKind};
 pub use staged::Staged;
 pub use trace::HEADER;
+
+// Types that appear in the face (fields, arguments, results), so users can name them.
+pub use convert::Converted;
+pub use experiment::CriticalEntry;
+pub use experiment::FitSection;
+pub use experiment::HistoryEntry;
+pub use experiment::ImpactEntry;
+pub use experiment::LateralEntry;
+pub use jpk::curve::JpkFile;
+pub use jpk::curve::JpkKind;
+pub use jpk::export::MapWritten;
+pub use jpk::segment::SegmentInfo;
+pub use lateral::LateralColumns;
+pub use lateral::LateralFileRecord;
+pub use probe::AdhesionSection;
+pub use probe::ProbeMaterial;
+pub use probe::ProbeSection;
+pub use probe::SampleSection;
+pub use scenario::Body;
+pub use scenario::Contact;
+pub use scenario::Impact;
+pub use scenario::Integration;
+pub use scenario::Target;

@@ -126,7 +126,7 @@ pub struct ProbeSample {
 }
 
 /// The default sample Poisson ratio: 0.5, incompressible (cells, gels, most soft samples).
-pub const DEFAULT_SAMPLE_POISSON: f64 = 0.5;
+pub(super) const DEFAULT_SAMPLE_POISSON: f64 = 0.5;
 
 /// A probe–sample description as a front end gives it: an optional file and values that
 /// override it (the flags `--radius`, `--poisson`, `--probe-modulus`, `--probe-poisson`).

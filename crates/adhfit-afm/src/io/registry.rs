@@ -22,16 +22,17 @@ const FORMATS: [Format; 2] = [afmformats::FORMAT, csv::FORMAT];
 
 /// The extensions of text curve files, lower case without the dot: `csv`, `tsv`, `tab` and
 /// `txt`.
-pub const CURVE_EXTENSIONS: [&str; 4] = ["csv", "tsv", "tab", "txt"];
+pub(super) const CURVE_EXTENSIONS: [&str; 4] = ["csv", "tsv", "tab", "txt"];
 
 /// What adhfit reads, for the message about a file it does not.
-pub const READS: &str = "JPK .jpk-force, .jpk-force-map, .jpk-qi-data and .jpk-qi-series files; \
+pub(super) const READS: &str =
+    "JPK .jpk-force, .jpk-force-map, .jpk-qi-data and .jpk-qi-series files; \
     afmformats .tab exports; CSV/TSV tables with unit-suffixed headers (h_nm, force_nN, …)";
 
 /// Whether `path`'s extension (any case) is a text curve extension ([`CURVE_EXTENSIONS`]) or
 /// a JPK one (`jpk-force`, `jpk-force-map`, `jpk-qi-data`, `jpk-qi-series`): what
 /// `fit --batch DIR` picks up.
-pub fn is_curve_file(path: &Path) -> bool {
+pub(super) fn is_curve_file(path: &Path) -> bool {
     extension(path).is_some_and(|x| CURVE_EXTENSIONS.contains(&x.as_str()) || jpk_extension(&x))
 }
 

@@ -3,12 +3,13 @@
 //! Closed choices (`target.kind`, `impact.scene`, `integration.method`) are enums: an unknown
 //! value is refused by the TOML reader, naming the file, line and column.
 
-use adhfit_core::contact::Model;
-use adhfit_core::contact::{effective_modulus, mindlin_shear_modulus, non_negative, Params, positive};
+use adhfit_core::contact::{
+    effective_modulus, mindlin_shear_modulus, non_negative, positive, Model, Params,
+};
 use adhfit_core::error::{Error, Result};
-use adhfit_core::impact::Method;
-use adhfit_core::impact::{Geometry, Scene, Start};
-use adhfit_core::impact::{Options, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION};
+use adhfit_core::impact::{
+    Geometry, Method, Options, Scene, Start, DEFAULT_TOLERANCE, DEFAULT_VERLET_FRACTION,
+};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

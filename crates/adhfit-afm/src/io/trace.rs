@@ -1,8 +1,6 @@
 //! The time history of an impact, streamed as CSV rows to any writer (never held in memory).
 
-use adhfit_core::impact::EventKind;
-use adhfit_core::impact::{Mode, OM, VN, VX, X};
-use adhfit_core::impact::{Observer, Sample};
+use adhfit_core::impact::{EventKind, Mode, Observer, Sample, OM, VN, VX, X};
 use adhfit_core::real::Real;
 use std::io::Write;
 
@@ -100,7 +98,7 @@ impl<T: Real, W: Write> Observer<T> for TraceWriter<W> {
 }
 
 /// The name of an event in traces: the characteristic point's letter where there is one.
-pub fn event_name(kind: EventKind) -> &'static str {
+pub(super) fn event_name(kind: EventKind) -> &'static str {
     match kind {
         EventKind::Start => "S",
         EventKind::ContactStart => "L",

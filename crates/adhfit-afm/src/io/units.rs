@@ -4,7 +4,7 @@
 
 /// What a column measures, and so which base unit its suffix must end in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Dimension {
+pub(super) enum Dimension {
     /// Lengths: m, mm, um, nm, pm.
     Length,
     /// Forces: N, mN, uN, nN, pN.
@@ -25,7 +25,7 @@ impl Dimension {
 
     /// The number of `unit`s in one SI unit (1e9 for `nm`), for a lower-case unit; `None`
     /// if `unit` is not this dimension's base unit with a known prefix.
-    pub fn per_si(self, unit: &str) -> Option<f64> {
+    pub(super) fn per_si(self, unit: &str) -> Option<f64> {
         match unit.strip_suffix(self.base())? {
             "" => Some(1.0),
             "m" => Some(1e3),
@@ -37,7 +37,7 @@ impl Dimension {
     }
 
     /// The accepted units as written in messages, e.g. `m, mm, um, nm, pm`.
-    pub fn units(self) -> &'static str {
+    pub(super) fn units(self) -> &'static str {
         match self {
             Dimension::Length => "m, mm, um, nm, pm",
             Dimension::Force => "N, mN, uN, nN, pN",

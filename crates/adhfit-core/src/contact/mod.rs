@@ -26,12 +26,8 @@ pub use params::Params;
 pub use tangential::{friction_limit, return_map, tangential_stiffness, Effective, ReturnMap};
 
 // The face: what users outside this module need.
-pub use params::HERTZ_TIME_FACTOR;
-pub use params::compliance;
-pub use params::effective_modulus;
-pub use params::effective_modulus_with;
-pub use params::mindlin_shear_modulus;
-pub use params::non_negative;
-pub use params::positive;
-pub use path::path_force;
-pub use path::path_force_into;
+pub use params::{
+    compliance, effective_modulus, effective_modulus_with, mindlin_shear_modulus, non_negative,
+    positive, HERTZ_TIME_FACTOR,
+};
+pub use path::{path_force, path_force_into};

@@ -10,7 +10,7 @@ use crate::impact::state::{DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
 
 /// Characteristic scales of a scene for the adaptive error norm and the step limits.
 #[derive(Clone, Copy, Debug)]
-pub struct Scales {
+pub(super) struct Scales {
     /// Hertz contact time at the arrival speed [s].
     pub contact_time: f64,
     /// Error scale per state component.
@@ -21,7 +21,7 @@ pub struct Scales {
 
 impl Scales {
     /// Scales of `scene` started at `start`.
-    pub fn new(scene: &Scene<f64>, start: &Start<f64>, opts: &Options) -> Result<Self> {
+    pub(super) fn new(scene: &Scene<f64>, start: &Start<f64>, opts: &Options) -> Result<Self> {
         let p = &scene.params;
         let contact_time = scene.contact_time_scale(start)?;
         let v = scene
@@ -75,7 +75,7 @@ impl Scales {
 /// rate in slip, −(dF_crit/dh) ḣ / k_T, grows like 1/sqrt(h) near h = 0 where the limit has a
 /// hysteresis term: under error control it forced steps of 1e-14 s at every contact start
 /// and end. It is integrated along the steps the dynamics choose, outside the error norm.
-pub fn error_norm(err: &[f64; N], s: &Scales, tol: f64, dim: usize) -> f64 {
+pub(super) fn error_norm(err: &[f64; N], s: &Scales, tol: f64, dim: usize) -> f64 {
     err[..dim]
         .iter()
         .zip(&s.component[..dim])
@@ -88,7 +88,7 @@ pub fn error_norm(err: &[f64; N], s: &Scales, tol: f64, dim: usize) -> f64 {
 /// controller on the error norm (β = 0.04, as Hairer's DOPRI5), no growth right after a
 /// rejection, and an underflow limit at 1e-14 of the contact time.
 #[derive(Clone, Copy, Debug)]
-pub struct StepControl {
+pub(super) struct StepControl {
     /// The step the next trial takes [s] (before an observer's output time shortens it).
     pub dt: f64,
     /// Largest step [s]: a tenth of the contact time.
@@ -105,7 +105,7 @@ impl StepControl {
     /// The controller for `method` on a scene with `scales`: Verlet's step checked against
     /// the contact time, Dormand–Prince's tolerance checked and a first step of 1e-3 of the
     /// contact time.
-    pub fn new(method: &Method, scales: &Scales) -> Result<Self> {
+    pub(super) fn new(method: &Method, scales: &Scales) -> Result<Self> {
         let dt_max = MAX_STEP_FRACTION * scales.contact_time;
         let dt = match *method {
             Method::Verlet { dt } => {
@@ -149,7 +149,7 @@ impl StepControl {
     /// A trial of size `dt_try` was rejected with error norm `err` (> 1 or not finite): the
     /// step shrinks to between 0.2 and 0.9 of it. Returns the new step [s], or `None` when it
     /// fell below the underflow limit.
-    pub fn reject(&mut self, dt_try: f64, err: f64) -> Option<f64> {
+    pub(super) fn reject(&mut self, dt_try: f64, err: f64) -> Option<f64> {
         self.rejected_last = true;
         self.dt = dt_try;
         self.dt *= if err.is_finite() {
@@ -162,7 +162,7 @@ impl StepControl {
 
     /// A trial was accepted with error norm `err` (≤ 1): returns the factor (0.2 to 10, at
     /// most 1 right after a rejection) by which the following step may grow.
-    pub fn accept(&mut self, err: f64) -> f64 {
+    pub(super) fn accept(&mut self, err: f64) -> f64 {
         let fac = err.max(1e-10).powf(0.17) / self.err_old.powf(0.04) / 0.9;
         let mut grow = (1.0 / fac).clamp(0.2, 10.0);
         if self.rejected_last {
@@ -174,7 +174,7 @@ impl StepControl {
     }
 
     /// Grows the step by `factor` (from [`StepControl::accept`]), up to the largest step.
-    pub fn grow(&mut self, factor: f64) {
+    pub(super) fn grow(&mut self, factor: f64) {
         self.dt = (self.dt * factor).min(self.dt_max);
     }
 }

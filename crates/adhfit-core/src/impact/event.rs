@@ -1,8 +1,7 @@
 //! Events: the points where the law changes or a characteristic point is reached. The
 //! integrator locates each one as a root of an event function g(y) of the state.
 
-use crate::contact::FrictionLimit;
-use crate::contact::Branch;
+use crate::contact::{Branch, FrictionLimit};
 use crate::impact::dynamics::Forces;
 use crate::impact::scene::Scene;
 use crate::impact::state::{Mode, Stick, Vector, H, VN};
@@ -93,7 +92,7 @@ impl EventKind {
 
 /// The events that can end the current piece of smooth motion, at most 8.
 #[derive(Clone, Copy, Debug)]
-pub struct EventSet {
+pub(super) struct EventSet {
     kinds: [EventKind; 8],
     len: usize,
 }
@@ -105,13 +104,13 @@ impl EventSet {
     }
 
     /// The events as a slice.
-    pub fn as_slice(&self) -> &[EventKind] {
+    pub(super) fn as_slice(&self) -> &[EventKind] {
         &self.kinds[..self.len]
     }
 }
 
 /// The events watched in `mode`.
-pub fn active<T: Real>(scene: &Scene<T>, mode: &Mode<T>) -> EventSet {
+pub(super) fn active<T: Real>(scene: &Scene<T>, mode: &Mode<T>) -> EventSet {
     let mut set = EventSet {
         kinds: [EventKind::Start; 8],
         len: 0,
@@ -152,7 +151,7 @@ pub fn active<T: Real>(scene: &Scene<T>, mode: &Mode<T>) -> EventSet {
 
 /// The event function g of `kind` at state `y` with forces `f` (the event is g = 0).
 #[inline]
-pub fn value<T: Real>(
+pub(super) fn value<T: Real>(
     kind: EventKind,
     scene: &Scene<T>,
     mode: &Mode<T>,

@@ -7,7 +7,7 @@ use crate::real::{c, Real};
 
 /// A located root.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Root {
+pub(super) struct Root {
     /// The root [s from the step start], on the far side of the zero.
     pub tau: f64,
     /// Evaluations of g spent (each is one step of the method).
@@ -19,7 +19,7 @@ pub struct Root {
 /// root (g there is zero or past it), so the located state has crossed the event and the
 /// event is not found again by the next step. Iterates until the bracket is narrower than
 /// `xtol` (or 4 ulp of its end), at most 100 times.
-pub fn locate(mut g: impl FnMut(f64) -> f64, dt: f64, g0: f64, g1: f64, xtol: f64) -> Root {
+pub(super) fn locate(mut g: impl FnMut(f64) -> f64, dt: f64, g0: f64, g1: f64, xtol: f64) -> Root {
     let mut evaluations = 0;
     if g1 == 0.0 {
         return Root {
@@ -72,7 +72,7 @@ pub fn locate(mut g: impl FnMut(f64) -> f64, dt: f64, g0: f64, g1: f64, xtol: f6
 
 /// Central difference (g(τ + d) − g(τ − d)) / 2d: the slope g′ of the event function at a
 /// located root, for [`lift`].
-pub fn slope(mut g: impl FnMut(f64) -> f64, tau: f64, d: f64) -> f64 {
+pub(super) fn slope(mut g: impl FnMut(f64) -> f64, tau: f64, d: f64) -> f64 {
     (g(tau + d) - g(tau - d)) / (2.0 * d)
 }
 
@@ -80,7 +80,7 @@ pub fn slope(mut g: impl FnMut(f64) -> f64, tau: f64, d: f64) -> f64 {
 /// real part ≈ 0, its derivative parts g_ε) and its real slope g′ there: one Newton step
 /// τ ← τ − g/g′, exact for the (linear) derivative parts, τ_ε = −g_ε/g′. The real part is kept
 /// at `tau`, on the located side of the root; only the derivative parts are corrected.
-pub fn lift<T: Real>(tau: f64, g: T, slope: f64) -> T {
+pub(super) fn lift<T: Real>(tau: f64, g: T, slope: f64) -> T {
     let mut tau_t: T = c(tau);
     tau_t -= g / slope;
     tau_t -= c::<T>(tau_t.re() - tau);

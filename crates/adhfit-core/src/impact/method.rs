@@ -52,7 +52,7 @@ impl Method {
 }
 
 /// One step result.
-pub struct Stepped<T> {
+pub(super) struct Stepped<T> {
     /// The state after the step.
     pub y: Vector<T>,
     /// Forces and rates at the new state.
@@ -63,7 +63,7 @@ pub struct Stepped<T> {
 
 /// One step of size `tau` from `y0` (whose evaluation is `e0`) in `mode`.
 #[inline]
-pub fn step<T: Real>(
+pub(super) fn step<T: Real>(
     method: &Method,
     scene: &Scene<T>,
     mode: &Mode<T>,
@@ -80,7 +80,7 @@ pub fn step<T: Real>(
 /// Velocity Verlet: positions with the old acceleration, forces at the new positions, velocities
 /// with the mean acceleration. The tangential spring integrates dF_T = −k_T dδ with the mean
 /// stiffness over the position increment dδ; the work integrals use the trapezoidal rule.
-pub fn verlet<T: Real>(
+pub(super) fn verlet<T: Real>(
     scene: &Scene<T>,
     mode: &Mode<T>,
     y0: &Vector<T>,
@@ -157,7 +157,7 @@ const E7: f64 = -1.0 / 40.0;
 
 /// Dormand–Prince 5(4) step (first same as last: `k1` is the rate at `y0`). Stage times are
 /// implicit: the equations are autonomous.
-pub fn dopri5<T: Real>(
+pub(super) fn dopri5<T: Real>(
     scene: &Scene<T>,
     mode: &Mode<T>,
     y0: &Vector<T>,

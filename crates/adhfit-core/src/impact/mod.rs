@@ -46,13 +46,22 @@ pub use summary::{Summary, SummaryRecorder, WorkReport};
 pub use times::EventTimes;
 
 // The face: what users outside this module need.
-pub use record::Mark;
-pub use record::Recorder;
-pub use scene::Geometry;
-pub use scene::lift_start;
-pub use scene::lift_start_at_edge;
-pub use state::H;
-pub use state::OM;
-pub use state::VN;
-pub use state::VX;
-pub use state::X;
+pub use record::{Mark, Recorder};
+pub use scene::{lift_start, lift_start_at_edge, Geometry};
+pub use state::{H, OM, VN, VX, X};
+
+// Types that appear in the face (fields, arguments, results), so users can name them.
+pub use dynamics::Eval;
+pub use dynamics::Forces;
+pub use event::Direction;
+pub use state::Stick;
+pub use summary::Energy;
+pub use summary::PointA;
+pub use summary::PointB;
+pub use summary::PointC;
+pub use summary::PointG;
+pub use summary::PointHF;
+pub use summary::PointT;
+pub use summary::Points;
+pub use summary::Rebound;
+pub use summary::Transition;

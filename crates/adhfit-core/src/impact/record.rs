@@ -49,7 +49,7 @@ pub struct Mark {
 }
 
 /// The points of `p` that exist, as marks in the order L, U, B, F, C, G, A, D.
-pub fn marks(p: &Points) -> Vec<Mark> {
+pub(super) fn marks(p: &Points) -> Vec<Mark> {
     [
         ("L", p.L.map(|x| x.t)),
         ("U", p.U.map(|x| x.t)),

@@ -1,7 +1,6 @@
 //! What is simulated: the contact parameters, the model and which degrees of freedom exist.
 
-use crate::contact::Model;
-use crate::contact::Params;
+use crate::contact::{Model, Params};
 use crate::error::{Error, Result};
 use crate::impact::state::{Vector, H, N, N_NORMAL, OM, VN, VX};
 use crate::real::{c, Real};

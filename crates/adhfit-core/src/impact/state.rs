@@ -8,25 +8,25 @@ pub const H: usize = 0;
 /// Normal velocity ḣ [m/s], positive toward the plane (= −v_z).
 pub const VN: usize = 1;
 /// Work done by the normal force on the particle [J] (∫ F_N v_z dt).
-pub const WN: usize = 2;
+pub(super) const WN: usize = 2;
 /// Tangential position x [m].
 pub const X: usize = 3;
 /// Tangential velocity ẋ [m/s].
 pub const VX: usize = 4;
 /// Rotation angle θ about y [rad].
-pub const TH: usize = 5;
+pub(super) const TH: usize = 5;
 /// Angular velocity ω about y [rad/s].
 pub const OM: usize = 6;
 /// Tangential spring force F_T [N] (the integrated state while sticking).
-pub const FT: usize = 7;
+pub(super) const FT: usize = 7;
 /// Elastic tangential displacement δ_el [m] (∫ −dF_T / k_T over the contact).
-pub const DEL: usize = 8;
+pub(super) const DEL: usize = 8;
 /// Work done by the tangential force and its torque on the particle [J] (∫ F_T v_c dt).
-pub const WT: usize = 9;
+pub(super) const WT: usize = 9;
 /// Length of the full state vector.
-pub const N: usize = 10;
+pub(super) const N: usize = 10;
 /// Number of leading components a normal-only scene integrates.
-pub const N_NORMAL: usize = 3;
+pub(super) const N_NORMAL: usize = 3;
 
 /// The state vector (see the index constants; a normal-only scene uses the first
 /// [`N_NORMAL`] components only).

@@ -3,8 +3,7 @@
 //! stuck verdict at a maximum overlap, stick/slip changes) and says whether the run goes on,
 //! and [`decide_stick`] chooses the tangential mode a contact starts in.
 
-use crate::contact::NormalModel;
-use crate::contact::{dissipation_amplitude, outgoing_potential, Branch};
+use crate::contact::{dissipation_amplitude, outgoing_potential, Branch, NormalModel};
 use crate::impact::dynamics::Forces;
 use crate::impact::event::EventKind;
 use crate::impact::options::Options;
@@ -15,7 +14,7 @@ use crate::real::{sign_re, Real};
 
 /// Where the run goes after an event.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Flow {
+pub(super) enum Flow {
     /// The motion goes on in the new mode.
     Continue,
     /// The run ends with this status.
@@ -24,7 +23,7 @@ pub enum Flow {
 
 /// Puts the event variable exactly on its value (h = 0, ḣ = 0, h = h_U, h = −a_F0): it holds
 /// identically in the parameters, so its derivative parts vanish too.
-pub fn snap<T: Real>(kind: EventKind, scene: &Scene<T>, mode: &Mode<T>, y: &mut Vector<T>) {
+pub(super) fn snap<T: Real>(kind: EventKind, scene: &Scene<T>, mode: &Mode<T>, y: &mut Vector<T>) {
     match kind {
         EventKind::ContactStart | EventKind::ContactEnd => y[H] = T::zero(),
         EventKind::RangeExit => y[H] = -scene.params.a_f0,
@@ -41,7 +40,7 @@ pub fn snap<T: Real>(kind: EventKind, scene: &Scene<T>, mode: &Mode<T>, y: &mut 
 /// Applies the law change of event `kind` to the mode (and the tangential state), given the
 /// forces `f` just before it; says whether the run goes on or ends (a stuck verdict, a rebound
 /// decided with `stop_at_verdict`, the range left).
-pub fn transition<T: Real>(
+pub(super) fn transition<T: Real>(
     kind: EventKind,
     scene: &Scene<T>,
     mode: &mut Mode<T>,
@@ -120,7 +119,7 @@ pub fn transition<T: Real>(
 /// F_T = 0: stick if the limit is positive or the contact point does not move; otherwise slip
 /// iff the stick trial k_T |v_c| grows faster than the limit dF_T,crit/dt (at h = 0 both
 /// vanish like sqrt(h), and their ratio 8 G_eff |v_c| / (2 µ E* ḣ) decides).
-pub fn decide_stick<T: Real>(scene: &Scene<T>, mode: &Mode<T>, y: &Vector<T>) -> Stick {
+pub(super) fn decide_stick<T: Real>(scene: &Scene<T>, mode: &Mode<T>, y: &Vector<T>) -> Stick {
     let p = &scene.params.re();
     let probe = Mode {
         stick: Some(Stick::Stick),

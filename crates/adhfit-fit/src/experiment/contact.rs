@@ -14,9 +14,9 @@ use serde::Serialize;
 
 use crate::experiment::force_curve::CurveTarget;
 use crate::report::ContactPoint;
-use adhfit_afm::afm::estimate;
-pub use adhfit_afm::afm::{ContactEstimate, ContactPointMethod, RangeFrom};
-use adhfit_afm::afm::MIN_POINTS;
+pub(crate) use adhfit_afm::afm::ContactEstimate;
+use adhfit_afm::afm::{estimate, MIN_POINTS};
+pub use adhfit_afm::afm::{ContactPointMethod, RangeFrom};
 use adhfit_core::error::{Error, Result};
 
 /// The contact-point settings of one curve.

@@ -9,7 +9,7 @@ use adhfit_core::real::Real;
 
 /// The [`Measurement`] view of a measured critical velocity v ± σ [m/s].
 #[derive(Clone, Copy, Debug)]
-pub struct CriticalVelocity<'a>(pub &'a Measured);
+pub(crate) struct CriticalVelocity<'a>(pub &'a Measured);
 
 impl Measurement for CriticalVelocity<'_> {
     fn kind_name(&self) -> &'static str {

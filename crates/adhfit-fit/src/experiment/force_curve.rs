@@ -11,11 +11,10 @@ use crate::experiment::measurement::{
 };
 use crate::experiment::range::{FitRange, Segments};
 use crate::report::Nuisance;
-use adhfit_afm::afm::{ForceCurve, min_max};
-use adhfit_afm::afm::{check_units, features};
-use adhfit_afm::afm::{baseline_noise, NoiseEstimate, NoiseMethod};
-use adhfit_core::contact::Params;
-use adhfit_core::contact::path_force_into;
+use adhfit_afm::afm::{
+    baseline_noise, check_units, features, min_max, ForceCurve, NoiseEstimate, NoiseMethod,
+};
+use adhfit_core::contact::{path_force_into, Params};
 use adhfit_core::error::Result;
 use adhfit_core::real::{c, Real};
 

@@ -4,10 +4,7 @@
 use crate::experiment::measurement::{Context, Measurement, PointColumns, Values};
 use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result, SimulationFailure};
-use adhfit_core::impact::EventKind;
-use adhfit_core::impact::Start;
-use adhfit_core::impact::{Mode, Vector};
-use adhfit_core::impact::{integrate, Observer, Sample, Status};
+use adhfit_core::impact::{integrate, EventKind, Mode, Observer, Sample, Start, Status, Vector};
 use adhfit_core::real::Real;
 
 /// A sampled time history of one impact.
@@ -130,7 +127,7 @@ impl Measurement for History {
 /// because the time itself carries derivative parts after located events, the state is moved
 /// back to the fixed time to first order, y(t_k) = y(t) − ẏ (t − t_k), exact for the
 /// derivative parts since the real part of t − t_k is zero.
-pub struct Samples<'a, T> {
+pub(crate) struct Samples<'a, T> {
     t: &'a [f64],
     next: usize,
     f_n: Vec<T>,
@@ -139,7 +136,7 @@ pub struct Samples<'a, T> {
 
 impl<'a, T: Real> Samples<'a, T> {
     /// An observer of the sample times of `h`.
-    pub fn new(h: &'a History) -> Self {
+    pub(crate) fn new(h: &'a History) -> Self {
         Samples {
             t: &h.t,
             next: 0,

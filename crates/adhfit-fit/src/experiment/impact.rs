@@ -7,10 +7,7 @@ use crate::experiment::measured::Measured;
 use crate::experiment::measurement::{Context, Measurement, PointColumns, Values};
 use adhfit_core::contact::Params;
 use adhfit_core::error::{Error, Result, SimulationFailure};
-use adhfit_core::impact::Start;
-use adhfit_core::impact::{OM, VN, VX};
-use adhfit_core::impact::EventTimes;
-use adhfit_core::impact::{integrate, Status};
+use adhfit_core::impact::{integrate, EventTimes, Start, Status, OM, VN, VX};
 use adhfit_core::real::Real;
 
 /// An observable of one impact at its end (rebound), MODEL.md §5.
@@ -42,7 +39,7 @@ impl Observable {
 /// The [`Measurement`] view of an impact experiment
 /// ([`Kind::Impact`](crate::experiment::Kind::Impact)).
 #[derive(Clone, Copy, Debug)]
-pub struct Impact<'a> {
+pub(crate) struct Impact<'a> {
     /// Initial condition.
     pub start: &'a Start<f64>,
     /// Observables with their measured values.

@@ -19,13 +19,11 @@ use serde::Serialize;
 use crate::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
-use adhfit_afm::afm::noise_estimate;
-use adhfit_afm::afm::{loop_height, stick_slope};
+use adhfit_afm::afm::{loop_height, noise_estimate, stick_slope};
 use adhfit_afm::io::LateralFileContact;
-use adhfit_core::contact::{friction_force, lateral_path, LateralContact, RecordResponse};
-use adhfit_core::contact::LoadControl;
-use adhfit_core::contact::Branch;
-use adhfit_core::contact::Params;
+use adhfit_core::contact::{
+    friction_force, lateral_path, Branch, LateralContact, LoadControl, Params, RecordResponse,
+};
 use adhfit_core::error::{Error, Result};
 use adhfit_core::real::{c, Real};
 
@@ -46,7 +44,7 @@ pub struct LateralTarget {
 
 /// What a record's data say about the start (`fit::guess` combines them over experiments).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LateralClue {
+pub(crate) struct LateralClue {
     /// The record's normal load set point [N].
     pub load: f64,
     /// Whether the record sits on the loading branch by its place in the contact (the first
@@ -202,7 +200,7 @@ impl LateralTarget {
 
 /// Refuses a lever's lateral stiffness k [N/m] that is not finite and > 0 (an experiment
 /// file's `k_lat_n_m`, `--k-lat`); the reason otherwise.
-pub fn check_lateral_stiffness(k: f64) -> std::result::Result<(), String> {
+pub(crate) fn check_lateral_stiffness(k: f64) -> std::result::Result<(), String> {
     match k.is_finite() && k > 0.0 {
         true => Ok(()),
         false => Err(format!(
@@ -212,7 +210,7 @@ pub fn check_lateral_stiffness(k: f64) -> std::result::Result<(), String> {
 }
 
 /// `loading` or `unloading`.
-pub fn branch_name<T>(b: &Branch<T>) -> &'static str {
+pub(crate) fn branch_name<T>(b: &Branch<T>) -> &'static str {
     match b {
         Branch::Unloading { .. } => "unloading",
         _ => "loading",

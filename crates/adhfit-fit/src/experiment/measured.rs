@@ -16,7 +16,7 @@ pub struct Measured {
 
 /// Relative σ of a critical sticking velocity given without one (`--vcrit V`, Python
 /// `vcrit=V`): 1 %.
-pub const CRITICAL_VELOCITY_RELATIVE_SIGMA: f64 = 0.01;
+pub(crate) const CRITICAL_VELOCITY_RELATIVE_SIGMA: f64 = 0.01;
 
 impl Measured {
     /// A critical sticking velocity v [m/s] ± σ [m/s]; without σ, σ =

@@ -7,8 +7,7 @@ use crate::report::Nuisance;
 use adhfit_afm::afm::NoiseEstimate;
 use adhfit_core::contact::Params;
 use adhfit_core::error::Result;
-use adhfit_core::impact::{lift_start_at_edge, Scene, Start};
-use adhfit_core::impact::Options;
+use adhfit_core::impact::{lift_start_at_edge, Options, Scene, Start};
 use adhfit_core::real::Real;
 
 /// What a prediction runs in: the fit's scene (model, geometry; its parameters are the fixed
@@ -42,7 +41,7 @@ impl Context<'_> {
 
 /// The values an experiment is fitted to, all of them (before a fitting range).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Values {
+pub(crate) struct Values {
     /// Measured values, in model order [data units].
     pub data: Vec<f64>,
     /// sqrt(w)/σ per value [1/data unit].
@@ -58,7 +57,7 @@ pub struct Values {
 
 /// What one experiment says about the starting parameters and its own nuisances.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Clues {
+pub(crate) struct Clues {
     /// Jump-in force F_L [N].
     pub f_l: Option<f64>,
     /// The deepest jump-in [N] the curve's noise could hide (5σ, the detection threshold of
@@ -84,7 +83,7 @@ pub struct Clues {
 /// The derivative of every fitted value with respect to one nuisance that enters linearly
 /// (its Jacobian column in closed form, before scaling).
 #[derive(Clone, Debug, PartialEq)]
-pub struct LinearColumn {
+pub(crate) struct LinearColumn {
     /// Which nuisance coordinate (0-based within the experiment).
     pub nuisance: usize,
     /// ∂value/∂nuisance [data unit per SI unit] of each fitted value.
@@ -93,7 +92,7 @@ pub struct LinearColumn {
 
 /// The descriptive columns of one point in the `--curves` CSV.
 #[derive(Clone, Debug, PartialEq)]
-pub struct PointColumns {
+pub(crate) struct PointColumns {
     /// Segment or component (`approach`, `f_n`, an observable's name, or empty).
     pub segment: String,
     /// Abscissa (data overlap [m], sample time [s]) or empty.
@@ -108,7 +107,7 @@ pub struct PointColumns {
 
 /// One kind of experiment. Defaults fit a kind without nuisance parameters, fitting every
 /// value, with nothing to say about the starting point.
-pub trait Measurement {
+pub(crate) trait Measurement {
     /// The kind's name in reports: `force_curve`, `critical_velocity`, `impact`, `history`.
     fn kind_name(&self) -> &'static str;
 

@@ -7,24 +7,25 @@
 //! variant and one dispatch line. A curve's fitting range ([`range`]) and contact-point
 //! settings ([`contact`]) have their own files.
 
-pub mod contact;
-pub mod critical;
-pub mod dispatch;
-pub mod force_curve;
-pub mod history;
-pub mod impact;
-pub mod lateral;
-pub mod measured;
-pub mod measurement;
-pub mod range;
+pub(crate) mod contact;
+pub(crate) mod critical;
+pub(crate) mod dispatch;
+pub(crate) mod force_curve;
+pub(crate) mod history;
+pub(crate) mod impact;
+pub(crate) mod lateral;
+pub(crate) mod measured;
+pub(crate) mod measurement;
+pub(crate) mod range;
 
-pub use contact::{ContactPointMethod, ContactPointSource, ContactSettings, RangeFrom};
+pub(crate) use contact::ContactSettings;
+pub use contact::{ContactPointMethod, RangeFrom};
 pub(crate) use dispatch::dispatch;
 pub use dispatch::{Experiment, Kind};
-pub use force_curve::{CurveTarget, NuisanceKind};
+pub use force_curve::CurveTarget;
 pub use history::History;
 pub use impact::Observable;
-pub use lateral::{LateralClue, LateralFit, LateralTarget, RecordFit};
-pub use measured::{Measured, CRITICAL_VELOCITY_RELATIVE_SIGMA};
-pub use measurement::{Clues, Context, LinearColumn, Measurement, PointColumns, Values};
+pub(crate) use lateral::{LateralClue, LateralFit, LateralTarget};
+pub use measured::Measured;
+pub(crate) use measurement::{Context, Measurement, PointColumns, Values};
 pub use range::{FitRange, Segments};

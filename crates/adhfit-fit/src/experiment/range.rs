@@ -1,9 +1,8 @@
 //! The part of a force curve that enters a fit: a maximum indentation, a force window and the
 //! segments, relative to the curve's estimated contact point and baseline.
 
-use adhfit_afm::afm::ContactEstimate;
-use adhfit_afm::afm::ForceCurve;
 pub use adhfit_afm::afm::Segments;
+use adhfit_afm::afm::{ContactEstimate, ForceCurve};
 use adhfit_core::error::{Error, Result};
 
 /// The part of a curve that enters the fit, as AFM tools offer it (nanite's fit range,

@@ -82,7 +82,7 @@ const PLOT_PX: f64 = 480.0;
 const MIN_ASPECT: f64 = 0.25;
 
 impl Frame {
-    pub fn new(points: &[MapPoint]) -> Result<Self> {
+    pub(super) fn new(points: &[MapPoint]) -> Result<Self> {
         if points.is_empty() {
             return Err(Error::setting(
                 "points",
@@ -135,7 +135,7 @@ impl Frame {
     }
 
     /// Pixels per metre (the same along x and y).
-    pub fn scale(&self) -> f64 {
+    pub(super) fn scale(&self) -> f64 {
         PLOT_PX / (self.x1 - self.x0).max(self.y1 - self.y0)
     }
 }
@@ -152,7 +152,7 @@ pub(super) struct Range {
 impl Range {
     /// Where `v` lies: 0 at `lo`, 1 at `hi` (in halves, so that a range near ±f64::MAX does
     /// not overflow).
-    pub fn fraction(&self, v: f64) -> f64 {
+    pub(super) fn fraction(&self, v: f64) -> f64 {
         (v / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
     }
 }
@@ -169,7 +169,7 @@ pub(super) struct Colours {
 }
 
 impl Colours {
-    pub fn new(points: &[MapPoint], unit: &str) -> Self {
+    pub(super) fn new(points: &[MapPoint], unit: &str) -> Self {
         let finite = || {
             points
                 .iter()
@@ -200,7 +200,7 @@ impl Colours {
     }
 
     /// The values' unit with its prefix (`kPa`), empty for a dimensionless quantity.
-    pub fn unit(&self, map: &HeatMap<'_>) -> String {
+    pub(super) fn unit(&self, map: &HeatMap<'_>) -> String {
         match map.unit.is_empty() {
             true => String::new(),
             false => format!("{}{}", self.prefix.symbol, map.unit),
@@ -208,12 +208,12 @@ impl Colours {
     }
 
     /// `failed: 3 of 64`.
-    pub fn legend(&self, map: &HeatMap<'_>) -> String {
+    pub(super) fn legend(&self, map: &HeatMap<'_>) -> String {
         format!("failed: {} of {}", self.failed, map.points.len())
     }
 
     /// The colour of a finite value.
-    pub fn of(&self, v: f64) -> RGBColor {
+    pub(super) fn of(&self, v: f64) -> RGBColor {
         viridis(self.range.map_or(0.5, |r| r.fraction(v)))
     }
 }

@@ -7,7 +7,7 @@ use crate::afm::robust::{median, robust_scale};
 
 /// Points of the moving averages of the gradient method for an n-point approach: 1 % of the
 /// points, at least 5 (nanite's filter size).
-pub fn gradient_window(n: usize) -> usize {
+pub(crate) fn gradient_window(n: usize) -> usize {
     (n / 100).max(5)
 }
 

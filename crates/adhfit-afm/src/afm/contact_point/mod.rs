@@ -23,10 +23,9 @@
 //! [`piecewise`]).
 
 pub mod estimate;
-pub mod gradient;
-pub mod method;
-pub mod piecewise;
+pub(super) mod gradient;
+pub(super) mod method;
+pub(super) mod piecewise;
 
 pub use estimate::{estimate, ContactEstimate};
-pub use gradient::gradient_window;
 pub use method::{ContactPointMethod, RangeFrom};

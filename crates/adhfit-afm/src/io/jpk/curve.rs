@@ -71,7 +71,7 @@ impl JpkKind {
 /// What is known of a curve from its headers: its number in the file, calibration, position
 /// and segments.
 #[derive(Clone, Debug, PartialEq)]
-pub struct JpkInfo {
+pub(crate) struct JpkInfo {
     /// JPK's curve number: the folder N of `index/N/` (sparse in extracts; 0 for a single file).
     pub number: usize,
     /// Spring constant [N/m] (segment 0's; the override if one is given); `None` if the file
@@ -91,14 +91,14 @@ pub struct JpkInfo {
 
 impl JpkInfo {
     /// The imaging mode the segments make (JPK.md §6).
-    pub fn imaging_mode(&self) -> ImagingMode {
+    pub(crate) fn imaging_mode(&self) -> ImagingMode {
         ImagingMode::of(&self.segments)
     }
 }
 
 /// What a curve measures, from its pause segments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ImagingMode {
+pub(crate) enum ImagingMode {
     /// Extend and retract (pauses, if any, are neither at constant force nor height).
     ForceDistance,
     /// A pause at constant force (creep compliance).
@@ -110,7 +110,7 @@ pub enum ImagingMode {
 impl ImagingMode {
     /// The mode of a curve with `segments`: a pause at constant force makes it creep
     /// compliance, at constant height stress relaxation (JPK.md §6).
-    pub fn of(segments: &[SegmentInfo]) -> ImagingMode {
+    pub(crate) fn of(segments: &[SegmentInfo]) -> ImagingMode {
         let pauses = || segments.iter().filter(|s| s.style == Style::Pause);
         let is = |t: &str| pauses().any(|s| s.settings_type.as_deref() == Some(t));
         if is("constant-force-pause") {
@@ -123,19 +123,19 @@ impl ImagingMode {
     }
 
     /// Every mode.
-    pub const ALL: [ImagingMode; 3] = [
+    pub(crate) const ALL: [ImagingMode; 3] = [
         ImagingMode::ForceDistance,
         ImagingMode::CreepCompliance,
         ImagingMode::StressRelaxation,
     ];
 
     /// The mode named `name` (as [`ImagingMode::name`] writes it), if any.
-    pub fn from_name(name: &str) -> Option<ImagingMode> {
+    pub(crate) fn from_name(name: &str) -> Option<ImagingMode> {
         ImagingMode::ALL.into_iter().find(|m| m.name() == name)
     }
 
     /// afmformats' name: `force-distance`, `creep-compliance`, `stress-relaxation`.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             ImagingMode::ForceDistance => "force-distance",
             ImagingMode::CreepCompliance => "creep-compliance",

@@ -18,7 +18,7 @@ use adhfit_core::error::{Error, Result};
 
 /// The measured height [m] JPK stores for overlap `h` [m] and force `force` [N] with spring
 /// constant `k` [N/m]: −h − force / k (the inverse of the reader's h = −(height + force / k)).
-pub fn jpk_height(h: f64, force: f64, k: f64) -> f64 {
+pub(crate) fn jpk_height(h: f64, force: f64, k: f64) -> f64 {
     -h - force / k
 }
 

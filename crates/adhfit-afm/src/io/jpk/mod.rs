@@ -7,19 +7,20 @@
 
 mod archive;
 mod channel;
-pub mod curve;
-pub mod export;
+pub(super) mod curve;
+pub(super) mod export;
 pub(crate) mod format;
 mod headers_out;
 mod position;
 mod properties;
 mod props_out;
 mod resolve;
-pub mod segment;
-pub mod write;
+pub(super) mod segment;
+pub(super) mod write;
 
-pub use curve::{read_jpk_force, ImagingMode, JpkCurve, JpkFile, JpkInfo, JpkKind};
-pub use segment::{Segment, SegmentInfo, Style};
+pub use curve::{read_jpk_force, JpkCurve};
+pub(super) use curve::{ImagingMode, JpkFile, JpkInfo, JpkKind};
+pub use segment::{Segment, Style};
 pub use write::{
     write_force, write_force_map, Calibration, ForceMapWriter, MapLayout, WriteCurve, WriteSegment,
 };

@@ -28,19 +28,19 @@ use crate::io::jpk::headers_out::{
     curve_header, map_header, segment_header, shared, CHANNELS, COMMENT,
 };
 use crate::io::jpk::props_out::PropsOut;
-pub use crate::io::jpk::segment::Style;
+pub(crate) use crate::io::jpk::segment::Style;
 use adhfit_core::error::{Error, Result};
 
 /// The piezo's nominal scale [m/V] written for the `height` channel (a 100 µm piezo over
 /// −10 V … 0 V; the sign makes its voltage rise as the piezo extends).
-pub const PIEZO_M_PER_V: f64 = -1e-5;
+pub(crate) const PIEZO_M_PER_V: f64 = -1e-5;
 
 /// The time stamp written in every segment header (JPK.md §6; afmformats reads the date and
 /// time of the extend segment from it).
-pub const TIME_STAMP: &str = "1970-01-01 00:00:00.000 +0000";
+pub(crate) const TIME_STAMP: &str = "1970-01-01 00:00:00.000 +0000";
 
 /// The approach-id written (afmformats' session id; its curve id is `adhfit:<index>`).
-pub const APPROACH_ID: &str = "adhfit";
+pub(crate) const APPROACH_ID: &str = "adhfit";
 
 /// One segment to write: its role, duration and samples.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -149,7 +149,7 @@ impl MapLayout {
 }
 
 /// The most curves a map may hold (a 1024×1024 map).
-pub const MAX_CURVES: usize = 1 << 20;
+pub(crate) const MAX_CURVES: usize = 1 << 20;
 
 /// The calibration and the encoder scales of a file: every force must lie within
 /// ±`force_range_n`, every height within ±`height_range_m`; one raw step is range / (2³¹ − 1).
