@@ -13,7 +13,7 @@
 use serde::Serialize;
 
 use crate::experiment::force_curve::CurveTarget;
-use crate::report::ContactPoint;
+use crate::report::fit_report::ContactPoint;
 pub(crate) use adhfit_afm::afm::ContactEstimate;
 use adhfit_afm::afm::{estimate, MIN_POINTS};
 pub use adhfit_afm::afm::{ContactPointMethod, RangeFrom};

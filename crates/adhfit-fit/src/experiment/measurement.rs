@@ -3,7 +3,7 @@
 //! columns). The objective, the guess, the strategy and the report reach the kinds only
 //! through it.
 
-use crate::report::Nuisance;
+use crate::report::fit_report::Nuisance;
 use adhfit_afm::afm::NoiseEstimate;
 use adhfit_core::contact::Params;
 use adhfit_core::error::Result;

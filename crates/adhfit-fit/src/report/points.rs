@@ -3,9 +3,9 @@
 use std::io::Write;
 
 use crate::experiment::{dispatch, PointColumns};
-use crate::follow::fitted_points;
-use crate::objective::Objective;
-use crate::report::FitReport;
+use crate::run::follow::fitted_points;
+use crate::objective::least_squares::Objective;
+use crate::report::fit_report::FitReport;
 use adhfit_core::error::{Error, Result};
 
 /// Header of the points CSV.

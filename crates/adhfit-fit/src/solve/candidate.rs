@@ -2,7 +2,7 @@
 //! came from and the work it took ([`Search`]).
 
 use crate::quantity::Quantity;
-use crate::report::FitWork;
+use crate::report::fit_report::FitWork;
 
 /// The best point a run (or a series of runs) reached.
 #[derive(Clone, Debug, PartialEq)]

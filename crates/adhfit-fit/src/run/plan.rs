@@ -15,12 +15,12 @@ use crate::experiment::{
     ContactPointMethod, ContactSettings, CurveTarget, Experiment, FitRange, Kind, Measured,
     RangeFrom,
 };
-use crate::experiment_file::{entry_contact, lateral_experiments, FileExperiments};
+use crate::run::experiments::{entry_contact, lateral_experiments, FileExperiments};
 use crate::model::FitModel;
-use crate::objective::Objective;
+use crate::objective::least_squares::Objective;
 use crate::options::FitOptions;
 use crate::quantity::{Bounds, Free, Quantity};
-use crate::setup::{in_scenario, Setup};
+use crate::objective::setup::{in_scenario, Setup};
 use adhfit_afm::afm::{ForceCurve, Segments};
 use adhfit_afm::io::{
     read_curve_with, read_lateral, ExperimentFile, LateralReadOptions, LateralSign, ProbeSettings,

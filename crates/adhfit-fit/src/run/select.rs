@@ -26,13 +26,13 @@
 use serde::Serialize;
 
 use crate::model::FitModel;
-use crate::objective::Objective;
+use crate::objective::least_squares::Objective;
 use crate::options::FitOptions;
-use crate::plan::Prepared;
+use crate::run::plan::Prepared;
 use crate::quantity::{Free, Quantity};
-use crate::report::FitReport;
-use crate::strategy::fit;
-use crate::verdict::Verdict;
+use crate::report::fit_report::FitReport;
+use crate::solve::search::fit;
+use crate::judge::verdict::Verdict;
 use adhfit_afm::afm::{ForceCurve, Segments};
 use adhfit_core::error::{Error, Result};
 

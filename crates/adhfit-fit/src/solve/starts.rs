@@ -4,11 +4,11 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::guess::{guess, Guess};
-use crate::objective::Objective;
+use crate::solve::guess::{guess, Guess};
+use crate::objective::least_squares::Objective;
 use crate::options::FitOptions;
 use crate::quantity::{Free, Quantity};
-use crate::setup::{
+use crate::objective::setup::{
     STAND_IN_MODULUS, START_ADHESION_DISTANCE, START_ADHESION_FORCE, START_HYSTERESIS_FACTOR,
 };
 use adhfit_core::contact::Params;

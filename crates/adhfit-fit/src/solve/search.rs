@@ -8,20 +8,20 @@ use std::time::Instant;
 
 use argmin::core::{State, TerminationReason};
 
-use crate::candidate::{Candidate, Search};
+use crate::solve::candidate::{Candidate, Search};
 use crate::experiment::dispatch;
-use crate::follow::follow;
-use crate::guess::guess;
-use crate::levenberg::Exit;
-use crate::objective::Objective;
-use crate::problem::{count, from_contact, run, Run};
+use crate::run::follow::follow;
+use crate::solve::guess::guess;
+use crate::solve::levenberg::Exit;
+use crate::objective::least_squares::Objective;
+use crate::solve::problem::{count, from_contact, run, Run};
 use crate::quantity::Quantity;
-use crate::report::{FitReport, FitWork};
-use crate::starts::{multistart, stand_ins_from, start_coordinates_from};
+use crate::report::fit_report::{FitReport, FitWork};
+use crate::solve::starts::{multistart, stand_ins_from, start_coordinates_from};
 use adhfit_core::error::{Error, Result};
 
 pub use crate::options::FitOptions;
-pub use crate::starts::initial_coordinates;
+pub use crate::solve::starts::initial_coordinates;
 
 /// Starting points that move a curve's range edge just across its point with the largest
 /// residual (see [`Measurement::edge_move`](crate::experiment::Measurement::edge_move)):

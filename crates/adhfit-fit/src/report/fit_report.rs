@@ -11,11 +11,11 @@ use serde::Serialize;
 
 use crate::experiment::contact::{ContactPointSource, RangeFrom};
 use crate::experiment::LateralFit;
-use crate::quality::QualityTerms;
+use crate::judge::quality::QualityTerms;
 use crate::quantity::Bound;
-use crate::select::ModelSelection;
-use crate::tabor::Tabor;
-use crate::verdict::Verdict;
+use crate::run::select::ModelSelection;
+use crate::judge::tabor::Tabor;
+use crate::judge::verdict::Verdict;
 use adhfit_afm::afm::NoiseMethod;
 
 /// One fitted parameter [SI].
@@ -453,9 +453,9 @@ impl FitReport {
                 "Tabor parameter {:.3} ({}{}): W_a = {:.3e} J/m², z0 = {:.3e} m ({})",
                 t.value,
                 match t.regime {
-                    crate::tabor::Regime::Dmt => "DMT regime",
-                    crate::tabor::Regime::Transition => "DMT–JKR transition",
-                    crate::tabor::Regime::Jkr => "JKR regime: this model does not hold",
+                    crate::judge::tabor::Regime::Dmt => "DMT regime",
+                    crate::judge::tabor::Regime::Transition => "DMT–JKR transition",
+                    crate::judge::tabor::Regime::Jkr => "JKR regime: this model does not hold",
                 },
                 if t.determined { "" } else { "; not determined" },
                 t.work_of_adhesion_j_m2,

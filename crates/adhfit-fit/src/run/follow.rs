@@ -6,13 +6,13 @@
 //! it runs); only between fits do points enter or leave. With every curve's range measured
 //! from its estimate (the default) the first fit is the report.
 
-use crate::assemble::assemble;
-use crate::candidate::Search;
-use crate::objective::Objective;
+use crate::report::assemble::assemble;
+use crate::solve::candidate::Search;
+use crate::objective::least_squares::Objective;
 use crate::options::FitOptions;
-use crate::report::{FitReport, FitWork};
-use crate::starts::stand_ins;
-use crate::strategy::search_from;
+use crate::report::fit_report::{FitReport, FitWork};
+use crate::solve::starts::stand_ins;
+use crate::solve::search::search_from;
 use adhfit_afm::afm::{ContactEstimate, RangeFrom};
 use adhfit_core::error::Result;
 

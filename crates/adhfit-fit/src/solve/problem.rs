@@ -5,11 +5,11 @@
 use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{Executor, Jacobian, Operator, OptimizationResult, State, KV};
 
-use crate::levenberg::{LevenbergMarquardt, LmState, Walls};
-use crate::objective::Objective;
+use crate::solve::levenberg::{LevenbergMarquardt, LmState, Walls};
+use crate::objective::least_squares::Objective;
 use crate::options::FitOptions;
 use crate::quantity::Quantity;
-use crate::rows::Rows;
+use crate::objective::rows::Rows;
 
 /// The objective as argmin sees it; with `cauchy = Some(c)` the residuals are mapped to
 /// `c sign(r) sqrt(ln(1 + (r/c)²))`, so that least squares on them minimises the Cauchy loss
@@ -209,7 +209,7 @@ mod tests {
     use crate::experiment::Experiment;
     use crate::options::FitOptions;
     use crate::quantity::{Free, Quantity};
-    use crate::starts::initial_coordinates;
+    use crate::solve::starts::initial_coordinates;
     use adhfit_afm::afm::{synthesize, SynthOptions};
     use adhfit_afm::io::Scenario;
 
