@@ -13,7 +13,6 @@
 use serde::Serialize;
 
 use crate::experiment::force_curve::CurveTarget;
-use crate::report::fit_report::ContactPoint;
 pub(crate) use adhfit_afm::afm::ContactEstimate;
 use adhfit_afm::afm::{estimate, MIN_POINTS};
 pub use adhfit_afm::afm::{ContactPointMethod, RangeFrom};
@@ -155,6 +154,34 @@ impl ContactPointSource {
             ContactPointSource::Given => "given",
         }
     }
+}
+
+/// A curve's contact point in the file's tip coordinates (the tip position the file gives,
+/// JPK/afmformats "tip position" = height + F/k, nanite's convention; for curves given as
+/// overlaps, and in memory, tip = −h_data), fitted and estimated.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactPoint {
+    /// The fitted contact point [m], tip coordinates (the `contact_offset` converted).
+    pub tip_position_m: f64,
+    /// Its standard error [m]; `null` where undetermined.
+    pub std_error_m: Option<f64>,
+    /// Where the estimate came from: `deviation`, `gradient`, `piecewise` (the
+    /// `--contact-point` method) or `given` (`--initial contact_offset=`).
+    pub method: ContactPointSource,
+    /// The estimate [m], tip coordinates: the start of the contact offset.
+    pub estimate_tip_position_m: f64,
+    /// Fitted − estimate [m], tip coordinates.
+    pub shift_m: f64,
+    /// What the fitting range was measured from: `estimate` or `fitted`.
+    pub range_from: RangeFrom,
+    /// The fits run [1]: 1 where the range was chosen once; with `range_from = fitted` one
+    /// more for each time the range chosen from the fitted contact point and baseline
+    /// differed from the last (at most `fit::follow::MAX_ROUNDS`).
+    pub range_rounds: usize,
+    /// The indices of the points the last fit used, where the range followed the fitted
+    /// contact point; `None`: the objective's selection. Not serialised.
+    #[serde(skip)]
+    pub fitted_points: Option<Vec<usize>>,
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ use crate::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
 use crate::experiment::range::{FitRange, Segments};
-use crate::report::fit_report::Nuisance;
+use crate::experiment::Nuisance;
 use adhfit_afm::afm::{
     baseline_noise, check_units, features, min_max, ForceCurve, NoiseEstimate, NoiseMethod,
 };

@@ -3,8 +3,12 @@
 //! columns). The objective, the guess, the strategy and the report reach the kinds only
 //! through it.
 
-use crate::report::fit_report::Nuisance;
+use serde::Serialize;
+
+use crate::experiment::ContactPoint;
+use crate::ordered::ordered;
 use adhfit_afm::afm::NoiseEstimate;
+use adhfit_afm::afm::NoiseMethod;
 use adhfit_core::contact::Params;
 use adhfit_core::error::Result;
 use adhfit_core::impact::{lift_start_at_edge, Options, Scene, Start};
@@ -246,5 +250,66 @@ pub(crate) trait Measurement {
         _estimate: Option<&NoiseEstimate>,
     ) -> Option<Nuisance> {
         None
+    }
+}
+
+/// Nuisance parameters of one force curve [SI].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Nuisance {
+    /// Contact point in data coordinates [m]: the model overlap is h_data − contact_offset.
+    pub contact_offset: f64,
+    /// Force baseline offset [N] added to the model.
+    pub force_offset: f64,
+    /// Baseline slope [N/m] (model force + slope · h_data), where fitted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline_slope: Option<f64>,
+    /// Extra force offset [N] of the retract segment, where fitted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub retract_offset: Option<f64>,
+    /// Standard errors [SI] of the above, keyed by the same names in the same order
+    /// (`contact_offset`, `force_offset`, then `baseline_slope` and `retract_offset` where
+    /// fitted); `null` where undetermined.
+    #[serde(serialize_with = "ordered")]
+    pub std_errors: Vec<(String, Option<f64>)>,
+    /// Force noise σ [N] used to weigh the curve (given, or estimated from the data).
+    pub noise: f64,
+    /// How `noise` was found: `baseline` (robust standard deviation of the detrended
+    /// baseline), `second_differences` (the baseline was too short) or `given` (`--noise`).
+    pub noise_method: NoiseMethod,
+    /// Autocorrelation [1] of the baseline's noise at lags 1, 2, … points; `null` where σ is
+    /// given or came from second differences.
+    pub noise_autocorrelation: Option<Vec<f64>>,
+    /// Number of baseline points σ and the autocorrelation were estimated from (0 where
+    /// given or from second differences).
+    pub noise_points: usize,
+    /// Bandwidth [points] of the Newey–West estimate of the noise's long-run variance
+    /// (lags below it enter); 0 where σ is given or came from second differences.
+    pub noise_bandwidth: f64,
+    /// The factor [1] the standard errors of the fit were multiplied by for this curve's
+    /// correlated noise: the square root of the long-run variance ratio of its baseline noise
+    /// ([`NoiseEstimate::variance_inflation`], Newey–West, at least 1); 1 where σ is given or
+    /// came from second differences. In a joint fit of several curves each curve's rows carry
+    /// their own factor (a sandwich covariance, `fit::covariance`), so a parameter's error
+    /// grows by a mean of the factors weighted by what each curve says about it.
+    ///
+    /// [`NoiseEstimate::variance_inflation`]: adhfit_afm::afm::NoiseEstimate::variance_inflation
+    pub std_error_inflation: f64,
+    /// The fitted contact point in tip coordinates, against its estimate.
+    pub contact_point: ContactPoint,
+    /// Maximum indentation [m]: the largest overlap past the fitted contact point.
+    pub max_indentation_m: f64,
+    /// Pull-off force [N]: the fitted baseline minus the lowest retract force (the adhesion
+    /// the retract shows); `null` for an approach-only curve.
+    pub pull_off_n: Option<f64>,
+}
+
+impl Nuisance {
+    /// The values [SI] in coordinate order, as `std_errors` names them: contact offset, force
+    /// offset, then the slope and retract offset where fitted.
+    pub fn values(&self) -> Vec<f64> {
+        let mut v = vec![self.contact_offset, self.force_offset];
+        v.extend(self.baseline_slope);
+        v.extend(self.retract_offset);
+        v
     }
 }

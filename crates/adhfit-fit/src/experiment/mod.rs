@@ -18,6 +18,7 @@ pub(crate) mod measured;
 pub(crate) mod measurement;
 pub(crate) mod range;
 
+pub use contact::ContactPoint;
 pub(crate) use contact::ContactSettings;
 pub use contact::{ContactPointMethod, RangeFrom};
 pub(crate) use dispatch::dispatch;
@@ -27,5 +28,9 @@ pub use history::History;
 pub use impact::Observable;
 pub(crate) use lateral::{LateralClue, LateralFit, LateralTarget};
 pub use measured::Measured;
+pub use measurement::Nuisance;
 pub(crate) use measurement::{Context, Measurement, PointColumns, Values};
 pub use range::{FitRange, Segments};
+
+// The face: what users outside this module need.
+pub(crate) use lateral::check_lateral_stiffness;

@@ -2,13 +2,13 @@
 //! MODEL.md §5, §7) and numerical (undetermined directions, strong correlations, large errors,
 //! bounds, runaways, ill-conditioning, misfit, no convergence).
 
-use crate::judge::covariance::Analysis;
 use crate::experiment::dispatch;
-use crate::objective::least_squares::Objective;
-use crate::quantity::Quantity;
-use crate::report::fit_report::FitReport;
+use crate::judge::covariance::Analysis;
 use crate::judge::tabor::{Regime, JKR_LIMIT};
 use crate::judge::verdict::{Check, Finding, MIN_IN_CONTACT};
+use crate::objective::Objective;
+use crate::quantity::Quantity;
+use crate::report::FitReport;
 
 /// Collects findings: a check and its text.
 struct Findings(Vec<Finding>);

@@ -3,8 +3,20 @@
 //! (`tabor`), the quality rating (`quality`), the checks (`checks`) and the verdict they decide
 //! (`verdict`).
 
-pub(crate) mod checks;
-pub(crate) mod covariance;
-pub(crate) mod quality;
-pub(crate) mod tabor;
-pub(crate) mod verdict;
+mod checks;
+mod covariance;
+mod quality;
+mod tabor;
+mod verdict;
+
+// The face: what users outside this module need.
+pub(crate) use checks::findings;
+pub(crate) use covariance::analyse_conditional;
+pub(crate) use quality::curve_quality;
+pub(crate) use quality::rating;
+pub use quality::QualityTerms;
+pub use tabor::tabor;
+pub use tabor::Regime;
+pub use tabor::Tabor;
+pub(crate) use verdict::judge;
+pub use verdict::Verdict;

@@ -17,8 +17,8 @@
 
 use serde::Serialize;
 
-use crate::objective::least_squares::Objective;
 use crate::judge::verdict::Verdict;
+use crate::objective::Objective;
 use adhfit_afm::afm::autocorrelation;
 
 /// The terms of the rating, each in [0, 1].

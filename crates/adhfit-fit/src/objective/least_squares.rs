@@ -18,8 +18,8 @@ use num_dual::{Derivative, DualSVec64};
 
 use crate::experiment::{dispatch, Context, Experiment, Values};
 use crate::model::FitModel;
-use crate::quantity::{Free, ParameterSet};
 use crate::objective::rows::Rows;
+use crate::quantity::{Free, ParameterSet};
 use adhfit_afm::afm::NoiseEstimate;
 use adhfit_afm::io::Scenario;
 use adhfit_core::contact::{Model, Params};

@@ -3,6 +3,19 @@
 //! Jacobian rows (`rows`) and the fixed parameters it starts from (`setup`: a scenario or a
 //! probe and sample).
 
-pub(crate) mod least_squares;
-pub(crate) mod rows;
-pub(crate) mod setup;
+mod least_squares;
+mod rows;
+mod setup;
+
+// The face: what users outside this module need.
+pub use least_squares::Objective;
+pub use rows::Rows;
+pub(crate) use setup::in_scenario;
+pub use setup::Setup;
+pub(crate) use setup::STAND_IN_MODULUS;
+pub(crate) use setup::START_ADHESION_DISTANCE;
+pub(crate) use setup::START_ADHESION_FORCE;
+pub(crate) use setup::START_HYSTERESIS_FACTOR;
+
+// What the crate's face exports.
+pub use setup::Parts;

@@ -4,16 +4,16 @@
 
 use num_dual::Dual64;
 
-use crate::solve::candidate::{Candidate, Search};
-use crate::judge::covariance::analyse_conditional;
 use crate::experiment::{dispatch, Context};
-use crate::objective::least_squares::Objective;
-use crate::judge::quality::{curve_quality, rating};
+use crate::judge::analyse_conditional;
+use crate::judge::findings;
+use crate::judge::tabor;
+use crate::judge::{curve_quality, rating};
+use crate::judge::{judge, Verdict};
+use crate::objective::Objective;
 use crate::quantity::Quantity;
 use crate::report::fit_report::{Estimate, ExperimentFit, FitReport};
-use crate::judge::tabor::tabor;
-use crate::judge::verdict::{judge, Verdict};
-use crate::judge::checks::findings;
+use crate::solve::{Candidate, Search};
 use adhfit_core::error::Result;
 
 /// The report of `found`, the search's result for `obj` (wall time left at 0).

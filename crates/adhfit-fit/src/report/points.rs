@@ -3,8 +3,7 @@
 use std::io::Write;
 
 use crate::experiment::{dispatch, PointColumns};
-use crate::run::follow::fitted_points;
-use crate::objective::least_squares::Objective;
+use crate::objective::Objective;
 use crate::report::fit_report::FitReport;
 use adhfit_core::error::{Error, Result};
 
@@ -50,4 +49,26 @@ pub fn write_points(obj: &Objective, report: &FitReport, mut w: impl Write) -> R
         }
     }
     Ok(())
+}
+
+/// The values of experiment `k` that entered the last fit of `report` (a fit of `obj`):
+/// for a curve whose range followed the fitted contact point the points of its last range,
+/// else [`Objective::selected`].
+pub fn fitted_points<'a>(obj: &'a Objective, report: &'a FitReport, k: usize) -> &'a [usize] {
+    nuisance_entry(obj, k)
+        .and_then(|i| report.nuisance.get(i))
+        .and_then(|(_, n)| n.contact_point.fitted_points.as_deref())
+        .unwrap_or(obj.selected(k))
+}
+
+/// The index of experiment `k`'s entry in a report's `nuisance` (one per force curve, in
+/// order), if it is a curve.
+pub(crate) fn nuisance_entry(obj: &Objective, k: usize) -> Option<usize> {
+    obj.experiments[k].curve()?;
+    Some(
+        obj.experiments[..k]
+            .iter()
+            .filter(|e| e.curve().is_some())
+            .count(),
+    )
 }

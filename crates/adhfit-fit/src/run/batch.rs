@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::judge::Verdict;
+use crate::report::FitReport;
 use crate::run::plan::Prepared;
-use crate::report::fit_report::FitReport;
 use crate::run::select::fit_curves;
 use crate::run::shard::Shard;
-use crate::judge::verdict::Verdict;
 use adhfit_afm::afm::ForceCurve;
 use adhfit_afm::io::{CurveFile, CurveMeta};
 

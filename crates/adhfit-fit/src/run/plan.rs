@@ -10,17 +10,17 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::experiment::lateral::check_lateral_stiffness;
+use crate::experiment::check_lateral_stiffness;
 use crate::experiment::{
     ContactPointMethod, ContactSettings, CurveTarget, Experiment, FitRange, Kind, Measured,
     RangeFrom,
 };
-use crate::run::experiments::{entry_contact, lateral_experiments, FileExperiments};
 use crate::model::FitModel;
-use crate::objective::least_squares::Objective;
+use crate::objective::Objective;
+use crate::objective::{in_scenario, Setup};
 use crate::options::FitOptions;
 use crate::quantity::{Bounds, Free, Quantity};
-use crate::objective::setup::{in_scenario, Setup};
+use crate::run::experiments::{entry_contact, lateral_experiments, FileExperiments};
 use adhfit_afm::afm::{ForceCurve, Segments};
 use adhfit_afm::io::{
     read_curve_with, read_lateral, ExperimentFile, LateralReadOptions, LateralSign, ProbeSettings,

@@ -23,75 +23,20 @@
 //! converge (verdict `failed`) is not eligible. When `hertz` wins on both segments, its
 //! report is a fit of the approach alone, as `--model hertz` fits a curve. The report of the chosen model carries every candidate under `model_selection`.
 
-use serde::Serialize;
+use crate::report::CandidateFit;
+use crate::report::ModelSelection;
+use crate::report::CRITERION;
 
+use crate::judge::Verdict;
 use crate::model::FitModel;
-use crate::objective::least_squares::Objective;
+use crate::objective::Objective;
 use crate::options::FitOptions;
-use crate::run::plan::Prepared;
 use crate::quantity::{Free, Quantity};
-use crate::report::fit_report::FitReport;
-use crate::solve::search::fit;
-use crate::judge::verdict::Verdict;
+use crate::report::FitReport;
+use crate::run::fit::fit;
+use crate::run::plan::Prepared;
 use adhfit_afm::afm::{ForceCurve, Segments};
 use adhfit_core::error::{Error, Result};
-
-/// The name of the criterion in reports.
-pub(crate) const CRITERION: &str = "bic";
-
-/// One candidate model of an `auto` fit, as the report lists it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct CandidateFit {
-    /// The model: `hertz`, `dmt` or `ad`.
-    pub model: String,
-    /// Its free parameters.
-    pub free: Vec<String>,
-    /// Final cost ½ Σ r² (σ-normalised residuals).
-    pub cost: f64,
-    /// χ²_eff = Σ r_i²/λ_i: the residual sum of squares corrected for correlated noise.
-    pub chi2: f64,
-    /// Number of coordinates k (free parameters and nuisance).
-    pub parameters: usize,
-    /// Number of residuals n.
-    pub points: usize,
-    /// Effective number of independent residuals n_eff = Σ 1/λ_i.
-    pub effective_points: f64,
-    /// BIC = χ²_eff + k ln n_eff.
-    pub bic: f64,
-    /// BIC minus the smallest BIC of the eligible candidates (0 for the chosen one).
-    pub delta_bic: Option<f64>,
-    /// The candidate's verdict (`failed` candidates are not eligible).
-    pub status: Verdict,
-    /// Whether this candidate was chosen.
-    pub chosen: bool,
-    /// Why the candidate could not be fitted at all, if it could not.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub error: Option<String>,
-}
-
-/// The choice of an `auto` fit (the report's `model_selection`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ModelSelection {
-    /// The criterion: `bic` (see the module documentation).
-    pub criterion: &'static str,
-    /// The criterion as a formula.
-    pub formula: &'static str,
-    /// The chosen model.
-    pub chosen: String,
-    /// Every candidate, simplest first.
-    pub candidates: Vec<CandidateFit>,
-    /// The smallest cost among the other candidates that ran, over the chosen one's [1]:
-    /// above 1 the chosen model fits better. For the friction limits AD1 and AD2 on
-    /// lateral records (same parameters, so the BIC differs by χ² alone) this is the
-    /// comparison itself: far above 1 the other limit is rejected; near 1 the data cannot
-    /// tell them apart. `null` with a single candidate.
-    pub cost_ratio: Option<f64>,
-    /// The segments the chosen model was fitted on again for the report (`approach` when
-    /// `hertz` is chosen and no `--segment` is given); absent where the report is the
-    /// candidate's own fit.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub reported_on: Option<&'static str>,
-}
 
 /// A finished fit: the objective it ran on (the chosen model's, for `auto`), its options and
 /// its report.

@@ -2,7 +2,7 @@
 //! came from and the work it took ([`Search`]).
 
 use crate::quantity::Quantity;
-use crate::report::fit_report::FitWork;
+use serde::Serialize;
 
 /// The best point a run (or a series of runs) reached.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,4 +31,22 @@ pub(crate) struct Search {
     pub work: FitWork,
     /// The free quantities that started from a stand-in value (`fit::starts::stand_ins`).
     pub stand_ins: Vec<Quantity>,
+}
+
+/// The work a fit took: optimiser iterations, residual and Jacobian evaluations, starts and
+/// wall time (the report's `effort`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FitWork {
+    /// Levenberg–Marquardt iterations, summed over all passes and starts.
+    pub iterations: u64,
+    /// Residual (cost) evaluations, f64.
+    pub cost_evaluations: u64,
+    /// Jacobian evaluations (dual numbers).
+    pub gradient_evaluations: u64,
+    /// Wall time [s].
+    pub wall_time_s: f64,
+    /// Number of starting points tried.
+    pub starts: usize,
+    /// The iteration limit per start (over its robust pass, least squares and edge moves).
+    pub max_iterations: u64,
 }

@@ -3,7 +3,7 @@
 //! range (a_F0) and the critical velocity (W). MODEL.md §3, §7.
 
 use crate::experiment::{dispatch, LateralClue};
-use crate::objective::least_squares::Objective;
+use crate::objective::Objective;
 use crate::quantity::Quantity;
 use adhfit_afm::afm::median;
 use adhfit_core::contact::{loading_overlap, Params};

@@ -28,7 +28,7 @@ use argmin::core::{
 };
 use argmin::{argmin_error, kv};
 
-use crate::objective::rows::Rows;
+use crate::objective::Rows;
 
 /// The iteration state of [`LevenbergMarquardt`]: parameters, gradient `Jᵀr`, Jacobian, no
 /// Hessian, residuals and cost `½‖r‖²`.

@@ -3,9 +3,19 @@
 //! start values from data clues (`guess`, `starts`), and the search from the starts to the best
 //! candidate with the work it took (`search`, `candidate`).
 
-pub(crate) mod candidate;
-pub(crate) mod guess;
-pub(crate) mod levenberg;
-pub(crate) mod problem;
-pub(crate) mod search;
-pub(crate) mod starts;
+mod candidate;
+mod guess;
+mod levenberg;
+mod problem;
+mod search;
+mod starts;
+
+// The face: what users outside this module need.
+pub(crate) use candidate::Candidate;
+pub use candidate::FitWork;
+pub(crate) use candidate::Search;
+
+// What the crate's face exports.
+pub(crate) use search::{search, search_from};
+pub use starts::initial_coordinates;
+pub(crate) use starts::stand_ins;

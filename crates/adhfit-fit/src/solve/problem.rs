@@ -5,11 +5,11 @@
 use argmin::core::observers::{Observe, ObserverMode};
 use argmin::core::{Executor, Jacobian, Operator, OptimizationResult, State, KV};
 
-use crate::solve::levenberg::{LevenbergMarquardt, LmState, Walls};
-use crate::objective::least_squares::Objective;
+use crate::objective::Objective;
+use crate::objective::Rows;
 use crate::options::FitOptions;
 use crate::quantity::Quantity;
-use crate::objective::rows::Rows;
+use crate::solve::levenberg::{LevenbergMarquardt, LmState, Walls};
 
 /// The objective as argmin sees it; with `cauchy = Some(c)` the residuals are mapped to
 /// `c sign(r) sqrt(ln(1 + (r/c)²))`, so that least squares on them minimises the Cauchy loss

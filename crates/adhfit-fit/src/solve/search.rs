@@ -1,27 +1,23 @@
-//! The fitting strategy, from an [`Objective`] to its best [`Candidate`]: from each start
-//! (`fit::starts`) a robust (Cauchy) pass where the data have walls, then least squares
-//! (`fit::problem`, Levenberg–Marquardt with exact dual-number Jacobians); the lowest cost is
-//! improved by edge moves; [`fit`] hands it to `fit::follow` (which refits curves whose range
-//! follows the fitted contact point) and `fit::assemble` for the report.
-
-use std::time::Instant;
+//! The search, from an [`Objective`] to its best [`Candidate`]: from each start
+//! (`solve::starts`) a robust (Cauchy) pass where the data have walls, then least squares
+//! (`solve::problem`, Levenberg–Marquardt with exact dual-number Jacobians); the lowest cost is
+//! improved by edge moves. It knows nothing of reports: `run::fit` hands its result to
+//! `report::assemble`.
 
 use argmin::core::{State, TerminationReason};
 
-use crate::solve::candidate::{Candidate, Search};
 use crate::experiment::dispatch;
-use crate::run::follow::follow;
+use crate::objective::Objective;
+use crate::quantity::Quantity;
+use crate::solve::candidate::FitWork;
+use crate::solve::candidate::{Candidate, Search};
 use crate::solve::guess::guess;
 use crate::solve::levenberg::Exit;
-use crate::objective::least_squares::Objective;
 use crate::solve::problem::{count, from_contact, run, Run};
-use crate::quantity::Quantity;
-use crate::report::fit_report::{FitReport, FitWork};
 use crate::solve::starts::{multistart, stand_ins_from, start_coordinates_from};
 use adhfit_core::error::{Error, Result};
 
-pub use crate::options::FitOptions;
-pub use crate::solve::starts::initial_coordinates;
+use crate::options::FitOptions;
 
 /// Starting points that move a curve's range edge just across its point with the largest
 /// residual (see [`Measurement::edge_move`](crate::experiment::Measurement::edge_move)):
@@ -206,16 +202,4 @@ pub(crate) fn search_from(
             max_iterations: limit,
         },
     })
-}
-
-/// Fits `obj`: runs Levenberg–Marquardt from the guess (and more starts if asked), keeps the
-/// lowest cost, and reports values, errors, correlations, warnings and the work it took.
-/// Curves whose range follows the fitted contact point (`range_from = fitted`) are fitted
-/// again with the range chosen from the fit until it settles (`fit::follow`).
-pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
-    let clock = Instant::now();
-    let found = search(obj, opts)?;
-    let mut report = follow(obj, opts, found)?;
-    report.effort.wall_time_s = clock.elapsed().as_secs_f64();
-    Ok(report)
 }

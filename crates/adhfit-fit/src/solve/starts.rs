@@ -4,13 +4,13 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::solve::guess::{guess, Guess};
-use crate::objective::least_squares::Objective;
-use crate::options::FitOptions;
-use crate::quantity::{Free, Quantity};
-use crate::objective::setup::{
+use crate::objective::Objective;
+use crate::objective::{
     STAND_IN_MODULUS, START_ADHESION_DISTANCE, START_ADHESION_FORCE, START_HYSTERESIS_FACTOR,
 };
+use crate::options::FitOptions;
+use crate::quantity::{Free, Quantity};
+use crate::solve::guess::{guess, Guess};
 use adhfit_core::contact::Params;
 use adhfit_core::error::Result;
 
