@@ -7,13 +7,15 @@
 //! A start value is the user's estimate: it replaces the method's contact point both as the
 //! start of the contact offset and as the reference of the fitting range (with
 //! `--range-from estimate`), while the baseline still comes from the method. A curve's
-//! reference ([`CurveTarget::reference`]), its range measured from a reference
-//! ([`CurveTarget::select_from`]) and its reported contact point are here too.
+//! reference ([`reference`]), its range measured from a reference ([`select_from`]) and its
+//! reported contact point ([`contact_point`]) are here too, as functions of the curve, its
+//! range and its settings.
 
 use serde::Serialize;
 
-use crate::experiment::force_curve::CurveTarget;
+use crate::experiment::range::FitRange;
 pub(crate) use adhfit_afm::afm::ContactEstimate;
+use adhfit_afm::afm::ForceCurve;
 use adhfit_afm::afm::{estimate, MIN_POINTS};
 pub use adhfit_afm::afm::{ContactPointMethod, RangeFrom};
 use adhfit_core::error::{Error, Result};
@@ -43,90 +45,99 @@ impl ContactSettings {
     }
 }
 
-impl CurveTarget {
-    /// The contact point and baseline the fit starts from and (with `range_from =
-    /// estimate`) measures its range from, for force noise `noise` [N]: the estimate of the
-    /// curve's method, with the user's start value as the contact point where given.
-    pub fn reference(&self, noise: f64) -> ContactEstimate {
-        let mut r = estimate(&self.curve, noise, self.contact.method);
-        if let Some(c) = self.contact.start {
-            r.contact_m = c;
-        }
-        r
+/// The contact point and baseline the fit starts from and (with `range_from =
+/// estimate`) measures its range from, for force noise `noise` [N]: the estimate of the
+/// curve's method, with the user's start value as the contact point where given.
+pub(crate) fn reference(
+    curve: &ForceCurve,
+    settings: &ContactSettings,
+    noise: f64,
+) -> ContactEstimate {
+    let mut r = estimate(&curve, noise, settings.method);
+    if let Some(c) = settings.start {
+        r.contact_m = c;
     }
+    r
+}
 
-    /// The indices of the points in the fitting range measured from `reference` (`what`
-    /// names it in errors: `estimated`, `given`, `fitted`), checked: at least
-    /// [`MIN_POINTS`], and as many in contact with a maximum indentation.
-    pub fn select_from(
-        &self,
-        name: &str,
-        reference: &ContactEstimate,
-        what: &str,
-    ) -> Result<Vec<usize>> {
-        let n = self.curve.h.len();
-        let (contact, baseline) = (
-            reference.contact_m,
-            reference.baseline_at(reference.contact_m),
-        );
-        let index = self.range.select_from(&self.curve, reference);
-        if index.len() < MIN_POINTS {
+/// The indices of the points in the fitting range measured from `reference` (`what`
+/// names it in errors: `estimated`, `given`, `fitted`), checked: at least
+/// [`MIN_POINTS`], and as many in contact with a maximum indentation.
+pub(crate) fn select_from(
+    curve: &ForceCurve,
+    range: &FitRange,
+    name: &str,
+    reference: &ContactEstimate,
+    what: &str,
+) -> Result<Vec<usize>> {
+    let n = curve.h.len();
+    let (contact, baseline) = (
+        reference.contact_m,
+        reference.baseline_at(reference.contact_m),
+    );
+    let index = range.select_from(&curve, reference);
+    if index.len() < MIN_POINTS {
+        return Err(Error::experiment(
+            name,
+            format!(
+                "the fitting range keeps {} of its {n} points (at least {MIN_POINTS} \
+                 needed; the {what} contact point is at {contact:e} m and the baseline at \
+                 {baseline:e} N): widen the maximum indentation, the force window or the \
+                 segments",
+                index.len(),
+            ),
+        ));
+    }
+    // A maximum indentation must leave points in contact: without them the elastic
+    // modulus is not determined (it would run off to infinity).
+    if let Some(m) = range.max_indentation {
+        let inside = index
+            .iter()
+            .filter(|&&i| curve.h[i] - contact > 0.0)
+            .count();
+        if inside < MIN_POINTS {
             return Err(Error::experiment(
                 name,
                 format!(
-                    "the fitting range keeps {} of its {n} points (at least {MIN_POINTS} \
-                     needed; the {what} contact point is at {contact:e} m and the baseline at \
-                     {baseline:e} N): widen the maximum indentation, the force window or the \
-                     segments",
-                    index.len(),
+                    "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
+                     keeps {inside} points in contact past the {what} contact point \
+                     {contact:e} m (at least {MIN_POINTS} needed): give a larger one{}",
+                    if what == "given" {
+                        " (a start value is in data coordinates, the report's \
+                         contact_offset, not its tip_position_m: for a file of tip \
+                         positions the two differ in sign)"
+                    } else {
+                        ""
+                    },
                 ),
             ));
         }
-        // A maximum indentation must leave points in contact: without them the elastic
-        // modulus is not determined (it would run off to infinity).
-        if let Some(m) = self.range.max_indentation {
-            let inside = index
-                .iter()
-                .filter(|&&i| self.curve.h[i] - contact > 0.0)
-                .count();
-            if inside < MIN_POINTS {
-                return Err(Error::experiment(
-                    name,
-                    format!(
-                        "the maximum indentation {m:e} m (--max-indentation, max_indentation_m) \
-                         keeps {inside} points in contact past the {what} contact point \
-                         {contact:e} m (at least {MIN_POINTS} needed): give a larger one{}",
-                        if what == "given" {
-                            " (a start value is in data coordinates, the report's \
-                             contact_offset, not its tip_position_m: for a file of tip \
-                             positions the two differ in sign)"
-                        } else {
-                            ""
-                        },
-                    ),
-                ));
-            }
-        }
-        Ok(index)
     }
+    Ok(index)
+}
 
-    /// The report of the fitted contact point `c` [m, data coordinates] with standard error
-    /// `std_error` [m] against the start of [`CurveTarget::reference`] (force noise `noise`
-    /// [N]), in tip coordinates ([`ForceCurve::tip_position`]); one fit (the follow loop,
-    /// `fit::follow`, counts its rounds).
-    pub(crate) fn contact_point(&self, c: f64, std_error: Option<f64>, noise: f64) -> ContactPoint {
-        let start = self.reference(noise).contact_m;
-        let (tip, tip_start) = (self.curve.tip_position(c), self.curve.tip_position(start));
-        ContactPoint {
-            tip_position_m: tip,
-            std_error_m: std_error,
-            method: self.contact.source(),
-            estimate_tip_position_m: tip_start,
-            shift_m: tip - tip_start,
-            range_from: self.contact.range_from,
-            range_rounds: 1,
-            fitted_points: None,
-        }
+/// The report of the fitted contact point `c` [m, data coordinates] with standard error
+/// `std_error` [m] against the start of [`reference`] (force noise `noise`
+/// [N]), in tip coordinates ([`ForceCurve::tip_position`]); one fit (the follow loop,
+/// `fit::follow`, counts its rounds).
+pub(crate) fn contact_point(
+    curve: &ForceCurve,
+    settings: &ContactSettings,
+    c: f64,
+    std_error: Option<f64>,
+    noise: f64,
+) -> ContactPoint {
+    let start = reference(curve, settings, noise).contact_m;
+    let (tip, tip_start) = (curve.tip_position(c), curve.tip_position(start));
+    ContactPoint {
+        tip_position_m: tip,
+        std_error_m: std_error,
+        method: settings.source(),
+        estimate_tip_position_m: tip_start,
+        shift_m: tip - tip_start,
+        range_from: settings.range_from,
+        range_rounds: 1,
+        fitted_points: None,
     }
 }
 

@@ -5,7 +5,7 @@
 //! edge, its guess clues and output columns. The contact point that starts c and places the
 //! range comes from the curve's [`ContactSettings`] (`fit::experiment::contact`).
 
-use crate::experiment::contact::ContactSettings;
+use crate::experiment::contact::{self, ContactEstimate, ContactPoint, ContactSettings};
 use crate::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
@@ -65,6 +65,29 @@ impl NuisanceKind {
 }
 
 impl CurveTarget {
+    /// The contact point and baseline the fit starts from and (with `range_from =
+    /// estimate`) measures its range from, for force noise `noise` [N]
+    /// ([`contact::reference`]).
+    pub fn reference(&self, noise: f64) -> ContactEstimate {
+        contact::reference(&self.curve, &self.contact, noise)
+    }
+
+    /// The indices of the points in the fitting range measured from `reference`, checked
+    /// ([`contact::select_from`]; `what` names the reference in errors).
+    pub fn select_from(
+        &self,
+        name: &str,
+        reference: &ContactEstimate,
+        what: &str,
+    ) -> Result<Vec<usize>> {
+        contact::select_from(&self.curve, &self.range, name, reference, what)
+    }
+
+    /// The report of the fitted contact point `c` [m, data coordinates]
+    /// ([`contact::contact_point`]).
+    pub(crate) fn contact_point(&self, c: f64, std_error: Option<f64>, noise: f64) -> ContactPoint {
+        contact::contact_point(&self.curve, &self.contact, c, std_error, noise)
+    }
     /// The nuisance parameters, in coordinate order.
     pub fn nuisance(&self) -> Vec<NuisanceKind> {
         let mut v = vec![NuisanceKind::ContactOffset, NuisanceKind::ForceOffset];

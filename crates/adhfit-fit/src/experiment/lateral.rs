@@ -17,7 +17,7 @@
 use serde::Serialize;
 
 use crate::experiment::measurement::{
-    Clues, Context, LinearColumn, Measurement, PointColumns, Values,
+    Clues, Context, LateralClue, LinearColumn, Measurement, PointColumns, Values,
 };
 use adhfit_afm::afm::{loop_height, noise_estimate, stick_slope};
 use adhfit_afm::io::LateralFileContact;
@@ -40,22 +40,6 @@ pub struct LateralTarget {
     pub k_lat: Option<f64>,
     /// Lateral force noise σ [N]; `None`: estimated from second differences of the records.
     pub sigma: Option<f64>,
-}
-
-/// What a record's data say about the start (`fit::guess` combines them over experiments).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct LateralClue {
-    /// The record's normal load set point [N].
-    pub load: f64,
-    /// Whether the record sits on the loading branch by its place in the contact (the first
-    /// record, or a load above every earlier one).
-    pub loading: bool,
-    /// Half the loop's height [N] (the friction force it shows).
-    pub friction: f64,
-    /// The loop's stick slope k_eff [N/m], where it shows one.
-    pub stick_slope: Option<f64>,
-    /// The record's own lever stiffness [N/m], where its file gives one.
-    pub k_lat: Option<f64>,
 }
 
 /// A record's fitted state, for the report (`experiments[].lateral.records`).

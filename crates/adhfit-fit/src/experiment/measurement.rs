@@ -81,7 +81,7 @@ pub(crate) struct Clues {
     pub edge: Option<f64>,
     /// Per lateral record: its load, friction and stick slope (`fit::guess` turns them into
     /// starts of µ, G_eff and k_lat).
-    pub lateral: Vec<crate::experiment::lateral::LateralClue>,
+    pub lateral: Vec<LateralClue>,
 }
 
 /// The derivative of every fitted value with respect to one nuisance that enters linearly
@@ -312,4 +312,20 @@ impl Nuisance {
         v.extend(self.retract_offset);
         v
     }
+}
+
+/// What a record's data say about the start (`fit::guess` combines them over experiments).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LateralClue {
+    /// The record's normal load set point [N].
+    pub load: f64,
+    /// Whether the record sits on the loading branch by its place in the contact (the first
+    /// record, or a load above every earlier one).
+    pub loading: bool,
+    /// Half the loop's height [N] (the friction force it shows).
+    pub friction: f64,
+    /// The loop's stick slope k_eff [N/m], where it shows one.
+    pub stick_slope: Option<f64>,
+    /// The record's own lever stiffness [N/m], where its file gives one.
+    pub k_lat: Option<f64>,
 }

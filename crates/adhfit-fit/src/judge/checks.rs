@@ -6,9 +6,9 @@ use crate::experiment::dispatch;
 use crate::judge::covariance::Analysis;
 use crate::judge::tabor::{Regime, JKR_LIMIT};
 use crate::judge::verdict::{Check, Finding, MIN_IN_CONTACT};
+use crate::judge::Evidence;
 use crate::objective::Objective;
 use crate::quantity::Quantity;
-use crate::report::FitReport;
 
 /// Collects findings: a check and its text.
 struct Findings(Vec<Finding>);
@@ -28,7 +28,7 @@ impl Findings {
 pub(crate) fn findings(
     obj: &Objective,
     a: &Analysis,
-    report: &FitReport,
+    report: &Evidence<'_>,
     stand_ins: &[Quantity],
 ) -> Vec<Finding> {
     let mut w = Findings(Vec::new());
@@ -167,7 +167,7 @@ pub(crate) fn findings(
             }
         }
     }
-    for (f, (name, e)) in obj.set.free.iter().zip(&report.parameters) {
+    for (f, (name, e)) in obj.set.free.iter().zip(report.parameters) {
         if e.initial == 0.0 && e.value == 0.0 {
             // A value the others fix at 0 (k_H = W/(a_F0 F_L) with F_L held at 0): not a
             // runaway, a parameter the fit could not start.
@@ -277,7 +277,10 @@ pub(crate) fn findings(
     }
     contact(obj, report, &mut w);
     lateral(obj, report, &mut w);
-    if let Some(t) = (report.tabor.as_ref()).filter(|t| t.regime == Regime::Jkr && t.determined) {
+    if let Some(t) = report
+        .tabor
+        .filter(|t| t.regime == Regime::Jkr && t.determined)
+    {
         w.push(
             Check::JkrRegime,
             format!(
@@ -301,10 +304,10 @@ pub(crate) fn findings(
 
 /// Where each curve's fitted contact point lies: inside the data, and with enough fitted points
 /// past it (h_data > contact offset: in contact, for every model).
-fn contact(obj: &Objective, report: &FitReport, w: &mut Findings) {
+fn contact(obj: &Objective, report: &Evidence<'_>, w: &mut Findings) {
     let curves =
         (obj.experiments.iter().enumerate()).filter_map(|(k, e)| e.curve().map(|t| (k, e, t)));
-    for ((k, e, t), (_, n)) in curves.zip(&report.nuisance) {
+    for ((k, e, t), (_, n)) in curves.zip(report.nuisance) {
         let c = n.contact_offset;
         let h = &t.curve.h;
         let (lo, hi) = h
@@ -359,7 +362,7 @@ pub(crate) const MIN_SLIDING: usize = 10;
 
 /// What lateral records cannot tell (MODEL.md §8 "What the data determine"): G_eff from a free
 /// k_lat at one load, and AD1 from AD2 on the loading branch.
-fn lateral(obj: &Objective, report: &FitReport, w: &mut Findings) {
+fn lateral(obj: &Objective, report: &Evidence<'_>, w: &mut Findings) {
     let records: Vec<_> = (obj.experiments.iter())
         .filter_map(|e| e.lateral())
         .collect();

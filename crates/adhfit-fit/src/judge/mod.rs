@@ -5,6 +5,9 @@
 
 mod checks;
 mod covariance;
+mod estimates;
+mod evidence;
+mod fits;
 mod quality;
 mod tabor;
 mod verdict;
@@ -12,6 +15,12 @@ mod verdict;
 // The face: what users outside this module need.
 pub(crate) use checks::findings;
 pub(crate) use covariance::analyse_conditional;
+pub(crate) use covariance::Analysis;
+pub use estimates::Estimate;
+pub(crate) use estimates::{correlation, derived, parameter_estimates, std_error};
+pub(crate) use evidence::Evidence;
+pub(crate) use fits::experiment_fits;
+pub use fits::ExperimentFit;
 pub(crate) use quality::curve_quality;
 pub(crate) use quality::rating;
 pub use quality::QualityTerms;

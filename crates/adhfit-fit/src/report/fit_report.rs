@@ -1,63 +1,17 @@
 //! What a fit found and how well the data determine it: values with standard errors,
 //! correlations, the condition number, per-experiment residuals, warnings and the work it
-//! took. Serialises to the `--output` JSON layout and prints as a terminal table. The numbers
-//! are computed in `fit::assemble` (covariance in `fit::covariance`, warnings in
-//! `fit::warnings`).
+//! took, and the candidates of a model selection. Serialises to the `--output` JSON layout;
+//! data only (the table is `report::table`). The numbers are computed in `report::assemble`
+//! from the search and the judgement (`judge`).
 
 use serde::Serialize;
 
-use crate::experiment::LateralFit;
 use crate::experiment::Nuisance;
-use crate::judge::QualityTerms;
 use crate::judge::Tabor;
 use crate::judge::Verdict;
+use crate::judge::{Estimate, ExperimentFit};
 use crate::ordered::ordered;
-use crate::quantity::Bound;
 use crate::solve::FitWork;
-
-/// One fitted parameter [SI].
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Estimate {
-    /// Fitted value.
-    pub value: f64,
-    /// Standard error; `None` where the data do not determine it or the value is at a bound
-    /// (the other parameters' errors are then conditional on it).
-    pub std_error: Option<f64>,
-    /// Value at the start of the fit.
-    pub initial: f64,
-    /// SI unit.
-    pub unit: &'static str,
-    /// The bound (`"lower"` or `"upper"`) the value ended at; `null` inside its bounds or
-    /// without bounds.
-    pub at_bound: Option<Bound>,
-}
-
-/// How well one experiment is matched.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ExperimentFit {
-    /// Name (file for curves).
-    pub name: String,
-    /// `force_curve`, `critical_velocity`, `impact` or `history`.
-    pub kind: &'static str,
-    /// Number of residuals.
-    pub points: usize,
-    /// Root mean square of model − data, in `rms_unit`.
-    pub rms: f64,
-    /// Unit of `rms`: N for curves and histories, m/s for a critical velocity, `sigma` for
-    /// impact observables (which mix units, so their residuals are in units of their σ).
-    pub rms_unit: &'static str,
-    /// Coefficient of determination 1 − SS_res/SS_tot (`None` with fewer than 2 points).
-    pub r2: Option<f64>,
-    /// Quality rating 0–10 of a force curve's fit (`fit::quality`: misfit, residual
-    /// structure, contact depth and coverage; 0 for a failed fit); `null` for other kinds.
-    pub quality: Option<f64>,
-    /// The rating's terms, each in [0, 1]; `null` for other kinds.
-    pub quality_terms: Option<QualityTerms>,
-    /// A lateral experiment's fitted state: per record its branch, overlap, friction (fitted
-    /// and measured), stiffnesses and offset, and the lever used; absent for other kinds.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub lateral: Option<LateralFit>,
-}
 
 /// The result of a fit (the `--output` JSON).
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -16,8 +16,6 @@ pub(crate) use points::nuisance_entry;
 
 // What the crate's face exports.
 pub(crate) use assemble::assemble;
-pub use fit_report::Estimate;
-pub use fit_report::ExperimentFit;
 pub use points::fitted_points;
 pub use points::write_points;
 pub use table::readable;

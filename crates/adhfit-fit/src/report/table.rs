@@ -5,9 +5,10 @@
 use std::fmt::Write as _;
 
 use crate::experiment::{Nuisance, RangeFrom};
+use crate::judge::Estimate;
 use crate::judge::Regime;
 use crate::quantity::Bound;
-use crate::report::fit_report::{Estimate, FitReport};
+use crate::report::fit_report::FitReport;
 use adhfit_afm::afm::NoiseMethod;
 
 impl FitReport {
