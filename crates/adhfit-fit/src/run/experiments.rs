@@ -12,7 +12,7 @@ use crate::quantity::{Bounds, Quantity};
 use adhfit_afm::afm::Segments;
 use adhfit_afm::io::{
     read_curve_with, read_history, read_lateral, CurveEntry, ExperimentFile, ForceHistory,
-    LateralFile, LateralReadOptions, ReadOptions,
+    HistoryEntry, ImpactEntry, LateralFile, LateralReadOptions, ReadOptions,
 };
 use adhfit_core::error::{Error, Result};
 use adhfit_core::impact::Start;
@@ -75,33 +75,7 @@ impl FileExperiments for ExperimentFile {
         };
         let mut out = Vec::new();
         for c in &self.curve {
-            let opts = ReadOptions {
-                spring_constant: c.spring_constant_n_m,
-                stride: c.stride.unwrap_or(1),
-                sensitivity: c.sensitivity_m_v,
-            };
-            let curve = read_curve_with(&dir.join(&c.file), &opts)?;
-            let segments = c.segment.unwrap_or(segments);
-            let range = FitRange {
-                max_indentation: c.max_indentation_m,
-                force_window: c.force_window_n.map(|[lo, hi]| (lo, hi)),
-                segments,
-            };
-            range
-                .validate()
-                .map_err(|e| at(&format!("curve {}", c.file.display()), e.to_string()))?;
-            out.push(Experiment {
-                name: curve.name.clone(),
-                weight: c.weight.unwrap_or(1.0),
-                kind: Kind::ForceCurve(CurveTarget {
-                    curve,
-                    sigma: c.noise_n,
-                    baseline_slope: c.baseline_slope,
-                    retract_offset: c.retract_offset,
-                    range,
-                    contact: entry_contact(c),
-                }),
-            });
+            out.push(curve_experiment(c, dir, segments, &at)?);
         }
         if let Some(v) = &self.critical_velocity {
             let m = Measured::new("critical_velocity", v.value_m_s, v.sigma_m_s)
@@ -111,67 +85,10 @@ impl FileExperiments for ExperimentFile {
             out.push(e);
         }
         for (i, m) in self.impact.iter().enumerate() {
-            let name = m.name.clone().unwrap_or(format!("impact {}", i + 1));
-            let mut targets = Vec::new();
-            for (obs, v) in [
-                (Observable::Restitution, m.restitution),
-                (
-                    Observable::TangentialVelocity,
-                    m.rebound_tangential_velocity_m_s,
-                ),
-                (Observable::Spin, m.rebound_angular_velocity_rad_s),
-                (Observable::ContactDuration, m.contact_duration_s),
-            ] {
-                if let Some([value, sigma]) = v {
-                    let what = format!("impact[{i}].{}", obs.name());
-                    let meas =
-                        Measured::new(&what, value, sigma).map_err(|e| at(&what, e.to_string()))?;
-                    targets.push((obs, meas));
-                }
-            }
-            out.push(Experiment {
-                name,
-                weight: m.weight.unwrap_or(1.0),
-                kind: Kind::Impact {
-                    start: Start {
-                        gap,
-                        v_n: m.normal_velocity_m_s,
-                        v_t: m.tangential_velocity_m_s,
-                        omega: m.angular_velocity_rad_s,
-                    },
-                    targets,
-                },
-            });
+            out.push(impact_experiment(i, m, gap, &at)?);
         }
         for h in &self.history {
-            let file = dir.join(&h.file);
-            let ForceHistory { t, f_n, f_t } = read_history(&file)?;
-            let pair = |v: Option<Vec<f64>>, s: Option<f64>, col: &str| match (v, s) {
-                (Some(v), Some(s)) => Ok(Some((v, s))),
-                (None, _) => Ok(None),
-                (Some(_), None) => Err(at(
-                    "history",
-                    format!(
-                        "{} has a {col} column: give its sigma_{col}_n",
-                        file.display()
-                    ),
-                )),
-            };
-            out.push(Experiment {
-                name: h.file.display().to_string(),
-                weight: h.weight.unwrap_or(1.0),
-                kind: Kind::History(History {
-                    start: Start {
-                        gap,
-                        v_n: h.normal_velocity_m_s,
-                        v_t: h.tangential_velocity_m_s,
-                        omega: h.angular_velocity_rad_s,
-                    },
-                    t,
-                    f_n: pair(f_n, h.sigma_f_n_n, "f_n")?,
-                    f_t: pair(f_t, h.sigma_f_t_n, "f_t")?,
-                }),
-            });
+            out.push(history_experiment(h, dir, gap, &at)?);
         }
         for l in &self.lateral {
             let opts = LateralReadOptions { sign: l.sign };
@@ -185,6 +102,114 @@ impl FileExperiments for ExperimentFile {
         }
         Ok(out)
     }
+}
+
+/// The error of an experiment file's key `what` (a parse error naming the file).
+type At<'a> = dyn Fn(&str, String) -> Error + 'a;
+
+/// A `[[curve]]` entry's experiment: its file read relative to `dir`, on the entry's segments
+/// (else `segments`), its range checked.
+fn curve_experiment(
+    c: &CurveEntry,
+    dir: &Path,
+    segments: Segments,
+    at: &At<'_>,
+) -> Result<Experiment> {
+    let opts = ReadOptions {
+        spring_constant: c.spring_constant_n_m,
+        stride: c.stride.unwrap_or(1),
+        sensitivity: c.sensitivity_m_v,
+    };
+    let curve = read_curve_with(&dir.join(&c.file), &opts)?;
+    let segments = c.segment.unwrap_or(segments);
+    let range = FitRange {
+        max_indentation: c.max_indentation_m,
+        force_window: c.force_window_n.map(|[lo, hi]| (lo, hi)),
+        segments,
+    };
+    range
+        .validate()
+        .map_err(|e| at(&format!("curve {}", c.file.display()), e.to_string()))?;
+    Ok(Experiment {
+        name: curve.name.clone(),
+        weight: c.weight.unwrap_or(1.0),
+        kind: Kind::ForceCurve(CurveTarget {
+            curve,
+            sigma: c.noise_n,
+            baseline_slope: c.baseline_slope,
+            retract_offset: c.retract_offset,
+            range,
+            contact: entry_contact(c),
+        }),
+    })
+}
+
+/// The `[[impact]]` entry `i`'s experiment: its observables with their σ, from the start gap
+/// `gap` [m].
+fn impact_experiment(i: usize, m: &ImpactEntry, gap: f64, at: &At<'_>) -> Result<Experiment> {
+    let name = m.name.clone().unwrap_or(format!("impact {}", i + 1));
+    let mut targets = Vec::new();
+    for (obs, v) in [
+        (Observable::Restitution, m.restitution),
+        (
+            Observable::TangentialVelocity,
+            m.rebound_tangential_velocity_m_s,
+        ),
+        (Observable::Spin, m.rebound_angular_velocity_rad_s),
+        (Observable::ContactDuration, m.contact_duration_s),
+    ] {
+        if let Some([value, sigma]) = v {
+            let what = format!("impact[{i}].{}", obs.name());
+            let meas = Measured::new(&what, value, sigma).map_err(|e| at(&what, e.to_string()))?;
+            targets.push((obs, meas));
+        }
+    }
+    Ok(Experiment {
+        name,
+        weight: m.weight.unwrap_or(1.0),
+        kind: Kind::Impact {
+            start: Start {
+                gap,
+                v_n: m.normal_velocity_m_s,
+                v_t: m.tangential_velocity_m_s,
+                omega: m.angular_velocity_rad_s,
+            },
+            targets,
+        },
+    })
+}
+
+/// A `[[history]]` entry's experiment: its file read relative to `dir`, each force column with
+/// its σ, from the start gap `gap` [m].
+fn history_experiment(h: &HistoryEntry, dir: &Path, gap: f64, at: &At<'_>) -> Result<Experiment> {
+    let file = dir.join(&h.file);
+    let ForceHistory { t, f_n, f_t } = read_history(&file)?;
+    let pair = |v: Option<Vec<f64>>, s: Option<f64>, col: &str| match (v, s) {
+        (Some(v), Some(s)) => Ok(Some((v, s))),
+        (None, _) => Ok(None),
+        (Some(_), None) => Err(at(
+            "history",
+            format!(
+                "{} has a {col} column: give its sigma_{col}_n",
+                file.display()
+            ),
+        )),
+    };
+    Ok(Experiment {
+        name: h.file.display().to_string(),
+        weight: h.weight.unwrap_or(1.0),
+        kind: Kind::History(History {
+            start: Start {
+                gap,
+                v_n: h.normal_velocity_m_s,
+                v_t: h.tangential_velocity_m_s,
+                omega: h.angular_velocity_rad_s,
+            },
+            t,
+            f_n: pair(f_n, h.sigma_f_n_n, "f_n")?,
+            f_t: pair(f_t, h.sigma_f_t_n, "f_t")?,
+        }),
+    })
 }
 
 /// One experiment per contact of the lateral file `file` (named "FILE contact ID"), with the

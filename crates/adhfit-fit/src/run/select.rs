@@ -35,6 +35,7 @@ use crate::quantity::{Free, Quantity};
 use crate::report::FitReport;
 use crate::run::fit::fit;
 use crate::run::plan::Prepared;
+use crate::solve::FitWork;
 use adhfit_afm::afm::{ForceCurve, Segments};
 use adhfit_core::error::{Error, Result};
 
@@ -140,30 +141,96 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
     };
     let run = |model, free: &[Free], from: Option<&FitReport>| fit_on(model, free, segments, from);
     let clock = std::time::Instant::now();
-    let work = std::cell::RefCell::new((0u64, 0u64, 0u64, 0usize));
-    let tally = |f: &Result<Fitted>| {
+    let work = Tally::default();
+    let mut fits: Vec<(FitModel, Result<Fitted>)> = (prepared.candidates.iter())
+        .map(|(model, free)| (*model, run(*model, free, None)))
+        .inspect(|(_, f)| work.add(f))
+        .collect();
+    refit_from_better(prepared, &mut fits, &run, &work);
+    let rows = candidate_rows(prepared, &fits)?;
+    let chosen = match choose(&rows) {
+        Some(i) => i,
+        // No candidate converged: report the richest one that ran, as failed.
+        None => match fits.iter().rposition(|(_, r)| r.is_ok()) {
+            Some(i) => i,
+            None => {
+                let last = fits.into_iter().next_back().map(|(_, r)| r);
+                return match last {
+                    Some(Err(e)) => Err(e),
+                    _ => Err(Error::Fit("--model auto: no candidate model".into())),
+                };
+            }
+        },
+    };
+    let mut selection = selection(rows, chosen);
+    let (model, run) = fits.swap_remove(chosen);
+    let mut fitted = run?;
+    // Chosen on both segments, `hertz` is reported on the approach, as `--model hertz` fits
+    // it (its retract carries the adhesion it does not model), unless --segment says.
+    let both = curves.iter().all(|c| c.missing_segment().is_none());
+    if model == FitModel::Hertz && prepared.plan.curve.segments.is_none() && both {
+        let again = fit_on(
+            model,
+            &prepared.candidates[chosen].1,
+            Segments::Approach,
+            None,
+        );
+        work.add(&again);
+        fitted = again?;
+        selection.reported_on = Some("approach");
+    }
+    fitted.report.model_selection = Some(selection);
+    // The work of every candidate and refit, not the chosen one's alone.
+    work.into_effort(&mut fitted.report.effort);
+    fitted.report.effort.wall_time_s = clock.elapsed().as_secs_f64();
+    Ok(fitted)
+}
+
+/// The work of every fit of a model selection: iterations, cost and Jacobian evaluations,
+/// starts.
+#[derive(Default)]
+struct Tally(std::cell::Cell<(u64, u64, u64, usize)>);
+
+impl Tally {
+    /// Adds the work of `f`, where it ran.
+    fn add(&self, f: &Result<Fitted>) {
         if let Ok(f) = f {
             let e = &f.report.effort;
-            let mut w = work.borrow_mut();
-            *w = (
+            let w = self.0.get();
+            self.0.set((
                 w.0 + e.iterations,
                 w.1 + e.cost_evaluations,
                 w.2 + e.gradient_evaluations,
                 w.3 + e.starts,
-            );
+            ));
         }
-    };
-    let mut fits: Vec<(FitModel, Result<Fitted>)> = (prepared.candidates.iter())
-        .map(|(model, free)| (*model, run(*model, free, None)))
-        .inspect(|(_, f)| tally(f))
-        .collect();
-    // The models are nested, so a richer model's minimum is at most a simpler one's: a
-    // candidate whose cost is above another's when nesting says it need not be (a richer one
-    // above a simpler one; a simpler one above a richer one, whose solution it may share) may
-    // have stopped in a local minimum, and is fitted again from the other's values. The
-    // friction limits AD1 and AD2 are not nested, but share every parameter: the worse one
-    // is fitted again from the better one's values too, so that the comparison rejects a
-    // limit for its law, not for the minimum its own start found.
+    }
+
+    /// Writes the sums into `effort` (its wall time is set apart).
+    fn into_effort(self, effort: &mut FitWork) {
+        let (iterations, costs, jacobians, starts) = self.0.into_inner();
+        effort.iterations = iterations;
+        effort.cost_evaluations = costs;
+        effort.gradient_evaluations = jacobians;
+        effort.starts = starts;
+    }
+}
+
+/// Fits again, from a better candidate's values, a candidate whose cost is above it.
+///
+/// The models are nested, so a richer model's minimum is at most a simpler one's: a
+/// candidate whose cost is above another's when nesting says it need not be (a richer one
+/// above a simpler one; a simpler one above a richer one, whose solution it may share) may
+/// have stopped in a local minimum, and is fitted again from the other's values. The
+/// friction limits AD1 and AD2 are not nested, but share every parameter: the worse one
+/// is fitted again from the better one's values too, so that the comparison rejects a
+/// limit for its law, not for the minimum its own start found.
+fn refit_from_better(
+    prepared: &Prepared<'_>,
+    fits: &mut [(FitModel, Result<Fitted>)],
+    run: &dyn Fn(FitModel, &[Free], Option<&FitReport>) -> Result<Fitted>,
+    work: &Tally,
+) {
     for i in 0..fits.len() {
         for j in 0..fits.len() {
             let (Ok(a), Ok(b)) = (&fits[i].1, &fits[j].1) else {
@@ -174,7 +241,7 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
             }
             let (model, free) = &prepared.candidates[i];
             let again = run(*model, free, Some(&b.report));
-            tally(&again);
+            work.add(&again);
             if let Ok(again) = again {
                 if again.report.cost < a.report.cost * (1.0 - 1e-9) {
                     fits[i].1 = Ok(again);
@@ -182,8 +249,16 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
             }
         }
     }
+}
+
+/// Each candidate as the report lists it: its cost and criterion, or why it could not be
+/// fitted.
+fn candidate_rows(
+    prepared: &Prepared<'_>,
+    fits: &[(FitModel, Result<Fitted>)],
+) -> Result<Vec<CandidateFit>> {
     let mut rows = Vec::with_capacity(fits.len());
-    for (model, run) in &fits {
+    for (model, run) in fits {
         let free = (prepared.candidates.iter())
             .find(|(m, _)| m == model)
             .map(|(_, f)| f.iter().map(|f| f.quantity.name().to_string()).collect())
@@ -223,34 +298,38 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
         };
         rows.push(row);
     }
-    let eligible = |r: &CandidateFit| r.status != Verdict::Failed && r.bic.is_finite();
-    // The smallest BIC; on a tie the simpler (earlier) candidate. Candidates whose verdict
-    // is good come first: a model whose parameters the data do not determine (poor) is not
-    // one they support, whatever its χ².
-    let smallest = |tier: &dyn Fn(&CandidateFit) -> bool| {
-        (rows.iter().enumerate())
-            .filter(|(_, r)| eligible(r) && tier(r))
-            .fold(None::<(usize, f64)>, |b, (i, r)| match b {
-                Some((_, v)) if v <= r.bic => b,
-                _ => Some((i, r.bic)),
-            })
-    };
-    let best = smallest(&|r| r.status == Verdict::Good).or_else(|| smallest(&|_| true));
-    let min = smallest(&|_| true).map(|b| b.1);
-    // No candidate converged: report the richest one that ran, as failed.
-    let chosen = match best {
-        Some((i, _)) => i,
-        None => match fits.iter().rposition(|(_, r)| r.is_ok()) {
-            Some(i) => i,
-            None => {
-                let last = fits.into_iter().next_back().map(|(_, r)| r);
-                return match last {
-                    Some(Err(e)) => Err(e),
-                    _ => Err(Error::Fit("--model auto: no candidate model".into())),
-                };
-            }
-        },
-    };
+    Ok(rows)
+}
+
+/// Whether a candidate may be chosen: it converged and has a finite criterion.
+fn eligible(r: &CandidateFit) -> bool {
+    r.status != Verdict::Failed && r.bic.is_finite()
+}
+
+/// The smallest BIC among the eligible candidates that pass `tier`; on a tie the simpler
+/// (earlier) candidate: (index, BIC).
+fn smallest(rows: &[CandidateFit], tier: &dyn Fn(&CandidateFit) -> bool) -> Option<(usize, f64)> {
+    (rows.iter().enumerate())
+        .filter(|(_, r)| eligible(r) && tier(r))
+        .fold(None::<(usize, f64)>, |b, (i, r)| match b {
+            Some((_, v)) if v <= r.bic => b,
+            _ => Some((i, r.bic)),
+        })
+}
+
+/// The chosen candidate: the smallest BIC, candidates whose verdict is good first (a model
+/// whose parameters the data do not determine, poor, is not one they support, whatever its
+/// χ²); `None` when no candidate is eligible.
+fn choose(rows: &[CandidateFit]) -> Option<usize> {
+    smallest(rows, &|r| r.status == Verdict::Good)
+        .or_else(|| smallest(rows, &|_| true))
+        .map(|b| b.0)
+}
+
+/// The report's `model_selection` with candidate `chosen`: ΔBIC against the smallest eligible
+/// BIC, and the cost ratio of the next best to the chosen.
+fn selection(mut rows: Vec<CandidateFit>, chosen: usize) -> ModelSelection {
+    let min = smallest(&rows, &|_| true).map(|b| b.1);
     for (i, r) in rows.iter_mut().enumerate() {
         r.chosen = i == chosen;
         if let (Some(m), true) = (min, eligible(r)) {
@@ -263,7 +342,7 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
         .map(|(_, r)| r.cost / chosen_cost)
         .filter(|x| x.is_finite())
         .reduce(f64::min);
-    let selection = ModelSelection {
+    ModelSelection {
         criterion: CRITERION,
         formula: "BIC = chi2_eff + k ln n_eff; chi2_eff = sum r_i^2/lambda_i, n_eff = sum \
                   1/lambda_i (lambda_i: the long-run variance ratio of the curve's noise)",
@@ -271,32 +350,5 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
         candidates: rows,
         cost_ratio,
         reported_on: None,
-    };
-    let (model, run) = fits.swap_remove(chosen);
-    let mut fitted = run?;
-    // Chosen on both segments, `hertz` is reported on the approach, as `--model hertz` fits
-    // it (its retract carries the adhesion it does not model), unless --segment says.
-    let mut selection = selection;
-    let both = curves.iter().all(|c| c.missing_segment().is_none());
-    if model == FitModel::Hertz && prepared.plan.curve.segments.is_none() && both {
-        let again = fit_on(
-            model,
-            &prepared.candidates[chosen].1,
-            Segments::Approach,
-            None,
-        );
-        tally(&again);
-        fitted = again?;
-        selection.reported_on = Some("approach");
     }
-    fitted.report.model_selection = Some(selection);
-    // The work of every candidate and refit, not the chosen one's alone.
-    let (iterations, costs, jacobians, starts) = work.into_inner();
-    let effort = &mut fitted.report.effort;
-    effort.iterations = iterations;
-    effort.cost_evaluations = costs;
-    effort.gradient_evaluations = jacobians;
-    effort.starts = starts;
-    effort.wall_time_s = clock.elapsed().as_secs_f64();
-    Ok(fitted)
 }

@@ -1,27 +1,5 @@
-//! Levenberg–Marquardt for nonlinear least squares as an argmin [`Solver`].
-//!
-//! (Over 500 lines: about 420 of solver and 250 of its unit tests beside it, which exercise the
-//! damping, walls and exits through the solver's private state.)
-//!
-//! Minimises `½‖r(x)‖²` for residuals `r: Vec<f64>` (length m) and a Jacobian of m rows of n
-//! entries (row i = ∂r_i/∂x). An iteration evaluates the residuals once (the trial point) and,
-//! if the step is accepted, the Jacobian once. The solver stops with
-//! [`TerminationReason::SolverExit`] and one of these texts (argmin's `max_iters`, target cost,
-//! timeout, … stop the rest):
-//! - `"converged: zero residual"`: cost ≤ 1e-300;
-//! - `"converged: residuals orthogonal to the Jacobian columns (gtol)"`:
-//!   `max_i |(Jᵀr)_i| / (‖J_:,i‖ ‖r‖) ≤ gtol` (zero columns skipped);
-//! - `"converged: relative cost reduction below ftol"`: after an accepted step, the actual and
-//!   the predicted reductions of the cost, relative to the cost, are both ≤ ftol;
-//! - `"converged: relative step below xtol"`: `‖D^{1/2} δ‖ ≤ xtol (‖D^{1/2} x‖ + xtol)` for an
-//!   accepted step or a rejected one with finite residuals;
-//! - `"stopped: no step reduces the cost (damping 1e16)"`: λ exceeded 1e16 without an accepted
-//!   step.
-//!
-//! The solver records why it stopped as an [`Exit`] value ([`LevenbergMarquardt::exit`]); the
-//! text above is that value's [`Exit::text`], which argmin carries. [`Exit::is_converged`] tells
-//! the converged reasons from the others.
-
+//! The Levenberg–Marquardt solver itself (module docs in `solve::levenberg`): the damped
+//! step, its acceptance, the damping, the exits.
 use argmin::core::{
     ArgminError, Error, IterState, Jacobian, Operator, Problem, Solver, TerminationReason,
     TerminationStatus, KV,
@@ -29,116 +7,22 @@ use argmin::core::{
 use argmin::{argmin_error, kv};
 
 use crate::objective::Rows;
+use crate::solve::levenberg::exit::Exit;
+use crate::solve::levenberg::walls::{held_at_faces, Walls};
 
 /// The iteration state of [`LevenbergMarquardt`]: parameters, gradient `Jᵀr`, Jacobian, no
 /// Hessian, residuals and cost `½‖r‖²`.
 pub(crate) type LmState = IterState<Vec<f64>, Vec<f64>, Rows, (), Vec<f64>, f64>;
 
 const LAMBDA0: f64 = 1e-3; // initial damping, relative to D
-const RHO_ACCEPT: f64 = 1e-3; // accept a step with a larger gain ratio
+pub(super) const RHO_ACCEPT: f64 = 1e-3; // accept a step with a larger gain ratio
 const LAMBDA_MAX: f64 = 1e16; // give up beyond this damping
 const LAMBDA_MIN: f64 = 1e-20; // keeps `λ *= ν` able to grow again
 const DIAG_FLOOR: f64 = 1e-300; // D of columns that have been zero so far
 const PIVOT_RTOL: f64 = 1e-14; // smaller Cholesky pivots (relative) mean "not positive definite"
 const MAX_EVAL_FAILURES: u32 = 20; // failed trial evaluations in a row before the error is returned
-const NO_STEP: &str = "stopped: no step reduces the cost (damping 1e16)";
-
-/// Why [`LevenbergMarquardt`] stopped, as the solver sets it; [`Exit::text`] is what argmin's
-/// [`TerminationReason::SolverExit`] carries.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Exit {
-    /// Cost ≤ 1e-300.
-    ZeroResidual,
-    /// The residuals are orthogonal to the Jacobian columns within gtol.
-    Orthogonal,
-    /// The actual and predicted relative cost reductions are below ftol.
-    SmallReduction,
-    /// The relative step is below xtol.
-    SmallStep,
-    /// The damping exceeded 1e16 without an accepted step.
-    NoStep,
-}
-
-impl Exit {
-    /// Every exit, for looking one up by its text.
-    #[cfg(test)]
-    pub(crate) const ALL: [Exit; 5] = [
-        Exit::ZeroResidual,
-        Exit::Orthogonal,
-        Exit::SmallReduction,
-        Exit::SmallStep,
-        Exit::NoStep,
-    ];
-
-    /// The termination text (module docs).
-    pub(crate) fn text(self) -> &'static str {
-        match self {
-            Exit::ZeroResidual => "converged: zero residual",
-            Exit::Orthogonal => "converged: residuals orthogonal to the Jacobian columns (gtol)",
-            Exit::SmallReduction => "converged: relative cost reduction below ftol",
-            Exit::SmallStep => "converged: relative step below xtol",
-            Exit::NoStep => NO_STEP,
-        }
-    }
-
-    /// Whether this exit is a convergence test met.
-    pub(crate) fn is_converged(self) -> bool {
-        match self {
-            Exit::ZeroResidual | Exit::Orthogonal | Exit::SmallReduction | Exit::SmallStep => true,
-            Exit::NoStep => false,
-        }
-    }
-}
 
 type Step = Result<(LmState, Option<KV>), Error>;
-
-/// Whether `reason` (e.g. from `state.get_termination_reason()`) means convergence: argmin's
-/// `SolverConverged` or the text of a converged [`Exit`]. `MaxItersReached`,
-/// `TargetCostReached`, the damping exit, timeouts etc. do not. Where the solver is at hand,
-/// [`LevenbergMarquardt::exit`] gives the value itself.
-#[cfg(test)]
-pub(crate) fn is_converged(reason: &TerminationReason) -> bool {
-    match reason {
-        TerminationReason::SolverConverged => true,
-        TerminationReason::SolverExit(text) => Exit::ALL
-            .iter()
-            .any(|e| e.is_converged() && e.text() == text),
-        _ => false,
-    }
-}
-
-/// Where a problem restricts the steps: hard bounds and soft walls.
-///
-/// [`Walls::bounds`] is a fixed box no point may leave (the bounds of a fit's parameters):
-/// the start is projected into it, and every step is a projected one (coordinates at a face
-/// whose descent direction points out are held, the others solve the damped system, and the
-/// step is clipped to the box); the gradient test counts only the coordinates not held, so a
-/// minimum on a face converges there.
-///
-/// [`Walls::walls`] is a box around the current point whose faces are walls the cost jumps
-/// across (e.g. where a data point crosses a model's cut-off). When a step is rejected and it
-/// left that box, the solver retries at the same damping with the step kept inside it, in the
-/// same way. Steps across a wall that lower the cost stay possible.
-pub(crate) trait Walls {
-    /// A box `(lo, hi)` around `x` (entries may be infinite) whose faces are walls, or `None`.
-    fn walls(&self, _x: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
-        None
-    }
-
-    /// A fixed box `(lo, hi)` (entries may be infinite) that every point must stay in, or
-    /// `None`.
-    fn bounds(&self) -> Option<(Vec<f64>, Vec<f64>)> {
-        None
-    }
-}
-
-/// The coordinates of `x` at a face of the box `(lo, hi)` whose descent direction `−g` points
-/// out of it.
-fn held_at_faces(x: &[f64], g: &[f64], lo: &[f64], hi: &[f64]) -> Vec<bool> {
-    (0..x.len())
-        .map(|i| (x[i] <= lo[i] && g[i] > 0.0) || (x[i] >= hi[i] && g[i] < 0.0))
-        .collect()
-}
 
 /// Levenberg–Marquardt for min ½‖r(x)‖², as an argmin solver.
 ///
@@ -165,7 +49,7 @@ pub(crate) struct LevenbergMarquardt {
     jtj: Vec<Vec<f64>>,
     failures: u32,
     exit: Option<Exit>,
-    bounds: Option<(Vec<f64>, Vec<f64>)>,
+    pub(super) bounds: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl LevenbergMarquardt {
@@ -222,7 +106,7 @@ impl LevenbergMarquardt {
 
     /// The damped step `(JᵀJ + λD) δ = −g` with the `held` coordinates fixed at 0; `None` if
     /// the matrix is not positive definite.
-    fn solve(&self, g: &[f64], held: &[bool]) -> Option<Vec<f64>> {
+    pub(super) fn solve(&self, g: &[f64], held: &[bool]) -> Option<Vec<f64>> {
         let n = g.len();
         let mut a = self.jtj.clone();
         for (i, row) in a.iter_mut().enumerate() {
@@ -240,7 +124,7 @@ impl LevenbergMarquardt {
     }
 
     /// Reduction −gᵀδ − ½ δᵀJᵀJδ of the undamped linear model for the step `d`.
-    fn linear_reduction(&self, g: &[f64], d: &[f64]) -> f64 {
+    pub(super) fn linear_reduction(&self, g: &[f64], d: &[f64]) -> f64 {
         let n = d.len();
         let gd: f64 = d.iter().zip(g).map(|(s, g)| s * g).sum();
         let q: f64 = (0..n)
@@ -315,6 +199,22 @@ impl LevenbergMarquardt {
     }
 }
 
+impl LevenbergMarquardt {
+    /// Clips the step `delta` from `x` to the bounds, if any; whether it changed.
+    fn clip_to_bounds(&self, x: &[f64], delta: &mut [f64]) -> bool {
+        let mut clipped = false;
+        if let Some((lo, hi)) = &self.bounds {
+            for i in 0..x.len() {
+                let d = (x[i] + delta[i]).max(lo[i]).min(hi[i]) - x[i];
+                if d.to_bits() != delta[i].to_bits() {
+                    (delta[i], clipped) = (d, true);
+                }
+            }
+        }
+        clipped
+    }
+}
+
 impl Default for LevenbergMarquardt {
     fn default() -> Self {
         Self::new()
@@ -322,7 +222,7 @@ impl Default for LevenbergMarquardt {
 }
 
 /// The residuals and cost at a trial point, or why they are unusable.
-fn trial<O: Operator<Param = Vec<f64>, Output = Vec<f64>>>(
+pub(super) fn trial<O: Operator<Param = Vec<f64>, Output = Vec<f64>>>(
     problem: &mut Problem<O>,
     x: &Vec<f64>,
     m: usize,
@@ -408,7 +308,7 @@ where
         let (Some(x), Some(g), Some(r)) = (&state.param, &state.grad, &state.residuals) else {
             return Err(argmin_error!(PotentialBug, "LevenbergMarquardt: no state"));
         };
-        let (n, m, cost) = (x.len(), r.len(), state.cost);
+        let (m, cost) = (r.len(), state.cost);
         let log = |s: &Self, rho: f64, accepted: bool| {
             Some(kv!("lambda" => s.lambda; "rho" => rho; "accepted" => accepted;))
         };
@@ -422,15 +322,7 @@ where
             }
         };
         // A step that leaves the bounds is clipped to them (a projected step).
-        let mut clipped = false;
-        if let Some((lo, hi)) = &self.bounds {
-            for i in 0..n {
-                let d = (x[i] + delta[i]).max(lo[i]).min(hi[i]) - x[i];
-                if d.to_bits() != delta[i].to_bits() {
-                    (delta[i], clipped) = (d, true);
-                }
-            }
-        }
+        let clipped = self.clip_to_bounds(x, &mut delta);
         let dnorm = |v: &[f64]| {
             v.iter()
                 .zip(&self.diag)
@@ -470,34 +362,9 @@ where
         let mut rho = if pred > 0.0 { actual / pred } else { -1.0 };
         if rho <= RHO_ACCEPT {
             // A rejected step that crossed a wall: retry it inside the walls.
-            let walls = problem.problem("walls", |o| Ok(o.walls(x)))?;
-            if let Some((mut lo, mut hi)) = walls.filter(|(lo, hi)| {
-                x_new
-                    .iter()
-                    .zip(lo.iter().zip(hi))
-                    .any(|(v, (l, h))| v < l || v > h)
-            }) {
-                // The walls within the bounds.
-                if let Some((bl, bh)) = &self.bounds {
-                    for i in 0..n {
-                        (lo[i], hi[i]) = (lo[i].max(bl[i]), hi[i].min(bh[i]));
-                    }
-                }
-                let held = held_at_faces(x, g, &lo, &hi);
-                if let Some(mut d) = self.solve(g, &held) {
-                    for i in 0..n {
-                        d[i] = (x[i] + d[i]).max(lo[i]).min(hi[i]) - x[i];
-                    }
-                    let pc = self.linear_reduction(g, &d);
-                    let xc: Vec<f64> = x.iter().zip(&d).map(|(x, s)| x + s).collect();
-                    if let (Ok((rc, cc)), true) = (trial(problem, &xc, m), pc > 0.0) {
-                        let rc_rho = (cost - cc) / pc;
-                        if rc_rho > RHO_ACCEPT {
-                            (x_new, r_new, cost_new) = (xc, rc, cc);
-                            (actual, pred, rho) = (cost - cost_new, pc, rc_rho);
-                        }
-                    }
-                }
+            if let Some(w) = self.inside_walls(problem, x, g, &x_new, cost, m)? {
+                (x_new, r_new, cost_new) = (w.x, w.r, w.cost);
+                (actual, pred, rho) = (cost - cost_new, w.pred, w.rho);
             }
         }
         if rho <= RHO_ACCEPT {
@@ -535,6 +402,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::solve::levenberg::exit::{is_converged, NO_STEP};
     use approx::assert_relative_eq;
     use argmin::core::{Executor, State};
     use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};

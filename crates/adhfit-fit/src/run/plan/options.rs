@@ -1,0 +1,102 @@
+//! The options of the curves given to a plan (not those of an experiment file) and of its
+//! lateral records.
+
+use std::path::PathBuf;
+
+use crate::experiment::{ContactPointMethod, ContactSettings, FitRange, RangeFrom};
+use adhfit_afm::afm::Segments;
+use adhfit_afm::io::{LateralSign, ReadOptions};
+
+/// How the curves given to the plan (not those of an experiment file) are fitted and read.
+#[derive(Clone, Debug)]
+pub struct CurveOptions {
+    /// Force noise σ [N]; `None`: estimated from each curve.
+    pub noise: Option<f64>,
+    /// Also fit a baseline slope [N/m].
+    pub baseline_slope: bool,
+    /// Also fit a separate baseline offset [N] of the retract segment (cantilever drag).
+    pub retract_offset: bool,
+    /// Keep points with indentation h_data − c₀ ≤ this [m] (c₀ the estimated contact point).
+    pub max_indentation: Option<f64>,
+    /// Keep points with lo ≤ F − f₀ ≤ hi [N] (f₀ the estimated baseline).
+    pub force_window: Option<(f64, f64)>,
+    /// Segments to fit; `None`: the model's default (the approach for `hertz`, both
+    /// otherwise, [`FitModel::default_segments`]; the model's default is also that of an
+    /// experiment file's curves that name none).
+    pub segments: Option<Segments>,
+    /// Spring constant [N/m] for raw AFM heights and the row stride (≥ 1; the plan refuses 0).
+    pub read: ReadOptions,
+    /// How the contact point is estimated (`--contact-point`; default `deviation`).
+    pub contact_point: ContactPointMethod,
+    /// What the fitting range is measured from (`--range-from`; default `estimate`).
+    pub range_from: RangeFrom,
+    /// Start value of the contact offset [m] in data coordinates (`--initial
+    /// contact_offset=`), for every curve given to the plan; it replaces the estimate as the
+    /// start and as the range's reference. `None`: the estimate.
+    pub contact_offset: Option<f64>,
+}
+
+impl CurveOptions {
+    /// The fitting range, with `segments` where none is given.
+    pub fn range(&self, segments: Segments) -> FitRange {
+        FitRange {
+            max_indentation: self.max_indentation,
+            force_window: self.force_window,
+            segments: self.segments.unwrap_or(segments),
+        }
+    }
+
+    /// The contact-point settings.
+    pub fn contact(&self) -> ContactSettings {
+        ContactSettings {
+            method: self.contact_point,
+            start: self.contact_offset,
+            range_from: self.range_from,
+        }
+    }
+}
+
+impl Default for CurveOptions {
+    /// Estimated noise, constant baseline, no retract offset, every point of the model's
+    /// default segments, every row; the deviation contact point, the range from it.
+    fn default() -> Self {
+        CurveOptions {
+            noise: None,
+            baseline_slope: false,
+            retract_offset: false,
+            max_indentation: None,
+            force_window: None,
+            segments: None,
+            read: ReadOptions {
+                spring_constant: None,
+                stride: 1,
+                sensitivity: None,
+            },
+            contact_point: ContactPointMethod::Deviation,
+            range_from: RangeFrom::Estimate,
+            contact_offset: None,
+        }
+    }
+}
+
+/// The lateral force files given to the plan (`--lateral`), not those of an experiment file.
+#[derive(Clone, Debug, Default)]
+pub struct LateralOptions {
+    /// Lateral force files (friction loops, `io::lateral`); each contact is one experiment.
+    pub files: Vec<PathBuf>,
+    /// Lateral stiffness [N/m] of their lever and tip (`--k-lat`): fixed, or the start of a
+    /// free k_lat; `None`: a laterally rigid lever unless k_lat is free.
+    pub k_lat: Option<f64>,
+    /// Which body their lateral force acts on (`--lateral-sign`; default the tip).
+    pub sign: LateralSign,
+}
+
+/// Whether `name` names the contact point's start among the starting values
+/// (`contact_offset`, any case, with or without `_` or `-`), as `--initial contact_offset=C`
+/// and Python's `initial={"contact_offset": C}` give it ([`CurveOptions::contact_offset`]).
+pub fn is_contact_offset(name: &str) -> bool {
+    let n: String = (name.trim().chars())
+        .filter(|c| !matches!(c, '_' | '-'))
+        .collect();
+    n.eq_ignore_ascii_case("contactoffset")
+}
