@@ -15,7 +15,7 @@ use crate::solve::levenberg::walls::{held_at_faces, Walls};
 pub(crate) type LmState = IterState<Vec<f64>, Vec<f64>, Rows, (), Vec<f64>, f64>;
 
 const LAMBDA0: f64 = 1e-3; // initial damping, relative to D
-pub(super) const RHO_ACCEPT: f64 = 1e-3; // accept a step with a larger gain ratio
+const RHO_ACCEPT: f64 = 1e-3; // accept a step with a larger gain ratio
 const LAMBDA_MAX: f64 = 1e16; // give up beyond this damping
 const LAMBDA_MIN: f64 = 1e-20; // keeps `λ *= ν` able to grow again
 const DIAG_FLOOR: f64 = 1e-300; // D of columns that have been zero so far
@@ -49,7 +49,7 @@ pub(crate) struct LevenbergMarquardt {
     jtj: Vec<Vec<f64>>,
     failures: u32,
     exit: Option<Exit>,
-    pub(super) bounds: Option<(Vec<f64>, Vec<f64>)>,
+    bounds: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl LevenbergMarquardt {
@@ -106,7 +106,7 @@ impl LevenbergMarquardt {
 
     /// The damped step `(JᵀJ + λD) δ = −g` with the `held` coordinates fixed at 0; `None` if
     /// the matrix is not positive definite.
-    pub(super) fn solve(&self, g: &[f64], held: &[bool]) -> Option<Vec<f64>> {
+    fn solve(&self, g: &[f64], held: &[bool]) -> Option<Vec<f64>> {
         let n = g.len();
         let mut a = self.jtj.clone();
         for (i, row) in a.iter_mut().enumerate() {
@@ -124,7 +124,7 @@ impl LevenbergMarquardt {
     }
 
     /// Reduction −gᵀδ − ½ δᵀJᵀJδ of the undamped linear model for the step `d`.
-    pub(super) fn linear_reduction(&self, g: &[f64], d: &[f64]) -> f64 {
+    fn linear_reduction(&self, g: &[f64], d: &[f64]) -> f64 {
         let n = d.len();
         let gd: f64 = d.iter().zip(g).map(|(s, g)| s * g).sum();
         let q: f64 = (0..n)
@@ -215,6 +215,77 @@ impl LevenbergMarquardt {
     }
 }
 
+/// A step retried inside the walls that the solver accepts.
+struct WallStep {
+    /// The new point.
+    x: Vec<f64>,
+    /// Its residuals.
+    r: Vec<f64>,
+    /// Its cost.
+    cost: f64,
+    /// The predicted reduction of the clipped step.
+    pred: f64,
+    /// Actual over predicted reduction.
+    rho: f64,
+}
+
+impl LevenbergMarquardt {
+    /// Where the rejected trial point `x_new` lies beyond the walls of the problem at `x`
+    /// (gradient `g`, cost `cost`, `m` residuals): the step solved again with the coordinates
+    /// at a wall face held, clipped to the walls (within the bounds), if the solver accepts it.
+    fn inside_walls<O>(
+        &self,
+        problem: &mut Problem<O>,
+        x: &Vec<f64>,
+        g: &[f64],
+        x_new: &[f64],
+        cost: f64,
+        m: usize,
+    ) -> Result<Option<WallStep>, Error>
+    where
+        O: Operator<Param = Vec<f64>, Output = Vec<f64>> + Walls,
+    {
+        let n = x.len();
+        let walls = problem.problem("walls", |o| Ok(o.walls(x)))?;
+        let Some((mut lo, mut hi)) = walls.filter(|(lo, hi)| {
+            x_new
+                .iter()
+                .zip(lo.iter().zip(hi))
+                .any(|(v, (l, h))| v < l || v > h)
+        }) else {
+            return Ok(None);
+        };
+        // The walls within the bounds.
+        if let Some((bl, bh)) = &self.bounds {
+            for i in 0..n {
+                (lo[i], hi[i]) = (lo[i].max(bl[i]), hi[i].min(bh[i]));
+            }
+        }
+        let held = held_at_faces(x, g, &lo, &hi);
+        let Some(mut d) = self.solve(g, &held) else {
+            return Ok(None);
+        };
+        for i in 0..n {
+            d[i] = (x[i] + d[i]).max(lo[i]).min(hi[i]) - x[i];
+        }
+        let pc = self.linear_reduction(g, &d);
+        let xc: Vec<f64> = x.iter().zip(&d).map(|(x, s)| x + s).collect();
+        if let (Ok((rc, cc)), true) = (trial(problem, &xc, m), pc > 0.0) {
+            let rc_rho = (cost - cc) / pc;
+            if rc_rho > RHO_ACCEPT {
+                return Ok(Some(WallStep {
+                    x: xc,
+                    r: rc,
+                    cost: cc,
+                    pred: pc,
+                    rho: rc_rho,
+                }));
+            }
+        }
+        Ok(None)
+    }
+}
+
 impl Default for LevenbergMarquardt {
     fn default() -> Self {
         Self::new()
@@ -222,7 +293,7 @@ impl Default for LevenbergMarquardt {
 }
 
 /// The residuals and cost at a trial point, or why they are unusable.
-pub(super) fn trial<O: Operator<Param = Vec<f64>, Output = Vec<f64>>>(
+fn trial<O: Operator<Param = Vec<f64>, Output = Vec<f64>>>(
     problem: &mut Problem<O>,
     x: &Vec<f64>,
     m: usize,

@@ -1,9 +1,5 @@
-//! Where a problem restricts the steps ([`Walls`]: hard bounds, soft walls) and the step
-//! retried inside the walls after a rejection.
-
-use argmin::core::{Error, Operator, Problem};
-
-use crate::solve::levenberg::solver::{trial, LevenbergMarquardt, RHO_ACCEPT};
+//! Where a problem restricts the steps ([`Walls`]: hard bounds, soft walls), and which
+//! coordinates a step holds at a face.
 
 /// Where a problem restricts the steps: hard bounds and soft walls.
 ///
@@ -36,75 +32,4 @@ pub(super) fn held_at_faces(x: &[f64], g: &[f64], lo: &[f64], hi: &[f64]) -> Vec
     (0..x.len())
         .map(|i| (x[i] <= lo[i] && g[i] > 0.0) || (x[i] >= hi[i] && g[i] < 0.0))
         .collect()
-}
-
-/// A step retried inside the walls that the solver accepts.
-pub(super) struct WallStep {
-    /// The new point.
-    pub(super) x: Vec<f64>,
-    /// Its residuals.
-    pub(super) r: Vec<f64>,
-    /// Its cost.
-    pub(super) cost: f64,
-    /// The predicted reduction of the clipped step.
-    pub(super) pred: f64,
-    /// Actual over predicted reduction.
-    pub(super) rho: f64,
-}
-
-impl LevenbergMarquardt {
-    /// Where the rejected trial point `x_new` lies beyond the walls of the problem at `x`
-    /// (gradient `g`, cost `cost`, `m` residuals): the step solved again with the coordinates
-    /// at a wall face held, clipped to the walls (within the bounds), if the solver accepts it.
-    pub(super) fn inside_walls<O>(
-        &self,
-        problem: &mut Problem<O>,
-        x: &Vec<f64>,
-        g: &[f64],
-        x_new: &[f64],
-        cost: f64,
-        m: usize,
-    ) -> Result<Option<WallStep>, Error>
-    where
-        O: Operator<Param = Vec<f64>, Output = Vec<f64>> + Walls,
-    {
-        let n = x.len();
-        let walls = problem.problem("walls", |o| Ok(o.walls(x)))?;
-        let Some((mut lo, mut hi)) = walls.filter(|(lo, hi)| {
-            x_new
-                .iter()
-                .zip(lo.iter().zip(hi))
-                .any(|(v, (l, h))| v < l || v > h)
-        }) else {
-            return Ok(None);
-        };
-        // The walls within the bounds.
-        if let Some((bl, bh)) = &self.bounds {
-            for i in 0..n {
-                (lo[i], hi[i]) = (lo[i].max(bl[i]), hi[i].min(bh[i]));
-            }
-        }
-        let held = held_at_faces(x, g, &lo, &hi);
-        let Some(mut d) = self.solve(g, &held) else {
-            return Ok(None);
-        };
-        for i in 0..n {
-            d[i] = (x[i] + d[i]).max(lo[i]).min(hi[i]) - x[i];
-        }
-        let pc = self.linear_reduction(g, &d);
-        let xc: Vec<f64> = x.iter().zip(&d).map(|(x, s)| x + s).collect();
-        if let (Ok((rc, cc)), true) = (trial(problem, &xc, m), pc > 0.0) {
-            let rc_rho = (cost - cc) / pc;
-            if rc_rho > RHO_ACCEPT {
-                return Ok(Some(WallStep {
-                    x: xc,
-                    r: rc,
-                    cost: cc,
-                    pred: pc,
-                    rho: rc_rho,
-                }));
-            }
-        }
-        Ok(None)
-    }
 }
