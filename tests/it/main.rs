@@ -1,5 +1,6 @@
 //! Integration tests (one binary, topic modules).
 
+mod architecture;
 mod auto;
 mod cli;
 mod cli_io;
