@@ -35,7 +35,7 @@ enum Command {
     /// Find the critical sticking velocity by bisection on simulated impacts.
     CriticalVelocity(CriticalArgs),
     /// Fit free contact parameters to force curves, a critical velocity, impact data.
-    Fit(Box<cli::fit::FitArgs>),
+    Fit(Box<cli::fit_args::FitArgs>),
     /// Write a synthetic approach/retract force curve from a scenario's parameters.
     Synth(cli::synth::SynthArgs),
     /// Work–precision report: error against cost for every method and setting, targets.

@@ -11,7 +11,7 @@ use adhfit::fit::{fit_batch_shard, BatchRow, Prepared, Progress, Shard, Status, 
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::cli::fit::verdict_exit;
+use crate::cli::exit::verdict_exit;
 use crate::cli::map::{
     baseline_cells, cell, map_outputs, place, quality_cells, values, write_map, BASELINE, PLACE,
     QUALITY,
@@ -170,14 +170,43 @@ pub(crate) fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Resu
     if files.is_empty() {
         bail!("--batch: give curve files or a directory");
     }
-    let free_names: Vec<String> = (plan.free.iter())
+    // The plan's free quantities (for `auto` its richest candidate's): a curve whose chosen
+    // model lacks one leaves its cells empty.
+    let free: Vec<String> = (plan.free.iter())
         .map(|f| f.quantity.name().to_string())
         .collect();
+    prepare_outputs(a, &files, &free, force)?;
+    let rows = fit_all(a, plan, &files, &skipped)?;
+    write_outputs(a, &rows, &free)?;
+    for r in rows.iter().filter(|r| r.verdict != Verdict::Good) {
+        eprintln!(
+            "{}: {}: {}",
+            r.file,
+            r.verdict.name(),
+            r.reasons().join("; ")
+        );
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else if !a.quiet {
+        print_table(a, &rows, skipped.len());
+    }
+    let worst = rows
+        .iter()
+        .map(|r| r.verdict)
+        .max()
+        .unwrap_or(Verdict::Good);
+    Ok(verdict_exit(worst, a.accept_poor))
+}
+
+/// Creates the `--map-plot` directory and checks the batch's outputs (JSON, summary, the map's
+/// files for the quantities `free`) against its input `files` and scenario, before any fit.
+fn prepare_outputs(a: &Batch<'_>, files: &[PathBuf], free: &[String], force: bool) -> Result<()> {
     if let Some(d) = a.map_plot {
         std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
     }
     let map_files: Vec<PathBuf> = (a.map_plot)
-        .map(|d| map_outputs(d, &free_names))
+        .map(|d| map_outputs(d, free))
         .unwrap_or_default();
     let outputs: Vec<&Path> = (a.output.into_iter().chain(a.summary))
         .chain(map_files.iter().map(PathBuf::as_path))
@@ -187,7 +216,17 @@ pub(crate) fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Resu
         .map(PathBuf::as_path)
         .chain(a.scenario)
         .collect();
-    check_outputs(&outputs, &inputs, force)?;
+    check_outputs(&outputs, &inputs, force)
+}
+
+/// Fits `a`'s share of `files` on `--jobs` threads behind the progress bar (hidden with
+/// `--quiet`), after naming the `skipped` files on stderr: a row per curve.
+fn fit_all(
+    a: &Batch<'_>,
+    plan: &Prepared<'_>,
+    files: &[PathBuf],
+    skipped: &[Skipped],
+) -> Result<Vec<BatchRow>> {
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -206,81 +245,76 @@ pub(crate) fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Resu
     );
     skipped.iter().for_each(say_skipped);
     let bar = Bar(bar);
-    let rows: Vec<BatchRow> = pool.install(|| fit_batch_shard(plan, &files, a.shard, &bar));
+    let rows: Vec<BatchRow> = pool.install(|| fit_batch_shard(plan, files, a.shard, &bar));
     bar.0.finish_and_clear();
-    // The plan's free quantities (for `auto` its richest candidate's): a curve whose chosen
-    // model lacks one leaves its cells empty.
-    let free = free_names;
+    Ok(rows)
+}
+
+/// Writes the batch's outputs: the rows as JSON (`--output`), the summary CSV (`--summary`)
+/// and the map's files (`--map-plot`), with the cells of the quantities `free`.
+fn write_outputs(a: &Batch<'_>, rows: &[BatchRow], free: &[String]) -> Result<()> {
     if let Some(p) = a.output {
-        write_atomic(p, serde_json::to_string_pretty(&rows)?.as_bytes())?;
+        write_atomic(p, serde_json::to_string_pretty(rows)?.as_bytes())?;
     }
     if let Some(p) = a.summary {
-        write_atomic(p, &summary_csv(&rows, &free)?)?;
+        write_atomic(p, &summary_csv(rows, free)?)?;
     }
     if let Some(dir) = a.map_plot {
-        write_map(dir, &rows, &free)?;
+        write_map(dir, rows, free)?;
     }
+    Ok(())
+}
+
+/// The table on stdout: a line per curve ([`print_row`]), then the counts of the verdicts, of
+/// the fits that converged, of the `skipped` files and the shard.
+fn print_table(a: &Batch<'_>, rows: &[BatchRow], skipped: usize) {
+    rows.iter().for_each(print_row);
     let fitted = rows.len();
     let bad = rows
         .iter()
         .filter(|r| r.status != Status::Converged)
         .count();
     let count = |v: Verdict| rows.iter().filter(|r| r.verdict == v).count();
-    let worst = rows
-        .iter()
-        .map(|r| r.verdict)
-        .max()
-        .unwrap_or(Verdict::Good);
-    for r in rows.iter().filter(|r| r.verdict != Verdict::Good) {
-        eprintln!(
-            "{}: {}: {}",
-            r.file,
-            r.verdict.name(),
-            r.reasons().join("; ")
-        );
+    let mut skipped = match skipped {
+        0 => String::new(),
+        n => format!("; {n} other files skipped"),
+    };
+    if !a.shard.is_all() {
+        skipped.push_str(&format!("; shard {}", a.shard));
     }
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
-    } else if !a.quiet {
-        for r in &rows {
-            match (&r.report, &r.error) {
-                (Some(rep), _) => {
-                    let vals: Vec<String> = rep
-                        .parameters
-                        .iter()
-                        .map(|(n, e)| format!("{n} {:.4e}", e.value))
-                        .collect();
-                    let quality = (rep.experiments.first().and_then(|e| e.quality))
-                        .map_or(String::new(), |q| format!("; quality {q:.1}"));
-                    println!(
-                        "{}: {} {} ({} {}; rms {:.3e} N{quality}; {} warnings)",
-                        r.file,
-                        r.verdict.name(),
-                        r.status.name(),
-                        rep.model,
-                        vals.join(", "),
-                        rep.experiments[0].rms,
-                        rep.warnings.len()
-                    );
-                }
-                (None, Some(e)) => println!("{}: {}: {e}", r.file, r.verdict.name()),
-                (None, None) => println!("{}: {}", r.file, r.status.name()),
-            }
+    println!(
+        "{fitted} curves: {} good, {} poor, {} failed ({} converged, {bad} not){skipped}",
+        count(Verdict::Good),
+        count(Verdict::Poor),
+        count(Verdict::Failed),
+        fitted - bad
+    );
+}
+
+/// A curve's line of the table: its verdict, status, model, values, RMS, quality and count of
+/// warnings, or its error.
+fn print_row(r: &BatchRow) {
+    match (&r.report, &r.error) {
+        (Some(rep), _) => {
+            let vals: Vec<String> = rep
+                .parameters
+                .iter()
+                .map(|(n, e)| format!("{n} {:.4e}", e.value))
+                .collect();
+            let quality = (rep.experiments.first().and_then(|e| e.quality))
+                .map_or(String::new(), |q| format!("; quality {q:.1}"));
+            println!(
+                "{}: {} {} ({} {}; rms {:.3e} N{quality}; {} warnings)",
+                r.file,
+                r.verdict.name(),
+                r.status.name(),
+                rep.model,
+                vals.join(", "),
+                rep.experiments[0].rms,
+                rep.warnings.len()
+            );
         }
-        let mut skipped = match skipped.len() {
-            0 => String::new(),
-            n => format!("; {n} other files skipped"),
-        };
-        if !a.shard.is_all() {
-            skipped.push_str(&format!("; shard {}", a.shard));
-        }
-        println!(
-            "{fitted} curves: {} good, {} poor, {} failed ({} converged, {bad} not){skipped}",
-            count(Verdict::Good),
-            count(Verdict::Poor),
-            count(Verdict::Failed),
-            fitted - bad
-        );
+        (None, Some(e)) => println!("{}: {}: {e}", r.file, r.verdict.name()),
+        (None, None) => println!("{}: {}", r.file, r.status.name()),
     }
-    Ok(verdict_exit(worst, a.accept_poor))
 }

@@ -9,8 +9,8 @@ use adhfit::io::Scenario;
 use anyhow::Result;
 use clap::Args;
 
+use crate::cli::args::SynthCommon;
 use crate::cli::output::{check_outputs, write_atomic};
-use crate::cli::synth::SynthArgs;
 
 /// The lateral-record mode of `adhfit synth`.
 #[derive(Args, Clone, Debug)]
@@ -43,13 +43,13 @@ pub(crate) struct LateralArgs {
     pub f_init: f64,
 }
 
-/// Writes the lateral records of `a` with `#` lines recording what made them.
-pub(crate) fn run_synth_lateral(a: &SynthArgs, force: bool) -> Result<ExitCode> {
+/// Writes the lateral records of `l` (with the shared flags `a`) with `#` lines recording what
+/// made them.
+pub(crate) fn run_synth_lateral(a: &SynthCommon, l: &LateralArgs, force: bool) -> Result<ExitCode> {
     check_outputs(&[&a.output], &[&a.scenario], force)?;
     let sc = Scenario::load(&a.scenario)?;
     let m = Model::from(a.model);
     let p = sc.scene(m)?.params;
-    let l = &a.lateral;
     let opts = LateralSynthOptions {
         loads: l.lateral_loads.clone(),
         within_contact: l.within_contact,

@@ -11,8 +11,8 @@ use adhfit::io::{write_curve_map, MapLayout, Scenario};
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 
+use crate::cli::args::SynthCommon;
 use crate::cli::output::{check_outputs, TempFile};
-use crate::cli::synth::SynthArgs;
 
 /// The map flags of `adhfit synth`.
 #[derive(Args)]
@@ -113,8 +113,14 @@ fn parse_vary(s: &str) -> Result<(Quantity, f64, f64)> {
     Ok((q, num(a)?, num(b)?))
 }
 
-/// `adhfit synth --map`: writes the map, streaming, through a temporary file.
-pub(crate) fn run_synth_map(a: &SynthArgs, size: MapSize, force: bool) -> Result<ExitCode> {
+/// `adhfit synth --map`: writes the map of `size` cells with the map flags `mf` and the shared
+/// flags `a`, streaming, through a temporary file.
+pub(crate) fn run_synth_map(
+    a: &SynthCommon,
+    mf: &MapArgs,
+    size: MapSize,
+    force: bool,
+) -> Result<ExitCode> {
     check_outputs(&[&a.output], &[&a.scenario], force)?;
     if a.output.extension().and_then(|e| e.to_str()) != Some("jpk-force-map") {
         bail!(
@@ -125,7 +131,7 @@ pub(crate) fn run_synth_map(a: &SynthArgs, size: MapSize, force: bool) -> Result
     let sc = Scenario::load(&a.scenario)?;
     let m = Model::from(a.model);
     let p = sc.scene(m)?.params;
-    let vary = a.map.vary.as_deref().map(parse_vary).transpose()?;
+    let vary = mf.vary.as_deref().map(parse_vary).transpose()?;
     let set = match vary {
         Some((q, first, second)) => {
             let free = vec![Free {
@@ -143,12 +149,12 @@ pub(crate) fn run_synth_map(a: &SynthArgs, size: MapSize, force: bool) -> Result
         None => None,
     };
     let variation = vary.map(|(_, inner, outer)| Variation {
-        pattern: a.map.pattern.into(),
+        pattern: mf.pattern.into(),
         inner,
         outer,
     });
-    let map = SynthMap::new(size.nx, size.ny, a.map.pitch, variation)?;
-    let layout = MapLayout::centred(size.nx, size.ny, a.map.pitch);
+    let map = SynthMap::new(size.nx, size.ny, mf.pitch, variation)?;
+    let layout = MapLayout::centred(size.nx, size.ny, mf.pitch);
     let opts = a.options();
     let make = |n: usize| {
         let pn = match (&set, map.value(n)) {
@@ -164,10 +170,10 @@ pub(crate) fn run_synth_map(a: &SynthArgs, size: MapSize, force: bool) -> Result
     let tmp = TempFile::create(&a.output)?;
     let (buf, written) = write_curve_map(
         BufWriter::new(tmp.file()),
-        a.map.spring_constant,
-        a.map.sensitivity,
+        mf.spring_constant,
+        mf.sensitivity,
         &layout,
-        a.map.segment_time,
+        mf.segment_time,
         make,
     )
     .with_context(|| format!("writing {}", a.output.display()))?;
@@ -184,7 +190,7 @@ pub(crate) fn run_synth_map(a: &SynthArgs, size: MapSize, force: bool) -> Result
         size.nx,
         size.ny,
         2 * a.points,
-        a.map.pitch,
+        mf.pitch,
         cal.spring_constant,
         cal.sensitivity,
         cal.force_step_n(),
