@@ -4,8 +4,8 @@ use crate::labels::{ticks, Ticks};
 use crate::viridis::{hex, VIRIDIS};
 use adhfit_core::si::sig;
 
+use super::data::{HeatMap, FAILED_CROSS, FAILED_FILL};
 use super::scale::{Colours, Frame, Range};
-use super::{HeatMap, FAILED_CROSS, FAILED_FILL};
 
 /// `s` with XML's special characters escaped.
 fn esc(s: &str) -> String {

@@ -5,7 +5,7 @@ use crate::viridis::viridis;
 use adhfit_core::error::{Error, Result};
 use adhfit_core::si::{prefix_for, Prefix, LENGTH_PREFIXES, NONE, VALUE_PREFIXES};
 
-use super::{GridIndex, HeatMap, MapPoint, SINGLE_CELL_M};
+use super::data::{GridIndex, HeatMap, MapPoint, SINGLE_CELL_M};
 use plotters::style::RGBColor;
 
 /// Cell size [m] along x and y.

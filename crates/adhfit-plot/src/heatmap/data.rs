@@ -1,0 +1,47 @@
+//! What a heat map shows ([`HeatMap`]: the curves' places in the map and their values) and
+//! the fixed values of its drawing (the failed cells' grey, a lone point's cell size).
+
+use plotters::style::RGBColor;
+
+/// A curve's place in the map's grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GridIndex {
+    /// Index along x (0, 1, …).
+    pub column: usize,
+    /// Index along y (0, 1, …).
+    pub row: usize,
+}
+
+/// One curve of a map: where it was measured and the fitted value there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapPoint {
+    /// Position along x [m].
+    pub x_m: f64,
+    /// Position along y [m].
+    pub y_m: f64,
+    /// Grid indices, when the map is a grid: the pitch is then Δposition / Δindex.
+    pub grid: Option<GridIndex>,
+    /// The value in [`HeatMap::unit`]; `None` or not finite: the curve failed.
+    pub value: Option<f64>,
+}
+
+/// What a heat map shows.
+#[derive(Clone, Copy, Debug)]
+pub struct HeatMap<'a> {
+    /// The figure's title, e.g. `"E_star"` or `"contact point"`.
+    pub title: &'a str,
+    /// The quantity's name on the colour bar, e.g. `"E*"`.
+    pub quantity: &'a str,
+    /// The SI unit of the values without prefix (`"Pa"`, `"N"`, `"m"`); the colour bar picks
+    /// the prefix (kPa, nN, nm). Empty for a dimensionless quantity (then no prefix).
+    pub unit: &'a str,
+    /// The curves, drawn in this order.
+    pub points: &'a [MapPoint],
+}
+
+/// Fill of a failed curve's cell (a grey that viridis never takes); a darker cross marks it.
+pub const FAILED_FILL: RGBColor = RGBColor(190, 190, 190);
+/// The cross over a failed cell.
+pub(super) const FAILED_CROSS: RGBColor = RGBColor(105, 105, 105);
+/// Side of the cell [m] when neither the grid nor the positions give a pitch (a single point).
+pub const SINGLE_CELL_M: f64 = 1e-6;
