@@ -1,9 +1,9 @@
 //! # adhfit-cli
 //!
 //! The `adhfit` command-line tool over the facade crate `adhfit`: [`run`] parses the arguments,
-//! dispatches to one command's runner in `cli/` (one file per command) and turns an error into
-//! its message and exit code; `bench/` holds the work–precision measurements behind
-//! `adhfit bench`. `src/main.rs` only calls [`run`].
+//! dispatches to one command's runner in `cli/` (a file per command, or a few for `fit` and
+//! `synth`) and turns an error into its message and exit code; `bench/` holds the
+//! work–precision measurements behind `adhfit bench`. `src/main.rs` only calls [`run`].
 //!
 //! The README's code blocks are compiled and run as doctests of this crate (from the
 //! repository's root, where the shipped data are).

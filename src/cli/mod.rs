@@ -1,9 +1,9 @@
-//! Command implementations of the binary: one file per command with its argument struct and
-//! runner, plus the shared argument groups and output helpers. `fit` is three files (its
-//! arguments `fit_args.rs`, their plan `fit_plan.rs`, the runner `fit.rs`) with `--batch` in
-//! `batch.rs` (and its map outputs in `map.rs`); `synth` runs its `--map` and
-//! `--lateral-loads` modes from `synth_map.rs` and `synth_lateral.rs`; `exit.rs` is the exit
-//! status of a fit's verdict.
+//! Command implementations of the binary: a file per command with its argument struct and
+//! runner, plus the shared argument groups (`args.rs`, `integration.rs`) and output helpers
+//! (`output.rs`). `fit` is three files (its arguments `fit_args.rs`, their plan `fit_plan.rs`,
+//! the runner `fit.rs`) with `--batch` in `batch.rs` (and its map outputs in `map.rs`);
+//! `synth` runs its `--map` and `--lateral-loads` modes from `synth_map.rs` and
+//! `synth_lateral.rs`; `exit.rs` is the exit status of a fit's verdict.
 
 pub(crate) mod args;
 pub(crate) mod batch;
