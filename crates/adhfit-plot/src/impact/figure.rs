@@ -1,22 +1,14 @@
-//! The paper-style figures of simulated impacts (Jasevičius et al. 2014, figs. 3–9):
-//! F_N(t), h(t), the F_N(h) loop, F_T(t), δ(t), F_T(δ), and F_T against F_N with the Coulomb
-//! cone ±F_T,crit = ±µ F_eff (MODEL.md §4), every recorded model overlaid, each run's
-//! characteristic points (L, U, B, F, C, G, A, D where they exist) marked by a dot and their
-//! letter in the run's colour.
+//! What each of the impact figures plots: the quantities on its axes ([`Figure`], the seven
+//! [`FIGURES`]), their SI prefixes, the samples drawn (the interaction's window, in contact
+//! only where δ is involved), the runs' colours and the characteristic points marked.
 
-use std::path::{Path, PathBuf};
+use plotters::style::RGBColor;
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
-
-use crate::{err, range};
-use adhfit_afm::io::Staged;
-use adhfit_core::error::{Error, Result};
 use adhfit_core::impact::Recording;
 
 /// A quantity on an axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Axis {
+pub(super) enum Axis {
     Time,
     Overlap,
     NormalForce,
@@ -25,7 +17,8 @@ enum Axis {
 }
 
 impl Axis {
-    fn values(self, r: &Recording) -> &[f64] {
+    /// The recorded values of the quantity [SI].
+    pub(super) fn values(self, r: &Recording) -> &[f64] {
         match self {
             Axis::Time => &r.t,
             Axis::Overlap => &r.h,
@@ -35,7 +28,8 @@ impl Axis {
         }
     }
 
-    fn label(self) -> (&'static str, &'static str) {
+    /// The axis label: the quantity and its SI unit.
+    pub(super) fn label(self) -> (&'static str, &'static str) {
         match self {
             Axis::Time => ("time t", "s"),
             Axis::Overlap => ("overlap h", "m"),
@@ -53,17 +47,24 @@ pub struct Figure {
     pub file: &'static str,
     /// Caption.
     pub title: &'static str,
-    x: Axis,
-    y: Axis,
+    /// The quantity along x.
+    pub(super) x: Axis,
+    /// The quantity along y.
+    pub(super) y: Axis,
 }
 
 impl Figure {
     /// Whether the figure shows the contact only (it involves δ, or F_T against F_N, whose
     /// meaning is the contact's stick/slip path).
-    fn contact_only(&self) -> bool {
+    pub(super) fn contact_only(&self) -> bool {
         self.x == Axis::Displacement
             || self.y == Axis::Displacement
             || (self.x == Axis::NormalForce && self.y == Axis::TangentialForce)
+    }
+
+    /// Whether the figure draws the Coulomb cone (F_T against F_N).
+    pub(super) fn cone(&self) -> bool {
+        self.y == Axis::TangentialForce && self.x == Axis::NormalForce
     }
 }
 
@@ -114,7 +115,7 @@ pub const FIGURES: [Figure; 7] = [
 ];
 
 /// Scale factor and SI prefix that bring `max_abs` into [1, 1000).
-fn prefix(max_abs: f64) -> (f64, &'static str) {
+pub(super) fn prefix(max_abs: f64) -> (f64, &'static str) {
     // (smallest value of the prefix's range, factor that converts SI to it, prefix)
     const P: [(f64, f64, &str); 9] = [
         (1e-18, 1e18, "a"),
@@ -141,7 +142,7 @@ fn prefix(max_abs: f64) -> (f64, &'static str) {
 
 /// Indices of the interaction: from the step before the particle enters the attraction
 /// range to the step after it last leaves it (all samples if it never enters).
-fn window(r: &Recording) -> std::ops::Range<usize> {
+pub(super) fn window(r: &Recording) -> std::ops::Range<usize> {
     match (
         r.in_range.iter().position(|&x| x),
         r.in_range.iter().rposition(|&x| x),
@@ -153,7 +154,7 @@ fn window(r: &Recording) -> std::ops::Range<usize> {
 
 /// The index ranges to draw as connected lines: the whole window, or with `contact_only`
 /// each stretch of consecutive samples in contact (δ exists only there).
-fn segments(r: &Recording, contact_only: bool) -> Vec<std::ops::Range<usize>> {
+pub(super) fn segments(r: &Recording, contact_only: bool) -> Vec<std::ops::Range<usize>> {
     let w = window(r);
     if !contact_only {
         return vec![w];
@@ -177,7 +178,7 @@ fn segments(r: &Recording, contact_only: bool) -> Vec<std::ops::Range<usize>> {
 }
 
 /// Line colour of the k-th run: AnD, AD1, AD2 as in the paper's figures, then a palette.
-fn colour(r: &Recording, k: usize) -> RGBColor {
+pub(super) fn colour(r: &Recording, k: usize) -> RGBColor {
     match r.model.as_str() {
         "AnD" => RGBColor(30, 30, 30),
         "AD1" => RGBColor(40, 90, 200),
@@ -210,7 +211,7 @@ fn bracket(r: &Recording, t: f64) -> Option<(usize, f64)> {
 
 /// The characteristic points of `r` to mark in figure `fig`: letter and (x, y) in SI. In a
 /// contact-only figure only the points in contact (δ and the cone exist only there).
-fn marked(r: &Recording, fig: &Figure) -> Vec<(&'static str, f64, f64)> {
+pub(super) fn marked(r: &Recording, fig: &Figure) -> Vec<(&'static str, f64, f64)> {
     let value = |a: Axis, i: usize, w: f64| {
         let v = a.values(r);
         let (x, next) = (*v.get(i)?, v.get(i + 1));
@@ -227,193 +228,6 @@ fn marked(r: &Recording, fig: &Figure) -> Vec<(&'static str, f64, f64)> {
             Some((m.label, value(fig.x, i, w)?, value(fig.y, i, w)?))
         })
         .collect()
-}
-
-fn check(runs: &[Recording]) -> Result<()> {
-    if runs.iter().all(|r| r.t.len() < 2) {
-        return Err(Error::setting(
-            "",
-            "--plot: the simulation recorded fewer than two samples",
-        ));
-    }
-    Ok(())
-}
-
-/// Draws `fig` for every run into `area`.
-fn draw(
-    area: &DrawingArea<SVGBackend<'_>, Shift>,
-    fig: &Figure,
-    runs: &[Recording],
-    path: &Path,
-) -> Result<()> {
-    let e = err(path);
-    let only = fig.contact_only();
-    let pts = |a: Axis| {
-        runs.iter()
-            .flat_map(move |r| {
-                segments(r, only)
-                    .into_iter()
-                    .flatten()
-                    .map(move |i| a.values(r)[i])
-            })
-            .collect::<Vec<f64>>()
-    };
-    let (xs, mut ys) = (pts(fig.x), pts(fig.y));
-    let cone = fig.y == Axis::TangentialForce && fig.x == Axis::NormalForce;
-    if cone {
-        for r in runs {
-            for i in window(r) {
-                if r.contact[i] {
-                    ys.extend([r.f_crit[i], -r.f_crit[i]]);
-                }
-            }
-        }
-    }
-    // Times from the start of the interaction of the first run.
-    let t0 = runs
-        .iter()
-        .filter_map(|r| r.t.get(window(r).start))
-        .fold(f64::INFINITY, |a, &b| a.min(b));
-    let shift = |a: Axis| if a == Axis::Time { t0 } else { 0.0 };
-    let amax = |v: &[f64], s: f64| v.iter().fold(0.0f64, |m, &x| m.max((x - s).abs()));
-    let (fx, px) = prefix(amax(&xs, shift(fig.x)));
-    let (fy, py) = prefix(amax(&ys, shift(fig.y)));
-    let (x0, x1) = range(xs.iter().map(|x| (x - shift(fig.x)) * fx));
-    let (y0, y1) = range(ys.iter().map(|y| (y - shift(fig.y)) * fy));
-    let (xl, xu) = fig.x.label();
-    let (yl, yu) = fig.y.label();
-    let mut ch = ChartBuilder::on(area)
-        .caption(fig.title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(38)
-        .y_label_area_size(62)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(&e)?;
-    let xdesc = if fig.x == Axis::Time {
-        format!("{xl} − t_start [{px}{xu}]")
-    } else {
-        format!("{xl} [{px}{xu}]")
-    };
-    ch.configure_mesh()
-        .x_desc(xdesc)
-        .y_desc(format!("{yl} [{py}{yu}]"))
-        .draw()
-        .map_err(&e)?;
-    for (k, r) in runs.iter().enumerate() {
-        let c = colour(r, k);
-        let (xv, yv) = (fig.x.values(r), fig.y.values(r));
-        let (sx, sy) = (shift(fig.x), shift(fig.y));
-        let at = |i: usize| ((xv[i] - sx) * fx, (yv[i] - sy) * fy);
-        for (j, seg) in segments(r, fig.contact_only()).into_iter().enumerate() {
-            let series = ch
-                .draw_series(LineSeries::new(seg.map(at), c.stroke_width(2)))
-                .map_err(&e)?;
-            if j == 0 {
-                series.label(r.model.clone()).legend(move |(a, b)| {
-                    PathElement::new(vec![(a, b), (a + 20, b)], c.stroke_width(2))
-                });
-            }
-        }
-        // The characteristic points, a dot and the letter in the run's colour.
-        let points: Vec<(&str, (f64, f64))> = marked(r, fig)
-            .into_iter()
-            .map(|(l, x, y)| (l, ((x - sx) * fx, (y - sy) * fy)))
-            .collect();
-        ch.draw_series(points.iter().map(|&(label, p)| {
-            EmptyElement::at(p)
-                + Circle::new((0, 0), 3, c.filled())
-                + Text::new(
-                    label.to_string(),
-                    (4, -14),
-                    ("sans-serif", 13).into_font().color(&c),
-                )
-        }))
-        .map_err(&e)?;
-        if cone {
-            // The limit along the path, on both sides, where the particle is in contact.
-            for sign in [1.0, -1.0] {
-                let mut seg: Vec<(f64, f64)> = Vec::new();
-                let mut flush = |seg: &mut Vec<(f64, f64)>| -> Result<()> {
-                    if seg.len() > 1 {
-                        ch.draw_series(DashedLineSeries::new(
-                            std::mem::take(seg),
-                            6,
-                            4,
-                            c.mix(0.7).stroke_width(1),
-                        ))
-                        .map_err(&e)?;
-                    }
-                    seg.clear();
-                    Ok(())
-                };
-                for i in window(r) {
-                    if r.contact[i] {
-                        seg.push((r.f_n[i] * fx, sign * r.f_crit[i] * fy));
-                    } else {
-                        flush(&mut seg)?;
-                    }
-                }
-                flush(&mut seg)?;
-            }
-        }
-    }
-    ch.configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(&e)?;
-    Ok(())
-}
-
-/// Draws all seven figures of `runs` into one SVG at `path` (a 4 × 2 grid, the last cell
-/// naming the scenario `title`).
-/// `path` must end in `.svg` ([`crate::check_svg_path`]).
-pub fn impact_figures(runs: &[Recording], title: &str, path: &Path) -> Result<()> {
-    crate::check_svg_path(path)?;
-    check(runs)?;
-    let staged = Staged::new(path);
-    let e = err(path);
-    {
-        let root = SVGBackend::new(&staged.tmp, (1100, 1560)).into_drawing_area();
-        root.fill(&WHITE).map_err(&e)?;
-        let cells = root.split_evenly((4, 2));
-        for (cell, fig) in cells.iter().zip(&FIGURES) {
-            draw(cell, fig, runs, path)?;
-        }
-        if let Some(last) = cells.get(FIGURES.len()) {
-            let names: Vec<&str> = runs.iter().map(|r| r.model.as_str()).collect();
-            last.draw(&Text::new(
-                format!("{title}: {}", names.join(", ")),
-                (20, 40),
-                ("sans-serif", 18),
-            ))
-            .map_err(&e)?;
-        }
-        root.present().map_err(&e)?;
-    }
-    staged.commit()
-}
-
-/// Draws each of the seven figures of `runs` into its own SVG in the existing directory
-/// `dir` (file names of [`FIGURES`]); returns the paths written.
-pub fn impact_figure_files(runs: &[Recording], dir: &Path) -> Result<Vec<PathBuf>> {
-    check(runs)?;
-    let mut out = Vec::with_capacity(FIGURES.len());
-    for fig in &FIGURES {
-        let path = dir.join(fig.file);
-        let staged = Staged::new(&path);
-        {
-            let e = err(&path);
-            let root = SVGBackend::new(&staged.tmp, (800, 560)).into_drawing_area();
-            root.fill(&WHITE).map_err(&e)?;
-            draw(&root, fig, runs, &path)?;
-            root.present().map_err(&e)?;
-        }
-        staged.commit()?;
-        out.push(path);
-    }
-    Ok(out)
 }
 
 #[cfg(test)]
