@@ -101,7 +101,10 @@ fn module_of(file: &Path) -> Vec<String> {
     let mut parts: Vec<String> = (file.with_extension("").iter())
         .map(|s| s.to_string_lossy().into_owned())
         .collect();
-    if matches!(parts.last().map(String::as_str), Some("mod" | "lib" | "main")) {
+    if matches!(
+        parts.last().map(String::as_str),
+        Some("mod" | "lib" | "main")
+    ) {
         parts.pop();
     }
     parts
@@ -125,7 +128,9 @@ fn strip(src: &str) -> String {
             let hashes = rest[1..].chars().take_while(|&c| c == '#').count();
             let close = format!("\"{}", "#".repeat(hashes));
             let body = i + 2 + hashes;
-            let end = src[body..].find(&close).map_or(b.len(), |e| body + e + close.len());
+            let end = src[body..]
+                .find(&close)
+                .map_or(b.len(), |e| body + e + close.len());
             out.extend(src[i..end].chars().filter(|&c| c == '\n'));
             out.push_str("\"\"");
             i = end;
@@ -151,7 +156,8 @@ fn strip(src: &str) -> String {
     out
 }
 
-/// `src` (stripped) without its `#[cfg(test)]`/`#[cfg(all(test, …))]` modules.
+/// `src` (stripped) without its `#[cfg(test)]`/`#[cfg(all(test, …))]` modules (their lines
+/// are gone: the rest is the file's non-test code).
 fn without_tests(src: &str) -> String {
     let mut out = String::new();
     let mut rest = src;
@@ -178,7 +184,6 @@ fn without_tests(src: &str) -> String {
                 }
             }
             out.push_str(&rest[..at]);
-            out.extend(rest[at..end].chars().filter(|&c| c == '\n'));
             rest = &rest[end..];
         } else {
             out.push_str(&rest[..attr_end]);
@@ -230,10 +235,14 @@ fn uses_and_paths(toks: &[&str]) -> (Vec<UseLeaf>, Vec<Vec<String>>) {
     let (mut leaves, mut paths) = (Vec::new(), Vec::new());
     let mut i = 0;
     while i < toks.len() {
-        if toks[i] == "use" && (i == 0 || matches!(toks[i - 1], ";" | "}" | "{" | ")" | "]" | "pub")) {
+        if toks[i] == "use"
+            && (i == 0 || matches!(toks[i - 1], ";" | "}" | "{" | ")" | "]" | "pub"))
+        {
             let public = i > 0
                 && (toks[i - 1] == "pub" || (toks[i - 1] == ")" && toks[..i].contains(&"pub")));
-            let end = (i..toks.len()).find(|&k| toks[k] == ";").unwrap_or(toks.len());
+            let end = (i..toks.len())
+                .find(|&k| toks[k] == ";")
+                .unwrap_or(toks.len());
             let mut k = i + 1;
             tree(toks, &mut k, end, &mut Vec::new(), public, &mut leaves);
             i = end + 1;
@@ -259,7 +268,9 @@ fn uses_and_paths(toks: &[&str]) -> (Vec<UseLeaf>, Vec<Vec<String>>) {
 }
 
 fn is_ident(t: &str) -> bool {
-    t.chars().next().is_some_and(|c| c.is_alphanumeric() || c == '_')
+    t.chars()
+        .next()
+        .is_some_and(|c| c.is_alphanumeric() || c == '_')
 }
 
 /// Parses a use tree from `toks[*k..end]` below `prefix` into `out`.
@@ -336,7 +347,11 @@ impl Crate {
             .collect();
         let code: Vec<String> = files
             .iter()
-            .map(|f| without_tests(&strip(&std::fs::read_to_string(root().join(src).join(f)).unwrap())))
+            .map(|f| {
+                without_tests(&strip(
+                    &std::fs::read_to_string(root().join(src).join(f)).unwrap(),
+                ))
+            })
             .collect();
         let mut c = Crate {
             src,
@@ -516,13 +531,20 @@ fn group_of(order: &Order, file: &Path) -> Option<(Option<usize>, String)> {
     if matches!(child.as_str(), "mod.rs" | "lib.rs" | "main.rs") {
         return None;
     }
-    let g = order.groups.iter().position(|g| g.contains(&child.as_str()));
+    let g = order
+        .groups
+        .iter()
+        .position(|g| g.contains(&child.as_str()));
     Some((g, child))
 }
 
 /// The "Architecture invariant" line of an order, as docs/dev/architecture.md writes it.
 fn invariant_line(o: &Order) -> String {
-    let groups: Vec<String> = o.groups.iter().map(|g| format!("`{}`", g.join(" "))).collect();
+    let groups: Vec<String> = o
+        .groups
+        .iter()
+        .map(|g| format!("`{}`", g.join(" ")))
+        .collect();
     let at = match o.folder {
         "" => o.src.to_string(),
         f => format!("{}/{f}", o.src),
@@ -545,7 +567,11 @@ fn no_import_circles_no_upward_imports_no_long_files() {
             }
             let lines = c.code[i].lines().count();
             if lines > MAX_FILE_LINES {
-                let _ = writeln!(problems, "{}: {lines} non-test lines (at most {MAX_FILE_LINES})", c.name(i));
+                let _ = writeln!(
+                    problems,
+                    "{}: {lines} non-test lines (at most {MAX_FILE_LINES})",
+                    c.name(i)
+                );
             }
         }
         for comp in circles(n, &adj) {
@@ -553,7 +579,13 @@ fn no_import_circles_no_upward_imports_no_long_files() {
             let _ = writeln!(problems, "import circle in {src}:");
             for &a in &comp {
                 for &b in adj[a].intersection(&set) {
-                    let _ = writeln!(problems, "  {} -> {} ({})", c.name(a), c.name(b), ties[&(a, b)]);
+                    let _ = writeln!(
+                        problems,
+                        "  {} -> {} ({})",
+                        c.name(a),
+                        c.name(b),
+                        ties[&(a, b)]
+                    );
                 }
             }
         }
@@ -563,7 +595,12 @@ fn no_import_circles_no_upward_imports_no_long_files() {
                     continue;
                 };
                 let Some(gi) = gi else {
-                    let _ = writeln!(problems, "{}: `{child}` has no place in the order of {}", c.name(i), invariant_line(o));
+                    let _ = writeln!(
+                        problems,
+                        "{}: `{child}` has no place in the order of {}",
+                        c.name(i),
+                        invariant_line(o)
+                    );
                     continue;
                 };
                 for &t in &adj[i] {
@@ -583,7 +620,10 @@ fn no_import_circles_no_upward_imports_no_long_files() {
             }
         }
     }
-    assert!(problems.is_empty(), "architecture invariants broken:\n{problems}");
+    assert!(
+        problems.is_empty(),
+        "architecture invariants broken:\n{problems}"
+    );
 }
 
 /// Outside a crate, only its face: no path names a module below a crate's top-level module
@@ -594,14 +634,22 @@ fn users_go_through_the_faces() {
     let mut problems = String::new();
     let mut files = Vec::new();
     for dir in CRATES.iter().chain(&["tests", "examples", "benches"]) {
-        files.extend(rust_files(&root().join(dir)).into_iter().map(|f| Path::new(dir).join(f)));
+        files.extend(
+            rust_files(&root().join(dir))
+                .into_iter()
+                .map(|f| Path::new(dir).join(f)),
+        );
     }
     for f in files {
         let code = without_tests(&strip(&std::fs::read_to_string(root().join(&f)).unwrap()));
         let toks = tokens(&code);
         for (k, t) in toks.iter().enumerate() {
             let own = f.starts_with(format!("crates/{}", t.replace('_', "-")));
-            if !matches!(*t, "adhfit" | "adhfit_core" | "adhfit_afm" | "adhfit_fit" | "adhfit_plot") || own {
+            if !matches!(
+                *t,
+                "adhfit" | "adhfit_core" | "adhfit_afm" | "adhfit_fit" | "adhfit_plot"
+            ) || own
+            {
                 continue;
             }
             if k > 0 && toks[k - 1] == "::" {
@@ -611,12 +659,29 @@ fn users_go_through_the_faces() {
             let seg = |j: usize| toks.get(k + 2 * j).copied().unwrap_or("");
             let sep = |j: usize| toks.get(k + 2 * j - 1).copied() == Some("::");
             let lower = |s: &str| s.chars().next().is_some_and(|c| c.is_ascii_lowercase());
-            if sep(1) && sep(2) && sep(3) && lower(seg(1)) && lower(seg(2)) && !seg(3).is_empty() && seg(3) != "{" {
-                let _ = writeln!(problems, "{}: {t}::{}::{}::{}", f.display(), seg(1), seg(2), seg(3));
+            if sep(1)
+                && sep(2)
+                && sep(3)
+                && lower(seg(1))
+                && lower(seg(2))
+                && !seg(3).is_empty()
+                && seg(3) != "{"
+            {
+                let _ = writeln!(
+                    problems,
+                    "{}: {t}::{}::{}::{}",
+                    f.display(),
+                    seg(1),
+                    seg(2),
+                    seg(3)
+                );
             }
         }
     }
-    assert!(problems.is_empty(), "deep paths past the faces:\n{problems}");
+    assert!(
+        problems.is_empty(),
+        "deep paths past the faces:\n{problems}"
+    );
 }
 
 /// Every order of this test is written in docs/dev/architecture.md, word for word.
@@ -625,7 +690,10 @@ fn the_orders_are_the_documented_invariants() {
     let doc = std::fs::read_to_string(root().join("docs/dev/architecture.md")).unwrap();
     for o in ORDERS {
         let line = invariant_line(o);
-        assert!(doc.contains(&line), "docs/dev/architecture.md lacks the line\n{line}");
+        assert!(
+            doc.contains(&line),
+            "docs/dev/architecture.md lacks the line\n{line}"
+        );
     }
 }
 
@@ -634,10 +702,15 @@ fn the_orders_are_the_documented_invariants() {
 fn the_source_reader_finds_the_paths() {
     let src = "use crate::a::{b::C, d as e};\n// use crate::x::Y;\nlet s = \"crate::q::R\";\nfn f() { crate::m::n::g(); }\n";
     let (leaves, paths) = uses_and_paths(&tokens(&strip(src)));
-    let got: Vec<String> = leaves.iter().map(|l| format!("{} as {}", l.path.join("::"), l.name)).collect();
+    let got: Vec<String> = leaves
+        .iter()
+        .map(|l| format!("{} as {}", l.path.join("::"), l.name))
+        .collect();
     assert_eq!(got, ["crate::a::b::C as C", "crate::a::d as e"]);
     assert_eq!(paths, [vec!["crate", "m", "n", "g"]]);
     let t = "fn a() {}\n#[cfg(test)]\nmod tests {\n    use crate::z::W;\n}\nfn b() {}\n";
-    assert!(!without_tests(&strip(t)).contains("z::W"));
-    assert_eq!(without_tests(&strip(t)).lines().count(), t.lines().count());
+    let kept = without_tests(&strip(t));
+    assert!(!kept.contains("z::W") && kept.contains("fn a()") && kept.contains("fn b()"));
+    assert_eq!(kept.lines().count(), t.lines().count() - 3);
 }
+

@@ -1,6 +1,11 @@
-//! The options of the curves given to a plan (not those of an experiment file) and of its
-//! lateral records.
+//! What a plan holds ([`FitPlan`]: files, model, free quantities, bounds, options), with the
+//! options of the curves given to it (not those of an experiment file) and of its lateral
+//! records.
 
+use crate::experiment::Measured;
+use crate::model::FitModel;
+use crate::quantity::{Bounds, Quantity};
+use adhfit_afm::io::ProbeSettings;
 use std::path::PathBuf;
 
 use crate::experiment::{ContactPointMethod, ContactSettings, FitRange, RangeFrom};
@@ -99,4 +104,41 @@ pub fn is_contact_offset(name: &str) -> bool {
         .filter(|c| !matches!(c, '_' | '-'))
         .collect();
     n.eq_ignore_ascii_case("contactoffset")
+}
+
+/// A fit as files and settings.
+#[derive(Clone, Debug, Default)]
+pub struct FitPlan {
+    /// Scenario with the fixed parameters; `None`: the one the experiment file names, or
+    /// the probe description. Refused together with a probe description.
+    pub scenario: Option<PathBuf>,
+    /// Probe–sample description for force curves (`--probe FILE`, `--radius`, ...), instead
+    /// of a scenario: nothing an impact needs is asked for.
+    pub probe: ProbeSettings,
+    /// Experiment file (TOML) listing curves, targets, weights, bounds.
+    pub experiment: Option<PathBuf>,
+    /// Model; `None`: the experiment file's, else with a probe description `hertz` when no
+    /// adhesion parameter (a_F0, F_L, k_H, W) is free and `auto` when one is, else (a
+    /// scenario) AD2.
+    pub model: Option<FitModel>,
+    /// Free quantities; empty: the experiment file's list.
+    pub free: Vec<Quantity>,
+    /// Bounds [SI] of free quantities, replacing the experiment file's for the same quantity.
+    pub bounds: Vec<(Quantity, Bounds)>,
+    /// Options of the curves given to [`Prepared::objective`].
+    pub curve: CurveOptions,
+    /// A critical sticking velocity v ± σ [m/s] to fit as well.
+    pub critical_velocity: Option<Measured>,
+    /// Lateral force records to fit as well.
+    pub lateral: LateralOptions,
+    /// Starting values [SI] that override the data-derived guess.
+    pub initial: Vec<(Quantity, f64)>,
+    /// Iteration limit per start; `None`: the experiment file's, else the default.
+    pub max_iterations: Option<u64>,
+    /// Number of starts; `None`: the experiment file's, else 1.
+    pub starts: Option<usize>,
+    /// Seed of the multi-start scan.
+    pub seed: u64,
+    /// Print each iteration to stderr.
+    pub verbose: bool,
 }

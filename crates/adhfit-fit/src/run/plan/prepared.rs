@@ -10,7 +10,7 @@ use crate::objective::{in_scenario, Setup};
 use crate::options::FitOptions;
 use crate::quantity::{Free, Quantity};
 use crate::run::experiments::FileExperiments;
-use crate::run::plan::FitPlan;
+use crate::run::plan::options::FitPlan;
 use adhfit_afm::afm::{ForceCurve, Segments};
 use adhfit_afm::io::{read_curve_with, ExperimentFile};
 use adhfit_core::error::Result;

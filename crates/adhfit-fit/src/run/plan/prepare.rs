@@ -11,55 +11,18 @@
 use std::path::{Path, PathBuf};
 
 use crate::experiment::check_lateral_stiffness;
-use crate::experiment::{Experiment, Measured};
+use crate::experiment::Experiment;
 use crate::model::FitModel;
 use crate::objective::Setup;
 use crate::quantity::{Bounds, Free, Quantity};
 use crate::run::experiments::{lateral_experiments, FileExperiments};
 use crate::run::plan::checks::{check_curve, check_file, check_starts_and_bounds, FLAGS};
-use crate::run::plan::options::{CurveOptions, LateralOptions};
+use crate::run::plan::options::FitPlan;
 use crate::run::plan::prepared::{auto_candidates, Prepared};
 use adhfit_afm::afm::Segments;
-use adhfit_afm::io::{read_lateral, ExperimentFile, LateralReadOptions, ProbeSettings, Scenario};
+use adhfit_afm::io::{read_lateral, ExperimentFile, LateralReadOptions, Scenario};
 use adhfit_core::contact::Model;
 use adhfit_core::error::{Error, Result};
-
-/// A fit as files and settings.
-#[derive(Clone, Debug, Default)]
-pub struct FitPlan {
-    /// Scenario with the fixed parameters; `None`: the one the experiment file names, or
-    /// the probe description. Refused together with a probe description.
-    pub scenario: Option<PathBuf>,
-    /// Probe–sample description for force curves (`--probe FILE`, `--radius`, ...), instead
-    /// of a scenario: nothing an impact needs is asked for.
-    pub probe: ProbeSettings,
-    /// Experiment file (TOML) listing curves, targets, weights, bounds.
-    pub experiment: Option<PathBuf>,
-    /// Model; `None`: the experiment file's, else with a probe description `hertz` when no
-    /// adhesion parameter (a_F0, F_L, k_H, W) is free and `auto` when one is, else (a
-    /// scenario) AD2.
-    pub model: Option<FitModel>,
-    /// Free quantities; empty: the experiment file's list.
-    pub free: Vec<Quantity>,
-    /// Bounds [SI] of free quantities, replacing the experiment file's for the same quantity.
-    pub bounds: Vec<(Quantity, Bounds)>,
-    /// Options of the curves given to [`Prepared::objective`].
-    pub curve: CurveOptions,
-    /// A critical sticking velocity v ± σ [m/s] to fit as well.
-    pub critical_velocity: Option<Measured>,
-    /// Lateral force records to fit as well.
-    pub lateral: LateralOptions,
-    /// Starting values [SI] that override the data-derived guess.
-    pub initial: Vec<(Quantity, f64)>,
-    /// Iteration limit per start; `None`: the experiment file's, else the default.
-    pub max_iterations: Option<u64>,
-    /// Number of starts; `None`: the experiment file's, else 1.
-    pub starts: Option<usize>,
-    /// Seed of the multi-start scan.
-    pub seed: u64,
-    /// Print each iteration to stderr.
-    pub verbose: bool,
-}
 
 impl FitPlan {
     /// Reads the experiment file and the scenario, resolves the model and the free quantities
