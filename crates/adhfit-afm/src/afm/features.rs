@@ -6,7 +6,7 @@
 
 use crate::afm::curve::ForceCurve;
 pub(super) use crate::afm::robust::median;
-use crate::afm::robust::robust_scale;
+use crate::afm::robust::{resolution_floor, robust_scale};
 
 /// SI prefixes by power of ten (multiples of 3), for suggesting a unit.
 const PREFIXES: [(i32, &str); 8] = [
@@ -260,13 +260,13 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
 /// Robust force-noise estimate σ [N] from second differences: for white noise of variance σ²,
 /// `F[i+1] − 2F[i] + F[i−1]` has variance 6σ²; the median absolute deviation ignores the few
 /// kinks and the smooth trend. Floored at the instrument resolution
-/// ([`resolution_floor`](crate::afm::noise::resolution_floor): noise-free data).
+/// ([`resolution_floor`]: noise-free data).
 pub fn noise_estimate(f: &[f64]) -> f64 {
     let mut d2: Vec<f64> = f
         .windows(3)
         .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
         .collect();
-    let floor = crate::afm::noise::resolution_floor(f);
+    let floor = resolution_floor(f);
     if d2.is_empty() {
         return floor;
     }

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::afm::curve::ForceCurve;
 use crate::afm::features::{features, noise_estimate};
-use crate::afm::robust::{median, robust_scale, CLIP};
+use crate::afm::robust::{median, resolution_floor, robust_scale, CLIP};
 
 /// Number of autocorrelation lags reported (1..=LAGS).
 pub(super) const LAGS: usize = 5;
@@ -162,19 +162,6 @@ pub fn baseline_noise(curve: &ForceCurve) -> NoiseEstimate {
         points: end,
         long_run,
     }
-}
-
-/// The smallest noise σ [N] a curve is credited with: the quantisation noise q/√12 of a 24-bit
-/// converter spanning the curve's forces, q = (max − min)/2²⁴, about 1.7e-8 of the span. No
-/// instrument resolves a force more finely, and a noiseless (synthetic, or rounded) curve
-/// would otherwise be weighed with a σ of rounding errors (1e-21 N), against which any model
-/// misfits.
-pub(super) fn resolution_floor(force: &[f64]) -> f64 {
-    let (lo, hi) = (force.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-        (a.min(x), b.max(x))
-    });
-    let span = if hi > lo { hi - lo } else { 0.0 };
-    (span / (16_777_216.0 * 12f64.sqrt())).max(f64::MIN_POSITIVE)
 }
 
 /// The long-run variance ratio of the series `x` (residuals, in time order) by the

@@ -1,5 +1,6 @@
-//! Robust statistics of force data: the median and a robust standard deviation (clipped,
-//! consistent for normal data), shared by the curve features and the noise estimate.
+//! Robust statistics of force data: the median, a robust standard deviation (clipped,
+//! consistent for normal data) and the resolution floor of σ, shared by the curve features and
+//! the noise estimate.
 
 /// Points farther than this many robust σ from the baseline line are left out of the
 /// standard deviation (spikes, a stray jump-in): the clip of [`robust_scale`].
@@ -55,4 +56,17 @@ pub(super) fn robust_scale(r: &[f64]) -> f64 {
         }
     }
     s
+}
+
+/// The smallest noise σ [N] a curve is credited with: the quantisation noise q/√12 of a 24-bit
+/// converter spanning the curve's forces, q = (max − min)/2²⁴, about 1.7e-8 of the span. No
+/// instrument resolves a force more finely, and a noiseless (synthetic, or rounded) curve
+/// would otherwise be weighed with a σ of rounding errors (1e-21 N), against which any model
+/// misfits.
+pub(super) fn resolution_floor(force: &[f64]) -> f64 {
+    let (lo, hi) = (force.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+        (a.min(x), b.max(x))
+    });
+    let span = if hi > lo { hi - lo } else { 0.0 };
+    (span / (16_777_216.0 * 12f64.sqrt())).max(f64::MIN_POSITIVE)
 }

@@ -9,9 +9,10 @@
 //! retract`) and imaging mode, where present.
 
 use crate::io::columns::{missing, read_rows, Col, Distance, Layout};
-use crate::io::format::{positive, Format, ReadOptions, Sniff, TextCurve, TextMeta};
-use crate::io::jpk::ImagingMode;
+use crate::io::format::{Format, Sniff, TextCurve, TextMeta};
 use crate::io::lines::{comment, Failure, Head, Lines};
+use crate::io::meta::ImagingMode;
+use crate::io::options::{positive, ReadOptions};
 
 /// The comment line that opens the metadata.
 const BEGIN: &str = "BEGIN METADATA";
@@ -134,7 +135,7 @@ fn layout(pre: &[&str], opts: &ReadOptions) -> Result<(Layout, TextMeta), String
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::registry::read_curve;
+    use crate::io::source::read_curve;
     use crate::io::test_support::{fails, read_str};
     use adhfit_core::error::Error;
     use approx::assert_relative_eq;

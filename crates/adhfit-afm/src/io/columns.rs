@@ -5,8 +5,8 @@
 //! curve column, else one), streaming, with the stride.
 
 use crate::afm::{check, min_max, Columns, ForceCurve, Naming};
-use crate::io::format::ReadOptions;
 use crate::io::lines::{fields, Failure, Line, Lines};
+use crate::io::options::ReadOptions;
 use crate::io::units::Dimension;
 
 /// How a distance column maps to the overlap h.

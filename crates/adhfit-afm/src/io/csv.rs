@@ -14,8 +14,9 @@
 
 use crate::io::columns::{missing, read_rows, unit_col, Col, Distance, Layout};
 use crate::io::csv_meta::{self, CsvMeta, Note};
-use crate::io::format::{Format, ReadOptions, Sniff, TextCurve};
+use crate::io::format::{Format, Sniff, TextCurve};
 use crate::io::lines::{delimiter, fields, Failure, Head, Line, Lines};
+use crate::io::options::ReadOptions;
 use crate::io::units::Dimension;
 
 /// The format's registry entry.
@@ -210,7 +211,7 @@ fn layout(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::registry::read_curve;
+    use crate::io::source::read_curve;
     use crate::io::test_support::{edit, fails, good, read_ok, read_str};
     use adhfit_core::error::Error;
     use approx::assert_relative_eq;

@@ -6,10 +6,10 @@
 //! [m], `grid` (`[ix, iy]`) and `imaging_mode` (`force-distance`, `creep-compliance`,
 //! `stress-relaxation`). Other comments are not metadata and are passed over.
 
-use crate::io::format::{positive, TextMeta};
-use crate::io::jpk::ImagingMode;
+use crate::io::format::TextMeta;
 use crate::io::lines::{comment, Line};
-use crate::io::source::CurveMeta;
+use crate::io::meta::{CurveMeta, ImagingMode};
+use crate::io::options::positive;
 
 /// The metadata keys.
 pub(crate) const KEYS: [&str; 6] = [

@@ -29,7 +29,7 @@ pub fn write_csv(curve: &ForceCurve, w: impl Write) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::registry::read_curve;
+    use crate::io::source::read_curve;
     use crate::io::test_support::read_ok;
     use approx::assert_relative_eq;
 

@@ -1,26 +1,12 @@
-//! What a curve file format is to the registry: the extensions it is saved under, how it
-//! recognises a file's first lines (`Sniff`), and its reader; and the options every reader
-//! takes ([`ReadOptions`]). Formats and the registry both depend on this file, so neither
-//! depends on the other's internals.
+//! What a text curve format is to the registry: the extensions it is saved under, how it
+//! recognises a file's first lines (`Sniff`), and its reader, which gives each curve with what
+//! its file says besides the points ([`TextCurve`], [`TextMeta`]). Formats and the registry
+//! both depend on this file, so neither depends on the other's internals.
 
 use crate::afm::ForceCurve;
-use crate::io::jpk::ImagingMode;
 use crate::io::lines::{Failure, Head, Lines};
-
-/// Options for reading curve files.
-#[derive(Debug, Clone, Default)]
-pub struct ReadOptions {
-    /// Cantilever spring constant [N/m]; overrides the file's metadata. afmformats heights need
-    /// it for the deflection correction (tip position = height + force / spring constant).
-    pub spring_constant: Option<f64>,
-    /// Keep every `stride`-th data row (0 and 1 keep all). The file is read line by line and
-    /// every row is still checked, so a curve too large for memory at full resolution can be
-    /// read decimated.
-    pub stride: usize,
-    /// Deflection sensitivity [m/V]; overrides the file's (JPK files: the distance step of the
-    /// vDeflection calibration, JPK.md §8). Text formats hold forces already and ignore it.
-    pub sensitivity: Option<f64>,
-}
+use crate::io::meta::ImagingMode;
+use crate::io::options::ReadOptions;
 
 /// How well a format recognises a file's first lines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -80,9 +66,4 @@ pub(crate) struct TextMeta {
     pub retract_s: Option<f64>,
     /// The imaging mode the file records.
     pub imaging_mode: Option<ImagingMode>,
-}
-
-/// Whether a spring constant [N/m] is usable: positive and finite.
-pub(crate) fn positive(k: f64) -> bool {
-    k.is_finite() && k > 0.0
 }

@@ -3,7 +3,8 @@
 //! "curves": [...]}`, one curve per line) in pieces, or a table with a header line, one line
 //! per curve, and notes on the values the file lacks and which flag gives them.
 
-use crate::io::source::{CurveFile, CurveMeta};
+use crate::io::meta::CurveMeta;
+use crate::io::source::CurveFile;
 
 /// The opening of the JSON object, up to the curves' `[` (and the line end).
 pub fn json_head(file: &CurveFile) -> String {
@@ -153,7 +154,7 @@ impl Missing {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::source::SegmentMeta;
+    use crate::io::meta::SegmentMeta;
 
     #[test]
     fn rows_and_notes() {

@@ -16,6 +16,8 @@ mod info;
 mod jpk;
 mod lateral;
 mod lines;
+mod meta;
+mod options;
 mod probe;
 mod registry;
 mod scenario;
@@ -27,12 +29,12 @@ mod trace;
 mod units;
 
 pub use csv_out::write_csv;
-pub use format::ReadOptions;
 pub use lateral::{read_lateral, LateralFile, LateralReadOptions, LateralSign};
+pub use meta::{CurveMeta, SegmentMeta};
+pub use options::ReadOptions;
 pub use probe::{ProbeFile, ProbeSample, ProbeSettings};
-pub use registry::{read_curve, read_curve_with, read_curves};
 pub use scenario::Scenario;
-pub use source::{CurveFile, CurveMeta, SegmentMeta};
+pub use source::{read_curve, read_curve_with, read_curves, CurveFile};
 pub use trace::TraceWriter;
 
 // The face: what users outside this module need.

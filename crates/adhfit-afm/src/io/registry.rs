@@ -3,17 +3,16 @@
 //! content for certain (afmformats: its metadata block) wins over one that can merely read it
 //! (the generic CSV/TSV table), and among equals the one the file's extension belongs to,
 //! then the registry's order. JPK files (ZIP archives) come first, chosen by extension or by
-//! their first bytes, and are opened as [`crate::io::source::CurveFile`]s whose curves are read
-//! one at a time. A new text format is one file with a `Format` entry (see
+//! their first bytes, and are opened as [`CurveFile`](crate::io::CurveFile)s whose curves are
+//! read one at a time. A new text format is one file with a `Format` entry (see
 //! [`crate::io::format`]) and one line in `FORMATS`.
 
 use std::path::Path;
 
-use crate::afm::ForceCurve;
-use crate::io::format::{positive, Format, ReadOptions, Sniff, TextCurve};
+use crate::io::format::{Format, Sniff, TextCurve};
 use crate::io::jpk::JpkKind;
 use crate::io::lines::{Failure, Head, Lines};
-use crate::io::source::CurveFile;
+use crate::io::options::{positive, ReadOptions};
 use crate::io::{afmformats, csv, jpk};
 use adhfit_core::error::{Error, Result};
 
@@ -114,7 +113,8 @@ pub enum Recognised {
 /// Whether `path`, found in a directory, is a curve file: its extension is one of
 /// [`CURVE_EXTENSIONS`] and a registered format recognises its first lines (the afmformats
 /// metadata block, or a table header naming a distance and a force column). Only the first
-/// lines are read. A file named explicitly is read whatever this says ([`read_curves`]).
+/// lines are read. A file named explicitly is read whatever this says
+/// ([`read_curves`](crate::io::read_curves)).
 ///
 /// # Errors
 /// [`Error::Io`] if the file cannot be opened or read.
@@ -152,30 +152,6 @@ pub fn recognise(path: &Path) -> Result<Recognised> {
     })
 }
 
-/// Reads every curve of a file, named by the path as given (with `#0`, `#1`, … if there are
-/// several, as `adhfit info` numbers them). A JPK file (`.jpk-force`, `.jpk-force-map`,
-/// `.jpk-qi-data`, `.jpk-qi-series`, or any file that starts as a ZIP archive; see
-/// [`crate::io::jpk`]) gives one curve per curve of the file: the extend then the retract
-/// segments, pauses skipped, h from height (measured) + force / spring constant as for the
-/// afmformats export. Otherwise the format is chosen by content, then extension: the
-/// afmformats text export (a `# BEGIN METADATA` line; see [`afmformats`]) or a plain CSV/TSV
-/// with unit-suffixed headers (see [`csv`]). The approach direction is read from the data
-/// (the tip moves into the sample on the approach); without a segment column the retract
-/// starts after the maximum overlap. Each segment must move the right way overall (the
-/// approach into the sample, the retract out of it, judged by the trend of its rows, not by
-/// monotonicity): a segment stored in reverse order is refused. A map is read whole here; to
-/// read its curves one at a time, open it as a [`CurveFile`].
-///
-/// # Errors
-/// [`Error::Io`] if the file cannot be read; [`Error::Parse`] (naming line and column, or the
-/// archive entry) if it is malformed, is not a format adhfit reads, or a curve fails the
-/// checks of [`ForceCurve::new`]; [`Error::InvalidParameter`] if `opts.spring_constant` or
-/// `opts.sensitivity` is not positive and finite.
-pub fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
-    let file = CurveFile::open(path, opts)?;
-    (0..file.len()).map(|i| file.curve(i)).collect()
-}
-
 /// Reads the curves of a text file: the format chosen by its first lines, then extension.
 /// Returns the format's name and the curves (not yet named) with their metadata (the
 /// sensitivity override of `opts` replacing the file's). A binary file (a NUL byte in its
@@ -196,30 +172,6 @@ pub(crate) fn read_text(path: &Path, opts: &ReadOptions) -> Result<(&'static str
         c.meta.sensitivity = opts.sensitivity.or(c.meta.sensitivity);
     }
     Ok((format.name, curves))
-}
-
-/// Reads a file that holds one curve, with default [`ReadOptions`]; see [`read_curve_with`].
-///
-/// # Errors
-/// As [`read_curve_with`].
-pub fn read_curve(path: &Path) -> Result<ForceCurve> {
-    read_curve_with(path, &ReadOptions::default())
-}
-
-/// Reads a file that holds one curve; see [`read_curves`] for the formats.
-///
-/// # Errors
-/// As [`read_curves`], and [`Error::Parse`] if the file holds no curve or several.
-pub fn read_curve_with(path: &Path, opts: &ReadOptions) -> Result<ForceCurve> {
-    let mut curves = read_curves(path, opts)?;
-    match curves.len() {
-        1 => Ok(curves.remove(0)),
-        n => Err(Failure::from(format!(
-            "holds {n} curves (a map): fit each with --batch (adhfit info lists them, \
-             adhfit convert --curve N writes one)"
-        ))
-        .at(path)),
-    }
 }
 
 #[cfg(test)]
@@ -290,19 +242,5 @@ mod tests {
         std::fs::write(dir.path().join("latin1.txt"), b"h\xe9,f\n").unwrap();
         let r = recognise(&dir.path().join("latin1.txt")).unwrap();
         assert!(matches!(r, Recognised::Not(m) if m.contains("UTF-8")));
-    }
-
-    #[test]
-    fn the_name_is_the_path_as_given() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("c.csv");
-        let rows: String = [0, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0]
-            .map(|h| format!("{h},{h}\n"))
-            .concat();
-        std::fs::write(&p, format!("h_nm,force_nN\n{rows}")).unwrap();
-        let c = read_curves(&p, &ReadOptions::default()).unwrap();
-        assert_eq!(c.len(), 1);
-        assert_eq!(c[0].name, p.display().to_string());
-        assert_eq!(read_curve(&p).unwrap(), c[0]);
     }
 }

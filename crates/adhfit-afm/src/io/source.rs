@@ -2,55 +2,20 @@
 //! curves, each curve's metadata ([`CurveMeta`], what `adhfit info` prints) and each curve as
 //! a fit curve, one at a time. A JPK map is never read whole: a curve is read when it is
 //! asked for, from any thread, so a batch over a 128 × 128 map holds a few curves at a time.
-//! Text formats (one curve per file) are read when opened.
+//! Text formats (one curve per file) are read when opened. [`read_curves`] and
+//! [`read_curve_with`] read every curve of a file, or its only one, through a `CurveFile`. This
+//! is the entry above the registry: it asks the registry for the format, never the reverse.
 
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
-
 use crate::afm::ForceCurve;
-use crate::io::format::{ReadOptions, TextCurve};
+use crate::io::format::TextCurve;
 use crate::io::jpk::format::{force_curve, style_name};
-use crate::io::jpk::{ImagingMode, JpkFile, JpkInfo};
+use crate::io::jpk::{JpkFile, JpkInfo};
 use crate::io::lines::Failure;
+use crate::io::meta::{CurveMeta, ImagingMode, SegmentMeta};
+use crate::io::options::ReadOptions;
 use adhfit_core::error::{Error, Result};
-
-/// The metadata of one curve of a file (JSON keys as `adhfit info --json` writes them; other
-/// tools read them).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct CurveMeta {
-    /// The curve's 0-based position in the file (what `--curve` selects).
-    pub index: usize,
-    /// JPK's curve number (the folder N of `index/N/`; sparse in extracts); `null` for text
-    /// formats.
-    pub number: Option<usize>,
-    /// Spring constant [N/m] (the override if one is given); `null` if unknown.
-    pub spring_constant_n_m: Option<f64>,
-    /// Deflection sensitivity [m/V] (the override if one is given); `null` if unknown.
-    pub sensitivity_m_v: Option<f64>,
-    /// Position x [m] on the sample; `null` if unknown.
-    pub x_m: Option<f64>,
-    /// Position y [m] on the sample; `null` if unknown.
-    pub y_m: Option<f64>,
-    /// Grid index `[ix, iy]` on a map's grid; `null` outside maps.
-    pub grid: Option<[usize; 2]>,
-    /// `force-distance`, `creep-compliance` or `stress-relaxation` (JPK files); `null` for
-    /// text formats (force–distance by construction).
-    pub imaging_mode: Option<&'static str>,
-    /// The segments in order.
-    pub segments: Vec<SegmentMeta>,
-}
-
-/// One segment of a curve.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SegmentMeta {
-    /// `extend`, `pause` or `retract` (JPK's names; text formats: `approach`, `retract`).
-    pub name: String,
-    /// Number of points.
-    pub points: usize,
-    /// Duration [s]; `null` where the file does not say.
-    pub duration_s: Option<f64>,
-}
 
 impl CurveMeta {
     /// The metadata of JPK curve `index` from its headers.
@@ -288,5 +253,75 @@ impl CurveFile {
             n.saturating_sub(1)
         ))
         .at(&self.path)
+    }
+}
+
+/// Reads every curve of a file, named by the path as given (with `#0`, `#1`, … if there are
+/// several, as `adhfit info` numbers them). A JPK file (`.jpk-force`, `.jpk-force-map`,
+/// `.jpk-qi-data`, `.jpk-qi-series`, or any file that starts as a ZIP archive; see
+/// [`crate::io::jpk`]) gives one curve per curve of the file: the extend then the retract
+/// segments, pauses skipped, h from height (measured) + force / spring constant as for the
+/// afmformats export. Otherwise the format is chosen by content, then extension: the
+/// afmformats text export (a `# BEGIN METADATA` line; see [`afmformats`]) or a plain CSV/TSV
+/// with unit-suffixed headers (see [`csv`]). The approach direction is read from the data
+/// (the tip moves into the sample on the approach); without a segment column the retract
+/// starts after the maximum overlap. Each segment must move the right way overall (the
+/// approach into the sample, the retract out of it, judged by the trend of its rows, not by
+/// monotonicity): a segment stored in reverse order is refused. A map is read whole here; to
+/// read its curves one at a time, open it as a [`CurveFile`].
+///
+/// [`afmformats`]: crate::io::afmformats
+/// [`csv`]: crate::io::csv
+///
+/// # Errors
+/// [`Error::Io`] if the file cannot be read; [`Error::Parse`] (naming line and column, or the
+/// archive entry) if it is malformed, is not a format adhfit reads, or a curve fails the
+/// checks of [`ForceCurve::new`]; [`Error::InvalidParameter`] if `opts.spring_constant` or
+/// `opts.sensitivity` is not positive and finite.
+pub fn read_curves(path: &Path, opts: &ReadOptions) -> Result<Vec<ForceCurve>> {
+    let file = CurveFile::open(path, opts)?;
+    (0..file.len()).map(|i| file.curve(i)).collect()
+}
+
+/// Reads a file that holds one curve, with default [`ReadOptions`]; see [`read_curve_with`].
+///
+/// # Errors
+/// As [`read_curve_with`].
+pub fn read_curve(path: &Path) -> Result<ForceCurve> {
+    read_curve_with(path, &ReadOptions::default())
+}
+
+/// Reads a file that holds one curve; see [`read_curves`] for the formats.
+///
+/// # Errors
+/// As [`read_curves`], and [`Error::Parse`] if the file holds no curve or several.
+pub fn read_curve_with(path: &Path, opts: &ReadOptions) -> Result<ForceCurve> {
+    let mut curves = read_curves(path, opts)?;
+    match curves.len() {
+        1 => Ok(curves.remove(0)),
+        n => Err(Failure::from(format!(
+            "holds {n} curves (a map): fit each with --batch (adhfit info lists them, \
+             adhfit convert --curve N writes one)"
+        ))
+        .at(path)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_name_is_the_path_as_given() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.csv");
+        let rows: String = [0, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0]
+            .map(|h| format!("{h},{h}\n"))
+            .concat();
+        std::fs::write(&p, format!("h_nm,force_nN\n{rows}")).unwrap();
+        let c = read_curves(&p, &ReadOptions::default()).unwrap();
+        assert_eq!(c.len(), 1);
+        assert_eq!(c[0].name, p.display().to_string());
+        assert_eq!(read_curve(&p).unwrap(), c[0]);
     }
 }

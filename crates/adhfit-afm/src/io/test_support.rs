@@ -2,8 +2,8 @@
 //! through a temporary `curve.csv`.
 
 use crate::afm::ForceCurve;
-use crate::io::format::ReadOptions;
-use crate::io::registry::read_curve_with;
+use crate::io::options::ReadOptions;
+use crate::io::source::read_curve_with;
 use adhfit_core::error::Result;
 
 /// Header, six approach rows (h −5 … 5 nm), six retract rows (5 … −5 nm); comma-separated.
@@ -42,7 +42,7 @@ macro_rules! fails {
     ($($text:expr => $want:expr;)*) => {$({
         let e = $crate::io::test_support::read_str(
             &$text,
-            &$crate::io::format::ReadOptions::default(),
+            &$crate::io::options::ReadOptions::default(),
         )
         .unwrap_err();
         let msg = e.to_string();

@@ -2,29 +2,10 @@
 //! ([`estimate`]), read off its loading segment.
 
 use crate::afm::contact_point::gradient::gradient;
-use crate::afm::contact_point::method::ContactPointMethod;
+use crate::afm::contact_point::method::{ContactEstimate, ContactPointMethod};
 use crate::afm::contact_point::piecewise::piecewise;
 use crate::afm::curve::{ForceCurve, MIN_POINTS};
 use crate::afm::features::features;
-
-/// A contact-point estimate of one curve, in data coordinates.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactEstimate {
-    /// Contact point [m] in data coordinates (the model overlap is h_data − contact_m).
-    pub contact_m: f64,
-    /// Force baseline [N]: its value at h_data = 0 where the method estimates a slope (the
-    /// baseline is then `baseline_n + slope_n_m · h_data`), else its constant level.
-    pub baseline_n: f64,
-    /// Baseline slope [N/m] where the method estimates one (`gradient`, `piecewise`).
-    pub slope_n_m: Option<f64>,
-}
-
-impl ContactEstimate {
-    /// The baseline force [N] at the data position `h` [m].
-    pub fn baseline_at(&self, h: f64) -> f64 {
-        self.baseline_n + self.slope_n_m.unwrap_or(0.0) * h
-    }
-}
 
 /// The contact point of `curve` by `method`, with force noise `sigma` [N] (a floor of the
 /// deviation threshold's σ; the other methods measure their own noise). A retract-only curve

@@ -1,7 +1,7 @@
 //! The gradient contact point: where the smoothed force gradient, going back from the deepest
 //! point, falls to the baseline's own gradient (after nanite's `gradient_zero_crossing`).
 
-use crate::afm::contact_point::estimate::ContactEstimate;
+use crate::afm::contact_point::method::ContactEstimate;
 use crate::afm::curve::MIN_POINTS;
 use crate::afm::robust::{median, robust_scale};
 

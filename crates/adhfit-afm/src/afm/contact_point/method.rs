@@ -1,6 +1,7 @@
 //! The contact-point choices: how a contact point is estimated ([`ContactPointMethod`]) and
 //! what a fitting range is measured from ([`RangeFrom`]), with their names on the command
-//! line, in experiment files and in reports.
+//! line, in experiment files and in reports; and what every method gives
+//! ([`ContactEstimate`]).
 
 use serde::Serialize;
 
@@ -88,6 +89,25 @@ impl std::str::FromStr for RangeFrom {
                 format!("range reference \"{s}\": use estimate or fitted"),
             )),
         }
+    }
+}
+
+/// A contact-point estimate of one curve, in data coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactEstimate {
+    /// Contact point [m] in data coordinates (the model overlap is h_data − contact_m).
+    pub contact_m: f64,
+    /// Force baseline [N]: its value at h_data = 0 where the method estimates a slope (the
+    /// baseline is then `baseline_n + slope_n_m · h_data`), else its constant level.
+    pub baseline_n: f64,
+    /// Baseline slope [N/m] where the method estimates one (`gradient`, `piecewise`).
+    pub slope_n_m: Option<f64>,
+}
+
+impl ContactEstimate {
+    /// The baseline force [N] at the data position `h` [m].
+    pub fn baseline_at(&self, h: f64) -> f64 {
+        self.baseline_n + self.slope_n_m.unwrap_or(0.0) * h
     }
 }
 

@@ -18,14 +18,15 @@
 //! n-point approach. MODEL.md §7. The fit uses the chosen one for the start of a curve's
 //! contact offset and to place its fitting range (`fit::experiment::force_curve`).
 //!
-//! Files: the choices ([`method`]), the estimate and the loading segment it reads
-//! ([`mod@estimate`]), and one file per method that is not a data feature ([`gradient`],
-//! [`piecewise`]).
+//! Files: the choices and the estimate they give ([`method`]), the estimate by the chosen
+//! method and the loading segment it reads ([`mod@estimate`]), and one file per method that is
+//! not a data feature ([`gradient`], [`piecewise`]). The estimate calls the methods; they
+//! import only [`method`] of this folder.
 
 pub mod estimate;
 pub(super) mod gradient;
 pub(super) mod method;
 pub(super) mod piecewise;
 
-pub use estimate::{estimate, ContactEstimate};
-pub use method::{ContactPointMethod, RangeFrom};
+pub use estimate::estimate;
+pub use method::{ContactEstimate, ContactPointMethod, RangeFrom};

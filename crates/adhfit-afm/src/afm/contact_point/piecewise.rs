@@ -1,7 +1,7 @@
 //! The piecewise contact point: a least-squares fit of a straight baseline plus a Hertz term
 //! over the contact point (eq. 4), the linear coefficients in closed form at each trial.
 
-use crate::afm::contact_point::estimate::ContactEstimate;
+use crate::afm::contact_point::method::ContactEstimate;
 use crate::afm::curve::MIN_POINTS;
 
 /// Grid points of the piecewise method's coarse search over the contact point.

@@ -10,13 +10,14 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use crate::io::format::ReadOptions;
 use crate::io::jpk::archive::Archive;
 use crate::io::jpk::position::{grid_index, position};
 use crate::io::jpk::properties::{parse, Props, Raw};
 use crate::io::jpk::resolve::{resolve, Overrides, Sources};
 use crate::io::jpk::segment::{self, Place, Segment, SegmentInfo, Style};
 use crate::io::lines::Failure;
+use crate::io::meta::ImagingMode;
+use crate::io::options::ReadOptions;
 use adhfit_core::error::Result;
 
 /// The largest `.properties` entry read [bytes] (real headers are below 100 kB).
@@ -96,17 +97,6 @@ impl JpkInfo {
     }
 }
 
-/// What a curve measures, from its pause segments.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum ImagingMode {
-    /// Extend and retract (pauses, if any, are neither at constant force nor height).
-    ForceDistance,
-    /// A pause at constant force (creep compliance).
-    CreepCompliance,
-    /// A pause at constant height (stress relaxation).
-    StressRelaxation,
-}
-
 impl ImagingMode {
     /// The mode of a curve with `segments`: a pause at constant force makes it creep
     /// compliance, at constant height stress relaxation (JPK.md §6).
@@ -119,27 +109,6 @@ impl ImagingMode {
             ImagingMode::StressRelaxation
         } else {
             ImagingMode::ForceDistance
-        }
-    }
-
-    /// Every mode.
-    pub(crate) const ALL: [ImagingMode; 3] = [
-        ImagingMode::ForceDistance,
-        ImagingMode::CreepCompliance,
-        ImagingMode::StressRelaxation,
-    ];
-
-    /// The mode named `name` (as [`ImagingMode::name`] writes it), if any.
-    pub(crate) fn from_name(name: &str) -> Option<ImagingMode> {
-        ImagingMode::ALL.into_iter().find(|m| m.name() == name)
-    }
-
-    /// afmformats' name: `force-distance`, `creep-compliance`, `stress-relaxation`.
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            ImagingMode::ForceDistance => "force-distance",
-            ImagingMode::CreepCompliance => "creep-compliance",
-            ImagingMode::StressRelaxation => "stress-relaxation",
         }
     }
 }

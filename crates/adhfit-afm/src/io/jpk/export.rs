@@ -11,9 +11,9 @@
 use std::io::{Seek, Write};
 
 use crate::afm::ForceCurve;
-use crate::io::jpk::write::{
-    Calibration, ForceMapWriter, MapLayout, Style, WriteCurve, WriteSegment,
-};
+use crate::io::jpk::layout::{Calibration, MapLayout, WriteCurve, WriteSegment};
+use crate::io::jpk::segment::Style;
+use crate::io::jpk::write::ForceMapWriter;
 use adhfit_core::error::{Error, Result};
 
 /// The measured height [m] JPK stores for overlap `h` [m] and force `force` [N] with spring

@@ -6,9 +6,10 @@
 
 use crate::afm::{check, Columns, ForceCurve, Naming};
 use crate::io::columns::{orient_tip, tip_position};
-use crate::io::jpk::curve::{ImagingMode, JpkCurve};
+use crate::io::jpk::curve::JpkCurve;
 use crate::io::jpk::segment::{SegmentInfo, Style};
 use crate::io::lines::Failure;
+use crate::io::meta::ImagingMode;
 
 /// Whether a file is a JPK file by its first bytes: a ZIP archive's local header.
 pub(crate) fn magic(head: &[u8]) -> bool {

@@ -2,10 +2,12 @@
 //! map's and the curve's headers, the shared data (three lcd-infos and a
 //! `force-segment-header-info` per style) and the segment headers that point into them.
 
-use crate::io::jpk::props_out::PropsOut;
-use crate::io::jpk::write::{
-    Calibration, MapLayout, Style, WriteCurve, WriteSegment, APPROACH_ID, PIEZO_M_PER_V, TIME_STAMP,
+use crate::io::jpk::layout::{
+    Calibration, MapLayout, WriteCurve, WriteSegment, APPROACH_ID, PIEZO_M_PER_V, TIME_STAMP,
 };
+use crate::io::jpk::props_out::PropsOut;
+use crate::io::jpk::segment::Style;
+
 /// lcd-info numbers of the three channels.
 pub(crate) const LCD_PIEZO: usize = 0;
 pub(crate) const LCD_DEFLECTION: usize = 1;

@@ -11,6 +11,7 @@ pub(super) mod curve;
 pub(super) mod export;
 pub(crate) mod format;
 mod headers_out;
+mod layout;
 mod position;
 mod properties;
 mod props_out;
@@ -19,8 +20,7 @@ pub(super) mod segment;
 pub(super) mod write;
 
 pub use curve::{read_jpk_force, JpkCurve};
-pub(super) use curve::{ImagingMode, JpkFile, JpkInfo, JpkKind};
+pub(super) use curve::{JpkFile, JpkInfo, JpkKind};
+pub use layout::{Calibration, MapLayout, WriteCurve, WriteSegment};
 pub use segment::{Segment, Style};
-pub use write::{
-    write_force, write_force_map, Calibration, ForceMapWriter, MapLayout, WriteCurve, WriteSegment,
-};
+pub use write::{write_force, write_force_map, ForceMapWriter};
