@@ -1,5 +1,14 @@
 //! AFM data: the force-curve type and its invariants, and synthetic curves and maps. Reading and
 //! writing curve files is in [`crate::io`].
+//!
+//! The files of `afm/` itself hold the curve type, its data features and noise, the robust
+//! statistics they share, friction loops and synthetic curves, records and maps; the one
+//! sub-folder, `contact_point/`, the contact-point estimators, stands above them (it reads a
+//! curve's features; no file of `afm/` imports it).
+//!
+//! Architecture invariant: afm (its own files) < afm/contact_point
+//! Architecture invariant: a file imports only from its own folder and from folders before it.
+//! Architecture invariant: afm never imports io.
 
 mod contact_point;
 mod curve;

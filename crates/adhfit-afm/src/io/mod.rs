@@ -1,78 +1,76 @@
-//! Files: the curve-format registry with one reader per format (CSV/TSV, afmformats), the
-//! unit-suffix table and numbered-line reading they share, lateral force records (friction
-//! loops), force histories, scenario and experiment TOML, staged (atomic) outputs and the curve
-//! CSV writer. Readers depend on the curve type in [`crate::afm`], never the reverse.
+//! Files: the curve-format registry with one reader per format (JPK archives, CSV/TSV,
+//! afmformats), the unit-suffix table and numbered-line reading the text formats share, the
+//! JPK writer, lateral force records (friction loops), force histories, scenario, probe and
+//! experiment TOML, staged (atomic) outputs, the curve CSV writer, `convert` and `info`.
+//! Readers depend on the curve type in [`crate::afm`], never the reverse.
+//!
+//! One folder per stage, each with one job, lowest first:
+//! - `base/`: what every curve reader takes and tells, as plain data: the read options, the
+//!   imaging mode and a curve's metadata.
+//! - `text/`: the text curve formats: numbered lines, the unit table, column tables, the
+//!   text-format contract, CSV/TSV with its metadata comments, the afmformats export.
+//! - `jpk/read/`: JPK files read natively (container, headers, channels, segments, curves).
+//! - `jpk/write/`: JPK files written (single curves, force maps, maps of fit curves).
+//! - `curves/`: the format registry and the entry above it: [`read_curves`], [`CurveFile`].
+//! - `records/`: lateral force records and force histories.
+//! - `settings/`: the TOML inputs: scenario, probe, experiment.
+//! - `out/`: what adhfit writes besides JPK files: curve CSV, `convert`, `info`, staged files,
+//!   impact traces.
+//!
+//! Architecture invariant: base < text < jpk/read < jpk/write < curves < records < settings < out
+//! Architecture invariant: a file imports only from its own folder and from folders before it.
+//! Architecture invariant: no import circles between the files of the crate.
+//! Architecture invariant: each folder's mod.rs only declares its files and re-exports.
 
-mod afmformats;
-mod columns;
-mod convert;
-mod csv;
-mod csv_meta;
-mod csv_out;
-mod experiment;
-mod format;
-mod history;
-mod info;
+mod base;
+mod curves;
 mod jpk;
-mod lateral;
-mod lines;
-mod meta;
-mod options;
-mod probe;
-mod registry;
-mod scenario;
-mod source;
-mod staged;
-#[cfg(test)]
-mod test_support;
-mod trace;
-mod units;
+mod out;
+mod records;
+mod settings;
+mod text;
 
-pub use csv_out::write_csv;
-pub use lateral::{read_lateral, LateralFile, LateralReadOptions, LateralSign};
-pub use meta::{CurveMeta, SegmentMeta};
-pub use options::ReadOptions;
-pub use probe::{ProbeFile, ProbeSample, ProbeSettings};
-pub use scenario::Scenario;
-pub use source::{read_curve, read_curve_with, read_curves, CurveFile};
-pub use trace::TraceWriter;
+pub use base::meta::{CurveMeta, SegmentMeta};
+pub use base::options::ReadOptions;
+pub use curves::open::{read_curve, read_curve_with, read_curves, CurveFile};
+pub use out::csv_out::write_csv;
+pub use out::trace::TraceWriter;
+pub use records::lateral::{read_lateral, LateralFile, LateralReadOptions, LateralSign};
+pub use settings::probe::{ProbeFile, ProbeSample, ProbeSettings};
+pub use settings::scenario::Scenario;
 
 // The face: what users outside this module need.
-pub use convert::convert;
-pub use experiment::{CurveEntry, ExperimentFile};
-pub use history::{read_history, ForceHistory};
-pub use info::{json_curve, json_head, table_head, table_row, Missing, JSON_TAIL};
-pub use jpk::export::{write_curve_map, JpkHeights};
+pub use curves::registry::{recognise, Recognised};
 pub use jpk::{
-    read_jpk_force, write_force, write_force_map, Calibration, ForceMapWriter, JpkCurve, MapLayout,
-    Segment, Style, WriteCurve, WriteSegment,
+    read_jpk_force, write_curve_map, write_force, write_force_map, Calibration, ForceMapWriter,
+    JpkCurve, JpkHeights, MapLayout, Segment, Style, WriteCurve, WriteSegment,
 };
-pub use lateral::LateralFileContact;
-pub use probe::HysteresisValue;
-pub use registry::{recognise, Recognised};
-pub use scenario::{ImpactScene, IntegrationMethod, TargetKind};
-pub use staged::Staged;
-pub use trace::HEADER;
+pub use out::convert::convert;
+pub use out::info::{json_curve, json_head, table_head, table_row, Missing, JSON_TAIL};
+pub use out::staged::Staged;
+pub use out::trace::HEADER;
+pub use records::history::{read_history, ForceHistory};
+pub use records::lateral::LateralFileContact;
+pub use settings::experiment::{CurveEntry, ExperimentFile};
+pub use settings::probe::HysteresisValue;
+pub use settings::scenario::{ImpactScene, IntegrationMethod, TargetKind};
 
 // Types that appear in the face (fields, arguments, results), so users can name them.
-pub use convert::Converted;
-pub use experiment::CriticalEntry;
-pub use experiment::FitSection;
-pub use experiment::HistoryEntry;
-pub use experiment::ImpactEntry;
-pub use experiment::LateralEntry;
-pub use jpk::curve::JpkFile;
-pub use jpk::curve::JpkKind;
-pub use jpk::export::MapWritten;
-pub use jpk::segment::SegmentInfo;
-pub use lateral::LateralColumns;
-pub use lateral::LateralFileRecord;
-pub use probe::AdhesionSection;
-pub use probe::ProbeMaterial;
-pub use probe::ProbeSection;
-pub use probe::SampleSection;
-pub use scenario::Body;
-pub use scenario::Contact;
-pub use scenario::Impact;
-pub use scenario::Integration;
-pub use scenario::Target;
+pub use jpk::{JpkFile, JpkKind, MapWritten, SegmentInfo};
+pub use out::convert::Converted;
+pub use records::lateral::LateralColumns;
+pub use records::lateral::LateralFileRecord;
+pub use settings::experiment::CriticalEntry;
+pub use settings::experiment::FitSection;
+pub use settings::experiment::HistoryEntry;
+pub use settings::experiment::ImpactEntry;
+pub use settings::experiment::LateralEntry;
+pub use settings::probe::AdhesionSection;
+pub use settings::probe::ProbeMaterial;
+pub use settings::probe::ProbeSection;
+pub use settings::probe::SampleSection;
+pub use settings::scenario::Body;
+pub use settings::scenario::Contact;
+pub use settings::scenario::Impact;
+pub use settings::scenario::Integration;
+pub use settings::scenario::Target;

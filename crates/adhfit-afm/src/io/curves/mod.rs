@@ -1,0 +1,8 @@
+//! Curve files whatever their format: the registry that picks a file's format ([`registry`])
+//! and the entry above it that opens a file and reads its curves ([`open`]: `read_curves`,
+//! `CurveFile`). Above `text` and `jpk/read`, whose readers it calls.
+
+pub(super) mod open;
+pub(super) mod registry;
+#[cfg(test)]
+pub(super) mod test_support;

@@ -1,0 +1,10 @@
+//! JPK files written: what is written, shared by the rest ([`layout`]: curves, segments, a
+//! map's grid, the calibration), the `.properties` text ([`props_out`]) and the headers made of
+//! it ([`headers_out`]), the archive of a single curve or a force map ([`archive_out`]), and
+//! maps of fit curves ([`export`]).
+
+pub(in crate::io) mod archive_out;
+pub(in crate::io) mod export;
+pub(in crate::io) mod headers_out;
+pub(in crate::io) mod layout;
+pub(in crate::io) mod props_out;

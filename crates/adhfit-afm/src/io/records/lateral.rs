@@ -1,0 +1,489 @@
+//! Lateral force records (friction loops, MODEL.md §8) as CSV/TSV with unit-suffixed headers:
+//! columns `contact` (records sharing an id are successive loads within one contact, in file
+//! order; a new id is a fresh contact), `record` (one held load), `x_<u>` (base position of the
+//! cantilever relative to the sample; u = m, mm, um, nm, pm), `force_lat_<u>` (lateral force on
+//! the tip with the sign of MODEL.md §4; `LateralSign::Lever` for instruments that report the
+//! force on the lever), `force_normal_<u>` (the load set point; u = N, mN, uN, nN, pN) and
+//! optionally `segment` (a label per sample, e.g. trace/retrace) and `cycle` (a non-negative
+//! integer per sample). Read as the curve tables are: the shared line reader (streamed, `#`
+//! comments and blank lines skipped, a UTF-8 byte-order mark dropped), the header's delimiter
+//! (comma, semicolon or tab, the most frequent), names and units case-insensitive, the shared
+//! unit table; other columns are not read. Messages name the file, line and column.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::io::text::columns::{missing, number, unit_col, width, Col};
+use crate::io::text::csv::single;
+use crate::io::text::lines::{delimiter, fields, Failure, Line, Lines};
+use crate::io::text::units::Dimension;
+use adhfit_core::contact::LateralRecord;
+use adhfit_core::error::Result;
+
+/// Which body the file's lateral force acts on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LateralSign {
+    /// The force on the tip, with the sign of MODEL.md §4 (the base moving forward under stick
+    /// gives a negative force): read as it is.
+    #[default]
+    Tip,
+    /// The force on the lever (the reaction, opposite sign): negated on reading.
+    Lever,
+}
+
+impl LateralSign {
+    /// The factor (+1 or −1) that turns the file's lateral force into the force on the tip.
+    pub fn factor(self) -> f64 {
+        match self {
+            LateralSign::Tip => 1.0,
+            LateralSign::Lever => -1.0,
+        }
+    }
+}
+
+impl std::str::FromStr for LateralSign {
+    type Err = String;
+
+    /// `tip` or `lever`, any case.
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s.to_ascii_lowercase().as_str() {
+            "tip" => Ok(LateralSign::Tip),
+            "lever" => Ok(LateralSign::Lever),
+            _ => Err(format!(
+                "unknown lateral sign \"{s}\" (use tip: the file's force_lat is the force on the \
+                 tip, or lever: the force on the lever, negated on reading)"
+            )),
+        }
+    }
+}
+
+/// How to read a lateral file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LateralReadOptions {
+    /// Which body the file's `force_lat` acts on (default: the tip).
+    pub sign: LateralSign,
+}
+
+/// A lateral file as read: its contacts in file order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LateralFile {
+    /// The file, as given.
+    pub path: PathBuf,
+    /// The columns read, as the header names them (for messages and plots).
+    pub columns: LateralColumns,
+    /// The contacts in file order (at least one).
+    pub contacts: Vec<LateralFileContact>,
+}
+
+/// The names of the columns a lateral file was read from, as written in its header.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LateralColumns {
+    /// The base position column (`x_<unit>`).
+    pub x: String,
+    /// The lateral force column (`force_lat_<unit>`).
+    pub force_lat: String,
+    /// The load set point column (`force_normal_<unit>`).
+    pub force_normal: String,
+}
+
+/// One contact of a lateral file: its records, the first on a fresh contact, the others
+/// successive loads within it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LateralFileContact {
+    /// The `contact` value, as written.
+    pub id: String,
+    /// The records in file order (at least one).
+    pub records: Vec<LateralFileRecord>,
+}
+
+/// One record: the samples at one held load.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LateralFileRecord {
+    /// The `record` value, as written.
+    pub id: String,
+    /// Normal load set point F_N* [N] (positive = compressive), the record's first value (the
+    /// others agree with it to rounding, see [`read_lateral`]).
+    pub load: f64,
+    /// Base positions x [m], one per sample (at least 2).
+    pub x: Vec<f64>,
+    /// Measured lateral force [N] on the tip at each sample (MODEL.md §4 sign; a lever-sign
+    /// file's values negated).
+    pub force: Vec<f64>,
+    /// Each sample's 1-based file line, for messages.
+    pub lines: Vec<usize>,
+    /// Each sample's `segment` label, if the file has the column.
+    pub segment: Option<Vec<String>>,
+    /// Each sample's `cycle` number, if the file has the column.
+    pub cycle: Option<Vec<u32>>,
+}
+
+impl LateralFileContact {
+    /// The physics input of [`adhfit_core::contact::lateral_path`] for this contact: each
+    /// record's load set point [N] and base positions [m], in file order. Borrow them into a
+    /// [`LateralContact`](adhfit_core::contact::LateralContact) with the contact's initial
+    /// tangential force.
+    pub fn records(&self) -> Vec<LateralRecord<'_>> {
+        (self.records.iter())
+            .map(|r| LateralRecord {
+                load: r.load,
+                x: &r.x,
+            })
+            .collect()
+    }
+}
+
+/// Relative difference of load set points within a record taken as rounding.
+const LOAD_REL_TOL: f64 = 1e-6;
+
+/// Absolute difference [N] of load set points within a record taken as rounding (1 fN, far
+/// below any set point resolution), so that a zero load may be written as `0` and `-0`.
+const LOAD_ABS_TOL: f64 = 1e-15;
+
+/// Reads a lateral file (see the module docs for its columns).
+///
+/// # Errors
+/// [`adhfit_core::Error::Io`] if the file cannot be read; [`adhfit_core::Error::Parse`] naming the file,
+/// line and column for: an empty file or one without data rows; a missing required column
+/// (the message lists the contract and the columns found); two columns of a kind; an unknown
+/// unit; a row with the wrong number of fields; an empty `contact` or `record` value; a value
+/// that is not a finite number (x, forces) or not a cycle number; a load set point that varies
+/// within a record by more than rounding (1e-6 relative, or 1 fN); a contact id met again
+/// after another contact or a record id met again within its contact after another record
+/// (rows of each must be contiguous); a record with fewer than 2 samples.
+pub fn read_lateral(path: &Path, opts: &LateralReadOptions) -> Result<LateralFile> {
+    let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
+    let mut lines = Lines::new(std::io::BufReader::new(file));
+    let (columns, contacts) = read(&mut lines, opts).map_err(|f| f.at(path))?;
+    Ok(LateralFile {
+        path: path.to_path_buf(),
+        columns,
+        contacts,
+    })
+}
+
+/// The header: its line, delimiter, column count and the columns used.
+struct Layout {
+    names: Vec<String>,
+    line: usize,
+    delim: char,
+    contact: Col,
+    record: Col,
+    x: Col,
+    force_lat: Col,
+    force_normal: Col,
+    segment: Option<Col>,
+    cycle: Option<Col>,
+}
+
+/// The required columns, as messages list them.
+const CONTRACT: &str = "a lateral file needs the columns contact, record, x_<unit>, \
+                        force_lat_<unit> and force_normal_<unit> (optional: segment, cycle)";
+
+/// The layout of header line `line`.
+fn layout(header: &str, line: usize) -> std::result::Result<Layout, String> {
+    let delim = delimiter(header);
+    let names: Vec<String> = (fields(header, delim).into_iter())
+        .map(str::to_string)
+        .collect();
+    let mut found: [Vec<Col>; 7] = Default::default();
+    const UNITS: [(&str, Dimension, usize); 3] = [
+        ("force_normal", Dimension::Force, 4),
+        ("force_lat", Dimension::Force, 3),
+        ("x", Dimension::Length, 2),
+    ];
+    for (idx, name) in names.iter().enumerate() {
+        let lower = name.to_lowercase();
+        match lower.as_str() {
+            "contact" => found[0].push(Col::new(idx, name, 1.0)),
+            "record" => found[1].push(Col::new(idx, name, 1.0)),
+            "segment" => found[5].push(Col::new(idx, name, 1.0)),
+            "cycle" => found[6].push(Col::new(idx, name, 1.0)),
+            _ => {
+                for (prefix, dim, k) in UNITS {
+                    let unit = match lower.strip_prefix(prefix) {
+                        Some("") => "",
+                        // The unit as written (for messages), where the name's case allows.
+                        Some(rest) => match rest.strip_prefix('_') {
+                            Some(u) => name.get(prefix.len() + 1..).unwrap_or(u),
+                            None => continue,
+                        },
+                        None => continue,
+                    };
+                    found[k].push(unit_col(idx, name, (prefix, unit), dim, line)?);
+                    break;
+                }
+            }
+        }
+    }
+    let kinds = [
+        "contact",
+        "record",
+        "x_<unit>",
+        "force_lat_<unit>",
+        "force_normal_<unit>",
+        "segment",
+        "cycle",
+    ];
+    let mut cols = Vec::with_capacity(7);
+    for (v, what) in found.into_iter().zip(kinds) {
+        cols.push(single(v, |c| &c.name, what, line)?);
+    }
+    let mut cols = cols.into_iter();
+    let mut need = |what: &str| {
+        (cols.next().flatten())
+            .ok_or_else(|| missing(line, &format!("{what} column ({CONTRACT})"), &names))
+    };
+    let (contact, record, x) = (need("contact")?, need("record")?, need("x_<unit>")?);
+    let force_lat = need("force_lat_<unit>")?;
+    let force_normal = need("force_normal_<unit>")?;
+    let (segment, cycle) = (cols.next().flatten(), cols.next().flatten());
+    Ok(Layout {
+        names,
+        line,
+        delim,
+        contact,
+        record,
+        x,
+        force_lat,
+        force_normal,
+        segment,
+        cycle,
+    })
+}
+
+/// A contact being read: its records, and the first line of each record id met in it.
+struct Open {
+    contact: LateralFileContact,
+    began: HashMap<String, usize>,
+}
+
+/// Reads the header and the rows.
+fn read(
+    lines: &mut Lines<'_>,
+    opts: &LateralReadOptions,
+) -> std::result::Result<(LateralColumns, Vec<LateralFileContact>), Failure> {
+    let header = (lines.next_data().transpose()?)
+        .ok_or("no header line: the file is empty or has only comments")?;
+    let lay = layout(&header.text, header.number)?;
+    let sign = opts.sign.factor();
+    let mut contacts: Vec<LateralFileContact> = Vec::new();
+    let mut began: HashMap<String, usize> = HashMap::new();
+    let mut open: Option<Open> = None;
+    while let Some(line) = lines.next_data() {
+        let Line { number: ln, text } = line?;
+        let fs = fields(&text, lay.delim);
+        width(fs.len(), &lay.names, lay.line, ln)?;
+        let field = |c: &Col| fs.get(c.idx).copied().unwrap_or("");
+        let id = |c: &Col| match field(c) {
+            "" => Err(format!(
+                "line {ln}, column \"{}\": empty {} id",
+                c.name, c.name
+            )),
+            v => Ok(v.to_string()),
+        };
+        let (contact, record) = (id(&lay.contact)?, id(&lay.record)?);
+        let x = number(field(&lay.x), ln, &lay.x)?;
+        let force = sign * number(field(&lay.force_lat), ln, &lay.force_lat)?;
+        let load = number(field(&lay.force_normal), ln, &lay.force_normal)?;
+        let cycle = match &lay.cycle {
+            Some(c) => Some(cycle_number(field(c), ln, c)?),
+            None => None,
+        };
+        let segment = lay.segment.as_ref().map(|c| field(c).to_string());
+        // A new contact id closes the open contact; one met before is refused.
+        if open.as_ref().is_none_or(|o| o.contact.id != contact) {
+            if let Some(l0) = began.get(&contact) {
+                let name = &lay.contact.name;
+                return Err(format!(
+                    "line {ln}, column \"{name}\": contact {contact} again, after another \
+                     contact (its rows began on line {l0}; each contact's rows must be \
+                     contiguous, a new id is a fresh contact)"
+                )
+                .into());
+            }
+            began.insert(contact.clone(), ln);
+            if let Some(o) = open.take() {
+                contacts.push(close(o, &lay)?);
+            }
+            open = Some(Open {
+                contact: LateralFileContact {
+                    id: contact,
+                    records: Vec::new(),
+                },
+                began: HashMap::new(),
+            });
+        }
+        let Some(o) = open.as_mut() else {
+            continue;
+        };
+        // A new record id within the contact starts the next record; one met before is refused.
+        if (o.contact.records.last()).is_none_or(|r| r.id != record) {
+            if let Some(l0) = o.began.get(&record) {
+                let (name, c) = (&lay.record.name, &o.contact.id);
+                return Err(format!(
+                    "line {ln}, column \"{name}\": record {record} of contact {c} again, after \
+                     another record (its rows began on line {l0}; each record's rows must be \
+                     contiguous)"
+                )
+                .into());
+            }
+            if let Some(r) = o.contact.records.last() {
+                enough(r, &o.contact.id, &lay)?;
+            }
+            o.began.insert(record.clone(), ln);
+            o.contact.records.push(LateralFileRecord {
+                id: record,
+                load,
+                x: Vec::new(),
+                force: Vec::new(),
+                lines: Vec::new(),
+                segment: lay.segment.as_ref().map(|_| Vec::new()),
+                cycle: lay.cycle.as_ref().map(|_| Vec::new()),
+            });
+        }
+        let Some(r) = o.contact.records.last_mut() else {
+            continue;
+        };
+        if (load - r.load).abs() > LOAD_ABS_TOL.max(LOAD_REL_TOL * r.load.abs().max(load.abs())) {
+            let (name, l0, c) = (&lay.force_normal.name, r.lines[0], &o.contact.id);
+            let (v, v0) = (field(&lay.force_normal), r.load);
+            return Err(format!(
+                "line {ln}, column \"{name}\": load set point {v} differs from the record's on \
+                 line {l0} ({v0:e} N; record {} of contact {c} holds one load, give a new load a \
+                 new record id)",
+                r.id
+            )
+            .into());
+        }
+        r.x.push(x);
+        r.force.push(force);
+        r.lines.push(ln);
+        if let (Some(v), Some(s)) = (r.segment.as_mut(), segment) {
+            v.push(s);
+        }
+        if let (Some(v), Some(c)) = (r.cycle.as_mut(), cycle) {
+            v.push(c);
+        }
+    }
+    if let Some(o) = open.take() {
+        contacts.push(close(o, &lay)?);
+    }
+    if contacts.is_empty() {
+        return Err(format!("line {}: no data rows after the header", lay.line).into());
+    }
+    let columns = LateralColumns {
+        x: lay.x.name.clone(),
+        force_lat: lay.force_lat.name.clone(),
+        force_normal: lay.force_normal.name.clone(),
+    };
+    Ok((columns, contacts))
+}
+
+/// The contact of `o`, its last record checked.
+fn close(o: Open, lay: &Layout) -> std::result::Result<LateralFileContact, String> {
+    if let Some(r) = o.contact.records.last() {
+        enough(r, &o.contact.id, lay)?;
+    }
+    Ok(o.contact)
+}
+
+/// Refuses a record of fewer than 2 samples (no lateral motion to fit).
+fn enough(r: &LateralFileRecord, contact: &str, lay: &Layout) -> std::result::Result<(), String> {
+    if r.x.len() >= 2 {
+        return Ok(());
+    }
+    let (ln, name) = (r.lines.first().copied().unwrap_or(0), &lay.record.name);
+    Err(format!(
+        "line {ln}, column \"{name}\": record {} of contact {contact} has {} sample (a record \
+         needs at least 2: the base positions of a lateral ramp at one load)",
+        r.id,
+        r.x.len()
+    ))
+}
+
+/// The cycle number of field `s` of column `c` on line `ln`.
+fn cycle_number(s: &str, ln: usize, c: &Col) -> std::result::Result<u32, String> {
+    s.parse::<u32>().map_err(|_| {
+        format!(
+            "line {ln}, column \"{}\": \"{s}\" is not a cycle number (a non-negative integer)",
+            c.name
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// Reads `text` as the file `lateral.csv` with `sign`.
+    fn read_str(text: &str, sign: LateralSign) -> Result<LateralFile> {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("lateral.csv");
+        std::fs::write(&p, text).unwrap();
+        read_lateral(&p, &LateralReadOptions { sign })
+    }
+
+    #[test]
+    fn sign_parses_and_refuses() {
+        assert_eq!("tip".parse::<LateralSign>(), Ok(LateralSign::Tip));
+        assert_eq!("LEVER".parse::<LateralSign>(), Ok(LateralSign::Lever));
+        let e = "sample".parse::<LateralSign>().unwrap_err();
+        assert!(
+            e.contains("unknown lateral sign \"sample\" (use tip"),
+            "{e}"
+        );
+        assert_eq!(LateralSign::default(), LateralSign::Tip);
+        assert_relative_eq!(LateralSign::Lever.factor(), -1.0);
+    }
+
+    #[test]
+    fn grouping_units_and_sign() {
+        let text = "# a comment\nContact;record;X_um;force_lat_pN;force_normal_uN;cycle\n\
+                    a;1;0;5;0.02;0\na;1;0.001;-5;0.02;0\n\na;2;0.002;1;0.05;1\na;2;0;2;0.05;1\n\
+                    b;1;0;0;0.1;0\nb;1;1e-3;3;0.1;0\n";
+        let f = read_str(text, LateralSign::Lever).unwrap();
+        let ids: Vec<(&str, usize)> = (f.contacts.iter())
+            .map(|c| (c.id.as_str(), c.records.len()))
+            .collect();
+        assert_eq!(ids, [("a", 2), ("b", 1)]);
+        let r = &f.contacts[0].records[1];
+        assert_eq!((r.id.as_str(), r.lines.as_slice()), ("2", &[6usize, 7][..]));
+        assert_eq!(r.cycle.as_deref(), Some(&[1u32, 1][..]));
+        assert!(r.segment.is_none());
+        // 0.05 uN = 5e-8 N, 0.002 um = 2e-9 m, 1 pN on the lever = −1e-12 N on the tip.
+        assert_relative_eq!(r.load, 5e-8, max_relative = 1e-15);
+        assert_relative_eq!(r.x[0], 2e-9, max_relative = 1e-15);
+        assert_relative_eq!(r.force[0], -1e-12, max_relative = 1e-15);
+        assert_eq!(f.columns.x, "X_um");
+        let recs = f.contacts[0].records();
+        assert_eq!(recs.len(), 2);
+        assert_relative_eq!(recs[0].load, 2e-8, max_relative = 1e-15);
+        assert_eq!(recs[0].x, &f.contacts[0].records[0].x[..]);
+    }
+
+    #[test]
+    fn missing_column_lists_the_contract_and_what_was_found() {
+        let e = read_str("contact,record,x_nm,force_normal_nN\n", LateralSign::Tip)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("lateral.csv: line 1: no force_lat_<unit> column (a lateral file needs"),
+            "{e}"
+        );
+        assert!(e.contains("columns found: \"contact\", \"record\""), "{e}");
+        let e = read_str(
+            "contact,record,x,force_lat_nN,force_normal_nN\n",
+            LateralSign::Tip,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("line 1, column \"x\": no unit (name it x_<unit>"),
+            "{e}"
+        );
+    }
+}
