@@ -35,7 +35,8 @@ pub use base::options::ReadOptions;
 pub use curves::open::{read_curve, read_curve_with, read_curves, CurveFile};
 pub use out::csv_out::write_csv;
 pub use out::trace::TraceWriter;
-pub use records::lateral::{read_lateral, LateralFile, LateralReadOptions, LateralSign};
+pub use records::lateral::read_lateral;
+pub use records::lateral_file::{LateralFile, LateralReadOptions, LateralSign};
 pub use settings::probe::{ProbeFile, ProbeSample, ProbeSettings};
 pub use settings::scenario::Scenario;
 
@@ -50,7 +51,7 @@ pub use out::info::{json_curve, json_head, table_head, table_row, Missing, JSON_
 pub use out::staged::Staged;
 pub use out::trace::HEADER;
 pub use records::history::{read_history, ForceHistory};
-pub use records::lateral::LateralFileContact;
+pub use records::lateral_file::LateralFileContact;
 pub use settings::experiment::{CurveEntry, ExperimentFile};
 pub use settings::probe::HysteresisValue;
 pub use settings::scenario::{ImpactScene, IntegrationMethod, TargetKind};
@@ -58,8 +59,8 @@ pub use settings::scenario::{ImpactScene, IntegrationMethod, TargetKind};
 // Types that appear in the face (fields, arguments, results), so users can name them.
 pub use jpk::{JpkFile, JpkKind, MapWritten, SegmentInfo};
 pub use out::convert::Converted;
-pub use records::lateral::LateralColumns;
-pub use records::lateral::LateralFileRecord;
+pub use records::lateral_file::LateralColumns;
+pub use records::lateral_file::LateralFileRecord;
 pub use settings::experiment::CriticalEntry;
 pub use settings::experiment::FitSection;
 pub use settings::experiment::HistoryEntry;

@@ -8,132 +8,20 @@
 //! integer per sample). Read as the curve tables are: the shared line reader (streamed, `#`
 //! comments and blank lines skipped, a UTF-8 byte-order mark dropped), the header's delimiter
 //! (comma, semicolon or tab, the most frequent), names and units case-insensitive, the shared
-//! unit table; other columns are not read. Messages name the file, line and column.
+//! unit table; other columns are not read. Messages name the file, line and column. The file
+//! as read (contacts, records, column names, the sign) is in `lateral_file.rs`.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use serde::Deserialize;
-
+use crate::io::records::lateral_file::{
+    LateralColumns, LateralFile, LateralFileContact, LateralFileRecord, LateralReadOptions,
+};
 use crate::io::text::columns::{missing, number, unit_col, width, Col};
 use crate::io::text::csv::single;
 use crate::io::text::lines::{delimiter, fields, Failure, Line, Lines};
 use crate::io::text::units::Dimension;
-use adhfit_core::contact::LateralRecord;
 use adhfit_core::error::Result;
-
-/// Which body the file's lateral force acts on.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum LateralSign {
-    /// The force on the tip, with the sign of MODEL.md §4 (the base moving forward under stick
-    /// gives a negative force): read as it is.
-    #[default]
-    Tip,
-    /// The force on the lever (the reaction, opposite sign): negated on reading.
-    Lever,
-}
-
-impl LateralSign {
-    /// The factor (+1 or −1) that turns the file's lateral force into the force on the tip.
-    pub fn factor(self) -> f64 {
-        match self {
-            LateralSign::Tip => 1.0,
-            LateralSign::Lever => -1.0,
-        }
-    }
-}
-
-impl std::str::FromStr for LateralSign {
-    type Err = String;
-
-    /// `tip` or `lever`, any case.
-    fn from_str(s: &str) -> std::result::Result<Self, String> {
-        match s.to_ascii_lowercase().as_str() {
-            "tip" => Ok(LateralSign::Tip),
-            "lever" => Ok(LateralSign::Lever),
-            _ => Err(format!(
-                "unknown lateral sign \"{s}\" (use tip: the file's force_lat is the force on the \
-                 tip, or lever: the force on the lever, negated on reading)"
-            )),
-        }
-    }
-}
-
-/// How to read a lateral file.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct LateralReadOptions {
-    /// Which body the file's `force_lat` acts on (default: the tip).
-    pub sign: LateralSign,
-}
-
-/// A lateral file as read: its contacts in file order.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LateralFile {
-    /// The file, as given.
-    pub path: PathBuf,
-    /// The columns read, as the header names them (for messages and plots).
-    pub columns: LateralColumns,
-    /// The contacts in file order (at least one).
-    pub contacts: Vec<LateralFileContact>,
-}
-
-/// The names of the columns a lateral file was read from, as written in its header.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct LateralColumns {
-    /// The base position column (`x_<unit>`).
-    pub x: String,
-    /// The lateral force column (`force_lat_<unit>`).
-    pub force_lat: String,
-    /// The load set point column (`force_normal_<unit>`).
-    pub force_normal: String,
-}
-
-/// One contact of a lateral file: its records, the first on a fresh contact, the others
-/// successive loads within it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LateralFileContact {
-    /// The `contact` value, as written.
-    pub id: String,
-    /// The records in file order (at least one).
-    pub records: Vec<LateralFileRecord>,
-}
-
-/// One record: the samples at one held load.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LateralFileRecord {
-    /// The `record` value, as written.
-    pub id: String,
-    /// Normal load set point F_N* [N] (positive = compressive), the record's first value (the
-    /// others agree with it to rounding, see [`read_lateral`]).
-    pub load: f64,
-    /// Base positions x [m], one per sample (at least 2).
-    pub x: Vec<f64>,
-    /// Measured lateral force [N] on the tip at each sample (MODEL.md §4 sign; a lever-sign
-    /// file's values negated).
-    pub force: Vec<f64>,
-    /// Each sample's 1-based file line, for messages.
-    pub lines: Vec<usize>,
-    /// Each sample's `segment` label, if the file has the column.
-    pub segment: Option<Vec<String>>,
-    /// Each sample's `cycle` number, if the file has the column.
-    pub cycle: Option<Vec<u32>>,
-}
-
-impl LateralFileContact {
-    /// The physics input of [`adhfit_core::contact::lateral_path`] for this contact: each
-    /// record's load set point [N] and base positions [m], in file order. Borrow them into a
-    /// [`LateralContact`](adhfit_core::contact::LateralContact) with the contact's initial
-    /// tangential force.
-    pub fn records(&self) -> Vec<LateralRecord<'_>> {
-        (self.records.iter())
-            .map(|r| LateralRecord {
-                load: r.load,
-                x: &r.x,
-            })
-            .collect()
-    }
-}
 
 /// Relative difference of load set points within a record taken as rounding.
 const LOAD_REL_TOL: f64 = 1e-6;
@@ -260,6 +148,29 @@ struct Open {
     began: HashMap<String, usize>,
 }
 
+/// The contacts read so far: those closed, in file order, the first line of each contact id
+/// met, and the contact being read.
+#[derive(Default)]
+struct Contacts {
+    done: Vec<LateralFileContact>,
+    began: HashMap<String, usize>,
+    open: Option<Open>,
+}
+
+/// One data row, its fields read: the ids, the values in SI (the lateral force on the tip),
+/// the load set point as written (for messages), and the optional columns.
+struct Row<'a> {
+    ln: usize,
+    contact: String,
+    record: String,
+    x: f64,
+    force: f64,
+    load: f64,
+    load_text: &'a str,
+    segment: Option<String>,
+    cycle: Option<u32>,
+}
+
 /// Reads the header and the rows.
 fn read(
     lines: &mut Lines<'_>,
@@ -269,94 +180,101 @@ fn read(
         .ok_or("no header line: the file is empty or has only comments")?;
     let lay = layout(&header.text, header.number)?;
     let sign = opts.sign.factor();
-    let mut contacts: Vec<LateralFileContact> = Vec::new();
-    let mut began: HashMap<String, usize> = HashMap::new();
-    let mut open: Option<Open> = None;
+    let mut contacts = Contacts::default();
     while let Some(line) = lines.next_data() {
         let Line { number: ln, text } = line?;
         let fs = fields(&text, lay.delim);
-        width(fs.len(), &lay.names, lay.line, ln)?;
-        let field = |c: &Col| fs.get(c.idx).copied().unwrap_or("");
-        let id = |c: &Col| match field(c) {
-            "" => Err(format!(
-                "line {ln}, column \"{}\": empty {} id",
-                c.name, c.name
-            )),
-            v => Ok(v.to_string()),
-        };
-        let (contact, record) = (id(&lay.contact)?, id(&lay.record)?);
-        let x = number(field(&lay.x), ln, &lay.x)?;
-        let force = sign * number(field(&lay.force_lat), ln, &lay.force_lat)?;
-        let load = number(field(&lay.force_normal), ln, &lay.force_normal)?;
-        let cycle = match &lay.cycle {
-            Some(c) => Some(cycle_number(field(c), ln, c)?),
-            None => None,
-        };
-        let segment = lay.segment.as_ref().map(|c| field(c).to_string());
+        contacts.add(row(&fs, ln, &lay, sign)?, &lay)?;
+    }
+    let contacts = contacts.finish(&lay)?;
+    if contacts.is_empty() {
+        return Err(format!("line {}: no data rows after the header", lay.line).into());
+    }
+    let columns = LateralColumns {
+        x: lay.x.name.clone(),
+        force_lat: lay.force_lat.name.clone(),
+        force_normal: lay.force_normal.name.clone(),
+    };
+    Ok((columns, contacts))
+}
+
+/// The row of fields `fs` on line `ln`: as many fields as the header names, non-empty ids,
+/// finite numbers, cycle numbers; the lateral force times `sign` (the force on the tip).
+fn row<'a>(
+    fs: &[&'a str],
+    ln: usize,
+    lay: &Layout,
+    sign: f64,
+) -> std::result::Result<Row<'a>, String> {
+    width(fs.len(), &lay.names, lay.line, ln)?;
+    let field = |c: &Col| fs.get(c.idx).copied().unwrap_or("");
+    let id = |c: &Col| match field(c) {
+        "" => Err(format!(
+            "line {ln}, column \"{}\": empty {} id",
+            c.name, c.name
+        )),
+        v => Ok(v.to_string()),
+    };
+    let (contact, record) = (id(&lay.contact)?, id(&lay.record)?);
+    let x = number(field(&lay.x), ln, &lay.x)?;
+    let force = sign * number(field(&lay.force_lat), ln, &lay.force_lat)?;
+    let load = number(field(&lay.force_normal), ln, &lay.force_normal)?;
+    let cycle = match &lay.cycle {
+        Some(c) => Some(cycle_number(field(c), ln, c)?),
+        None => None,
+    };
+    let segment = lay.segment.as_ref().map(|c| field(c).to_string());
+    Ok(Row {
+        ln,
+        contact,
+        record,
+        x,
+        force,
+        load,
+        load_text: field(&lay.force_normal),
+        segment,
+        cycle,
+    })
+}
+
+impl Contacts {
+    /// Adds `row`: a new contact id starts the next contact, a new record id within the
+    /// contact the next record; the sample goes to that record.
+    fn add(&mut self, row: Row<'_>, lay: &Layout) -> std::result::Result<(), String> {
+        let Row {
+            ln,
+            contact,
+            record,
+            x,
+            force,
+            load,
+            load_text,
+            segment,
+            cycle,
+        } = row;
         // A new contact id closes the open contact; one met before is refused.
-        if open.as_ref().is_none_or(|o| o.contact.id != contact) {
-            if let Some(l0) = began.get(&contact) {
-                let name = &lay.contact.name;
-                return Err(format!(
-                    "line {ln}, column \"{name}\": contact {contact} again, after another \
-                     contact (its rows began on line {l0}; each contact's rows must be \
-                     contiguous, a new id is a fresh contact)"
-                )
-                .into());
-            }
-            began.insert(contact.clone(), ln);
-            if let Some(o) = open.take() {
-                contacts.push(close(o, &lay)?);
-            }
-            open = Some(Open {
-                contact: LateralFileContact {
-                    id: contact,
-                    records: Vec::new(),
-                },
-                began: HashMap::new(),
-            });
+        if self.open.as_ref().is_none_or(|o| o.contact.id != contact) {
+            self.next_contact(contact, ln, lay)?;
         }
-        let Some(o) = open.as_mut() else {
-            continue;
+        let Some(o) = self.open.as_mut() else {
+            return Ok(());
         };
         // A new record id within the contact starts the next record; one met before is refused.
         if (o.contact.records.last()).is_none_or(|r| r.id != record) {
-            if let Some(l0) = o.began.get(&record) {
-                let (name, c) = (&lay.record.name, &o.contact.id);
-                return Err(format!(
-                    "line {ln}, column \"{name}\": record {record} of contact {c} again, after \
-                     another record (its rows began on line {l0}; each record's rows must be \
-                     contiguous)"
-                )
-                .into());
-            }
-            if let Some(r) = o.contact.records.last() {
-                enough(r, &o.contact.id, &lay)?;
-            }
-            o.began.insert(record.clone(), ln);
-            o.contact.records.push(LateralFileRecord {
-                id: record,
-                load,
-                x: Vec::new(),
-                force: Vec::new(),
-                lines: Vec::new(),
-                segment: lay.segment.as_ref().map(|_| Vec::new()),
-                cycle: lay.cycle.as_ref().map(|_| Vec::new()),
-            });
+            o.next_record(record, load, ln, lay)?;
         }
         let Some(r) = o.contact.records.last_mut() else {
-            continue;
+            return Ok(());
         };
         if (load - r.load).abs() > LOAD_ABS_TOL.max(LOAD_REL_TOL * r.load.abs().max(load.abs())) {
             let (name, l0, c) = (&lay.force_normal.name, r.lines[0], &o.contact.id);
-            let (v, v0) = (field(&lay.force_normal), r.load);
+            let (v, v0) = (load_text, r.load);
             return Err(format!(
                 "line {ln}, column \"{name}\": load set point {v} differs from the record's on \
                  line {l0} ({v0:e} N; record {} of contact {c} holds one load, give a new load a \
                  new record id)",
                 r.id
-            )
-            .into());
+            ));
         }
         r.x.push(x);
         r.force.push(force);
@@ -367,19 +285,81 @@ fn read(
         if let (Some(v), Some(c)) = (r.cycle.as_mut(), cycle) {
             v.push(c);
         }
+        Ok(())
     }
-    if let Some(o) = open.take() {
-        contacts.push(close(o, &lay)?);
+
+    /// Contact `contact` begun on line `ln`: the open contact closed, a new one opened. A
+    /// contact id met before is refused.
+    fn next_contact(
+        &mut self,
+        contact: String,
+        ln: usize,
+        lay: &Layout,
+    ) -> std::result::Result<(), String> {
+        if let Some(l0) = self.began.get(&contact) {
+            let name = &lay.contact.name;
+            return Err(format!(
+                "line {ln}, column \"{name}\": contact {contact} again, after another \
+                 contact (its rows began on line {l0}; each contact's rows must be \
+                 contiguous, a new id is a fresh contact)"
+            ));
+        }
+        self.began.insert(contact.clone(), ln);
+        if let Some(o) = self.open.take() {
+            self.done.push(close(o, lay)?);
+        }
+        self.open = Some(Open {
+            contact: LateralFileContact {
+                id: contact,
+                records: Vec::new(),
+            },
+            began: HashMap::new(),
+        });
+        Ok(())
     }
-    if contacts.is_empty() {
-        return Err(format!("line {}: no data rows after the header", lay.line).into());
+
+    /// The contacts in file order, the open one closed.
+    fn finish(mut self, lay: &Layout) -> std::result::Result<Vec<LateralFileContact>, String> {
+        if let Some(o) = self.open.take() {
+            self.done.push(close(o, lay)?);
+        }
+        Ok(self.done)
     }
-    let columns = LateralColumns {
-        x: lay.x.name.clone(),
-        force_lat: lay.force_lat.name.clone(),
-        force_normal: lay.force_normal.name.clone(),
-    };
-    Ok((columns, contacts))
+}
+
+impl Open {
+    /// Record `record` at load set point `load` begun on line `ln`: the last record checked,
+    /// a new one started. A record id met before within the contact is refused.
+    fn next_record(
+        &mut self,
+        record: String,
+        load: f64,
+        ln: usize,
+        lay: &Layout,
+    ) -> std::result::Result<(), String> {
+        if let Some(l0) = self.began.get(&record) {
+            let (name, c) = (&lay.record.name, &self.contact.id);
+            return Err(format!(
+                "line {ln}, column \"{name}\": record {record} of contact {c} again, after \
+                 another record (its rows began on line {l0}; each record's rows must be \
+                 contiguous)"
+            ));
+        }
+        if let Some(r) = self.contact.records.last() {
+            enough(r, &self.contact.id, lay)?;
+        }
+        self.began.insert(record.clone(), ln);
+        self.contact.records.push(LateralFileRecord {
+            id: record,
+            load,
+            x: Vec::new(),
+            force: Vec::new(),
+            lines: Vec::new(),
+            segment: lay.segment.as_ref().map(|_| Vec::new()),
+            cycle: lay.cycle.as_ref().map(|_| Vec::new()),
+        });
+        Ok(())
+    }
 }
 
 /// The contact of `o`, its last record checked.
@@ -417,6 +397,7 @@ fn cycle_number(s: &str, ln: usize, c: &Col) -> std::result::Result<u32, String>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::records::lateral_file::LateralSign;
     use approx::assert_relative_eq;
 
     /// Reads `text` as the file `lateral.csv` with `sign`.
@@ -425,19 +406,6 @@ mod tests {
         let p = dir.path().join("lateral.csv");
         std::fs::write(&p, text).unwrap();
         read_lateral(&p, &LateralReadOptions { sign })
-    }
-
-    #[test]
-    fn sign_parses_and_refuses() {
-        assert_eq!("tip".parse::<LateralSign>(), Ok(LateralSign::Tip));
-        assert_eq!("LEVER".parse::<LateralSign>(), Ok(LateralSign::Lever));
-        let e = "sample".parse::<LateralSign>().unwrap_err();
-        assert!(
-            e.contains("unknown lateral sign \"sample\" (use tip"),
-            "{e}"
-        );
-        assert_eq!(LateralSign::default(), LateralSign::Tip);
-        assert_relative_eq!(LateralSign::Lever.factor(), -1.0);
     }
 
     #[test]

@@ -204,7 +204,7 @@ pub struct LateralEntry {
     pub k_lat_n_m: Option<f64>,
     /// Which body the file's lateral force acts on: `tip` (default) or `lever`.
     #[serde(default)]
-    pub sign: crate::io::records::lateral::LateralSign,
+    pub sign: crate::io::records::lateral_file::LateralSign,
     /// Lateral force noise σ [N]; estimated when absent.
     pub noise_n: Option<f64>,
     /// Weight (default 1).

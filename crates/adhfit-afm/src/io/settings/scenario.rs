@@ -206,7 +206,47 @@ impl Scenario {
             }
             None => 0.4 * m1 * b.radius_m * b.radius_m,
         };
-        let (geometry, r_eff, m_eff, z0) = match tg.kind {
+        let (geometry, r_eff, m_eff, z0) = self.geometry(m1)?;
+        let c = &self.contact;
+        positive("contact.adhesion_distance_m", c.adhesion_distance_m)?;
+        non_negative("contact.adhesion_force_n", c.adhesion_force_n)?;
+        non_negative("contact.friction_coefficient", c.friction_coefficient)?;
+        let w = hysteresis_energy(c)?;
+        let (e_star, g_eff) = self.moduli()?;
+        let params = Params {
+            r_eff,
+            m_eff,
+            inertia,
+            lever: b.radius_m,
+            e_star,
+            g_eff,
+            mu: c.friction_coefficient,
+            a_f0: c.adhesion_distance_m,
+            f_l: c.adhesion_force_n,
+            w,
+            k_lat: f64::INFINITY,
+        };
+        params.validate()?;
+        let scene = Scene {
+            params,
+            model,
+            geometry,
+            z0,
+        };
+        scene.validate_start(&self.start())?;
+        if let Some(t) = self.integration.max_time_s {
+            positive("integration.max_time_s", t)?;
+        }
+        Ok(scene)
+    }
+
+    /// The geometry of the scene, with the effective radius [m] and mass [kg] and the start
+    /// distance of the centres z0 [m], for a particle of mass `m1` [kg]: a plane (oblique or
+    /// normal, as `impact.scene` says) or a second sphere (normal only; its radius, and its
+    /// density or mass, required).
+    fn geometry(&self, m1: f64) -> Result<(Geometry, f64, f64, f64)> {
+        let (b, tg) = (&self.particle, &self.target);
+        Ok(match tg.kind {
             TargetKind::Plane => {
                 let g = match self.impact.scene {
                     None | Some(ImpactScene::Oblique) => Geometry::ObliquePlane,
@@ -233,33 +273,13 @@ impl Scenario {
                     b.radius_m + r2,
                 )
             }
-        };
-        let c = &self.contact;
-        positive("contact.adhesion_distance_m", c.adhesion_distance_m)?;
-        non_negative("contact.adhesion_force_n", c.adhesion_force_n)?;
-        non_negative("contact.friction_coefficient", c.friction_coefficient)?;
-        let w = match (c.hysteresis_energy_j, c.hysteresis_factor) {
-            (Some(w), None) => {
-                non_negative("contact.hysteresis_energy_j", w)?;
-                w
-            }
-            (None, Some(k)) => {
-                non_negative("contact.hysteresis_factor", k)?;
-                k * c.adhesion_distance_m * c.adhesion_force_n
-            }
-            (Some(_), Some(_)) => {
-                return Err(Error::param(
-                    "contact.hysteresis_energy_j",
-                    "give either hysteresis_energy_j or hysteresis_factor, not both",
-                ))
-            }
-            (None, None) => {
-                return Err(Error::param(
-                    "contact.hysteresis_energy_j",
-                    "missing: give hysteresis_energy_j (W) or hysteresis_factor (k_H)",
-                ))
-            }
-        };
+        })
+    }
+
+    /// The effective modulus E* [Pa] and shear modulus G_eff [Pa]: the values given, checked,
+    /// else those of the two materials.
+    fn moduli(&self) -> Result<(f64, f64)> {
+        let (b, tg, c) = (&self.particle, &self.target, &self.contact);
         let (e1, n1, e2, n2) = (
             b.youngs_modulus_pa,
             b.poisson_ratio,
@@ -280,31 +300,7 @@ impl Scenario {
             }
             None => mindlin_shear_modulus(e1, n1, e2, n2),
         };
-        let params = Params {
-            r_eff,
-            m_eff,
-            inertia,
-            lever: b.radius_m,
-            e_star,
-            g_eff,
-            mu: c.friction_coefficient,
-            a_f0: c.adhesion_distance_m,
-            f_l: c.adhesion_force_n,
-            w,
-            k_lat: f64::INFINITY,
-        };
-        params.validate()?;
-        let scene = Scene {
-            params,
-            model,
-            geometry,
-            z0,
-        };
-        scene.validate_start(&self.start())?;
-        if let Some(t) = self.integration.max_time_s {
-            positive("integration.max_time_s", t)?;
-        }
-        Ok(scene)
+        Ok((e_star, g_eff))
     }
 
     /// Whether the scene moves along the normal only: a sphere target (two spheres have no
@@ -413,6 +409,33 @@ pub(crate) fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T
     toml::from_str(&text).map_err(|e| Error::Parse {
         path: path.to_path_buf(),
         message: e.to_string().trim_end().to_string(),
+    })
+}
+
+/// The hysteresis energy W [J] of `c`: `hysteresis_energy_j`, or `hysteresis_factor` k_H times
+/// a_F0 F_L; exactly one of them must be given, non-negative.
+fn hysteresis_energy(c: &Contact) -> Result<f64> {
+    Ok(match (c.hysteresis_energy_j, c.hysteresis_factor) {
+        (Some(w), None) => {
+            non_negative("contact.hysteresis_energy_j", w)?;
+            w
+        }
+        (None, Some(k)) => {
+            non_negative("contact.hysteresis_factor", k)?;
+            k * c.adhesion_distance_m * c.adhesion_force_n
+        }
+        (Some(_), Some(_)) => {
+            return Err(Error::param(
+                "contact.hysteresis_energy_j",
+                "give either hysteresis_energy_j or hysteresis_factor, not both",
+            ))
+        }
+        (None, None) => {
+            return Err(Error::param(
+                "contact.hysteresis_energy_j",
+                "missing: give hysteresis_energy_j (W) or hysteresis_factor (k_H)",
+            ))
+        }
     })
 }
 
