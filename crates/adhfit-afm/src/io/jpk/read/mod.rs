@@ -4,11 +4,11 @@
 //! ([`position`]), the file and its curves ([`curve`]), and the fit curve a JPK curve makes
 //! ([`format`]).
 
-pub(in crate::io) mod archive;
-pub(in crate::io) mod channel;
+mod archive;
+mod channel;
 pub(in crate::io) mod curve;
 pub(in crate::io) mod format;
-pub(in crate::io) mod position;
-pub(in crate::io) mod properties;
-pub(in crate::io) mod resolve;
-pub(in crate::io) mod segment;
+mod position;
+pub(super) mod properties;
+pub(super) mod resolve;
+pub(super) mod segment;

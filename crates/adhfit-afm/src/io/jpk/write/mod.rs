@@ -3,8 +3,8 @@
 //! it ([`headers_out`]), the archive of a single curve or a force map ([`archive_out`]), and
 //! maps of fit curves ([`export`]).
 
-pub(in crate::io) mod archive_out;
-pub(in crate::io) mod export;
-pub(in crate::io) mod headers_out;
-pub(in crate::io) mod layout;
-pub(in crate::io) mod props_out;
+pub(super) mod archive_out;
+pub(super) mod export;
+mod headers_out;
+pub(super) mod layout;
+mod props_out;
