@@ -49,6 +49,41 @@ const ORDERS: &[Order] = &[
         groups: &[&["afm"], &["io"]],
     },
     Order {
+        src: "crates/adhfit-afm/src",
+        folder: "afm",
+        groups: &[
+            &[
+                "curve.rs",
+                "features.rs",
+                "friction_loop.rs",
+                "noise.rs",
+                "robust.rs",
+                "synth.rs",
+                "synth_lateral.rs",
+                "synth_map.rs",
+            ],
+            &["contact_point"],
+        ],
+    },
+    Order {
+        src: "crates/adhfit-afm/src",
+        folder: "io",
+        groups: &[
+            &["base"],
+            &["text"],
+            &["jpk"],
+            &["curves"],
+            &["records"],
+            &["settings"],
+            &["out"],
+        ],
+    },
+    Order {
+        src: "crates/adhfit-afm/src",
+        folder: "io/jpk",
+        groups: &[&["read"], &["write"]],
+    },
+    Order {
         src: "crates/adhfit-fit/src",
         folder: "",
         groups: &[
@@ -560,9 +595,9 @@ fn no_import_circles_no_upward_imports_no_long_files() {
         let n = c.files.len();
         let mut adj = vec![BTreeSet::new(); n];
         let mut ties: BTreeMap<(usize, usize), String> = BTreeMap::new();
-        for i in 0..n {
+        for (i, out) in adj.iter_mut().enumerate() {
             for (t, path) in c.edges(i) {
-                adj[i].insert(t);
+                out.insert(t);
                 ties.entry((i, t)).or_insert(path);
             }
             let lines = c.code[i].lines().count();
@@ -713,4 +748,3 @@ fn the_source_reader_finds_the_paths() {
     assert!(!kept.contains("z::W") && kept.contains("fn a()") && kept.contains("fn b()"));
     assert_eq!(kept.lines().count(), t.lines().count() - 3);
 }
-

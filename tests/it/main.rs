@@ -1,4 +1,6 @@
 //! Integration tests (one binary, topic modules).
+// Test functions are exempt from the function-length limit of the library code.
+#![allow(clippy::too_many_lines)]
 
 mod architecture;
 mod auto;

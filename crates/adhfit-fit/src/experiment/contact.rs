@@ -53,7 +53,7 @@ pub(crate) fn reference(
     settings: &ContactSettings,
     noise: f64,
 ) -> ContactEstimate {
-    let mut r = estimate(&curve, noise, settings.method);
+    let mut r = estimate(curve, noise, settings.method);
     if let Some(c) = settings.start {
         r.contact_m = c;
     }
@@ -75,7 +75,7 @@ pub(crate) fn select_from(
         reference.contact_m,
         reference.baseline_at(reference.contact_m),
     );
-    let index = range.select_from(&curve, reference);
+    let index = range.select_from(curve, reference);
     if index.len() < MIN_POINTS {
         return Err(Error::experiment(
             name,

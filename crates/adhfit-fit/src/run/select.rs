@@ -216,6 +216,9 @@ impl Tally {
     }
 }
 
+/// One candidate's fit: its model and free quantities, warm-started from a report where given.
+type Run<'a> = dyn Fn(FitModel, &[Free], Option<&FitReport>) -> Result<Fitted> + 'a;
+
 /// Fits again, from a better candidate's values, a candidate whose cost is above it.
 ///
 /// The models are nested, so a richer model's minimum is at most a simpler one's: a
@@ -228,7 +231,7 @@ impl Tally {
 fn refit_from_better(
     prepared: &Prepared<'_>,
     fits: &mut [(FitModel, Result<Fitted>)],
-    run: &dyn Fn(FitModel, &[Free], Option<&FitReport>) -> Result<Fitted>,
+    run: &Run<'_>,
     work: &Tally,
 ) {
     for i in 0..fits.len() {

@@ -236,7 +236,7 @@ impl LevenbergMarquardt {
     fn inside_walls<O>(
         &self,
         problem: &mut Problem<O>,
-        x: &Vec<f64>,
+        x: &[f64],
         g: &[f64],
         x_new: &[f64],
         cost: f64,
