@@ -115,7 +115,7 @@ impl Settings {
                     stride: self.stride,
                     sensitivity: self.sensitivity,
                 },
-                contact_point: contact_point.unwrap_or_default(),
+                contact_point,
                 range_from: range_from.unwrap_or_default(),
                 contact_offset,
             },

@@ -185,7 +185,7 @@ fn curve_options(
             stride: a.stride,
             sensitivity: a.sensitivity,
         },
-        contact_point: a.contact_point.unwrap_or_default(),
+        contact_point: a.contact_point,
         range_from: a.range_from.unwrap_or_default(),
         contact_offset,
     }

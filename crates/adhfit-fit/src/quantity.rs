@@ -101,33 +101,35 @@ impl fmt::Display for Quantity {
 
 impl FromStr for Quantity {
     type Err = Error;
+    /// The quantity of an exact name ([`Quantity::name`]: `a_F0`, `F_L`, `k_H`, `W`, `E_star`,
+    /// `E`, `G_eff`, `mu`, `k_lat`). Another spelling of a name (`FL`, `e_star`, `Geff`) is
+    /// refused with the name it resembles, never read as it silently.
     fn from_str(s: &str) -> Result<Self> {
-        let key: String = s
-            .trim()
-            .chars()
-            .filter(|c| *c != '_')
-            .collect::<String>()
-            .to_lowercase();
-        Ok(match key.as_str() {
-            "af0" | "a" => Quantity::AF0,
-            "fl" => Quantity::FL,
-            "kh" => Quantity::KH,
-            "w" => Quantity::W,
-            "estar" | "e*" => Quantity::EStar,
-            "e" => Quantity::E,
-            "geff" | "g" => Quantity::GEff,
-            "mu" | "µ" => Quantity::Mu,
-            "klat" => Quantity::KLat,
-            _ => {
-                return Err(Error::setting(
-                    "",
-                    format!(
-                        "unknown parameter \"{s}\" (choose from a_F0, F_L, k_H, W, E_star, E, \
+        let name = s.trim();
+        if let Some(q) = Quantity::ALL.into_iter().find(|q| q.name() == name) {
+            return Ok(q);
+        }
+        let fold = |x: &str| -> String {
+            (x.chars())
+                .filter(|c| !matches!(c, '_' | '-' | ' '))
+                .collect::<String>()
+                .to_lowercase()
+        };
+        let like = (Quantity::ALL.into_iter()).find(|q| fold(q.name()) == fold(name));
+        Err(Error::setting(
+            "",
+            match like {
+                Some(q) => format!(
+                    "unknown parameter \"{name}\": parameter names are exact (case and \
+                     underscores count); did you mean {}?",
+                    q.name()
+                ),
+                None => format!(
+                    "unknown parameter \"{name}\" (choose from a_F0, F_L, k_H, W, E_star, E, \
                      G_eff, mu, k_lat)"
-                    ),
-                ))
-            }
-        })
+                ),
+            },
+        ))
     }
 }
 
@@ -515,20 +517,26 @@ mod tests {
         assert_relative_eq!(f.coordinate(1e-6), l1, max_relative = 1e-14, epsilon = 0.0);
     }
 
+    /// Names are exact (issue 24: `--free E,FL` was read as F_L without a word); another
+    /// spelling is refused with the name it resembles.
     #[test]
-    fn names_parse_in_several_spellings() {
-        for (s, q) in [
-            ("a_F0", Quantity::AF0),
-            ("aF0", Quantity::AF0),
-            ("F_L", Quantity::FL),
-            ("kH", Quantity::KH),
-            ("E_star", Quantity::EStar),
-            ("E", Quantity::E),
-            ("Geff", Quantity::GEff),
-            ("mu", Quantity::Mu),
-        ] {
-            assert_eq!(s.parse::<Quantity>().unwrap(), q);
+    fn names_are_exact_and_other_spellings_are_refused_with_the_name() {
+        for q in Quantity::ALL {
+            assert_eq!(q.name().parse::<Quantity>().unwrap(), q);
+            assert_eq!(format!(" {} ", q.name()).parse::<Quantity>().unwrap(), q);
         }
-        assert!("nope".parse::<Quantity>().is_err());
+        for (s, want) in [
+            ("aF0", "a_F0"),
+            ("FL", "F_L"),
+            ("kH", "k_H"),
+            ("e_star", "E_star"),
+            ("Geff", "G_eff"),
+            ("MU", "mu"),
+        ] {
+            let e = s.parse::<Quantity>().unwrap_err().to_string();
+            assert!(e.contains(&format!("did you mean {want}?")), "{s}: {e}");
+        }
+        let e = "nope".parse::<Quantity>().unwrap_err().to_string();
+        assert!(e.contains("choose from"), "{e}");
     }
 }

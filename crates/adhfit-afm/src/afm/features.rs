@@ -51,12 +51,7 @@ fn thousands(value: f64, limit: f64) -> Option<i32> {
 
 /// Checks that a curve's distances and forces are plausible in SI for a probe of effective
 /// radius `r_eff` [m] and effective modulus `e_star` [Pa] (a wrong unit in a header is the
-/// usual cause otherwise): the indentation past the estimated contact point below R (the
-/// model assumes h ≪ R), the largest force above the baseline below (4/3) E* R², the Hertz
-/// force at h = R (eq. 4), and neither the distance span below 1 pm nor the force span below
-/// 1 fN. The reason otherwise, naming the column (where the curve was read from a file) and
-/// the unit that would bring the values into range (indentation below R/10, force below
-/// 0.1^{3/2} (4/3) E* R²).
+/// usual cause otherwise): [`check_indentation`] and [`check_scales`], in that order.
 ///
 /// `reference` is the contact point [m] and baseline [N] to measure the indentation and force
 /// from (the fit's chosen contact-point method or the user's start: a tilted baseline puts
@@ -67,26 +62,16 @@ pub fn check_units(
     e_star: f64,
     reference: Option<(f64, f64)>,
 ) -> Result<(), String> {
-    let cols = curve.columns.as_ref();
-    let dist = cols.map_or("the distances".to_string(), |c| {
-        format!("column \"{}\"", c.distance)
-    });
-    let frc = cols.map_or("the forces".to_string(), |c| {
-        format!("column \"{}\"", c.force)
-    });
-    let suggest = |name: Option<&String>, base: &str, k: Option<i32>| -> String {
-        match (
-            k,
-            name.and_then(|n| k.and_then(|k| shifted_unit(n, base, -3 * k))),
-        ) {
-            (Some(_), Some(u)) => format!(": the values look like {u}, not {}", unit_of(name)),
-            (Some(k), None) => format!(": the values look 1e{} times too large", 3 * k),
-            (None, _) => String::new(),
-        }
-    };
-    let (h_lo, h_hi) = crate::afm::curve::min_max(&curve.h);
-    // Indentation and force past the contact point: the caller's, else the features'.
-    let (h_u, f_u) = match reference {
+    check_indentation(curve, r_eff, reference)?;
+    check_scales(curve, r_eff, e_star, reference)
+}
+
+/// The indentation [m] and the force above the baseline [N] past `reference` (contact point
+/// [m], baseline [N]; `None`: the features' own estimate): the largest distance past the
+/// contact point and the largest force above the baseline.
+pub fn indentation_and_force(curve: &ForceCurve, reference: Option<(f64, f64)>) -> (f64, f64) {
+    let (_, h_hi) = crate::afm::curve::min_max(&curve.h);
+    match reference {
         Some((contact, baseline)) => {
             let f_max = curve.force.iter().fold(f64::MIN, |a, &f| a.max(f));
             (h_hi - contact, f_max - baseline)
@@ -95,22 +80,53 @@ pub fn check_units(
             let ft = features(curve, noise_estimate(&curve.force));
             (ft.h_u, ft.f_u)
         }
-    };
+    }
+}
+
+/// The indentation past the contact point below the probe radius R (the model assumes
+/// h ≪ R); the reason otherwise, naming the column and, where the values look a factor 1000ⁿ
+/// too large, the unit that would bring them below R/10.
+pub fn check_indentation(
+    curve: &ForceCurve,
+    r_eff: f64,
+    reference: Option<(f64, f64)>,
+) -> Result<(), String> {
+    let (h_u, _) = indentation_and_force(curve, reference);
     if h_u >= r_eff {
+        let cols = curve.columns.as_ref();
         let k = thousands(h_u, 0.1 * r_eff);
         return Err(format!(
-            "{dist}: the indentation past the estimated contact point reaches {:.3e} m, not \
+            "{}: the indentation past the estimated contact point reaches {:.3e} m, not \
              below the probe radius R = {r_eff:.3e} m (the model needs h ≪ R){}",
+            column_named(cols.map(|c| c.distance.as_str()), "the distances"),
             h_u,
             suggest(cols.map(|c| &c.distance), "m", k)
         ));
     }
+    Ok(())
+}
+
+/// The distance span at least 1 pm, the force span at least 1 fN, and the largest force above
+/// the baseline below (4/3) E* R², the Hertz force at h = R (eq. 4); the reason otherwise,
+/// naming the column and, where the force looks a factor 1000ⁿ too large, the unit that
+/// would bring it below 0.1^{3/2} (4/3) E* R².
+pub fn check_scales(
+    curve: &ForceCurve,
+    r_eff: f64,
+    e_star: f64,
+    reference: Option<(f64, f64)>,
+) -> Result<(), String> {
+    let cols = curve.columns.as_ref();
+    let dist = column_named(cols.map(|c| c.distance.as_str()), "the distances");
+    let frc = column_named(cols.map(|c| c.force.as_str()), "the forces");
+    let (h_lo, h_hi) = crate::afm::curve::min_max(&curve.h);
     if h_hi - h_lo < 1e-12 {
         return Err(format!(
             "{dist}: the distances span {:.3e} m, less than 1 pm: check the column's unit",
             h_hi - h_lo
         ));
     }
+    let (_, f_u) = indentation_and_force(curve, reference);
     // The Hertz force at an indentation of the probe radius, (4/3) E* R² (eq. 4 at h = R).
     let elastic = adhfit_core::contact::hertz(e_star, r_eff, r_eff);
     if f_u >= elastic {
@@ -130,6 +146,25 @@ pub fn check_units(
         ));
     }
     Ok(())
+}
+
+/// `column "NAME"`, or `what` where the curve names no column.
+fn column_named(name: Option<&str>, what: &str) -> String {
+    name.map_or(what.to_string(), |n| format!("column \"{n}\""))
+}
+
+/// The unit suggestion of a value 1000^`k` times too large in column `name` of base unit
+/// `base`: `: the values look like nm, not m`, or without a named unit `: the values look
+/// 1e9 times too large`; empty where `k` is `None`.
+fn suggest(name: Option<&String>, base: &str, k: Option<i32>) -> String {
+    match (
+        k,
+        name.and_then(|n| k.and_then(|k| shifted_unit(n, base, -3 * k))),
+    ) {
+        (Some(_), Some(u)) => format!(": the values look like {u}, not {}", unit_of(name)),
+        (Some(k), None) => format!(": the values look 1e{} times too large", 3 * k),
+        (None, _) => String::new(),
+    }
 }
 
 /// The unit part of a column name (`h_m` → `m`), or the name itself.

@@ -25,6 +25,13 @@ use adhfit_core::error::{Error, Result};
 pub struct ContactSettings {
     /// How the contact point is estimated from the data (default `deviation`).
     pub method: ContactPointMethod,
+    /// Whether the user chose `method` (`--contact-point`, `contact_point`); a default method
+    /// may be replaced by another where it leaves an impossible fitting range
+    /// (`CurveTarget::settle_contact`).
+    pub method_given: bool,
+    /// The default method this curve's estimate replaced, where it did: that method's estimate
+    /// left an impossible fitting range (reported as the contact point's `fallback_from`).
+    pub fallback_from: Option<ContactPointMethod>,
     /// The user's start value of the contact offset [m] in data coordinates (the report's
     /// `contact_offset`); `None`: the method's estimate.
     pub start: Option<f64>,
@@ -133,6 +140,7 @@ pub(crate) fn contact_point(
         tip_position_m: tip,
         std_error_m: std_error,
         method: settings.source(),
+        fallback_from: settings.fallback_from,
         estimate_tip_position_m: tip_start,
         shift_m: tip - tip_start,
         range_from: settings.range_from,
@@ -179,6 +187,10 @@ pub struct ContactPoint {
     /// Where the estimate came from: `deviation`, `gradient`, `piecewise` (the
     /// `--contact-point` method) or `given` (`--initial contact_offset=`).
     pub method: ContactPointSource,
+    /// The default method whose estimate left an impossible fitting range and was replaced
+    /// by `method`; absent where the estimate is the chosen (or default) method's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fallback_from: Option<ContactPointMethod>,
     /// The estimate [m], tip coordinates: the start of the contact offset.
     pub estimate_tip_position_m: f64,
     /// Fitted − estimate [m], tip coordinates.

@@ -5,14 +5,17 @@
 //! edge, its guess clues and output columns. The contact point that starts c and places the
 //! range comes from the curve's [`ContactSettings`] (`fit::experiment::contact`).
 
-use crate::experiment::contact::{self, ContactEstimate, ContactPoint, ContactSettings};
+use crate::experiment::contact::{
+    self, ContactEstimate, ContactPoint, ContactPointMethod, ContactSettings,
+};
 use crate::experiment::measurement::{
     Clues, Context, LinearColumn, Measurement, PointColumns, Values,
 };
 use crate::experiment::range::{FitRange, Segments};
 use crate::experiment::Nuisance;
 use adhfit_afm::afm::{
-    baseline_noise, check_units, features, min_max, ForceCurve, NoiseEstimate, NoiseMethod,
+    baseline_noise, check_indentation, check_scales, features, min_max, ForceCurve, NoiseEstimate,
+    NoiseMethod,
 };
 use adhfit_core::contact::{path_force_into, Params};
 use adhfit_core::error::Result;
@@ -65,6 +68,48 @@ impl NuisanceKind {
 }
 
 impl CurveTarget {
+    /// The force noise σ [N] of the curve: the given one, else the baseline's estimate.
+    fn noise(&self) -> f64 {
+        self.sigma
+            .unwrap_or_else(|| baseline_noise(&self.curve).sigma)
+    }
+
+    /// Settles the contact-point method against the probe radius R (of `base`): with the
+    /// default method (none chosen, no start value), where its estimate leaves an impossible
+    /// fitting range (the indentation past it reaches R, or the range keeps too few points),
+    /// the other estimators are tried (gradient, then piecewise) and the first whose range is
+    /// consistent is used, `contact.fallback_from` recording the one it replaced. Where none
+    /// is consistent the default stays (and the judgement says why the range is impossible).
+    pub(crate) fn settle_contact(&mut self, name: &str, base: &Params<f64>) {
+        if self.contact.method_given || self.contact.start.is_some() {
+            return;
+        }
+        let noise = self.noise();
+        let consistent = |method: ContactPointMethod| {
+            let settings = ContactSettings {
+                method,
+                ..self.contact
+            };
+            let r = contact::reference(&self.curve, &settings, noise);
+            let at = Some((r.contact_m, r.baseline_at(r.contact_m)));
+            check_indentation(&self.curve, base.r_eff, at).is_ok()
+                && (self.range.is_all()
+                    || contact::select_from(&self.curve, &self.range, name, &r, "estimated")
+                        .is_ok())
+        };
+        if consistent(self.contact.method) {
+            return;
+        }
+        let others = [ContactPointMethod::Gradient, ContactPointMethod::Piecewise];
+        if let Some(m) = others
+            .into_iter()
+            .find(|&m| m != self.contact.method && consistent(m))
+        {
+            self.contact.fallback_from = Some(self.contact.method);
+            self.contact.method = m;
+        }
+    }
+
     /// The contact point and baseline the fit starts from and (with `range_from =
     /// estimate`) measures its range from, for force noise `noise` [N]
     /// ([`contact::reference`]).
@@ -137,14 +182,18 @@ impl Measurement for CurveTarget {
         self.range.validate().map_err(|e| e.to_string())
     }
 
-    /// The curve's units against the probe ([`check_units`]).
+    /// The curve's units against the probe: its scales ([`check_scales`]) always, and its
+    /// indentation against the probe radius ([`check_indentation`]) where the curve names no
+    /// column (arrays in memory), whose unit a too deep indentation may betray. A curve read
+    /// from a file states its units: an indentation that reaches R there is the data's, and
+    /// the judgement reports it (`deep_indentation`) instead of refusing the curve.
     fn plausible(&self, base: &Params<f64>) -> std::result::Result<(), String> {
-        let noise = self
-            .sigma
-            .unwrap_or_else(|| baseline_noise(&self.curve).sigma);
-        let r = self.reference(noise);
-        let reference = (r.contact_m, r.baseline_at(r.contact_m));
-        check_units(&self.curve, base.r_eff, base.e_star, Some(reference))
+        let r = self.reference(self.noise());
+        let reference = Some((r.contact_m, r.baseline_at(r.contact_m)));
+        if self.curve.columns.is_none() {
+            check_indentation(&self.curve, base.r_eff, reference)?;
+        }
+        check_scales(&self.curve, base.r_eff, base.e_star, reference)
     }
 
     fn values(&self, w: f64) -> Values {

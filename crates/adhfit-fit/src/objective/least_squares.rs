@@ -16,7 +16,7 @@
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 
-use crate::experiment::{dispatch, Context, Experiment, Values};
+use crate::experiment::{dispatch, Context, Experiment, Kind, Values};
 use crate::model::FitModel;
 use crate::objective::rows::Rows;
 use crate::quantity::{Free, ParameterSet};
@@ -87,7 +87,7 @@ impl Objective {
         set: ParameterSet,
         scene: Scene<f64>,
         options: Options,
-        experiments: Vec<Experiment>,
+        mut experiments: Vec<Experiment>,
     ) -> Result<Self> {
         if experiments.is_empty() {
             return Err(Error::setting(
@@ -99,6 +99,11 @@ impl Objective {
         let mut curve_sigma = Vec::with_capacity(experiments.len());
         let mut curve_noise = Vec::with_capacity(experiments.len());
         let (mut row, mut col) = (0, set.len());
+        for e in &mut experiments {
+            if let Kind::ForceCurve(t) = &mut e.kind {
+                t.settle_contact(&e.name, &set.base);
+            }
+        }
         for e in &experiments {
             e.validate()?;
             dispatch!(&e.kind, m => m.plausible(&set.base))

@@ -22,6 +22,8 @@ use adhfit_core::impact::Start;
 pub(crate) fn entry_contact(c: &CurveEntry) -> ContactSettings {
     ContactSettings {
         method: c.contact_point.unwrap_or_default(),
+        method_given: c.contact_point.is_some(),
+        fallback_from: None,
         start: c.contact_offset_m,
         range_from: c.range_from.unwrap_or_default(),
     }

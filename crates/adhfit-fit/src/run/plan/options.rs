@@ -32,7 +32,9 @@ pub struct CurveOptions {
     /// Spring constant [N/m] for raw AFM heights and the row stride (≥ 1; the plan refuses 0).
     pub read: ReadOptions,
     /// How the contact point is estimated (`--contact-point`; default `deviation`).
-    pub contact_point: ContactPointMethod,
+    /// `None`: the default (`deviation`), which an impossible fitting range may replace by
+    /// another method (reported).
+    pub contact_point: Option<ContactPointMethod>,
     /// What the fitting range is measured from (`--range-from`; default `estimate`).
     pub range_from: RangeFrom,
     /// Start value of the contact offset [m] in data coordinates (`--initial
@@ -54,7 +56,9 @@ impl CurveOptions {
     /// The contact-point settings.
     pub fn contact(&self) -> ContactSettings {
         ContactSettings {
-            method: self.contact_point,
+            method: self.contact_point.unwrap_or_default(),
+            method_given: self.contact_point.is_some(),
+            fallback_from: None,
             start: self.contact_offset,
             range_from: self.range_from,
         }
@@ -77,7 +81,7 @@ impl Default for CurveOptions {
                 stride: 1,
                 sensitivity: None,
             },
-            contact_point: ContactPointMethod::Deviation,
+            contact_point: None,
             range_from: RangeFrom::Estimate,
             contact_offset: None,
         }
