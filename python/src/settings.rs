@@ -46,6 +46,9 @@ pub struct Settings {
     starts: Option<usize>,
     seed: u64,
     max_iterations: Option<u64>,
+    /// The stricter verdict (`strict=True`): a misfit beyond the noise makes a fit poor.
+    #[pyo3(default)]
+    strict: bool,
 }
 
 impl Settings {
@@ -130,6 +133,7 @@ impl Settings {
             starts: self.starts,
             seed: self.seed,
             verbose: false,
+            strict: self.strict,
         })
     }
 }

@@ -166,6 +166,11 @@ pub(crate) struct FitArgs {
     /// fitted quantity into DIR.
     #[arg(long, value_name = "DIR")]
     pub map_plot: Option<PathBuf>,
+    /// The stricter verdict: a misfit beyond the noise makes a fit poor (exit 3), as before
+    /// the verdicts said whether the values can be used; by default it is a warning with its
+    /// size.
+    #[arg(long)]
+    pub strict: bool,
     /// Exit 0 for a fit whose verdict is poor (it converged but the data do not support it),
     /// instead of 3, for scripts that filter on the reported `status` later. A poor fit still
     /// says so on stderr.

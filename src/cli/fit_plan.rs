@@ -104,6 +104,7 @@ pub(crate) fn plan(a: &FitArgs) -> Result<FitPlan> {
         starts: a.starts,
         seed: a.seed,
         verbose: a.verbose,
+        strict: a.strict,
     })
 }
 

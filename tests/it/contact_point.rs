@@ -370,14 +370,28 @@ fn experiment_file_curves_take_the_contact_point_keys() {
 #[test]
 fn the_unit_check_measures_the_indentation_from_the_chosen_contact_point() {
     // A baseline tilted by 100 σ over the approach: the deviation estimate is microns early,
-    // so the indentation past it passes for more than the probe radius and the curve is
-    // refused as a unit slip (exit 2). Measured from the piecewise estimate (or a start
-    // value) the indentation is the true 1 µm, and the curve is fitted.
+    // so the indentation past it passes for more than the probe radius. Until issue 24 the
+    // curve was refused as a unit slip (exit 2) although its file states its unit (h_m); now
+    // the default estimate gives way to one whose range is consistent, which the report
+    // names (`fallback_from`), and the fit recovers E. Measured from the piecewise estimate
+    // (or a start value) the indentation is the true 1 µm, and the curve is fitted.
     let dir = tempfile::tempdir().unwrap();
     let steep = write_curve(dir.path(), "steep.csv", 100.0 * SIGMA / 9e-6, "h_m", 5);
-    let (code, _, err) = fit(&steep, &[]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("not below the probe radius"), "{err}");
+    let (code, v, err) = fit(&steep, &[]);
+    assert!(code == 0 || code == 3, "{code} {err}");
+    let cp = &curve_of(&v)["contact_point"];
+    assert_eq!(cp["fallback_from"], "deviation", "{cp}");
+    assert_ne!(cp["method"], "deviation", "{cp}");
+    let e = &v["parameters"]["E"];
+    let (value, se) = (num(&e["value"]), num(&e["std_error"]));
+    assert!((value - E).abs() < 4.0 * se, "fallback: E {value} ± {se}");
+    let warned = v["warnings"].as_array().unwrap().iter();
+    assert!(
+        warned
+            .into_iter()
+            .any(|w| w.as_str().unwrap().contains("was used")),
+        "{v}"
+    );
     for extra in [
         &["--contact-point", "piecewise", "--range-from", "fitted"][..],
         &["--initial", "contact_offset=2e-6", "--range-from", "fitted"][..],

@@ -127,10 +127,19 @@ fn three_noisy_curves_recover_the_parameters_within_three_standard_errors() {
             predicted[i]
         );
     }
-    assert!(
-        r.warnings.is_empty(),
+    // Well posed but for one combination: the data fix W = k_H a_F0 F_L far better than F_L
+    // and k_H apart (ρ ≈ −1), which issue 24 asks the report to say, with the
+    // parametrisation that frees W; nothing else.
+    assert_eq!(
+        r.warnings.len(),
+        1,
         "well-posed fit warned: {:?}",
         r.warnings
+    );
+    let w = &r.warnings[0];
+    assert!(
+        w.contains("F_L and k_H are correlated") && w.contains("--free a_F0,F_L,W,E_star"),
+        "{w}"
     );
     for (k, e) in r.experiments.iter().enumerate() {
         // Residuals at the noise level, R² near 1.

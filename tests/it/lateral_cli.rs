@@ -120,11 +120,21 @@ fn the_lever_sign_negates_the_force() {
     close(&r, "G_eff", 5.838e9, 1e-7);
     close(&r, "mu", 0.3, 1e-7);
     // Read as the force on the tip, the stick slope has the wrong sign: the fit converges
-    // but misses the loops (poor, exit 3).
+    // but misses the loops (a misfit, which since issue 24 is a warning with its size) and
+    // leaves G_eff and µ undetermined (poor, exit 3).
     fit()
         .arg("--lateral")
         .arg(&path)
         .args(["--k-lat", "100", "--free", "G_eff,mu", "--quiet"])
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("verdict: poor"));
+    fit()
+        .arg("--lateral")
+        .arg(&path)
+        .args([
+            "--k-lat", "100", "--free", "G_eff,mu", "--quiet", "--strict",
+        ])
         .assert()
         .code(3)
         .stderr(predicate::str::contains("misfit"));

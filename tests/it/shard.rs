@@ -28,11 +28,11 @@ fn batch(dir: &std::path::Path, extra: &[&str]) -> Command {
 /// The `file` of each row the batch prints.
 fn files(c: &mut Command) -> Vec<String> {
     let out = c.output().unwrap();
-    // Two map curves fail (indentation past R), the others are poor (misfit): a share
-    // exits 1 if it holds a failed curve, else 3.
+    // A share exits 1 if it holds a failed curve, 3 if a poor one, else 0 (the verdicts of
+    // the map's curves changed with issue 24; the partition does not depend on them).
     let code = out.status.code();
     assert!(
-        matches!(code, Some(1 | 3)),
+        matches!(code, Some(0 | 1 | 3)),
         "{code:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );

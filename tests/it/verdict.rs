@@ -4,7 +4,7 @@
 
 use adhfit::afm::{synthesize, ForceCurve, SynthOptions};
 use adhfit::contact::Model;
-use adhfit::fit::{fit, Bounds, FitModel, FitPlan, FitReport, Quantity, Verdict};
+use adhfit::fit::{fit, Bounds, FitModel, FitPlan, FitReport, QualityTerms, Quantity, Verdict};
 use adhfit::io::Scenario;
 use predicates::prelude::*;
 
@@ -122,10 +122,22 @@ fn a_parameter_the_data_do_not_determine_is_poor() {
 }
 
 #[test]
-fn a_misfit_beyond_the_noise_is_poor() {
-    // The curve's noise is 2 nN; weighed as if it were 0.2 nN its RMS is 10× the noise.
+fn a_misfit_beyond_the_noise_is_a_warning_with_its_size_and_poor_when_strict() {
+    // The curve's noise is 2 nN; weighed as if it were 0.2 nN its RMS is 10× the noise. Since
+    // issue 24 the values of such a fit count as usable (a determined minimum): the misfit
+    // is a warning that gives its size; `--strict` (today's reading before) makes it poor.
     let mut p = plan(&[Quantity::EStar, Quantity::FL]);
     p.curve.noise = Some(2e-10);
+    let r = fit_with(p.clone(), vec![curve(5)]);
+    consistent(&r);
+    assert_eq!(r.status, Verdict::Good, "{:?}", r.reasons);
+    let w = (r.warnings.iter()).find(|w| w.contains("the model does not describe this curve"));
+    assert!(
+        w.is_some_and(|w| w.contains("× the noise estimate 2.000e-10 N")),
+        "{:?}",
+        r.warnings
+    );
+    p.strict = true;
     let r = fit_with(p, vec![curve(5)]);
     consistent(&r);
     assert_eq!(r.status, Verdict::Poor);
@@ -446,21 +458,26 @@ fn the_tabor_parameter_is_reported_with_adhesion_and_warns_in_jkr() {
 #[test]
 fn the_quality_rating_follows_its_terms() {
     // A clean fit rates high; the same curve weighed with a 10× too small noise (misfit 10×,
-    // q_fit = 1.5/10 = 0.15) rates low; each rating is 10 × the product of its terms.
+    // q_fit = (1.5/10)² = 0.0225) rates low. Since issue 24 each rating is the weighted
+    // geometric mean 10 q_fit^(2/5) (q_struct q_depth q_cover)^(1/5) of its terms (it was
+    // 10 × their product).
+    let mean = |t: &QualityTerms| {
+        10.0 * t.misfit.powf(0.4) * (t.structure * t.depth * t.coverage).powf(0.2)
+    };
     let good = fit_with(plan(&[Quantity::EStar, Quantity::FL]), vec![curve(15)]);
     let e = &good.experiments[0];
     let t = e.quality_terms.unwrap();
     assert!(e.quality.unwrap() >= 8.0, "{:?} {t:?}", e.quality);
-    let product = 10.0 * t.misfit * t.structure * t.depth * t.coverage;
-    assert!((e.quality.unwrap() - product).abs() <= 0.05 + 1e-12);
+    assert!((e.quality.unwrap() - mean(&t)).abs() <= 0.05 + 1e-12);
     assert_eq!(t.misfit, 1.0);
     let mut p = plan(&[Quantity::EStar, Quantity::FL]);
     p.curve.noise = Some(2e-10);
     let bad = fit_with(p, vec![curve(15)]);
     let tb = bad.experiments[0].quality_terms.unwrap();
     let rho = bad.experiments[0].rms / 2e-10;
-    assert!((tb.misfit - 1.5 / rho).abs() < 1e-12);
-    assert!(bad.experiments[0].quality.unwrap() < 1.6);
+    assert!((tb.misfit - (1.5 / rho).powi(2)).abs() < 1e-12);
+    assert!((bad.experiments[0].quality.unwrap() - mean(&tb)).abs() <= 0.05 + 1e-12);
+    assert!(bad.experiments[0].quality.unwrap() < 2.5);
     // Depth: the largest fitted force above the baseline over σ, log10(s)/2 — the curve is
     // loaded to 1 µN with 2 nN noise: s ≈ 500, full marks.
     assert_eq!(t.depth, 1.0);

@@ -1,4 +1,5 @@
-//! How to run a fit: iteration limit, starts, seed, starting values, verbosity.
+//! How to run a fit: iteration limit, starts, seed, starting values, verbosity, and how
+//! strictly to read its verdict.
 
 use crate::quantity::Quantity;
 
@@ -24,6 +25,10 @@ pub struct FitOptions {
     pub nuisance: Vec<Vec<f64>>,
     /// Print each iteration (cost, damping) to stderr through an argmin observer.
     pub verbose: bool,
+    /// The stricter verdict (`--strict`): a misfit beyond the noise makes a fit poor, as it
+    /// did before the verdicts said whether the values can be used (by default it is a
+    /// warning with its size).
+    pub strict: bool,
 }
 
 impl Default for FitOptions {
@@ -35,6 +40,7 @@ impl Default for FitOptions {
             initial: Vec::new(),
             nuisance: Vec::new(),
             verbose: false,
+            strict: false,
         }
     }
 }

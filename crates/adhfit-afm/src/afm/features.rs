@@ -106,6 +106,22 @@ pub fn check_indentation(
     Ok(())
 }
 
+/// [`check_indentation`] for a curve whose file states its units: the indentation may reach R
+/// (a measurement beyond the paraboloid's validity, which the fit's judgement reports), but
+/// not by a factor 1000ⁿ, which is a wrong unit in the header (the reason names the unit that
+/// would bring the values below R/10).
+pub fn check_unit_slip(
+    curve: &ForceCurve,
+    r_eff: f64,
+    reference: Option<(f64, f64)>,
+) -> Result<(), String> {
+    let (h_u, _) = indentation_and_force(curve, reference);
+    if h_u >= r_eff && thousands(h_u, 0.1 * r_eff).is_some() {
+        return check_indentation(curve, r_eff, reference);
+    }
+    Ok(())
+}
+
 /// The distance span at least 1 pm, the force span at least 1 fN, and the largest force above
 /// the baseline below (4/3) E* R², the Hertz force at h = R (eq. 4); the reason otherwise,
 /// naming the column and, where the force looks a factor 1000ⁿ too large, the unit that

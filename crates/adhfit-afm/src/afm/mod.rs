@@ -28,7 +28,8 @@ pub use contact_point::estimate;
 pub(crate) use curve::{check, Naming};
 pub use curve::{min_max, Columns, MIN_POINTS};
 pub use features::{
-    check_indentation, check_scales, check_units, features, indentation_and_force, noise_estimate,
+    check_indentation, check_scales, check_unit_slip, check_units, features, indentation_and_force,
+    noise_estimate,
 };
 pub use friction_loop::{loop_height, stick_slope};
 pub use noise::{autocorrelation, baseline_noise, NoiseEstimate, NoiseMethod};

@@ -14,8 +14,8 @@ use crate::experiment::measurement::{
 use crate::experiment::range::{FitRange, Segments};
 use crate::experiment::Nuisance;
 use adhfit_afm::afm::{
-    baseline_noise, check_indentation, check_scales, features, min_max, ForceCurve, NoiseEstimate,
-    NoiseMethod,
+    baseline_noise, check_indentation, check_scales, check_unit_slip, features, min_max,
+    ForceCurve, NoiseEstimate, NoiseMethod,
 };
 use adhfit_core::contact::{path_force_into, Params};
 use adhfit_core::error::Result;
@@ -182,16 +182,19 @@ impl Measurement for CurveTarget {
         self.range.validate().map_err(|e| e.to_string())
     }
 
-    /// The curve's units against the probe: its scales ([`check_scales`]) always, and its
-    /// indentation against the probe radius ([`check_indentation`]) where the curve names no
-    /// column (arrays in memory), whose unit a too deep indentation may betray. A curve read
-    /// from a file states its units: an indentation that reaches R there is the data's, and
-    /// the judgement reports it (`deep_indentation`) instead of refusing the curve.
+    /// The curve's units against the probe: its scales ([`check_scales`]), and its
+    /// indentation against the probe radius. Where the curve names no column (arrays in
+    /// memory) any indentation that reaches R is refused ([`check_indentation`]), since it may
+    /// betray a unit. A curve read from a file states its units, so an indentation that
+    /// reaches R is the data's and the judgement reports it (`deep_indentation`). Only an
+    /// overshoot by a factor 1000ⁿ, a wrong unit in the header, is refused
+    /// ([`check_unit_slip`]).
     fn plausible(&self, base: &Params<f64>) -> std::result::Result<(), String> {
         let r = self.reference(self.noise());
         let reference = Some((r.contact_m, r.baseline_at(r.contact_m)));
-        if self.curve.columns.is_none() {
-            check_indentation(&self.curve, base.r_eff, reference)?;
+        match self.curve.columns {
+            None => check_indentation(&self.curve, base.r_eff, reference)?,
+            Some(_) => check_unit_slip(&self.curve, base.r_eff, reference)?,
         }
         check_scales(&self.curve, base.r_eff, base.e_star, reference)
     }

@@ -13,6 +13,10 @@ pub(crate) struct Evidence<'a> {
     pub free: &'a [String],
     /// Their estimates, in the same order.
     pub parameters: &'a [(String, Estimate)],
+    /// The dependent quantities (W or k_H, E* or E) with their propagated errors.
+    pub derived: &'a [(String, Estimate)],
+    /// The optimiser coordinates of the solution.
+    pub solution: &'a [f64],
     /// Their correlation matrix.
     pub correlation: &'a [Vec<f64>],
     /// How well each experiment is matched.

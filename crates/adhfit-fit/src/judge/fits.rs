@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use crate::experiment::{dispatch, LateralFit};
 use crate::judge::quality::QualityTerms;
+use crate::judge::stability::DepthStability;
 use crate::objective::Objective;
 
 /// How well one experiment is matched.
@@ -32,6 +33,11 @@ pub struct ExperimentFit {
     /// and measured), stiffnesses and offset, and the lever used; absent for other kinds.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lateral: Option<LateralFit>,
+    /// A force curve's modulus with the deeper half of its indentation left out, against the
+    /// whole range's (`judge::stability`); absent for other kinds, or where the fit frees no
+    /// modulus or the shallower half barely enters contact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depth_stability: Option<DepthStability>,
 }
 
 /// Per-experiment RMS and R² of model − data.
@@ -72,6 +78,7 @@ pub(crate) fn experiment_fits(obj: &Objective, pred: &[Vec<f64>]) -> Vec<Experim
                 quality: None,
                 quality_terms: None,
                 lateral: None,
+                depth_stability: None,
             }
         })
         .collect()

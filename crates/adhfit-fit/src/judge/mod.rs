@@ -9,6 +9,7 @@ mod estimates;
 mod evidence;
 mod fits;
 mod quality;
+mod stability;
 mod tabor;
 mod verdict;
 
@@ -24,6 +25,8 @@ pub use fits::ExperimentFit;
 pub(crate) use quality::curve_quality;
 pub(crate) use quality::rating;
 pub use quality::QualityTerms;
+pub(crate) use stability::depth_stability;
+pub use stability::DepthStability;
 pub use tabor::tabor;
 pub use tabor::Regime;
 pub use tabor::Tabor;

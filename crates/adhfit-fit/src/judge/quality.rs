@@ -1,9 +1,18 @@
-//! The quality rating of a fitted force curve, 0–10, for filtering a batch or a map: the
-//! product of four terms in [0, 1], times 10, rounded to 0.1 (0 for a failed fit).
+//! The quality rating of a fitted force curve, 0–10, for filtering a batch or a map: a
+//! weighted geometric mean of four terms in [0, 1], the misfit counted twice,
 //!
-//! - **misfit** `q_fit = min(1, 1.5/ρ)`, ρ the RMS of the σ-normalised residuals (1 for a
-//!   fit that explains the curve to its noise; up to 1.5 counts as full marks, the verdict's
-//!   misfit threshold 3 halves it).
+//! ```text
+//! rating = 10 · q_fit^(2/5) · (q_struct · q_depth · q_cover)^(1/5)
+//! ```
+//!
+//! rounded to 0.1 (0 for a failed fit; any term at 0 makes it 0). The mean spreads real curves
+//! over the scale where the product of the terms (before issue 24) crowded them below 5: on the
+//! shipped real curves it gives 0 (a range of baseline only) and 3–9 (docs: reading a
+//! report).
+//!
+//! - **misfit** `q_fit = min(1, (1.5/ρ)²)`, ρ the RMS of the σ-normalised residuals: the
+//!   ratio of the noise variance (with a margin of 1.5 in RMS) to the residuals' (1 for a fit
+//!   that explains the curve to its noise, 1/4 at the misfit warning's threshold ρ = 3).
 //! - **structure** `q_struct = 1 − max(0, a_res − a_noise)/2`, a_res the lag-1
 //!   autocorrelation of the residuals of the fitted points in contact, a_noise that of the
 //!   baseline's noise (0 where σ is given): systematic misfit leaves long runs of residuals of
@@ -35,9 +44,10 @@ pub struct QualityTerms {
 }
 
 impl QualityTerms {
-    /// The rating 0–10 (rounded to 0.1).
+    /// The rating 0–10 (rounded to 0.1): `10 q_fit^(2/5) (q_struct q_depth q_cover)^(1/5)`.
     pub fn rating(&self) -> f64 {
-        let q = 10.0 * self.misfit * self.structure * self.depth * self.coverage;
+        let rest = self.structure * self.depth * self.coverage;
+        let q = 10.0 * self.misfit.powf(0.4) * rest.powf(0.2);
         (q * 10.0).round() / 10.0
     }
 }
@@ -61,7 +71,7 @@ pub(crate) fn curve_quality(
     let selected = obj.selected(k);
     let n = r.len().max(1) as f64;
     let rho = (r.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
-    let misfit = if rho <= 1.5 { 1.0 } else { 1.5 / rho };
+    let misfit = if rho <= 1.5 { 1.0 } else { (1.5 / rho).powi(2) };
     let contact: Vec<usize> = (0..selected.len())
         .filter(|&j| t.curve.h[selected[j]] > c)
         .collect();
@@ -109,8 +119,12 @@ mod tests {
         };
         assert!((t.rating() - 10.0).abs() < 1e-12);
         assert!(rating(&t, Verdict::Failed).abs() < 1e-12);
+        // The misfit term weighs 2/5, each other 1/5 (rounded to 0.1).
         let half = QualityTerms { depth: 0.5, ..t };
-        assert!((half.rating() - 5.0).abs() < 1e-12);
+        assert!((half.rating() - (10.0 * 0.5f64.powf(0.2) * 10.0).round() / 10.0).abs() < 1e-12);
+        let misfit = QualityTerms { misfit: 0.25, ..t };
+        assert!((misfit.rating() - (10.0 * 0.25f64.powf(0.4) * 10.0).round() / 10.0).abs() < 1e-12);
+        assert!(QualityTerms { coverage: 0.0, ..t }.rating().abs() < 1e-12);
         // The structure term's lag-1 autocorrelation (afm::noise): alternating signs −1
         // (nearly), a straight run +1 (nearly), none for a constant.
         let lag1 = |x: &[f64]| autocorrelation(x, 1)[0];

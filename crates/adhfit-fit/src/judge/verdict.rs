@@ -1,21 +1,36 @@
-//! A fit's verdict: `good`, `poor` or `failed`, with its reasons. The reasons are the findings
-//! of `fit::warnings` whose [`Check`] weighs on the verdict: every finding is a warning, and
-//! the checks below decide which of them also make a fit poor or failed (one source of truth:
-//! a reason is a warning's text prefixed by its check's name, never a re-parsed string).
+//! A fit's verdict: `good`, `poor` or `failed`, with its reasons. The verdict says whether the
+//! values can be used. The reasons are the findings of `judge::checks` whose [`Check`]
+//! weighs on the verdict. Every finding is a warning, and the checks below decide which of
+//! them also make a fit poor or failed. There is one source of truth: a reason is a warning's
+//! text prefixed by its check's name, never a re-parsed string.
 //!
-//! - **failed**: [`Check::NotConverged`], the optimiser met no convergence test (or an
-//!   estimate is not finite): the numbers are not a minimum and mean nothing.
-//! - **poor**: the fit ran to a minimum but the data do not support it: parameters not
-//!   determined ([`Check::Undetermined`], [`Check::RankDeficient`]), held at a bound
-//!   ([`Check::AtBound`]) or run away ([`Check::RanAway`]), a misfit beyond the noise
-//!   ([`Check::Misfit`]), too few fitted points in contact ([`Check::FewInContact`]), a
-//!   contact point outside the data ([`Check::ContactOutside`]), a fitting range holding only
-//!   baseline ([`Check::BaselineOnly`]), a parameter with no start that the data did not move
-//!   from its stand-in ([`Check::ZeroStart`]).
-//! - warnings only (the verdict stays good): strong correlations, large standard errors,
-//!   ill-conditioning, too few residuals for standard errors, a stand-in start the data moved
-//!   away from, a Tabor parameter in the JKR regime; the values are still a determined
-//!   minimum, read their errors (and, in the JKR regime, the model's validity).
+//! - **failed**: the optimiser met no convergence test, or an estimate is not finite
+//!   ([`Check::NotConverged`]). The numbers are not a minimum and mean nothing.
+//! - **poor**: a minimum whose values should not be used, because:
+//!   - parameters are not determined ([`Check::Undetermined`], [`Check::RankDeficient`]),
+//!     poorly determined (a standard error above half the value: [`Check::LargeError`]), held
+//!     at a bound ([`Check::AtBound`]) or run away ([`Check::RanAway`]);
+//!   - a fitted value is implausible for the probe and the data ([`Check::Implausible`]);
+//!   - E moves beyond the change the data allow when the deeper half of the indentation is
+//!     left out ([`Check::Unstable`]);
+//!   - the curve barely enters contact ([`Check::FewInContact`]), its contact point lies
+//!     outside the data ([`Check::ContactOutside`]), or its range holds only baseline
+//!     ([`Check::BaselineOnly`]);
+//!   - the indentation reaches the probe radius, outside the paraboloid's validity
+//!     ([`Check::DeepIndentation`]);
+//!   - a parameter with no start was not moved from its stand-in by the data
+//!     ([`Check::ZeroStart`]).
+//! - **warnings only** (the verdict stays good):
+//!   - a misfit beyond the noise ([`Check::Misfit`], with its size; poor under
+//!     `FitOptions::strict`, today's `--strict` reading);
+//!   - strong correlations ([`Check::Correlated`], naming the combination the data fix);
+//!   - ill-conditioning, and too few residuals for standard errors;
+//!   - a stand-in start the data moved away from;
+//!   - a contact-point estimate that replaced the default ([`Check::ContactFallback`]);
+//!   - the Tabor parameter in the JKR regime.
+//!
+//!   These values are still a determined minimum: read their errors (and, in the JKR regime,
+//!   the model's validity).
 
 use serde::Serialize;
 
@@ -82,7 +97,25 @@ pub(crate) enum Check {
     /// Every lateral record sits on the loading branch, where AD1 and AD2 give the same
     /// records: the data cannot tell the friction limits apart (a warning).
     LimitUndecided,
+    /// A fitted value is implausible for the probe and the data (an attraction range
+    /// comparable to R or to a deep indentation, an adhesion force far below the force
+    /// resolution, a hysteresis that makes the retract meaningless). An `auto` candidate
+    /// with this finding is not chosen.
+    Implausible,
+    /// The modulus moves, when the deeper half of the indentation is left out, by more than
+    /// [`UNSTABLE_CHANGE`] of its value: the curve does not hold one modulus.
+    Unstable,
+    /// The indentation past the fitted contact point reaches the probe radius: outside the
+    /// paraboloid's validity (h ≪ R).
+    DeepIndentation,
+    /// The default contact-point estimate left an impossible fitting range and another
+    /// estimator's was used (a warning).
+    ContactFallback,
 }
+
+/// The relative change of the modulus, with the deeper half of the indentation left out,
+/// beyond which a fit is poor ([`Check::Unstable`]).
+pub(crate) const UNSTABLE_CHANGE: f64 = 0.25;
 
 /// Fewer fitted points in contact than this make a curve's fit poor: a modulus (and the
 /// contact point) from a handful of points past contact is not determined by the curve.
@@ -109,27 +142,37 @@ impl Check {
             Check::StandInStart => "stand_in_start",
             Check::JkrRegime => "jkr_regime",
             Check::LimitUndecided => "limit_undecided",
+            Check::Implausible => "implausible",
+            Check::Unstable => "unstable",
+            Check::DeepIndentation => "deep_indentation",
+            Check::ContactFallback => "contact_fallback",
         }
     }
 
-    /// The verdict this check imposes when it fires (`Good`: a warning only).
-    pub(crate) fn verdict(self) -> Verdict {
+    /// The verdict this check imposes when it fires (`Good`: a warning only); `strict`: the
+    /// stricter reading, in which a misfit beyond the noise makes a fit poor.
+    pub(crate) fn verdict(self, strict: bool) -> Verdict {
         match self {
             Check::NotConverged => Verdict::Failed,
+            Check::Misfit if strict => Verdict::Poor,
             Check::Undetermined
             | Check::RankDeficient
             | Check::AtBound
             | Check::RanAway
-            | Check::Misfit
+            | Check::LargeError
+            | Check::Implausible
+            | Check::Unstable
+            | Check::DeepIndentation
             | Check::FewInContact
             | Check::ContactOutside
             | Check::BaselineOnly
             | Check::ZeroStart => Verdict::Poor,
-            Check::Correlated
+            Check::Misfit
+            | Check::Correlated
             | Check::StandInStart
             | Check::JkrRegime
             | Check::LimitUndecided
-            | Check::LargeError
+            | Check::ContactFallback
             | Check::IllConditioned
             | Check::NoStandardErrors => Verdict::Good,
         }
@@ -145,16 +188,17 @@ pub(crate) struct Finding {
     pub text: String,
 }
 
-/// The verdict of `findings` and its reasons (`check_name: text`, in the findings' order).
-pub(crate) fn judge(findings: &[Finding]) -> (Verdict, Vec<String>) {
+/// The verdict of `findings` and its reasons (`check_name: text`, in the findings' order);
+/// `strict`: the stricter reading ([`Check::verdict`]).
+pub(crate) fn judge(findings: &[Finding], strict: bool) -> (Verdict, Vec<String>) {
     let verdict = findings
         .iter()
-        .map(|f| f.check.verdict())
+        .map(|f| f.check.verdict(strict))
         .max()
         .unwrap_or(Verdict::Good);
     let reasons = findings
         .iter()
-        .filter(|f| f.check.verdict() > Verdict::Good)
+        .filter(|f| f.check.verdict(strict) > Verdict::Good)
         .map(|f| format!("{}: {}", f.check.name(), f.text))
         .collect();
     (verdict, reasons)
@@ -173,13 +217,49 @@ mod tests {
 
     #[test]
     fn the_worst_check_decides_and_warnings_alone_stay_good() {
-        assert_eq!(judge(&[]), (Verdict::Good, vec![]));
-        assert_eq!(judge(&[finding(Check::Correlated)]).0, Verdict::Good);
-        let (v, r) = judge(&[finding(Check::Correlated), finding(Check::AtBound)]);
-        assert_eq!((v, r), (Verdict::Poor, vec!["at_bound: x".to_string()]));
-        let (v, r) = judge(&[finding(Check::Misfit), finding(Check::NotConverged)]);
+        for strict in [false, true] {
+            assert_eq!(judge(&[], strict), (Verdict::Good, vec![]));
+            assert_eq!(
+                judge(&[finding(Check::Correlated)], strict).0,
+                Verdict::Good
+            );
+            let (v, r) = judge(
+                &[finding(Check::Correlated), finding(Check::AtBound)],
+                strict,
+            );
+            assert_eq!((v, r), (Verdict::Poor, vec!["at_bound: x".to_string()]));
+        }
+        // The stricter reading (today's before issue 24): a misfit is a reason.
+        let (v, r) = judge(
+            &[finding(Check::Misfit), finding(Check::NotConverged)],
+            true,
+        );
         assert_eq!(v, Verdict::Failed);
         assert_eq!(r.len(), 2);
         assert!(Verdict::Failed > Verdict::Poor && Verdict::Poor > Verdict::Good);
+    }
+
+    /// By default a misfit beyond the noise is a warning (the values are a determined
+    /// minimum); under `strict` it makes the fit poor.
+    #[test]
+    fn a_misfit_is_a_warning_unless_strict() {
+        assert_eq!(
+            judge(&[finding(Check::Misfit)], false),
+            (Verdict::Good, vec![])
+        );
+        let (v, r) = judge(&[finding(Check::Misfit)], true);
+        assert_eq!((v, r), (Verdict::Poor, vec!["misfit: x".to_string()]));
+        for c in [
+            Check::Implausible,
+            Check::Unstable,
+            Check::DeepIndentation,
+            Check::LargeError,
+        ] {
+            assert_eq!(judge(&[finding(c)], false).0, Verdict::Poor, "{c:?}");
+        }
+        assert_eq!(
+            judge(&[finding(Check::ContactFallback)], false).0,
+            Verdict::Good
+        );
     }
 }

@@ -5,18 +5,19 @@
 
 use crate::experiment::{dispatch, Context, Nuisance};
 use crate::judge::{
-    analyse_conditional, correlation, curve_quality, derived, experiment_fits, findings, judge,
-    parameter_estimates, rating, std_error, tabor, Analysis, Evidence, ExperimentFit, Tabor,
-    Verdict,
+    analyse_conditional, correlation, curve_quality, depth_stability, derived, experiment_fits,
+    findings, judge, parameter_estimates, rating, std_error, tabor, Analysis, Evidence,
+    ExperimentFit, Tabor, Verdict,
 };
 use crate::objective::Objective;
+use crate::options::FitOptions;
 use crate::quantity::Quantity;
 use crate::report::fit_report::FitReport;
 use crate::solve::{Candidate, Search};
 use adhfit_core::error::Result;
 
 /// The report of `found`, the search's result for `obj` (wall time left at 0).
-pub(crate) fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
+pub(crate) fn assemble(obj: &Objective, found: Search, opts: &FitOptions) -> Result<FitReport> {
     let Candidate {
         u,
         reason,
@@ -67,7 +68,7 @@ pub(crate) fn assemble(obj: &Objective, found: Search) -> Result<FitReport> {
     };
     reject_non_finite(&mut report);
     report.tabor = fitted_tabor(obj, &report);
-    judge_report(obj, &a, &r, &found.stand_ins, &mut report);
+    judge_report(obj, &a, &r, &found.stand_ins, opts.strict, &mut report);
     Ok(report)
 }
 
@@ -107,11 +108,12 @@ fn nuisances(obj: &Objective, a: &Analysis, u: &[f64]) -> Vec<(String, Nuisance)
 }
 
 /// How well each experiment is matched at `u` (predictions `pred`), with each lateral
-/// experiment's fitted state.
+/// experiment's fitted state and each force curve's depth stability.
 fn fits(obj: &Objective, pred: &[Vec<f64>], u: &[f64]) -> Vec<ExperimentFit> {
     let p_fit = obj.params(u);
     let mut experiments = experiment_fits(obj, pred);
     for (k, (e, fit)) in obj.experiments.iter().zip(&mut experiments).enumerate() {
+        fit.depth_stability = depth_stability(obj, k, u);
         if let Some(t) = e.lateral() {
             let ctx = Context {
                 scene: &obj.scene,
@@ -168,11 +170,14 @@ fn judge_report(
     a: &Analysis,
     r: &[f64],
     stand_ins: &[Quantity],
+    strict: bool,
     report: &mut FitReport,
 ) {
     let evidence = Evidence {
         free: &report.free,
         parameters: &report.parameters,
+        derived: &report.derived,
+        solution: &report.solution,
         correlation: &report.correlation,
         experiments: &report.experiments,
         nuisance: &report.nuisance,
@@ -182,7 +187,7 @@ fn judge_report(
         reason: &report.reason,
     };
     let found = findings(obj, a, &evidence, stand_ins);
-    (report.status, report.reasons) = judge(&found);
+    (report.status, report.reasons) = judge(&found, strict);
     let u = &report.solution;
     for (k, ex) in report.experiments.iter_mut().enumerate() {
         let rows = &r[obj.rows_of(k)];

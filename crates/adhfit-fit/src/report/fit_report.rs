@@ -104,6 +104,15 @@ pub struct CandidateFit {
     /// Why the candidate could not be fitted at all, if it could not.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// Why the candidate may not be chosen although it converged: its first `implausible`
+    /// reason (`judge::checks`). Absent for a candidate that may be chosen.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub excluded: Option<String>,
+    /// Whether the data determine every free parameter of the candidate (no reason
+    /// `undetermined`, `rank_deficient`, `ran_away`, `at_bound`, `large_error` or
+    /// `zero_start`). Not serialised; the choice prefers such candidates among the poor ones.
+    #[serde(skip)]
+    pub determined: bool,
 }
 
 /// The choice of an `auto` fit (the report's `model_selection`).

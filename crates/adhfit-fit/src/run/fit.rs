@@ -34,11 +34,11 @@ pub fn fit(obj: &Objective, opts: &FitOptions) -> Result<FitReport> {
 fn until_settled(obj: &Objective, opts: &FitOptions, found: Search) -> Result<FitReport> {
     let following = following(obj);
     if following.is_empty() {
-        return assemble(obj, found);
+        return assemble(obj, found, opts);
     }
     let u0 = found.u0.clone();
     let mut current = obj.clone();
-    let mut report = assemble(&current, found)?;
+    let mut report = assemble(&current, found, opts)?;
     let mut work = report.effort.clone();
     let mut fits = 1;
     let mut seen = vec![selections(&current, &following)];
@@ -67,7 +67,7 @@ fn until_settled(obj: &Objective, opts: &FitOptions, found: Search) -> Result<Fi
             Ok(f) => f,
             Err(e) => break Some(format!("the fit with the ranges chosen again failed: {e}")),
         };
-        report = assemble(&refit, found)?;
+        report = assemble(&refit, found, opts)?;
         add(&mut work, &report.effort);
         current = refit;
         seen.push(next);

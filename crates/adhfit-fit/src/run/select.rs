@@ -18,7 +18,10 @@
 //! criterion itself (−2 ln L up to a constant shared by all candidates, as the σ are the same).
 //!
 //! The smallest BIC wins; a richer model must lower it (beat the ln n_eff per added parameter),
-//! so ties go to the simpler. Candidates with a good verdict are preferred (a model whose
+//! so ties go to the simpler. A candidate with an implausible fitted value (`judge::checks`:
+//! an attraction range the size of the probe, an adhesion force far below the noise, a
+//! hysteresis beyond anything the data show) is not eligible; its `excluded` says why.
+//! Candidates with a good verdict are preferred (a model whose
 //! parameters the data leave undetermined is not one they support); a candidate that did not
 //! converge (verdict `failed`) is not eligible. When `hertz` wins on both segments, its
 //! report is a fit of the approach alone, as `--model hertz` fits a curve. The report of the chosen model carries every candidate under `model_selection`.
@@ -150,8 +153,10 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
     let rows = candidate_rows(prepared, &fits)?;
     let chosen = match choose(&rows) {
         Some(i) => i,
-        // No candidate converged: report the richest one that ran, as failed.
-        None => match fits.iter().rposition(|(_, r)| r.is_ok()) {
+        // No candidate is good or determined: report the simplest one that ran (for the
+        // nested force-curve models `hertz`, which is then reported on the approach), with
+        // its verdict: a richer model the data do not support is no better answer.
+        None => match fits.iter().position(|(_, r)| r.is_ok()) {
             Some(i) => i,
             None => {
                 let last = fits.into_iter().next_back().map(|(_, r)| r);
@@ -282,6 +287,14 @@ fn candidate_rows(
                     status: f.report.status,
                     chosen: false,
                     error: None,
+                    excluded: (f.report.reasons.iter())
+                        .find(|r| r.starts_with("implausible:"))
+                        .cloned(),
+                    determined: !f
+                        .report
+                        .reasons
+                        .iter()
+                        .any(|r| UNDETERMINED.iter().any(|c| r.starts_with(&format!("{c}:")))),
                 }
             }
             Err(e) => CandidateFit {
@@ -297,6 +310,8 @@ fn candidate_rows(
                 status: Verdict::Failed,
                 chosen: false,
                 error: Some(e.to_string()),
+                excluded: None,
+                determined: false,
             },
         };
         rows.push(row);
@@ -304,9 +319,11 @@ fn candidate_rows(
     Ok(rows)
 }
 
-/// Whether a candidate may be chosen: it converged and has a finite criterion.
+/// Whether a candidate may be chosen: it converged, has a finite criterion, and no fitted
+/// value of it is implausible (`judge::checks`: an attraction range the size of the probe, an
+/// adhesion force far below the noise, ...).
 fn eligible(r: &CandidateFit) -> bool {
-    r.status != Verdict::Failed && r.bic.is_finite()
+    r.status != Verdict::Failed && r.bic.is_finite() && r.excluded.is_none()
 }
 
 /// The smallest BIC among the eligible candidates that pass `tier`; on a tie the simpler
@@ -320,12 +337,23 @@ fn smallest(rows: &[CandidateFit], tier: &dyn Fn(&CandidateFit) -> bool) -> Opti
         })
 }
 
-/// The chosen candidate: the smallest BIC, candidates whose verdict is good first (a model
-/// whose parameters the data do not determine, poor, is not one they support, whatever its
-/// χ²); `None` when no candidate is eligible.
+/// The reasons that say the data do not determine a candidate's parameters.
+const UNDETERMINED: [&str; 6] = [
+    "undetermined",
+    "rank_deficient",
+    "ran_away",
+    "at_bound",
+    "large_error",
+    "zero_start",
+];
+
+/// The chosen candidate: the smallest BIC among the eligible candidates whose verdict is
+/// good, else among those whose parameters the data determine (a model whose parameters the
+/// data do not determine is not one they support, whatever its χ²); `None` when there is
+/// neither.
 fn choose(rows: &[CandidateFit]) -> Option<usize> {
     smallest(rows, &|r| r.status == Verdict::Good)
-        .or_else(|| smallest(rows, &|_| true))
+        .or_else(|| smallest(rows, &|r| r.determined))
         .map(|b| b.0)
 }
 
@@ -335,7 +363,9 @@ fn selection(mut rows: Vec<CandidateFit>, chosen: usize) -> ModelSelection {
     let min = smallest(&rows, &|_| true).map(|b| b.1);
     for (i, r) in rows.iter_mut().enumerate() {
         r.chosen = i == chosen;
-        if let (Some(m), true) = (min, eligible(r)) {
+        // Every candidate that ran gets its ΔBIC, an excluded one too (it is not chosen, but
+        // how well it fits is still worth reading).
+        if let (Some(m), true) = (min, r.status != Verdict::Failed && r.bic.is_finite()) {
             r.delta_bic = Some(r.bic - m);
         }
     }

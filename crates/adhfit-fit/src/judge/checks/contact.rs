@@ -1,8 +1,10 @@
-//! Where each curve's fitted contact point lies against its data.
+//! Where each curve's fitted contact point lies against its data, how deep the indentation
+//! past it goes against the probe radius, which estimator it came from, and whether the
+//! modulus holds when the deeper half of the indentation is left out.
 
 use crate::judge::checks::Findings;
 use crate::judge::verdict::Check;
-use crate::judge::verdict::MIN_IN_CONTACT;
+use crate::judge::verdict::{MIN_IN_CONTACT, UNSTABLE_CHANGE};
 use crate::judge::Evidence;
 use crate::objective::Objective;
 
@@ -11,7 +13,51 @@ use crate::objective::Objective;
 pub(super) fn contact(obj: &Objective, report: &Evidence<'_>, w: &mut Findings) {
     let curves =
         (obj.experiments.iter().enumerate()).filter_map(|(k, e)| e.curve().map(|t| (k, e, t)));
+    let r_eff = obj.params(report.solution).r_eff;
     for ((k, e, t), (_, n)) in curves.zip(report.nuisance) {
+        if let Some(replaced) = t.contact.fallback_from {
+            w.push(
+                Check::ContactFallback,
+                format!(
+                    "{}: the {} estimate of the contact point left an impossible fitting range \
+                     (an indentation reaching R, or too few points), so the {} estimate was \
+                     used (--contact-point chooses one)",
+                    e.name,
+                    replaced.name(),
+                    t.contact.method.name()
+                ),
+            );
+        }
+        if n.max_indentation_m >= r_eff {
+            w.push(
+                Check::DeepIndentation,
+                format!(
+                    "{}: the indentation past the fitted contact point reaches {:.3e} m, at \
+                     least the probe radius R = {r_eff:.3e} m: outside the paraboloid's \
+                     validity (h ≪ R); fit a shallower range (--max-indentation) or check the \
+                     contact point",
+                    e.name, n.max_indentation_m
+                ),
+            );
+        }
+        if let Some(s) = report.experiments[k].depth_stability {
+            if s.relative_change.abs() > UNSTABLE_CHANGE {
+                w.push(
+                    Check::Unstable,
+                    format!(
+                        "{}: {} = {:.4e} Pa from the indentation down to {:.3e} m (half the \
+                         deepest), {:+.1} % from the whole range's: the curve does not hold one \
+                         modulus (depth dependence, a layer or substrate, or the model), so no \
+                         single value describes it",
+                        e.name,
+                        s.quantity,
+                        s.modulus,
+                        s.to_m,
+                        100.0 * s.relative_change
+                    ),
+                );
+            }
+        }
         let c = n.contact_offset;
         let h = &t.curve.h;
         let (lo, hi) = h

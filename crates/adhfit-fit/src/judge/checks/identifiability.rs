@@ -56,21 +56,8 @@ pub(super) fn identifiability(
     for i in 0..names.len() {
         for j in 0..i {
             let r = report.correlation[i][j];
-            // A strong correlation only matters when it leaves one of the pair loose (k_H and
-            // F_L are always anticorrelated when W = k_H a_F0 F_L is what the data pin down).
-            let loose = |k: usize| {
-                let e = &report.parameters[k].1;
-                e.std_error.is_none_or(|s| s > 0.05 * e.value.abs())
-            };
-            if r.abs() > 0.995 && (loose(i) || loose(j)) && !structural[i] && !structural[j] {
-                w.push(
-                    Check::Correlated,
-                    format!(
-                    "{} and {} are strongly correlated (ρ = {r:.4}): the data determine mainly \
-                     a combination of them",
-                    names[j], names[i]
-                ),
-                );
+            if r.abs() > MAX_CORRELATION && !structural[i] && !structural[j] {
+                w.push(Check::Correlated, correlated(report, names, j, i, r));
             }
         }
     }
@@ -87,4 +74,36 @@ pub(super) fn identifiability(
             }
         }
     }
+}
+
+/// Correlations beyond this (in absolute value) are reported with the combination the data
+/// fix.
+const MAX_CORRELATION: f64 = 0.99;
+
+/// The warning for the free parameters `names[a]` and `names[b]` correlated by `r`: for two
+/// of a_F0, F_L and k_H, the data fix W = k_H a_F0 F_L (with its relative error, when W is
+/// derived) and the fit should free W in place of k_H; otherwise the pair's combination.
+fn correlated(report: &Evidence<'_>, names: &[&str], a: usize, b: usize, r: f64) -> String {
+    let adhesion = |n: &str| matches!(n, "a_F0" | "F_L" | "k_H");
+    let (x, y) = (names[a], names[b]);
+    if adhesion(x) && adhesion(y) && (x == "k_H" || y == "k_H") {
+        let w_error = (report.parameters.iter())
+            .chain(report.derived)
+            .find(|(n, _)| n == "W")
+            .and_then(|(_, e)| e.std_error.map(|s| 100.0 * s / e.value.abs()))
+            .map_or(String::new(), |p| format!(" (±{p:.2} %)"));
+        let free: Vec<&str> = names
+            .iter()
+            .map(|&n| if n == "k_H" { "W" } else { n })
+            .collect();
+        return format!(
+            "{x} and {y} are correlated (ρ = {r:.4}): the data fix W = k_H a_F0 F_L{w_error} \
+             rather than {x} and {y} apart; fit W in place of k_H (--free {})",
+            free.join(",")
+        );
+    }
+    format!(
+        "{x} and {y} are strongly correlated (ρ = {r:.4}): the data determine mainly a \
+         combination of them"
+    )
 }

@@ -7,6 +7,7 @@ mod contact;
 mod identifiability;
 mod lateral;
 mod misfit;
+mod plausible;
 mod starts;
 mod structural;
 
@@ -46,6 +47,7 @@ pub(crate) fn findings(
     starts::starts_and_bounds(obj, report, stand_ins, &mut w);
     misfit::misfit(obj, a, report, &mut w);
     contact::contact(obj, report, &mut w);
+    plausible::plausible(obj, report, &mut w);
     lateral::lateral(obj, report, &mut w);
     misfit::regime_and_convergence(report, &mut w);
     let mut seen = std::collections::HashSet::new();

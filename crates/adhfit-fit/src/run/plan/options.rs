@@ -145,4 +145,7 @@ pub struct FitPlan {
     pub seed: u64,
     /// Print each iteration to stderr.
     pub verbose: bool,
+    /// The stricter verdict (`--strict`): a misfit beyond the noise makes a fit poor
+    /// ([`FitOptions::strict`](crate::FitOptions)).
+    pub strict: bool,
 }

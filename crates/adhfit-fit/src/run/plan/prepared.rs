@@ -167,6 +167,7 @@ impl Prepared<'_> {
             initial: plan.initial.clone(),
             nuisance: Vec::new(),
             verbose: plan.verbose,
+            strict: plan.strict,
         };
         Ok((obj, opts))
     }
