@@ -10,7 +10,7 @@ use adhfit::impact::{record, simulate, Geometry, Options, Scene, Start};
 use adhfit::plot::impact_figures;
 
 fn main() -> Result<(), adhfit::Error> {
-    // Silica on silica (MODEL.md §6): E = 75 GPa, ν = 0.17, ρ = 2201 kg/m³.
+    // Silica on silica (docs/model.md §8): E = 75 GPa, ν = 0.17, ρ = 2201 kg/m³.
     let (r, e, nu, rho) = (0.6e-6, 75e9, 0.17, 2201.0);
     let m = 4.0 / 3.0 * std::f64::consts::PI * r * r * r * rho;
     let params = Params {

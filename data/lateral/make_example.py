@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes example.csv: friction loops of the reference silica pair (MODEL.md §6) from the closed
-form of MODEL.md §8, independently of adhfit. Loading branch (both limits agree there):
+"""Writes example.csv: friction loops of the reference silica pair (docs/model.md §8) from the closed
+form of docs/model.md §10, independently of adhfit. Loading branch (both limits agree there):
 h* = ((F_N + F_L)/K)^(2/3), K = (4/3) E* sqrt(R); k_T = 8 G_eff sqrt(R h*); k_eff = k_T in series
 with k_lat; F_c = mu (F_N + F_L); stick/slip by the return mapping per sample,
 F_j = clip(F_{j-1} - k_eff (x_j - x_{j-1}), -F_c, F_c), the spring at zero at a contact's first
@@ -30,7 +30,7 @@ records = [
     ("2", "1", 100e-9, first + cycle),
 ]
 
-print("# Friction loops of the reference silica pair (MODEL.md §6 and §8); see README.md.")
+print("# Friction loops of the reference silica pair (docs/model.md §8 and §10); see README.md.")
 print("# k_lat = 100 N/m, f_init = 0, AD1 = AD2 (every record on the loading branch).")
 print("contact,record,segment,cycle,x_nm,force_lat_nN,force_normal_nN")
 f, contact, x_prev = 0.0, None, None

@@ -111,7 +111,7 @@ fn trace_dict<'py>(py: Python<'py>, bytes: &[u8]) -> PyResult<Bound<'py, PyDict>
 }
 
 /// A synthetic approach/retract curve from the scenario's parameters, as `adhfit synth`
-/// writes it (MODEL.md §7), with Gaussian force noise.
+/// writes it (docs/model.md §9), with Gaussian force noise.
 #[pyfunction]
 #[pyo3(signature = (scenario, max_load, noise=0.0, points=1000, seed=1, model="ad2", contact_offset=0.0, force_offset=0.0, name="synth"))]
 #[allow(clippy::too_many_arguments)] // Python keywords, as `adhfit synth`'s flags.

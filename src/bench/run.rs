@@ -191,7 +191,7 @@ fn measure_the_rest(
     Ok(())
 }
 
-/// The reference oblique impact of MODEL.md §6.
+/// The reference oblique impact of docs/model.md §8.
 fn reference(model: Model) -> (Scene<f64>, Start<f64>) {
     (Scene::reference_case(model), Start::reference_case())
 }

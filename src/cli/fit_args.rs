@@ -65,7 +65,7 @@ pub(crate) struct FitArgs {
     /// lever is laterally rigid.
     #[arg(long, value_name = "N_M", allow_hyphen_values = true)]
     pub k_lat: Option<f64>,
-    /// Which body the --lateral files' force acts on: tip (MODEL.md's sign, default) or
+    /// Which body the --lateral files' force acts on: tip (docs/model.md §2's sign, default) or
     /// lever (the reaction, as most instruments report it: negated on reading).
     #[arg(long, value_name = "SIDE", value_parser = lateral_sign)]
     pub lateral_sign: Option<LateralSign>,

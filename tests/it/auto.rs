@@ -12,7 +12,7 @@ fn root(p: &str) -> String {
     format!("{}/{p}", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The paper's silica parameters (MODEL.md §6): R = 0.6 µm, E* = 38.616 GPa, a_F0 = 0.336 nm,
+/// The paper's silica parameters (docs/model.md §8): R = 0.6 µm, E* = 38.616 GPa, a_F0 = 0.336 nm,
 /// F_L = 5 nN, W = 0.5 fJ.
 fn silica() -> Params<f64> {
     let sc = Scenario::load(root("data/scenarios/paper_silica.toml").as_ref()).unwrap();

@@ -970,7 +970,7 @@ fn json_on_stdout_for_every_command_and_a_directory_as_a_joint_fit() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let ad2 = &v[2];
     assert_eq!(ad2["model"], "AD2");
-    // The search on simulated impacts against sqrt(2W/m_eff) (MODEL.md eq. 5).
+    // The search on simulated impacts against sqrt(2W/m_eff) (eq. 5, docs/model.md §3).
     let (s, c) = (
         ad2["simulated_m_s"].as_f64().unwrap(),
         ad2["closed_form_m_s"].as_f64().unwrap(),

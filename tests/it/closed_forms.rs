@@ -1,4 +1,4 @@
-//! Closed-form checks that hold for any parameters (MODEL.md §6), for the reference case and
+//! Closed-form checks that hold for any parameters (docs/model.md §8), for the reference case and
 //! three other parameter sets.
 
 use crate::common::*;
@@ -79,7 +79,7 @@ fn hertz_only_overlap_and_contact_time() {
             assert!(rel(s.rebound.unwrap().e_n, 1.0) <= 1e-8, "{name}: e_N");
         }
     }
-    // MODEL.md §6 figures for the reference case: 1.31255 nm and 3.8631 ns.
+    // docs/model.md §8 figures for the reference case: 1.31255 nm and 3.8631 ns.
     let p = reference();
     assert_relative_eq!(
         p.hertz_max_overlap(1.0),

@@ -22,7 +22,7 @@ pub(crate) fn params(r: f64, e: f64) -> Params<f64> {
     }
 }
 
-/// The reference case of MODEL.md §6.
+/// The reference case of docs/model.md §8.
 pub(crate) fn reference() -> Params<f64> {
     Params::reference_case()
 }

@@ -141,7 +141,7 @@ fn fit_plot_of_a_real_curve_zooms_on_the_contact_and_stays_small() {
 
 /// The shipped synthetic AD2 curve at 1 µN (data/curves/silica_1uN.csv, made with F_L = 5 nN,
 /// W = 5e-16 J, a_F0 = 0.336 nm, contact offset 1 nm; its deepest point is at 1.8595 nm, so
-/// h_U = 0.8595 nm): the figure marks the model's pull-off with the force of MODEL.md §7,
+/// h_U = 0.8595 nm): the figure marks the model's pull-off with the force of docs/model.md §9,
 /// F_A = F_L + 2W/(a_F0 + h_U) = 841.5 nN, within the 1 % the fit's scatter allows.
 #[test]
 fn fit_plot_marks_the_pull_off_of_an_adhesive_curve() {

@@ -58,7 +58,7 @@ fn dual_derivatives_equal_finite_differences() {
             }
         }
     }
-    // e_N depends on W and m only (MODEL.md §6): its derivative w.r.t. F_L is zero.
+    // e_N depends on W and m only (docs/model.md §8): its derivative w.r.t. F_L is zero.
     let d = observables(&p, 1, Dual64::new(p.f_l, 1.0), &Options::default());
     assert_relative_eq!(d[0].eps * p.f_l / d[0].re(), 0.0, epsilon = 1e-8);
 }

@@ -140,7 +140,7 @@ fn head_on_and_a_start_inside_the_attraction_range() {
 fn barely_touching_and_incompressible_edges_keep_the_hertz_closed_forms() {
     // W = F_L = 0 (pure Hertz): a particle at 1e-4 m/s barely touches (h_U ≈ 8e-13 m), and
     // ν → 0.5 (0.4999) stays valid; both follow h_max = (5 m v² / 4K)^{2/5} and
-    // t_c = 2.9433 h_max / v (MODEL.md §6).
+    // t_c = 2.9433 h_max / v (docs/model.md §8).
     let nu = 0.4999;
     let e_star = adhfit::contact::effective_modulus(75e9, nu, 75e9, nu);
     for (name, p, v) in [

@@ -1,4 +1,4 @@
-//! The quasi-static lateral path (MODEL.md §8) against its closed forms: the steady friction loop
+//! The quasi-static lateral path (docs/model.md §10) against its closed forms: the steady friction loop
 //! is a parallelogram, the friction work per cycle is 4 F_c (A − F_c/k_eff), the limits on the
 //! loading and AD unloading branches, the lever in series, and dual derivatives equal to central
 //! differences through stick/slip transitions and load changes.
@@ -10,7 +10,7 @@ use adhfit::io::Scenario;
 use approx::{assert_abs_diff_eq, assert_relative_eq};
 use num_dual::{Dual64, DualStruct};
 
-/// The reference silica pair from its scenario file (MODEL.md §6).
+/// The reference silica pair from its scenario file (docs/model.md §8).
 fn silica() -> Params<f64> {
     let path = format!(
         "{}/data/scenarios/paper_silica.toml",
@@ -62,7 +62,7 @@ fn single(
     lateral_path(p, model, k_lat, &contact).unwrap().remove(0)
 }
 
-/// The closed-form loop of a triangle from x = 0 with no initial force (MODEL.md §8): first
+/// The closed-form loop of a triangle from x = 0 with no initial force (docs/model.md §10): first
 /// leg max(−F_c, −k x); after a reversal at +A, min(F_c, −F_c + k (A − x)); after one at −A,
 /// max(−F_c, F_c − k (x + A)). Valid for A > F_c/k.
 fn closed_loop(x: &[f64], a: f64, f_c: f64, k: f64) -> Vec<f64> {
@@ -284,7 +284,7 @@ fn lever_in_series_sets_the_stick_slope() {
 
 #[test]
 fn reference_overlaps_at_held_loads() {
-    // MODEL.md §8 "Scale": h is 0.01–0.4 nm at 3–300 nN for the silica pair.
+    // docs/model.md §10 "Scale": h is 0.01–0.4 nm at 3–300 nN for the silica pair.
     let p = silica();
     for load in [3e-9, 30e-9, 300e-9] {
         let r = single(&p, Model::AD1, None, load, &[0.0]);

@@ -1,5 +1,5 @@
 //! The figure of a lateral fit (`adhfit::plot::lateral_figure`): friction loops of the
-//! quasi-static lateral path (MODEL.md §8) with noise, their plateaus and stick slopes, and the
+//! quasi-static lateral path (docs/model.md §10) with noise, their plateaus and stick slopes, and the
 //! friction–load panel; written atomically, decimated, refused under a name other than *.svg.
 
 use std::path::Path;
@@ -100,7 +100,7 @@ impl Records {
     }
 }
 
-/// The AD2 line F_c = µ max(0, F_N + F_L) (MODEL.md §8) from −F_L to 110 nN.
+/// The AD2 line F_c = µ max(0, F_N + F_L) (docs/model.md §10) from −F_L to 110 nN.
 fn friction_line(p: &Params<f64>) -> Vec<(f64, f64)> {
     (0..=40)
         .map(|i| {
@@ -127,7 +127,7 @@ fn loops_and_the_friction_line_are_drawn_decimated_into_one_svg() {
     assert_eq!(r.branch, ["loading", "loading", "unloading"]);
     assert_eq!(r.x.len(), 2001);
     for k in 0..3 {
-        // AD2 on either branch: F_c = µ (F_N + F_L) (MODEL.md §8).
+        // AD2 on either branch: F_c = µ (F_N + F_L) (docs/model.md §10).
         assert_relative_eq!(r.f_c[k], p.mu * (r.loads[k] + p.f_l), max_relative = 1e-12);
         // The model's loop sits on its plateaus offset ± F_c: half its height is F_c (to
         // rounding), and the noisy data's reads high by about 1.2σ (quantiles of the plateau

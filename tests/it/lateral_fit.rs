@@ -1,6 +1,6 @@
-//! Lateral force records as fit experiments (MODEL.md §8): twin experiments from synthetic
+//! Lateral force records as fit experiments (docs/model.md §10): twin experiments from synthetic
 //! records with noise, offsets and initial forces, fitted through the plan as `adhfit fit
-//! --lateral` does. The truth is the paper's silica pair (MODEL.md §6: G_eff = 5.838 GPa,
+//! --lateral` does. The truth is the paper's silica pair (docs/model.md §8: G_eff = 5.838 GPa,
 //! µ = 0.3, F_L = 5 nN); recovered values must lie within 3 standard errors of it, and what
 //! the data cannot tell must be said.
 
@@ -141,7 +141,7 @@ fn known_lever_three_loads_recovers_g_eff_and_mu() {
             let l = e.lateral.as_ref().unwrap();
             assert_eq!((l.k_lat_n_m, l.k_lat_from), (Some(150.0), "fit"));
             for rec in &l.records {
-                // Loading branch: F_c = µ (F_N + F_L) (MODEL.md §8) at the fitted µ.
+                // Loading branch: F_c = µ (F_N + F_L) (docs/model.md §10) at the fitted µ.
                 assert_eq!(rec.branch, "loading");
                 let mu = r.parameters[1].1.value;
                 let f_c = mu * (rec.load_n + p.f_l);

@@ -1,7 +1,7 @@
 //! The lateral-record CSV reader (issue 14): units converted exactly as the curve reader converts
 //! them, the lever sign, contacts and records grouped in file order, one error per bad input
 //! naming file, line and column, mutated and random bytes never panic, and the shipped example
-//! (`data/lateral/example.csv`, made by an independent script from MODEL.md §8's closed form)
+//! (`data/lateral/example.csv`, made by an independent script from docs/model.md §10's closed form)
 //! agrees with the library's lateral path.
 
 use std::path::{Path, PathBuf};
@@ -284,7 +284,7 @@ fn a_row_of_the_wrong_width_or_an_empty_id_is_refused() {
     );
 }
 
-/// The reference silica pair from its scenario file (MODEL.md §6), for `model`.
+/// The reference silica pair from its scenario file (docs/model.md §8), for `model`.
 fn silica(model: Model) -> Params<f64> {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),

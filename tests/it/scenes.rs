@@ -16,7 +16,7 @@ fn scenario() -> Scenario {
 
 #[test]
 fn normal_scene_matches_the_normal_part_of_the_oblique_one() {
-    // The normal motion does not depend on the tangential one (MODEL.md §3–5).
+    // The normal motion does not depend on the tangential one (docs/model.md §4–6).
     let p = reference();
     for model in Model::PRESETS {
         let ob = run(&oblique(p, model), &start(&p, 1.0, 1.0), &dopri(1e-10));

@@ -1,4 +1,4 @@
-//! The paper's qualitative sequence (MODEL.md §4–6).
+//! The paper's qualitative sequence (docs/model.md §5, §6 and §8).
 
 use crate::common::*;
 use adhfit::contact::Model;
@@ -22,7 +22,7 @@ fn slip_stick_slip_in_all_three_models() {
             pt.D.unwrap().t,
         ];
         assert!(times.windows(2).all(|w| w[0] < w[1]), "{model}: {times:?}");
-        // Our F_T resists the forward slip: its peak B is negative (MODEL.md §4 sign note).
+        // Our F_T resists the forward slip: its peak B is negative (docs/model.md §2 sign note).
         assert!(pt.B.unwrap().f_t < 0.0);
     }
 }

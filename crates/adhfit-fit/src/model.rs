@@ -1,11 +1,11 @@
 //! The model of a fit: the nested normal models of a force curve (`hertz` ⊂ `dmt` ⊂ `ad`,
-//! MODEL.md §3 and §7) and the paper's presets (`and`, `ad1`, `ad2`) as before.
+//! docs/model.md §4 and §9) and the paper's presets (`and`, `ad1`, `ad2`) as before.
 //!
 //! Each nested model adds to the one before: `hertz` is the elastic law alone (eq. 4,
 //! F = (4/3) E* sqrt(R) h^{3/2}: F_L = W = 0), `dmt` adds the paper's attraction without
 //! hysteresis (eqs. 1, 3: the AnD law), `ad` adds the hysteresis (eqs. 7–9: the AD law).
-//! AD1 and AD2 share the normal law of `ad` and differ only in the friction limit (MODEL.md
-//! §4), which a normal force curve does not see: `ad` is AD2 (so a joint fit with tangential
+//! AD1 and AD2 share the normal law of `ad` and differ only in the friction limit (docs/model.md
+//! §5), which a normal force curve does not see: `ad` is AD2 (so a joint fit with tangential
 //! data keeps the paper's AD2 limit), and `ad1` stays available as the preset.
 //!
 //! `auto` fits the nested sequence [`FitModel::nested`] and keeps the model the data support
@@ -28,7 +28,7 @@ pub enum FitModel {
     Dmt,
     /// Attraction and hysteresis (eqs. 1, 3, 7–9): the AD normal law, AD2's friction limit.
     Ad,
-    /// One of the paper's presets AnD, AD1, AD2 (MODEL.md §4).
+    /// One of the paper's presets AnD, AD1, AD2 (docs/model.md §5).
     Preset(Model),
     /// Fit `hertz`, `dmt` and `ad` and keep the one the data support (`fit::select`). Where
     /// one model is needed before the choice (checks of the setup, the segments), it stands
@@ -38,7 +38,7 @@ pub enum FitModel {
 
 impl FitModel {
     /// The friction limits `auto` compares on lateral records with a scenario: AD1 and AD2
-    /// (MODEL.md §4, §8), which share the normal law.
+    /// (docs/model.md §5, §10), which share the normal law.
     pub fn limits() -> [FitModel; 2] {
         [FitModel::Preset(Model::AD1), FitModel::Preset(Model::AD2)]
     }

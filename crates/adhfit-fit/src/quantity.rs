@@ -12,7 +12,7 @@ use adhfit_core::contact::{compliance, effective_modulus_with, Params};
 use adhfit_core::error::{Error, Result};
 use adhfit_core::real::{c, Real};
 
-/// A physical parameter that can be fitted (MODEL.md §2).
+/// A physical parameter that can be fitted (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Quantity {
     /// Adhesion distance a_F0 [m].
@@ -41,7 +41,7 @@ pub enum Quantity {
     #[serde(rename = "mu")]
     Mu,
     /// Lateral stiffness k_lat [N/m] of the AFM lever and tip, in series with the contact in
-    /// lateral force records (MODEL.md §8): shared by the lateral records that give none.
+    /// lateral force records (docs/model.md §10): shared by the lateral records that give none.
     #[serde(rename = "k_lat")]
     KLat,
 }
@@ -368,7 +368,7 @@ impl ParameterSet {
         })
     }
 
-    /// The elastic-only variant (MODEL.md eq. 4, `--model hertz`): F_L = W = 0 held fixed.
+    /// The elastic-only variant (eq. 4, docs/model.md §4, `--model hertz`): F_L = W = 0 held fixed.
     pub fn elastic_only(mut self) -> Self {
         self.base.f_l = 0.0;
         self.base.w = 0.0;

@@ -1,4 +1,4 @@
-//! SVG figure of a lateral fit (MODEL.md §8): one panel per lateral record (friction loop) in
+//! SVG figure of a lateral fit (docs/model.md §10): one panel per lateral record (friction loop) in
 //! a grid of two columns and, below them, the friction–load panel.
 //! - A loop panel draws the measured lateral force against the base position (light, decimated
 //!   in its pixels like [`crate::fit_curves`]) and the fitted model over it, the fitted
@@ -58,7 +58,7 @@ pub struct LateralLoop<'a> {
     pub load: f64,
     /// Base positions x [m], sampling order (triangle ramps, several cycles).
     pub x: &'a [f64],
-    /// Measured lateral force [N] (on the tip, MODEL.md §4 sign), same length as x.
+    /// Measured lateral force [N] (on the tip, docs/model.md §2 sign), same length as x.
     pub measured: &'a [f64],
     /// Fitted model lateral force [N] including the record's fitted force offset, same length.
     pub fitted: &'a [f64],

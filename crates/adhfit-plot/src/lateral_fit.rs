@@ -1,6 +1,6 @@
 //! The lateral records of a fit as a figure ([`fit_lateral`]): each record's loop with the
 //! model at the solution, and friction against load with the fitted line µ (F_N + F_L) of
-//! the loading branch (MODEL.md §8), drawn by [`lateral_figure`].
+//! the loading branch (docs/model.md §10), drawn by [`lateral_figure`].
 
 use std::path::Path;
 

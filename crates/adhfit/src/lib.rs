@@ -3,7 +3,7 @@
 //! Simulation and, built on the same code, calibration of the adhesive–dissipative contact
 //! model of microparticles: DMT adhesion, Hertz elasticity, adhesion hysteresis and Mindlin-type
 //! stick/slip friction, as implemented and documented in `docs/model.md` (Jasevičius et al.
-//! 2014; equation numbers are the paper's, "MODEL.md §N" cites the specification it restates).
+//! 2014; equation numbers are the paper's, "docs/model.md §N" cites a section of it).
 //!
 //! ## Model and conventions
 //! - Overlap `h = R − z` (> 0 in contact); the normal force `F_N` is positive when repulsive.

@@ -1,7 +1,7 @@
 //! An independent generator of quasi-static force curves, written here from the equations alone
-//! (MODEL.md §3 and §7, docs/model.md §4 and §9) with no library law: approach eq. 1, loading
+//! (docs/model.md §4 and §9) with no library law: approach eq. 1, loading
 //! eq. 3 with Hertz eq. 4, AD unloading eq. 8 with F_d0 from eq. 7 at the path's running maximum
-//! h_U, detachment eq. 9, the cut-off at h = −a_F0, and the rules MODEL.md §3 fixes (a reload
+//! h_U, detachment eq. 9, the cut-off at h = −a_F0, and the rules docs/model.md §4 fixes (a reload
 //! follows the unloading curve back up; passing h_U resumes loading; a re-touch starts a new
 //! cycle; leaving the range ends it). The curve twins fit data made by this generator, so a
 //! wrong law in `contact::path::path_force` cannot confirm itself.
@@ -240,7 +240,7 @@ fn independent_generator_equals_path_force_point_by_point() {
 
 #[test]
 fn independent_generator_has_the_closed_form_loop_work_and_pull_off() {
-    // Self-check of the generator against MODEL.md §3/§7 closed forms, so that agreement with
+    // Self-check of the generator against docs/model.md §4/§9 closed forms, so that agreement with
     // the library is not agreement between two copies of one mistake.
     let p = Params::reference_case();
     let law = Law::of(&p, NormalModel::AD);

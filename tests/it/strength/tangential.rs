@@ -1,6 +1,6 @@
-//! The tangential figures of the reference impact (MODEL.md §6) checked two ways that do not
+//! The tangential figures of the reference impact (docs/model.md §8) checked two ways that do not
 //! go through the library's laws or integrator: against the paper's printed values, and against
-//! a deliberately simple fixed-step integrator written here from the equations (MODEL.md §3–5):
+//! a deliberately simple fixed-step integrator written here from the equations (docs/model.md §4–6):
 //! semi-implicit Euler with a tiny step, no event location, the normal law of
 //! [`super::independent::Law`], the incremental tangential spring k_T = 8 G_eff sqrt(R h)
 //! (eq. 13) with a return mapping onto µ |F_eff| (eqs. 16–18).
@@ -117,7 +117,7 @@ fn rel(a: f64, b: f64) -> f64 {
     ((a - b) / b).abs()
 }
 
-/// The paper's printed values (MODEL.md §6: its rounding, F_T in our sign): 1 % on times,
+/// The paper's printed values (docs/model.md §8: its rounding, F_T in our sign): 1 % on times,
 /// 3 % on F_T,C, 1.5 % on δ ("about 1 %": AnD's δ_A comes out 1.2 % below the printed 0.269 nm
 /// while the library and the simple integrator below agree to 5e-4, so the gap is the paper's).
 #[test]

@@ -1,7 +1,7 @@
 //! Data features of one force curve, read off the data alone (no model, no fit): the force
 //! baseline, the contact point (jump-in minimum or onset of repulsion), the jump-in depth F_L,
 //! the maximum overlap and force, the pull-off depth, the attraction range, the retract's
-//! jump-off (the range edge), and a robust noise estimate. MODEL.md §3, §7. The fit's initial
+//! jump-off (the range edge), and a robust noise estimate. docs/model.md §4, §9. The fit's initial
 //! guess (`fit::guess`) and its fitting ranges (`fit::experiment`) are built on these.
 
 use crate::afm::curve::ForceCurve;
@@ -226,7 +226,7 @@ pub fn features(curve: &ForceCurve, sigma: f64) -> CurveFeatures {
             .filter(|&a| a > 0.0)
     });
     // The jump-off: on the retract after its minimum the force returns to the baseline with
-    // a jump of (F_L + F_d0)/4 where the points leave the range (MODEL.md §3, eq. 9).
+    // a jump of (F_L + F_d0)/4 where the points leave the range (docs/model.md §4, eq. 9).
     let i_pull = fr
         .iter()
         .enumerate()

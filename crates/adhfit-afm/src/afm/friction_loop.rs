@@ -1,4 +1,4 @@
-//! What a friction loop (a lateral force record, MODEL.md §8) shows without a model: its
+//! What a friction loop (a lateral force record, docs/model.md §10) shows without a model: its
 //! centre and half height (the usual estimate of the friction force F_c, half the
 //! plateau-to-plateau height) and its stick slope k_eff. The fit starts from them
 //! (`fit::guess`) and the report and figures show the measured friction next to the fitted.
@@ -58,7 +58,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     /// A steady parallelogram: stick slope −k from the plateau after each reversal, plateaus
-    /// ±F_c, base ±A (MODEL.md §8), built step by step from the return mapping.
+    /// ±F_c, base ±A (docs/model.md §10), built step by step from the return mapping.
     fn parallelogram(k: f64, f_c: f64, a: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
         let x = crate::afm::synth_lateral::triangle(a, 3, n);
         let mut f = vec![0.0];

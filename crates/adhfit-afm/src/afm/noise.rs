@@ -5,7 +5,7 @@
 //! how much less information they carry than as many independent points, which the standard
 //! errors of a fit need ([`NoiseEstimate::variance_inflation`]). Where the baseline is too short the estimate falls
 //! back to second differences of the whole curve ([`noise_estimate`]), without an
-//! autocorrelation. MODEL.md §7.
+//! autocorrelation. docs/model.md §9.
 
 use serde::Serialize;
 

@@ -1,4 +1,4 @@
-//! Synthetic AFM approach/retract curves from known parameters (MODEL.md §7): for twin
+//! Synthetic AFM approach/retract curves from known parameters (docs/model.md §9): for twin
 //! experiments, demos, and planning how many loads and points an experiment needs.
 
 use rand::SeedableRng;
@@ -121,7 +121,7 @@ mod tests {
         let c = synthesize("t", &p, NormalModel::AD, &opts).unwrap();
         let f_max = c.force.iter().fold(f64::MIN, |a, &x| a.max(x));
         assert_relative_eq!(f_max, 1.9e-6, max_relative = 1e-12, epsilon = 0.0);
-        // Pull-off F_A = F_L + 2W/(a_F0 + h_U) (eq. 7, MODEL.md §7), reached at h = 0.
+        // Pull-off F_A = F_L + 2W/(a_F0 + h_U) (eq. 7, docs/model.md §9), reached at h = 0.
         let h_u = overlap_at_load(&p, 1.9e-6);
         let f_a = p.f_l + 2.0 * p.w / (p.a_f0 + h_u);
         let f_min = c.force[c.retract_start..]

@@ -1,4 +1,4 @@
-//! Synthetic AFM lateral force records (friction loops, MODEL.md §8), the twins of measured
+//! Synthetic AFM lateral force records (friction loops, docs/model.md §10), the twins of measured
 //! ones: for each held normal load a triangle ramp of the base position ±A over a number of
 //! cycles, the lateral force of the quasi-static path ([`lateral_path`]) plus offset and
 //! Gaussian noise, written in the lateral CSV layout (issue 14's contract: `contact`,
@@ -69,7 +69,7 @@ pub struct SyntheticRecord {
     pub load: f64,
     /// Base positions [m].
     pub x: Vec<f64>,
-    /// Lateral force on the tip [N] (MODEL.md §4 sign), with offset and noise.
+    /// Lateral force on the tip [N] (docs/model.md §2 sign), with offset and noise.
     pub force: Vec<f64>,
     /// The noise-free force of the path [N].
     pub clean: Vec<f64>,
@@ -96,7 +96,7 @@ pub fn triangle(amplitude: f64, cycles: usize, n: usize) -> Vec<f64> {
 }
 
 /// The records of `opts` for the parameters `p` and contact model `model` (its friction limit
-/// decides F_c, MODEL.md §8).
+/// decides F_c, docs/model.md §10).
 ///
 /// # Errors
 /// Settings out of range (no loads, A ≤ 0, fewer than 8 points per cycle, no cycle, noise < 0,

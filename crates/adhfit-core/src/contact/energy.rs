@@ -1,4 +1,4 @@
-//! Closed-form potentials of the normal branches (integrals of MODEL.md §3), used for the
+//! Closed-form potentials of the normal branches (integrals of docs/model.md §4), used for the
 //! stuck verdict and the energy bookkeeping. U(h) is the work the normal force does on the
 //! sphere from h to the range edge h = −a_F0 along the named path (U = ∫_{−a_F0}^{h} F_N dh):
 //! a particle at rest at h reaches the edge with kinetic energy U(h) if U(h) > 0.

@@ -1,4 +1,4 @@
-//! The quasi-static lateral path (MODEL.md §8): AFM lateral force records (friction loops). The
+//! The quasi-static lateral path (docs/model.md §10): AFM lateral force records (friction loops). The
 //! sample moves laterally under the tip at a held normal load; at constant overlap the tangential
 //! spring of §4 has constant stiffness, and the lateral force at each sample follows from the
 //! incremental stick law with a return mapping, like [`path_force`](super::path::path_force) for
@@ -19,7 +19,7 @@ use crate::real::{c, Real};
 /// One lateral record: a held normal load set point and the sampled base positions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LateralRecord<'a> {
-    /// Normal load set point F_N* [N] (positive = compressive, MODEL.md §1).
+    /// Normal load set point F_N* [N] (positive = compressive, docs/model.md §2).
     pub load: f64,
     /// Lateral base positions x_j [m] of the cantilever base relative to the sample, in
     /// sampling order (triangle ramps ±A, cycles).
@@ -31,7 +31,7 @@ pub struct LateralRecord<'a> {
 pub struct LateralContact<'a, T> {
     /// The initial tangential force f_init [N] of the fresh contact at its first sample (clipped
     /// to ±F_c there): a nuisance standing for −k_eff (x_first − x0), x0 the base position when
-    /// contact formed (MODEL.md §8; x0 itself has no gradient once clipped).
+    /// contact formed (docs/model.md §10; x0 itself has no gradient once clipped).
     pub f_init: T,
     /// The records in measurement order; load changes happen between them at fixed x.
     pub records: &'a [LateralRecord<'a>],
@@ -42,13 +42,13 @@ pub struct LateralContact<'a, T> {
 pub struct RecordResponse<T> {
     /// The normal state at the held load (branch and overlap h [m]).
     pub held: Held<T>,
-    /// Friction limit F_c [N] on this record (≥ 0), from the model's limit (MODEL.md §8).
+    /// Friction limit F_c [N] on this record (≥ 0), from the model's limit (docs/model.md §10).
     pub f_c: T,
     /// Tangential contact stiffness k_T = 8 G_eff sqrt(R_eff h) [N/m] (eq. 13).
     pub k_t: T,
     /// Stick slope k_eff [N/m]: k_T, or k_T in series with the lever's k_lat.
     pub k_eff: T,
-    /// Lateral force F_T [N] on the tip at each sample, with the sign of MODEL.md §4 (the base
+    /// Lateral force F_T [N] on the tip at each sample, with the sign of docs/model.md §2 (the base
     /// moving forward under stick gives F_T < 0).
     pub force: Vec<T>,
     /// Whether a Coulomb clip acted at each sample (slip, or the clip to a lowered limit at a
@@ -56,7 +56,7 @@ pub struct RecordResponse<T> {
     pub slipped: Vec<bool>,
 }
 
-/// Friction limit F_c [N] of a contact held at `held` (MODEL.md §8 "Limits on these
+/// Friction limit F_c [N] of a contact held at `held` (docs/model.md §10 "Limits on these
 /// branches"): µ max(0, F_eff) with F_eff from `limit` (eqs. 16–18). On both holdable branches
 /// F_H − F_d = F_N + F_L, so `hertz` gives µ F_H(h) = µ (F_N + F_L + F_d(h)) (it remembers the
 /// maximum load) and `hertz_minus_dissipation` µ max(0, F_N + F_L), taken in that form (F_H and
@@ -77,7 +77,7 @@ pub fn friction_force<T: Real>(p: &Params<T>, limit: FrictionLimit, held: &Held<
 
 /// Stick slope k_eff [N/m] of the contact stiffness `k_t` [N/m] in series with the lever's
 /// lateral stiffness `k_lat` [N/m]: 1/k_eff = 1/k_T + 1/k_lat; `None` is a rigid lever, k_T
-/// (MODEL.md §8 "Cantilever in series").
+/// (docs/model.md §10 "Cantilever in series").
 pub fn effective_stiffness<T: Real>(k_t: T, k_lat: Option<T>) -> T {
     match k_lat {
         Some(k_lat) => k_t * k_lat / (k_t + k_lat),
@@ -85,7 +85,7 @@ pub fn effective_stiffness<T: Real>(k_t: T, k_lat: Option<T>) -> T {
     }
 }
 
-/// Lateral force at each sample of each record of one contact (MODEL.md §8).
+/// Lateral force at each sample of each record of one contact (docs/model.md §10).
 ///
 /// Per record the normal state follows [`LoadControl`] (fresh contact and raised loads on the
 /// loading branch, lowered loads on the AD unloading branch, AnD on the loading curve), F_c
@@ -148,7 +148,7 @@ fn record_name(i: usize) -> String {
     format!("lateral record {i}")
 }
 
-/// Refuses inputs the path cannot use (the MODEL.md §2 ranges of [`Params::validate`]).
+/// Refuses inputs the path cannot use (the docs/model.md §3 ranges of [`Params::validate`]).
 fn check<T: Real>(p: &Params<T>, k_lat: Option<T>, contact: &LateralContact<'_, T>) -> Result<()> {
     p.re().validate()?;
     if let Some(k) = k_lat {

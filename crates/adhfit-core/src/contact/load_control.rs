@@ -1,4 +1,4 @@
-//! The normal state of a contact under load control (MODEL.md §8 "Normal state"): the overlap h
+//! The normal state of a contact under load control (docs/model.md §10 "Normal state"): the overlap h
 //! a held normal load set point F_N* gives, with the history of the contact (the running
 //! maximum overlap h_U). Only branches with dF_N/dh > 0 can be held: the loading branch (eq. 3)
 //! and the AD unloading branch (eq. 8); the approach and detachment branches snap.
@@ -60,7 +60,7 @@ impl fmt::Display for Unholdable {
     }
 }
 
-/// The load history of one contact under load control (MODEL.md §8): fresh, then each set point
+/// The load history of one contact under load control (docs/model.md §10): fresh, then each set point
 /// in turn. A load above the running maximum (or the first) loads the contact to a new h_U; a
 /// lowered load follows the AD unloading branch of the current h_U, or for AnD the loading curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -135,7 +135,7 @@ impl<T: Real> LoadControl<T> {
 }
 
 /// Overlap on the loading branch at load `load` [N]: h = ((F_N + F_L)/K)^{2/3} [m] with
-/// K = (4/3) E* sqrt(R_eff) (eq. 3 inverted, MODEL.md §8). Needs F_N > −F_L (else 0).
+/// K = (4/3) E* sqrt(R_eff) (eq. 3 inverted, docs/model.md §10). Needs F_N > −F_L (else 0).
 pub fn loading_overlap<T: Real>(p: &Params<T>, load: f64) -> T {
     let s = (p.f_l + load) / p.hertz_k();
     if s.re() <= 0.0 {
@@ -147,7 +147,7 @@ pub fn loading_overlap<T: Real>(p: &Params<T>, load: f64) -> T {
 
 /// Overlap on the AD unloading branch of maximum overlap `h_u` [m] and amplitude `f_d0` [N] at
 /// load `load` [N]: the root in (0, h_U] of F_H(h) − F_L − F_d0 (h_U − h)/h_U = F_N (eq. 8,
-/// MODEL.md §8). The function is increasing in h, so the root is unique where
+/// docs/model.md §10). The function is increasing in h, so the root is unique where
 /// −F_L − F_d0 < F_N ≤ F_H(h_U) − F_L; outside that range the nearer end of [0, h_U] is returned.
 pub fn unloading_overlap<T: Real>(p: &Params<T>, h_u: T, f_d0: T, load: f64) -> T {
     let (e, r, f_l, d0, hu) = (p.e_star.re(), p.r_eff.re(), p.f_l.re(), f_d0.re(), h_u.re());

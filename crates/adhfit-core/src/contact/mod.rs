@@ -1,4 +1,4 @@
-//! The contact model of MODEL.md §3–4: its parameters, which laws are active, and the laws
+//! The contact model of docs/model.md §4–5: its parameters, which laws are active, and the laws
 //! themselves as small pure functions generic over [`Real`](crate::Real), plus the
 //! quasi-static paths (F_N(h) along an AFM curve, F_T(x) along a lateral record at a held load).
 

@@ -1,9 +1,9 @@
-//! Which contact law is active: the normal model and the friction limit (MODEL.md §3–4).
+//! Which contact law is active: the normal model and the friction limit (docs/model.md §4–5).
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// The normal force model (MODEL.md §3).
+/// The normal force model (docs/model.md §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum NormalModel {
     /// Adhesive, non-dissipative: unloading and detachment retrace loading and approach.
@@ -12,7 +12,7 @@ pub enum NormalModel {
     AD,
 }
 
-/// The effective normal force in the Coulomb limit F_T,crit = µ |F_eff| (MODEL.md §4).
+/// The effective normal force in the Coulomb limit F_T,crit = µ |F_eff| (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FrictionLimit {

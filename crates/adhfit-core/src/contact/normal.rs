@@ -1,4 +1,4 @@
-//! Normal force laws (MODEL.md §3, eqs. 1–9). Sign: positive = repulsive, h = overlap.
+//! Normal force laws (docs/model.md §4, eqs. 1–9). Sign: positive = repulsive, h = overlap.
 
 use crate::contact::params::Params;
 use crate::real::{c, Real};
@@ -52,7 +52,7 @@ pub fn dissipation_force<T: Real>(f_d0: T, h_u: T, h: T) -> T {
     f_d0 * (h_u - h) / h_u
 }
 
-/// The branch of the normal law the contact is on (MODEL.md §3 table), with its history.
+/// The branch of the normal law the contact is on (docs/model.md §4 table), with its history.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Branch<T> {
     /// S→L: −a_F0 < h < 0 before the contact of this cycle (eq. 1).
@@ -103,7 +103,7 @@ impl<T: Real> Branch<T> {
     }
 }
 
-/// Normal force F_N [N] on branch `b` at overlap h (MODEL.md §3, eqs. 1, 3, 8, 9). AnD is the
+/// Normal force F_N [N] on branch `b` at overlap h (docs/model.md §4, eqs. 1, 3, 8, 9). AnD is the
 /// special case F_d0 = 0 of the unloading and detachment branches.
 #[inline]
 pub fn normal_force<T: Real>(p: &Params<T>, b: &Branch<T>, h: T) -> T {
@@ -170,7 +170,7 @@ mod tests {
 
     #[test]
     fn reference_pull_off_force() {
-        // MODEL.md §6: h_U = 1.3165 nm gives F_A = F_L + F_d0 = 0.61016 µN.
+        // docs/model.md §8: h_U = 1.3165 nm gives F_A = F_L + F_d0 = 0.61016 µN.
         let p = Params::reference_case();
         let f_d0 = dissipation_amplitude(p.w, p.a_f0, 1.3165e-9);
         assert_relative_eq!(p.f_l + f_d0, 0.61016e-6, max_relative = 1e-4, epsilon = 0.0);

@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::real::{c, Real};
 
 /// Everything the contact laws and the equations of motion need, already reduced to effective
-/// quantities (MODEL.md §1–2). All SI.
+/// quantities (docs/model.md §2–3). All SI.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
     /// Effective radius R_eff [m] (R for a sphere on a plane).
@@ -29,7 +29,7 @@ pub struct Params<T> {
     /// Hysteresis energy W [J] dissipated per AD contact cycle (eq. 6).
     pub w: T,
     /// Lateral stiffness k_lat [N/m] of the AFM lever and tip in series with the contact's
-    /// tangential spring in lateral force records (MODEL.md §8 "Cantilever in series");
+    /// tangential spring in lateral force records (docs/model.md §10 "Cantilever in series");
     /// `f64::INFINITY` is a laterally rigid lever. No impact reads it.
     pub k_lat: T,
 }
@@ -74,7 +74,7 @@ impl<T: Real> Params<T> {
 }
 
 impl Params<f64> {
-    /// The reference case of MODEL.md §6: silica sphere, R = 0.6 µm, ρ = 2201 kg/m³ on a silica
+    /// The reference case of docs/model.md §8: silica sphere, R = 0.6 µm, ρ = 2201 kg/m³ on a silica
     /// plane (E = 75 GPa, ν = 0.17), µ = 0.3, a_F0 = 0.336 nm, F_L = 5 nN, W = 0.5 fJ,
     /// G_eff = 5.838 GPa, I = (2/5) m R².
     pub fn reference_case() -> Self {
@@ -95,7 +95,7 @@ impl Params<f64> {
         }
     }
 
-    /// Checks the physical ranges (MODEL.md §2); `field` names use the scenario's spelling.
+    /// Checks the physical ranges (docs/model.md §3); `field` names use the scenario's spelling.
     pub fn validate(&self) -> Result<()> {
         positive("r_eff", self.r_eff)?;
         positive("m_eff", self.m_eff)?;
@@ -116,12 +116,12 @@ impl Params<f64> {
         Ok(())
     }
 
-    /// Hertz-only maximum overlap (5 m v² / (4K))^{2/5} [m] at normal speed `v` (MODEL.md §6).
+    /// Hertz-only maximum overlap (5 m v² / (4K))^{2/5} [m] at normal speed `v` (docs/model.md §8).
     pub fn hertz_max_overlap(&self, v: f64) -> f64 {
         (5.0 * self.m_eff * v * v / (4.0 * self.hertz_k())).powf(0.4)
     }
 
-    /// Hertz-only contact time 2.9432 h_max / v [s] at normal speed `v` (MODEL.md §6).
+    /// Hertz-only contact time 2.9432 h_max / v [s] at normal speed `v` (docs/model.md §8).
     pub fn hertz_contact_time(&self, v: f64) -> f64 {
         HERTZ_TIME_FACTOR * self.hertz_max_overlap(v) / v
     }
@@ -129,7 +129,7 @@ impl Params<f64> {
 
 /// The Hertz contact-time factor: t_c = HERTZ_TIME_FACTOR · h_max / v, with
 /// HERTZ_TIME_FACTOR = 2 ∫₀¹ dx / sqrt(1 − x^{5/2}) = (4/5) B(2/5, 1/2)
-/// = (4/5) Γ(2/5) Γ(1/2) / Γ(9/10) = 2.94327518... (MODEL.md §6 rounds it to 2.9432).
+/// = (4/5) Γ(2/5) Γ(1/2) / Γ(9/10) = 2.94327518... (docs/model.md §8 rounds it to 2.9432).
 pub const HERTZ_TIME_FACTOR: f64 = 2.943_275_184_324_705;
 
 /// Rejects a value that is not finite and > 0.
@@ -174,7 +174,7 @@ pub fn effective_modulus_with<T: Real>(e: T, nu: f64, other: f64) -> T {
 }
 
 /// Mindlin's effective shear modulus for two materials,
-/// 1/G* = (2−ν1)/G1 + (2−ν2)/G2 with G = E/(2(1+ν)) (MODEL.md §4: the default G_eff).
+/// 1/G* = (2−ν1)/G1 + (2−ν2)/G2 with G = E/(2(1+ν)) (docs/model.md §3: the default G_eff).
 pub fn mindlin_shear_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
     let g1 = e1 / (2.0 * (1.0 + nu1));
     let g2 = e2 / (2.0 * (1.0 + nu2));
@@ -188,7 +188,7 @@ mod tests {
 
     #[test]
     fn reference_effective_moduli() {
-        // MODEL.md §2: E* = 38.616 GPa; Mindlin G = 8.757 GPa for E = 75 GPa, ν = 0.17.
+        // docs/model.md §3: E* = 38.616 GPa; Mindlin G = 8.757 GPa for E = 75 GPa, ν = 0.17.
         assert_relative_eq!(
             effective_modulus(75e9, 0.17, 75e9, 0.17),
             38.616e9,

@@ -1,4 +1,4 @@
-//! Quasi-static force along a measured overlap path (MODEL.md §7): an AFM approach/retract
+//! Quasi-static force along a measured overlap path (docs/model.md §9): an AFM approach/retract
 //! curve needs no time integration, only the branch law of §3 evaluated with the history of the
 //! path (the maximum overlap h_U reached so far, whether contact has happened).
 
@@ -8,7 +8,7 @@ use crate::contact::params::Params;
 use crate::real::Real;
 
 /// Force F_N [N] at each overlap of the path `h` [m], in path order. Outside the range
-/// (h ≤ −a_F0) the force is 0; the branch follows MODEL.md §3: approach until the first contact,
+/// (h ≤ −a_F0) the force is 0; the branch follows docs/model.md §4: approach until the first contact,
 /// loading at the running maximum, unloading below it (reloading follows the unloading curve
 /// back up), detachment after contact ends; leaving the range ends the cycle.
 pub fn path_force<T: Real>(p: &Params<T>, model: NormalModel, h: &[T]) -> Vec<T> {
@@ -95,7 +95,7 @@ mod tests {
 
     #[test]
     fn pull_off_falls_with_maximum_load() {
-        // MODEL.md §7: F_A = F_L + 2W/(a_F0 + h_U).
+        // docs/model.md §9: F_A = F_L + 2W/(a_F0 + h_U).
         let p = Params::reference_case();
         for h_max in [0.5e-9, 1.3165e-9, 4e-9] {
             let h = path(p.a_f0, h_max, 20_000);

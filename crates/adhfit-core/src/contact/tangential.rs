@@ -1,4 +1,4 @@
-//! Tangential (Mindlin-type stick/slip) laws (MODEL.md §4, eqs. 10–18).
+//! Tangential (Mindlin-type stick/slip) laws (docs/model.md §5, eqs. 10–18).
 
 use crate::contact::model::FrictionLimit;
 use crate::real::{abs_re, c, sign_re, Real};
@@ -52,7 +52,7 @@ pub struct ReturnMap<T> {
     pub slipped: bool,
 }
 
-/// Incremental stick/slip return mapping (MODEL.md §4): trial F = F_T − k_T dδ; if
+/// Incremental stick/slip return mapping (docs/model.md §5): trial F = F_T − k_T dδ; if
 /// |trial| > F_crit, F_T = F_crit with the trial's sign (the excess is slip).
 #[inline]
 pub fn return_map<T: Real>(f_t: T, k_t: T, d_delta: T, f_crit: T) -> ReturnMap<T> {

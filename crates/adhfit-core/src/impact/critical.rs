@@ -1,4 +1,4 @@
-//! The critical sticking velocity (MODEL.md §2, eq. 5): the normal impact speed at which the
+//! The critical sticking velocity (docs/model.md §3, eq. 5): the normal impact speed at which the
 //! escape margin of the first contact ([`escape_margin`](crate::impact::margin)) changes sign,
 //! found by safeguarded Newton with the exact derivative a dual-number impact gives.
 //!

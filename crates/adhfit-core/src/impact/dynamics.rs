@@ -1,4 +1,4 @@
-//! Forces and equations of motion of a scene in a given mode (MODEL.md §5):
+//! Forces and equations of motion of a scene in a given mode (docs/model.md §6):
 //! m ḧ = −F_N, m ẍ = F_T, I ω̇ = −R F_T, plus the tangential spring and the work integrals.
 
 use crate::contact::{

@@ -1,6 +1,6 @@
 //! The escape margin of an impact: the verdict at the first maximum overlap as a signed energy
 //! instead of a yes/no, a smooth function of the start, so that a run with a dual-number impact
-//! speed gives its derivative with respect to v_N0 exactly (MODEL.md §3, §6, eq. 5).
+//! speed gives its derivative with respect to v_N0 exactly (docs/model.md §4, §8, eq. 5).
 //!
 //! At the first maximum overlap h_U the particle is at rest on the unloading branch; it leaves
 //! the attraction range iff the potential along the way out, relative to the range edge, is

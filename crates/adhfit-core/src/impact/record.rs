@@ -34,8 +34,8 @@ pub struct Recording {
     pub contact: Vec<bool>,
     /// Whether the particle is inside the attraction range (h > −a_F0).
     pub in_range: Vec<bool>,
-    /// The characteristic points of this run that exist (L, U, B, F, C, G, A, D; MODEL.md
-    /// §5), from its summary, in that order; the figures mark them.
+    /// The characteristic points of this run that exist (L, U, B, F, C, G, A, D; docs/model.md
+    /// §6), from its summary, in that order; the figures mark them.
     pub points: Vec<Mark>,
 }
 

@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::impact::state::{Vector, H, N, N_NORMAL, OM, VN, VX};
 use crate::real::{c, Real};
 
-/// The geometry of a scene (MODEL.md §1).
+/// The geometry of a scene (docs/model.md §2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Geometry {
     /// Sphere on a plane, oblique impact: normal, tangential and rotational motion.
@@ -92,7 +92,7 @@ impl<T: Real> Scene<T> {
 }
 
 impl Scene<f64> {
-    /// The reference oblique impact of MODEL.md §6 under `model` (with
+    /// The reference oblique impact of docs/model.md §8 under `model` (with
     /// [`Start::reference_case`]).
     pub fn reference_case(model: Model) -> Self {
         let p = Params::reference_case();
@@ -114,7 +114,7 @@ impl Scene<f64> {
         (s.v_n * s.v_n + 2.0 * gain.max(0.0) / p.m_eff).sqrt()
     }
 
-    /// Hertz contact time [s] at the arrival speed (MODEL.md §6), the time scale against which
+    /// Hertz contact time [s] at the arrival speed (docs/model.md §8), the time scale against which
     /// steps are judged.
     pub fn contact_time_scale(&self, s: &Start<f64>) -> Result<f64> {
         let v = self.arrival_speed(s);
@@ -186,7 +186,7 @@ pub fn lift_start_at_edge<T: Real>(s: &Start<f64>, base_a_f0: f64, a_f0: T) -> S
 }
 
 impl Start<f64> {
-    /// The reference start of MODEL.md §6: at the range edge h = −a_F0, v_N0 = v_T0 = 1 m/s,
+    /// The reference start of docs/model.md §8: at the range edge h = −a_F0, v_N0 = v_T0 = 1 m/s,
     /// no spin.
     pub fn reference_case() -> Self {
         Start {

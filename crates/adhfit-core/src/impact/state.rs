@@ -32,7 +32,7 @@ pub(super) const N_NORMAL: usize = 3;
 /// [`N_NORMAL`] components only).
 pub type Vector<T> = [T; N];
 
-/// Tangential contact mode (MODEL.md §4).
+/// Tangential contact mode (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Stick {
     /// The incremental spring sticks: dF_T = −k_T dδ.

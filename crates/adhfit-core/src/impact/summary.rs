@@ -67,7 +67,7 @@ pub struct PointA {
     pub delta_t: f64,
 }
 
-/// The characteristic points (MODEL.md §5); `null` where not reached.
+/// The characteristic points (docs/model.md §6); `null` where not reached.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 #[allow(non_snake_case)]
 pub struct Points {
@@ -111,7 +111,7 @@ pub struct Rebound {
     pub e_n: f64,
 }
 
-/// Energy bookkeeping [J] (MODEL.md §4).
+/// Energy bookkeeping [J] (docs/model.md §6.2).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Energy {
     /// Kinetic energy at the start plus the approach potential there (0 at the range edge).

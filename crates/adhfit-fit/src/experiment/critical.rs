@@ -1,5 +1,5 @@
 //! A critical sticking velocity as an experiment: the prediction v_c of eq. 5, which fixes only
-//! the work of adhesion W (MODEL.md §3).
+//! the work of adhesion W (docs/model.md §4).
 
 use crate::experiment::measured::Measured;
 use crate::experiment::measurement::{Clues, Context, Measurement, PointColumns, Values};

@@ -15,7 +15,7 @@ use adhfit_core::impact::Start;
 /// What is measured.
 #[derive(Clone, Debug)]
 pub enum Kind {
-    /// AFM approach/retract curve, evaluated quasi-statically (MODEL.md §7).
+    /// AFM approach/retract curve, evaluated quasi-statically (docs/model.md §9).
     ForceCurve(CurveTarget),
     /// Critical sticking velocity [m/s] (eq. 5).
     CriticalVelocity(Measured),
@@ -28,7 +28,7 @@ pub enum Kind {
     },
     /// Force history of an impact.
     History(History),
-    /// One contact of an AFM lateral force file: friction loops at held loads (MODEL.md §8).
+    /// One contact of an AFM lateral force file: friction loops at held loads (docs/model.md §10).
     Lateral(LateralTarget),
 }
 

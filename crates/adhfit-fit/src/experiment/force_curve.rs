@@ -1,7 +1,7 @@
 //! A force curve as an experiment: the curve with its noise and nuisance options
 //! ([`CurveTarget`]), the part of it that enters the fit ([`FitRange`], [`Segments`]), its
 //! nuisance parameters ([`NuisanceKind`]) and its [`Measurement`]: the quasi-static prediction
-//! F_N(h − c) + f₀ + s h (+ r on the retract), MODEL.md §7, the cut-off walls of its range
+//! F_N(h − c) + f₀ + s h (+ r on the retract), docs/model.md §9, the cut-off walls of its range
 //! edge, its guess clues and output columns. The contact point that starts c and places the
 //! range comes from the curve's [`ContactSettings`] (`fit::experiment::contact`).
 

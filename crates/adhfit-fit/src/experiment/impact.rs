@@ -1,4 +1,4 @@
-//! Rebound observables of one impact as an experiment (MODEL.md §5): restitution, rebound
+//! Rebound observables of one impact as an experiment (docs/model.md §6): restitution, rebound
 //! tangential and angular velocity, contact duration, from one integration per evaluation.
 
 use serde::Serialize;
@@ -10,7 +10,7 @@ use adhfit_core::error::{Error, Result, SimulationFailure};
 use adhfit_core::impact::{integrate, EventTimes, Start, Status, OM, VN, VX};
 use adhfit_core::real::Real;
 
-/// An observable of one impact at its end (rebound), MODEL.md §5.
+/// An observable of one impact at its end (rebound), docs/model.md §6.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Observable {

@@ -1,4 +1,4 @@
-//! One contact of an AFM lateral force file (friction loops, MODEL.md §8) as an experiment
+//! One contact of an AFM lateral force file (friction loops, docs/model.md §10) as an experiment
 //! (`lateral_curve`): its records' lateral forces against the quasi-static lateral path
 //! ([`lateral_path`]) at the fit's parameters, with G_eff, µ, F_L (and the normal law) and
 //! the lever's lateral stiffness k_lat entering.
@@ -50,7 +50,7 @@ pub struct RecordFit {
     /// Normal load set point F_N* [N].
     pub load_n: f64,
     /// The normal branch it is held on: `loading` or `unloading` (a load lowered within
-    /// the contact, MODEL.md §8).
+    /// the contact, docs/model.md §10).
     pub branch: &'static str,
     /// Overlap h [m] at the held load.
     pub overlap_m: f64,

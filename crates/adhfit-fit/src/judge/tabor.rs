@@ -1,14 +1,14 @@
 //! The Tabor parameter of a fitted adhesive contact, μ_T = (R W_a² / (E*² z₀³))^{1/3}: which
 //! adhesion theory the contact falls under. DMT (μ_T < 0.1: stiff, small, weakly adhering
-//! spheres) is where this model's attraction (MODEL.md §3, a DMT-type force outside a Hertz
+//! spheres) is where this model's attraction (docs/model.md §4, a DMT-type force outside a Hertz
 //! contact) holds; JKR (μ_T > 5: soft, large, strongly adhering) is where it does not (the
 //! adhesion deforms the contact itself, the pull-off is 1.5 π R W_a instead of 2 π R W_a, and a
 //! fitted E* and F_L are biased); between them is the Maugis–Dugdale transition.
 //!
 //! The paper's attraction maps onto Tabor's quantities as follows (stated in every report):
-//! - **W_a = F_L / (2π R)**: the work of adhesion from the DMT pull-off F_L = 2π R W_a (MODEL.md
-//!   §2: F_L = 4π γ R with W_a = 2γ);
-//! - **z₀ = a_F0**: the equilibrium separation, which MODEL.md §2 identifies with the adhesion
+//! - **W_a = F_L / (2π R)**: the work of adhesion from the DMT pull-off F_L = 2π R W_a (docs/model.md
+//!   §3: F_L = 4π γ R with W_a = 2γ);
+//! - **z₀ = a_F0**: the equilibrium separation, which docs/model.md §3 identifies with the adhesion
 //!   distance ("range of the attraction, separation of force equilibrium").
 
 use serde::Serialize;
@@ -87,7 +87,7 @@ mod tests {
 
     #[test]
     fn the_paper_silica_is_dmt_and_a_soft_sticky_probe_jkr() {
-        // MODEL.md §6: R = 0.6 µm, E* = 38.616 GPa, F_L = 5 nN, a_F0 = 0.336 nm.
+        // docs/model.md §8: R = 0.6 µm, E* = 38.616 GPa, F_L = 5 nN, a_F0 = 0.336 nm.
         // W_a = 5e-9/(2π 0.6e-6) = 1.3263e-3 J/m²; μ_T = (0.6e-6 W_a²/(E*² a³))^{1/3}.
         let t = tabor(0.6e-6, 38.616e9, 5e-9, 0.336e-9).unwrap();
         let w_a = 5e-9 / (2.0 * std::f64::consts::PI * 0.6e-6);

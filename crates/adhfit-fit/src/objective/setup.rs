@@ -61,7 +61,7 @@ pub(crate) fn in_scenario(path: &Path) -> impl Fn(Error) -> Error + '_ {
 
 impl Setup {
     /// The parameter set, scene and options for `model` with `free` free. `hertz` holds
-    /// F_L = W = 0 (MODEL.md eq. 4 alone) whatever the scenario or description says.
+    /// F_L = W = 0 (eq. 4 alone, docs/model.md §4) whatever the scenario or description says.
     pub fn parts(&self, model: FitModel, free: &[Free]) -> Result<Parts> {
         let q: Vec<Quantity> = free.iter().map(|f| f.quantity).collect();
         let mut parts = match self {

@@ -1,6 +1,6 @@
-//! `--model auto`: fit the nested models `hertz` ⊂ `dmt` ⊂ `ad` (MODEL.md §3, §7) on the same
+//! `--model auto`: fit the nested models `hertz` ⊂ `dmt` ⊂ `ad` (docs/model.md §4, §9) on the same
 //! points and keep the one the data support best by the Bayesian information criterion; with
-//! a scenario and lateral records, fit the friction limits AD1 and AD2 (MODEL.md §8) instead,
+//! a scenario and lateral records, fit the friction limits AD1 and AD2 (docs/model.md §10) instead,
 //! and report their cost ratio.
 //!
 //! The criterion of a candidate with k coordinates (free parameters and nuisance: contact

@@ -1,6 +1,6 @@
 //! Initial guesses from data features, so a user need not supply a start: the force baseline,
 //! the jump-in (contact point and F_L), the loading slope (E*), the pull-off (W), the attraction
-//! range (a_F0) and the critical velocity (W). MODEL.md §3, §7.
+//! range (a_F0) and the critical velocity (W). docs/model.md §4, §9.
 
 use crate::experiment::{dispatch, LateralClue};
 use crate::objective::Objective;
@@ -74,7 +74,7 @@ pub(crate) fn guess(obj: &Objective) -> Guess {
     }
 }
 
-/// Starts of µ, G_eff and k_lat from lateral records' loops (MODEL.md §8), on the records the
+/// Starts of µ, G_eff and k_lat from lateral records' loops (docs/model.md §10), on the records the
 /// loading branch holds (F_c = µ (F_N + F_L) on it for every limit, h from Hertz at F_N + F_L
 /// with the parameters `p` guessed so far):
 /// - µ: the median of friction / (F_N + F_L);
@@ -88,7 +88,7 @@ pub(crate) fn guess(obj: &Objective) -> Guess {
 /// A start of F_L at or below the most tensile load is raised to 1.5 times it (every record is
 /// held). Values the records cannot give keep `p`'s.
 pub(crate) fn lateral_starts(p: &mut Params<f64>, clues: &[LateralClue], k_lat_free: bool) {
-    // Every record is held, so F_L exceeds the most tensile load (MODEL.md §8): a start of a
+    // Every record is held, so F_L exceeds the most tensile load (docs/model.md §10): a start of a
     // free F_L below it would leave that record unholdable.
     let lowest = clues.iter().map(|c| c.load).fold(f64::INFINITY, f64::min);
     if lowest.is_finite() && lowest + p.f_l <= 0.0 {

@@ -117,7 +117,7 @@ pub(crate) fn search_from(
     let n_starts = starts.0.len();
     let mut last_error = None;
     // Force curves make the cost jump where a point crosses the range edge (the cut-off of
-    // MODEL.md §3; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares then
+    // docs/model.md §4; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares then
     // stalls against such a wall far from the optimum, so a first pass uses the Cauchy loss
     // (bounded jumps), and the least-squares pass starts where it ends.
     let walled = obj

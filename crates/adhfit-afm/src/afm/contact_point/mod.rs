@@ -15,7 +15,7 @@
 //!   jump-in (the attraction of adhesive curves).
 //!
 //! Each takes O(n) memory and O(n) (deviation, gradient) or O(n · 100) (piecewise) time on an
-//! n-point approach. MODEL.md §7. The fit uses the chosen one for the start of a curve's
+//! n-point approach. docs/model.md §9. The fit uses the chosen one for the start of a curve's
 //! contact offset and to place its fitting range (`fit::experiment::force_curve`).
 //!
 //! Files: the choices and the estimate they give ([`method`]), the estimate by the chosen

@@ -1,8 +1,8 @@
-//! Lateral force records (friction loops, MODEL.md §8) as CSV/TSV with unit-suffixed headers:
+//! Lateral force records (friction loops, docs/model.md §10) as CSV/TSV with unit-suffixed headers:
 //! columns `contact` (records sharing an id are successive loads within one contact, in file
 //! order; a new id is a fresh contact), `record` (one held load), `x_<u>` (base position of the
 //! cantilever relative to the sample; u = m, mm, um, nm, pm), `force_lat_<u>` (lateral force on
-//! the tip with the sign of MODEL.md §4; `LateralSign::Lever` for instruments that report the
+//! the tip with the sign of docs/model.md §2; `LateralSign::Lever` for instruments that report the
 //! force on the lever), `force_normal_<u>` (the load set point; u = N, mN, uN, nN, pN) and
 //! optionally `segment` (a label per sample, e.g. trace/retrace) and `cycle` (a non-negative
 //! integer per sample). Read as the curve tables are: the shared line reader (streamed, `#`

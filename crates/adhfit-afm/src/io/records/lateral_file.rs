@@ -13,7 +13,7 @@ use adhfit_core::contact::LateralRecord;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LateralSign {
-    /// The force on the tip, with the sign of MODEL.md §4 (the base moving forward under stick
+    /// The force on the tip, with the sign of docs/model.md §2 (the base moving forward under stick
     /// gives a negative force): read as it is.
     #[default]
     Tip,
@@ -96,7 +96,7 @@ pub struct LateralFileRecord {
     pub load: f64,
     /// Base positions x [m], one per sample (at least 2).
     pub x: Vec<f64>,
-    /// Measured lateral force [N] on the tip at each sample (MODEL.md §4 sign; a lever-sign
+    /// Measured lateral force [N] on the tip at each sample (docs/model.md §2 sign; a lever-sign
     /// file's values negated).
     pub force: Vec<f64>,
     /// Each sample's 1-based file line, for messages.

@@ -67,7 +67,7 @@ pub struct SampleSection {
     pub poisson_ratio: Option<f64>,
 }
 
-/// `[adhesion]` (MODEL.md §2): values for the models with attraction (`dmt`, `ad`).
+/// `[adhesion]` (docs/model.md §3): values for the models with attraction (`dmt`, `ad`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AdhesionSection {
@@ -332,7 +332,7 @@ impl ProbeSample {
         }
     }
 
-    /// E* [Pa] for a sample modulus `e` [Pa]: 1/E* = (1 − ν²)/E + (1 − ν_p²)/E_p (MODEL.md §2).
+    /// E* [Pa] for a sample modulus `e` [Pa]: 1/E* = (1 − ν²)/E + (1 − ν_p²)/E_p (docs/model.md §3).
     pub fn effective_modulus(&self, e: f64) -> f64 {
         effective_modulus_with(e, self.sample_poisson, self.probe_compliance())
     }

@@ -85,7 +85,7 @@ pub enum TargetKind {
     Sphere,
 }
 
-/// Contact parameters (MODEL.md §2).
+/// Contact parameters (docs/model.md §3).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Contact {

@@ -1,5 +1,5 @@
 //! Identifiability and quality warnings of a fit, one group of checks per file: structural
-//! (what the kinds of data can carry, MODEL.md §5, §7), numerical identifiability
+//! (what the kinds of data can carry, docs/model.md §6, §9), numerical identifiability
 //! (undetermined directions, strong correlations, large errors), starts and bounds, misfit,
 //! the contact point, lateral records, the JKR regime and convergence.
 
@@ -26,7 +26,7 @@ impl Findings {
     }
 }
 
-/// Identifiability warnings: structural (what the kinds of data can carry, MODEL.md §5, §7)
+/// Identifiability warnings: structural (what the kinds of data can carry, docs/model.md §6, §9)
 /// and numerical (undetermined directions, strong correlations, large errors, misfit).
 /// Each finding carries its [`Check`], which decides whether it weighs on the verdict
 /// (`judge::verdict`); the warnings are their texts, in the order of the groups here, each

@@ -1,4 +1,4 @@
-//! Structural checks: what the kinds of data can carry (MODEL.md §5, §7). A parameter that
+//! Structural checks: what the kinds of data can carry (docs/model.md §6, §9). A parameter that
 //! no experiment of the fit can determine is marked, so the numerical checks do not report
 //! it again.
 
