@@ -11,6 +11,7 @@ mod common;
 mod contact_point;
 mod convergence;
 mod critical;
+mod doc_commands;
 mod figures;
 mod fit;
 mod fit_defects;
