@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes example.csv: friction loops of the reference silica pair (docs/model.md §8) from the closed
-form of docs/model.md §10, independently of adhfit. Loading branch (both limits agree there):
+"""Writes example.csv: friction loops of the reference silica pair (docs/model.md §8) from the
+closed form of docs/model.md §10, independently of adhfit. Loading branch (both limits agree there):
 h* = ((F_N + F_L)/K)^(2/3), K = (4/3) E* sqrt(R); k_T = 8 G_eff sqrt(R h*); k_eff = k_T in series
 with k_lat; F_c = mu (F_N + F_L); stick/slip by the return mapping per sample,
 F_j = clip(F_{j-1} - k_eff (x_j - x_{j-1}), -F_c, F_c), the spring at zero at a contact's first

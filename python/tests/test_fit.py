@@ -21,7 +21,8 @@ MAP = "data/jpk/fmt-jpk-fd_map-data-reference-points.jpk-force-map"
 
 def test_twin_fit_recovers_the_truth():
     sc = adhfit.Scenario.load(SCENARIO)
-    # The scenario's values (docs/model.md §8): a_F0, F_L, k_H = W/(a_F0 F_L), E* of silica on silica.
+    # The scenario's values (docs/model.md §8): a_F0, F_L, k_H = W/(a_F0 F_L), E* of silica on
+    # silica.
     a_f0, f_l, w = 0.336e-9, 5e-9, 0.5e-15
     e, nu = 75e9, 0.17
     truth = {"a_F0": a_f0, "F_L": f_l, "k_H": w / (a_f0 * f_l), "E_star": e / (2 * (1 - nu**2))}

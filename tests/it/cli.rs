@@ -538,7 +538,8 @@ fn bench_quick_writes_the_report_with_the_contract_keys() {
     // Errors against the dopri5 1e-13 reference, checked against what the methods promise:
     // Verlet is second order, so each 8× smaller step cuts the error 64× (within 1.5×);
     // dopri5 errors fall with the tolerance and stay within 10× it from 1e-6 down (the
-    // accuracy classes the README's table offers; at 1e-3 the step limit of t_c/10 rules).
+    // accuracy classes the table of docs/guide/impacts.md offers; at 1e-3 the step limit of
+    // t_c/10 rules).
     for model in ["AnD", "AD1", "AD2"] {
         let rows = |method: &str| -> Vec<(f64, f64)> {
             impact

@@ -1,7 +1,7 @@
 //! The critical sticking velocity by safeguarded Newton on the escape margin (issue 15):
 //! against an independent bisection on stuck/rebound verdicts and against the closed forms
-//! (eq. 5, docs/model.md §3), within 8 impacts at 1e-9; the margin's dual derivative against central
-//! differences and against its closed form m_eff v_N0.
+//! (eq. 5, docs/model.md §3), within 8 impacts at 1e-9; the margin's dual derivative against
+//! central differences and against its closed form m_eff v_N0.
 
 use crate::common::*;
 use adhfit::contact::{approach_potential, Model, Params};

@@ -371,7 +371,7 @@ fn the_documented_commands_exit_as_documented() {
     }
     assert!(
         failures.is_empty(),
-        "{} documented command(s) failed (convention: tests/it/doc_commands.rs, docs/dev/testing.md):\n{}",
+        "{} documented command(s) failed (the convention: docs/dev/testing.md):\n{}",
         failures.len(),
         failures.join("\n")
     );

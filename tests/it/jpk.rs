@@ -456,7 +456,8 @@ fn one_segment_curves_fit_with_that_segment() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = shipped("data/scenarios/afm_soft_sample.toml");
     let sc = adhfit::io::Scenario::load(&scenario).unwrap();
-    // The AnD curve of the scenario (the paper's eqs. 4–5, docs/model.md §4), split into its two segments.
+    // The AnD curve of the scenario (the paper's eqs. 4–5, docs/model.md §4), split into its two
+    // segments.
     let model = adhfit::contact::Model::AND;
     let opts = adhfit::afm::SynthOptions {
         max_load: 3e-9,

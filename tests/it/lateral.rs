@@ -1,5 +1,5 @@
-//! The quasi-static lateral path (docs/model.md §10) against its closed forms: the steady friction loop
-//! is a parallelogram, the friction work per cycle is 4 F_c (A − F_c/k_eff), the limits on the
+//! The quasi-static lateral path (docs/model.md §10) against its closed forms: the steady friction
+//! loop is a parallelogram, the friction work per cycle is 4 F_c (A − F_c/k_eff), the limits on the
 //! loading and AD unloading branches, the lever in series, and dual derivatives equal to central
 //! differences through stick/slip transitions and load changes.
 

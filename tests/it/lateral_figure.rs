@@ -1,6 +1,6 @@
 //! The figure of a lateral fit (`adhfit::plot::lateral_figure`): friction loops of the
-//! quasi-static lateral path (docs/model.md §10) with noise, their plateaus and stick slopes, and the
-//! friction–load panel; written atomically, decimated, refused under a name other than *.svg.
+//! quasi-static lateral path (docs/model.md §10) with noise, their plateaus and stick slopes, and
+//! the friction–load panel; written atomically, decimated, refused under a name other than *.svg.
 
 use std::path::Path;
 

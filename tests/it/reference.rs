@@ -28,7 +28,8 @@ fn ad_pull_off_restitution_and_contact_end() {
         let s = run(&oblique(p, model), &start(&p, 1.0, 1.0), &dopri(1e-9));
         let a = s.points.A.unwrap();
         assert_relative_eq!(-a.f_n, 0.61016e-6, max_relative = TOL, epsilon = 0.0);
-        // The "reference" column of docs/model.md §8 gives 122.0; its own F_A = 0.61016 µN makes it 122.03 (rounding).
+        // The "reference" column of docs/model.md §8 gives 122.0; its own F_A = 0.61016 µN makes it
+        // 122.03 (rounding).
         assert_relative_eq!(-a.f_n / p.f_l, 122.03, max_relative = TOL, epsilon = 0.0);
         assert_relative_eq!(a.t, 4.3301e-9, max_relative = TOL, epsilon = 0.0);
         let e_n = s.rebound.unwrap().e_n;

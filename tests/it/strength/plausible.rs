@@ -5,8 +5,8 @@ use crate::common::{oblique, reference, run, start};
 use adhfit::contact::Model;
 use adhfit::impact::{Method, Options};
 
-/// AnD with µ = 0 is conservative (docs/model.md §8): the energy balance error of velocity Verlet is
-/// the method's global error, second order, so halving dt must divide it by at least about 4.
+/// AnD with µ = 0 is conservative (docs/model.md §8): the energy balance error of velocity Verlet
+/// is the method's global error, second order, so halving dt must divide it by at least about 4.
 /// Measured at the rebound it falls faster (×6.7, then ×30 at these steps): Verlet is
 /// time-symmetric and so is this trajectory, and the in- and outbound errors cancel beyond
 /// second order; the test therefore asks for "at least second order", which an O(dt) defect

@@ -1,8 +1,9 @@
-//! The quasi-static lateral path (docs/model.md §10): AFM lateral force records (friction loops). The
-//! sample moves laterally under the tip at a held normal load; at constant overlap the tangential
-//! spring of §4 has constant stiffness, and the lateral force at each sample follows from the
-//! incremental stick law with a return mapping, like [`path_force`](super::path::path_force) for
-//! normal curves: no time integration, only the history of the contact.
+//! The quasi-static lateral path (docs/model.md §10): AFM lateral force records (friction loops).
+//! The sample moves laterally under the tip at a held normal load; at constant overlap the
+//! tangential spring of §5 has constant stiffness, and the lateral force at each sample follows
+//! from the incremental stick law with a return mapping, like
+//! [`path_force`](super::path::path_force) for normal curves: no time integration, only the history
+//! of the contact.
 //!
 //! Generic over [`Real`]: the clips select a branch on the real part, and dual numbers carry
 //! that branch's derivative, so Jacobians are exact through stick/slip transitions and load

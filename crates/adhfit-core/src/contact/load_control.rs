@@ -1,5 +1,5 @@
-//! The normal state of a contact under load control (docs/model.md §10 "Normal state"): the overlap h
-//! a held normal load set point F_N* gives, with the history of the contact (the running
+//! The normal state of a contact under load control (docs/model.md §10 "Normal state"): the overlap
+//! h a held normal load set point F_N* gives, with the history of the contact (the running
 //! maximum overlap h_U). Only branches with dF_N/dh > 0 can be held: the loading branch (eq. 3)
 //! and the AD unloading branch (eq. 8); the approach and detachment branches snap.
 //!
@@ -60,8 +60,8 @@ impl fmt::Display for Unholdable {
     }
 }
 
-/// The load history of one contact under load control (docs/model.md §10): fresh, then each set point
-/// in turn. A load above the running maximum (or the first) loads the contact to a new h_U; a
+/// The load history of one contact under load control (docs/model.md §10): fresh, then each set
+/// point in turn. A load above the running maximum (or the first) loads the contact to a new h_U; a
 /// lowered load follows the AD unloading branch of the current h_U, or for AnD the loading curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoadControl<T> {

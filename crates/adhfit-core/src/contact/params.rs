@@ -74,8 +74,8 @@ impl<T: Real> Params<T> {
 }
 
 impl Params<f64> {
-    /// The reference case of docs/model.md §8: silica sphere, R = 0.6 µm, ρ = 2201 kg/m³ on a silica
-    /// plane (E = 75 GPa, ν = 0.17), µ = 0.3, a_F0 = 0.336 nm, F_L = 5 nN, W = 0.5 fJ,
+    /// The reference case of docs/model.md §8: silica sphere, R = 0.6 µm, ρ = 2201 kg/m³ on a
+    /// silica plane (E = 75 GPa, ν = 0.17), µ = 0.3, a_F0 = 0.336 nm, F_L = 5 nN, W = 0.5 fJ,
     /// G_eff = 5.838 GPa, I = (2/5) m R².
     pub fn reference_case() -> Self {
         let r: f64 = 0.6e-6;

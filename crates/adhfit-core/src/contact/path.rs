@@ -1,5 +1,5 @@
 //! Quasi-static force along a measured overlap path (docs/model.md §9): an AFM approach/retract
-//! curve needs no time integration, only the branch law of §3 evaluated with the history of the
+//! curve needs no time integration, only the branch law of §4 evaluated with the history of the
 //! path (the maximum overlap h_U reached so far, whether contact has happened).
 
 use crate::contact::model::NormalModel;
@@ -8,9 +8,9 @@ use crate::contact::params::Params;
 use crate::real::Real;
 
 /// Force F_N [N] at each overlap of the path `h` [m], in path order. Outside the range
-/// (h ≤ −a_F0) the force is 0; the branch follows docs/model.md §4: approach until the first contact,
-/// loading at the running maximum, unloading below it (reloading follows the unloading curve
-/// back up), detachment after contact ends; leaving the range ends the cycle.
+/// (h ≤ −a_F0) the force is 0; the branch follows docs/model.md §4: approach until the first
+/// contact, loading at the running maximum, unloading below it (reloading follows the unloading
+/// curve back up), detachment after contact ends; leaving the range ends the cycle.
 pub fn path_force<T: Real>(p: &Params<T>, model: NormalModel, h: &[T]) -> Vec<T> {
     let mut out = Vec::with_capacity(h.len());
     path_force_into(p, model, h.iter().copied(), &mut out);

@@ -332,7 +332,8 @@ impl ProbeSample {
         }
     }
 
-    /// E* [Pa] for a sample modulus `e` [Pa]: 1/E* = (1 − ν²)/E + (1 − ν_p²)/E_p (docs/model.md §3).
+    /// E* [Pa] for a sample modulus `e` [Pa]: 1/E* = (1 − ν²)/E + (1 − ν_p²)/E_p
+    /// (docs/model.md §3).
     pub fn effective_modulus(&self, e: f64) -> f64 {
         effective_modulus_with(e, self.sample_poisson, self.probe_compliance())
     }

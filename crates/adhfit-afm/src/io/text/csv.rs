@@ -8,7 +8,7 @@
 //! rows contiguous, a change of the value starting the next (what `adhfit convert` writes;
 //! other columns, such as its `time_s` and `height_measured_m`, are not read). Names and units
 //! are case-insensitive. Metadata comments (`# spring_constant_n_m = K`, `# curve N: …`; see
-//! the README's force-curve files section) give each curve's spring constant, sensitivity,
+//! docs/reference/formats.md, force-curve files) give each curve's spring constant, sensitivity,
 //! position, grid index and imaging mode. This is the generic text table: it reads any text
 //! that no more specific format claims.
 

@@ -12,8 +12,8 @@ use crate::quantity::Quantity;
 /// only from below (a clip of the loop's noisy extremes fits as well as any larger F_c).
 pub(crate) const MIN_SLIDING: usize = 10;
 
-/// What lateral records cannot tell (docs/model.md §10 "What the data determine"): G_eff from a free
-/// k_lat at one load, and AD1 from AD2 on the loading branch.
+/// What lateral records cannot tell (docs/model.md §10 "What the data determine"): G_eff from a
+/// free k_lat at one load, and AD1 from AD2 on the loading branch.
 pub(super) fn lateral(obj: &Objective, report: &Evidence<'_>, w: &mut Findings) {
     let records: Vec<_> = (obj.experiments.iter())
         .filter_map(|e| e.lateral())
