@@ -1,6 +1,6 @@
 //! `adhfit synth --lateral-loads`: lateral records in the contract's CSV layout whose steady
-//! loops have docs/model.md §10's closed forms (plateaus ±F_c, friction work 4 F_c (A −
-//! F_c/k_eff)).
+//! loops have docs/model.md §10's closed forms (plateaus ±F_c, friction work
+//! 4 F_c (A − F_c/k_eff)).
 
 use std::collections::BTreeMap;
 
@@ -70,8 +70,8 @@ fn synthetic_lateral_records_follow_the_closed_form_loop() {
         records.keys().copied().collect::<Vec<_>>(),
         [(0, 0), (1, 1)]
     );
-    // The paper's silica (docs/model.md §8): R = 0.6 µm, E* = 38.616 GPa, G_eff = 5.838 GPa, µ =
-    // 0.3, F_L = 5 nN. On the loading branch h = ((F_N + F_L)/K)^{2/3}, K = (4/3) E* sqrt(R);
+    // The paper's silica (docs/model.md §8): R = 0.6 µm, E* = 38.616 GPa, G_eff = 5.838 GPa,
+    // µ = 0.3, F_L = 5 nN. On the loading branch h = ((F_N + F_L)/K)^{2/3}, K = (4/3) E* sqrt(R);
     // k_T = 8 G_eff sqrt(R h); AD2's limit F_c = µ (F_N + F_L).
     let (r, e_star, g, mu, f_l): (f64, f64, f64, f64, f64) = (0.6e-6, 38.616e9, 5.838e9, 0.3, 5e-9);
     for (load, samples) in records.values() {

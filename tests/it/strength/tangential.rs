@@ -1,7 +1,7 @@
 //! The tangential figures of the reference impact (docs/model.md §8) checked two ways that do not
 //! go through the library's laws or integrator: against the paper's printed values, and against
-//! a deliberately simple fixed-step integrator written here from the equations (docs/model.md
-//! §4–6): semi-implicit Euler with a tiny step, no event location, the normal law of
+//! a deliberately simple fixed-step integrator written here from the equations
+//! (docs/model.md §4–6): semi-implicit Euler with a tiny step, no event location, the normal law of
 //! [`super::independent::Law`], the incremental tangential spring k_T = 8 G_eff sqrt(R h)
 //! (eq. 13) with a return mapping onto µ |F_eff| (eqs. 16–18).
 

@@ -7,7 +7,7 @@
 //!
 //! The paper's attraction maps onto Tabor's quantities as follows (stated in every report):
 //! - **W_a = F_L / (2π R)**: the work of adhesion from the DMT pull-off F_L = 2π R W_a
-//! (docs/model.md   §3: F_L = 4π γ R with W_a = 2γ);
+//!   (docs/model.md §3: F_L = 4π γ R with W_a = 2γ);
 //! - **z₀ = a_F0**: the equilibrium separation, which docs/model.md §3 identifies with the adhesion
 //!   distance ("range of the attraction, separation of force equilibrium").
 
