@@ -41,7 +41,12 @@ const ORDERS: &[Order] = &[
     Order {
         src: "crates/adhfit-core/src",
         folder: "",
-        groups: &[&["real.rs", "error.rs", "si.rs"], &["contact"], &["impact"]],
+        groups: &[
+            &["real.rs", "error.rs", "si.rs"],
+            &["contact"],
+            &["impact"],
+            &["dem"],
+        ],
     },
     Order {
         src: "crates/adhfit-afm/src",

@@ -23,7 +23,10 @@ pub use normal::{
     normal_force, Branch,
 };
 pub use params::Params;
-pub use tangential::{friction_limit, return_map, tangential_stiffness, Effective, ReturnMap};
+pub use tangential::{
+    coulomb, friction_limit, return_map, tangential_stiffness, Coulomb, Effective, ReturnMap,
+    Tangent,
+};
 
 // The face: what users outside this module need.
 pub use params::{

@@ -1,5 +1,6 @@
 //! Normal force laws (MODEL.md §3, eqs. 1–9). Sign: positive = repulsive, h = overlap.
 
+use crate::contact::model::NormalModel;
 use crate::contact::params::Params;
 use crate::real::{c, Real};
 
@@ -90,6 +91,31 @@ impl<T: Real> Branch<T> {
             },
             Branch::Detachment { f_d0 } => Branch::Detachment { f_d0: f(f_d0) },
         }
+    }
+
+    /// The unloading branch that starts at the maximum overlap `h_u` of a cycle (MODEL.md §3):
+    /// F_d0 from eq. 7 for AD, 0 for AnD.
+    pub fn unloading(model: NormalModel, p: &Params<T>, h_u: T) -> Self {
+        let f_d0 = match model {
+            NormalModel::AD => dissipation_amplitude(p.w, p.a_f0, h_u),
+            NormalModel::AnD => T::zero(),
+        };
+        Branch::Unloading { h_u, f_d0 }
+    }
+
+    /// The hysteresis amplitude F_d0 [N] this branch carries (0 on approach and loading).
+    pub fn f_d0(&self) -> T {
+        match *self {
+            Branch::Unloading { f_d0, .. } | Branch::Detachment { f_d0 } => f_d0,
+            Branch::Approach | Branch::Loading => T::zero(),
+        }
+    }
+
+    /// The detachment branch entered when a contact on this branch ends (h falls through 0):
+    /// it keeps the cycle's F_d0 (0 where the contact never unloaded: AnD, or a loading branch
+    /// left within one step of a fixed-step integrator).
+    pub fn detached(&self) -> Self {
+        Branch::Detachment { f_d0: self.f_d0() }
     }
 
     /// Short name for traces: `approach`, `loading`, `unloading`, `detachment`.

@@ -1,10 +1,7 @@
 //! Forces and equations of motion of a scene in a given mode (MODEL.md §5):
 //! m ḧ = −F_N, m ẍ = F_T, I ω̇ = −R F_T, plus the tangential spring and the work integrals.
 
-use crate::contact::{
-    dissipation_force, friction_limit, hertz, hertz_slope, normal_force, tangential_stiffness,
-    Branch, Effective,
-};
+use crate::contact::{coulomb, normal_force, tangential_stiffness};
 use crate::impact::scene::Scene;
 use crate::impact::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
 use crate::real::Real;
@@ -78,27 +75,11 @@ impl<T: Real> Scene<T> {
         let Some(stick) = mode.stick else {
             return f;
         };
-        let f_h = Effective {
-            force: hertz(p.e_star, p.r_eff, h),
-            slope: hertz_slope(p.e_star, p.r_eff, h),
-        };
-        let f_d = match mode.branch {
-            Branch::Unloading { h_u, f_d0 } if h_u.re() > 0.0 => Effective {
-                force: dissipation_force(f_d0, h_u, h),
-                slope: -f_d0 / h_u,
-            },
-            _ => Effective {
-                force: zero,
-                slope: zero,
-            },
-        };
-        let eff = friction_limit(self.model.limit, f_h, f_d, p.f_l);
-        f.f_eff = eff.force;
-        f.f_eff_slope = eff.slope;
-        if eff.force.re() > 0.0 {
-            f.f_crit = p.mu * eff.force;
-            f.f_crit_slope = p.mu * eff.slope;
-        }
+        let lim = coulomb(p, self.model.limit, &mode.branch, h);
+        f.f_eff = lim.effective.force;
+        f.f_eff_slope = lim.effective.slope;
+        f.f_crit = lim.f_crit;
+        f.f_crit_slope = lim.f_crit_slope;
         f.k_t = tangential_stiffness(p.g_eff, p.r_eff, h);
         if f.f_crit_slope.re() != 0.0 && f.k_t.re() > 0.0 {
             f.slip_ratio = f.f_crit_slope / f.k_t;

@@ -3,7 +3,7 @@
 //! stuck verdict at a maximum overlap, stick/slip changes) and says whether the run goes on,
 //! and [`decide_stick`] chooses the tangential mode a contact starts in.
 
-use crate::contact::{dissipation_amplitude, outgoing_potential, Branch, NormalModel};
+use crate::contact::{outgoing_potential, Branch};
 use crate::impact::dynamics::Forces;
 use crate::impact::event::EventKind;
 use crate::impact::options::Options;
@@ -63,11 +63,8 @@ pub(super) fn transition<T: Real>(
         }
         EventKind::MaxOverlap => {
             let h_u = y[H];
-            let f_d0 = match scene.model.normal {
-                NormalModel::AD => dissipation_amplitude(p.w, p.a_f0, h_u),
-                NormalModel::AnD => T::zero(),
-            };
-            mode.branch = Branch::Unloading { h_u, f_d0 };
+            mode.branch = Branch::unloading(scene.model.normal, p, h_u);
+            let f_d0 = mode.branch.f_d0();
             // Normal motion is autonomous: at rest at h_U, the particle leaves the range iff the
             // outgoing potential there is positive.
             let u_top = outgoing_potential(p, h_u, f_d0, h_u).re();
@@ -84,11 +81,7 @@ pub(super) fn transition<T: Real>(
         }
         EventKind::Reload => mode.branch = Branch::Loading,
         EventKind::ContactEnd => {
-            let f_d0 = match mode.branch {
-                Branch::Unloading { f_d0, .. } => f_d0,
-                _ => T::zero(),
-            };
-            mode.branch = Branch::Detachment { f_d0 };
+            mode.branch = mode.branch.detached();
             mode.stick = None;
             y[FT] = T::zero();
         }
