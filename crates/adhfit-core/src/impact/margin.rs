@@ -14,7 +14,8 @@ use crate::contact::{outgoing_potential, Branch};
 use crate::error::{Error, Result, SimulationFailure};
 use crate::impact::outcome::{Status, Work};
 #[cfg(feature = "dual")]
-use crate::impact::scene::{lift_start, Scene, Start};
+use crate::impact::scene::lift_start;
+use crate::impact::scene::{Scene, Start};
 use crate::impact::{integrate, Options};
 use crate::real::Real;
 #[cfg(feature = "dual")]
