@@ -26,8 +26,9 @@ struct Order {
 }
 
 /// The source folders of the crates (library crates, the CLI, the Python bindings).
-const CRATES: [&str; 7] = [
+const CRATES: [&str; 8] = [
     "crates/adhfit-core/src",
+    "crates/adhfit-capi/src",
     "crates/adhfit-afm/src",
     "crates/adhfit-fit/src",
     "crates/adhfit-plot/src",
