@@ -2,7 +2,7 @@
 # Builds plugins/lammps/build/adhfit_lammps.so against the LAMMPS of a virtual environment
 # with the lammps[mpi] wheel, and prints its path.
 #
-#   bash plugins/lammps/build.sh [VENV]      (default: target/ci-venv, the one .ci/run makes)
+#   bash plugins/lammps/build.sh [VENV]   (default: target/ci-env/venv, the one .ci/run makes)
 #
 # The Rust side is crates/adhfit-capi alone (so adhfit-core is built without dual numbers),
 # in its own target folder, linked statically; the C++ side is compiled with the wheel's
@@ -10,7 +10,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-venv="${1:-$root/target/ci-venv}"
+venv="${1:-$root/target/ci-env/venv}"
 py="$venv/bin/python"
 [ -x "$py" ] || { echo "build.sh: no Python in $venv (give the virtual environment with lammps[mpi])" >&2; exit 2; }
 lmpdir="$("$py" -c 'import lammps, os; print(os.path.dirname(lammps.__file__))')"
