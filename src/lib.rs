@@ -44,6 +44,9 @@ enum Command {
     Info(cli::info::InfoArgs),
     /// Write a file's curves as CSV that adhfit reads back (time, heights, force, tip).
     Convert(cli::convert::ConvertArgs),
+    /// Hand a calibration to a DEM engine: LAMMPS input for the exact law (plugins/lammps)
+    /// with the nearest built-in models, or the nearest LIGGGHTS/Yade models at a load.
+    Export(Box<cli::export::ExportArgs>),
 }
 
 /// Runs the command line of this process and returns its exit code.
@@ -57,6 +60,7 @@ pub fn run() -> ExitCode {
         Command::Bench(a) => cli::bench::run_bench(a, cli.force),
         Command::Info(a) => cli::info::run_info(a),
         Command::Convert(a) => cli::convert::run_convert(a, cli.force),
+        Command::Export(a) => cli::export::run_export(*a, cli.force),
     };
     match run {
         Ok(code) => code,

@@ -11,6 +11,7 @@ pub(crate) mod bench;
 pub(crate) mod convert;
 pub(crate) mod critical;
 pub(crate) mod exit;
+pub(crate) mod export;
 pub(crate) mod fit;
 pub(crate) mod fit_args;
 pub(crate) mod fit_plan;

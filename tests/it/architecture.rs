@@ -100,6 +100,7 @@ const ORDERS: &[Order] = &[
             &["judge"],
             &["report"],
             &["run"],
+            &["export"],
         ],
     },
     Order {

@@ -9,6 +9,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 mod experiment;
+mod export;
 mod judge;
 mod model;
 mod objective;
@@ -20,6 +21,10 @@ mod run;
 mod solve;
 
 pub use experiment::{Experiment, Kind, Measured, Observable};
+pub use export::{
+    lammps_files, nearest_files, sample_files, Calibration, Engine, ExportMode, ExportedFile,
+    Spread,
+};
 pub use judge::Verdict;
 pub use model::FitModel;
 pub use objective::Objective;
