@@ -11,6 +11,7 @@ mod common;
 mod contact_point;
 mod convergence;
 mod critical;
+mod export;
 mod figures;
 mod fit;
 mod fit_defects;

@@ -62,11 +62,12 @@ fn linear(p: &Params<f64>, load: f64) -> Result<Linear> {
 
 /// The linear model's loss and pull-off at another load, against the AD law's.
 fn errors(p: &Params<f64>, m: &Linear, load: f64) -> String {
-    let h = overlap_at(p, load);
-    let f = m.k1 * h;
-    let loss = 0.5 * f * h * (1.0 - m.k1 / m.k2);
-    let pull = m.kc * h * (1.0 - m.k1 / m.k2);
-    let pull_ad = p.f_l + 2.0 * p.w / (p.a_f0 + h);
+    // The linear model reaches δ = (F_N + F_L)/k1; the AD law h_U from Hertz.
+    let f = load + p.f_l;
+    let delta = f / m.k1;
+    let loss = 0.5 * f * delta * (1.0 - m.k1 / m.k2);
+    let pull = m.kc * delta * (1.0 - m.k1 / m.k2);
+    let pull_ad = p.f_l + 2.0 * p.w / (p.a_f0 + overlap_at(p, load));
     format!(
         "#   at {load:.4e} N: loss {loss:.4e} J (AD law: W = {:.4e} J, {:+.1}%), pull-off {pull:.4e} N \
          (AD law: {pull_ad:.4e} N, {:+.1}%)\n",
