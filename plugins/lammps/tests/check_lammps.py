@@ -163,6 +163,7 @@ def main():
     check("critical velocity", rel(v_found, v_closed) <= 1e-3,
           f"{v_found:.6f} vs sqrt(2W/m_eff) = {v_closed:.6f}")
     mappings(lmp, adhfit, pair)
+    user_path(lmp, adhfit, tmp)
     print(f"LAMMPS checks: {time.time() - start:.0f} s")
     print(f"{len(PASSED)} passed, {len(FAILED)} failed")
     return 1 if FAILED else 0
@@ -192,6 +193,27 @@ def mappings(lmp, adhfit, pair_path):
         check(f"jkr mapping (gamma from W) at {v} m/s: e_N of the AD law",
               abs(got["e_n"] - ref["rebound"]["e_n"]) <= 1e-3,
               f"jkr {got['e_n']:.5f}, AD {ref['rebound']['e_n']:.5f}")
+
+
+def user_path(lmp, adhfit, tmp):
+    """fit -> export -> lmp -in: the shipped curves fitted, the report exported with the
+    scenario, and LAMMPS running the exported self-check, whose e_N must be adhfit's."""
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(
+        os.path.abspath(__file__)))))
+    sc = os.path.join(root, "data/scenarios/paper_silica.toml")
+    curves = [os.path.join(root, f"data/curves/silica_{x}.csv") for x in ["0.5uN", "1uN", "2uN"]]
+    fit = os.path.join(tmp, "fit.json")
+    subprocess.run([adhfit, "fit", *curves, "--scenario", sc, "--free", "a_F0,F_L,k_H,E_star",
+                    "--output", fit], check=True, capture_output=True)
+    out = os.path.join(tmp, "export")
+    subprocess.run([adhfit, "export", "lammps", fit, "--scenario", sc, "--output", out,
+                    "--samples", "2", "--seed", "3"], check=True, capture_output=True)
+    text = open(os.path.join(out, "in.check")).read()
+    log = lmp.run(f"variable adhfit_plugin index {lmp.plugin}\n" + text, cwd=out)
+    expect = float(log.split("adhfit expects e_N = ")[1].split()[0])
+    got = float(log.split("LAMMPS gives   e_N = ")[1].split()[0])
+    check("fit -> export -> lmp -in in.check", abs(got - expect) <= 2e-3,
+          f"LAMMPS e_N {got:.6f}, adhfit {expect:.6f}")
 
 
 if __name__ == "__main__":

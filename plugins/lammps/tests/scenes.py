@@ -31,8 +31,8 @@ class Lammps:
     """How to run lmp: the virtual environment and the plugin."""
 
     def __init__(self, venv, plugin):
-        self.venv = venv
-        self.plugin = plugin
+        self.venv = os.path.abspath(venv)
+        self.plugin = os.path.abspath(plugin)
         self.env = dict(os.environ)
         lib = os.path.join(venv, "lib")
         self.env["LD_LIBRARY_PATH"] = lib + ":" + self.env.get("LD_LIBRARY_PATH", "")
