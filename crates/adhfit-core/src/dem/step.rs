@@ -158,7 +158,7 @@ pub fn contact_step<T: Real>(
     if h_prev.re() <= edge.re() {
         // Entering the range this step: the force acts from the crossing on, so the sample
         // carries the impulse of (t_n − t*) + dt/2 instead of a whole step.
-        f_n = f_n * ((h - edge) / (h - h_prev) + 0.5);
+        f_n *= (h - edge) / (h - h_prev) + 0.5;
     }
     let hysteresis_loss = (hysteresis_force(p, &branch, h) + hysteresis_force(p, &branch, h_prev))
         * 0.5

@@ -243,7 +243,7 @@ fn the_flat_state_round_trips_and_refuses_bad_codes() {
 #[test]
 fn the_step_carries_derivatives() {
     // d F_N / d E* through contact_step equals a central difference.
-    use num_dual::{Dual64, DualNum};
+    use num_dual::Dual64;
     let p = Params::reference_case();
     let s = ContactState {
         branch: Branch::Unloading {

@@ -54,8 +54,8 @@ fn law_args(p: &Params<f64>, m: Model) -> String {
     )
 }
 
-/// The include file of one parameter set (also the samples' files).
-pub(crate) fn include_file(cal: &Calibration, mode: ExportMode, title: &str) -> String {
+/// The include file's opening comments: the source, the parameters with the fit's errors.
+fn header(cal: &Calibration, title: &str) -> String {
     let p = &cal.scene.params;
     let m = cal.scene.model;
     let mut s = String::new();
@@ -96,6 +96,14 @@ pub(crate) fn include_file(cal: &Calibration, mode: ExportMode, title: &str) -> 
         }
     }
     let _ = writeln!(s, "#   model = {}", model_name(m));
+    s
+}
+
+/// The include file of one parameter set (also the samples' files).
+pub(crate) fn include_file(cal: &Calibration, mode: ExportMode, title: &str) -> String {
+    let p = &cal.scene.params;
+    let m = cal.scene.model;
+    let mut s = header(cal, title);
     let skin = p.a_f0.max(0.1 * cal.radius);
     let cut = 2.0 * cal.radius + p.a_f0;
     let (t_c, v) = (cal.contact_time(), cal.v_max());

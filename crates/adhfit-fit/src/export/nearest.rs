@@ -42,7 +42,7 @@ fn linear(p: &Params<f64>, load: f64) -> Result<Linear> {
     let k1 = f / h_u;
     // Loop loss of the linear model: ½ F h_U (1 − k1/k2) = W.
     let frac = 2.0 * p.w / (f * h_u);
-    if !(frac < 1.0) {
+    if frac.is_nan() || frac >= 1.0 {
         return Err(Error::setting(
             "--load",
             format!(
