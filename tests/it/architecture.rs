@@ -26,8 +26,9 @@ struct Order {
 }
 
 /// The source folders of the crates (library crates, the CLI, the Python bindings).
-const CRATES: [&str; 7] = [
+const CRATES: [&str; 8] = [
     "crates/adhfit-core/src",
+    "crates/adhfit-capi/src",
     "crates/adhfit-afm/src",
     "crates/adhfit-fit/src",
     "crates/adhfit-plot/src",
@@ -41,7 +42,12 @@ const ORDERS: &[Order] = &[
     Order {
         src: "crates/adhfit-core/src",
         folder: "",
-        groups: &[&["real.rs", "error.rs", "si.rs"], &["contact"], &["impact"]],
+        groups: &[
+            &["real.rs", "error.rs", "si.rs"],
+            &["contact"],
+            &["impact"],
+            &["dem"],
+        ],
     },
     Order {
         src: "crates/adhfit-afm/src",
@@ -94,6 +100,7 @@ const ORDERS: &[Order] = &[
             &["judge"],
             &["report"],
             &["run"],
+            &["export"],
         ],
     },
     Order {

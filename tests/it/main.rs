@@ -12,6 +12,7 @@ mod contact_point;
 mod convergence;
 mod critical;
 mod doc_commands;
+mod export;
 mod figures;
 mod fit;
 mod fit_defects;
