@@ -203,7 +203,7 @@ impl Report {
         if !self.impact.is_empty() || !self.failures.is_empty() {
             let _ = writeln!(
                 s,
-                "\nReference oblique impact of MODEL.md §6 (AD2 and the others); error = largest \
+                "\nReference oblique impact of docs/model.md §8 (AD2 and the others); error = largest \
                  relative deviation of the rebound v_N, v_T, ω and of t_L, t_U, t_A from dopri5 \
                  at tolerance 1e-13; time = median wall time per impact on one core.\n"
             );

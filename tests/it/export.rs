@@ -52,7 +52,7 @@ fn a_scenario_gives_the_include_file_and_the_check() {
     assert!(inc.contains("pair_coeff * * 3.861600247142416e10 5.838e9 0.3 3.36e-10 5e-9 5e-16 AD1"));
     assert!(inc.contains("fix adhfit_wall all adhfit/wall zlo 0.0"));
     assert!(inc.contains("# pair_coeff * * dmt") && inc.contains("# pair_coeff * * jkr"));
-    // The time-step rule from the Hertz contact time (MODEL.md §6: 3.8631 ns at 1 m/s; the
+    // The time-step rule from the Hertz contact time (docs/model.md §8: 3.8631 ns at 1 m/s; the
     // arrival speed is a little higher), against a_F0/(5 v) = 67 ps.
     let dt: f64 = value_after(&inc, "timestep ").parse().unwrap();
     let t_c: f64 = 2.9432 * 1.31255e-9;

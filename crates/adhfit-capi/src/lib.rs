@@ -7,7 +7,7 @@
 //! by [`adhfit_error_message`]). The header `include/adhfit.h` is generated from this file by
 //! cbindgen (`tests/header.rs` fails when it is not current).
 //!
-//! Units are SI throughout, signs as in MODEL.md: h > 0 is an overlap, a positive normal force
+//! Units are SI throughout, signs as in docs/model.md: h > 0 is an overlap, a positive normal force
 //! is repulsive, the normal points from body j to body i and forces are those on body i.
 //!
 //! The crate links adhfit-core without its feature `dual`, so its whole tree is under

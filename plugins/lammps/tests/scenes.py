@@ -6,7 +6,7 @@ import math
 import os
 import subprocess
 
-# The reference silica case (MODEL.md §6), SI.
+# The reference silica case (docs/model.md §8), SI.
 R = 0.6e-6
 RHO = 2201.0
 E, NU = 75e9, 0.17

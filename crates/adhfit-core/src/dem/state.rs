@@ -13,7 +13,7 @@ pub const STATE_LEN: usize = 6;
 /// unloading, detachment.
 pub const BRANCH_CODES: [&str; 4] = ["approach", "loading", "unloading", "detachment"];
 
-/// One contact's history: the normal branch with its h_U and F_d0 (MODEL.md §3) and the
+/// One contact's history: the normal branch with its h_U and F_d0 (docs/model.md §4) and the
 /// tangential spring force F_T [N] on body i, a vector in the tangent plane of the last step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactState<T> {

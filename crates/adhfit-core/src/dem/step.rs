@@ -1,5 +1,5 @@
 //! One contact, one fixed step: [`contact_step`]. The branch transitions are taken when the
-//! step crosses them (MODEL.md §3: contact start at h = 0, the maximum overlap when h turns,
+//! step crosses them (docs/model.md §4: contact start at h = 0, the maximum overlap when h turns,
 //! reloading above h_U, contact end at h = 0, the cut-off at h = −a_F0); the tangential spring
 //! is rotated into the current tangent plane, loaded incrementally with the mean stiffness of
 //! the step (as the planar velocity-Verlet step does) and mapped back to the Coulomb limit.
@@ -25,7 +25,7 @@ pub struct ContactInput<T> {
     pub normal: Vec3<T>,
     /// The time step dt [s] (> 0).
     pub dt: T,
-    /// Torque arm of body i [m]: its radius (the paper's lever R, MODEL.md §1).
+    /// Torque arm of body i [m]: its radius (the paper's lever R, docs/model.md §2).
     pub arm_i: T,
     /// Torque arm of body j [m] (0 for a wall).
     pub arm_j: T,
@@ -54,7 +54,7 @@ pub struct ContactOutput<T> {
     pub hysteresis_loss: T,
     /// Energy the tangential force took from the relative motion in this step [J]:
     /// −½ (F_T,old + F_T,new) · v_t dt (slip, and the work of the incremental spring of
-    /// varying stiffness); summed over a contact, the friction work of MODEL.md §4.
+    /// varying stiffness); summed over a contact, the friction work of docs/model.md §5.
     pub friction_loss: T,
     /// Normal kinetic energy ½ m_eff ḣ² plus the potential of the way out to the range edge
     /// on the current branch [J]: < 0 where the pair, left to itself, cannot separate (stuck).
@@ -114,7 +114,7 @@ fn hysteresis_force<T: Real>(p: &Params<T>, b: &Branch<T>, h: T) -> T {
     normal_force(p, b, h) - normal_force(p, &elastic, h)
 }
 
-/// The potential of the way out to the range edge from branch `b` at h [J] (MODEL.md §3; see
+/// The potential of the way out to the range edge from branch `b` at h [J] (docs/model.md §4; see
 /// [`crate::contact::outgoing_potential`]); on loading, as if it turned at h.
 fn exit_potential<T: Real>(p: &Params<T>, model: Model, b: &Branch<T>, h: T) -> T {
     match *b {
@@ -128,7 +128,7 @@ fn exit_potential<T: Real>(p: &Params<T>, model: Model, b: &Branch<T>, h: T) -> 
     }
 }
 
-/// One step of one contact (MODEL.md §3–4) under `model`, with the pair's parameters `p`
+/// One step of one contact (docs/model.md §4–5) under `model`, with the pair's parameters `p`
 /// (`r_eff`, `m_eff`, `e_star`, `g_eff`, `mu`, `a_f0`, `f_l`, `w` are read; `inertia`,
 /// `lever` and `k_lat` are not: the engine moves the bodies, and the arms are in the input).
 ///

@@ -147,7 +147,7 @@ impl Calibration {
         self.scene.arrival_speed(&self.start)
     }
 
-    /// The Hertz contact time t_c at [`Calibration::v_max`] [s] (MODEL.md §6).
+    /// The Hertz contact time t_c at [`Calibration::v_max`] [s] (docs/model.md §8).
     pub fn contact_time(&self) -> f64 {
         self.scene.params.hertz_contact_time(self.v_max())
     }

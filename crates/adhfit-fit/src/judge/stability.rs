@@ -51,7 +51,7 @@ pub(crate) fn depth_stability(obj: &Objective, k: usize, u: &[f64]) -> Option<De
     let deepest = depth.iter().copied().fold(0.0, f64::max);
     let to = 0.5 * deepest;
     let shallow_contact = depth.iter().filter(|&&d| d > 0.0 && d <= to).count();
-    if !(deepest > 0.0) || shallow_contact < MIN_IN_CONTACT {
+    if deepest <= 0.0 || deepest.is_nan() || shallow_contact < MIN_IN_CONTACT {
         return None;
     }
     // This curve's rows down to `to`.
