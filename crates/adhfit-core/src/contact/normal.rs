@@ -93,8 +93,8 @@ impl<T: Real> Branch<T> {
         }
     }
 
-    /// The unloading branch that starts at the maximum overlap `h_u` of a cycle (docs/model.md §4):
-    /// F_d0 from eq. 7 for AD, 0 for AnD.
+    /// The unloading branch that starts at the maximum overlap `h_u` of a cycle
+    /// (docs/model.md §4): F_d0 from eq. 7 for AD, 0 for AnD.
     pub fn unloading(model: NormalModel, p: &Params<T>, h_u: T) -> Self {
         let f_d0 = match model {
             NormalModel::AD => dissipation_amplitude(p.w, p.a_f0, h_u),

@@ -57,9 +57,9 @@ pub struct Coulomb<T> {
     pub f_crit_slope: T,
 }
 
-/// The Coulomb limit of `limit` on normal branch `b` at overlap h (docs/model.md §5): F_eff from the
-/// Hertz force and the hysteresis force of the branch (eq. 8 on unloading, else 0), then
-/// F_T,crit = µ max(F_eff, 0).
+/// The Coulomb limit of `limit` on normal branch `b` at overlap h (docs/model.md §5): F_eff
+/// from the Hertz force and the hysteresis force of the branch (eq. 8 on unloading, else 0),
+/// then F_T,crit = µ max(F_eff, 0).
 #[inline]
 pub fn coulomb<T: Real>(p: &Params<T>, limit: FrictionLimit, b: &Branch<T>, h: T) -> Coulomb<T> {
     let zero = T::zero();

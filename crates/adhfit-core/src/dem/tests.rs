@@ -109,7 +109,8 @@ fn run(p: &Params<f64>, model: Model, mut i: Body, mut j: Body, wall: bool, dt: 
     panic!("the pair did not separate");
 }
 
-/// The reference sphere (docs/model.md §8) at the range edge above a wall, moving at (v_t, −v_n).
+/// The reference sphere (docs/model.md §8) at the range edge above a wall, moving at
+/// (v_t, −v_n).
 fn sphere_on_wall(p: &Params<f64>, v_n: f64, v_t: f64) -> (Body, Body) {
     let i = Body {
         x: [0.0, 0.0, p.lever + p.a_f0 * (1.0 - 1e-12)],
