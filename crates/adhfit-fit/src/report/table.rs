@@ -70,22 +70,27 @@ fn model_selection(r: &FitReport, s: &mut String) {
     if let Some(sel) = &r.model_selection {
         let _ = writeln!(
             s,
-            "model selection ({}: χ²_eff + k ln n_eff, smallest wins):",
+            "model selection ({}: χ²_eff + k ln n_eff; the smallest among the good candidates, \
+             implausible ones excluded):",
             sel.criterion.to_uppercase()
         );
         for c in &sel.candidates {
             let d = c
                 .delta_bic
                 .map_or("not eligible".into(), |d| format!("ΔBIC {d:.1}"));
+            // The kind of exclusion only ("implausible"); the whole reason is in the report.
+            let status = match &c.excluded {
+                Some(why) => format!("excluded: {}", why.split(':').next().unwrap_or(why)),
+                None => c.status.name().to_string(),
+            };
             let _ = writeln!(
                 s,
-                "  {:<6} {:<28} χ²_eff {:>12.4e}  k {:>3}  BIC {:>12.4e}  {d}, {}{}",
+                "  {:<6} {:<28} χ²_eff {:>12.4e}  k {:>3}  BIC {:>12.4e}  {d}, {status}{}",
                 c.model,
                 c.free.join(","),
                 c.chi2,
                 c.parameters,
                 c.bic,
-                c.status.name(),
                 if c.chosen { "  ← chosen" } else { "" }
             );
         }
