@@ -40,7 +40,8 @@ enum Command {
     Synth(cli::synth::SynthArgs),
     /// Work–precision report: error against cost for every method and setting, targets.
     Bench(cli::bench::BenchArgs),
-    /// The curves of a file with their metadata (calibration, position, segments).
+    /// The curves of a file with their metadata (calibration, position, segments), checking
+    /// that each curve's data are there (exit 2 if a channel is missing or truncated).
     Info(cli::info::InfoArgs),
     /// Write a file's curves as CSV that adhfit reads back (time, heights, force, tip).
     Convert(cli::convert::ConvertArgs),

@@ -1,13 +1,15 @@
 //! `adhfit fit --batch`: every curve fitted on its own, in parallel, with a progress bar on a
 //! terminal; one summary row per curve; a failed curve is reported and the batch goes on. A
 //! directory stands for the files in it that a curve format recognises; the others are
-//! reported as skipped on stderr, a line each, and counted in the table's last line (the JSON
-//! and the summary CSV keep a row per curve).
+//! reported as skipped on stderr, a line each (not with `--quiet`), and counted in the table's
+//! last line (the JSON and the summary CSV keep a row per curve). An input that does not
+//! exist is a usage error before anything is fitted or written.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use adhfit::fit::{fit_batch_shard, BatchRow, Prepared, Progress, Shard, Status, Verdict};
+use adhfit::io::{curve_files, CurveFiles, Skipped};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -18,68 +20,18 @@ use crate::cli::map::{
 };
 use crate::cli::output::{check_outputs, write_atomic};
 
-/// A file of a directory that is not a curve file, and why.
-pub(crate) struct Skipped {
-    /// The file.
-    pub file: PathBuf,
-    /// Why it is not a curve file.
-    pub reason: String,
-}
-
-/// The files of a batch or joint fit: the curve files, and the files of directories that are
-/// not curve files.
-pub(crate) struct Expanded {
-    /// Files as given, and the curve files of each directory (sorted, not recursive).
-    pub files: Vec<PathBuf>,
-    /// The files of the directories that no curve format recognises (extension, then content).
-    pub skipped: Vec<Skipped>,
-}
-
-/// The data files named by `inputs`: files as given (read whatever their name or content, so
-/// that a file that is not a curve is an error), directories expanded to the files that a
-/// registered curve format recognises ([`adhfit::io::recognise`]: extension, then
-/// the first lines); the others are listed as skipped.
-pub(crate) fn expand_all(inputs: &[PathBuf]) -> Result<Expanded> {
-    use adhfit::io::{recognise, Recognised};
-    let (mut files, mut skipped) = (Vec::new(), Vec::new());
-    for p in inputs {
-        if !p.is_dir() {
-            files.push(p.clone());
-            continue;
-        }
-        let mut entries: Vec<PathBuf> = std::fs::read_dir(p)
-            .with_context(|| format!("reading the directory {}", p.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|f| f.is_file())
-            .collect();
-        entries.sort();
-        let before = files.len();
-        for f in entries {
-            match recognise(&f)? {
-                Recognised::Curve => files.push(f),
-                Recognised::Not(reason) => skipped.push(Skipped { file: f, reason }),
-            }
-        }
-        if files.len() == before {
-            bail!(
-                "{}: no curve files (.csv, .tsv, .tab or .txt whose content a curve format \
-                 recognises)",
-                p.display()
-            );
-        }
-    }
-    Ok(Expanded { files, skipped })
-}
-
 /// The line on stderr for a skipped file.
 fn say_skipped(s: &Skipped) {
     eprintln!("skipped {}: {}", s.file.display(), s.reason);
 }
 
-/// [`expand_all`]'s files; each skipped file is reported on stderr.
-pub(crate) fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
-    let e = expand_all(inputs)?;
-    e.skipped.iter().for_each(say_skipped);
+/// The curve files of `inputs` ([`curve_files`]: files as given, directories expanded to the
+/// files a curve format recognises); each skipped file is reported on stderr unless `quiet`.
+pub(crate) fn expand(inputs: &[PathBuf], quiet: bool) -> Result<Vec<PathBuf>> {
+    let e = curve_files(inputs)?;
+    if !quiet {
+        e.skipped.iter().for_each(say_skipped);
+    }
     Ok(e.files)
 }
 
@@ -110,7 +62,7 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
         header.push(f.clone());
         header.push(format!("{f}_std_error"));
     }
-    header.extend(["rms_N", "r2"].map(String::from));
+    header.extend(["rms_n", "r2"].map(String::from));
     header.extend(PLACE.iter().chain(&BASELINE).map(|s| s.to_string()));
     header.extend(QUALITY.map(String::from));
     header.extend(["warnings", "error", "verdict", "reasons"].map(String::from));
@@ -150,6 +102,8 @@ pub(crate) struct Batch<'a> {
     pub summary: Option<&'a Path>,
     /// Directory for `map.csv` and the heat maps.
     pub map_plot: Option<&'a Path>,
+    /// The heat maps' colour scale.
+    pub map_scale: adhfit::plot::ColourScale,
     /// Threads (default: all cores).
     pub jobs: Option<usize>,
     /// The share of the batch to fit (`--shard K/N`; default all of it).
@@ -166,7 +120,7 @@ pub(crate) struct Batch<'a> {
 /// status of the worst verdict (failed 1, poor 3 or 0 with `--accept-poor`, good 0); each
 /// curve that is not good is named on stderr with its reasons.
 pub(crate) fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Result<ExitCode> {
-    let Expanded { files, skipped } = expand_all(a.inputs)?;
+    let CurveFiles { files, skipped } = curve_files(a.inputs)?;
     if files.is_empty() {
         bail!("--batch: give curve files or a directory");
     }
@@ -220,7 +174,8 @@ fn prepare_outputs(a: &Batch<'_>, files: &[PathBuf], free: &[String], force: boo
 }
 
 /// Fits `a`'s share of `files` on `--jobs` threads behind the progress bar (hidden with
-/// `--quiet`), after naming the `skipped` files on stderr: a row per curve.
+/// `--quiet`), after naming the `skipped` files on stderr (not with `--quiet`): a row per
+/// curve.
 fn fit_all(
     a: &Batch<'_>,
     plan: &Prepared<'_>,
@@ -243,7 +198,9 @@ fn fit_all(
         ProgressStyle::with_template("{bar:40} {pos}/{len} curves, {elapsed} (eta {eta}) {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    skipped.iter().for_each(say_skipped);
+    if !a.quiet {
+        skipped.iter().for_each(say_skipped);
+    }
     let bar = Bar(bar);
     let rows: Vec<BatchRow> = pool.install(|| fit_batch_shard(plan, files, a.shard, &bar));
     bar.0.finish_and_clear();
@@ -260,7 +217,7 @@ fn write_outputs(a: &Batch<'_>, rows: &[BatchRow], free: &[String]) -> Result<()
         write_atomic(p, &summary_csv(rows, free)?)?;
     }
     if let Some(dir) = a.map_plot {
-        write_map(dir, rows, free)?;
+        write_map(dir, rows, free, a.map_scale)?;
     }
     Ok(())
 }

@@ -8,6 +8,8 @@ use adhfit::io::{convert, CurveFile, ReadOptions};
 use anyhow::Result;
 use clap::Args;
 
+use crate::cli::args::{metres_per_volt, newtons_per_metre};
+
 use crate::cli::output::check_outputs;
 
 /// Arguments of `adhfit convert`.
@@ -25,10 +27,10 @@ pub(crate) struct ConvertArgs {
     #[arg(long, value_name = "N")]
     pub curve: Option<usize>,
     /// Cantilever spring constant [N/m], replacing the file's.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = newtons_per_metre)]
     pub spring_constant: Option<f64>,
     /// Deflection sensitivity [m/V], replacing the file's.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = metres_per_volt)]
     pub sensitivity: Option<f64>,
 }
 

@@ -24,7 +24,7 @@ pub(crate) fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
         return run_batch(&batch(&a)?, &prepared, force);
     }
     // A directory stands for its curve files: a joint fit over all of them.
-    let curves = prepared.read(&expand(&a.inputs)?)?;
+    let curves = prepared.read(&expand(&a.inputs, a.quiet)?)?;
     // Built before the fit to know every file it reads (an experiment file's curves too).
     let (obj, _) = prepared.objective_for(curves.clone())?;
     check_joint_outputs(&a, &obj, force)?;
@@ -56,6 +56,7 @@ fn batch(a: &FitArgs) -> Result<Batch<'_>> {
         output: a.output.as_deref(),
         summary: a.summary.as_deref(),
         map_plot: a.map_plot.as_deref(),
+        map_scale: a.map_scale.into(),
         jobs: a.jobs,
         shard: a.shard.unwrap_or_default(),
         quiet: a.quiet,

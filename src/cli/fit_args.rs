@@ -5,17 +5,20 @@
 
 use std::path::PathBuf;
 
-use adhfit::fit::{ContactPointMethod, RangeFrom, Segments, Shard};
-use adhfit::io::LateralSign;
+use adhfit::fit::{ContactPointMethod, FitPlan, RangeFrom, Segments, Shard};
+use adhfit::io::{LateralSign, ReadOptions};
 use clap::Args;
 
-use crate::cli::args::FitModelArg;
+use crate::cli::args::{
+    metres, metres_per_volt, newtons, newtons_per_metre, pascals, FitModelArg, MapScaleArg,
+};
 
 /// Arguments of `adhfit fit`.
 #[derive(Args, Clone)]
 pub(crate) struct FitArgs {
-    /// Force-curve files (CSV/TSV with unit headers, or afmformats text), or directories of
-    /// them (every .csv/.tsv/.tab/.txt): one joint fit, or one fit each with --batch.
+    /// Force-curve files (JPK, CSV/TSV with unit headers, or afmformats text), or directories
+    /// of them (every .csv/.tsv/.tab/.txt/.jpk-* file a curve format recognises): one joint
+    /// fit, or one fit each with --batch. Values on the flags are plain SI numbers (m, N, Pa).
     #[arg(value_name = "CURVE")]
     pub inputs: Vec<PathBuf>,
     /// Scenario with the fixed parameters (default: the experiment file's); for impact data
@@ -27,14 +30,15 @@ pub(crate) struct FitArgs {
     /// curves, instead of a scenario; the flags below override it.
     #[arg(long, value_name = "FILE")]
     pub probe: Option<PathBuf>,
-    /// Probe radius R [m] (paraboloid or sphere); with no probe modulus the probe is rigid.
-    #[arg(long, value_name = "R_M", allow_hyphen_values = true)]
+    /// Probe radius R [m] (paraboloid or sphere; e.g. 5e-6 for 5 µm); with no probe modulus
+    /// the probe is rigid.
+    #[arg(long, value_name = "R_M", allow_hyphen_values = true, value_parser = metres)]
     pub radius: Option<f64>,
     /// Poisson ratio ν of the sample, in (−1, 0.5] (default 0.5).
     #[arg(long, value_name = "NU", allow_hyphen_values = true)]
     pub poisson: Option<f64>,
     /// Young's modulus [Pa] of an elastic probe (with --probe-poisson).
-    #[arg(long, value_name = "PA", allow_hyphen_values = true)]
+    #[arg(long, value_name = "PA", allow_hyphen_values = true, value_parser = pascals)]
     pub probe_modulus: Option<f64>,
     /// Poisson ratio of an elastic probe.
     #[arg(long, value_name = "NU", allow_hyphen_values = true)]
@@ -63,14 +67,19 @@ pub(crate) struct FitArgs {
     /// Lateral stiffness [N/m] of the lever and tip of the --lateral records, in series with
     /// the contact (the start when k_lat is free). Without it and without k_lat free the
     /// lever is laterally rigid.
-    #[arg(long, value_name = "N_M", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "N_M",
+        allow_hyphen_values = true,
+        value_parser = newtons_per_metre
+    )]
     pub k_lat: Option<f64>,
     /// Which body the --lateral files' force acts on: tip (MODEL.md's sign, default) or
     /// lever (the reaction, as most instruments report it: negated on reading).
     #[arg(long, value_name = "SIDE", value_parser = lateral_sign)]
     pub lateral_sign: Option<LateralSign>,
     /// Force noise σ [N] of the curves given on the command line (default: estimated).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = newtons)]
     pub noise: Option<f64>,
     /// Also fit a baseline slope for the curves given on the command line.
     #[arg(long)]
@@ -80,7 +89,7 @@ pub(crate) struct FitArgs {
     pub retract_offset: bool,
     /// Fit only points up to this indentation [m] past the estimated contact point (the
     /// whole curve is still simulated).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true, value_parser = metres)]
     pub max_indentation: Option<f64>,
     /// Fit only points with LO ≤ F − baseline ≤ HI [N] (e.g. -1e-6:2e-7; inf allowed).
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
@@ -104,17 +113,17 @@ pub(crate) struct FitArgs {
     /// too long to fit at full resolution; every row is still checked).
     #[arg(
         long,
-        default_value_t = 1,
+        default_value_t = ReadOptions::DEFAULT_STRIDE,
         value_name = "N",
         allow_hyphen_values = true
     )]
     pub stride: usize,
     /// Cantilever spring constant [N/m] for raw AFM heights (default: from the metadata).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = newtons_per_metre)]
     pub spring_constant: Option<f64>,
     /// Deflection sensitivity [m/V] of JPK files (default: from the file; replaces the file's
     /// volts-to-metres step, so the force is recomputed from the raw deflection).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = metres_per_volt)]
     pub sensitivity: Option<f64>,
     /// Starting values NAME=VALUE[,NAME=VALUE...] [SI] instead of the data-derived guesses;
     /// contact_offset=C [m] starts the contact point of the curves given here at the data
@@ -129,7 +138,7 @@ pub(crate) struct FitArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub starts: Option<usize>,
     /// Seed of the random shift of the Halton scan (--starts).
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = FitPlan::DEFAULT_SEED, allow_hyphen_values = true)]
     pub seed: u64,
     /// Levenberg–Marquardt iterations per start, over all its passes (robust pass, least
     /// squares, edge moves); a fit the limit stops is not converged (exit 1). Default 200.
@@ -146,8 +155,9 @@ pub(crate) struct FitArgs {
     /// beside it as FILE-lateral.svg when there are force curves as well.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
-    /// Fit every curve (file, or each .csv/.tsv/.tab/.txt of a directory) on its own, in
-    /// parallel, instead of one joint fit; the exit status is the worst curve's verdict.
+    /// Fit every curve (of each file, or of each curve file of a directory) on its own, in
+    /// parallel, instead of one joint fit; the exit status is the worst curve's verdict. An
+    /// input that does not exist is refused (exit 2) before anything is fitted or written.
     #[arg(long)]
     pub batch: bool,
     /// Threads for --batch (default: all cores).
@@ -158,7 +168,8 @@ pub(crate) struct FitArgs {
     /// for array jobs (K = $SLURM_ARRAY_TASK_ID with --array=1-N).
     #[arg(long, value_name = "K/N", value_parser = shard)]
     pub shard: Option<Shard>,
-    /// With --batch: a CSV with a row per curve (file, status, values, errors, RMS, R², warnings).
+    /// With --batch: a CSV with a row per curve (file, status, values, errors, rms_n, r2,
+    /// warnings; the columns it shares with map.csv named as there).
     #[arg(long, value_name = "FILE.csv")]
     pub summary: Option<PathBuf>,
     /// With --batch on a map (or files with positions): write map.csv (a row per curve with its
@@ -166,12 +177,25 @@ pub(crate) struct FitArgs {
     /// fitted quantity into DIR.
     #[arg(long, value_name = "DIR")]
     pub map_plot: Option<PathBuf>,
+    /// The heat maps' colour scale: linear (default) or log (decades, for moduli that span
+    /// them; a map with a value ≤ 0, such as the contact point, stays linear and says so).
+    /// Poor fits are drawn under a white dot and failed ones grey and crossed, either way.
+    #[arg(
+        long,
+        value_enum,
+        ignore_case = true,
+        default_value = "linear",
+        requires = "map_plot",
+        value_name = "SCALE"
+    )]
+    pub map_scale: MapScaleArg,
     /// Exit 0 for a fit whose verdict is poor (it converged but the data do not support it),
     /// instead of 3, for scripts that filter on the reported `status` later. A poor fit still
     /// says so on stderr.
     #[arg(long)]
     pub accept_poor: bool,
-    /// No progress bar and no table (outputs are still written).
+    /// No progress bar, no table and no "skipped" lines for the files of a directory that are
+    /// not curves (outputs are still written; errors and verdicts still go to stderr).
     #[arg(long)]
     pub quiet: bool,
     /// Print the JSON report on stdout instead of the table.

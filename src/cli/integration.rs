@@ -10,6 +10,8 @@ use adhfit::io::{IntegrationMethod, Scenario};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 
+use crate::cli::args::{metres_per_second, seconds};
+
 /// The integration method chosen on the command line.
 // Variants without doc comments: clap would print them in `--help` as value descriptions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -35,7 +37,12 @@ pub(crate) struct Integration {
     #[arg(long, value_enum, ignore_case = true)]
     pub method: Option<MethodArg>,
     /// Verlet time step [s] (default 1/4000 of the Hertz contact time).
-    #[arg(long, conflicts_with = "tol", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        conflicts_with = "tol",
+        allow_hyphen_values = true,
+        value_parser = seconds
+    )]
     pub dt: Option<f64>,
     /// Dormand–Prince tolerance (default 1e-9).
     #[arg(long, allow_hyphen_values = true)]
@@ -46,10 +53,10 @@ pub(crate) struct Integration {
 #[derive(Args)]
 pub(crate) struct Velocities {
     /// Normal impact velocity [m/s] (overrides the scenario).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = metres_per_second)]
     pub vn: Option<f64>,
     /// Tangential impact velocity [m/s].
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = metres_per_second)]
     pub vt: Option<f64>,
     /// Initial angular velocity [rad/s].
     #[arg(long, allow_hyphen_values = true)]

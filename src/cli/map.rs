@@ -189,11 +189,18 @@ fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
 }
 
 /// Writes `map.csv` and the heat maps of a map batch into `dir` (created before the fits): a
-/// heat map per quantity on the curves' positions, failed curves (and curves whose fit gave
-/// no value) marked. Curves without a position are left out of the heat maps (`map.csv`
-/// keeps them); if none has one there is no map to draw.
-pub(crate) fn write_map(dir: &Path, rows: &[BatchRow], free: &[String]) -> Result<()> {
-    use adhfit::plot::{write_heat_map, GridIndex, HeatMap, MapPoint};
+/// heat map per quantity on the curves' positions in colours of `scale`, failed curves (and
+/// curves whose fit gave no value) grey and crossed, poor ones under a dot. Curves without a
+/// position are left out of the heat maps (`map.csv` keeps them); if none has one there is no
+/// map to draw.
+pub(crate) fn write_map(
+    dir: &Path,
+    rows: &[BatchRow],
+    free: &[String],
+    scale: adhfit::plot::ColourScale,
+) -> Result<()> {
+    use adhfit::fit::Verdict;
+    use adhfit::plot::{write_heat_map, GridIndex, HeatMap, MapPoint, Mark};
     write_atomic(&dir.join("map.csv"), &map_csv(rows, free)?)?;
     let placed: Vec<&BatchRow> = rows
         .iter()
@@ -215,6 +222,11 @@ pub(crate) fn write_map(dir: &Path, rows: &[BatchRow], free: &[String]) -> Resul
                     row: g[1],
                 }),
                 value: (q.value)(r),
+                mark: match r.verdict {
+                    Verdict::Good => Mark::None,
+                    Verdict::Poor => Mark::Poor,
+                    Verdict::Failed => Mark::Failed,
+                },
             })
             .collect();
         let map = HeatMap {
@@ -222,6 +234,7 @@ pub(crate) fn write_map(dir: &Path, rows: &[BatchRow], free: &[String]) -> Resul
             quantity: &q.label,
             unit: q.unit,
             points: &points,
+            scale,
         };
         write_heat_map(&dir.join(format!("{}.svg", q.file)), &map)?;
     }

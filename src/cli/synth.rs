@@ -45,8 +45,8 @@ pub(crate) fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
         return run_synth_map(&a.common, &a.map, size, force);
     }
     let a = &a.common;
-    check_outputs(&[&a.output], &[&a.scenario], force)?;
-    let sc = Scenario::load(&a.scenario)?;
+    check_outputs(&[&a.output], &[a.scenario()], force)?;
+    let sc = Scenario::load(a.scenario())?;
     let m = Model::from(a.model);
     let p = sc.scene(m)?.params;
     let opts = a.options();
@@ -58,7 +58,7 @@ pub(crate) fn run_synth(a: SynthArgs, force: bool) -> Result<ExitCode> {
         buf,
         "# adhfit synth {}: scenario {}, model {m}",
         env!("CARGO_PKG_VERSION"),
-        a.scenario.display()
+        a.scenario().display()
     )?;
     writeln!(
         buf,

@@ -9,7 +9,7 @@ use adhfit::io::Scenario;
 use anyhow::Result;
 use clap::Args;
 
-use crate::cli::args::SynthCommon;
+use crate::cli::args::{metres, newtons, newtons_per_metre, SynthCommon};
 use crate::cli::output::{check_outputs, write_atomic};
 
 /// The lateral-record mode of `adhfit synth`.
@@ -21,7 +21,8 @@ pub(crate) struct LateralArgs {
         long,
         value_delimiter = ',',
         value_name = "N,...",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = newtons
     )]
     pub lateral_loads: Vec<f64>,
     /// With --lateral-loads: all records in one contact (a load sequence, lowered loads on the
@@ -29,25 +30,25 @@ pub(crate) struct LateralArgs {
     #[arg(long)]
     pub within_contact: bool,
     /// With --lateral-loads: ramp amplitude A [m] (the base moves 0, +A, −A, 0 per cycle).
-    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true, value_parser = metres)]
     pub amplitude: f64,
     /// With --lateral-loads: cycles per record.
     #[arg(long, default_value_t = 2, allow_hyphen_values = true)]
     pub cycles: usize,
     /// With --lateral-loads: lateral stiffness of lever and tip in series [N/m] (default:
     /// rigid).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = newtons_per_metre)]
     pub k_lat: Option<f64>,
     /// With --lateral-loads: initial tangential force [N] of each fresh contact.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = newtons)]
     pub f_init: f64,
 }
 
 /// Writes the lateral records of `l` (with the shared flags `a`) with `#` lines recording what
 /// made them.
 pub(crate) fn run_synth_lateral(a: &SynthCommon, l: &LateralArgs, force: bool) -> Result<ExitCode> {
-    check_outputs(&[&a.output], &[&a.scenario], force)?;
-    let sc = Scenario::load(&a.scenario)?;
+    check_outputs(&[&a.output], &[a.scenario()], force)?;
+    let sc = Scenario::load(a.scenario())?;
     let m = Model::from(a.model);
     let p = sc.scene(m)?.params;
     let opts = LateralSynthOptions {
@@ -69,7 +70,7 @@ pub(crate) fn run_synth_lateral(a: &SynthCommon, l: &LateralArgs, force: bool) -
         buf,
         "# adhfit synth {}: lateral records, scenario {}, model {m}",
         env!("CARGO_PKG_VERSION"),
-        a.scenario.display()
+        a.scenario().display()
     )?;
     writeln!(
         buf,

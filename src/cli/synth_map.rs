@@ -11,7 +11,7 @@ use adhfit::io::{write_curve_map, MapLayout, Scenario};
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 
-use crate::cli::args::SynthCommon;
+use crate::cli::args::{metres, metres_per_volt, newtons_per_metre, seconds, SynthCommon};
 use crate::cli::output::{check_outputs, TempFile};
 
 /// The map flags of `adhfit synth`.
@@ -23,7 +23,7 @@ pub(crate) struct MapArgs {
     #[arg(long, value_name = "NXxNY", value_parser = map_size)]
     pub map: Option<MapSize>,
     /// Distance between neighbouring curves of the map [m].
-    #[arg(long, default_value = "1e-6", requires = "map")]
+    #[arg(long, default_value = "1e-6", requires = "map", value_parser = metres)]
     pub pitch: f64,
     /// One parameter varying over the map, NAME=FIRST..SECOND (e.g. E_star=1e4..5e4; any of
     /// a_F0, F_L, k_H, W, E_star, E). With --pattern disc (a cell on a dish): FIRST inside a
@@ -43,13 +43,18 @@ pub(crate) struct MapArgs {
     )]
     pub pattern: PatternArg,
     /// Cantilever spring constant written into the map [N/m].
-    #[arg(long, default_value_t = 0.1, requires = "map")]
+    #[arg(
+        long,
+        default_value_t = 0.1,
+        requires = "map",
+        value_parser = newtons_per_metre
+    )]
     pub spring_constant: f64,
     /// Deflection sensitivity written into the map [m/V].
-    #[arg(long, default_value = "5e-8", requires = "map")]
+    #[arg(long, default_value = "5e-8", requires = "map", value_parser = metres_per_volt)]
     pub sensitivity: f64,
     /// Duration of each segment (approach, retract) of the map's curves [s].
-    #[arg(long, default_value_t = 1.0, requires = "map")]
+    #[arg(long, default_value_t = 1.0, requires = "map", value_parser = seconds)]
     pub segment_time: f64,
 }
 
@@ -121,14 +126,14 @@ pub(crate) fn run_synth_map(
     size: MapSize,
     force: bool,
 ) -> Result<ExitCode> {
-    check_outputs(&[&a.output], &[&a.scenario], force)?;
+    check_outputs(&[&a.output], &[a.scenario()], force)?;
     if a.output.extension().and_then(|e| e.to_str()) != Some("jpk-force-map") {
         bail!(
             "with --map the output is a JPK force map: name it *.jpk-force-map (got {})",
             a.output.display()
         );
     }
-    let sc = Scenario::load(&a.scenario)?;
+    let sc = Scenario::load(a.scenario())?;
     let m = Model::from(a.model);
     let p = sc.scene(m)?.params;
     let vary = mf.vary.as_deref().map(parse_vary).transpose()?;

@@ -567,3 +567,228 @@ fn simulate_figures_mark_each_characteristic_point_that_exists() {
     let got = letters(&std::fs::read_to_string(&all).unwrap());
     assert!(got.iter().filter(|l| *l == "U").count() >= 7 * reached("U"));
 }
+
+// ---- Issue 24: the smaller items of a newcomer's run ----
+
+/// A value with a unit on a flag of a length, force or modulus says that values are plain SI
+/// numbers, with an example in the flag's unit and, for a prefixed unit of that kind, the
+/// number meant.
+#[test]
+fn a_value_with_a_unit_is_explained_as_an_si_number() {
+    let dir = tempfile::tempdir().unwrap();
+    let curve = copy("data/curves/silica_1uN.csv", dir.path());
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let fit = |flag: &str, value: &str| {
+        let out = adhfit()
+            .current_dir(dir.path())
+            .arg("fit")
+            .arg(&curve)
+            .args(["--free", "E", flag, value])
+            .args(["--radius", "5e-6"].iter().filter(|_| flag != "--radius"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        String::from_utf8(out.stderr).unwrap()
+    };
+    let e = fit("--radius", "10um");
+    for want in [
+        "--radius",
+        "10um",
+        "SI numbers",
+        "metres",
+        "10e-6 for 10 µm",
+        "is 1e-5",
+    ] {
+        assert!(e.contains(want), "{want:?} in {e}");
+    }
+    for (flag, value, unit, meant) in [
+        ("--max-indentation", "2um", "metres", Some("is 2e-6")),
+        ("--noise", "5pN", "newtons", Some("is 5e-12")),
+        ("--probe-modulus", "70GPa", "pascals", Some("is 7e10")),
+        (
+            "--spring-constant",
+            "50mN/m",
+            "newtons per metre",
+            Some("is 5e-2"),
+        ),
+        (
+            "--sensitivity",
+            "50nm/V",
+            "metres per volt",
+            Some("is 5e-8"),
+        ),
+        ("--k-lat", "big", "newtons per metre", None),
+    ] {
+        let e = fit(flag, value);
+        assert!(e.contains("SI numbers") && e.contains(unit), "{flag}: {e}");
+        if let Some(m) = meant {
+            assert!(e.contains(m), "{flag}: {m:?} in {e}");
+        }
+    }
+    // synth's and simulate's too.
+    let out = adhfit()
+        .current_dir(dir.path())
+        .args(["synth", "--max-load", "1uN", "-o", "x.csv"])
+        .arg(&sc)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8(out.stderr).unwrap();
+    assert!(e.contains("SI numbers") && e.contains("is 1e-6"), "{e}");
+    assert!(!dir.path().join("x.csv").exists());
+    adhfit()
+        .arg("simulate")
+        .arg(&sc)
+        .args(["--vn", "1mm/s"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("SI numbers").and(predicate::str::contains("is 1e-3")));
+}
+
+/// A missing file or folder among the inputs of a batch is a usage error before any fit:
+/// exit 2, the input named, no summary, JSON or map written.
+#[test]
+fn a_missing_batch_input_is_a_usage_error_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = copy(
+        "data/jpk/fmt-jpk-fd_map-data-reference-points.jpk-force-map",
+        dir.path(),
+    );
+    for missing in ["nowhere.csv", "no_folder"] {
+        let (json, summary, plots) = (
+            dir.path().join("b.json"),
+            dir.path().join("b.csv"),
+            dir.path().join("plots"),
+        );
+        adhfit()
+            .arg("fit")
+            .arg(&map)
+            .arg(dir.path().join(missing))
+            .args(["--radius", "5e-6", "--free", "E", "--batch"])
+            .arg("--output")
+            .arg(&json)
+            .arg("--summary")
+            .arg(&summary)
+            .arg("--map-plot")
+            .arg(&plots)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(missing))
+            .stderr(predicate::str::contains("no such file or folder"))
+            .stdout(predicate::str::is_empty());
+        assert!(
+            !json.exists() && !summary.exists() && !plots.exists(),
+            "{missing}"
+        );
+    }
+    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert_eq!(names.len(), 1, "only the input: {names:?}");
+}
+
+/// A folder without curve files names every extension a folder's curve file may have, the
+/// JPK ones included.
+#[test]
+fn the_empty_folder_message_lists_every_extension() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let empty = dir.path().join("docs");
+    std::fs::create_dir(&empty).unwrap();
+    std::fs::write(empty.join("notes.txt"), "nothing here\n").unwrap();
+    let out = adhfit()
+        .arg("fit")
+        .arg(&empty)
+        .arg("--scenario")
+        .arg(&sc)
+        .args(["--free", "E_star", "--batch"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8(out.stderr).unwrap();
+    for x in [
+        ".csv",
+        ".tsv",
+        ".tab",
+        ".txt",
+        ".jpk-force,",
+        ".jpk-force-map",
+        ".jpk-qi-data",
+        ".jpk-qi-series",
+    ] {
+        assert!(e.contains(x), "{x} in {e}");
+    }
+}
+
+/// `--quiet` silences the "skipped" lines too (of a batch and of a joint fit); the verdicts
+/// still go to stderr.
+#[test]
+fn quiet_silences_the_skipped_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let (d, _) = batch_dir(dir.path());
+    for batch in [true, false] {
+        let mut cmd = adhfit();
+        cmd.arg("fit").arg(&d).arg("--scenario").arg(&sc);
+        cmd.args(["--free", "E_star", "--accept-poor"]);
+        if batch {
+            cmd.arg("--batch");
+        }
+        let loud = cmd.output().unwrap();
+        assert!(String::from_utf8_lossy(&loud.stderr).contains("skipped "));
+        let quiet = cmd.arg("--quiet").output().unwrap();
+        assert_eq!(quiet.status.code(), loud.status.code(), "batch {batch}");
+        let e = String::from_utf8(quiet.stderr).unwrap();
+        assert!(!e.contains("skipped"), "batch {batch}: {e}");
+        assert!(quiet.stdout.is_empty(), "batch {batch}");
+    }
+}
+
+/// `synth` takes the scenario as an argument, as `simulate` does; `--scenario` still works,
+/// and giving both is refused.
+#[test]
+fn synth_takes_the_scenario_as_an_argument() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = copy("data/scenarios/paper_silica.toml", dir.path());
+    let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+    adhfit()
+        .arg("synth")
+        .arg(&sc)
+        .args(["--max-load", "1e-6", "--points", "50", "-o"])
+        .arg(&a)
+        .assert()
+        .success();
+    adhfit()
+        .args(["synth", "--scenario"])
+        .arg(&sc)
+        .args(["--max-load", "1e-6", "--points", "50", "-o"])
+        .arg(&b)
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read_to_string(&a)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .collect::<Vec<_>>(),
+        std::fs::read_to_string(&b)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .collect::<Vec<_>>()
+    );
+    adhfit()
+        .arg("synth")
+        .arg(&sc)
+        .arg("--scenario")
+        .arg(&sc)
+        .args(["--max-load", "1e-6", "-o"])
+        .arg(dir.path().join("c.csv"))
+        .assert()
+        .code(2);
+    adhfit()
+        .args(["synth", "--max-load", "1e-6", "-o"])
+        .arg(dir.path().join("c.csv"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("SCENARIO"));
+    assert!(!dir.path().join("c.csv").exists());
+}

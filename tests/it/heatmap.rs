@@ -4,7 +4,8 @@
 
 use adhfit::error::Error;
 use adhfit::plot::{
-    heat_map_svg, viridis, write_heat_map, GridIndex, HeatMap, MapPoint, FAILED_FILL,
+    heat_map_svg, viridis, write_heat_map, ColourScale, GridIndex, HeatMap, MapPoint, Mark,
+    FAILED_FILL, POOR_DOT,
 };
 use plotters::style::RGBColor;
 use resvg::tiny_skia::{Pixmap, Transform};
@@ -25,6 +26,7 @@ fn grid(
                 y_m: 5e-6 + row as f64 * pitch,
                 grid: Some(GridIndex { column, row }),
                 value: value(column, row),
+                mark: Mark::None,
             });
         }
     }
@@ -47,6 +49,7 @@ fn heat_map<'a>(points: &'a [MapPoint]) -> HeatMap<'a> {
         quantity: "E*",
         unit: "Pa",
         points,
+        scale: ColourScale::Linear,
     }
 }
 
@@ -56,7 +59,7 @@ pub(crate) struct Cell {
     pub failed: bool,
     x: f64,
     y: f64,
-    w: f64,
+    pub w: f64,
     h: f64,
     pub fill: String,
 }
@@ -220,6 +223,7 @@ fn the_pitch_comes_from_the_grid_indices_where_positions_leave_gaps() {
                 y_m: row as f64 * 1e-6,
                 grid: Some(GridIndex { column, row }),
                 value: Some(row as f64),
+                mark: Mark::None,
             })
         })
         .collect();
@@ -307,6 +311,7 @@ fn prefixes_follow_the_values_and_the_span() {
             quantity,
             unit,
             points,
+            scale: ColourScale::Linear,
         };
         texts(&heat_map_svg(&map).unwrap())
     };
@@ -334,6 +339,7 @@ fn odd_inputs_give_a_valid_figure_and_bad_positions_named_errors() {
         y_m,
         grid: None,
         value,
+        mark: Mark::None,
     };
     let odd: Vec<(&str, Vec<MapPoint>)> = vec![
         ("one point", vec![p(3e-6, 4e-6, Some(1.0))]),
@@ -383,6 +389,7 @@ fn odd_inputs_give_a_valid_figure_and_bad_positions_named_errors() {
             quantity: "E*",
             unit: "Pa",
             points,
+            scale: ColourScale::Linear,
         };
         let svg = heat_map_svg(&map).unwrap_or_else(|e| panic!("{what}: {e}"));
         assert_eq!(cells_of(&svg).len(), points.len(), "{what}");
@@ -442,4 +449,136 @@ fn the_file_is_written_whole_or_not_at_all() {
         Err(Error::Parse { .. })
     ));
     assert!(!png.exists());
+}
+
+/// `modulus_map` with the fits of column 1 poor and of column 6 failed (their values kept).
+fn marked_map() -> Vec<MapPoint> {
+    let mut points = modulus_map();
+    for p in &mut points {
+        p.mark = match p.grid.map(|g| g.column) {
+            Some(1) => Mark::Poor,
+            Some(6) => Mark::Failed,
+            _ => Mark::None,
+        };
+    }
+    points
+}
+
+#[test]
+fn poor_fits_are_dotted_and_failed_fits_grey_with_a_legend_entry_each() {
+    let points = marked_map();
+    let svg = heat_map_svg(&heat_map(&points)).unwrap();
+    let cells = cells_of(&svg);
+    assert_eq!(cells.len(), points.len());
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let class = |n: &roxmltree::Node| n.attribute("class").unwrap_or("").to_string();
+    let rects: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && class(n).starts_with("cell"))
+        .map(|n| class(&n))
+        .collect();
+    let dots: Vec<(f64, f64, f64)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("circle") && class(n) == "mark poor")
+        .map(|n| {
+            let a = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap();
+            (a("cx"), a("cy"), a("r"))
+        })
+        .collect();
+    // Column 1: poor, coloured by its value, a dot on its centre; column 6: failed, grey,
+    // whatever its value; (3, 2) and (5, 4) have none: failed.
+    let mut poor = 0;
+    for (k, (p, (cell, class))) in points.iter().zip(cells.iter().zip(&rects)).enumerate() {
+        let v = p.value.filter(|v| v.is_finite());
+        match p.mark {
+            Mark::Poor if v.is_some() => {
+                assert_eq!(class, "cell poor", "cell {k}");
+                assert!(!cell.failed && cell.fill != hex(FAILED_FILL), "cell {k}");
+                let (x, y) = cell.centre();
+                assert!(
+                    dots.iter()
+                        .any(|d| (d.0 - x).abs() < 1e-2 && (d.1 - y).abs() < 1e-2 && d.2 > 2.0),
+                    "cell {k}: a dot at its centre"
+                );
+                poor += 1;
+            }
+            Mark::Failed => {
+                assert!(cell.failed && cell.fill == hex(FAILED_FILL), "cell {k}")
+            }
+            _ if v.is_none() => assert!(cell.failed, "cell {k}"),
+            _ => assert_eq!(class, "cell", "cell {k}"),
+        }
+    }
+    assert_eq!((poor, dots.len()), (6, 6));
+    let texts = texts(&svg);
+    for want in ["failed: 8 of 48", "poor: 6 of 48"] {
+        assert!(texts.iter().any(|t| t == want), "{want:?} in {texts:?}");
+    }
+    // The legend shows both marks: a crossed grey swatch and a dotted one.
+    let legend = doc
+        .descendants()
+        .find(|n| class(n) == "legend")
+        .expect("a legend");
+    assert!(legend
+        .descendants()
+        .any(|n| n.has_tag_name("circle") && class(&n) == "mark poor-legend"));
+
+    // Rendered: the dot is white at a poor cell's centre, its colour a quarter cell aside; a
+    // failed cell is grey beside its cross.
+    let pixmap = render(&svg);
+    let (lo, hi) = (points[0].value.unwrap(), points[47].value.unwrap());
+    for k in [1, 9, 17] {
+        let (c, v) = (&cells[k], points[k].value.unwrap());
+        let (x, y) = c.centre();
+        assert_pixel(&pixmap, (x, y), POOR_DOT, 1, "the poor dot");
+        let colour = viridis((v - lo) / (hi - lo));
+        assert_pixel(
+            &pixmap,
+            (x + 0.4 * c.w, y),
+            colour,
+            1,
+            "a poor cell's colour",
+        );
+    }
+    let c = &cells[6];
+    let (x, y) = c.centre();
+    assert_pixel(&pixmap, (x + c.w / 4.0, y), FAILED_FILL, 1, "a failed fit");
+}
+
+#[test]
+fn a_log_scale_spreads_decades_evenly_and_falls_back_to_linear_below_zero() {
+    // E* of 1 kPa, 10 kPa and 100 kPa in three columns.
+    let points = grid(3, 2, 1e-6, |c, _| Some(1e3 * 10f64.powi(c as i32)));
+    let log = HeatMap {
+        scale: ColourScale::Log,
+        ..heat_map(&points)
+    };
+    let svg = heat_map_svg(&log).unwrap();
+    let cells = cells_of(&svg);
+    for (k, want) in [(0, 0.0), (1, 0.5), (2, 1.0)] {
+        assert_eq!(cells[k].fill, hex(viridis(want)), "cell {k}");
+    }
+    let t = texts(&svg);
+    assert!(t.iter().any(|s| s == "E* (kPa, log scale)"), "{t:?}");
+    for tick in ["1", "10", "100"] {
+        assert!(t.iter().any(|s| s == tick), "tick {tick} in {t:?}");
+    }
+    let pixmap = render(&svg);
+    assert_pixel(&pixmap, cells[1].centre(), viridis(0.5), 1, "10 kPa");
+    // The same map linear: 10 kPa is a tenth of the way up.
+    let linear = cells_of(&heat_map_svg(&heat_map(&points)).unwrap());
+    assert_eq!(linear[1].fill, hex(viridis(9e3 / 99e3)));
+
+    // A value ≤ 0 cannot be drawn on a log scale: linear, and the legend says why.
+    let signed = grid(3, 1, 1e-6, |c, _| Some(c as f64 - 1.0));
+    let svg = heat_map_svg(&HeatMap {
+        scale: ColourScale::Log,
+        ..heat_map(&signed)
+    })
+    .unwrap();
+    let cells = cells_of(&svg);
+    assert_eq!(cells[1].fill, hex(viridis(0.5)));
+    let t = texts(&svg);
+    assert!(t.iter().any(|s| s.contains("linear scale")), "{t:?}");
+    assert!(t.iter().any(|s| s == "E* (Pa)"), "{t:?}");
 }

@@ -437,3 +437,109 @@ fn creep_and_relaxation_curves_are_shown_and_converted_but_not_fitted() {
         }
     }
 }
+
+/// A copy of the JPK file `src` at `dst` in which `edit` may change or drop each entry (its
+/// name and bytes; `None` drops it), the others copied as they are.
+fn rewrite(src: &Path, dst: &Path, edit: impl Fn(&str, Vec<u8>) -> Option<Vec<u8>>) {
+    use std::io::{Read, Write};
+    let mut z = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut w = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    let opts = zip::write::SimpleFileOptions::default();
+    for i in 0..z.len() {
+        let mut e = z.by_index(i).unwrap();
+        let name = e.name().to_string();
+        if e.is_dir() {
+            w.add_directory(name, opts).unwrap();
+            continue;
+        }
+        let mut bytes = Vec::new();
+        e.read_to_end(&mut bytes).unwrap();
+        if let Some(bytes) = edit(&name, bytes) {
+            w.start_file(name, opts).unwrap();
+            w.write_all(&bytes).unwrap();
+        }
+    }
+    w.finish().unwrap();
+}
+
+/// `info` checks that each curve's data are there: a channel entry cut short or missing is
+/// listed with the entry and the sizes, in the table and the JSON, and the command exits 2;
+/// an intact file says what was checked.
+#[test]
+fn info_finds_truncated_and_missing_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let (short, gone) = (
+        dir.path().join("short.jpk-force-map"),
+        dir.path().join("gone.jpk-force-map"),
+    );
+    // Curve 1 (index/129/) of the map: its retract's force channel cut to half; or missing.
+    let target = "index/129/segments/1/channels/vDeflection.dat";
+    rewrite(&shipped(MAP), &short, |name, b| {
+        Some(match name == target {
+            true => b[..b.len() / 2].to_vec(),
+            false => b,
+        })
+    });
+    rewrite(&shipped(MAP), &gone, |name, b| {
+        (name != target).then_some(b)
+    });
+
+    let out = adhfit(dir.path())
+        .args(["info", s(&short)])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let table = String::from_utf8(out.stdout).unwrap();
+    // Every curve is listed, then what is wrong.
+    assert!(
+        table
+            .lines()
+            .nth(0)
+            .unwrap()
+            .ends_with("jpk-force-map, 3 curves"),
+        "{table}"
+    );
+    assert!(
+        table.contains("data: 1 of 3 curves have missing or truncated data"),
+        "{table}"
+    );
+    assert!(
+        table.contains("curve 1: ") && table.contains(target),
+        "{table}"
+    );
+    assert!(
+        table.contains("bytes, but the segment header declares 4000 points"),
+        "{table}"
+    );
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("short.jpk-force-map") && err.contains("1 of 3 curves"),
+        "{err}"
+    );
+
+    let out = adhfit(dir.path())
+        .args(["info", "--json", s(&gone)])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let curves = v["curves"].as_array().unwrap();
+    assert_eq!(curves.len(), 3);
+    assert!(curves[0]["data_error"].is_null() && curves[2]["data_error"].is_null());
+    let why = curves[1]["data_error"].as_str().unwrap();
+    assert!(why.contains("no channel for column \"force\""), "{why}");
+
+    // The intact map: exit 0, no note.
+    let out = adhfit(dir.path())
+        .args(["info", s(&shipped(MAP))])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(!String::from_utf8(out.stdout).unwrap().contains("data:"));
+    let v = info_json(&shipped(MAP), &[]);
+    assert!(v["curves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c["data_error"].is_null()));
+}

@@ -103,6 +103,13 @@ fn map_batch_writes_map_csv_and_one_heat_map_per_quantity() {
         assert!(sh.iter().any(|h| h == c), "{c}: {sh:?}");
     }
     assert_eq!(s.records().count(), curves.len());
+    // One name per column: every column of map.csv is named the same in the summary.
+    for c in &header {
+        assert!(
+            sh.contains(c),
+            "map.csv's {c} is not a column of the summary: {sh:?}"
+        );
+    }
     // One heat map per quantity: a cell per curve, none failed, titled, and the cells of the
     // lowest and highest E* rendered in the colour map's end colours.
     for q in [
@@ -129,8 +136,10 @@ fn map_batch_writes_map_csv_and_one_heat_map_per_quantity() {
     let hi = (0..3)
         .max_by(|&a, &b| e_star[a].total_cmp(&e_star[b]))
         .unwrap();
-    assert_pixel(&pixels, cells[lo].centre(), viridis(0.0), 2, "lowest E*");
-    assert_pixel(&pixels, cells[hi].centre(), viridis(1.0), 2, "highest E*");
+    // Beside the centre: a poor fit's cell carries a dot there.
+    let aside = |c: &crate::heatmap::Cell| (c.centre().0 + 0.4 * c.w, c.centre().1);
+    assert_pixel(&pixels, aside(&cells[lo]), viridis(0.0), 2, "lowest E*");
+    assert_pixel(&pixels, aside(&cells[hi]), viridis(1.0), 2, "highest E*");
 }
 
 /// `--map-plot` on curves without positions writes `map.csv` and says why there is no map;
@@ -163,4 +172,82 @@ fn map_plot_needs_positions_and_batch() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("no curve has a position"), "{err}");
     assert!(dir.path().join("p/map.csv").exists());
+}
+
+/// `--map-scale log` draws the heat maps of positive quantities on a log scale (the contact
+/// point, which can be ≤ 0, stays linear and says so where it is), and every map marks the
+/// curves by their verdict: poor ones dotted, failed ones grey, with a legend entry each.
+#[test]
+fn map_scale_log_and_verdict_marks() {
+    let dir = tempfile::tempdir().unwrap();
+    let (plots, summary) = (dir.path().join("plots"), dir.path().join("s.csv"));
+    let out = assert_cmd::Command::cargo_bin("adhfit")
+        .unwrap()
+        .current_dir(root())
+        .args([
+            "fit", MAP, "--batch", "--quiet", "--radius", "5e-6", "--free", "E",
+        ])
+        .args(["--map-scale", "log", "--map-plot"])
+        .arg(&plots)
+        .arg("--summary")
+        .arg(&summary)
+        .output()
+        .unwrap();
+    assert!(matches!(out.status.code(), Some(0 | 1 | 3)), "{out:?}");
+    let mut s = csv::Reader::from_path(&summary).unwrap();
+    let h: Vec<String> = s.headers().unwrap().iter().map(String::from).collect();
+    let verdicts: Vec<String> = s
+        .records()
+        .map(|r| r.unwrap()[h.iter().position(|c| c == "verdict").unwrap()].to_string())
+        .collect();
+    assert_eq!(verdicts.len(), 3);
+    let svg = std::fs::read_to_string(plots.join("E.svg")).unwrap();
+    let t = texts(&svg);
+    assert!(
+        t.iter()
+            .any(|s| s.starts_with("E (") && s.ends_with(", log scale)")),
+        "{t:?}"
+    );
+    let poor = verdicts.iter().filter(|v| *v == "poor").count();
+    let failed = verdicts.iter().filter(|v| *v == "failed").count();
+    assert!(t.contains(&format!("poor: {poor} of 3")), "{t:?}");
+    assert!(t.contains(&format!("failed: {failed} of 3")), "{t:?}");
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let classes: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect"))
+        .filter_map(|n| n.attribute("class"))
+        .filter(|c| c.starts_with("cell"))
+        .collect();
+    for (v, c) in verdicts.iter().zip(&classes) {
+        let want = match v.as_str() {
+            "poor" => "cell poor",
+            "failed" => "cell failed",
+            _ => "cell",
+        };
+        assert_eq!(*c, want, "{verdicts:?} {classes:?}");
+    }
+    // The contact point may be negative: its map is linear, and says why.
+    let svg = std::fs::read_to_string(plots.join("contact_point.svg")).unwrap();
+    let t = texts(&svg);
+    let log = t.iter().any(|s| s.ends_with("log scale)"));
+    let note = t.iter().any(|s| s.contains("linear scale"));
+    assert!(log != note, "{t:?}");
+    // --map-scale belongs to --map-plot.
+    assert_cmd::Command::cargo_bin("adhfit")
+        .unwrap()
+        .current_dir(root())
+        .args([
+            "fit",
+            MAP,
+            "--batch",
+            "--radius",
+            "5e-6",
+            "--free",
+            "E",
+            "--map-scale",
+            "log",
+        ])
+        .assert()
+        .code(2);
 }

@@ -40,9 +40,55 @@ pub(crate) fn ticks(lo: f64, hi: f64, target: f64) -> Ticks {
     Ticks { values, decimals }
 }
 
+/// Ticks of a logarithmic axis over `[lo, hi]` (both > 0): the powers of ten inside it, with
+/// 2 and 5 × 10ⁿ as well while that gives at most about `target`; the linear [`ticks`] where
+/// fewer than two such values fall inside (a range narrower than a factor 2 or 3). Labelled
+/// with the decimals of the smallest.
+pub(crate) fn log_ticks(lo: f64, hi: f64, target: f64) -> Ticks {
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+        return Ticks::default();
+    }
+    let inside = |mantissas: &[f64]| -> Vec<f64> {
+        let (first, last) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+        (first..=last)
+            .flat_map(|n| mantissas.iter().map(move |m| m * 10f64.powi(n)))
+            .filter(|&v| v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9))
+            .take(60)
+            .collect()
+    };
+    let values = [&[1.0, 2.0, 5.0][..], &[1.0, 3.0][..], &[1.0][..]]
+        .into_iter()
+        .map(inside)
+        .find(|v| v.len() as f64 <= target.max(2.0))
+        .unwrap_or_else(|| inside(&[1.0]));
+    if values.len() < 2 {
+        return ticks(lo, hi, target);
+    }
+    let decimals = (-values[0].log10().floor()).clamp(0.0, 15.0) as usize;
+    Ticks { values, decimals }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn log_ticks_are_decades_and_their_halves() {
+        assert_eq!(log_ticks(1.0, 100.0, 3.0).values, vec![1.0, 10.0, 100.0]);
+        assert_eq!(
+            log_ticks(1.0, 100.0, 5.0).values,
+            vec![1.0, 3.0, 10.0, 30.0, 100.0]
+        );
+        let t = log_ticks(1.0, 100.0, 10.0);
+        assert_eq!(t.values, vec![1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0]);
+        assert_eq!(t.decimals, 0);
+        let t = log_ticks(0.15, 30.0, 10.0);
+        assert_eq!(t.values, vec![0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0]);
+        assert_eq!(t.label(0.2), "0.2");
+        // Narrower than a factor 2: linear ticks.
+        assert_eq!(log_ticks(3.0, 4.0, 5.0), ticks(3.0, 4.0, 5.0));
+        assert_eq!(log_ticks(-1.0, 4.0, 5.0), Ticks::default());
+    }
 
     #[test]
     fn ticks_are_round_inside_the_range_and_labelled_by_their_step() {

@@ -37,7 +37,8 @@ pub(crate) use drawing_error as err;
 
 pub use fit::fit_curves;
 pub use heatmap::{
-    heat_map_svg, write_heat_map, GridIndex, HeatMap, MapPoint, FAILED_FILL, SINGLE_CELL_M,
+    heat_map_svg, write_heat_map, ColourScale, GridIndex, HeatMap, MapPoint, Mark, FAILED_FILL,
+    POOR_DOT, SINGLE_CELL_M,
 };
 pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
 pub use lateral::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};

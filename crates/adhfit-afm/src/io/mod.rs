@@ -41,13 +41,14 @@ pub use settings::probe::{ProbeFile, ProbeSample, ProbeSettings};
 pub use settings::scenario::Scenario;
 
 // The face: what users outside this module need.
+pub use curves::folder::{curve_files, CurveFiles, Skipped};
 pub use curves::registry::{recognise, Recognised};
 pub use jpk::{
     read_jpk_force, write_curve_map, write_force, write_force_map, Calibration, ForceMapWriter,
     JpkCurve, JpkHeights, MapLayout, Segment, Style, WriteCurve, WriteSegment,
 };
 pub use out::convert::convert;
-pub use out::info::{json_curve, json_head, table_head, table_row, Missing, JSON_TAIL};
+pub use out::info::{data_notes, json_curve, json_head, table_head, table_row, Missing, JSON_TAIL};
 pub use out::staged::Staged;
 pub use out::trace::HEADER;
 pub use records::history::{read_history, ForceHistory};

@@ -24,6 +24,7 @@ pub use contact::{ContactPointMethod, RangeFrom};
 pub(crate) use dispatch::dispatch;
 pub use dispatch::{Experiment, Kind};
 pub use force_curve::CurveTarget;
+pub(crate) use force_curve::NuisanceKind;
 pub use history::History;
 pub use impact::Observable;
 pub(crate) use lateral::{LateralFit, LateralTarget};

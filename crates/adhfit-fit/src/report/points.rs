@@ -51,6 +51,15 @@ pub fn write_points(obj: &Objective, report: &FitReport, mut w: impl Write) -> R
     Ok(())
 }
 
+/// The indentation [m] at every point of experiment `k` at the fitted solution of `report`:
+/// the model overlap h − c past the fitted contact point (the `overlap_m` column of
+/// [`write_points`]; negative before contact). `None` if experiment `k` is not a force curve.
+pub fn indentation(obj: &Objective, report: &FitReport, k: usize) -> Option<Vec<f64>> {
+    let t = obj.experiments.get(k)?.curve()?;
+    let c = *obj.nuisance_values(k, &report.solution).first()?;
+    Some(t.curve.h.iter().map(|h| h - c).collect())
+}
+
 /// The values of experiment `k` that entered the last fit of `report` (a fit of `obj`):
 /// for a curve whose range followed the fitted contact point the points of its last range,
 /// else [`Objective::selected`].

@@ -106,6 +106,9 @@ pub struct BatchRow {
     pub y_m: Option<f64>,
     /// Grid index `[ix, iy]` on a map's grid.
     pub grid: Option<[usize; 2]>,
+    /// The size `[nx, ny]` of the map's grid, where the file describes it (the whole grid,
+    /// also of an extract: [`CurveMeta::grid_size`]).
+    pub grid_size: Option<[usize; 2]>,
     /// Contact point, baseline and the other values a map shows, where the fit ran.
     pub values: Option<CurveValues>,
     /// The fit's report, where the fit ran.
@@ -134,6 +137,7 @@ impl BatchRow {
             x_m: meta.and_then(|m| m.x_m),
             y_m: meta.and_then(|m| m.y_m),
             grid: meta.and_then(|m| m.grid),
+            grid_size: meta.and_then(|m| m.grid_size),
             values: None,
             report: None,
         }
@@ -260,6 +264,7 @@ pub fn fit_row(
             x_m: meta.and_then(|m| m.x_m),
             y_m: meta.and_then(|m| m.y_m),
             grid: meta.and_then(|m| m.grid),
+            grid_size: meta.and_then(|m| m.grid_size),
             values: CurveValues::of(&r),
             report: Some(r),
         },

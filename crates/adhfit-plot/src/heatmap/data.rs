@@ -1,5 +1,6 @@
-//! What a heat map shows ([`HeatMap`]: the curves' places in the map and their values) and
-//! the fixed values of its drawing (the failed cells' grey, a lone point's cell size).
+//! What a heat map shows ([`HeatMap`]: the curves' places in the map, their values and
+//! verdicts, the colour scale) and the fixed values of its drawing (the failed cells' grey,
+//! the poor cells' mark, a lone point's cell size).
 
 use plotters::style::RGBColor;
 
@@ -23,6 +24,33 @@ pub struct MapPoint {
     pub grid: Option<GridIndex>,
     /// The value in [`HeatMap::unit`]; `None` or not finite: the curve failed.
     pub value: Option<f64>,
+    /// How the curve's fit is marked: a poor one keeps its colour under a dot, a failed one
+    /// is grey and crossed whatever its value.
+    pub mark: Mark,
+}
+
+/// How a curve's cell is marked besides its colour (the fit's verdict).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Mark {
+    /// A good fit: the colour alone.
+    #[default]
+    None,
+    /// A poor fit (the data do not support the value): the colour, with a white dot ringed
+    /// in black at the cell's centre.
+    Poor,
+    /// A failed fit: grey and crossed, as a curve without a value.
+    Failed,
+}
+
+/// How values map to colours.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ColourScale {
+    /// Linear from the lowest to the highest value.
+    #[default]
+    Linear,
+    /// Logarithmic (decades) from the lowest to the highest value, for quantities that span
+    /// decades (moduli); a map with a value ≤ 0 is drawn linear, and its legend says so.
+    Log,
 }
 
 /// What a heat map shows.
@@ -37,11 +65,15 @@ pub struct HeatMap<'a> {
     pub unit: &'a str,
     /// The curves, drawn in this order.
     pub points: &'a [MapPoint],
+    /// The colour scale.
+    pub scale: ColourScale,
 }
 
 /// Fill of a failed curve's cell (a grey that viridis never takes); a darker cross marks it.
 pub const FAILED_FILL: RGBColor = RGBColor(190, 190, 190);
 /// The cross over a failed cell.
 pub(super) const FAILED_CROSS: RGBColor = RGBColor(105, 105, 105);
+/// The fill of the dot over a poor cell (ringed in black, so it shows on every colour).
+pub const POOR_DOT: RGBColor = RGBColor(255, 255, 255);
 /// Side of the cell [m] when neither the grid nor the positions give a pitch (a single point).
 pub const SINGLE_CELL_M: f64 = 1e-6;

@@ -1,11 +1,11 @@
 //! The SVG text of a heat map: layout in pixels, then the cells, axes, colour bar and legend.
 
-use crate::labels::{ticks, Ticks};
+use crate::labels::{log_ticks, ticks, Ticks};
 use crate::viridis::{hex, VIRIDIS};
 use adhfit_core::si::sig;
 
-use super::data::{HeatMap, FAILED_CROSS, FAILED_FILL};
-use super::scale::{Colours, Frame, Range};
+use super::data::{HeatMap, Mark, FAILED_CROSS, FAILED_FILL, POOR_DOT};
+use super::scale::{shown, Colours, Frame, Range};
 
 /// `s` with XML's special characters escaped.
 fn esc(s: &str) -> String {
@@ -28,8 +28,10 @@ const TOP: f64 = 52.0;
 const TICK: f64 = 6.0;
 const BAR_WIDTH: f64 = 22.0;
 const BAR_MIN_HEIGHT: f64 = 240.0;
-/// Side of the failed legend's swatch [px].
+/// Side of a legend entry's swatch [px].
 const SWATCH: f64 = 14.0;
+/// Height of a legend line [px].
+const LEGEND_LINE: f64 = SWATCH + 8.0;
 
 /// Where the figure's parts go [px]; x to the right, y down from the top left corner.
 struct Layout {
@@ -70,9 +72,12 @@ impl Layout {
         let left = 14.0 + LABEL_FONT + 10.0 + widest(&y_ticks, 0.0) + TICK + 4.0;
         let (bar_x, bar_h) = (left + w + 28.0, h.max(BAR_MIN_HEIGHT));
         let p = c.prefix.factor;
-        let bar_ticks = c.range.map_or_else(Ticks::default, |Range { lo, hi }| {
-            ticks(lo / p, hi / p, bar_h / 50.0)
-        });
+        let bar_ticks = c
+            .range
+            .map_or_else(Ticks::default, |Range { lo, hi, log }| match log {
+                true => log_ticks(lo / p, hi / p, bar_h / 30.0),
+                false => ticks(lo / p, hi / p, bar_h / 50.0),
+            });
         let least = match c.range {
             Some(_) => 0.0,
             None => text_width(NO_VALUES, FONT),
@@ -80,12 +85,18 @@ impl Layout {
         let bar_text = bar_x + BAR_WIDTH + TICK + 4.0 + widest(&bar_ticks, least);
         let bar_label_x = bar_text + 10.0 + 0.8 * LABEL_FONT;
         let legend_y = TOP + bar_h + 22.0;
+        let legend_w = [c.legend(map), c.poor_legend(map)]
+            .iter()
+            .map(|s| text_width(s, FONT))
+            .chain(c.scale_note().map(|s| text_width(s, FONT) - SWATCH - 6.0))
+            .fold(0.0, f64::max);
+        let legend_lines = 2.0 + f64::from(u8::from(c.scale_note().is_some()));
         let width = (bar_label_x + 14.0)
-            .max(bar_x + SWATCH + 6.0 + text_width(&c.legend(map), FONT) + 14.0)
+            .max(bar_x + SWATCH + 6.0 + legend_w + 14.0)
             .max(text_width(map.title, TITLE_FONT) + 28.0)
             .ceil();
         let height = (TOP + h + TICK + 4.0 + FONT + 12.0 + LABEL_FONT + 14.0)
-            .max(legend_y + SWATCH + 14.0)
+            .max(legend_y + legend_lines * LEGEND_LINE - (LEGEND_LINE - SWATCH) + 14.0)
             .ceil();
         Layout {
             scale,
@@ -173,7 +184,8 @@ impl Figure<'_> {
     }
 
     /// One `<rect class="cell">` per point, in their order, with its position and value as
-    /// `<title>`; failed ones grey (`class="cell failed"`) and crossed.
+    /// `<title>`; failed ones grey (`class="cell failed"`) and crossed, poor ones (`class="cell
+    /// poor"`) in their colour under a white dot ringed in black (`class="mark poor"`).
     fn cells(&mut self) {
         self.out
             .push_str("<g class=\"cells\" shape-rendering=\"crispEdges\">\n");
@@ -189,22 +201,42 @@ impl Figure<'_> {
                 a.symbol
             );
             let rect = format!("x=\"{x:.3}\" y=\"{y:.3}\" width=\"{cw:.3}\" height=\"{ch:.3}\"");
-            let cell = match p.value.filter(|v| v.is_finite()) {
-                Some(v) => format!(
-                    "<rect class=\"cell\" {rect} fill=\"{}\"><title>{}: {} = {} {}</title></rect>\n",
-                    hex(self.c.of(v)),
-                    esc(&place),
-                    esc(self.map.quantity),
-                    sig(v / self.c.prefix.factor, 4),
-                    esc(&unit)
-                ),
+            let cell = match shown(p) {
+                Some(v) => {
+                    let poor = p.mark == Mark::Poor;
+                    let mut cell = format!(
+                        "<rect class=\"cell{}\" {rect} fill=\"{}\"><title>{}: {} = {} {}{}\
+                         </title></rect>\n",
+                        if poor { " poor" } else { "" },
+                        hex(self.c.of(v)),
+                        esc(&place),
+                        esc(self.map.quantity),
+                        sig(v / self.c.prefix.factor, 4),
+                        esc(&unit),
+                        if poor { " (poor fit)" } else { "" },
+                    );
+                    if poor {
+                        let r = 0.2 * cw.min(ch);
+                        cell.push_str(&dot("mark poor", x + cw / 2.0, y + ch / 2.0, r));
+                    }
+                    cell
+                }
                 // The cross spans the middle 60 % of the cell, so neighbours stay apart.
                 None => format!(
-                    "<rect class=\"cell failed\" {rect} fill=\"{}\"><title>{}: failed</title>\
+                    "<rect class=\"cell failed\" {rect} fill=\"{}\"><title>{}: {}</title>\
                      </rect>\n<path class=\"cross\" d=\"M{:.3} {:.3}l{:.3} {:.3}m0 {:.3}\
                      l{:.3} {:.3}\" stroke=\"{}\" fill=\"none\"/>\n",
                     hex(FAILED_FILL),
                     esc(&place),
+                    match p.value.filter(|v| v.is_finite()) {
+                        Some(v) => format!(
+                            "failed fit ({} = {} {})",
+                            esc(self.map.quantity),
+                            sig(v / self.c.prefix.factor, 4),
+                            esc(&unit)
+                        ),
+                        None => "failed".to_string(),
+                    },
                     x + 0.2 * cw,
                     y + 0.2 * ch,
                     0.6 * cw,
@@ -288,15 +320,18 @@ impl Figure<'_> {
             ),
         }
         let unit = self.c.unit(self.map);
-        let label = match unit.is_empty() {
-            true => self.map.quantity.to_string(),
-            false => format!("{} ({unit})", self.map.quantity),
+        let label = match (unit.is_empty(), self.c.log()) {
+            (true, false) => self.map.quantity.to_string(),
+            (true, true) => format!("{} (log scale)", self.map.quantity),
+            (false, false) => format!("{} ({unit})", self.map.quantity),
+            (false, true) => format!("{} ({unit}, log scale)", self.map.quantity),
         };
         self.rotated_text(self.l.bar_label_x, TOP + bh / 2.0, LABEL_FONT, &label);
         self.out.push_str("</g>\n");
     }
 
-    /// A crossed grey swatch and how many curves failed.
+    /// A crossed grey swatch and how many curves failed, a dotted swatch and how many are
+    /// poor, and what became of a log scale that could not be drawn.
     fn legend(&mut self) {
         let (x, y) = (self.l.bar_x, self.l.legend_y);
         let (fill, cross) = (hex(FAILED_FILL), hex(FAILED_CROSS));
@@ -308,6 +343,34 @@ impl Figure<'_> {
         ));
         let legend = self.c.legend(self.map);
         self.text(x + SWATCH + 6.0, y + SWATCH - 2.5, FONT, "start", &legend);
+        let y = y + LEGEND_LINE;
+        self.out.push_str(&format!(
+            "<rect class=\"poor-swatch\" x=\"{x:.2}\" y=\"{y:.2}\" width=\"{SWATCH}\" \
+             height=\"{SWATCH}\" fill=\"{}\" stroke=\"black\"/>\n",
+            hex(self.c.of_middle())
+        ));
+        let dot_at = dot(
+            "mark poor-legend",
+            x + SWATCH / 2.0,
+            y + SWATCH / 2.0,
+            0.2 * SWATCH,
+        );
+        self.out.push_str(&dot_at);
+        let poor = self.c.poor_legend(self.map);
+        self.text(x + SWATCH + 6.0, y + SWATCH - 2.5, FONT, "start", &poor);
+        if let Some(note) = self.c.scale_note() {
+            self.text(x, y + LEGEND_LINE + SWATCH - 2.5, FONT, "start", note);
+        }
         self.out.push_str("</g>\n");
     }
+}
+
+/// A white dot ringed in black, of radius `r` [px] at (`x`, `y`), with `class`.
+fn dot(class: &str, x: f64, y: f64, r: f64) -> String {
+    let w = (0.3 * r).clamp(0.5, 1.5);
+    format!(
+        "<circle class=\"{class}\" cx=\"{x:.3}\" cy=\"{y:.3}\" r=\"{r:.3}\" fill=\"{}\" \
+         stroke=\"black\" stroke-width=\"{w:.2}\"/>\n",
+        hex(POOR_DOT)
+    )
 }

@@ -1,7 +1,8 @@
 //! A heat map of one fitted quantity over a force map's x–y positions (SVG), drawn as JPK Data
 //! Processing and PyJibe draw them: one cell per curve at its real position, the same scale on
-//! both axes (y upwards), a viridis colour bar over the min–max of the finite values, and failed
-//! curves grey and crossed.
+//! both axes (y upwards), a viridis colour bar over the min–max of the finite values (linear, or
+//! logarithmic on request), failed curves grey and crossed and poor ones under a white dot,
+//! with a legend entry for each.
 //!
 //! The SVG is written directly rather than with plotters: every cell is one tagged
 //! `<rect class="cell">` carrying a `<title>` (position and value on hover in a browser), which
@@ -15,5 +16,7 @@ mod draw;
 mod scale;
 mod svg;
 
-pub use data::{GridIndex, HeatMap, MapPoint, FAILED_FILL, SINGLE_CELL_M};
+pub use data::{
+    ColourScale, GridIndex, HeatMap, MapPoint, Mark, FAILED_FILL, POOR_DOT, SINGLE_CELL_M,
+};
 pub use svg::{heat_map_svg, write_heat_map};

@@ -5,7 +5,7 @@ use crate::viridis::viridis;
 use adhfit_core::error::{Error, Result};
 use adhfit_core::si::{prefix_for, Prefix, LENGTH_PREFIXES, NONE, VALUE_PREFIXES};
 
-use super::data::{GridIndex, HeatMap, MapPoint, SINGLE_CELL_M};
+use super::data::{ColourScale, GridIndex, HeatMap, MapPoint, Mark, SINGLE_CELL_M};
 use plotters::style::RGBColor;
 
 /// Cell size [m] along x and y.
@@ -147,44 +147,68 @@ pub(super) struct Range {
     pub lo: f64,
     /// Mapped to the last colour; above `lo`.
     pub hi: f64,
+    /// Whether the colours follow log(v) (then `lo` > 0).
+    pub log: bool,
 }
 
 impl Range {
-    /// Where `v` lies: 0 at `lo`, 1 at `hi` (in halves, so that a range near ±f64::MAX does
-    /// not overflow).
+    /// Where `v` lies: 0 at `lo`, 1 at `hi`, linear in v (in halves, so that a range near
+    /// ±f64::MAX does not overflow) or in log(v).
     pub(super) fn fraction(&self, v: f64) -> f64 {
-        (v / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
+        match self.log {
+            true => (v.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln()),
+            false => (v / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0),
+        }
+    }
+}
+
+/// The value a point is coloured with: none for a failed fit or a value that is not finite.
+pub(super) fn shown(p: &MapPoint) -> Option<f64> {
+    match p.mark {
+        Mark::Failed => None,
+        _ => p.value.filter(|v| v.is_finite()),
     }
 }
 
 /// How values are coloured and labelled.
 pub(super) struct Colours {
-    /// Min–max of the finite values (`None`: there are none), padded by ±5 % (±1 for 0) when
-    /// they are all equal so that they take the middle colour.
+    /// Min–max of the values shown ([`shown`]; `None`: there are none), padded by ±5 % (±1
+    /// for 0) when they are all equal so that they take the middle colour.
     pub range: Option<Range>,
     /// The prefix of the colour bar's labels (none for a dimensionless quantity).
     pub prefix: Prefix,
-    /// How many curves have no finite value.
+    /// How many curves failed (no finite value, or a failed fit).
     pub failed: usize,
+    /// How many curves have a value from a poor fit.
+    pub poor: usize,
+    /// A log scale was asked for, but a value is ≤ 0: the colours are linear.
+    pub log_refused: bool,
 }
 
 impl Colours {
-    pub(super) fn new(points: &[MapPoint], unit: &str) -> Self {
-        let finite = || {
-            points
-                .iter()
-                .filter_map(|p| p.value.filter(|v| v.is_finite()))
-        };
+    pub(super) fn new(points: &[MapPoint], unit: &str, scale: ColourScale) -> Self {
+        let finite = || points.iter().filter_map(shown);
         let failed = points.len() - finite().count();
+        let poor = (points.iter())
+            .filter(|p| p.mark == Mark::Poor && shown(p).is_some())
+            .count();
         let lo = finite().min_by(f64::total_cmp);
         let hi = finite().max_by(f64::total_cmp);
-        let range = lo.zip(hi).map(|(lo, hi)| match hi > lo {
-            true => Range { lo, hi },
-            false => {
+        let wants_log = scale == ColourScale::Log;
+        let log = wants_log && lo.is_some_and(|lo| lo > 0.0);
+        let range = lo.zip(hi).map(|(lo, hi)| match (hi > lo, log) {
+            (true, _) => Range { lo, hi, log },
+            (false, true) => Range {
+                lo: lo / 1.1,
+                hi: hi * 1.1,
+                log,
+            },
+            (false, false) => {
                 let pad = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
                 Range {
                     lo: lo - pad,
                     hi: hi + pad,
+                    log,
                 }
             }
         });
@@ -196,7 +220,14 @@ impl Colours {
             range,
             prefix,
             failed,
+            poor,
+            log_refused: wants_log && !log && range.is_some(),
         }
+    }
+
+    /// Whether the colours follow log(v).
+    pub(super) fn log(&self) -> bool {
+        self.range.is_some_and(|r| r.log)
     }
 
     /// The values' unit with its prefix (`kPa`), empty for a dimensionless quantity.
@@ -212,9 +243,25 @@ impl Colours {
         format!("failed: {} of {}", self.failed, map.points.len())
     }
 
+    /// `poor: 5 of 64`.
+    pub(super) fn poor_legend(&self, map: &HeatMap<'_>) -> String {
+        format!("poor: {} of {}", self.poor, map.points.len())
+    }
+
+    /// What the legend says of the scale, if anything: a log scale that could not be drawn.
+    pub(super) fn scale_note(&self) -> Option<&'static str> {
+        self.log_refused
+            .then_some("linear scale: a value is ≤ 0 (no log)")
+    }
+
     /// The colour of a finite value.
     pub(super) fn of(&self, v: f64) -> RGBColor {
         viridis(self.range.map_or(0.5, |r| r.fraction(v)))
+    }
+
+    /// The colour map's middle colour (the poor legend's swatch).
+    pub(super) fn of_middle(&self) -> RGBColor {
+        viridis(0.5)
     }
 }
 
@@ -229,6 +276,7 @@ mod tests {
             y_m,
             grid: grid.map(|(column, row)| GridIndex { column, row }),
             value,
+            mark: Mark::None,
         }
     }
 
@@ -276,8 +324,15 @@ mod tests {
             Some(f64::INFINITY),
         ];
         let points: Vec<MapPoint> = v.iter().map(|&v| at(0.0, 0.0, None, v)).collect();
-        let c = Colours::new(&points, "Pa");
-        assert_eq!(c.range, Some(Range { lo: -1.0, hi: 3.0 }));
+        let c = Colours::new(&points, "Pa", ColourScale::Linear);
+        assert_eq!(
+            c.range,
+            Some(Range {
+                lo: -1.0,
+                hi: 3.0,
+                log: false
+            })
+        );
         assert_eq!(c.failed, 3);
         assert_eq!(c.prefix.symbol, "");
         assert_eq!(c.of(-1.0), viridis(0.0));
@@ -285,7 +340,7 @@ mod tests {
         assert_eq!(c.of(1.0), viridis(0.5));
         // All equal: padded, in the middle colour.
         let same = [at(0.0, 0.0, None, Some(2e4)), at(1.0, 0.0, None, Some(2e4))];
-        let c = Colours::new(&same, "Pa");
+        let c = Colours::new(&same, "Pa", ColourScale::Linear);
         assert_eq!(c.of(2e4), viridis(0.5));
         assert_eq!(c.prefix.symbol, "k");
         assert_eq!(
@@ -293,18 +348,46 @@ mod tests {
                 title: "",
                 quantity: "",
                 unit: "Pa",
-                points: &same
+                points: &same,
+                scale: ColourScale::Linear,
             }),
             "kPa"
         );
         let zero = [at(0.0, 0.0, None, Some(0.0))];
         assert_eq!(
-            Colours::new(&zero, "N").range,
-            Some(Range { lo: -1.0, hi: 1.0 })
+            Colours::new(&zero, "N", ColourScale::Linear).range,
+            Some(Range {
+                lo: -1.0,
+                hi: 1.0,
+                log: false
+            })
         );
         // No values: no range, no prefix.
         let none = [at(0.0, 0.0, None, None)];
-        let c = Colours::new(&none, "N");
+        let c = Colours::new(&none, "N", ColourScale::Linear);
         assert_eq!((c.range, c.prefix.symbol, c.failed), (None, "", 1));
+    }
+
+    #[test]
+    fn a_log_scale_colours_decades_evenly_and_refuses_values_below_zero() {
+        let v = [Some(1e3), Some(1e4), Some(1e5)];
+        let points: Vec<MapPoint> = v.iter().map(|&v| at(0.0, 0.0, None, v)).collect();
+        let c = Colours::new(&points, "Pa", ColourScale::Log);
+        assert!(c.log() && !c.log_refused && c.scale_note().is_none());
+        assert_eq!(c.of(1e3), viridis(0.0));
+        assert_eq!(c.of(1e5), viridis(1.0));
+        assert_relative_eq!(c.range.unwrap().fraction(1e4), 0.5, max_relative = 1e-12);
+        // A value ≤ 0: linear, and said so.
+        let mut points = points;
+        points[0].value = Some(-1.0);
+        let c = Colours::new(&points, "Pa", ColourScale::Log);
+        assert!(!c.log() && c.log_refused && c.scale_note().is_some());
+        // A failed fit is not coloured whatever its value; a poor one is, and counted.
+        points[0].mark = Mark::Failed;
+        points[1].mark = Mark::Poor;
+        let c = Colours::new(&points, "Pa", ColourScale::Log);
+        assert!(c.log());
+        assert_eq!((c.failed, c.poor), (1, 1));
+        assert_eq!(shown(&points[0]), None);
     }
 }

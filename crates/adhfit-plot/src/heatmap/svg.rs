@@ -18,7 +18,7 @@ use super::{draw, scale};
 /// an `f64` holds.
 pub fn heat_map_svg(map: &HeatMap<'_>) -> Result<String> {
     let frame = scale::Frame::new(map.points)?;
-    let colours = scale::Colours::new(map.points, map.unit);
+    let colours = scale::Colours::new(map.points, map.unit, map.scale);
     Ok(draw::draw(map, frame, colours))
 }
 

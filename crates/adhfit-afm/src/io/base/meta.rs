@@ -59,6 +59,10 @@ pub struct CurveMeta {
     pub y_m: Option<f64>,
     /// Grid index `[ix, iy]` on a map's grid; `null` outside maps.
     pub grid: Option<[usize; 2]>,
+    /// The size `[nx, ny]` of the map's grid (JPK: `position-pattern.grid.ilength`,
+    /// `jlength`), where the file describes it: the whole grid, also of an extract whose
+    /// curves' indices span less of it; `null` outside maps and for text formats.
+    pub grid_size: Option<[usize; 2]>,
     /// `force-distance`, `creep-compliance` or `stress-relaxation` (JPK files); `null` for
     /// text formats (force–distance by construction).
     pub imaging_mode: Option<&'static str>,

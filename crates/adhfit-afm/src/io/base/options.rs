@@ -16,6 +16,12 @@ pub struct ReadOptions {
     pub sensitivity: Option<f64>,
 }
 
+impl ReadOptions {
+    /// The stride a front end uses when none is given (`--stride`'s default, and Python's
+    /// `stride=None`): every row.
+    pub const DEFAULT_STRIDE: usize = 1;
+}
+
 /// Whether a spring constant [N/m] is usable: positive and finite.
 pub(crate) fn positive(k: f64) -> bool {
     k.is_finite() && k > 0.0

@@ -28,6 +28,7 @@ impl CurveMeta {
             x_m: info.position.map(|p| p.0),
             y_m: info.position.map(|p| p.1),
             grid: info.grid.map(|(x, y)| [x, y]),
+            grid_size: info.grid_size.map(|(x, y)| [x, y]),
             imaging_mode: Some(info.imaging_mode().name()),
             segments: (info.segments.iter())
                 .map(|s| SegmentMeta {
@@ -56,6 +57,7 @@ impl CurveMeta {
             x_m: m.x,
             y_m: m.y,
             grid: m.grid,
+            grid_size: None,
             imaging_mode: m.imaging_mode.map(ImagingMode::name),
             segments: vec![
                 seg("approach", c.retract_start.min(c.h.len()), m.approach_s),
@@ -169,6 +171,23 @@ impl CurveFile {
                 let c = curves.get(i).ok_or_else(|| self.no_curve(i))?;
                 Ok(CurveMeta::from_text(i, c))
             }
+        }
+    }
+
+    /// Checks that curve `i`'s data are all there without reading them: a JPK curve's channel
+    /// entries exist and have the sizes its headers declare (the values are not decoded); a
+    /// text curve was read whole when the file was opened.
+    ///
+    /// # Errors
+    /// [`Error::Parse`] naming the file and the entry that is missing or whose size differs
+    /// from its header's (a truncated or damaged file), or `i` past the last curve.
+    pub fn check_data(&self, i: usize) -> Result<()> {
+        match &self.content {
+            Content::Jpk(j) => j.check_data(i).map_err(|e| self.in_curve(e, i)),
+            Content::Text { curves, .. } => match curves.get(i) {
+                Some(_) => Ok(()),
+                None => Err(self.no_curve(i)),
+            },
         }
     }
 

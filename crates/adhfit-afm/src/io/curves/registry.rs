@@ -36,6 +36,18 @@ pub(super) fn is_curve_file(path: &Path) -> bool {
     extension(path).is_some_and(|x| CURVE_EXTENSIONS.contains(&x.as_str()) || jpk_extension(&x))
 }
 
+/// Every extension a folder's curve file may have, with its dot: `.csv, .tsv, .tab, .txt,
+/// .jpk-force, .jpk-force-map, .jpk-qi-data, .jpk-qi-series`.
+pub(super) fn extension_list() -> String {
+    let text = CURVE_EXTENSIONS.map(|x| format!(".{x}"));
+    let jpk = JpkKind::ALL.map(|k| format!(".{}", k.name()));
+    text.iter()
+        .chain(&jpk)
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Whether `x` (lower case) is a JPK extension.
 fn jpk_extension(x: &str) -> bool {
     JpkKind::ALL.iter().any(|k| k.name() == x)
@@ -121,10 +133,9 @@ pub enum Recognised {
 /// [`Error::Io`] if the file cannot be opened or read.
 pub fn recognise(path: &Path) -> Result<Recognised> {
     if !is_curve_file(path) {
-        let list = CURVE_EXTENSIONS.map(|x| format!(".{x}")).join(", ");
-        let jpk = JpkKind::ALL.map(|k| format!(".{}", k.name())).join(", ");
         return Ok(Recognised::Not(format!(
-            "not a curve extension ({list}, {jpk})"
+            "not a curve extension ({})",
+            extension_list()
         )));
     }
     if extension(path).is_some_and(|x| jpk_extension(&x)) {

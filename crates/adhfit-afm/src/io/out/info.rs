@@ -1,7 +1,9 @@
 //! What `adhfit info` prints, one curve at a time (a 128 × 128 map is never held: each
 //! curve's [`CurveMeta`] is printed and dropped): the JSON object (`{"file", "format",
-//! "curves": [...]}`, one curve per line) in pieces, or a table with a header line, one line
-//! per curve, and notes on the values the file lacks and which flag gives them.
+//! "curves": [...]}`, one curve per line, with `data_error` saying whether its data are all
+//! there) in pieces, or a table with a header line, one line per curve, notes on the values
+//! the file lacks and which flag gives them, and what the check of the data found
+//! ([`data_notes`]).
 
 use crate::io::base::meta::CurveMeta;
 use crate::io::curves::open::CurveFile;
@@ -17,12 +19,33 @@ pub fn json_head(file: &CurveFile) -> String {
 }
 
 /// Curve `m` as one line of the JSON array (the line end included; a comma before it unless it
-/// is the `first`).
-pub fn json_curve(m: &CurveMeta, first: bool) -> String {
+/// is the `first`), with `data_error`: why its data are not all there
+/// ([`CurveFile::check_data`]), `null` if they are.
+pub fn json_curve(m: &CurveMeta, data_error: Option<&str>, first: bool) -> String {
     let sep = if first { "" } else { ",\n" };
     // A CurveMeta is plain data (numbers, strings, options): serialising it cannot fail.
     let json = serde_json::to_string(m).unwrap_or_default();
-    format!("{sep}{json}")
+    let error = serde_json::Value::from(data_error);
+    // The curve's keys in their order, then `data_error`.
+    let body = json.strip_suffix('}').unwrap_or(&json);
+    format!("{sep}{body},\"data_error\":{error}}}")
+}
+
+/// The table's lines on the data check of `curves` curves ([`CurveFile::check_data`]): the
+/// curves whose data are missing or truncated and why (`broken`: index, message); nothing
+/// when every curve's data are there.
+pub fn data_notes(curves: usize, broken: &[(usize, String)]) -> String {
+    if broken.is_empty() {
+        return String::new();
+    }
+    let mut out = format!(
+        "data: {} of {curves} curves have missing or truncated data:\n",
+        broken.len()
+    );
+    for (i, why) in broken {
+        out.push_str(&format!("  curve {i}: {why}\n"));
+    }
+    out
 }
 
 /// The close of the JSON object (after the last curve).
@@ -166,6 +189,7 @@ mod tests {
             x_m: Some(-0.0012197656250000001),
             y_m: None,
             grid: Some([9, 4]),
+            grid_size: Some([25, 25]),
             imaging_mode: Some("force-distance"),
             segments: vec![SegmentMeta {
                 name: "extend".into(),
@@ -203,7 +227,19 @@ mod tests {
             "{notes}"
         );
         assert!(notes.contains("--spring-constant K [N/m]") && !notes.contains("--sensitivity"));
-        let line = json_curve(&m, false);
+        let line = json_curve(&m, None, false);
         assert!(line.starts_with(",\n{\"index\":2,\"number\":416,\"spring_constant_n_m\":null"));
+        assert!(line.ends_with(",\"data_error\":null}"), "{line}");
+        let v: serde_json::Value = serde_json::from_str(&line[2..]).unwrap();
+        assert_eq!(v["grid_size"], serde_json::json!([25, 25]));
+        let line = json_curve(&m, Some("entry x.dat: 3 bytes"), true);
+        let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+        assert_eq!(v["data_error"], "entry x.dat: 3 bytes");
+        assert_eq!(data_notes(2, &[]), "");
+        let n = data_notes(2, &[(1, "entry x.dat: 3 bytes".into())]);
+        assert!(
+            n.contains("1 of 2 curves") && n.contains("curve 1: entry x.dat"),
+            "{n}"
+        );
     }
 }

@@ -184,6 +184,7 @@ mod tests {
             x_m: Some(-1.434313216631226e-15),
             y_m: Some(-0.0017740625000000002),
             grid: Some([9, 4]),
+            grid_size: None,
             imaging_mode: Some("creep-compliance"),
             segments: vec![],
         };

@@ -137,8 +137,15 @@ pub struct FitPlan {
     pub max_iterations: Option<u64>,
     /// Number of starts; `None`: the experiment file's, else 1.
     pub starts: Option<usize>,
-    /// Seed of the multi-start scan.
+    /// Seed of the multi-start scan ([`FitPlan::DEFAULT_SEED`] where a front end is given
+    /// none).
     pub seed: u64,
     /// Print each iteration to stderr.
     pub verbose: bool,
+}
+
+impl FitPlan {
+    /// The seed of the multi-start scan when none is given (`--seed`'s default, and Python's
+    /// `seed=None`).
+    pub const DEFAULT_SEED: u64 = 1;
 }

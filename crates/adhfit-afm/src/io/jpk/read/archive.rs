@@ -145,6 +145,16 @@ impl Archive {
             .is_ok()
     }
 
+    /// The size [bytes] entry `name` declares (uncompressed), without reading its data.
+    ///
+    /// # Errors
+    /// A message naming the entry if it is missing or its header cannot be read.
+    pub(crate) fn declared_size(&mut self, name: &str) -> Result<u64, Failure> {
+        let entry =
+            (self.zip.by_name(name)).map_err(|e| Failure::Msg(format!("entry {name}: {e}")))?;
+        Ok(entry.size())
+    }
+
     /// The bytes of entry `name`, at most `limit` of them (and never more than [`MAX_ENTRY`]).
     ///
     /// # Errors

@@ -163,6 +163,19 @@ const MAX_STEPS: usize = 16;
 ///
 /// # Errors
 /// A message naming the missing or unusable key.
+/// The sample encoding of channel `ch` (`channel.<ch>.[data.]encoder.type`), without its
+/// scaling or conversions: what the size of its `.dat` entry follows from.
+pub(crate) fn encoding(p: &Props, ch: &str) -> Result<Encoding, String> {
+    let key = ["data.encoder.type", "encoder.type"]
+        .map(|k| format!("channel.{ch}.{k}"))
+        .into_iter()
+        .find(|k| p.contains_key(k))
+        .ok_or_else(|| format!("no property \"channel.{ch}.encoder.type\" (channel {ch})"))?;
+    let kind = text(p, &key).unwrap_or_default();
+    Encoding::parse(kind)
+        .ok_or_else(|| format!("channel {ch}: encoder type \"{kind}\" is not supported"))
+}
+
 pub(crate) fn calibration(p: &Props, ch: &str, col: Column) -> Result<Calibration, String> {
     let missing = |k: &str| {
         format!(

@@ -15,7 +15,7 @@ use std::sync::Arc;
 use crate::io::base::meta::ImagingMode;
 use crate::io::base::options::ReadOptions;
 use crate::io::jpk::read::archive::Archive;
-use crate::io::jpk::read::position::{grid_index, position};
+use crate::io::jpk::read::position::{grid_index, grid_size, position};
 use crate::io::jpk::read::properties::{parse, Props, Raw};
 use crate::io::jpk::read::resolve::{resolve, Overrides, Sources};
 use crate::io::jpk::read::segment::{self, Place, Segment, SegmentInfo, Style};
@@ -88,6 +88,8 @@ pub(crate) struct JpkInfo {
     /// Grid index (ix, iy) on the map's grid (from the position, JPK.md §9); `None` for single
     /// files (no grid).
     pub grid: Option<(usize, usize)>,
+    /// The size (ilength, jlength) of the map's grid, where the curve has a grid index.
+    pub grid_size: Option<(usize, usize)>,
     /// The segments, S = 0, 1, ….
     pub segments: Vec<SegmentInfo>,
 }
@@ -234,6 +236,20 @@ impl JpkFile {
         Ok(self.walk(i, |_, _, _| Ok(()))?.0)
     }
 
+    /// Checks that curve `i`'s data entries exist and have the sizes its headers declare
+    /// (no data decoded: [`segment::check`]).
+    ///
+    /// # Errors
+    /// As [`JpkFile::info`], and a message naming the missing channel or the entry whose size
+    /// differs from its header's.
+    pub(crate) fn check_data(&self, i: usize) -> std::result::Result<(), Failure> {
+        let mut zip = self.zip.clone();
+        self.walk(i, |at, header, p| {
+            segment::check(&mut zip, at, p).map_err(|e| in_entry(e, header))
+        })?;
+        Ok(())
+    }
+
     /// Curve `i` with its data.
     ///
     /// # Errors
@@ -309,12 +325,14 @@ impl JpkFile {
         };
         // Segment 0's values, as afmformats' reverse-order metadata merge gives.
         let position = position(&p);
+        let grid = position.and_then(|xy| grid_index(&p, xy));
         let info = JpkInfo {
             number,
             spring_constant: s0.spring_constant,
             sensitivity: s0.sensitivity,
             position,
-            grid: position.and_then(|xy| grid_index(&p, xy)),
+            grid,
+            grid_size: grid.and_then(|_| grid_size(&p)),
             segments: infos,
         };
         Ok((info, out))

@@ -43,6 +43,17 @@ pub(crate) fn grid_index(p: &Props, (x, y): (f64, f64)) -> Option<(usize, usize)
     Some((ix, iy))
 }
 
+/// The size (ilength, jlength) [cells] of the map's grid along x and y, if the header
+/// describes it on both axes (an extract of a map keeps its whole grid: its curves' indices
+/// may span less of it).
+pub(crate) fn grid_size(p: &Props) -> Option<(usize, usize)> {
+    let cells = |shape: &str| {
+        let n = first(p, &format!("position-pattern.grid.{shape}"))?;
+        (1.0..=MAX_CELLS).contains(&n).then_some(n as usize)
+    };
+    Some((cells("ilength")?, cells("jlength")?))
+}
+
 /// The first k that minimises |x_k − p| over the cell centres
 /// x_k = (k · step + s1) + step / 2 of a grid of `n` cells of total size `l` centred on `c`
 /// (afmformats' arithmetic, so that ties fall the same way). Only the cells around the

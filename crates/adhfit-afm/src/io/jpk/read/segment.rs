@@ -2,7 +2,7 @@
 //! count and duration, spring constant and sensitivity, and its force, heights and time axis.
 
 use crate::io::jpk::read::archive::Archive;
-use crate::io::jpk::read::channel::{calibration, choose, decode, Column};
+use crate::io::jpk::read::channel::{calibration, choose, decode, encoding, Column};
 use crate::io::jpk::read::properties::Props;
 use crate::io::jpk::read::resolve::{num, text, VDEFLECTION};
 use crate::io::text::lines::Failure;
@@ -184,6 +184,33 @@ pub(crate) fn read(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<Segme
         time: time_axis(at.start, info.duration, n),
         channels: [f_ch, m_ch, p_ch],
     })
+}
+
+/// Checks that segment `at` (with resolved properties `p`) has the channel of every column a
+/// curve is read from, each of the size its header declares (points × bytes per sample),
+/// without reading the data: what `adhfit info` checks of a file's data.
+///
+/// # Errors
+/// A message naming the missing channel, or the entry whose size differs (truncated or
+/// padded).
+pub(crate) fn check(zip: &mut Archive, at: &Place<'_>, p: &Props) -> Result<(), Failure> {
+    let info = header(p, at.index)?;
+    for col in [Column::Force, Column::HeightMeasured, Column::HeightPiezo] {
+        let ch = choose(zip.names(), at.dir, col)
+            .ok_or_else(|| format!("no channel for column \"{}\" in {}", col.name(), at.dir))?;
+        let size = encoding(p, &ch.name)?.size();
+        let want = (info.points * size) as u64;
+        let got = zip.declared_size(&ch.entry)?;
+        if got != want {
+            return Err(format!(
+                "entry {}: {got} bytes, but the segment header declares {} points of {size} \
+                 bytes ({want} bytes): the data are truncated or damaged",
+                ch.entry, info.points,
+            )
+            .into());
+        }
+    }
+    Ok(())
 }
 
 /// The message for a file without spring constant and/or sensitivity.
