@@ -7,7 +7,18 @@ import copy
 import json
 import os
 from dataclasses import dataclass
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import (
+    TYPE_CHECKING,
+    Any,
+    Dict,
+    Iterable,
+    List,
+    Mapping,
+    Optional,
+    Sequence,
+    Tuple,
+    Union,
+)
 
 import numpy as np
 
@@ -15,7 +26,22 @@ from . import _adhfit
 from ._adhfit import Curve, SettingError
 from ._setup import PathLike, Probe, Scenario, scenario_path
 
+if TYPE_CHECKING:  # pandas is optional: only table() needs it
+    import pandas as pd
+
 CurveLike = Union[Curve, PathLike]
+
+
+def _pandas(what: str):
+    """pandas, or an ImportError saying that ``what`` needs it and how to install it."""
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError(
+            f"{what} needs pandas, which is not installed: pip install pandas "
+            "(or pip install 'adhfit[pandas]')"
+        ) from e
+    return pandas
 
 
 def _as_list(curves: Union[CurveLike, Iterable[CurveLike]]) -> List[Any]:
@@ -42,11 +68,11 @@ def _settings(
     initial: Optional[Mapping[str, float]],
     bounds: Optional[Mapping[str, Tuple[float, float]]],
     starts: Optional[int],
-    seed: int,
+    seed: Optional[int],
     max_iterations: Optional[int],
     spring_constant: Optional[float],
     sensitivity: Optional[float],
-    stride: int,
+    stride: Optional[int],
     vcrit: Union[float, Tuple[float, float], None],
     lateral: Sequence[PathLike],
     k_lat: Optional[float],
@@ -93,7 +119,7 @@ def _settings(
         segment=segment,
         contact_point=contact_point,
         range_from=range_from,
-        stride=int(stride),
+        stride=None if stride is None else int(stride),
         spring_constant=spring_constant,
         sensitivity=sensitivity,
         vcrit=vc,
@@ -101,7 +127,7 @@ def _settings(
         k_lat=k_lat,
         lateral_sign=lateral_sign,
         starts=starts,
-        seed=int(seed),
+        seed=None if seed is None else int(seed),
         max_iterations=max_iterations,
     )
     return s
@@ -128,6 +154,9 @@ class CurveFit:
         h − contact_offset).
     segment : numpy.ndarray or None
         Force curves: 0 approach, 1 retract.
+    indentation : numpy.ndarray or None
+        Force curves: the indentation h − c [m] past the fitted contact point at every point
+        (negative before contact; ``--curves``' ``overlap_m``).
     """
 
     name: str
@@ -138,6 +167,11 @@ class CurveFit:
     in_fit: np.ndarray
     h: Optional[np.ndarray] = None
     segment: Optional[np.ndarray] = None
+    indentation: Optional[np.ndarray] = None
+
+
+#: The columns of :meth:`FitResult.table` (the library's report rows).
+_TABLE = ["experiment", "kind", "name", "value", "std_error", "unit"]
 
 
 class FitResult:
@@ -166,13 +200,25 @@ class FitResult:
         The model fitted (for ``auto``, the one chosen).
     curves : list of CurveFit
         Data, model and residual per experiment, in input order.
+    contact_point, max_indentation : numpy.ndarray
+        Per force curve (input order): the fitted contact point [m] in tip coordinates (the
+        file's tip position, as ``map.csv``'s ``contact_point_m``) and the largest
+        indentation past it [m].
+    indentation : list of numpy.ndarray
+        Per force curve: the indentation [m] at every point (:attr:`CurveFit.indentation`).
     """
 
-    __slots__ = ("_report", "curves")
+    __slots__ = ("_report", "curves", "_rows")
 
-    def __init__(self, report: Dict[str, Any], curves: List[CurveFit]) -> None:
+    def __init__(
+        self,
+        report: Dict[str, Any],
+        curves: List[CurveFit],
+        rows: Optional[List[Dict[str, Any]]] = None,
+    ) -> None:
         self._report = report
         self.curves = curves
+        self._rows = rows or []
 
     @property
     def values(self) -> Dict[str, float]:
@@ -210,6 +256,42 @@ class FitResult:
     def model(self) -> str:
         return self._report["model"]
 
+    def _per_curve(self, name: str) -> np.ndarray:
+        """The ``curve`` rows named ``name``, one per force curve in input order."""
+        values = [r["value"] for r in self._rows if r["kind"] == "curve" and r["name"] == name]
+        return np.array([np.nan if v is None else v for v in values], dtype=float)
+
+    @property
+    def contact_point(self) -> np.ndarray:
+        return self._per_curve("contact_point")
+
+    @property
+    def max_indentation(self) -> np.ndarray:
+        return self._per_curve("max_indentation")
+
+    @property
+    def indentation(self) -> List[np.ndarray]:
+        return [c.indentation for c in self.curves if c.indentation is not None]
+
+    def table(self) -> "pd.DataFrame":
+        """The fit as a pandas DataFrame, one row per number: columns ``experiment`` (the
+        curve; None for shared parameters), ``kind``, ``name``, ``value``, ``std_error``,
+        ``unit``. ``kind`` is ``parameter`` (the free parameters), ``derived`` (dependent
+        quantities: E* of E, k_H of W, ...), ``nuisance`` (per curve: ``contact_offset``,
+        ``force_offset``, and ``baseline_slope``, ``retract_offset`` where fitted),
+        ``curve`` (per curve: ``contact_point`` in tip coordinates, ``max_indentation``,
+        ``pull_off``, ``noise``) or ``fit`` (per experiment: ``rms``, ``r2``,
+        ``quality``). ``table().query("kind == 'parameter'")`` is the values and errors;
+        ``pivot`` gives a row per curve.
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed (the message says how to install it).
+        """
+        pd = _pandas("FitResult.table()")
+        return pd.DataFrame(self._rows, columns=_TABLE)
+
     @property
     def predictions(self) -> List[np.ndarray]:
         """Model values per experiment (force curves: the model force [N] at every point)."""
@@ -226,10 +308,10 @@ class FitResult:
         return copy.deepcopy(self._report)
 
     def __getstate__(self):
-        return (self._report, self.curves)
+        return (self._report, self.curves, self._rows)
 
     def __setstate__(self, state) -> None:
-        self._report, self.curves = state
+        self._report, self.curves, self._rows = state
 
     def __repr__(self) -> str:
         vals = ", ".join(f"{k}={v:.6g}" for k, v in self.values.items())
@@ -242,7 +324,7 @@ def fit(
     probe: Optional[Probe] = None,
     scenario: Union[Scenario, PathLike, None] = None,
     free: Sequence[str] = (),
-    model: Optional[str] = "auto",
+    model: Optional[str] = None,
     experiment: Optional[PathLike] = None,
     noise: Optional[float] = None,
     baseline_slope: bool = False,
@@ -255,18 +337,20 @@ def fit(
     initial: Optional[Mapping[str, float]] = None,
     bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
     starts: Optional[int] = None,
-    seed: int = 1,
+    seed: Optional[int] = None,
     max_iterations: Optional[int] = None,
     spring_constant: Optional[float] = None,
     sensitivity: Optional[float] = None,
-    stride: int = 1,
+    stride: Optional[int] = None,
     vcrit: Union[float, Tuple[float, float], None] = None,
     lateral: Sequence[PathLike] = (),
     k_lat: Optional[float] = None,
     lateral_sign: Optional[str] = None,
 ) -> FitResult:
     """Fits curves jointly: shared parameters, a contact point and baseline per curve, as
-    ``adhfit fit CURVE... [flags]`` (the same plan, the same report).
+    ``adhfit fit CURVE... [flags]`` (the same plan, the same report). Each keyword is the
+    flag of the same name with the same default: a keyword left out (None) is the flag left
+    out, and the library chooses what the command line would.
 
     Parameters
     ----------
@@ -284,8 +368,9 @@ def fit(
     model : str or None
         ``hertz``, ``dmt``, ``ad``, ``auto`` (fit the three nested models and keep the
         smallest BIC; with a scenario only on lateral records) or a preset ``and``, ``ad1``,
-        ``ad2``; None: the command line's default (with a probe ``hertz`` when no adhesion
-        parameter is free, else ``auto``; with a scenario ``ad2``).
+        ``ad2``. None (the default): the library chooses, as ``adhfit fit`` without
+        ``--model`` (the experiment file's; with a probe ``hertz`` when no adhesion parameter
+        is free, else ``auto``; with a scenario ``ad2``).
     experiment : path, optional
         Experiment file (TOML) with curves, targets, weights, bounds (``--experiment``).
     noise : float, optional
@@ -308,12 +393,13 @@ def fit(
     bounds : dict, optional
         ``{name: (lo, hi)}`` [SI] (``--bounds``).
     starts, seed, max_iterations : int, optional
-        Number of starts, seed of the multi-start scan, iteration limit per start.
+        Number of starts, seed of the multi-start scan (None: the command line's default,
+        ``adhfit._adhfit.FIT_DEFAULTS["seed"]``), iteration limit per start.
     spring_constant, sensitivity : float, optional
         Reading overrides [N/m], [m/V] for curve files (``--spring-constant``,
         ``--sensitivity``).
-    stride : int
-        Keep every N-th row of curve files.
+    stride : int, optional
+        Keep every N-th row of curve files (None: every row, the command line's default).
     vcrit : float or (float, float), optional
         A critical sticking velocity v [m/s] (σ 1 % of it) or (v, σ) to fit as well.
     lateral : sequence of paths
@@ -365,7 +451,7 @@ def fit(
         k_lat=k_lat,
         lateral_sign=lateral_sign,
     )
-    report, points = _adhfit.fit(_as_list(curves), s)
+    report, rows, points = _adhfit.fit(_as_list(curves), s)
     fits = [
         CurveFit(
             name=p["name"],
@@ -376,29 +462,21 @@ def fit(
             in_fit=p["in_fit"],
             h=p.get("h"),
             segment=p.get("segment"),
+            indentation=p.get("indentation"),
         )
         for p in points
     ]
-    return FitResult(json.loads(report), fits)
+    return FitResult(json.loads(report), fits, json.loads(rows))
 
 
 def _expand(inputs: List[Any]) -> List[Any]:
     """Directories as the curve files in them (sorted, not recursive, those a curve format
-    recognises), as ``adhfit fit DIR`` expands them; files and curves as given."""
-    out: List[Any] = []
-    for x in inputs:
-        if isinstance(x, Curve) or not os.path.isdir(x):
-            out.append(x)
-            continue
-        entries = sorted(os.path.join(x, e) for e in os.listdir(x))
-        found = [e for e in entries if os.path.isfile(e) and _adhfit.recognise(e) is None]
-        if not found:
-            raise _adhfit.InputError(
-                f"{os.fspath(x)}: no curve files (.csv, .tsv, .tab or .txt whose content a "
-                "curve format recognises)"
-            )
-        out.extend(found)
-    return out
+    recognises), as ``adhfit fit DIR`` expands them (the library's ``curve_files``); files
+    and curves as given. A path that does not exist is an InputError, as on the command line."""
+    if any(isinstance(x, Curve) for x in inputs):
+        return inputs
+    files, _skipped = _adhfit.curve_files([os.fspath(x) for x in inputs])
+    return [os.fspath(f) for f in files]
 
 
 #: The columns of :meth:`MapResult.table` before and after the free parameters: those of
@@ -425,7 +503,8 @@ class MapResult:
     ----------
     rows : list of dict
         Per curve: ``file``, ``index``, ``status`` (``converged``, ``not_converged``,
-        ``failed``), ``verdict``, ``error``, ``x_m``, ``y_m``, ``grid``, ``values``
+        ``failed``), ``verdict``, ``error``, ``x_m``, ``y_m``, ``grid``, ``grid_size``
+        (the map's [nx, ny]), ``values``
         (contact point, baseline, pull-off, maximum indentation, RMS over noise) and
         ``report`` (the curve's fit report, None where it failed).
     free : list of str
@@ -491,31 +570,36 @@ class MapResult:
             out.append(rec)
         return out
 
-    def table(self):
+    def table(self) -> "pd.DataFrame":
         """The records as a pandas DataFrame (the columns of ``map.csv``).
 
         Raises
         ------
         ImportError
-            pandas is not installed.
+            pandas is not installed (the message says how to install it).
         """
-        import pandas as pd
+        pd = _pandas("MapResult.table()")
 
         cols = _PLACE + [c for f in self.free for c in (f, f + "_std_error")] + _AFTER
         return pd.DataFrame(self.records(), columns=cols)
 
     @property
     def shape(self) -> Tuple[int, int]:
-        """(ny, nx): the grid the curves' grid indices span (max index + 1); (0, 0) if no
-        curve has a grid index."""
+        """(ny, nx): the map's whole grid, as its file describes it (``grid_size``: a map
+        extract, or a batch that fits part of a map, covers all of it), and at least the
+        grid the curves' indices span (max index + 1); (0, 0) if no curve has a grid index."""
         grids = [r["grid"] for r in self.rows if r.get("grid")]
         if not grids:
             return (0, 0)
-        return (max(g[1] for g in grids) + 1, max(g[0] for g in grids) + 1)
+        sizes = [r["grid_size"] for r in self.rows if r.get("grid") and r.get("grid_size")]
+        nx = max([g[0] + 1 for g in grids] + [s[0] for s in sizes])
+        ny = max([g[1] + 1 for g in grids] + [s[1] for s in sizes])
+        return (ny, nx)
 
     def grid(self, name: str) -> np.ndarray:
-        """A quantity on the map's grid: a (ny, nx) float array, ``[iy, ix]`` the curve at grid
-        index (ix, iy), NaN where no curve or no value.
+        """A quantity on the map's grid: a (ny, nx) float array (:attr:`shape`: the whole grid
+        the file describes), ``[iy, ix]`` the curve at grid index (ix, iy), NaN where no
+        curve or no value.
 
         ``name`` is a free parameter (its value), ``NAME_std_error``, or a column of
         :meth:`records` (``contact_point_m``, ``baseline_n``, ``rms_n``, ``r2``,
@@ -543,7 +627,7 @@ def fit_map(
     probe: Optional[Probe] = None,
     scenario: Union[Scenario, PathLike, None] = None,
     free: Sequence[str] = (),
-    model: Optional[str] = "auto",
+    model: Optional[str] = None,
     noise: Optional[float] = None,
     baseline_slope: bool = False,
     retract_offset: bool = False,
@@ -555,11 +639,11 @@ def fit_map(
     initial: Optional[Mapping[str, float]] = None,
     bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
     starts: Optional[int] = None,
-    seed: int = 1,
+    seed: Optional[int] = None,
     max_iterations: Optional[int] = None,
     spring_constant: Optional[float] = None,
     sensitivity: Optional[float] = None,
-    stride: int = 1,
+    stride: Optional[int] = None,
 ) -> MapResult:
     """Fits every curve on its own, as ``adhfit fit --batch``: every curve of every file (a
     map's curves read one at a time), of every curve file of a directory, or every

@@ -83,7 +83,7 @@ class Summary:
 
 
 def simulate(
-    scenario: Union[Scenario, PathLike], model: str = "ad2", *, trace: bool = False
+    scenario: Union[Scenario, PathLike], model: str = "all", *, trace: bool = False
 ) -> Union[Summary, List[Summary]]:
     """Simulates the scenario's impact, as ``adhfit simulate SCENARIO --model MODEL``.
 
@@ -92,7 +92,8 @@ def simulate(
     scenario : Scenario or path
         The scenario (its ``[impact]`` and ``[integration]`` settings are used).
     model : str
-        ``and``, ``ad1``, ``ad2`` (default) or ``all`` (the three, in that order).
+        ``and``, ``ad1``, ``ad2`` or ``all`` (the default, as ``adhfit simulate``: the
+        three, in that order).
     trace : bool
         Also return the time history as arrays (``Summary.trace``).
 

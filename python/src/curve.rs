@@ -293,7 +293,11 @@ pub fn curves_of(file: &CurveFile) -> adhfit::Result<Vec<CurveState>> {
     (0..file.len())
         .map(|i| {
             let (curve, raw) = file.curve_and_raw(i)?;
-            let meta = serde_json::to_value(file.meta(i)?).ok();
+            // `adhfit info --json`'s keys; the curve was read whole, so its data are there.
+            let mut meta = serde_json::to_value(file.meta(i)?).ok();
+            if let Some(m) = meta.as_mut().and_then(|m| m.as_object_mut()) {
+                m.insert("data_error".into(), serde_json::Value::Null);
+            }
             let (mut time, mut height) = (None, None);
             if let Some(raw) = raw {
                 let kept = || raw.segments.iter().filter(|s| s.style != Style::Pause);
@@ -366,4 +370,15 @@ pub fn recognise(path: PathBuf) -> PyResult<Option<String>> {
         Recognised::Curve => Ok(None),
         Recognised::Not(reason) => Ok(Some(reason)),
     }
+}
+
+/// The curve files `paths` name, as ``adhfit fit PATH...`` expands them
+/// (`adhfit::io::curve_files`): files as given, directories as the files in them that a curve
+/// format recognises (sorted, not recursive); returns those and the skipped files with why.
+/// A path that does not exist, or a directory without curve files, is an ``InputError``.
+#[pyfunction]
+pub fn curve_files(paths: Vec<PathBuf>) -> PyResult<(Vec<PathBuf>, Vec<(PathBuf, String)>)> {
+    let e = adhfit::io::curve_files(&paths).or_py()?;
+    let skipped = e.skipped.into_iter().map(|s| (s.file, s.reason)).collect();
+    Ok((e.files, skipped))
 }

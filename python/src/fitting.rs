@@ -6,7 +6,10 @@
 use std::path::PathBuf;
 
 use adhfit::afm::ForceCurve;
-use adhfit::fit::{fit_batch_shard, fit_curves, fit_row, fitted_points, BatchRow, Fitted, Shard};
+use adhfit::fit::{
+    fit_batch_shard, fit_curves, fit_row, fitted_points, indentation, report_rows, BatchRow,
+    Fitted, Shard,
+};
 use adhfit::io::CurveMeta;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -53,6 +56,8 @@ struct Points {
     in_fit: Vec<bool>,
     /// Force curves: the data overlap h [m] and the first retract point.
     curve: Option<(Vec<f64>, usize)>,
+    /// Force curves: the indentation h − c [m] past the fitted contact point at every point.
+    indentation: Option<Vec<f64>>,
 }
 
 /// The points of every experiment of a finished fit (as `--curves` writes them).
@@ -75,23 +80,29 @@ fn points(f: &Fitted) -> adhfit::Result<Vec<Points>> {
             curve: e
                 .curve()
                 .map(|t| (t.curve.h.clone(), t.curve.retract_start)),
+            indentation: indentation(obj, report, k),
         });
     }
     Ok(out)
 }
 
+/// The result of a joint fit: the report's JSON, its rows' JSON, the points.
+type Joint = (String, String, Vec<Points>);
+
 /// Fits curves jointly (see `adhfit.fit`): returns the report as JSON (what `adhfit fit
-/// --json` prints) and, per experiment, a dict of numpy arrays: `data`, `model`, `residual`
-/// (model − data), `in_fit` (bool), and for curves `h` [m] and `segment` (0/1).
+/// --json` prints), its numbers as JSON rows (`adhfit::fit::report_rows`: the table of
+/// `FitResult.table()`) and, per experiment, a dict of numpy arrays: `data`, `model`,
+/// `residual` (model − data), `in_fit` (bool), and for curves `h` [m], `segment` (0/1) and
+/// `indentation` [m].
 #[pyfunction]
 pub fn fit<'py>(
     py: Python<'py>,
     curves: Vec<Bound<'py, PyAny>>,
     settings: Settings,
-) -> PyResult<(String, Vec<Bound<'py, PyDict>>)> {
+) -> PyResult<(String, String, Vec<Bound<'py, PyDict>>)> {
     let plan = settings.plan()?;
     let inputs = inputs(&curves)?;
-    let run = py.detach(|| -> adhfit::Result<(String, Vec<Points>)> {
+    let run = py.detach(|| -> adhfit::Result<Joint> {
         let prepared = plan.prepare()?;
         let mut read: Vec<ForceCurve> = Vec::with_capacity(inputs.len());
         for i in inputs {
@@ -103,9 +114,11 @@ pub fn fit<'py>(
         let fitted = fit_curves(&prepared, read)?;
         let json = serde_json::to_string(&fitted.report)
             .map_err(|e| adhfit::Error::Fit(format!("serialising the report: {e}")))?;
-        Ok((json, points(&fitted)?))
+        let rows = serde_json::to_string(&report_rows(&fitted.report))
+            .map_err(|e| adhfit::Error::Fit(format!("serialising the report's rows: {e}")))?;
+        Ok((json, rows, points(&fitted)?))
     });
-    let (json, pts) = run.map_err(to_py)?;
+    let (json, rows, pts) = run.map_err(to_py)?;
     let mut out = Vec::with_capacity(pts.len());
     for p in pts {
         let d = PyDict::new(py);
@@ -121,17 +134,24 @@ pub fn fit<'py>(
             d.set_item("h", h.into_pyarray(py))?;
             d.set_item("segment", seg.into_pyarray(py))?;
         }
+        if let Some(x) = p.indentation {
+            d.set_item("indentation", x.into_pyarray(py))?;
+        }
         out.push(d);
     }
-    Ok((json, out))
+    Ok((json, rows, out))
 }
 
-/// The place of an in-memory curve on its map, from its metadata (`x_m`, `y_m`, `grid`).
+/// The place of an in-memory curve on its map, from its metadata (`x_m`, `y_m`, `grid`,
+/// `grid_size`).
 fn place(state: &CurveState, index: usize) -> CurveMeta {
     let m = state.meta.as_ref();
     let num = |k: &str| m.and_then(|m| m.get(k)).and_then(|v| v.as_f64());
-    let grid = (m.and_then(|m| m.get("grid")))
-        .and_then(|g| serde_json::from_value::<[usize; 2]>(g.clone()).ok());
+    let pair = |k: &str| {
+        (m.and_then(|m| m.get(k)))
+            .and_then(|g| serde_json::from_value::<[usize; 2]>(g.clone()).ok())
+    };
+    let grid = pair("grid");
     let index = (m.and_then(|m| m.get("index")))
         .and_then(|v| v.as_u64())
         .map_or(index, |i| i as usize);
@@ -143,6 +163,7 @@ fn place(state: &CurveState, index: usize) -> CurveMeta {
         x_m: num("x_m"),
         y_m: num("y_m"),
         grid,
+        grid_size: pair("grid_size"),
         imaging_mode: None,
         segments: Vec::new(),
     }

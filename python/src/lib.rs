@@ -23,9 +23,16 @@ fn _adhfit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SettingError", py.get_type::<errors::SettingError>())?;
     m.add("FitError", py.get_type::<errors::FitError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // The library's defaults behind `None` for the settings whose flag has a default value
+    // (`--seed`, `--stride`): the same constants the command line shows in `--help`.
+    let defaults = pyo3::types::PyDict::new(py);
+    defaults.set_item("seed", adhfit::fit::FitPlan::DEFAULT_SEED)?;
+    defaults.set_item("stride", adhfit::io::ReadOptions::DEFAULT_STRIDE)?;
+    m.add("FIT_DEFAULTS", defaults)?;
     m.add_class::<curve::Curve>()?;
     m.add_function(wrap_pyfunction!(curve::read, m)?)?;
     m.add_function(wrap_pyfunction!(curve::recognise, m)?)?;
+    m.add_function(wrap_pyfunction!(curve::curve_files, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit_map, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;

@@ -13,7 +13,8 @@ use pyo3::prelude::*;
 
 use crate::errors::{setting, OrPy};
 
-/// The settings dict (every key present; `None` where not given).
+/// The settings dict (every key present; `None` where not given: the library's default, the
+/// command line's when its flag is not given).
 #[derive(FromPyObject)]
 #[pyo3(from_item_all)]
 pub struct Settings {
@@ -36,7 +37,7 @@ pub struct Settings {
     segment: Option<String>,
     contact_point: Option<String>,
     range_from: Option<String>,
-    stride: usize,
+    stride: Option<usize>,
     spring_constant: Option<f64>,
     sensitivity: Option<f64>,
     vcrit: Option<(f64, Option<f64>)>,
@@ -44,7 +45,7 @@ pub struct Settings {
     k_lat: Option<f64>,
     lateral_sign: Option<String>,
     starts: Option<usize>,
-    seed: u64,
+    seed: Option<u64>,
     max_iterations: Option<u64>,
 }
 
@@ -112,7 +113,7 @@ impl Settings {
                 segments,
                 read: ReadOptions {
                     spring_constant: self.spring_constant,
-                    stride: self.stride,
+                    stride: self.stride.unwrap_or(ReadOptions::DEFAULT_STRIDE),
                     sensitivity: self.sensitivity,
                 },
                 contact_point: contact_point.unwrap_or_default(),
@@ -128,7 +129,7 @@ impl Settings {
             initial,
             max_iterations: self.max_iterations,
             starts: self.starts,
-            seed: self.seed,
+            seed: self.seed.unwrap_or(FitPlan::DEFAULT_SEED),
             verbose: false,
         })
     }

@@ -40,7 +40,7 @@ struct Run {
 /// summary as JSON (what `adhfit simulate --json` prints) and, with `trace`, its time history
 /// as a dict of numpy arrays keyed by the `--trace` CSV's columns.
 #[pyfunction]
-#[pyo3(signature = (scenario, model="ad2", trace=false))]
+#[pyo3(signature = (scenario, model="all", trace=false))]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario: PathBuf,

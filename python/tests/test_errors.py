@@ -39,18 +39,21 @@ def test_refused_settings():
     # W and k_H both free (the library refuses the combination).
     with pytest.raises(adhfit.SettingError, match="W"):
         adhfit.fit(curve, scenario="data/scenarios/paper_silica.toml", free=["W", "k_H"], model="ad2")
-    # A noise that is not > 0, named by its flag.
-    with pytest.raises(adhfit.SettingError, match="--noise"):
+    # A noise that is not > 0, named by its keyword.
+    with pytest.raises(adhfit.SettingError, match="^noise: ") as e:
         adhfit.fit(curve, probe=probe, free=["E"], model="hertz", noise=-1.0)
+    assert "--" not in str(e.value)
     with pytest.raises(adhfit.SettingError, match="unknown model"):
         adhfit.fit(curve, probe=probe, free=["E"], model="jkr")
-    with pytest.raises(adhfit.SettingError, match="--shard"):
+    with pytest.raises(adhfit.SettingError, match="^shard: ") as e:
         adhfit.fit_map(curve, probe=probe, free=["E"], model="hertz", shard="3/2")
+    assert "--" not in str(e.value)
 
 
 def test_invalid_values():
-    with pytest.raises(adhfit.SettingError, match="--radius"):
+    with pytest.raises(adhfit.SettingError, match="^radius: ") as e:
         adhfit.Probe(radius=-1.0)
+    assert "--radius" not in str(e.value)
     with pytest.raises(adhfit.InputError, match="paper_silica_missing.toml"):
         adhfit.Scenario.load("data/scenarios/paper_silica_missing.toml")
     with pytest.raises(adhfit.InputError):
@@ -65,3 +68,31 @@ def test_failed_simulation_is_a_fit_error(tmp_path):
                      if "[integration]" in text else text + "\n[integration]\nmax_time_s = 1e-12\n")
     with pytest.raises(adhfit.FitError, match="did not end"):
         adhfit.simulate(short)
+
+
+def test_messages_name_the_python_arguments_not_the_flags():
+    """The library's messages name the command line's flags; from Python they name the
+    keywords (the command line's own messages are unchanged: tests/it)."""
+    curve = "data/jpk/force-save-example.jpk-force"
+    # No probe and no scenario: "give scenario=… or probe=adhfit.Probe(radius=R)".
+    with pytest.raises(adhfit.SettingError) as e:
+        adhfit.fit(curve, free=["E"])
+    msg = str(e.value)
+    assert "scenario=" in msg and "probe=adhfit.Probe(radius=R)" in msg, msg
+    assert "--" not in msg, msg
+    # A map given to fit: use fit_map.
+    with pytest.raises(adhfit.Error) as e:
+        adhfit.fit("data/jpk/fmt-jpk-fd_map2x2_extracted.jpk-force-map",
+                   probe=adhfit.Probe(radius=5e-6), free=["E"])
+    msg = str(e.value)
+    assert "adhfit.fit_map" in msg and "--batch" not in msg, msg
+    # A missing spring constant: spring_constant=.
+    with pytest.raises(adhfit.InputError) as e:
+        adhfit.read("data/jpk/fmt-jpk-fd_single-modified_2023.jpk-force")
+    msg = str(e.value)
+    assert "spring_constant=" in msg and "--spring-constant" not in msg, msg
+    # A probe with no radius: radius=.
+    with pytest.raises(adhfit.Error) as e:
+        adhfit.fit(curve, probe=adhfit.Probe(poisson=0.5), free=["E"])
+    msg = str(e.value)
+    assert "radius=" in msg and "--radius" not in msg, msg

@@ -4,6 +4,7 @@ aside); the per-point model equals the command line's --curves CSV."""
 
 import csv
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -95,7 +96,10 @@ def test_map_grid_and_table():
     m = adhfit.fit_map(MAP, probe=adhfit.Probe(radius=5e-6), free=["E"], model="hertz")
     assert len(m) == 3 and m.free == ["E"]
     grid = m.grid("E")
-    assert grid.shape == m.shape == (17, 21)  # grid indices (9,4), (20,5), (16,16)
+    # The map's whole 25 × 25 grid (its header's), not the span of its three curves' indices
+    # (9,4), (20,5), (16,16), which would be 17 × 21.
+    assert grid.shape == m.shape == (25, 25)
+    assert all(r["grid_size"] == [25, 25] for r in m.rows)
     for r in m.rows:
         ix, iy = r["grid"]
         value = r["report"]["parameters"]["E"]["value"] if r["report"] else np.nan
@@ -116,3 +120,117 @@ def test_shards_partition_a_batch():
              for k in (1, 2)]
     assert [r["file"] for r in parts[0].rows] == [whole.rows[0]["file"], whole.rows[2]["file"]]
     assert [r["file"] for r in parts[1].rows] == [whole.rows[1]["file"], whole.rows[3]["file"]]
+
+
+def _map_extract(src, dst, keep):
+    """A copy of the JPK map `src` at `dst` with only the curves whose folder number N
+    (`index/N/`) `keep` accepts, as JPK's extracts are."""
+    import zipfile
+
+    with zipfile.ZipFile(src) as z, zipfile.ZipFile(dst, "w") as out:
+        for info in z.infolist():
+            parts = info.filename.split("/")
+            if parts[0] == "index" and len(parts) > 2 and parts[1] and not keep(int(parts[1])):
+                continue
+            out.writestr(info, z.read(info.filename))
+
+
+def test_grid_covers_the_whole_map_of_a_synthetic_25x25(adhfit_bin, tmp_path):
+    """A synthetic 25 × 25 map, fitted whole, as an extract of its middle (a file), and as
+    curves in memory: grid() is 25 × 25 each time, each curve at its cell."""
+    full = tmp_path / "map.jpk-force-map"
+    run_cli(adhfit_bin, "synth", "data/scenarios/cellhesion_map.toml", "--map", "25x25",
+            "--max-load", "1e-9", "--points", "40", "--vary", "E_star=2e3..8e3",
+            "-o", str(full))
+    probe = adhfit.Probe(radius=5e-6)
+    whole = adhfit.fit_map(full, probe=probe, free=["E_star"], model="hertz")
+    assert len(whole) == 625 and whole.shape == (25, 25)
+    e = whole.grid("E_star")
+    assert not np.isnan(e).any()
+    # Curve N in cell (N mod 25, N div 25).
+    for r in whole.rows:
+        assert r["grid"] == [r["index"] % 25, r["index"] // 25]
+        assert e[r["index"] // 25, r["index"] % 25] == r["report"]["parameters"]["E_star"]["value"]
+    # An extract keeping rows 4..12 and columns 3..19: the grid is still the map's.
+    inner = lambda n: 4 <= n // 25 <= 12 and 3 <= n % 25 <= 19
+    part = tmp_path / "part.jpk-force-map"
+    _map_extract(full, part, inner)
+    for m in (
+        adhfit.fit_map(part, probe=probe, free=["E_star"], model="hertz"),
+        adhfit.fit_map([c for i, c in enumerate(adhfit.read(full)) if inner(i)], probe=probe,
+                       free=["E_star"], model="hertz"),
+    ):
+        assert len(m) == 9 * 17
+        g = m.grid("E_star")
+        assert g.shape == m.shape == (25, 25)
+        kept = np.array([[inner(25 * iy + ix) for ix in range(25)] for iy in range(25)])
+        assert np.isnan(g[~kept]).all()
+        assert np.array_equal(g[kept], e[kept])
+
+
+def test_results_table_and_per_curve_arrays(adhfit_bin, tmp_path):
+    pd = pytest.importorskip("pandas")
+    points = tmp_path / "points.csv"
+    cli = run_cli(adhfit_bin, "fit", *SHIPPED, "--scenario", SCENARIO, "--free",
+                  ",".join(FREE), "--json", "--curves", str(points), ok=(0, 3))
+    want = json.loads(cli.stdout)
+    r = adhfit.fit(SHIPPED, scenario=SCENARIO, free=FREE)
+    t = r.table()
+    assert isinstance(t, pd.DataFrame)
+    assert list(t.columns) == ["experiment", "kind", "name", "value", "std_error", "unit"]
+    par = t[t.kind == "parameter"]
+    assert par.name.tolist() == FREE
+    assert par.value.tolist() == [r.values[k] for k in FREE]
+    assert par.std_error.tolist() == [r.std_errors[k] for k in FREE]
+    assert par.unit.tolist() == [want["parameters"][k]["unit"] for k in FREE]
+    assert par.experiment.isna().all()
+    der = t[t.kind == "derived"]
+    assert der.name.tolist() == list(want["derived"])
+    # Per curve: the nuisances with their errors, the contact point, indentation, noise.
+    for name, n in want["nuisance"].items():
+        rows = t[t.experiment == name]
+        nu = rows[rows.kind == "nuisance"].set_index("name")
+        assert nu.loc["contact_offset", "value"] == n["contact_offset"]
+        assert nu.loc["contact_offset", "unit"] == "m"
+        assert nu.loc["force_offset", "value"] == n["force_offset"]
+        assert nu.loc["force_offset", "std_error"] == n["std_errors"]["force_offset"]
+        cu = rows[rows.kind == "curve"].set_index("name")
+        assert cu.loc["contact_point", "value"] == n["contact_point"]["tip_position_m"]
+        assert cu.loc["max_indentation", "value"] == n["max_indentation_m"]
+        assert cu.loc["noise", "value"] == n["noise"]
+        fi = rows[rows.kind == "fit"].set_index("name")
+        ex = next(e for e in want["experiments"] if e["name"] == name)
+        assert fi.loc["rms", "value"] == ex["rms"] and fi.loc["rms", "unit"] == "N"
+    # The per-curve arrays, in input order.
+    names = list(want["nuisance"])
+    assert r.contact_point.tolist() == [want["nuisance"][k]["contact_point"]["tip_position_m"]
+                                        for k in names]
+    assert r.max_indentation.tolist() == [want["nuisance"][k]["max_indentation_m"]
+                                          for k in names]
+    rows = list(csv.DictReader(open(points)))
+    assert len(r.indentation) == 3
+    for c, ind in zip(r.curves, r.indentation):
+        assert ind is c.indentation
+        mine = [x for x in rows if x["experiment"] == c.name]
+        assert [float(x["overlap_m"]) for x in mine] == ind.tolist()
+        assert np.array_equal(ind, c.h - want["nuisance"][c.name]["contact_offset"])
+    # A single curve from a file: the same layout.
+    one = adhfit.fit(JPK, probe=adhfit.Probe(radius=5e-6, poisson=0.5), free=["E"])
+    t = one.table()
+    assert t[t.kind == "parameter"].name.tolist() == ["E"]
+    assert one.contact_point.shape == one.max_indentation.shape == (1,)
+    # It pickles with its table.
+    import pickle
+    again = pickle.loads(pickle.dumps(one))
+    assert again.table().equals(t) and again.contact_point.tolist() == one.contact_point.tolist()
+
+
+def test_tables_without_pandas_say_how_to_install_it(monkeypatch):
+    r = adhfit.fit(JPK, probe=adhfit.Probe(radius=5e-6, poisson=0.5), free=["E"])
+    m = adhfit.fit_map(MAP, probe=adhfit.Probe(radius=5e-6), free=["E"])
+    monkeypatch.setitem(sys.modules, "pandas", None)  # import pandas raises ImportError
+    for call, what in ((r.table, "FitResult.table()"), (m.table, "MapResult.table()")):
+        with pytest.raises(ImportError) as e:
+            call()
+        msg = str(e.value)
+        assert "pandas" in msg and "pip install pandas" in msg and what in msg, msg

@@ -36,8 +36,8 @@ def test_probe_and_scenario(tmp_path):
     copy.unlink()  # as on a worker without the file
     again = pickle.loads(blob)
     assert again == sc and again.name == "paper_silica" and again.path != str(copy)
-    assert adhfit.simulate(again).to_dict()["rebound"] == adhfit.simulate(
-        "data/scenarios/paper_silica.toml").to_dict()["rebound"]
+    assert adhfit.simulate(again, "ad2").to_dict()["rebound"] == adhfit.simulate(
+        "data/scenarios/paper_silica.toml", "ad2").to_dict()["rebound"]
 
 
 def test_results():
@@ -48,6 +48,6 @@ def test_results():
     assert np.array_equal(d.curves[0].residual, r.curves[0].residual)
     m = adhfit.fit_map(MAP, probe=probe, free=["E"], model="hertz")
     assert round_trip(m).rows == m.rows
-    s = adhfit.simulate("data/scenarios/paper_silica.toml", trace=True)
+    s = adhfit.simulate("data/scenarios/paper_silica.toml", "ad2", trace=True)
     t = round_trip(s)
     assert t.to_dict() == s.to_dict() and np.array_equal(t.trace["h_m"], s.trace["h_m"])

@@ -27,8 +27,12 @@ def test_simulate_equals_cli_json(adhfit_bin, tmp_path):
         assert s.trace["t_s"].tolist() == [float(r["t_s"]) for r in mine]
         assert s.trace["f_n_N"].tolist() == [float(r["f_n_N"]) for r in mine]
         assert s.trace["event"].tolist() == [r["event"] for r in mine]
-    ad2 = adhfit.simulate(SCENARIO)
+    ad2 = adhfit.simulate(SCENARIO, "ad2")
     assert ad2.trace is None and ad2.rebound["e_n"] == runs[2].rebound["e_n"]
+    # The default is the command line's: all three models.
+    every = adhfit.simulate(SCENARIO)
+    assert [s.model for s in every] == [s.model for s in runs]
+    assert every[2].rebound == ad2.rebound
 
 
 def test_synth_equals_cli(adhfit_bin, tmp_path):
