@@ -47,7 +47,7 @@ def test_refused_settings():
         adhfit.fit(curve, probe=probe, free=["E"], model="jkr")
     with pytest.raises(adhfit.SettingError, match="^shard: ") as e:
         adhfit.fit_map(curve, probe=probe, free=["E"], model="hertz", shard="3/2")
-    assert "--" not in str(e.value)
+    assert "--shard" not in str(e.value)  # (it names SLURM's --array, which is no keyword)
 
 
 def test_invalid_values():

@@ -75,7 +75,8 @@ def test_probe_fit_of_read_curves_equals_cli_json(adhfit_bin, tmp_path):
 def test_auto_model_equals_cli_json(adhfit_bin):
     cli = run_cli(adhfit_bin, "fit", SHIPPED[1], "--radius", "6e-7", "--poisson", "0.17",
                   "--model", "auto", "--free", "E_star", "--json", ok=(0, 3))
-    r = adhfit.fit(SHIPPED[1], probe=adhfit.Probe(radius=6e-7, poisson=0.17), free=["E_star"])
+    r = adhfit.fit(SHIPPED[1], probe=adhfit.Probe(radius=6e-7, poisson=0.17), free=["E_star"],
+                   model="auto")
     d = r.to_dict()
     assert "model_selection" in d
     assert without_wall_times(d) == without_wall_times(json.loads(cli.stdout))
