@@ -372,12 +372,15 @@ pub fn recognise(path: PathBuf) -> PyResult<Option<String>> {
     }
 }
 
+/// A skipped file of a directory and why it is not a curve file.
+type Skipped = (PathBuf, String);
+
 /// The curve files `paths` name, as ``adhfit fit PATH...`` expands them
 /// (`adhfit::io::curve_files`): files as given, directories as the files in them that a curve
 /// format recognises (sorted, not recursive); returns those and the skipped files with why.
 /// A path that does not exist, or a directory without curve files, is an ``InputError``.
 #[pyfunction]
-pub fn curve_files(paths: Vec<PathBuf>) -> PyResult<(Vec<PathBuf>, Vec<(PathBuf, String)>)> {
+pub fn curve_files(paths: Vec<PathBuf>) -> PyResult<(Vec<PathBuf>, Vec<Skipped>)> {
     let e = adhfit::io::curve_files(&paths).or_py()?;
     let skipped = e.skipped.into_iter().map(|s| (s.file, s.reason)).collect();
     Ok((e.files, skipped))

@@ -494,7 +494,7 @@ fn info_finds_truncated_and_missing_data() {
     assert!(
         table
             .lines()
-            .nth(0)
+            .next()
             .unwrap()
             .ends_with("jpk-force-map, 3 curves"),
         "{table}"
