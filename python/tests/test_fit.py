@@ -140,7 +140,7 @@ def test_grid_covers_the_whole_map_of_a_synthetic_25x25(adhfit_bin, tmp_path):
     """A synthetic 25 × 25 map, fitted whole, as an extract of its middle (a file), and as
     curves in memory: grid() is 25 × 25 each time, each curve at its cell."""
     full = tmp_path / "map.jpk-force-map"
-    run_cli(adhfit_bin, "synth", "data/scenarios/cellhesion_map.toml", "--map", "25x25",
+    run_cli(adhfit_bin, "synth", "--scenario", "data/scenarios/cellhesion_map.toml", "--map", "25x25",
             "--max-load", "1e-9", "--points", "40", "--vary", "E_star=2e3..8e3",
             "-o", str(full))
     probe = adhfit.Probe(radius=5e-6)
