@@ -672,7 +672,8 @@ def fit_map(
     SettingError
         A setting that concerns every curve is refused (before any fit).
     InputError
-        A directory holds no curve files.
+        A path does not exist, or a directory holds no curve files (the message lists the
+        extensions read), as ``adhfit fit --batch`` refuses them (exit 2) before any fit.
     """
     s = _settings(
         probe=probe,
