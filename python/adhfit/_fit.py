@@ -77,6 +77,7 @@ def _settings(
     lateral: Sequence[PathLike],
     k_lat: Optional[float],
     lateral_sign: Optional[str],
+    strict: bool,
 ) -> Dict[str, Any]:
     """The settings dict the extension parses into the library's fit plan (the command
     line's flags, ``_`` for ``-``)."""
@@ -129,6 +130,7 @@ def _settings(
         starts=starts,
         seed=None if seed is None else int(seed),
         max_iterations=max_iterations,
+        strict=bool(strict),
     )
     return s
 
@@ -346,6 +348,7 @@ def fit(
     lateral: Sequence[PathLike] = (),
     k_lat: Optional[float] = None,
     lateral_sign: Optional[str] = None,
+    strict: bool = False,
 ) -> FitResult:
     """Fits curves jointly: shared parameters, a contact point and baseline per curve, as
     ``adhfit fit CURVE... [flags]`` (the same plan, the same report). Each keyword is the
@@ -408,6 +411,9 @@ def fit(
         Lateral stiffness [N/m] of their lever (the start when ``k_lat`` is free).
     lateral_sign : str, optional
         ``tip`` (default) or ``lever``.
+    strict : bool
+        The stricter verdict (``--strict``): a misfit beyond 3x the noise makes a fit
+        ``poor`` (by default it is a warning with its size).
 
     Returns
     -------
@@ -450,6 +456,7 @@ def fit(
         lateral=lateral,
         k_lat=k_lat,
         lateral_sign=lateral_sign,
+        strict=strict,
     )
     report, rows, points = _adhfit.fit(_as_list(curves), s)
     fits = [
@@ -644,6 +651,7 @@ def fit_map(
     spring_constant: Optional[float] = None,
     sensitivity: Optional[float] = None,
     stride: Optional[int] = None,
+    strict: bool = False,
 ) -> MapResult:
     """Fits every curve on its own, as ``adhfit fit --batch``: every curve of every file (a
     map's curves read one at a time), of every curve file of a directory, or every
@@ -658,7 +666,7 @@ def fit_map(
     shard : str, optional
         ``"K/N"``: fit only share K of N (the curves whose position i in the batch has
         i mod N = K − 1), ``--shard``.
-    probe, scenario, free, model, ... :
+    probe, scenario, free, model, ..., strict :
         As :func:`fit`; each curve is fitted with them on its own.
 
     Returns
@@ -701,6 +709,7 @@ def fit_map(
         lateral=(),
         k_lat=None,
         lateral_sign=None,
+        strict=strict,
     )
     inputs = _expand(_as_list(path_or_curves))
     rows, free_names = _adhfit.fit_map(inputs, s, jobs, shard)

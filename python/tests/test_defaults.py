@@ -45,6 +45,7 @@ FIT = {
     "lateral": "--lateral",
     "k_lat": "--k-lat",
     "lateral_sign": "--lateral-sign",
+    "strict": "--strict",
 }
 #: adhfit.fit_map's own keywords (the others are adhfit.fit's).
 FIT_MAP = {"jobs": "--jobs", "shard": "--shard"}

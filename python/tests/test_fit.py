@@ -73,6 +73,20 @@ def test_probe_fit_of_read_curves_equals_cli_json(adhfit_bin, tmp_path):
     assert [x["in_fit"] == "1" for x in rows] == c.in_fit.tolist()
 
 
+def test_strict_reads_a_misfit_as_poor_as_the_cli_does(adhfit_bin):
+    # Hertz leaves a misfit of 3.1x the noise on the shipped cell curve: a warning by default,
+    # a reason with strict=True (--strict), the same report as the command line's either way.
+    probe = adhfit.Probe(radius=5e-6, poisson=0.5)
+    plain = adhfit.fit(JPK, probe=probe, free=["E"])
+    strict = adhfit.fit(JPK, probe=probe, free=["E"], strict=True)
+    assert plain.status == "good" and any("systematic misfit" in w for w in plain.warnings)
+    assert strict.status == "poor" and strict.reasons[0].startswith("misfit:")
+    assert strict.values["E"] == plain.values["E"]
+    cli = run_cli(adhfit_bin, "fit", JPK, "--radius", "5e-6", "--poisson", "0.5", "--free", "E",
+                  "--strict", "--json", "--accept-poor")
+    assert without_wall_times(strict.to_dict()) == without_wall_times(json.loads(cli.stdout))
+
+
 def test_auto_model_equals_cli_json(adhfit_bin):
     cli = run_cli(adhfit_bin, "fit", SHIPPED[1], "--radius", "6e-7", "--poisson", "0.17",
                   "--model", "auto", "--free", "E_star", "--json", ok=(0, 3))
