@@ -36,6 +36,7 @@ mod objective;
 mod prefix_prediction;
 mod probe;
 mod range;
+mod real_curves;
 mod reference;
 mod scenes;
 mod sequence;

@@ -1,0 +1,120 @@
+"""nanite's Hertz fit of every curve of a JPK map, as the reference values of a test.
+
+nanite's `hertz_para` model on the approach segment (segment 0), x axis the tip position
+(compute_tip_position), the force offset corrected first (correct_force_offset), E, the
+contact point and the baseline free, R and nu fixed, uniform weights (weight_cp = 0), the
+whole approach (range_x = [0, 0]): the fit `adhfit fit MAP --batch --radius R --poisson NU
+--free E` makes with its default settings (hertz on the approach, the contact point and the
+baseline free). Writes JSON with the settings, the versions and, per curve index, nanite's E
+[Pa], contact point [m] (tip position), baseline [N] and sum of squares [N^2], and the
+minimum of the same sum of squares on nanite's points: scipy's Levenberg-Marquardt at
+machine-precision tolerances started from nanite's solution (`minimum_*`). lmfit stops at
+its default tolerances, which on these curves can be a few tenths of a percent in E short of
+the minimum (a larger sum of squares): the minimum is the value both fits aim at.
+
+Run: python scripts/nanite_map_reference.py MAP OUTPUT.json [--radius 10e-6] [--poisson 0.5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata
+import json
+import pathlib
+from typing import Any
+
+
+def minimum(tip: Any, force: Any, start: tuple[float, float, float], k: float) -> dict[str, float]:
+    """The minimum of the Hertz sum of squares sum (k E max(c - tip, 0)^1.5 + f0 - F)^2 on
+    these points, by scipy's Levenberg-Marquardt from `start` (E, c, f0) in scaled
+    coordinates, and the sum of squares at `start`."""
+    import numpy as np
+    from scipy.optimize import least_squares  # type: ignore[import-untyped]
+
+    e0, c0, f00 = start
+    scale = 1.0 / max(float(np.std(force)), 1e-30)
+
+    def model(e: float, c: float, f0: float) -> Any:
+        return k * e * np.clip(c - tip, 0.0, None) ** 1.5 + f0 - force
+
+    def residuals(p: Any) -> Any:
+        return model(p[0] * e0, c0 + p[1] * 1e-6, f00 + p[2] * 1e-9) * scale
+
+    fit = least_squares(
+        residuals, [1.0, 0.0, 0.0], method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=100000
+    )
+    e, c, f0 = fit.x[0] * e0, c0 + fit.x[1] * 1e-6, f00 + fit.x[2] * 1e-9
+    return {
+        "start_sum_of_squares_n2": float(np.sum(model(e0, c0, f00) ** 2)),
+        "minimum_youngs_modulus_pa": float(e),
+        "minimum_contact_point_m": float(c),
+        "minimum_sum_of_squares_n2": float(np.sum(model(e, c, f0) ** 2)),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("map", type=pathlib.Path)
+    ap.add_argument("output", type=pathlib.Path)
+    ap.add_argument("--radius", type=float, default=10e-6)
+    ap.add_argument("--poisson", type=float, default=0.5)
+    args = ap.parse_args()
+    import nanite
+
+    curves = []
+    for index, idnt in enumerate(nanite.load_group(str(args.map))):
+        idnt.apply_preprocessing(["compute_tip_position", "correct_force_offset"])
+        params = idnt.get_initial_fit_parameters(model_key="hertz_para")
+        params["R"].set(value=args.radius, vary=False)
+        params["nu"].set(value=args.poisson, vary=False)
+        idnt.fit_model(
+            model_key="hertz_para",
+            params_initial=params,
+            weight_cp=0,
+            segment=0,
+            range_type="absolute",
+            range_x=[0, 0],
+            x_axis="tip position",
+            y_axis="force",
+        )
+        fp = idnt.fit_properties
+        fitted = fp["params_fitted"]
+        e, c, f0 = (float(fitted[n].value) for n in ("E", "contact_point", "baseline"))
+        approach = idnt["segment"] == 0
+        k = 4.0 / 3.0 / (1.0 - args.poisson**2) * args.radius**0.5
+        best = minimum(idnt["tip position"][approach], idnt["force"][approach], (e, c, f0), k)
+        curves.append(
+            {
+                "index": index,
+                "success": bool(fp.get("success", False)),
+                "points": int(approach.sum()),
+                "youngs_modulus_pa": e,
+                "contact_point_m": c,
+                "baseline_n": f0,
+                "sum_of_squares_n2": best.pop("start_sum_of_squares_n2"),
+                **best,
+            }
+        )
+    out = {
+        "file": args.map.name,
+        "made_by": "scripts/nanite_map_reference.py",
+        "nanite": importlib.metadata.version("nanite"),
+        "scipy": importlib.metadata.version("scipy"),
+        "afmformats": importlib.metadata.version("afmformats"),
+        "settings": {
+            "model_key": "hertz_para",
+            "radius_m": args.radius,
+            "poisson_ratio": args.poisson,
+            "segment": 0,
+            "x_axis": "tip position",
+            "preprocessing": ["compute_tip_position", "correct_force_offset"],
+            "weight_cp": 0,
+            "range_x": [0, 0],
+        },
+        "curves": curves,
+    }
+    args.output.write_text(json.dumps(out, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
