@@ -50,6 +50,14 @@ namespace LAMMPS_NS {
 // The error of a failed call into the law, as LAMMPS reports it.
 void adhfit_check(class Error *error, int code, const char *where);
 
+// One contact's step, or, in a run's setup (LAMMPS evaluates the forces again at the positions
+// of the last step, at the start of every run and after a restart), the force of the stored
+// state at the same positions without another step: the relative velocity is taken as 0, so
+// no branch is crossed, no tangential increment added and nothing lost, and the caller keeps
+// the stored state. The escape energy still counts the real normal kinetic energy.
+int adhfit_step(const AdhfitParams &p, AdhfitState &s, AdhfitInput &in, AdhfitOutput &o,
+                bool setup);
+
 // A per-atom array of `width` doubles that moves with its atom: it grows with the atom
 // arrays, is copied when atoms are sorted or deleted, packed into the exchange buffer when an
 // atom changes process, and written into (and read back from) restart files. The contact

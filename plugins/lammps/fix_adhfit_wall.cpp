@@ -102,7 +102,7 @@ void FixAdhfitWall::post_force(int /*vflag*/)
     p.r_eff = radius[i];
     p.m_eff = rmass[i];
     AdhfitOutput o;
-    adhfit_check(error, adhfit_contact_step(&p, &s, &in, &o), "fix adhfit/wall");
+    adhfit_check(error, adhfit_step(p, s, in, o, update->setupflag != 0), "fix adhfit/wall");
     memcpy(values[i], &s, sizeof(AdhfitState));
     for (int k = 0; k < 3; k++) {
       f[i][k] += o.force[k];

@@ -173,7 +173,7 @@ int PairAdhfit::evaluate(int i, int j, AdhfitState &s, AdhfitOutput &o)
                                 in.arm_j, &in.normal, &in.velocity);
   p.r_eff = radius[i] * radius[j] / (radius[i] + radius[j]);
   p.m_eff = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
-  return adhfit_contact_step(&p, &s, &in, &o);
+  return adhfit_step(p, s, in, o, update->setupflag != 0);
 }
 
 void PairAdhfit::compute(int eflag, int vflag)
@@ -273,7 +273,11 @@ void PairAdhfit::compute(int eflag, int vflag)
 double PairAdhfit::single(int i, int j, int /*itype*/, int /*jtype*/, double /*rsq*/,
                           double /*factor_coul*/, double /*factor_lj*/, double &fforce)
 {
-  // The force of the stored state at the current positions, the state left unchanged.
+  // This step's force: the step re-run from the state the pair had before it (compute()'s
+  // copy of the lists, valid until the next force evaluation), the stored state left
+  // unchanged. It is the force compute() applied except in a step that crosses a transition
+  // (the range's edge, the turning point): compute() saw the half-step velocities of velocity
+  // Verlet, an output after the step sees the full-step ones, which place h_prev elsewhere.
   fforce = 0.0;
   for (int k = 0; k < 4; k++) svector[k] = 0.0;
   if (!history) return 0.0;
@@ -281,13 +285,22 @@ double PairAdhfit::single(int i, int j, int /*itype*/, int /*jtype*/, double /*r
   const bool swap = tag[i] > tag[j];
   const int a = swap ? j : i, b = swap ? i : j;
   const int own = i < atom->nlocal ? i : j;
-  const double *old = history->find(own, static_cast<double>(tag[own == a ? b : a]));
+  const double other = static_cast<double>(tag[own == i ? j : i]);
+  const double *old = nullptr;
+  if (saved && own < nsaved) {
+    const double *lst = saved + static_cast<bigint>(own) * history->width;
+    const int n = static_cast<int>(lst[0]);
+    for (int k = 0; k < n; k++)
+      if (lst[1 + k * ADHFIT_RECORD] == other) {
+        old = lst + 2 + k * ADHFIT_RECORD;
+        break;
+      }
+  }
   AdhfitState s;
   if (old)
     memcpy(&s, old, sizeof(AdhfitState));
   else
     adhfit_state_init(&s);
-  const AdhfitState before = s;
   AdhfitOutput o;
   if (evaluate(a, b, s, o) != ADHFIT_OK) return 0.0;
   double **x = atom->x;
@@ -295,7 +308,7 @@ double PairAdhfit::single(int i, int j, int /*itype*/, int /*jtype*/, double /*r
   fforce = o.f_n / sqrt(dx * dx + dy * dy + dz * dz);
   const double sign = swap ? -1.0 : 1.0;
   for (int k = 0; k < 3; k++) svector[k] = sign * o.f_t[k];
-  svector[3] = before.branch;
+  svector[3] = s.branch;
   return 0.0;
 }
 

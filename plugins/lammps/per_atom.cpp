@@ -16,6 +16,23 @@ void LAMMPS_NS::adhfit_check(Error *error, int code, const char *where)
   if (code != ADHFIT_OK) error->one(FLERR, "adhfit: {}: {}", where, adhfit_error_message(code));
 }
 
+int LAMMPS_NS::adhfit_step(const AdhfitParams &p, AdhfitState &s, AdhfitInput &in,
+                           AdhfitOutput &o, bool setup)
+{
+  if (!setup) return adhfit_contact_step(&p, &s, &in, &o);
+  double vn = 0.0;
+  for (int k = 0; k < 3; k++) {
+    vn -= in.velocity[k] * in.normal[k];
+    in.velocity[k] = 0.0;
+  }
+  AdhfitState kept = s;
+  const int code = adhfit_contact_step(&p, &kept, &in, &o);
+  o.escape_energy += 0.5 * p.m_eff * vn * vn;
+  o.hysteresis_loss = 0.0;
+  o.friction_loss = 0.0;
+  return code;
+}
+
 FixAdhfitPerAtom::FixAdhfitPerAtom(LAMMPS *lmp, int narg, char **arg, int w) :
     Fix(lmp, narg, arg), width(w), values(nullptr)
 {

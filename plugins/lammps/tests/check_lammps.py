@@ -20,6 +20,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import persistence  # noqa: E402
 import scenes  # noqa: E402
 from scenes import A_F0, E_STAR, F_L, G_EFF, MASS, MU, R, RHO, W  # noqa: E402
 
@@ -163,6 +164,8 @@ def main():
     check("critical velocity", rel(v_found, v_closed) <= 1e-3,
           f"{v_found:.6f} vs sqrt(2W/m_eff) = {v_closed:.6f}")
     mappings(lmp, adhfit, pair)
+    wall_mapping(lmp, adhfit, plane)
+    restarts_and_single(lmp, tmp)
     user_path(lmp, adhfit, tmp)
     print(f"LAMMPS checks: {time.time() - start:.0f} s")
     print(f"{len(PASSED)} passed, {len(FAILED)} failed")
@@ -193,6 +196,44 @@ def mappings(lmp, adhfit, pair_path):
         check(f"jkr mapping (gamma from W) at {v} m/s: e_N of the AD law",
               abs(got["e_n"] - ref["rebound"]["e_n"]) <= 1e-3,
               f"jkr {got['e_n']:.5f}, AD {ref['rebound']['e_n']:.5f}")
+
+
+def wall_mapping(lmp, adhfit, plane_path):
+    """The nearest built-in model of a wall contact, `fix wall/gran granular dmt` (E = 2E*,
+    ν = 0, γ = F_L/(4π R): a wall's R_eff is R) + `mindlin/force` (k_t = 8 G_eff), on the
+    paper's oblique impact against the AnD law: DEM-HANDOFF.md says it keeps the Hertz
+    stiffness and the tangential response; the tolerance it states is 0.5 % on the rebound
+    v_t, the spin, the largest |F_T|, h_max and F_max."""
+    gamma = F_L / (4.0 * math.pi * R)
+    fix = (f"pair_style zero 1e-6\npair_coeff * *\nfix w all wall/gran granular dmt "
+           f"{2.0 * E_STAR!r} 0.0 0.0 {gamma!r} damping viscoelastic tangential mindlin/force "
+           f"{8.0 * G_EFF!r} 0.0 {MU} zplane 0.0 NULL\n")
+    got = scenes.wall(lmp, "AnD", 1.0, 1.0, granular=fix)
+    ref = simulate(adhfit, plane_path, "AnD", 1.0, 1.0)
+    reb, b, u = ref["rebound"], ref["points"]["B"], ref["points"]["U"]
+    for what, a, x in [("rebound v_t", got["v_t"], reb["v_t"]),
+                       ("spin", got["omega"], reb["omega"]),
+                       ("largest |F_T|", got["f_t_peak"], abs(b["f_t"])),
+                       ("h_max", got["h_u"], u["h"]), ("F_max", got["f_u"], u["f_n"])]:
+        check(f"wall dmt + mindlin/force against AnD: {what} within 0.5 %", rel(a, x) <= 5e-3,
+              f"{a:.6e} vs {x:.6e}")
+
+
+def restarts_and_single(lmp, tmp):
+    """A restart in mid-contact changes nothing; compute pair/local reads the pair's force
+    (persistence.py)."""
+    for kind in ["pair", "wall"]:
+        one, two, n1, n2 = persistence.restart(lmp, tmp, kind)
+        worst = max(abs(two[k] - one[k]) / abs(one[k]) if one[k] != 0.0 else abs(two[k])
+                    for k in one)
+        check(f"restart of the {kind} contact after {n1} of {n1 + n2} steps (AD2, oblique): "
+              f"the same end state", worst <= 1e-12, f"largest relative difference {worst:.1e}")
+    rows = persistence.single(lmp)
+    off, ordered, codes = persistence.single_mismatches(rows)
+    check("single(): compute pair/local gives the applied normal force", not off,
+          f"{len(rows)} steps in range, differing away from transitions: {off}")
+    check("single(): branch codes approach -> loading -> unloading -> detachment",
+          ordered and codes == [0.0, 1.0, 2.0, 3.0], f"codes seen {codes}")
 
 
 def user_path(lmp, adhfit, tmp):
