@@ -70,6 +70,21 @@ fn a_scenario_gives_the_include_file_and_the_check() {
         .success();
     let inc = std::fs::read_to_string(out2.join("in.adhfit")).unwrap();
     assert!(inc.contains("\npair_coeff * * dmt") && inc.contains("\n# pair_style adhfit"));
+    // DMT's pull-off 4π γ R_eff is F_L for each geometry: R_eff = R/2 between the equal
+    // spheres of the pair line, R against the wall of this plane scene (an active line).
+    let gamma = |after: &str| -> f64 {
+        let line = inc.lines().find(|l| l.starts_with(after)).unwrap();
+        line.split_whitespace()
+            .nth(after.split_whitespace().count() + 3)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let pi4 = 4.0 * std::f64::consts::PI;
+    let pair = gamma("pair_coeff * * dmt");
+    let wall = gamma("fix adhfit_wall all wall/gran granular dmt");
+    approx::assert_relative_eq!(pair * pi4 * 0.3e-6, 5e-9, max_relative = 1e-12);
+    approx::assert_relative_eq!(wall * pi4 * 0.6e-6, 5e-9, max_relative = 1e-12);
 }
 
 #[test]

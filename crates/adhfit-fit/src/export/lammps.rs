@@ -32,8 +32,8 @@ pub struct ExportedFile {
 
 /// The jkr surface energy whose hysteresis loss is W: W = c γ^{5/3} R^{4/3} E*^{−2/3} with
 /// c = 11.12 (measured, DEM-HANDOFF.md §2) [J/m²].
-pub(crate) fn jkr_gamma(p: &Params<f64>) -> f64 {
-    (p.w * p.e_star.powf(2.0 / 3.0) / (11.12 * p.r_eff.powf(4.0 / 3.0))).powf(0.6)
+pub(crate) fn jkr_gamma(p: &Params<f64>, r_eff: f64) -> f64 {
+    (p.w * p.e_star.powf(2.0 / 3.0) / (11.12 * r_eff.powf(4.0 / 3.0))).powf(0.6)
 }
 
 fn model_name(m: Model) -> String {
@@ -137,14 +137,28 @@ pub(crate) fn include_file(cal: &Calibration, mode: ExportMode, title: &str) -> 
             wall
         }
     );
-    let gamma = p.f_l / (4.0 * PI * p.r_eff);
-    let dmt = format!(
-        "pair_style granular\npair_coeff * * dmt {:e} 0.0 0.0 {gamma:e} damping viscoelastic \
-         tangential mindlin/force {:e} 0.0 {}\n",
-        2.0 * p.e_star,
-        8.0 * p.g_eff,
-        p.mu
-    );
+    // γ per contact geometry: R_eff = R/2 between equal spheres, R against the wall; the
+    // wall line is active in a plane scene only, as the plugin's wall fix.
+    let (r_pair, r_wall) = (0.5 * cal.radius, cal.radius);
+    let granular =
+        |normal: &str, gamma_pair: f64, gamma_wall: f64| {
+            let tail = format!(
+                "damping viscoelastic tangential mindlin/force {:e} 0.0 {}",
+                8.0 * p.g_eff,
+                p.mu
+            );
+            let e = 2.0 * p.e_star;
+            let wall = format!(
+            "fix adhfit_wall all wall/gran granular {normal} {e:e} 0.0 0.0 {gamma_wall:e} {tail} \
+             zplane 0.0 NULL\n"
+        );
+            format!(
+            "pair_style granular\npair_coeff * * {normal} {e:e} 0.0 0.0 {gamma_pair:e} {tail}\n{}",
+            if cal.spheres() { commented(&wall) } else { wall }
+        )
+        };
+    let dmt_gamma = |r: f64| p.f_l / (4.0 * PI * r);
+    let dmt = granular("dmt", dmt_gamma(r_pair), dmt_gamma(r_wall));
     let _ = writeln!(
         s,
         "# The plugin's path: lmp -var adhfit_plugin /path/to/adhfit_lammps.so\n\
@@ -163,14 +177,7 @@ pub(crate) fn include_file(cal: &Calibration, mode: ExportMode, title: &str) -> 
         ExportMode::Exact => s.push_str(&commented(&dmt)),
         ExportMode::Nearest => s.push_str(&dmt),
     }
-    let jkr = format!(
-        "pair_style granular\npair_coeff * * jkr {:e} 0.0 0.0 {:e} damping viscoelastic \
-         tangential mindlin/force {:e} 0.0 {}\n",
-        2.0 * p.e_star,
-        jkr_gamma(p),
-        8.0 * p.g_eff,
-        p.mu
-    );
+    let jkr = granular("jkr", jkr_gamma(p, r_pair), jkr_gamma(p, r_wall));
     s.push_str(&jkr_comment(cal));
     s.push_str(&commented(&jkr));
     let _ = writeln!(s, "timestep {:e}", cal.time_step());
@@ -200,7 +207,8 @@ fn nearest_comment(cal: &Calibration) -> String {
     };
     let (h_u, pull) = load_point(cal);
     format!(
-        "# Nearest built-in: granular dmt (E = 2 E*, nu = 0, gamma = F_L/(4 pi R_eff) = {:.4e} J/m^2) \
+        "# Nearest built-in: granular dmt (E = 2 E*, nu = 0, gamma = F_L/(4 pi R_eff) = {:.4e} J/m^2 \
+         between equal spheres, R_eff = R/2, and {:.4e} J/m^2 against the wall, R_eff = R) \
          + mindlin/force (k_t = 8 G_eff).\n\
          #   Keeps: the Hertz stiffness (F = {:.4e} N at h = {h_u:.4e} m), the pull-off at first \
          touch F_L = {:.4e} N, the tangential response (v_t and spin within 0.2% on the paper's \
@@ -208,7 +216,8 @@ fn nearest_comment(cal: &Calibration) -> String {
          #   Loses: the hysteresis W = {:.4e} J: e_N = 1 instead of {e_ad:.5} at {v:.4} m/s, \
          no sticking below v_cr = {v_cr:.5} m/s, the pull-off {pull:.4e} N after this load \
          (dmt: F_L); the attraction for -a_F0 < h < 0 (work {:.3e} J).\n",
-        p.f_l / (4.0 * PI * p.r_eff),
+        p.f_l / (2.0 * PI * cal.radius),
+        p.f_l / (4.0 * PI * cal.radius),
         hertz(p.e_star, p.r_eff, h_u) - p.f_l,
         p.f_l,
         p.w,
@@ -218,7 +227,7 @@ fn nearest_comment(cal: &Calibration) -> String {
 
 fn jkr_comment(cal: &Calibration) -> String {
     let p = &cal.scene.params;
-    let g = jkr_gamma(p);
+    let g = jkr_gamma(p, p.r_eff);
     let (_, pull) = load_point(cal);
     format!(
         "# Nearest for restitution: granular jkr with gamma_J = (W E*^(2/3)/(11.12 R_eff^(4/3)))^(3/5) \
