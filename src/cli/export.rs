@@ -69,6 +69,8 @@ fn calibration(a: &ExportArgs) -> Result<Calibration> {
     let model = a.model.map(Into::into);
     let is_json = a.input.extension().is_some_and(|e| e == "json");
     if is_json {
+        let json =
+            std::fs::read_to_string(&a.input).with_context(|| format!("reading {source}"))?;
         let Some(sc_path) = &a.scenario else {
             bail!(
                 "{source}: a fit report holds only the fitted parameters: give --scenario with \
@@ -76,8 +78,6 @@ fn calibration(a: &ExportArgs) -> Result<Calibration> {
             );
         };
         let sc = Scenario::load(sc_path)?;
-        let json =
-            std::fs::read_to_string(&a.input).with_context(|| format!("reading {source}"))?;
         Ok(Calibration::from_fit_report(&json, &sc, model, &source)?)
     } else {
         if a.scenario.is_some() {
