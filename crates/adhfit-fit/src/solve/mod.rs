@@ -7,6 +7,7 @@ mod candidate;
 mod guess;
 mod levenberg;
 mod problem;
+mod profile;
 mod search;
 mod starts;
 

@@ -14,6 +14,7 @@ use crate::solve::candidate::{Candidate, Search};
 use crate::solve::guess::guess;
 use crate::solve::levenberg::Exit;
 use crate::solve::problem::{count, from_contact, run, Run};
+use crate::solve::profile;
 use crate::solve::starts::{multistart, stand_ins_from, start_coordinates_from};
 use adhfit_core::error::{Error, Result};
 
@@ -90,6 +91,36 @@ fn candidate(res: &Run<'_>, limit: u64, left: u64) -> Option<Candidate> {
 pub(crate) fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     let g = guess(obj);
     let u0 = start_coordinates_from(obj, opts, &g, true);
+    // A Hertz fit of one curve: its profiled minimum (`solve::profile`), where the full
+    // gradient vanishes the result, else the start of least squares (no robust pass: the
+    // Hertz force has no cut-off wall).
+    if let Some(p) = profile::hertz_start(obj, opts, &u0) {
+        let stand_ins = stand_ins_from(obj, opts, &g);
+        if !p.stationary {
+            return passes(obj, opts, (vec![p.u], p.evaluations), u0, stand_ins, false);
+        }
+        return Ok(Search {
+            best: Candidate {
+                cost: p.cost,
+                u: p.u,
+                reason: "converged: the minimum over the contact point with the modulus and \
+                         baseline in closed form (variable projection), gradient below 1e-8"
+                    .into(),
+                converged: true,
+                iterations_left: opts.max_iterations.saturating_sub(p.steps),
+            },
+            u0,
+            work: FitWork {
+                iterations: p.steps,
+                cost_evaluations: p.evaluations,
+                gradient_evaluations: 1,
+                wall_time_s: 0.0,
+                starts: 1,
+                max_iterations: opts.max_iterations,
+            },
+            stand_ins,
+        });
+    }
     let mut starts = multistart(obj, &u0, opts)?;
     let by_contact = start_coordinates_from(obj, opts, &g, false);
     if by_contact
@@ -112,10 +143,6 @@ pub(crate) fn search_from(
     u0: Vec<f64>,
     stand_ins: Vec<Quantity>,
 ) -> Result<Search> {
-    let mut best: Option<Candidate> = None;
-    let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
-    let n_starts = starts.0.len();
-    let mut last_error = None;
     // Force curves make the cost jump where a point crosses the range edge (the cut-off of
     // docs/model.md §4; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares then
     // stalls against such a wall far from the optimum, so a first pass uses the Cauchy loss
@@ -124,6 +151,23 @@ pub(crate) fn search_from(
         .experiments
         .iter()
         .any(|e| dispatch!(&e.kind, m => m.has_walls()));
+    passes(obj, opts, starts, u0, stand_ins, walled)
+}
+
+/// The passes of every start (a robust pass first where `walled`), then the edge moves from
+/// the best.
+fn passes(
+    obj: &Objective,
+    opts: &FitOptions,
+    starts: (Vec<Vec<f64>>, u64),
+    u0: Vec<f64>,
+    stand_ins: Vec<Quantity>,
+    walled: bool,
+) -> Result<Search> {
+    let mut best: Option<Candidate> = None;
+    let (mut iters, mut n_cost, mut n_jac) = (0, starts.1, 0);
+    let n_starts = starts.0.len();
+    let mut last_error = None;
     let limit = opts.max_iterations;
     for mut u in starts.0 {
         let mut robust = false;

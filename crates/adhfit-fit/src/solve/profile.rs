@@ -1,0 +1,409 @@
+//! A Hertz fit of one curve as a search in one coordinate (variable projection, Golub and
+//! Pereyra 1973): the model F = E* g(h − c) + f₀ + s h with g(δ) = (4/3) √R max(δ, 0)^{3/2}
+//! (docs/model.md §2, eq. 4) is linear in E*, the baseline f₀ and the slope s, so at each
+//! contact offset c they follow from a weighted linear least-squares problem in closed form and
+//! the search runs over c alone. The profiled cost S(c) is continuously differentiable (g′ is
+//! continuous at δ = 0), and by the envelope theorem S′(c) = −2 E* Σ wᵢ² rᵢ g′(hᵢ − c): the
+//! minimum is a root of S′, found by a bracketing search from the data-derived start.
+//!
+//! The point found is checked against the full problem: its cost against the objective's, and
+//! its gradient Jᵀr (one exact Jacobian) against the columns of J. Where both hold it is the
+//! minimum the least-squares pass would converge to, and the search ends there; otherwise the
+//! least-squares pass continues from it. The report, its covariance and its checks are those of
+//! the full problem either way. It applies where the model is Hertz (no attraction, no hysteresis), one curve is
+//! fitted, E or E* is the only free parameter and unbounded, and the nuisances are the contact
+//! offset, the baseline and optionally its slope; the profile's cost is checked against the
+//! objective's before it is used.
+
+use crate::objective::Objective;
+use crate::options::FitOptions;
+use crate::quantity::Quantity;
+
+/// The profiled minimum of a Hertz fit.
+pub(crate) struct Profiled {
+    /// The point, in the objective's coordinates.
+    pub u: Vec<f64>,
+    /// Its cost ½ Σ r² (the objective's residuals).
+    pub cost: f64,
+    /// Cost evaluations: the profile's (each a pass over the points) and the check.
+    pub evaluations: u64,
+    /// Steps of the search for the root of S′ after the scan.
+    pub steps: u64,
+    /// Whether the full gradient vanishes there (the check of the module documentation).
+    pub stationary: bool,
+}
+
+/// The cosine between the residual vector and any column of the Jacobian below which the
+/// profiled point is a stationary point of the full problem.
+const GRADIENT_COSINE: f64 = 1e-8;
+
+/// The profiled minimum (`None` where the profile does not apply or its cost does not agree
+/// with the objective's).
+pub(crate) fn hertz_start(obj: &Objective, opts: &FitOptions, u0: &[f64]) -> Option<Profiled> {
+    let curve = applicable(obj, opts, u0)?;
+    let points = Points::new(obj, curve, u0)?;
+    let c0 = obj.nuisance_values(0, u0)[0];
+    let mut evals = 0u64;
+    let (c, fit) = points.minimum(c0, &mut evals)?;
+    // A minimum with a handful of points in contact is a fit of noise in the baseline, not a
+    // contact: the general search decides what the data support there.
+    if points.h.iter().filter(|&&h| h > c).count() < MIN_CONTACT_POINTS
+        || !(points.relative_error(c, &fit)? <= MAX_RELATIVE_ERROR)
+    {
+        return None;
+    }
+    let steps = evals.saturating_sub(SCAN as u64 + 1);
+    let u = coordinates(obj, u0, c, &fit)?;
+    let r = obj.residuals(&u).ok()?;
+    evals += 1;
+    let cost: f64 = 0.5 * r.iter().map(|x| x * x).sum::<f64>();
+    if (cost - 0.5 * fit.cost).abs() > 1e-8 * cost.max(f64::MIN_POSITIVE) {
+        return None;
+    }
+    let stationary = stationary(obj, &u);
+    Some(Profiled {
+        u,
+        cost,
+        evaluations: evals,
+        steps,
+        stationary,
+    })
+}
+
+/// Whether the gradient Jᵀr of the full problem vanishes at `u`: every column's cosine with
+/// the residual vector below [`GRADIENT_COSINE`].
+fn stationary(obj: &Objective, u: &[f64]) -> bool {
+    let Ok((r, jac)) = obj.jacobian(u) else {
+        return false;
+    };
+    let norm_r = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let cols = jac.first().map_or(0, Vec::len);
+    (0..cols).all(|q| {
+        let (mut g, mut n) = (0.0, 0.0);
+        for (row, ri) in jac.iter().zip(&r) {
+            g += row[q] * ri;
+            n += row[q] * row[q];
+        }
+        g.abs() <= GRADIENT_COSINE * n.sqrt() * norm_r
+    })
+}
+
+/// The curve when the profile applies to `obj`.
+fn applicable<'a>(
+    obj: &'a Objective,
+    opts: &FitOptions,
+    u0: &[f64],
+) -> Option<&'a crate::experiment::CurveTarget> {
+    if obj.experiments.len() != 1 || opts.starts > 1 || obj.set.free.len() != 1 {
+        return None;
+    }
+    let f = &obj.set.free[0];
+    if f.bounds.is_some() || !matches!(f.quantity, Quantity::E | Quantity::EStar) {
+        return None;
+    }
+    let t = obj.experiments[0].curve()?;
+    let p = obj.params(u0);
+    (!t.retract_offset && p.f_l == 0.0 && p.w == 0.0 && p.r_eff > 0.0).then_some(t)
+}
+
+/// The fitted points: overlap in data coordinates, force and weight sqrt(w)/σ.
+struct Points {
+    h: Vec<f64>,
+    f: Vec<f64>,
+    w: Vec<f64>,
+    /// (4/3) √R [m^{1/2}].
+    kappa: f64,
+    slope: bool,
+    /// The mean of h, which centres the slope's column.
+    h_mean: f64,
+}
+
+/// The linear parameters at one contact offset and the weighted sum of squares S.
+#[derive(Clone, Copy, Debug)]
+struct Linear {
+    e_star: f64,
+    f0: f64,
+    s: f64,
+    cost: f64,
+    /// dS/dc.
+    slope_of_cost: f64,
+}
+
+impl Points {
+    fn new(obj: &Objective, t: &crate::experiment::CurveTarget, u0: &[f64]) -> Option<Points> {
+        let (f, w) = obj.data(0);
+        let idx = obj.selected(0);
+        let h: Vec<f64> = idx.iter().map(|&i| t.curve.h.get(i).copied()).collect::<Option<_>>()?;
+        if h.len() != f.len() || h.len() < 5 {
+            return None;
+        }
+        let h_mean = h.iter().sum::<f64>() / h.len() as f64;
+        Some(Points {
+            kappa: 4.0 / 3.0 * obj.params(u0).r_eff.sqrt(),
+            slope: t.baseline_slope,
+            h_mean,
+            f: f.to_vec(),
+            w: w.to_vec(),
+            h,
+        })
+    }
+
+    /// The normal equations of the weighted, centred columns at `c` (upper triangle) and
+    /// their right-hand side.
+    fn normal_equations(&self, c: f64) -> ([[f64; 3]; 3], [f64; 3]) {
+        let k = if self.slope { 3 } else { 2 };
+        let mut a = [[0.0; 3]; 3];
+        let mut b = [0.0; 3];
+        for i in 0..self.h.len() {
+            let d = self.h[i] - c;
+            let g = if d > 0.0 { self.kappa * d * d.sqrt() } else { 0.0 };
+            let w2 = self.w[i] * self.w[i];
+            let x = [g, 1.0, self.h[i] - self.h_mean];
+            for r in 0..k {
+                b[r] += w2 * x[r] * self.f[i];
+                for q in r..k {
+                    a[r][q] += w2 * x[r] * x[q];
+                }
+            }
+        }
+        (a, b)
+    }
+
+    /// The relative standard error of E* at the profiled solution `fit`, with the contact
+    /// offset free as in the full problem: s² (A⁻¹)₀₀ of the normal matrix of the columns g,
+    /// 1, (h − h̄) and E* ∂g/∂c, s² = S/(n − p).
+    fn relative_error(&self, c: f64, fit: &Linear) -> Option<f64> {
+        let k = if self.slope { 4 } else { 3 };
+        let mut a = [[0.0; 4]; 4];
+        for i in 0..self.h.len() {
+            let d = self.h[i] - c;
+            let (g, dg) = if d > 0.0 {
+                (self.kappa * d * d.sqrt(), -1.5 * self.kappa * d.sqrt())
+            } else {
+                (0.0, 0.0)
+            };
+            let w2 = self.w[i] * self.w[i];
+            let x = [g, 1.0, fit.e_star * dg, self.h[i] - self.h_mean];
+            for r in 0..k {
+                for q in r..k {
+                    a[r][q] += w2 * x[r] * x[q];
+                }
+            }
+        }
+        let col = cholesky_solve(&a, &[1.0, 0.0, 0.0, 0.0], k)?;
+        let dof = self.h.len().checked_sub(k).filter(|&d| d > 0)? as f64;
+        Some((col[0] * fit.cost / dof).sqrt() / fit.e_star)
+    }
+
+    /// The weighted linear least squares at contact offset `c`: columns g(h − c), 1 and
+    /// (h − h̄) with the slope, by the normal equations of the weighted, centred columns.
+    /// A modulus that comes out ≤ 0 is held at 0 (the baseline alone), where S′ = 0.
+    fn at(&self, c: f64) -> Option<Linear> {
+        let k = if self.slope { 3 } else { 2 };
+        let (a, b) = self.normal_equations(c);
+        // A modulus that does not come out positive (or a column g too small to solve for)
+        // leaves the baseline alone.
+        let sol = match solve_sym(&a, &b, k, 0) {
+            Some(x) if x[0] > 0.0 => x,
+            _ => {
+                let mut x = solve_sym(&a, &b, k, 1)?;
+                x[0] = 0.0;
+                x
+            }
+        };
+        let (e_star, f0c, s) = (sol[0], sol[1], if self.slope { sol[2] } else { 0.0 });
+        let (mut cost, mut ds) = (0.0, 0.0);
+        for i in 0..self.h.len() {
+            let d = self.h[i] - c;
+            let (g, dg) = if d > 0.0 {
+                (self.kappa * d * d.sqrt(), -1.5 * self.kappa * d.sqrt())
+            } else {
+                (0.0, 0.0)
+            };
+            let r = self.w[i] * (e_star * g + f0c + s * (self.h[i] - self.h_mean) - self.f[i]);
+            cost += r * r;
+            ds += 2.0 * r * self.w[i] * e_star * dg;
+        }
+        Some(Linear {
+            e_star,
+            f0: f0c - s * self.h_mean,
+            s,
+            cost,
+            slope_of_cost: ds,
+        })
+    }
+
+    /// The contact offset at the minimum of S: a scan of [`SCAN`] offsets whose indentations
+    /// hi − c are spaced geometrically from 1e-3 of the data's span to all of it (S has local
+    /// minima on real curves), with the start `c0`; then, around the best of them, the root
+    /// of S′ between the neighbours where it changes sign, by a safeguarded secant search (the
+    /// Illinois rule) to a width of 1e-12 of the span.
+    fn minimum(&self, c0: f64, evals: &mut u64) -> Option<(f64, Linear)> {
+        let (lo_h, hi_h) = self.h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+            (l.min(x), h.max(x))
+        });
+        let span = hi_h - lo_h;
+        if !(span > 0.0) {
+            return None;
+        }
+        let mut grid: Vec<f64> = (0..SCAN)
+            .map(|k| hi_h - span * 10f64.powf(-3.0 + 3.0 * k as f64 / (SCAN - 1) as f64))
+            .collect();
+        grid.push(c0.clamp(lo_h, hi_h));
+        grid.sort_by(f64::total_cmp);
+        grid.dedup();
+        let mut at = Vec::with_capacity(grid.len());
+        for &c in &grid {
+            *evals += 1;
+            at.push(self.at(c)?);
+        }
+        let (i, _) = (at.iter().enumerate())
+            .filter(|(_, l)| l.e_star > 0.0)
+            .min_by(|a, b| a.1.cost.total_cmp(&b.1.cost))?;
+        // S′ < 0: the minimum lies at larger c, between this offset and the next.
+        let j = if at[i].slope_of_cost < 0.0 { i + 1 } else { i.wrapping_sub(1) };
+        let Some(other) = at.get(j).filter(|l| l.e_star > 0.0) else {
+            return Some((grid[i], at[i]));
+        };
+        if (other.slope_of_cost < 0.0) == (at[i].slope_of_cost < 0.0) {
+            return Some((grid[i], at[i]));
+        }
+        Some(self.root(
+            (grid[i], at[i]),
+            (grid[j], *other),
+            1e-12 * span,
+            evals,
+        ))
+    }
+
+    /// The root of S′ between `a` and `b`, where it changes sign (the Illinois rule), or the
+    /// lowest cost seen when the search stops first.
+    fn root(&self, a: (f64, Linear), b: (f64, Linear), tol: f64, evals: &mut u64) -> (f64, Linear) {
+        let (mut x0, mut g0, mut x1, mut g1) = (a.0, a.1.slope_of_cost, b.0, b.1.slope_of_cost);
+        let mut best = if a.1.cost <= b.1.cost { a } else { b };
+        let mut side = 0i32;
+        for _ in 0..100 {
+            if (x1 - x0).abs() <= tol {
+                break;
+            }
+            let x = x1 - g1 * (x1 - x0) / (g1 - g0);
+            let x = if x.is_finite() && (x - x0) * (x - x1) < 0.0 {
+                x
+            } else {
+                0.5 * (x0 + x1)
+            };
+            *evals += 1;
+            let Some(fx) = self.at(x) else { break };
+            if fx.e_star > 0.0 && fx.cost < best.1.cost {
+                best = (x, fx);
+            }
+            let gx = fx.slope_of_cost;
+            if gx == 0.0 {
+                break;
+            }
+            if (gx < 0.0) == (g1 < 0.0) {
+                (x1, g1) = (x, gx);
+                if side == -1 {
+                    g0 *= 0.5;
+                }
+                side = -1;
+            } else {
+                (x0, g0) = (x1, g1);
+                (x1, g1) = (x, gx);
+                side = 1;
+            }
+        }
+        best
+    }
+}
+
+/// A modulus with a larger relative standard error (the contact point held) than this leaves
+/// the fit to the general search: the verdict's `large_error` threshold, where the data do not
+/// determine the modulus and the profile's minimum may be a fit of the baseline's noise.
+const MAX_RELATIVE_ERROR: f64 = 0.5;
+
+/// Fewer fitted points in contact than this leave the fit to the general search (the
+/// verdict's `few_in_contact` threshold, `judge::verdict::MIN_IN_CONTACT`, which this stage
+/// may not import).
+const MIN_CONTACT_POINTS: usize = 10;
+
+/// Offsets of the scan of S ([`Points::minimum`]).
+const SCAN: usize = 32;
+
+/// Solves the symmetric positive definite system `a x = b` of size `k` ≤ 4 (upper triangle
+/// of `a` given) by Cholesky; `None` when it is singular.
+fn cholesky_solve(a: &[[f64; 4]; 4], b: &[f64; 4], k: usize) -> Option<[f64; 4]> {
+    let mut l = [[0.0; 4]; 4];
+    for i in 0..k {
+        for j in 0..=i {
+            let mut s = a[j][i];
+            for q in 0..j {
+                s -= l[i][q] * l[j][q];
+            }
+            if i == j {
+                if !(s > 0.0) {
+                    return None;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    let mut y = [0.0; 4];
+    for i in 0..k {
+        y[i] = (b[i] - (0..i).map(|q| l[i][q] * y[q]).sum::<f64>()) / l[i][i];
+    }
+    let mut x = [0.0; 4];
+    for i in (0..k).rev() {
+        x[i] = (y[i] - (i + 1..k).map(|q| l[q][i] * x[q]).sum::<f64>()) / l[i][i];
+    }
+    Some(x)
+}
+
+/// Solves the symmetric system `a x = b` of size `k` ≤ 3 (upper triangle of `a` given) with
+/// the first `skip` unknowns held at 0; `None` when it is singular.
+fn solve_sym(a: &[[f64; 3]; 3], b: &[f64; 3], k: usize, skip: usize) -> Option<[f64; 3]> {
+    let n = k - skip;
+    let (mut sub, mut rhs) = ([[0.0; 4]; 4], [0.0; 4]);
+    for i in 0..n {
+        rhs[i] = b[i + skip];
+        for j in i..n {
+            sub[i][j] = a[i + skip][j + skip];
+        }
+    }
+    let y = cholesky_solve(&sub, &rhs, n)?;
+    let mut x = [0.0; 3];
+    x[skip..k].copy_from_slice(&y[..n]);
+    Some(x)
+}
+
+/// The objective's coordinates of the profiled solution: the free modulus (E* itself, or E
+/// from it through the probe's term of 1/E* = (1 − ν²)/E + probe), then the nuisances.
+fn coordinates(obj: &Objective, u0: &[f64], c: f64, fit: &Linear) -> Option<Vec<f64>> {
+    let free = &obj.set.free[0];
+    let value = match free.quantity {
+        Quantity::EStar => fit.e_star,
+        _ => {
+            // 1/E* = α/E + β, from two evaluations of the parameter set.
+            let inv = |e: f64| 1.0 / obj.set.params(&[e]).e_star;
+            let (e1, e2) = (1e3, 1e9);
+            let alpha = (inv(e1) - inv(e2)) / (1.0 / e1 - 1.0 / e2);
+            let beta = inv(e1) - alpha / e1;
+            let rest = 1.0 / fit.e_star - beta;
+            if !(rest > 0.0 && alpha > 0.0) {
+                return None;
+            }
+            alpha / rest
+        }
+    };
+    if !(value.is_finite() && value > 0.0) {
+        return None;
+    }
+    let mut u = vec![free.coordinate(value)];
+    let a_f0 = obj.params(u0).a_f0;
+    let (_, n) = obj.nuisance_columns(0);
+    let values = [c, fit.f0, fit.s];
+    u.extend(obj.nuisance_coordinates(0, &values[..n], a_f0));
+    Some(u)
+}
