@@ -48,7 +48,8 @@ pub(crate) fn hertz_start(obj: &Objective, opts: &FitOptions, u0: &[f64]) -> Opt
     // A minimum with a handful of points in contact is a fit of noise in the baseline, not a
     // contact: the general search decides what the data support there.
     if points.h.iter().filter(|&&h| h > c).count() < MIN_CONTACT_POINTS
-        || !(points.relative_error(c, &fit)? <= MAX_RELATIVE_ERROR)
+        || points.relative_error(c, &fit)?.is_nan()
+        || points.relative_error(c, &fit)? > MAX_RELATIVE_ERROR
     {
         return None;
     }
@@ -106,16 +107,20 @@ fn applicable<'a>(
     (!t.retract_offset && p.f_l == 0.0 && p.w == 0.0 && p.r_eff > 0.0).then_some(t)
 }
 
-/// The fitted points: overlap in data coordinates, force and weight sqrt(w)/σ.
+/// The fitted points, sorted by overlap (so that the points in contact at any c are a tail):
+/// overlap in data coordinates, force, weight sqrt(w)/σ, and the sums over all of them that
+/// do not depend on c.
 struct Points {
     h: Vec<f64>,
     f: Vec<f64>,
-    w: Vec<f64>,
+    w2: Vec<f64>,
     /// (4/3) √R [m^{1/2}].
     kappa: f64,
     slope: bool,
-    /// The mean of h, which centres the slope's column.
+    /// The mean of h, which centres the slope's column x = h − h̄.
     h_mean: f64,
+    /// Σ w², Σ w² x, Σ w² x², Σ w² f, Σ w² x f, Σ w² f² over all points.
+    totals: [f64; 6],
 }
 
 /// The linear parameters at one contact offset and the weighted sum of squares S.
@@ -133,40 +138,98 @@ impl Points {
     fn new(obj: &Objective, t: &crate::experiment::CurveTarget, u0: &[f64]) -> Option<Points> {
         let (f, w) = obj.data(0);
         let idx = obj.selected(0);
-        let h: Vec<f64> = idx.iter().map(|&i| t.curve.h.get(i).copied()).collect::<Option<_>>()?;
-        if h.len() != f.len() || h.len() < 5 {
+        let h: Vec<f64> = idx
+            .iter()
+            .map(|&i| t.curve.h.get(i).copied())
+            .collect::<Option<_>>()?;
+        if h.len() != f.len() || h.len() < 5 || h.iter().any(|x| !x.is_finite()) {
             return None;
         }
+        let mut order: Vec<usize> = (0..h.len()).collect();
+        order.sort_by(|&a, &b| h[a].total_cmp(&h[b]));
         let h_mean = h.iter().sum::<f64>() / h.len() as f64;
+        let mut totals = [0.0; 6];
+        for &i in &order {
+            let (x, w2) = (h[i] - h_mean, w[i] * w[i]);
+            let v = [
+                w2,
+                w2 * x,
+                w2 * x * x,
+                w2 * f[i],
+                w2 * x * f[i],
+                w2 * f[i] * f[i],
+            ];
+            for (t, v) in totals.iter_mut().zip(v) {
+                *t += v;
+            }
+        }
         Some(Points {
             kappa: 4.0 / 3.0 * obj.params(u0).r_eff.sqrt(),
             slope: t.baseline_slope,
             h_mean,
-            f: f.to_vec(),
-            w: w.to_vec(),
-            h,
+            totals,
+            f: order.iter().map(|&i| f[i]).collect(),
+            w2: order.iter().map(|&i| w[i] * w[i]).collect(),
+            h: order.iter().map(|&i| h[i]).collect(),
         })
     }
 
-    /// The normal equations of the weighted, centred columns at `c` (upper triangle) and
-    /// their right-hand side.
-    fn normal_equations(&self, c: f64) -> ([[f64; 3]; 3], [f64; 3]) {
+    /// The weighted linear least squares at contact offset `c`: columns g(h − c), 1 and
+    /// x = h − h̄ with the slope. One pass over the points in contact gathers the sums that
+    /// involve g (the others are `totals`); S = θᵀAθ − 2θᵀb + Σ w² f² and, by the envelope
+    /// theorem, S′ = 2 E* Σ w² r ∂g/∂c. A modulus that does not come out positive (or a column
+    /// g too small to solve for) leaves the baseline alone, where S′ = 0.
+    fn at(&self, c: f64) -> Option<Linear> {
         let k = if self.slope { 3 } else { 2 };
-        let mut a = [[0.0; 3]; 3];
-        let mut b = [0.0; 3];
-        for i in 0..self.h.len() {
+        let first = self.h.partition_point(|&h| h <= c);
+        // Σ w² g², g, g x, g f; Σ w² g′ g, g′, g′ x, g′ f.
+        let mut q = [0.0; 8];
+        for i in first..self.h.len() {
             let d = self.h[i] - c;
-            let g = if d > 0.0 { self.kappa * d * d.sqrt() } else { 0.0 };
-            let w2 = self.w[i] * self.w[i];
-            let x = [g, 1.0, self.h[i] - self.h_mean];
-            for r in 0..k {
-                b[r] += w2 * x[r] * self.f[i];
-                for q in r..k {
-                    a[r][q] += w2 * x[r] * x[q];
-                }
+            let sd = d.sqrt();
+            let (g, dg) = (self.kappa * d * sd, -1.5 * self.kappa * sd);
+            let (w2, x, f) = (self.w2[i], self.h[i] - self.h_mean, self.f[i]);
+            let (wg, wdg) = (w2 * g, w2 * dg);
+            q[0] += wg * g;
+            q[1] += wg;
+            q[2] += wg * x;
+            q[3] += wg * f;
+            q[4] += wdg * g;
+            q[5] += wdg;
+            q[6] += wdg * x;
+            q[7] += wdg * f;
+        }
+        let t = &self.totals;
+        let a = [[q[0], q[1], q[2]], [0.0, t[0], t[1]], [0.0, 0.0, t[2]]];
+        let b = [q[3], t[3], t[4]];
+        let sol = match solve_sym(&a, &b, k, 0) {
+            Some(x) if x[0] > 0.0 => x,
+            _ => {
+                let mut x = solve_sym(&a, &b, k, 1)?;
+                x[0] = 0.0;
+                x
+            }
+        };
+        let (e, f0c, s) = (sol[0], sol[1], if self.slope { sol[2] } else { 0.0 });
+        let theta = [e, f0c, s];
+        let mut quad = 0.0;
+        for r in 0..3 {
+            for c2 in 0..3 {
+                let v = if r <= c2 { a[r][c2] } else { a[c2][r] };
+                quad += theta[r] * v * theta[c2];
             }
         }
-        (a, b)
+        let lin: f64 = (0..3).map(|r| theta[r] * b[r]).sum();
+        let cost = (quad - 2.0 * lin + t[5]).max(0.0);
+        // dS/dc = 2 E* Σ w² r ∂g/∂c, with ∂g/∂c = −(3/2) κ √(h − c) (`dg`).
+        let slope_of_cost = 2.0 * e * (e * q[4] + f0c * q[5] + s * q[6] - q[7]);
+        Some(Linear {
+            e_star: e,
+            f0: f0c - s * self.h_mean,
+            s,
+            cost,
+            slope_of_cost,
+        })
     }
 
     /// The relative standard error of E* at the profiled solution `fit`, with the contact
@@ -182,7 +245,7 @@ impl Points {
             } else {
                 (0.0, 0.0)
             };
-            let w2 = self.w[i] * self.w[i];
+            let w2 = self.w2[i];
             let x = [g, 1.0, fit.e_star * dg, self.h[i] - self.h_mean];
             for r in 0..k {
                 for q in r..k {
@@ -195,55 +258,20 @@ impl Points {
         Some((col[0] * fit.cost / dof).sqrt() / fit.e_star)
     }
 
-    /// The weighted linear least squares at contact offset `c`: columns g(h − c), 1 and
-    /// (h − h̄) with the slope, by the normal equations of the weighted, centred columns.
-    /// A modulus that comes out ≤ 0 is held at 0 (the baseline alone), where S′ = 0.
-    fn at(&self, c: f64) -> Option<Linear> {
-        let k = if self.slope { 3 } else { 2 };
-        let (a, b) = self.normal_equations(c);
-        // A modulus that does not come out positive (or a column g too small to solve for)
-        // leaves the baseline alone.
-        let sol = match solve_sym(&a, &b, k, 0) {
-            Some(x) if x[0] > 0.0 => x,
-            _ => {
-                let mut x = solve_sym(&a, &b, k, 1)?;
-                x[0] = 0.0;
-                x
-            }
-        };
-        let (e_star, f0c, s) = (sol[0], sol[1], if self.slope { sol[2] } else { 0.0 });
-        let (mut cost, mut ds) = (0.0, 0.0);
-        for i in 0..self.h.len() {
-            let d = self.h[i] - c;
-            let (g, dg) = if d > 0.0 {
-                (self.kappa * d * d.sqrt(), -1.5 * self.kappa * d.sqrt())
-            } else {
-                (0.0, 0.0)
-            };
-            let r = self.w[i] * (e_star * g + f0c + s * (self.h[i] - self.h_mean) - self.f[i]);
-            cost += r * r;
-            ds += 2.0 * r * self.w[i] * e_star * dg;
-        }
-        Some(Linear {
-            e_star,
-            f0: f0c - s * self.h_mean,
-            s,
-            cost,
-            slope_of_cost: ds,
-        })
-    }
-
     /// The contact offset at the minimum of S: a scan of [`SCAN`] offsets whose indentations
     /// hi − c are spaced geometrically from 1e-3 of the data's span to all of it (S has local
     /// minima on real curves), with the start `c0`; then, around the best of them, the root
     /// of S′ between the neighbours where it changes sign, by a safeguarded secant search (the
     /// Illinois rule) to a width of 1e-12 of the span.
     fn minimum(&self, c0: f64, evals: &mut u64) -> Option<(f64, Linear)> {
-        let (lo_h, hi_h) = self.h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
-            (l.min(x), h.max(x))
-        });
+        let (lo_h, hi_h) = self
+            .h
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                (l.min(x), h.max(x))
+            });
         let span = hi_h - lo_h;
-        if !(span > 0.0) {
+        if span.is_nan() || span <= 0.0 {
             return None;
         }
         let mut grid: Vec<f64> = (0..SCAN)
@@ -261,19 +289,18 @@ impl Points {
             .filter(|(_, l)| l.e_star > 0.0)
             .min_by(|a, b| a.1.cost.total_cmp(&b.1.cost))?;
         // S′ < 0: the minimum lies at larger c, between this offset and the next.
-        let j = if at[i].slope_of_cost < 0.0 { i + 1 } else { i.wrapping_sub(1) };
+        let j = if at[i].slope_of_cost < 0.0 {
+            i + 1
+        } else {
+            i.wrapping_sub(1)
+        };
         let Some(other) = at.get(j).filter(|l| l.e_star > 0.0) else {
             return Some((grid[i], at[i]));
         };
         if (other.slope_of_cost < 0.0) == (at[i].slope_of_cost < 0.0) {
             return Some((grid[i], at[i]));
         }
-        Some(self.root(
-            (grid[i], at[i]),
-            (grid[j], *other),
-            1e-12 * span,
-            evals,
-        ))
+        Some(self.root((grid[i], at[i]), (grid[j], *other), 1e-12 * span, evals))
     }
 
     /// The root of S′ between `a` and `b`, where it changes sign (the Illinois rule), or the
@@ -336,12 +363,9 @@ fn cholesky_solve(a: &[[f64; 4]; 4], b: &[f64; 4], k: usize) -> Option<[f64; 4]>
     let mut l = [[0.0; 4]; 4];
     for i in 0..k {
         for j in 0..=i {
-            let mut s = a[j][i];
-            for q in 0..j {
-                s -= l[i][q] * l[j][q];
-            }
+            let s = a[j][i] - (0..j).map(|q| l[i][q] * l[j][q]).sum::<f64>();
             if i == j {
-                if !(s > 0.0) {
+                if s.is_nan() || s <= 0.0 {
                     return None;
                 }
                 l[i][i] = s.sqrt();
