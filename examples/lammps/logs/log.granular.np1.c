@@ -1,0 +1,252 @@
+LAMMPS (22 Jul 2025 - Update 4)
+OMP_NUM_THREADS environment is not set. Defaulting to 1 thread.
+  using 1 OpenMP thread(s) per MPI task
+# Deposition of adhesive silica particles on a wall, then agglomeration, with adhfit's exact
+# law (pair adhfit + fix adhfit/wall) — or, with -var law granular, LAMMPS's nearest built-in
+# model (dmt + mindlin/force) in the same scene, for the cost per pair and step.
+#   LD_LIBRARY_PATH=VENV/lib VENV/bin/mpirun -np 1 VENV/bin/lmp -in in.deposit -var plugin PATH
+#   LD_LIBRARY_PATH=VENV/lib VENV/bin/mpirun -np 2 VENV/bin/lmp -in in.deposit -var plugin PATH
+#
+# The scene starts dense: 3072 spheres of R = 0.6 µm (the reference silica of docs/model.md
+# §8, AD1) on an fcc lattice whose nearest surfaces are `gap` apart, the bottom layer `gap`
+# above the wall z = 0, all moving down at `vdown` with a random velocity, uniform in
+# [-vrand, vrand] in each component, on top. Within 0.1 µs the particles touch the wall and
+# each other, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the wall,
+# 1.002 m/s between two spheres), so nearly every contact sticks and the column settles onto
+# the wall as one agglomerate. The random components are a hash of each atom's starting
+# position, and the atoms are numbered by position, so the scene is the same on any number of
+# ranks.
+#
+# Time step (adhfit export lammps): dt <= min(t_c/50, a_F0/(5 v_max)), v_max the largest
+# impact velocity. Two spheres meet at most at 2 max|v| (max|v| is the thermo column c_vmax:
+# 0.4714 m/s at the start, it only decreases here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
+# v = 1.12 m/s, and t_c/50 (Hertz, R_eff = R/2, m_eff = m/2) is >= 6e-11 s up to 1.77 m/s
+# (the wall, R_eff = R, m_eff = m, allows more).
+#
+# Options (-var NAME VALUE): law adhfit|granular; plugin PATH; steps; thermo; dt; cells and
+# layers (4*cells^2*layers atoms); gap, vdown, vrand; dump 1 (positions every `dumpevery`
+# steps into `dumpfile`); sort N (LAMMPS's spatial sort of the atoms every N steps, 0: off;
+# it changes the order of the force sums, not the physics); write 1 / read 1 (write the end
+# state into, or start from, the data file `data`, e.g. the settled agglomerate; a data file
+# has no contact histories, so the contacts start fresh).
+variable law index adhfit
+variable plugin index ../../plugins/lammps/build/adhfit_lammps.so
+variable cells index 16
+variable layers index 3
+variable gap index 50e-9
+variable vdown index 0.2
+variable vrand index 0.2
+variable dt index 6e-11
+variable steps index 50000
+variable thermo index 1000
+variable dump index 0
+variable dumpevery index 5000
+variable dumpfile index dump.txt
+variable sort index 1000
+variable write index 0
+variable read index 0
+variable data index deposit.data
+units si
+atom_style sphere
+atom_modify map array
+boundary p p f
+newton off
+comm_modify vel yes
+variable R equal 0.6e-6
+variable a equal sqrt(2)*(2*v_R+v_gap)
+variable L equal v_cells*v_a
+variable z0 equal v_R+v_gap
+if "${read} == 1" then   "read_data ${data}" else   "region box block 0 ${L} 0 ${L} 0 20e-6"   "create_box 1 box"   "lattice fcc ${a} origin 0.25 0.25 $(v_z0/v_a)"   "region column block 0 ${L} 0 ${L} $(v_z0-0.1*v_a) $(v_z0+(v_layers-0.5+0.1)*v_a) units box"   "create_atoms 1 region column"   "set type 1 diameter $(2*v_R)"   "set type 1 density 2201"   "variable hx atom 43758.5453*sin(1e6*(12.9898*x+78.233*y+37.719*z))"   "variable hy atom 24634.6345*sin(1e6*(39.3468*x+11.135*y+83.155*z))"   "variable hz atom 56445.2139*sin(1e6*(73.156*x+52.235*y+9.151*z))"   "variable vx atom v_vrand*(2*(v_hx-floor(v_hx))-1)"   "variable vy atom v_vrand*(2*(v_hy-floor(v_hy))-1)"   "variable vz atom v_vrand*(2*(v_hz-floor(v_hz))-1)-v_vdown"   "velocity all set v_vx v_vy v_vz"
+region box block 0 ${L} 0 ${L} 0 20e-6
+region box block 0 2.82842712474619e-05 0 ${L} 0 20e-6
+region box block 0 2.82842712474619e-05 0 2.82842712474619e-05 0 20e-6
+create_box 1 box
+Created orthogonal box = (0 0 0) to (2.8284271e-05 2.8284271e-05 2e-05)
+  1 by 1 by 1 MPI processor grid
+lattice fcc ${a} origin 0.25 0.25 $(v_z0/v_a)
+lattice fcc 1.76776695296637e-06 origin 0.25 0.25 $(v_z0/v_a)
+lattice fcc 1.76776695296637e-06 origin 0.25 0.25 0.36769552621700446471
+Lattice spacing in x,y,z = 1.767767e-06 1.767767e-06 1.767767e-06
+region column block 0 ${L} 0 ${L} $(v_z0-0.1*v_a) $(v_z0+(v_layers-0.5+0.1)*v_a) units box
+region column block 0 2.82842712474619e-05 0 ${L} $(v_z0-0.1*v_a) $(v_z0+(v_layers-0.5+0.1)*v_a) units box
+region column block 0 2.82842712474619e-05 0 2.82842712474619e-05 $(v_z0-0.1*v_a) $(v_z0+(v_layers-0.5+0.1)*v_a) units box
+region column block 0 2.82842712474619e-05 0 2.82842712474619e-05 4.7322330470336304959e-07 $(v_z0+(v_layers-0.5+0.1)*v_a) units box
+region column block 0 2.82842712474619e-05 0 2.82842712474619e-05 4.7322330470336304959e-07 5.2461940777125616635e-06 units box
+create_atoms 1 region column
+Created 3072 atoms
+  using lattice units in orthogonal box = (0 0 0) to (2.8284271e-05 2.8284271e-05 2e-05)
+  create_atoms CPU = 0.001 seconds
+set type 1 diameter $(2*v_R)
+set type 1 diameter 1.1999999999999999457e-06
+Setting atom values ...
+  3072 settings made for diameter
+set type 1 density 2201
+Setting atom values ...
+  3072 settings made for density
+variable hx atom 43758.5453*sin(1e6*(12.9898*x+78.233*y+37.719*z))
+variable hy atom 24634.6345*sin(1e6*(39.3468*x+11.135*y+83.155*z))
+variable hz atom 56445.2139*sin(1e6*(73.156*x+52.235*y+9.151*z))
+variable vx atom v_vrand*(2*(v_hx-floor(v_hx))-1)
+variable vy atom v_vrand*(2*(v_hy-floor(v_hy))-1)
+variable vz atom v_vrand*(2*(v_hz-floor(v_hz))-1)-v_vdown
+velocity all set v_vx v_vy v_vz
+atom_modify sort ${sort} 0.0
+atom_modify sort 1000 0.0
+variable speed atom sqrt(vx*vx+vy*vy+vz*vz)
+compute vmax all reduce max v_speed
+# Pairs in geometric contact (centres closer than R_i + R_j), counted the same for both laws.
+compute nc all contact/atom
+compute ncs all reduce sum c_nc
+variable pairs equal c_ncs/2
+if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
+pair_style granular
+pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3
+fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL
+thermo_style custom step atoms ke c_vmax v_pairs
+neighbor 1e-7 bin
+neigh_modify delay 0 every 1 check yes
+# create_atoms numbers the atoms rank by rank; this numbers them by position, as on one rank.
+if "${read} == 0" then "reset_atoms id sort yes"
+reset_atoms id sort yes
+Resetting atom IDs ...
+Generated 0 of 0 mixed pair_coeff terms from geometric mixing rule
+Neighbor list info ...
+  update: every = 1 steps, delay = 0 steps, check = yes
+  max neighbors/atom: 2000, page size: 100000
+  master list distance cutoff = 1.3e-06
+  ghost atom cutoff = 1.3e-06
+  binsize = 6.5e-07, bins = 44 44 31
+  2 neighbor lists, perpetual/occasional/extra = 1 1 0
+  (1) pair granular, perpetual
+      attributes: half, newton off, size, history
+      pair build: half/size/bin/atomonly/newtoff
+      stencil: full/bin/3d
+      bin: standard
+  (2) compute contact/atom, occasional
+      attributes: half, newton off, size
+      pair build: half/size/bin/atomonly/newtoff
+      stencil: full/bin/3d
+      bin: standard
+fix 1 all nve/sphere
+fix g all gravity 9.81 vector 0 0 -1
+timestep ${dt}
+timestep 6e-11
+thermo_modify format float %.17g
+thermo ${thermo}
+thermo 1000
+if "${dump} == 1" then   "dump d all custom ${dumpevery} ${dumpfile} id x y z"   "dump_modify d sort id format float %.17g"
+# The neighbour pairs at the start (of the lattice: no pair within a_F0 yet, nothing evaluated).
+if "${read} == 0" then "run 0"
+run 0
+Generated 0 of 0 mixed pair_coeff terms from geometric mixing rule
+Per MPI rank memory allocation (min/avg/max) = 11.41 | 11.41 | 11.41 Mbytes
+   Step        Atoms        KinEng         c_vmax        v_pairs    
+         0        3072  2.4299313254297109e-13 0.47139356723697928 0
+Loop time of 3.035e-06 on 1 procs for 0 steps with 3072 atoms
+
+65.9% CPU use with 1 MPI tasks x 1 OpenMP threads
+
+MPI task timing breakdown:
+Section |  min time  |  avg time  |  max time  |%varavg| %total
+---------------------------------------------------------------
+Pair    | 0          | 0          | 0          |   0.0 |  0.00
+Neigh   | 0          | 0          | 0          |   0.0 |  0.00
+Comm    | 0          | 0          | 0          |   0.0 |  0.00
+Output  | 0          | 0          | 0          |   0.0 |  0.00
+Modify  | 0          | 0          | 0          |   0.0 |  0.00
+Other   |            | 3.035e-06  |            |       |100.00
+
+Nlocal:           3072 ave        3072 max        3072 min
+Histogram: 1 0 0 0 0 0 0 0 0 0
+Nghost:            396 ave         396 max         396 min
+Histogram: 1 0 0 0 0 0 0 0 0 0
+Neighs:          17082 ave       17082 max       17082 min
+Histogram: 1 0 0 0 0 0 0 0 0 0
+
+Total # of neighbors = 17082
+Ave neighs/atom = 5.5605469
+Neighbor list builds = 0
+Dangerous builds = 0
+run ${steps}
+run 50000
+Generated 0 of 0 mixed pair_coeff terms from geometric mixing rule
+Per MPI rank memory allocation (min/avg/max) = 11.66 | 11.66 | 11.66 Mbytes
+   Step        Atoms        KinEng         c_vmax        v_pairs    
+         0        3072  2.4299313254297109e-13 0.47139356723697928 0
+      1000        3072  2.4299384818374893e-13 0.47139405945297097 0
+      2000        3072  2.4216507691459753e-13 0.47139455166918359 11
+      3000        3072  2.3142034481006612e-13 0.50540709151789798 53
+      4000        3072  2.1899638856760263e-13 0.50760132996578577 44
+      5000        3072  2.0342816946882642e-13 0.53820768731773017 70
+      6000        3072  1.8932125459933073e-13 0.52045350088907205 60
+      7000        3072  1.7588127053960634e-13 0.53346357743618722 60
+      8000        3072  1.6244024170142279e-13 0.52776856857549803 82
+      9000        3072  1.5080916949734435e-13 0.52205162089154744 64
+     10000        3072  1.3906237747586724e-13 0.53627772009242114 74
+     11000        3072  1.2745266392929004e-13 0.46084932237547444 74
+     12000        3072  1.1851388834583723e-13 0.45497561429911049 79
+     13000        3072  1.0997165445243554e-13 0.44369960074994719 66
+     14000        3072  1.0140423056601237e-13 0.47976653712499095 57
+     15000        3072  9.4211916982899703e-14 0.4660872209015835 61
+     16000        3072  8.7471335018274737e-14 0.46608667395461117 69
+     17000        3072  8.2196316676629185e-14 0.41907498575518787 56
+     18000        3072  7.6809994061948216e-14 0.40732050312514745 52
+     19000        3072  7.199182049653612e-14 0.40732074064956053 54
+     20000        3072  6.7435998613359147e-14 0.40894255418217917 56
+     21000        3072  6.3969280298965214e-14 0.42230764854132286 49
+     22000        3072  6.0489882753638668e-14 0.40602224749039356 54
+     23000        3072  5.7704647281690099e-14 0.38415958660154736 48
+     24000        3072  5.5172661852548594e-14 0.36643760653877366 60
+     25000        3072  5.3123011896255557e-14 0.36643744785438043 44
+     26000        3072  5.1232570931808324e-14 0.33352558120202663 51
+     27000        3072  4.9187545698090597e-14 0.31730863067559939 59
+     28000        3072  4.7642248089264034e-14 0.34604399981547795 43
+     29000        3072  4.6241062934465341e-14 0.34604352021311768 46
+     30000        3072  4.4751505880791725e-14 0.34604304061109381 47
+     31000        3072  4.3504430426744185e-14 0.34604256100940645 34
+     32000        3072  4.2593766829431171e-14 0.34604208140805554 26
+     33000        3072  4.1424819606619785e-14 0.34604160180704113 46
+     34000        3072  4.0414562153516094e-14 0.34604112220636318 29
+     35000        3072  3.9504980939396009e-14 0.34604064260602163 32
+     36000        3072  3.8892926605217528e-14 0.34604016300601664 30
+     37000        3072  3.8172911456522909e-14 0.34603968340634811 36
+     38000        3072  3.7558562673099606e-14 0.34603920380701603 34
+     39000        3072  3.6949582902866423e-14 0.30207972775480241 30
+     40000        3072  3.6362388485294628e-14 0.30207928618329688 26
+     41000        3072  3.594716433358635e-14 0.32952785953533864 24
+     42000        3072  3.5495166792181763e-14 0.32952731900572335 30
+     43000        3072  3.5013037030489963e-14 0.32952677847627276 32
+     44000        3072  3.4575626749252932e-14 0.32952623794698693 28
+     45000        3072  3.4211052276081835e-14 0.3117474212134107 25
+     46000        3072  3.3834735805741448e-14 0.31174686613851943 24
+     47000        3072  3.3534633893019684e-14 0.31174631106375117 26
+     48000        3072  3.3236730716351689e-14 0.31174575598910587 25
+     49000        3072  3.2971305112173492e-14 0.31174520091458358 26
+     50000        3072  3.2727219009143042e-14 0.3117446458401843 22
+Loop time of 19.7326 on 1 procs for 50000 steps with 3072 atoms
+
+91.1% CPU use with 1 MPI tasks x 1 OpenMP threads
+
+MPI task timing breakdown:
+Section |  min time  |  avg time  |  max time  |%varavg| %total
+---------------------------------------------------------------
+Pair    | 14.07      | 14.07      | 14.07      |   0.0 | 71.30
+Neigh   | 0.021337   | 0.021337   | 0.021337   |   0.0 |  0.11
+Comm    | 0.35788    | 0.35788    | 0.35788    |   0.0 |  1.81
+Output  | 0.042512   | 0.042512   | 0.042512   |   0.0 |  0.22
+Modify  | 4.7994     | 4.7994     | 4.7994     |   0.0 | 24.32
+Other   |            | 0.442      |            |       |  2.24
+
+Nlocal:           3072 ave        3072 max        3072 min
+Histogram: 1 0 0 0 0 0 0 0 0 0
+Nghost:            494 ave         494 max         494 min
+Histogram: 1 0 0 0 0 0 0 0 0 0
+Neighs:          14582 ave       14582 max       14582 min
+Histogram: 1 0 0 0 0 0 0 0 0 0
+
+Total # of neighbors = 14582
+Ave neighs/atom = 4.7467448
+Neighbor list builds = 21
+Dangerous builds = 0
+if "${write} == 1" then "write_data ${data} nocoeff"
+Total wall time: 0:00:19
