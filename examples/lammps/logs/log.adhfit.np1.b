@@ -10,16 +10,16 @@ OMP_NUM_THREADS environment is not set. Defaulting to 1 thread.
 # The scene starts dense: 3072 spheres of R = 0.6 µm (the reference silica of docs/model.md
 # §8, AD1) on an fcc lattice whose nearest surfaces are `gap` apart, the bottom layer `gap`
 # above the wall z = 0, all moving down at `vdown` with a random velocity, uniform in
-# [-vrand, vrand] in each component, on top. Within 0.1 µs the particles touch the wall and
-# each other, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the wall,
-# 1.002 m/s between two spheres), so nearly every contact sticks and the column settles onto
-# the wall as one agglomerate. The random components are a hash of each atom's starting
+# [-vrand, vrand] in each component, on top. After about 0.1 µs the particles touch each
+# other and the wall, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the
+# wall, 1.002 m/s between two spheres), so every contact sticks (c_ad[1] = c_ad[2]) and the
+# column settles onto the wall as one agglomerate. The random components are a hash of each atom's starting
 # position, and the atoms are numbered by position, so the scene is the same on any number of
 # ranks.
 #
 # Time step (adhfit export lammps): dt <= min(t_c/50, a_F0/(5 v_max)), v_max the largest
 # impact velocity. Two spheres meet at most at 2 max|v| (max|v| is the thermo column c_vmax:
-# 0.4714 m/s at the start, it only decreases here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
+# at most 0.4714 m/s here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
 # v = 1.12 m/s, and t_c/50 (Hertz, R_eff = R/2, m_eff = m/2) is >= 6e-11 s up to 1.77 m/s
 # (the wall, R_eff = R, m_eff = m, allows more).
 #
@@ -98,7 +98,9 @@ compute vmax all reduce max v_speed
 compute nc all contact/atom
 compute ncs all reduce sum c_nc
 variable pairs equal c_ncs/2
-if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
+# granular: the mapping of adhfit export lammps, gamma = F_L/(4 pi R_eff) with R_eff = R/2
+# between two spheres and R against the wall (F_L = 5 nN at first touch on both).
+if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
 plugin load ${plugin}
 plugin load /work/wt-ex/plugins/lammps/build/adhfit_lammps.so
 Loading plugin: adhfit's adhesive-dissipative contact law (Jasevicius et al. 2014) by adhfit
@@ -153,9 +155,9 @@ Generated 0 of 0 mixed pair_coeff terms from geometric mixing rule
 Per MPI rank memory allocation (min/avg/max) = 48.33 | 48.33 | 48.33 Mbytes
    Step        Atoms       c_ad[1]        c_ad[2]        c_ad[3]        c_ad[4]         KinEng         c_vmax        v_pairs    
          0        3072  0 0 0 0 2.4299313254297109e-13 0.47139356723697928 0
-Loop time of 2.756e-06 on 1 procs for 0 steps with 3072 atoms
+Loop time of 3.847e-06 on 1 procs for 0 steps with 3072 atoms
 
-72.6% CPU use with 1 MPI tasks x 1 OpenMP threads
+182.0% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
@@ -165,7 +167,7 @@ Neigh   | 0          | 0          | 0          |   0.0 |  0.00
 Comm    | 0          | 0          | 0          |   0.0 |  0.00
 Output  | 0          | 0          | 0          |   0.0 |  0.00
 Modify  | 0          | 0          | 0          |   0.0 |  0.00
-Other   |            | 2.756e-06  |            |       |100.00
+Other   |            | 3.847e-06  |            |       |100.00
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
@@ -234,19 +236,19 @@ Per MPI rank memory allocation (min/avg/max) = 50.05 | 50.05 | 50.05 Mbytes
      48000        3072  6330 6330 2.3168746003887304e-14 1.2380913194386964e-13 2.4409040858913091e-16 0.069441704064659257 5845
      49000        3072  6339 6339 2.3206956024125344e-14 1.2383002540172652e-13 2.2707317291039767e-16 0.055233506360922939 5854
      50000        3072  6342 6342 2.3176717909338305e-14 1.2384267769076207e-13 2.1436361414302856e-16 0.053095644572552995 5857
-Loop time of 86.4789 on 1 procs for 50000 steps with 3072 atoms
+Loop time of 99.1918 on 1 procs for 50000 steps with 3072 atoms
 
-96.8% CPU use with 1 MPI tasks x 1 OpenMP threads
+95.7% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
 ---------------------------------------------------------------
-Pair    | 78.381     | 78.381     | 78.381     |   0.0 | 90.64
-Neigh   | 0.011062   | 0.011062   | 0.011062   |   0.0 |  0.01
-Comm    | 0.40888    | 0.40888    | 0.40888    |   0.0 |  0.47
-Output  | 0.073232   | 0.073232   | 0.073232   |   0.0 |  0.08
-Modify  | 7.067      | 7.067      | 7.067      |   0.0 |  8.17
-Other   |            | 0.5375     |            |       |  0.62
+Pair    | 89.999     | 89.999     | 89.999     |   0.0 | 90.73
+Neigh   | 0.012648   | 0.012648   | 0.012648   |   0.0 |  0.01
+Comm    | 0.48981    | 0.48981    | 0.48981    |   0.0 |  0.49
+Output  | 0.080152   | 0.080152   | 0.080152   |   0.0 |  0.08
+Modify  | 7.9472     | 7.9472     | 7.9472     |   0.0 |  8.01
+Other   |            | 0.6629     |            |       |  0.67
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
@@ -260,4 +262,4 @@ Ave neighs/atom = 4.8001302
 Neighbor list builds = 10
 Dangerous builds = 0
 if "${write} == 1" then "write_data ${data} nocoeff"
-Total wall time: 0:01:26
+Total wall time: 0:01:39

@@ -10,16 +10,16 @@ OMP_NUM_THREADS environment is not set. Defaulting to 1 thread.
 # The scene starts dense: 3072 spheres of R = 0.6 µm (the reference silica of docs/model.md
 # §8, AD1) on an fcc lattice whose nearest surfaces are `gap` apart, the bottom layer `gap`
 # above the wall z = 0, all moving down at `vdown` with a random velocity, uniform in
-# [-vrand, vrand] in each component, on top. Within 0.1 µs the particles touch the wall and
-# each other, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the wall,
-# 1.002 m/s between two spheres), so nearly every contact sticks and the column settles onto
-# the wall as one agglomerate. The random components are a hash of each atom's starting
+# [-vrand, vrand] in each component, on top. After about 0.1 µs the particles touch each
+# other and the wall, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the
+# wall, 1.002 m/s between two spheres), so every contact sticks (c_ad[1] = c_ad[2]) and the
+# column settles onto the wall as one agglomerate. The random components are a hash of each atom's starting
 # position, and the atoms are numbered by position, so the scene is the same on any number of
 # ranks.
 #
 # Time step (adhfit export lammps): dt <= min(t_c/50, a_F0/(5 v_max)), v_max the largest
 # impact velocity. Two spheres meet at most at 2 max|v| (max|v| is the thermo column c_vmax:
-# 0.4714 m/s at the start, it only decreases here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
+# at most 0.4714 m/s here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
 # v = 1.12 m/s, and t_c/50 (Hertz, R_eff = R/2, m_eff = m/2) is >= 6e-11 s up to 1.77 m/s
 # (the wall, R_eff = R, m_eff = m, allows more).
 #
@@ -75,7 +75,7 @@ region column block 0 2.82842712474619e-05 0 2.82842712474619e-05 4.732233047033
 create_atoms 1 region column
 Created 3072 atoms
   using lattice units in orthogonal box = (0 0 0) to (2.8284271e-05 2.8284271e-05 2e-05)
-  create_atoms CPU = 0.001 seconds
+  create_atoms CPU = 0.006 seconds
 set type 1 diameter $(2*v_R)
 set type 1 diameter 1.1999999999999999457e-06
 Setting atom values ...
@@ -98,7 +98,9 @@ compute vmax all reduce max v_speed
 compute nc all contact/atom
 compute ncs all reduce sum c_nc
 variable pairs equal c_ncs/2
-if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
+# granular: the mapping of adhfit export lammps, gamma = F_L/(4 pi R_eff) with R_eff = R/2
+# between two spheres and R against the wall (F_L = 5 nN at first touch on both).
+if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
 plugin load ${plugin}
 plugin load /work/wt-ex/plugins/lammps/build/adhfit_lammps.so
 Loading plugin: adhfit's adhesive-dissipative contact law (Jasevicius et al. 2014) by adhfit
@@ -149,9 +151,9 @@ Generated 0 of 0 mixed pair_coeff terms from geometric mixing rule
 Per MPI rank memory allocation (min/avg/max) = 48.33 | 48.33 | 48.33 Mbytes
    Step        Atoms       c_ad[1]        c_ad[2]        c_ad[3]        c_ad[4]         KinEng         c_vmax        v_pairs    
          0        3072  0 0 0 0 2.4299313254297109e-13 0.47139356723697928 0
-Loop time of 2.846e-06 on 1 procs for 0 steps with 3072 atoms
+Loop time of 2.945e-06 on 1 procs for 0 steps with 3072 atoms
 
-175.7% CPU use with 1 MPI tasks x 1 OpenMP threads
+34.0% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
@@ -161,7 +163,7 @@ Neigh   | 0          | 0          | 0          |   0.0 |  0.00
 Comm    | 0          | 0          | 0          |   0.0 |  0.00
 Output  | 0          | 0          | 0          |   0.0 |  0.00
 Modify  | 0          | 0          | 0          |   0.0 |  0.00
-Other   |            | 2.846e-06  |            |       |100.00
+Other   |            | 2.945e-06  |            |       |100.00
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
@@ -230,19 +232,19 @@ Per MPI rank memory allocation (min/avg/max) = 48.58 | 48.58 | 48.58 Mbytes
      48000        3072  6330 6330 2.3168746003887304e-14 1.2380913194386964e-13 2.4409040858913091e-16 0.069441704064659257 5845
      49000        3072  6339 6339 2.3206956024125344e-14 1.2383002540172652e-13 2.2707317291039767e-16 0.055233506360922939 5854
      50000        3072  6342 6342 2.3176717909338305e-14 1.2384267769076207e-13 2.1436361414302856e-16 0.053095644572552995 5857
-Loop time of 92.9442 on 1 procs for 50000 steps with 3072 atoms
+Loop time of 98.0026 on 1 procs for 50000 steps with 3072 atoms
 
-94.9% CPU use with 1 MPI tasks x 1 OpenMP threads
+92.1% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
 ---------------------------------------------------------------
-Pair    | 84.392     | 84.392     | 84.392     |   0.0 | 90.80
-Neigh   | 0.010767   | 0.010767   | 0.010767   |   0.0 |  0.01
-Comm    | 0.42456    | 0.42456    | 0.42456    |   0.0 |  0.46
-Output  | 0.03967    | 0.03967    | 0.03967    |   0.0 |  0.04
-Modify  | 7.4942     | 7.4942     | 7.4942     |   0.0 |  8.06
-Other   |            | 0.5832     |            |       |  0.63
+Pair    | 88.851     | 88.851     | 88.851     |   0.0 | 90.66
+Neigh   | 0.011079   | 0.011079   | 0.011079   |   0.0 |  0.01
+Comm    | 0.4655     | 0.4655     | 0.4655     |   0.0 |  0.47
+Output  | 0.046901   | 0.046901   | 0.046901   |   0.0 |  0.05
+Modify  | 8.007      | 8.007      | 8.007      |   0.0 |  8.17
+Other   |            | 0.6215     |            |       |  0.63
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
@@ -256,4 +258,4 @@ Ave neighs/atom = 4.8001302
 Neighbor list builds = 10
 Dangerous builds = 0
 if "${write} == 1" then "write_data ${data} nocoeff"
-Total wall time: 0:01:33
+Total wall time: 0:01:38

@@ -10,16 +10,16 @@ OMP_NUM_THREADS environment is not set. Defaulting to 1 thread.
 # The scene starts dense: 3072 spheres of R = 0.6 µm (the reference silica of docs/model.md
 # §8, AD1) on an fcc lattice whose nearest surfaces are `gap` apart, the bottom layer `gap`
 # above the wall z = 0, all moving down at `vdown` with a random velocity, uniform in
-# [-vrand, vrand] in each component, on top. Within 0.1 µs the particles touch the wall and
-# each other, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the wall,
-# 1.002 m/s between two spheres), so nearly every contact sticks and the column settles onto
-# the wall as one agglomerate. The random components are a hash of each atom's starting
+# [-vrand, vrand] in each component, on top. After about 0.1 µs the particles touch each
+# other and the wall, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the
+# wall, 1.002 m/s between two spheres), so every contact sticks (c_ad[1] = c_ad[2]) and the
+# column settles onto the wall as one agglomerate. The random components are a hash of each atom's starting
 # position, and the atoms are numbered by position, so the scene is the same on any number of
 # ranks.
 #
 # Time step (adhfit export lammps): dt <= min(t_c/50, a_F0/(5 v_max)), v_max the largest
 # impact velocity. Two spheres meet at most at 2 max|v| (max|v| is the thermo column c_vmax:
-# 0.4714 m/s at the start, it only decreases here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
+# at most 0.4714 m/s here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
 # v = 1.12 m/s, and t_c/50 (Hertz, R_eff = R/2, m_eff = m/2) is >= 6e-11 s up to 1.77 m/s
 # (the wall, R_eff = R, m_eff = m, allows more).
 #
@@ -75,7 +75,7 @@ region column block 0 2.82842712474619e-05 0 2.82842712474619e-05 4.732233047033
 create_atoms 1 region column
 Created 3072 atoms
   using lattice units in orthogonal box = (0 0 0) to (2.8284271e-05 2.8284271e-05 2e-05)
-  create_atoms CPU = 0.002 seconds
+  create_atoms CPU = 0.003 seconds
 set type 1 diameter $(2*v_R)
 set type 1 diameter 1.1999999999999999457e-06
 Setting atom values ...
@@ -98,7 +98,9 @@ compute vmax all reduce max v_speed
 compute nc all contact/atom
 compute ncs all reduce sum c_nc
 variable pairs equal c_ncs/2
-if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
+# granular: the mapping of adhfit export lammps, gamma = F_L/(4 pi R_eff) with R_eff = R/2
+# between two spheres and R against the wall (F_L = 5 nN at first touch on both).
+if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
 plugin load ${plugin}
 plugin load /work/wt-ex/plugins/lammps/build/adhfit_lammps.so
 Loading plugin: adhfit's adhesive-dissipative contact law (Jasevicius et al. 2014) by adhfit
@@ -149,9 +151,9 @@ Generated 0 of 0 mixed pair_coeff terms from geometric mixing rule
 Per MPI rank memory allocation (min/avg/max) = 48.33 | 48.33 | 48.33 Mbytes
    Step        Atoms       c_ad[1]        c_ad[2]        c_ad[3]        c_ad[4]         KinEng         c_vmax        v_pairs    
          0        3072  0 0 0 0 2.4299313254297109e-13 0.47139356723697928 0
-Loop time of 3.025e-06 on 1 procs for 0 steps with 3072 atoms
+Loop time of 3.426e-06 on 1 procs for 0 steps with 3072 atoms
 
-198.3% CPU use with 1 MPI tasks x 1 OpenMP threads
+175.1% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
@@ -161,7 +163,7 @@ Neigh   | 0          | 0          | 0          |   0.0 |  0.00
 Comm    | 0          | 0          | 0          |   0.0 |  0.00
 Output  | 0          | 0          | 0          |   0.0 |  0.00
 Modify  | 0          | 0          | 0          |   0.0 |  0.00
-Other   |            | 3.025e-06  |            |       |100.00
+Other   |            | 3.426e-06  |            |       |100.00
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
@@ -181,19 +183,19 @@ Per MPI rank memory allocation (min/avg/max) = 48.58 | 48.58 | 48.58 Mbytes
    Step        Atoms       c_ad[1]        c_ad[2]        c_ad[3]        c_ad[4]         KinEng         c_vmax        v_pairs    
          0        3072  0 0 0 0 2.4299313254297109e-13 0.47139356723697928 0
       1000        3072  0 0 0 0 2.4299384818374893e-13 0.47139405945297097 0
-Loop time of 0.441354 on 1 procs for 1000 steps with 3072 atoms
+Loop time of 0.438428 on 1 procs for 1000 steps with 3072 atoms
 
-91.0% CPU use with 1 MPI tasks x 1 OpenMP threads
+91.2% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
 ---------------------------------------------------------------
-Pair    | 0.31137    | 0.31137    | 0.31137    |   0.0 | 70.55
+Pair    | 0.31569    | 0.31569    | 0.31569    |   0.0 | 72.01
 Neigh   | 0          | 0          | 0          |   0.0 |  0.00
-Comm    | 0.0082082  | 0.0082082  | 0.0082082  |   0.0 |  1.86
-Output  | 0.00054314 | 0.00054314 | 0.00054314 |   0.0 |  0.12
-Modify  | 0.10813    | 0.10813    | 0.10813    |   0.0 | 24.50
-Other   |            | 0.0131     |            |       |  2.97
+Comm    | 0.0086563  | 0.0086563  | 0.0086563  |   0.0 |  1.97
+Output  | 0.0018607  | 0.0018607  | 0.0018607  |   0.0 |  0.42
+Modify  | 0.097233   | 0.097233   | 0.097233   |   0.0 | 22.18
+Other   |            | 0.01499    |            |       |  3.42
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0

@@ -10,16 +10,16 @@ OMP_NUM_THREADS environment is not set. Defaulting to 1 thread.
 # The scene starts dense: 3072 spheres of R = 0.6 µm (the reference silica of docs/model.md
 # §8, AD1) on an fcc lattice whose nearest surfaces are `gap` apart, the bottom layer `gap`
 # above the wall z = 0, all moving down at `vdown` with a random velocity, uniform in
-# [-vrand, vrand] in each component, on top. Within 0.1 µs the particles touch the wall and
-# each other, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the wall,
-# 1.002 m/s between two spheres), so nearly every contact sticks and the column settles onto
-# the wall as one agglomerate. The random components are a hash of each atom's starting
+# [-vrand, vrand] in each component, on top. After about 0.1 µs the particles touch each
+# other and the wall, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the
+# wall, 1.002 m/s between two spheres), so every contact sticks (c_ad[1] = c_ad[2]) and the
+# column settles onto the wall as one agglomerate. The random components are a hash of each atom's starting
 # position, and the atoms are numbered by position, so the scene is the same on any number of
 # ranks.
 #
 # Time step (adhfit export lammps): dt <= min(t_c/50, a_F0/(5 v_max)), v_max the largest
 # impact velocity. Two spheres meet at most at 2 max|v| (max|v| is the thermo column c_vmax:
-# 0.4714 m/s at the start, it only decreases here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
+# at most 0.4714 m/s here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
 # v = 1.12 m/s, and t_c/50 (Hertz, R_eff = R/2, m_eff = m/2) is >= 6e-11 s up to 1.77 m/s
 # (the wall, R_eff = R, m_eff = m, allows more).
 #
@@ -98,10 +98,12 @@ compute vmax all reduce max v_speed
 compute nc all contact/atom
 compute ncs all reduce sum c_nc
 variable pairs equal c_ncs/2
-if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
+# granular: the mapping of adhfit export lammps, gamma = F_L/(4 pi R_eff) with R_eff = R/2
+# between two spheres and R against the wall (F_L = 5 nN at first touch on both).
+if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
 pair_style granular
-pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3
-fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL
+pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3
+fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL
 thermo_style custom step atoms ke c_vmax v_pairs
 neighbor 1e-7 bin
 neigh_modify delay 0 every 1 check yes
@@ -142,9 +144,9 @@ Generated 0 of 0 mixed pair_coeff terms from geometric mixing rule
 Per MPI rank memory allocation (min/avg/max) = 11.41 | 11.41 | 11.41 Mbytes
    Step        Atoms        KinEng         c_vmax        v_pairs    
          0        3072  2.4299313254297109e-13 0.47139356723697928 0
-Loop time of 3.327e-06 on 1 procs for 0 steps with 3072 atoms
+Loop time of 3.476e-06 on 1 procs for 0 steps with 3072 atoms
 
-60.1% CPU use with 1 MPI tasks x 1 OpenMP threads
+28.8% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
@@ -154,7 +156,7 @@ Neigh   | 0          | 0          | 0          |   0.0 |  0.00
 Comm    | 0          | 0          | 0          |   0.0 |  0.00
 Output  | 0          | 0          | 0          |   0.0 |  0.00
 Modify  | 0          | 0          | 0          |   0.0 |  0.00
-Other   |            | 3.327e-06  |            |       |100.00
+Other   |            | 3.476e-06  |            |       |100.00
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
@@ -174,19 +176,19 @@ Per MPI rank memory allocation (min/avg/max) = 11.66 | 11.66 | 11.66 Mbytes
    Step        Atoms        KinEng         c_vmax        v_pairs    
          0        3072  2.4299313254297109e-13 0.47139356723697928 0
       1000        3072  2.4299384818374893e-13 0.47139405945297097 0
-Loop time of 0.581209 on 1 procs for 1000 steps with 3072 atoms
+Loop time of 0.495154 on 1 procs for 1000 steps with 3072 atoms
 
-99.3% CPU use with 1 MPI tasks x 1 OpenMP threads
+83.7% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
 ---------------------------------------------------------------
-Pair    | 0.41913    | 0.41913    | 0.41913    |   0.0 | 72.11
+Pair    | 0.36005    | 0.36005    | 0.36005    |   0.0 | 72.71
 Neigh   | 0          | 0          | 0          |   0.0 |  0.00
-Comm    | 0.0089142  | 0.0089142  | 0.0089142  |   0.0 |  1.53
-Output  | 0.00061944 | 0.00061944 | 0.00061944 |   0.0 |  0.11
-Modify  | 0.13845    | 0.13845    | 0.13845    |   0.0 | 23.82
-Other   |            | 0.0141     |            |       |  2.43
+Comm    | 0.006298   | 0.006298   | 0.006298   |   0.0 |  1.27
+Output  | 0.0004341  | 0.0004341  | 0.0004341  |   0.0 |  0.09
+Modify  | 0.11901    | 0.11901    | 0.11901    |   0.0 | 24.04
+Other   |            | 0.009362   |            |       |  1.89
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0

@@ -10,16 +10,16 @@ OMP_NUM_THREADS environment is not set. Defaulting to 1 thread.
 # The scene starts dense: 3072 spheres of R = 0.6 µm (the reference silica of docs/model.md
 # §8, AD1) on an fcc lattice whose nearest surfaces are `gap` apart, the bottom layer `gap`
 # above the wall z = 0, all moving down at `vdown` with a random velocity, uniform in
-# [-vrand, vrand] in each component, on top. Within 0.1 µs the particles touch the wall and
-# each other, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the wall,
-# 1.002 m/s between two spheres), so nearly every contact sticks and the column settles onto
-# the wall as one agglomerate. The random components are a hash of each atom's starting
+# [-vrand, vrand] in each component, on top. After about 0.1 µs the particles touch each
+# other and the wall, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the
+# wall, 1.002 m/s between two spheres), so every contact sticks (c_ad[1] = c_ad[2]) and the
+# column settles onto the wall as one agglomerate. The random components are a hash of each atom's starting
 # position, and the atoms are numbered by position, so the scene is the same on any number of
 # ranks.
 #
 # Time step (adhfit export lammps): dt <= min(t_c/50, a_F0/(5 v_max)), v_max the largest
 # impact velocity. Two spheres meet at most at 2 max|v| (max|v| is the thermo column c_vmax:
-# 0.4714 m/s at the start, it only decreases here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
+# at most 0.4714 m/s here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
 # v = 1.12 m/s, and t_c/50 (Hertz, R_eff = R/2, m_eff = m/2) is >= 6e-11 s up to 1.77 m/s
 # (the wall, R_eff = R, m_eff = m, allows more).
 #
@@ -98,10 +98,12 @@ compute vmax all reduce max v_speed
 compute nc all contact/atom
 compute ncs all reduce sum c_nc
 variable pairs equal c_ncs/2
-if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
+# granular: the mapping of adhfit export lammps, gamma = F_L/(4 pi R_eff) with R_eff = R/2
+# between two spheres and R against the wall (F_L = 5 nN at first touch on both).
+if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
 pair_style granular
-pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3
-fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL
+pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3
+fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL
 thermo_style custom step atoms ke c_vmax v_pairs
 neighbor 1e-7 bin
 neigh_modify delay 0 every 1 check yes
@@ -142,9 +144,9 @@ Generated 0 of 0 mixed pair_coeff terms from geometric mixing rule
 Per MPI rank memory allocation (min/avg/max) = 11.41 | 11.41 | 11.41 Mbytes
    Step        Atoms        KinEng         c_vmax        v_pairs    
          0        3072  2.4299313254297109e-13 0.47139356723697928 0
-Loop time of 2.685e-06 on 1 procs for 0 steps with 3072 atoms
+Loop time of 2.795e-06 on 1 procs for 0 steps with 3072 atoms
 
-111.7% CPU use with 1 MPI tasks x 1 OpenMP threads
+178.9% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
@@ -154,7 +156,7 @@ Neigh   | 0          | 0          | 0          |   0.0 |  0.00
 Comm    | 0          | 0          | 0          |   0.0 |  0.00
 Output  | 0          | 0          | 0          |   0.0 |  0.00
 Modify  | 0          | 0          | 0          |   0.0 |  0.00
-Other   |            | 2.685e-06  |            |       |100.00
+Other   |            | 2.795e-06  |            |       |100.00
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
@@ -174,79 +176,79 @@ Per MPI rank memory allocation (min/avg/max) = 11.66 | 11.66 | 11.66 Mbytes
    Step        Atoms        KinEng         c_vmax        v_pairs    
          0        3072  2.4299313254297109e-13 0.47139356723697928 0
       1000        3072  2.4299384818374893e-13 0.47139405945297097 0
-      2000        3072  2.4216507691459753e-13 0.47139455166918359 11
-      3000        3072  2.3142034481006612e-13 0.50540709151789798 53
-      4000        3072  2.1899638856760263e-13 0.50760132996578577 44
-      5000        3072  2.0342816946882642e-13 0.53820768731773017 70
-      6000        3072  1.8932125459933073e-13 0.52045350088907205 60
-      7000        3072  1.7588127053960634e-13 0.53346357743618722 60
-      8000        3072  1.6244024170142279e-13 0.52776856857549803 82
-      9000        3072  1.5080916949734435e-13 0.52205162089154744 64
-     10000        3072  1.3906237747586724e-13 0.53627772009242114 74
-     11000        3072  1.2745266392929004e-13 0.46084932237547444 74
-     12000        3072  1.1851388834583723e-13 0.45497561429911049 79
-     13000        3072  1.0997165445243554e-13 0.44369960074994719 66
-     14000        3072  1.0140423056601237e-13 0.47976653712499095 57
-     15000        3072  9.4211916982899703e-14 0.4660872209015835 61
-     16000        3072  8.7471335018274737e-14 0.46608667395461117 69
-     17000        3072  8.2196316676629185e-14 0.41907498575518787 56
-     18000        3072  7.6809994061948216e-14 0.40732050312514745 52
-     19000        3072  7.199182049653612e-14 0.40732074064956053 54
-     20000        3072  6.7435998613359147e-14 0.40894255418217917 56
-     21000        3072  6.3969280298965214e-14 0.42230764854132286 49
-     22000        3072  6.0489882753638668e-14 0.40602224749039356 54
-     23000        3072  5.7704647281690099e-14 0.38415958660154736 48
-     24000        3072  5.5172661852548594e-14 0.36643760653877366 60
-     25000        3072  5.3123011896255557e-14 0.36643744785438043 44
-     26000        3072  5.1232570931808324e-14 0.33352558120202663 51
-     27000        3072  4.9187545698090597e-14 0.31730863067559939 59
-     28000        3072  4.7642248089264034e-14 0.34604399981547795 43
-     29000        3072  4.6241062934465341e-14 0.34604352021311768 46
-     30000        3072  4.4751505880791725e-14 0.34604304061109381 47
-     31000        3072  4.3504430426744185e-14 0.34604256100940645 34
-     32000        3072  4.2593766829431171e-14 0.34604208140805554 26
-     33000        3072  4.1424819606619785e-14 0.34604160180704113 46
-     34000        3072  4.0414562153516094e-14 0.34604112220636318 29
-     35000        3072  3.9504980939396009e-14 0.34604064260602163 32
-     36000        3072  3.8892926605217528e-14 0.34604016300601664 30
-     37000        3072  3.8172911456522909e-14 0.34603968340634811 36
-     38000        3072  3.7558562673099606e-14 0.34603920380701603 34
-     39000        3072  3.6949582902866423e-14 0.30207972775480241 30
-     40000        3072  3.6362388485294628e-14 0.30207928618329688 26
-     41000        3072  3.594716433358635e-14 0.32952785953533864 24
-     42000        3072  3.5495166792181763e-14 0.32952731900572335 30
-     43000        3072  3.5013037030489963e-14 0.32952677847627276 32
-     44000        3072  3.4575626749252932e-14 0.32952623794698693 28
-     45000        3072  3.4211052276081835e-14 0.3117474212134107 25
-     46000        3072  3.3834735805741448e-14 0.31174686613851943 24
-     47000        3072  3.3534633893019684e-14 0.31174631106375117 26
-     48000        3072  3.3236730716351689e-14 0.31174575598910587 25
-     49000        3072  3.2971305112173492e-14 0.31174520091458358 26
-     50000        3072  3.2727219009143042e-14 0.3117446458401843 22
-Loop time of 21.5609 on 1 procs for 50000 steps with 3072 atoms
+      2000        3072  2.421695922732087e-13 0.47139455166918359 11
+      3000        3072  2.3141307677457386e-13 0.50397140508570715 54
+      4000        3072  2.1891658630041039e-13 0.50833154312368178 45
+      5000        3072  2.0339136506921825e-13 0.53778751824081039 64
+      6000        3072  1.8931944466556888e-13 0.52098014721486585 60
+      7000        3072  1.754018150046179e-13 0.53055849734370297 63
+      8000        3072  1.6232558794921171e-13 0.53544279172348175 73
+      9000        3072  1.5015923893433126e-13 0.51891430741135147 70
+     10000        3072  1.389536523857179e-13 0.52996274383058628 71
+     11000        3072  1.2747126850735402e-13 0.47691605540736109 69
+     12000        3072  1.1823279808560343e-13 0.50219639255582127 81
+     13000        3072  1.0968103443185741e-13 0.4441801214740056 55
+     14000        3072  1.0024359414391137e-13 0.44835802861756796 78
+     15000        3072  9.345575253743909e-14 0.4667651650415075 53
+     16000        3072  8.6811572374729547e-14 0.4667652683502303 60
+     17000        3072  8.0928957145124539e-14 0.37351308696228064 59
+     18000        3072  7.5921358811767092e-14 0.37351286897975894 62
+     19000        3072  7.0513908075976327e-14 0.37513157437570605 76
+     20000        3072  6.6600599041520477e-14 0.34903707518322569 49
+     21000        3072  6.2584571963152541e-14 0.34903663734779483 57
+     22000        3072  5.9589395846444372e-14 0.35863267469113685 61
+     23000        3072  5.6398217748960204e-14 0.3586321504701564 54
+     24000        3072  5.3612326625859588e-14 0.32055012713192171 52
+     25000        3072  5.1315776949862897e-14 0.31216662737668738 55
+     26000        3072  4.9488425334942608e-14 0.30457368629685427 48
+     27000        3072  4.7510962336645364e-14 0.30457324535467506 53
+     28000        3072  4.6009038148175291e-14 0.31214708837547273 45
+     29000        3072  4.4807201264177936e-14 0.31214670419152452 31
+     30000        3072  4.3451415889997049e-14 0.31854357004472639 36
+     31000        3072  4.2256729493878856e-14 0.30457148159094949 40
+     32000        3072  4.1174393878582802e-14 0.30457104065126589 42
+     33000        3072  4.0170969295667165e-14 0.3045705997120815 32
+     34000        3072  3.9260912466975188e-14 0.30457015877339616 47
+     35000        3072  3.841644045486058e-14 0.30456971783521003 32
+     36000        3072  3.7754398109443104e-14 0.304569276897523 34
+     37000        3072  3.6979890164263148e-14 0.30456883596033513 40
+     38000        3072  3.6265301117809441e-14 0.30456839502364641 24
+     39000        3072  3.5729614139819445e-14 0.30456795408745685 25
+     40000        3072  3.5107056283266611e-14 0.29945359426221713 27
+     41000        3072  3.4659559697175797e-14 0.30189070002266954 25
+     42000        3072  3.4263601112098427e-14 0.30189020622235524 27
+     43000        3072  3.3853997468900237e-14 0.29945185144217362 28
+     44000        3072  3.3482042115836378e-14 0.29945127050221892 40
+     45000        3072  3.3012387456303472e-14 0.2994506895622942 24
+     46000        3072  3.2593259075245639e-14 0.29945010862239935 25
+     47000        3072  3.2236428149798668e-14 0.29944952768253441 24
+     48000        3072  3.1863673153981443e-14 0.29944894674269945 27
+     49000        3072  3.1632063619940234e-14 0.29944836580289436 28
+     50000        3072  3.1304158033907633e-14 0.29944778486311918 27
+Loop time of 19.1936 on 1 procs for 50000 steps with 3072 atoms
 
-89.0% CPU use with 1 MPI tasks x 1 OpenMP threads
+98.3% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
 ---------------------------------------------------------------
-Pair    | 15.478     | 15.478     | 15.478     |   0.0 | 71.79
-Neigh   | 0.023235   | 0.023235   | 0.023235   |   0.0 |  0.11
-Comm    | 0.39238    | 0.39238    | 0.39238    |   0.0 |  1.82
-Output  | 0.052293   | 0.052293   | 0.052293   |   0.0 |  0.24
-Modify  | 5.1082     | 5.1082     | 5.1082     |   0.0 | 23.69
-Other   |            | 0.5071     |            |       |  2.35
+Pair    | 13.758     | 13.758     | 13.758     |   0.0 | 71.68
+Neigh   | 0.022159   | 0.022159   | 0.022159   |   0.0 |  0.12
+Comm    | 0.35637    | 0.35637    | 0.35637    |   0.0 |  1.86
+Output  | 0.03961    | 0.03961    | 0.03961    |   0.0 |  0.21
+Modify  | 4.5732     | 4.5732     | 4.5732     |   0.0 | 23.83
+Other   |            | 0.4445     |            |       |  2.32
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
-Nghost:            494 ave         494 max         494 min
+Nghost:            496 ave         496 max         496 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
-Neighs:          14582 ave       14582 max       14582 min
+Neighs:          14409 ave       14409 max       14409 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
 
-Total # of neighbors = 14582
-Ave neighs/atom = 4.7467448
+Total # of neighbors = 14409
+Ave neighs/atom = 4.6904297
 Neighbor list builds = 21
 Dangerous builds = 0
 if "${write} == 1" then "write_data ${data} nocoeff"
-Total wall time: 0:00:21
+Total wall time: 0:00:19

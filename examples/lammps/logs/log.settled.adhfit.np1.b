@@ -10,16 +10,16 @@ OMP_NUM_THREADS environment is not set. Defaulting to 1 thread.
 # The scene starts dense: 3072 spheres of R = 0.6 µm (the reference silica of docs/model.md
 # §8, AD1) on an fcc lattice whose nearest surfaces are `gap` apart, the bottom layer `gap`
 # above the wall z = 0, all moving down at `vdown` with a random velocity, uniform in
-# [-vrand, vrand] in each component, on top. Within 0.1 µs the particles touch the wall and
-# each other, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the wall,
-# 1.002 m/s between two spheres), so nearly every contact sticks and the column settles onto
-# the wall as one agglomerate. The random components are a hash of each atom's starting
+# [-vrand, vrand] in each component, on top. After about 0.1 µs the particles touch each
+# other and the wall, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the
+# wall, 1.002 m/s between two spheres), so every contact sticks (c_ad[1] = c_ad[2]) and the
+# column settles onto the wall as one agglomerate. The random components are a hash of each atom's starting
 # position, and the atoms are numbered by position, so the scene is the same on any number of
 # ranks.
 #
 # Time step (adhfit export lammps): dt <= min(t_c/50, a_F0/(5 v_max)), v_max the largest
 # impact velocity. Two spheres meet at most at 2 max|v| (max|v| is the thermo column c_vmax:
-# 0.4714 m/s at the start, it only decreases here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
+# at most 0.4714 m/s here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
 # v = 1.12 m/s, and t_c/50 (Hertz, R_eff = R/2, m_eff = m/2) is >= 6e-11 s up to 1.77 m/s
 # (the wall, R_eff = R, m_eff = m, allows more).
 #
@@ -66,7 +66,7 @@ Reading data file ...
   3072 atoms
   reading velocities ...
   3072 velocities
-  read_data CPU = 0.051 seconds
+  read_data CPU = 0.027 seconds
 atom_modify sort ${sort} 0.0
 atom_modify sort 1000 0.0
 variable speed atom sqrt(vx*vx+vy*vy+vz*vz)
@@ -75,7 +75,9 @@ compute vmax all reduce max v_speed
 compute nc all contact/atom
 compute ncs all reduce sum c_nc
 variable pairs equal c_ncs/2
-if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
+# granular: the mapping of adhfit export lammps, gamma = F_L/(4 pi R_eff) with R_eff = R/2
+# between two spheres and R against the wall (F_L = 5 nN at first touch on both).
+if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
 plugin load ${plugin}
 plugin load /work/wt-ex/plugins/lammps/build/adhfit_lammps.so
 Loading plugin: adhfit's adhesive-dissipative contact law (Jasevicius et al. 2014) by adhfit
@@ -123,30 +125,30 @@ Neighbor list info ...
       bin: standard
 Per MPI rank memory allocation (min/avg/max) = 48.34 | 48.34 | 48.34 Mbytes
    Step        Atoms       c_ad[1]        c_ad[2]        c_ad[3]        c_ad[4]         KinEng         c_vmax        v_pairs    
-         0        3072  6342 6342 0 6.3990114440397105e-19 2.1436361414302853e-16 0.053095644572552995 5857
-      1000        3072  6343 6343 1.2371287099739113e-14 6.3896277398050213e-15 9.6706187674465901e-16 0.053027715316424875 5858
-      2000        3072  6345 6345 1.2279533516695023e-14 6.6459085840358063e-15 7.7704780285126209e-16 0.057929055020899303 5860
-      3000        3072  6348 6348 1.2271424805847417e-14 6.7281709321182813e-15 6.8726667627935187e-16 0.046846400509021939 5863
-      4000        3072  6350 6350 1.2117152288928686e-14 6.8084690783390148e-15 6.4171906128436364e-16 0.046984778769776137 5865
-      5000        3072  6354 6354 1.2212508060373354e-14 6.8702423764478893e-15 5.9108821317848569e-16 0.052479034235066245 5869
-      6000        3072  6355 6355 1.2142404344333563e-14 6.8860058569413827e-15 5.572946975020164e-16 0.051966313475069262 5870
-      7000        3072  6355 6355 1.2077514241125594e-14 6.9021507608238045e-15 5.410674488259962e-16 0.047778009653081162 5870
-      8000        3072  6359 6359 1.2166286108306399e-14 6.9297206623998939e-15 5.1088396494298775e-16 0.047012720510553309 5874
-      9000        3072  6361 6361 1.2149851518391616e-14 6.9607416214296085e-15 4.8986822157803414e-16 0.057946309860662751 5876
-     10000        3072  6362 6362 1.207438532782695e-14 6.9812195292123638e-15 4.8102544039361909e-16 0.042437037725448414 5877
-Loop time of 22.8792 on 1 procs for 10000 steps with 3072 atoms
+         0        3072  6342 6342 0 0 2.1436361414302853e-16 0.053095644572552995 5857
+      1000        3072  6343 6343 1.2351365817669411e-14 6.4276501044425233e-15 9.6980657910703776e-16 0.052968438516122505 5858
+      2000        3072  6345 6345 1.2263997883598197e-14 6.6834190116407512e-15 7.7925632212355147e-16 0.057924248036123442 5860
+      3000        3072  6348 6348 1.22528558378235e-14 6.766233524425903e-15 6.8739366654542027e-16 0.046642475689051034 5863
+      4000        3072  6350 6350 1.2100318265800522e-14 6.8469689447936706e-15 6.4258852793572902e-16 0.046962751661226106 5865
+      5000        3072  6354 6354 1.2194563623374002e-14 6.9073413427464836e-15 5.9250181353303735e-16 0.052531978457393727 5869
+      6000        3072  6355 6355 1.2120688307116483e-14 6.9235923155652194e-15 5.5859098782353354e-16 0.05229186119193991 5870
+      7000        3072  6355 6355 1.2056956002618346e-14 6.938659835879975e-15 5.4346138030015379e-16 0.047379817007490943 5870
+      8000        3072  6359 6359 1.2141053719799284e-14 6.965523922943183e-15 5.1260676616838904e-16 0.047468948766836105 5874
+      9000        3072  6361 6361 1.2123598961945844e-14 6.9970401204125788e-15 4.8977045866664638e-16 0.058322618251346922 5876
+     10000        3072  6362 6362 1.2060302040442163e-14 7.0183210477831934e-15 4.8116919018058006e-16 0.042144704226391327 5877
+Loop time of 20.9983 on 1 procs for 10000 steps with 3072 atoms
 
-86.9% CPU use with 1 MPI tasks x 1 OpenMP threads
+94.7% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
 ---------------------------------------------------------------
-Pair    | 20.876     | 20.876     | 20.876     |   0.0 | 91.25
+Pair    | 19.225     | 19.225     | 19.225     |   0.0 | 91.55
 Neigh   | 0          | 0          | 0          |   0.0 |  0.00
-Comm    | 0.094348   | 0.094348   | 0.094348   |   0.0 |  0.41
-Output  | 0.0053914  | 0.0053914  | 0.0053914  |   0.0 |  0.02
-Modify  | 1.7662     | 1.7662     | 1.7662     |   0.0 |  7.72
-Other   |            | 0.137      |            |       |  0.60
+Comm    | 0.085561   | 0.085561   | 0.085561   |   0.0 |  0.41
+Output  | 0.0062172  | 0.0062172  | 0.0062172  |   0.0 |  0.03
+Modify  | 1.5525     | 1.5525     | 1.5525     |   0.0 |  7.39
+Other   |            | 0.1291     |            |       |  0.61
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
@@ -160,4 +162,4 @@ Ave neighs/atom = 4.8030599
 Neighbor list builds = 0
 Dangerous builds = 0
 if "${write} == 1" then "write_data ${data} nocoeff"
-Total wall time: 0:00:22
+Total wall time: 0:00:21

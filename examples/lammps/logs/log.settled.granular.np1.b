@@ -10,16 +10,16 @@ OMP_NUM_THREADS environment is not set. Defaulting to 1 thread.
 # The scene starts dense: 3072 spheres of R = 0.6 µm (the reference silica of docs/model.md
 # §8, AD1) on an fcc lattice whose nearest surfaces are `gap` apart, the bottom layer `gap`
 # above the wall z = 0, all moving down at `vdown` with a random velocity, uniform in
-# [-vrand, vrand] in each component, on top. Within 0.1 µs the particles touch the wall and
-# each other, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the wall,
-# 1.002 m/s between two spheres), so nearly every contact sticks and the column settles onto
-# the wall as one agglomerate. The random components are a hash of each atom's starting
+# [-vrand, vrand] in each component, on top. After about 0.1 µs the particles touch each
+# other and the wall, well below the critical velocities (sqrt(2W/m_eff): 0.709 m/s on the
+# wall, 1.002 m/s between two spheres), so every contact sticks (c_ad[1] = c_ad[2]) and the
+# column settles onto the wall as one agglomerate. The random components are a hash of each atom's starting
 # position, and the atoms are numbered by position, so the scene is the same on any number of
 # ranks.
 #
 # Time step (adhfit export lammps): dt <= min(t_c/50, a_F0/(5 v_max)), v_max the largest
 # impact velocity. Two spheres meet at most at 2 max|v| (max|v| is the thermo column c_vmax:
-# 0.4714 m/s at the start, it only decreases here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
+# at most 0.4714 m/s here), 0.943 m/s; dt = 6e-11 s is a_F0/(5 v) for
 # v = 1.12 m/s, and t_c/50 (Hertz, R_eff = R/2, m_eff = m/2) is >= 6e-11 s up to 1.77 m/s
 # (the wall, R_eff = R, m_eff = m, allows more).
 #
@@ -75,10 +75,12 @@ compute vmax all reduce max v_speed
 compute nc all contact/atom
 compute ncs all reduce sum c_nc
 variable pairs equal c_ncs/2
-if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
+# granular: the mapping of adhfit export lammps, gamma = F_L/(4 pi R_eff) with R_eff = R/2
+# between two spheres and R against the wall (F_L = 5 nN at first touch on both).
+if "${law} == adhfit" then   "plugin load ${plugin}"   "pair_style adhfit"   "pair_coeff * * 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "fix wall all adhfit/wall zlo 0.0 38.616e9 5.838e9 0.3 0.336e-9 5e-9 0.5e-15 AD1"   "compute ad all adhfit"   "thermo_style custom step atoms c_ad[1] c_ad[2] c_ad[3] c_ad[4] ke c_vmax v_pairs" else   "pair_style granular"   "pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3"   "fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL"   "thermo_style custom step atoms ke c_vmax v_pairs"
 pair_style granular
-pair_coeff * * dmt 77.232e9 0.0 0.0 6.6315e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3
-fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 1.3263e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL
+pair_coeff * * dmt 77.232e9 0.0 0.0 1.3262911924324613e-3 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3
+fix wall all wall/gran granular dmt 77.232e9 0.0 0.0 6.631455962162307e-4 damping viscoelastic tangential mindlin/force 46.704e9 0.0 0.3 zplane 0.0 NULL
 thermo_style custom step atoms ke c_vmax v_pairs
 neighbor 1e-7 bin
 neigh_modify delay 0 every 1 check yes
@@ -117,40 +119,40 @@ Neighbor list info ...
 Per MPI rank memory allocation (min/avg/max) = 11.42 | 11.42 | 11.42 Mbytes
    Step        Atoms        KinEng         c_vmax        v_pairs    
          0        3072  2.1436361414302853e-16 0.053095644572552995 5857
-      1000        3072  6.7875377767188261e-14 0.31464442259407882 40
-      2000        3072  6.5905657411956013e-14 0.31464428922117349 44
-      3000        3072  6.3922797587145703e-14 0.31464415584931277 40
-      4000        3072  6.2131485073378012e-14 0.29855155627449442 39
-      5000        3072  6.0091128906823932e-14 0.29855101458388011 45
-      6000        3072  5.8050673284915709e-14 0.29786734480396893 30
-      7000        3072  5.6173765629729106e-14 0.2978669301266601 36
-      8000        3072  5.4557602777550463e-14 0.30499464827173717 39
-      9000        3072  5.2897325448969275e-14 0.30499414278949732 32
-     10000        3072  5.1151004203420435e-14 0.30499363730755563 42
-Loop time of 4.59688 on 1 procs for 10000 steps with 3072 atoms
+      1000        3072  6.3655476132931378e-14 0.30445592014597522 84
+      2000        3072  6.1731264941716481e-14 0.30445579107872195 81
+      3000        3072  5.9978569788516772e-14 0.30445566201255181 62
+      4000        3072  5.8227244754529236e-14 0.29647292247038753 65
+      5000        3072  5.6446760509048413e-14 0.29647237997760406 60
+      6000        3072  5.4334205463010998e-14 0.28923936527794519 54
+      7000        3072  5.2548128958464722e-14 0.28923894615745749 56
+      8000        3072  5.1005093371506888e-14 0.2968940408999019 44
+      9000        3072  4.9548564858851012e-14 0.2968935376567583 41
+     10000        3072  4.8034339229964401e-14 0.29689303441392861 45
+Loop time of 3.86877 on 1 procs for 10000 steps with 3072 atoms
 
-84.3% CPU use with 1 MPI tasks x 1 OpenMP threads
+91.2% CPU use with 1 MPI tasks x 1 OpenMP threads
 
 MPI task timing breakdown:
 Section |  min time  |  avg time  |  max time  |%varavg| %total
 ---------------------------------------------------------------
-Pair    | 3.3315     | 3.3315     | 3.3315     |   0.0 | 72.47
-Neigh   | 0.0031952  | 0.0031952  | 0.0031952  |   0.0 |  0.07
-Comm    | 0.078153   | 0.078153   | 0.078153   |   0.0 |  1.70
-Output  | 0.0062937  | 0.0062937  | 0.0062937  |   0.0 |  0.14
-Modify  | 1.079      | 1.079      | 1.079      |   0.0 | 23.47
-Other   |            | 0.09873    |            |       |  2.15
+Pair    | 2.7895     | 2.7895     | 2.7895     |   0.0 | 72.10
+Neigh   | 0.0029266  | 0.0029266  | 0.0029266  |   0.0 |  0.08
+Comm    | 0.063925   | 0.063925   | 0.063925   |   0.0 |  1.65
+Output  | 0.0058355  | 0.0058355  | 0.0058355  |   0.0 |  0.15
+Modify  | 0.92116    | 0.92116    | 0.92116    |   0.0 | 23.81
+Other   |            | 0.08545    |            |       |  2.21
 
 Nlocal:           3072 ave        3072 max        3072 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
-Nghost:            459 ave         459 max         459 min
+Nghost:            455 ave         455 max         455 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
-Neighs:          16170 ave       16170 max       16170 min
+Neighs:          16164 ave       16164 max       16164 min
 Histogram: 1 0 0 0 0 0 0 0 0 0
 
-Total # of neighbors = 16170
-Ave neighs/atom = 5.2636719
+Total # of neighbors = 16164
+Ave neighs/atom = 5.2617188
 Neighbor list builds = 3
 Dangerous builds = 0
 if "${write} == 1" then "write_data ${data} nocoeff"
-Total wall time: 0:00:04
+Total wall time: 0:00:03
