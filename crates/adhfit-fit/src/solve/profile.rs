@@ -142,7 +142,18 @@ impl Points {
             .iter()
             .map(|&i| t.curve.h.get(i).copied())
             .collect::<Option<_>>()?;
-        if h.len() != f.len() || h.len() < 5 || h.iter().any(|x| !x.is_finite()) {
+        let kappa = 4.0 / 3.0 * obj.params(u0).r_eff.sqrt();
+        Points::from_arrays(&h, f, w, kappa, t.baseline_slope)
+    }
+
+    /// The points of overlaps `h` [m], forces `f` [N] and weights `w` [1/N] (any order), for
+    /// the Hertz factor `kappa` = (4/3) √R, with a baseline slope or not.
+    fn from_arrays(h: &[f64], f: &[f64], w: &[f64], kappa: f64, slope: bool) -> Option<Points> {
+        if h.len() != f.len()
+            || h.len() != w.len()
+            || h.len() < 5
+            || h.iter().any(|x| !x.is_finite())
+        {
             return None;
         }
         let mut order: Vec<usize> = (0..h.len()).collect();
@@ -164,8 +175,8 @@ impl Points {
             }
         }
         Some(Points {
-            kappa: 4.0 / 3.0 * obj.params(u0).r_eff.sqrt(),
-            slope: t.baseline_slope,
+            kappa,
+            slope,
             h_mean,
             totals,
             f: order.iter().map(|&i| f[i]).collect(),
@@ -430,4 +441,75 @@ fn coordinates(obj: &Objective, u0: &[f64], c: f64, fit: &Linear) -> Option<Vec<
     let values = [c, fit.f0, fit.s];
     u.extend(obj.nuisance_coordinates(0, &values[..n], a_f0));
     Some(u)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A Hertz approach with a tilted baseline, E* = 2 kPa, R = 5 µm, contact at 1 µm of a 4 µm
+    /// ramp, and a deterministic wiggle of 1 pN as noise (weights 1/σ with σ = 1 pN).
+    fn curve(noise: f64) -> Points {
+        let kappa = 4.0 / 3.0 * 5e-6f64.sqrt();
+        let n = 2000;
+        let h: Vec<f64> = (0..n)
+            .map(|i| -3e-6 + 4e-6 * i as f64 / (n - 1) as f64)
+            .collect();
+        let f: Vec<f64> = (h.iter().enumerate())
+            .map(|(i, &x)| {
+                let d = (x - (-2e-6)).max(0.0);
+                2e3 * kappa * d * d.sqrt() + 5e-11 + 3e-6 * x + noise * (0.7 * i as f64).sin()
+            })
+            .collect();
+        Points::from_arrays(&h, &f, &vec![1e12; n], kappa, true).unwrap()
+    }
+
+    #[test]
+    fn the_slope_of_the_profiled_cost_is_its_derivative() {
+        // Central differences of S at steps of 1e-11 m (S is C¹, its second derivative jumps
+        // only where c crosses a point, 2 nm apart here).
+        let p = curve(1e-12);
+        for c in [-2.4e-6, -2.05e-6, -1.93e-6, -1.2e-6] {
+            let step = 1e-11;
+            let fd = (p.at(c + step).unwrap().cost - p.at(c - step).unwrap().cost) / (2.0 * step);
+            let exact = p.at(c).unwrap().slope_of_cost;
+            assert!(
+                (fd - exact).abs() <= 1e-5 * exact.abs().max(1e-3),
+                "{c}: {fd} {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_noiseless_curve_gives_back_its_parameters() {
+        let p = curve(0.0);
+        let mut evals = 0;
+        let (c, fit) = p.minimum(-2.3e-6, &mut evals).unwrap();
+        // To the round-off of S′'s sums (about 1e-9 of the contact's 2 µm) and of the normal
+        // equations, whose condition number is the square of the columns' (the baseline and
+        // its slope, weak against g here, to about 1e-5).
+        assert!((c + 2e-6).abs() < 1e-14, "contact {c:e}");
+        assert!((fit.e_star / 2e3 - 1.0).abs() < 1e-8, "E* {}", fit.e_star);
+        assert!((fit.f0 / 5e-11 - 1.0).abs() < 1e-5, "f0 {}", fit.f0);
+        assert!((fit.s / 3e-6 - 1.0).abs() < 1e-5, "s {}", fit.s);
+        assert!(fit.cost < 1e-6, "cost {}", fit.cost);
+        assert!(evals < 80, "{evals} evaluations");
+    }
+
+    #[test]
+    fn the_linear_solves_agree_with_the_normal_equations() {
+        let a = [[4.0, 1.0, 0.5], [0.0, 3.0, 0.2], [0.0, 0.0, 2.0]];
+        let b = [1.0, 2.0, 3.0];
+        let x = solve_sym(&a, &b, 3, 0).unwrap();
+        let full = |i: usize, j: usize| if i <= j { a[i][j] } else { a[j][i] };
+        for (i, bi) in b.iter().enumerate() {
+            let ax: f64 = (0..3).map(|j| full(i, j) * x[j]).sum();
+            assert!((ax - bi).abs() < 1e-14, "{i}: {ax}");
+        }
+        // The first unknown held at 0: the 2 × 2 system of the others.
+        let y = solve_sym(&a, &b, 3, 1).unwrap();
+        assert!(y[0].abs() < f64::MIN_POSITIVE);
+        assert!((3.0 * y[1] + 0.2 * y[2] - 2.0).abs() < 1e-14);
+        assert!((0.2 * y[1] + 2.0 * y[2] - 3.0).abs() < 1e-14);
+    }
 }
