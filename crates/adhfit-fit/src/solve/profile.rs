@@ -270,8 +270,9 @@ impl Points {
     }
 
     /// The contact offset at the minimum of S: a scan of [`SCAN`] offsets whose indentations
-    /// hi − c are spaced geometrically from 1e-3 of the data's span to all of it (S has local
-    /// minima on real curves), with the start `c0`; then, around the best of them, the root
+    /// hi − c are spaced geometrically from 1e-3 of the deepest to the deepest, the data's span
+    /// or R if less (S has local minima on real curves), with the start `c0`; `None` where the
+    /// lowest cost is at the deepest and falls deeper; then, around the best of them, the root
     /// of S′ between the neighbours where it changes sign, by a safeguarded secant search (the
     /// Illinois rule) to a width of 1e-12 of the span.
     fn minimum(&self, c0: f64, evals: &mut u64) -> Option<(f64, Linear)> {
@@ -285,10 +286,14 @@ impl Points {
         if span.is_nan() || span <= 0.0 {
             return None;
         }
+        // Indentations up to the probe radius R = (3κ/4)² (the paraboloid's validity; beyond
+        // it the general search and the verdict's deep_indentation decide).
+        let r_eff = (0.75 * self.kappa).powi(2);
+        let deepest = span.min(r_eff);
         let mut grid: Vec<f64> = (0..SCAN)
-            .map(|k| hi_h - span * 10f64.powf(-3.0 + 3.0 * k as f64 / (SCAN - 1) as f64))
+            .map(|k| hi_h - deepest * 10f64.powf(-3.0 + 3.0 * k as f64 / (SCAN - 1) as f64))
             .collect();
-        grid.push(c0.clamp(lo_h, hi_h));
+        grid.push(c0.clamp(hi_h - deepest, hi_h));
         grid.sort_by(f64::total_cmp);
         grid.dedup();
         let mut at = Vec::with_capacity(grid.len());
@@ -299,6 +304,10 @@ impl Points {
         let (i, _) = (at.iter().enumerate())
             .filter(|(_, l)| l.e_star > 0.0)
             .min_by(|a, b| a.1.cost.total_cmp(&b.1.cost))?;
+        // The lowest cost at the deepest indentation scanned: the minimum may lie deeper.
+        if i == 0 && at[0].slope_of_cost > 0.0 {
+            return None;
+        }
         // S′ < 0: the minimum lies at larger c, between this offset and the next.
         let j = if at[i].slope_of_cost < 0.0 {
             i + 1
