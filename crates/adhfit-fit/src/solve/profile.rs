@@ -74,19 +74,19 @@ pub(crate) fn hertz_start(obj: &Objective, opts: &FitOptions, u0: &[f64]) -> Opt
 /// Whether the gradient Jᵀr of the full problem vanishes at `u`: every column's cosine with
 /// the residual vector below [`GRADIENT_COSINE`].
 fn stationary(obj: &Objective, u: &[f64]) -> bool {
-    let Ok((r, jac)) = obj.jacobian(u) else {
+    let Ok((r, jac)) = obj.jacobian_rows(u) else {
         return false;
     };
     let norm_r = r.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let cols = jac.first().map_or(0, Vec::len);
-    (0..cols).all(|q| {
-        let (mut g, mut n) = (0.0, 0.0);
-        for (row, ri) in jac.iter().zip(&r) {
-            g += row[q] * ri;
-            n += row[q] * row[q];
+    let cols = jac.cols();
+    let (mut g, mut n) = (vec![0.0; cols], vec![0.0; cols]);
+    for (row, ri) in jac.iter().zip(&r) {
+        for ((gq, nq), j) in g.iter_mut().zip(n.iter_mut()).zip(row) {
+            *gq += j * ri;
+            *nq += j * j;
         }
-        g.abs() <= GRADIENT_COSINE * n.sqrt() * norm_r
-    })
+    }
+    (g.iter().zip(&n)).all(|(gq, nq)| gq.abs() <= GRADIENT_COSINE * nq.sqrt() * norm_r)
 }
 
 /// The curve when the profile applies to `obj`.
