@@ -193,14 +193,24 @@ fn map_scale_log_and_verdict_marks() {
         .arg(&summary)
         .output()
         .unwrap();
-    assert!(matches!(out.status.code(), Some(0 | 1 | 3)), "{out:?}");
     let mut s = csv::Reader::from_path(&summary).unwrap();
     let h: Vec<String> = s.headers().unwrap().iter().map(String::from).collect();
-    let verdicts: Vec<String> = s
-        .records()
-        .map(|r| r.unwrap()[h.iter().position(|c| c == "verdict").unwrap()].to_string())
-        .collect();
+    let rows: Vec<csv::StringRecord> = s.records().map(Result::unwrap).collect();
+    let column = |name: &str| -> Vec<String> {
+        let i = h.iter().position(|c| c == name).unwrap();
+        rows.iter().map(|r| r[i].to_string()).collect()
+    };
+    let verdicts = column("verdict");
     assert_eq!(verdicts.len(), 3);
+    // The batch exits with its worst verdict (failed 1, poor 3, good 0).
+    let worst = if verdicts.iter().any(|v| v == "failed") {
+        1
+    } else if verdicts.iter().any(|v| v == "poor") {
+        3
+    } else {
+        0
+    };
+    assert_eq!(out.status.code(), Some(worst), "{verdicts:?} {out:?}");
     let svg = std::fs::read_to_string(plots.join("E.svg")).unwrap();
     let t = texts(&svg);
     assert!(
@@ -232,7 +242,10 @@ fn map_scale_log_and_verdict_marks() {
     let t = texts(&svg);
     let log = t.iter().any(|s| s.ends_with("log scale)"));
     let note = t.iter().any(|s| s.contains("linear scale"));
-    assert!(log != note, "{t:?}");
+    let positive = (column("contact_point_m").iter())
+        .filter(|v| !v.is_empty())
+        .all(|v| v.parse::<f64>().unwrap() > 0.0);
+    assert_eq!((log, note), (positive, !positive), "{t:?}");
     // --map-scale belongs to --map-plot.
     assert_cmd::Command::cargo_bin("adhfit")
         .unwrap()

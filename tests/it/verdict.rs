@@ -477,7 +477,9 @@ fn the_quality_rating_follows_its_terms() {
     let rho = bad.experiments[0].rms / 2e-10;
     assert!((tb.misfit - (1.5 / rho).powi(2)).abs() < 1e-12);
     assert!((bad.experiments[0].quality.unwrap() - mean(&tb)).abs() <= 0.05 + 1e-12);
-    assert!(bad.experiments[0].quality.unwrap() < 2.5);
+    // The misfit alone caps the rating at 10 (1.5/ρ)^(4/5) (the other terms are ≤ 1): 2.19
+    // at ρ = 10.
+    assert!(bad.experiments[0].quality.unwrap() <= 10.0 * (1.5 / rho).powf(0.8) + 0.05);
     // Depth: the largest fitted force above the baseline over σ, log10(s)/2 — the curve is
     // loaded to 1 µN with 2 nN noise: s ≈ 500, full marks.
     assert_eq!(t.depth, 1.0);

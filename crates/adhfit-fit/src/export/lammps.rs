@@ -6,7 +6,7 @@
 use std::f64::consts::PI;
 use std::fmt::Write;
 
-use adhfit_core::contact::{hertz, Model, Params};
+use adhfit_core::contact::{dissipation_amplitude, hertz, Model, Params};
 use adhfit_core::impact::{simulate, Options, Summary};
 use adhfit_core::Result;
 
@@ -32,6 +32,12 @@ pub struct ExportedFile {
 
 /// The jkr surface energy whose hysteresis loss is W: W = c γ^{5/3} R^{4/3} E*^{−2/3} with
 /// c = 11.12 (measured, DEM-HANDOFF.md §2) [J/m²].
+/// The surface energy γ [J/m²] of LAMMPS' `dmt` whose pull-off 4π γ R_eff is F_L, for the
+/// contact radius `r_eff` [m].
+fn dmt_gamma(p: &Params<f64>, r_eff: f64) -> f64 {
+    p.f_l / (4.0 * PI * r_eff)
+}
+
 pub(crate) fn jkr_gamma(p: &Params<f64>, r_eff: f64) -> f64 {
     (p.w * p.e_star.powf(2.0 / 3.0) / (11.12 * r_eff.powf(4.0 / 3.0))).powf(0.6)
 }
@@ -157,8 +163,7 @@ pub(crate) fn include_file(cal: &Calibration, mode: ExportMode, title: &str) -> 
             if cal.spheres() { commented(&wall) } else { wall }
         )
         };
-    let dmt_gamma = |r: f64| p.f_l / (4.0 * PI * r);
-    let dmt = granular("dmt", dmt_gamma(r_pair), dmt_gamma(r_wall));
+    let dmt = granular("dmt", dmt_gamma(p, r_pair), dmt_gamma(p, r_wall));
     let _ = writeln!(
         s,
         "# The plugin's path: lmp -var adhfit_plugin /path/to/adhfit_lammps.so\n\
@@ -192,7 +197,7 @@ fn commented(lines: &str) -> String {
 fn load_point(cal: &Calibration) -> (f64, f64) {
     let p = &cal.scene.params;
     let h_u = p.hertz_max_overlap(cal.v_max());
-    (h_u, p.f_l + 2.0 * p.w / (p.a_f0 + h_u))
+    (h_u, p.f_l + dissipation_amplitude(p.w, p.a_f0, h_u))
 }
 
 fn nearest_comment(cal: &Calibration) -> String {
@@ -216,8 +221,8 @@ fn nearest_comment(cal: &Calibration) -> String {
          #   Loses: the hysteresis W = {:.4e} J: e_N = 1 instead of {e_ad:.5} at {v:.4} m/s, \
          no sticking below v_cr = {v_cr:.5} m/s, the pull-off {pull:.4e} N after this load \
          (dmt: F_L); the attraction for -a_F0 < h < 0 (work {:.3e} J).\n",
-        p.f_l / (2.0 * PI * cal.radius),
-        p.f_l / (4.0 * PI * cal.radius),
+        dmt_gamma(p, 0.5 * cal.radius),
+        dmt_gamma(p, cal.radius),
         hertz(p.e_star, p.r_eff, h_u) - p.f_l,
         p.f_l,
         p.w,

@@ -8,7 +8,7 @@
 
 use std::fmt::Write;
 
-use adhfit_core::contact::Params;
+use adhfit_core::contact::{dissipation_amplitude, loading_overlap, Params};
 use adhfit_core::{Error, Result};
 
 use crate::export::calibration::Calibration;
@@ -31,13 +31,8 @@ struct Linear {
     kc: f64,
 }
 
-/// h_U at a peak force F_N: F_H(h_U) − F_L = F_N.
-fn overlap_at(p: &Params<f64>, load: f64) -> f64 {
-    ((load + p.f_l) / p.hertz_k()).powf(2.0 / 3.0)
-}
-
 fn linear(p: &Params<f64>, load: f64) -> Result<Linear> {
-    let h_u = overlap_at(p, load);
+    let h_u = loading_overlap(p, load);
     let f = load + p.f_l;
     let k1 = f / h_u;
     // Loop loss of the linear model: ½ F h_U (1 − k1/k2) = W.
@@ -54,7 +49,7 @@ fn linear(p: &Params<f64>, load: f64) -> Result<Linear> {
     let k2 = k1 / (1.0 - frac);
     // Pull-off: the linear model's adhesive branch reaches −kc δ_min at the point where
     // unloading meets it; taken so that the pull-off equals the AD one at this load.
-    let pull = p.f_l + 2.0 * p.w / (p.a_f0 + h_u);
+    let pull = p.f_l + dissipation_amplitude(p.w, p.a_f0, h_u);
     let delta0 = h_u * (1.0 - k1 / k2);
     let kc = pull / delta0.max(f64::MIN_POSITIVE);
     Ok(Linear { h_u, k1, k2, kc })
@@ -67,7 +62,7 @@ fn errors(p: &Params<f64>, m: &Linear, load: f64) -> String {
     let delta = f / m.k1;
     let loss = 0.5 * f * delta * (1.0 - m.k1 / m.k2);
     let pull = m.kc * delta * (1.0 - m.k1 / m.k2);
-    let pull_ad = p.f_l + 2.0 * p.w / (p.a_f0 + overlap_at(p, load));
+    let pull_ad = p.f_l + dissipation_amplitude(p.w, p.a_f0, loading_overlap(p, load));
     format!(
         "#   at {load:.4e} N: loss {loss:.4e} J (AD law: W = {:.4e} J, {:+.1}%), pull-off {pull:.4e} N \
          (AD law: {pull_ad:.4e} N, {:+.1}%)\n",

@@ -18,6 +18,7 @@
 use crate::objective::Objective;
 use crate::options::FitOptions;
 use crate::quantity::Quantity;
+use adhfit_core::contact::hertz;
 
 /// The profiled minimum of a Hertz fit.
 pub(crate) struct Profiled {
@@ -47,9 +48,10 @@ pub(crate) fn hertz_start(obj: &Objective, opts: &FitOptions, u0: &[f64]) -> Opt
     let (c, fit) = points.minimum(c0, &mut evals)?;
     // A minimum with a handful of points in contact is a fit of noise in the baseline, not a
     // contact: the general search decides what the data support there.
+    let loose = points.relative_error(c, &fit)?;
     if points.h.iter().filter(|&&h| h > c).count() < MIN_CONTACT_POINTS
-        || points.relative_error(c, &fit)?.is_nan()
-        || points.relative_error(c, &fit)? > MAX_RELATIVE_ERROR
+        || loose.is_nan()
+        || loose > MAX_RELATIVE_ERROR
     {
         return None;
     }
@@ -114,8 +116,8 @@ struct Points {
     h: Vec<f64>,
     f: Vec<f64>,
     w2: Vec<f64>,
-    /// (4/3) √R [m^{1/2}].
-    kappa: f64,
+    /// The probe radius R_eff [m] of the Hertz law.
+    r_eff: f64,
     slope: bool,
     /// The mean of h, which centres the slope's column x = h − h̄.
     h_mean: f64,
@@ -142,13 +144,12 @@ impl Points {
             .iter()
             .map(|&i| t.curve.h.get(i).copied())
             .collect::<Option<_>>()?;
-        let kappa = 4.0 / 3.0 * obj.params(u0).r_eff.sqrt();
-        Points::from_arrays(&h, f, w, kappa, t.baseline_slope)
+        Points::from_arrays(&h, f, w, obj.params(u0).r_eff, t.baseline_slope)
     }
 
     /// The points of overlaps `h` [m], forces `f` [N] and weights `w` [1/N] (any order), for
-    /// the Hertz factor `kappa` = (4/3) √R, with a baseline slope or not.
-    fn from_arrays(h: &[f64], f: &[f64], w: &[f64], kappa: f64, slope: bool) -> Option<Points> {
+    /// the probe radius `r_eff` [m], with a baseline slope or not.
+    fn from_arrays(h: &[f64], f: &[f64], w: &[f64], r_eff: f64, slope: bool) -> Option<Points> {
         if h.len() != f.len()
             || h.len() != w.len()
             || h.len() < 5
@@ -175,7 +176,7 @@ impl Points {
             }
         }
         Some(Points {
-            kappa,
+            r_eff,
             slope,
             h_mean,
             totals,
@@ -196,9 +197,7 @@ impl Points {
         // Σ w² g², g, g x, g f; Σ w² g′ g, g′, g′ x, g′ f.
         let mut q = [0.0; 8];
         for i in first..self.h.len() {
-            let d = self.h[i] - c;
-            let sd = d.sqrt();
-            let (g, dg) = (self.kappa * d * sd, -1.5 * self.kappa * sd);
+            let (g, dg) = self.g(self.h[i] - c);
             let (w2, x, f) = (self.w2[i], self.h[i] - self.h_mean, self.f[i]);
             let (wg, wdg) = (w2 * g, w2 * dg);
             q[0] += wg * g;
@@ -243,6 +242,17 @@ impl Points {
         })
     }
 
+    /// The model column g(δ) at indentation δ = h − c, the Hertz force of eq. 4 at E* = 1
+    /// ([`hertz`]), and its derivative ∂g/∂c = −(3/2) g/δ (0 out of contact).
+    fn g(&self, d: f64) -> (f64, f64) {
+        if d > 0.0 {
+            let g = hertz(1.0, self.r_eff, d);
+            (g, -1.5 * g / d)
+        } else {
+            (0.0, 0.0)
+        }
+    }
+
     /// The relative standard error of E* at the profiled solution `fit`, with the contact
     /// offset free as in the full problem: s² (A⁻¹)₀₀ of the normal matrix of the columns g,
     /// 1, (h − h̄) and E* ∂g/∂c, s² = S/(n − p).
@@ -251,11 +261,7 @@ impl Points {
         let mut a = [[0.0; 4]; 4];
         for i in 0..self.h.len() {
             let d = self.h[i] - c;
-            let (g, dg) = if d > 0.0 {
-                (self.kappa * d * d.sqrt(), -1.5 * self.kappa * d.sqrt())
-            } else {
-                (0.0, 0.0)
-            };
+            let (g, dg) = self.g(d);
             let w2 = self.w2[i];
             let x = [g, 1.0, fit.e_star * dg, self.h[i] - self.h_mean];
             for r in 0..k {
@@ -288,8 +294,7 @@ impl Points {
         }
         // Indentations up to the probe radius R = (3κ/4)² (the paraboloid's validity; beyond
         // it the general search and the verdict's deep_indentation decide).
-        let r_eff = (0.75 * self.kappa).powi(2);
-        let deepest = span.min(r_eff);
+        let deepest = span.min(self.r_eff);
         let mut grid: Vec<f64> = (0..SCAN)
             .map(|k| hi_h - deepest * 10f64.powf(-3.0 + 3.0 * k as f64 / (SCAN - 1) as f64))
             .collect();
@@ -423,32 +428,22 @@ fn solve_sym(a: &[[f64; 3]; 3], b: &[f64; 3], k: usize, skip: usize) -> Option<[
 }
 
 /// The objective's coordinates of the profiled solution: the free modulus (E* itself, or E
-/// from it through the probe's term of 1/E* = (1 − ν²)/E + probe), then the nuisances.
+/// from it by the parameter set's material rule, [`ParameterSet::value_of`]), then the
+/// nuisances.
+///
+/// [`ParameterSet::value_of`]: crate::quantity::ParameterSet::value_of
 fn coordinates(obj: &Objective, u0: &[f64], c: f64, fit: &Linear) -> Option<Vec<f64>> {
     let free = &obj.set.free[0];
-    let value = match free.quantity {
-        Quantity::EStar => fit.e_star,
-        _ => {
-            // 1/E* = α/E + β, from two evaluations of the parameter set.
-            let inv = |e: f64| 1.0 / obj.set.params(&[e]).e_star;
-            let (e1, e2) = (1e3, 1e9);
-            let alpha = (inv(e1) - inv(e2)) / (1.0 / e1 - 1.0 / e2);
-            let beta = inv(e1) - alpha / e1;
-            let rest = 1.0 / fit.e_star - beta;
-            if !(rest > 0.0 && alpha > 0.0) {
-                return None;
-            }
-            alpha / rest
-        }
-    };
-    if !(value.is_finite() && value > 0.0) {
+    let mut p = obj.params(u0);
+    p.e_star = fit.e_star;
+    let value = obj.set.value_of(&p, free.quantity);
+    if !value.is_finite() || value <= 0.0 {
         return None;
     }
     let mut u = vec![free.coordinate(value)];
-    let a_f0 = obj.params(u0).a_f0;
     let (_, n) = obj.nuisance_columns(0);
     let values = [c, fit.f0, fit.s];
-    u.extend(obj.nuisance_coordinates(0, &values[..n], a_f0));
+    u.extend(obj.nuisance_coordinates(0, &values[..n], p.a_f0));
     Some(u)
 }
 
@@ -459,7 +454,7 @@ mod tests {
     /// A Hertz approach with a tilted baseline, E* = 2 kPa, R = 5 µm, contact at 1 µm of a 4 µm
     /// ramp, and a deterministic wiggle of 1 pN as noise (weights 1/σ with σ = 1 pN).
     fn curve(noise: f64) -> Points {
-        let kappa = 4.0 / 3.0 * 5e-6f64.sqrt();
+        let kappa = 4.0 / 3.0 * 5e-6f64.sqrt(); // eq. 4, written out: independent of `hertz`
         let n = 2000;
         let h: Vec<f64> = (0..n)
             .map(|i| -3e-6 + 4e-6 * i as f64 / (n - 1) as f64)
@@ -470,7 +465,7 @@ mod tests {
                 2e3 * kappa * d * d.sqrt() + 5e-11 + 3e-6 * x + noise * (0.7 * i as f64).sin()
             })
             .collect();
-        Points::from_arrays(&h, &f, &vec![1e12; n], kappa, true).unwrap()
+        Points::from_arrays(&h, &f, &vec![1e12; n], 5e-6, true).unwrap()
     }
 
     #[test]
