@@ -5,8 +5,9 @@
 //! parameter. Only the modulus is fitted again, on the points down to half the deepest
 //! indentation. With the contact point free as well, the shallow half often fixes neither: a
 //! modulus could then move for the contact point's sake rather than the depth's. The fit is
-//! Gauss–Newton in the modulus's coordinate (its logarithm), on the same objective with fewer
-//! rows: the residuals are computed in f64 and the slope by central differences, for at most
+//! Gauss–Newton in the modulus's coordinate (its logarithm), on this curve's shallower rows
+//! (the curve alone is evaluated, not the other experiments of a joint fit): the residuals are
+//! computed in f64 and the slope by central differences, for at most
 //! [`STEPS`] steps. The check `unstable` (`judge::checks`) reads the relative change, and the
 //! report carries it as `experiments[].depth_stability`.
 
@@ -55,15 +56,11 @@ pub(crate) fn depth_stability(obj: &Objective, k: usize, u: &[f64]) -> Option<De
         return None;
     }
     // This curve's rows down to `to`.
-    let rows = obj.rows_of(k);
-    let keep: Vec<usize> = rows
-        .clone()
-        .filter(|i| depth[i - rows.start] <= to)
-        .collect();
+    let keep: Vec<usize> = (0..depth.len()).filter(|&i| depth[i] <= to).collect();
     let residuals = |x: f64| -> Option<Vec<f64>> {
         let mut v = u.to_vec();
         v[col] = x;
-        let r = obj.residuals(&v).ok()?;
+        let r = obj.experiment_residuals(k, &v).ok()?;
         Some(keep.iter().map(|&i| r[i]).collect())
     };
     let mut x = u[col];

@@ -386,18 +386,41 @@ impl Objective {
         let p = self.params(u);
         let mut r = Vec::with_capacity(self.rows);
         let mut v = Vec::new();
-        for (k, b) in self.blocks.iter().enumerate() {
-            let nuis = self.scaled_nuisance(k, u);
-            v.clear();
-            self.predict_first(k, &p, &nuis, b.needed, &mut v)?;
-            r.extend(
-                (b.index.iter().map(|&i| v[i]))
-                    .zip(&b.data)
-                    .zip(&b.scale)
-                    .map(|((m, d), s)| (m - d) * s),
-            );
+        for k in 0..self.blocks.len() {
+            self.block_residuals(k, &p, u, &mut v, &mut r)?;
         }
         Ok(r)
+    }
+
+    /// The residuals at `u` of experiment `k` alone: the rows [`Objective::rows_of`] gives
+    /// within [`Objective::residuals`], without evaluating the other experiments.
+    pub fn experiment_residuals(&self, k: usize, u: &[f64]) -> Result<Vec<f64>> {
+        let mut r = Vec::with_capacity(self.blocks[k].index.len());
+        self.block_residuals(k, &self.params(u), u, &mut Vec::new(), &mut r)?;
+        Ok(r)
+    }
+
+    /// Appends experiment `k`'s residuals at parameters `p` (coordinates `u`) to `r`, with `v`
+    /// as the buffer of its model values.
+    fn block_residuals(
+        &self,
+        k: usize,
+        p: &Params<f64>,
+        u: &[f64],
+        v: &mut Vec<f64>,
+        r: &mut Vec<f64>,
+    ) -> Result<()> {
+        let b = &self.blocks[k];
+        let nuis = self.scaled_nuisance(k, u);
+        v.clear();
+        self.predict_first(k, p, &nuis, b.needed, v)?;
+        r.extend(
+            (b.index.iter().map(|&i| v[i]))
+                .zip(&b.data)
+                .zip(&b.scale)
+                .map(|((m, d), s)| (m - d) * s),
+        );
+        Ok(())
     }
 
     /// Residuals and their exact Jacobian (rows = residuals) at `u`, by forward-mode dual
