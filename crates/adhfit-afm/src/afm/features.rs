@@ -92,18 +92,24 @@ pub fn check_indentation(
     reference: Option<(f64, f64)>,
 ) -> Result<(), String> {
     let (h_u, _) = indentation_and_force(curve, reference);
-    if h_u >= r_eff {
-        let cols = curve.columns.as_ref();
-        let k = thousands(h_u, 0.1 * r_eff);
-        return Err(format!(
-            "{}: the indentation past the estimated contact point reaches {:.3e} m, not \
-             below the probe radius R = {r_eff:.3e} m (the model needs h ≪ R){}",
-            column_named(cols.map(|c| c.distance.as_str()), "the distances"),
-            h_u,
-            suggest(cols.map(|c| &c.distance), "m", k)
-        ));
+    match h_u >= r_eff {
+        true => Err(too_deep(curve, r_eff, h_u)),
+        false => Ok(()),
     }
-    Ok(())
+}
+
+/// The reason of an indentation `h_u` [m] that reaches R, naming the column and the unit that
+/// would bring it below R/10 where there is one.
+fn too_deep(curve: &ForceCurve, r_eff: f64, h_u: f64) -> String {
+    let cols = curve.columns.as_ref();
+    let k = thousands(h_u, 0.1 * r_eff);
+    format!(
+        "{}: the indentation past the estimated contact point reaches {:.3e} m, not \
+         below the probe radius R = {r_eff:.3e} m (the model needs h ≪ R){}",
+        column_named(cols.map(|c| c.distance.as_str()), "the distances"),
+        h_u,
+        suggest(cols.map(|c| &c.distance), "m", k)
+    )
 }
 
 /// [`check_indentation`] for a curve whose file states its units: the indentation may reach R
@@ -116,10 +122,10 @@ pub fn check_unit_slip(
     reference: Option<(f64, f64)>,
 ) -> Result<(), String> {
     let (h_u, _) = indentation_and_force(curve, reference);
-    if h_u >= r_eff && thousands(h_u, 0.1 * r_eff).is_some() {
-        return check_indentation(curve, r_eff, reference);
+    match h_u >= r_eff && thousands(h_u, 0.1 * r_eff).is_some() {
+        true => Err(too_deep(curve, r_eff, h_u)),
+        false => Ok(()),
     }
-    Ok(())
 }
 
 /// The distance span at least 1 pm, the force span at least 1 fN, and the largest force above
