@@ -4,6 +4,8 @@
 
 use nalgebra::{DMatrix, SymmetricEigen};
 
+use crate::objective::Rows;
+
 /// Covariance and identifiability of the coordinates at the solution.
 pub(crate) struct Analysis {
     /// Covariance of the coordinates u (scaled by s²); rows of undetermined ones are NaN.
@@ -23,22 +25,24 @@ pub(crate) struct Analysis {
 /// and columns of the covariance are NaN (their column norms are still reported).
 pub(crate) fn analyse_conditional(
     r: &[f64],
-    jac: &[Vec<f64>],
+    jac: &Rows,
     sigma_known: bool,
     fixed: &[bool],
     inflation: &[f64],
 ) -> Analysis {
-    let n = jac.first().map_or(0, |j| j.len());
+    let n = jac.cols();
     let keep: Vec<usize> = (0..n)
         .filter(|&j| !fixed.get(j).copied().unwrap_or(false))
         .collect();
     if keep.len() == n {
         return analyse(r, jac, sigma_known, inflation);
     }
-    let reduced: Vec<Vec<f64>> = jac
-        .iter()
-        .map(|row| keep.iter().map(|&j| row[j]).collect())
-        .collect();
+    let mut reduced = Rows::zeros(jac.rows(), keep.len());
+    for (out, row) in reduced.iter_mut().zip(jac.iter()) {
+        for (o, &j) in out.iter_mut().zip(&keep) {
+            *o = row[j];
+        }
+    }
     let a = analyse(r, &reduced, sigma_known, inflation);
     let mut cov = DMatrix::from_element(n, n, f64::NAN);
     for (i, &ki) in keep.iter().enumerate() {
@@ -57,9 +61,7 @@ pub(crate) fn analyse_conditional(
             full
         })
         .collect();
-    let norms = (0..n)
-        .map(|j| jac.iter().map(|row| row[j] * row[j]).sum::<f64>().sqrt())
-        .collect();
+    let norms = column_norms(jac);
     // s² counts only the coordinates left free as unknowns.
     Analysis {
         cov,
@@ -84,21 +86,15 @@ pub(crate) fn analyse_conditional(
 /// A = JᵀJ, which is f (JᵀJ)⁻¹ when every row has the same factor f, and gives each curve of a
 /// joint fit the weight of its own correlation. The condition number, null directions and s²
 /// are those of J itself.
-pub(crate) fn analyse(
-    r: &[f64],
-    jac: &[Vec<f64>],
-    sigma_known: bool,
-    inflation: &[f64],
-) -> Analysis {
-    let (m, n) = (jac.len(), jac.first().map_or(0, |j| j.len()));
-    let norms: Vec<f64> = (0..n)
-        .map(|j| jac.iter().map(|row| row[j] * row[j]).sum::<f64>().sqrt())
-        .collect();
+pub(crate) fn analyse(r: &[f64], jac: &Rows, sigma_known: bool, inflation: &[f64]) -> Analysis {
+    let (m, n) = (jac.rows(), jac.cols());
+    let gram = weighted_gram(jac, None);
+    let norms: Vec<f64> = (0..n).map(|j| gram[(j, j)].sqrt()).collect();
     let a = DMatrix::from_fn(n, n, |i, k| {
         if norms[i] == 0.0 || norms[k] == 0.0 {
             return 0.0;
         }
-        jac.iter().map(|row| row[i] * row[k]).sum::<f64>() / (norms[i] * norms[k])
+        gram[(i, k)] / (norms[i] * norms[k])
     });
     let eig = SymmetricEigen::new(a);
     let lmax = eig.eigenvalues.iter().fold(0.0f64, |x, &l| x.max(l));
@@ -136,15 +132,12 @@ pub(crate) fn analyse(
     }
     // The sandwich's meat in the unit-column normalisation, where any row is inflated.
     if inflation.len() == m && inflation.iter().any(|&f| f > 1.0) {
+        let weighted = weighted_gram(jac, Some(inflation));
         let meat = DMatrix::from_fn(n, n, |i, k| {
             if norms[i] == 0.0 || norms[k] == 0.0 {
                 return 0.0;
             }
-            jac.iter()
-                .zip(inflation)
-                .map(|(row, f)| f * row[i] * row[k])
-                .sum::<f64>()
-                / (norms[i] * norms[k])
+            weighted[(i, k)] / (norms[i] * norms[k])
         });
         inv = &inv * meat * &inv;
     }
@@ -176,6 +169,38 @@ pub(crate) fn analyse(
     }
 }
 
+/// Σᵢ wᵢ Jᵢᵀ Jᵢ over the rows of `jac` in one pass (wᵢ = 1 without weights).
+fn weighted_gram(jac: &Rows, weights: Option<&[f64]>) -> DMatrix<f64> {
+    let n = jac.cols();
+    let mut g = DMatrix::zeros(n, n);
+    for (i, row) in jac.iter().enumerate() {
+        let w = weights.map_or(1.0, |w| w[i]);
+        for a in 0..n {
+            let wa = w * row[a];
+            for b in a..n {
+                g[(a, b)] += wa * row[b];
+            }
+        }
+    }
+    for a in 0..n {
+        for b in 0..a {
+            g[(a, b)] = g[(b, a)];
+        }
+    }
+    g
+}
+
+/// The column norms of `jac`.
+fn column_norms(jac: &Rows) -> Vec<f64> {
+    let mut sq = vec![0.0; jac.cols()];
+    for row in jac.iter() {
+        for (s, x) in sq.iter_mut().zip(row) {
+            *s += x * x;
+        }
+    }
+    sq.into_iter().map(f64::sqrt).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -192,7 +217,7 @@ mod tests {
         // Columns of very different scale, as a fit's are.
         let (sa, sb) = (1e3, 1e-4);
         let jac: Vec<Vec<f64>> = x.iter().map(|&xi| vec![sa, sb * xi]).collect();
-        let a = analyse(&r, &jac, false, &[]);
+        let a = analyse(&r, &Rows::from_rows(&jac, 2), false, &[]);
         let nf = n as f64;
         let s2 = r.iter().map(|v| v * v).sum::<f64>() / (nf - 2.0);
         let mean = x.iter().sum::<f64>() / nf;
@@ -225,8 +250,9 @@ mod tests {
         let n = 10;
         let jac: Vec<Vec<f64>> = (0..n).map(|i| vec![2.0, 0.3 * i as f64 + 1.0]).collect();
         let r = vec![0.1; n];
-        let plain = analyse(&r, &jac, true, &[]);
-        let same = analyse(&r, &jac, true, &[4.0; 10]);
+        let rows = Rows::from_rows(&jac, 2);
+        let plain = analyse(&r, &rows, true, &[]);
+        let same = analyse(&r, &rows, true, &[4.0; 10]);
         for i in 0..2 {
             for k in 0..2 {
                 let want = 4.0 * plain.cov[(i, k)];
@@ -234,7 +260,7 @@ mod tests {
             }
         }
         let f: Vec<f64> = (0..n).map(|i| if i < 5 { 1.0 } else { 9.0 }).collect();
-        let a = analyse(&r, &jac, true, &f);
+        let a = analyse(&r, &rows, true, &f);
         let x = DMatrix::from_fn(n, 2, |i, k| jac[i][k]);
         let fx = DMatrix::from_fn(n, 2, |i, k| f[i] * jac[i][k]);
         let inv = (x.transpose() * &x).try_inverse().unwrap();
@@ -253,7 +279,7 @@ mod tests {
         let jac: Vec<Vec<f64>> = (0..5)
             .map(|i| vec![i as f64 + 1.0, i as f64 + 1.0])
             .collect();
-        let a = analyse(&[0.1; 5], &jac, false, &[]);
+        let a = analyse(&[0.1; 5], &Rows::from_rows(&jac, 2), false, &[]);
         assert_eq!(a.null.len(), 1);
         let v = &a.null[0];
         assert!((v[0].abs() - 0.5f64.sqrt()).abs() < 1e-9 && (v[0] + v[1]).abs() < 1e-9);

@@ -5,23 +5,25 @@
 //! parameter. Only the modulus is fitted again, on the points down to half the deepest
 //! indentation. With the contact point free as well, the shallow half often fixes neither: a
 //! modulus could then move for the contact point's sake rather than the depth's. The fit is
-//! Gauss–Newton in the modulus's coordinate (its logarithm), on this curve's shallower rows
-//! (the curve alone is evaluated, not the other experiments of a joint fit): the residuals are
-//! computed in f64 and the slope by central differences, for at most
-//! [`STEPS`] steps. The check `unstable` (`judge::checks`) reads the relative change, and the
+//! Gauss–Newton in the modulus itself, on this curve's shallower rows (the curve alone is
+//! evaluated, not the other experiments of a joint fit): the first step takes the residuals
+//! and the exact Jacobian column of the whole fit at its solution, each later one the
+//! residuals in f64 at the new modulus and, row by row, the secant slope through the previous
+//! one, for at most [`STEPS`] evaluations. A model linear in the modulus (Hertz, docs/model.md
+//! eq. 4) makes the first step exact and the second zero: one evaluation. The check `unstable` (`judge::checks`) reads the relative change, and the
 //! report carries it as `experiments[].depth_stability`.
 
 use serde::Serialize;
 
 use crate::judge::verdict::MIN_IN_CONTACT;
-use crate::objective::Objective;
+use crate::objective::{Objective, Rows};
 use crate::quantity::Quantity;
 
-/// Gauss–Newton steps on the shallower rows.
-const STEPS: usize = 4;
+/// Residual evaluations of the shallower rows (a Gauss–Newton step after each).
+const STEPS: usize = 6;
 
-/// The step [1] in the modulus's coordinate (its logarithm) of the central differences.
-const SLOPE_STEP: f64 = 1e-6;
+/// The relative step of the modulus below which the search stops.
+const STEP_TOLERANCE: f64 = 1e-10;
 
 /// The modulus of a curve's shallower half against its whole range's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -36,10 +38,17 @@ pub struct DepthStability {
     pub relative_change: f64,
 }
 
-/// The depth stability of experiment `k` of `obj` at the solution `u`; `None` where `k` is
-/// not a force curve, the fit frees no modulus, the shallower half holds fewer than
-/// `MIN_IN_CONTACT` points in contact, or the residuals cannot be evaluated.
-pub(crate) fn depth_stability(obj: &Objective, k: usize, u: &[f64]) -> Option<DepthStability> {
+/// The depth stability of experiment `k` of `obj` at the solution `u`, where the whole fit's
+/// residuals are `r` and its Jacobian `jac`; `None` where `k` is not a force curve, the fit
+/// frees no modulus, the shallower half holds fewer than `MIN_IN_CONTACT` points in contact,
+/// or the residuals cannot be evaluated.
+pub(crate) fn depth_stability(
+    obj: &Objective,
+    k: usize,
+    u: &[f64],
+    r: &[f64],
+    jac: &Rows,
+) -> Option<DepthStability> {
     let t = obj.experiments[k].curve()?;
     let q = [Quantity::E, Quantity::EStar]
         .into_iter()
@@ -57,39 +66,45 @@ pub(crate) fn depth_stability(obj: &Objective, k: usize, u: &[f64]) -> Option<De
     }
     // This curve's rows down to `to`.
     let keep: Vec<usize> = (0..depth.len()).filter(|&i| depth[i] <= to).collect();
-    let residuals = |x: f64| -> Option<Vec<f64>> {
+    let free = &obj.set.free[col];
+    // Residuals of the kept rows at the modulus m (the coordinate's value, E or E*).
+    let residuals = |m: f64| -> Option<Vec<f64>> {
         let mut v = u.to_vec();
-        v[col] = x;
+        v[col] = free.coordinate(m);
         let r = obj.experiment_residuals(k, &v).ok()?;
         Some(keep.iter().map(|&i| r[i]).collect())
     };
-    let mut x = u[col];
-    for _ in 0..STEPS {
-        let (r, up, down) = (
-            residuals(x)?,
-            residuals(x + SLOPE_STEP)?,
-            residuals(x - SLOPE_STEP)?,
-        );
-        let (mut jr, mut jj) = (0.0, 0.0);
-        for ((r, a), b) in r.iter().zip(&up).zip(&down) {
-            let j = (a - b) / (2.0 * SLOPE_STEP);
-            (jr, jj) = (jr + j * r, jj + j * j);
+    let rows = obj.rows_of(k);
+    let dm_du = free.slope(u[col]);
+    let mut r0: Vec<f64> = keep.iter().map(|&i| r[rows.start + i]).collect();
+    let mut slope: Vec<f64> = (keep.iter())
+        .map(|&i| jac.row(rows.start + i)[col] / dm_du)
+        .collect();
+    let whole = free.value(u[col]);
+    let (mut m0, mut m) = (whole, whole);
+    for evaluation in 0..=STEPS {
+        if evaluation > 0 {
+            // The residuals at m, and the secant slope through the previous modulus.
+            let r1 = residuals(m)?;
+            for ((s, a), b) in slope.iter_mut().zip(&r1).zip(&r0) {
+                *s = (a - b) / (m - m0);
+            }
+            (m0, r0) = (m, r1);
         }
-        let step = -jr / jj;
+        let (jr, jj) =
+            (slope.iter().zip(&r0)).fold((0.0, 0.0), |(jr, jj), (j, r)| (jr + j * r, jj + j * j));
+        // A step to a modulus ≤ 0 goes a tenth of the way there instead.
+        let step = (-jr / jj).max(-0.9 * m0);
         if !step.is_finite() {
             return None;
         }
-        x += step;
-        if step.abs() < 1e-10 {
+        m = m0 + step;
+        if step.abs() < STEP_TOLERANCE * m0 || evaluation == STEPS {
             break;
         }
     }
-    let modulus = |x: f64| {
-        let mut v = u.to_vec();
-        v[col] = x;
-        obj.set.value_of(&obj.params(&v), q)
-    };
-    let (whole, shallow) = (modulus(u[col]), modulus(x));
+    // The free quantity is q itself: its value is the modulus.
+    let shallow = m;
     (shallow.is_finite() && whole.is_finite() && whole != 0.0).then(|| DepthStability {
         quantity: q.name(),
         to_m: to,

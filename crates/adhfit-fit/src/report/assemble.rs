@@ -9,7 +9,7 @@ use crate::judge::{
     findings, judge, parameter_estimates, rating, std_error, tabor, Analysis, Evidence,
     ExperimentFit, Tabor, Verdict,
 };
-use crate::objective::Objective;
+use crate::objective::{Objective, Rows};
 use crate::options::FitOptions;
 use crate::quantity::Quantity;
 use crate::report::fit_report::FitReport;
@@ -24,9 +24,14 @@ pub(crate) fn assemble(obj: &Objective, found: Search, opts: &FitOptions) -> Res
         converged,
         ..
     } = found.best;
-    let (r, jac) = obj.jacobian(&u)?;
     let mut work = found.work;
-    work.gradient_evaluations += 1;
+    let (r, jac) = match found.jacobian {
+        Some(at_best) => at_best,
+        None => {
+            work.gradient_evaluations += 1;
+            obj.jacobian_rows(&u)?
+        }
+    };
     let sigma_known = !obj
         .experiments
         .iter()
@@ -56,7 +61,7 @@ pub(crate) fn assemble(obj: &Objective, found: Search, opts: &FitOptions) -> Res
         correlation: correlation(&a, obj.set.len()),
         condition_number: a.condition,
         warnings: Vec::new(),
-        experiments: fits(obj, &pred, &u),
+        experiments: fits(obj, &pred, &u, &r, &jac),
         effort: work,
         model: obj.fit_model.name(),
         model_selection: None,
@@ -107,13 +112,19 @@ fn nuisances(obj: &Objective, a: &Analysis, u: &[f64]) -> Vec<(String, Nuisance)
     nuisance
 }
 
-/// How well each experiment is matched at `u` (predictions `pred`), with each lateral
-/// experiment's fitted state and each force curve's depth stability.
-fn fits(obj: &Objective, pred: &[Vec<f64>], u: &[f64]) -> Vec<ExperimentFit> {
+/// How well each experiment is matched at `u` (predictions `pred`, residuals `r`, Jacobian
+/// `jac`), with each lateral experiment's fitted state and each force curve's depth stability.
+fn fits(
+    obj: &Objective,
+    pred: &[Vec<f64>],
+    u: &[f64],
+    r: &[f64],
+    jac: &Rows,
+) -> Vec<ExperimentFit> {
     let p_fit = obj.params(u);
     let mut experiments = experiment_fits(obj, pred);
     for (k, (e, fit)) in obj.experiments.iter().zip(&mut experiments).enumerate() {
-        fit.depth_stability = depth_stability(obj, k, u);
+        fit.depth_stability = depth_stability(obj, k, u, r, jac);
         if let Some(t) = e.lateral() {
             let ctx = Context {
                 scene: &obj.scene,

@@ -1,6 +1,7 @@
 //! What the search hands to the report: the best point found ([`Candidate`]) with the start it
 //! came from and the work it took ([`Search`]).
 
+use crate::objective::Rows;
 use crate::quantity::Quantity;
 use serde::Serialize;
 
@@ -31,6 +32,9 @@ pub(crate) struct Search {
     pub work: FitWork,
     /// The free quantities that started from a stand-in value (`fit::starts::stand_ins`).
     pub stand_ins: Vec<Quantity>,
+    /// The residuals and exact Jacobian at the best point where the search computed them
+    /// there already (the report's covariance then reuses them).
+    pub jacobian: Option<(Vec<f64>, Rows)>,
 }
 
 /// The work a fit took: optimiser iterations, residual and Jacobian evaluations, starts and

@@ -7,15 +7,16 @@
 //! minimum is a root of S′, found by a bracketing search from the data-derived start.
 //!
 //! The point found is checked against the full problem: its cost against the objective's, and
-//! its gradient Jᵀr (one exact Jacobian) against the columns of J. Where both hold it is the
-//! minimum the least-squares pass would converge to, and the search ends there; otherwise the
-//! least-squares pass continues from it. The report, its covariance and its checks are those of
+//! the Gauss–Newton step of the full problem there (one exact Jacobian): where that step would
+//! lower the cost by no more than the least-squares pass's own stopping test allows (ftol of
+//! the cost), it is the minimum that pass would stop at, and the search ends there, handing on
+//! the Jacobian to the report; otherwise the least-squares pass continues from it. The report, its covariance and its checks are those of
 //! the full problem either way. It applies where the model is Hertz (no attraction, no hysteresis), one curve is
 //! fitted, E or E* is the only free parameter and unbounded, and the nuisances are the contact
 //! offset, the baseline and optionally its slope; the profile's cost is checked against the
 //! objective's before it is used.
 
-use crate::objective::Objective;
+use crate::objective::{Objective, Rows};
 use crate::options::FitOptions;
 use crate::quantity::Quantity;
 use adhfit_core::contact::hertz;
@@ -30,13 +31,15 @@ pub(crate) struct Profiled {
     pub evaluations: u64,
     /// Steps of the search for the root of S′ after the scan.
     pub steps: u64,
-    /// Whether the full gradient vanishes there (the check of the module documentation).
-    pub stationary: bool,
+    /// The residuals and exact Jacobian at `u` where the full problem is stationary there (the
+    /// check of the module documentation), else `None`.
+    pub stationary: Option<(Vec<f64>, Rows)>,
 }
 
-/// The cosine between the residual vector and any column of the Jacobian below which the
-/// profiled point is a stationary point of the full problem.
-const GRADIENT_COSINE: f64 = 1e-8;
+/// The largest cost reduction, relative to the cost, that the full problem's Gauss–Newton step
+/// may promise at a stationary point: the least-squares pass's ftol (`LevenbergMarquardt`
+/// stops when its predicted and actual reductions are both below it).
+const STATIONARY_REDUCTION: f64 = 1e-12;
 
 /// The profiled minimum (`None` where the profile does not apply or its cost does not agree
 /// with the objective's).
@@ -63,7 +66,7 @@ pub(crate) fn hertz_start(obj: &Objective, opts: &FitOptions, u0: &[f64]) -> Opt
     if (cost - 0.5 * fit.cost).abs() > 1e-8 * cost.max(f64::MIN_POSITIVE) {
         return None;
     }
-    let stationary = stationary(obj, &u);
+    let stationary = stationary(obj, &u, cost);
     Some(Profiled {
         u,
         cost,
@@ -73,22 +76,38 @@ pub(crate) fn hertz_start(obj: &Objective, opts: &FitOptions, u0: &[f64]) -> Opt
     })
 }
 
-/// Whether the gradient Jᵀr of the full problem vanishes at `u`: every column's cosine with
-/// the residual vector below [`GRADIENT_COSINE`].
-fn stationary(obj: &Objective, u: &[f64]) -> bool {
-    let Ok((r, jac)) = obj.jacobian_rows(u) else {
-        return false;
-    };
-    let norm_r = r.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let cols = jac.cols();
-    let (mut g, mut n) = (vec![0.0; cols], vec![0.0; cols]);
+/// The residuals and Jacobian at `u` (cost `cost`) where the full problem is stationary
+/// there: its Gauss–Newton step δ = −(JᵀJ)⁻¹ Jᵀr would lower the cost by ½ δᵀJᵀJδ =
+/// −½ δᵀJᵀr ≤ [`STATIONARY_REDUCTION`] · cost (in the unit-column scaling of J, where the
+/// normal matrix is best conditioned).
+fn stationary(obj: &Objective, u: &[f64], cost: f64) -> Option<(Vec<f64>, Rows)> {
+    let (r, jac) = obj.jacobian_rows(u).ok()?;
+    let k = jac.cols();
+    if k > 4 {
+        return None;
+    }
+    let (mut a, mut g) = ([[0.0; 4]; 4], [0.0; 4]);
     for (row, ri) in jac.iter().zip(&r) {
-        for ((gq, nq), j) in g.iter_mut().zip(n.iter_mut()).zip(row) {
-            *gq += j * ri;
-            *nq += j * j;
+        for i in 0..k {
+            g[i] += row[i] * ri;
+            for j in i..k {
+                a[i][j] += row[i] * row[j];
+            }
         }
     }
-    (g.iter().zip(&n)).all(|(gq, nq)| gq.abs() <= GRADIENT_COSINE * nq.sqrt() * norm_r)
+    let norm: Vec<f64> = (0..k).map(|i| a[i][i].sqrt()).collect();
+    if norm.iter().any(|n| !(n.is_finite() && *n > 0.0)) {
+        return None;
+    }
+    for i in 0..k {
+        g[i] /= norm[i];
+        for j in i..k {
+            a[i][j] /= norm[i] * norm[j];
+        }
+    }
+    let step = cholesky_solve(&a, &g, k)?;
+    let reduction = 0.5 * (0..k).map(|i| step[i] * g[i]).sum::<f64>();
+    (reduction.is_finite() && reduction <= STATIONARY_REDUCTION * cost).then_some((r, jac))
 }
 
 /// The curve when the profile applies to `obj`.
@@ -109,13 +128,19 @@ fn applicable<'a>(
     (!t.retract_offset && p.f_l == 0.0 && p.w == 0.0 && p.r_eff > 0.0).then_some(t)
 }
 
-/// The fitted points, sorted by overlap (so that the points in contact at any c are a tail):
-/// overlap in data coordinates, force, weight sqrt(w)/σ, and the sums over all of them that
-/// do not depend on c.
+/// The fitted points that can be in contact within the search's window of offsets (indentations
+/// up to the data's span or R if less, [`Points::minimum`]), sorted by overlap so that the
+/// points in contact at any c are a tail: overlap in data coordinates, force and squared
+/// weight; and the sums over all the fitted points that do not depend on c.
 struct Points {
     h: Vec<f64>,
     f: Vec<f64>,
     w2: Vec<f64>,
+    /// The lowest and highest overlap of all the fitted points [m].
+    lo_h: f64,
+    hi_h: f64,
+    /// How many points are fitted.
+    n: usize,
     /// The probe radius R_eff [m] of the Hertz law.
     r_eff: f64,
     slope: bool,
@@ -157,32 +182,36 @@ impl Points {
         {
             return None;
         }
-        let mut order: Vec<usize> = (0..h.len()).collect();
-        order.sort_by(|&a, &b| h[a].total_cmp(&h[b]));
+        let (lo_h, hi_h) = (h.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), &x| {
+            (l.min(x), u.max(x))
+        });
         let h_mean = h.iter().sum::<f64>() / h.len() as f64;
         let mut totals = [0.0; 6];
-        for &i in &order {
-            let (x, w2) = (h[i] - h_mean, w[i] * w[i]);
-            let v = [
-                w2,
-                w2 * x,
-                w2 * x * x,
-                w2 * f[i],
-                w2 * x * f[i],
-                w2 * f[i] * f[i],
-            ];
+        for ((&h, &f), &w) in h.iter().zip(f).zip(w) {
+            let (x, w2) = (h - h_mean, w * w);
+            let v = [w2, w2 * x, w2 * x * x, w2 * f, w2 * x * f, w2 * f * f];
             for (t, v) in totals.iter_mut().zip(v) {
                 *t += v;
             }
         }
+        // The points above the deepest offset of the window, (h, f, w²) sorted by h in place.
+        let window = hi_h - (hi_h - lo_h).min(r_eff);
+        let mut p: Vec<[f64; 3]> = (h.iter().zip(f).zip(w))
+            .filter(|((&h, _), _)| h > window)
+            .map(|((&h, &f), &w)| [h, f, w * w])
+            .collect();
+        p.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
         Some(Points {
             r_eff,
             slope,
             h_mean,
             totals,
-            f: order.iter().map(|&i| f[i]).collect(),
-            w2: order.iter().map(|&i| w[i] * w[i]).collect(),
-            h: order.iter().map(|&i| h[i]).collect(),
+            lo_h,
+            hi_h,
+            n: h.len(),
+            f: p.iter().map(|q| q[1]).collect(),
+            w2: p.iter().map(|q| q[2]).collect(),
+            h: p.iter().map(|q| q[0]).collect(),
         })
     }
 
@@ -258,20 +287,25 @@ impl Points {
     /// 1, (h − h̄) and E* ∂g/∂c, s² = S/(n − p).
     fn relative_error(&self, c: f64, fit: &Linear) -> Option<f64> {
         let k = if self.slope { 4 } else { 3 };
+        // The columns 1 and x over every point from the totals; g and ∂g/∂c vanish out of
+        // contact, so their sums run over the points in contact.
+        let t = &self.totals;
         let mut a = [[0.0; 4]; 4];
-        for i in 0..self.h.len() {
-            let d = self.h[i] - c;
-            let (g, dg) = self.g(d);
+        (a[1][1], a[1][3], a[3][3]) = (t[0], t[1], t[2]);
+        let first = self.h.partition_point(|&h| h <= c);
+        for i in first..self.h.len() {
+            let (g, dg) = self.g(self.h[i] - c);
             let w2 = self.w2[i];
             let x = [g, 1.0, fit.e_star * dg, self.h[i] - self.h_mean];
-            for r in 0..k {
+            for r in [0, 2] {
                 for q in r..k {
                     a[r][q] += w2 * x[r] * x[q];
                 }
             }
+            a[1][2] += w2 * x[2];
         }
         let col = cholesky_solve(&a, &[1.0, 0.0, 0.0, 0.0], k)?;
-        let dof = self.h.len().checked_sub(k).filter(|&d| d > 0)? as f64;
+        let dof = self.n.checked_sub(k).filter(|&d| d > 0)? as f64;
         Some((col[0] * fit.cost / dof).sqrt() / fit.e_star)
     }
 
@@ -282,12 +316,7 @@ impl Points {
     /// of S′ between the neighbours where it changes sign, by a safeguarded secant search (the
     /// Illinois rule) to a width of 1e-12 of the span.
     fn minimum(&self, c0: f64, evals: &mut u64) -> Option<(f64, Linear)> {
-        let (lo_h, hi_h) = self
-            .h
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
-                (l.min(x), h.max(x))
-            });
+        let (lo_h, hi_h) = (self.lo_h, self.hi_h);
         let span = hi_h - lo_h;
         if span.is_nan() || span <= 0.0 {
             return None;
@@ -498,6 +527,44 @@ mod tests {
         assert!((fit.s / 3e-6 - 1.0).abs() < 1e-5, "s {}", fit.s);
         assert!(fit.cost < 1e-6, "cost {}", fit.cost);
         assert!(evals < 80, "{evals} evaluations");
+    }
+
+    /// The relative error of E* from the window's sums and the totals equals the one from the
+    /// normal matrix of every point's four columns (nalgebra's inverse), with the probe radius
+    /// shorter than the span so that the window leaves points out.
+    #[test]
+    fn the_relative_error_is_that_of_the_whole_normal_matrix() {
+        let kappa = 4.0 / 3.0 * 1e-6f64.sqrt();
+        let n = 3000;
+        let h: Vec<f64> = (0..n)
+            .map(|i| -3e-6 + 4e-6 * i as f64 / (n - 1) as f64)
+            .collect();
+        let f: Vec<f64> = (h.iter().enumerate())
+            .map(|(i, &x)| {
+                let d = (x - 0.5e-6).max(0.0);
+                2e3 * kappa * d * d.sqrt() + 5e-11 + 3e-6 * x + 1e-12 * (0.7 * i as f64).sin()
+            })
+            .collect();
+        let w = vec![1e12; n];
+        let p = Points::from_arrays(&h, &f, &w, 1e-6, true).unwrap();
+        assert!(p.h.len() < n / 2, "the window keeps {} of {n}", p.h.len());
+        let mut evals = 0;
+        let (c, fit) = p.minimum(0.4e-6, &mut evals).unwrap();
+        let got = p.relative_error(c, &fit).unwrap();
+        let mean = h.iter().sum::<f64>() / n as f64;
+        let cols = nalgebra::DMatrix::from_fn(n, 4, |i, j| {
+            let d = h[i] - c;
+            let g = if d > 0.0 { kappa * d * d.sqrt() } else { 0.0 };
+            let dg = if d > 0.0 {
+                -1.5 * kappa * d.sqrt()
+            } else {
+                0.0
+            };
+            w[i] * [g, 1.0, fit.e_star * dg, h[i] - mean][j]
+        });
+        let inv = (cols.transpose() * &cols).try_inverse().unwrap();
+        let want = (inv[(0, 0)] * fit.cost / (n - 4) as f64).sqrt() / fit.e_star;
+        assert!((got / want - 1.0).abs() < 1e-6, "{got:e} vs {want:e}");
     }
 
     #[test]

@@ -96,15 +96,16 @@ pub(crate) fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     // Hertz force has no cut-off wall).
     if let Some(p) = profile::hertz_start(obj, opts, &u0) {
         let stand_ins = stand_ins_from(obj, opts, &g);
-        if !p.stationary {
+        let Some(at_best) = p.stationary else {
             return passes(obj, opts, (vec![p.u], p.evaluations), u0, stand_ins, false);
-        }
+        };
         return Ok(Search {
             best: Candidate {
                 cost: p.cost,
                 u: p.u,
                 reason: "converged: the minimum over the contact point with the modulus and \
-                         baseline in closed form (variable projection), gradient below 1e-8"
+                         baseline in closed form (variable projection), where the full \
+                         problem's Gauss–Newton step would lower the cost by less than ftol"
                     .into(),
                 converged: true,
                 iterations_left: opts.max_iterations.saturating_sub(p.steps),
@@ -119,6 +120,7 @@ pub(crate) fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
                 max_iterations: opts.max_iterations,
             },
             stand_ins,
+            jacobian: Some(at_best),
         });
     }
     let mut starts = multistart(obj, &u0, opts)?;
@@ -245,5 +247,6 @@ fn passes(
             starts: n_starts,
             max_iterations: limit,
         },
+        jacobian: None,
     })
 }
