@@ -14,6 +14,10 @@ mod fitting;
 mod settings;
 mod simulation;
 
+/// mimalloc: see Cargo.toml.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The extension module: the `Curve` class, the functions, the exceptions.
 #[pymodule]
 fn _adhfit(m: &Bound<'_, PyModule>) -> PyResult<()> {

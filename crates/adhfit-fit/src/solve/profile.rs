@@ -27,7 +27,7 @@ pub(crate) struct Profiled {
     pub u: Vec<f64>,
     /// Its cost ½ Σ r² (the objective's residuals).
     pub cost: f64,
-    /// Cost evaluations: the profile's (each a pass over the points) and the check.
+    /// Cost evaluations: the profile's (each a pass over the points in contact).
     pub evaluations: u64,
     /// Steps of the search for the root of S′ after the scan.
     pub steps: u64,
@@ -60,13 +60,13 @@ pub(crate) fn hertz_start(obj: &Objective, opts: &FitOptions, u0: &[f64]) -> Opt
     }
     let steps = evals.saturating_sub(SCAN as u64 + 1);
     let u = coordinates(obj, u0, c, &fit)?;
-    let r = obj.residuals(&u).ok()?;
-    evals += 1;
+    // The residuals come with the Jacobian (their evaluation is its real part).
+    let (r, jac) = obj.jacobian_rows(&u).ok()?;
     let cost: f64 = 0.5 * r.iter().map(|x| x * x).sum::<f64>();
     if (cost - 0.5 * fit.cost).abs() > 1e-8 * cost.max(f64::MIN_POSITIVE) {
         return None;
     }
-    let stationary = stationary(obj, &u, cost);
+    let stationary = stationary(r, jac, cost);
     Some(Profiled {
         u,
         cost,
@@ -76,12 +76,11 @@ pub(crate) fn hertz_start(obj: &Objective, opts: &FitOptions, u0: &[f64]) -> Opt
     })
 }
 
-/// The residuals and Jacobian at `u` (cost `cost`) where the full problem is stationary
-/// there: its Gauss–Newton step δ = −(JᵀJ)⁻¹ Jᵀr would lower the cost by ½ δᵀJᵀJδ =
+/// The residuals `r` and Jacobian `jac` at a point of cost `cost` where the full problem is
+/// stationary there: its Gauss–Newton step δ = −(JᵀJ)⁻¹ Jᵀr would lower the cost by ½ δᵀJᵀJδ =
 /// −½ δᵀJᵀr ≤ [`STATIONARY_REDUCTION`] · cost (in the unit-column scaling of J, where the
 /// normal matrix is best conditioned).
-fn stationary(obj: &Objective, u: &[f64], cost: f64) -> Option<(Vec<f64>, Rows)> {
-    let (r, jac) = obj.jacobian_rows(u).ok()?;
+fn stationary(r: Vec<f64>, jac: Rows, cost: f64) -> Option<(Vec<f64>, Rows)> {
     let k = jac.cols();
     if k > 4 {
         return None;
