@@ -13,23 +13,38 @@ the three adhfit's bench fits (2000, 6000 and 10 000 approach points; src/bench/
     data/jpk/force-save-example.jpk-force                           6000
     data/jpk/fmt-jpk-fd_flipsign_2015.05.22-15.31.49.352.jpk-force  10000
 
+Two ways to run it, one measurement:
+
+- `adhfit bench --peers [--python PY]` starts this script as `PY nanite_compare.py --serve`
+  (the script is compiled into adhfit) and drives it: per round and curve, --repeats nanite
+  fit calls here, then as many adhfit fit calls in adhfit's process, one after the other, so
+  that both are timed in the same window of a noisy machine. The table goes into bench.md
+  and bench.json (`peers`).
+- `python scripts/nanite_compare.py [--adhfit PATH] [--output FILE.json]` runs
+  `adhfit bench --hertz-only --peers --python <this interpreter>` and writes its comparison
+  as JSON (--output, default nanite-compare.json) and a line per curve.
+
 What is timed is the fit call alone, never process start-up: nanite's
 `Indentation.fit_model` (lmfit's Levenberg-Marquardt, nanite's default tolerances), its cache
-cleared before each call, median of --repeats calls after the file is read and preprocessed
-(compute_tip_position, correct_force_offset) and the start guessed once; adhfit's figure is
-the median of the fit call that `adhfit bench --hertz-only` measures (bench.json `hertz`,
-`time_s`), the objective built once as `adhfit fit FILE --radius 5e-6 --poisson 0.5 --model
-hertz --free E` builds it. Both run in each of --rounds rounds, one after the other; the
-result is the median over the rounds. The fitted moduli are compared too, and both against
-the minimum of the same sum of squares on nanite's points (scipy's Levenberg-Marquardt at
-machine-precision tolerances started from nanite's solution, untimed), which says which fit
-reached it.
+cleared before each call, after the file is read and preprocessed (compute_tip_position,
+correct_force_offset) and the start guessed once; adhfit's own `effort.wall_time_s` of each
+fit call, the objective built once as `adhfit fit FILE --radius 5e-6 --poisson 0.5 --model
+hertz --free E` builds it. nanite's fit does not report its evaluations: one more, untimed,
+call counts them, as lmfit's `nfev` (lmfit.minimize wrapped to keep its result; lmfit counts
+the residual calls of its finite-difference Jacobians too) and as the calls of the model's
+residual function during the fit (`model_evaluations`). The fitted moduli are compared too,
+and both against the minimum of the same sum of squares on nanite's points (scipy's
+Levenberg-Marquardt at machine-precision tolerances started from nanite's solution,
+untimed), which says which fit reached it.
 
-Writes JSON (--output) with, per size, both medians, the ratio nanite / adhfit, whether it
-meets issue 15's target (adhfit at least 3x faster) and the relative difference of E. Without
-nanite it says so and exits 0 (install: pip install nanite afmformats).
+The --serve protocol, one JSON object per line: on start the script writes
+{"ready": true, "nanite_version": ..., "lmfit_version": ..., "afmformats_version": ...,
+"python": ...} (or {"ready": false, "error": WHY} and exits 0 when nanite cannot be
+imported); then for each request {"file": PATH, "repeats": N} on stdin it answers
+{"file", "points", "times_s", "youngs_modulus_pa", "contact_point_m", "baseline_n", "nfev",
+"model_evaluations", "reference_youngs_modulus_pa"} (or {"error": WHY}); end of input ends it.
 
-Run: python scripts/nanite_compare.py [--adhfit PATH] [--output FILE.json]
+Without nanite the script says so and exits 0 (install: pip install nanite afmformats).
 """
 
 from __future__ import annotations
@@ -41,11 +56,11 @@ import os
 import pathlib
 import platform
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -54,87 +69,118 @@ if TYPE_CHECKING:
     import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-DATA = ROOT / "data" / "jpk"
 RADIUS_M = 5e-6
 POISSON = 0.5
-# Issue 15: adhfit's fit call at least this many times faster than nanite's.
-TARGET_RATIO = 3.0
-# (file under data/jpk, approach points), as src/bench/hertz.rs lists them.
-CURVES: list[tuple[str, int]] = [
-    ("fmt-jpk-fd_spot3-0192.jpk-force", 2000),
-    ("force-save-example.jpk-force", 6000),
-    ("fmt-jpk-fd_flipsign_2015.05.22-15.31.49.352.jpk-force", 10000),
-]
+MODEL_KEY = "hertz_para"
 
 
 @dataclass
-class NaniteFit:
-    """One curve's nanite fit: median time of the fit call, the fitted values, and the
-    minimum of the same sum of squares on nanite's points found by an independent fit.
-    """
+class Prepared:
+    """One curve read and preprocessed by nanite, with its fit settings and (after the first
+    fit) the counts and the reference minimum, which do not change between calls."""
 
-    points: int
-    median_s: float
-    youngs_modulus_pa: float
-    contact_point_m: float
-    reference_youngs_modulus_pa: float
+    idnt: Any
+    settings: dict[str, Any]
+    counts: tuple[int, int] | None = None
+    reference_youngs_modulus_pa: float | None = None
 
 
-@dataclass
-class AdhfitFit:
-    """One curve's adhfit fit, as `adhfit bench --hertz-only` reports it."""
-
-    points: int
-    median_s: float
-    youngs_modulus_pa: float
-    contact_point_m: float
-    iterations: int
-
-
-def nanite_fit(nanite: Any, path: pathlib.Path, repeats: int) -> NaniteFit:
-    """Times nanite's fit of the approach of `path` (median of `repeats` calls)."""
-    import numpy as np
-
+def prepare(nanite: Any, path: pathlib.Path) -> Prepared:
+    """Reads `path` with nanite, preprocesses it and guesses the start, as once per curve."""
     idnt = nanite.load_group(str(path))[0]
     idnt.apply_preprocessing(["compute_tip_position", "correct_force_offset"])
-    params = idnt.get_initial_fit_parameters(model_key="hertz_para")
+    params = idnt.get_initial_fit_parameters(model_key=MODEL_KEY)
     params["R"].set(value=RADIUS_M, vary=False)
     params["nu"].set(value=POISSON, vary=False)
-    settings = dict(
-        model_key="hertz_para",
-        params_initial=params,
-        weight_cp=0,
-        segment=0,
-        range_type="absolute",
-        range_x=[0, 0],
-        x_axis="tip position",
-        y_axis="force",
-    )
-    times = []
-    for _ in range(repeats):
-        # Drop the previous result (and its hash), or fit_model returns it without fitting.
-        idnt.fit_properties.reset()
-        start = time.perf_counter()
-        idnt.fit_model(**settings)
-        times.append(time.perf_counter() - start)
-    fp = idnt.fit_properties
+    settings = {
+        "model_key": MODEL_KEY,
+        "params_initial": params,
+        "weight_cp": 0,
+        "segment": 0,
+        "range_type": "absolute",
+        "range_x": [0, 0],
+        "x_axis": "tip position",
+        "y_axis": "force",
+    }
+    return Prepared(idnt=idnt, settings=settings)
+
+
+def timed_fit(p: Prepared) -> float:
+    """One nanite fit call [s], its previous result dropped first."""
+    # Drop the previous result (and its hash), or fit_model returns it without fitting.
+    p.idnt.fit_properties.reset()
+    start = time.perf_counter()
+    p.idnt.fit_model(**p.settings)
+    return time.perf_counter() - start
+
+
+def counted_fit(p: Prepared) -> tuple[int, int]:
+    """One untimed nanite fit with its evaluations counted: lmfit's `nfev` (lmfit.minimize
+    wrapped to keep its result) and the calls of the model's residual function during the
+    fit (nanite calls it once more after the fit, for the residuals it stores: not counted).
+    """
+    import lmfit  # type: ignore[import-untyped]
+    from nanite import model as nanite_model  # type: ignore[import-untyped]
+
+    md = nanite_model.models_available[MODEL_KEY]
+    minimize = lmfit.minimize
+    residual = md.residual
+    nfev: list[int] = []
+    calls = [0]
+
+    def counting_minimize(*args: Any, **kwargs: Any) -> Any:
+        result = minimize(*args, **kwargs)
+        nfev.append(int(result.nfev))
+        return result
+
+    def counting_residual(*args: Any, **kwargs: Any) -> Any:
+        calls[0] += 1
+        return residual(*args, **kwargs)
+
+    lmfit.minimize = counting_minimize
+    md.residual = counting_residual
+    try:
+        timed_fit(p)
+    finally:
+        lmfit.minimize = minimize
+        md.residual = residual
+    if len(nfev) != 1:
+        raise RuntimeError(f"expected one lmfit.minimize call, saw {len(nfev)}")
+    return nfev[0], calls[0] - 1
+
+
+def nanite_fit(p: Prepared, path: pathlib.Path, repeats: int) -> dict[str, Any]:
+    """`repeats` timed nanite fit calls of the approach of `path`, the fitted values, the
+    evaluation counts and the reference minimum (the last two computed once per curve)."""
+    import numpy as np
+
+    times = [timed_fit(p) for _ in range(repeats)]
+    fp = p.idnt.fit_properties
     if not fp.get("success", False):
         raise RuntimeError(f"{path.name}: nanite's fit did not succeed")
     fitted = fp["params_fitted"]
-    approach = idnt["segment"] == 0
     e, c = float(fitted["E"].value), float(fitted["contact_point"].value)
-    reference = reference_modulus(
-        np.asarray(idnt["tip position"][approach], dtype=float),
-        np.asarray(idnt["force"][approach], dtype=float),
-        (e, c, float(fitted["baseline"].value)),
-    )
-    return NaniteFit(
-        points=int(approach.sum()),
-        median_s=statistics.median(times),
-        youngs_modulus_pa=e,
-        contact_point_m=c,
-        reference_youngs_modulus_pa=reference,
-    )
+    f0 = float(fitted["baseline"].value)
+    approach = p.idnt["segment"] == 0
+    if p.counts is None:
+        p.counts = counted_fit(p)
+    if p.reference_youngs_modulus_pa is None:
+        p.reference_youngs_modulus_pa = reference_modulus(
+            np.asarray(p.idnt["tip position"][approach], dtype=float),
+            np.asarray(p.idnt["force"][approach], dtype=float),
+            (e, c, f0),
+        )
+    return {
+        "file": str(path),
+        "points": int(approach.sum()),
+        "times_s": times,
+        "youngs_modulus_pa": e,
+        "contact_point_m": c,
+        "baseline_n": f0,
+        "nfev": p.counts[0],
+        "model_evaluations": p.counts[1],
+        "reference_youngs_modulus_pa": p.reference_youngs_modulus_pa,
+    }
 
 
 def reference_modulus(
@@ -167,29 +213,57 @@ def reference_modulus(
     return float(fit.x[0] * e0)
 
 
-def adhfit_fits(adhfit: pathlib.Path) -> tuple[dict[str, AdhfitFit], dict[str, Any]]:
-    """Runs `adhfit bench --hertz-only`; its fits by file, and the whole bench.json."""
-    with tempfile.TemporaryDirectory(prefix="nanite-compare-") as tmp:
-        out = pathlib.Path(tmp) / "report"
-        run = subprocess.run(
-            [str(adhfit), "bench", "--hertz-only", "--output", str(out)],
-            capture_output=True,
-            text=True,
-        )
-        if run.returncode != 0:
-            sys.exit(f"{adhfit} bench --hertz-only failed:\n{run.stderr}")
-        report = json.loads((out / "bench.json").read_text())
-    fits = {
-        h["file"]: AdhfitFit(
-            points=int(h["points"]),
-            median_s=float(h["time_s"]),
-            youngs_modulus_pa=float(h["youngs_modulus_pa"]),
-            contact_point_m=float(h["contact_point_m"]),
-            iterations=int(h["iterations"]),
-        )
-        for h in report["hertz"]
-    }
-    return fits, report
+def version(package: str) -> str | None:
+    """An installed package's version, if installed."""
+    try:
+        return importlib.metadata.version(package)
+    except importlib.metadata.PackageNotFoundError:
+        return None
+
+
+def answer(line: str, prepared: dict[str, Prepared], nanite: Any) -> dict[str, Any]:
+    """The answer to one request line of the --serve protocol."""
+    try:
+        request = json.loads(line)
+        path = pathlib.Path(str(request["file"]))
+        repeats = int(request["repeats"])
+        if repeats < 1:
+            raise ValueError(f"repeats must be >= 1, not {repeats}")
+        key = str(path)
+        if key not in prepared:
+            prepared[key] = prepare(nanite, path)
+        return nanite_fit(prepared[key], path, repeats)
+    except Exception as e:  # noqa: BLE001 - every failure is an answer, the server goes on
+        return {"error": f"{type(e).__name__}: {e}"}
+
+
+def serve(read: Callable[[], str], write: Callable[[dict[str, Any]], None]) -> None:
+    """The --serve protocol (module docstring) over `read` (a line, "" at the end) and
+    `write` (one JSON object)."""
+    try:
+        import nanite  # type: ignore[import-untyped]
+    except ImportError as e:
+        write({"ready": False, "error": f"nanite is not installed ({e})"})
+        return
+    write(
+        {
+            "ready": True,
+            "nanite_version": version("nanite"),
+            "lmfit_version": version("lmfit"),
+            "afmformats_version": version("afmformats"),
+            "python": platform.python_version(),
+        }
+    )
+    prepared: dict[str, Prepared] = {}
+    while line := read():
+        if line.strip():
+            write(answer(line, prepared, nanite))
+
+
+def write_line(obj: dict[str, Any]) -> None:
+    """One JSON object on a line of stdout, flushed (the other end waits for it)."""
+    sys.stdout.write(json.dumps(obj) + "\n")
+    sys.stdout.flush()
 
 
 def find_adhfit(given: str | None) -> pathlib.Path:
@@ -207,12 +281,29 @@ def find_adhfit(given: str | None) -> pathlib.Path:
     sys.exit("adhfit not found: build it (cargo build --release) or give --adhfit PATH")
 
 
-def version(package: str) -> str | None:
-    """An installed package's version, if installed."""
-    try:
-        return importlib.metadata.version(package)
-    except importlib.metadata.PackageNotFoundError:
-        return None
+def compare(adhfit: pathlib.Path, rounds: int, repeats: int) -> dict[str, Any]:
+    """Runs `adhfit bench --hertz-only --peers` with this interpreter; its bench.json."""
+    with tempfile.TemporaryDirectory(prefix="nanite-compare-") as tmp:
+        out = pathlib.Path(tmp) / "report"
+        command = [
+            str(adhfit),
+            "bench",
+            "--hertz-only",
+            "--peers",
+            "--python",
+            sys.executable,
+            "--peer-rounds",
+            str(rounds),
+            "--peer-repeats",
+            str(repeats),
+            "--output",
+            str(out),
+        ]
+        run = subprocess.run(command, check=False, capture_output=True, text=True)
+        if run.returncode != 0:
+            sys.exit(f"{' '.join(command)} failed:\n{run.stderr}")
+        report: dict[str, Any] = json.loads((out / "bench.json").read_text())
+    return report
 
 
 def main() -> None:
@@ -224,16 +315,22 @@ def main() -> None:
         help="JSON to write (default: nanite-compare.json)",
     )
     parser.add_argument(
-        "--repeats", type=int, default=21, help="nanite fit calls per curve and round"
+        "--repeats", type=int, default=21, help="fit calls per curve, side and round"
     )
+    parser.add_argument("--rounds", type=int, default=3, help="rounds over the curves")
     parser.add_argument(
-        "--rounds", type=int, default=3, help="rounds of nanite then adhfit (median)"
+        "--serve",
+        action="store_true",
+        help="answer adhfit bench --peers on stdin/stdout (the protocol above)",
     )
     args = parser.parse_args()
+    if args.serve:
+        serve(sys.stdin.readline, write_line)
+        return
     if args.repeats < 1 or args.rounds < 1:
         parser.error("--repeats and --rounds must be >= 1")
     try:
-        import nanite  # type: ignore[import-untyped]
+        import nanite  # type: ignore[import-untyped]  # noqa: F401
     except ImportError:
         print(
             "nanite is not installed (pip install nanite afmformats): skipping the "
@@ -242,73 +339,25 @@ def main() -> None:
         )
         return
     adhfit = find_adhfit(args.adhfit)
-    nanite_rounds: dict[str, list[NaniteFit]] = {f: [] for f, _ in CURVES}
-    adhfit_rounds: dict[str, list[AdhfitFit]] = {f: [] for f, _ in CURVES}
-    report: dict[str, Any] = {}
-    for r in range(args.rounds):
-        for file, _ in CURVES:
-            nanite_rounds[file].append(nanite_fit(nanite, DATA / file, args.repeats))
-        fits, report = adhfit_fits(adhfit)
-        for file, _ in CURVES:
-            if file not in fits:
-                sys.exit(f"{adhfit} bench --hertz-only did not fit {file}")
-            adhfit_rounds[file].append(fits[file])
-        print(f"round {r + 1} of {args.rounds} done", file=sys.stderr)
-    sizes: list[dict[str, Any]] = []
-    for file, points in CURVES:
-        n, a = nanite_rounds[file], adhfit_rounds[file]
-        n_s = statistics.median(x.median_s for x in n)
-        a_s = statistics.median(x.median_s for x in a)
-        e_n, e_a = n[-1].youngs_modulus_pa, a[-1].youngs_modulus_pa
-        e_ref = n[-1].reference_youngs_modulus_pa
-        ratio = n_s / a_s
-        sizes.append(
-            {
-                "file": f"data/jpk/{file}",
-                "points": points,
-                "nanite_points": n[-1].points,
-                "adhfit_points": a[-1].points,
-                "nanite_median_s": n_s,
-                "adhfit_median_s": a_s,
-                "ratio_nanite_over_adhfit": ratio,
-                "target_ratio": TARGET_RATIO,
-                "status": "met" if ratio >= TARGET_RATIO else "missed",
-                "nanite_youngs_modulus_pa": e_n,
-                "adhfit_youngs_modulus_pa": e_a,
-                "modulus_relative_difference": abs(e_n - e_a) / abs(e_a),
-                "reference_youngs_modulus_pa": e_ref,
-                "nanite_vs_reference": abs(e_n - e_ref) / abs(e_ref),
-                "adhfit_vs_reference": abs(e_a - e_ref) / abs(e_ref),
-                "nanite_contact_point_m": n[-1].contact_point_m,
-                "adhfit_contact_point_m": a[-1].contact_point_m,
-                "adhfit_iterations": a[-1].iterations,
-                "nanite_round_medians_s": [x.median_s for x in n],
-                "adhfit_round_medians_s": [x.median_s for x in a],
-            }
-        )
+    report = compare(adhfit, args.rounds, args.repeats)
+    peers = report["peers"]
+    if not peers["measured"]:
+        sys.exit(f"the comparison was not measured: {peers['reason']}")
     out = {
         "machine": report.get("machine"),
         "adhfit": {"binary": str(adhfit), "version": report.get("version")},
-        "nanite_version": version("nanite"),
-        "lmfit_version": version("lmfit"),
-        "afmformats_version": version("afmformats"),
-        "python": platform.python_version(),
-        "model": "F = 4/3 E/(1-nu^2) sqrt(R) max(c - tip, 0)^1.5 + f0; free E, c, f0",
-        "radius_m": RADIUS_M,
-        "poisson_ratio": POISSON,
-        "rounds": args.rounds,
-        "nanite_repeats": args.repeats,
-        "sizes": sizes,
+        **{k: v for k, v in peers.items() if k not in ("measured", "reason")},
     }
     pathlib.Path(args.output).write_text(json.dumps(out, indent=2) + "\n")
-    for s in sizes:
+    for s in peers["curves"]:
         print(
-            f"{s['points']:>6} points: nanite {s['nanite_median_s'] * 1e3:8.2f} ms, "
-            f"adhfit {s['adhfit_median_s'] * 1e3:8.2f} ms, nanite/adhfit "
-            f"{s['ratio_nanite_over_adhfit']:.2f} ({s['status']}, target >= "
-            f"{TARGET_RATIO:g}); E {s['nanite_youngs_modulus_pa']:.6g} vs "
-            f"{s['adhfit_youngs_modulus_pa']:.6g} Pa (rel. diff. "
-            f"{s['modulus_relative_difference']:.1e}; against the minimum "
+            f"{s['points']:>6} points: nanite {s['nanite_median_s'] * 1e3:8.2f} ms "
+            f"(nfev {s['nanite_nfev']}), adhfit {s['adhfit_median_s'] * 1e3:8.3f} ms "
+            f"({s['adhfit_iterations']} iterations, {s['adhfit_cost_evaluations']} "
+            f"residual and {s['adhfit_gradient_evaluations']} Jacobian evaluations), "
+            f"nanite/adhfit {s['speedup']:.2f} (target >= {peers['target_speedup']:g}); "
+            f"E {s['nanite_youngs_modulus_pa']:.6g} vs {s['adhfit_youngs_modulus_pa']:.6g} "
+            f"Pa (rel. diff. {s['modulus_relative_difference']:.1e}; against the minimum "
             f"{s['reference_youngs_modulus_pa']:.6g} Pa: nanite "
             f"{s['nanite_vs_reference']:.1e}, adhfit {s['adhfit_vs_reference']:.1e})"
         )

@@ -19,7 +19,7 @@ use serde::Serialize;
 use crate::bench::scratch::Scratch;
 use crate::bench::workprecision::{median_time, paired_median_times};
 use adhfit::error::{Error, Result};
-use adhfit::fit::{fit, FitModel, FitPlan, Quantity};
+use adhfit::fit::{fit, FitModel, FitPlan, FitReport, Quantity};
 use adhfit::io::ProbeSettings;
 
 /// Probe radius [m] of the fits (an assumption: the files do not give it; README, AFM quick
@@ -130,11 +130,7 @@ pub(super) fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
         let path = dir.write(c.file, c.bytes)?;
         let (obj, opts) = prepared.objective_for(prepared.read(&[path])?)?;
         let report = fit(&obj, &opts)?;
-        let e = report
-            .parameters
-            .iter()
-            .find(|(n, _)| n == Quantity::E.name())
-            .map(|(_, e)| e.value)
+        let e = modulus(&report)
             .ok_or_else(|| Error::Fit(format!("{}: the Hertz fit reports no E", c.file)))?;
         let contact = report
             .nuisance
@@ -159,6 +155,13 @@ pub(super) fn hertz_fits(budget: f64) -> Result<Vec<HertzFit>> {
         });
     }
     Ok(out)
+}
+
+/// The Young's modulus E [Pa] a Hertz fit's report gives, if it gives one.
+pub(super) fn modulus(report: &FitReport) -> Option<f64> {
+    (report.parameters.iter())
+        .find(|(n, _)| n == Quantity::E.name())
+        .map(|(_, e)| e.value)
 }
 
 /// The median time [s] of the fit of the real curve with `approach_points` points, if

@@ -4,7 +4,9 @@
 //! --poisson 0.5 --model hertz --free E --jobs 2` fits it: the plan prepared, the map opened and
 //! every curve read and fitted by [`fit_batch`] (the library call the command line makes),
 //! timed end to end. What the command line adds after the fits (printing a line per curve,
-//! writing a summary) is not timed.
+//! writing a summary) is not timed. Beside it, the same map decoded alone on the same threads
+//! (every curve's headers and data read and made a fit curve, as the batch reads them, no
+//! fit): the bound decoding sets on the map fit, which overlaps the two.
 //!
 //! The curves: 1000 points each (500 approach, 500 retract), a rigid 5 µm probe on a soft
 //! sample, E* = 2 kPa inside a disc centred on the map and 20 kPa outside (a cell on a dish,
@@ -12,7 +14,10 @@
 //! 0.1 N/m cantilever and 50 nm/V sensitivity (the defaults of `synth --map`).
 
 use std::io::BufWriter;
+use std::path::Path;
 use std::time::Instant;
+
+use rayon::prelude::*;
 
 use serde::Serialize;
 
@@ -21,7 +26,7 @@ use crate::bench::scratch::Scratch;
 use adhfit::afm::{synthesize, Pattern, SynthMap, SynthOptions, Variation};
 use adhfit::error::{Error, Result};
 use adhfit::fit::{fit_batch, FitModel, Status};
-use adhfit::io::{write_curve_map, MapLayout};
+use adhfit::io::{write_curve_map, CurveFile, MapLayout};
 
 /// Points per segment of the map's curves (1000 per curve).
 pub(super) const SEGMENT_POINTS: usize = 500;
@@ -45,6 +50,18 @@ pub(crate) struct MapRun {
     pub write_s: f64,
     /// Wall time [s] of the batch fit from the file on [`THREADS`] threads: the figure.
     pub fit_s: f64,
+    /// CPU time [s] (user + system, every thread of the process) of that fit; `None` where
+    /// the system does not give it (Linux's `/proc/self/stat` does). Steadier than the wall
+    /// time on a loaded machine.
+    pub fit_cpu_s: Option<f64>,
+    /// Wall time [s] of decoding every curve of the map (headers and data, made fit curves
+    /// as the batch reads them) on the same threads without fitting: the bound decoding puts
+    /// on `fit_s`.
+    pub decode_s: f64,
+    /// CPU time [s] of that decoding, as `fit_cpu_s`.
+    pub decode_cpu_s: Option<f64>,
+    /// Curves that decoded (all of them, for the bench's map).
+    pub decoded: usize,
     /// Threads of the fit.
     pub threads: usize,
     /// Curves whose fit converged.
@@ -107,7 +124,9 @@ pub(super) fn qi_map(side: usize) -> Result<MapRun> {
         .num_threads(THREADS)
         .build()
         .map_err(|e| Error::setting("threads", e.to_string()))?;
+    let (decode_s, decode_cpu_s, decoded) = timed(|| pool.install(|| decode(&path)))?;
     let files = [path.clone()];
+    let cpu = cpu_time_s();
     let clock = Instant::now();
     let converged = pool.install(|| {
         let plan = hertz_plan();
@@ -120,6 +139,7 @@ pub(super) fn qi_map(side: usize) -> Result<MapRun> {
         )
     })?;
     let fit_s = clock.elapsed().as_secs_f64();
+    let fit_cpu_s = cpu.zip(cpu_time_s()).map(|(a, b)| b - a);
     Ok(MapRun {
         nx: side,
         ny: side,
@@ -128,7 +148,69 @@ pub(super) fn qi_map(side: usize) -> Result<MapRun> {
         file_bytes,
         write_s,
         fit_s,
+        fit_cpu_s,
+        decode_s,
+        decode_cpu_s,
+        decoded,
         threads: THREADS,
         converged,
     })
+}
+
+/// Every curve of the map at `path` decoded as the batch decodes it (its metadata, then the
+/// curve), in parallel on the current rayon pool, without fitting; how many decoded.
+///
+/// # Errors
+/// The map cannot be opened.
+fn decode(path: &Path) -> Result<usize> {
+    let plan = hertz_plan();
+    let file = CurveFile::open(path, &plan.curve.read)?;
+    Ok((0..file.len())
+        .into_par_iter()
+        .map(|i| {
+            let meta = file.meta(i);
+            usize::from(meta.is_ok() && file.curve(i).is_ok())
+        })
+        .sum())
+}
+
+/// `run`'s result with its wall time [s] and CPU time [s] (`None` where not available).
+fn timed<T>(run: impl FnOnce() -> Result<T>) -> Result<(f64, Option<f64>, T)> {
+    let cpu = cpu_time_s();
+    let clock = Instant::now();
+    let out = run()?;
+    let wall = clock.elapsed().as_secs_f64();
+    Ok((wall, cpu.zip(cpu_time_s()).map(|(a, b)| b - a), out))
+}
+
+/// CPU time [s] this process has used so far (user + system, all threads), from Linux's
+/// `/proc/self/stat` (in clock ticks, taken as 100 per second, the value of every Linux
+/// build adhfit targets); `None` elsewhere.
+pub(super) fn cpu_time_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses and may hold spaces): state is
+    // field 3, utime 14 and stime 15 (1-based, proc(5)).
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |k: usize| fields.get(k - 3)?.parse::<f64>().ok();
+    Some((ticks(14)? + ticks(15)?) / 100.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cpu_time_grows_with_work_on_linux() {
+        let Some(before) = cpu_time_s() else {
+            return;
+        };
+        let clock = Instant::now();
+        let mut x = 0u64;
+        while clock.elapsed().as_secs_f64() < 0.05 {
+            x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+        }
+        let after = cpu_time_s().unwrap();
+        assert!(after >= before, "{before} -> {after}");
+    }
 }

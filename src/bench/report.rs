@@ -10,6 +10,7 @@ use serde::{Serialize, Serializer};
 
 use crate::bench::hertz::HertzFit;
 use crate::bench::map::MapRun;
+use crate::bench::peers::Peers;
 use crate::bench::target::{Status, TargetEntry, Unit, TARGETS};
 use crate::bench::workprecision::{cheapest, Failure, ImpactPoint};
 use adhfit::contact::Model;
@@ -102,6 +103,8 @@ pub(crate) enum Scope {
     /// Only the Hertz fits of the real curves (`--hertz-only`, for
     /// `scripts/nanite_compare.py`).
     HertzFits,
+    /// Only the QI map, fitted and decoded alone (`--map-only`).
+    Map,
 }
 
 /// Everything `adhfit bench` measured.
@@ -141,6 +144,9 @@ pub(crate) struct Report {
     /// Fits of the batch that converged (in the markdown, not in the JSON).
     #[serde(skip)]
     pub batch_converged: usize,
+    /// The side-by-side comparison with nanite (`--peers`); `None` when not asked for (and
+    /// `measured: false` with the reason when asked for but nanite is not available).
+    pub peers: Option<Peers>,
 }
 
 /// The target entries as a map by key, in order.
@@ -198,6 +204,7 @@ impl Report {
             match self.scope {
                 Scope::All => "",
                 Scope::HertzFits => " (--hertz-only: the Hertz fits alone)",
+                Scope::Map => " (--map-only: the map alone)",
             }
         );
         if !self.impact.is_empty() || !self.failures.is_empty() {
@@ -212,6 +219,9 @@ impl Report {
         }
         targets_table(&mut s, &self.target_status);
         self.details(&mut s);
+        if let Some(p) = &self.peers {
+            peers_table(&mut s, p);
+        }
         s
     }
 
@@ -326,10 +336,14 @@ impl Report {
             }
         }
         if let Some(m) = &self.qi_map {
+            let cpu = |c: Option<f64>| c.map_or(String::new(), |c| format!(", CPU {c:.2} s"));
             let _ = writeln!(
                 s,
                 "\nMap measured: {}×{} curves of {} points ({:.1} MB, written in {:.1} s), \
-                 Hertz fits from the file on {} threads in {:.2} s, {} converged.",
+                 Hertz fits from the file on {} threads in {:.2} s{}, {} converged. Decoding \
+                 alone (every curve read and made a fit curve as the batch reads it, no fit; \
+                 the same threads): {:.2} s{}, {} curves; the fit overlaps decoding with \
+                 fitting, so decoding bounds it from below ({:.2}× the decode time).",
                 m.nx,
                 m.ny,
                 m.points_per_curve,
@@ -337,7 +351,12 @@ impl Report {
                 m.write_s,
                 m.threads,
                 m.fit_s,
-                m.converged
+                cpu(m.fit_cpu_s),
+                m.converged,
+                m.decode_s,
+                cpu(m.decode_cpu_s),
+                m.decoded,
+                m.fit_s / m.decode_s
             );
         }
         if let Some(c) = &self.critical_velocity {
@@ -355,6 +374,83 @@ impl Report {
                 self.batch_curves, self.batch_converged
             );
         }
+    }
+}
+
+/// The side-by-side table of `--peers` (or why it was not measured).
+fn peers_table(s: &mut String, p: &Peers) {
+    let _ = writeln!(s, "\n## Against nanite (--peers)\n");
+    if !p.measured {
+        let _ = writeln!(
+            s,
+            "Not measured: {}.",
+            p.reason.as_deref().unwrap_or("no reason given")
+        );
+        return;
+    }
+    let v = |x: &Option<String>| x.clone().unwrap_or_else(|| "?".into());
+    let _ = writeln!(
+        s,
+        "nanite {} (lmfit {}, afmformats {}; Python {}, {}) and adhfit on the same points: \
+         {}, R = {} µm, ν = {}. Side by side in one run, interleaved ({} rounds × {} calls \
+         per curve and side); nanite's fit call (`fit_model`) against adhfit's own fit time \
+         (`effort.wall_time_s`), medians over every call. nanite's evaluations: lmfit's \
+         `nfev` (finite-difference Jacobians included) and the calls of its model residual.\n",
+        v(&p.nanite_version),
+        v(&p.lmfit_version),
+        v(&p.afmformats_version),
+        v(&p.python_version),
+        v(&p.python),
+        p.model,
+        p.radius_m * 1e6,
+        p.poisson_ratio,
+        p.rounds,
+        p.repeats
+    );
+    let _ = writeln!(
+        s,
+        "| curve | points | nanite | adhfit | nanite / adhfit | E nanite | E adhfit | \
+         relative difference | nanite nfev (model calls) | adhfit iterations, residuals, \
+         Jacobians |"
+    );
+    let _ = writeln!(
+        s,
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    let sec = |x| Unit::Seconds.format(x);
+    for c in &p.curves {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {:.2}× | {:.6e} Pa | {:.6e} Pa | {:.1e} | {} ({}) | {}, {}, {} |",
+            c.file,
+            c.points,
+            sec(c.nanite_median_s),
+            sec(c.adhfit_median_s),
+            c.speedup,
+            c.nanite_youngs_modulus_pa,
+            c.adhfit_youngs_modulus_pa,
+            c.modulus_relative_difference,
+            c.nanite_nfev,
+            c.nanite_model_evaluations,
+            c.adhfit_iterations,
+            c.adhfit_cost_evaluations,
+            c.adhfit_gradient_evaluations
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nAgainst the minimum of the same sum of squares on nanite's points (scipy at machine \
+         precision, untimed): {}.",
+        (p.curves.iter())
+            .map(|c| format!(
+                "{} points nanite {:.1e}, adhfit {:.1e}",
+                c.points, c.nanite_vs_reference, c.adhfit_vs_reference
+            ))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
+    if let Some(r) = &p.reason {
+        let _ = writeln!(s, "\nLeft out: {r}.");
     }
 }
 
@@ -423,6 +519,7 @@ mod tests {
             batch_curves: 0,
             batch_s: None,
             batch_converged: 0,
+            peers: None,
         }
     }
 

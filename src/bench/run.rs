@@ -2,7 +2,8 @@
 //! (`bench::hertz`), the work–precision ladder of every preset on the reference impact, the
 //! Jacobian cost at the cheapest 1e-6 setting, the quasi-static force, the objective's
 //! Jacobian and a fit on a 2000-point synthetic curve, a batch of independent fits on two
-//! threads, the QI map from its file (`bench::map`) and the critical velocity. Front ends call
+//! threads, the QI map from its file (`bench::map`) and the critical velocity; with `--peers`
+//! the comparison with nanite (`bench::peers`). Front ends call
 //! [`measure`] and write the [`Report`].
 
 use std::path::Path;
@@ -10,6 +11,7 @@ use std::time::Instant;
 
 use crate::bench::hertz::{hertz_fits, time_at};
 use crate::bench::map::qi_map;
+use crate::bench::peers::{peers, PeerOptions, PEER_TARGET};
 use crate::bench::report::{machine, Report, Scope, Targets};
 use crate::bench::workprecision::{
     cheapest, impact_ladder, jacobian_ratio, ladder, median_time, paired_median_times,
@@ -22,14 +24,16 @@ use adhfit::impact::{critical_velocity, Method, Options, Scene, Start};
 use adhfit::io::Scenario;
 
 /// How much to measure.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub(crate) struct BenchOptions {
     /// A short ladder and short timing budgets (a smoke test; the figures are rougher); the
     /// batch is 64 curves instead of 1024 and the map 8 × 8 instead of 128 × 128, neither
     /// reported as the target's figure.
     pub quick: bool,
-    /// Everything, or only the Hertz fits of the real curves.
+    /// Everything, only the Hertz fits of the real curves, or only the map.
     pub scope: Scope,
+    /// The side-by-side comparison with nanite (`--peers`), if asked for.
+    pub peers: Option<PeerOptions>,
 }
 
 /// Side of the QI map: 128 (16 384 curves), or 8 with `quick`.
@@ -47,15 +51,20 @@ pub(crate) fn measure(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Re
     let quick = opts.quick;
     let budget = if quick { 0.02 } else { 0.3 };
     // The real-curve Hertz fits come first: they are what `--hertz-only` measures.
-    let hertz = hertz_fits(budget * 5.0)?;
-    progress(&format!(
-        "Hertz fits of the real curves: {}",
-        hertz
-            .iter()
-            .map(|h| format!("{} points {:.2} ms", h.points, h.time_s * 1e3))
-            .collect::<Vec<_>>()
-            .join(", ")
-    ));
+    let hertz = match opts.scope {
+        Scope::Map => Vec::new(),
+        _ => hertz_fits(budget * 5.0)?,
+    };
+    if !hertz.is_empty() {
+        progress(&format!(
+            "Hertz fits of the real curves: {}",
+            hertz
+                .iter()
+                .map(|h| format!("{} points {:.2} ms", h.points, h.time_s * 1e3))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
     let mut targets = Targets {
         fit_hertz_2000_s: time_at(&hertz, 2000),
         fit_hertz_6000_s: time_at(&hertz, 6000),
@@ -82,11 +91,20 @@ pub(crate) fn measure(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Re
         batch_curves: 0,
         batch_s: None,
         batch_converged: 0,
+        peers: None,
     };
-    if opts.scope == Scope::All {
-        measure_the_rest(quick, budget, &mut targets, &mut report, progress)?;
+    match opts.scope {
+        Scope::All => measure_the_rest(quick, budget, &mut targets, &mut report, progress)?,
+        Scope::HertzFits => {}
+        Scope::Map => measure_map(quick, &mut targets, &mut report, progress)?,
+    }
+    if let Some(p) = &opts.peers {
+        report.peers = Some(peers(p, progress)?);
     }
     report.target_status = targets.status();
+    // The peer target's figure is in `peers`, not among the plain `targets` numbers.
+    let speedup = report.peers.as_ref().and_then(|p| p.min_speedup);
+    report.target_status.push(PEER_TARGET.judge(speedup));
     report.targets = targets;
     Ok(report)
 }
@@ -170,15 +188,7 @@ fn measure_the_rest(
     report.batch_curves = n_batch;
     report.batch_s = Some(batch_s);
     report.batch_converged = ok;
-    // The QI map, end to end from its file.
-    let side = map_side(quick);
-    let map = qi_map(side)?;
-    progress(&format!(
-        "map of {side}×{side}: {} converged in {:.2} s (written in {:.1} s)",
-        map.converged, map.fit_s, map.write_s
-    ));
-    targets.qi_map_16384_2threads_s = (map.curves == 16384).then_some(map.fit_s);
-    report.qi_map = Some(map);
+    measure_map(quick, targets, report, progress)?;
     // The critical velocity on the reference scene, with the default integration settings.
     let (scene, start) = reference(Model::AD2);
     let critical = critical_velocity(&scene, &start, &Options::default(), 1e-9)?;
@@ -188,6 +198,25 @@ fn measure_the_rest(
     ));
     targets.critical_velocity_simulations = Some(critical.simulations);
     report.critical_velocity = Some(critical);
+    Ok(())
+}
+
+/// The QI map, end to end from its file, and decoded alone.
+fn measure_map(
+    quick: bool,
+    targets: &mut Targets,
+    report: &mut Report,
+    progress: &mut dyn FnMut(&str),
+) -> Result<()> {
+    let side = map_side(quick);
+    let map = qi_map(side)?;
+    progress(&format!(
+        "map of {side}×{side}: {} converged in {:.2} s (decoding alone {:.2} s; written in \
+         {:.1} s)",
+        map.converged, map.fit_s, map.decode_s, map.write_s
+    ));
+    targets.qi_map_16384_2threads_s = (map.curves == 16384).then_some(map.fit_s);
+    report.qi_map = Some(map);
     Ok(())
 }
 

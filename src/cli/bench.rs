@@ -1,11 +1,12 @@
 //! `adhfit bench`: measures the work–precision report in the library (`bench/`) and
-//! writes it as bench.json, bench.csv, bench.md (also printed) and bench.svg.
+//! writes it as bench.json, bench.csv, bench.md (also printed) and bench.svg; `--peers` adds
+//! the side-by-side comparison with nanite to them.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use crate::bench::{measure, work_precision_figure, BenchOptions, Scope};
+use crate::bench::{measure, work_precision_figure, BenchOptions, PeerOptions, Scope};
 use anyhow::{Context, Result};
 use clap::Args;
 
@@ -22,11 +23,35 @@ pub(crate) struct BenchArgs {
     /// Measure only the Hertz fits of the shipped real curves (2000, 6000, 10 000 points; a
     /// few seconds), e.g. for scripts/nanite_compare.py; every other figure is reported as not
     /// measured.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "map_only")]
     pub hertz_only: bool,
+    /// Measure only the QI map (128 × 128, or 8 × 8 with --quick): its fit from the file and
+    /// its decoding alone; every other figure is reported as not measured.
+    #[arg(long)]
+    pub map_only: bool,
+    /// Also time nanite's Hertz fit of the three real curves side by side with adhfit's
+    /// (the table in bench.md, `peers` in bench.json). Needs a Python with nanite (pip
+    /// install nanite afmformats); without one the comparison is reported as not measured.
+    #[arg(long)]
+    pub peers: bool,
+    /// The Python interpreter for --peers (default: the first of python3, python that
+    /// imports nanite).
+    #[arg(long, value_name = "PY", requires = "peers")]
+    pub python: Option<PathBuf>,
+    /// Rounds over the three curves for --peers (default 3, 1 with --quick).
+    #[arg(long, value_name = "N", requires = "peers", value_parser = clap::value_parser!(u64).range(1..))]
+    pub peer_rounds: Option<u64>,
+    /// Fit calls per curve, side and round for --peers (default 21, 3 with --quick).
+    #[arg(long, value_name = "N", requires = "peers", value_parser = clap::value_parser!(u64).range(1..))]
+    pub peer_repeats: Option<u64>,
     /// Directory for bench.csv, bench.md, bench.svg and bench.json.
     #[arg(long, default_value = "bench-report")]
     pub output: PathBuf,
+}
+
+/// A count given on the command line (at least 1, checked by clap), else `default`.
+fn count(given: Option<u64>, default: usize) -> usize {
+    given.map_or(default, |n| usize::try_from(n).unwrap_or(usize::MAX))
 }
 
 /// `adhfit bench`.
@@ -41,12 +66,19 @@ pub(crate) fn run_bench(a: BenchArgs, force: bool) -> Result<ExitCode> {
         let files: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
         check_outputs(&files, &[], force)?;
     }
+    let peers = a.peers.then(|| PeerOptions {
+        python: a.python.clone(),
+        rounds: count(a.peer_rounds, if a.quick { 1 } else { 3 }),
+        repeats: count(a.peer_repeats, if a.quick { 3 } else { 21 }),
+    });
     let opts = BenchOptions {
         quick: a.quick,
-        scope: match a.hertz_only {
-            true => Scope::HertzFits,
-            false => Scope::All,
+        scope: match (a.hertz_only, a.map_only) {
+            (true, _) => Scope::HertzFits,
+            (_, true) => Scope::Map,
+            _ => Scope::All,
         },
+        peers,
     };
     let report = measure(&opts, &mut |line| eprintln!("{line}"))?;
     std::fs::create_dir_all(&a.output)
