@@ -157,8 +157,8 @@ pub(super) fn qi_map(side: usize) -> Result<MapRun> {
     })
 }
 
-/// Every curve of the map at `path` decoded as the batch decodes it (its metadata, then the
-/// curve), in parallel on the current rayon pool, without fitting; how many decoded.
+/// Every curve of the map at `path` decoded as the batch decodes it (its metadata and the
+/// curve, [`CurveFile::meta_and_curve`]), in parallel on the current rayon pool, without fitting; how many decoded.
 ///
 /// # Errors
 /// The map cannot be opened.
@@ -167,10 +167,7 @@ fn decode(path: &Path) -> Result<usize> {
     let file = CurveFile::open(path, &plan.curve.read)?;
     Ok((0..file.len())
         .into_par_iter()
-        .map(|i| {
-            let meta = file.meta(i);
-            usize::from(meta.is_ok() && file.curve(i).is_ok())
-        })
+        .map(|i| usize::from(file.meta_and_curve(i).1.is_ok()))
         .sum())
 }
 

@@ -14,7 +14,7 @@ mod scratch;
 mod target;
 mod workprecision;
 
+pub(crate) use peers::PeerOptions;
 pub(crate) use plot::work_precision_figure;
 pub(crate) use report::Scope;
-pub(crate) use peers::PeerOptions;
 pub(crate) use run::{measure, BenchOptions};

@@ -208,7 +208,10 @@ pub(super) fn parse_fit(line: &str) -> std::result::Result<NaniteFit, String> {
     let v: serde_json::Value = serde_json::from_str(line.trim())
         .map_err(|e| format!("not a JSON answer ({e}): {}", clip(line)))?;
     if let Some(e) = v.get("error") {
-        return Err(format!("nanite's fit failed: {}", e.as_str().unwrap_or("?")));
+        return Err(format!(
+            "nanite's fit failed: {}",
+            e.as_str().unwrap_or("?")
+        ));
     }
     let fit: NaniteFit = serde_json::from_value(v)
         .map_err(|e| format!("not a fit's answer ({e}): {}", clip(line)))?;

@@ -230,12 +230,15 @@ fn fit_file(
         .collect()
 }
 
-/// The row of curve `i` of `file`.
+/// The row of curve `i` of `file`: its metadata and data decoded in one pass over its
+/// entries ([`CurveFile::meta_and_curve`], the same as `meta` then `curve`), then fitted, on
+/// the calling thread; the batch runs these side by side, so one thread decodes a curve
+/// while another fits one.
 fn fit_curve(plan: &Prepared<'_>, file: &CurveFile, i: usize) -> BatchRow {
     let name = file.name(i);
-    let meta = file.meta(i);
-    let meta = meta.as_ref().ok();
-    match file.curve(i) {
+    let (meta, curve) = file.meta_and_curve(i);
+    let meta = meta.as_ref();
+    match curve {
         Ok(c) => fit_row(plan, c, i, meta),
         Err(e) => BatchRow::failed(name, i, meta, error_text(&e)),
     }

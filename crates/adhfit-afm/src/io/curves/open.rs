@@ -236,6 +236,28 @@ impl CurveFile {
         Ok((c, raw))
     }
 
+    /// Curve `i`'s metadata and the curve, as [`CurveFile::meta`] (its error dropped: `None`)
+    /// and [`CurveFile::curve`] give them one after the other, from one reading of a JPK
+    /// curve's headers (a batch wants both: each header is read and resolved once, not twice).
+    ///
+    /// # Errors
+    /// The curve's, as [`CurveFile::curve`].
+    pub fn meta_and_curve(&self, i: usize) -> (Option<CurveMeta>, Result<ForceCurve>) {
+        let Content::Jpk(j) = &self.content else {
+            return (self.meta(i).ok(), self.curve(i));
+        };
+        let (info, raw) = j.curve_and_info(i);
+        let meta = info.map(|info| CurveMeta::from_jpk(i, &info));
+        let curve = raw
+            .and_then(|raw| force_curve(&raw, self.stride))
+            .map(|mut c| {
+                c.name = self.name(i);
+                c
+            })
+            .map_err(|e| self.in_curve(e, i));
+        (meta, curve)
+    }
+
     /// Text curve `i` as read (whatever its imaging mode), `None` for JPK files.
     pub(crate) fn text_curve(&self, i: usize) -> Option<&ForceCurve> {
         match &self.content {

@@ -17,8 +17,9 @@ pub(crate) const MAX_ENTRY: u64 = 256 << 20;
 
 /// An open file read at a position of its own: clones share the file handle, not the position
 /// (positioned reads, no seek of the shared handle). Small reads (the central directory's
-/// records) go through a buffer of [`BUFFER`] bytes.
-#[derive(Clone, Debug)]
+/// records) go through a buffer of [`BUFFER`] bytes, which a clone starts without (it is a
+/// cache of the file's bytes: a batch clones the file per curve and reads elsewhere in it).
+#[derive(Debug)]
 pub(crate) struct SharedFile {
     file: Arc<File>,
     pos: u64,
@@ -42,6 +43,18 @@ impl SharedFile {
             buf: Vec::new(),
             buf_start: 0,
         })
+    }
+}
+
+impl Clone for SharedFile {
+    fn clone(&self) -> Self {
+        SharedFile {
+            file: Arc::clone(&self.file),
+            pos: self.pos,
+            len: self.len,
+            buf: Vec::new(),
+            buf_start: 0,
+        }
     }
 }
 

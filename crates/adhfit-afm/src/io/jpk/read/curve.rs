@@ -256,19 +256,52 @@ impl JpkFile {
     /// As [`JpkFile::info`], and a message naming the entry if a channel is missing, or a
     /// `.dat` does not match its header or is corrupt.
     pub(crate) fn curve(&self, i: usize) -> std::result::Result<JpkCurve, Failure> {
+        self.curve_and_info(i).1
+    }
+
+    /// Curve `i`'s headers and the curve with its data from one walk of its entries, as
+    /// [`JpkFile::info`] and [`JpkFile::curve`] give them one after the other (a batch wants
+    /// both; each header is read and resolved once instead of twice). The info is `None`
+    /// where `info` fails; the curve's error is the one `curve` gives: the first in the walk's
+    /// order (the curve's header, then each segment's header and data). After a segment's
+    /// data fail, the later headers are still read for the info, their data no longer.
+    pub(crate) fn curve_and_info(
+        &self,
+        i: usize,
+    ) -> (Option<JpkInfo>, std::result::Result<JpkCurve, Failure>) {
         let mut zip = self.zip.clone();
-        let (info, segments) = self.walk(i, |at, header, p| {
-            segment::read(&mut zip, at, p).map_err(|e| in_entry(e, header))
-        })?;
+        let mut data_error = None;
+        let walked = self.walk(i, |at, header, p| {
+            if data_error.is_some() {
+                return Ok(None);
+            }
+            match segment::read(&mut zip, at, p) {
+                Ok(s) => Ok(Some(s)),
+                Err(e) => {
+                    data_error = Some(in_entry(e, header));
+                    Ok(None)
+                }
+            }
+        });
+        let (info, segments) = match walked {
+            Ok(w) => w,
+            // A header's error after a segment's data failed: `curve` stopped at the data.
+            Err(e) => return (None, Err(data_error.unwrap_or(e))),
+        };
+        if let Some(e) = data_error {
+            return (Some(info), Err(e));
+        }
+        let segments: Vec<Segment> = segments.into_iter().flatten().collect();
         let s0 = &segments[0];
-        Ok(JpkCurve {
+        let curve = JpkCurve {
             number: info.number,
             spring_constant: s0.spring_constant,
             sensitivity: s0.sensitivity,
             position: info.position,
             grid: info.grid,
             segments,
-        })
+        };
+        (Some(info), Ok(curve))
     }
 
     /// Walks the segments of curve `i` in order: resolves each segment's properties, reads its

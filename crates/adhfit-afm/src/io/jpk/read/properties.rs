@@ -111,11 +111,23 @@ fn unescape(s: &str) -> Result<String, String> {
 
 /// Types merged properties (JPK.md §4 step 5): a value that parses as a number (surrounding
 /// blanks allowed) becomes one, a NaN value removes its key, anything else stays text.
+#[cfg(test)]
 pub(crate) fn typed(raw: Raw) -> Props {
-    let typed = |(k, v): (String, String)| match v.trim().parse::<f64>() {
-        Ok(x) if x.is_nan() => None,
-        Ok(x) => Some((k, Value::Num(x))),
-        Err(_) => Some((k, Value::Text(v))),
+    typed_from(raw)
+}
+
+/// [`typed`] of merged properties held as any string-like keys and values (the resolver's
+/// borrowed ones): each kept entry copied once.
+pub(crate) fn typed_from<K: AsRef<str>, V: AsRef<str>>(
+    raw: impl IntoIterator<Item = (K, V)>,
+) -> Props {
+    let typed = |(k, v): (K, V)| {
+        let (k, v) = (k.as_ref(), v.as_ref());
+        match v.trim().parse::<f64>() {
+            Ok(x) if x.is_nan() => None,
+            Ok(x) => Some((k.to_string(), Value::Num(x))),
+            Err(_) => Some((k.to_string(), Value::Text(v.to_string()))),
+        }
     };
     raw.into_iter().filter_map(typed).collect()
 }

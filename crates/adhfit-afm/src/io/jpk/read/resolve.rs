@@ -2,7 +2,10 @@
 //! segment header, the shared-data substitution of every `….*` key, the top header; then typed
 //! (NaN values dropped) and the calibration overrides applied (§8).
 
-use crate::io::jpk::read::properties::{typed, Props, Raw, Value};
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+
+use crate::io::jpk::read::properties::{typed_from, Props, Raw, Value};
 
 /// Key of the vDeflection conversion set, which holds the sensitivity and spring constant.
 pub(crate) const VDEFLECTION: &str = "channel.vDeflection.conversion-set.conversion";
@@ -28,13 +31,20 @@ pub(crate) struct Overrides {
     pub sensitivity: Option<f64>,
 }
 
-/// The resolved, typed properties of one segment.
+/// The resolved, typed properties of one segment. The merge runs on borrowed keys and
+/// values (only the substituted keys are made anew); each entry is copied once, when typed.
 pub(crate) fn resolve(src: &Sources<'_>, over: Overrides) -> Props {
-    let mut p: Raw = src.curve.clone();
-    p.extend(src.segment.iter().map(|(k, v)| (k.clone(), v.clone())));
-    let pointers: Vec<(String, String)> = (p.iter())
+    let mut p: BTreeMap<Cow<'_, str>, &str> = BTreeMap::new();
+    let borrowed = |raw| {
+        Iterator::map(Raw::iter(raw), |(k, v)| {
+            (Cow::Borrowed(k.as_str()), v.as_str())
+        })
+    };
+    p.extend(borrowed(src.curve));
+    p.extend(borrowed(src.segment));
+    let pointers: Vec<(Cow<'_, str>, &str)> = (p.iter())
         .filter(|(k, _)| k.contains(".*"))
-        .map(|(k, v)| (k.clone(), v.clone()))
+        .map(|(k, v)| (k.clone(), *v))
         .collect();
     for (key, idx) in pointers {
         let parts: Vec<&str> = key.split('.').collect();
@@ -46,12 +56,13 @@ pub(crate) fn resolve(src: &Sources<'_>, over: Overrides) -> Props {
         let prefix = format!("{mediator}.{idx}.");
         let shared = src.shared.range(prefix.clone()..);
         for (k2, v) in shared.take_while(|(k2, _)| k2.starts_with(&prefix)) {
-            let rest: Vec<&str> = k2.split('.').skip(2).collect();
-            p.insert(format!("{head}.{}", rest.join(".")), v.clone());
+            // What follows the key's second dot (its first two parts dropped).
+            let rest = k2.splitn(3, '.').nth(2).unwrap_or("");
+            p.insert(Cow::Owned(format!("{head}.{rest}")), v.as_str());
         }
     }
-    p.extend(src.top.iter().map(|(k, v)| (k.clone(), v.clone())));
-    let mut p = typed(p);
+    p.extend(borrowed(src.top));
+    let mut p = typed_from(p);
     let mut set = |slot: &str, m: f64, unit: &str, base: &str| {
         let c = format!("{VDEFLECTION}.{slot}");
         p.insert(format!("{c}.scaling.multiplier"), Value::Num(m));
