@@ -544,3 +544,188 @@ impl Peers {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::hertz::hertz_fits;
+
+    /// A stand-in for nanite: answers every request with `times` and a fixed modulus, or with
+    /// an error for the file named `fails`; records the requests.
+    struct Fake {
+        times: Vec<f64>,
+        fails: Option<&'static str>,
+        asked: Vec<(String, usize)>,
+    }
+
+    impl NaniteSide for Fake {
+        fn fit(&mut self, file: &Path, repeats: usize) -> std::result::Result<NaniteFit, String> {
+            let name = file.file_name().unwrap().to_string_lossy().to_string();
+            self.asked.push((name.clone(), repeats));
+            if self.fails == Some(name.as_str()) {
+                return Err("nanite's fit failed: RuntimeError: no".into());
+            }
+            Ok(NaniteFit {
+                points: 1234,
+                times_s: self.times.clone(),
+                youngs_modulus_pa: 300.0,
+                contact_point_m: 1e-6,
+                nfev: 37,
+                model_evaluations: 40,
+                reference_youngs_modulus_pa: 290.0,
+            })
+        }
+    }
+
+    fn opts(rounds: usize, repeats: usize) -> PeerOptions {
+        PeerOptions {
+            python: None,
+            rounds,
+            repeats,
+        }
+    }
+
+    #[test]
+    fn the_protocol_lines_parse_and_errors_say_why() {
+        let r = parse_ready(
+            r#"{"ready": true, "nanite_version": "4.2.3", "lmfit_version": "1.3.4", "python": "3.11.7"}"#,
+        )
+        .unwrap();
+        assert_eq!(r.nanite_version.as_deref(), Some("4.2.3"));
+        assert_eq!(r.afmformats_version, None);
+        let e = parse_ready(r#"{"ready": false, "error": "nanite is not installed (x)"}"#);
+        assert_eq!(e.unwrap_err(), "nanite is not installed (x)");
+        assert!(parse_ready("Traceback (most recent call last):")
+            .unwrap_err()
+            .contains("not the ready line"));
+        let line =
+            r#"{"file": "a", "points": 2000, "times_s": [0.003, 0.001], "youngs_modulus_pa": 2.0e4,
+            "contact_point_m": 1e-6, "baseline_n": 0.0, "nfev": 37, "model_evaluations": 40,
+            "reference_youngs_modulus_pa": 2.1e4}"#
+                .replace('\n', " ");
+        let f = parse_fit(&line).unwrap();
+        assert_eq!((f.points, f.nfev, f.model_evaluations), (2000, 37, 40));
+        assert_eq!(f.times_s, [0.003, 0.001]);
+        let e = parse_fit(r#"{"error": "IndexError: list index out of range"}"#).unwrap_err();
+        assert!(e.contains("IndexError"), "{e}");
+        let no_times = line.replace("[0.003, 0.001]", "[]");
+        assert!(parse_fit(&no_times)
+            .unwrap_err()
+            .contains("no valid fit times"));
+        assert!(parse_fit(r#"{"points": 1}"#)
+            .unwrap_err()
+            .contains("not a fit's answer"));
+    }
+
+    #[test]
+    fn medians_take_the_middle_or_the_mean_of_the_middle_two() {
+        approx::assert_relative_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+        approx::assert_relative_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert!(median(&[]).is_nan());
+    }
+
+    #[test]
+    fn the_comparison_interleaves_the_sides_and_tabulates_both() {
+        let dir = Scratch::new().unwrap();
+        let files: Vec<PathBuf> = (REAL_CURVES.iter())
+            .map(|c| dir.write(c.file, c.bytes).unwrap())
+            .collect();
+        let mut fake = Fake {
+            times: vec![0.004, 0.002, 0.003],
+            fails: None,
+            asked: Vec::new(),
+        };
+        let p = compare(&files, &mut fake, &opts(2, 3), &mut |_| {}).unwrap();
+        // Two rounds over the three curves, each asked for its three calls.
+        let want: Vec<(String, usize)> = (0..2)
+            .flat_map(|_| REAL_CURVES.iter().map(|c| (c.file.to_string(), 3)))
+            .collect();
+        assert_eq!(fake.asked, want);
+        assert!(p.measured && p.reason.is_none());
+        assert_eq!(p.curves.len(), 3);
+        // adhfit's side is the bench's own Hertz fit of each curve.
+        let own = hertz_fits(0.0).unwrap();
+        for (c, h) in p.curves.iter().zip(&own) {
+            assert_eq!((c.file, c.points), (h.file, h.points));
+            approx::assert_relative_eq!(
+                c.adhfit_youngs_modulus_pa,
+                h.youngs_modulus_pa,
+                max_relative = 1e-12
+            );
+            assert_eq!(c.adhfit_iterations, h.iterations);
+            assert_eq!(c.adhfit_cost_evaluations, h.cost_evaluations);
+            assert_eq!(c.adhfit_gradient_evaluations, h.gradient_evaluations);
+            // nanite's side: the median of its six calls (4, 2, 3 ms twice) is 3 ms.
+            approx::assert_relative_eq!(c.nanite_median_s, 0.003, max_relative = 1e-12);
+            assert_eq!(c.nanite_round_medians_s, [0.003, 0.003]);
+            assert_eq!(c.adhfit_round_medians_s.len(), 2);
+            approx::assert_relative_eq!(c.speedup, 0.003 / c.adhfit_median_s);
+            let e = h.youngs_modulus_pa;
+            approx::assert_relative_eq!(
+                c.modulus_relative_difference,
+                (300.0 - e).abs() / e,
+                max_relative = 1e-9
+            );
+            approx::assert_relative_eq!(c.nanite_vs_reference, 10.0 / 290.0, max_relative = 1e-12);
+            assert_eq!(
+                (c.nanite_nfev, c.nanite_model_evaluations, c.nanite_points),
+                (37, 40, 1234)
+            );
+        }
+        let slowest = p
+            .curves
+            .iter()
+            .map(|c| c.speedup)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(p.min_speedup, Some(slowest));
+    }
+
+    #[test]
+    fn a_curve_nanite_cannot_fit_is_left_out_with_its_reason() {
+        let dir = Scratch::new().unwrap();
+        let files: Vec<PathBuf> = (REAL_CURVES.iter())
+            .map(|c| dir.write(c.file, c.bytes).unwrap())
+            .collect();
+        let mut fake = Fake {
+            times: vec![0.01],
+            fails: Some(REAL_CURVES[2].file),
+            asked: Vec::new(),
+        };
+        let p = compare(&files, &mut fake, &opts(2, 1), &mut |_| {}).unwrap();
+        // After its failure in the first round the curve is not asked for again.
+        assert_eq!(fake.asked.len(), 5);
+        assert!(p.measured);
+        assert_eq!(p.curves.len(), 2);
+        let reason = p.reason.unwrap();
+        assert!(
+            reason.contains(REAL_CURVES[2].file) && reason.contains("RuntimeError"),
+            "{reason}"
+        );
+    }
+
+    #[test]
+    fn without_nanite_the_comparison_is_not_measured_and_says_why() {
+        let o = PeerOptions {
+            python: Some(PathBuf::from("/nonexistent/python-for-adhfit")),
+            rounds: 1,
+            repeats: 1,
+        };
+        let mut lines = Vec::new();
+        let p = peers(&o, &mut |l| lines.push(l.to_string())).unwrap();
+        assert!(!p.measured && p.curves.is_empty() && p.min_speedup.is_none());
+        let reason = p.reason.unwrap();
+        assert!(
+            reason.contains("cannot run /nonexistent/python-for-adhfit"),
+            "{reason}"
+        );
+        assert!(
+            lines.iter().any(|l| l.contains("not measured")),
+            "{lines:?}"
+        );
+        // The target is then not measured either.
+        let e = PEER_TARGET.judge(p.min_speedup);
+        assert_eq!(e.status.name(), "not_measured");
+        // A speed-up of 4 misses the target of 5 by 1.25.
+        approx::assert_relative_eq!(PEER_TARGET.judge(Some(4.0)).factor.unwrap(), 1.25);
+    }
+}

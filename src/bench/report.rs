@@ -636,4 +636,80 @@ mod tests {
             .collect();
         assert!(at.windows(2).all(|w| w[0] < w[1]), "{at:?}");
     }
+
+    #[test]
+    fn the_peer_table_shows_both_sides_and_a_missing_peer_says_why() {
+        use crate::bench::peers::{PeerCurve, PeerOptions, Peers};
+        let opts = PeerOptions {
+            python: None,
+            rounds: 3,
+            repeats: 21,
+        };
+        let mut r = report(Targets::default());
+        r.peers = Some(Peers::not_measured(
+            "no Python with nanite (x)".into(),
+            &opts,
+        ));
+        let md = r.markdown();
+        assert!(md.contains("## Against nanite (--peers)"), "{md}");
+        assert!(
+            md.contains("Not measured: no Python with nanite (x)."),
+            "{md}"
+        );
+        let mut p = Peers::not_measured(String::new(), &opts);
+        p.measured = true;
+        p.reason = None;
+        p.nanite_version = Some("4.2.3".into());
+        p.curves = vec![PeerCurve {
+            file: "force-save-example.jpk-force",
+            points: 6000,
+            nanite_points: 6000,
+            nanite_median_s: 6e-3,
+            adhfit_median_s: 1e-3,
+            speedup: 6.0,
+            nanite_youngs_modulus_pa: 291.8124,
+            adhfit_youngs_modulus_pa: 291.82,
+            modulus_relative_difference: 2.6e-5,
+            reference_youngs_modulus_pa: 291.82,
+            nanite_vs_reference: 2.6e-5,
+            adhfit_vs_reference: 4.4e-10,
+            nanite_contact_point_m: 5.1e-5,
+            adhfit_contact_point_m: 5.1e-5,
+            nanite_nfev: 37,
+            nanite_model_evaluations: 40,
+            adhfit_iterations: 10,
+            adhfit_cost_evaluations: 44,
+            adhfit_gradient_evaluations: 2,
+            nanite_round_medians_s: vec![6e-3],
+            adhfit_round_medians_s: vec![1e-3],
+        }];
+        r.peers = Some(p);
+        let md = r.markdown();
+        let row = md
+            .lines()
+            .find(|l| {
+                l.starts_with("| force-save-example.jpk-force | 6000 |")
+                    && l.contains("nfev") == false
+                    && l.contains("6.00×")
+            })
+            .unwrap_or_else(|| panic!("{md}"));
+        for want in [
+            "6.00 ms",
+            "1.00 ms",
+            "2.918124e2 Pa",
+            "2.6e-5",
+            "37 (40)",
+            "10, 44, 2",
+        ] {
+            assert!(row.contains(want), "{want} in {row}");
+        }
+        assert!(md.contains("nanite 4.2.3"), "{md}");
+        assert!(
+            md.contains("6000 points nanite 2.6e-5, adhfit 4.4e-10"),
+            "{md}"
+        );
+        let v = serde_json::to_value(&r).unwrap();
+        approx::assert_relative_eq!(v["peers"]["curves"][0]["speedup"].as_f64().unwrap(), 6.0);
+        assert_eq!(v["peers"]["curves"][0]["nanite_nfev"], 37);
+    }
 }

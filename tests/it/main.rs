@@ -4,6 +4,7 @@
 
 mod architecture;
 mod auto;
+mod bench_peers;
 mod cli;
 mod cli_io;
 mod closed_forms;
@@ -31,6 +32,7 @@ mod lateral_fit;
 mod lateral_io;
 mod laws;
 mod map;
+mod map_decode;
 mod noise;
 mod objective;
 mod prefix_prediction;
