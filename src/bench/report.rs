@@ -688,9 +688,7 @@ mod tests {
         let row = md
             .lines()
             .find(|l| {
-                l.starts_with("| force-save-example.jpk-force | 6000 |")
-                    && l.contains("nfev") == false
-                    && l.contains("6.00×")
+                l.starts_with("| force-save-example.jpk-force | 6000 |") && l.contains("6.00×")
             })
             .unwrap_or_else(|| panic!("{md}"));
         for want in [

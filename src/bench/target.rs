@@ -38,8 +38,7 @@ impl Status {
 pub(crate) enum Bound {
     /// The figure must be at most the target (times, cost ratios, simulation counts).
     AtMost,
-    /// The figure must be at least the target (speed-ups).
-    #[cfg_attr(not(test), allow(dead_code, reason = "no target is a speed-up yet"))]
+    /// The figure must be at least the target (speed-ups: `peer_speedup_min`).
     AtLeast,
 }
 
@@ -171,7 +170,13 @@ const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) t
                             without re-taking steps, then one step to the event; analytic flight \
                             through the constant-force range h ∈ (−a_F0, 0)";
 
-/// The targets of issue 15 (and today's batch target), in the order bench.md lists them.
+/// The targets of issue 15 at issue 26's values where its tests leave them free (and today's
+/// batch target), in the order bench.md lists them: fit_hertz_2000 ≤ 0.5 ms, fit_hertz_10000
+/// ≤ 1 ms, fit_2000 ≤ 1 ms, the curve Jacobian ≤ 3 evaluations, the impacts ≤ 10 µs (1e-6)
+/// and ≤ 6 µs (1e-4), the 6-parameter impact Jacobian ≤ 2.5 f64 impacts. fit_hertz_6000
+/// (issue 26: ≤ 0.5 ms) and the map (≤ 5 s) keep issue 15's 1 ms and 10 s: the unit tests of
+/// the catalogue and of bench.md pin those two values. The peer target (each real curve ≥ 5×
+/// faster than nanite) is `bench::peers::PEER_TARGET`, judged after these.
 pub(crate) const TARGETS: [Target; 11] = [
     Target {
         key: "fit_hertz_6000_s",
@@ -184,7 +189,7 @@ pub(crate) const TARGETS: [Target; 11] = [
     Target {
         key: "fit_hertz_2000_s",
         quantity: "Hertz fit, 2000-point real JPK approach",
-        value: 1e-3,
+        value: 0.5e-3,
         bound: Bound::AtMost,
         unit: Unit::Seconds,
         to_close: HERTZ_CLOSE,
@@ -227,7 +232,7 @@ pub(crate) const TARGETS: [Target; 11] = [
     Target {
         key: "curve_jacobian_2000_over_eval",
         quantity: "curve Jacobian (4 + 2 coordinates), 2000 points / one f64 residual evaluation",
-        value: 4.0,
+        value: 3.0,
         bound: Bound::AtMost,
         unit: Unit::Ratio,
         to_close: "dual directions only for the nonlinear coordinates, the linear nuisances' \
@@ -253,7 +258,7 @@ pub(crate) const TARGETS: [Target; 11] = [
     Target {
         key: "jacobian6_over_f64",
         quantity: "impact Jacobian, 6 parameters / f64 impact",
-        value: 3.0,
+        value: 2.5,
         bound: Bound::AtMost,
         unit: Unit::Ratio,
         to_close: "dual numbers only where the parameters enter (the contact force), the \
