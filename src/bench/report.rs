@@ -566,15 +566,15 @@ mod tests {
     #[test]
     fn a_missed_target_shows_its_factor_and_what_would_close_it() {
         let r = report(Targets {
-            fit_hertz_6000_s: Some(2.5e-3),
+            fit_hertz_6000_s: Some(1.25e-3),
             critical_velocity_simulations: Some(8),
             ..Targets::default()
         });
         let md = r.markdown();
         let missed = row(&md, "fit_hertz_6000_s");
         let note = target("fit_hertz_6000_s").unwrap().to_close;
-        assert!(missed.contains("2.50 ms"), "{missed}");
-        assert!(missed.contains("≤ 1.00 ms"), "{missed}");
+        assert!(missed.contains("1.25 ms"), "{missed}");
+        assert!(missed.contains("≤ 500.0 µs"), "{missed}");
         assert!(missed.contains("missed by 2.5×"), "{missed}");
         assert!(missed.contains("| 2.50 |"), "{missed}");
         assert!(missed.contains(note), "{missed}");
@@ -585,7 +585,7 @@ mod tests {
         // A figure not measured stays in the table.
         let none = row(&md, "qi_map_16384_2threads_s");
         assert!(
-            none.contains("not measured") && none.contains("≤ 10.00 s"),
+            none.contains("not measured") && none.contains("≤ 5.00 s"),
             "{none}"
         );
         assert_eq!(

@@ -170,18 +170,17 @@ const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) t
                             without re-taking steps, then one step to the event; analytic flight \
                             through the constant-force range h ∈ (−a_F0, 0)";
 
-/// The targets of issue 15 at issue 26's values where its tests leave them free (and today's
-/// batch target), in the order bench.md lists them: fit_hertz_2000 ≤ 0.5 ms, fit_hertz_10000
-/// ≤ 1 ms, fit_2000 ≤ 1 ms, the curve Jacobian ≤ 3 evaluations, the impacts ≤ 10 µs (1e-6)
-/// and ≤ 6 µs (1e-4), the 6-parameter impact Jacobian ≤ 2.5 f64 impacts. fit_hertz_6000
-/// (issue 26: ≤ 0.5 ms) and the map (≤ 5 s) keep issue 15's 1 ms and 10 s: the unit tests of
-/// the catalogue and of bench.md pin those two values. The peer target (each real curve ≥ 5×
-/// faster than nanite) is `bench::peers::PEER_TARGET`, judged after these.
+/// The targets of issue 15 at issue 26's values (and issue 15's batch target), in the order
+/// bench.md lists them: fit_hertz_6000 ≤ 0.5 ms (and 2000 ≤ 0.5 ms, 10 000 ≤ 1 ms),
+/// fit_2000 ≤ 1 ms, the QI map ≤ 5 s, the curve Jacobian ≤ 3 evaluations, the impacts
+/// ≤ 10 µs (1e-6) and ≤ 6 µs (1e-4), the 6-parameter impact Jacobian ≤ 2.5 f64 impacts. The
+/// peer target (each real curve ≥ 5× faster than nanite) is `bench::peers::PEER_TARGET`,
+/// judged after these.
 pub(crate) const TARGETS: [Target; 11] = [
     Target {
         key: "fit_hertz_6000_s",
         quantity: "Hertz fit (E, contact point, baseline), 6000-point real JPK approach",
-        value: 1e-3,
+        value: 0.5e-3,
         bound: Bound::AtMost,
         unit: Unit::Seconds,
         to_close: HERTZ_CLOSE,
@@ -223,7 +222,7 @@ pub(crate) const TARGETS: [Target; 11] = [
     Target {
         key: "qi_map_16384_2threads_s",
         quantity: "128 × 128 QI map (1000-point curves) from its file, Hertz fits on 2 threads",
-        value: 10.0,
+        value: 5.0,
         bound: Bound::AtMost,
         unit: Unit::Seconds,
         to_close: "cheaper Hertz fits (the real-curve targets above: the map is 16 384 of \
@@ -350,7 +349,7 @@ mod tests {
         assert!(TARGETS
             .iter()
             .all(|t| t.value > 0.0 && !t.to_close.is_empty()));
-        approx::assert_relative_eq!(target("fit_hertz_6000_s").unwrap().value, 1e-3);
+        approx::assert_relative_eq!(target("fit_hertz_6000_s").unwrap().value, 0.5e-3);
         assert!(target("nothing").is_none());
     }
 
