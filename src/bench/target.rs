@@ -167,9 +167,16 @@ const HERTZ_CLOSE: &str = "fewer iterations: the robust (Cauchy) pass converges 
                            for the contact point alone";
 
 /// What would close a miss of the AD2 impact times.
-const IMPACT_CLOSE: &str = "dense output (Dormand–Prince's free interpolant) to locate events \
-                            without re-taking steps, then one step to the event; analytic flight \
-                            through the constant-force range h ∈ (−a_F0, 0)";
+const IMPACT_CLOSE: &str = "events are located on Dormand–Prince's free interpolant and then \
+                            on the step map from its root (two steps per event instead of about \
+                            eight); left: the trial step that finds an event is thrown away, \
+                            the range h ∈ (−a_F0, 0) is stepped through (its force is the \
+                            inverse-square attraction, not constant: its flight has a closed \
+                            form, the radial Kepler problem, but would leave traces without \
+                            samples there), and at tolerances ≥ 1e-4 the step cap of a tenth of \
+                            the contact time, not the tolerance, sets the steps and the error \
+                            (9.5e-5 at 1e-3 and 1e-4 alike); cheaper stages (the laws' square \
+                            roots of h computed once per evaluation)";
 
 /// The targets of issue 15 (and today's batch target), in the order bench.md lists them.
 pub(crate) const TARGETS: [Target; 11] = [
@@ -253,11 +260,15 @@ pub(crate) const TARGETS: [Target; 11] = [
     Target {
         key: "jacobian6_over_f64",
         quantity: "impact Jacobian, 6 parameters / f64 impact",
-        value: 3.0,
+        value: 2.5,
         bound: Bound::AtMost,
         unit: Unit::Ratio,
         to_close: "dual numbers only where the parameters enter (the contact force), the \
-                   step control and event location in f64 on the same steps",
+                   step control and event location in f64 on the same steps (location is \
+                   f64 already; at an event the lifted state moves along the exact step \
+                   tangent of one Dual64 step instead of a second dual step): the f64 run got \
+                   cheaper with the dense-output location, so the ratio is now mostly that \
+                   of a dual step to an f64 step",
     },
     Target {
         key: "critical_velocity_simulations",

@@ -66,6 +66,20 @@ impl EventKind {
         !matches!(self, EventKind::TangentialPeak | EventKind::TangentialZero)
     }
 
+    /// Whether the event function reads the forces (the others read the state alone).
+    pub(super) fn uses_forces(self) -> bool {
+        !matches!(
+            self,
+            EventKind::ContactStart
+                | EventKind::ContactEnd
+                | EventKind::RangeExit
+                | EventKind::MaxOverlap
+                | EventKind::Reload
+                | EventKind::Start
+                | EventKind::Stuck
+        )
+    }
+
     /// Whether a sign change from `g0` to `g1` triggers the event.
     pub fn crosses(self, g0: f64, g1: f64) -> bool {
         if self == EventKind::StickToSlip {

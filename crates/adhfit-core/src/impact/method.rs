@@ -2,6 +2,7 @@
 //! Dormand–Prince 5(4) Runge–Kutta pair (adaptive, order 5). Both are written as a step map
 //! y1 = Φ(y0, τ) for any step τ, which is what event location solves on.
 
+use crate::impact::dense::Dense;
 use crate::impact::dynamics::{Eval, Forces};
 use crate::impact::scene::Scene;
 use crate::impact::state::{Mode, Stick, Vector, DEL, FT, H, N, OM, TH, VN, VX, WN, WT, X};
@@ -59,6 +60,8 @@ pub(super) struct Stepped<T> {
     pub eval: Eval<T>,
     /// Local error estimate per component (zero for Verlet).
     pub err: [f64; N],
+    /// The step's interpolant on real parts (Dormand–Prince only).
+    pub dense: Option<Dense>,
 }
 
 /// One step of size `tau` from `y0` (whose evaluation is `e0`) in `mode`.
@@ -125,6 +128,7 @@ pub(super) fn verlet<T: Real>(
         },
         y,
         err: [0.0; N],
+        dense: None,
     }
 }
 
@@ -155,6 +159,26 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
+/// A stage of a Runge–Kutta step: y0 + τ Σ a_j k_j over the first `n` components (the
+/// others as in `y0`). The `K` terms are a fixed-size array, so the sum is unrolled.
+#[inline(always)]
+fn stage<T: Real, const K: usize>(
+    y0: &Vector<T>,
+    tau: T,
+    n: usize,
+    coef: [(f64, &Vector<T>); K],
+) -> Vector<T> {
+    let mut y = *y0;
+    for (i, yi) in y.iter_mut().enumerate().take(n) {
+        let mut s = coef[0].1[i] * coef[0].0;
+        for &(a, k) in &coef[1..] {
+            s += k[i] * a;
+        }
+        *yi += s * tau;
+    }
+    y
+}
+
 /// Dormand–Prince 5(4) step (first same as last: `k1` is the rate at `y0`). Stage times are
 /// implicit: the equations are autonomous.
 pub(super) fn dopri5<T: Real>(
@@ -165,35 +189,31 @@ pub(super) fn dopri5<T: Real>(
     tau: T,
 ) -> Stepped<T> {
     let n = scene.dim();
-    let stage = |coef: &[(f64, &Vector<T>)]| {
-        let mut y = *y0;
-        for i in 0..n {
-            let mut s = T::zero();
-            for (a, k) in coef {
-                s += k[i] * *a;
-            }
-            y[i] = y0[i] + s * tau;
-        }
-        y
-    };
-    let k2 = scene.eval(mode, &stage(&[(A21, k1)])).rate;
-    let k3 = scene.eval(mode, &stage(&[(A31, k1), (A32, &k2)])).rate;
+    let k2 = scene.eval(mode, &stage(y0, tau, n, [(A21, k1)])).rate;
+    let k3 = scene
+        .eval(mode, &stage(y0, tau, n, [(A31, k1), (A32, &k2)]))
+        .rate;
     let k4 = scene
-        .eval(mode, &stage(&[(A41, k1), (A42, &k2), (A43, &k3)]))
-        .rate;
-    let k5 = scene
         .eval(
             mode,
-            &stage(&[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            &stage(y0, tau, n, [(A41, k1), (A42, &k2), (A43, &k3)]),
         )
         .rate;
-    let k6 = scene
-        .eval(
-            mode,
-            &stage(&[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-        )
-        .rate;
-    let y = stage(&[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
+    let y5 = stage(y0, tau, n, [(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]);
+    let k5 = scene.eval(mode, &y5).rate;
+    let y6 = stage(
+        y0,
+        tau,
+        n,
+        [(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+    );
+    let k6 = scene.eval(mode, &y6).rate;
+    let y = stage(
+        y0,
+        tau,
+        n,
+        [(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)],
+    );
     let eval = scene.eval(mode, &y);
     let k7 = &eval.rate;
     let mut err = [0.0; N];
@@ -207,5 +227,32 @@ pub(super) fn dopri5<T: Real>(
                 + E6 * k6[i].re()
                 + E7 * k7[i].re());
     }
-    Stepped { y, eval, err }
+    let re = |k: &Vector<T>| k.map(|v| v.re());
+    let k_re = [re(k1), [0.0; N], re(&k3), re(&k4), re(&k5), re(&k6), re(k7)];
+    let dense = Dense::new(&re(y0), &re(&y), &k_re, t, n);
+    Stepped {
+        y,
+        eval,
+        err,
+        dense: Some(dense),
+    }
+}
+
+/// The Dormand–Prince tableau as arrays (rows of A, weights B), for tests that build steps
+/// by hand.
+#[cfg(test)]
+pub(super) mod dopri5_tableau {
+    use super::*;
+    /// Rows of A (stage s uses A[s][..s]).
+    pub const A: [&[f64]; 7] = [
+        &[],
+        &[A21],
+        &[A31, A32],
+        &[A41, A42, A43],
+        &[A51, A52, A53, A54],
+        &[A61, A62, A63, A64, A65],
+        &[B1, 0.0, B3, B4, B5, B6],
+    ];
+    /// The 5th-order weights (FSAL: the last row of A).
+    pub const B: [f64; 7] = [B1, 0.0, B3, B4, B5, B6, 0.0];
 }

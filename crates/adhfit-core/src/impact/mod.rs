@@ -8,6 +8,7 @@
 mod control;
 #[cfg(feature = "dual")]
 mod critical;
+mod dense;
 mod dynamics;
 mod event;
 mod integrator;
@@ -23,6 +24,8 @@ mod simulate;
 mod state;
 mod stepper;
 mod summary;
+#[cfg(feature = "dual")]
+mod tangent;
 mod times;
 mod transition;
 

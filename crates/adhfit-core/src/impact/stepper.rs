@@ -11,6 +11,7 @@
 use crate::contact::{outgoing_potential, Branch};
 use crate::error::{Error, Result, SimulationFailure};
 use crate::impact::control::{error_norm, Scales, StepControl};
+use crate::impact::dense::Dense;
 use crate::impact::dynamics::{Eval, Forces};
 use crate::impact::event::{self, EventKind};
 use crate::impact::locate::{lift, locate, slope};
@@ -55,6 +56,8 @@ pub struct Stepper<'a, T: Real> {
     eval: Eval<T>,
     work: Work,
     watch: Watch,
+    /// The event time of the last step to an event, lifted to `T` (with derivative parts).
+    lifted_tau: Option<T>,
 }
 
 /// An event whose function changed sign over the trial step.
@@ -84,6 +87,18 @@ impl RealPoint {
                 forces: eval.forces.map(|v| v.re()),
                 rate: eval.rate.map(|v| v.re()),
             },
+        }
+    }
+
+    /// The event function of `kind` at `tau` [s] on the interpolant `dense` of a step from
+    /// here (the forces at the interpolated state only where `kind` reads them).
+    fn g_dense(&self, scene: &Scene<f64>, dense: &Dense, kind: EventKind, tau: f64) -> f64 {
+        let y = dense.at(tau);
+        if kind.uses_forces() {
+            let f = scene.forces(&self.mode, &y);
+            event::value(kind, scene, &self.mode, &y, &f)
+        } else {
+            event::value(kind, scene, &self.mode, &y, &self.eval.forces)
         }
     }
 
@@ -149,6 +164,7 @@ impl<'a, T: Real> Stepper<'a, T> {
             eval,
             work,
             watch,
+            lifted_tau: None,
         })
     }
 
@@ -273,8 +289,14 @@ impl<'a, T: Real> Stepper<'a, T> {
         }
         let crossings = &crossings[..n_cross];
         let from = RealPoint::new(&self.mode, &self.y, &self.eval);
-        let first = self.locate_first(&from, crossings, dt_try);
-        let ev = self.step_to(&from, first, dt_try);
+        let (first, ev) = match &trial.dense {
+            Some(dense) => self.step_to_dense(&from, dense, crossings, dt_try),
+            None => {
+                let first = self.locate_first(&from, crossings, dt_try);
+                let ev = self.step_to(&from, first, dt_try, None);
+                (first, ev)
+            }
+        };
         self.y = ev.y;
         let flow = self.apply_events(first.kind, crossings, &ev, obs);
         self.eval = scene.eval(&self.mode, &self.y);
@@ -320,30 +342,216 @@ impl<'a, T: Real> Stepper<'a, T> {
         first
     }
 
-    /// Advances the time to the located event and returns the step that ends there. The root
-    /// is lifted to T: a Newton step τ ← τ − g(τ)/g′(τ) carries the derivative parts of the
-    /// event time (implicit function theorem on the step map).
-    fn step_to(&mut self, from: &RealPoint, at: Located, dt_try: f64) -> Stepped<T> {
-        let (scene, method) = (self.scene, self.opts.method);
-        let mut tau_t: T = c(at.tau);
-        let ev = if self.is_f64 {
-            step(&method, scene, &self.mode, &self.y, &self.eval, tau_t)
-        } else {
-            let d = 1e-6 * dt_try;
-            let g_prime = slope(|x| from.g(&method, &self.sre, at.kind, x), at.tau, d);
-            self.work.force_evaluations += 2 * self.stages;
-            if g_prime != 0.0 && g_prime.is_finite() {
-                let s = step(&method, scene, &self.mode, &self.y, &self.eval, tau_t);
-                self.work.force_evaluations += self.stages;
-                let g = event::value(at.kind, scene, &self.mode, &s.y, &s.eval.forces);
-                tau_t = lift(at.tau, g, g_prime);
-            }
-            step(&method, scene, &self.mode, &self.y, &self.eval, tau_t)
+    /// Dormand–Prince: the earliest of the `crossings` located on the trial step's interpolant
+    /// `dense` (no further steps), then the step to it on the step map, moved on by Newton
+    /// steps with the interpolant's slope until its event function is past zero (regula falsi
+    /// on the step map if that fails), so the state has crossed and the event is not found
+    /// again. Returns the event and the step that ends there.
+    fn step_to_dense(
+        &mut self,
+        from: &RealPoint,
+        dense: &Dense,
+        crossings: &[Crossing],
+        dt_try: f64,
+    ) -> (Located, Stepped<T>) {
+        let mut first = Located {
+            kind: crossings[0].kind,
+            tau: f64::INFINITY,
         };
-        self.work.force_evaluations += self.stages;
-        self.t += tau_t;
+        let mut cross = crossings[0];
+        for cr in crossings {
+            let root = locate(
+                |x| from.g_dense(&self.sre, dense, cr.kind, x),
+                dt_try,
+                cr.g0,
+                cr.g1,
+                0.0,
+            );
+            if cr.kind.uses_forces() {
+                self.work.force_evaluations += root.evaluations;
+            }
+            if root.tau < first.tau {
+                first = Located {
+                    kind: cr.kind,
+                    tau: root.tau,
+                };
+                cross = *cr;
+            }
+        }
+        let (tau, on_map) = self.onto_map(from, dense, cross, first.tau, dt_try);
+        first.tau = tau;
+        let ev = self.step_to(from, first, dt_try, Some(on_map));
+        (first, ev)
+    }
+
+    /// The root of the event `cr` on the step map from `from`, started from its root `tau` on
+    /// the interpolant: a bracket around it from Newton steps with the interpolant's slope
+    /// (aimed past the root), then regula falsi on the map to the tolerance of
+    /// [`Stepper::locate_first`], on the far side of zero. Returns the root and the (real)
+    /// step there.
+    fn onto_map(
+        &mut self,
+        from: &RealPoint,
+        dense: &Dense,
+        cr: Crossing,
+        tau: f64,
+        dt_try: f64,
+    ) -> (f64, Stepped<f64>) {
+        let (sre, method) = (&self.sre, self.opts.method);
+        let stages = self.stages;
+        let mut evals = 0;
+        // The last step on the far side (or at zero): the one the root ends on.
+        let mut far: Option<(f64, Stepped<f64>)> = None;
+        let mut on_map = |tau: f64| {
+            let s = step(&method, sre, &from.mode, &from.y, &from.eval, tau);
+            evals += stages;
+            let g = event::value(cr.kind, sre, &from.mode, &s.y, &s.eval.forces);
+            if g == 0.0 || cr.kind.passed(cr.g0, g) {
+                far = Some((tau, s));
+            }
+            g
+        };
+        let is_far = |g: f64| g == 0.0 || cr.kind.passed(cr.g0, g);
+        let xtol = 1e-3 * method.setting() * dt_try;
+        // The bracket: `near` on the start's side, `past` on the far side, with g there.
+        let (mut near, mut past) = ((0.0, cr.g0), (dt_try, cr.g1));
+        // Whether `past` is known to lie within the tolerance of the root.
+        let mut done = false;
+        let at = (tau, on_map(tau));
+        if is_far(at.1) {
+            past = at;
+        } else {
+            near = at;
+        }
+        if at.1 != 0.0 {
+            // One Newton step with the interpolant's slope, and half the tolerance past it.
+            let g_prime = slope(
+                |x| from.g_dense(sre, dense, cr.kind, x),
+                at.0,
+                1e-6 * dt_try,
+            );
+            if cr.kind.uses_forces() {
+                self.work.force_evaluations += 2;
+            }
+            let next = at.0 - at.1 / g_prime + 0.5 * xtol;
+            if next.is_finite() && next >= past.0 && past.0 == at.0 {
+                // Already past, within the tolerance of the root.
+                done = true;
+            } else if next.is_finite() && next > near.0 && next < past.0 {
+                let g = on_map(next);
+                if is_far(g) {
+                    past = (next, g);
+                    // The root lies within the tolerance before it (Newton's error is
+                    // quadratic in the interpolant's, far below it).
+                    done = true;
+                } else {
+                    near = (next, g);
+                }
+            }
+        }
+        if done || past.0 - near.0 <= xtol || past.1 == 0.0 {
+            self.work.force_evaluations += evals;
+            return match far {
+                Some((t, s)) if t == past.0 => (t, s),
+                _ => {
+                    self.work.force_evaluations += self.stages;
+                    let s = step(&method, sre, &from.mode, &from.y, &from.eval, past.0);
+                    (past.0, s)
+                }
+            };
+        }
+        let root = locate(
+            |x| on_map(near.0 + x),
+            past.0 - near.0,
+            near.1,
+            past.1,
+            xtol,
+        );
+        self.work.force_evaluations += evals;
+        let tau = if root.tau >= past.0 - near.0 {
+            past.0
+        } else {
+            near.0 + root.tau
+        };
+        match far {
+            Some((t, s)) if t == tau => (tau, s),
+            _ => {
+                self.work.force_evaluations += self.stages;
+                (
+                    tau,
+                    step(&method, sre, &from.mode, &from.y, &from.eval, tau),
+                )
+            }
+        }
+    }
+
+    /// Advances the time to the located event and returns the step that ends there (`real`:
+    /// the real step there, if already taken). The root is lifted to T: a Newton step
+    /// τ ← τ − g(τ)/g′(τ) carries the derivative parts of the event time (implicit function
+    /// theorem on the step map), and the state moves with them along the step map,
+    /// y(τ) = Φ(τ_re) + (∂Φ/∂τ) (τ − τ_re), exact to first order in the derivative parts (g′
+    /// and ∂Φ/∂τ from one step with a dual step size, on the located side of the event).
+    fn step_to(
+        &mut self,
+        from: &RealPoint,
+        at: Located,
+        dt_try: f64,
+        real: Option<Stepped<f64>>,
+    ) -> Stepped<T> {
+        let (scene, method) = (self.scene, self.opts.method);
+        let tau_re: T = c(at.tau);
+        let ev = match real {
+            Some(s) if self.is_f64 => lift_step(s),
+            _ if self.is_f64 => {
+                self.work.force_evaluations += self.stages;
+                step(&method, scene, &self.mode, &self.y, &self.eval, tau_re)
+            }
+            _ => self.step_to_lifted(from, at, dt_try),
+        };
+        self.t += self.lifted_tau.take().unwrap_or(tau_re);
         self.work.steps += 1;
         ev
+    }
+
+    /// [`Stepper::step_to`] with derivative parts: the step there and (in `lifted_tau`) the
+    /// lifted event time.
+    #[cfg(feature = "dual")]
+    fn step_to_lifted(&mut self, from: &RealPoint, at: Located, _dt_try: f64) -> Stepped<T> {
+        let (scene, method) = (self.scene, self.opts.method);
+        let (g_prime, tangent) = crate::impact::tangent::step_tangent(
+            &method, &self.sre, &from.mode, &from.y, &from.eval, at.kind, at.tau,
+        );
+        let tau_re: T = c(at.tau);
+        let mut s = step(&method, scene, &self.mode, &self.y, &self.eval, tau_re);
+        self.work.force_evaluations += 2 * self.stages;
+        if g_prime != 0.0 && g_prime.is_finite() {
+            let g = event::value(at.kind, scene, &self.mode, &s.y, &s.eval.forces);
+            let tau_t = lift(at.tau, g, g_prime);
+            let shift = tau_t - tau_re;
+            for (yi, ti) in s.y.iter_mut().zip(&tangent).take(scene.dim()) {
+                *yi += shift * *ti;
+            }
+            self.lifted_tau = Some(tau_t);
+        }
+        s
+    }
+
+    /// Without dual numbers `T` is `f64` and nothing is lifted; this is the generic fallback
+    /// (the slope by central differences, the step re-taken at the lifted time).
+    #[cfg(not(feature = "dual"))]
+    fn step_to_lifted(&mut self, from: &RealPoint, at: Located, dt_try: f64) -> Stepped<T> {
+        let (scene, method) = (self.scene, self.opts.method);
+        let mut tau_t: T = c(at.tau);
+        let d = 1e-6 * dt_try;
+        let g_prime = slope(|x| from.g(&method, &self.sre, at.kind, x), at.tau, d);
+        self.work.force_evaluations += 3 * self.stages;
+        if g_prime != 0.0 && g_prime.is_finite() {
+            let s = step(&method, scene, &self.mode, &self.y, &self.eval, tau_t);
+            let g = event::value(at.kind, scene, &self.mode, &s.y, &s.eval.forces);
+            tau_t = lift(at.tau, g, g_prime);
+        }
+        self.lifted_tau = Some(tau_t);
+        step(&method, scene, &self.mode, &self.y, &self.eval, tau_t)
     }
 
     /// Applies the events of the instant the step `ev` ended at: `first` and every other
@@ -398,6 +606,19 @@ impl<'a, T: Real> Stepper<'a, T> {
             }
         }
         Flow::Continue
+    }
+}
+
+/// A real step as a step of `T` (its values lifted, no derivative parts).
+fn lift_step<T: Real>(s: Stepped<f64>) -> Stepped<T> {
+    Stepped {
+        y: s.y.map(c),
+        eval: Eval {
+            forces: s.eval.forces.map(c),
+            rate: s.eval.rate.map(c),
+        },
+        err: s.err,
+        dense: s.dense,
     }
 }
 
