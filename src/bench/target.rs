@@ -167,8 +167,8 @@ const HERTZ_CLOSE: &str = "fewer iterations: the robust (Cauchy) pass converges 
                            for the contact point alone";
 
 /// What would close a miss of the AD2 impact times.
-const IMPACT_CLOSE: &str = "events are located on Dormand–Prince's free interpolant and then \
-                            on the step map from its root (two steps per event instead of about \
+const IMPACT_CLOSE: &str = "events are located on the dense output (Dormand–Prince's free \
+                            interpolant) and then on the step map from its root (two steps per event instead of about \
                             eight); left: the trial step that finds an event is thrown away, \
                             the range h ∈ (−a_F0, 0) is stepped through (its force is the \
                             inverse-square attraction, not constant: its flight has a closed \

@@ -244,7 +244,7 @@ pub(super) fn dopri5<T: Real>(
 pub(super) mod dopri5_tableau {
     use super::*;
     /// Rows of A (stage s uses A[s][..s]).
-    pub const A: [&[f64]; 7] = [
+    pub(crate) const A: [&[f64]; 7] = [
         &[],
         &[A21],
         &[A31, A32],
@@ -254,5 +254,5 @@ pub(super) mod dopri5_tableau {
         &[B1, 0.0, B3, B4, B5, B6],
     ];
     /// The 5th-order weights (FSAL: the last row of A).
-    pub const B: [f64; 7] = [B1, 0.0, B3, B4, B5, B6, 0.0];
+    pub(crate) const B: [f64; 7] = [B1, 0.0, B3, B4, B5, B6, 0.0];
 }

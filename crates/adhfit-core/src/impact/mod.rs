@@ -8,6 +8,7 @@
 mod control;
 #[cfg(feature = "dual")]
 mod critical;
+mod crossing;
 mod dense;
 mod dynamics;
 mod event;

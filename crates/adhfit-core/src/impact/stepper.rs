@@ -4,17 +4,22 @@
 //! rejected, stopped at events, finished), as diffsol's `step()` returns a stop reason.
 //!
 //! A step that crosses an event is not taken whole: the event is located as a root of its
-//! event function on the method's step map ([`locate`](crate::impact::locate)), on real parts,
-//! the step is cut there with the time lifted to the scalar type, and the events of that
-//! instant change the mode ([`transition`](crate::impact::transition)).
+//! event function on the method's step map ([`locate`](crate::impact::locate); for
+//! Dormand–Prince started from its root on the step's interpolant,
+//! [`dense`](crate::impact::dense)), on real parts, the step is cut there with the time lifted
+//! to the scalar type, and the events of that instant change the mode
+//! ([`transition`](crate::impact::transition)).
 
 use crate::contact::{outgoing_potential, Branch};
 use crate::error::{Error, Result, SimulationFailure};
 use crate::impact::control::{error_norm, Scales, StepControl};
+use crate::impact::crossing::{Crossing, RealPoint};
 use crate::impact::dense::Dense;
 use crate::impact::dynamics::{Eval, Forces};
 use crate::impact::event::{self, EventKind};
-use crate::impact::locate::{lift, locate, slope};
+#[cfg(not(feature = "dual"))]
+use crate::impact::locate::slope;
+use crate::impact::locate::{lift, locate};
 use crate::impact::method::{step, Method, Stepped};
 use crate::impact::observer::{Observer, Sample};
 use crate::impact::options::Options;
@@ -58,55 +63,6 @@ pub struct Stepper<'a, T: Real> {
     watch: Watch,
     /// The event time of the last step to an event, lifted to `T` (with derivative parts).
     lifted_tau: Option<T>,
-}
-
-/// An event whose function changed sign over the trial step.
-#[derive(Clone, Copy, Debug)]
-struct Crossing {
-    kind: EventKind,
-    /// g at the step start.
-    g0: f64,
-    /// g at the trial step's end.
-    g1: f64,
-}
-
-/// The real parts of the point a step starts from: events are located on the f64 step map
-/// from here.
-struct RealPoint {
-    mode: Mode<f64>,
-    y: Vector<f64>,
-    eval: Eval<f64>,
-}
-
-impl RealPoint {
-    fn new<T: Real>(mode: &Mode<T>, y: &Vector<T>, eval: &Eval<T>) -> Self {
-        RealPoint {
-            mode: mode.map(|v| v.re()),
-            y: y.map(|v| v.re()),
-            eval: Eval {
-                forces: eval.forces.map(|v| v.re()),
-                rate: eval.rate.map(|v| v.re()),
-            },
-        }
-    }
-
-    /// The event function of `kind` at `tau` [s] on the interpolant `dense` of a step from
-    /// here (the forces at the interpolated state only where `kind` reads them).
-    fn g_dense(&self, scene: &Scene<f64>, dense: &Dense, kind: EventKind, tau: f64) -> f64 {
-        let y = dense.at(tau);
-        if kind.uses_forces() {
-            let f = scene.forces(&self.mode, &y);
-            event::value(kind, scene, &self.mode, &y, &f)
-        } else {
-            event::value(kind, scene, &self.mode, &y, &self.eval.forces)
-        }
-    }
-
-    /// The event function of `kind` after a step of `tau` [s] of `method` on `scene`.
-    fn g(&self, method: &Method, scene: &Scene<f64>, kind: EventKind, tau: f64) -> f64 {
-        let s = step(method, scene, &self.mode, &self.y, &self.eval, tau);
-        event::value(kind, scene, &self.mode, &s.y, &s.eval.forces)
-    }
 }
 
 /// The earliest event of a step and its time from the step start [s] (real part).
@@ -343,10 +299,9 @@ impl<'a, T: Real> Stepper<'a, T> {
     }
 
     /// Dormand–Prince: the earliest of the `crossings` located on the trial step's interpolant
-    /// `dense` (no further steps), then the step to it on the step map, moved on by Newton
-    /// steps with the interpolant's slope until its event function is past zero (regula falsi
-    /// on the step map if that fails), so the state has crossed and the event is not found
-    /// again. Returns the event and the step that ends there.
+    /// `dense` (no further steps), then the step to it on the step map
+    /// ([`Stepper::onto_map`]), past zero so that the state has crossed and the event is not
+    /// found again. Returns the event and the step that ends there.
     fn step_to_dense(
         &mut self,
         from: &RealPoint,
@@ -378,111 +333,11 @@ impl<'a, T: Real> Stepper<'a, T> {
                 cross = *cr;
             }
         }
-        let (tau, on_map) = self.onto_map(from, dense, cross, first.tau, dt_try);
-        first.tau = tau;
-        let ev = self.step_to(from, first, dt_try, Some(on_map));
+        let on_map = from.onto_map(&self.sre, self.opts.method, dense, cross, first.tau, dt_try);
+        self.work.force_evaluations += on_map.evaluations;
+        first.tau = on_map.tau;
+        let ev = self.step_to(from, first, dt_try, Some(on_map.step));
         (first, ev)
-    }
-
-    /// The root of the event `cr` on the step map from `from`, started from its root `tau` on
-    /// the interpolant: a bracket around it from Newton steps with the interpolant's slope
-    /// (aimed past the root), then regula falsi on the map to the tolerance of
-    /// [`Stepper::locate_first`], on the far side of zero. Returns the root and the (real)
-    /// step there.
-    fn onto_map(
-        &mut self,
-        from: &RealPoint,
-        dense: &Dense,
-        cr: Crossing,
-        tau: f64,
-        dt_try: f64,
-    ) -> (f64, Stepped<f64>) {
-        let (sre, method) = (&self.sre, self.opts.method);
-        let stages = self.stages;
-        let mut evals = 0;
-        // The last step on the far side (or at zero): the one the root ends on.
-        let mut far: Option<(f64, Stepped<f64>)> = None;
-        let mut on_map = |tau: f64| {
-            let s = step(&method, sre, &from.mode, &from.y, &from.eval, tau);
-            evals += stages;
-            let g = event::value(cr.kind, sre, &from.mode, &s.y, &s.eval.forces);
-            if g == 0.0 || cr.kind.passed(cr.g0, g) {
-                far = Some((tau, s));
-            }
-            g
-        };
-        let is_far = |g: f64| g == 0.0 || cr.kind.passed(cr.g0, g);
-        let xtol = 1e-3 * method.setting() * dt_try;
-        // The bracket: `near` on the start's side, `past` on the far side, with g there.
-        let (mut near, mut past) = ((0.0, cr.g0), (dt_try, cr.g1));
-        // Whether `past` is known to lie within the tolerance of the root.
-        let mut done = false;
-        let at = (tau, on_map(tau));
-        if is_far(at.1) {
-            past = at;
-        } else {
-            near = at;
-        }
-        if at.1 != 0.0 {
-            // One Newton step with the interpolant's slope, and half the tolerance past it.
-            let g_prime = slope(
-                |x| from.g_dense(sre, dense, cr.kind, x),
-                at.0,
-                1e-6 * dt_try,
-            );
-            if cr.kind.uses_forces() {
-                self.work.force_evaluations += 2;
-            }
-            let next = at.0 - at.1 / g_prime + 0.5 * xtol;
-            if next.is_finite() && next >= past.0 && past.0 == at.0 {
-                // Already past, within the tolerance of the root.
-                done = true;
-            } else if next.is_finite() && next > near.0 && next < past.0 {
-                let g = on_map(next);
-                if is_far(g) {
-                    past = (next, g);
-                    // The root lies within the tolerance before it (Newton's error is
-                    // quadratic in the interpolant's, far below it).
-                    done = true;
-                } else {
-                    near = (next, g);
-                }
-            }
-        }
-        if done || past.0 - near.0 <= xtol || past.1 == 0.0 {
-            self.work.force_evaluations += evals;
-            return match far {
-                Some((t, s)) if t == past.0 => (t, s),
-                _ => {
-                    self.work.force_evaluations += self.stages;
-                    let s = step(&method, sre, &from.mode, &from.y, &from.eval, past.0);
-                    (past.0, s)
-                }
-            };
-        }
-        let root = locate(
-            |x| on_map(near.0 + x),
-            past.0 - near.0,
-            near.1,
-            past.1,
-            xtol,
-        );
-        self.work.force_evaluations += evals;
-        let tau = if root.tau >= past.0 - near.0 {
-            past.0
-        } else {
-            near.0 + root.tau
-        };
-        match far {
-            Some((t, s)) if t == tau => (tau, s),
-            _ => {
-                self.work.force_evaluations += self.stages;
-                (
-                    tau,
-                    step(&method, sre, &from.mode, &from.y, &from.eval, tau),
-                )
-            }
-        }
     }
 
     /// Advances the time to the located event and returns the step that ends there (`real`:
