@@ -168,9 +168,9 @@ const HERTZ_CLOSE: &str = "fewer iterations: the robust (Cauchy) pass converges 
 
 /// What would close a miss of the AD2 impact times.
 const IMPACT_CLOSE: &str = "events are located on the dense output (Dormand–Prince's free \
-                            interpolant) and then on the step map from its root (two steps per event instead of about \
-                            eight); left: the trial step that finds an event is thrown away, \
-                            the range h ∈ (−a_F0, 0) is stepped through (its force is the \
+                            interpolant) and then on the step map from its root (about 16 force \
+                            evaluations per event instead of about 40 at tol 1e-3); left: the \
+                            trial step that finds an event is thrown away, the range h ∈ (−a_F0, 0) is stepped through (its force is the \
                             inverse-square attraction, not constant: its flight has a closed \
                             form, the radial Kepler problem, but would leave traces without \
                             samples there), and at tolerances ≥ 1e-4 the step cap of a tenth of \

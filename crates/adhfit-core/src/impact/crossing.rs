@@ -128,7 +128,7 @@ impl RealPoint {
                 interpolated += 2;
             }
             let next = at.0 - at.1 / g_prime + 0.5 * xtol;
-            if next.is_finite() && next >= past.0 && past.0 == at.0 {
+            if next.is_finite() && next >= past.0 && is_far(at.1) {
                 // Already past, within the tolerance of the root.
                 done = true;
             } else if next.is_finite() && next > near.0 && next < past.0 {
@@ -145,7 +145,7 @@ impl RealPoint {
         }
         if done || past.0 - near.0 <= xtol || past.1 == 0.0 {
             return match far {
-                Some((t, step)) if t == past.0 => OnMap {
+                Some((t, step)) if same(t, past.0) => OnMap {
                     tau: t,
                     step,
                     evaluations: evals + interpolated,
@@ -170,7 +170,7 @@ impl RealPoint {
             near.0 + root.tau
         };
         match far {
-            Some((t, step)) if t == tau => OnMap {
+            Some((t, step)) if same(t, tau) => OnMap {
                 tau,
                 step,
                 evaluations: evals + interpolated,
@@ -182,4 +182,10 @@ impl RealPoint {
             },
         }
     }
+}
+
+/// Whether `a` and `b` are the very same number (bitwise): a stored step is reused only for
+/// the time it was taken at.
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits()
 }
