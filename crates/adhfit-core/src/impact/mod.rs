@@ -8,6 +8,8 @@
 mod control;
 #[cfg(feature = "dual")]
 mod critical;
+mod crossing;
+mod dense;
 mod dynamics;
 mod event;
 mod integrator;
@@ -23,6 +25,8 @@ mod simulate;
 mod state;
 mod stepper;
 mod summary;
+#[cfg(feature = "dual")]
+mod tangent;
 mod times;
 mod transition;
 

@@ -4,16 +4,22 @@
 //! rejected, stopped at events, finished), as diffsol's `step()` returns a stop reason.
 //!
 //! A step that crosses an event is not taken whole: the event is located as a root of its
-//! event function on the method's step map ([`locate`](crate::impact::locate)), on real parts,
-//! the step is cut there with the time lifted to the scalar type, and the events of that
-//! instant change the mode ([`transition`](crate::impact::transition)).
+//! event function on the method's step map ([`locate`](crate::impact::locate); for
+//! Dormand–Prince started from its root on the step's interpolant,
+//! [`dense`](crate::impact::dense)), on real parts, the step is cut there with the time lifted
+//! to the scalar type, and the events of that instant change the mode
+//! ([`transition`](crate::impact::transition)).
 
 use crate::contact::{outgoing_potential, Branch};
 use crate::error::{Error, Result, SimulationFailure};
 use crate::impact::control::{error_norm, Scales, StepControl};
+use crate::impact::crossing::{Crossing, RealPoint};
+use crate::impact::dense::Dense;
 use crate::impact::dynamics::{Eval, Forces};
 use crate::impact::event::{self, EventKind};
-use crate::impact::locate::{lift, locate, slope};
+#[cfg(not(feature = "dual"))]
+use crate::impact::locate::slope;
+use crate::impact::locate::{lift, locate};
 use crate::impact::method::{step, Method, Stepped};
 use crate::impact::observer::{Observer, Sample};
 use crate::impact::options::Options;
@@ -55,43 +61,8 @@ pub struct Stepper<'a, T: Real> {
     eval: Eval<T>,
     work: Work,
     watch: Watch,
-}
-
-/// An event whose function changed sign over the trial step.
-#[derive(Clone, Copy, Debug)]
-struct Crossing {
-    kind: EventKind,
-    /// g at the step start.
-    g0: f64,
-    /// g at the trial step's end.
-    g1: f64,
-}
-
-/// The real parts of the point a step starts from: events are located on the f64 step map
-/// from here.
-struct RealPoint {
-    mode: Mode<f64>,
-    y: Vector<f64>,
-    eval: Eval<f64>,
-}
-
-impl RealPoint {
-    fn new<T: Real>(mode: &Mode<T>, y: &Vector<T>, eval: &Eval<T>) -> Self {
-        RealPoint {
-            mode: mode.map(|v| v.re()),
-            y: y.map(|v| v.re()),
-            eval: Eval {
-                forces: eval.forces.map(|v| v.re()),
-                rate: eval.rate.map(|v| v.re()),
-            },
-        }
-    }
-
-    /// The event function of `kind` after a step of `tau` [s] of `method` on `scene`.
-    fn g(&self, method: &Method, scene: &Scene<f64>, kind: EventKind, tau: f64) -> f64 {
-        let s = step(method, scene, &self.mode, &self.y, &self.eval, tau);
-        event::value(kind, scene, &self.mode, &s.y, &s.eval.forces)
-    }
+    /// The event time of the last step to an event, lifted to `T` (with derivative parts).
+    lifted_tau: Option<T>,
 }
 
 /// The earliest event of a step and its time from the step start [s] (real part).
@@ -149,6 +120,7 @@ impl<'a, T: Real> Stepper<'a, T> {
             eval,
             work,
             watch,
+            lifted_tau: None,
         })
     }
 
@@ -273,8 +245,14 @@ impl<'a, T: Real> Stepper<'a, T> {
         }
         let crossings = &crossings[..n_cross];
         let from = RealPoint::new(&self.mode, &self.y, &self.eval);
-        let first = self.locate_first(&from, crossings, dt_try);
-        let ev = self.step_to(&from, first, dt_try);
+        let (first, ev) = match &trial.dense {
+            Some(dense) => self.step_to_dense(&from, dense, crossings, dt_try),
+            None => {
+                let first = self.locate_first(&from, crossings, dt_try);
+                let ev = self.step_to(&from, first, dt_try, None);
+                (first, ev)
+            }
+        };
         self.y = ev.y;
         let flow = self.apply_events(first.kind, crossings, &ev, obs);
         self.eval = scene.eval(&self.mode, &self.y);
@@ -320,30 +298,115 @@ impl<'a, T: Real> Stepper<'a, T> {
         first
     }
 
-    /// Advances the time to the located event and returns the step that ends there. The root
-    /// is lifted to T: a Newton step τ ← τ − g(τ)/g′(τ) carries the derivative parts of the
-    /// event time (implicit function theorem on the step map).
-    fn step_to(&mut self, from: &RealPoint, at: Located, dt_try: f64) -> Stepped<T> {
-        let (scene, method) = (self.scene, self.opts.method);
-        let mut tau_t: T = c(at.tau);
-        let ev = if self.is_f64 {
-            step(&method, scene, &self.mode, &self.y, &self.eval, tau_t)
-        } else {
-            let d = 1e-6 * dt_try;
-            let g_prime = slope(|x| from.g(&method, &self.sre, at.kind, x), at.tau, d);
-            self.work.force_evaluations += 2 * self.stages;
-            if g_prime != 0.0 && g_prime.is_finite() {
-                let s = step(&method, scene, &self.mode, &self.y, &self.eval, tau_t);
-                self.work.force_evaluations += self.stages;
-                let g = event::value(at.kind, scene, &self.mode, &s.y, &s.eval.forces);
-                tau_t = lift(at.tau, g, g_prime);
-            }
-            step(&method, scene, &self.mode, &self.y, &self.eval, tau_t)
+    /// Dormand–Prince: the earliest of the `crossings` located on the trial step's interpolant
+    /// `dense` (no further steps), then the step to it on the step map
+    /// ([`Stepper::onto_map`]), past zero so that the state has crossed and the event is not
+    /// found again. Returns the event and the step that ends there.
+    fn step_to_dense(
+        &mut self,
+        from: &RealPoint,
+        dense: &Dense,
+        crossings: &[Crossing],
+        dt_try: f64,
+    ) -> (Located, Stepped<T>) {
+        let mut first = Located {
+            kind: crossings[0].kind,
+            tau: f64::INFINITY,
         };
-        self.work.force_evaluations += self.stages;
-        self.t += tau_t;
+        let mut cross = crossings[0];
+        for cr in crossings {
+            let root = locate(
+                |x| from.g_dense(&self.sre, dense, cr.kind, x),
+                dt_try,
+                cr.g0,
+                cr.g1,
+                0.0,
+            );
+            if cr.kind.uses_forces() {
+                self.work.force_evaluations += root.evaluations;
+            }
+            if root.tau < first.tau {
+                first = Located {
+                    kind: cr.kind,
+                    tau: root.tau,
+                };
+                cross = *cr;
+            }
+        }
+        let on_map = from.onto_map(&self.sre, self.opts.method, dense, cross, first.tau, dt_try);
+        self.work.force_evaluations += on_map.evaluations;
+        first.tau = on_map.tau;
+        let ev = self.step_to(from, first, dt_try, Some(on_map.step));
+        (first, ev)
+    }
+
+    /// Advances the time to the located event and returns the step that ends there (`real`:
+    /// the real step there, if already taken). The root is lifted to T: a Newton step
+    /// τ ← τ − g(τ)/g′(τ) carries the derivative parts of the event time (implicit function
+    /// theorem on the step map), and the state moves with them along the step map,
+    /// y(τ) = Φ(τ_re) + (∂Φ/∂τ) (τ − τ_re), exact to first order in the derivative parts (g′
+    /// and ∂Φ/∂τ from one step with a dual step size, on the located side of the event).
+    fn step_to(
+        &mut self,
+        from: &RealPoint,
+        at: Located,
+        dt_try: f64,
+        real: Option<Stepped<f64>>,
+    ) -> Stepped<T> {
+        let (scene, method) = (self.scene, self.opts.method);
+        let tau_re: T = c(at.tau);
+        let ev = match real {
+            Some(s) if self.is_f64 => lift_step(s),
+            _ if self.is_f64 => {
+                self.work.force_evaluations += self.stages;
+                step(&method, scene, &self.mode, &self.y, &self.eval, tau_re)
+            }
+            _ => self.step_to_lifted(from, at, dt_try),
+        };
+        self.t += self.lifted_tau.take().unwrap_or(tau_re);
         self.work.steps += 1;
         ev
+    }
+
+    /// [`Stepper::step_to`] with derivative parts: the step there and (in `lifted_tau`) the
+    /// lifted event time.
+    #[cfg(feature = "dual")]
+    fn step_to_lifted(&mut self, from: &RealPoint, at: Located, _dt_try: f64) -> Stepped<T> {
+        let (scene, method) = (self.scene, self.opts.method);
+        let (g_prime, tangent) = crate::impact::tangent::step_tangent(
+            &method, &self.sre, &from.mode, &from.y, &from.eval, at.kind, at.tau,
+        );
+        let tau_re: T = c(at.tau);
+        let mut s = step(&method, scene, &self.mode, &self.y, &self.eval, tau_re);
+        self.work.force_evaluations += 2 * self.stages;
+        if g_prime != 0.0 && g_prime.is_finite() {
+            let g = event::value(at.kind, scene, &self.mode, &s.y, &s.eval.forces);
+            let tau_t = lift(at.tau, g, g_prime);
+            let shift = tau_t - tau_re;
+            for (yi, ti) in s.y.iter_mut().zip(&tangent).take(scene.dim()) {
+                *yi += shift * *ti;
+            }
+            self.lifted_tau = Some(tau_t);
+        }
+        s
+    }
+
+    /// Without dual numbers `T` is `f64` and nothing is lifted; this is the generic fallback
+    /// (the slope by central differences, the step re-taken at the lifted time).
+    #[cfg(not(feature = "dual"))]
+    fn step_to_lifted(&mut self, from: &RealPoint, at: Located, dt_try: f64) -> Stepped<T> {
+        let (scene, method) = (self.scene, self.opts.method);
+        let mut tau_t: T = c(at.tau);
+        let d = 1e-6 * dt_try;
+        let g_prime = slope(|x| from.g(&method, &self.sre, at.kind, x), at.tau, d);
+        self.work.force_evaluations += 3 * self.stages;
+        if g_prime != 0.0 && g_prime.is_finite() {
+            let s = step(&method, scene, &self.mode, &self.y, &self.eval, tau_t);
+            let g = event::value(at.kind, scene, &self.mode, &s.y, &s.eval.forces);
+            tau_t = lift(at.tau, g, g_prime);
+        }
+        self.lifted_tau = Some(tau_t);
+        step(&method, scene, &self.mode, &self.y, &self.eval, tau_t)
     }
 
     /// Applies the events of the instant the step `ev` ended at: `first` and every other
@@ -398,6 +461,19 @@ impl<'a, T: Real> Stepper<'a, T> {
             }
         }
         Flow::Continue
+    }
+}
+
+/// A real step as a step of `T` (its values lifted, no derivative parts).
+fn lift_step<T: Real>(s: Stepped<f64>) -> Stepped<T> {
+    Stepped {
+        y: s.y.map(c),
+        eval: Eval {
+            forces: s.eval.forces.map(c),
+            rate: s.eval.rate.map(c),
+        },
+        err: s.err,
+        dense: s.dense,
     }
 }
 
