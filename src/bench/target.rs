@@ -152,18 +152,13 @@ impl Target {
 
 /// What would close a miss of the Hertz fits of real curves (bench.md's Hertz table shows
 /// where their time goes).
-const HERTZ_CLOSE: &str = "fewer iterations: the robust (Cauchy) pass converges linearly \
-                           (16 of the 30 iterations at 6000 points, 44 of 94 at 10 000, where \
-                           it wanders off to a baseline-only point that least squares then \
-                           climbs back from). Its second-order correction (Triggs; scipy's \
-                           least_squares applies it) cut these to 20 and 29 iterations at the \
-                           same cost (1e-11), but changed the outcome of four tests (another \
-                           minimum in an AD fit, an iteration-limit count, a non-finite \
-                           Jacobian, the tilted-baseline defect), so it waits for a guard that keeps the careful route's \
-                           minimum; variable projection of the baseline and of E \
-                           (linear through the Hertz prefactor) would leave the contact point \
-                           the only nonlinear coordinate. Cheaper Jacobians: dual numbers \
-                           for the contact point alone";
+const HERTZ_CLOSE: &str = "the search is the profile (variable projection: a scan and a root \
+                           search over the contact point, the modulus and baseline in closed \
+                           form) and one exact Jacobian for its check and the covariance; what \
+                           is left (perf, 6000 points): that Jacobian (about a quarter of the \
+                           fit), the data-derived start (the curve's features and contact-point \
+                           estimate, about a tenth), \
+                           the profile's passes over the points in contact, and the report";
 
 /// What would close a miss of the AD2 impact times.
 const IMPACT_CLOSE: &str = "events are located on the dense output (Dormand–Prince's free \
