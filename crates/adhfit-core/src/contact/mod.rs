@@ -9,6 +9,7 @@ mod model;
 mod normal;
 mod params;
 mod path;
+mod path_jacobian;
 mod tangential;
 
 pub use energy::{approach_potential, outgoing_potential};
@@ -34,3 +35,4 @@ pub use params::{
     positive, HERTZ_TIME_FACTOR,
 };
 pub use path::{path_force, path_force_into};
+pub use path_jacobian::{path_force_gradient_into, PathGradient};
