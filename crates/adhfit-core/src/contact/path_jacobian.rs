@@ -55,6 +55,21 @@ impl PathGradient {
         }
     }
 
+    /// Room for `n` more points in every array.
+    pub fn reserve(&mut self, n: usize) {
+        for v in [
+            &mut self.force,
+            &mut self.d_a_f0,
+            &mut self.d_f_l,
+            &mut self.d_w,
+            &mut self.d_e_star,
+            &mut self.d_shift,
+        ] {
+            v.reserve(n);
+        }
+    }
+
+    #[inline]
     fn push(&mut self, g: [f64; 6]) {
         self.force.push(g[0]);
         self.d_a_f0.push(g[1]);
@@ -187,6 +202,8 @@ pub fn path_force_gradient_into(
     out: &mut PathGradient,
 ) {
     out.clear();
+    let h = h.into_iter();
+    out.reserve(h.size_hint().0);
     let sr = p.r_eff.sqrt();
     let mut state = State::Approach;
     let mut prev = 0.0;

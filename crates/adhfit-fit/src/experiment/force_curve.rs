@@ -17,7 +17,9 @@ use adhfit_afm::afm::{
     baseline_noise, check_indentation, check_scales, check_unit_slip, features, min_max,
     ForceCurve, NoiseEstimate, NoiseMethod,
 };
-use adhfit_core::contact::{path_force_into, Params};
+use adhfit_core::contact::{
+    path_force_gradient_into, path_force_into, NormalModel, Params, PathGradient,
+};
 use adhfit_core::error::Result;
 use adhfit_core::real::{c, Real};
 
@@ -143,6 +145,49 @@ impl CurveTarget {
             v.push(NuisanceKind::RetractOffset);
         }
         v
+    }
+}
+
+impl CurveTarget {
+    /// The first `n` model values of [`Measurement::predict_first`] in f64, with the partial
+    /// derivatives of the path force by the law's parameter fields and by a common overlap
+    /// shift ([`PathGradient`], closed form, docs/model.md §4, §9), written into `out`.
+    /// `nuis` are the scaled nuisance coordinates [SI] (the range edge e first: the overlap is
+    /// h = h_data − e − a_F0). The linear nuisances (f₀ + s h + r) enter `out.force` only:
+    /// their columns are [`Measurement::linear_columns`].
+    pub(crate) fn predict_gradient(
+        &self,
+        model: NormalModel,
+        p: &Params<f64>,
+        nuis: &[f64],
+        n: usize,
+        out: &mut PathGradient,
+    ) {
+        let (mut off, mut f0, mut slope, mut ret) = (0.0, 0.0, 0.0, 0.0);
+        for (kind, &v) in self.nuisance().iter().zip(nuis) {
+            match kind {
+                NuisanceKind::ContactOffset => off = v + p.a_f0,
+                NuisanceKind::ForceOffset => f0 = v,
+                NuisanceKind::BaselineSlope => slope = v,
+                NuisanceKind::RetractOffset => ret = v,
+            }
+        }
+        let h = &self.curve.h[..n.min(self.curve.h.len())];
+        path_force_gradient_into(p, model, h.iter().map(|&x| x - off), out);
+        let n_app = self.curve.retract_start.min(h.len());
+        let (app, rtr) = out.force.split_at_mut(n_app);
+        let (h_app, h_rtr) = h.split_at(n_app);
+        // In the order of `predict_first`, so the values are its own (adding an absent
+        // nuisance's 0 changes nothing).
+        for (v, &hd) in app.iter_mut().zip(h_app) {
+            *v += f0;
+            *v += slope * hd;
+        }
+        for (v, &hd) in rtr.iter_mut().zip(h_rtr) {
+            *v += f0;
+            *v += slope * hd;
+            *v += ret;
+        }
     }
 }
 

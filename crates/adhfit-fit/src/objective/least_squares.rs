@@ -13,12 +13,8 @@
 //! edge, hits that wall and is rejected, and the optimiser stalls short of the minimum.
 //! Residual i of an experiment of weight w: `sqrt(w) (model_i − data_i) / σ_i`.
 
-use nalgebra::{Const, U1};
-use num_dual::{Derivative, DualSVec64};
-
 use crate::experiment::{dispatch, Context, Experiment, Kind, Values};
 use crate::model::FitModel;
-use crate::objective::rows::Rows;
 use crate::quantity::{Free, ParameterSet};
 use adhfit_afm::afm::NoiseEstimate;
 use adhfit_afm::io::Scenario;
@@ -29,27 +25,27 @@ use adhfit_core::real::Real;
 
 /// Layout of one experiment in the residual vector and the coordinates.
 #[derive(Clone, Debug)]
-struct Block {
+pub(super) struct Block {
     /// First residual row.
-    row: usize,
+    pub(super) row: usize,
     /// First nuisance coordinate.
-    col: usize,
+    pub(super) col: usize,
     /// Which of the experiment's predicted values enter the fit (a curve's fitting range).
-    index: Vec<usize>,
+    pub(super) index: Vec<usize>,
     /// How many of the experiment's values a fit needs predicted: up to the last one in
     /// `index` (a curve's fitting range ends there).
-    needed: usize,
+    pub(super) needed: usize,
     /// Measured values of those, in model order.
-    data: Vec<f64>,
+    pub(super) data: Vec<f64>,
     /// sqrt(w)/σ per value.
-    scale: Vec<f64>,
+    pub(super) scale: Vec<f64>,
     /// Every measured value, in model order (inside the fitting range or not).
-    measured: Vec<f64>,
+    pub(super) measured: Vec<f64>,
     /// sqrt(w)/σ of every value (inside the fitting range or not).
-    weights: Vec<f64>,
+    pub(super) weights: Vec<f64>,
     /// Scale [SI per coordinate unit] of each nuisance coordinate (a curve's L [m], F [N],
     /// F/L [N/m]).
-    nuisance_scales: Vec<f64>,
+    pub(super) nuisance_scales: Vec<f64>,
 }
 
 /// How many values a fit that uses the values `index` needs predicted.
@@ -76,7 +72,7 @@ pub struct Objective {
     /// How each force curve's σ was estimated, with its autocorrelation; `None` where σ is
     /// given and for the other kinds.
     pub curve_noise: Vec<Option<NoiseEstimate>>,
-    blocks: Vec<Block>,
+    pub(super) blocks: Vec<Block>,
     rows: usize,
     cols: usize,
 }
@@ -213,7 +209,7 @@ impl Objective {
 
     /// The nuisance coordinates of experiment `k` times their scales: the range edge e [m]
     /// first, then as [`Objective::nuisance_values`].
-    fn scaled_nuisance(&self, k: usize, u: &[f64]) -> Vec<f64> {
+    pub(super) fn scaled_nuisance(&self, k: usize, u: &[f64]) -> Vec<f64> {
         let b = &self.blocks[k];
         b.nuisance_scales
             .iter()
@@ -423,111 +419,6 @@ impl Objective {
         Ok(())
     }
 
-    /// Residuals and their exact Jacobian (rows = residuals) at `u`, by forward-mode dual
-    /// numbers through the same laws and integrator (one pass per experiment, as many
-    /// derivative directions as the experiment depends on).
-    pub fn jacobian(&self, u: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>)> {
-        let (r, jac) = self.jacobian_rows(u)?;
-        Ok((r, jac.to_rows()))
-    }
-
-    /// [`Objective::jacobian`] in one row-major buffer (what the optimiser takes).
-    pub fn jacobian_rows(&self, u: &[f64]) -> Result<(Vec<f64>, Rows)> {
-        let mut r = vec![0.0; self.rows];
-        let mut jac = Rows::zeros(self.rows, self.cols);
-        for k in 0..self.experiments.len() {
-            let n = self.set.len() + self.dual_nuisance(k);
-            macro_rules! go {
-                ($($n:literal)*) => {
-                    match n {
-                        $($n => self.block::<$n>(k, u, &mut r, &mut jac),)*
-                        _ => Err(Error::setting("", format!("{n} derivative directions: at most 12"))),
-                    }
-                };
-            }
-            go!(1 2 3 4 5 6 7 8 9 10 11 12)?;
-        }
-        Ok((r, jac))
-    }
-
-    /// Central finite-difference Jacobian with step `step` in every coordinate (logarithms and
-    /// scaled nuisance values, so the step is relative). For tests only; the fit uses
-    /// [`Objective::jacobian`].
-    pub fn jacobian_fd(&self, u: &[f64], step: f64) -> Result<Vec<Vec<f64>>> {
-        let mut jac = vec![vec![0.0; self.cols]; self.rows];
-        for j in 0..self.cols {
-            let d = step;
-            let (mut a, mut b) = (u.to_vec(), u.to_vec());
-            a[j] += d;
-            b[j] -= d;
-            let (ra, rb) = (self.residuals(&a)?, self.residuals(&b)?);
-            for i in 0..self.rows {
-                jac[i][j] = (ra[i] - rb[i]) / (2.0 * d);
-            }
-        }
-        Ok(jac)
-    }
-
-    fn block<const N: usize>(
-        &self,
-        k: usize,
-        u: &[f64],
-        r: &mut [f64],
-        jac: &mut Rows,
-    ) -> Result<()> {
-        type D<const N: usize> = DualSVec64<N>;
-        let seed = |i: usize, v: f64| D::<N>::new(v, Derivative::derivative_generic(Const, U1, i));
-        let np = self.set.len();
-        let x: Vec<D<N>> = self
-            .set
-            .free
-            .iter()
-            .enumerate()
-            .map(|(i, f): (usize, &Free)| f.value(seed(i, u[i])))
-            .collect();
-        let p = self.set.params(&x);
-        let b = &self.blocks[k];
-        let (col, nn) = self.nuisance_columns(k);
-        let nd = self.dual_nuisance(k);
-        let scales = &b.nuisance_scales;
-        let nuis: Vec<D<N>> = (0..nn)
-            .map(|i| match i < nd {
-                true => seed(np + i, u[col + i]) * scales[i],
-                false => D::<N>::from(u[col + i] * scales[i]),
-            })
-            .collect();
-        // The values up to the last in the fitting range are predicted (the range selects
-        // among them afterwards).
-        let mut pred = Vec::with_capacity(b.needed);
-        self.predict_first(k, &p, &nuis, b.needed, &mut pred)?;
-        // Nuisances that enter linearly (a curve's f₀ + s h + r [retract]) have their columns
-        // in closed form.
-        let linear = dispatch!(&self.experiments[k].kind, m => m.linear_columns(&b.index));
-        for (i, m) in b.index.iter().map(|j| &pred[*j]).enumerate() {
-            let row = b.row + i;
-            r[row] = (m.re - b.data[i]) * b.scale[i];
-            let eps = m.eps.unwrap_generic(Const::<N>, U1);
-            let out = jac.row_mut(row);
-            for j in 0..np {
-                out[j] = eps[j] * b.scale[i];
-            }
-            for j in 0..nd {
-                out[col + j] = eps[np + j] * b.scale[i];
-            }
-            for l in &linear {
-                let j = l.nuisance;
-                out[col + j] = l.derivative[i] * scales[j] * b.scale[i];
-            }
-        }
-        Ok(())
-    }
-
-    /// How many of experiment `k`'s nuisance coordinates need dual directions (the rest enter
-    /// linearly and get their columns in closed form).
-    fn dual_nuisance(&self, k: usize) -> usize {
-        dispatch!(&self.experiments[k].kind, m => m.dual_nuisance())
-    }
-
     /// Predictions of experiment `k` in data units, generic over the scalar; `nuis` are the
     /// scaled nuisance coordinates (the range edge first).
     fn predict<T: Real>(
@@ -541,7 +432,7 @@ impl Objective {
     }
 
     /// The first `n` model values of experiment `k` ([`Measurement::predict_first`](crate::experiment::Measurement::predict_first)).
-    fn predict_first<T: Real>(
+    pub(super) fn predict_first<T: Real>(
         &self,
         k: usize,
         p: &Params<T>,

@@ -3,6 +3,8 @@
 //! Jacobian rows (`rows`) and the fixed parameters it starts from (`setup`: a scenario or a
 //! probe and sample).
 
+mod analytic;
+mod jacobian;
 mod least_squares;
 mod rows;
 mod setup;
