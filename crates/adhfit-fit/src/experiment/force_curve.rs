@@ -149,6 +149,18 @@ impl CurveTarget {
 }
 
 impl CurveTarget {
+    /// ∂value/∂nuisance [N per SI unit of the nuisance] at point `idx` of a nuisance `kind`
+    /// that enters linearly: 1 for f₀, h_data for the slope, 1 on the retract for r; 0 for the
+    /// contact offset (not linear).
+    pub(crate) fn linear_derivative(&self, kind: NuisanceKind, idx: usize) -> f64 {
+        match kind {
+            NuisanceKind::ForceOffset => 1.0,
+            NuisanceKind::BaselineSlope => self.curve.h[idx],
+            NuisanceKind::RetractOffset => f64::from(u8::from(idx >= self.curve.retract_start)),
+            NuisanceKind::ContactOffset => 0.0,
+        }
+    }
+
     /// The first `n` model values of [`Measurement::predict_first`] in f64, with the partial
     /// derivatives of the path force by the law's parameter fields and by a common overlap
     /// shift ([`PathGradient`], closed form, docs/model.md §4, §9), written into `out`.
@@ -297,7 +309,6 @@ impl Measurement for CurveTarget {
     }
 
     fn linear_columns(&self, index: &[usize]) -> Vec<LinearColumn> {
-        let c = &self.curve;
         self.nuisance()
             .into_iter()
             .enumerate()
@@ -306,12 +317,7 @@ impl Measurement for CurveTarget {
                 nuisance: j,
                 derivative: index
                     .iter()
-                    .map(|&idx| match kind {
-                        NuisanceKind::ForceOffset => 1.0,
-                        NuisanceKind::BaselineSlope => c.h[idx],
-                        NuisanceKind::RetractOffset => f64::from(u8::from(idx >= c.retract_start)),
-                        NuisanceKind::ContactOffset => 0.0,
-                    })
+                    .map(|&idx| self.linear_derivative(kind, idx))
                     .collect(),
             })
             .collect()

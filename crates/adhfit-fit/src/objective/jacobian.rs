@@ -3,6 +3,8 @@
 //! §9), every other experiment (impacts, histories, lateral records: dynamic or not algebraic
 //! in the parameters) by forward-mode dual numbers through the generic laws and integrator.
 
+use std::cell::RefCell;
+
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualSVec64};
 
@@ -13,6 +15,11 @@ use crate::objective::rows::Rows;
 use crate::quantity::Free;
 use adhfit_core::contact::PathGradient;
 use adhfit_core::error::{Error, Result};
+
+thread_local! {
+    /// A force curve's path gradient and parameter slopes, reused by the calls of a thread.
+    static BUFFERS: RefCell<(PathGradient, Vec<[f64; 4]>)> = RefCell::default();
+}
 
 impl Objective {
     /// Residuals and their exact Jacobian (rows = residuals) at `u`: force curves from the
@@ -39,9 +46,14 @@ impl Objective {
     fn jacobian_with(&self, u: &[f64], analytic: bool) -> Result<(Vec<f64>, Rows)> {
         let mut r = vec![0.0; self.rows()];
         let mut jac = Rows::zeros(self.rows(), self.cols());
-        let (mut g, mut slopes) = (PathGradient::default(), Vec::new());
         for k in 0..self.experiments.len() {
-            if analytic && self.curve_block(k, u, &mut g, &mut slopes, &mut r, &mut jac) {
+            // The path gradient's arrays are kept per thread between calls (a fit's
+            // iterations, a batch's fits): no allocation per iteration once they are grown.
+            let done = analytic
+                && BUFFERS.with_borrow_mut(|(g, slopes)| {
+                    self.curve_block(k, u, g, slopes, &mut r, &mut jac)
+                });
+            if done {
                 continue;
             }
             let n = self.set.len() + self.dual_nuisance(k);
@@ -155,7 +167,14 @@ impl Objective {
             edge_scale: b.nuisance_scales[0],
         };
         curve_rows(&rows, g, slopes, r, jac);
-        self.linear_rows(k, jac);
+        // The linear nuisances (f₀, slope, retract offset) in closed form, without the column
+        // vectors of `Measurement::linear_columns`.
+        for (j, kind) in t.nuisance().into_iter().enumerate().skip(1) {
+            let f = b.nuisance_scales[j];
+            for (i, &idx) in b.index.iter().enumerate() {
+                jac.row_mut(b.row + i)[b.col + j] = t.linear_derivative(kind, idx) * f * b.scale[i];
+            }
+        }
         true
     }
 

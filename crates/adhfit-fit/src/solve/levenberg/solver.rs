@@ -163,13 +163,22 @@ impl LevenbergMarquardt {
         if jac.entries().iter().any(|v| !v.is_finite()) {
             return Err(violated("Jacobian is not finite".into()));
         }
-        let (mut jtj, mut g) = (vec![vec![0.0; n]; n], vec![0.0; n]);
+        // The upper triangle of JᵀJ in one flat buffer (row i from column i on), mirrored
+        // after: half the products, and the same sums in the same order as the full matrix
+        // (so the same bits).
+        let (mut upper, mut g) = (vec![0.0; n * n], vec![0.0; n]);
         for (row, ri) in jac.iter().zip(r) {
-            for ((gi, ai), &ji) in g.iter_mut().zip(&mut jtj).zip(row) {
+            for (i, (gi, &ji)) in g.iter_mut().zip(row).enumerate() {
                 *gi += ji * ri;
-                ai.iter_mut().zip(row).for_each(|(a, jj)| *a += ji * jj);
+                let a = &mut upper[i * n + i..(i + 1) * n];
+                a.iter_mut()
+                    .zip(&row[i..])
+                    .for_each(|(a, jj)| *a += ji * jj);
             }
         }
+        let jtj: Vec<Vec<f64>> = (0..n)
+            .map(|i| (0..n).map(|j| upper[i.min(j) * n + i.max(j)]).collect())
+            .collect();
         self.diag.resize(n, 0.0);
         for (i, d) in self.diag.iter_mut().enumerate() {
             *d = d.max(jtj[i][i]).max(DIAG_FLOOR);
