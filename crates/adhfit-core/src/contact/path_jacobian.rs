@@ -28,6 +28,11 @@ pub struct PathGradient {
     /// local slope plus, on unloading and detachment, the shift of the turning point h_U. A
     /// contact offset c (h_i = x_i − c) has ∂F_N/∂c = −∂F_N/∂s.
     pub d_shift: Vec<f64>,
+    /// ∂F_N/∂a_F0 [N/m] with the overlaps moving with it, h_i = x_i − e − a_F0 (a fixed range
+    /// edge e, the fit's coordinate): `d_a_f0 − d_shift`, in closed form without the
+    /// cancellation of that difference near the edge (on attraction branches
+    /// 2 F a_F0 (a_F0 + h)/(a_F0 − h)³; F_d0 = 2W/(a_F0 + h_U) is then constant).
+    pub d_a_f0_edge: Vec<f64>,
 }
 
 impl PathGradient {
@@ -50,6 +55,7 @@ impl PathGradient {
             &mut self.d_w,
             &mut self.d_e_star,
             &mut self.d_shift,
+            &mut self.d_a_f0_edge,
         ] {
             v.clear();
         }
@@ -64,19 +70,21 @@ impl PathGradient {
             &mut self.d_w,
             &mut self.d_e_star,
             &mut self.d_shift,
+            &mut self.d_a_f0_edge,
         ] {
             v.reserve(n);
         }
     }
 
     #[inline]
-    fn push(&mut self, g: [f64; 6]) {
+    fn push(&mut self, g: [f64; 7]) {
         self.force.push(g[0]);
         self.d_a_f0.push(g[1]);
         self.d_f_l.push(g[2]);
         self.d_w.push(g[3]);
         self.d_e_star.push(g[4]);
         self.d_shift.push(g[5]);
+        self.d_a_f0_edge.push(g[6]);
     }
 }
 
@@ -119,16 +127,16 @@ enum State {
     Detachment { amp: Amplitude },
 }
 
-/// F_N and its derivatives `[F, ∂a_F0, ∂F_L, ∂W, ∂E*, ∂s]` at overlap `h` [m] in range on
+/// F_N and its derivatives `[F, ∂a_F0, ∂F_L, ∂W, ∂E*, ∂s, ∂a_F0 at a fixed edge]` at overlap `h` [m] in range on
 /// branch `s`; `sr` = sqrt(R_eff).
 #[inline]
-fn gradient_at(p: &Params<f64>, sr: f64, s: &State, h: f64) -> [f64; 6] {
+fn gradient_at(p: &Params<f64>, sr: f64, s: &State, h: f64) -> [f64; 7] {
     match *s {
         State::Approach => attraction_gradient(p.f_l, p.a_f0, h, &Amplitude::default()),
         State::Detachment { amp } => attraction_gradient(p.f_l, p.a_f0, h, &amp),
         State::Loading => {
             let (f_h, d_e, d_h) = hertz_gradient(p.e_star, sr, h);
-            [f_h - p.f_l, 0.0, -1.0, 0.0, d_e, d_h]
+            [f_h - p.f_l, 0.0, -1.0, 0.0, d_e, d_h, -d_h]
         }
         State::Unloading { h_u, amp } => {
             let (f_h, d_e, d_h) = hertz_gradient(p.e_star, sr, h);
@@ -151,6 +159,8 @@ fn gradient_at(p: &Params<f64>, sr: f64, s: &State, h: f64) -> [f64; 6] {
                 -amp.d_w * q,
                 d_e,
                 d_h - amp.d_s * q - amp.f_d0 * dq,
+                // F_d0's a_F0 and h_U parts cancel exactly (a_F0 + h_U is held).
+                amp.f_d0 * dq - d_h,
             ]
         }
     }
@@ -173,7 +183,7 @@ fn hertz_gradient(e_star: f64, sr: f64, h: f64) -> (f64, f64, f64) {
 /// derivatives: ∂/∂F = −a²/d², ∂/∂a_F0 = 2 F a h/d³ (d = a_F0 − h), ∂/∂h = −2 F a²/d³, plus
 /// those of F_d0 through ∂/∂F.
 #[inline]
-fn attraction_gradient(f_l: f64, a: f64, h: f64, amp: &Amplitude) -> [f64; 6] {
+fn attraction_gradient(f_l: f64, a: f64, h: f64, amp: &Amplitude) -> [f64; 7] {
     let f = f_l + amp.f_d0;
     let d = a - h;
     let g = a * a / (d * d);
@@ -186,6 +196,7 @@ fn attraction_gradient(f_l: f64, a: f64, h: f64, amp: &Amplitude) -> [f64; 6] {
         d_f * amp.d_w,
         0.0,
         -g3 * g + d_f * amp.d_s,
+        g3 * g * (a + h) / a,
     ]
 }
 
@@ -228,7 +239,7 @@ pub fn path_force_gradient_into(
         out.push(if in_range {
             gradient_at(p, sr, &state, x)
         } else {
-            [0.0; 6]
+            [0.0; 7]
         });
         prev = x;
     }
@@ -291,6 +302,22 @@ mod tests {
             _ => return (q, d),
         }
         (q, 0.0)
+    }
+
+    #[test]
+    fn edge_derivative_is_the_difference() {
+        for model in [NormalModel::AD, NormalModel::AnD] {
+            let p = params();
+            let g = gradient(&p, model, &cycles(p.a_f0));
+            let scale = g.d_shift.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            for i in 0..g.len() {
+                let d = g.d_a_f0[i] - g.d_shift[i];
+                assert!(
+                    (g.d_a_f0_edge[i] - d).abs() <= 1e-12 * scale,
+                    "{model:?} point {i}"
+                );
+            }
+        }
     }
 
     #[test]

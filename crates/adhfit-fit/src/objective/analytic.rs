@@ -19,8 +19,9 @@ const MAX_FREE: usize = 12;
 
 /// ∂(a_F0 [m], F_L [N], W [J], E* [Pa]) / ∂u_j of every free coordinate j at coordinates `u`,
 /// written into `out` (cleared first). `None` where a free parameter moves another field the
-/// normal law reads (R_eff), which the closed-form path holds, or where there are more than
-/// [`MAX_FREE`] free parameters: the caller then takes the dual path.
+/// normal law reads (R_eff), which the closed-form path holds, where a slope is not finite,
+/// or where there are more than [`MAX_FREE`] free parameters: the caller then takes the dual
+/// path.
 pub(crate) fn param_slopes(set: &ParameterSet, u: &[f64], out: &mut Vec<[f64; 4]>) -> Option<()> {
     out.clear();
     let n = set.len();
@@ -33,10 +34,14 @@ pub(crate) fn param_slopes(set: &ParameterSet, u: &[f64], out: &mut Vec<[f64; 4]
             x[i] = f.value(Dual64::new(v, f64::from(u8::from(i == j))));
         }
         let p = set.params(&x[..n]);
-        if p.r_eff.eps != 0.0 {
+        let slope = [p.a_f0.eps, p.f_l.eps, p.w.eps, p.e_star.eps];
+        // A single dual direction carries 0 · ∞ = NaN where a constant of the map is infinite
+        // (the multi-direction duals of the reference keep constants without derivative
+        // parts): those points take the dual path.
+        if p.r_eff.eps != 0.0 || slope.iter().any(|x| !x.is_finite()) {
             return None;
         }
-        out.push([p.a_f0.eps, p.f_l.eps, p.w.eps, p.e_star.eps]);
+        out.push(slope);
     }
     Some(())
 }
@@ -61,7 +66,8 @@ pub(crate) struct CurveRows<'a> {
 /// Writes the residuals and the Jacobian entries of the free parameters and the range edge
 /// of one curve from its path gradient `g` (model values and partial derivatives at every
 /// point, overlaps h = x − c) and the parameter slopes `slopes` ([`param_slopes`]). The
-/// overlap depends on a_F0 through c = L u_e + a_F0: ∂F/∂a_F0 = ∂F/∂a_F0|_h − ∂F/∂s, and
+/// overlap depends on a_F0 through c = L u_e + a_F0: ∂F/∂a_F0 = ∂F/∂a_F0|_h − ∂F/∂s (the
+/// path's `d_a_f0_edge`, free of that difference's cancellation), and
 /// ∂F/∂u_e = −L ∂F/∂s. The linear nuisance columns are the caller's.
 pub(crate) fn curve_rows(
     c: &CurveRows<'_>,
@@ -76,7 +82,7 @@ pub(crate) fn curve_rows(
         r[row] = (g.force[idx] - c.data[i]) * s;
         let d_shift = g.d_shift[idx] * s;
         let d = [
-            g.d_a_f0[idx] * s - d_shift,
+            g.d_a_f0_edge[idx] * s,
             g.d_f_l[idx] * s,
             g.d_w[idx] * s,
             g.d_e_star[idx] * s,
