@@ -77,7 +77,7 @@ const ORDERS: &[Order] = &[
         groups: &[
             &["base"],
             &["text"],
-            &["jpk"],
+            &["jpk", "instruments"],
             &["curves"],
             &["records"],
             &["settings"],

@@ -11,19 +11,22 @@
 //!   text-format contract, CSV/TSV with its metadata comments, the afmformats export.
 //! - `jpk/read/`: JPK files read natively (container, headers, channels, segments, curves).
 //! - `jpk/write/`: JPK files written (single curves, force maps, maps of fit curves).
+//! - `instruments/` (beside `jpk/`): AFM Workshop CSV curves and zipped maps, the NT-MDT Nova
+//!   and Optics11 Chiaro text exports, read as afmformats reads them.
 //! - `curves/`: the format registry and the entry above it: [`read_curves`], [`CurveFile`].
 //! - `records/`: lateral force records and force histories.
 //! - `settings/`: the TOML inputs: scenario, probe, experiment.
 //! - `out/`: what adhfit writes besides JPK files: curve CSV, `convert`, `info`, staged files,
 //!   impact traces.
 //!
-//! Architecture invariant: base < text < jpk/read < jpk/write < curves < records < settings < out
+//! Architecture invariant: base < text < (jpk/read < jpk/write), instruments < curves < records < settings < out
 //! Architecture invariant: a file imports only from its own folder and from folders before it.
 //! Architecture invariant: no import circles between the files of the crate.
 //! Architecture invariant: each folder's mod.rs only declares its files and re-exports.
 
 mod base;
 mod curves;
+mod instruments;
 mod jpk;
 mod out;
 mod records;

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use crate::afm::ForceCurve;
 use crate::io::base::meta::{CurveMeta, ImagingMode, SegmentMeta};
 use crate::io::base::options::ReadOptions;
+use crate::io::instruments::curve::InstrumentCurve;
 use crate::io::jpk::read::curve::{JpkCurve, JpkFile, JpkInfo};
 use crate::io::jpk::read::format::{force_curve, style_name};
 use crate::io::text::format::TextCurve;
@@ -71,6 +72,33 @@ impl CurveMeta {
     }
 }
 
+impl CurveMeta {
+    /// The metadata of an instrument curve: what its file says, approach and retract.
+    fn from_instrument(index: usize, c: &InstrumentCurve) -> Self {
+        let n = c.force.len();
+        let seg = |name: &str, points| SegmentMeta {
+            name: name.into(),
+            points,
+            duration_s: None,
+        };
+        CurveMeta {
+            index,
+            number: c.number,
+            spring_constant_n_m: c.spring_constant,
+            sensitivity_m_v: c.sensitivity,
+            x_m: c.position.map(|p| p.0),
+            y_m: c.position.map(|p| p.1),
+            grid: c.grid,
+            grid_size: c.grid_size,
+            imaging_mode: Some(ImagingMode::ForceDistance.name()),
+            segments: vec![
+                seg("approach", c.retract_start.min(n)),
+                seg("retract", n.saturating_sub(c.retract_start)),
+            ],
+        }
+    }
+}
+
 /// What a [`CurveFile`] holds.
 enum Content {
     /// A JPK file: curves read on demand.
@@ -79,6 +107,11 @@ enum Content {
     Text {
         format: &'static str,
         curves: Vec<TextCurve>,
+    },
+    /// An instrument export's curves (AFM Workshop, NT-MDT, Chiaro), read when opened.
+    Instrument {
+        format: &'static str,
+        curves: Vec<InstrumentCurve>,
     },
 }
 
@@ -99,17 +132,26 @@ impl CurveFile {
     /// [`Error::InvalidParameter`] if an override is not positive and finite.
     pub fn open(path: &Path, opts: &ReadOptions) -> Result<Self> {
         crate::io::curves::registry::check_options(opts)?;
-        let content = match crate::io::curves::registry::is_archive(path)? {
-            true => Content::Jpk(Box::new(JpkFile::open(path, opts)?)),
-            false => {
-                let (format, curves) = crate::io::curves::registry::read_text(path, opts)?;
-                Content::Text { format, curves }
-            }
+        let instrument = crate::io::curves::registry::read_instrument(path, opts)?;
+        let content = match instrument {
+            Some((format, curves)) => Content::Instrument { format, curves },
+            None => Self::open_other(path, opts)?,
         };
         Ok(CurveFile {
             path: path.to_path_buf(),
             content,
             stride: opts.stride,
+        })
+    }
+
+    /// The content of a file no instrument format recognises: JPK or a text table.
+    fn open_other(path: &Path, opts: &ReadOptions) -> Result<Content> {
+        Ok(match crate::io::curves::registry::is_archive(path)? {
+            true => Content::Jpk(Box::new(JpkFile::open(path, opts)?)),
+            false => {
+                let (format, curves) = crate::io::curves::registry::read_text(path, opts)?;
+                Content::Text { format, curves }
+            }
         })
     }
 
@@ -119,11 +161,11 @@ impl CurveFile {
     }
 
     /// The format's name: `jpk-force`, `jpk-force-map`, `jpk-qi-data`, `jpk-qi-series`,
-    /// `afm-tab` or `csv`.
+    /// `afm-tab`, `csv`, `afm-workshop`, `ntmdt-txt` or `chiaro-txt`.
     pub fn format(&self) -> &'static str {
         match &self.content {
             Content::Jpk(j) => j.kind().name(),
-            Content::Text { format, .. } => format,
+            Content::Text { format, .. } | Content::Instrument { format, .. } => format,
         }
     }
 
@@ -132,6 +174,7 @@ impl CurveFile {
         match &self.content {
             Content::Jpk(j) => j.len(),
             Content::Text { curves, .. } => curves.len(),
+            Content::Instrument { curves, .. } => curves.len(),
         }
     }
 
@@ -144,7 +187,7 @@ impl CurveFile {
     pub fn jpk(&self) -> Option<&JpkFile> {
         match &self.content {
             Content::Jpk(j) => Some(j),
-            Content::Text { .. } => None,
+            Content::Text { .. } | Content::Instrument { .. } => None,
         }
     }
 
@@ -171,6 +214,10 @@ impl CurveFile {
                 let c = curves.get(i).ok_or_else(|| self.no_curve(i))?;
                 Ok(CurveMeta::from_text(i, c))
             }
+            Content::Instrument { curves, .. } => {
+                let c = curves.get(i).ok_or_else(|| self.no_curve(i))?;
+                Ok(CurveMeta::from_instrument(i, c))
+            }
         }
     }
 
@@ -185,6 +232,10 @@ impl CurveFile {
         match &self.content {
             Content::Jpk(j) => j.check_data(i).map_err(|e| self.in_curve(e, i)),
             Content::Text { curves, .. } => match curves.get(i) {
+                Some(_) => Ok(()),
+                None => Err(self.no_curve(i)),
+            },
+            Content::Instrument { curves, .. } => match curves.get(i) {
                 Some(_) => Ok(()),
                 None => Err(self.no_curve(i)),
             },
@@ -231,6 +282,13 @@ impl CurveFile {
                     _ => (t.curve.clone(), None),
                 }
             }
+            Content::Instrument { curves, .. } => {
+                let t = curves.get(i).ok_or_else(|| self.no_curve(i))?;
+                let c = t
+                    .force_curve(self.stride)
+                    .map_err(|e| self.in_curve(e, i))?;
+                (c, None)
+            }
         };
         c.name = self.name(i);
         Ok((c, raw))
@@ -261,8 +319,16 @@ impl CurveFile {
     /// Text curve `i` as read (whatever its imaging mode), `None` for JPK files.
     pub(crate) fn text_curve(&self, i: usize) -> Option<&ForceCurve> {
         match &self.content {
-            Content::Jpk(_) => None,
+            Content::Jpk(_) | Content::Instrument { .. } => None,
             Content::Text { curves, .. } => curves.get(i).map(|t| &t.curve),
+        }
+    }
+
+    /// Instrument curve `i` as read (columns in SI), `None` for other formats.
+    pub(crate) fn instrument_curve(&self, i: usize) -> Option<&InstrumentCurve> {
+        match &self.content {
+            Content::Instrument { curves, .. } => curves.get(i),
+            _ => None,
         }
     }
 

@@ -10,6 +10,9 @@
 use std::path::Path;
 
 use crate::io::base::options::{positive, ReadOptions};
+use crate::io::instruments::curve::InstrumentCurve;
+use crate::io::instruments::source::{file_bytes, is_zip, zip_entries, zip_names};
+use crate::io::instruments::{chiaro, ntmdt_txt, workshop};
 use crate::io::jpk::read::curve::JpkKind;
 use crate::io::jpk::read::format::magic;
 use crate::io::text::format::{Format, Sniff, TextCurve};
@@ -27,22 +30,30 @@ pub(super) const CURVE_EXTENSIONS: [&str; 4] = ["csv", "tsv", "tab", "txt"];
 /// What adhfit reads, for the message about a file it does not.
 pub(super) const READS: &str =
     "JPK .jpk-force, .jpk-force-map, .jpk-qi-data and .jpk-qi-series files; \
-    afmformats .tab exports; CSV/TSV tables with unit-suffixed headers (h_nm, force_nN, …)";
+    afmformats .tab exports; CSV/TSV tables with unit-suffixed headers (h_nm, force_nN, …); \
+    AFM Workshop .csv curves and .zip maps; NT-MDT Nova and Optics11 Chiaro .txt exports";
+
+/// The extension of zipped instrument files (AFM Workshop maps, a Chiaro export), lower case.
+const ZIP_EXTENSION: &str = "zip";
 
 /// Whether `path`'s extension (any case) is a text curve extension ([`CURVE_EXTENSIONS`]) or
 /// a JPK one (`jpk-force`, `jpk-force-map`, `jpk-qi-data`, `jpk-qi-series`): what
 /// `fit --batch DIR` picks up.
 pub(super) fn is_curve_file(path: &Path) -> bool {
-    extension(path).is_some_and(|x| CURVE_EXTENSIONS.contains(&x.as_str()) || jpk_extension(&x))
+    extension(path).is_some_and(|x| {
+        CURVE_EXTENSIONS.contains(&x.as_str()) || jpk_extension(&x) || x == ZIP_EXTENSION
+    })
 }
 
 /// Every extension a folder's curve file may have, with its dot: `.csv, .tsv, .tab, .txt,
-/// .jpk-force, .jpk-force-map, .jpk-qi-data, .jpk-qi-series`.
+/// .jpk-force, .jpk-force-map, .jpk-qi-data, .jpk-qi-series, .zip`.
 pub(super) fn extension_list() -> String {
     let text = CURVE_EXTENSIONS.map(|x| format!(".{x}"));
     let jpk = JpkKind::ALL.map(|k| format!(".{}", k.name()));
+    let zip = [format!(".{ZIP_EXTENSION}")];
     text.iter()
         .chain(&jpk)
+        .chain(&zip)
         .cloned()
         .collect::<Vec<_>>()
         .join(", ")
@@ -144,6 +155,14 @@ pub fn recognise(path: &Path) -> Result<Recognised> {
             false => Recognised::Not("a JPK extension, but not a ZIP archive".into()),
         });
     }
+    if instrument_format(path)?.is_some() {
+        return Ok(Recognised::Curve);
+    }
+    if extension(path).as_deref() == Some(ZIP_EXTENSION) {
+        return Ok(Recognised::Not(
+            "a ZIP archive, but neither an AFM Workshop map nor a Chiaro export".into(),
+        ));
+    }
     let file = std::fs::File::open(path).map_err(|e| Failure::Io(e).at(path))?;
     let mut lines = Lines::new(std::io::BufReader::new(file));
     let head = match Head::read(&mut lines) {
@@ -184,6 +203,108 @@ pub(crate) fn read_text(path: &Path, opts: &ReadOptions) -> Result<(&'static str
         c.meta.sensitivity = opts.sensitivity.or(c.meta.sensitivity);
     }
     Ok((format.name, curves))
+}
+
+/// An instrument format that recognises a file by its content.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Instrument {
+    /// An AFM Workshop CSV curve.
+    WorkshopCsv,
+    /// An AFM Workshop map: a ZIP archive of CSV curves (its entries' names).
+    WorkshopMap(Vec<String>),
+    /// An NT-MDT Nova text export.
+    NtmdtTxt,
+    /// An Optics11 Chiaro text export.
+    ChiaroTxt,
+    /// A ZIP archive holding a Chiaro export (the entry's name).
+    ChiaroZip(String),
+}
+
+/// The instrument format of `path` by its content (the first 64 KiB; of a ZIP archive that
+/// is not a JPK file, its first entry, or its `.txt` entries), `None` for any other file.
+///
+/// # Errors
+/// [`Error::Io`] if the file cannot be read.
+pub(crate) fn instrument_format(path: &Path) -> Result<Option<Instrument>> {
+    let head = first_bytes(path, 64 << 10)?;
+    if is_zip(&head) {
+        if extension(path).is_some_and(|x| jpk_extension(&x)) {
+            return Ok(None);
+        }
+        // An archive the instrument readers cannot list is left to the JPK reader's message.
+        let Ok(names) = zip_names(path) else {
+            return Ok(None);
+        };
+        if names.iter().any(|n| n.ends_with("header.properties")) {
+            return Ok(None);
+        }
+        let first = |name: &String| zip_entries(path, std::slice::from_ref(name)).ok();
+        let txt = names.iter().filter(|n| n.to_lowercase().ends_with(".txt"));
+        for name in txt {
+            if first(name).is_some_and(|b| chiaro::sniff(&b[0])) {
+                return Ok(Some(Instrument::ChiaroZip(name.clone())));
+            }
+        }
+        let mut sorted = names.clone();
+        sorted.sort();
+        return Ok(match sorted.first().and_then(first) {
+            Some(b) if workshop::is_map_entry(&b[0]) => Some(Instrument::WorkshopMap(names)),
+            _ => None,
+        });
+    }
+    if is_binary(&head) {
+        return Ok(None);
+    }
+    Ok(if workshop::sniff(&head) {
+        Some(Instrument::WorkshopCsv)
+    } else if chiaro::sniff(&head) {
+        Some(Instrument::ChiaroTxt)
+    } else if ntmdt_txt::sniff(&head) {
+        Some(Instrument::NtmdtTxt)
+    } else {
+        None
+    })
+}
+
+/// Reads the curves of an instrument file (see [`instrument_format`]): the format's name
+/// (`afm-workshop`, `ntmdt-txt`, `chiaro-txt`) and its curves, with the overrides of `opts`;
+/// `None` if no instrument format recognises the file.
+///
+/// # Errors
+/// [`Error::Io`] if the file cannot be read; [`Error::Parse`] naming the file (and entry) if
+/// the reader refuses it.
+pub(crate) fn read_instrument(
+    path: &Path,
+    opts: &ReadOptions,
+) -> Result<Option<(&'static str, Vec<InstrumentCurve>)>> {
+    let Some(kind) = instrument_format(path)? else {
+        return Ok(None);
+    };
+    let read = || -> std::result::Result<(&'static str, Vec<InstrumentCurve>), Failure> {
+        Ok(match &kind {
+            Instrument::WorkshopCsv => (
+                "afm-workshop",
+                vec![workshop::read_csv(&file_bytes(path)?, opts)?],
+            ),
+            Instrument::WorkshopMap(names) => {
+                ("afm-workshop", workshop::read_map(path, names, opts)?)
+            }
+            Instrument::NtmdtTxt => (
+                "ntmdt-txt",
+                vec![ntmdt_txt::read(&file_bytes(path)?, opts)?],
+            ),
+            Instrument::ChiaroTxt => ("chiaro-txt", vec![chiaro::read(&file_bytes(path)?, opts)?]),
+            Instrument::ChiaroZip(name) => {
+                let bytes = zip_entries(path, std::slice::from_ref(name))?;
+                let c = chiaro::read(&bytes[0], opts).map_err(|e| match e {
+                    Failure::Msg(m) => Failure::Msg(format!("entry {name}: {m}")),
+                    io => io,
+                })?;
+                ("chiaro-txt", vec![c])
+            }
+        })
+    };
+    read().map(Some).map_err(|e| e.at(path))
 }
 
 #[cfg(test)]

@@ -17,6 +17,7 @@ use std::io::Write;
 use std::path::Path;
 
 use crate::io::curves::open::CurveFile;
+use crate::io::instruments::curve::InstrumentCurve;
 use crate::io::jpk::read::format::style_name;
 use crate::io::out::staged::Staged;
 use crate::io::text::columns::tip_position;
@@ -126,6 +127,9 @@ fn write_curve(file: &CurveFile, i: usize, w: &mut impl Write) -> std::result::R
         }
         return Ok(rows);
     }
+    if let Some(c) = file.instrument_curve(i) {
+        return Ok(write_instrument(c, i, w)?);
+    }
     let c = file
         .text_curve(i)
         .ok_or_else(|| Step::Read(file.no_curve(i)))?;
@@ -139,4 +143,23 @@ fn write_curve(file: &CurveFile, i: usize, w: &mut impl Write) -> std::result::R
         writeln!(w, "{i},{style},,,,{f:e},{tip:e}")?;
     }
     Ok(c.h.len())
+}
+
+/// Writes instrument curve `c` (number `i`) as rows: time and height (piezo) where the file
+/// has them (else empty cells), the tip position as the reader gives it.
+fn write_instrument(c: &InstrumentCurve, i: usize, w: &mut impl Write) -> std::io::Result<usize> {
+    let cell = |v: &Option<Vec<f64>>, j: usize| match v {
+        Some(v) => format!("{:e}", v[j]),
+        None => String::new(),
+    };
+    for (j, (hm, f)) in c.height_measured.iter().zip(&c.force).enumerate() {
+        let style = if j < c.retract_start {
+            "extend"
+        } else {
+            "retract"
+        };
+        let (t, hp, tip) = (cell(&c.time, j), cell(&c.height_piezo, j), c.tip_at(j));
+        writeln!(w, "{i},{style},{t},{hm:e},{hp},{f:e},{tip:e}")?;
+    }
+    Ok(c.force.len())
 }
