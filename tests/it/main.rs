@@ -23,6 +23,7 @@ mod gradient;
 mod hard;
 mod heatmap;
 mod info_convert;
+mod instruments;
 mod jpk;
 mod jpk_write;
 mod lateral;
