@@ -97,29 +97,53 @@ fn matches_curve(file: &CurveFile, cols: &BTreeMap<&'static str, Vec<f64>>, i: u
     let md = &w["metadata"];
     assert_eq!(m.number.map(|n| n as u64), md["enum"].as_u64(), "enum");
     assert_eq!(m.imaging_mode, md["imaging mode"].as_str());
-    same_opt(m.spring_constant_n_m, &md["spring constant"], "spring constant");
+    same_opt(
+        m.spring_constant_n_m,
+        &md["spring constant"],
+        "spring constant",
+    );
     same_opt(m.sensitivity_m_v, &md["sensitivity"], "sensitivity");
     same_opt(m.x_m, &md["position x"], "position x");
     same_opt(m.y_m, &md["position y"], "position y");
     let grid = |k: &str| md[k].as_u64().map(|v| v as usize);
-    let want_grid = grid("grid index x").zip(grid("grid index y")).map(|(x, y)| [x, y]);
+    let want_grid = grid("grid index x")
+        .zip(grid("grid index y"))
+        .map(|(x, y)| [x, y]);
     assert_eq!(m.grid, want_grid, "grid index");
-    let want_shape = grid("grid shape x").zip(grid("grid shape y")).map(|(x, y)| [x, y]);
+    let want_shape = grid("grid shape x")
+        .zip(grid("grid shape y"))
+        .map(|(x, y)| [x, y]);
     assert_eq!(m.grid_size, want_shape, "grid shape");
-    let segs: Vec<(String, u64)> = m.segments.iter().map(|s| (s.name.clone(), s.points as u64)).collect();
+    let segs: Vec<(String, u64)> = m
+        .segments
+        .iter()
+        .map(|s| (s.name.clone(), s.points as u64))
+        .collect();
     let want_segs: Vec<(String, u64)> = (w["segments"].as_array().unwrap().iter())
-        .map(|s| (s["name"].as_str().unwrap().to_string(), s["points"].as_u64().unwrap()))
+        .map(|s| {
+            (
+                s["name"].as_str().unwrap().to_string(),
+                s["points"].as_u64().unwrap(),
+            )
+        })
         .collect();
     assert_eq!(segs, want_segs);
     assert_eq!(md["segment count"].as_u64(), Some(m.segments.len() as u64));
     // Every column afmformats gives (and ours that it does not give are ours alone: the
     // tip position of a file without one afmformats leaves out).
     for (name, wc) in w["data"].as_object().unwrap() {
-        let v = cols.get(name.as_str()).unwrap_or_else(|| panic!("column {name}"));
+        let v = cols
+            .get(name.as_str())
+            .unwrap_or_else(|| panic!("column {name}"));
         let what = |s: &str| format!("curve {i} {name} {s}");
         assert_eq!(v.len() as u64, wc["n"].as_u64().unwrap(), "{}", what("n"));
         let n = v.len();
-        for (k, x) in wc["first3"]["values"].as_array().unwrap().iter().enumerate() {
+        for (k, x) in wc["first3"]["values"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .enumerate()
+        {
             same(v[k], x, &what(&format!("[{k}]")));
         }
         for (k, x) in wc["last3"]["values"].as_array().unwrap().iter().enumerate() {
@@ -177,7 +201,10 @@ fn every_sample(folder: &str, format: &str) -> usize {
                 assert!(e.contains(&name), "{e}");
                 let err = s["error"].as_str().unwrap();
                 if err.contains("MissingMetaData") {
-                    assert!(e.contains("--spring-constant") && e.contains("--sensitivity"), "{e}");
+                    assert!(
+                        e.contains("--spring-constant") && e.contains("--sensitivity"),
+                        "{e}"
+                    );
                 }
             }
         }
@@ -197,4 +224,16 @@ fn the_pairwise_sum_is_numpys() {
     // eight accumulators give 1.0 (np.sum([0.1] * 10) == 1.0).
     assert_eq!(pairwise_sum(&[0.1; 10]), 1.0);
     assert_eq!([0.1; 10].iter().sum::<f64>(), 0.9999999999999999);
+}
+
+#[test]
+fn every_ntmdt_sample_equals_afmformats() {
+    // The Nova text export with afmformats' test overrides; the native .mdt is refused.
+    assert_eq!(every_sample("ntmdt", "ntmdt-txt"), 1);
+}
+
+#[test]
+fn every_chiaro_sample_equals_afmformats() {
+    // The zipped export reads as the .txt inside (afmformats reads the .txt).
+    assert_eq!(every_sample("optics11_chiaro", "chiaro-txt"), 1);
 }

@@ -24,6 +24,7 @@ mod hard;
 mod heatmap;
 mod info_convert;
 mod instruments;
+mod instruments_cli;
 mod jpk;
 mod jpk_write;
 mod lateral;

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use crate::io::base::options::{positive, ReadOptions};
 use crate::io::instruments::curve::InstrumentCurve;
-use crate::io::instruments::source::{file_bytes, is_zip, zip_entries, zip_names};
+use crate::io::instruments::source::{file_bytes, is_zip, zip_entries, zip_head, zip_names};
 use crate::io::instruments::{chiaro, ntmdt_txt, workshop};
 use crate::io::jpk::read::curve::JpkKind;
 use crate::io::jpk::read::format::magic;
@@ -238,17 +238,17 @@ pub(crate) fn instrument_format(path: &Path) -> Result<Option<Instrument>> {
         if names.iter().any(|n| n.ends_with("header.properties")) {
             return Ok(None);
         }
-        let first = |name: &String| zip_entries(path, std::slice::from_ref(name)).ok();
+        let first = |name: &String| zip_head(path, name, 64 << 10).ok();
         let txt = names.iter().filter(|n| n.to_lowercase().ends_with(".txt"));
-        for name in txt {
-            if first(name).is_some_and(|b| chiaro::sniff(&b[0])) {
+        for name in txt.take(16) {
+            if first(name).is_some_and(|b| chiaro::sniff(&b)) {
                 return Ok(Some(Instrument::ChiaroZip(name.clone())));
             }
         }
         let mut sorted = names.clone();
         sorted.sort();
         return Ok(match sorted.first().and_then(first) {
-            Some(b) if workshop::is_map_entry(&b[0]) => Some(Instrument::WorkshopMap(names)),
+            Some(b) if workshop::is_map_entry(&b) => Some(Instrument::WorkshopMap(names)),
             _ => None,
         });
     }

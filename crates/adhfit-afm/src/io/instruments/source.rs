@@ -79,8 +79,10 @@ pub(crate) fn zip_entries(path: &Path, names: &[String]) -> Result<Vec<Vec<u8>>,
                 format!("entry {name}: declares {size} bytes, more than {MAX_BYTES}").into(),
             );
         }
-        let what = format!("entry {name}");
-        let bytes = read_bounded(entry, MAX_BYTES, &what).map_err(|e| match e {
+        // Read no more than the entry declares: a central directory that lies is refused.
+        let what = format!("entry {name} (declared {} bytes)", entry.size());
+        let declared = entry.size();
+        let bytes = read_bounded(entry, declared, &what).map_err(|e| match e {
             Failure::Io(e) => Failure::Msg(format!("entry {name}: cannot be read ({e})")),
             m => m,
         })?;
@@ -90,6 +92,21 @@ pub(crate) fn zip_entries(path: &Path, names: &[String]) -> Result<Vec<Vec<u8>>,
         }
         out.push(bytes);
     }
+    Ok(out)
+}
+
+/// The first `n` bytes (at most) of entry `name` of the ZIP archive `path`, for recognising
+/// its content (whatever size the entry declares).
+pub(crate) fn zip_head(path: &Path, name: &str, n: u64) -> Result<Vec<u8>, Failure> {
+    let f = std::fs::File::open(path).map_err(Failure::Io)?;
+    let mut z =
+        zip::ZipArchive::new(f).map_err(|e| format!("is not a readable ZIP archive ({e})"))?;
+    let entry = z
+        .by_name(name)
+        .map_err(|e| format!("entry {name}: cannot be read ({e})"))?;
+    let mut out = Vec::new();
+    // A damaged entry gives what could be read: recognising needs only its start.
+    let _ = entry.take(n).read_to_end(&mut out);
     Ok(out)
 }
 
