@@ -31,7 +31,7 @@ pub(crate) fn sniff(head: &[u8]) -> bool {
 fn spring_constant(header: &[&str]) -> Result<Option<f64>, Failure> {
     for line in header {
         let fields: Vec<&str> = line.split('\t').collect();
-        if fields.len() % 2 != 0 {
+        if !fields.len().is_multiple_of(2) {
             continue;
         }
         for pair in fields.chunks(2) {
@@ -111,11 +111,11 @@ pub(crate) fn read(bytes: &[u8], opts: &ReadOptions) -> Result<InstrumentCurve, 
     }
     let [time, load, indentation, cantilever, piezo] = cols;
     let force: Vec<f64> = load.iter().map(|l| l * 1e-6).collect();
-    let height_piezo: Vec<f64> = piezo.iter().map(|p| (p * 1e-9) * -1.0).collect();
+    let height_piezo: Vec<f64> = piezo.iter().map(|p| -(p * 1e-9)).collect();
     let tip = height_piezo
         .iter()
         .zip(&cantilever)
-        .map(|(hp, c)| hp - (c * 1e-9) * -1.0)
+        .map(|(hp, c)| hp - -(c * 1e-9))
         .collect();
     // numpy's argmax: the first maximum (a NaN counts as the maximum).
     let mut imax = 0;
@@ -131,7 +131,7 @@ pub(crate) fn read(bytes: &[u8], opts: &ReadOptions) -> Result<InstrumentCurve, 
     Ok(InstrumentCurve {
         number: Some(0),
         spring_constant: Some(k),
-        height_measured: indentation.iter().map(|d| (d * 1e-9) * -1.0).collect(),
+        height_measured: indentation.iter().map(|d| -(d * 1e-9)).collect(),
         height_piezo: Some(height_piezo),
         time: Some(time),
         tip: Some(tip),
@@ -155,7 +155,10 @@ mod tests {
         assert_eq!(c.spring_constant, Some(0.5));
         assert_eq!(c.retract_start, 2);
         assert_eq!(c.force, [1e-6, 3.0 * 1e-6, 2.0 * 1e-6]);
-        assert_eq!(c.tip.as_ref().unwrap()[0], -(10.0 * 1e-9) + 2.0 * 1e-9);
+        assert_eq!(
+            c.tip.as_ref().unwrap()[0].to_bits(),
+            (-(10.0f64 * 1e-9) + 2.0 * 1e-9).to_bits()
+        );
         let no_k = text.replace("k (N/m)\t0.5", "x\ty");
         assert!(read(no_k.as_bytes(), &ReadOptions::default()).is_err());
     }

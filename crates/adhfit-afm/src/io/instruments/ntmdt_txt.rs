@@ -51,7 +51,8 @@ pub(crate) fn sniff(head: &[u8]) -> bool {
 fn crop(rows: &[[f64; 3]], col: usize) -> Result<Vec<(f64, f64)>, Failure> {
     let start = rows[0][col];
     let first = (1..rows.len())
-        .find(|&i| rows[i][col] != start)
+        // `!=` as numpy compares (−0 equals 0, NaN differs from everything).
+        .find(|&i| rows[i][col].partial_cmp(&start) != Some(std::cmp::Ordering::Equal))
         .ok_or_else(|| {
             let which = if col == 1 { "approach" } else { "retract" };
             Failure::Msg(format!(
@@ -153,7 +154,7 @@ mod tests {
                 4.0 * 1e-9
             ]
         );
-        assert_eq!(c.force[0], 7.0 * 6.0 * 1e-9);
+        assert_eq!(c.force[0].to_bits(), (7.0f64 * 6.0 * 1e-9).to_bits());
         assert!(read(text.as_bytes(), &ReadOptions::default()).is_err());
         assert!(read(b"1\t5\t5\n2\t5\t5\n", &opts).is_err());
     }

@@ -55,6 +55,11 @@ fn value(line: &str, n: usize) -> Result<f64, Failure> {
         .ok_or_else(|| Failure::Msg(format!("line {n}: {line:?} has no finite number after ':'")))
 }
 
+/// Whether a calibration value is set: not the software's 1.0.
+fn is_set(v: f64) -> bool {
+    v.partial_cmp(&1.0) != Some(std::cmp::Ordering::Equal)
+}
+
 /// Reads the header up to the column header (the first line with at least three commas);
 /// returns it and the column header's index.
 fn header(lines: &[&str]) -> Result<(Header, usize), Failure> {
@@ -75,12 +80,12 @@ fn header(lines: &[&str]) -> Result<(Header, usize), Failure> {
             h.y = Some(value(line, n)? * 1e-6);
         } else if line.starts_with("Light Lever Gain, mV/nm:") {
             let g = value(line, n)?;
-            if g != 1.0 {
+            if is_set(g) {
                 h.sensitivity = Some(1.0 / (g * 1e-3 / 1e-9));
             }
         } else if line.starts_with("Force Constant, nN/nm:") {
             let k = value(line, n)?;
-            if k != 1.0 {
+            if is_set(k) {
                 h.spring_constant = Some(k);
             }
         } else if line.matches(',').count() >= 3 {
