@@ -121,7 +121,18 @@ fn info_json_gives_the_format_and_the_keys_jpk_files_give() {
     let all: Vec<(u64, u64)> = (0..4).flat_map(|x| (0..4).map(move |y| (x, y))).collect();
     assert_eq!(grid, all);
     assert_eq!(map["curves"][0]["grid_size"], serde_json::json!([4, 4]));
-    // The header's 1.0 is "unset": without overrides the volts file has no calibration.
+    // Picked by content, not by extension.
+    for (src, name, flags, format) in [
+        (WS_NN, "renamed.dat", &[][..], "afm-workshop"),
+        (NTMDT, "renamed.csv", &NT_CAL[..], "ntmdt-txt"),
+        (CHIARO, "renamed.bin", &[][..], "chiaro-txt"),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::copy(shipped(src), &p).unwrap();
+        assert_eq!(info(&p, flags)["format"], format, "{name}");
+    }
+    // A Force(nN) file without calibration lines reads, its k and sensitivity unknown (the
+    // volts file, whose header gives 1.0 = unset, is refused without them: bad_afm_workshop_…).
     let bare = info(&shipped(WS_NN), &[]);
     assert!(bare["curves"][0]["spring_constant_n_m"].is_null());
     assert!(bare["curves"][0]["sensitivity_m_v"].is_null());
