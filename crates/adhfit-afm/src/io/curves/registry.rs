@@ -4,8 +4,11 @@
 //! (the generic CSV/TSV table), and among equals the one the file's extension belongs to,
 //! then the registry's order. JPK files (ZIP archives) come first, chosen by extension or by
 //! their first bytes, and are opened as [`CurveFile`](crate::io::CurveFile)s whose curves are
-//! read one at a time. A new text format is one file with a `Format` entry (see
-//! [`crate::io::text::format`]) and one line in `FORMATS`.
+//! read one at a time. The instrument exports (AFM Workshop CSV and zipped maps, NT-MDT Nova
+//! and Optics11 Chiaro text; [`crate::io::instruments`]) are recognised by content before
+//! either ([`instrument_format`]): a marker only they write, or for NT-MDT three tab-separated
+//! numeric columns without a header, which no other text format reads. A new text format is
+//! one file with a `Format` entry (see [`crate::io::text::format`]) and one line in `FORMATS`.
 
 use std::path::Path;
 
