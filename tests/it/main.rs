@@ -24,6 +24,8 @@ mod gradient;
 mod hard;
 mod heatmap;
 mod info_convert;
+mod instruments;
+mod instruments_cli;
 mod jpk;
 mod jpk_write;
 mod lateral;
