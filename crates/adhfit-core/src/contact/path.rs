@@ -29,32 +29,48 @@ pub fn path_force_into<T: Real>(
     let mut branch = Branch::Approach;
     let mut prev = T::zero();
     for hi in h {
-        let (x, in_range) = (hi.re(), hi.re() > -p.a_f0.re());
-        branch = match branch {
-            Branch::Approach | Branch::Detachment { .. } if !in_range => Branch::Approach,
-            Branch::Approach | Branch::Detachment { .. } if x >= 0.0 => Branch::Loading,
-            Branch::Loading if x < prev.re() => {
-                // The previous point was the maximum overlap of this cycle.
-                let f_d0 = match model {
-                    NormalModel::AD => dissipation_amplitude(p.w, p.a_f0, prev),
-                    NormalModel::AnD => T::zero(),
-                };
-                if x < 0.0 {
-                    Branch::Detachment { f_d0 }
-                } else {
-                    Branch::Unloading { h_u: prev, f_d0 }
-                }
-            }
-            Branch::Unloading { f_d0, .. } if x < 0.0 => Branch::Detachment { f_d0 },
-            Branch::Unloading { h_u, .. } if x >= h_u.re() => Branch::Loading,
-            b => b,
-        };
+        let in_range = hi.re() > -p.a_f0.re();
+        branch = next_branch(p, model, branch, hi, prev);
         out.push(if in_range {
             normal_force(p, &branch, hi)
         } else {
             T::zero()
         });
         prev = hi;
+    }
+}
+
+/// The branch at overlap `h` [m] of a path that was on `branch` at the previous overlap `prev`
+/// (docs/model.md §9.1: approach until the first contact, loading at the running maximum,
+/// unloading below it, detachment after contact ends; leaving the range h ≤ −a_F0 ends the
+/// cycle). The decisions are taken on the real parts, so every scalar type takes the same
+/// branch at the same point.
+pub(crate) fn next_branch<T: Real>(
+    p: &Params<T>,
+    model: NormalModel,
+    branch: Branch<T>,
+    h: T,
+    prev: T,
+) -> Branch<T> {
+    let (x, in_range) = (h.re(), h.re() > -p.a_f0.re());
+    match branch {
+        Branch::Approach | Branch::Detachment { .. } if !in_range => Branch::Approach,
+        Branch::Approach | Branch::Detachment { .. } if x >= 0.0 => Branch::Loading,
+        Branch::Loading if x < prev.re() => {
+            // The previous point was the maximum overlap of this cycle.
+            let f_d0 = match model {
+                NormalModel::AD => dissipation_amplitude(p.w, p.a_f0, prev),
+                NormalModel::AnD => T::zero(),
+            };
+            if x < 0.0 {
+                Branch::Detachment { f_d0 }
+            } else {
+                Branch::Unloading { h_u: prev, f_d0 }
+            }
+        }
+        Branch::Unloading { f_d0, .. } if x < 0.0 => Branch::Detachment { f_d0 },
+        Branch::Unloading { h_u, .. } if x >= h_u.re() => Branch::Loading,
+        b => b,
     }
 }
 

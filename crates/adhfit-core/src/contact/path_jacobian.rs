@@ -1,13 +1,15 @@
 //! The quasi-static path force of docs/model.md §9 with its partial derivatives in closed form:
 //! f64 only (no dual numbers, no feature), for the Jacobian of a force-curve fit. The branch
-//! walk is that of [`path_force_into`](super::path::path_force_into), point for point, so the
-//! force and the branch of every point are those of the generic path; each branch law is
-//! differentiated by hand (eqs. 1, 3, 4, 7, 8, 9), including the dependence of the unloading
-//! and detachment branches on the turning point h_U and on F_d0 = 2W/(a_F0 + h_U).
+//! of every point is the generic path's (`path::next_branch`, which
+//! [`path_force_into`](super::path::path_force_into) walks) and its force the generic law's
+//! ([`normal_force`]); only the derivatives are written here, by hand for each branch law
+//! (eqs. 1, 3, 4, 7, 8, 9), including the dependence of the unloading and detachment branches
+//! on the turning point h_U and on F_d0 = 2W/(a_F0 + h_U).
 
 use crate::contact::model::NormalModel;
-use crate::contact::normal::dissipation_amplitude;
+use crate::contact::normal::{dissipation_amplitude, normal_force, Branch};
 use crate::contact::params::Params;
+use crate::contact::path::next_branch;
 
 /// The force along a path and its partial derivatives, one flat array per quantity (index i
 /// is the path's point i). The derivatives are those of the parameter fields the normal law
@@ -117,29 +119,20 @@ impl Amplitude {
     }
 }
 
-/// The branch of a point with its history (as [`Branch`](super::normal::Branch), with the
-/// derivatives of F_d0).
-#[derive(Clone, Copy, Debug)]
-enum State {
-    Approach,
-    Loading,
-    Unloading { h_u: f64, amp: Amplitude },
-    Detachment { amp: Amplitude },
-}
-
-/// F_N and its derivatives `[F, ∂a_F0, ∂F_L, ∂W, ∂E*, ∂s, ∂a_F0 at a fixed edge]` at overlap `h` [m] in range on
-/// branch `s`; `sr` = sqrt(R_eff).
+/// The derivatives `[∂a_F0, ∂F_L, ∂W, ∂E*, ∂s, ∂a_F0 at a fixed edge]` of F_N at overlap `h`
+/// [m] in range on branch `b`, whose cycle's hysteresis amplitude and its derivatives are `amp`;
+/// `sr` = sqrt(R_eff).
 #[inline]
-fn gradient_at(p: &Params<f64>, sr: f64, s: &State, h: f64) -> [f64; 7] {
-    match *s {
-        State::Approach => attraction_gradient(p.f_l, p.a_f0, h, &Amplitude::default()),
-        State::Detachment { amp } => attraction_gradient(p.f_l, p.a_f0, h, &amp),
-        State::Loading => {
-            let (f_h, d_e, d_h) = hertz_gradient(p.e_star, sr, h);
-            [f_h - p.f_l, 0.0, -1.0, 0.0, d_e, d_h, -d_h]
+fn gradient_at(p: &Params<f64>, sr: f64, b: &Branch<f64>, amp: &Amplitude, h: f64) -> [f64; 6] {
+    match *b {
+        Branch::Approach => attraction_gradient(p.f_l, p.a_f0, h, &Amplitude::default()),
+        Branch::Detachment { .. } => attraction_gradient(p.f_l, p.a_f0, h, amp),
+        Branch::Loading => {
+            let (d_e, d_h) = hertz_gradient(p.e_star, sr, h);
+            [0.0, -1.0, 0.0, d_e, d_h, -d_h]
         }
-        State::Unloading { h_u, amp } => {
-            let (f_h, d_e, d_h) = hertz_gradient(p.e_star, sr, h);
+        Branch::Unloading { h_u, .. } => {
+            let (d_e, d_h) = hertz_gradient(p.e_star, sr, h);
             // Eq. 8: F_d = F_d0 q, q = (h_U − h)/h_U; under a shift both h and h_U move,
             // ∂q/∂s = (h − h_U)/h_U² (h_U ≤ 0 cannot unload; there F_d = F_d0, as eq. 8's code).
             let (q, dq) = if h_u <= 0.0 {
@@ -147,13 +140,7 @@ fn gradient_at(p: &Params<f64>, sr: f64, s: &State, h: f64) -> [f64; 7] {
             } else {
                 ((h_u - h) / h_u, (h - h_u) / (h_u * h_u))
             };
-            let f_d = if h_u <= 0.0 {
-                amp.f_d0
-            } else {
-                amp.f_d0 * (h_u - h) / h_u
-            };
             [
-                f_h - p.f_l - f_d,
                 -amp.d_a * q,
                 -1.0,
                 -amp.d_w * q,
@@ -166,31 +153,29 @@ fn gradient_at(p: &Params<f64>, sr: f64, s: &State, h: f64) -> [f64; 7] {
     }
 }
 
-/// Hertz F_H = (4/3) E* sqrt(R) h^{3/2} (eq. 4, the expression of
-/// [`hertz`](super::normal::hertz)) with ∂F_H/∂E* = F_H/E* and dF_H/dh = 2 E* sqrt(R h); all 0
+/// The derivatives of Hertz F_H = (4/3) E* sqrt(R) h^{3/2} (eq. 4,
+/// [`hertz`](super::normal::hertz)): ∂F_H/∂E* = F_H/E* and dF_H/dh = 2 E* sqrt(R h); both 0
 /// for h ≤ 0.
 #[inline]
-fn hertz_gradient(e_star: f64, sr: f64, h: f64) -> (f64, f64, f64) {
+fn hertz_gradient(e_star: f64, sr: f64, h: f64) -> (f64, f64) {
     if h <= 0.0 {
-        return (0.0, 0.0, 0.0);
+        return (0.0, 0.0);
     }
     let sh = h.sqrt();
-    let f_h = e_star * sr * h * sh * (4.0 / 3.0);
-    (f_h, sr * h * sh * (4.0 / 3.0), 2.0 * e_star * sr * sh)
+    (sr * h * sh * (4.0 / 3.0), 2.0 * e_star * sr * sh)
 }
 
-/// The attraction −F a_F0²/(a_F0 − h)² with F = F_L + F_d0 (eq. 1 with F_d0 = 0, eq. 9) and its
-/// derivatives: ∂/∂F = −a²/d², ∂/∂a_F0 = 2 F a h/d³ (d = a_F0 − h), ∂/∂h = −2 F a²/d³, plus
+/// The derivatives of the attraction −F a_F0²/(a_F0 − h)² with F = F_L + F_d0 (eq. 1 with
+/// F_d0 = 0, eq. 9): ∂/∂F = −a²/d², ∂/∂a_F0 = 2 F a h/d³ (d = a_F0 − h), ∂/∂h = −2 F a²/d³, plus
 /// those of F_d0 through ∂/∂F.
 #[inline]
-fn attraction_gradient(f_l: f64, a: f64, h: f64, amp: &Amplitude) -> [f64; 7] {
+fn attraction_gradient(f_l: f64, a: f64, h: f64, amp: &Amplitude) -> [f64; 6] {
     let f = f_l + amp.f_d0;
     let d = a - h;
     let g = a * a / (d * d);
     let d_f = -g;
     let g3 = 2.0 * f / d;
     [
-        -f * a * a / (d * d),
         g3 * g * h / a + d_f * amp.d_a,
         d_f,
         d_f * amp.d_w,
@@ -216,31 +201,21 @@ pub fn path_force_gradient_into(
     let h = h.into_iter();
     out.reserve(h.size_hint().0);
     let sr = p.r_eff.sqrt();
-    let mut state = State::Approach;
+    let (mut branch, mut amp) = (Branch::Approach, Amplitude::default());
     let mut prev = 0.0;
     for x in h {
-        let in_range = x > -p.a_f0;
-        state = match state {
-            State::Approach | State::Detachment { .. } if !in_range => State::Approach,
-            State::Approach | State::Detachment { .. } if x >= 0.0 => State::Loading,
-            State::Loading if x < prev => {
-                // The previous point was the maximum overlap of this cycle (eq. 7).
-                let amp = Amplitude::at(model, p, prev);
-                if x < 0.0 {
-                    State::Detachment { amp }
-                } else {
-                    State::Unloading { h_u: prev, amp }
-                }
-            }
-            State::Unloading { amp, .. } if x < 0.0 => State::Detachment { amp },
-            State::Unloading { h_u, .. } if x >= h_u => State::Loading,
-            s => s,
-        };
-        out.push(if in_range {
-            gradient_at(p, sr, &state, x)
+        let next = next_branch(p, model, branch, x, prev);
+        if matches!(branch, Branch::Loading) && !matches!(next, Branch::Loading) {
+            // The previous point was the maximum overlap of this cycle (eq. 7).
+            amp = Amplitude::at(model, p, prev);
+        }
+        branch = next;
+        if x > -p.a_f0 {
+            let [a, f_l, w, e, shift, edge] = gradient_at(p, sr, &branch, &amp, x);
+            out.push([normal_force(p, &branch, x), a, f_l, w, e, shift, edge]);
         } else {
-            [0.0; 7]
-        });
+            out.push([0.0; 7]);
+        }
         prev = x;
     }
 }
