@@ -48,7 +48,7 @@ def test_python_runs_during_a_fit():
     ticks = 0
 
     def work():
-        for _ in range(5):
+        for _ in range(50):
             one_fit(curve)
         done.set()
 
@@ -58,5 +58,6 @@ def test_python_runs_during_a_fit():
         ticks += 1
         time.sleep(0.001)
     t.join()
-    # Five fits take tens of milliseconds; a held GIL would let the loop run only between them.
+    # Fifty fits take over a hundred milliseconds (a Hertz fit of this curve takes a few ms since
+    # issue 26); a held GIL would let the loop run only between them.
     assert ticks > 10
