@@ -81,5 +81,7 @@ def check_probe(
     poisson: Optional[float] = None,
     probe_modulus: Optional[float] = None,
     probe_poisson: Optional[float] = None,
+    tip: Optional[str] = None,
+    half_angle: Optional[float] = None,
 ) -> None: ...
 def check_scenario(path: _Path) -> str: ...

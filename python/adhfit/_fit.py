@@ -107,6 +107,8 @@ def _settings(
         "poisson": None,
         "probe_modulus": None,
         "probe_poisson": None,
+        "tip": None,
+        "half_angle": None,
     }
     if probe is not None:
         s.update(probe._settings())

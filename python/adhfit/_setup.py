@@ -22,7 +22,7 @@ class Probe:
     Parameters
     ----------
     radius : float, optional
-        Probe radius R [m] (paraboloid or sphere), ``--radius``.
+        Probe radius R [m] (paraboloid, sphere or cylinder), ``--radius``.
     poisson : float, optional
         Poisson ratio ν of the sample in (−1, 0.5] (default 0.5), ``--poisson``.
     probe_modulus : float, optional
@@ -32,6 +32,12 @@ class Probe:
         Poisson ratio of an elastic probe, ``--probe-poisson``.
     file : str or os.PathLike, optional
         A probe–sample TOML file (``--probe``); the values above override it.
+    tip : str, optional
+        Tip shape, ``--tip``: ``"paraboloid"`` (default; Hertz and the adhesion models),
+        ``"sphere"`` (exact Sneddon), ``"cone"``, ``"pyramid3"``, ``"pyramid4"`` (Bilodeau) or
+        ``"cylinder"`` (flat punch); the shapes other than the paraboloid fit elastically.
+    half_angle : float, optional
+        A cone's half-opening angle or a pyramid's face angle [degrees], ``--half-angle``.
 
     Raises
     ------
@@ -45,16 +51,24 @@ class Probe:
     probe_modulus: Optional[float] = None
     probe_poisson: Optional[float] = None
     file: Optional[str] = None
+    tip: Optional[str] = None
+    half_angle: Optional[float] = None
 
     def __post_init__(self) -> None:
         if self.file is not None:
             object.__setattr__(self, "file", os.fspath(self.file))
         _adhfit.check_probe(
-            self.file, self.radius, self.poisson, self.probe_modulus, self.probe_poisson
+            self.file,
+            self.radius,
+            self.poisson,
+            self.probe_modulus,
+            self.probe_poisson,
+            self.tip,
+            self.half_angle,
         )
 
     @classmethod
-    def load(cls, path: PathLike, **overrides: Optional[float]) -> "Probe":
+    def load(cls, path: PathLike, **overrides: Union[None, float, str]) -> "Probe":
         """The description of the probe–sample file ``path`` ([probe], [sample], [adhesion]
         tables, units in the keys), with keyword overrides as the flags give them."""
         return cls(file=os.fspath(path), **overrides)
@@ -66,6 +80,8 @@ class Probe:
             "poisson": self.poisson,
             "probe_modulus": self.probe_modulus,
             "probe_poisson": self.probe_poisson,
+            "tip": self.tip,
+            "half_angle": self.half_angle,
         }
 
 

@@ -20,7 +20,13 @@ use crate::errors::{setting, OrPy};
 pub struct Settings {
     scenario: Option<PathBuf>,
     probe_file: Option<PathBuf>,
+    /// `--tip` (`tip=` of `Probe`).
+    #[pyo3(default)]
+    tip: Option<String>,
     radius: Option<f64>,
+    /// `--half-angle` [degrees] (`half_angle=` of `Probe`).
+    #[pyo3(default)]
+    half_angle: Option<f64>,
     poisson: Option<f64>,
     probe_modulus: Option<f64>,
     probe_poisson: Option<f64>,
@@ -101,7 +107,9 @@ impl Settings {
             scenario: self.scenario.clone(),
             probe: ProbeSettings {
                 file: self.probe_file.clone(),
+                tip: self.tip.clone(),
                 radius_m: self.radius,
+                half_angle_deg: self.half_angle,
                 sample_poisson: self.poisson,
                 probe_modulus_pa: self.probe_modulus,
                 probe_poisson: self.probe_poisson,

@@ -162,17 +162,21 @@ pub fn synth(
 
 /// Checks a probe–sample description (file and overrides) as the fit reads it.
 #[pyfunction]
-#[pyo3(signature = (file=None, radius=None, poisson=None, probe_modulus=None, probe_poisson=None))]
+#[pyo3(signature = (file=None, radius=None, poisson=None, probe_modulus=None, probe_poisson=None, tip=None, half_angle=None))]
 pub fn check_probe(
     file: Option<PathBuf>,
     radius: Option<f64>,
     poisson: Option<f64>,
     probe_modulus: Option<f64>,
     probe_poisson: Option<f64>,
+    tip: Option<String>,
+    half_angle: Option<f64>,
 ) -> PyResult<()> {
     let s = ProbeSettings {
         file,
+        tip,
         radius_m: radius,
+        half_angle_deg: half_angle,
         sample_poisson: poisson,
         probe_modulus_pa: probe_modulus,
         probe_poisson,

@@ -33,10 +33,19 @@ pub(crate) struct FitArgs {
     /// curves, instead of a scenario; the flags below override it.
     #[arg(long, value_name = "FILE")]
     pub probe: Option<PathBuf>,
-    /// Probe radius R [m] (paraboloid or sphere; e.g. 5e-6 for 5 µm); with no probe modulus
-    /// the probe is rigid.
+    /// Tip shape: paraboloid (default: Hertz, and the adhesion models), sphere (exact
+    /// Sneddon), cone, pyramid3, pyramid4 (Bilodeau) or cylinder (flat punch); shapes other
+    /// than the paraboloid fit the elastic law of their shape (--model hertz).
+    #[arg(long, value_name = "SHAPE")]
+    pub tip: Option<String>,
+    /// Probe radius R [m] (paraboloid, sphere or cylinder; e.g. 5e-6 for 5 µm); with no
+    /// probe modulus the probe is rigid.
     #[arg(long, value_name = "R_M", allow_hyphen_values = true, value_parser = metres)]
     pub radius: Option<f64>,
+    /// A cone's half-opening angle, or a pyramid's face angle (between a face and the axis, as
+    /// Bilodeau 1992 and nanite define it) [degrees].
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub half_angle: Option<f64>,
     /// Poisson ratio ν of the sample, in (−1, 0.5] (default 0.5).
     #[arg(long, value_name = "NU", allow_hyphen_values = true)]
     pub poisson: Option<f64>,

@@ -98,7 +98,9 @@ pub(crate) fn plan(a: &FitArgs) -> Result<FitPlan> {
         scenario: a.scenario.clone(),
         probe: ProbeSettings {
             file: a.probe.clone(),
+            tip: a.tip.clone(),
             radius_m: a.radius,
+            half_angle_deg: a.half_angle,
             sample_poisson: a.poisson,
             probe_modulus_pa: a.probe_modulus,
             probe_poisson: a.probe_poisson,

@@ -50,6 +50,7 @@ pub(crate) fn curve(
             retract_offset: true,
             range: Default::default(),
             contact: Default::default(),
+            tip: None,
         }),
     }
 }

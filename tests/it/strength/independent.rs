@@ -168,6 +168,7 @@ pub(super) fn experiment(c: ForceCurve, sigma: Option<f64>, slope: bool) -> Expe
             retract_offset: slope,
             range: Default::default(),
             contact: Default::default(),
+            tip: None,
         }),
     }
 }

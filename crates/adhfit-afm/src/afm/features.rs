@@ -112,20 +112,49 @@ fn too_deep(curve: &ForceCurve, r_eff: f64, h_u: f64) -> String {
     )
 }
 
-/// [`check_indentation`] for a curve whose file states its units: the indentation may reach R
-/// (a measurement beyond the paraboloid's validity, which the fit's judgement reports), but
-/// not by a factor 1000ⁿ, which is a wrong unit in the header (the reason names the unit that
-/// would bring the values below R/10).
+/// [`check_indentation`] for a curve whose file states its units: the indentation may reach
+/// R and go well past it (a sharp tip described by a small radius, beyond the paraboloid's
+/// validity, which the fit's judgement reports), but not to [`UNIT_SLIP_RADII`] radii or
+/// [`AFM_TRAVEL_M`], where a factor 1000ⁿ, a wrong unit in the header, is the likelier cause
+/// (the reason names the measured indentation and the unit that would bring it below R/10, or
+/// below a tenth of the travel where R is larger or unbounded: `r_eff` = ∞ for a tip law
+/// without a radius).
 pub fn check_unit_slip(
     curve: &ForceCurve,
     r_eff: f64,
     reference: Option<(f64, f64)>,
 ) -> Result<(), String> {
     let (h_u, _) = indentation_and_force(curve, reference);
-    match h_u >= r_eff && thousands(h_u, 0.1 * r_eff).is_some() {
-        true => Err(too_deep(curve, r_eff, h_u)),
+    let limit = 0.1 * r_eff.min(AFM_TRAVEL_M);
+    let slipped = h_u >= UNIT_SLIP_RADII * r_eff || h_u >= AFM_TRAVEL_M;
+    match slipped && thousands(h_u, limit).is_some() {
+        true => Err(unit_slip(curve, r_eff, h_u, limit)),
         false => Ok(()),
     }
+}
+
+/// An indentation of this many probe radii is taken for a unit slip (a real one rarely reaches
+/// a few R even with a sharp tip described by its apex radius; a factor 1000 more is a unit).
+const UNIT_SLIP_RADII: f64 = 100.0;
+
+/// An indentation beyond this [m] is taken for a unit slip whatever the tip: no AFM's z travel
+/// reaches it.
+const AFM_TRAVEL_M: f64 = 1e-4;
+
+/// The reason of an indentation `h_u` [m] that looks like a unit slip, with the limit [m]
+/// the suggested unit brings it below.
+fn unit_slip(curve: &ForceCurve, r_eff: f64, h_u: f64, limit: f64) -> String {
+    let cols = curve.columns.as_ref();
+    let against = match r_eff.is_finite() && h_u >= UNIT_SLIP_RADII * r_eff {
+        true => format!("{UNIT_SLIP_RADII} times the probe radius R = {r_eff:.3e} m"),
+        false => format!("{AFM_TRAVEL_M:.0e} m, beyond any AFM's z travel"),
+    };
+    format!(
+        "{}: the indentation past the estimated contact point reaches {h_u:.3e} m, at least \
+         {against}: a wrong unit in the header is likelier than such a measurement{}",
+        column_named(cols.map(|c| c.distance.as_str()), "the distances"),
+        suggest(cols.map(|c| &c.distance), "m", thousands(h_u, limit))
+    )
 }
 
 /// The distance span at least 1 pm, the force span at least 1 fN, and the largest force above

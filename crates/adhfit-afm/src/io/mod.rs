@@ -41,8 +41,9 @@ pub use out::csv_out::write_csv;
 pub use out::trace::TraceWriter;
 pub use records::lateral::read_lateral;
 pub use records::lateral_file::{LateralFile, LateralReadOptions, LateralSign};
-pub use settings::probe::{ProbeFile, ProbeSample, ProbeSettings};
+pub use settings::probe::{ProbeFile, ProbeSample, ProbeSettings, SHARP_TIP_RADIUS};
 pub use settings::scenario::Scenario;
+pub use settings::tip::SHAPES as TIP_SHAPES;
 
 // The face: what users outside this module need.
 pub use curves::folder::{curve_files, CurveFiles, Skipped};

@@ -150,6 +150,20 @@ impl Tip {
         }
     }
 
+    /// The deepest indentation [m] at which the law holds: R for the paraboloid (the
+    /// small-indentation limit of a sphere, which needs δ ≪ R); unbounded for the exact
+    /// sphere, the cylinder, the cone and the pyramids.
+    pub fn validity_depth(&self) -> f64 {
+        match *self {
+            Tip::Paraboloid { radius_m } => radius_m,
+            Tip::Sphere { .. }
+            | Tip::Cylinder { .. }
+            | Tip::Cone { .. }
+            | Tip::Pyramid3 { .. }
+            | Tip::Pyramid4 { .. } => f64::INFINITY,
+        }
+    }
+
     /// The contact radius a [m] at indentation `delta` [m] (0 for δ ≤ 0): √(Rδ) for the
     /// paraboloid, the root of δ = R x artanh x times R for the sphere, the punch radius for
     /// the cylinder, and half the stiffness per modulus for cones and pyramids (for a

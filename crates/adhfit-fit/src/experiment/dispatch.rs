@@ -79,6 +79,7 @@ impl Experiment {
                 retract_offset: false,
                 range: FitRange::default(),
                 contact: Default::default(),
+                tip: None,
             }),
         }
     }

@@ -18,7 +18,8 @@ use adhfit_afm::afm::{
     ForceCurve, NoiseEstimate, NoiseMethod,
 };
 use adhfit_core::contact::{
-    path_force_gradient_into, path_force_into, NormalModel, Params, PathGradient,
+    path_force_gradient_into, path_force_into, NormalModel, Params, PathGradient, PointGradient,
+    Tip,
 };
 use adhfit_core::error::Result;
 use adhfit_core::real::{c, Real};
@@ -42,6 +43,11 @@ pub struct CurveTarget {
     /// How the contact point is estimated and started, and what the range is measured from
     /// (default: the deviation estimate, the range chosen once from it).
     pub contact: ContactSettings,
+    /// The tip's law where it is not the paraboloid of the scene's R_eff (the contact model
+    /// of docs/model.md §4, with its adhesion): a sphere, cone, pyramid or cylinder whose
+    /// elastic force E* φ(h) ([`Tip::force_per_modulus`]) is the model; `None`: the
+    /// paraboloid.
+    pub tip: Option<Tip>,
 }
 
 /// A nuisance parameter of a force curve.
@@ -76,6 +82,11 @@ impl CurveTarget {
             .unwrap_or_else(|| baseline_noise(&self.curve).sigma)
     }
 
+    /// The tip's law: [`CurveTarget::tip`], else the paraboloid of radius `r_eff` [m].
+    pub fn law(&self, r_eff: f64) -> Tip {
+        self.tip.unwrap_or(Tip::Paraboloid { radius_m: r_eff })
+    }
+
     /// Settles the contact-point method against the probe radius R (of `base`): with the
     /// default method (none chosen, no start value), where its estimate leaves an impossible
     /// fitting range (the indentation past it reaches R, or the range keeps too few points),
@@ -94,7 +105,7 @@ impl CurveTarget {
             };
             let r = contact::reference(&self.curve, &settings, noise);
             let at = Some((r.contact_m, r.baseline_at(r.contact_m)));
-            check_indentation(&self.curve, base.r_eff, at).is_ok()
+            check_indentation(&self.curve, self.law(base.r_eff).validity_depth(), at).is_ok()
                 && (self.range.is_all()
                     || contact::select_from(&self.curve, &self.range, name, &r, "estimated")
                         .is_ok())
@@ -204,7 +215,10 @@ impl CurveTarget {
             }
         }
         let h = &self.curve.h[..n.min(self.curve.h.len())];
-        path_force_gradient_into(p, model, h.iter().map(|&x| x - off), out);
+        match self.tip {
+            None => path_force_gradient_into(p, model, h.iter().map(|&x| x - off), out),
+            Some(tip) => tip_gradient_into(&tip, p.e_star, h.iter().map(|&x| x - off), out),
+        }
         let n_app = self.curve.retract_start.min(h.len());
         let (app, rtr) = out.points.split_at_mut(n_app);
         let (h_app, h_rtr) = h.split_at(n_app);
@@ -268,11 +282,17 @@ impl Measurement for CurveTarget {
     fn plausible(&self, base: &Params<f64>) -> std::result::Result<(), String> {
         let r = self.reference(self.noise());
         let reference = Some((r.contact_m, r.baseline_at(r.contact_m)));
+        // A cone's or pyramid's law has no radius: only the absolute bounds apply.
+        let law = self.law(base.r_eff);
+        let radius = match law {
+            Tip::Cone { .. } | Tip::Pyramid3 { .. } | Tip::Pyramid4 { .. } => f64::INFINITY,
+            Tip::Paraboloid { .. } | Tip::Sphere { .. } | Tip::Cylinder { .. } => base.r_eff,
+        };
         match self.curve.columns {
-            None => check_indentation(&self.curve, base.r_eff, reference)?,
-            Some(_) => check_unit_slip(&self.curve, base.r_eff, reference)?,
+            None => check_indentation(&self.curve, law.validity_depth(), reference)?,
+            Some(_) => check_unit_slip(&self.curve, radius, reference)?,
         }
-        check_scales(&self.curve, base.r_eff, base.e_star, reference)
+        check_scales(&self.curve, radius, base.e_star, reference)
     }
 
     fn values(&self, w: f64) -> Values {
@@ -376,7 +396,10 @@ impl Measurement for CurveTarget {
         }
         let start = out.len();
         let h = self.curve.h.iter().take(n).map(|&h| c::<T>(h) - off);
-        path_force_into(p, ctx.scene.model.normal, h, out);
+        match self.tip {
+            None => path_force_into(p, ctx.scene.model.normal, h, out),
+            Some(tip) => out.extend(h.map(|d| p.e_star * tip.force_per_modulus(d))),
+        }
         let n_app = self.curve.retract_start;
         for (i, (v, &hd)) in out[start..].iter_mut().zip(&self.curve.h).enumerate() {
             *v += f0;
@@ -486,9 +509,12 @@ impl Measurement for CurveTarget {
             (Some(v), _) | (None, Some(v)) => Some(v),
             (None, None) => None,
         };
-        // Loading: F_U + F_L = (4/3) E* sqrt(R) h_U^{3/2} (eqs. 3–4).
+        // Loading: F_U + F_L = (4/3) E* sqrt(R) h_U^{3/2} (eqs. 3–4), or E* φ(h_U) of the tip.
         let load = f_u + fl;
-        let e_star = (load > 0.0).then(|| 0.75 * load / (r.sqrt() * h_u * h_u.sqrt()));
+        let e_star = (load > 0.0).then(|| match self.tip {
+            None => 0.75 * load / (r.sqrt() * h_u * h_u.sqrt()),
+            Some(tip) => load / tip.force_per_modulus(h_u),
+        });
         // Pull-off: F_A = F_L + 2W/(a_F0 + h_U) (eq. 7).
         let w = (ft.f_a > fl).then(|| {
             let a_now = ft.a_f0.unwrap_or(base.a_f0);
@@ -592,4 +618,22 @@ impl Measurement for CurveTarget {
             },
         })
     }
+}
+
+/// The elastic force E* φ(h) of a tip law at each overlap `h` [m] with its partial
+/// derivatives ([`PointGradient`]): by E*, φ(h) [m²]; by a common shift of the overlaps, the
+/// stiffness E* φ′(h) [N/m]; none by a_F0, F_L or W, which the law does not read (the range
+/// edge e = c − a_F0 moves the overlaps with a_F0: `d_a_f0_edge` = −E* φ′).
+fn tip_gradient_into(tip: &Tip, e_star: f64, h: impl Iterator<Item = f64>, out: &mut PathGradient) {
+    out.points.clear();
+    out.points.extend(h.map(|d| {
+        let k = e_star * tip.stiffness_per_modulus(d);
+        PointGradient {
+            force: e_star * tip.force_per_modulus(d),
+            d_e_star: tip.force_per_modulus(d),
+            d_shift: k,
+            d_a_f0_edge: -k,
+            ..PointGradient::default()
+        }
+    }));
 }

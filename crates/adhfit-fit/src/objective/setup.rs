@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::model::FitModel;
 use crate::quantity::{Free, ParameterSet, Quantity};
 use adhfit_afm::io::{HysteresisValue, ProbeSample, Scenario};
-use adhfit_core::contact::Params;
+use adhfit_core::contact::{Params, Tip};
 use adhfit_core::error::{Error, Result};
 use adhfit_core::impact::{Geometry, Method, Options, Scene, DEFAULT_TOLERANCE};
 
@@ -60,6 +60,15 @@ pub(crate) fn in_scenario(path: &Path) -> impl Fn(Error) -> Error + '_ {
 }
 
 impl Setup {
+    /// The tip law of a probe description where it is not the paraboloid
+    /// ([`ProbeSample::tip_law`]); a scenario's bodies are spheres of the contact model.
+    pub fn tip_law(&self) -> Option<Tip> {
+        match self {
+            Setup::Probe(p) => p.tip_law(),
+            Setup::Scenario { .. } => None,
+        }
+    }
+
     /// The parameter set, scene and options for `model` with `free` free. `hertz` holds
     /// F_L = W = 0 (eq. 4 alone, docs/model.md §4) whatever the scenario or description says.
     pub fn parts(&self, model: FitModel, free: &[Free]) -> Result<Parts> {

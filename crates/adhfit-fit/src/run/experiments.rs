@@ -157,6 +157,7 @@ fn curve_experiment(
             retract_offset: c.retract_offset,
             range,
             contact: entry_contact(c),
+            tip: None,
         }),
     })
 }

@@ -4,3 +4,4 @@
 pub(super) mod experiment;
 pub(super) mod probe;
 pub(super) mod scenario;
+pub(super) mod tip;

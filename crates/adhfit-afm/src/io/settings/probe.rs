@@ -6,7 +6,9 @@
 //!
 //! ```toml
 //! [probe]
-//! radius_m = 5e-6          # paraboloid/sphere radius R
+//! shape = "paraboloid"     # default; sphere, cone, pyramid3, pyramid4, cylinder (`tip`)
+//! radius_m = 5e-6          # paraboloid, sphere or cylinder radius R
+//! # half_angle_deg = 17.5  # a cone's half-opening angle, a pyramid's face angle
 //! rigid = true             # or youngs_modulus_pa + poisson_ratio
 //! [sample]
 //! youngs_modulus_pa = 3e3  # starting value when E or E_star is free
@@ -17,15 +19,17 @@
 //! hysteresis_factor = 1.0  # or hysteresis_energy_j
 //! ```
 //!
-//! The same description comes from command-line flags ([`ProbeSettings`]: `--radius`,
-//! `--poisson`, `--probe-modulus`, `--probe-poisson`), which override the file's values.
+//! The same description comes from command-line flags ([`ProbeSettings`]: `--tip`,
+//! `--radius`, `--half-angle`, `--poisson`, `--probe-modulus`, `--probe-poisson`), which
+//! override the file's values.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use crate::io::settings::scenario::{poisson, read_toml};
-use adhfit_core::contact::{compliance, effective_modulus_with, non_negative, positive};
+use crate::io::settings::tip::{tip_of, TipNames};
+use adhfit_core::contact::{compliance, effective_modulus_with, non_negative, positive, Tip};
 use adhfit_core::error::{Error, Result};
 
 /// A probe–sample file as written.
@@ -47,8 +51,13 @@ pub struct ProbeFile {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeSection {
-    /// Radius R [m] of the paraboloid or sphere.
+    /// The tip's shape: `paraboloid` (the default), `sphere`, `cone`, `pyramid3`, `pyramid4`
+    /// or `cylinder` (`adhfit_core::contact::Tip`).
+    pub shape: Option<String>,
+    /// Radius R [m] of the paraboloid, sphere or cylinder.
     pub radius_m: Option<f64>,
+    /// The half-opening angle of a cone, the face angle of a pyramid [degrees].
+    pub half_angle_deg: Option<f64>,
     /// A rigid probe (its compliance is neglected); the default without a modulus.
     pub rigid: Option<bool>,
     /// Young's modulus E_p [Pa] of an elastic probe (with `poisson_ratio`).
@@ -107,7 +116,10 @@ pub enum HysteresisValue {
 /// A validated probe–sample description: what a force-curve fit needs, and nothing else.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProbeSample {
-    /// Probe radius R [m] (R_eff of a sphere or paraboloid on a plane).
+    /// The tip's shape and size.
+    pub tip: Tip,
+    /// Probe radius R [m]: R_eff of a paraboloid or sphere on a plane, a cylinder's radius;
+    /// [`SHARP_TIP_RADIUS`] for a cone or pyramid, whose force law has no radius.
     pub radius_m: f64,
     /// The probe's material.
     pub probe: ProbeMaterial,
@@ -125,6 +137,10 @@ pub struct ProbeSample {
     pub source: String,
 }
 
+/// The scene's R [m] of a cone or pyramid: their laws read no radius, and the checks that
+/// measure an indentation against R read the tip ([`ProbeSample::validity_depth`]).
+pub const SHARP_TIP_RADIUS: f64 = 1.0;
+
 /// The default sample Poisson ratio: 0.5, incompressible (cells, gels, most soft samples).
 pub(super) const DEFAULT_SAMPLE_POISSON: f64 = 0.5;
 
@@ -134,8 +150,12 @@ pub(super) const DEFAULT_SAMPLE_POISSON: f64 = 0.5;
 pub struct ProbeSettings {
     /// Probe–sample file (`--probe`).
     pub file: Option<PathBuf>,
+    /// The tip's shape (`--tip`).
+    pub tip: Option<String>,
     /// Probe radius R [m] (`--radius`).
     pub radius_m: Option<f64>,
+    /// A cone's half-opening angle or a pyramid's face angle [degrees] (`--half-angle`).
+    pub half_angle_deg: Option<f64>,
     /// Sample Poisson ratio ν [-] (`--poisson`).
     pub sample_poisson: Option<f64>,
     /// Probe Young's modulus E_p [Pa] (`--probe-modulus`); without it the probe is rigid.
@@ -159,9 +179,17 @@ impl ProbeSettings {
         };
         // A field is named by the flag when a flag gave it, else by the file's key.
         let mut names = Names::default();
+        if let Some(t) = &self.tip {
+            f.probe.shape = Some(t.clone());
+            names.tip.shape = "--tip";
+        }
         if let Some(r) = self.radius_m {
             f.probe.radius_m = Some(r);
-            names.radius = "--radius";
+            names.tip.radius = "--radius";
+        }
+        if let Some(a) = self.half_angle_deg {
+            f.probe.half_angle_deg = Some(a);
+            names.tip.angle = "--half-angle";
         }
         if let Some(n) = self.sample_poisson {
             f.sample.poisson_ratio = Some(n);
@@ -199,7 +227,7 @@ impl ProbeSettings {
 
 /// How each value is named in errors: the file's key, or the flag that gave it.
 struct Names {
-    radius: &'static str,
+    tip: TipNames,
     sample_poisson: &'static str,
     probe_modulus: &'static str,
     probe_poisson: &'static str,
@@ -208,7 +236,11 @@ struct Names {
 impl Default for Names {
     fn default() -> Self {
         Names {
-            radius: "probe.radius_m",
+            tip: TipNames {
+                shape: "probe.shape",
+                radius: "probe.radius_m",
+                angle: "probe.half_angle_deg",
+            },
             sample_poisson: "sample.poisson_ratio",
             probe_modulus: "probe.youngs_modulus_pa",
             probe_poisson: "probe.poisson_ratio",
@@ -228,13 +260,8 @@ impl ProbeFile {
 
     fn validate(&self, n: &Names, source: &str) -> Result<ProbeSample> {
         let p = &self.probe;
-        let radius_m = p.radius_m.ok_or_else(|| {
-            Error::param(
-                n.radius,
-                "missing: give the probe radius [m] (--radius or probe.radius_m)",
-            )
-        })?;
-        positive(n.radius, radius_m)?;
+        let tip = tip_of(p.shape.as_deref(), p.radius_m, p.half_angle_deg, &n.tip)?;
+        let radius_m = p.radius_m.unwrap_or(SHARP_TIP_RADIUS);
         let probe =
             match (p.rigid, p.youngs_modulus_pa, p.poisson_ratio) {
                 (Some(true), Some(_), _) => {
@@ -308,6 +335,7 @@ impl ProbeFile {
             (None, None) => None,
         };
         Ok(ProbeSample {
+            tip,
             radius_m,
             probe,
             sample_modulus_pa: s.youngs_modulus_pa,
@@ -321,6 +349,13 @@ impl ProbeFile {
 }
 
 impl ProbeSample {
+    /// The tip law where it is not the paraboloid of R_eff that the contact model of
+    /// docs/model.md §4 carries (with its adhesion): a sphere, cone, pyramid or cylinder,
+    /// whose elastic force E* φ(δ) replaces the Hertz force.
+    pub fn tip_law(&self) -> Option<Tip> {
+        (!matches!(self.tip, Tip::Paraboloid { .. })).then_some(self.tip)
+    }
+
     /// The probe's compliance term (1 − ν_p²)/E_p [1/Pa] of 1/E* (0 for a rigid probe).
     pub fn probe_compliance(&self) -> f64 {
         match self.probe {
@@ -372,6 +407,7 @@ mod tests {
             sample_poisson: Some(0.5),
             probe_modulus_pa: Some(1e5),
             probe_poisson: Some(0.0),
+            ..Default::default()
         }
         .resolve()
         .unwrap();

@@ -8,6 +8,19 @@ use crate::judge::verdict::{MIN_IN_CONTACT, UNSTABLE_CHANGE};
 use crate::judge::Evidence;
 use crate::objective::Objective;
 
+/// A length [m] in nanometres to three significant digits, whole numbers kept (`147 nm`,
+/// `40 nm`, `5000 nm`, `0.25 nm`).
+fn nanometres(x: f64) -> String {
+    let nm = x * 1e9;
+    let decimals = (2 - nm.abs().max(1e-30).log10().floor() as i32).clamp(0, 9) as usize;
+    let text = format!("{nm:.decimals$}");
+    let text = match text.contains('.') {
+        true => text.trim_end_matches('0').trim_end_matches('.'),
+        false => &text,
+    };
+    format!("{text} nm")
+}
+
 /// Where each curve's fitted contact point lies: inside the data, and with enough fitted points
 /// past it (h_data > contact offset: in contact, for every model).
 pub(super) fn contact(obj: &Objective, report: &Evidence<'_>, w: &mut Findings) {
@@ -29,15 +42,17 @@ pub(super) fn contact(obj: &Objective, report: &Evidence<'_>, w: &mut Findings) 
             );
         }
         let deepest = n.deepest_indentation_m();
-        if deepest >= r_eff {
+        // The paraboloid's law needs h ≪ R; the other tip laws hold at any depth.
+        if deepest >= t.law(r_eff).validity_depth() {
             w.push(
                 Check::DeepIndentation,
                 format!(
-                    "{}: the indentation past the fitted contact point reaches {:.3e} m, at \
-                     least the probe radius R = {r_eff:.3e} m: outside the paraboloid's \
-                     validity (h ≪ R); fit a shallower range (--max-indentation) or check the \
-                     contact point",
-                    e.name, deepest
+                    "{}: indentation {} exceeds R = {}: outside the paraboloid's validity \
+                     (h ≪ R); use the Sneddon sphere (--tip sphere), fit a shallower range \
+                     (--max-indentation) or check the contact point",
+                    e.name,
+                    nanometres(deepest),
+                    nanometres(r_eff)
                 ),
             );
         }
@@ -104,5 +119,19 @@ pub(super) fn contact(obj: &Objective, report: &Evidence<'_>, w: &mut Findings) 
                 ),
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nanometres;
+
+    #[test]
+    fn lengths_read_in_nanometres() {
+        assert_eq!(nanometres(147.3e-9), "147 nm");
+        assert_eq!(nanometres(40e-9), "40 nm");
+        assert_eq!(nanometres(5e-6), "5000 nm");
+        assert_eq!(nanometres(0.25e-9), "0.25 nm");
+        assert_eq!(nanometres(1.2345e-8), "12.3 nm");
     }
 }

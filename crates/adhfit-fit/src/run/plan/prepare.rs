@@ -76,6 +76,18 @@ impl FitPlan {
             .any(|q| matches!(q, Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W));
         let model = self.model_of(file.as_ref(), &setup, adhesion_free)?;
         model.check_free(&quantities)?;
+        if let (Some(tip), false) = (setup.tip_law(), model == FitModel::Hertz) {
+            return Err(Error::setting(
+                "--tip",
+                format!(
+                    "a {} tip fits the elastic law of its shape (--model hertz, the default \
+                     without free adhesion parameters); the adhesion models ({}) are those of \
+                     the paraboloid (--tip paraboloid)",
+                    tip.name(),
+                    model.name()
+                ),
+            ));
+        }
         if quantities.contains(&Quantity::KLat) && !fit_lever {
             return Err(Error::setting(
                 "--free",

@@ -125,6 +125,7 @@ impl Prepared<'_> {
                     retract_offset: o.retract_offset,
                     range: o.range(segments),
                     contact: o.contact(),
+                    tip: None,
                 }),
             });
         }
@@ -135,6 +136,13 @@ impl Prepared<'_> {
                 Setup::Probe(_) => 0.0,
             };
             experiments.extend(f.experiments_with(p, gap, segments)?);
+        }
+        if let Some(tip) = self.setup.tip_law() {
+            for e in &mut experiments {
+                if let Kind::ForceCurve(t) = &mut e.kind {
+                    t.tip = Some(tip);
+                }
+            }
         }
         if let Some(v) = plan.critical_velocity {
             experiments.push(Experiment::critical_velocity(v));

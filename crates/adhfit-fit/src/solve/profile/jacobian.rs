@@ -34,15 +34,23 @@ pub(super) fn hertz_jacobian(obj: &Objective, t: &CurveTarget, u: &[f64]) -> Opt
     let kinds = t.nuisance();
     let (_, weight) = obj.data(0);
     let index = obj.selected(0);
-    // ∂F/∂u_e = −L E* (3/2) κ √δ with κ = (4/3) √R, g(δ) = κ δ √δ.
+    // ∂F/∂u_e = −L E* (3/2) κ √δ with κ = (4/3) √R, g(δ) = κ δ √δ; −L E* φ′(δ) for
+    // another tip law.
     let edge = -scales[0] * p.e_star * 1.5 * hertz(1.0, p.r_eff, 1.0);
     let mut jac = Rows::zeros(index.len(), obj.cols());
     for (row, (&i, &w)) in index.iter().zip(weight).enumerate() {
         let out = jac.row_mut(row);
         let d = t.curve.h[i] - c;
-        if d > 0.0 {
-            out[0] = hertz(1.0, p.r_eff, d) * de * w;
-            out[col] = edge * d.sqrt() * w;
+        match t.tip {
+            _ if d <= 0.0 => {}
+            None => {
+                out[0] = hertz(1.0, p.r_eff, d) * de * w;
+                out[col] = edge * d.sqrt() * w;
+            }
+            Some(law) => {
+                out[0] = law.force_per_modulus(d) * de * w;
+                out[col] = -scales[0] * p.e_star * law.stiffness_per_modulus(d) * w;
+            }
         }
         for j in 1..n {
             out[col + j] = t.linear_derivative(kinds[j], i) * scales[j] * w;
@@ -105,6 +113,7 @@ mod tests {
                     ..Default::default()
                 },
                 contact: Default::default(),
+                tip: None,
             }),
         };
         Objective::new(parts.set, parts.scene, parts.options, vec![e]).unwrap()

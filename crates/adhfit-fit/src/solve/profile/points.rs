@@ -6,7 +6,7 @@
 use crate::experiment::CurveTarget;
 use crate::objective::Objective;
 use crate::solve::profile::linear::{cholesky_solve, solve_sym};
-use adhfit_core::contact::hertz;
+use adhfit_core::contact::{hertz, Tip};
 
 /// The fitted points that can be in contact within the search's window of offsets (indentations
 /// up to the data's span or R if less, [`Points::minimum`]), sorted by overlap so that the
@@ -24,8 +24,8 @@ pub(super) struct Points {
     hi_h: f64,
     /// How many points are fitted.
     n: usize,
-    /// The probe radius R_eff [m] of the Hertz law.
-    r_eff: f64,
+    /// The tip's law (the paraboloid of R_eff: Hertz's).
+    law: Tip,
     slope: bool,
     /// The mean of h, which centres the slope's column x = h − h̄.
     h_mean: f64,
@@ -50,7 +50,7 @@ pub(super) struct Linear {
 
 impl Points {
     /// The fitted points of curve `t`, the one experiment of `obj` (the profile's case), with
-    /// the probe radius at `u0`.
+    /// its tip law (the paraboloid of the probe radius at `u0`).
     pub(super) fn new(obj: &Objective, t: &CurveTarget, u0: &[f64]) -> Option<Points> {
         let (f, w) = obj.data(0);
         let idx = obj.selected(0);
@@ -58,12 +58,13 @@ impl Points {
             .iter()
             .map(|&i| t.curve.h.get(i).copied())
             .collect::<Option<_>>()?;
-        Points::from_arrays(&h, f, w, obj.params(u0).r_eff, t.baseline_slope)
+        let law = t.law(obj.params(u0).r_eff);
+        Points::from_arrays(&h, f, w, law, t.baseline_slope)
     }
 
     /// The points of overlaps `h` [m], forces `f` [N] and weights `w` [1/N] (any order), for
-    /// the probe radius `r_eff` [m], with a baseline slope or not.
-    fn from_arrays(h: &[f64], f: &[f64], w: &[f64], r_eff: f64, slope: bool) -> Option<Points> {
+    /// the tip law `law`, with a baseline slope or not.
+    fn from_arrays(h: &[f64], f: &[f64], w: &[f64], law: Tip, slope: bool) -> Option<Points> {
         if h.len() != f.len()
             || h.len() != w.len()
             || h.len() < 5
@@ -84,14 +85,14 @@ impl Points {
             }
         }
         // The points above the deepest offset of the window, (h, f, w²) sorted by h in place.
-        let window = hi_h - (hi_h - lo_h).min(r_eff);
+        let window = hi_h - (hi_h - lo_h).min(law.validity_depth());
         let mut p: Vec<[f64; 3]> = (h.iter().zip(f).zip(w))
             .filter(|((&h, _), _)| h > window)
             .map(|((&h, &f), &w)| [h, f, w * w])
             .collect();
         p.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
         Some(Points {
-            r_eff,
+            law,
             slope,
             h_mean,
             totals,
@@ -160,14 +161,19 @@ impl Points {
         })
     }
 
-    /// The model column g(δ) at indentation δ = h − c, the Hertz force of eq. 4 at E* = 1
-    /// ([`hertz`]), and its derivative ∂g/∂c = −(3/2) g/δ (0 out of contact).
+    /// The model column g(δ) at indentation δ = h − c, the tip's force at E* = 1 (for the
+    /// paraboloid the Hertz force of eq. 4, [`hertz`]), and its derivative ∂g/∂c = −φ′(δ)
+    /// (−(3/2) g/δ for the paraboloid; 0 out of contact).
     fn g(&self, d: f64) -> (f64, f64) {
-        if d > 0.0 {
-            let g = hertz(1.0, self.r_eff, d);
-            (g, -1.5 * g / d)
-        } else {
-            (0.0, 0.0)
+        if d <= 0.0 {
+            return (0.0, 0.0);
+        }
+        match self.law {
+            Tip::Paraboloid { radius_m } => {
+                let g = hertz(1.0, radius_m, d);
+                (g, -1.5 * g / d)
+            }
+            law => (law.force_per_modulus(d), -law.stiffness_per_modulus(d)),
         }
     }
 
@@ -210,9 +216,10 @@ impl Points {
         if span.is_nan() || span <= 0.0 {
             return None;
         }
-        // Indentations up to the probe radius R = (3κ/4)² (the paraboloid's validity; beyond
-        // it the general search and the verdict's deep_indentation decide).
-        let deepest = span.min(self.r_eff);
+        // Indentations up to the probe radius R = (3κ/4)² for the paraboloid (its validity;
+        // beyond it the general search and the verdict's deep_indentation decide), the data's
+        // span for the other laws.
+        let deepest = span.min(self.law.validity_depth());
         let mut grid: Vec<f64> = (0..SCAN)
             .map(|k| hi_h - deepest * 10f64.powf(-3.0 + 3.0 * k as f64 / (SCAN - 1) as f64))
             .collect();
@@ -308,7 +315,8 @@ mod tests {
                 2e3 * kappa * d * d.sqrt() + 5e-11 + 3e-6 * x + noise * (0.7 * i as f64).sin()
             })
             .collect();
-        Points::from_arrays(&h, &f, &vec![1e12; n], 5e-6, true).unwrap()
+        let law = Tip::Paraboloid { radius_m: 5e-6 };
+        Points::from_arrays(&h, &f, &vec![1e12; n], law, true).unwrap()
     }
 
     #[test]
@@ -360,7 +368,8 @@ mod tests {
             })
             .collect();
         let w = vec![1e12; n];
-        let p = Points::from_arrays(&h, &f, &w, 1e-6, true).unwrap();
+        let law = Tip::Paraboloid { radius_m: 1e-6 };
+        let p = Points::from_arrays(&h, &f, &w, law, true).unwrap();
         assert!(p.h.len() < n / 2, "the window keeps {} of {n}", p.h.len());
         let mut evals = 0;
         let (c, fit) = p.minimum(0.4e-6, &mut evals).unwrap();
