@@ -26,13 +26,24 @@ import argparse
 import importlib.metadata
 import json
 import pathlib
-from typing import Any
+from typing import Any, Callable, Optional
+
+Shape = Optional[Callable[[Any], Any]]
 
 
-def polish(tip: Any, force: Any, start: tuple[float, float, float], k: float) -> Any:
+def shape_of(shape: Shape, delta: Any) -> Any:
+    """The model's shape function g(delta) at indentations delta >= 0 (F = k E g): the
+    paraboloid's delta^1.5 where `shape` is None."""
+    return delta**1.5 if shape is None else shape(delta)
+
+
+def polish(
+    tip: Any, force: Any, start: tuple[float, float, float], k: float, shape: Shape = None
+) -> Any:
     """scipy's Levenberg-Marquardt on the Hertz sum of squares
-    sum (k E max(c - tip, 0)^1.5 + f0 - F)^2 from `start` (E, c, f0), in scaled coordinates,
-    at machine-precision tolerances: (E, c, f0, sum of squares)."""
+    sum (k E g(max(c - tip, 0)) + f0 - F)^2, g(d) = d^1.5 unless `shape` says otherwise, from
+    `start` (E, c, f0), in scaled coordinates, at machine-precision tolerances: (E, c, f0, sum
+    of squares)."""
     import numpy as np
     from scipy.optimize import least_squares  # type: ignore[import-untyped]
 
@@ -41,7 +52,7 @@ def polish(tip: Any, force: Any, start: tuple[float, float, float], k: float) ->
     scale = 1.0 / max(float(np.std(force)), 1e-30)
 
     def model(e: float, c: float, f0: float) -> Any:
-        return k * e * np.clip(c - tip, 0.0, None) ** 1.5 + f0 - force
+        return k * e * shape_of(shape, np.clip(c - tip, 0.0, None)) + f0 - force
 
     def residuals(p: Any) -> Any:
         return model(p[0] * e0, c0 + p[1] * 1e-6, f00 + p[2] * 1e-9) * scale
@@ -53,17 +64,21 @@ def polish(tip: Any, force: Any, start: tuple[float, float, float], k: float) ->
     return e, c, f0, float(np.sum(model(e, c, f0) ** 2))
 
 
-def linear_start(tip: Any, force: Any, c: float, k: float) -> tuple[float, float, float]:
+def linear_start(
+    tip: Any, force: Any, c: float, k: float, shape: Shape = None
+) -> tuple[float, float, float]:
     """E and f0 by linear least squares at a fixed contact point c (the model is linear in
     both): a start for `polish` independent of nanite's."""
     import numpy as np
 
-    a = np.column_stack([k * np.clip(c - tip, 0.0, None) ** 1.5, np.ones_like(tip)])
+    a = np.column_stack([k * shape_of(shape, np.clip(c - tip, 0.0, None)), np.ones_like(tip)])
     (e, f0), *_ = np.linalg.lstsq(a, force, rcond=None)
     return float(e), c, float(f0)
 
 
-def minimum(tip: Any, force: Any, start: tuple[float, float, float], k: float) -> dict[str, Any]:
+def minimum(
+    tip: Any, force: Any, start: tuple[float, float, float], k: float, shape: Shape = None
+) -> dict[str, Any]:
     """The minimum of the Hertz sum of squares on these points: polished from `start`
     (nanite's solution) and from 24 independent starts (contact points spread over the tip
     positions, E and f0 by linear least squares there), the lowest kept; with the sum of
@@ -73,11 +88,12 @@ def minimum(tip: Any, force: Any, start: tuple[float, float, float], k: float) -
     import numpy as np
 
     e0, c0, f00 = start
-    k_model = k * e0 * np.clip(c0 - tip, 0.0, None) ** 1.5 + f00 - force
+    k_model = k * e0 * shape_of(shape, np.clip(c0 - tip, 0.0, None)) + f00 - force
     at_start = float(np.sum(k_model**2))
     lo, hi = float(np.min(tip)), float(np.max(tip))
-    starts = [start] + [linear_start(tip, force, c, k) for c in np.linspace(lo, hi, 26)[1:-1]]
-    best = min((polish(tip, force, s, k) for s in starts), key=lambda r: r[3])
+    grid = np.linspace(lo, hi, 26)[1:-1]
+    starts = [start] + [linear_start(tip, force, c, k, shape) for c in grid]
+    best = min((polish(tip, force, s, k, shape) for s in starts), key=lambda r: r[3])
     return {
         "start_sum_of_squares_n2": at_start,
         "minimum_youngs_modulus_pa": float(best[0]),

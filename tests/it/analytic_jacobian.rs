@@ -64,6 +64,7 @@ fn experiment(
                 ..Default::default()
             },
             contact: Default::default(),
+            tip: None,
         }),
     }
 }

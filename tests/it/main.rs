@@ -55,4 +55,5 @@ mod sequence;
 mod shard;
 mod strength;
 mod synth_lateral;
+mod tips;
 mod verdict;

@@ -5,11 +5,12 @@
 //! [`Kind`] lists the kinds and `dispatch!` calls the right implementation, as parry keeps one
 //! contact query per file behind a query dispatcher. A new kind is its file, a [`Kind`]
 //! variant and one dispatch line. A curve's fitting range ([`range`]) and contact-point
-//! settings ([`contact`]) have their own files, as has the dual scene of the rebound Jacobians
-//! the benches measure ([`seeded`]).
+//! settings ([`contact`]) have their own files, as have its closed-form rows ([`curve_rows`])
+//! and the dual scene of the rebound Jacobians the benches measure ([`seeded`]).
 
 pub(crate) mod contact;
 pub(crate) mod critical;
+pub(crate) mod curve_rows;
 pub(crate) mod dispatch;
 pub(crate) mod force_curve;
 pub(crate) mod history;
