@@ -41,9 +41,7 @@ RADIUS = 10e-6
 def sphere_series(delta: Any) -> Any:
     """nanite's `sneddon_spher_approx` shape function at R = RADIUS."""
     x = delta / RADIUS
-    return delta**1.5 * (
-        1 - x / 10 - x**2 / 840 + 11 * x**3 / 15120 + 1357 * x**4 / 6652800
-    )
+    return delta**1.5 * (1 - x / 10 - x**2 / 840 + 11 * x**3 / 15120 + 1357 * x**4 / 6652800)
 
 
 def squared(delta: Any) -> Any:

@@ -38,10 +38,12 @@ create_exception!(
 /// The command line's flags and the Python arguments that give them: `(flag, argument)`. An
 /// argument ending in `=` is a keyword (a placeholder after the flag joins it: `--radius R`
 /// is `radius=R`); a flag not listed is left as it is.
-pub const ARGUMENTS: [(&str, &str); 33] = [
+pub const ARGUMENTS: [(&str, &str); 35] = [
     ("--scenario", "scenario="),
     ("--probe", "probe="),
+    ("--tip", "tip="),
     ("--radius", "radius="),
+    ("--half-angle", "half_angle="),
     ("--poisson", "poisson="),
     ("--probe-modulus", "probe_modulus="),
     ("--probe-poisson", "probe_poisson="),
@@ -87,7 +89,18 @@ const PHRASES: [(&str, &str); 4] = [
 
 /// The values of the flags that take a name, quoted in Python (`--model auto` is
 /// `model="auto"`).
-const NAMED_VALUES: [(&str, &[&str]); 5] = [
+const NAMED_VALUES: [(&str, &[&str]); 6] = [
+    (
+        "--tip",
+        &[
+            "paraboloid",
+            "sphere",
+            "cone",
+            "pyramid3",
+            "pyramid4",
+            "cylinder",
+        ],
+    ),
     (
         "--model",
         &["hertz", "dmt", "ad", "auto", "and", "ad1", "ad2"],

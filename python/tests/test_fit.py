@@ -92,6 +92,25 @@ def test_a_range_of_tip_positions_equals_the_cli(adhfit_bin, relative):
         adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], range_m=(hi, lo))
 
 
+@pytest.mark.parametrize(
+    "tip, size",
+    [("cone", {"half_angle": 30.0}), ("pyramid4", {"half_angle": 20.0}),
+     ("sphere", {"radius": 40e-9})],
+)
+def test_a_tip_shape_equals_the_cli(adhfit_bin, tip, size):
+    # tip= and half_angle= of Probe are --tip and --half-angle.
+    flags = [x for k, v in size.items() for x in (f"--{k.replace('_', '-')}", repr(v))]
+    cli = run_cli(adhfit_bin, "fit", SPOT3, "--tip", tip, *flags, "--free", "E", "--json")
+    r = adhfit.fit(SPOT3, probe=adhfit.Probe(tip=tip, **size), free=["E"])
+    assert without_wall_times(r.to_dict()) == without_wall_times(json.loads(cli.stdout))
+    assert r.status == "good"
+    with pytest.raises(adhfit.SettingError, match="half_angle="):
+        adhfit.Probe(tip="cone")
+    with pytest.raises(adhfit.SettingError, match="tip="):
+        adhfit.fit(SPOT3, probe=adhfit.Probe(tip="cone", half_angle=30.0), free=["E"],
+                   model="dmt")
+
+
 def test_strict_reads_a_misfit_as_poor_as_the_cli_does(adhfit_bin):
     # Hertz leaves a misfit of 3.1x the noise on the shipped cell curve: a warning by default,
     # a reason with strict=True (--strict), the same report as the command line's either way.
