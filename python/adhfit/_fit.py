@@ -79,6 +79,7 @@ def _settings(
     k_lat: Optional[float],
     lateral_sign: Optional[str],
     strict: bool,
+    depth_profile: Optional[int] = None,
 ) -> Dict[str, Any]:
     """The settings dict the extension parses into the library's fit plan (the command
     line's flags, ``_`` for ``-``)."""
@@ -139,6 +140,7 @@ def _settings(
         seed=None if seed is None else int(seed),
         max_iterations=max_iterations,
         strict=bool(strict),
+        depth_profile=None if depth_profile is None else int(depth_profile),
     )
     return s
 
@@ -358,6 +360,7 @@ def fit(
     k_lat: Optional[float] = None,
     lateral_sign: Optional[str] = None,
     strict: bool = False,
+    depth_profile: Optional[int] = None,
 ) -> FitResult:
     """Fits curves jointly: shared parameters, a contact point and baseline per curve, as
     ``adhfit fit CURVE... [flags]`` (the same plan, the same report). Each keyword is the
@@ -426,6 +429,10 @@ def fit(
     strict : bool
         The stricter verdict (``--strict``): a misfit beyond 3x the noise makes a fit
         ``poor`` (by default it is a warning with its size).
+    depth_profile : int, optional
+        Fit each curve's modulus in this many windows of equal indentation depth, the
+        contact point and baseline held (``--depth-profile N``): ``to_dict()["experiments"][k]
+        ["depth_profile"]``, a list of ``from_m``, ``to_m``, ``E``, ``E_std_error``.
 
     Returns
     -------
@@ -470,6 +477,7 @@ def fit(
         k_lat=k_lat,
         lateral_sign=lateral_sign,
         strict=strict,
+        depth_profile=depth_profile,
     )
     report, rows, points = _adhfit.fit(_as_list(curves), s)
     fits = [

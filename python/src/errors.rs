@@ -38,7 +38,7 @@ create_exception!(
 /// The command line's flags and the Python arguments that give them: `(flag, argument)`. An
 /// argument ending in `=` is a keyword (a placeholder after the flag joins it: `--radius R`
 /// is `radius=R`); a flag not listed is left as it is.
-pub const ARGUMENTS: [(&str, &str); 35] = [
+pub const ARGUMENTS: [(&str, &str); 36] = [
     ("--scenario", "scenario="),
     ("--probe", "probe="),
     ("--tip", "tip="),
@@ -71,6 +71,7 @@ pub const ARGUMENTS: [(&str, &str); 35] = [
     ("--starts", "starts="),
     ("--seed", "seed="),
     ("--max-iterations", "max_iterations="),
+    ("--depth-profile", "depth_profile="),
     ("--jobs", "jobs="),
     ("--shard", "shard="),
     ("--batch", "adhfit.fit_map"),

@@ -59,6 +59,9 @@ pub struct Settings {
     /// The stricter verdict (`strict=True`): a misfit beyond the noise makes a fit poor.
     #[pyo3(default)]
     strict: bool,
+    /// `--depth-profile N` (`depth_profile=`).
+    #[pyo3(default)]
+    depth_profile: Option<usize>,
 }
 
 impl Settings {
@@ -155,6 +158,7 @@ impl Settings {
             seed: self.seed.unwrap_or(FitPlan::DEFAULT_SEED),
             verbose: false,
             strict: self.strict,
+            depth_profile: self.depth_profile,
         })
     }
 }

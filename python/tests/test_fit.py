@@ -111,6 +111,18 @@ def test_a_tip_shape_equals_the_cli(adhfit_bin, tip, size):
                    model="dmt")
 
 
+def test_a_depth_profile_equals_the_cli(adhfit_bin):
+    # depth_profile= is --depth-profile N: the windows in to_dict()["experiments"].
+    cli = run_cli(adhfit_bin, "fit", SPOT3, "--radius", "10e-6", "--free", "E",
+                  "--depth-profile", "3", "--json")
+    r = adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], depth_profile=3)
+    assert without_wall_times(r.to_dict()) == without_wall_times(json.loads(cli.stdout))
+    windows = r.to_dict()["experiments"][0]["depth_profile"]
+    assert [sorted(w) for w in windows] == [["E", "E_std_error", "from_m", "points", "to_m"]] * 3
+    with pytest.raises(adhfit.SettingError, match="^depth_profile: "):
+        adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], depth_profile=0)
+
+
 def test_strict_reads_a_misfit_as_poor_as_the_cli_does(adhfit_bin):
     # Hertz leaves a misfit of 3.1x the noise on the shipped cell curve: a warning by default,
     # a reason with strict=True (--strict), the same report as the command line's either way.

@@ -200,6 +200,11 @@ pub(crate) struct FitArgs {
     /// size.
     #[arg(long)]
     pub strict: bool,
+    /// Fit each curve's modulus in N windows of equal indentation depth, the contact point
+    /// and baseline held at the whole fit's (JSON `experiments[].depth_profile`; a warning
+    /// `depth_dependent` when E varies beyond its errors, by a χ² test).
+    #[arg(long, value_name = "N")]
+    pub depth_profile: Option<usize>,
     /// The heat maps' colour scale: linear (default) or log (decades, for moduli that span
     /// them; a map with a value ≤ 0, such as the contact point, stays linear and says so).
     /// Poor fits are drawn under a white dot and failed ones grey and crossed, either way.

@@ -125,6 +125,7 @@ pub(crate) fn plan(a: &FitArgs) -> Result<FitPlan> {
         seed: a.seed,
         verbose: a.verbose,
         strict: a.strict,
+        depth_profile: a.depth_profile,
     })
 }
 

@@ -64,6 +64,7 @@ pub use experiment::measurement::Context;
 pub use experiment::ContactPoint;
 pub use experiment::Nuisance;
 pub use judge::DepthStability;
+pub use judge::DepthWindow;
 pub use judge::Estimate;
 pub use judge::ExperimentFit;
 pub use judge::QualityTerms;

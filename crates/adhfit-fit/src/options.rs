@@ -29,6 +29,9 @@ pub struct FitOptions {
     /// did before the verdicts said whether the values can be used (by default it is a
     /// warning with its size).
     pub strict: bool,
+    /// Fit the modulus of each force curve in this many windows of its indentation depth
+    /// (`--depth-profile N`, `judge::depth_profile`); `None`: no profile.
+    pub depth_profile: Option<usize>,
 }
 
 impl Default for FitOptions {
@@ -41,6 +44,7 @@ impl Default for FitOptions {
             nuisance: Vec::new(),
             verbose: false,
             strict: false,
+            depth_profile: None,
         }
     }
 }

@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use crate::experiment::{dispatch, LateralFit};
+use crate::judge::depth_profile::DepthWindow;
 use crate::judge::quality::QualityTerms;
 use crate::judge::stability::DepthStability;
 use crate::objective::Objective;
@@ -38,6 +39,10 @@ pub struct ExperimentFit {
     /// modulus or the shallower half barely enters contact.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub depth_stability: Option<DepthStability>,
+    /// A force curve's modulus in depth windows (`--depth-profile N`, `judge::depth_profile`);
+    /// absent unless asked for, for other kinds, or where the fit frees no modulus.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depth_profile: Option<Vec<DepthWindow>>,
 }
 
 /// Per-experiment RMS and R² of model − data.
@@ -79,6 +84,7 @@ pub(crate) fn experiment_fits(obj: &Objective, pred: &[Vec<f64>]) -> Vec<Experim
                 quality_terms: None,
                 lateral: None,
                 depth_stability: None,
+                depth_profile: None,
             }
         })
         .collect()

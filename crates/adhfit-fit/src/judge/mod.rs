@@ -1,10 +1,11 @@
 //! How good a fit is: the covariance at the solution (`covariance`), values with errors
 //! and how well each experiment is matched (`estimates`, `fits`), the Tabor regime
-//! (`tabor`), the quality rating (`quality`), the checks (`checks`) and the verdict they decide
-//! (`verdict`).
+//! (`tabor`), the quality rating (`quality`), the modulus against depth (`stability`,
+//! `depth_profile`), the checks (`checks`) and the verdict they decide (`verdict`).
 
 mod checks;
 mod covariance;
+mod depth_profile;
 mod estimates;
 mod evidence;
 mod fits;
@@ -17,6 +18,8 @@ mod verdict;
 pub(crate) use checks::findings;
 pub(crate) use covariance::analyse_conditional;
 pub(crate) use covariance::Analysis;
+pub use depth_profile::DepthWindow;
+pub(crate) use depth_profile::{chi2_999, depth_profile, homogeneity};
 pub use estimates::Estimate;
 pub(crate) use estimates::{correlation, derived, parameter_estimates, std_error};
 pub(crate) use evidence::Evidence;

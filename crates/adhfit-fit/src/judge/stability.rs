@@ -68,6 +68,40 @@ pub(crate) fn depth_stability(
     }
     // This curve's rows down to `to`.
     let keep: Vec<usize> = (0..depth.len()).filter(|&i| depth[i] <= to).collect();
+    let whole = obj.set.free[col].value(u[col]);
+    // The free quantity is q itself: its value is the modulus.
+    let shallow = refit_modulus(obj, k, u, r, jac, col, &keep)?.modulus;
+    (shallow.is_finite() && whole.is_finite() && whole != 0.0).then(|| DepthStability {
+        quantity: q.name(),
+        to_m: to,
+        modulus: shallow,
+        relative_change: shallow / whole - 1.0,
+    })
+}
+
+/// The modulus refitted to some of a curve's rows, everything else held.
+pub(crate) struct Refit {
+    /// The modulus [Pa] (the free quantity's value: E or E*).
+    pub modulus: f64,
+    /// The kept rows' sum of squared residuals there, on the last step's linearisation [1].
+    pub sum_of_squares: f64,
+    /// The sum of the squared slopes ∂rᵢ/∂modulus of the kept rows [1/Pa²].
+    pub slope_squares: f64,
+}
+
+/// The modulus (coordinate `col`) that minimises the residuals of rows `keep` of experiment
+/// `k` of `obj`, from the solution `u` whose residuals are `r` and Jacobian `jac`, by
+/// Gauss–Newton in the modulus (the module documentation); `None` where a step is not finite
+/// or the residuals cannot be evaluated.
+pub(crate) fn refit_modulus(
+    obj: &Objective,
+    k: usize,
+    u: &[f64],
+    r: &[f64],
+    jac: &Rows,
+    col: usize,
+    keep: &[usize],
+) -> Option<Refit> {
     let free = &obj.set.free[col];
     // Residuals of the kept rows at the modulus m (the coordinate's value, E or E*).
     let residuals = |m: f64| -> Option<Vec<f64>> {
@@ -110,13 +144,14 @@ pub(crate) fn depth_stability(
             break;
         }
     }
-    // The free quantity is q itself: its value is the modulus.
-    let shallow = m;
-    (shallow.is_finite() && whole.is_finite() && whole != 0.0).then(|| DepthStability {
-        quantity: q.name(),
-        to_m: to,
-        modulus: shallow,
-        relative_change: shallow / whole - 1.0,
+    let (ss, jj) = (slope.iter().zip(&r0)).fold((0.0, 0.0), |(ss, jj), (j, r)| {
+        let at = r + j * (m - m0);
+        (ss + at * at, jj + j * j)
+    });
+    Some(Refit {
+        modulus: m,
+        sum_of_squares: ss,
+        slope_squares: jj,
     })
 }
 

@@ -24,6 +24,8 @@
 //!   - a misfit beyond the noise ([`Check::Misfit`], with its size; poor under
 //!     `FitOptions::strict`, today's `--strict` reading);
 //!   - strong correlations ([`Check::Correlated`], naming the combination the data fix);
+//!   - a modulus that varies with depth beyond its errors across the windows of
+//!     `--depth-profile` ([`Check::DepthDependent`]);
 //!   - ill-conditioning, and too few residuals for standard errors;
 //!   - a stand-in start the data moved away from;
 //!   - a contact-point estimate that replaced the default ([`Check::ContactFallback`]);
@@ -111,6 +113,10 @@ pub(crate) enum Check {
     /// The default contact-point estimate left an impossible fitting range and another
     /// estimator's was used (a warning).
     ContactFallback,
+    /// The modulus of the depth profile's windows (`--depth-profile N`) varies beyond its
+    /// errors: the χ² test of homogeneity fails at the 0.001 level (a warning;
+    /// `judge::depth_profile`).
+    DepthDependent,
 }
 
 /// The relative change of the modulus, with the deeper half of the indentation left out,
@@ -146,6 +152,7 @@ impl Check {
             Check::Unstable => "unstable",
             Check::DeepIndentation => "deep_indentation",
             Check::ContactFallback => "contact_fallback",
+            Check::DepthDependent => "depth_dependent",
         }
     }
 
@@ -173,6 +180,7 @@ impl Check {
             | Check::JkrRegime
             | Check::LimitUndecided
             | Check::ContactFallback
+            | Check::DepthDependent
             | Check::IllConditioned
             | Check::NoStandardErrors => Verdict::Good,
         }

@@ -5,9 +5,9 @@
 
 use crate::experiment::{dispatch, Context, Nuisance};
 use crate::judge::{
-    analyse_conditional, correlation, curve_quality, depth_stability, derived, experiment_fits,
-    findings, judge, parameter_estimates, rating, std_error, tabor, Analysis, Evidence,
-    ExperimentFit, Tabor, Verdict,
+    analyse_conditional, correlation, curve_quality, depth_profile, depth_stability, derived,
+    experiment_fits, findings, judge, parameter_estimates, rating, std_error, tabor, Analysis,
+    Evidence, ExperimentFit, Tabor, Verdict,
 };
 use crate::objective::{Objective, Rows};
 use crate::options::FitOptions;
@@ -61,7 +61,7 @@ pub(crate) fn assemble(obj: &Objective, found: Search, opts: &FitOptions) -> Res
         correlation: correlation(&a, obj.set.len()),
         condition_number: a.condition,
         warnings: Vec::new(),
-        experiments: fits(obj, &pred, &u, &r, &jac),
+        experiments: fits(obj, &pred, &u, &r, &jac, opts.depth_profile),
         effort: work,
         model: obj.fit_model.name(),
         model_selection: None,
@@ -121,18 +121,21 @@ fn nuisances(
 }
 
 /// How well each experiment is matched at `u` (predictions `pred`, residuals `r`, Jacobian
-/// `jac`), with each lateral experiment's fitted state and each force curve's depth stability.
+/// `jac`), with each lateral experiment's fitted state and each force curve's depth stability
+/// (and its depth profile in `windows` windows where asked for).
 fn fits(
     obj: &Objective,
     pred: &[Vec<f64>],
     u: &[f64],
     r: &[f64],
     jac: &Rows,
+    windows: Option<usize>,
 ) -> Vec<ExperimentFit> {
     let p_fit = obj.params(u);
     let mut experiments = experiment_fits(obj, pred);
     for (k, (e, fit)) in obj.experiments.iter().zip(&mut experiments).enumerate() {
         fit.depth_stability = depth_stability(obj, k, u, r, jac);
+        fit.depth_profile = windows.and_then(|n| depth_profile(obj, k, u, r, jac, n));
         if let Some(t) = e.lateral() {
             let ctx = Context {
                 scene: &obj.scene,

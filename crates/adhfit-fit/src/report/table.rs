@@ -209,6 +209,16 @@ fn experiments(r: &FitReport, s: &mut String) {
                 100.0 * r.slip_fraction
             );
         }
+        for w in e.depth_profile.iter().flatten() {
+            let _ = writeln!(
+                s,
+                "  depth {:>10} – {:<10} E {:>22}  ({} points)",
+                depth(w.from_m),
+                depth(w.to_m),
+                w.e.map_or("-".into(), |e| readable(e, w.e_std_error, "Pa")),
+                w.points
+            );
+        }
     }
 }
 
@@ -298,6 +308,14 @@ pub fn readable(value: f64, std_error: Option<f64>, unit: &str) -> String {
             format!("{v:.decimals$} ± {e:.decimals$} {unit}")
         }
         None => format!("{} {unit}", sig(v, 4)),
+    }
+}
+
+/// An indentation depth [m] as [`readable`] writes it, 0 as `0 m`.
+fn depth(x: f64) -> String {
+    match x == 0.0 {
+        true => "0 m".into(),
+        false => readable(x, None, "m"),
     }
 }
 

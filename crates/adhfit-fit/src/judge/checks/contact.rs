@@ -5,7 +5,7 @@
 use crate::judge::checks::Findings;
 use crate::judge::verdict::Check;
 use crate::judge::verdict::{MIN_IN_CONTACT, UNSTABLE_CHANGE};
-use crate::judge::Evidence;
+use crate::judge::{chi2_999, homogeneity, Evidence, ExperimentFit};
 use crate::objective::Objective;
 
 /// A length [m] in nanometres to three significant digits, whole numbers kept (`147 nm`,
@@ -19,6 +19,39 @@ fn nanometres(x: f64) -> String {
         false => &text,
     };
     format!("{text} nm")
+}
+
+/// The warning of a depth profile whose windows do not hold one modulus: the χ² of
+/// homogeneity beyond its 0.999 quantile (`judge::depth_profile`).
+fn depth_dependence(name: &str, fit: &ExperimentFit, w: &mut Findings) {
+    let Some(windows) = &fit.depth_profile else {
+        return;
+    };
+    let Some((chi2, dof)) = homogeneity(windows) else {
+        return;
+    };
+    let limit = chi2_999(dof as f64);
+    if chi2 <= limit {
+        return;
+    }
+    let with: Vec<_> = windows.iter().filter(|x| x.e.is_some()).collect();
+    let (first, last) = (with[0], with[with.len() - 1]);
+    w.push(
+        Check::DepthDependent,
+        format!(
+            "{name}: E varies with the indentation beyond its errors: χ² = {chi2:.3e} on {dof} \
+             degrees of freedom across {} depth windows, above {limit:.1}, its 0.999 quantile \
+             for one modulus (E = {:.4e} Pa at {}–{}, {:.4e} Pa at {}–{}): a layer, the \
+             substrate or the model; see depth_profile",
+            with.len(),
+            first.e.unwrap_or(f64::NAN),
+            nanometres(first.from_m),
+            nanometres(first.to_m),
+            last.e.unwrap_or(f64::NAN),
+            nanometres(last.from_m),
+            nanometres(last.to_m),
+        ),
+    );
 }
 
 /// Where each curve's fitted contact point lies: inside the data, and with enough fitted points
@@ -74,6 +107,7 @@ pub(super) fn contact(obj: &Objective, report: &Evidence<'_>, w: &mut Findings) 
                 );
             }
         }
+        depth_dependence(&e.name, &report.experiments[k], w);
         let c = n.contact_offset;
         let h = &t.curve.h;
         let (lo, hi) = h

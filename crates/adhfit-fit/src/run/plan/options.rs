@@ -154,6 +154,9 @@ pub struct FitPlan {
     /// The stricter verdict (`--strict`): a misfit beyond the noise makes a fit poor
     /// ([`FitOptions::strict`](crate::FitOptions)).
     pub strict: bool,
+    /// Fit each curve's modulus in this many depth windows (`--depth-profile N`,
+    /// [`FitOptions::depth_profile`](crate::FitOptions)).
+    pub depth_profile: Option<usize>,
 }
 
 impl FitPlan {

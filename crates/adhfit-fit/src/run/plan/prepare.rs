@@ -46,6 +46,12 @@ impl FitPlan {
                 "the number of starts must be ≥ 1",
             ));
         }
+        if self.depth_profile == Some(0) {
+            return Err(Error::setting(
+                "--depth-profile",
+                "the number of depth windows must be ≥ 1",
+            ));
+        }
         let file = match &self.experiment {
             Some(p) => Some((ExperimentFile::load(p)?, p.clone())),
             None => None,
@@ -76,18 +82,7 @@ impl FitPlan {
             .any(|q| matches!(q, Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W));
         let model = self.model_of(file.as_ref(), &setup, adhesion_free)?;
         model.check_free(&quantities)?;
-        if let (Some(tip), false) = (setup.tip_law(), model == FitModel::Hertz) {
-            return Err(Error::setting(
-                "--tip",
-                format!(
-                    "a {} tip fits the elastic law of its shape (--model hertz, the default \
-                     without free adhesion parameters); the adhesion models ({}) are those of \
-                     the paraboloid (--tip paraboloid)",
-                    tip.name(),
-                    model.name()
-                ),
-            ));
-        }
+        check_tip(&setup, model)?;
         if quantities.contains(&Quantity::KLat) && !fit_lever {
             return Err(Error::setting(
                 "--free",
@@ -291,5 +286,22 @@ fn candidates(model: FitModel, setup: &Setup, free: &[Free]) -> Vec<(FitModel, V
             .collect(),
         (FitModel::Auto, _) => auto_candidates(setup, free),
         (m, _) => vec![(m, free.to_vec())],
+    }
+}
+
+/// A tip law other than the paraboloid fits the elastic law of its shape: `hertz` only.
+fn check_tip(setup: &Setup, model: FitModel) -> Result<()> {
+    match (setup.tip_law(), model == FitModel::Hertz) {
+        (Some(tip), false) => Err(Error::setting(
+            "--tip",
+            format!(
+                "a {} tip fits the elastic law of its shape (--model hertz, the default \
+                 without free adhesion parameters); the adhesion models ({}) are those of the \
+                 paraboloid (--tip paraboloid)",
+                tip.name(),
+                model.name()
+            ),
+        )),
+        _ => Ok(()),
     }
 }

@@ -176,6 +176,7 @@ impl Prepared<'_> {
             nuisance: Vec::new(),
             verbose: plan.verbose,
             strict: plan.strict,
+            depth_profile: plan.depth_profile,
         };
         Ok((obj, opts))
     }
