@@ -9,9 +9,8 @@
 //!
 //! Whether E holds one value across the windows is a χ² test of homogeneity: χ² = Σ ((Eₖ −
 //! Ē)/σₖ)², Ē the inverse-variance weighted mean, against the χ² distribution with K − 1
-//! degrees of freedom (K windows with a value); beyond its 0.999 quantile (Wilson–Hilferty's
-//! approximation, within 1 % of the exact quantile from 2 degrees of freedom) the check
-//! `depth_dependent` warns.
+//! degrees of freedom (K windows with a value); where its probability of being exceeded is
+//! below [`DEPTH_LEVEL`] (0.001) the check `depth_dependent` warns.
 
 use num_dual::Dual64;
 use serde::Serialize;
@@ -39,15 +38,64 @@ pub struct DepthWindow {
     pub points: usize,
 }
 
-/// The z-score of the 0.999 quantile of the standard normal distribution.
-const Z_999: f64 = 3.090_232_306_167_813;
-
-/// The 0.999 quantile of the χ² distribution with `k` ≥ 1 degrees of freedom
-/// (Wilson–Hilferty: k (1 − 2/(9k) + z √(2/(9k)))³).
-pub(crate) fn chi2_999(k: f64) -> f64 {
-    let a = 2.0 / (9.0 * k);
-    k * (1.0 - a + Z_999 * a.sqrt()).powi(3)
+/// The probability [-] that a χ² variable with `k` ≥ 1 degrees of freedom exceeds `x` ≥ 0:
+/// Q(k/2, x/2), the regularised upper incomplete gamma function (its series below a + 1, the
+/// Lentz continued fraction above; Press et al., Numerical Recipes, §6.2).
+pub(crate) fn chi2_survival(x: f64, k: usize) -> f64 {
+    let (a, x) = (0.5 * k as f64, 0.5 * x);
+    if x <= 0.0 {
+        return 1.0;
+    }
+    let front = (-x + a * x.ln() - ln_gamma_half(a)).exp();
+    if x < a + 1.0 {
+        let (mut term, mut sum, mut ap) = (1.0 / a, 1.0 / a, a);
+        for _ in 0..1000 {
+            ap += 1.0;
+            term *= x / ap;
+            sum += term;
+            if term.abs() < sum.abs() * 1e-16 {
+                break;
+            }
+        }
+        return (1.0 - sum * front).max(0.0);
+    }
+    const TINY: f64 = 1e-300;
+    let mut b = x + 1.0 - a;
+    let (mut c, mut d) = (1.0 / TINY, 1.0 / b);
+    let mut h = d;
+    for i in 1..1000 {
+        let an = -(i as f64) * (i as f64 - a);
+        b += 2.0;
+        d = an * d + b;
+        d = if d.abs() < TINY { TINY } else { d };
+        c = b + an / c;
+        c = if c.abs() < TINY { TINY } else { c };
+        d = 1.0 / d;
+        let step = d * c;
+        h *= step;
+        if (step - 1.0).abs() < 1e-16 {
+            break;
+        }
+    }
+    front * h
 }
+
+/// ln Γ(a) of a half-integer or integer a = k/2 > 0: from Γ(1) = 1 or Γ(1/2) = √π by Γ(x + 1) =
+/// x Γ(x).
+fn ln_gamma_half(a: f64) -> f64 {
+    let (mut x, mut sum) = match a.fract() == 0.0 {
+        true => (1.0, 0.0),
+        false => (0.5, 0.5 * std::f64::consts::PI.ln()),
+    };
+    while x < a {
+        sum += x.ln();
+        x += 1.0;
+    }
+    sum
+}
+
+/// The level below which the χ² test of homogeneity rejects one modulus.
+pub(crate) const DEPTH_LEVEL: f64 = 1e-3;
 
 /// The χ² of homogeneity of the windows with a value and its degrees of freedom, where at
 /// least two have one.
@@ -141,13 +189,28 @@ fn young(obj: &Objective, u: &[f64], q: Quantity, m: f64, se: f64) -> Option<(f6
 mod tests {
     use super::*;
 
-    /// Wilson–Hilferty against the exact 0.999 quantiles of χ² (tables: 13.816 at 2, 16.266
-    /// at 3, 29.588 at 10 degrees of freedom).
+    /// The survival function against closed forms (k = 2: e^{−x/2}) and scipy's
+    /// `chi2.sf` (scipy 1.x, computed apart) at the tables' 0.999 quantiles (13.816 at 2,
+    /// 16.266 at 3, 29.588 at 10, 86.661 at 50 degrees of freedom) and at the 0.95 quantile
+    /// of one degree of freedom, 3.841459.
     #[test]
-    fn the_quantile_is_the_tables() {
-        for (k, want) in [(2.0, 13.816), (3.0, 16.266), (10.0, 29.588)] {
-            let got = chi2_999(k);
-            assert!((got / want - 1.0).abs() < 1e-2, "{k}: {got} against {want}");
+    fn the_survival_function_is_the_tables() {
+        for x in [0.1, 1.0, 3.0, 10.0, 40.0] {
+            let got = chi2_survival(x, 2);
+            assert!((got / (-0.5 * x).exp() - 1.0).abs() < 1e-12, "{x}: {got}");
+        }
+        for (k, x, scipy) in [
+            (1, 3.841_459, 0.049_999_994_653_195_63),
+            (2, 13.816, 0.000_999_755_308_923_882_7),
+            (3, 16.266, 0.001_000_111_604_662_117),
+            (10, 29.588, 0.001_000_111_941_063_483_6),
+            (50, 86.661, 0.000_999_956_564_025_56),
+        ] {
+            let got = chi2_survival(x, k);
+            assert!(
+                (got / scipy - 1.0).abs() < 1e-10,
+                "{k}: {got} against {scipy}"
+            );
         }
     }
 

@@ -19,7 +19,7 @@ pub(crate) use checks::findings;
 pub(crate) use covariance::analyse_conditional;
 pub(crate) use covariance::Analysis;
 pub use depth_profile::DepthWindow;
-pub(crate) use depth_profile::{chi2_999, depth_profile, homogeneity};
+pub(crate) use depth_profile::{chi2_survival, depth_profile, homogeneity, DEPTH_LEVEL};
 pub use estimates::Estimate;
 pub(crate) use estimates::{correlation, derived, parameter_estimates, std_error};
 pub(crate) use evidence::Evidence;

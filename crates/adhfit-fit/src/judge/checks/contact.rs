@@ -5,7 +5,7 @@
 use crate::judge::checks::Findings;
 use crate::judge::verdict::Check;
 use crate::judge::verdict::{MIN_IN_CONTACT, UNSTABLE_CHANGE};
-use crate::judge::{chi2_999, homogeneity, Evidence, ExperimentFit};
+use crate::judge::{chi2_survival, homogeneity, Evidence, ExperimentFit, DEPTH_LEVEL};
 use crate::objective::Objective;
 
 /// A length [m] in nanometres to three significant digits, whole numbers kept (`147 nm`,
@@ -22,7 +22,7 @@ fn nanometres(x: f64) -> String {
 }
 
 /// The warning of a depth profile whose windows do not hold one modulus: the χ² of
-/// homogeneity beyond its 0.999 quantile (`judge::depth_profile`).
+/// homogeneity exceeded with a probability below 0.001 (`judge::depth_profile`).
 fn depth_dependence(name: &str, fit: &ExperimentFit, w: &mut Findings) {
     let Some(windows) = &fit.depth_profile else {
         return;
@@ -30,8 +30,8 @@ fn depth_dependence(name: &str, fit: &ExperimentFit, w: &mut Findings) {
     let Some((chi2, dof)) = homogeneity(windows) else {
         return;
     };
-    let limit = chi2_999(dof as f64);
-    if chi2 <= limit {
+    let p = chi2_survival(chi2, dof);
+    if p >= DEPTH_LEVEL {
         return;
     }
     let with: Vec<_> = windows.iter().filter(|x| x.e.is_some()).collect();
@@ -40,9 +40,9 @@ fn depth_dependence(name: &str, fit: &ExperimentFit, w: &mut Findings) {
         Check::DepthDependent,
         format!(
             "{name}: E varies with the indentation beyond its errors: χ² = {chi2:.3e} on {dof} \
-             degrees of freedom across {} depth windows, above {limit:.1}, its 0.999 quantile \
-             for one modulus (E = {:.4e} Pa at {}–{}, {:.4e} Pa at {}–{}): a layer, the \
-             substrate or the model; see depth_profile",
+             degrees of freedom across {} depth windows, p = {p:.1e} < {DEPTH_LEVEL} for one \
+             modulus (E = {:.4e} Pa at {}–{}, {:.4e} Pa at {}–{}): a layer, the substrate or \
+             the model; see depth_profile",
             with.len(),
             first.e.unwrap_or(f64::NAN),
             nanometres(first.from_m),
