@@ -18,17 +18,22 @@ use adhfit_core::contact::PathGradient;
 /// directions).
 const MAX_FREE: usize = 12;
 
+/// The law's fields the slopes are taken of: a_F0, F_L, W, E*.
+const FIELDS: usize = 4;
+
 /// ∂(a_F0 [m], F_L [N], W [J], E* [Pa]) / ∂u_j of every free coordinate j at coordinates `u`,
-/// written into `out` (cleared first). `None` where a free parameter moves another field the
-/// normal law reads (R_eff), which the closed-form path holds, where a slope is not finite,
-/// or where there are more than [`MAX_FREE`] free parameters: the caller then takes the dual
-/// path.
-pub(crate) fn param_slopes(set: &ParameterSet, u: &[f64], out: &mut Vec<[f64; 4]>) -> Option<()> {
-    out.clear();
+/// written into `out` (cleared first) field by field: entry k·n + j is field k's slope by u_j
+/// (n free coordinates; the rows' chain rule broadcasts a point's ∂F/∂field_k over the
+/// columns). `None` where a free parameter moves another field the normal law reads (R_eff),
+/// which the closed-form path holds, where a slope is not finite, or where there are more
+/// than [`MAX_FREE`] free parameters: the caller then takes the dual path.
+pub(crate) fn param_slopes(set: &ParameterSet, u: &[f64], out: &mut Vec<f64>) -> Option<()> {
     let n = set.len();
     if n > MAX_FREE {
         return None;
     }
+    out.clear();
+    out.resize(FIELDS * n, 0.0);
     let mut x = [Dual64::from(0.0); MAX_FREE];
     for j in 0..n {
         for (i, (f, &v)) in set.free.iter().zip(u).enumerate() {
@@ -42,7 +47,9 @@ pub(crate) fn param_slopes(set: &ParameterSet, u: &[f64], out: &mut Vec<[f64; 4]
         if p.r_eff.eps != 0.0 || slope.iter().any(|x| !x.is_finite()) {
             return None;
         }
-        out.push(slope);
+        for (k, v) in slope.into_iter().enumerate() {
+            out[k * n + j] = v;
+        }
     }
     Some(())
 }
@@ -81,34 +88,40 @@ pub(crate) struct CurveRows<'a> {
 
 /// Writes the residuals and the Jacobian rows of one curve from its path gradient `g` (model
 /// values and partial derivatives at every point, overlaps h = x − c) and the parameter
-/// slopes `slopes` ([`param_slopes`]), one row at a time. The overlap depends on a_F0 through
-/// c = L u_e + a_F0: ∂F/∂a_F0 = ∂F/∂a_F0|_h − ∂F/∂s (the path's `d_a_f0_edge`, free of that
-/// difference's cancellation), and ∂F/∂u_e = −L ∂F/∂s. The linear nuisances' columns are
-/// their derivatives ([`CurveTarget::linear_derivative`]) times their scales.
+/// slopes `slopes` ([`param_slopes`], field by field), one row at a time. The overlap depends
+/// on a_F0 through c = L u_e + a_F0: ∂F/∂a_F0 = ∂F/∂a_F0|_h − ∂F/∂s (the path's `d_a_f0_edge`,
+/// free of that difference's cancellation), and ∂F/∂u_e = −L ∂F/∂s. The linear nuisances'
+/// columns are their derivatives ([`CurveTarget::linear_derivative`]) times their scales.
 pub(crate) fn curve_rows(
     c: &CurveRows<'_>,
     g: &PathGradient,
-    slopes: &[[f64; 4]],
+    slopes: &[f64],
     r: &mut [f64],
     jac: &mut Rows,
 ) {
-    // The free parameters' entries by a loop of fixed length (unrolled).
+    // The free parameters' entries by loops of fixed length (unrolled, two columns a vector).
     macro_rules! fixed {
         ($($n:literal)*) => {
-            match slopes.len() {
-                $($n => return rows_of::<$n>(c, g, slopes, r, jac),)*
-                _ => rows_of::<0>(c, g, slopes, r, jac),
+            match slopes.len() / FIELDS {
+                $($n => rows_of::<$n>(c, g, &by_field::<$n>(slopes), r, jac),)*
+                _ => unreachable!("at most {MAX_FREE} free parameters take this path"),
             }
         };
     }
-    fixed!(1 2 3 4 5 6 7 8 9 10 11 12);
+    fixed!(0 1 2 3 4 5 6 7 8 9 10 11 12);
 }
 
-/// [`curve_rows`] for `NP` free parameters (`NP` = 0: any number).
+/// The slopes of [`param_slopes`] as one array of the `NP` columns per field.
+fn by_field<const NP: usize>(slopes: &[f64]) -> [[f64; NP]; FIELDS] {
+    std::array::from_fn(|k| std::array::from_fn(|j| slopes[k * NP + j]))
+}
+
+/// [`curve_rows`] for `NP` free parameters, whose slopes are `slopes[k][j]` = ∂field_k/∂u_j.
+/// Each entry sums the fields in order (∂F/∂a_F0 first), as the dot product of a row would.
 fn rows_of<const NP: usize>(
     c: &CurveRows<'_>,
     g: &PathGradient,
-    slopes: &[[f64; 4]],
+    slopes: &[[f64; NP]; FIELDS],
     r: &mut [f64],
     jac: &mut Rows,
 ) {
@@ -119,19 +132,13 @@ fn rows_of<const NP: usize>(
         let q = &g.points[idx];
         *ri = (q.force - data) * s;
         let d = [q.d_a_f0_edge * s, q.d_f_l * s, q.d_w * s, q.d_e_star * s];
-        let dot = |q: &[f64; 4]| d[0] * q[0] + d[1] * q[1] + d[2] * q[2] + d[3] * q[3];
-        match <&[[f64; 4]; NP]>::try_from(slopes) {
-            Ok(fixed) => {
-                for (o, q) in out.iter_mut().zip(fixed) {
-                    *o = dot(q);
-                }
-            }
-            Err(_) => {
-                for (o, q) in out.iter_mut().zip(slopes) {
-                    *o = dot(q);
-                }
+        let mut free = [0.0; NP];
+        for (dk, sk) in d.iter().zip(slopes) {
+            for (o, v) in free.iter_mut().zip(sk) {
+                *o += dk * v;
             }
         }
+        out[..NP].copy_from_slice(&free);
         out[c.col] = -(q.d_shift * s) * c.edge_scale;
         for l in c.linear {
             out[l.col] = c.target.linear_derivative(l.kind, idx) * l.scale * s;

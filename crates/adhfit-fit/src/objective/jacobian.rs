@@ -18,7 +18,7 @@ use adhfit_core::error::{Error, Result};
 
 thread_local! {
     /// A force curve's path gradient and parameter slopes, reused by the calls of a thread.
-    static BUFFERS: RefCell<(PathGradient, Vec<[f64; 4]>)> = RefCell::default();
+    static BUFFERS: RefCell<(PathGradient, Vec<f64>)> = RefCell::default();
 }
 
 impl Objective {
@@ -145,7 +145,7 @@ impl Objective {
         k: usize,
         u: &[f64],
         g: &mut PathGradient,
-        slopes: &mut Vec<[f64; 4]>,
+        slopes: &mut Vec<f64>,
         r: &mut [f64],
         jac: &mut Rows,
     ) -> bool {
