@@ -274,12 +274,17 @@ pub(crate) const TARGETS: [Target; 11] = [
         value: 3.0,
         bound: Bound::AtMost,
         unit: Unit::Ratio,
-        to_close: "3.07–3.09 in two runs of adhfit bench on a loaded machine (5.3–5.6 before, \
-                   the same runs): left are the rows' own instructions (the chain rule \
-                   through 4 × 4 parameter slopes per point, mostly zeros) and the zeroing of \
-                   the 2000 × 6 buffer (a fifth of the Jacobian's instructions); writing the \
-                   rows as the path is walked (12 % more instructions) and appending them \
-                   without zeroing (a copy per row) were tried and were slower",
+        to_close: "2.79–2.81 in two runs of adhfit bench on a loaded machine (3.07 in both runs \
+                   of the build before, alternated with them) since the chain rule broadcasts \
+                   each point's four partial derivatives over the free columns (the slopes stored \
+                   field by field, two columns a vector) instead of a dot product of 4 × 4 \
+                   slopes, mostly zeros, per column; callgrind 478 k → 436 k instructions per \
+                   Jacobian against 122 k per evaluation. Left, for a margin: the path walk with \
+                   its derivatives (about half of the Jacobian's time: a branch, square roots and \
+                   divisions per point) and the zeroing of the 2000 × 6 buffer (4 % of the time); \
+                   writing the rows as the path is walked (12 % more instructions), appending \
+                   them without zeroing (a copy per row) and a list of the nonzero slopes (a \
+                   read-modify-write per term: 563 k instructions) were tried and were slower",
     },
     Target {
         key: "impact_1e-6_time_s",
@@ -303,16 +308,23 @@ pub(crate) const TARGETS: [Target; 11] = [
         value: 2.5,
         bound: Bound::AtMost,
         unit: Unit::Ratio,
-        to_close: "dual numbers only where the parameters enter (the contact force), the \
-                   step control and event location in f64 on the same steps (location is \
-                   f64 already; at an event the lifted state moves along the exact step \
-                   tangent of one Dual64 step instead of a second dual step): the f64 run got \
-                   cheaper with the dense-output location, so the ratio is now mostly that \
-                   of a dual step to an f64 step (the marks on the interpolant and the \
-                   interpolant built only where an event is crossed cut the f64 impact more \
-                   than the dual one: callgrind at 1e-7, 1.22 M → 1.13 M instructions per \
-                   6-parameter dual impact against 225 k → 178 k per f64 impact, a ratio of \
-                   5.4 → 6.3 in instructions)",
+        to_close: "dual numbers only where the parameters enter (the contact force), the step \
+                   control and event location in f64 on the same steps (location is f64 already; \
+                   at an event the lifted state moves along the exact step tangent of one Dual64 \
+                   step instead of a second dual step): the f64 run got cheaper with the \
+                   dense-output location, so the ratio is now mostly that of a dual step to an \
+                   f64 step (the marks on the interpolant and the interpolant built only where an \
+                   event is crossed cut the f64 impact more than the dual one: callgrind at 1e-7, \
+                   1.22 M → 1.13 M instructions per 6-parameter dual impact against 225 k → 178 k \
+                   per f64 impact, a ratio of 5.4 → 6.3 in instructions). At the bench's 1e-6 \
+                   setting: 889 k instructions per dual impact against 143 k per f64 impact \
+                   (6.2), of which the dual force and rate arithmetic about 360 k, the \
+                   Dormand–Prince stage sums about 300 k and copies of dual states 74 k; a \
+                   tangent linear model (f64 forces, their Jacobian applied to the sensitivities) \
+                   removes the first and the copies but carries the six directions through the \
+                   same stage sums: about 3.3 by that count (an estimate), so 2.5 also needs \
+                   those sums cheaper (vectorised over the directions, or only over the \
+                   components the parameters reach)",
     },
     Target {
         key: "critical_velocity_simulations",
