@@ -274,17 +274,18 @@ pub(crate) const TARGETS: [Target; 11] = [
         value: 3.0,
         bound: Bound::AtMost,
         unit: Unit::Ratio,
-        to_close: "2.79–2.81 in two runs of adhfit bench on a loaded machine (3.07 in both runs \
+        to_close: "2.20 in two runs of adhfit bench on a loaded machine (3.07–3.29 in three runs \
                    of the build before, alternated with them) since the chain rule broadcasts \
                    each point's four partial derivatives over the free columns (the slopes stored \
                    field by field, two columns a vector) instead of a dot product of 4 × 4 \
-                   slopes, mostly zeros, per column; callgrind 478 k → 436 k instructions per \
+                   slopes, mostly zeros, per column, and the path walk writes its entries by \
+                   extend instead of a push per point; callgrind 478 k → 400 k instructions per \
                    Jacobian against 122 k per evaluation. Left, for a margin: the path walk with \
-                   its derivatives (about half of the Jacobian's time: a branch, square roots and \
-                   divisions per point) and the zeroing of the 2000 × 6 buffer (4 % of the time); \
-                   writing the rows as the path is walked (12 % more instructions), appending \
-                   them without zeroing (a copy per row) and a list of the nonzero slopes (a \
-                   read-modify-write per term: 563 k instructions) were tried and were slower",
+                   its derivatives (a branch, square roots and divisions per point) and the \
+                   zeroing of the 2000 × 6 buffer (4 % of the time); writing the rows as the path \
+                   is walked (12 % more instructions), appending them without zeroing (a copy per \
+                   row) and a list of the nonzero slopes (a read-modify-write per term: 563 k \
+                   instructions) were tried and were slower",
     },
     Target {
         key: "impact_1e-6_time_s",
