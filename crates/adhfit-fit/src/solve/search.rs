@@ -1,5 +1,7 @@
 //! The search, from an [`Objective`] to its best [`Candidate`]: from each start
-//! (`solve::starts`) a robust (Cauchy) pass where the data have walls, then least squares
+//! (`solve::starts`) a robust (Cauchy) pass where the data have walls (unless Gauss–Newton
+//! steps with the range edges held take the first start to residuals with no wall,
+//! `solve::profile::held_edge_start`), then least squares
 //! (`solve::problem`, Levenberg–Marquardt with exact dual-number Jacobians); the lowest cost is
 //! improved by edge moves. It knows nothing of reports: `run::fit` hands its result to
 //! `report::assemble`.
@@ -180,8 +182,8 @@ pub(crate) fn search_from(
     passes(obj, opts, starts, u0, stand_ins, walled)
 }
 
-/// The passes of every start (a robust pass first where `walled`), then the edge moves from
-/// the best.
+/// The passes of every start (a robust pass first where `walled`, but not after a first
+/// start's held-edge steps that leave no wall), then the edge moves from the best.
 fn passes(
     obj: &Objective,
     opts: &FitOptions,
@@ -196,10 +198,23 @@ fn passes(
     let n_starts = starts.0.len();
     let mut last_error = None;
     let limit = opts.max_iterations;
-    for mut u in starts.0 {
+    for (i, mut u) in starts.0.into_iter().enumerate() {
         let mut robust = false;
         let mut left = limit;
-        if walled {
+        // The first start with its range edges held while Gauss–Newton steps find its
+        // contact points (`profile::held_edge_start`): where that leaves no wall in the
+        // residuals, least squares goes on from there without the robust pass.
+        let mut held = false;
+        if walled && i == 0 {
+            if let Some(s) = profile::held_edge_start(obj, &u) {
+                n_cost += s.evaluations;
+                n_jac += s.jacobians;
+                if s.wall_free {
+                    (u, held) = (s.u, true);
+                }
+            }
+        }
+        if walled && !held {
             match run(obj, Some(ROBUST_SCALE), false, u.clone(), left, opts) {
                 Ok(res) => {
                     left = left.saturating_sub(res.state().get_iter());
@@ -212,7 +227,7 @@ fn passes(
                 Err(e) => last_error = Some(e.to_string()),
             }
         }
-        let mut res = match run(obj, None, robust, u, left, opts) {
+        let mut res = match run(obj, None, robust || held, u, left, opts) {
             Ok(res) => res,
             Err(e) => {
                 last_error = Some(e.to_string());
