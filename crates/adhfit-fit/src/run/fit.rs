@@ -63,7 +63,8 @@ fn until_settled(obj: &Objective, opts: &FitOptions, found: Search) -> Result<Fi
             refit = refit.with_selected(k, index.clone())?;
         }
         let start = (vec![report.solution.clone()], 0);
-        let found = match search_from(&refit, opts, start, u0.clone(), stand_ins(&refit, opts)) {
+        let stand_ins = stand_ins(&refit, opts);
+        let found = match search_from(&refit, opts, start, u0.clone(), stand_ins, false) {
             Ok(f) => f,
             Err(e) => break Some(format!("the fit with the ranges chosen again failed: {e}")),
         };

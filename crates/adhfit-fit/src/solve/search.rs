@@ -99,7 +99,8 @@ pub(crate) fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     if let Some(p) = profile::hertz_start(obj, opts, &u0) {
         let stand_ins = stand_ins_from(obj, opts, &g);
         let Some(at_best) = p.stationary else {
-            let found = passes(obj, opts, (vec![p.u], p.evaluations), u0, stand_ins, false)?;
+            let starts = (vec![p.u], p.evaluations);
+            let found = passes(obj, opts, starts, u0, stand_ins, Before::Nothing)?;
             return Ok(with_estimates(found, obj, &g));
         };
         return Ok(Search {
@@ -136,7 +137,16 @@ pub(crate) fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     {
         starts.0.insert(1, by_contact);
     }
-    let found = search_from(obj, opts, starts, u0, stand_ins_from(obj, opts, &g))?;
+    // Every curve's range edge seen in its data, where the first start puts it.
+    let edges_seen = opts.nuisance.is_empty() && g.edges.iter().all(Option::is_some);
+    let found = search_from(
+        obj,
+        opts,
+        starts,
+        u0,
+        stand_ins_from(obj, opts, &g),
+        edges_seen,
+    )?;
     Ok(with_estimates(found, obj, &g))
 }
 
@@ -164,22 +174,44 @@ fn with_estimates(found: Search, obj: &Objective, g: &Guess) -> Search {
 /// [`search`] from the given starting points (with the cost evaluations it took to find
 /// them), reporting `u0` as the start of the fit and `stand_ins` as the quantities that
 /// started from a stand-in: the passes of every start, then the edge moves from the best.
+/// `edges_seen`: the first start has every curve's range edge where its data show it.
 pub(crate) fn search_from(
     obj: &Objective,
     opts: &FitOptions,
     starts: (Vec<Vec<f64>>, u64),
     u0: Vec<f64>,
     stand_ins: Vec<Quantity>,
+    edges_seen: bool,
 ) -> Result<Search> {
     // Force curves make the cost jump where a point crosses the range edge (the cut-off of
     // docs/model.md §4; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares then
     // stalls against such a wall far from the optimum, so a first pass uses the Cauchy loss
-    // (bounded jumps), and the least-squares pass starts where it ends.
+    // (bounded jumps), and the least-squares pass starts where it ends; where the data show
+    // every edge and the first start has them there, Gauss–Newton steps with the edges held
+    // find the contact points instead (and least squares goes on where they leave no wall).
     let walled = obj
         .experiments
         .iter()
         .any(|e| dispatch!(&e.kind, m => m.has_walls()));
-    passes(obj, opts, starts, u0, stand_ins, walled)
+    let before = match (walled, edges_seen) {
+        (false, _) => Before::Nothing,
+        (true, false) => Before::Robust,
+        (true, true) => Before::HeldEdgesOrRobust,
+    };
+    passes(obj, opts, starts, u0, stand_ins, before)
+}
+
+/// What each start's least squares comes after.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Before {
+    /// Nothing: the data have no walls.
+    Nothing,
+    /// The robust pass.
+    Robust,
+    /// For the first start, Gauss–Newton steps with the range edges held
+    /// (`profile::held_edge_start`), where their residuals show no wall; else, and for the
+    /// other starts, the robust pass.
+    HeldEdgesOrRobust,
 }
 
 /// The passes of every start (a robust pass first where `walled`, but not after a first
@@ -190,7 +222,7 @@ fn passes(
     starts: (Vec<Vec<f64>>, u64),
     u0: Vec<f64>,
     stand_ins: Vec<Quantity>,
-    walled: bool,
+    before: Before,
 ) -> Result<Search> {
     let mut best: Option<Candidate> = None;
     let mut at_best = None;
@@ -202,19 +234,22 @@ fn passes(
         let mut robust = false;
         let mut left = limit;
         // The first start with its range edges held while Gauss–Newton steps find its
-        // contact points (`profile::held_edge_start`): where that leaves no wall in the
-        // residuals, least squares goes on from there without the robust pass.
+        // contact points (`profile::held_edge_start`; its steps count as iterations): where
+        // that leaves no wall in the residuals, least squares goes on from there without the
+        // robust pass.
         let mut held = false;
-        if walled && i == 0 {
-            if let Some(s) = profile::held_edge_start(obj, &u) {
+        if before == Before::HeldEdgesOrRobust && i == 0 && left > 0 {
+            if let Some(s) = profile::held_edge_start(obj, &u, left) {
                 n_cost += s.evaluations;
                 n_jac += s.jacobians;
+                iters += s.steps;
+                left = left.saturating_sub(s.steps);
                 if s.wall_free {
                     (u, held) = (s.u, true);
                 }
             }
         }
-        if walled && !held {
+        if before != Before::Nothing && !held {
             match run(obj, Some(ROBUST_SCALE), false, u.clone(), left, opts) {
                 Ok(res) => {
                     left = left.saturating_sub(res.state().get_iter());

@@ -20,6 +20,8 @@ pub(crate) struct HeldEdgeStart {
     pub evaluations: u64,
     /// Jacobian evaluations it took.
     pub jacobians: u64,
+    /// Gauss–Newton steps it made (each a solve on one Jacobian): iterations of its start.
+    pub steps: u64,
 }
 
 /// The largest |r| [σ] of a start with no wall: the jump at a range edge is dozens of σ; an
@@ -27,15 +29,20 @@ pub(crate) struct HeldEdgeStart {
 const WALL_FREE: f64 = 8.0;
 
 /// Gauss–Newton steps at most.
-const STEPS: usize = 8;
+const STEPS: u64 = 8;
 
 /// The relative cost reduction below which the steps stop.
 const REDUCTION: f64 = 1e-3;
 
-/// The start from the guess `u0`: Gauss–Newton steps with the edges held, each accepted where
-/// it lowers the cost (else halved, at most three times); `None` where an experiment is not a
-/// force curve, a free parameter has bounds, or no step was accepted.
-pub(crate) fn held_edge_start(obj: &Objective, u0: &[f64]) -> Option<HeldEdgeStart> {
+/// The start from the guess `u0`: at most `max_steps` (and [`STEPS`]) Gauss–Newton steps with
+/// the edges held, each accepted where it lowers the cost (else halved, at most three times);
+/// `None` where an experiment is not a force curve, a free parameter has bounds, or no step
+/// was accepted.
+pub(crate) fn held_edge_start(
+    obj: &Objective,
+    u0: &[f64],
+    max_steps: u64,
+) -> Option<HeldEdgeStart> {
     if obj.experiments.iter().any(|e| e.curve().is_none())
         || obj.set.free.iter().any(|f| f.bounds.is_some())
     {
@@ -51,9 +58,10 @@ pub(crate) fn held_edge_start(obj: &Objective, u0: &[f64]) -> Option<HeldEdgeSta
     let (mut r, mut jac) = obj.jacobian_rows(u0).ok()?;
     let mut u = u0.to_vec();
     let mut cost = 0.5 * r.iter().map(|x| x * x).sum::<f64>();
-    let (mut evaluations, mut jacobians, mut accepted) = (0, 1, 0);
+    let (mut evaluations, mut jacobians, mut accepted, mut steps) = (0, 1, 0, 0);
     let mut gram = Vec::new();
-    for _ in 0..STEPS {
+    while steps < max_steps.min(STEPS) {
+        steps += 1;
         let jr = jac.normal_equations(None, Some(&r), &mut gram);
         // Unit-column scaling: the normal matrix's conditioning.
         let d: Vec<f64> = cols.iter().map(|&c| gram[c * n + c].sqrt()).collect();
@@ -96,5 +104,76 @@ pub(crate) fn held_edge_start(obj: &Objective, u0: &[f64]) -> Option<HeldEdgeSta
         u,
         evaluations,
         jacobians,
+        steps,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::Experiment;
+    use crate::options::FitOptions;
+    use crate::quantity::{Free, Quantity};
+    use crate::solve::starts::initial_coordinates;
+    use adhfit_afm::afm::{synthesize, SynthOptions};
+    use adhfit_afm::io::Scenario;
+    use adhfit_core::contact::Model;
+
+    /// The 4 + 2-parameter AD2 fit of `adhfit bench` (`fit_2000_s`): a 2000-point curve of
+    /// the reference contact to 1 µN with 2 nN of noise and offsets of 1 nm and 1 nN.
+    fn objective() -> Objective {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../data/scenarios/paper_silica.toml"
+        );
+        let sc = Scenario::load(path.as_ref()).unwrap();
+        let p = sc.scene(Model::AD2).unwrap().params;
+        let opts = SynthOptions {
+            max_load: 1e-6,
+            noise: 2e-9,
+            seed: 1,
+            points: 1000,
+            contact_offset: 1e-9,
+            force_offset: 1e-9,
+            ..SynthOptions::default()
+        };
+        let c = synthesize("c", &p, Model::AD2.normal, &opts).unwrap();
+        let free = [Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::EStar]
+            .map(|quantity| Free {
+                quantity,
+                bounds: None,
+            })
+            .to_vec();
+        Objective::from_scenario(&sc, Model::AD2, free, vec![Experiment::force_curve(c)]).unwrap()
+    }
+
+    fn cost(obj: &Objective, u: &[f64]) -> f64 {
+        0.5 * obj.residuals(u).unwrap().iter().map(|r| r * r).sum::<f64>()
+    }
+
+    /// From the guess (E* and k_H 10–20 % off, the contact point some 60 pm): the edge
+    /// coordinate is the guess's to the bit, the cost falls to within 1e-3 of the fit's
+    /// minimum (from hundreds of times it), and no residual is a wall.
+    #[test]
+    fn the_held_edges_stay_and_the_contact_point_is_found() {
+        let obj = objective();
+        let u0 = initial_coordinates(&obj, &FitOptions::default());
+        let s = held_edge_start(&obj, &u0, 200).unwrap();
+        let (col, _) = obj.nuisance_columns(0);
+        assert_eq!(s.u[col].to_bits(), u0[col].to_bits());
+        let fitted = crate::solve::search(&obj, &FitOptions::default())
+            .unwrap()
+            .best;
+        let (start, at_guess) = (cost(&obj, &s.u), cost(&obj, &u0));
+        assert!(at_guess > 30.0 * start, "guess {at_guess}, start {start}");
+        assert!(
+            start >= fitted.cost && start < fitted.cost * (1.0 + 1e-3),
+            "start {start}, fit {}",
+            fitted.cost
+        );
+        assert!(s.wall_free);
+        assert!(s.steps <= STEPS && s.jacobians <= s.steps && s.evaluations >= s.steps);
+        // A limit of the steps is kept.
+        assert_eq!(held_edge_start(&obj, &u0, 2).unwrap().steps, 2);
+    }
 }
