@@ -238,16 +238,20 @@ pub(crate) const TARGETS: [Target; 11] = [
         value: 1e-3,
         bound: Bound::AtMost,
         unit: Unit::Seconds,
-        to_close: "fewer iterations (2.36–2.40 ms in two loaded runs of adhfit bench, \
-                   3.96–6.60 ms before in the same runs): the fit takes 18–21 iterations, \
-                   15–18 of them in the robust (Cauchy) pass from the guess (E* and k_H \
-                   10–20 % off) and 3 in least squares, about 0.12 ms each with the report \
-                   (closed-form Jacobian, JᵀJ in one fixed-width pass, a logarithm per \
-                   residual in the Cauchy map). At fixed a_F0 and range edge the AD2 curve \
-                   is linear in E*, F_L, W = k_H a_F0 F_L and f₀: variable projection \
-                   (Golub–Pereyra, Kaufman's Jacobian, kept positive) leaves a 2-D search \
-                   over a_F0 and the edge; or a start good enough for least squares without \
-                   the robust pass",
+        to_close: "fewer Jacobians (0.76–1.28 ms in two runs of adhfit bench at a load \
+                   average of 5, 10.2–14.8 ms before in the same runs; callgrind 22.0 M → \
+                   9.4 M instructions per fit): where the retract shows the range edge, \
+                   Gauss–Newton steps with the edge held (solve::profile::adhesive) take the \
+                   guess (E* and k_H 10–20 % off, the contact point 60 pm) to the contact \
+                   point in 6 steps (6 exact Jacobians and 7 residual evaluations, 5.1 M) in \
+                   place of the robust (Cauchy) pass's 15–18 iterations, then least squares \
+                   takes 3 (4 Jacobians, 3.2 M) and the report 0.9 M. What is left: the held \
+                   steps also solve for E*, F_L, W and f₀, which enter linearly at fixed a_F0 \
+                   and edge; variable projection (Golub–Pereyra, Kaufman's Jacobian, kept \
+                   positive) would leave a 1-D search over a_F0 with one pass of the linear \
+                   basis per step in place of a six-column Jacobian (a linear solve at the \
+                   guessed a_F0 alone is no start: with the contact point 60 pm off it gives \
+                   F_L < 0, and with F_L held a cost of 3e5 against the minimum's 918)",
     },
     Target {
         key: "batch_1024_2threads_s",
@@ -256,8 +260,8 @@ pub(crate) const TARGETS: [Target; 11] = [
         bound: Bound::AtMost,
         unit: Unit::Seconds,
         to_close: "cheaper single fits (the 4 + 2-parameter target above: the batch is \
-                   1024 of them on two threads; 2.9–3.9 s in two loaded runs of adhfit bench \
-                   against 5.0–6.3 s before in the same runs)",
+                   1024 of them on two threads; 1.50–2.86 s in two runs of adhfit bench at a \
+                   load average of 5, against 6.31–9.42 s before in the same runs)",
     },
     Target {
         key: "qi_map_16384_2threads_s",

@@ -149,8 +149,9 @@ pub(crate) struct FitArgs {
     /// Seed of the random shift of the Halton scan (--starts).
     #[arg(long, default_value_t = FitPlan::DEFAULT_SEED, allow_hyphen_values = true)]
     pub seed: u64,
-    /// Levenberg–Marquardt iterations per start, over all its passes (robust pass, least
-    /// squares, edge moves); a fit the limit stops is not converged (exit 1). Default 200.
+    /// Levenberg–Marquardt iterations per start, over all its passes (held-edge steps or
+    /// robust pass, least squares, edge moves); a fit the limit stops is not converged (exit
+    /// 1). Default 200.
     #[arg(long, allow_hyphen_values = true)]
     pub max_iterations: Option<u64>,
     /// Write the report as JSON.

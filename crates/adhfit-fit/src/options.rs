@@ -6,9 +6,10 @@ use crate::quantity::Quantity;
 /// How to run a fit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FitOptions {
-    /// Levenberg–Marquardt iterations per start, counted over all its passes (robust pass,
-    /// least squares, and the edge moves that continue from the best start); default 200. A
-    /// fit the limit stops is not converged.
+    /// Levenberg–Marquardt iterations per start, counted over all its passes (the first
+    /// start's Gauss–Newton steps with the range edges held or the robust pass, least squares,
+    /// and the edge moves that continue from the best start); default 200. A fit the limit
+    /// stops is not converged.
     pub max_iterations: u64,
     /// Number of starts (default 1): the first from the data-derived guess; the others are
     /// the lowest-cost points of a scrambled Halton scan of `fit::starts::SCAN_PER_START`

@@ -56,6 +56,7 @@ pub struct FitWork {
     pub wall_time_s: f64,
     /// Number of starting points tried.
     pub starts: usize,
-    /// The iteration limit per start (over its robust pass, least squares and edge moves).
+    /// The iteration limit per start (over its held-edge steps or robust pass, least squares
+    /// and edge moves).
     pub max_iterations: u64,
 }

@@ -70,8 +70,8 @@ fn candidate(res: &Run<'_>, limit: u64, left: u64) -> Option<Candidate> {
     let converged = res.solver().exit().is_some_and(Exit::is_converged);
     let reason = reason.map_or("stopped".to_string(), |r| match r {
         TerminationReason::MaxItersReached => format!(
-            "iteration limit {limit} reached (per start, over the robust pass, least squares \
-             and edge moves)"
+            "iteration limit {limit} reached (per start, over the held-edge steps or robust \
+             pass, least squares and edge moves)"
         ),
         r => r.text().to_string(),
     });
@@ -233,22 +233,15 @@ fn passes(
     for (i, mut u) in starts.0.into_iter().enumerate() {
         let mut robust = false;
         let mut left = limit;
-        // The first start with its range edges held while Gauss–Newton steps find its
-        // contact points (`profile::held_edge_start`; its steps count as iterations): where
-        // that leaves no wall in the residuals, least squares goes on from there without the
-        // robust pass.
-        let mut held = false;
-        if before == Before::HeldEdgesOrRobust && i == 0 && left > 0 {
-            if let Some(s) = profile::held_edge_start(obj, &u, left) {
-                n_cost += s.evaluations;
-                n_jac += s.jacobians;
-                iters += s.steps;
-                left = left.saturating_sub(s.steps);
-                if s.wall_free {
-                    (u, held) = (s.u, true);
-                }
-            }
-        }
+        // The first start's held-edge steps ([`held_start`]) may replace the robust pass.
+        let held = before == Before::HeldEdgesOrRobust
+            && i == 0
+            && held_start(
+                obj,
+                &mut u,
+                &mut left,
+                [&mut iters, &mut n_cost, &mut n_jac],
+            );
         if before != Before::Nothing && !held {
             match run(obj, Some(ROBUST_SCALE), false, u.clone(), left, opts) {
                 Ok(res) => {
@@ -327,6 +320,30 @@ fn passes(
         jacobian: at_best,
         estimates: Vec::new(),
     })
+}
+
+/// The first start's Gauss–Newton steps with the range edges held, within the `left`
+/// iterations (`profile::held_edge_start`; its steps are iterations of the start): their
+/// steps, cost and Jacobian evaluations added to `work` (iterations, cost and Jacobian
+/// evaluations) and the steps taken from `left`; where they leave no wall in the residuals,
+/// `u` moved to where they end, for least squares to go on from without the robust pass
+/// (`true`).
+fn held_start(obj: &Objective, u: &mut Vec<f64>, left: &mut u64, work: [&mut u64; 3]) -> bool {
+    if *left == 0 {
+        return false;
+    }
+    let Some(s) = profile::held_edge_start(obj, u, *left) else {
+        return false;
+    };
+    let [iters, n_cost, n_jac] = work;
+    *iters += s.steps;
+    *n_cost += s.evaluations;
+    *n_jac += s.jacobians;
+    *left = left.saturating_sub(s.steps);
+    if s.wall_free {
+        *u = s.u;
+    }
+    s.wall_free
 }
 
 /// The residuals and Jacobian of a finished least-squares run at its final point, which is its
