@@ -238,9 +238,10 @@ pub(crate) const TARGETS: [Target; 11] = [
         value: 1e-3,
         bound: Bound::AtMost,
         unit: Unit::Seconds,
-        to_close: "fewer Jacobians (0.76–1.28 ms in two runs of adhfit bench at a load \
-                   average of 5, 10.2–14.8 ms before in the same runs; callgrind 22.0 M → \
-                   9.4 M instructions per fit): where the retract shows the range edge, \
+        to_close: "fewer Jacobians (callgrind 22.0 M → 9.4 M instructions per fit; timed \
+                   alternately at a load average of 5–6, the median of 300 fits 0.96 ms \
+                   against 2.6–4.0 ms before, and adhfit bench's figure 0.76–1.28 ms against \
+                   10–16 ms of the previous build in the same runs): where the retract shows the range edge, \
                    Gauss–Newton steps with the edge held (solve::profile::adhesive) take the \
                    guess (E* and k_H 10–20 % off, the contact point 60 pm) to the contact \
                    point in 6 steps (6 exact Jacobians and 7 residual evaluations, 5.1 M) in \
