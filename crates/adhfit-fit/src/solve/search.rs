@@ -1,5 +1,7 @@
 //! The search, from an [`Objective`] to its best [`Candidate`]: from each start
-//! (`solve::starts`) a robust (Cauchy) pass where the data have walls, then least squares
+//! (`solve::starts`) a robust (Cauchy) pass where the data have walls (unless Gauss–Newton
+//! steps with the range edges held take the first start to residuals with no wall,
+//! `solve::profile::held_edge_start`), then least squares
 //! (`solve::problem`, Levenberg–Marquardt with exact dual-number Jacobians); the lowest cost is
 //! improved by edge moves. It knows nothing of reports: `run::fit` hands its result to
 //! `report::assemble`.
@@ -68,8 +70,8 @@ fn candidate(res: &Run<'_>, limit: u64, left: u64) -> Option<Candidate> {
     let converged = res.solver().exit().is_some_and(Exit::is_converged);
     let reason = reason.map_or("stopped".to_string(), |r| match r {
         TerminationReason::MaxItersReached => format!(
-            "iteration limit {limit} reached (per start, over the robust pass, least squares \
-             and edge moves)"
+            "iteration limit {limit} reached (per start, over the held-edge steps or robust \
+             pass, least squares and edge moves)"
         ),
         r => r.text().to_string(),
     });
@@ -97,7 +99,8 @@ pub(crate) fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     if let Some(p) = profile::hertz_start(obj, opts, &u0) {
         let stand_ins = stand_ins_from(obj, opts, &g);
         let Some(at_best) = p.stationary else {
-            let found = passes(obj, opts, (vec![p.u], p.evaluations), u0, stand_ins, false)?;
+            let starts = (vec![p.u], p.evaluations);
+            let found = passes(obj, opts, starts, u0, stand_ins, Before::Nothing)?;
             return Ok(with_estimates(found, obj, &g));
         };
         return Ok(Search {
@@ -134,7 +137,16 @@ pub(crate) fn search(obj: &Objective, opts: &FitOptions) -> Result<Search> {
     {
         starts.0.insert(1, by_contact);
     }
-    let found = search_from(obj, opts, starts, u0, stand_ins_from(obj, opts, &g))?;
+    // Every curve's range edge seen in its data, where the first start puts it.
+    let edges_seen = opts.nuisance.is_empty() && g.edges.iter().all(Option::is_some);
+    let found = search_from(
+        obj,
+        opts,
+        starts,
+        u0,
+        stand_ins_from(obj, opts, &g),
+        edges_seen,
+    )?;
     Ok(with_estimates(found, obj, &g))
 }
 
@@ -162,33 +174,55 @@ fn with_estimates(found: Search, obj: &Objective, g: &Guess) -> Search {
 /// [`search`] from the given starting points (with the cost evaluations it took to find
 /// them), reporting `u0` as the start of the fit and `stand_ins` as the quantities that
 /// started from a stand-in: the passes of every start, then the edge moves from the best.
+/// `edges_seen`: the first start has every curve's range edge where its data show it.
 pub(crate) fn search_from(
     obj: &Objective,
     opts: &FitOptions,
     starts: (Vec<Vec<f64>>, u64),
     u0: Vec<f64>,
     stand_ins: Vec<Quantity>,
+    edges_seen: bool,
 ) -> Result<Search> {
     // Force curves make the cost jump where a point crosses the range edge (the cut-off of
     // docs/model.md §4; on the retract by (F_L + F_d0)/4, often dozens of σ). Least squares then
     // stalls against such a wall far from the optimum, so a first pass uses the Cauchy loss
-    // (bounded jumps), and the least-squares pass starts where it ends.
+    // (bounded jumps), and the least-squares pass starts where it ends; where the data show
+    // every edge and the first start has them there, Gauss–Newton steps with the edges held
+    // find the contact points instead (and least squares goes on where they leave no wall).
     let walled = obj
         .experiments
         .iter()
         .any(|e| dispatch!(&e.kind, m => m.has_walls()));
-    passes(obj, opts, starts, u0, stand_ins, walled)
+    let before = match (walled, edges_seen) {
+        (false, _) => Before::Nothing,
+        (true, false) => Before::Robust,
+        (true, true) => Before::HeldEdgesOrRobust,
+    };
+    passes(obj, opts, starts, u0, stand_ins, before)
 }
 
-/// The passes of every start (a robust pass first where `walled`), then the edge moves from
-/// the best.
+/// What each start's least squares comes after.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Before {
+    /// Nothing: the data have no walls.
+    Nothing,
+    /// The robust pass.
+    Robust,
+    /// For the first start, Gauss–Newton steps with the range edges held
+    /// (`profile::held_edge_start`), where their residuals show no wall; else, and for the
+    /// other starts, the robust pass.
+    HeldEdgesOrRobust,
+}
+
+/// The passes of every start (a robust pass first where `walled`, but not after a first
+/// start's held-edge steps that leave no wall), then the edge moves from the best.
 fn passes(
     obj: &Objective,
     opts: &FitOptions,
     starts: (Vec<Vec<f64>>, u64),
     u0: Vec<f64>,
     stand_ins: Vec<Quantity>,
-    walled: bool,
+    before: Before,
 ) -> Result<Search> {
     let mut best: Option<Candidate> = None;
     let mut at_best = None;
@@ -196,10 +230,19 @@ fn passes(
     let n_starts = starts.0.len();
     let mut last_error = None;
     let limit = opts.max_iterations;
-    for mut u in starts.0 {
+    for (i, mut u) in starts.0.into_iter().enumerate() {
         let mut robust = false;
         let mut left = limit;
-        if walled {
+        // The first start's held-edge steps ([`held_start`]) may replace the robust pass.
+        let held = before == Before::HeldEdgesOrRobust
+            && i == 0
+            && held_start(
+                obj,
+                &mut u,
+                &mut left,
+                [&mut iters, &mut n_cost, &mut n_jac],
+            );
+        if before != Before::Nothing && !held {
             match run(obj, Some(ROBUST_SCALE), false, u.clone(), left, opts) {
                 Ok(res) => {
                     left = left.saturating_sub(res.state().get_iter());
@@ -212,7 +255,7 @@ fn passes(
                 Err(e) => last_error = Some(e.to_string()),
             }
         }
-        let mut res = match run(obj, None, robust, u, left, opts) {
+        let mut res = match run(obj, None, robust || held, u, left, opts) {
             Ok(res) => res,
             Err(e) => {
                 last_error = Some(e.to_string());
@@ -277,6 +320,30 @@ fn passes(
         jacobian: at_best,
         estimates: Vec::new(),
     })
+}
+
+/// The first start's Gauss–Newton steps with the range edges held, within the `left`
+/// iterations (`profile::held_edge_start`; its steps are iterations of the start): their
+/// steps, cost and Jacobian evaluations added to `work` (iterations, cost and Jacobian
+/// evaluations) and the steps taken from `left`; where they leave no wall in the residuals,
+/// `u` moved to where they end, for least squares to go on from without the robust pass
+/// (`true`).
+fn held_start(obj: &Objective, u: &mut Vec<f64>, left: &mut u64, work: [&mut u64; 3]) -> bool {
+    if *left == 0 {
+        return false;
+    }
+    let Some(s) = profile::held_edge_start(obj, u, *left) else {
+        return false;
+    };
+    let [iters, n_cost, n_jac] = work;
+    *iters += s.steps;
+    *n_cost += s.evaluations;
+    *n_jac += s.jacobians;
+    *left = left.saturating_sub(s.steps);
+    if s.wall_free {
+        *u = s.u;
+    }
+    s.wall_free
 }
 
 /// The residuals and Jacobian of a finished least-squares run at its final point, which is its
