@@ -18,6 +18,13 @@ nanite's series g = delta^1.5 (1 - delta/(10R) - delta^2/(840R^2) + 11 delta^3/(
 1e-6 here. The four-sided pyramid (k = 0.7453 tan(alpha)/(1 - nu^2), Bilodeau 1992), which
 nanite lacks, is given by its minimum alone.
 
+`nanite_tests` repeats nanite's own test cases of the same file (tests/test_model_hertz_cone.py,
+test_model_hertz_pyramid_three.py, test_model_hertz_parabol.py,
+test_model_sneddon_spherical_approximation.py): the approach cropped to its last 3 (n - idp)
+points (idp nanite's contact-point estimate), the baseline held at 0 after
+correct_force_offset, E started at 300 kPa, no weights; with the cropped points' range of tip
+positions (`adhfit fit --range LO:HI --baseline fixed`) and nanite's E and contact point.
+
 Run: python scripts/nanite_tip_reference.py OUTPUT.json (with nanite 4.2.3 installed)
 """
 
@@ -81,6 +88,49 @@ def nanite_fit(key: str, fixed: dict[str, float]) -> tuple[Any, Any, tuple[float
     return tip, force, values, bool(fp.get("success", False))
 
 
+def nanite_test(module: str, fixed: dict[str, float]) -> dict[str, Any]:
+    """nanite's test case of model module `module` (nanite.model.model_*) with `fixed`: the
+    cropped range of tip positions, the points in it, E, the contact point, the offset
+    subtracted."""
+    import importlib
+
+    import lmfit
+    import nanite
+    import numpy as np
+
+    root = pathlib.Path(__file__).resolve().parent.parent
+    ar = nanite.IndentationGroup(str(root / FILE))[0]
+    raw = np.array(ar["force"], copy=True)
+    ar.apply_preprocessing(["compute_tip_position", "correct_force_offset"])
+    idp = ar.estimate_contact_point_index()
+    approach = ar["segment"] == 0
+    x = np.asarray(ar["tip position"])[approach]
+    y = np.asarray(ar["force"])[approach]
+    distcp = x.shape[0] - idp
+    x, y = x[-3 * distcp :], y[-3 * distcp :]
+    params = lmfit.Parameters()
+    params.add("contact_point", value=float(x[0]))
+    params.add("baseline", value=0, vary=False)
+    params.add("E", value=300e3, min=0)
+    params.add("nu", value=0.5, vary=False)
+    for name, value in fixed.items():
+        params.add(name, value=value, vary=False)
+    model = importlib.import_module(f"nanite.model.{module}")
+    # nanite's tests: params["contact_point"] = x[idp] of the uncropped approach.
+    params["contact_point"].set(value=float(np.asarray(ar["tip position"])[approach][idp]))
+    fit = lmfit.minimize(model.residual, params, args=(x, y, False))
+    return {
+        "model": module,
+        "fixed": fixed,
+        "range_m": [float(np.min(x)), float(np.max(x))],
+        "points": int(x.size),
+        "offset_n": float(np.mean(raw[:idp]) - 0.0) if idp else float(raw[0]),
+        "youngs_modulus_pa": float(fit.params["E"].value),
+        "contact_point_m": float(fit.params["contact_point"].value),
+        "success": bool(fit.success),
+    }
+
+
 def main() -> None:
     nu2 = 1.0 - POISSON**2
     tan = lambda deg: math.tan(math.radians(deg))  # noqa: E731
@@ -131,6 +181,12 @@ def main() -> None:
             "range_x": [0, 0],
         },
         "fits": out,
+        "nanite_tests": [
+            nanite_test("model_conical_indenter", {"alpha": 30.0}),
+            nanite_test("model_hertz_three_sided_pyramid", {"alpha": 20.0}),
+            nanite_test("model_hertz_paraboloidal", {"R": 40e-9}),
+            nanite_test("model_sneddon_spherical_approximation", {"R": 40e-9}),
+        ],
     }
     pathlib.Path(sys.argv[1]).write_text(json.dumps(doc, indent=1) + "\n")
 

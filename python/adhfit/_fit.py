@@ -80,6 +80,7 @@ def _settings(
     lateral_sign: Optional[str],
     strict: bool,
     depth_profile: Optional[int] = None,
+    baseline: Optional[str] = None,
 ) -> Dict[str, Any]:
     """The settings dict the extension parses into the library's fit plan (the command
     line's flags, ``_`` for ``-``)."""
@@ -122,6 +123,7 @@ def _settings(
         initial=[(str(k), float(v)) for k, v in (initial or {}).items()],
         noise=noise,
         baseline_slope=bool(baseline_slope),
+        baseline=baseline,
         retract_offset=bool(retract_offset),
         max_indentation=max_indentation,
         force_window=window,
@@ -340,6 +342,7 @@ def fit(
     experiment: Optional[PathLike] = None,
     noise: Optional[float] = None,
     baseline_slope: bool = False,
+    baseline: Optional[str] = None,
     retract_offset: bool = False,
     max_indentation: Optional[float] = None,
     force_window: Optional[Tuple[float, float]] = None,
@@ -392,6 +395,9 @@ def fit(
         Force noise σ [N] of the curves (default: estimated from each curve).
     baseline_slope, retract_offset : bool
         Also fit a baseline slope [N/m] / a retract offset [N] per curve.
+    baseline : str, optional
+        ``"fit"`` (default: the force offset a free nuisance) or ``"fixed"`` (held at the mean
+        force of the approach before the estimated contact point), ``--baseline``.
     max_indentation : float, optional
         Fit only points up to this indentation [m] past the estimated contact point.
     force_window : (float, float), optional
@@ -457,6 +463,7 @@ def fit(
         experiment=experiment,
         noise=noise,
         baseline_slope=baseline_slope,
+        baseline=baseline,
         retract_offset=retract_offset,
         max_indentation=max_indentation,
         force_window=force_window,

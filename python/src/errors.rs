@@ -38,7 +38,7 @@ create_exception!(
 /// The command line's flags and the Python arguments that give them: `(flag, argument)`. An
 /// argument ending in `=` is a keyword (a placeholder after the flag joins it: `--radius R`
 /// is `radius=R`); a flag not listed is left as it is.
-pub const ARGUMENTS: [(&str, &str); 36] = [
+pub const ARGUMENTS: [(&str, &str); 37] = [
     ("--scenario", "scenario="),
     ("--probe", "probe="),
     ("--tip", "tip="),
@@ -56,6 +56,7 @@ pub const ARGUMENTS: [(&str, &str); 36] = [
     ("--lateral-sign", "lateral_sign="),
     ("--noise", "noise="),
     ("--baseline-slope", "baseline_slope="),
+    ("--baseline", "baseline="),
     ("--retract-offset", "retract_offset="),
     ("--max-indentation", "max_indentation="),
     ("--force-window", "force_window="),
@@ -90,7 +91,8 @@ const PHRASES: [(&str, &str); 4] = [
 
 /// The values of the flags that take a name, quoted in Python (`--model auto` is
 /// `model="auto"`).
-const NAMED_VALUES: [(&str, &[&str]); 6] = [
+const NAMED_VALUES: [(&str, &[&str]); 7] = [
+    ("--baseline", &["fit", "fixed"]),
     (
         "--tip",
         &[

@@ -5,8 +5,8 @@
 use std::path::PathBuf;
 
 use adhfit::fit::{
-    is_contact_offset, Bounds, ContactPointMethod, CurveOptions, FitModel, FitPlan, LateralOptions,
-    Measured, Quantity, RangeFrom, Segments, TipOrigin, TipWindow,
+    is_contact_offset, Baseline, Bounds, ContactPointMethod, CurveOptions, FitModel, FitPlan,
+    LateralOptions, Measured, Quantity, RangeFrom, Segments, TipOrigin, TipWindow,
 };
 use adhfit::io::{LateralSign, ProbeSettings, ReadOptions};
 use pyo3::prelude::*;
@@ -37,6 +37,9 @@ pub struct Settings {
     initial: Vec<(String, f64)>,
     noise: Option<f64>,
     baseline_slope: bool,
+    /// `--baseline fit|fixed` (`baseline=`).
+    #[pyo3(default)]
+    baseline: Option<String>,
     retract_offset: bool,
     max_indentation: Option<f64>,
     force_window: Option<(f64, f64)>,
@@ -102,6 +105,7 @@ impl Settings {
                     .map_err(|e| setting("lateral_sign", e))
             })
             .transpose()?;
+        let baseline = baseline_mode(self.baseline.as_deref())?;
         let critical_velocity = match self.vcrit {
             Some((v, s)) => Some(Measured::critical_velocity("--vcrit", v, s).or_py()?),
             None => None,
@@ -124,6 +128,7 @@ impl Settings {
             curve: CurveOptions {
                 noise: self.noise,
                 baseline_slope: self.baseline_slope,
+                baseline,
                 retract_offset: self.retract_offset,
                 max_indentation: self.max_indentation,
                 force_window: self.force_window,
@@ -160,5 +165,17 @@ impl Settings {
             strict: self.strict,
             depth_profile: self.depth_profile,
         })
+    }
+}
+
+/// `baseline=`: `"fit"` (the default) or `"fixed"` (`--baseline`).
+fn baseline_mode(mode: Option<&str>) -> PyResult<Baseline> {
+    match mode {
+        None | Some("fit") => Ok(Baseline::Fit),
+        Some("fixed") => Ok(Baseline::Fixed),
+        Some(other) => Err(setting(
+            "baseline",
+            format!("\"{other}\" is not a baseline mode: \"fit\" or \"fixed\""),
+        )),
     }
 }

@@ -47,6 +47,8 @@ FIT = {
     "k_lat": "--k-lat",
     "lateral_sign": "--lateral-sign",
     "strict": "--strict",
+    "depth_profile": "--depth-profile",
+    "baseline": "--baseline",
 }
 #: adhfit.fit_map's own keywords (the others are adhfit.fit's).
 FIT_MAP = {"jobs": "--jobs", "shard": "--shard"}
@@ -57,6 +59,8 @@ PROBE = {
     "probe_modulus": "--probe-modulus",
     "probe_poisson": "--probe-poisson",
     "file": "--probe",
+    "tip": "--tip",
+    "half_angle": "--half-angle",
 }
 #: Flags of `adhfit fit` with no keyword: outputs and what the terminal shows (a Python call
 #: returns its results), and the choice between a joint fit and a batch (fit or fit_map).

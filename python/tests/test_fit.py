@@ -123,6 +123,18 @@ def test_a_depth_profile_equals_the_cli(adhfit_bin):
         adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], depth_profile=0)
 
 
+def test_a_fixed_baseline_equals_the_cli(adhfit_bin):
+    # baseline="fixed" is --baseline fixed: the offset held, named in the nuisance entry.
+    cli = run_cli(adhfit_bin, "fit", SPOT3, "--tip", "cone", "--half-angle", "30",
+                  "--baseline", "fixed", "--free", "E", "--json")
+    r = adhfit.fit(SPOT3, probe=adhfit.Probe(tip="cone", half_angle=30.0), free=["E"],
+                   baseline="fixed")
+    assert without_wall_times(r.to_dict()) == without_wall_times(json.loads(cli.stdout))
+    assert r.to_dict()["nuisance"][SPOT3]["baseline"] == "fixed"
+    with pytest.raises(adhfit.SettingError, match="^baseline: "):
+        adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], baseline="held")
+
+
 def test_strict_reads_a_misfit_as_poor_as_the_cli_does(adhfit_bin):
     # Hertz leaves a misfit of 3.1x the noise on the shipped cell curve: a warning by default,
     # a reason with strict=True (--strict), the same report as the command line's either way.

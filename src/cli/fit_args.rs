@@ -96,6 +96,11 @@ pub(crate) struct FitArgs {
     /// Also fit a baseline slope for the curves given on the command line.
     #[arg(long)]
     pub baseline_slope: bool,
+    /// The force offset of the curves given on the command line: fit (a free nuisance, the
+    /// default) or fixed (held at the mean force of the approach before the estimated contact
+    /// point, as nanite's correct_force_offset).
+    #[arg(long, value_name = "MODE", value_parser = ["fit", "fixed"])]
+    pub baseline: Option<String>,
     /// Also fit a separate baseline offset of the retract segments (cantilever drag).
     #[arg(long)]
     pub retract_offset: bool,

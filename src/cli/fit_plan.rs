@@ -3,8 +3,8 @@
 //! plan checks every other setting).
 
 use adhfit::fit::{
-    is_contact_offset, Bounds, CurveOptions, FitModel, FitPlan, LateralOptions, Measured, Quantity,
-    TipOrigin, TipWindow,
+    is_contact_offset, Baseline, Bounds, CurveOptions, FitModel, FitPlan, LateralOptions, Measured,
+    Quantity, TipOrigin, TipWindow,
 };
 use adhfit::io::{ProbeSettings, ReadOptions};
 use anyhow::{bail, Context, Result};
@@ -199,6 +199,10 @@ fn curve_options(
     CurveOptions {
         noise: a.noise,
         baseline_slope: a.baseline_slope,
+        baseline: match a.baseline.as_deref() {
+            Some("fixed") => Baseline::Fixed,
+            _ => Baseline::Fit,
+        },
         retract_offset: a.retract_offset,
         max_indentation: a.max_indentation,
         force_window,

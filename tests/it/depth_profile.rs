@@ -147,3 +147,39 @@ fn zero_windows_are_refused() {
         "{err}"
     );
 }
+
+/// `--baseline fixed` holds the force offset at the mean force of the approach before the
+/// estimated contact point (computed here from the file's points and the reported estimate),
+/// reports it with `baseline = "fixed"` and no standard error, and refuses a fitted slope.
+#[test]
+fn a_fixed_baseline_is_the_baseline_regions_mean() {
+    let (code, v, err) = fit(Path::new(SPOT3), "10e-6", &["--baseline", "fixed"]);
+    assert_eq!(code, Some(0), "{err}");
+    let n = &v["nuisance"][SPOT3];
+    assert_eq!(n["baseline"], "fixed");
+    let curve = read_curve(&shipped(SPOT3)).unwrap();
+    // The estimate in data coordinates: tip positions are tip_sign · h.
+    let estimate =
+        curve.tip_sign.unwrap_or(-1.0) * num(&n["contact_point"]["estimate_tip_position_m"]);
+    let (h, f) = curve.approach();
+    let before: Vec<f64> = (h.iter().zip(f))
+        .filter(|(&h, _)| h < estimate)
+        .map(|(_, &f)| f)
+        .collect();
+    let mean = before.iter().sum::<f64>() / before.len() as f64;
+    let held = num(&n["force_offset"]);
+    assert!(
+        (held / mean - 1.0).abs() < 1e-12,
+        "{held:e} against {mean:e}"
+    );
+    let (code, fitted, _) = fit(Path::new(SPOT3), "10e-6", &[]);
+    assert_eq!(code, Some(0));
+    assert!(fitted["nuisance"][SPOT3].get("baseline").is_none());
+    let (code, _, err) = fit(
+        Path::new(SPOT3),
+        "10e-6",
+        &["--baseline", "fixed", "--baseline-slope"],
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--baseline-slope"), "{err}");
+}

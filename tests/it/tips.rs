@@ -245,3 +245,59 @@ fn a_probe_files_shape_is_the_flag() {
         "{err}"
     );
 }
+
+/// nanite's own test cases on spot3-0192 (tests/test_model_hertz_cone.py and its siblings:
+/// the approach cropped to its last 3 (n − idp) points, the baseline held at 0 after
+/// `correct_force_offset`, no weights; `scripts/nanite_tip_reference.py` repeats them and
+/// stores the cropped range of tip positions, nanite's E and contact point) fitted as
+/// `--range LO:HI --baseline fixed`: the same points (but one), and E within 1e-3 of nanite's for the
+/// cone, the three-sided pyramid and the paraboloid (the fixed offsets differ by the two
+/// contact-point estimates that end the baseline region, and lmfit stops at its default
+/// tolerances). nanite's `sneddon_spher_approx` there is its series at δ/R ≈ 3, outside the
+/// series' range, not the exact sphere: the exact sphere's E differs from it by 0.5 %, the
+/// series' truncation (checked to lie between 1e-3 and 2e-2 rather than hidden).
+#[test]
+fn nanites_own_test_cases_agree_with_a_fixed_baseline_and_a_range() {
+    let path = shipped(&format!("{SPOT3}.nanite-tips.json"));
+    let reference: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let cases = reference["nanite_tests"].as_array().unwrap();
+    assert_eq!(cases.len(), 4);
+    for r in cases {
+        let (lo, hi) = (num(&r["range_m"][0]), num(&r["range_m"][1]));
+        let fixed = &r["fixed"];
+        let (tip, size) = match r["model"].as_str().unwrap() {
+            "model_conical_indenter" => ("cone", ["--half-angle", "30"]),
+            "model_hertz_three_sided_pyramid" => ("pyramid3", ["--half-angle", "20"]),
+            "model_hertz_paraboloidal" => ("paraboloid", ["--radius", "40e-9"]),
+            _ => ("sphere", ["--radius", "40e-9"]),
+        };
+        assert!(fixed.get("alpha").is_some() || fixed.get("R").is_some());
+        let range = format!("{lo:e}:{hi:e}");
+        let mut args = vec!["--tip", tip, "--range", &range, "--baseline", "fixed"];
+        args.extend(size);
+        let (code, v, err) = spot3(&args);
+        assert!(matches!(code, Some(0 | 3)), "{tip}: {err}");
+        // nanite crops by index, --range by tip position: one approach point before the crop,
+        // whose tip position the noise puts inside the cropped range, is fitted too.
+        let points = v["experiments"][0]["points"].as_u64().unwrap();
+        let want = r["points"].as_u64().unwrap();
+        assert!(
+            points.abs_diff(want) <= 1,
+            "{tip}: {points} points against {want}"
+        );
+        let n = &v["nuisance"][SPOT3];
+        assert_eq!(n["baseline"], "fixed", "{tip}");
+        assert!(n["std_errors"].get("force_offset").is_none(), "{tip}");
+        let e = num(&v["parameters"]["E"]["value"]);
+        let nanite = num(&r["youngs_modulus_pa"]);
+        if tip == "sphere" {
+            let d = (e / nanite - 1.0).abs();
+            assert!(d > 1e-3 && d < 2e-2, "{tip}: E {e} against {nanite}");
+        } else {
+            assert!(
+                (e / nanite - 1.0).abs() < 1e-3,
+                "{tip}: E {e} against {nanite}"
+            );
+        }
+    }
+}

@@ -42,7 +42,8 @@ pub use run::{FitPlan, Prepared};
 // The face: what users outside this module need.
 pub use experiment::force_curve::NuisanceKind;
 pub use experiment::{
-    ContactPointMethod, CurveTarget, FitRange, History, RangeFrom, Segments, TipOrigin, TipWindow,
+    Baseline, ContactPointMethod, CurveTarget, FitRange, History, RangeFrom, Segments, TipOrigin,
+    TipWindow,
 };
 pub use judge::tabor;
 pub use report::fitted_points;

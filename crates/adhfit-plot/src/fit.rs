@@ -26,7 +26,7 @@ use crate::{err, range};
 use adhfit_afm::io::Staged;
 use adhfit_core::error::{Error, Result};
 use adhfit_core::si::{quantity, LENGTH_PREFIXES, VALUE_PREFIXES};
-use adhfit_fit::{fitted_points, FitReport, NuisanceKind, Objective};
+use adhfit_fit::{fitted_points, FitReport, Objective};
 
 /// Figure width [px].
 const WIDTH: u32 = 900;
@@ -130,22 +130,7 @@ impl<'a> Curve<'a> {
         let contact = *nuisance.first()?;
         // The model's baseline: what the nuisance parameters add to the contact force (as
         // CurveTarget::predict adds them).
-        let kinds = t.nuisance();
-        let baseline: Vec<f64> = (0..n)
-            .map(|i| {
-                kinds
-                    .iter()
-                    .zip(&nuisance)
-                    .map(|(kind, &v)| match kind {
-                        NuisanceKind::ContactOffset => 0.0,
-                        NuisanceKind::ForceOffset => v,
-                        NuisanceKind::BaselineSlope => v * h[i],
-                        NuisanceKind::RetractOffset if i >= n_app => v,
-                        NuisanceKind::RetractOffset => 0.0,
-                    })
-                    .sum()
-            })
-            .collect();
+        let baseline: Vec<f64> = (0..n).map(|i| t.baseline_at(&nuisance, i)).collect();
         let less =
             |v: &[f64]| -> Vec<f64> { v.iter().zip(&baseline).map(|(a, b)| a - b).collect() };
         let x: Vec<f64> = h.iter().map(|h| h - contact).collect();

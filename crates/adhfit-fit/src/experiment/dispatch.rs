@@ -14,6 +14,11 @@ use adhfit_core::impact::Start;
 
 /// What is measured.
 #[derive(Clone, Debug)]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "one per experiment of a fit, never stored in bulk: a box would only add an \
+              indirection to every evaluation of a curve"
+)]
 pub enum Kind {
     /// AFM approach/retract curve, evaluated quasi-statically (docs/model.md §9).
     ForceCurve(CurveTarget),
@@ -80,6 +85,7 @@ impl Experiment {
                 range: FitRange::default(),
                 contact: Default::default(),
                 tip: None,
+                baseline: Default::default(),
             }),
         }
     }

@@ -5,6 +5,7 @@
 //! edge, its guess clues and output columns. The contact point that starts c and places the
 //! range comes from the curve's [`ContactSettings`] (`fit::experiment::contact`).
 
+use crate::experiment::baseline::Baseline;
 use crate::experiment::contact::{
     self, ContactEstimate, ContactPoint, ContactPointMethod, ContactSettings,
 };
@@ -45,6 +46,9 @@ pub struct CurveTarget {
     /// elastic force E* φ(h) ([`Tip::force_per_modulus`]) is the model; `None`: the
     /// paraboloid.
     pub tip: Option<Tip>,
+    /// Whether the force offset f₀ is fitted or held at the baseline region's mean
+    /// (`--baseline`, [`Baseline`]).
+    pub baseline: Baseline,
 }
 
 /// A nuisance parameter of a force curve.
@@ -74,7 +78,7 @@ impl NuisanceKind {
 
 impl CurveTarget {
     /// The force noise σ [N] of the curve: the given one, else the baseline's estimate.
-    fn noise(&self) -> f64 {
+    pub(crate) fn noise(&self) -> f64 {
         self.sigma
             .unwrap_or_else(|| baseline_noise(&self.curve).sigma)
     }
@@ -164,7 +168,10 @@ impl CurveTarget {
 
     /// The nuisance parameters, in coordinate order.
     pub fn nuisance(&self) -> Vec<NuisanceKind> {
-        let mut v = vec![NuisanceKind::ContactOffset, NuisanceKind::ForceOffset];
+        let mut v = vec![NuisanceKind::ContactOffset];
+        if self.baseline.is_fitted() {
+            v.push(NuisanceKind::ForceOffset);
+        }
         if self.baseline_slope {
             v.push(NuisanceKind::BaselineSlope);
         }
@@ -202,6 +209,13 @@ impl Measurement for CurveTarget {
                 "the curve has no {lacks} (a {only}-only measurement): fit it with --segment \
                  {only} (segment = \"{only}\" in an experiment file)"
             ));
+        }
+        if !self.baseline.is_fitted() && self.baseline_slope {
+            return Err(
+                "--baseline fixed holds the force offset at the baseline region's mean \
+                        and fits no slope: drop --baseline-slope, or fit the baseline"
+                    .to_string(),
+            );
         }
         if self.curve.missing_segment().is_some() && self.retract_offset {
             return Err(format!(
@@ -322,7 +336,7 @@ impl Measurement for CurveTarget {
         n: usize,
         out: &mut Vec<T>,
     ) -> Result<()> {
-        let (mut off, mut f0) = (T::zero(), T::zero());
+        let (mut off, mut f0) = (T::zero(), c::<T>(self.held_offset().unwrap_or(0.0)));
         let (mut slope, mut ret) = (None, None);
         for (kind, &v) in self.nuisance().iter().zip(nuis) {
             match kind {
@@ -526,10 +540,12 @@ impl Measurement for CurveTarget {
     ) -> Option<Nuisance> {
         let kinds = self.nuisance();
         let value = |want: NuisanceKind| kinds.iter().position(|&x| x == want).map(|i| values[i]);
+        let force_offset = self.force_offset(values);
         let std_errors_c = std_errors.first().copied().flatten();
         Some(Nuisance {
             contact_offset: values[0],
-            force_offset: values[1],
+            force_offset,
+            baseline: (!self.baseline.is_fitted()).then_some("fixed"),
             baseline_slope: value(NuisanceKind::BaselineSlope),
             retract_offset: value(NuisanceKind::RetractOffset),
             std_errors: kinds
@@ -553,7 +569,7 @@ impl Measurement for CurveTarget {
             pull_off_n: {
                 let retract = &self.curve.force[self.curve.retract_start..];
                 (!retract.is_empty())
-                    .then(|| values[1] - retract.iter().fold(f64::INFINITY, |a, &f| a.min(f)))
+                    .then(|| force_offset - retract.iter().fold(f64::INFINITY, |a, &f| a.min(f)))
             },
         })
     }

@@ -261,8 +261,12 @@ pub(crate) trait Measurement {
 pub struct Nuisance {
     /// Contact point in data coordinates [m]: the model overlap is h_data − contact_offset.
     pub contact_offset: f64,
-    /// Force baseline offset [N] added to the model.
+    /// Force baseline offset [N] added to the model (fitted, or held: `baseline`).
     pub force_offset: f64,
+    /// `fixed` where the force offset was held at the baseline region's mean
+    /// (`--baseline fixed`); absent where it was fitted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline: Option<&'static str>,
     /// Baseline slope [N/m] (model force + slope · h_data), where fitted.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub baseline_slope: Option<f64>,
@@ -321,9 +325,12 @@ impl Nuisance {
     }
 
     /// The values [SI] in coordinate order, as `std_errors` names them: contact offset, force
-    /// offset, then the slope and retract offset where fitted.
+    /// offset (where fitted), then the slope and retract offset where fitted.
     pub fn values(&self) -> Vec<f64> {
-        let mut v = vec![self.contact_offset, self.force_offset];
+        let mut v = vec![self.contact_offset];
+        if self.baseline.is_none() {
+            v.push(self.force_offset);
+        }
         v.extend(self.baseline_slope);
         v.extend(self.retract_offset);
         v

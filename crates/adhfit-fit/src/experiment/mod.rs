@@ -8,6 +8,8 @@
 //! settings ([`contact`]) have their own files, as have its closed-form rows ([`curve_rows`])
 //! and the dual scene of the rebound Jacobians the benches measure ([`seeded`]).
 
+pub(crate) mod baseline;
+pub(crate) mod baseline_of;
 pub(crate) mod contact;
 pub(crate) mod critical;
 pub(crate) mod curve_rows;
@@ -21,6 +23,7 @@ pub(crate) mod measurement;
 pub(crate) mod range;
 pub(crate) mod seeded;
 
+pub use baseline::Baseline;
 pub use contact::ContactPoint;
 pub(crate) use contact::ContactSettings;
 pub use contact::{ContactPointMethod, RangeFrom};

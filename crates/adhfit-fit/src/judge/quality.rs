@@ -67,7 +67,7 @@ pub(crate) fn curve_quality(
     let t = obj.experiments[k].curve()?;
     let sigma = obj.curve_sigma[k].filter(|s| *s > 0.0)?;
     let nuis = obj.nuisance_values(k, u);
-    let (c, f0) = (nuis[0], nuis[1]);
+    let (c, f0) = (nuis[0], t.force_offset(&nuis));
     let selected = obj.selected(k);
     let n = r.len().max(1) as f64;
     let rho = (r.iter().map(|x| x * x).sum::<f64>() / n).sqrt();

@@ -98,6 +98,7 @@ impl Objective {
         for e in &mut experiments {
             if let Kind::ForceCurve(t) = &mut e.kind {
                 t.settle_contact(&e.name, &set.base);
+                t.settle_baseline();
             }
         }
         for e in &experiments {

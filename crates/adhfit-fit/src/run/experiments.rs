@@ -158,6 +158,7 @@ fn curve_experiment(
             range,
             contact: entry_contact(c),
             tip: None,
+            baseline: Default::default(),
         }),
     })
 }

@@ -8,7 +8,9 @@ use crate::quantity::{Bounds, Quantity};
 use adhfit_afm::io::ProbeSettings;
 use std::path::PathBuf;
 
-use crate::experiment::{ContactPointMethod, ContactSettings, FitRange, RangeFrom, TipWindow};
+use crate::experiment::{
+    Baseline, ContactPointMethod, ContactSettings, FitRange, RangeFrom, TipWindow,
+};
 use adhfit_afm::afm::Segments;
 use adhfit_afm::io::{LateralSign, ReadOptions};
 
@@ -19,6 +21,9 @@ pub struct CurveOptions {
     pub noise: Option<f64>,
     /// Also fit a baseline slope [N/m].
     pub baseline_slope: bool,
+    /// Whether the force offset is fitted or held at the baseline region's mean
+    /// (`--baseline fit|fixed`).
+    pub baseline: Baseline,
     /// Also fit a separate baseline offset [N] of the retract segment (cantilever drag).
     pub retract_offset: bool,
     /// Keep points with indentation h_data − c₀ ≤ this [m] (c₀ the estimated contact point).
@@ -76,6 +81,7 @@ impl Default for CurveOptions {
         CurveOptions {
             noise: None,
             baseline_slope: false,
+            baseline: Baseline::Fit,
             retract_offset: false,
             max_indentation: None,
             force_window: None,

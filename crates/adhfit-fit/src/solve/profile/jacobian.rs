@@ -114,6 +114,7 @@ mod tests {
                 },
                 contact: Default::default(),
                 tip: None,
+                baseline: Default::default(),
             }),
         };
         Objective::new(parts.set, parts.scene, parts.options, vec![e]).unwrap()

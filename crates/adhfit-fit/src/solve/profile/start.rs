@@ -124,7 +124,9 @@ fn applicable<'a>(obj: &'a Objective, opts: &FitOptions, u0: &[f64]) -> Option<&
     }
     let t = obj.experiments[0].curve()?;
     let p = obj.params(u0);
-    (!t.retract_offset && p.f_l == 0.0 && p.w == 0.0 && p.r_eff > 0.0).then_some(t)
+    let fitted_baseline = t.baseline.is_fitted();
+    (fitted_baseline && !t.retract_offset && p.f_l == 0.0 && p.w == 0.0 && p.r_eff > 0.0)
+        .then_some(t)
 }
 
 /// A modulus with a larger relative standard error (the contact point held) than this leaves
