@@ -149,8 +149,8 @@ fn zero_windows_are_refused() {
 }
 
 /// `--baseline fixed` holds the force offset at the mean force of the approach before the
-/// estimated contact point (computed here from the file's points and the reported estimate),
-/// reports it with `baseline = "fixed"` and no standard error, and refuses a fitted slope.
+/// estimated contact point (computed here from the file's points and the reported estimate)
+/// and reports it with `baseline = "fixed"`.
 #[test]
 fn a_fixed_baseline_is_the_baseline_regions_mean() {
     let (code, v, err) = fit(Path::new(SPOT3), "10e-6", &["--baseline", "fixed"]);
@@ -175,11 +175,63 @@ fn a_fixed_baseline_is_the_baseline_regions_mean() {
     let (code, fitted, _) = fit(Path::new(SPOT3), "10e-6", &[]);
     assert_eq!(code, Some(0));
     assert!(fitted["nuisance"][SPOT3].get("baseline").is_none());
-    let (code, _, err) = fit(
-        Path::new(SPOT3),
-        "10e-6",
-        &["--baseline", "fixed", "--baseline-slope"],
+}
+
+/// `--baseline fixed --baseline-slope` is a drift correction: the line fitted by least squares
+/// to the approach before the estimated contact point (computed here from the file's points),
+/// held and reported; on a synthetic Hertz curve (E* = 2 kPa, R = 5 µm) whose baseline drifts
+/// by 0.3 mN/m it gives back the drift to 1e-3 and E to 1 %, where a held mean alone misses E.
+#[test]
+fn a_fixed_baseline_with_a_slope_holds_the_baseline_regions_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("drift.csv");
+    let mut text = String::from("h_m,force_N,segment\n");
+    let n = 1500;
+    for i in 0..n {
+        let h = -2e-6 + 2.5e-6 * i as f64 / (n - 1) as f64;
+        let d = h.max(0.0);
+        let u = (i as f64 * 0.618_033_988_749_895).fract() - 0.5;
+        let f = 2e3 * 4.0 / 3.0 * 5e-6f64.sqrt() * d * d.sqrt() + 2e-11 + 3e-4 * h + 1e-12 * u;
+        text.push_str(&format!("{h:e},{f:e},approach\n"));
+    }
+    std::fs::write(&file, text).unwrap();
+    let args = [
+        "--baseline",
+        "fixed",
+        "--baseline-slope",
+        "--noise",
+        "1e-12",
+    ];
+    let (code, v, err) = fit(&file, "5e-6", &args);
+    assert_eq!(code, Some(0), "{err}");
+    let nu = &v["nuisance"][file.to_str().unwrap()];
+    assert_eq!(nu["baseline"], "fixed");
+    let curve = read_curve(&file).unwrap();
+    let estimate =
+        curve.tip_sign.unwrap_or(-1.0) * num(&nu["contact_point"]["estimate_tip_position_m"]);
+    let pts: Vec<(f64, f64)> = (curve.h.iter().zip(&curve.force))
+        .filter(|(&h, _)| h < estimate)
+        .map(|(&h, &f)| (h, f))
+        .collect();
+    let m = pts.len() as f64;
+    let (mh, mf) = (pts.iter()).fold((0.0, 0.0), |(a, b), (h, f)| (a + h / m, b + f / m));
+    let (shh, shf) = (pts.iter()).fold((0.0, 0.0), |(a, b), (h, f)| {
+        (a + (h - mh).powi(2), b + (h - mh) * (f - mf))
+    });
+    let slope = shf / shh;
+    let (got_s, got_f) = (num(&nu["baseline_slope"]), num(&nu["force_offset"]));
+    assert!(
+        (got_s / slope - 1.0).abs() < 1e-9,
+        "{got_s:e} against {slope:e}"
     );
-    assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("--baseline-slope"), "{err}");
+    assert!((got_f / (mf - slope * mh) - 1.0).abs() < 1e-9, "{got_f:e}");
+    assert!((got_s / 3e-4 - 1.0).abs() < 1e-3, "drift {got_s:e}");
+    let e = num(&v["parameters"]["E"]["value"]);
+    assert!((e / 1.5e3 - 1.0).abs() < 1e-2, "E {e}");
+    let (_, mean_only, _) = fit(&file, "5e-6", &["--baseline", "fixed", "--noise", "1e-12"]);
+    let e_mean = num(&mean_only["parameters"]["E"]["value"]);
+    assert!(
+        (e_mean / 1.5e3 - 1.0).abs() > 2e-2,
+        "E {e_mean} with the mean alone"
+    );
 }

@@ -1,19 +1,32 @@
 //! A force curve's baseline as its fit holds or fits it ([`Baseline`]): the force offset at
 //! given nuisance values, what the nuisances add at a point, and the baseline region's mean
-//! that `--baseline fixed` holds.
+//! (or least-squares line) that `--baseline fixed` holds.
 
 use crate::experiment::baseline::Baseline;
 use crate::experiment::{CurveTarget, NuisanceKind};
 
 impl CurveTarget {
-    /// The held force offset [N]: `None` where f₀ is fitted; the baseline region's mean
-    /// where it is fixed but not yet settled.
-    pub(crate) fn held_offset(&self) -> Option<f64> {
+    /// The held force offset [N] and slope [N/m] (where the curve fits one): `None` where
+    /// the baseline is fitted; the baseline region's where it is fixed but not yet settled.
+    fn held(&self) -> Option<(f64, Option<f64>)> {
         match self.baseline {
             Baseline::Fit => None,
-            Baseline::Held(v) => Some(v),
-            Baseline::Fixed => Some(self.baseline_region_mean()),
+            Baseline::Held {
+                offset_n,
+                slope_n_m,
+            } => Some((offset_n, slope_n_m)),
+            Baseline::Fixed => Some(self.baseline_region()),
         }
+    }
+
+    /// The held force offset [N], where the baseline is held.
+    pub(crate) fn held_offset(&self) -> Option<f64> {
+        self.held().map(|h| h.0)
+    }
+
+    /// The held baseline slope [N/m], where the baseline is held with a slope.
+    pub(crate) fn held_slope(&self) -> Option<f64> {
+        self.held().and_then(|h| h.1)
     }
 
     /// The force offset f₀ [N] at the nuisance values `nuisance` (in the order of
@@ -37,31 +50,48 @@ impl CurveTarget {
                 NuisanceKind::RetractOffset => 0.0,
             })
             .sum();
-        self.force_offset(nuisance) + rest
+        self.force_offset(nuisance) + self.held_slope().map_or(0.0, |s| s * h) + rest
     }
 
     /// Settles a fixed baseline at its value ([`Baseline::Held`]), once, before the fit.
     pub(crate) fn settle_baseline(&mut self) {
         if self.baseline == Baseline::Fixed {
-            self.baseline = Baseline::Held(self.baseline_region_mean());
+            let (offset_n, slope_n_m) = self.baseline_region();
+            self.baseline = Baseline::Held {
+                offset_n,
+                slope_n_m,
+            };
         }
     }
 
-    /// The mean force [N] of the baseline region: the points of the approach (of the retract
-    /// for a retract-only curve) before the contact point the fit starts from, at the curve's
-    /// noise; the estimate's own baseline where no point lies before it.
-    fn baseline_region_mean(&self) -> f64 {
+    /// The baseline region's offset [N] and, where the curve fits a slope, slope [N/m]: the
+    /// points of the approach (of the retract for a retract-only curve) before the contact
+    /// point the fit starts from, at the curve's noise; their mean force, or the least-squares
+    /// line f₀ + s h through them; the estimate's own baseline (slope 0) where fewer than two
+    /// points lie before it.
+    fn baseline_region(&self) -> (f64, Option<f64>) {
         let reference = self.reference(self.noise());
         let (h, f) = match self.curve.approach() {
             ([], _) => self.curve.retract(),
             a => a,
         };
-        let (sum, n) = (h.iter().zip(f))
+        let points: Vec<(f64, f64)> = (h.iter().zip(f))
             .filter(|(&h, _)| h < reference.contact_m)
-            .fold((0.0, 0usize), |(s, n), (_, &f)| (s + f, n + 1));
-        match n {
-            0 => reference.baseline_n,
-            n => sum / n as f64,
+            .map(|(&h, &f)| (h, f))
+            .collect();
+        let n = points.len() as f64;
+        let slope = self.baseline_slope.then_some(0.0);
+        if points.len() < 2 {
+            return (reference.baseline_n, slope);
         }
+        let (mh, mf) = (points.iter()).fold((0.0, 0.0), |(a, b), (h, f)| (a + h / n, b + f / n));
+        if !self.baseline_slope {
+            return (mf, None);
+        }
+        let (shh, shf) = (points.iter()).fold((0.0, 0.0), |(a, b), (h, f)| {
+            (a + (h - mh) * (h - mh), b + (h - mh) * (f - mf))
+        });
+        let s = if shh > 0.0 { shf / shh } else { 0.0 };
+        (mf - s * mh, Some(s))
     }
 }

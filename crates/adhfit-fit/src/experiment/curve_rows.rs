@@ -35,8 +35,8 @@ impl CurveTarget {
         n: usize,
         out: &mut PathGradient,
     ) {
-        let (mut off, mut f0, mut slope, mut ret) =
-            (0.0, self.held_offset().unwrap_or(0.0), 0.0, 0.0);
+        let (mut off, mut f0) = (0.0, self.held_offset().unwrap_or(0.0));
+        let (mut slope, mut ret) = (self.held_slope().unwrap_or(0.0), 0.0);
         for (kind, &v) in self.nuisance().iter().zip(nuis) {
             match kind {
                 NuisanceKind::ContactOffset => off = v + p.a_f0,

@@ -172,7 +172,7 @@ impl CurveTarget {
         if self.baseline.is_fitted() {
             v.push(NuisanceKind::ForceOffset);
         }
-        if self.baseline_slope {
+        if self.baseline_slope && self.baseline.is_fitted() {
             v.push(NuisanceKind::BaselineSlope);
         }
         if self.retract_offset {
@@ -209,13 +209,6 @@ impl Measurement for CurveTarget {
                 "the curve has no {lacks} (a {only}-only measurement): fit it with --segment \
                  {only} (segment = \"{only}\" in an experiment file)"
             ));
-        }
-        if !self.baseline.is_fitted() && self.baseline_slope {
-            return Err(
-                "--baseline fixed holds the force offset at the baseline region's mean \
-                        and fits no slope: drop --baseline-slope, or fit the baseline"
-                    .to_string(),
-            );
         }
         if self.curve.missing_segment().is_some() && self.retract_offset {
             return Err(format!(
@@ -337,7 +330,7 @@ impl Measurement for CurveTarget {
         out: &mut Vec<T>,
     ) -> Result<()> {
         let (mut off, mut f0) = (T::zero(), c::<T>(self.held_offset().unwrap_or(0.0)));
-        let (mut slope, mut ret) = (None, None);
+        let (mut slope, mut ret) = (self.held_slope().map(c::<T>), None);
         for (kind, &v) in self.nuisance().iter().zip(nuis) {
             match kind {
                 // The coordinate is the range edge e; c = e + a_F0.
@@ -546,7 +539,7 @@ impl Measurement for CurveTarget {
             contact_offset: values[0],
             force_offset,
             baseline: (!self.baseline.is_fitted()).then_some("fixed"),
-            baseline_slope: value(NuisanceKind::BaselineSlope),
+            baseline_slope: value(NuisanceKind::BaselineSlope).or(self.held_slope()),
             retract_offset: value(NuisanceKind::RetractOffset),
             std_errors: kinds
                 .iter()

@@ -263,8 +263,8 @@ pub struct Nuisance {
     pub contact_offset: f64,
     /// Force baseline offset [N] added to the model (fitted, or held: `baseline`).
     pub force_offset: f64,
-    /// `fixed` where the force offset was held at the baseline region's mean
-    /// (`--baseline fixed`); absent where it was fitted.
+    /// `fixed` where the force offset (and the slope) was held at the baseline region's
+    /// mean or line (`--baseline fixed`); absent where it was fitted.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub baseline: Option<&'static str>,
     /// Baseline slope [N/m] (model force + slope · h_data), where fitted.
@@ -330,8 +330,8 @@ impl Nuisance {
         let mut v = vec![self.contact_offset];
         if self.baseline.is_none() {
             v.push(self.force_offset);
+            v.extend(self.baseline_slope);
         }
-        v.extend(self.baseline_slope);
         v.extend(self.retract_offset);
         v
     }
