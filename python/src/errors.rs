@@ -7,6 +7,7 @@
 //! `--batch` is `adhfit.fit_map`), from one table ([`ARGUMENTS`]); the library's own
 //! messages (and so the command line's) are unchanged.
 
+use adhfit::io::TIP_SHAPES;
 use pyo3::exceptions::PyException;
 use pyo3::{create_exception, PyErr};
 
@@ -93,17 +94,7 @@ const PHRASES: [(&str, &str); 4] = [
 /// `model="auto"`).
 const NAMED_VALUES: [(&str, &[&str]); 7] = [
     ("--baseline", &["fit", "fixed"]),
-    (
-        "--tip",
-        &[
-            "paraboloid",
-            "sphere",
-            "cone",
-            "pyramid3",
-            "pyramid4",
-            "cylinder",
-        ],
-    ),
+    ("--tip", &TIP_SHAPES),
     (
         "--model",
         &["hertz", "dmt", "ad", "auto", "and", "ad1", "ad2"],

@@ -140,3 +140,19 @@ pub(crate) fn adhfit_in(dir: &std::path::Path) -> assert_cmd::Command {
     c.timeout(std::time::Duration::from_secs(120));
     c
 }
+
+/// `adhfit ARGS` run in the repository: (exit code, the JSON report on stdout or `Null`,
+/// stderr).
+pub(crate) fn json_run<S: AsRef<std::ffi::OsStr>>(
+    args: impl IntoIterator<Item = S>,
+) -> (Option<i32>, serde_json::Value, String) {
+    let out = adhfit_in(&shipped("")).args(args).output().unwrap();
+    let v = serde_json::from_slice(&out.stdout).unwrap_or(serde_json::Value::Null);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    (out.status.code(), v, err)
+}
+
+/// A JSON number, or a panic naming the value.
+pub(crate) fn num(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}

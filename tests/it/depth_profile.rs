@@ -4,10 +4,9 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
 use serde_json::Value;
 
-use crate::common::shipped;
+use crate::common::{json_run, num, shipped};
 use adhfit::io::read_curve;
 
 const SPOT3: &str = "data/jpk/fmt-jpk-fd_spot3-0192.jpk-force";
@@ -15,23 +14,18 @@ const SPOT3: &str = "data/jpk/fmt-jpk-fd_spot3-0192.jpk-force";
 /// `adhfit fit FILE --radius R --poisson 0.5 --model hertz --free E --json` with `extra`:
 /// (exit code, JSON report or `Null`, stderr).
 fn fit(file: &Path, radius: &str, extra: &[&str]) -> (Option<i32>, Value, String) {
-    let out = Command::cargo_bin("adhfit")
-        .unwrap()
-        .current_dir(shipped(""))
-        .arg("fit")
-        .arg(file)
-        .args(["--radius", radius, "--poisson", "0.5", "--model", "hertz"])
-        .args(["--free", "E", "--json"])
-        .args(extra)
-        .output()
-        .unwrap();
-    let v = serde_json::from_slice(&out.stdout).unwrap_or(Value::Null);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    (out.status.code(), v, err)
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+    let file = file.to_str().unwrap();
+    let flags = [
+        "fit",
+        file,
+        "--radius",
+        radius,
+        "--poisson",
+        "0.5",
+        "--model",
+        "hertz",
+    ];
+    json_run(flags.iter().chain(&["--free", "E", "--json"]).chain(extra))
 }
 
 /// On spot3-0192 (whole approach, R = 10 µm, ν = 0.5) the five windows tile the indentation

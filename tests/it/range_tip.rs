@@ -4,31 +4,18 @@
 use assert_cmd::Command;
 use serde_json::Value;
 
-use crate::common::shipped;
+use crate::common::{json_run, num, shipped};
 use adhfit::io::read_curve;
 
 const SPOT3: &str = "data/jpk/fmt-jpk-fd_spot3-0192.jpk-force";
 
-/// `adhfit fit SPOT3 --radius 10e-6 --model hertz --free E` with `extra`, run in the
-/// repository: (exit code, JSON report or `Null`, stderr).
+/// `adhfit fit SPOT3 --radius 10e-6 --model hertz --free E --json` with `extra`: (exit
+/// code, JSON report or `Null`, stderr).
 pub(crate) fn spot3(extra: &[&str]) -> (Option<i32>, Value, String) {
-    let mut args = vec![
+    let args = [
         "fit", SPOT3, "--radius", "10e-6", "--model", "hertz", "--free", "E", "--json",
     ];
-    args.extend_from_slice(extra);
-    let out = Command::cargo_bin("adhfit")
-        .unwrap()
-        .current_dir(shipped(""))
-        .args(&args)
-        .output()
-        .unwrap();
-    let v = serde_json::from_slice(&out.stdout).unwrap_or(Value::Null);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    (out.status.code(), v, err)
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+    json_run(args.iter().chain(extra))
 }
 
 /// The deepest indentation [m] of tip positions `tips` past the contact point `cp` [m, tip

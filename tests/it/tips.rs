@@ -3,33 +3,20 @@
 //! 4.2.3 set up alike (`scripts/nanite_tip_reference.py`), the paraboloid's validity as a
 //! verdict, and bad tip settings.
 
-use assert_cmd::Command;
 use serde_json::Value;
 
-use crate::common::shipped;
+use crate::common::{json_run, num, shipped};
 use crate::objective::{curve, free, scenario};
 use adhfit::contact::{Model, Tip};
 use adhfit::fit::{Kind, Objective, Quantity};
 
 const SPOT3: &str = "data/jpk/fmt-jpk-fd_spot3-0192.jpk-force";
 
-/// `adhfit fit SPOT3 --poisson 0.5 --free E --json` with `extra`, run in the repository:
-/// (exit code, JSON report or `Null`, stderr).
+/// `adhfit fit SPOT3 --poisson 0.5 --free E --json` with `extra`: (exit code, JSON report
+/// or `Null`, stderr).
 fn spot3(extra: &[&str]) -> (Option<i32>, Value, String) {
-    let out = Command::cargo_bin("adhfit")
-        .unwrap()
-        .current_dir(shipped(""))
-        .args(["fit", SPOT3, "--poisson", "0.5", "--free", "E", "--json"])
-        .args(extra)
-        .output()
-        .unwrap();
-    let v = serde_json::from_slice(&out.stdout).unwrap_or(Value::Null);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    (out.status.code(), v, err)
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+    let args = ["fit", SPOT3, "--poisson", "0.5", "--free", "E", "--json"];
+    json_run(args.iter().chain(extra))
 }
 
 const TIPS: [Tip; 5] = [

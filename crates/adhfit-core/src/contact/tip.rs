@@ -20,6 +20,7 @@
 //! cancellation there). For every axisymmetric punch dF/dδ = 2 E* a (Sneddon), which gives
 //! each shape's slope.
 
+use crate::contact::normal::{hertz, hertz_slope};
 use crate::real::{c, Real};
 
 /// The shape of an AFM tip, with its size: the radius of a paraboloid, sphere or cylinder
@@ -122,7 +123,7 @@ impl Tip {
             return T::zero();
         }
         match *self {
-            Tip::Paraboloid { radius_m } => delta * delta.sqrt() * (radius_m.sqrt() * 4.0 / 3.0),
+            Tip::Paraboloid { radius_m } => hertz(T::one(), c::<T>(radius_m), delta),
             Tip::Sphere { radius_m } => {
                 let x = sphere_ratio(radius_m, delta);
                 sphere_force_ratio(x) * (radius_m * radius_m)
@@ -141,7 +142,7 @@ impl Tip {
             return T::zero();
         }
         match *self {
-            Tip::Paraboloid { radius_m } => (delta * radius_m).sqrt() * 2.0,
+            Tip::Paraboloid { radius_m } => hertz_slope(T::one(), c::<T>(radius_m), delta),
             Tip::Sphere { radius_m } => sphere_ratio(radius_m, delta) * (2.0 * radius_m),
             Tip::Cylinder { radius_m } => c::<T>(2.0 * radius_m),
             Tip::Cone { half_angle_deg: a } => delta * (2.0 * Tip::quadratic(CONE, a)),

@@ -15,7 +15,7 @@
 use num_dual::Dual64;
 use serde::Serialize;
 
-use crate::judge::stability::refit_modulus;
+use crate::judge::stability::{depths, refit_modulus, Depths};
 use crate::judge::verdict::MIN_IN_CONTACT;
 use crate::objective::{Objective, Rows};
 use crate::quantity::Quantity;
@@ -125,17 +125,13 @@ pub(crate) fn depth_profile(
     jac: &Rows,
     n: usize,
 ) -> Option<Vec<DepthWindow>> {
-    let t = obj.experiments[k].curve()?;
-    let q = [Quantity::E, Quantity::EStar]
-        .into_iter()
-        .find(|&q| obj.set.is_free(q))?;
-    let col = obj.set.position(q)?;
-    let c = obj.nuisance_values(k, u)[0];
-    let depth: Vec<f64> = (obj.selected(k).iter())
-        .map(|&i| t.curve.h[i] - c)
-        .collect();
-    let deepest = depth.iter().copied().fold(0.0, f64::max);
-    if n == 0 || deepest <= 0.0 || deepest.is_nan() {
+    let Depths {
+        q,
+        col,
+        depth,
+        deepest,
+    } = depths(obj, k, u)?;
+    if n == 0 {
         return None;
     }
     let inflation = obj.curve_noise[k]

@@ -51,19 +51,15 @@ pub(crate) fn depth_stability(
     r: &[f64],
     jac: &Rows,
 ) -> Option<DepthStability> {
-    let t = obj.experiments[k].curve()?;
-    let q = [Quantity::E, Quantity::EStar]
-        .into_iter()
-        .find(|&q| obj.set.is_free(q))?;
-    let col = obj.set.position(q)?;
-    let c = obj.nuisance_values(k, u)[0];
-    let depth: Vec<f64> = (obj.selected(k).iter())
-        .map(|&i| t.curve.h[i] - c)
-        .collect();
-    let deepest = depth.iter().copied().fold(0.0, f64::max);
+    let Depths {
+        q,
+        col,
+        depth,
+        deepest,
+    } = depths(obj, k, u)?;
     let to = 0.5 * deepest;
     let shallow_contact = depth.iter().filter(|&&d| d > 0.0 && d <= to).count();
-    if deepest <= 0.0 || deepest.is_nan() || shallow_contact < MIN_IN_CONTACT {
+    if shallow_contact < MIN_IN_CONTACT {
         return None;
     }
     // This curve's rows down to `to`.
@@ -76,6 +72,39 @@ pub(crate) fn depth_stability(
         to_m: to,
         modulus: shallow,
         relative_change: shallow / whole - 1.0,
+    })
+}
+
+/// A force curve's free modulus and the indentations of its fitted rows.
+pub(crate) struct Depths {
+    /// The free modulus: E or E*.
+    pub q: Quantity,
+    /// Its coordinate.
+    pub col: usize,
+    /// The indentation h − c [m] of each fitted row past the fitted contact point.
+    pub depth: Vec<f64>,
+    /// The deepest of them [m], > 0.
+    pub deepest: f64,
+}
+
+/// The free modulus and the fitted rows' indentations of experiment `k` of `obj` at `u`;
+/// `None` where `k` is not a force curve, the fit frees no modulus or nothing is indented.
+pub(crate) fn depths(obj: &Objective, k: usize, u: &[f64]) -> Option<Depths> {
+    let t = obj.experiments[k].curve()?;
+    let q = [Quantity::E, Quantity::EStar]
+        .into_iter()
+        .find(|&q| obj.set.is_free(q))?;
+    let col = obj.set.position(q)?;
+    let c = obj.nuisance_values(k, u)[0];
+    let depth: Vec<f64> = (obj.selected(k).iter())
+        .map(|&i| t.curve.h[i] - c)
+        .collect();
+    let deepest = depth.iter().copied().fold(0.0, f64::max);
+    (deepest > 0.0).then_some(Depths {
+        q,
+        col,
+        depth,
+        deepest,
     })
 }
 
