@@ -25,6 +25,7 @@ fn main() -> Result<(), adhfit::Error> {
         f_l: 5e-9,
         w: 0.5e-15,
         k_lat: f64::INFINITY,
+        w_adh: 0.0,
     };
     params.validate()?;
     // Start at the edge of the attraction range, moving in at 45°.

@@ -65,6 +65,7 @@ fn experiment(
             },
             contact: Default::default(),
             tip: None,
+            jkr: false,
             baseline: Default::default(),
         }),
     }

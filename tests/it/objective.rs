@@ -51,6 +51,7 @@ pub(crate) fn curve(
             range: Default::default(),
             contact: Default::default(),
             tip: None,
+            jkr: false,
             baseline: Default::default(),
         }),
     }

@@ -167,6 +167,7 @@ fn params_of(p: &AdhfitParams) -> Result<(Params<f64>, Model), i32> {
         f_l: p.f_l,
         w: p.w,
         k_lat: f64::INFINITY,
+        w_adh: 0.0,
     };
     q.validate().map_err(|_| ADHFIT_ERR_PARAMS)?;
     Ok((q, model))

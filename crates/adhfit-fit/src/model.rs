@@ -28,6 +28,10 @@ pub enum FitModel {
     Dmt,
     /// Attraction and hysteresis (eqs. 1, 3, 7–9): the AD normal law, AD2's friction limit.
     Ad,
+    /// The JKR law of an adhesive elastic paraboloid (Johnson, Kendall & Roberts 1971;
+    /// `adhfit_core::contact::jkr`) with the work of adhesion w_adh: for soft, adhesive
+    /// contacts, where the Tabor parameter is large (`judge::tabor`).
+    Jkr,
     /// One of the paper's presets AnD, AD1, AD2 (docs/model.md §5).
     Preset(Model),
     /// Fit `hertz`, `dmt` and `ad` and keep the one the data support (`fit::select`). Where
@@ -48,18 +52,25 @@ impl FitModel {
         [FitModel::Hertz, FitModel::Dmt, FitModel::Ad]
     }
 
-    /// The contact model the laws run with (`hertz` runs AnD with F_L = W = 0).
+    /// The contact model the laws run with (`hertz` runs AnD with F_L = W = 0; `jkr` has its
+    /// own law of the curve and holds the paper's F_L = W = 0 as well).
     pub fn contact(self) -> Model {
         match self {
-            FitModel::Hertz | FitModel::Dmt => Model::AND,
+            FitModel::Hertz | FitModel::Dmt | FitModel::Jkr => Model::AND,
             FitModel::Ad | FitModel::Auto => Model::AD2,
             FitModel::Preset(m) => m,
         }
     }
 
-    /// Whether the model has no attraction (F_L and W are held at 0).
+    /// Whether the model has none of the paper's attraction (F_L and W are held at 0):
+    /// `hertz`, and `jkr`, whose adhesion is its own (w_adh).
     pub fn elastic(self) -> bool {
-        self == FitModel::Hertz
+        matches!(self, FitModel::Hertz | FitModel::Jkr)
+    }
+
+    /// Whether the curve's law is JKR's (`--model jkr`).
+    pub fn is_jkr(self) -> bool {
+        self == FitModel::Jkr
     }
 
     /// The name in reports: `hertz`, `dmt`, `ad`, or the preset's (`AnD`, `AD1`, `AD2`).
@@ -68,6 +79,7 @@ impl FitModel {
             FitModel::Hertz => "hertz".into(),
             FitModel::Dmt => "dmt".into(),
             FitModel::Ad => "ad".into(),
+            FitModel::Jkr => "jkr".into(),
             FitModel::Auto => "auto".into(),
             FitModel::Preset(m) => m.to_string(),
         }
@@ -83,13 +95,23 @@ impl FitModel {
         }
     }
 
-    /// Refuses free quantities the model does not have: a_F0, F_L, k_H, W for `hertz`,
-    /// k_H and W for `dmt` (no hysteresis). The presets accept everything, as before.
+    /// Refuses free quantities the model does not have: a_F0, F_L, k_H, W, w_adh for
+    /// `hertz`, k_H, W and w_adh for `dmt` (no hysteresis), w_adh for `ad` and the presets,
+    /// a_F0, F_L, k_H and W for `jkr` (whose adhesion is w_adh alone).
     pub fn check_free(self, free: &[Quantity]) -> Result<()> {
+        let paper = [Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::W];
         let refused: &[Quantity] = match self {
-            FitModel::Hertz => &[Quantity::AF0, Quantity::FL, Quantity::KH, Quantity::W],
-            FitModel::Dmt => &[Quantity::KH, Quantity::W],
-            FitModel::Ad | FitModel::Auto | FitModel::Preset(_) => &[],
+            FitModel::Hertz => &[
+                Quantity::AF0,
+                Quantity::FL,
+                Quantity::KH,
+                Quantity::W,
+                Quantity::WAdh,
+            ],
+            FitModel::Dmt => &[Quantity::KH, Quantity::W, Quantity::WAdh],
+            FitModel::Jkr => &paper,
+            FitModel::Ad | FitModel::Preset(_) => &[Quantity::WAdh],
+            FitModel::Auto => &[],
         };
         let bad: Vec<&str> = free
             .iter()
@@ -102,8 +124,14 @@ impl FitModel {
         let why = match self {
             FitModel::Hertz => {
                 "is elastic only (F = (4/3) E* sqrt(R) h^{3/2}, no attraction or hysteresis): \
-                 free E or E_star, or choose --model dmt (attraction) or ad (and hysteresis)"
+                 free E or E_star, or choose --model dmt (attraction), ad (and hysteresis) or \
+                 jkr (the work of adhesion w_adh)"
             }
+            FitModel::Jkr => {
+                "has the work of adhesion w_adh as its adhesion (JKR): free E or E_star and \
+                 w_adh, or choose --model dmt or ad for the paper's a_F0, F_L, k_H, W"
+            }
+            _ if bad == ["w_adh"] => "has no work of adhesion w_adh: that is --model jkr's",
             _ => "has no hysteresis: choose --model ad to fit k_H or W",
         };
         Err(Error::setting(
@@ -120,15 +148,16 @@ impl FitModel {
 impl std::str::FromStr for FitModel {
     type Err = String;
 
-    /// `hertz`, `dmt`, `ad`, `auto` or a preset `and`, `ad1`, `ad2`, any case.
+    /// `hertz`, `dmt`, `ad`, `jkr`, `auto` or a preset `and`, `ad1`, `ad2`, any case.
     fn from_str(name: &str) -> std::result::Result<Self, String> {
         match name.to_ascii_lowercase().as_str() {
             "hertz" => Ok(FitModel::Hertz),
             "dmt" => Ok(FitModel::Dmt),
             "ad" => Ok(FitModel::Ad),
+            "jkr" => Ok(FitModel::Jkr),
             "auto" => Ok(FitModel::Auto),
             _ => Model::preset(name).map(FitModel::Preset).ok_or_else(|| {
-                format!("unknown model \"{name}\" (use hertz, dmt, ad, auto, and, ad1 or ad2)")
+                format!("unknown model \"{name}\" (use hertz, dmt, ad, jkr, auto, and, ad1 or ad2)")
             }),
         }
     }

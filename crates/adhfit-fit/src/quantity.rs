@@ -44,11 +44,15 @@ pub enum Quantity {
     /// lateral force records (docs/model.md §10): shared by the lateral records that give none.
     #[serde(rename = "k_lat")]
     KLat,
+    /// Work of adhesion w [J/m²] of the JKR law of a force curve (`--model jkr`, Johnson,
+    /// Kendall & Roberts 1971; pull-off −(3/2)π w R).
+    #[serde(rename = "w_adh")]
+    WAdh,
 }
 
 impl Quantity {
     /// Every quantity, in the canonical order of reports.
-    pub const ALL: [Quantity; 9] = [
+    pub const ALL: [Quantity; 10] = [
         Quantity::AF0,
         Quantity::FL,
         Quantity::KH,
@@ -58,6 +62,7 @@ impl Quantity {
         Quantity::GEff,
         Quantity::Mu,
         Quantity::KLat,
+        Quantity::WAdh,
     ];
 
     /// The name used on the command line and in reports.
@@ -72,6 +77,7 @@ impl Quantity {
             Quantity::GEff => "G_eff",
             Quantity::Mu => "mu",
             Quantity::KLat => "k_lat",
+            Quantity::WAdh => "w_adh",
         }
     }
 
@@ -84,6 +90,7 @@ impl Quantity {
             Quantity::W => "J",
             Quantity::EStar | Quantity::E | Quantity::GEff => "Pa",
             Quantity::KLat => "N/m",
+            Quantity::WAdh => "J/m^2",
         }
     }
 
@@ -102,7 +109,7 @@ impl fmt::Display for Quantity {
 impl FromStr for Quantity {
     type Err = Error;
     /// The quantity of an exact name ([`Quantity::name`]: `a_F0`, `F_L`, `k_H`, `W`, `E_star`,
-    /// `E`, `G_eff`, `mu`, `k_lat`). Another spelling of a name (`FL`, `e_star`, `Geff`) is
+    /// `E`, `G_eff`, `mu`, `k_lat`, `w_adh`). Another spelling of a name (`FL`, `e_star`, `Geff`) is
     /// refused with the name it resembles, never read as it silently.
     fn from_str(s: &str) -> Result<Self> {
         let name = s.trim();
@@ -126,7 +133,7 @@ impl FromStr for Quantity {
                 ),
                 None => format!(
                     "unknown parameter \"{name}\" (choose from a_F0, F_L, k_H, W, E_star, E, \
-                     G_eff, mu, k_lat)"
+                     G_eff, mu, k_lat, w_adh)"
                 ),
             },
         ))
@@ -410,6 +417,7 @@ impl ParameterSet {
             Quantity::GEff => p.g_eff,
             Quantity::Mu => p.mu,
             Quantity::KLat => p.k_lat,
+            Quantity::WAdh => p.w_adh,
         }
     }
 
@@ -428,6 +436,7 @@ impl ParameterSet {
                 Quantity::GEff => p.g_eff = v,
                 Quantity::Mu => p.mu = v,
                 Quantity::KLat => p.k_lat = v,
+                Quantity::WAdh => p.w_adh = v,
             }
         }
         let w_free = self.free.iter().any(|f| f.quantity == Quantity::W);

@@ -169,6 +169,7 @@ pub(super) fn experiment(c: ForceCurve, sigma: Option<f64>, slope: bool) -> Expe
             range: Default::default(),
             contact: Default::default(),
             tip: None,
+            jkr: false,
             baseline: Default::default(),
         }),
     }

@@ -32,6 +32,10 @@ pub struct Params<T> {
     /// tangential spring in lateral force records (docs/model.md §10 "Cantilever in series");
     /// `f64::INFINITY` is a laterally rigid lever. No impact reads it.
     pub k_lat: T,
+    /// Work of adhesion w [J/m²] of the JKR law of a force curve (`contact::jkr`, Johnson,
+    /// Kendall & Roberts 1971): read only by that law (`--model jkr`); 0 elsewhere, and no
+    /// DEM law or simulation reads it.
+    pub w_adh: T,
 }
 
 impl<T: Real> Params<T> {
@@ -49,6 +53,7 @@ impl<T: Real> Params<T> {
             f_l: f(self.f_l),
             w: f(self.w),
             k_lat: f(self.k_lat),
+            w_adh: f(self.w_adh),
         }
     }
 
@@ -92,6 +97,7 @@ impl Params<f64> {
             f_l: 5e-9,
             w: 0.5e-15,
             k_lat: f64::INFINITY,
+            w_adh: 0.0,
         }
     }
 
@@ -107,6 +113,7 @@ impl Params<f64> {
         positive("a_f0", self.a_f0)?;
         non_negative("f_l", self.f_l)?;
         non_negative("w", self.w)?;
+        non_negative("w_adh", self.w_adh)?;
         if self.k_lat.is_nan() || self.k_lat <= 0.0 {
             return Err(Error::param(
                 "k_lat",

@@ -85,6 +85,7 @@ impl Experiment {
                 range: FitRange::default(),
                 contact: Default::default(),
                 tip: None,
+                jkr: false,
                 baseline: Default::default(),
             }),
         }

@@ -46,6 +46,9 @@ pub struct CurveTarget {
     /// elastic force E* φ(h) ([`Tip::force_per_modulus`]) is the model; `None`: the
     /// paraboloid.
     pub tip: Option<Tip>,
+    /// The JKR law of the paraboloid (`--model jkr`, [`CurveTarget::jkr_force_into`]) instead
+    /// of the scene's contact model: its adhesion is the work of adhesion w_adh.
+    pub jkr: bool,
     /// Whether the force offset f₀ is fitted or held at the baseline region's mean
     /// (`--baseline`, [`Baseline`]).
     pub baseline: Baseline,
@@ -343,6 +346,7 @@ impl Measurement for CurveTarget {
         let start = out.len();
         let h = self.curve.h.iter().take(n).map(|&h| c::<T>(h) - off);
         match self.tip {
+            None if self.jkr => self.jkr_force_into(p, h, out),
             None => path_force_into(p, ctx.scene.model.normal, h, out),
             Some(tip) => out.extend(h.map(|d| p.e_star * tip.force_per_modulus(d))),
         }
@@ -359,8 +363,10 @@ impl Measurement for CurveTarget {
         Ok(())
     }
 
+    /// The cut-off at h = −a_F0 of the paper's law; JKR's jumps (in at zero indentation, off
+    /// at δ*) are left to the least-squares pass from its start (`solve::profile::jkr`).
     fn has_walls(&self) -> bool {
-        true
+        !self.jkr
     }
 
     /// Keeps the range edge e between the same two retract points (no point changes side of
@@ -400,6 +406,9 @@ impl Measurement for CurveTarget {
         contact: f64,
         a_f0: f64,
     ) -> Option<f64> {
+        if self.jkr {
+            return None;
+        }
         let t = self;
         let n = t.curve.h.len();
         let (i, ri) = residuals
@@ -472,9 +481,12 @@ impl Measurement for CurveTarget {
             true => reference.baseline_n,
             false => reference.baseline_at(contact),
         };
+        // JKR's largest adhesive force is (3/2)π w R: the pull-off F_A starts w_adh.
+        let w_adh = (ft.f_a > 0.0).then(|| ft.f_a / (1.5 * std::f64::consts::PI * r));
         Clues {
             f_l,
             f_l_hidden,
+            w_adh,
             a_f0,
             e_star,
             w,

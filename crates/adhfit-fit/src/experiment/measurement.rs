@@ -73,6 +73,8 @@ pub(crate) struct Clues {
     pub e_star: Option<f64>,
     /// Work of adhesion W [J], as one estimate among others (their median is used).
     pub w: Option<f64>,
+    /// Work of adhesion w_adh [J/m²] of the JKR law, from the pull-off force.
+    pub w_adh: Option<f64>,
     /// Work of adhesion W [J] fixed directly (a critical velocity, eq. 5): overrides `w`.
     pub w_exact: Option<f64>,
     /// Starting nuisance values [SI], in coordinate order (contact offset first).

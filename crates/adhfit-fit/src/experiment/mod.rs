@@ -6,6 +6,7 @@
 //! contact query per file behind a query dispatcher. A new kind is its file, a [`Kind`]
 //! variant and one dispatch line. A curve's fitting range ([`range`]) and contact-point
 //! settings ([`contact`]) have their own files, as have its closed-form rows ([`curve_rows`])
+//! its JKR law ([`jkr_curve`])
 //! and the dual scene of the rebound Jacobians the benches measure ([`seeded`]).
 
 pub(crate) mod baseline;
@@ -17,6 +18,7 @@ pub(crate) mod dispatch;
 pub(crate) mod force_curve;
 pub(crate) mod history;
 pub(crate) mod impact;
+pub(crate) mod jkr_curve;
 pub(crate) mod lateral;
 pub(crate) mod measured;
 pub(crate) mod measurement;

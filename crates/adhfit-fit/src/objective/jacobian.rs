@@ -152,6 +152,10 @@ impl Objective {
         let Kind::ForceCurve(t) = &self.experiments[k].kind else {
             return false;
         };
+        // JKR's contact radius is a root per point: its rows take the dual path.
+        if t.jkr {
+            return false;
+        }
         if param_slopes(&self.set, u, slopes).is_none() {
             return false;
         }

@@ -210,6 +210,7 @@ pub(crate) fn quasi_static_scene(
         f_l,
         w,
         k_lat: f64::INFINITY,
+        w_adh: 0.0,
     };
     params.validate()?;
     Ok(Scene {

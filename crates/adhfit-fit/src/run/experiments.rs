@@ -158,6 +158,7 @@ fn curve_experiment(
             range,
             contact: entry_contact(c),
             tip: None,
+            jkr: false,
             baseline: Default::default(),
         }),
     })

@@ -28,6 +28,7 @@ pub(crate) struct Guess {
 pub(crate) fn guess(obj: &Objective) -> Guess {
     let mut p = obj.set.base;
     let (mut f_l, mut a, mut w, mut e) = (vec![], vec![], vec![], vec![]);
+    let mut w_adh = vec![];
     let mut hidden = vec![];
     let mut lateral = vec![];
     let mut w_exact = None;
@@ -41,6 +42,7 @@ pub(crate) fn guess(obj: &Objective) -> Guess {
         a.extend(clues.a_f0);
         e.extend(clues.e_star);
         w.extend(clues.w);
+        w_adh.extend(clues.w_adh);
         w_exact = clues.w_exact.or(w_exact);
         lateral.extend(clues.lateral);
         nuisance.push(clues.nuisance);
@@ -62,6 +64,9 @@ pub(crate) fn guess(obj: &Objective) -> Guess {
     }
     if !w.is_empty() {
         p.w = median(&mut w);
+    }
+    if !w_adh.is_empty() && obj.set.is_free(Quantity::WAdh) {
+        p.w_adh = median(&mut w_adh);
     }
     if let Some(v) = w_exact {
         p.w = v;
@@ -187,6 +192,7 @@ mod tests {
             .collect();
         let mut p = Params {
             k_lat: f64::INFINITY,
+            w_adh: 0.0,
             ..truth
         };
         lateral_starts(&mut p, &clues, true);

@@ -88,7 +88,8 @@ pub(crate) const STAND_IN_LATERAL_STIFFNESS: f64 = 100.0;
 /// The stand-in start of a quantity that has no start ([`start_value`]): a_F0 1 nm
 /// ([`START_ADHESION_DISTANCE`]), F_L 10 pN ([`START_ADHESION_FORCE`]), k_H 1
 /// ([`START_HYSTERESIS_FACTOR`]), W = k_H a_F0 F_L with these, G_eff = 0.4 E*, µ = 0.3,
-/// E* or E 1 TPa ([`STAND_IN_MODULUS`]), k_lat 100 N/m ([`STAND_IN_LATERAL_STIFFNESS`]).
+/// E* or E 1 TPa ([`STAND_IN_MODULUS`]), k_lat 100 N/m ([`STAND_IN_LATERAL_STIFFNESS`]),
+/// w_adh = F_L/((3/2)π R).
 pub(crate) fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
     let a = if p.a_f0 > 0.0 {
         p.a_f0
@@ -109,6 +110,8 @@ pub(crate) fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
         Quantity::Mu => 0.3,
         Quantity::EStar | Quantity::E => STAND_IN_MODULUS,
         Quantity::KLat => STAND_IN_LATERAL_STIFFNESS,
+        // JKR's largest adhesive force (3/2)π w R at that F_L.
+        Quantity::WAdh => f / (1.5 * std::f64::consts::PI * p.r_eff),
     }
 }
 

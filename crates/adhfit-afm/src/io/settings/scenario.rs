@@ -225,6 +225,7 @@ impl Scenario {
             f_l: c.adhesion_force_n,
             w,
             k_lat: f64::INFINITY,
+            w_adh: 0.0,
         };
         params.validate()?;
         let scene = Scene {

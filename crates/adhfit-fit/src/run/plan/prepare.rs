@@ -77,10 +77,7 @@ impl FitPlan {
         // Whether any lateral record uses the fit's k_lat (gives none of its own).
         let fit_lever = !lateral.is_empty() || file_lateral.iter().any(|l| l.k_lat_n_m.is_none());
         let quantities = self.quantities(file.as_ref())?;
-        let adhesion_free = quantities
-            .iter()
-            .any(|q| matches!(q, Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W));
-        let model = self.model_of(file.as_ref(), &setup, adhesion_free)?;
+        let model = self.model_of(file.as_ref(), &setup, &quantities)?;
         model.check_free(&quantities)?;
         check_tip(&setup, model)?;
         if quantities.contains(&Quantity::KLat) && !fit_lever {
@@ -156,14 +153,17 @@ impl FitPlan {
     }
 
     /// The model: the plan's, else the experiment file's, else with a probe description
-    /// `auto` when an adhesion parameter is free and `hertz` when none is, else (a scenario)
-    /// AD2.
+    /// `jkr` when w_adh is free, `auto` when one of the paper's adhesion parameters is free
+    /// and `hertz` when none is, else (a scenario) AD2. `quantities`: the free ones.
     fn model_of(
         &self,
         file: Option<&(ExperimentFile, PathBuf)>,
         setup: &Setup,
-        adhesion_free: bool,
+        quantities: &[Quantity],
     ) -> Result<FitModel> {
+        let adhesion_free = quantities
+            .iter()
+            .any(|q| matches!(q, Quantity::AF0 | Quantity::FL | Quantity::KH | Quantity::W));
         let file_model = match file {
             Some((f, p)) => (f.model.as_deref())
                 .map(|n| {
@@ -178,6 +178,7 @@ impl FitPlan {
             (None, Some(m)) => m,
             // With adhesion free the data choose among the nested models.
             (None, None) => match setup {
+                Setup::Probe(_) if quantities.contains(&Quantity::WAdh) => FitModel::Jkr,
                 Setup::Probe(_) if adhesion_free => FitModel::Auto,
                 Setup::Probe(_) => FitModel::Hertz,
                 Setup::Scenario { .. } => FitModel::Preset(Model::AD2),

@@ -126,6 +126,7 @@ impl Prepared<'_> {
                     range: o.range(segments),
                     contact: o.contact(),
                     tip: None,
+                    jkr: model.is_jkr(),
                     baseline: o.baseline,
                 }),
             });

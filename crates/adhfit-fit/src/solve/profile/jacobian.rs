@@ -114,6 +114,7 @@ mod tests {
                 },
                 contact: Default::default(),
                 tip: None,
+                jkr: false,
                 baseline: Default::default(),
             }),
         };

@@ -125,7 +125,7 @@ fn applicable<'a>(obj: &'a Objective, opts: &FitOptions, u0: &[f64]) -> Option<&
     let t = obj.experiments[0].curve()?;
     let p = obj.params(u0);
     let fitted_baseline = t.baseline.is_fitted();
-    (fitted_baseline && !t.retract_offset && p.f_l == 0.0 && p.w == 0.0 && p.r_eff > 0.0)
+    (fitted_baseline && !t.retract_offset && !t.jkr && p.f_l == 0.0 && p.w == 0.0 && p.r_eff > 0.0)
         .then_some(t)
 }
 
