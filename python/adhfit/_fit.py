@@ -382,10 +382,12 @@ def fit(
         refused together with ``probe``.
     free : sequence of str
         Free parameters: ``a_F0``, ``F_L``, ``k_H`` or ``W``, ``E_star`` or ``E``, ``G_eff``,
-        ``mu``, ``k_lat`` (``--free``).
+        ``mu``, ``k_lat``, ``w_adh`` (JKR's work of adhesion [J/m²], ``model="jkr"``)
+        (``--free``).
     model : str or None
-        ``hertz``, ``dmt``, ``ad``, ``auto`` (fit the three nested models and keep the
-        smallest BIC; with a scenario only on lateral records) or a preset ``and``, ``ad1``,
+        ``hertz``, ``dmt``, ``ad``, ``jkr`` (the JKR law with ``w_adh`` free), ``auto`` (fit
+        the three nested models, and JKR where a Tabor parameter leaves the DMT regime, and
+        keep the smallest BIC; with a scenario only on lateral records) or a preset ``and``, ``ad1``,
         ``ad2``. None (the default): the library chooses, as ``adhfit fit`` without
         ``--model`` (the experiment file's; with a probe ``hertz`` when no adhesion parameter
         is free, else ``auto``; with a scenario ``ad2``).

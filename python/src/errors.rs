@@ -97,7 +97,7 @@ const NAMED_VALUES: [(&str, &[&str]); 7] = [
     ("--tip", &TIP_SHAPES),
     (
         "--model",
-        &["hertz", "dmt", "ad", "auto", "and", "ad1", "ad2"],
+        &["hertz", "dmt", "ad", "jkr", "auto", "and", "ad1", "ad2"],
     ),
     ("--segment", &["approach", "retract", "both"]),
     ("--contact-point", &["deviation", "gradient", "piecewise"]),

@@ -312,3 +312,22 @@ def test_tables_without_pandas_say_how_to_install_it(monkeypatch):
             call()
         msg = str(e.value)
         assert "pandas" in msg and "pip install pandas" in msg and what in msg, msg
+
+
+JKR_GEL = "data/soft/jkr_gel.csv"
+
+
+def test_jkr_fit_recovers_the_gel_and_equals_cli_json(adhfit_bin):
+    # The shipped JKR curve (scripts/jkr_curve.py): E = 15 kPa, w_adh = 1 mJ/m², R = 5 µm.
+    probe = adhfit.Probe(radius=5e-6, poisson=0.5)
+    r = adhfit.fit(JKR_GEL, probe=probe, free=["E", "w_adh"], model="jkr")
+    d = r.to_dict()
+    assert d["model"] == "jkr"
+    for name, truth in (("E", 15e3), ("w_adh", 1e-3)):
+        p = d["parameters"][name]
+        assert abs(p["value"] - truth) < 3 * p["std_error"], (name, p)
+    cli = run_cli(adhfit_bin, "fit", JKR_GEL, "--radius", "5e-6", "--poisson", "0.5",
+                  "--model", "jkr", "--free", "E,w_adh", "--json")
+    assert without_wall_times(d) == without_wall_times(json.loads(cli.stdout))
+    with pytest.raises(adhfit.SettingError, match="w_adh"):
+        adhfit.fit(JKR_GEL, probe=probe, free=["E"], model="jkr")

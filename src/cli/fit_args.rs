@@ -55,7 +55,8 @@ pub(crate) struct FitArgs {
     /// Poisson ratio of an elastic probe.
     #[arg(long, value_name = "NU", allow_hyphen_values = true)]
     pub probe_poisson: Option<f64>,
-    /// Free parameters, comma-separated: a_F0, F_L, k_H or W, E_star or E, G_eff, mu.
+    /// Free parameters, comma-separated: a_F0, F_L, k_H or W, E_star or E, G_eff, mu, k_lat,
+    /// w_adh (JKR: --model jkr).
     #[arg(long, value_delimiter = ',')]
     pub free: Vec<String>,
     /// Experiment file (TOML) listing curves, targets, weights, bounds.
@@ -64,11 +65,13 @@ pub(crate) struct FitArgs {
     /// Critical sticking velocity VALUE[:SIGMA] [m/s] (σ defaults to 1 % of the value).
     #[arg(long, allow_hyphen_values = true)]
     pub vcrit: Option<String>,
-    /// Model: hertz (elastic), dmt (attraction: AnD), ad (and hysteresis: AD2), auto (fit
-    /// the three, keep the smallest BIC; with a scenario and --lateral: fit the friction
-    /// limits ad1 and ad2 and report their cost ratio), or the presets and, ad1, ad2.
-    /// Default: the experiment file's; with a probe description hertz when no adhesion
-    /// parameter is free, else auto; with a scenario ad2.
+    /// Model: hertz (elastic), dmt (attraction: AnD), ad (and hysteresis: AD2), jkr (the JKR
+    /// law of the paraboloid with the work of adhesion w_adh free), auto (fit the three, and
+    /// jkr where a fitted Tabor parameter leaves the DMT regime, keep the smallest BIC; with a
+    /// scenario and --lateral: fit the friction limits ad1 and ad2 and report their cost
+    /// ratio), or the presets and, ad1, ad2. Default: the experiment file's; with a probe
+    /// description jkr when w_adh is free, hertz when no adhesion parameter is free, else
+    /// auto; with a scenario ad2.
     #[arg(long, value_enum, ignore_case = true, hide_possible_values = true)]
     pub model: Option<FitModelArg>,
     /// Lateral force records (friction loops; CSV with contact, record, x_<unit>,

@@ -33,6 +33,7 @@ mod info_convert;
 mod instruments;
 mod instruments_cli;
 mod instruments_nanite;
+mod jkr;
 mod jpk;
 mod jpk_write;
 mod lateral;

@@ -157,7 +157,7 @@ impl std::str::FromStr for FitModel {
             "jkr" => Ok(FitModel::Jkr),
             "auto" => Ok(FitModel::Auto),
             _ => Model::preset(name).map(FitModel::Preset).ok_or_else(|| {
-                format!("unknown model \"{name}\" (use hertz, dmt, ad, jkr, auto, and, ad1 or ad2)")
+                format!("unknown model \"{name}\" (use hertz, dmt, ad, auto, jkr, and, ad1 or ad2)")
             }),
         }
     }

@@ -74,6 +74,7 @@ impl Calibration {
                 Some("AnD" | "hertz" | "dmt") => Model::AND,
                 Some("AD1" | "ad") => Model::AD1,
                 Some("AD2") => Model::AD2,
+                Some("jkr") => return Err(bad(jkr_refusal(&v))),
                 other => return Err(bad(format!("model {other:?} is not a contact model"))),
             },
         };
@@ -156,4 +157,19 @@ impl Calibration {
     pub fn time_step(&self) -> f64 {
         (self.contact_time() / 50.0).min(self.scene.params.a_f0 / (5.0 * self.v_max()))
     }
+}
+
+/// Why a JKR fit (`--model jkr`) is not exported, naming its regime and the nearest law a
+/// DEM engine has: LAMMPS' `granular` `jkr` with γ = w_adh/2 (its pull-off 3πγR is JKR's
+/// (3/2)π w R).
+fn jkr_refusal(report: &Value) -> String {
+    let w = (report.pointer("/parameters/w_adh/value")).and_then(Value::as_f64);
+    let gamma = w.map_or("w_adh/2".to_string(), |w| format!("{:.6e} J/m^2", w / 2.0));
+    format!(
+        "model jkr: the fit is in the JKR regime (the work of adhesion w_adh deforms the \
+         contact), which adhfit's DEM law (the paper's DMT-type attraction outside a Hertz \
+         contact) does not carry; LAMMPS' pair_style granular takes it as `jkr E eta nu \
+         gamma` with gamma = {gamma} (pull-off 3 pi gamma R = (3/2) pi w_adh R), E = 2 E* \
+         (1 - nu^2); or refit with --model dmt or ad to export the paper's law"
+    )
 }

@@ -1,11 +1,12 @@
 //! The drivers, the only floor that loops over stages: the plan that turns files and
 //! settings into a fit (`plan`, `experiments`), the fit with its refit loop (`fit`, `follow`),
-//! the model selection of `--model auto` (`select`), and batches of curves (`batch`, `shard`).
+//! the model selection of `--model auto` (`select`, with its JKR candidate `jkr_candidate`), and batches of curves (`batch`, `shard`).
 
 mod batch;
 mod experiments;
 mod fit;
 mod follow;
+mod jkr_candidate;
 mod plan;
 mod select;
 mod shard;

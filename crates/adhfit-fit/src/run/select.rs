@@ -23,7 +23,8 @@
 //! hysteresis beyond anything the data show) is not eligible; its `excluded` says why.
 //! Candidates with a good verdict are preferred (a model whose
 //! parameters the data leave undetermined is not one they support); a candidate that did not
-//! converge (verdict `failed`) is not eligible. When `hertz` wins on both segments, its
+//! converge (verdict `failed`) is not eligible. Where the chosen one's Tabor parameter is
+//! outside the DMT regime, the JKR law is fitted as a candidate too (`run::jkr_candidate`). When `hertz` wins on both segments, its
 //! report is a fit of the approach alone, as `--model hertz` fits a curve. The report of the chosen model carries every candidate under `model_selection`.
 
 use crate::report::CandidateFit;
@@ -37,6 +38,7 @@ use crate::options::FitOptions;
 use crate::quantity::{Free, Quantity};
 use crate::report::FitReport;
 use crate::run::fit::fit;
+use crate::run::jkr_candidate::jkr_candidate;
 use crate::run::plan::Prepared;
 use crate::solve::FitWork;
 use adhfit_afm::afm::{ForceCurve, Segments};
@@ -150,7 +152,17 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
         .inspect(|(_, f)| work.add(f))
         .collect();
     refit_from_better(prepared, &mut fits, &run, &work);
-    let rows = candidate_rows(prepared, &fits)?;
+    let mut candidates = prepared.candidates.clone();
+    let mut rows = candidate_rows(&candidates, &fits)?;
+    // Outside the DMT regime of the nested models' choice, JKR is a candidate too.
+    let nested_choice = choose(&rows).and_then(|i| fits[i].1.as_ref().ok());
+    if let Some(free) = jkr_candidate(prepared, nested_choice.map(|f| &f.report)) {
+        let jkr = run(FitModel::Jkr, &free, None);
+        work.add(&jkr);
+        fits.push((FitModel::Jkr, jkr));
+        candidates.push((FitModel::Jkr, free));
+        rows = candidate_rows(&candidates, &fits)?;
+    }
     let chosen = match choose(&rows) {
         Some(i) => i,
         // No candidate is good or determined: report the simplest one that ran (for the
@@ -174,12 +186,7 @@ pub fn fit_curves(prepared: &Prepared<'_>, curves: Vec<ForceCurve>) -> Result<Fi
     // it (its retract carries the adhesion it does not model), unless --segment says.
     let both = curves.iter().all(|c| c.missing_segment().is_none());
     if model == FitModel::Hertz && prepared.plan.curve.segments.is_none() && both {
-        let again = fit_on(
-            model,
-            &prepared.candidates[chosen].1,
-            Segments::Approach,
-            None,
-        );
+        let again = fit_on(model, &candidates[chosen].1, Segments::Approach, None);
         work.add(&again);
         fitted = again?;
         selection.reported_on = Some("approach");
@@ -259,15 +266,15 @@ fn refit_from_better(
     }
 }
 
-/// Each candidate as the report lists it: its cost and criterion, or why it could not be
-/// fitted.
+/// Each candidate (of `candidates`: model and free quantities) as the report lists it: its
+/// cost and criterion, or why it could not be fitted.
 fn candidate_rows(
-    prepared: &Prepared<'_>,
+    candidates: &[(FitModel, Vec<Free>)],
     fits: &[(FitModel, Result<Fitted>)],
 ) -> Result<Vec<CandidateFit>> {
     let mut rows = Vec::with_capacity(fits.len());
     for (model, run) in fits {
-        let free = (prepared.candidates.iter())
+        let free = (candidates.iter())
             .find(|(m, _)| m == model)
             .map(|(_, f)| f.iter().map(|f| f.quantity.name().to_string()).collect())
             .unwrap_or_default();

@@ -79,6 +79,12 @@ impl FitPlan {
         let quantities = self.quantities(file.as_ref())?;
         let model = self.model_of(file.as_ref(), &setup, &quantities)?;
         model.check_free(&quantities)?;
+        if model.is_jkr() && !quantities.contains(&Quantity::WAdh) {
+            return Err(Error::setting(
+                "--free",
+                "model jkr fits the work of adhesion: free w_adh as well (e.g. --free E,w_adh)",
+            ));
+        }
         check_tip(&setup, model)?;
         if quantities.contains(&Quantity::KLat) && !fit_lever {
             return Err(Error::setting(
