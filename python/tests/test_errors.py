@@ -43,8 +43,9 @@ def test_refused_settings():
     with pytest.raises(adhfit.SettingError, match="^noise: ") as e:
         adhfit.fit(curve, probe=probe, free=["E"], model="hertz", noise=-1.0)
     assert "--" not in str(e.value)
+    # (jkr was the unknown model here until issue 28 made it one.)
     with pytest.raises(adhfit.SettingError, match="unknown model"):
-        adhfit.fit(curve, probe=probe, free=["E"], model="jkr")
+        adhfit.fit(curve, probe=probe, free=["E"], model="sticky")
     with pytest.raises(adhfit.SettingError, match="^shard: ") as e:
         adhfit.fit_map(curve, probe=probe, free=["E"], model="hertz", shard="3/2")
     assert "--shard" not in str(e.value)  # (it names SLURM's --array, which is no keyword)

@@ -72,7 +72,7 @@ mod tests {
             let branch = jkr_force_at(d, r, e, w);
             match (retract, d >= 0.0, d > d_star) {
                 (false, true, _) | (true, _, true) => assert_eq!(Some(f), branch, "{i}"),
-                _ => assert_eq!(f, 0.0, "{i}: {d:e}"),
+                _ => assert!(f.abs() < f64::MIN_POSITIVE, "{i}: {d:e}"),
             }
         }
         // The retract at −50 nm is in contact and adhesive; the approach there is not.
@@ -83,7 +83,7 @@ mod tests {
                 .position(|(i, &d)| (d - x).abs() < 1e-12 && (i >= app.len()) == retract);
             out[k.unwrap()]
         };
-        assert_eq!(at(-50e-9, false), 0.0);
+        assert!(at(-50e-9, false).abs() < f64::MIN_POSITIVE);
         assert!(at(-50e-9, true) < -0.5 * PI * w * r);
         // At zero indentation: a³ = 2π w R²/E*, F = −(4/3)π w R.
         let f0 = jkr_force_at(0.0, r, e, w).unwrap();
