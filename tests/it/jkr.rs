@@ -287,3 +287,34 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn the_depth_profile_of_a_jkr_fit_is_flat() {
+    // The gel is homogeneous: E in every window of indentation is 15 kPa within 3 of its
+    // standard errors (the modulus refitted with w_adh, contact point and baseline held: JKR's
+    // force is not affine in E*, so the refit iterates).
+    let (code, v, err) = json_run([
+        "fit",
+        "data/soft/jkr_gel.csv",
+        "--model",
+        "jkr",
+        "--free",
+        "E,w_adh",
+        "--radius",
+        "5e-6",
+        "--poisson",
+        "0.5",
+        "--depth-profile",
+        "4",
+        "--json",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let windows = v["experiments"][0]["depth_profile"].as_array().unwrap();
+    assert_eq!(windows.len(), 4);
+    for w in windows {
+        let (e, se) = (num(&w["E"]), num(&w["E_std_error"]));
+        assert!((e - E).abs() < 3.0 * se, "{w}");
+    }
+    let warnings = v["warnings"].to_string();
+    assert!(!warnings.contains("depth_dependent"), "{warnings}");
+}
