@@ -8,17 +8,19 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use adhfit::fit::{fit_batch_shard, BatchRow, Prepared, Progress, Shard, Status, Verdict};
+use adhfit::fit::{
+    fit_batch_keeping, BatchRow, Keep, KeptRow, Prepared, Progress, Shard, Status, Verdict,
+};
 use adhfit::io::{curve_files, CurveFiles, Skipped};
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::exit::verdict_exit;
-use crate::cli::map::{
-    baseline_cells, cell, map_outputs, place, quality_cells, values, write_map, BASELINE, PLACE,
-    QUALITY,
-};
-use crate::cli::output::{check_outputs, write_atomic};
+use crate::cli::map::{map_outputs, write_map};
+use crate::cli::output::{check_outputs, same, write_atomic};
+use crate::cli::report::{check_report_dir, create_report_dir, report_outputs, settings, title};
+use adhfit::plot::report::CurveSketch;
+use adhfit::plot::{map_csv, write_report, Page, Sketcher};
 
 /// The line on stderr for a skipped file.
 fn say_skipped(s: &Skipped) {
@@ -47,49 +49,6 @@ impl Progress for Bar {
     }
 }
 
-/// The summary CSV (RFC 4180 quoting by the csv crate): a row per curve with the values and
-/// standard errors of `free`, RMS, R², the curve's index in its file, position and grid
-/// index, contact point and baseline (each with its standard error), the warnings as one
-/// cell holding a JSON array of strings (so that a warning's commas, semicolons and quotes
-/// survive), the error, the verdict (`good`, `poor`, `failed`) and its reasons (a JSON array
-/// of strings, as the warnings), with the quality rating 0–10 and the model before the
-/// warnings. `status` keeps what the optimiser did (`converged`,
-/// `not_converged`, `failed`).
-fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["file".to_string(), "status".into()];
-    for f in free {
-        header.push(f.clone());
-        header.push(format!("{f}_std_error"));
-    }
-    header.extend(["rms_n", "r2"].map(String::from));
-    header.extend(PLACE.iter().chain(&BASELINE).map(|s| s.to_string()));
-    header.extend(QUALITY.map(String::from));
-    header.extend(["warnings", "error", "verdict", "reasons"].map(String::from));
-    w.write_record(&header)?;
-    for r in rows {
-        let mut rec = vec![r.file.clone(), r.status.name().to_string()];
-        let report = r.report.as_ref();
-        rec.extend(values(report, free));
-        match report.and_then(|rep| rep.experiments.first()) {
-            Some(ex) => rec.extend([format!("{:e}", ex.rms), cell(ex.r2)]),
-            None => rec.extend([String::new(), String::new()]),
-        }
-        rec.extend(place(r));
-        rec.extend(baseline_cells(r));
-        rec.extend(quality_cells(r));
-        rec.push(match report {
-            Some(rep) => serde_json::to_string(&rep.warnings)?,
-            None => String::new(),
-        });
-        rec.push(r.error.clone().unwrap_or_default());
-        rec.push(r.verdict.name().to_string());
-        rec.push(serde_json::to_string(&r.reasons())?);
-        w.write_record(&rec)?;
-    }
-    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
-}
-
 /// What a batch reads and writes, from `fit`'s flags.
 pub(crate) struct Batch<'a> {
     /// Curve files or directories of them.
@@ -104,6 +63,8 @@ pub(crate) struct Batch<'a> {
     pub map_plot: Option<&'a Path>,
     /// The heat maps' colour scale.
     pub map_scale: adhfit::plot::ColourScale,
+    /// Directory for the HTML report (`index.html`, with `map.csv` beside it).
+    pub report: Option<&'a Path>,
     /// Threads (default: all cores).
     pub jobs: Option<usize>,
     /// The share of the batch to fit (`--shard K/N`; default all of it).
@@ -130,8 +91,28 @@ pub(crate) fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Resu
         .map(|f| f.quantity.name().to_string())
         .collect();
     prepare_outputs(a, &files, &free, force)?;
-    let rows = fit_all(a, plan, &files, &skipped)?;
+    // The report draws every curve: the batch keeps a sketch of each fit for it.
+    let (rows, sketches): (Vec<BatchRow>, Vec<Option<CurveSketch>>) = match a.report {
+        Some(_) => (fit_all(a, plan, &files, &skipped, &Sketcher)?.into_iter())
+            .map(|k| (k.row, k.kept.flatten()))
+            .unzip(),
+        None => (fit_all(a, plan, &files, &skipped, &())?.into_iter())
+            .map(|k| (k.row, None))
+            .unzip(),
+    };
     write_outputs(a, &rows, &free)?;
+    if let Some(dir) = a.report {
+        let page = Page::of_batch(
+            &title(a.inputs),
+            &rows,
+            &sketches,
+            &free,
+            settings(plan),
+            Some("map.csv"),
+        )?;
+        let table = report_csv(a).then(|| map_csv(&rows, &free)).transpose()?;
+        write_report(dir, &page, table.as_deref())?;
+    }
     for r in rows.iter().filter(|r| r.verdict != Verdict::Good) {
         eprintln!(
             "{}: {}: {}",
@@ -153,15 +134,33 @@ pub(crate) fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Resu
     Ok(verdict_exit(worst, a.accept_poor))
 }
 
-/// Creates the `--map-plot` directory and checks the batch's outputs (JSON, summary, the map's
-/// files for the quantities `free`) against its input `files` and scenario, before any fit.
+/// Whether the report writes `map.csv` beside it: unless `--map-plot` writes it there.
+fn report_csv(a: &Batch<'_>) -> bool {
+    match (a.report, a.map_plot) {
+        (Some(r), Some(m)) => !same(r, m),
+        (r, _) => r.is_some(),
+    }
+}
+
+/// Creates the `--map-plot` and `--report` directories and checks the batch's outputs (JSON,
+/// summary, the map's files for the quantities `free`, the report's) against its input
+/// `files` and scenario, before any fit.
 fn prepare_outputs(a: &Batch<'_>, files: &[PathBuf], free: &[String], force: bool) -> Result<()> {
+    if let Some(d) = a.report {
+        check_report_dir(d)?;
+    }
     if let Some(d) = a.map_plot {
         std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
     }
-    let map_files: Vec<PathBuf> = (a.map_plot)
+    if let Some(d) = a.report {
+        create_report_dir(d)?;
+    }
+    let mut map_files: Vec<PathBuf> = (a.map_plot)
         .map(|d| map_outputs(d, free))
         .unwrap_or_default();
+    if let Some(d) = a.report {
+        map_files.extend(report_outputs(d, report_csv(a)));
+    }
     let outputs: Vec<&Path> = (a.output.into_iter().chain(a.summary))
         .chain(map_files.iter().map(PathBuf::as_path))
         .collect();
@@ -175,13 +174,14 @@ fn prepare_outputs(a: &Batch<'_>, files: &[PathBuf], free: &[String], force: boo
 
 /// Fits `a`'s share of `files` on `--jobs` threads behind the progress bar (hidden with
 /// `--quiet`), after naming the `skipped` files on stderr (not with `--quiet`): a row per
-/// curve.
-fn fit_all(
+/// curve, with what `keep` keeps of its fit.
+fn fit_all<K: Keep>(
     a: &Batch<'_>,
     plan: &Prepared<'_>,
     files: &[PathBuf],
     skipped: &[Skipped],
-) -> Result<Vec<BatchRow>> {
+    keep: &K,
+) -> Result<Vec<KeptRow<K::Kept>>> {
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -202,7 +202,7 @@ fn fit_all(
         skipped.iter().for_each(say_skipped);
     }
     let bar = Bar(bar);
-    let rows: Vec<BatchRow> = pool.install(|| fit_batch_shard(plan, files, a.shard, &bar));
+    let rows = pool.install(|| fit_batch_keeping(plan, files, a.shard, &bar, keep));
     bar.0.finish_and_clear();
     Ok(rows)
 }
@@ -214,7 +214,7 @@ fn write_outputs(a: &Batch<'_>, rows: &[BatchRow], free: &[String]) -> Result<()
         write_atomic(p, serde_json::to_string_pretty(rows)?.as_bytes())?;
     }
     if let Some(p) = a.summary {
-        write_atomic(p, &summary_csv(rows, free)?)?;
+        write_atomic(p, &adhfit::plot::summary_csv(rows, free)?)?;
     }
     if let Some(dir) = a.map_plot {
         write_map(dir, rows, free, a.map_scale)?;

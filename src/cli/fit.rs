@@ -12,6 +12,8 @@ use crate::cli::exit::verdict_exit;
 use crate::cli::fit_args::FitArgs;
 use crate::cli::fit_plan::plan;
 use crate::cli::output::{check_outputs, check_svg, write_atomic, TempFile};
+use crate::cli::report::{create_report_dir, report_outputs, settings, title};
+use adhfit::plot::{write_report, Page};
 
 /// `adhfit fit`: the exit status of the fit's verdict ([`verdict_exit`]; the report is written
 /// whatever it is), 2 on bad input.
@@ -34,6 +36,10 @@ pub(crate) fn run_fit(a: FitArgs, force: bool) -> Result<ExitCode> {
         ..
     } = fit_curves(&prepared, curves)?;
     let json = write_outputs(&a, &obj, &report)?;
+    if let Some(dir) = &a.report {
+        let page = Page::of_fit(&title(&a.inputs), &obj, &report, settings(&prepared))?;
+        write_report(dir, &page, None)?;
+    }
     show(&a, &report, &json);
     Ok(verdict_exit(report.status, a.accept_poor))
 }
@@ -57,6 +63,7 @@ fn batch(a: &FitArgs) -> Result<Batch<'_>> {
         summary: a.summary.as_deref(),
         map_plot: a.map_plot.as_deref(),
         map_scale: a.map_scale.into(),
+        report: a.report.as_deref(),
         jobs: a.jobs,
         shard: a.shard.unwrap_or_default(),
         quiet: a.quiet,
@@ -66,7 +73,8 @@ fn batch(a: &FitArgs) -> Result<Batch<'_>> {
 }
 
 /// Checks the joint fit's outputs (`--output`, `--curves`, `--plot` and the lateral figure
-/// beside it) before the fit runs, against every file that `obj` was built from.
+/// beside it, `--report`'s page, its directory created) before the fit runs, against every
+/// file that `obj` was built from.
 fn check_joint_outputs(a: &FitArgs, obj: &Objective, force: bool) -> Result<()> {
     // Every file read, including those an experiment file lists (curves carry their path).
     let mut inputs: Vec<PathBuf> = a
@@ -93,9 +101,17 @@ fn check_joint_outputs(a: &FitArgs, obj: &Objective, force: bool) -> Result<()> 
         .filter(|_| obj.experiments.iter().any(|e| e.curve().is_some()))
         .filter(|_| obj.experiments.iter().any(|e| e.lateral().is_some()))
         .map(lateral_plot_path);
+    let report: Vec<PathBuf> = match &a.report {
+        Some(d) => {
+            create_report_dir(d)?;
+            report_outputs(d, false)
+        }
+        None => Vec::new(),
+    };
     let outputs: Vec<&Path> = [&a.output, &a.curves_out, &a.plot, &lateral_plot]
         .into_iter()
         .flatten()
+        .chain(&report)
         .map(PathBuf::as_path)
         .collect();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();

@@ -201,6 +201,13 @@ pub(crate) struct FitArgs {
     /// fitted quantity into DIR.
     #[arg(long, value_name = "DIR")]
     pub map_plot: Option<PathBuf>,
+    /// Write a self-contained HTML report as DIR/index.html (one file that opens from disk:
+    /// no server, no network). With --batch: a heat map of each fitted quantity (linear or
+    /// log), its histogram, a filter by verdict and quality, and a click or the arrow keys on
+    /// a curve show its data, model, residuals, values, verdict and warnings (map.csv is
+    /// written beside it). For one fit: its values and every curve.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
     /// The stricter verdict: a misfit beyond the noise makes a fit poor (exit 3), as before
     /// the verdicts said whether the values can be used; by default it is a warning with its
     /// size.

@@ -1,105 +1,14 @@
-//! The tables and figures of a map batch, from its rows: the cells every CSV shares (place,
-//! contact point and baseline, values), `map.csv`, and the heat maps of `--map-plot DIR`.
+//! The outputs of a map batch's `--map-plot DIR`: `map.csv` and the heat maps, from its rows
+//! (the table and the quantities are the library's, `adhfit::plot::{map_csv,
+//! map_quantities}`).
 
 use std::path::{Path, PathBuf};
 
-use adhfit::fit::{BatchRow, FitReport};
+use adhfit::fit::BatchRow;
+use adhfit::plot::{map_csv, map_quantities};
 use anyhow::{bail, Result};
 
 use crate::cli::output::write_atomic;
-
-/// `x` in `{:e}` notation, empty for `None`.
-pub(crate) fn cell(x: Option<f64>) -> String {
-    x.map_or(String::new(), |x| format!("{x:e}"))
-}
-
-/// The place columns of a row: index, x_m, y_m, ix, iy.
-pub(crate) fn place(r: &BatchRow) -> [String; 5] {
-    let g = |k: usize| r.grid.map_or(String::new(), |g| g[k].to_string());
-    [r.index.to_string(), cell(r.x_m), cell(r.y_m), g(0), g(1)]
-}
-
-/// The contact point and baseline columns of a row, each with its standard error.
-pub(crate) fn baseline_cells(r: &BatchRow) -> [String; 4] {
-    match &r.values {
-        Some(v) => [
-            cell(Some(v.contact_point_m)),
-            cell(v.contact_point_std_error_m),
-            cell(Some(v.baseline_n)),
-            cell(v.baseline_std_error_n),
-        ],
-        None => Default::default(),
-    }
-}
-
-/// The header of the quality columns: the rating 0–10 (`fit::quality`) and the model the
-/// fit used (for `--model auto`, the one it chose).
-pub(crate) const QUALITY: [&str; 2] = ["quality", "model"];
-
-/// The quality columns of a row ([`QUALITY`]).
-pub(crate) fn quality_cells(r: &BatchRow) -> [String; 2] {
-    let rep = r.report.as_ref();
-    let q = rep
-        .and_then(|rep| rep.experiments.first())
-        .and_then(|e| e.quality);
-    [
-        q.map_or(String::new(), |q| format!("{q:.1}")),
-        rep.map_or(String::new(), |rep| rep.model.clone()),
-    ]
-}
-
-/// The header of the place, contact point and baseline columns.
-pub(crate) const PLACE: [&str; 5] = ["index", "x_m", "y_m", "ix", "iy"];
-pub(crate) const BASELINE: [&str; 4] = [
-    "contact_point_m",
-    "contact_point_m_std_error",
-    "baseline_n",
-    "baseline_n_std_error",
-];
-
-/// The value and standard error of each of `free` in `report` (empty cells without one).
-pub(crate) fn values(report: Option<&FitReport>, free: &[String]) -> Vec<String> {
-    let mut out = Vec::with_capacity(2 * free.len());
-    for f in free {
-        let e = report.and_then(|r| r.parameters.iter().find(|(n, _)| n == f));
-        out.push(cell(e.map(|(_, e)| e.value)));
-        out.push(cell(e.and_then(|(_, e)| e.std_error)));
-    }
-    out
-}
-
-/// `map.csv` of a map batch: a row per curve with its index, position, grid index and status,
-/// every free value and standard error, contact point, baseline (with standard errors), RMS,
-/// R², and the file.
-pub(crate) fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header: Vec<String> = PLACE.iter().map(|s| s.to_string()).collect();
-    header.push("status".into());
-    for f in free {
-        header.push(f.clone());
-        header.push(format!("{f}_std_error"));
-    }
-    header.extend(BASELINE.iter().map(|s| s.to_string()));
-    header.extend(["rms_n", "r2", "file"].map(String::from));
-    header.extend(QUALITY.map(String::from));
-    header.push("verdict".into());
-    w.write_record(&header)?;
-    for r in rows {
-        let mut rec: Vec<String> = place(r).to_vec();
-        rec.push(r.status.name().into());
-        rec.extend(values(r.report.as_ref(), free));
-        rec.extend(baseline_cells(r));
-        match r.report.as_ref().and_then(|rep| rep.experiments.first()) {
-            Some(ex) => rec.extend([format!("{:e}", ex.rms), cell(ex.r2)]),
-            None => rec.extend([String::new(), String::new()]),
-        }
-        rec.push(r.file.clone());
-        rec.extend(quality_cells(r));
-        rec.push(r.verdict.name().into());
-        w.write_record(&rec)?;
-    }
-    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
-}
 
 /// The files `--map-plot DIR` writes: `map.csv` and a heat map per quantity.
 pub(crate) fn map_outputs(dir: &Path, free: &[String]) -> Vec<PathBuf> {
@@ -107,84 +16,8 @@ pub(crate) fn map_outputs(dir: &Path, free: &[String]) -> Vec<PathBuf> {
     v.extend(
         map_quantities(free)
             .iter()
-            .map(|q| dir.join(format!("{}.svg", q.file))),
+            .map(|q| dir.join(format!("{}.svg", q.name))),
     );
-    v
-}
-
-/// How a heat map's value is read from a row.
-type Value = Box<dyn Fn(&BatchRow) -> Option<f64>>;
-
-/// A quantity a heat map shows.
-struct MapQuantity {
-    /// File stem of its SVG (and the title).
-    file: String,
-    /// The name on the colour bar.
-    label: String,
-    /// Its SI unit ("" dimensionless).
-    unit: &'static str,
-    /// Its value in a row, where the row has one.
-    value: Value,
-}
-
-/// The quantities of the heat maps: each free parameter, contact point, pull-off force,
-/// maximum indentation, RMS over noise, quality, R².
-fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
-    let mut v: Vec<MapQuantity> = (free.iter())
-        .map(|f| {
-            let name = f.clone();
-            let unit = f.parse::<adhfit::fit::Quantity>().map_or("", |q| q.unit());
-            MapQuantity {
-                file: f.clone(),
-                label: f.clone(),
-                unit,
-                value: Box::new(move |r: &BatchRow| {
-                    let rep = r.report.as_ref()?;
-                    let e = rep.parameters.iter().find(|(n, _)| *n == name)?;
-                    Some(e.1.value)
-                }),
-            }
-        })
-        .collect();
-    type Pick = fn(&adhfit::fit::CurveValues) -> Option<f64>;
-    let values: [(&str, &str, &'static str, Pick); 4] = [
-        ("contact_point", "contact point", "m", |v| {
-            Some(v.contact_point_m)
-        }),
-        ("pull_off_force", "pull-off force", "N", |v| v.pull_off_n),
-        ("max_indentation", "maximum indentation", "m", |v| {
-            Some(v.max_indentation_m)
-        }),
-        ("rms_over_noise", "RMS / noise", "", |v| {
-            Some(v.rms_over_noise)
-        }),
-    ];
-    for (file, label, unit, pick) in values {
-        v.push(MapQuantity {
-            file: file.into(),
-            label: label.into(),
-            unit,
-            value: Box::new(move |r: &BatchRow| r.values.as_ref().and_then(pick)),
-        });
-    }
-    v.push(MapQuantity {
-        file: "quality".into(),
-        label: "quality (0-10)".into(),
-        unit: "",
-        value: Box::new(|r: &BatchRow| {
-            let rep = r.report.as_ref()?;
-            rep.experiments.first()?.quality
-        }),
-    });
-    v.push(MapQuantity {
-        file: "r2".into(),
-        label: "R²".into(),
-        unit: "",
-        value: Box::new(|r: &BatchRow| {
-            let rep = r.report.as_ref()?;
-            rep.experiments.first()?.r2
-        }),
-    });
     v
 }
 
@@ -221,7 +54,7 @@ pub(crate) fn write_map(
                     column: g[0],
                     row: g[1],
                 }),
-                value: (q.value)(r),
+                value: q.value(r),
                 mark: match r.verdict {
                     Verdict::Good => Mark::None,
                     Verdict::Poor => Mark::Poor,
@@ -230,13 +63,13 @@ pub(crate) fn write_map(
             })
             .collect();
         let map = HeatMap {
-            title: &q.file,
+            title: &q.name,
             quantity: &q.label,
             unit: q.unit,
             points: &points,
             scale,
         };
-        write_heat_map(&dir.join(format!("{}.svg", q.file)), &map)?;
+        write_heat_map(&dir.join(format!("{}.svg", q.name)), &map)?;
     }
     Ok(())
 }

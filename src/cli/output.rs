@@ -67,7 +67,7 @@ pub(crate) fn check_svg(flag: &str, path: Option<&Path>) -> Result<()> {
 }
 
 /// Whether two paths name the same file (the same text, or the same existing file).
-fn same(a: &Path, b: &Path) -> bool {
+pub(crate) fn same(a: &Path, b: &Path) -> bool {
     a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 

@@ -428,7 +428,7 @@ fn creep_and_relaxation_curves_are_shown_and_converted_but_not_fitted() {
 
 /// A copy of the JPK file `src` at `dst` in which `edit` may change or drop each entry (its
 /// name and bytes; `None` drops it), the others copied as they are.
-fn rewrite(src: &Path, dst: &Path, edit: impl Fn(&str, Vec<u8>) -> Option<Vec<u8>>) {
+pub(crate) fn rewrite(src: &Path, dst: &Path, edit: impl Fn(&str, Vec<u8>) -> Option<Vec<u8>>) {
     use std::io::{Read, Write};
     let mut z = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
     let mut w = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());

@@ -36,6 +36,7 @@ pub use run::fit;
 pub use run::FileExperiments;
 pub use run::Shard;
 pub use run::{fit_batch, fit_batch_shard, fit_row, BatchRow, Status};
+pub use run::{fit_batch_keeping, fit_row_keeping, Keep, KeptRow};
 pub use run::{fit_curves, Fitted};
 pub use run::{FitPlan, Prepared};
 

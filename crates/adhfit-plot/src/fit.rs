@@ -1,5 +1,5 @@
 //! SVG figures of a fit. For every force curve, three panels:
-//! - a zoom on the contact region ([`FittedCurve::zoom`]): data and model, approach and
+//! - a zoom on the contact region ([`crate::FittedCurve::zoom`]): data and model, approach and
 //!   retract told apart, the points outside the fitting range in grey (and the fitted overlap
 //!   range shaded when the range limits indentation or force), the fitted contact point as a
 //!   vertical line and the model's pull-off marked;
@@ -11,7 +11,6 @@
 //! follows the figure's pixels, not the curve's points.
 
 use std::collections::HashSet;
-use std::ops::Range;
 use std::path::Path;
 
 use plotters::prelude::*;
@@ -20,28 +19,19 @@ use crate::chart::{
     chart, legend, line, mesh, s, span, zero_line, Area, Chart, Draw, Frame, Points,
 };
 use crate::clip::clip;
-use crate::palette::{BLUE, BLUE_DATA, RED, RED_DATA};
-use crate::zoom::{FittedCurve, Span};
+use crate::curve::{Curve, Segment};
+use crate::palette::{CONTACT, FITTED, GREY, WINDOW, WINDOW_EDGE};
+use crate::zoom::Span;
 use crate::{err, range};
 use adhfit_afm::io::Staged;
 use adhfit_core::error::{Error, Result};
 use adhfit_core::si::{quantity, LENGTH_PREFIXES, VALUE_PREFIXES};
-use adhfit_fit::{fitted_points, FitReport, Objective};
+use adhfit_fit::{FitReport, Objective};
 
 /// Figure width [px].
 const WIDTH: u32 = 900;
 /// Height of one curve's three panels [px].
 const ROW: u32 = 900;
-
-/// Points outside the fitting range.
-const GREY: RGBColor = RGBColor(175, 175, 175);
-/// The fitted overlap range.
-const FITTED: RGBColor = RGBColor(226, 242, 222);
-/// The zoom window in the overview, and its border.
-const WINDOW: RGBColor = RGBColor(255, 240, 200);
-const WINDOW_EDGE: RGBColor = RGBColor(200, 160, 60);
-/// The contact point.
-const CONTACT: RGBColor = RGBColor(30, 130, 70);
 
 /// Draws the force curves of `obj` at the fitted solution of `report` into `path` (SVG),
 /// written to a temporary file and renamed, so a failure leaves nothing.
@@ -82,129 +72,7 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
     staged.commit()
 }
 
-/// One force curve of the fit, ready to draw (SI units; overlap in model coordinates).
-struct Curve<'a> {
-    name: &'a str,
-    /// Overlap h − c [m].
-    x: Vec<f64>,
-    /// Measured force [N].
-    data: Vec<f64>,
-    /// Model force [N].
-    model: Vec<f64>,
-    /// Whether each point enters the fit.
-    in_fit: Vec<bool>,
-    /// First retract point.
-    n_app: usize,
-    /// Whether the fitting range limits the indentation or the force (not only the segments).
-    ranged: bool,
-    /// Fitted contact point [m] in tip coordinates (the report's `tip_position_m`; the x axis
-    /// is h − c with c the contact offset in data coordinates).
-    contact_tip: f64,
-    /// The zoom window [m].
-    zoom: Span,
-    /// The model's pull-off: its point and its depth F_A [N] below the model's baseline.
-    pull_off: Option<(usize, f64)>,
-}
-
-/// A segment of a curve: its points, colours and name.
-struct Segment {
-    points: Range<usize>,
-    /// Colour of the model and of the residuals.
-    color: RGBColor,
-    /// Colour of the measured points.
-    light: RGBColor,
-    name: &'static str,
-}
-
-impl<'a> Curve<'a> {
-    /// The curve of experiment `k` at coordinates `u` with model values `model`; `None` for
-    /// an experiment that is not a force curve.
-    fn new(obj: &'a Objective, report: &'a FitReport, k: usize, model: &[f64]) -> Option<Self> {
-        let u = &report.solution;
-        let t = obj.experiments[k].curve()?;
-        // One model value per point (Objective::model_values); never read past either.
-        let n = t.curve.h.len().min(t.curve.force.len()).min(model.len());
-        let (h, data, model) = (&t.curve.h[..n], &t.curve.force[..n], &model[..n]);
-        let n_app = t.curve.retract_start.min(n);
-        let nuisance = obj.nuisance_values(k, u);
-        let contact = *nuisance.first()?;
-        // The model's baseline: what the nuisance parameters add to the contact force (as
-        // CurveTarget::predict adds them).
-        let baseline: Vec<f64> = (0..n).map(|i| t.baseline_at(&nuisance, i)).collect();
-        let less =
-            |v: &[f64]| -> Vec<f64> { v.iter().zip(&baseline).map(|(a, b)| a - b).collect() };
-        let x: Vec<f64> = h.iter().map(|h| h - contact).collect();
-        let (force, contact_force) = (less(data), less(model));
-        let zoom = FittedCurve {
-            overlap: &x,
-            force: &force,
-            model: &contact_force,
-            retract_start: n_app,
-        }
-        .zoom();
-        let mut in_fit = vec![false; x.len()];
-        // The points of the fit's last range (it follows the contact point with
-        // `--range-from fitted`).
-        for &i in fitted_points(obj, report, k).iter().filter(|&&i| i < n) {
-            in_fit[i] = true;
-        }
-        let peak = contact_force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
-        let pull_off = (n_app..x.len())
-            .min_by(|&a, &b| contact_force[a].total_cmp(&contact_force[b]))
-            .filter(|&i| contact_force[i] < -1e-3 * peak)
-            .map(|i| (i, -contact_force[i]));
-        Some(Curve {
-            name: &obj.experiments[k].name,
-            x,
-            data: data.to_vec(),
-            model: model.to_vec(),
-            in_fit,
-            n_app,
-            ranged: t.range.max_indentation.is_some()
-                || t.range.force_window.is_some()
-                || t.range.tip_window.is_some(),
-            contact_tip: (report.nuisance.iter())
-                .find(|(name, _)| *name == obj.experiments[k].name)
-                .map_or(-contact, |(_, n)| n.contact_point.tip_position_m),
-            zoom,
-            pull_off,
-        })
-    }
-
-    /// Approach and retract.
-    fn segments(&self) -> [Segment; 2] {
-        [
-            Segment {
-                points: 0..self.n_app,
-                color: BLUE,
-                light: BLUE_DATA,
-                name: "approach",
-            },
-            Segment {
-                points: self.n_app..self.x.len(),
-                color: RED,
-                light: RED_DATA,
-                name: "retract",
-            },
-        ]
-    }
-
-    /// The runs of consecutive points of `seg` that are all inside the fitting range, or
-    /// all outside it.
-    fn runs(&self, seg: &Range<usize>) -> Vec<(Range<usize>, bool)> {
-        let mut out = Vec::new();
-        let mut start = seg.start;
-        while start < seg.end {
-            let fit = self.in_fit[start];
-            let end = (start..seg.end)
-                .find(|&i| self.in_fit[i] != fit)
-                .unwrap_or(seg.end);
-            out.push((start..end, fit));
-            start = end;
-        }
-        out
-    }
-
+impl Curve<'_> {
     /// Draws the model of every segment in its colour, `width` px wide, labelled if `named`.
     fn model_lines(&self, ch: &mut Chart<'_, '_>, f: &Frame, width: u32, named: bool) -> Draw {
         // A segment the fit left out (the retract of an approach-only fit) has no model to
@@ -312,18 +180,6 @@ impl<'a> Curve<'a> {
                 .legend(|(a, b)| Cross::new((a + 10, b), 4, BLACK));
         }
         legend(&mut ch)
-    }
-
-    /// The overlap range of the fitted points in the zoom, when the fitting range limits the
-    /// indentation or the force (a fit of one segment leaves points out, not overlaps: its
-    /// points outside are grey, with no span).
-    fn fitted_span(&self) -> Option<Span> {
-        let (lo, hi) = (0..self.x.len())
-            .filter(|&i| self.in_fit[i] && self.zoom.contains(self.x[i]))
-            .fold((f64::MAX, f64::MIN), |(a, b), i| {
-                (a.min(self.x[i]), b.max(self.x[i]))
-            });
-        (self.ranged && lo <= hi).then_some(Span { lo, hi })
     }
 
     /// Residuals (model − data) over the zoom; the axis spans the fitted points' residuals

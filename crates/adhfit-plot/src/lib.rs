@@ -5,7 +5,10 @@
 //! of simulated impacts ([`impact_figures`], [`impact_figure_files`]); a lateral fit's friction
 //! loops and its friction–load line ([`lateral_figure`], with the loops' measured friction
 //! [`loop_height`](adhfit_afm::afm::loop_height)); and, written directly, heat maps of a fitted quantity over a force
-//! map ([`heat_map_svg`], [`write_heat_map`]).
+//! map ([`heat_map_svg`], [`write_heat_map`]) with the quantities they show
+//! ([`map_quantities`]); the tables of a batch ([`map_csv`], [`summary_csv`]); and the
+//! self-contained HTML report of a batch or a fit ([`report`]: [`write_report`] of a
+//! [`Page`]).
 //! Every file is drawn to a temporary name and renamed on success, so a failure leaves nothing
 //! behind.
 //!
@@ -19,8 +22,10 @@ use std::path::Path;
 use adhfit_core::error::Error;
 
 mod axis;
+mod batch_table;
 mod chart;
 mod clip;
+mod curve;
 mod decimate;
 mod fit;
 mod heatmap;
@@ -28,13 +33,16 @@ mod impact;
 pub(crate) mod labels;
 mod lateral;
 mod lateral_fit;
+mod map_quantity;
 mod palette;
+pub mod report;
 pub mod table;
 mod viridis;
 mod zoom;
 
 pub(crate) use drawing_error as err;
 
+pub use batch_table::{map_csv, summary_csv};
 pub use fit::fit_curves;
 pub use heatmap::{
     heat_map_svg, write_heat_map, ColourScale, GridIndex, HeatMap, MapPoint, Mark, FAILED_FILL,
@@ -43,6 +51,8 @@ pub use heatmap::{
 pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
 pub use lateral::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
 pub use lateral_fit::fit_lateral;
+pub use map_quantity::{map_quantities, MapQuantity};
+pub use report::{report_html, write_report, Page, Setting, Sketcher};
 pub use viridis::viridis;
 pub use zoom::{FittedCurve, Span};
 

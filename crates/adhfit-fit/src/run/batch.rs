@@ -2,7 +2,9 @@
 //! curves one by one) fitted on its own with one prepared plan, in parallel on the current
 //! rayon pool, streaming: a thread holds the curve it fits, never the map, so the memory of a
 //! batch is a few curves per thread plus one small [`BatchRow`] per curve, whatever the map's
-//! size. A curve that cannot be read or fitted is a failed row; the batch goes on.
+//! size. A curve that cannot be read or fitted is a failed row; the batch goes on. What more
+//! a caller wants of each fit than its row (a report's drawing of the curve) is taken by a
+//! [`Keep`] on the thread that fitted it ([`fit_batch_keeping`]).
 
 use std::path::{Path, PathBuf};
 
@@ -12,7 +14,7 @@ use serde::Serialize;
 use crate::judge::Verdict;
 use crate::report::FitReport;
 use crate::run::plan::Prepared;
-use crate::run::select::fit_curves;
+use crate::run::select::{fit_curves, Fitted};
 use crate::run::shard::Shard;
 use adhfit_afm::afm::ForceCurve;
 use adhfit_afm::io::{CurveFile, CurveMeta};
@@ -131,6 +133,32 @@ impl BatchRow {
         }
     }
 
+    /// The row of a curve named `file`, curve `index` of its file at the place `meta`, whose
+    /// fit gave `report` (its first force curve's values: [`CurveValues`]).
+    pub fn of_report(
+        file: String,
+        index: usize,
+        report: FitReport,
+        meta: Option<&CurveMeta>,
+    ) -> Self {
+        BatchRow {
+            file,
+            index,
+            status: match report.converged {
+                true => Status::Converged,
+                false => Status::NotConverged,
+            },
+            verdict: report.status,
+            error: None,
+            x_m: meta.and_then(|m| m.x_m),
+            y_m: meta.and_then(|m| m.y_m),
+            grid: meta.and_then(|m| m.grid),
+            grid_size: meta.and_then(|m| m.grid_size),
+            values: CurveValues::of(&report),
+            report: Some(report),
+        }
+    }
+
     /// A failed row for curve `index` named `file`, with what is known of its place.
     fn failed(file: String, index: usize, meta: Option<&CurveMeta>, error: String) -> Self {
         BatchRow {
@@ -162,6 +190,31 @@ impl Progress for () {
     fn done(&self) {}
 }
 
+/// What a batch keeps of each curve's fit besides its row ([`fit_batch_keeping`]): taken on
+/// the thread that fitted the curve, while the fit's objective (the curve, the model) is at
+/// hand, so that a batch wanting more of each fit than its row never holds the curves.
+pub trait Keep: Sync {
+    /// What is kept of one fit.
+    type Kept: Send;
+    /// What to keep of `fitted`, the fit of one curve.
+    fn keep(&self, fitted: &Fitted) -> Self::Kept;
+}
+
+/// Nothing kept: the plain batch.
+impl Keep for () {
+    type Kept = ();
+    fn keep(&self, _: &Fitted) {}
+}
+
+/// A curve's row and what the batch's [`Keep`] kept of its fit.
+#[derive(Clone, Debug)]
+pub struct KeptRow<T> {
+    /// The curve's row.
+    pub row: BatchRow,
+    /// What was kept of its fit; `None` where the curve could not be read or fitted.
+    pub kept: Option<T>,
+}
+
 /// Fits every curve of `files` with `plan`, in parallel on the current rayon pool: the files
 /// side by side, and the curves of a map side by side. Returns a row per curve, in file order
 /// then curve order. `progress` learns how many curves each file holds (counted as 1 until it
@@ -180,6 +233,19 @@ pub fn fit_batch_shard(
     shard: Shard,
     progress: &dyn Progress,
 ) -> Vec<BatchRow> {
+    (fit_batch_keeping(plan, files, shard, progress, &()).into_iter())
+        .map(|k| k.row)
+        .collect()
+}
+
+/// [`fit_batch_shard`] keeping, besides each row, what `keep` takes of each curve's fit.
+pub fn fit_batch_keeping<K: Keep>(
+    plan: &Prepared<'_>,
+    files: &[PathBuf],
+    shard: Shard,
+    progress: &dyn Progress,
+    keep: &K,
+) -> Vec<KeptRow<K::Kept>> {
     let counts: Vec<usize> = match shard.is_all() {
         true => vec![0; files.len()],
         false => files
@@ -194,33 +260,38 @@ pub fn fit_batch_shard(
             Some(first)
         })
         .collect();
-    let per_file: Vec<Vec<BatchRow>> = files
+    let per_file: Vec<Vec<KeptRow<K::Kept>>> = files
         .par_iter()
         .zip(offsets)
-        .map(|(f, first)| fit_file(plan, f, |i| shard.keeps(first + i), progress))
+        .map(|(f, first)| fit_file(plan, f, |i| shard.keeps(first + i), progress, keep))
         .collect();
     per_file.into_iter().flatten().collect()
 }
 
-/// The rows of the curves `keep` selects (by index in the file) of one file.
-fn fit_file(
+/// The rows of the curves `select` selects (by index in the file) of one file, with what
+/// `keep` takes of their fits.
+fn fit_file<K: Keep>(
     plan: &Prepared<'_>,
     path: &Path,
-    keep: impl Fn(usize) -> bool + Sync,
+    select: impl Fn(usize) -> bool + Sync,
     progress: &dyn Progress,
-) -> Vec<BatchRow> {
+    keep: &K,
+) -> Vec<KeptRow<K::Kept>> {
     let file = match CurveFile::open(path, &plan.plan.curve.read) {
         Ok(f) => f,
         Err(e) => {
             progress.done();
             let name = path.display().to_string();
-            return match keep(0) {
-                true => vec![BatchRow::failed(name, 0, None, error_text(&e))],
+            return match select(0) {
+                true => vec![KeptRow {
+                    row: BatchRow::failed(name, 0, None, error_text(&e)),
+                    kept: None,
+                }],
                 false => Vec::new(),
             };
         }
     };
-    let kept: Vec<usize> = (0..file.len()).filter(|&i| keep(i)).collect();
+    let kept: Vec<usize> = (0..file.len()).filter(|&i| select(i)).collect();
     match kept.len() {
         // The file counted 1 until it was opened.
         0 => progress.done(),
@@ -228,7 +299,7 @@ fn fit_file(
     }
     kept.into_par_iter()
         .map(|i| {
-            let row = fit_curve(plan, &file, i);
+            let row = fit_curve(plan, &file, i, keep);
             progress.done();
             row
         })
@@ -239,13 +310,21 @@ fn fit_file(
 /// entries ([`CurveFile::meta_and_curve`], the same as `meta` then `curve`), then fitted, on
 /// the calling thread; the batch runs these side by side, so one thread decodes a curve
 /// while another fits one.
-fn fit_curve(plan: &Prepared<'_>, file: &CurveFile, i: usize) -> BatchRow {
+fn fit_curve<K: Keep>(
+    plan: &Prepared<'_>,
+    file: &CurveFile,
+    i: usize,
+    keep: &K,
+) -> KeptRow<K::Kept> {
     let name = file.name(i);
     let (meta, curve) = file.meta_and_curve(i);
     let meta = meta.as_ref();
     match curve {
-        Ok(c) => fit_row(plan, c, i, meta),
-        Err(e) => BatchRow::failed(name, i, meta, error_text(&e)),
+        Ok(c) => fit_row_keeping(plan, c, i, meta, keep),
+        Err(e) => KeptRow {
+            row: BatchRow::failed(name, i, meta, error_text(&e)),
+            kept: None,
+        },
     }
 }
 
@@ -258,26 +337,30 @@ pub fn fit_row(
     index: usize,
     meta: Option<&CurveMeta>,
 ) -> BatchRow {
+    fit_row_keeping(plan, curve, index, meta, &()).row
+}
+
+/// [`fit_row`] keeping, besides the row, what `keep` takes of the fit.
+pub fn fit_row_keeping<K: Keep>(
+    plan: &Prepared<'_>,
+    curve: ForceCurve,
+    index: usize,
+    meta: Option<&CurveMeta>,
+    keep: &K,
+) -> KeptRow<K::Kept> {
     let name = curve.name.clone();
-    match fit_curves(plan, vec![curve]).map(|f| f.report) {
-        Ok(r) => BatchRow {
-            file: name,
-            index,
-            status: match r.converged {
-                true => Status::Converged,
-                false => Status::NotConverged,
-            },
-            verdict: r.status,
-            error: None,
-            x_m: meta.and_then(|m| m.x_m),
-            y_m: meta.and_then(|m| m.y_m),
-            grid: meta.and_then(|m| m.grid),
-            grid_size: meta.and_then(|m| m.grid_size),
-            values: CurveValues::of(&r),
-            report: Some(r),
-        },
-        Err(e) => BatchRow::failed(name, index, meta, error_text(&e)),
-    }
+    let fitted = match fit_curves(plan, vec![curve]) {
+        Ok(f) => f,
+        Err(e) => {
+            return KeptRow {
+                row: BatchRow::failed(name, index, meta, error_text(&e)),
+                kept: None,
+            }
+        }
+    };
+    let kept = Some(keep.keep(&fitted));
+    let row = BatchRow::of_report(name, index, fitted.report, meta);
+    KeptRow { row, kept }
 }
 
 /// An error's message with its causes, as the command line prints them.

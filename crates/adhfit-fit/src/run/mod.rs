@@ -12,10 +12,14 @@ mod shard;
 
 // What the crate's face exports.
 pub use batch::fit_batch;
+pub use batch::fit_batch_keeping;
 pub use batch::fit_batch_shard;
 pub use batch::fit_row;
+pub use batch::fit_row_keeping;
 pub use batch::BatchRow;
 pub use batch::CurveValues;
+pub use batch::Keep;
+pub use batch::KeptRow;
 pub use batch::Progress;
 pub use batch::Status;
 pub use experiments::FileExperiments;

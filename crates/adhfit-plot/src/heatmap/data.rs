@@ -72,7 +72,7 @@ pub struct HeatMap<'a> {
 /// Fill of a failed curve's cell (a grey that viridis never takes); a darker cross marks it.
 pub const FAILED_FILL: RGBColor = RGBColor(190, 190, 190);
 /// The cross over a failed cell.
-pub(super) const FAILED_CROSS: RGBColor = RGBColor(105, 105, 105);
+pub(crate) const FAILED_CROSS: RGBColor = RGBColor(105, 105, 105);
 /// The fill of the dot over a poor cell (ringed in black, so it shows on every colour).
 pub const POOR_DOT: RGBColor = RGBColor(255, 255, 255);
 /// Side of the cell [m] when neither the grid nor the positions give a pitch (a single point).

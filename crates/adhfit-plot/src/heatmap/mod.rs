@@ -16,7 +16,9 @@ mod draw;
 mod scale;
 mod svg;
 
+pub(crate) use data::FAILED_CROSS;
 pub use data::{
     ColourScale, GridIndex, HeatMap, MapPoint, Mark, FAILED_FILL, POOR_DOT, SINGLE_CELL_M,
 };
+pub(crate) use scale::pitch;
 pub use svg::{heat_map_svg, write_heat_map};

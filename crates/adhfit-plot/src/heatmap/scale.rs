@@ -10,14 +10,16 @@ use plotters::style::RGBColor;
 
 /// Cell size [m] along x and y.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Pitch {
+pub(crate) struct Pitch {
+    /// Along x [m].
     pub x: f64,
+    /// Along y [m].
     pub y: f64,
 }
 
 /// The pitch: from the grid indices where they vary, else the smallest gap between distinct
 /// positions; an axis with neither takes the other's, and a lone point [`SINGLE_CELL_M`].
-fn pitch(points: &[MapPoint]) -> Pitch {
+pub(crate) fn pitch(points: &[MapPoint]) -> Pitch {
     let x = axis_pitch(points, |p| p.x_m, |g| g.column);
     let y = axis_pitch(points, |p| p.y_m, |g| g.row);
     match (x, y) {
