@@ -4,8 +4,10 @@ per curve of files, maps or curves in memory, ``adhfit fit --batch``), with thei
 from __future__ import annotations
 
 import copy
+import inspect
 import json
 import os
+import pathlib
 from dataclasses import dataclass
 from typing import (
     TYPE_CHECKING,
@@ -546,20 +548,50 @@ class MapResult:
         The free parameters (for ``auto``, those of its richest candidate).
     """
 
-    __slots__ = ("rows", "free")
+    __slots__ = ("rows", "free", "_report")
 
-    def __init__(self, rows: List[Dict[str, Any]], free: List[str]) -> None:
+    def __init__(
+        self,
+        rows: List[Dict[str, Any]],
+        free: List[str],
+        report: Optional[Tuple[str, bytes]] = None,
+    ) -> None:
         self.rows = rows
         self.free = free
+        # The report's page (JSON) and its map.csv, as the library made them from the fits.
+        self._report = report
 
     def __len__(self) -> int:
         return len(self.rows)
 
     def __getstate__(self):
-        return (self.rows, self.free)
+        return (self.rows, self.free, self._report)
 
     def __setstate__(self, state) -> None:
-        self.rows, self.free = state
+        self.rows, self.free = state[0], state[1]
+        self._report = state[2] if len(state) > 2 else None
+
+    def report(self, directory: PathLike) -> pathlib.Path:
+        """Writes the batch's HTML report into ``directory`` (created if missing) as
+        ``index.html``, with ``map.csv`` beside it: the page ``adhfit fit --batch --report DIR``
+        writes (one self-contained file: heat maps, histogram, filter, every curve's data,
+        model, residuals, values and verdict), written by the same library function.
+
+        Returns
+        -------
+        pathlib.Path
+            The path of ``index.html``.
+
+        Raises
+        ------
+        InputError
+            ``directory`` cannot be created or written (the message names it); nothing is
+            left half-written.
+        """
+        if self._report is None:
+            raise SettingError("report: this MapResult holds no report (fit the map again)")
+        page, table = self._report
+        return pathlib.Path(_adhfit.write_report(os.fspath(directory), page, table))
 
     def __repr__(self) -> str:
         verdicts = [r["verdict"] for r in self.rows]
@@ -742,5 +774,31 @@ def fit_map(
         strict=strict,
     )
     inputs = _expand(_as_list(path_or_curves))
-    rows, free_names = _adhfit.fit_map(inputs, s, jobs, shard)
-    return MapResult(json.loads(rows), list(free_names))
+    given = [("call", _call_text("adhfit.fit_map", fit_map, dict(locals(), path_or_curves=inputs)))]
+    rows, free_names, page, table = _adhfit.fit_map(inputs, s, jobs, shard, _title(inputs), given)
+    return MapResult(json.loads(rows), list(free_names), (page, bytes(table)))
+
+
+def _title(inputs: List[Any]) -> str:
+    """A report's title: the files' names (the first three, then how many more), or the
+    count of curves in memory."""
+    if inputs and isinstance(inputs[0], Curve):
+        return f"{len(inputs)} curves"
+    names = [os.path.basename(os.fspath(x)) for x in inputs[:3]]
+    more = f" and {len(inputs) - 3} more" if len(inputs) > 3 else ""
+    return ", ".join(names) + more
+
+
+def _call_text(name: str, function: Any, given: Dict[str, Any]) -> str:
+    """The call of ``function`` with the arguments in ``given`` that differ from its
+    defaults, as Python text (curves in memory as their count)."""
+    parts = []
+    for p in inspect.signature(function).parameters.values():
+        v = given.get(p.name, p.default)
+        if p.default is inspect.Parameter.empty:
+            items = _as_list(v)
+            curves = sum(isinstance(x, Curve) for x in items)
+            parts.append(f"<{curves} curves>" if curves else repr([os.fspath(x) for x in items]))
+        elif v is not p.default and v != p.default:
+            parts.append(f"{p.name}={v!r}")
+    return f"{name}({', '.join(parts)})"

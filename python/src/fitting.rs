@@ -7,10 +7,12 @@ use std::path::PathBuf;
 
 use adhfit::afm::ForceCurve;
 use adhfit::fit::{
-    fit_batch_shard, fit_curves, fit_row, fitted_points, indentation, report_rows, BatchRow,
-    Fitted, Shard,
+    fit_batch_keeping, fit_curves, fit_row_keeping, fitted_points, indentation, report_rows,
+    BatchRow, Fitted, KeptRow, Shard,
 };
 use adhfit::io::CurveMeta;
+use adhfit::plot::report::{plan_settings, CurveSketch};
+use adhfit::plot::{map_csv, write_report as write_page, Page, Setting, Sketcher};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -170,20 +172,28 @@ fn place(state: &CurveState, index: usize) -> CurveMeta {
     }
 }
 
+/// What `fit_map` returns: the rows as JSON, the free parameters' names, the report's page
+/// as JSON and its `map.csv`.
+type MapRun = (String, Vec<String>, String, Vec<u8>);
+
 /// Fits every curve on its own (see `adhfit.fit_map`): files (a map's curves one by one, as
 /// `adhfit fit --batch` reads them) or curves in memory, on `jobs` threads (default: all
 /// cores), `shard` "K/N" keeping share K of N; returns the rows as JSON (what `adhfit fit
-/// --batch --json` prints) and the free parameters' names (for `auto`, its richest
-/// candidate's), the columns of `map.csv`.
+/// --batch --json` prints), the free parameters' names (for `auto`, its richest
+/// candidate's), the columns of `map.csv`, and the report of the batch (the page titled
+/// `title` with the `settings` given and the plan's, as JSON, and its `map.csv`), kept for
+/// `MapResult.report` ([`write_report`]).
 #[pyfunction]
-#[pyo3(signature = (inputs, settings, jobs=None, shard=None))]
+#[pyo3(signature = (inputs, settings, jobs=None, shard=None, title=String::new(), given=Vec::new()))]
 pub fn fit_map(
     py: Python<'_>,
     inputs: Vec<Bound<'_, PyAny>>,
     settings: Settings,
     jobs: Option<usize>,
     shard: Option<String>,
-) -> PyResult<(String, Vec<String>)> {
+    title: String,
+    given: Vec<(String, String)>,
+) -> PyResult<MapRun> {
     let plan = settings.plan()?;
     let shard: Shard = match shard {
         Some(s) => s.parse().or_py()?,
@@ -208,7 +218,7 @@ pub fn fit_map(
     }
     let threads =
         jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let run = py.detach(|| -> adhfit::Result<(String, Vec<String>)> {
+    let run = py.detach(|| -> adhfit::Result<MapRun> {
         let prepared = plan.prepare()?;
         let free: Vec<String> = (prepared.free.iter())
             .map(|f| f.quantity.name().to_string())
@@ -217,19 +227,48 @@ pub fn fit_map(
             .num_threads(threads)
             .build()
             .map_err(|e| adhfit::Error::Fit(format!("thread pool: {e}")))?;
-        let rows: Vec<BatchRow> = pool.install(|| match files.is_empty() {
-            false => fit_batch_shard(&prepared, &files, shard, &()),
+        let kept: Vec<KeptRow<Option<CurveSketch>>> = pool.install(|| match files.is_empty() {
+            false => fit_batch_keeping(&prepared, &files, shard, &(), &Sketcher),
             true => (curves.into_par_iter().enumerate())
                 .filter(|(i, _)| shard.keeps(*i))
                 .map(|(i, s)| {
                     let meta = place(&s, i);
-                    fit_row(&prepared, s.curve, meta.index, Some(&meta))
+                    fit_row_keeping(&prepared, s.curve, meta.index, Some(&meta), &Sketcher)
                 })
                 .collect(),
         });
+        let (rows, sketches): (Vec<BatchRow>, Vec<Option<CurveSketch>>) =
+            kept.into_iter().map(|k| (k.row, k.kept.flatten())).unzip();
         let json = serde_json::to_string(&rows)
             .map_err(|e| adhfit::Error::Fit(format!("serialising the rows: {e}")))?;
-        Ok((json, free))
+        let mut shown: Vec<Setting> = (given.into_iter())
+            .map(|(name, value)| Setting { name, value })
+            .collect();
+        shown.extend(plan_settings(&prepared));
+        let page = Page::of_batch(&title, &rows, &sketches, &free, shown, Some("map.csv"))?;
+        let page = serde_json::to_string(&page)
+            .map_err(|e| adhfit::Error::Fit(format!("serialising the report: {e}")))?;
+        let table = map_csv(&rows, &free)?;
+        Ok((json, free, page, table))
+    });
+    run.map_err(to_py)
+}
+
+/// Writes the report `page` (the JSON `fit_map` returned) into `directory` as `index.html`,
+/// with `map_csv` beside it as `map.csv` (the library's `write_report`: both under temporary
+/// names, renamed once written); returns the path of `index.html`.
+#[pyfunction]
+pub fn write_report(
+    py: Python<'_>,
+    directory: PathBuf,
+    page: String,
+    map_csv: Vec<u8>,
+) -> PyResult<PathBuf> {
+    let run = py.detach(|| -> adhfit::Result<PathBuf> {
+        let page: Page = serde_json::from_str(&page)
+            .map_err(|e| adhfit::Error::Fit(format!("reading the kept report: {e}")))?;
+        write_page(&directory, &page, Some(&map_csv))?;
+        Ok(directory.join("index.html"))
     });
     run.map_err(to_py)
 }

@@ -39,6 +39,7 @@ fn _adhfit(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(curve::curve_files, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit, m)?)?;
     m.add_function(wrap_pyfunction!(fitting::fit_map, m)?)?;
+    m.add_function(wrap_pyfunction!(fitting::write_report, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::synth, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::check_probe, m)?)?;

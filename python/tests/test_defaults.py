@@ -65,8 +65,20 @@ PROBE = {
 #: Flags of `adhfit fit` with no keyword: outputs and what the terminal shows (a Python call
 #: returns its results), and the choice between a joint fit and a batch (fit or fit_map).
 FIT_CLI_ONLY = {
-    "--output", "--curves", "--plot", "--batch", "--summary", "--map-plot", "--map-scale",
-    "--accept-poor", "--quiet", "--json", "--verbose", "--force", "--help",
+    "--output",
+    "--curves",
+    "--plot",
+    "--batch",
+    "--summary",
+    "--map-plot",
+    "--map-scale",
+    "--report",
+    "--accept-poor",
+    "--quiet",
+    "--json",
+    "--verbose",
+    "--force",
+    "--help",
 }
 #: adhfit.synth's keywords and the flags of `adhfit synth`.
 SYNTH = {
@@ -88,8 +100,9 @@ def cli_flags(exe, command):
     opts = text.split("Options:", 1)[1]
     flags, last = {}, None
     for line in opts.splitlines():
-        m = re.match(r"^\s+(?:-\w, )?(--[a-z][a-z0-9-]*)( <[^>]+>(?:\.\.\.)?)?(?:\s{2,}(.*))?$",
-                     line)
+        m = re.match(
+            r"^\s+(?:-\w, )?(--[a-z][a-z0-9-]*)( <[^>]+>(?:\.\.\.)?)?(?:\s{2,}(.*))?$", line
+        )
         if m:
             last = m.group(1)
             flags[last] = [m.group(2) is not None, m.group(3) or ""]
@@ -128,13 +141,15 @@ def check_defaults(fn, table, flags, fixed=()):
         if not takes_value:
             assert default is False, f"{where}: a switch defaults to False, not {default!r}"
         elif cli is None:
-            assert default is None or default == (), f"{where}: the flag has no default, " \
-                f"the keyword {default!r}"
+            assert default is None or default == (), (
+                f"{where}: the flag has no default, the keyword {default!r}"
+            )
         elif default is None:
             lib = adhfit._adhfit.FIT_DEFAULTS
             assert arg in lib, f"{where}: None, but the library's default is not known"
-            assert lib[arg] == parsed(cli), f"{where}: the library's {lib[arg]!r}, the " \
-                f"command line's {cli!r}"
+            assert lib[arg] == parsed(cli), (
+                f"{where}: the library's {lib[arg]!r}, the command line's {cli!r}"
+            )
         else:
             assert default == parsed(cli), f"{where}: {default!r}, the command line's {cli!r}"
 
@@ -142,9 +157,11 @@ def check_defaults(fn, table, flags, fixed=()):
 def test_fit_keywords_are_the_flags_with_their_defaults(adhfit_bin):
     flags = cli_flags(adhfit_bin, "fit")
     check_defaults(adhfit.fit, FIT, flags)
-    check_defaults(adhfit.fit_map, {k: v for k, v in FIT.items()
-                                    if k in inspect.signature(adhfit.fit_map).parameters},
-                   flags)
+    check_defaults(
+        adhfit.fit_map,
+        {k: v for k, v in FIT.items() if k in inspect.signature(adhfit.fit_map).parameters},
+        flags,
+    )
     check_defaults(adhfit.fit_map, FIT_MAP, flags)
     check_defaults(adhfit.Probe, PROBE, flags)
     # Every flag is a keyword or said to be the command line's own; every keyword a flag.
@@ -170,8 +187,17 @@ def test_synth_and_simulate_keywords_are_the_flags_with_their_defaults(adhfit_bi
 
 
 def test_the_readme_main_job_gives_the_command_line_values(adhfit_bin):
-    cli = run_cli(adhfit_bin, "fit", *SHIPPED, "--scenario", SCENARIO,
-                  "--free", ",".join(FREE), "--json", ok=(0, 3))
+    cli = run_cli(
+        adhfit_bin,
+        "fit",
+        *SHIPPED,
+        "--scenario",
+        SCENARIO,
+        "--free",
+        ",".join(FREE),
+        "--json",
+        ok=(0, 3),
+    )
     r = adhfit.fit(SHIPPED, scenario=adhfit.Scenario.load(SCENARIO), free=FREE)
     want = json.loads(cli.stdout)
     assert r.model == want["model"] == "AD2"
@@ -182,8 +208,20 @@ def test_the_readme_dask_line_gives_the_command_line_values(adhfit_bin):
     """`client.map(adhfit.fit, curves, probe=probe, free=["E"])` calls adhfit.fit on each
     curve of the map: the values of `adhfit fit MAP --batch --radius … --free E`."""
     probe = adhfit.Probe(radius=5e-6, poisson=0.5)
-    cli = run_cli(adhfit_bin, "fit", MAP, "--batch", "--radius", "5e-6", "--poisson", "0.5",
-                  "--free", "E", "--json", ok=(0, 1, 3))
+    cli = run_cli(
+        adhfit_bin,
+        "fit",
+        MAP,
+        "--batch",
+        "--radius",
+        "5e-6",
+        "--poisson",
+        "0.5",
+        "--free",
+        "E",
+        "--json",
+        ok=(0, 1, 3),
+    )
     rows = json.loads(cli.stdout)
     curves = adhfit.read(MAP)
     assert len(rows) == len(curves) == 4

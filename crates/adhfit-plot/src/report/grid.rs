@@ -110,3 +110,80 @@ impl Grid {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use adhfit_fit::{Status, Verdict};
+
+    /// A row at (x, y) [m] with grid index `grid` of a grid of `size`.
+    fn row(
+        x: Option<f64>,
+        y: Option<f64>,
+        grid: Option<[usize; 2]>,
+        size: Option<[usize; 2]>,
+    ) -> BatchRow {
+        BatchRow {
+            file: "m#0".into(),
+            index: 0,
+            status: Status::Failed,
+            verdict: Verdict::Failed,
+            error: Some("e".into()),
+            x_m: x,
+            y_m: y,
+            grid,
+            grid_size: size,
+            values: None,
+            report: None,
+        }
+    }
+
+    #[test]
+    fn grid_indices_place_the_curves_on_the_whole_grid_their_file_describes() {
+        // Three curves of a 25 × 25 grid at a 2 µm pitch whose cell (0, 0) is centred at
+        // (−10, 4) µm.
+        let at = |c: usize, r: usize| {
+            let (x, y) = (-10e-6 + 2e-6 * c as f64, 4e-6 + 2e-6 * r as f64);
+            row(Some(x), Some(y), Some([c, r]), Some([25, 25]))
+        };
+        let g = Grid::of(&[at(3, 4), at(20, 5), at(7, 11)]).unwrap();
+        assert_eq!((g.nx, g.ny), (25, 25));
+        approx::assert_relative_eq!(g.pitch_x_m, 2e-6, max_relative = 1e-12);
+        approx::assert_relative_eq!(g.pitch_y_m, 2e-6, max_relative = 1e-12);
+        approx::assert_abs_diff_eq!(g.x0_m, -10e-6, epsilon = 1e-18);
+        approx::assert_abs_diff_eq!(g.y0_m, 4e-6, epsilon = 1e-18);
+        assert_eq!(g.column, vec![Some(3), Some(20), Some(7)]);
+        assert_eq!(g.row, vec![Some(4), Some(5), Some(11)]);
+    }
+
+    #[test]
+    fn positions_alone_place_the_curves_at_the_smallest_gap() {
+        // A 3 × 2 grid at 1.5 µm without indices, and one curve without a position.
+        let mut rows: Vec<BatchRow> = (0..6)
+            .map(|k| {
+                let (c, r) = (k % 3, k / 3);
+                row(
+                    Some(1e-6 + 1.5e-6 * c as f64),
+                    Some(-2e-6 + 1.5e-6 * r as f64),
+                    None,
+                    None,
+                )
+            })
+            .collect();
+        rows.push(row(None, None, None, None));
+        let g = Grid::of(&rows).unwrap();
+        assert_eq!((g.nx, g.ny), (3, 2));
+        approx::assert_relative_eq!(g.pitch_x_m, 1.5e-6, max_relative = 1e-9);
+        assert_eq!(
+            g.column,
+            vec![Some(0), Some(1), Some(2), Some(0), Some(1), Some(2), None]
+        );
+        assert_eq!(
+            g.row,
+            vec![Some(0), Some(0), Some(0), Some(1), Some(1), Some(1), None]
+        );
+        approx::assert_abs_diff_eq!(g.x0_m, 1e-6, epsilon = 1e-15);
+        // A folder of curves without positions has no grid.
+        assert!(Grid::of(&[row(None, None, None, None)]).is_none());
+    }
+}

@@ -88,3 +88,56 @@ pub fn write_report(dir: &Path, page: &Page, map_csv: Option<&[u8]>) -> Result<(
     }
     staged.into_iter().try_for_each(Staged::commit)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::page::Setting;
+    use adhfit_fit::{BatchRow, Status, Verdict};
+
+    #[test]
+    fn the_document_holds_its_page_whole_and_nothing_can_end_its_script_early() {
+        let rows = vec![BatchRow {
+            file: "a</script><b>&\"x#3".into(),
+            index: 3,
+            status: Status::Failed,
+            verdict: Verdict::Failed,
+            error: Some("cut </script> short".into()),
+            x_m: Some(1e-6),
+            y_m: Some(2e-6),
+            grid: Some([0, 0]),
+            grid_size: None,
+            values: None,
+            report: None,
+        }];
+        let settings = vec![Setting {
+            name: "command".into(),
+            value: "adhfit fit a --report r".into(),
+        }];
+        let page = Page::of_batch(
+            "a</script>",
+            &rows,
+            &[None],
+            &["E".into()],
+            settings,
+            Some("map.csv"),
+        )
+        .unwrap();
+        let html = report_html(&page).unwrap();
+        assert!(!html.contains("@@"), "every slot filled");
+        // One data script, whose text is the page's JSON: it parses back to the same page.
+        let open = "<script type=\"application/json\" id=\"adhfit-data\">";
+        let start = html.find(open).unwrap() + open.len();
+        let end = start + html[start..].find("</script>").unwrap();
+        let back: Page = serde_json::from_str(&html[start..end]).unwrap();
+        assert_eq!(back, page);
+        assert_eq!(
+            back.curves.reasons[0],
+            vec!["error: cut </script> short".to_string()]
+        );
+        // The title is HTML-escaped; the scripts and styles are inside.
+        assert!(html.contains("<title>a&lt;/script&gt; · adhfit report</title>"));
+        assert_eq!(html.matches("<script").count(), 2);
+        assert!(html.contains("class HeatMap") && html.contains("--focus"));
+    }
+}

@@ -39,14 +39,21 @@ pub fn plan_settings(p: &Prepared<'_>) -> Vec<Setting> {
             }
             let num = [
                 ("radius", pr.radius_m, " m"),
-                ("half angle", pr.half_angle_deg, "°"),
-                ("poisson", pr.sample_poisson, ""),
                 ("probe modulus", pr.probe_modulus_pa, " Pa"),
-                ("probe poisson", pr.probe_poisson, ""),
             ];
             for (name, v, unit) in num {
                 if let Some(v) = v {
                     probe.push(format!("{name} {v:e}{unit}"));
+                }
+            }
+            let plain = [
+                ("half angle", pr.half_angle_deg, "°"),
+                ("poisson", pr.sample_poisson, ""),
+                ("probe poisson", pr.probe_poisson, ""),
+            ];
+            for (name, v, unit) in plain {
+                if let Some(v) = v {
+                    probe.push(format!("{name} {v}{unit}"));
                 }
             }
             out.push(setting("probe", probe.join(", ")));

@@ -171,3 +171,130 @@ impl Keep for Sketcher {
             .next()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A Hertz-like curve of `n` points per segment with noise (a fixed linear congruential
+    /// sequence) and a spike in the approach's baseline: overlap from −3 to 1 µm and back.
+    fn curve(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<bool>) {
+        let mut state: u64 = 7;
+        let mut noise = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) as f64 / f64::from(1u32 << 31) - 0.5) * 4e-11
+        };
+        let mut x = Vec::new();
+        for i in 0..n {
+            x.push(-3e-6 + 4e-6 * i as f64 / (n - 1) as f64);
+        }
+        for i in 0..n {
+            x.push(1e-6 - 4e-6 * i as f64 / (n - 1) as f64);
+        }
+        let model: Vec<f64> = x
+            .iter()
+            .map(|&h: &f64| 1e-3 * h.max(0.0).powf(1.5))
+            .collect();
+        let mut data: Vec<f64> = model.iter().map(|m| m + noise()).collect();
+        data[n / 4] += 5e-10;
+        // The fit takes the approach, less its first tenth.
+        let in_fit = (0..2 * n).map(|i| i >= n / 10 && i < n).collect();
+        (x, data, model, in_fit)
+    }
+
+    #[test]
+    fn a_long_curve_keeps_a_few_hundred_points_with_its_extremes_and_range_ends() {
+        let n = 10_000;
+        let (x, data, model, in_fit) = curve(n);
+        let c = Curve {
+            name: "c",
+            x: x.clone(),
+            data: data.clone(),
+            model: model.clone(),
+            in_fit: in_fit.clone(),
+            n_app: n,
+            ranged: false,
+            contact_tip: 0.0,
+            zoom: Span {
+                lo: -1.1e-6,
+                hi: 1.05e-6,
+            },
+            pull_off: Some((3 * n / 2, 1e-10)),
+        };
+        let s = CurveSketch::of(&c);
+        // At most 4 points per column of each segment (the retract, left out of the fit, has
+        // half the columns), plus the range's two run ends on each side and the pull-off.
+        let columns = ZOOM_COLUMNS + 2.0 * SIDE_COLUMNS;
+        let bound = (4.0 * columns * (1.0 + UNFITTED_SHARE)) as usize + 4 + 1;
+        assert!(s.x.len() <= bound, "{} points", s.x.len());
+        assert!(s.x.len() >= columns as usize, "{} points", s.x.len());
+        // The kept points are the curve's own (found by overlap and force), in order.
+        let idx: Vec<usize> = (0..s.x.len())
+            .map(|k| {
+                let same = |i: usize| {
+                    x[i].to_bits() == s.x[k].to_bits() && data[i].to_bits() == s.data[k].to_bits()
+                };
+                let i = (0..2 * n).find(|&i| same(i)).expect("a point of the curve");
+                assert_eq!(s.model[k].to_bits(), model[i].to_bits());
+                assert_eq!(s.in_fit[k], in_fit[i]);
+                i
+            })
+            .collect();
+        assert!(idx.windows(2).all(|w| w[0] < w[1]), "ascending");
+        assert_eq!(s.retract_start, idx.partition_point(|&i| i < n));
+        // Each segment's ends, its highest and lowest measured force (the spike among them)
+        // and the ends of the fitted run are kept.
+        for seg in [0..n, n..2 * n] {
+            let hi = seg
+                .clone()
+                .max_by(|&a, &b| data[a].total_cmp(&data[b]))
+                .unwrap();
+            let lo = seg
+                .clone()
+                .min_by(|&a, &b| data[a].total_cmp(&data[b]))
+                .unwrap();
+            for i in [seg.start, seg.end - 1, hi, lo] {
+                assert!(idx.contains(&i), "point {i} of {seg:?}");
+            }
+        }
+        assert!(idx.contains(&(n / 4)), "the spike");
+        for i in [n / 10 - 1, n / 10, n - 1] {
+            assert!(idx.contains(&i), "range end {i}");
+        }
+        // The pull-off is a kept point.
+        assert_eq!(idx[s.pull_off.unwrap().at], 3 * n / 2);
+        // The zoom window is denser than the rest: at least a point per zoom column there.
+        let zoomed = s.x[..s.retract_start]
+            .iter()
+            .filter(|&&h| c.zoom.contains(h))
+            .count();
+        assert!(zoomed >= ZOOM_COLUMNS as usize, "{zoomed} in the zoom");
+    }
+
+    #[test]
+    fn a_short_curve_is_kept_whole() {
+        let (x, data, model, in_fit) = curve(20);
+        let c = Curve {
+            name: "c",
+            x,
+            data,
+            model,
+            in_fit,
+            n_app: 20,
+            ranged: false,
+            contact_tip: 0.0,
+            zoom: Span {
+                lo: -1e-6,
+                hi: 1e-6,
+            },
+            pull_off: None,
+        };
+        let s = CurveSketch::of(&c);
+        // 20 points per segment over up to 26 columns: few share a column, most are kept.
+        assert!(s.x.len() >= 30 && s.x.len() <= 40, "{} of 40", s.x.len());
+        assert_eq!(s.points, 40);
+        assert!(s.pull_off.is_none());
+    }
+}

@@ -50,7 +50,7 @@ class CurvePanel {
     this.where.replaceChildren(...this.place(i));
     const quality = page.quantities.find((q) => q.name === 'quality');
     const model = c.model[i] === null ? null : c.models[c.model[i]];
-    const parts = [STATUSES[c.status[i]]];
+    const parts = c.status[i] === 'f' ? ['not read or not fitted'] : [STATUSES[c.status[i]]];
     if (model) parts.push(`model ${model}`);
     if (quality && quality.values[i] !== null) parts.push(`quality ${sig(quality.values[i], 2)} / 10`);
     this.verdict.replaceChildren(el('span', { class: `badge ${VERDICTS[v]}`, text: VERDICTS[v] }), parts.join(' · '));
@@ -66,8 +66,13 @@ class CurvePanel {
     const bits = [];
     if (page.kind !== 'fit') bits.push(`index ${page.curves.index[i]} in its file`);
     const [x, y] = [page.curves.x_m[i], page.curves.y_m[i]];
-    if (x !== null && y !== null) bits.push(`x = ${formatQuantity(x, 'm', 4)}, y = ${formatQuantity(y, 'm', 4)}`);
     const g = page.grid;
+    if (x !== null && y !== null) {
+      // Both in the prefix of the map's axes (or of the larger of the two).
+      const span = g ? Math.max(g.nx * g.pitch_x_m, g.ny * g.pitch_y_m) : Math.max(Math.abs(x), Math.abs(y));
+      const p = prefixFor(span, 'm');
+      bits.push(`x = ${(x / p.factor).toFixed(3)} ${p.symbol}m, y = ${(y / p.factor).toFixed(3)} ${p.symbol}m`);
+    }
     if (g && g.column[i] !== null) bits.push(`grid column ${g.column[i]}, row ${g.row[i]}`);
     out.push(bits.join(' · '));
     if (page.map_csv) {
@@ -121,16 +126,20 @@ class CurvePanel {
     const r = new Chart(canvases[1], width, 150, { t: 12 });
     const fitRes = zoomed.filter((k) => s.inFit[k]).map((k) => residual[k]);
     r.frame(s.zoom, paddedRange(fitRes.length ? fitRes : zoomed.map((k) => residual[k])), 'm', 'N');
-    r.axes('overlap h − c', 'residual', 'm', 'N', '');
+    r.axes('overlap h − c (c: the fitted contact point)', 'residual', 'm', 'N', '');
     r.hline(0, 'rgba(0,0,0,0.5)', 1);
     this.measured(r, s, segs, residual, (g) => g.colour);
     r.vline(0, col.contact, 1.5, [6, 4]);
-    // The whole curve.
+    // The whole curve, where the zoom leaves some of it out.
+    const xr = paddedRange(s.x);
+    if (s.zoom[1] - s.zoom[0] >= 0.95 * (xr[1] - xr[0])) {
+      canvases[2].remove();
+      return;
+    }
     const w = new Chart(canvases[2], width, 200, { t: 22 });
-    w.frame(paddedRange(s.x), paddedRange([...s.data, ...s.model]), 'm', 'N');
+    w.frame(xr, paddedRange([...s.data, ...s.model]), 'm', 'N');
     w.axes('overlap h − c (c: the fitted contact point)', 'force', 'm', 'N', 'Whole curve');
-    const whole = w.x[1] - w.x[0];
-    if (s.zoom[1] - s.zoom[0] < 0.95 * whole) w.band(s.zoom[0], s.zoom[1], col.window, col.window_edge);
+    w.band(s.zoom[0], s.zoom[1], col.window, col.window_edge);
     this.measured(w, s, segs, s.data, (g) => g.light);
     for (const g of modelSegs) w.line(s.x, s.model, runIndices({ from: g.from, to: g.to }, g.to), g.colour, 1.2);
     w.vline(0, col.contact, 1.2, [6, 4]);
@@ -161,7 +170,7 @@ class CurvePanel {
         el('td', { class: 'num se', text: formatError(v, e, q.unit) }));
     });
     this.values.replaceChildren(
-      el('caption', { text: 'Values of this curve (as in map.csv)' }),
+      el('caption', { text: this.page.map_csv ? `Values of this curve (as in ${this.page.map_csv})` : 'Values of this curve' }),
       el('thead', {}, el('tr', {}, el('th', { scope: 'col', text: 'quantity' }), el('th', { scope: 'col', text: 'value' }), el('th', { scope: 'col', text: 'standard error' }))),
       el('tbody', {}, ...rows));
   }

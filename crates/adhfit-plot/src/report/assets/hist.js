@@ -59,7 +59,7 @@ function drawHistogram(canvas, view, q) {
   const step = view.scale.log ? 0 : niceTicks(view.scale.lo, view.scale.hi, 6).step;
   for (const t of scaleTicks(view.scale)) {
     const x = chart.cx(view.scale.fraction(t));
-    const label = view.scale.log ? sig(t / p.factor, 3) : tickLabels([t / p.factor], step / p.factor)[0];
+    const label = view.scale.log ? String(parseFloat(sig(t / p.factor, 3))) : tickLabels([t / p.factor], step / p.factor)[0];
     c.fillText(label, x, chart.h - chart.m.b + 4);
     c.fillRect(x, chart.h - chart.m.b, 1, 4);
   }

@@ -81,11 +81,38 @@ function redraw() {
   if (state.selected >= 0) $('map-status').textContent = describe(state.selected);
 }
 
-/** Selects curve `i`: the panel shows it, the map marks it. */
+/** Selects curve `i`: the panel shows it, the map marks it, the address names it. */
 function select(i) {
   state.selected = i;
   panel.show(i);
   redraw();
+  toHash();
+}
+
+/** The view in the address (`#row=N&quantity=NAME&scale=log`; N the map.csv row), so that a
+ * link or a bookmark opens the same curve. */
+function toHash() {
+  const h = new URLSearchParams();
+  if (state.selected >= 0) h.set('row', String(state.selected + 1));
+  h.set('quantity', page.quantities[state.quantity].name);
+  if (state.log) h.set('scale', 'log');
+  history.replaceState(null, '', `#${h}`);
+}
+
+/** The view the address asks for, if any: the curve, the quantity, the scale. */
+function fromHash() {
+  const h = new URLSearchParams(location.hash.slice(1));
+  const q = page.quantities.findIndex((c) => c.name === h.get('quantity'));
+  if (q >= 0) {
+    state.quantity = q;
+    $('quantity').value = String(q);
+  }
+  if (h.get('scale') === 'log') {
+    state.log = true;
+    $('scale-log').checked = true;
+  }
+  const row = parseInt(h.get('row'), 10);
+  return row >= 1 && row <= count ? row - 1 : -1;
 }
 
 /** The legend of the map's marks. */
@@ -109,11 +136,13 @@ function wireControls() {
   sel.addEventListener('change', () => {
     state.quantity = Number(sel.value);
     redraw();
+    toHash();
   });
   for (const id of ['scale-linear', 'scale-log']) {
     $(id).addEventListener('change', () => {
       state.log = $('scale-log').checked;
       redraw();
+      toHash();
     });
   }
   const counts = verdictCounts();
@@ -172,8 +201,9 @@ function batchPage() {
     $('filter-section').before($('list-section'));
   }
   curveList(placed);
+  const asked = fromHash();
   const first = [...Array(count).keys()].find(placed);
-  if (count) select(first === undefined ? 0 : first);
+  if (count) select(asked >= 0 ? asked : first === undefined ? 0 : first);
 }
 
 /** The page of one fit: its values, then every curve. */
@@ -196,7 +226,8 @@ function fitPage() {
 /** The header's summary and the settings. */
 function header() {
   const n = verdictCounts();
-  const what = page.kind === 'fit' ? `${count} curves fitted jointly` : `${count} curves: ${n.g} good, ${n.p} poor, ${n.f} failed`;
+  const curves = count === 1 ? '1 curve' : `${count} curves`;
+  const what = page.kind === 'fit' ? `${curves} fitted${count > 1 ? ' jointly' : ''}` : `${curves}: ${n.g} good, ${n.p} poor, ${n.f} failed`;
   $('summary').textContent = `${what} · ${page.version}`;
   $('version').textContent = `Written by ${page.version}.`;
   const rows = page.settings.map((s) => el('tr', {}, el('td', { text: s.name }), el('td', { text: s.value })));
@@ -206,13 +237,14 @@ function header() {
 
 /** Inflates the curves, then draws the page. */
 async function start() {
-  header();
+  $('summary').textContent = `Unpacking ${count} curves…`;
   try {
     sketches = await Sketches.load(page.sketches, count);
   } catch (e) {
-    $('summary').append(el('span', { class: 'error', text: ` · The curves could not be unpacked (${e}); this browser may lack DecompressionStream.` }));
+    $('summary').after(el('p', { class: 'error', text: `The curves could not be unpacked (${e}); this browser may lack DecompressionStream.` }));
     sketches = new Sketches(new Uint8Array(0), count);
   }
+  header();
   if (page.kind === 'fit') fitPage();
   else batchPage();
   document.body.dataset.ready = 'true';

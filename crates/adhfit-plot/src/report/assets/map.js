@@ -61,7 +61,7 @@ class HeatMap {
     this.grid = page.grid;
     this.select = select;
     const g = this.grid;
-    this.cell = Math.max(2, Math.min(40, Math.floor(480 / Math.max(g.nx, g.ny))));
+    this.cell = Math.max(2, Math.min(40, Math.floor(512 / Math.max(g.nx, g.ny))));
     this.m = { l: 58, r: 10, t: 10, b: 44 };
     this.cellOf = new Int32Array(g.nx * g.ny).fill(-1);
     this.placed = 0;
@@ -281,7 +281,7 @@ class HeatMap {
     for (const t of ticks) {
       const y = top + (1 - scale.fraction(t)) * len;
       c.fillRect(x0 + 16, y, 4, 1);
-      const label = scale.log ? sig(t / p.factor, 3) : tickLabels([t / p.factor], step / p.factor)[0];
+      const label = scale.log ? String(parseFloat(sig(t / p.factor, 3))) : tickLabels([t / p.factor], step / p.factor)[0];
       c.fillText(label, x0 + 23, y);
     }
     c.save();
