@@ -146,6 +146,14 @@ fn r7(v: Option<f64>) -> Option<f64> {
     format!("{v:.6e}").parse().ok()
 }
 
+/// A unit as the page writes it: `-` (dimensionless) as none.
+fn unit(u: &str) -> String {
+    match u {
+        "-" => String::new(),
+        u => u.to_string(),
+    }
+}
+
 /// The version line.
 fn version() -> String {
     format!("adhfit {}", env!("CARGO_PKG_VERSION"))
@@ -212,7 +220,7 @@ fn columns(rows: &[BatchRow], free: &[String]) -> Vec<Column> {
                 errors: errors.iter().any(Option::is_some).then_some(errors),
                 name: q.name,
                 label: q.label,
-                unit: q.unit.to_string(),
+                unit: unit(q.unit),
             }
         })
         .collect()
@@ -283,7 +291,7 @@ impl Page {
         let param = |derived: bool| {
             move |(name, e): &(String, adhfit_fit::Estimate)| Parameter {
                 name: name.clone(),
-                unit: e.unit.to_string(),
+                unit: unit(e.unit),
                 value: r7(Some(e.value)),
                 std_error: r7(e.std_error),
                 derived,

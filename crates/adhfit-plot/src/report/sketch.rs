@@ -3,8 +3,10 @@
 //! on a coarse grid of columns that is densest in the zoom window, so that a 128 × 128 map's
 //! report stays a few megabytes per thousand curves whatever the curves' lengths. The columns
 //! keep every column's first, lowest, highest and last measured point; the model and the
-//! residual are drawn at the same points, and the ends of every run of points inside or
-//! outside the fitting range are kept so that the range is drawn where it is.
+//! residual are drawn at the same points, with more points where the model bends (until the
+//! line through the kept points lies within [`TOLERANCE_PX`] of the model's in the page's
+//! panels), and the ends of every run of points inside or outside the fitting range are kept
+//! so that the range is drawn where it is.
 
 use crate::curve::Curve;
 use crate::decimate::{polyline, Pixel};
@@ -23,6 +25,11 @@ const ROWS: f64 = 4096.0;
 /// At most this many ends of runs inside or outside the fitting range are kept (a force
 /// window on noisy data can flicker in and out of range).
 const MAX_RUN_ENDS: usize = 400;
+/// The model's line through the kept points stays this close [px] to the model's own.
+const TOLERANCE_PX: f64 = 0.75;
+/// The page's panels [px]: the zoom (and the residuals under it), and the whole curve.
+const ZOOM_PANEL: (f64, f64) = (520.0, 250.0);
+const WHOLE_PANEL: (f64, f64) = (520.0, 140.0);
 
 /// The model's pull-off in a sketch.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,6 +88,7 @@ impl CurveSketch {
         keep.extend(c.pull_off.map(|p| p.0));
         keep.sort_unstable();
         keep.dedup();
+        let keep = refine(c, &ok, keep);
         let pick = |v: &[f64]| -> Vec<f64> { keep.iter().map(|&i| v[i]).collect() };
         CurveSketch {
             x: pick(&c.x),
@@ -145,6 +153,72 @@ impl Grid {
     }
 }
 
+/// `keep` (ascending) with the points that the line through the model's kept points needs to
+/// stay within [`TOLERANCE_PX`] of the model, in each segment (Douglas–Peucker between each
+/// pair of neighbours): in the zoom panel's pixels inside the zoom window, in the whole
+/// curve's outside it.
+fn refine(c: &Curve<'_>, ok: &[usize], keep: Vec<usize>) -> Vec<usize> {
+    let span = |inside: bool| {
+        let pick = (ok.iter().copied()).filter(|&i| !inside || c.zoom.contains(c.x[i]));
+        let (mut x, mut y) = ((f64::MAX, f64::MIN), (f64::MAX, f64::MIN));
+        for i in pick.filter(|&i| c.model[i].is_finite()) {
+            x = (x.0.min(c.x[i]), x.1.max(c.x[i]));
+            y = (
+                y.0.min(c.model[i]).min(c.data[i]),
+                y.1.max(c.model[i]).max(c.data[i]),
+            );
+        }
+        (x, y)
+    };
+    let (zoom, whole) = (span(true), span(false));
+    let scale = |(x, y): ((f64, f64), (f64, f64)), (w, h): (f64, f64)| {
+        (w / (x.1 - x.0).max(1e-300), h / (y.1 - y.0).max(1e-300))
+    };
+    let (sz, sw) = (scale(zoom, ZOOM_PANEL), scale(whole, WHOLE_PANEL));
+    // The model's distance [px] below or above the chord from a to b at point i.
+    let off = |a: usize, b: usize, i: usize| {
+        let (sx, sy) = match c.zoom.contains(c.x[i]) {
+            true => sz,
+            false => sw,
+        };
+        let (xa, xb, xi) = (c.x[a] * sx, c.x[b] * sx, c.x[i] * sx);
+        let (ya, yb, yi) = (c.model[a] * sy, c.model[b] * sy, c.model[i] * sy);
+        let (dx, dy) = (xb - xa, yb - ya);
+        let len = (dx * dx + dy * dy).sqrt();
+        match len > 0.0 {
+            true => ((xi - xa) * dy - (yi - ya) * dx).abs() / len,
+            false => ((xi - xa).powi(2) + (yi - ya).powi(2)).sqrt(),
+        }
+    };
+    let fine = |i: usize| c.x[i].is_finite() && c.model[i].is_finite();
+    let mut out = Vec::with_capacity(keep.len() * 2);
+    for w in keep.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        out.push(a);
+        // No chord across the turn from approach to retract, or past a missing value.
+        if (a < c.n_app) != (b < c.n_app) || !fine(a) || !fine(b) {
+            continue;
+        }
+        let mut stack = vec![(a, b)];
+        let mut added = Vec::new();
+        while let Some((a, b)) = stack.pop() {
+            let worst = (a + 1..b)
+                .filter(|&i| fine(i))
+                .map(|i| (i, off(a, b, i)))
+                .max_by(|p, q| p.1.total_cmp(&q.1));
+            if let Some((i, _)) = worst.filter(|w| w.1 > TOLERANCE_PX) {
+                added.push(i);
+                stack.push((a, i));
+                stack.push((i, b));
+            }
+        }
+        added.sort_unstable();
+        out.extend(added);
+    }
+    out.extend(keep.last());
+    out
+}
+
 /// The sketches of the force curves of `obj` at the solution of `report`, in order.
 ///
 /// # Errors
@@ -178,13 +252,13 @@ mod tests {
 
     /// A Hertz-like curve of `n` points per segment with noise (a fixed linear congruential
     /// sequence) and a spike in the approach's baseline: overlap from −3 to 1 µm and back.
-    fn curve(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<bool>) {
+    fn curve(n: usize, noise_n: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<bool>) {
         let mut state: u64 = 7;
         let mut noise = || {
             state = state
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
-            ((state >> 33) as f64 / f64::from(1u32 << 31) - 0.5) * 4e-11
+            ((state >> 33) as f64 / f64::from(1u32 << 31) - 0.5) * 2.0 * noise_n
         };
         let mut x = Vec::new();
         for i in 0..n {
@@ -207,7 +281,7 @@ mod tests {
     #[test]
     fn a_long_curve_keeps_a_few_hundred_points_with_its_extremes_and_range_ends() {
         let n = 10_000;
-        let (x, data, model, in_fit) = curve(n);
+        let (x, data, model, in_fit) = curve(n, 2e-11);
         let c = Curve {
             name: "c",
             x: x.clone(),
@@ -274,8 +348,74 @@ mod tests {
     }
 
     #[test]
+    fn the_models_line_follows_the_model_where_it_bends() {
+        // Without noise the columns keep only their ends: a step of 40 nm inside one of the
+        // zoom's 100 nm columns needs more points.
+        let n = 10_000;
+        let (x, _, _, in_fit) = curve(n, 0.0);
+        let model: Vec<f64> = x
+            .iter()
+            .map(|h| 1e-9 * ((h - 2e-7) / 2e-8).tanh())
+            .collect();
+        let data = model.clone();
+        let c = Curve {
+            name: "c",
+            x: x.clone(),
+            data: data.clone(),
+            model: model.clone(),
+            in_fit,
+            n_app: n,
+            ranged: false,
+            contact_tip: 0.0,
+            zoom: Span {
+                lo: -1.1e-6,
+                hi: 1.05e-6,
+            },
+            pull_off: None,
+        };
+        let s = CurveSketch::of(&c);
+        // The kept approach points, found by their overlap among the approach's.
+        let idx: Vec<usize> = (0..s.retract_start)
+            .map(|k| {
+                (0..n)
+                    .find(|&i| x[i].to_bits() == s.x[k].to_bits())
+                    .unwrap()
+            })
+            .collect();
+        // The model's line through the kept approach points stays within 0.75 px of the
+        // model at every approach point of the zoom, on a 520 × 250 px panel spanning the
+        // zoom's overlaps and its forces.
+        let inside: Vec<usize> = (0..n).filter(|&i| c.zoom.contains(x[i])).collect();
+        let lo_hi = |v: &dyn Fn(usize) -> f64| {
+            (inside.iter().map(|&i| v(i)))
+                .fold((f64::MAX, f64::MIN), |(a, b), y| (a.min(y), b.max(y)))
+        };
+        let (x0, x1) = lo_hi(&|i| x[i]);
+        let (y0, y1) = lo_hi(&|i| data[i].min(model[i]));
+        let (_, y2) = lo_hi(&|i| data[i].max(model[i]));
+        let px = |i: usize| {
+            (
+                520.0 * (x[i] - x0) / (x1 - x0),
+                250.0 * (model[i] - y0) / (y2.max(y1) - y0),
+            )
+        };
+        let kept_app: Vec<usize> = idx.iter().copied().filter(|&i| i < n).collect();
+        for &i in &inside {
+            let k = kept_app.partition_point(|&j| j <= i);
+            if k == 0 || k == kept_app.len() || kept_app[k - 1] == i {
+                continue;
+            }
+            let (a, b) = (px(kept_app[k - 1]), px(kept_app[k]));
+            let p = px(i);
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let d = ((p.0 - a.0) * dy - (p.1 - a.1) * dx).abs() / (dx * dx + dy * dy).sqrt();
+            assert!(d <= 0.75 + 1e-9, "point {i}: {d:.2} px off the line");
+        }
+    }
+
+    #[test]
     fn a_short_curve_is_kept_whole() {
-        let (x, data, model, in_fit) = curve(20);
+        let (x, data, model, in_fit) = curve(20, 2e-11);
         let c = Curve {
             name: "c",
             x,
