@@ -410,7 +410,7 @@ fn the_reports_of_the_jpk_map_and_a_128_by_128_map_open() {
 }
 
 #[test]
-fn a_single_fit_report_shows_its_values_and_curve() {
+fn a_single_fit_and_a_folder_have_pages_without_a_map() {
     let dir = tempfile::tempdir().unwrap();
     let args = |c: &mut Command| {
         c.args([
@@ -440,9 +440,40 @@ fn a_single_fit_report_shows_its_values_and_curve() {
         "a fit's report has no map.csv"
     );
     let e = json["parameters"]["E"]["value"].as_f64().unwrap();
+    // A folder of curves without positions: a list instead of the map.
+    adhfit_in(&shipped(""))
+        .args(["fit", "data/curves/", "--batch", "--quiet"])
+        .args([
+            "--scenario",
+            "data/scenarios/paper_silica.toml",
+            "--free",
+            "a_F0,F_L,k_H,E_star",
+        ])
+        .arg("--report")
+        .arg(dir.path().join("folder"))
+        .assert()
+        .success();
+    let folder = std::fs::read_to_string(dir.path().join("folder/index.html")).unwrap();
+    assert!(page_data(&folder)["grid"].is_null());
     let Some(mut b) = Browser::launch(1200, 1400) else {
         return;
     };
+    b.open(&dir.path().join("folder/index.html"));
+    assert_eq!(
+        b.eval("document.getElementById('map-section').hidden"),
+        true
+    );
+    assert_eq!(
+        b.eval("document.querySelectorAll('#curve-list button').length"),
+        3
+    );
+    click_element(&mut b, "#curve-list li:nth-child(3) button");
+    assert_eq!(
+        b.eval("document.querySelector('.curve').dataset.curve"),
+        "2"
+    );
+    let name = b.eval("document.querySelector('.curve h2').textContent");
+    assert!(name.as_str().unwrap().ends_with("silica_2uN.csv"), "{name}");
     b.open(&dir.path().join("one/index.html"));
     assert_eq!(b.eval("document.querySelectorAll('.curve').length"), 1);
     assert_eq!(

@@ -278,25 +278,35 @@ mod tests {
         (x, data, model, in_fit)
     }
 
-    #[test]
-    fn a_long_curve_keeps_a_few_hundred_points_with_its_extremes_and_range_ends() {
-        let n = 10_000;
-        let (x, data, model, in_fit) = curve(n, 2e-11);
-        let c = Curve {
+    /// The fitted curve of these series, its first `n_app` points the approach, zoomed on
+    /// −1.1 to 1.05 µm.
+    fn fitted<'a>(
+        (x, data, model, in_fit): (&[f64], &[f64], &[f64], &[bool]),
+        n_app: usize,
+        pull_off: Option<(usize, f64)>,
+    ) -> Curve<'a> {
+        Curve {
             name: "c",
-            x: x.clone(),
-            data: data.clone(),
-            model: model.clone(),
-            in_fit: in_fit.clone(),
-            n_app: n,
+            x: x.to_vec(),
+            data: data.to_vec(),
+            model: model.to_vec(),
+            in_fit: in_fit.to_vec(),
+            n_app,
             ranged: false,
             contact_tip: 0.0,
             zoom: Span {
                 lo: -1.1e-6,
                 hi: 1.05e-6,
             },
-            pull_off: Some((3 * n / 2, 1e-10)),
-        };
+            pull_off,
+        }
+    }
+
+    #[test]
+    fn a_long_curve_keeps_a_few_hundred_points_with_its_extremes_and_range_ends() {
+        let n = 10_000;
+        let (x, data, model, in_fit) = curve(n, 2e-11);
+        let c = fitted((&x, &data, &model, &in_fit), n, Some((3 * n / 2, 1e-10)));
         let s = CurveSketch::of(&c);
         // At most 4 points per column of each segment (the retract, left out of the fit, has
         // half the columns), plus the range's two run ends on each side and the pull-off.
@@ -358,21 +368,7 @@ mod tests {
             .map(|h| 1e-9 * ((h - 2e-7) / 2e-8).tanh())
             .collect();
         let data = model.clone();
-        let c = Curve {
-            name: "c",
-            x: x.clone(),
-            data: data.clone(),
-            model: model.clone(),
-            in_fit,
-            n_app: n,
-            ranged: false,
-            contact_tip: 0.0,
-            zoom: Span {
-                lo: -1.1e-6,
-                hi: 1.05e-6,
-            },
-            pull_off: None,
-        };
+        let c = fitted((&x, &data, &model, &in_fit), n, None);
         let s = CurveSketch::of(&c);
         // The kept approach points, found by their overlap among the approach's.
         let idx: Vec<usize> = (0..s.retract_start)
@@ -416,21 +412,7 @@ mod tests {
     #[test]
     fn a_short_curve_is_kept_whole() {
         let (x, data, model, in_fit) = curve(20, 2e-11);
-        let c = Curve {
-            name: "c",
-            x,
-            data,
-            model,
-            in_fit,
-            n_app: 20,
-            ranged: false,
-            contact_tip: 0.0,
-            zoom: Span {
-                lo: -1e-6,
-                hi: 1e-6,
-            },
-            pull_off: None,
-        };
+        let c = fitted((&x, &data, &model, &in_fit), 20, None);
         let s = CurveSketch::of(&c);
         // 20 points per segment over up to 26 columns: few share a column, most are kept.
         assert!(s.x.len() >= 30 && s.x.len() <= 40, "{} of 40", s.x.len());
