@@ -92,7 +92,9 @@ class CurvePanel {
     }
     const canvases = [0, 1, 2].map((k) => el('canvas', { role: 'img', 'aria-label': ['Data and model around the contact point', 'Residuals, model minus data', 'The whole curve'][k] }));
     this.plots.replaceChildren(...canvases);
-    const width = Math.min(620, Math.max(360, this.root.clientWidth - 4 || 600));
+    const style = getComputedStyle(this.root);
+    const inner = this.root.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight);
+    const width = Math.min(620, Math.max(360, inner || 600));
     const col = this.page.colours;
     const segs = [
       { from: 0, to: s.retractStart, light: col.approach_data, colour: col.approach, name: 'approach' },

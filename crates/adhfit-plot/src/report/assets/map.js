@@ -61,8 +61,10 @@ class HeatMap {
     this.grid = page.grid;
     this.select = select;
     const g = this.grid;
-    this.cell = Math.max(2, Math.min(40, Math.floor(512 / Math.max(g.nx, g.ny))));
     this.m = { l: 58, r: 10, t: 10, b: 44 };
+    // The cells fill the section's width less the margins and the colour bar (at most 512 px).
+    const room = (canvas.parentElement.clientWidth || 620) - this.m.l - this.m.r - 96 - 8;
+    this.cell = Math.max(2, Math.min(40, Math.floor(Math.min(512, room) / Math.max(g.nx, g.ny))));
     this.cellOf = new Int32Array(g.nx * g.ny).fill(-1);
     this.placed = 0;
     for (let i = 0; i < g.column.length; i++) {
