@@ -11,8 +11,9 @@ use adhfit::fit::{
     BatchRow, Fitted, KeptRow, Shard,
 };
 use adhfit::io::CurveMeta;
-use adhfit::plot::report::{plan_settings, CurveSketch};
-use adhfit::plot::{map_csv, write_report as write_page, Page, Setting, Sketcher};
+use adhfit::plot::{
+    map_csv, plan_settings, write_report as write_page, CurveSketch, Page, Setting, Sketcher,
+};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

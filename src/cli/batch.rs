@@ -19,8 +19,7 @@ use crate::cli::exit::verdict_exit;
 use crate::cli::map::{map_outputs, write_map};
 use crate::cli::output::{check_outputs, same, write_atomic};
 use crate::cli::report::{check_report_dir, create_report_dir, report_outputs, settings, title};
-use adhfit::plot::report::CurveSketch;
-use adhfit::plot::{map_csv, write_report, Page, Sketcher};
+use adhfit::plot::{map_csv, write_report, CurveSketch, Page, Sketcher};
 
 /// The line on stderr for a skipped file.
 fn say_skipped(s: &Skipped) {

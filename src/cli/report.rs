@@ -6,8 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use adhfit::fit::Prepared;
-use adhfit::plot::report::plan_settings;
-use adhfit::plot::Setting;
+use adhfit::plot::{plan_settings, Setting};
 use anyhow::{bail, Context, Result};
 
 /// Refuses a `--report` directory that is a file, or under one, before anything is created.

@@ -52,7 +52,7 @@ pub use impact::{impact_figure_files, impact_figures, Figure, FIGURES};
 pub use lateral::{lateral_figure, FrictionLoad, FrictionPoint, LateralLoop};
 pub use lateral_fit::fit_lateral;
 pub use map_quantity::{map_quantities, MapQuantity};
-pub use report::{report_html, write_report, Page, Setting, Sketcher};
+pub use report::{plan_settings, report_html, write_report, CurveSketch, Page, Setting, Sketcher};
 pub use viridis::viridis;
 pub use zoom::{FittedCurve, Span};
 

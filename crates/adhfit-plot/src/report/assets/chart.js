@@ -14,10 +14,16 @@ function niceTicks(lo, hi, n) {
   return { step, ticks };
 }
 
-/** The tick labels of `ticks` (already in prefixed units) with just enough decimals. */
+/** The tick labels of `ticks` (already in prefixed units) with the decimals `step` needs
+ * (2.5 one, 0.25 two). */
 function tickLabels(ticks, step) {
-  const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
-  return ticks.map((t) => t.toFixed(Math.min(decimals, 12)));
+  let decimals = 0;
+  while (decimals < 12) {
+    const scaled = step * Math.pow(10, decimals);
+    if (Math.abs(scaled - Math.round(scaled)) <= 1e-6 * scaled) break;
+    decimals++;
+  }
+  return ticks.map((t) => t.toFixed(decimals));
 }
 
 /** [lo, hi] of the finite values, padded by 5 % (never empty). */
@@ -228,14 +234,25 @@ class Chart {
     });
   }
 
-  /** A legend in the top left corner: items {label, colour, kind: 'line'|'dot'|'box'|'cross'}. */
-  legend(items, corner) {
+  /** A legend of items {label, colour, kind: 'line'|'dot'|'box'|'cross'} in the corner of
+   * the plot that covers the fewest of the points (xs[i], ys[i]). */
+  legend(items, xs, ys) {
     const c = this.ctx;
     c.font = '11.5px system-ui, sans-serif';
     const w = Math.max(...items.map((it) => c.measureText(it.label).width)) + 34;
     const h = items.length * 16 + 6;
-    const x = corner === 'right' ? this.w - this.m.r - w - 6 : this.m.l + 6;
-    const y = this.m.t + 6;
+    const [left, right] = [this.m.l + 6, this.w - this.m.r - w - 6];
+    const [top, bottom] = [this.m.t + 6, this.h - this.m.b - h - 6];
+    const covered = ([x0, y0]) => {
+      let n = 0;
+      for (let i = 0; i < xs.length; i++) {
+        const [x, y] = [this.cx(xs[i]), this.cy(ys[i])];
+        if (x >= x0 && x <= x0 + w && y >= y0 && y <= y0 + h) n++;
+      }
+      return n;
+    };
+    const corners = [[left, top], [right, top], [left, bottom], [right, bottom]];
+    const [x, y] = corners.reduce((best, k) => (covered(k) < covered(best) ? k : best));
     c.fillStyle = 'rgba(255,255,255,0.88)';
     c.fillRect(x, y, w, h);
     c.strokeStyle = '#ccc';

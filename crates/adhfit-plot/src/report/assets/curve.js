@@ -123,7 +123,9 @@ class CurvePanel {
       z.cross(s.x[s.pullOff.at], s.model[s.pullOff.at], 5, '#000');
       legend.push({ label: `model pull-off F_A = ${formatQuantity(s.pullOff.force, 'N', 3)}`, colour: '#000', kind: 'cross' });
     }
-    z.legend(legend, 'left');
+    const shownX = [...zoomed, ...zoomed].map((k) => s.x[k]);
+    const shownY = [...zoomed.map((k) => s.data[k]), ...zoomed.map((k) => s.model[k])];
+    z.legend(legend, shownX, shownY);
     // Residuals over the zoom (the axis spans the fitted points' residuals).
     const r = new Chart(canvases[1], width, 150, { t: 12 });
     const fitRes = zoomed.filter((k) => s.inFit[k]).map((k) => residual[k]);
