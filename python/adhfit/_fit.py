@@ -81,6 +81,7 @@ def _settings(
     strict: bool,
     depth_profile: Optional[int] = None,
     baseline: Optional[str] = None,
+    weight_cp: Optional[float] = None,
 ) -> Dict[str, Any]:
     """The settings dict the extension parses into the library's fit plan (the command
     line's flags, ``_`` for ``-``)."""
@@ -124,6 +125,7 @@ def _settings(
         noise=noise,
         baseline_slope=bool(baseline_slope),
         baseline=baseline,
+        weight_cp=None if weight_cp is None else float(weight_cp),
         retract_offset=bool(retract_offset),
         max_indentation=max_indentation,
         force_window=window,
@@ -343,6 +345,7 @@ def fit(
     noise: Optional[float] = None,
     baseline_slope: bool = False,
     baseline: Optional[str] = None,
+    weight_cp: Optional[float] = None,
     retract_offset: bool = False,
     max_indentation: Optional[float] = None,
     force_window: Optional[Tuple[float, float]] = None,
@@ -398,6 +401,10 @@ def fit(
     baseline : str, optional
         ``"fit"`` (default: the force offset a free nuisance) or ``"fixed"`` (held at the mean
         force of the approach before the estimated contact point), ``--baseline``.
+    weight_cp : float, optional
+        Contact-point weighting distance d [m] (``--weight-cp``): each residual times
+        min(|x − c|/d, 1) around the fitted contact point c, as nanite's ``weight_cp``.
+        None (default): uniform weights.
     max_indentation : float, optional
         Fit only points up to this indentation [m] past the estimated contact point.
     force_window : (float, float), optional
@@ -464,6 +471,7 @@ def fit(
         noise=noise,
         baseline_slope=baseline_slope,
         baseline=baseline,
+        weight_cp=weight_cp,
         retract_offset=retract_offset,
         max_indentation=max_indentation,
         force_window=force_window,

@@ -40,6 +40,9 @@ pub struct Settings {
     /// `--baseline fit|fixed` (`baseline=`).
     #[pyo3(default)]
     baseline: Option<String>,
+    /// `--weight-cp DIST_M` (`weight_cp=`).
+    #[pyo3(default)]
+    weight_cp: Option<f64>,
     retract_offset: bool,
     max_indentation: Option<f64>,
     force_window: Option<(f64, f64)>,
@@ -129,6 +132,7 @@ impl Settings {
                 noise: self.noise,
                 baseline_slope: self.baseline_slope,
                 baseline,
+                weight_cp: self.weight_cp,
                 retract_offset: self.retract_offset,
                 max_indentation: self.max_indentation,
                 force_window: self.force_window,

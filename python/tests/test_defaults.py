@@ -49,6 +49,7 @@ FIT = {
     "strict": "--strict",
     "depth_profile": "--depth-profile",
     "baseline": "--baseline",
+    "weight_cp": "--weight-cp",
 }
 #: adhfit.fit_map's own keywords (the others are adhfit.fit's).
 FIT_MAP = {"jobs": "--jobs", "shard": "--shard"}

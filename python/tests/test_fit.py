@@ -135,6 +135,17 @@ def test_a_fixed_baseline_equals_the_cli(adhfit_bin):
         adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], baseline="held")
 
 
+def test_contact_point_weights_equal_the_cli(adhfit_bin):
+    # weight_cp= is --weight-cp DIST_M: the distance named in the nuisance entry.
+    cli = run_cli(adhfit_bin, "fit", SPOT3, "--radius", "10e-6", "--weight-cp", "1e-6",
+                  "--free", "E", "--json")
+    r = adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], weight_cp=1e-6)
+    assert without_wall_times(r.to_dict()) == without_wall_times(json.loads(cli.stdout))
+    assert r.to_dict()["nuisance"][SPOT3]["weight_cp_m"] == 1e-6
+    with pytest.raises(adhfit.SettingError, match="^weight_cp: "):
+        adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], weight_cp=-1e-6)
+
+
 def test_strict_reads_a_misfit_as_poor_as_the_cli_does(adhfit_bin):
     # Hertz leaves a misfit of 3.1x the noise on the shipped cell curve: a warning by default,
     # a reason with strict=True (--strict), the same report as the command line's either way.

@@ -101,6 +101,11 @@ pub(crate) struct FitArgs {
     /// point, as nanite's correct_force_offset).
     #[arg(long, value_name = "MODE", value_parser = ["fit", "fixed"])]
     pub baseline: Option<String>,
+    /// Weigh each residual by min(|x − c|/DIST_M, 1) around the fitted contact point c (x the
+    /// tip position), as nanite's weight_cp (e.g. 5e-7; its fits default to 1e-6): the points
+    /// near the contact point, which Hertz models worst, count less. Default: none.
+    #[arg(long, value_name = "DIST_M", allow_hyphen_values = true, value_parser = metres)]
+    pub weight_cp: Option<f64>,
     /// Also fit a separate baseline offset of the retract segments (cantilever drag).
     #[arg(long)]
     pub retract_offset: bool,

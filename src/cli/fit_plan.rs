@@ -203,6 +203,7 @@ fn curve_options(
             Some("fixed") => Baseline::Fixed,
             _ => Baseline::Fit,
         },
+        weight_cp: a.weight_cp,
         retract_offset: a.retract_offset,
         max_indentation: a.max_indentation,
         force_window,

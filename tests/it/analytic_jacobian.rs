@@ -66,6 +66,7 @@ fn experiment(
             contact: Default::default(),
             tip: None,
             baseline: Default::default(),
+            weight_cp: None,
         }),
     }
 }

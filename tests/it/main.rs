@@ -58,3 +58,4 @@ mod strength;
 mod synth_lateral;
 mod tips;
 mod verdict;
+mod weight_cp;

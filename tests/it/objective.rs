@@ -52,6 +52,7 @@ pub(crate) fn curve(
             contact: Default::default(),
             tip: None,
             baseline: Default::default(),
+            weight_cp: None,
         }),
     }
 }

@@ -170,6 +170,7 @@ pub(super) fn experiment(c: ForceCurve, sigma: Option<f64>, slope: bool) -> Expe
             contact: Default::default(),
             tip: None,
             baseline: Default::default(),
+            weight_cp: None,
         }),
     }
 }

@@ -86,6 +86,7 @@ impl Experiment {
                 contact: Default::default(),
                 tip: None,
                 baseline: Default::default(),
+                weight_cp: None,
             }),
         }
     }

@@ -49,6 +49,10 @@ pub struct CurveTarget {
     /// Whether the force offset f₀ is fitted or held at the baseline region's mean
     /// (`--baseline`, [`Baseline`]).
     pub baseline: Baseline,
+    /// The contact-point weighting distance d [m] (`--weight-cp`): each residual times
+    /// min(|h − c|/d, 1) around the fitted contact point c, as nanite weighs it
+    /// (`experiment::cp_weight`); `None`: every point weighs alike.
+    pub weight_cp: Option<f64>,
 }
 
 /// A nuisance parameter of a force curve.
@@ -539,6 +543,7 @@ impl Measurement for CurveTarget {
             contact_offset: values[0],
             force_offset,
             baseline: (!self.baseline.is_fitted()).then_some("fixed"),
+            weight_cp_m: self.weight_cp,
             baseline_slope: value(NuisanceKind::BaselineSlope).or(self.held_slope()),
             retract_offset: value(NuisanceKind::RetractOffset),
             std_errors: kinds

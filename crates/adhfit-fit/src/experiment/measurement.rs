@@ -267,6 +267,10 @@ pub struct Nuisance {
     /// mean or line (`--baseline fixed`); absent where it was fitted.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub baseline: Option<&'static str>,
+    /// The contact-point weighting distance d [m] the residuals were weighed with
+    /// (`--weight-cp`: min(|h − c|/d, 1) around the fitted contact point); absent without.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub weight_cp_m: Option<f64>,
     /// Baseline slope [N/m] (model force + slope · h_data), where fitted.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub baseline_slope: Option<f64>,

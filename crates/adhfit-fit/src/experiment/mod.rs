@@ -11,6 +11,7 @@
 pub(crate) mod baseline;
 pub(crate) mod baseline_of;
 pub(crate) mod contact;
+pub(crate) mod cp_weight;
 pub(crate) mod critical;
 pub(crate) mod curve_rows;
 pub(crate) mod dispatch;

@@ -53,19 +53,19 @@ impl Objective {
                 && BUFFERS.with_borrow_mut(|(g, slopes)| {
                     self.curve_block(k, u, g, slopes, &mut r, &mut jac)
                 });
-            if done {
-                continue;
+            if !done {
+                let n = self.set.len() + self.dual_nuisance(k);
+                macro_rules! go {
+                    ($($n:literal)*) => {
+                        match n {
+                            $($n => self.block::<$n>(k, u, &mut r, &mut jac),)*
+                            _ => Err(Error::setting("", format!("{n} derivative directions: at most 12"))),
+                        }
+                    };
+                }
+                go!(1 2 3 4 5 6 7 8 9 10 11 12)?;
             }
-            let n = self.set.len() + self.dual_nuisance(k);
-            macro_rules! go {
-                ($($n:literal)*) => {
-                    match n {
-                        $($n => self.block::<$n>(k, u, &mut r, &mut jac),)*
-                        _ => Err(Error::setting("", format!("{n} derivative directions: at most 12"))),
-                    }
-                };
-            }
-            go!(1 2 3 4 5 6 7 8 9 10 11 12)?;
+            self.weigh_rows(k, u, &mut r, &mut jac);
         }
         Ok((r, jac))
     }

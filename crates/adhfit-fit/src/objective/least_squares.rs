@@ -11,7 +11,8 @@
 //! h = −a_F0 pins it between two data points (moving it past one costs that point dozens of
 //! σ): with c as the coordinate, a step along a smooth valley that also changes a_F0 moves the
 //! edge, hits that wall and is rejected, and the optimiser stalls short of the minimum.
-//! Residual i of an experiment of weight w: `sqrt(w) (model_i − data_i) / σ_i`.
+//! Residual i of an experiment of weight w: `sqrt(w) (model_i − data_i) / σ_i`, times a force
+//! curve's contact-point weight where it has one (`objective::cp_weights`).
 
 use crate::experiment::{dispatch, Context, Experiment, Kind, Values};
 use crate::model::FitModel;
@@ -411,12 +412,14 @@ impl Objective {
         let nuis = self.scaled_nuisance(k, u);
         v.clear();
         self.predict_first(k, p, &nuis, b.needed, v)?;
+        let start = r.len();
         r.extend(
             (b.index.iter().map(|&i| v[i]))
                 .zip(&b.data)
                 .zip(&b.scale)
                 .map(|((m, d), s)| (m - d) * s),
         );
+        self.weigh_residuals(k, u, &mut r[start..]);
         Ok(())
     }
 

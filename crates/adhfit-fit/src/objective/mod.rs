@@ -4,6 +4,7 @@
 //! probe and sample).
 
 mod analytic;
+mod cp_weights;
 mod gram;
 mod jacobian;
 mod least_squares;

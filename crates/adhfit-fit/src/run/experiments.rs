@@ -159,6 +159,7 @@ fn curve_experiment(
             contact: entry_contact(c),
             tip: None,
             baseline: Default::default(),
+            weight_cp: None,
         }),
     })
 }

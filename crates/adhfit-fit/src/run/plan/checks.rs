@@ -129,6 +129,20 @@ pub(super) fn check_curve(
     Ok(())
 }
 
+/// Checks the contact-point weighting distance (`--weight-cp`): a finite length > 0 [m].
+pub(super) fn check_weight_cp(d: Option<f64>) -> Result<()> {
+    match d {
+        Some(d) if !(d.is_finite() && d > 0.0) => Err(Error::setting(
+            "--weight-cp",
+            format!(
+                "the contact-point weighting distance must be a finite length > 0 m (got \
+                 {d:e}); leave it out for uniform weights"
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Checks the starting values and bounds against the free quantities: every one named must
 /// be free, a start must be finite and > 0 (the fit works in its logarithm) and inside the
 /// quantity's bounds. `bounds_from` says where each bound was given (flag or file).

@@ -24,6 +24,10 @@ pub struct CurveOptions {
     /// Whether the force offset is fitted or held at the baseline region's mean
     /// (`--baseline fit|fixed`).
     pub baseline: Baseline,
+    /// Contact-point weighting distance d [m] (`--weight-cp`): residuals times
+    /// min(|h − c|/d, 1) around the fitted contact point, as nanite's `weight_cp`; `None`:
+    /// none.
+    pub weight_cp: Option<f64>,
     /// Also fit a separate baseline offset [N] of the retract segment (cantilever drag).
     pub retract_offset: bool,
     /// Keep points with indentation h_data − c₀ ≤ this [m] (c₀ the estimated contact point).
@@ -82,6 +86,7 @@ impl Default for CurveOptions {
             noise: None,
             baseline_slope: false,
             baseline: Baseline::Fit,
+            weight_cp: None,
             retract_offset: false,
             max_indentation: None,
             force_window: None,

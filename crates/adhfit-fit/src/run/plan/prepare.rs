@@ -16,7 +16,9 @@ use crate::model::FitModel;
 use crate::objective::Setup;
 use crate::quantity::{Bounds, Free, Quantity};
 use crate::run::experiments::{lateral_experiments, FileExperiments};
-use crate::run::plan::checks::{check_curve, check_file, check_starts_and_bounds, FLAGS};
+use crate::run::plan::checks::{
+    check_curve, check_file, check_starts_and_bounds, check_weight_cp, FLAGS,
+};
 use crate::run::plan::options::FitPlan;
 use crate::run::plan::prepared::{auto_candidates, Prepared};
 use adhfit_afm::afm::Segments;
@@ -52,6 +54,7 @@ impl FitPlan {
                 "the number of depth windows must be ≥ 1",
             ));
         }
+        check_weight_cp(self.curve.weight_cp)?;
         let file = match &self.experiment {
             Some(p) => Some((ExperimentFile::load(p)?, p.clone())),
             None => None,

@@ -127,6 +127,7 @@ impl Prepared<'_> {
                     contact: o.contact(),
                     tip: None,
                     baseline: o.baseline,
+                    weight_cp: o.weight_cp,
                 }),
             });
         }

@@ -115,6 +115,7 @@ mod tests {
                 contact: Default::default(),
                 tip: None,
                 baseline: Default::default(),
+                weight_cp: None,
             }),
         };
         Objective::new(parts.set, parts.scene, parts.options, vec![e]).unwrap()

@@ -124,7 +124,8 @@ fn applicable<'a>(obj: &'a Objective, opts: &FitOptions, u0: &[f64]) -> Option<&
     }
     let t = obj.experiments[0].curve()?;
     let p = obj.params(u0);
-    let fitted_baseline = t.baseline.is_fitted();
+    // The profile's sums weigh every point alike: contact-point weights take the search.
+    let fitted_baseline = t.baseline.is_fitted() && t.weight_cp.is_none();
     (fitted_baseline && !t.retract_offset && p.f_l == 0.0 && p.w == 0.0 && p.r_eff > 0.0)
         .then_some(t)
 }
