@@ -82,6 +82,7 @@ def _settings(
     depth_profile: Optional[int] = None,
     baseline: Optional[str] = None,
     weight_cp: Optional[float] = None,
+    smooth_height: bool = False,
 ) -> Dict[str, Any]:
     """The settings dict the extension parses into the library's fit plan (the command
     line's flags, ``_`` for ``-``)."""
@@ -126,6 +127,7 @@ def _settings(
         baseline_slope=bool(baseline_slope),
         baseline=baseline,
         weight_cp=None if weight_cp is None else float(weight_cp),
+        smooth_height=bool(smooth_height),
         retract_offset=bool(retract_offset),
         max_indentation=max_indentation,
         force_window=window,
@@ -346,6 +348,7 @@ def fit(
     baseline_slope: bool = False,
     baseline: Optional[str] = None,
     weight_cp: Optional[float] = None,
+    smooth_height: bool = False,
     retract_offset: bool = False,
     max_indentation: Optional[float] = None,
     force_window: Optional[Tuple[float, float]] = None,
@@ -405,6 +408,9 @@ def fit(
         Contact-point weighting distance d [m] (``--weight-cp``): each residual times
         min(|x − c|/d, 1) around the fitted contact point c, as nanite's ``weight_cp``.
         None (default): uniform weights.
+    smooth_height : bool
+        Smooth each curve's height before the fit as nanite's ``smooth_height`` does
+        (``--smooth-height``): a median of 15 points per segment, widened until monotonic.
     max_indentation : float, optional
         Fit only points up to this indentation [m] past the estimated contact point.
     force_window : (float, float), optional
@@ -472,6 +478,7 @@ def fit(
         baseline_slope=baseline_slope,
         baseline=baseline,
         weight_cp=weight_cp,
+        smooth_height=smooth_height,
         retract_offset=retract_offset,
         max_indentation=max_indentation,
         force_window=force_window,

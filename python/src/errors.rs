@@ -39,7 +39,7 @@ create_exception!(
 /// The command line's flags and the Python arguments that give them: `(flag, argument)`. An
 /// argument ending in `=` is a keyword (a placeholder after the flag joins it: `--radius R`
 /// is `radius=R`); a flag not listed is left as it is.
-pub const ARGUMENTS: [(&str, &str); 38] = [
+pub const ARGUMENTS: [(&str, &str); 39] = [
     ("--scenario", "scenario="),
     ("--probe", "probe="),
     ("--tip", "tip="),
@@ -59,6 +59,7 @@ pub const ARGUMENTS: [(&str, &str); 38] = [
     ("--baseline-slope", "baseline_slope="),
     ("--baseline", "baseline="),
     ("--weight-cp", "weight_cp="),
+    ("--smooth-height", "smooth_height="),
     ("--retract-offset", "retract_offset="),
     ("--max-indentation", "max_indentation="),
     ("--force-window", "force_window="),

@@ -43,6 +43,9 @@ pub struct Settings {
     /// `--weight-cp DIST_M` (`weight_cp=`).
     #[pyo3(default)]
     weight_cp: Option<f64>,
+    /// `--smooth-height` (`smooth_height=`).
+    #[pyo3(default)]
+    smooth_height: bool,
     retract_offset: bool,
     max_indentation: Option<f64>,
     force_window: Option<(f64, f64)>,
@@ -133,6 +136,7 @@ impl Settings {
                 baseline_slope: self.baseline_slope,
                 baseline,
                 weight_cp: self.weight_cp,
+                smooth_height: self.smooth_height,
                 retract_offset: self.retract_offset,
                 max_indentation: self.max_indentation,
                 force_window: self.force_window,

@@ -50,6 +50,7 @@ FIT = {
     "depth_profile": "--depth-profile",
     "baseline": "--baseline",
     "weight_cp": "--weight-cp",
+    "smooth_height": "--smooth-height",
 }
 #: adhfit.fit_map's own keywords (the others are adhfit.fit's).
 FIT_MAP = {"jobs": "--jobs", "shard": "--shard"}

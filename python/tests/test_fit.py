@@ -146,6 +146,16 @@ def test_contact_point_weights_equal_the_cli(adhfit_bin):
         adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], weight_cp=-1e-6)
 
 
+def test_a_smoothed_height_equals_the_cli(adhfit_bin):
+    # smooth_height=True is --smooth-height: the windows named in the nuisance entry.
+    cli = run_cli(adhfit_bin, "fit", SPOT3, "--radius", "10e-6", "--smooth-height",
+                  "--free", "E", "--json")
+    r = adhfit.fit(SPOT3, probe=adhfit.Probe(radius=10e-6), free=["E"], smooth_height=True)
+    assert without_wall_times(r.to_dict()) == without_wall_times(json.loads(cli.stdout))
+    windows = r.to_dict()["nuisance"][SPOT3]["smooth_height"]
+    assert windows == {"approach_window": 15, "retract_window": 31}
+
+
 def test_strict_reads_a_misfit_as_poor_as_the_cli_does(adhfit_bin):
     # Hertz leaves a misfit of 3.1x the noise on the shipped cell curve: a warning by default,
     # a reason with strict=True (--strict), the same report as the command line's either way.

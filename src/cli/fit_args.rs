@@ -106,6 +106,11 @@ pub(crate) struct FitArgs {
     /// near the contact point, which Hertz models worst, count less. Default: none.
     #[arg(long, value_name = "DIST_M", allow_hyphen_values = true, value_parser = metres)]
     pub weight_cp: Option<f64>,
+    /// Smooth the height of each curve before the fit, as nanite's smooth_height: a median
+    /// of 15 points in each segment, the window doubled (31, 63, ...) until the height is
+    /// monotonic, equal neighbours then spread apart.
+    #[arg(long)]
+    pub smooth_height: bool,
     /// Also fit a separate baseline offset of the retract segments (cantilever drag).
     #[arg(long)]
     pub retract_offset: bool,

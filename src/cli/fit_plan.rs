@@ -204,6 +204,7 @@ fn curve_options(
             _ => Baseline::Fit,
         },
         weight_cp: a.weight_cp,
+        smooth_height: a.smooth_height,
         retract_offset: a.retract_offset,
         max_indentation: a.max_indentation,
         force_window,

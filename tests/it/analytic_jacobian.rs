@@ -67,6 +67,7 @@ fn experiment(
             tip: None,
             baseline: Default::default(),
             weight_cp: None,
+            smoothing: None,
         }),
     }
 }

@@ -54,6 +54,7 @@ mod reference;
 mod scenes;
 mod sequence;
 mod shard;
+mod smooth_height;
 mod strength;
 mod synth_lateral;
 mod tips;

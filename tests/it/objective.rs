@@ -53,6 +53,7 @@ pub(crate) fn curve(
             tip: None,
             baseline: Default::default(),
             weight_cp: None,
+            smoothing: None,
         }),
     }
 }

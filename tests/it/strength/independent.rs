@@ -171,6 +171,7 @@ pub(super) fn experiment(c: ForceCurve, sigma: Option<f64>, slope: bool) -> Expe
             tip: None,
             baseline: Default::default(),
             weight_cp: None,
+            smoothing: None,
         }),
     }
 }

@@ -16,6 +16,7 @@ mod features;
 mod friction_loop;
 mod noise;
 mod robust;
+mod smooth;
 mod synth;
 mod synth_lateral;
 mod synth_map;
@@ -34,6 +35,7 @@ pub use features::{
 pub use friction_loop::{loop_height, stick_slope};
 pub use noise::{autocorrelation, baseline_noise, NoiseEstimate, NoiseMethod};
 pub use robust::median;
+pub use smooth::{smooth_height, HeightSmoothing};
 pub use synth::{overlap_at_load, synthesize, SynthOptions};
 pub use synth_lateral::{synthesize_lateral, triangle, write_lateral_csv, LateralSynthOptions};
 pub use synth_map::{Pattern, SynthMap, Variation};

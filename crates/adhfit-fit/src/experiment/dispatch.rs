@@ -87,6 +87,7 @@ impl Experiment {
                 tip: None,
                 baseline: Default::default(),
                 weight_cp: None,
+                smoothing: None,
             }),
         }
     }

@@ -16,7 +16,7 @@ use crate::experiment::range::{FitRange, Segments};
 use crate::experiment::Nuisance;
 use adhfit_afm::afm::{
     baseline_noise, check_indentation, check_scales, check_unit_slip, features, min_max,
-    ForceCurve, NoiseEstimate, NoiseMethod,
+    ForceCurve, HeightSmoothing, NoiseEstimate, NoiseMethod,
 };
 use adhfit_core::contact::{path_force_into, Params, Tip};
 use adhfit_core::error::Result;
@@ -53,6 +53,10 @@ pub struct CurveTarget {
     /// min(|h − c|/d, 1) around the fitted contact point c, as nanite weighs it
     /// (`experiment::cp_weight`); `None`: every point weighs alike.
     pub weight_cp: Option<f64>,
+    /// The smoothing the curve's height was given before the fit (`--smooth-height`,
+    /// nanite's `smooth_height`: [`smooth_height`](adhfit_afm::afm::smooth_height)), with its
+    /// windows; `None`: the data as read.
+    pub smoothing: Option<HeightSmoothing>,
 }
 
 /// A nuisance parameter of a force curve.
@@ -544,6 +548,7 @@ impl Measurement for CurveTarget {
             force_offset,
             baseline: (!self.baseline.is_fitted()).then_some("fixed"),
             weight_cp_m: self.weight_cp,
+            smooth_height: self.smoothing,
             baseline_slope: value(NuisanceKind::BaselineSlope).or(self.held_slope()),
             retract_offset: value(NuisanceKind::RetractOffset),
             std_errors: kinds

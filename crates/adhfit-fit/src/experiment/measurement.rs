@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use crate::experiment::ContactPoint;
 use crate::ordered::ordered;
-use adhfit_afm::afm::NoiseEstimate;
 use adhfit_afm::afm::NoiseMethod;
+use adhfit_afm::afm::{HeightSmoothing, NoiseEstimate};
 use adhfit_core::contact::Params;
 use adhfit_core::error::Result;
 use adhfit_core::impact::{lift_start_at_edge, Options, Scene, Start};
@@ -271,6 +271,10 @@ pub struct Nuisance {
     /// (`--weight-cp`: min(|h − c|/d, 1) around the fitted contact point); absent without.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub weight_cp_m: Option<f64>,
+    /// The median windows [points] the height of the approach and the retract was smoothed
+    /// with before the fit (`--smooth-height`, nanite's `smooth_height`); absent without.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smooth_height: Option<HeightSmoothing>,
     /// Baseline slope [N/m] (model force + slope · h_data), where fitted.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub baseline_slope: Option<f64>,

@@ -160,6 +160,7 @@ fn curve_experiment(
             tip: None,
             baseline: Default::default(),
             weight_cp: None,
+            smoothing: None,
         }),
     })
 }

@@ -28,6 +28,9 @@ pub struct CurveOptions {
     /// min(|h − c|/d, 1) around the fitted contact point, as nanite's `weight_cp`; `None`:
     /// none.
     pub weight_cp: Option<f64>,
+    /// Smooth each curve's height before the fit as nanite's `smooth_height` does
+    /// (`--smooth-height`: a median of 15 points per segment, widened until monotonic).
+    pub smooth_height: bool,
     /// Also fit a separate baseline offset [N] of the retract segment (cantilever drag).
     pub retract_offset: bool,
     /// Keep points with indentation h_data − c₀ ≤ this [m] (c₀ the estimated contact point).
@@ -87,6 +90,7 @@ impl Default for CurveOptions {
             baseline_slope: false,
             baseline: Baseline::Fit,
             weight_cp: None,
+            smooth_height: false,
             retract_offset: false,
             max_indentation: None,
             force_window: None,

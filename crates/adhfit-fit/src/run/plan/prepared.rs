@@ -11,9 +11,9 @@ use crate::options::FitOptions;
 use crate::quantity::{Free, Quantity};
 use crate::run::experiments::FileExperiments;
 use crate::run::plan::options::FitPlan;
-use adhfit_afm::afm::{ForceCurve, Segments};
+use adhfit_afm::afm::{smooth_height, ForceCurve, Segments};
 use adhfit_afm::io::{read_curve_with, ExperimentFile};
-use adhfit_core::error::Result;
+use adhfit_core::error::{Error, Result};
 
 /// A plan whose settings have been read and checked: everything but the curves.
 #[derive(Clone, Debug)]
@@ -114,7 +114,13 @@ impl Prepared<'_> {
         let plan = self.plan;
         let o = &plan.curve;
         let mut experiments = Vec::new();
-        for curve in curves {
+        for mut curve in curves {
+            let smoothing = match o.smooth_height {
+                true => Some(smooth_height(&mut curve).map_err(|e| {
+                    Error::experiment(&curve.name, format!("--smooth-height: {e}"))
+                })?),
+                false => None,
+            };
             experiments.push(Experiment {
                 name: curve.name.clone(),
                 weight: 1.0,
@@ -128,6 +134,7 @@ impl Prepared<'_> {
                     tip: None,
                     baseline: o.baseline,
                     weight_cp: o.weight_cp,
+                    smoothing,
                 }),
             });
         }

@@ -116,6 +116,7 @@ mod tests {
                 tip: None,
                 baseline: Default::default(),
                 weight_cp: None,
+                smoothing: None,
             }),
         };
         Objective::new(parts.set, parts.scene, parts.options, vec![e]).unwrap()
