@@ -64,6 +64,7 @@ const ORDERS: &[Order] = &[
                 "friction_loop.rs",
                 "noise.rs",
                 "robust.rs",
+                "smooth.rs",
                 "synth.rs",
                 "synth_lateral.rs",
                 "synth_map.rs",
