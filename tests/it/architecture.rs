@@ -68,6 +68,7 @@ const ORDERS: &[Order] = &[
                 "synth.rs",
                 "synth_lateral.rs",
                 "synth_map.rs",
+                "turning.rs",
             ],
             &["contact_point"],
         ],

@@ -55,6 +55,7 @@ mod scenes;
 mod sequence;
 mod shard;
 mod smooth_height;
+mod split;
 mod strength;
 mod synth_lateral;
 mod tips;

@@ -20,6 +20,7 @@ mod smooth;
 mod synth;
 mod synth_lateral;
 mod synth_map;
+mod turning;
 
 pub use contact_point::{ContactEstimate, ContactPointMethod, RangeFrom};
 pub use curve::{ForceCurve, Segments};
@@ -39,6 +40,7 @@ pub use smooth::{smooth_height, HeightSmoothing};
 pub use synth::{overlap_at_load, synthesize, SynthOptions};
 pub use synth_lateral::{synthesize_lateral, triangle, write_lateral_csv, LateralSynthOptions};
 pub use synth_map::{Pattern, SynthMap, Variation};
+pub use turning::{into_sample, turning_point, turns_back};
 
 // Types that appear in the face (fields, arguments, results), so users can name them.
 pub use features::CurveFeatures;

@@ -145,5 +145,7 @@ pub(crate) fn read_instrument(
             Instrument::AfmformatsHdf5 => ("afmformats-hdf5", afmformats_h5::read(path, opts)?),
         })
     };
-    read().map(Some).map_err(|e| e.at(path))
+    let mut found = read().map_err(|e| e.at(path))?;
+    found.1.iter_mut().for_each(InstrumentCurve::split_at_turn);
+    Ok(Some(found))
 }

@@ -4,7 +4,7 @@
 //! retract, as the file splits them), and the metadata the file holds; and the fit curve it
 //! makes ([`InstrumentCurve::force_curve`]).
 
-use crate::afm::ForceCurve;
+use crate::afm::{into_sample, turns_back, ForceCurve};
 use crate::io::base::meta::ImagingMode;
 use crate::io::text::columns::{height_curve, tip_position};
 use crate::io::text::lines::Failure;
@@ -137,6 +137,38 @@ impl InstrumentCurve {
                 })
             })
             .collect()
+    }
+
+    /// Splits a record the file gives no segments for (one approach of every point, as
+    /// afmformats reads an Asylum wave without `Indexes`) at the turning point of its height
+    /// (piezo, else measured): the approach up to it, the retract from it, as the instrument's
+    /// own segments split such a curve, where the height comes back ([`turns_back`]); the
+    /// durations shared by the points. A record that only approaches is left as it is.
+    pub(crate) fn split_at_turn(&mut self) {
+        let [only] = self.segments[..] else {
+            return;
+        };
+        let height = self.height_piezo.as_ref().unwrap_or(&self.height_measured);
+        if only.kind != SegmentKind::Approach || height.len() != only.points {
+            return;
+        }
+        let Some(turn) = turns_back(&into_sample(height)) else {
+            return;
+        };
+        let share = |points: usize| Segment {
+            points,
+            duration_s: only
+                .duration_s
+                .map(|d| d * points as f64 / only.points as f64),
+            ..only
+        };
+        self.segments = vec![
+            share(turn),
+            Segment {
+                kind: SegmentKind::Retract,
+                ..share(only.points - turn)
+            },
+        ];
     }
 
     /// The fit curve: the approach then the retract points (pauses skipped), h = −tip position

@@ -4,7 +4,7 @@
 //! units), and [`read_rows`] reads the rows into checked [`ForceCurve`]s (one per value of the
 //! curve column, else one), streaming, with the stride.
 
-use crate::afm::{check, min_max, Columns, ForceCurve, Naming};
+use crate::afm::{check, min_max, turning_point, turns_back, Columns, ForceCurve, Naming};
 use crate::io::base::options::ReadOptions;
 use crate::io::text::lines::{fields, Failure, Line, Lines};
 use crate::io::text::units::Dimension;
@@ -108,7 +108,8 @@ pub(crate) struct Rows {
 /// With a curve column ([`Layout::curve`]) a change of its value starts the next curve, and
 /// a value met again after another curve is refused (each curve's rows are contiguous).
 /// Tip positions are oriented so that the approach moves into the sample; without a segment
-/// column the retract starts after the maximum overlap. The curves have no name yet.
+/// column the retract starts at a raw height's turning point, else after the maximum overlap
+/// ([`unsegmented_split`]). The curves have no name yet.
 pub(crate) fn read_rows(
     lay: &Layout,
     pending: Option<Line>,
@@ -162,6 +163,10 @@ pub(crate) fn read_rows(
 struct Gathered {
     /// Overlaps h [m] (tip positions not yet oriented).
     h: Vec<f64>,
+    /// The raw heights, signed as `h`, where the split needs them: a raw height column
+    /// (deflection-corrected into `h`) without a segment column, whose turning point splits
+    /// the curve; empty otherwise.
+    heights: Vec<f64>,
     /// Forces [N].
     force: Vec<f64>,
     /// Each point's 1-based line.
@@ -187,6 +192,8 @@ fn gather(
         -1.0
     };
     let (mut h, mut force, mut at, mut retract_from) = (vec![], vec![], vec![], None);
+    let keep_heights = lay.segment.is_none() && lay.deflection_k.is_some();
+    let mut heights = Vec::new();
     let stride = opts.stride.max(1);
     let (mut row, mut pending, mut after) = (0usize, Some(first), None);
     let mut span = (usize::MAX, 0usize);
@@ -232,11 +239,15 @@ fn gather(
             continue;
         }
         h.push(sign * tip_position(d, f, lay.deflection_k));
+        if keep_heights {
+            heights.push(sign * d);
+        }
         force.push(f);
         at.push(ln);
     }
     let rows = Gathered {
         h,
+        heights,
         force,
         at,
         retract_from,
@@ -250,6 +261,7 @@ fn gather(
 fn finish(lay: &Layout, rows: Gathered, opts: &ReadOptions) -> Result<ForceCurve, Failure> {
     let Gathered {
         mut h,
+        mut heights,
         force,
         at,
         retract_from,
@@ -268,23 +280,20 @@ fn finish(lay: &Layout, rows: Gathered, opts: &ReadOptions) -> Result<ForceCurve
         Distance::Overlap => None,
         Distance::Separation => Some(-1.0),
         Distance::Tip => Some(if orient_tip(&mut h, seg_rs) {
+            heights.iter_mut().for_each(|x| *x = -*x);
             1.0
         } else {
             -1.0
         }),
     };
-    let max = h.iter().enumerate().rev().max_by(|a, b| a.1.total_cmp(b.1));
-    let imax = max.map_or(0, |m| m.0);
-    let rs = seg_rs.unwrap_or(imax + 1);
-    let dist = &lay.dist.name;
-    let few = match &lay.segment {
-        Some(c) => format!(" (split by column \"{}\")", c.name),
-        None => format!(
-            " (no segment column: the retract starts after the maximum overlap, column \
-             \"{dist}\" on line {})",
-            at.get(imax).unwrap_or(&0)
+    let (rs, few) = match &lay.segment {
+        Some(c) => (
+            seg_rs.unwrap_or(h.len()),
+            format!(" (split by column \"{}\")", c.name),
         ),
+        None => unsegmented_split(&h, &heights, &at, &lay.dist.name),
     };
+    let dist = &lay.dist.name;
     let constant = format!(" (column \"{dist}\")");
     let naming = Naming {
         lines: &at,
@@ -308,6 +317,37 @@ fn finish(lay: &Layout, rows: Gathered, opts: &ReadOptions) -> Result<ForceCurve
         tip_sign,
     };
     Ok(curve)
+}
+
+/// Where a curve without a segment column turns (overlaps `h`, oriented; `heights` the raw
+/// heights signed alike, or empty where the column is a tip position, separation or overlap;
+/// `at` the points' lines, `dist` the column): a raw height turns with the actuator, so its
+/// turning point starts the retract, as the instrument's own segments start it
+/// ([`turns_back`]); otherwise, and where the heights do not turn back so, the retract
+/// starts after the maximum overlap, the deepest point closing the approach (an approach
+/// alone where that is the last point). Returns the retract start and the words the
+/// segment-size messages end in.
+fn unsegmented_split(h: &[f64], heights: &[f64], at: &[usize], dist: &str) -> (usize, String) {
+    let line = |i: usize| at.get(i).copied().unwrap_or(0);
+    if let Some(turn) = turns_back(heights) {
+        return (
+            turn,
+            format!(
+                " (no segment column: the retract starts at the turning point of the \
+                 height, column \"{dist}\" on line {})",
+                line(turn)
+            ),
+        );
+    }
+    let imax = turning_point(h);
+    (
+        imax + 1,
+        format!(
+            " (no segment column: the retract starts after the maximum overlap, column \
+             \"{dist}\" on line {})",
+            line(imax)
+        ),
+    )
 }
 
 /// The tip position [m] from a measured height `height` [m] and the force `force` [N]: the

@@ -286,7 +286,9 @@ mod tests {
             ..ReadOptions::default()
         };
         let c = read_str(&text, &k4).unwrap();
-        assert_eq!(c.retract_start, 6);
+        // No segment column: the raw height's turning point (point 5, z = 0) starts the
+        // retract, as an instrument's own segments start it.
+        assert_eq!(c.retract_start, 5);
         for (i, &h) in c.h.iter().enumerate() {
             let i = i as i32;
             let (z, f) = if i < 6 {

@@ -37,8 +37,9 @@
 //! the index of each segment's last point after a first 0 (`0,1008,2015`: points 0–1008
 //! and 1009–2015), with `Direction`, per index `NaN` for the first, then 1 = approach,
 //! −1 = retract and 0 = a dwell or the move away, read as a pause (which the fit skips).
-//! Durations are points / `NumPtsPerSec`. Without `Indexes` the whole curve is one approach,
-//! as afmformats reads it (a fit then has no retract). Broken `Indexes`/`Direction`, or
+//! Durations are points / `NumPtsPerSec`. Without `Indexes` the reader gives one approach,
+//! as afmformats reads it, which the instrument dispatch then splits at the turning point of
+//! the piezo height where it comes back (`InstrumentCurve::split_at_turn`). Broken `Indexes`/`Direction`, or
 //! `SpringConstant`, `InvOLS` or `NumPtsPerSec` that are not positive numbers, are refused
 //! naming the key.
 
