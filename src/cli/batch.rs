@@ -15,8 +15,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::exit::verdict_exit;
 use crate::cli::map::{
-    baseline_cells, cell, map_outputs, place, quality_cells, values, write_map, BASELINE, PLACE,
-    QUALITY,
+    baseline_cells, cell, depth_cells, depth_header, map_outputs, place, quality_cells, values,
+    write_map, BASELINE, PLACE, QUALITY,
 };
 use crate::cli::output::{check_outputs, write_atomic};
 
@@ -54,8 +54,9 @@ impl Progress for Bar {
 /// survive), the error, the verdict (`good`, `poor`, `failed`) and its reasons (a JSON array
 /// of strings, as the warnings), with the quality rating 0–10 and the model before the
 /// warnings. `status` keeps what the optimiser did (`converged`,
-/// `not_converged`, `failed`).
-fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
+/// `not_converged`, `failed`). The columns of `windows` depth windows come last, as in
+/// `map.csv`.
+fn summary_csv(rows: &[BatchRow], free: &[String], windows: usize) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["file".to_string(), "status".into()];
     for f in free {
@@ -66,6 +67,7 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     header.extend(PLACE.iter().chain(&BASELINE).map(|s| s.to_string()));
     header.extend(QUALITY.map(String::from));
     header.extend(["warnings", "error", "verdict", "reasons"].map(String::from));
+    header.extend(depth_header(windows));
     w.write_record(&header)?;
     for r in rows {
         let mut rec = vec![r.file.clone(), r.status.name().to_string()];
@@ -85,6 +87,7 @@ fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
         rec.push(r.error.clone().unwrap_or_default());
         rec.push(r.verdict.name().to_string());
         rec.push(serde_json::to_string(&r.reasons())?);
+        rec.extend(depth_cells(r, windows));
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
@@ -131,7 +134,7 @@ pub(crate) fn run_batch(a: &Batch<'_>, plan: &Prepared<'_>, force: bool) -> Resu
         .collect();
     prepare_outputs(a, &files, &free, force)?;
     let rows = fit_all(a, plan, &files, &skipped)?;
-    write_outputs(a, &rows, &free)?;
+    write_outputs(a, &rows, &free, plan.plan.depth_profile.unwrap_or(0))?;
     for r in rows.iter().filter(|r| r.verdict != Verdict::Good) {
         eprintln!(
             "{}: {}: {}",
@@ -208,16 +211,17 @@ fn fit_all(
 }
 
 /// Writes the batch's outputs: the rows as JSON (`--output`), the summary CSV (`--summary`)
-/// and the map's files (`--map-plot`), with the cells of the quantities `free`.
-fn write_outputs(a: &Batch<'_>, rows: &[BatchRow], free: &[String]) -> Result<()> {
+/// and the map's files (`--map-plot`), with the cells of the quantities `free` and of
+/// `windows` depth windows.
+fn write_outputs(a: &Batch<'_>, rows: &[BatchRow], free: &[String], windows: usize) -> Result<()> {
     if let Some(p) = a.output {
         write_atomic(p, serde_json::to_string_pretty(rows)?.as_bytes())?;
     }
     if let Some(p) = a.summary {
-        write_atomic(p, &summary_csv(rows, free)?)?;
+        write_atomic(p, &summary_csv(rows, free, windows)?)?;
     }
     if let Some(dir) = a.map_plot {
-        write_map(dir, rows, free, a.map_scale)?;
+        write_map(dir, rows, free, windows, a.map_scale)?;
     }
     Ok(())
 }

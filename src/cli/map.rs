@@ -57,6 +57,39 @@ pub(crate) const BASELINE: [&str; 4] = [
     "baseline_n_std_error",
 ];
 
+/// The header of the depth-profile columns of `windows` windows (`--depth-profile N`), after
+/// every other column: per window k = 1…N, shallowest first, `depth_k_from_m` and
+/// `depth_k_to_m` (its indentation range past the fitted contact point), `depth_k_E` and
+/// `depth_k_E_std_error` (Young's modulus [Pa] of its points) and `depth_k_points`.
+pub(crate) fn depth_header(windows: usize) -> Vec<String> {
+    (1..=windows)
+        .flat_map(|k| {
+            ["from_m", "to_m", "E", "E_std_error", "points"].map(|c| format!("depth_{k}_{c}"))
+        })
+        .collect()
+}
+
+/// The depth-profile cells of a row for `windows` windows ([`depth_header`]): empty where the
+/// curve has no profile (a failed fit, or no modulus free) or a window no modulus.
+pub(crate) fn depth_cells(r: &BatchRow, windows: usize) -> Vec<String> {
+    let profile = (r.report.as_ref())
+        .and_then(|rep| rep.experiments.first())
+        .and_then(|e| e.depth_profile.as_deref())
+        .unwrap_or_default();
+    (0..windows)
+        .flat_map(|k| match profile.get(k) {
+            Some(w) => [
+                cell(Some(w.from_m)),
+                cell(Some(w.to_m)),
+                cell(w.e),
+                cell(w.e_std_error),
+                w.points.to_string(),
+            ],
+            None => Default::default(),
+        })
+        .collect()
+}
+
 /// The value and standard error of each of `free` in `report` (empty cells without one).
 pub(crate) fn values(report: Option<&FitReport>, free: &[String]) -> Vec<String> {
     let mut out = Vec::with_capacity(2 * free.len());
@@ -70,8 +103,9 @@ pub(crate) fn values(report: Option<&FitReport>, free: &[String]) -> Vec<String>
 
 /// `map.csv` of a map batch: a row per curve with its index, position, grid index and status,
 /// every free value and standard error, contact point, baseline (with standard errors), RMS,
-/// R², and the file.
-pub(crate) fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
+/// R², the file, quality, model and verdict, then the columns of `windows` depth windows
+/// ([`depth_header`]; none without `--depth-profile`).
+pub(crate) fn map_csv(rows: &[BatchRow], free: &[String], windows: usize) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = PLACE.iter().map(|s| s.to_string()).collect();
     header.push("status".into());
@@ -83,6 +117,7 @@ pub(crate) fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     header.extend(["rms_n", "r2", "file"].map(String::from));
     header.extend(QUALITY.map(String::from));
     header.push("verdict".into());
+    header.extend(depth_header(windows));
     w.write_record(&header)?;
     for r in rows {
         let mut rec: Vec<String> = place(r).to_vec();
@@ -96,6 +131,7 @@ pub(crate) fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
         rec.push(r.file.clone());
         rec.extend(quality_cells(r));
         rec.push(r.verdict.name().into());
+        rec.extend(depth_cells(r, windows));
         w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
@@ -188,7 +224,8 @@ fn map_quantities(free: &[String]) -> Vec<MapQuantity> {
     v
 }
 
-/// Writes `map.csv` and the heat maps of a map batch into `dir` (created before the fits): a
+/// Writes `map.csv` (with `windows` depth windows) and the heat maps of a map batch into
+/// `dir` (created before the fits): a
 /// heat map per quantity on the curves' positions in colours of `scale`, failed curves (and
 /// curves whose fit gave no value) grey and crossed, poor ones under a dot. Curves without a
 /// position are left out of the heat maps (`map.csv` keeps them); if none has one there is no
@@ -197,11 +234,12 @@ pub(crate) fn write_map(
     dir: &Path,
     rows: &[BatchRow],
     free: &[String],
+    windows: usize,
     scale: adhfit::plot::ColourScale,
 ) -> Result<()> {
     use adhfit::fit::Verdict;
     use adhfit::plot::{write_heat_map, GridIndex, HeatMap, MapPoint, Mark};
-    write_atomic(&dir.join("map.csv"), &map_csv(rows, free)?)?;
+    write_atomic(&dir.join("map.csv"), &map_csv(rows, free, windows)?)?;
     let placed: Vec<&BatchRow> = rows
         .iter()
         .filter(|r| r.x_m.is_some() && r.y_m.is_some())

@@ -18,6 +18,7 @@ mod common;
 mod contact_point;
 mod convergence;
 mod critical;
+mod depth_outputs;
 mod depth_profile;
 mod doc_commands;
 mod export;

@@ -4,7 +4,10 @@
 //!   range shaded when the range limits indentation or force), the fitted contact point as a
 //!   vertical line and the model's pull-off marked;
 //! - the residuals under it, on the same overlap axis;
-//! - the whole curve, with the zoom window shaded.
+//! - the whole curve, with the zoom window shaded;
+//!
+//! and, where the fit has a depth profile (`--depth-profile N`), a fourth under them: the
+//! modulus of each depth window with its error bars ([`crate::depth`]).
 //!
 //! Axes carry SI prefixes chosen for the values shown (nm or µm, pN, nN or µN). Every series
 //! is decimated in the pixels of its panel ([`crate::decimate`]), so the file's size
@@ -20,6 +23,7 @@ use crate::chart::{
     chart, legend, line, mesh, s, span, zero_line, Area, Chart, Draw, Frame, Points,
 };
 use crate::clip::clip;
+use crate::depth::DepthProfile;
 use crate::palette::{BLUE, BLUE_DATA, RED, RED_DATA};
 use crate::zoom::{FittedCurve, Span};
 use crate::{err, range};
@@ -32,6 +36,8 @@ use adhfit_fit::{fitted_points, FitReport, Objective};
 const WIDTH: u32 = 900;
 /// Height of one curve's three panels [px].
 const ROW: u32 = 900;
+/// Height of a curve's depth-profile panel [px].
+const DEPTH: u32 = 320;
 
 /// Points outside the fitting range.
 const GREY: RGBColor = RGBColor(175, 175, 175);
@@ -65,16 +71,22 @@ pub fn fit_curves(obj: &Objective, report: &FitReport, path: &Path) -> Result<()
     let tmp = staged.tmp.clone();
     let e = err(path);
     {
-        let root = SVGBackend::new(&tmp, (WIDTH, ROW * curves.len() as u32)).into_drawing_area();
+        let height = |c: &Curve<'_>| ROW + if c.depth.is_some() { DEPTH } else { 0 };
+        let total = curves.iter().map(height).sum();
+        let root = SVGBackend::new(&tmp, (WIDTH, total)).into_drawing_area();
         root.fill(&WHITE).map_err(&e)?;
-        for (row, curve) in root.split_evenly((curves.len(), 1)).iter().zip(&curves) {
-            let h = row.dim_in_pixel().1;
-            let (top, rest) = row.split_vertically(h * 50 / 100);
-            let (middle, bottom) = rest.split_vertically(h * 19 / 100);
+        let mut below = root.clone();
+        for curve in &curves {
+            let (row, next) = below.split_vertically(height(curve));
+            below = next;
+            let (panels, depth) = row.split_vertically(ROW);
+            let (top, rest) = panels.split_vertically(ROW * 50 / 100);
+            let (middle, bottom) = rest.split_vertically(ROW * 19 / 100);
             let drawn = curve
                 .zoom_panel(&top)
                 .and_then(|()| curve.residual_panel(&middle))
-                .and_then(|()| curve.overview_panel(&bottom));
+                .and_then(|()| curve.overview_panel(&bottom))
+                .and_then(|()| curve.depth.as_ref().map_or(Ok(()), |p| p.panel(&depth)));
             drawn.map_err(err(path))?;
         }
         root.present().map_err(&e)?;
@@ -104,6 +116,8 @@ struct Curve<'a> {
     zoom: Span,
     /// The model's pull-off: its point and its depth F_A [N] below the model's baseline.
     pull_off: Option<(usize, f64)>,
+    /// The modulus in depth windows, where the fit has them (`--depth-profile`).
+    depth: Option<DepthProfile>,
 }
 
 /// A segment of a curve: its points, colours and name.
@@ -168,6 +182,7 @@ impl<'a> Curve<'a> {
                 .map_or(-contact, |(_, n)| n.contact_point.tip_position_m),
             zoom,
             pull_off,
+            depth: DepthProfile::of(report, k),
         })
     }
 

@@ -22,6 +22,7 @@ mod axis;
 mod chart;
 mod clip;
 mod decimate;
+mod depth;
 mod fit;
 mod heatmap;
 mod impact;
