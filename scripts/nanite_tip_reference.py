@@ -56,9 +56,12 @@ def squared(delta: Any) -> Any:
     return delta**2
 
 
-def nanite_fit(key: str, fixed: dict[str, float]) -> tuple[Any, Any, tuple[float, ...], bool]:
-    """nanite's fit of model `key` with the parameters `fixed` held: the approach's tip
-    positions and forces, (E, contact point, baseline), success."""
+def nanite_fit(
+    key: str, fixed: dict[str, float], weight_cp: float = 0
+) -> tuple[Any, Any, tuple[float, ...], bool]:
+    """nanite's fit of model `key` with the parameters `fixed` held (and contact-point
+    weighting `weight_cp` [m], none by default): the approach's tip positions and forces, (E,
+    contact point, baseline), success."""
     import nanite
     import numpy as np
 
@@ -72,7 +75,7 @@ def nanite_fit(key: str, fixed: dict[str, float]) -> tuple[Any, Any, tuple[float
     idnt.fit_model(
         model_key=key,
         params_initial=params,
-        weight_cp=0,
+        weight_cp=weight_cp,
         segment=0,
         range_type="absolute",
         range_x=[0, 0],

@@ -28,42 +28,8 @@ import pathlib
 import sys
 from typing import Any
 
-FILE = "data/jpk/fmt-jpk-fd_spot3-0192.jpk-force"
-POISSON = 0.5
-RADIUS = 10e-6
-
-
-def nanite_fit(key: str, fixed: dict[str, float], weight: float) -> dict[str, Any]:
-    """nanite's fit of model `key` with `fixed` held, at contact-point weighting `weight`."""
-    import nanite
-    import numpy as np
-
-    root = pathlib.Path(__file__).resolve().parent.parent
-    idnt = nanite.load_group(str(root / FILE))[0]
-    idnt.apply_preprocessing(["compute_tip_position", "correct_force_offset"])
-    params = idnt.get_initial_fit_parameters(model_key=key)
-    params["nu"].set(value=POISSON, vary=False)
-    for name, value in fixed.items():
-        params[name].set(value=value, vary=False)
-    idnt.fit_model(
-        model_key=key,
-        params_initial=params,
-        weight_cp=weight,
-        segment=0,
-        range_type="absolute",
-        range_x=[0, 0],
-        x_axis="tip position",
-        y_axis="force",
-    )
-    fp = idnt.fit_properties
-    fitted = fp["params_fitted"]
-    approach = np.asarray(idnt["segment"]) == 0
-    return {
-        "tip": np.asarray(idnt["tip position"])[approach],
-        "force": np.asarray(idnt["force"])[approach],
-        "values": tuple(float(fitted[n].value) for n in ("E", "contact_point", "baseline")),
-        "success": bool(fp.get("success", False)),
-    }
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from nanite_tip_reference import FILE, POISSON, RADIUS, nanite_fit  # noqa: E402
 
 
 def weighted(tip: Any, force: Any, k: float, power: float, d: float, p: tuple) -> Any:
@@ -124,17 +90,17 @@ def main() -> None:
     ]
     out = []
     for shape, key, fixed, k, power, d in cases:
-        r = nanite_fit(key, fixed, d)
-        e, c, f0 = r["values"]
-        best = minimum(r["tip"], r["force"], k, power, d, r["values"])
+        tip, force, values, success = nanite_fit(key, fixed, d)
+        e, c, f0 = values
+        best = minimum(tip, force, k, power, d, values)
         out.append(
             {
                 "tip": shape,
                 "model_key": key,
                 "fixed": fixed,
                 "weight_cp_m": d,
-                "success": r["success"],
-                "points": int(r["tip"].size),
+                "success": success,
+                "points": int(tip.size),
                 "youngs_modulus_pa": e,
                 "contact_point_m": c,
                 "baseline_n": f0,

@@ -6,11 +6,11 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use crate::common::{adhfit_in, json_run, num, shipped};
+use crate::common::{adhfit_in, num, shipped};
 use crate::heatmap::texts;
+use crate::tips::spot3;
 
 const MAP: &str = "data/jpk/fmt-jpk-fd_map2x2_extracted.jpk-force-map";
-const SPOT3: &str = "data/jpk/fmt-jpk-fd_spot3-0192.jpk-force";
 
 /// A CSV file's header and rows.
 fn table(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
@@ -127,31 +127,15 @@ fn markers(svg: &str) -> Vec<(f64, f64)> {
 fn the_figure_shows_e_against_depth_where_the_report_puts_it() {
     let dir = tempfile::tempdir().unwrap();
     let (svg, plain) = (dir.path().join("fit.svg"), dir.path().join("plain.svg"));
-    let args = [
-        "fit",
-        SPOT3,
-        "--radius",
-        "10e-6",
-        "--poisson",
-        "0.5",
-        "--free",
-        "E",
-    ];
-    let (code, v, err) = json_run(args.iter().copied().chain([
-        "--json",
-        "--depth-profile",
-        "5",
-        "--plot",
-        svg.to_str().unwrap(),
-    ]));
-    assert_eq!(code, Some(0), "{err}");
-    let (code, _, err) =
-        json_run(
-            args.iter()
-                .copied()
-                .chain(["--json", "--plot", plain.to_str().unwrap()]),
-        );
-    assert_eq!(code, Some(0), "{err}");
+    let plot = |extra: &[&str], svg: &Path| {
+        let mut args = vec!["--radius", "10e-6", "--plot", svg.to_str().unwrap()];
+        args.extend(extra);
+        let (code, v, err) = spot3(&args);
+        assert_eq!(code, Some(0), "{err}");
+        v
+    };
+    let v = plot(&["--depth-profile", "5"], &svg);
+    plot(&[], &plain);
     let text = std::fs::read_to_string(&svg).unwrap();
     let plain = std::fs::read_to_string(&plain).unwrap();
     let height = |s: &str| {

@@ -4,29 +4,21 @@
 
 use serde_json::Value;
 
-use crate::common::{json_run, num, shipped};
+use crate::common::{num, shipped};
+use crate::tips::spot3;
 
 const SPOT3: &str = "data/jpk/fmt-jpk-fd_spot3-0192.jpk-force";
 
 /// The tip positions (−x of the `--curves` table, whose x is the overlap h = −tip) of
-/// `adhfit fit SPOT3 --radius 10e-6 --poisson 0.5 --free E` with `extra`, and its report.
+/// `adhfit fit SPOT3 --radius 10e-6 --poisson 0.5 --free E --json` with `extra`, and its
+/// report.
 fn fitted_tips(extra: &[&str]) -> (Vec<f64>, Value) {
     let dir = tempfile::tempdir().unwrap();
     let table = dir.path().join("points.csv");
     let path = table.to_str().unwrap();
-    let mut args = vec![
-        "fit",
-        SPOT3,
-        "--radius",
-        "10e-6",
-        "--poisson",
-        "0.5",
-        "--free",
-        "E",
-    ];
-    args.extend(["--json", "--curves", path]);
+    let mut args = vec!["--radius", "10e-6", "--curves", path];
     args.extend(extra);
-    let (code, v, err) = json_run(args);
+    let (code, v, err) = spot3(&args);
     assert_eq!(code, Some(0), "{err}");
     let text = std::fs::read_to_string(&table).unwrap();
     let mut lines = text.lines();

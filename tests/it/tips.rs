@@ -14,7 +14,7 @@ const SPOT3: &str = "data/jpk/fmt-jpk-fd_spot3-0192.jpk-force";
 
 /// `adhfit fit SPOT3 --poisson 0.5 --free E --json` with `extra`: (exit code, JSON report
 /// or `Null`, stderr).
-fn spot3(extra: &[&str]) -> (Option<i32>, Value, String) {
+pub(crate) fn spot3(extra: &[&str]) -> (Option<i32>, Value, String) {
     let args = ["fit", SPOT3, "--poisson", "0.5", "--free", "E", "--json"];
     json_run(args.iter().chain(extra))
 }

@@ -4,8 +4,9 @@
 
 use serde_json::Value;
 
-use crate::common::{json_run, num, shipped};
+use crate::common::{num, shipped};
 use crate::objective::{compare, curve, free, scenario};
+use crate::tips::spot3;
 use adhfit::contact::Model;
 use adhfit::fit::{Kind, Objective, Quantity};
 
@@ -35,10 +36,9 @@ fn weighted_fits_agree_with_nanite() {
             ],
         };
         let d_arg = format!("{d:e}");
-        let mut args = vec!["fit", SPOT3, "--poisson", "0.5", "--free", "E", "--json"];
-        args.extend(["--tip", tip, "--weight-cp", &d_arg]);
+        let mut args = vec!["--tip", tip, "--weight-cp", &d_arg];
         args.extend(size.iter().map(String::as_str));
-        let (code, v, err) = json_run(args);
+        let (code, v, err) = spot3(&args);
         assert_eq!(code, Some(0), "{tip} {d}: {err}");
         assert_eq!(v["experiments"][0]["points"], r["points"], "{tip} {d}");
         let n = &v["nuisance"][SPOT3];
@@ -62,17 +62,7 @@ fn weighted_fits_agree_with_nanite() {
         );
     }
     // Without the weights the paraboloid's E is nanite's unweighted one, 6 % off the weighted.
-    let (_, v, _) = json_run([
-        "fit",
-        SPOT3,
-        "--poisson",
-        "0.5",
-        "--free",
-        "E",
-        "--json",
-        "--radius",
-        "10e-6",
-    ]);
+    let (_, v, _) = spot3(&["--radius", "10e-6"]);
     let e = num(&v["parameters"]["E"]["value"]);
     assert!(
         (e / num(&fits[0]["youngs_modulus_pa"]) - 1.0).abs() > 0.03,
@@ -137,19 +127,7 @@ fn weighted_rows_equal_the_dual_numbers_and_finite_differences() {
 #[test]
 fn a_bad_weighting_distance_exits_2_naming_the_flag() {
     for d in ["0", "-1e-7", "inf", "nan"] {
-        let (code, v, err) = json_run([
-            "fit",
-            SPOT3,
-            "--poisson",
-            "0.5",
-            "--free",
-            "E",
-            "--json",
-            "--radius",
-            "10e-6",
-            "--weight-cp",
-            d,
-        ]);
+        let (code, v, err) = spot3(&["--radius", "10e-6", "--weight-cp", d]);
         assert_eq!(code, Some(2), "{d}: {err}");
         assert!(v.is_null(), "{d}: partial output");
         assert!(err.contains("--weight-cp"), "{d}: {err}");

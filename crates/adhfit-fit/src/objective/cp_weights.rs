@@ -6,6 +6,7 @@
 
 use num_dual::Dual64;
 
+use crate::experiment::CurveTarget;
 use crate::objective::least_squares::Objective;
 use crate::objective::rows::Rows;
 
@@ -13,13 +14,9 @@ impl Objective {
     /// Multiplies experiment `k`'s residuals `r` (its rows only, unweighted) at `u` by their
     /// contact-point weights; nothing where it has none.
     pub(super) fn weigh_residuals(&self, k: usize, u: &[f64], r: &mut [f64]) {
-        let Some(t) = self.experiments[k]
-            .curve()
-            .filter(|t| t.weight_cp.is_some())
-        else {
+        let Some((t, c)) = self.weighted(k, u) else {
             return;
         };
-        let c = self.nuisance_values(k, u)[0];
         for (ri, &i) in r.iter_mut().zip(self.selected(k)) {
             if let Some((w, _)) = t.point_weight(i, c) {
                 *ri *= w;
@@ -31,13 +28,9 @@ impl Objective {
     /// objective's, its rows written unweighted) at `u` by the product rule; nothing where
     /// it has no contact-point weights.
     pub(super) fn weigh_rows(&self, k: usize, u: &[f64], r: &mut [f64], jac: &mut Rows) {
-        let Some(t) = self.experiments[k]
-            .curve()
-            .filter(|t| t.weight_cp.is_some())
-        else {
+        let Some((t, c)) = self.weighted(k, u) else {
             return;
         };
-        let c = self.nuisance_values(k, u)[0];
         let grad = self.contact_gradient(k, u);
         let rows = self.rows_of(k);
         let points = self.selected(k).iter();
@@ -50,6 +43,15 @@ impl Objective {
             }
             *ri *= w;
         }
+    }
+
+    /// Experiment `k` where it is a force curve with contact-point weights, with its contact
+    /// offset c [m] at `u`.
+    fn weighted(&self, k: usize, u: &[f64]) -> Option<(&CurveTarget, f64)> {
+        let t = self.experiments[k]
+            .curve()
+            .filter(|t| t.weight_cp.is_some())?;
+        Some((t, self.nuisance_values(k, u)[0]))
     }
 
     /// ∂c/∂u of experiment `k`'s contact offset c = L u_e + a_F0 [m per coordinate unit]: L
