@@ -203,6 +203,8 @@ fn curve_options(
             Some("fixed") => Baseline::Fixed,
             _ => Baseline::Fit,
         },
+        weight_cp: a.weight_cp,
+        smooth_height: a.smooth_height,
         retract_offset: a.retract_offset,
         max_indentation: a.max_indentation,
         force_window,

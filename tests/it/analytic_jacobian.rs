@@ -67,6 +67,8 @@ fn experiment(
             tip: None,
             jkr: false,
             baseline: Default::default(),
+            weight_cp: None,
+            smoothing: None,
         }),
     }
 }

@@ -245,6 +245,8 @@ fn jkr_objective() -> adhfit::fit::Objective {
             contact: Default::default(),
             tip: None,
             jkr: true,
+            weight_cp: None,
+            smoothing: None,
             baseline: Default::default(),
         }),
     };

@@ -53,6 +53,8 @@ pub(crate) fn curve(
             tip: None,
             jkr: false,
             baseline: Default::default(),
+            weight_cp: None,
+            smoothing: None,
         }),
     }
 }

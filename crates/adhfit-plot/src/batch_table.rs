@@ -82,6 +82,56 @@ fn free_header(free: &[String]) -> impl Iterator<Item = String> + '_ {
         .flat_map(|f| [f.clone(), format!("{f}_std_error")])
 }
 
+/// The depth windows of a batch's tables: the most windows any row's depth profile has
+/// (`--depth-profile N` gives every fitted curve N; none without it).
+fn windows(rows: &[BatchRow]) -> usize {
+    (rows.iter())
+        .filter_map(|r| {
+            r.report
+                .as_ref()?
+                .experiments
+                .first()?
+                .depth_profile
+                .as_ref()
+        })
+        .map(Vec::len)
+        .max()
+        .unwrap_or(0)
+}
+
+/// The header of the depth-profile columns of `windows` windows (`--depth-profile N`), after
+/// every other column: per window k = 1…N, shallowest first, `depth_k_from_m` and
+/// `depth_k_to_m` (its indentation range past the fitted contact point), `depth_k_E` and
+/// `depth_k_E_std_error` (Young's modulus [Pa] of its points) and `depth_k_points`.
+fn depth_header(windows: usize) -> Vec<String> {
+    (1..=windows)
+        .flat_map(|k| {
+            ["from_m", "to_m", "E", "E_std_error", "points"].map(|c| format!("depth_{k}_{c}"))
+        })
+        .collect()
+}
+
+/// The depth-profile cells of a row for `windows` windows ([`depth_header`]): empty where the
+/// curve has no profile (a failed fit, or no modulus free) or a window no modulus.
+fn depth_cells(r: &BatchRow, windows: usize) -> Vec<String> {
+    let profile = (r.report.as_ref())
+        .and_then(|rep| rep.experiments.first())
+        .and_then(|e| e.depth_profile.as_deref())
+        .unwrap_or_default();
+    (0..windows)
+        .flat_map(|k| match profile.get(k) {
+            Some(w) => [
+                cell(Some(w.from_m)),
+                cell(Some(w.to_m)),
+                cell(w.e),
+                cell(w.e_std_error),
+                w.points.to_string(),
+            ],
+            None => Default::default(),
+        })
+        .collect()
+}
+
 /// The CSV text of `header` and `records`.
 fn csv_bytes(header: Vec<String>, records: impl Iterator<Item = Vec<String>>) -> Result<Vec<u8>> {
     let err = |e: csv::Error| Error::Fit(format!("writing the batch's table: {e}"));
@@ -96,7 +146,8 @@ fn csv_bytes(header: Vec<String>, records: impl Iterator<Item = Vec<String>>) ->
 
 /// `map.csv` of a map batch: a row per curve (in the rows' order) with its index, position,
 /// grid index and status, the value and standard error of each of `free`, contact point,
-/// baseline (with standard errors), RMS, R², the file, quality, model and verdict.
+/// baseline (with standard errors), RMS, R², the file, quality, model and verdict, then the
+/// columns of the depth windows ([`depth_header`]; none without `--depth-profile`).
 ///
 /// # Errors
 /// [`Error::Fit`] if the table cannot be written (it is built in memory).
@@ -108,6 +159,8 @@ pub fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     header.extend(["rms_n", "r2", "file"].map(String::from));
     header.extend(QUALITY.map(String::from));
     header.push("verdict".into());
+    let n = windows(rows);
+    header.extend(depth_header(n));
     let records = rows.iter().map(|r| {
         let mut rec: Vec<String> = place(r).to_vec();
         rec.push(r.status.name().into());
@@ -117,6 +170,7 @@ pub fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
         rec.push(r.file.clone());
         rec.extend(quality_cells(r));
         rec.push(r.verdict.name().into());
+        rec.extend(depth_cells(r, n));
         rec
     });
     csv_bytes(header, records)
@@ -128,7 +182,8 @@ pub fn map_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
 /// and the model, the warnings as one cell holding a JSON array of strings (so that a
 /// warning's commas, semicolons and quotes survive), the error, the verdict (`good`, `poor`,
 /// `failed`) and its reasons (a JSON array of strings, as the warnings). `status` keeps what
-/// the optimiser did (`converged`, `not_converged`, `failed`).
+/// the optimiser did (`converged`, `not_converged`, `failed`). The columns of the depth
+/// windows come last, as in [`map_csv`].
 ///
 /// # Errors
 /// [`Error::Fit`] if the table cannot be written (it is built in memory).
@@ -139,6 +194,8 @@ pub fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
     header.extend(PLACE.iter().chain(&BASELINE).map(|s| s.to_string()));
     header.extend(QUALITY.map(String::from));
     header.extend(["warnings", "error", "verdict", "reasons"].map(String::from));
+    let n = windows(rows);
+    header.extend(depth_header(n));
     let json = |v: &[String]| serde_json::to_string(v).unwrap_or_default();
     let records = rows.iter().map(|r| {
         let mut rec = vec![r.file.clone(), r.status.name().to_string()];
@@ -152,6 +209,7 @@ pub fn summary_csv(rows: &[BatchRow], free: &[String]) -> Result<Vec<u8>> {
         rec.push(r.error.clone().unwrap_or_default());
         rec.push(r.verdict.name().to_string());
         rec.push(json(&r.reasons()));
+        rec.extend(depth_cells(r, n));
         rec
     });
     csv_bytes(header, records)

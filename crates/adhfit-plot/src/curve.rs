@@ -3,6 +3,7 @@
 //! pull-off, read from an objective at a report's solution. The SVG figure (`fit.rs`) and the
 //! HTML report's sketches (`report::sketch`) draw from it.
 
+use crate::depth::DepthProfile;
 use std::ops::Range;
 
 use plotters::style::RGBColor;
@@ -33,6 +34,8 @@ pub(crate) struct Curve<'a> {
     pub(crate) zoom: Span,
     /// The model's pull-off: its point and its depth F_A [N] below the model's baseline.
     pub(crate) pull_off: Option<(usize, f64)>,
+    /// The modulus in depth windows, where the fit has them (`--depth-profile`).
+    pub(crate) depth: Option<DepthProfile>,
 }
 
 /// A segment of a curve: its points, colours and name.
@@ -102,6 +105,7 @@ impl<'a> Curve<'a> {
                 .map_or(-contact, |(_, n)| n.contact_point.tip_position_m),
             zoom,
             pull_off,
+            depth: DepthProfile::of(report, k),
         })
     }
 

@@ -27,6 +27,7 @@ mod chart;
 mod clip;
 mod curve;
 mod decimate;
+mod depth;
 mod fit;
 mod heatmap;
 mod impact;

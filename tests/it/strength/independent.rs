@@ -171,6 +171,8 @@ pub(super) fn experiment(c: ForceCurve, sigma: Option<f64>, slope: bool) -> Expe
             tip: None,
             jkr: false,
             baseline: Default::default(),
+            weight_cp: None,
+            smoothing: None,
         }),
     }
 }

@@ -16,9 +16,11 @@ mod features;
 mod friction_loop;
 mod noise;
 mod robust;
+mod smooth;
 mod synth;
 mod synth_lateral;
 mod synth_map;
+mod turning;
 
 pub use contact_point::{ContactEstimate, ContactPointMethod, RangeFrom};
 pub use curve::{ForceCurve, Segments};
@@ -34,9 +36,11 @@ pub use features::{
 pub use friction_loop::{loop_height, stick_slope};
 pub use noise::{autocorrelation, baseline_noise, NoiseEstimate, NoiseMethod};
 pub use robust::median;
+pub use smooth::{smooth_height, HeightSmoothing};
 pub use synth::{overlap_at_load, synthesize, SynthOptions};
 pub use synth_lateral::{synthesize_lateral, triangle, write_lateral_csv, LateralSynthOptions};
 pub use synth_map::{Pattern, SynthMap, Variation};
+pub use turning::{into_sample, turning_point, turns_back};
 
 // Types that appear in the face (fields, arguments, results), so users can name them.
 pub use features::CurveFeatures;

@@ -87,6 +87,8 @@ impl Experiment {
                 tip: None,
                 jkr: false,
                 baseline: Default::default(),
+                weight_cp: None,
+                smoothing: None,
             }),
         }
     }

@@ -46,6 +46,8 @@ mod tests {
             contact: ContactSettings::default(),
             tip: None,
             jkr: true,
+            weight_cp: None,
+            smoothing: None,
             baseline: Default::default(),
         }
     }

@@ -160,6 +160,8 @@ fn curve_experiment(
             tip: None,
             jkr: false,
             baseline: Default::default(),
+            weight_cp: None,
+            smoothing: None,
         }),
     })
 }

@@ -299,6 +299,7 @@ mod tests {
                 hi: 1.05e-6,
             },
             pull_off,
+            depth: None,
         }
     }
 

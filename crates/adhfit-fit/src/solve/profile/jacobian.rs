@@ -116,6 +116,8 @@ mod tests {
                 tip: None,
                 jkr: false,
                 baseline: Default::default(),
+                weight_cp: None,
+                smoothing: None,
             }),
         };
         Objective::new(parts.set, parts.scene, parts.options, vec![e]).unwrap()
