@@ -66,6 +66,13 @@ pub fn jkr_force_at<T: Real>(delta: T, r: T, e_star: T, w: T) -> Option<T> {
     jkr_contact_radius(delta, r, e_star, w).map(|a| jkr_force(a, r, e_star, w))
 }
 
+/// The work of adhesion w [J/m²] whose largest adhesive force (3/2)π w R (see the module
+/// documentation) is `pull_off` [N] for a sphere of radius `r` [m]: a start of a JKR fit from a
+/// curve's pull-off.
+pub fn jkr_work_of_adhesion(pull_off: f64, r: f64) -> f64 {
+    pull_off / (1.5 * std::f64::consts::PI * r)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,6 +113,15 @@ mod tests {
             .filter_map(|d| jkr_force_at(d, R, E, W))
             .fold(f64::INFINITY, f64::min);
         assert_relative_eq!(least, -1.5 * PI * W * R, max_relative = 1e-6);
+    }
+
+    #[test]
+    fn the_pull_off_gives_back_the_work_of_adhesion() {
+        assert_relative_eq!(
+            jkr_work_of_adhesion(1.5 * PI * W * R, R),
+            W,
+            max_relative = 1e-15
+        );
     }
 
     #[test]

@@ -16,7 +16,7 @@ mod tangential;
 mod tip;
 
 pub use energy::{approach_potential, outgoing_potential};
-pub use jkr::{jkr_contact_radius, jkr_force, jkr_force_at};
+pub use jkr::{jkr_contact_radius, jkr_force, jkr_force_at, jkr_work_of_adhesion};
 pub use lateral::{
     effective_stiffness, friction_force, lateral_path, LateralContact, LateralRecord,
     RecordResponse,

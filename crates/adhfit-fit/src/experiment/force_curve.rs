@@ -18,7 +18,7 @@ use adhfit_afm::afm::{
     baseline_noise, check_indentation, check_scales, check_unit_slip, features, min_max,
     ForceCurve, HeightSmoothing, NoiseEstimate, NoiseMethod,
 };
-use adhfit_core::contact::{path_force_into, Params, Tip};
+use adhfit_core::contact::{jkr_work_of_adhesion, path_force_into, Params, Tip};
 use adhfit_core::error::Result;
 use adhfit_core::real::{c, Real};
 
@@ -490,7 +490,7 @@ impl Measurement for CurveTarget {
             false => reference.baseline_at(contact),
         };
         // JKR's largest adhesive force is (3/2)π w R: the pull-off F_A starts w_adh.
-        let w_adh = (ft.f_a > 0.0).then(|| ft.f_a / (1.5 * std::f64::consts::PI * r));
+        let w_adh = (ft.f_a > 0.0).then(|| jkr_work_of_adhesion(ft.f_a, r));
         Clues {
             f_l,
             f_l_hidden,

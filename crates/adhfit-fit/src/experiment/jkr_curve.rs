@@ -11,6 +11,13 @@ use adhfit_core::contact::{jkr_force_at, Params};
 use adhfit_core::real::Real;
 
 impl CurveTarget {
+    /// Whether the curve's model force is affine in E* at fixed other parameters (Hertz's and
+    /// the tip laws' terms are proportional to it, docs/model.md §4): not for JKR, whose
+    /// contact radius depends on w/E*.
+    pub(crate) fn affine_in_e_star(&self) -> bool {
+        !self.jkr
+    }
+
     /// The JKR force [N] at the overlaps `h` [m] (h_data − c, in the curve's point order),
     /// appended to `out`: points before `retract_start` are the approach.
     pub(crate) fn jkr_force_into<T: Real>(

@@ -189,10 +189,10 @@ pub(crate) fn refit_modulus(
 /// term is proportional to it, no other term of the normal laws reads it), so they are where
 /// E* is proportional to the modulus, as for E* itself or E with a rigid tip (E* = E/(1 −
 /// ν²)), not for E against a deformable tip. Tested on the parameter map: doubling the modulus
-/// doubles E* exactly (a power of two scales a quotient without rounding). JKR's force
-/// (`--model jkr`) is not affine in E* at a fixed work of adhesion.
+/// doubles E* exactly (a power of two scales a quotient without rounding), and where each
+/// curve's law is affine in E* (`CurveTarget::affine_in_e_star`: JKR's is not).
 fn proportional(obj: &Objective, u: &[f64], col: usize, whole: f64) -> bool {
-    if (obj.experiments.iter()).any(|e| e.curve().is_some_and(|t| t.jkr)) {
+    if (obj.experiments.iter()).any(|e| e.curve().is_some_and(|t| !t.affine_in_e_star())) {
         return false;
     }
     let set = &obj.set;

@@ -11,7 +11,7 @@ use crate::objective::{
 use crate::options::FitOptions;
 use crate::quantity::{Free, Quantity};
 use crate::solve::guess::{guess, Guess};
-use adhfit_core::contact::Params;
+use adhfit_core::contact::{jkr_work_of_adhesion, Params};
 use adhfit_core::error::Result;
 
 /// The coordinates of the initial guess (bounds respected). Each curve's range edge is put
@@ -111,7 +111,7 @@ pub(crate) fn stand_in(p: &Params<f64>, q: Quantity) -> f64 {
         Quantity::EStar | Quantity::E => STAND_IN_MODULUS,
         Quantity::KLat => STAND_IN_LATERAL_STIFFNESS,
         // JKR's largest adhesive force (3/2)π w R at that F_L.
-        Quantity::WAdh => f / (1.5 * std::f64::consts::PI * p.r_eff),
+        Quantity::WAdh => jkr_work_of_adhesion(f, p.r_eff),
     }
 }
 
